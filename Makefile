@@ -1,0 +1,41 @@
+# Quick start: `make demo` runs the main job on built-in data, `make test`
+# runs every test.  Both create the project's virtual environment (.venv)
+# with the ROS 2 Jazzy wheels when it is missing.
+
+PYTHON ?= python3
+VENV ?= .venv
+PY := $(VENV)/bin/python
+STAMP := $(VENV)/.ship_routing-installed
+OUT ?= out
+
+# Where ament-index look-ups find the wheel packages; logs stay out of $HOME.
+export AMENT_PREFIX_PATH := $(abspath $(VENV))
+export ROS_LOG_DIR ?= $(abspath $(OUT))/ros_log
+export ROS_AUTOMATIC_DISCOVERY_RANGE := LOCALHOST
+export OPENBLAS_NUM_THREADS ?= 1
+export MPLBACKEND := Agg
+
+.PHONY: venv demo test lint benchmark clean
+
+venv: $(STAMP)
+
+$(STAMP): setup.py setup.cfg package.xml requirements-ros.txt
+	test -x $(PY) || $(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install --quiet --upgrade pip
+	$(PY) -m pip install --quiet -r requirements-ros.txt
+	$(PY) -m pip install --quiet -e '.[test]'
+	touch $(STAMP)
+
+demo: $(STAMP)
+	mkdir -p $(OUT)
+	$(VENV)/bin/ship-routing hamilton --case 2 --plot $(OUT)/hamilton_case2.png
+
+test: $(STAMP)
+	mkdir -p $(OUT)
+	$(PY) -m pytest -q test
+
+benchmark: $(STAMP)
+	$(PY) benchmarks/solver_benchmark.py
+
+clean:
+	rm -rf $(VENV) $(OUT) build install log *.egg-info

@@ -1,0 +1,54 @@
+# Copyright 2026 ship_routing contributors
+# SPDX-License-Identifier: Apache-2.0
+"""Packaging for ship_routing, an ament_python ROS 2 package."""
+
+from glob import glob
+import os
+
+from setuptools import find_packages
+from setuptools import setup
+
+PACKAGE = 'ship_routing'
+
+setup(
+    name=PACKAGE,
+    version='0.1.0',
+    packages=find_packages(exclude=['test', 'test.*']),
+    data_files=[
+        ('share/ament_index/resource_index/packages', ['resource/' + PACKAGE]),
+        ('share/' + PACKAGE, ['package.xml']),
+        (os.path.join('share', PACKAGE, 'config'), glob('config/*.yaml')),
+    ],
+    python_requires='>=3.10',
+    install_requires=[
+        'setuptools',
+        'numpy>=1.24',
+        'scipy>=1.10',
+        'pyproj>=3.4,<3.8',
+        'matplotlib>=3.6',
+        'PyYAML>=6',
+    ],
+    extras_require={
+        'test': [
+            'pytest>=7',
+            'catkin_pkg>=1.0',
+            'flake8>=7',
+            'pydocstyle>=6',
+            'flake8-quotes',
+            'flake8-import-order',
+            'flake8-builtins',
+            'flake8-comprehensions',
+            'flake8-docstrings',
+        ],
+    },
+    zip_safe=True,
+    maintainer='ship_routing developers',
+    maintainer_email='dev@ship-routing.invalid',
+    description='Minimum-time ship routing through waves and currents (ROS 2).',
+    license='Apache-2.0',
+    entry_points={
+        'console_scripts': [
+            'ship-routing = ship_routing.cli:main',
+        ],
+    },
+)
