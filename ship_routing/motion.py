@@ -1,0 +1,255 @@
+# Copyright 2026 ship_routing contributors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Speed made good and heading to steer with waves and currents together (SPEC §3).
+
+With the current ``c`` split along and across the track direction φ,
+``c∥ = c·(cos φ, sin φ)`` and ``c⊥ = c·(−sin φ, cos φ)``, the heading α that
+holds the track solves ``V(α)·sin(α − φ) = −c⊥`` and the speed over ground
+along the track is ``G = V(α)·cos(α − φ) + c∥``.  ``V(α)`` depends on α only
+through the relative wave direction, so α is found by the fixed-point
+iteration ``α ← φ + arcsin(−c⊥ / V(α))``; points where it does not settle are
+solved by bisection of ``V(φ + δ)·sin δ + c⊥`` over ``δ ∈ [−π/2, π/2]``
+instead.  With no current α = φ exactly (Hamilton's Case 2); with no waves
+this is Zermelo's navigation problem.
+"""
+
+import dataclasses
+
+import numpy as np
+
+#: Fixed-point steps before a point falls back to bisection.
+MAX_FIXED_POINT_STEPS = 30
+#: Convergence tolerance of the heading iteration (rad).
+HEADING_TOL_RAD = 1e-12
+#: A wave-direction vector shorter than this is "undefined" (see Sea).
+UNDEFINED_DIRECTION = 1e-6
+#: Largest residual |V(α)·sin(α − φ) + c⊥| (m/s) a bisected heading may leave.
+ROOT_TOL_MS = 1e-9
+_BISECTION_STEPS = 60
+
+
+@dataclasses.dataclass(frozen=True)
+class SpeedMadeGood:
+    """
+    Speed made good along a track (SPEC §3), arrays shaped like the broadcast inputs.
+
+    ``ground_speed`` G (m/s along the track, 0 where not feasible), ``heading``
+    α to steer (chart yaw, rad; the track direction where not feasible),
+    ``water_speed`` V(α) (m/s; 0 where undefined), ``feasible`` (bool).
+    """
+
+    ground_speed: np.ndarray
+    heading: np.ndarray
+    water_speed: np.ndarray
+    feasible: np.ndarray
+
+
+class Sea:
+    """
+    The medium every solver uses: a ship in waves, currents and land (SPEC §3).
+
+    ``ship`` is a speed model (``speed(hs_m, rel)``, ``calm_speed_ms``);
+    ``waves`` anything with ``sample(x, y, t)`` returning ``.hs`` (m),
+    ``.dir_x``, ``.dir_y`` (direction travelled toward), or None for calm
+    water (``V = ship.calm_speed_ms``); ``currents`` anything whose
+    ``sample(x, y, t)`` returns ``.u``, ``.v`` (m/s), or None; ``land``
+    anything with ``is_land(x, y)``, or None.  A point is not feasible where
+    ``|c⊥| >= V``, ``G <= 0``, ``V <= min_speed_ms`` (the steerage floor),
+    the wave height is NaN (no data) or on land.
+
+    Where the sampled wave direction is undefined (a vector shorter than
+    ``UNDEFINED_DIRECTION``, e.g. where interpolation between opposite
+    directions cancels) the sea is judged as head seas (``rel = 0``), the
+    slowest case of every published model.
+
+    Options beyond the module contract: ``fixed_heading`` (chart yaw, rad)
+    judges the relative wave direction for that heading instead of the actual
+    one, so that speed depends on position only (SPEC §5 Case 1: James'
+    sectors judged for α = 0); ``outside='infeasible'`` marks points outside
+    a field's ``contains`` box as not feasible instead of letting the field
+    raise ``ValueError`` (the default, ``'raise'``).
+    """
+
+    def __init__(self, ship, waves=None, currents=None, land=None, min_speed_ms=0.0, *,
+                 fixed_heading=None, outside='raise'):
+        if not (hasattr(ship, 'speed') and hasattr(ship, 'calm_speed_ms')):
+            raise ValueError(f'ship must be a speed model with speed() and calm_speed_ms, '
+                             f'got {ship!r}')
+        min_speed_ms = float(min_speed_ms)
+        if not (np.isfinite(min_speed_ms) and min_speed_ms >= 0.0):
+            raise ValueError(f'min_speed_ms must be finite and >= 0, got {min_speed_ms!r}')
+        if fixed_heading is not None:
+            fixed_heading = float(fixed_heading)
+            if not np.isfinite(fixed_heading):
+                raise ValueError(f'fixed_heading must be finite, got {fixed_heading!r}')
+        if outside not in ('raise', 'infeasible'):
+            raise ValueError(f"outside must be 'raise' or 'infeasible', got {outside!r}")
+        self.ship = ship
+        self.waves = waves
+        self.currents = currents
+        self.land = land
+        self.min_speed_ms = min_speed_ms
+        self.fixed_heading = fixed_heading
+        self.outside = outside
+
+    def __repr__(self):
+        return (f'Sea(ship={self.ship!r}, waves={self.waves!r}, currents={self.currents!r}, '
+                f'land={self.land!r}, min_speed_ms={self.min_speed_ms!r})')
+
+    def _inside(self, field, x, y):
+        """Boolean mask of points a field can be sampled at (all when it has no box)."""
+        contains = getattr(field, 'contains', None)
+        if self.outside == 'raise' or field is None or contains is None:
+            return np.ones(x.shape, dtype=bool)
+        return np.broadcast_to(np.asarray(contains(x, y), dtype=bool), x.shape)
+
+    @staticmethod
+    def _sample(field, x, y, t, inside):
+        """Sample a field at the inside points only; outside ones take an inside stand-in."""
+        if inside.all():
+            return field.sample(x, y, t)
+        if not inside.any():
+            return None
+        k = np.flatnonzero(inside)[0]
+        xs = np.where(inside, x, x.flat[k])
+        ys = np.where(inside, y, y.flat[k])
+        return field.sample(xs, ys, t)
+
+    def made_good(self, x, y, track, t=0.0):
+        """
+        Return the :class:`SpeedMadeGood` along ``track`` (chart yaw, rad) at (x, y, t).
+
+        ``x``, ``y`` chart metres, ``t`` seconds after the fields' reference
+        time; all four broadcast against each other.  Fields are sampled once
+        per call; only the speed model is iterated.
+        """
+        x, y, track, t = np.broadcast_arrays(*(np.asarray(a, dtype=float)
+                                               for a in (x, y, track, t)))
+        shape = x.shape
+        ok = np.isfinite(track)
+        track_safe = np.where(ok, track, 0.0)
+
+        # Currents, split along and across the track.
+        inside = self._inside(self.currents, x, y)
+        ok &= inside
+        c_par = np.zeros(shape)
+        c_perp = np.zeros(shape)
+        if self.currents is not None:
+            cur = self._sample(self.currents, x, y, t, inside)
+            if cur is not None:
+                u = np.where(inside, np.broadcast_to(cur.u, shape), 0.0)
+                v = np.where(inside, np.broadcast_to(cur.v, shape), 0.0)
+                cos_t, sin_t = np.cos(track_safe), np.sin(track_safe)
+                c_par = u * cos_t + v * sin_t
+                c_perp = -u * sin_t + v * cos_t
+                finite = np.isfinite(c_par) & np.isfinite(c_perp)
+                ok &= finite
+                c_par = np.where(finite, c_par, 0.0)
+                c_perp = np.where(finite, c_perp, 0.0)
+
+        # Waves: height and the direction they come from.
+        inside = self._inside(self.waves, x, y)
+        ok &= inside
+        if self.waves is None:
+            hs = None
+        else:
+            sample = self._sample(self.waves, x, y, t, inside)
+            if sample is None:
+                hs = np.zeros(shape)
+                from_angle = np.zeros(shape)
+                defined = np.zeros(shape, dtype=bool)
+            else:
+                hs = np.broadcast_to(np.asarray(sample.hs, dtype=float), shape)
+                dx = np.broadcast_to(np.asarray(sample.dir_x, dtype=float), shape)
+                dy = np.broadcast_to(np.asarray(sample.dir_y, dtype=float), shape)
+                good = inside & np.isfinite(hs) & np.isfinite(dx) & np.isfinite(dy)
+                ok &= good
+                hs = np.where(good, hs, 0.0)
+                dx = np.where(good, dx, 0.0)
+                dy = np.where(good, dy, 0.0)
+                defined = np.hypot(dx, dy) >= UNDEFINED_DIRECTION
+                from_angle = np.arctan2(-dy, -dx)
+
+        if self.land is not None:
+            ok &= ~np.broadcast_to(np.asarray(self.land.is_land(x, y), dtype=bool), shape)
+
+        def water_speed(heading):
+            if hs is None:
+                return np.full(shape, float(self.ship.calm_speed_ms))
+            judged = heading if self.fixed_heading is None else self.fixed_heading
+            rel = np.where(defined, from_angle - judged, 0.0)
+            vel = np.broadcast_to(np.asarray(self.ship.speed(hs, rel), dtype=float), shape)
+            return np.where(np.isfinite(vel), vel, 0.0)
+
+        heading, speed, ok = _solve_heading(water_speed, track_safe, c_perp, ok,
+                                            hs is None or self.fixed_heading is not None)
+        ground = speed * np.cos(heading - track_safe) + c_par
+        ok &= (ground > 0.0) & (speed > self.min_speed_ms) & (np.abs(c_perp) < speed)
+        return SpeedMadeGood(
+            ground_speed=np.where(ok, ground, 0.0),
+            heading=np.where(ok, heading, track),
+            water_speed=np.where(np.isfinite(speed), speed, 0.0),
+            feasible=ok,
+        )
+
+
+def _solve_heading(water_speed, track, c_perp, ok, constant_speed):
+    """
+    Solve ``V(α)·sin(α − φ) = −c⊥`` for α (SPEC §3).
+
+    Fixed-point steps ``α ← φ + arcsin(−c⊥ / V(α))`` until the change is below
+    ``HEADING_TOL_RAD``; points that leave the domain ``|c⊥| < V`` or do not
+    settle within ``MAX_FIXED_POINT_STEPS`` are solved by bisection on
+    ``δ = α − φ ∈ [−π/2, π/2]``; they stay infeasible if no root is bracketed
+    or if bisection ends on a jump of V rather than a root (a speed model
+    discontinuous in heading, e.g. James' sharp sectors, may have no heading
+    that holds the track: use ``transition_deg > 0`` with currents).
+    Return (heading, V(heading), ok).
+    """
+    speed = water_speed(track)
+    heading = track.copy()
+    pending = ok & (c_perp != 0.0)
+    fallback = np.zeros(track.shape, dtype=bool)
+    for _ in range(1 if constant_speed else MAX_FIXED_POINT_STEPS):
+        if not pending.any():
+            break
+        inside = pending & (speed > np.abs(c_perp))
+        fallback |= pending & ~inside
+        pending = inside
+        ratio = np.where(pending, -c_perp / np.where(pending, speed, 1.0), 0.0)
+        new = np.where(pending, track + np.arcsin(ratio), heading)
+        change = np.abs(new - heading)
+        heading = new
+        speed = np.where(pending, water_speed(heading), speed)
+        pending &= ~(change < HEADING_TOL_RAD)
+    if not constant_speed:
+        # Not settled within the step budget: solve those points robustly.
+        fallback |= pending
+    if fallback.any():
+        heading, speed, ok = _bisect(water_speed, track, c_perp, ok, fallback, heading, speed)
+    return heading, speed, ok
+
+
+def _bisect(water_speed, track, c_perp, ok, pending, heading, speed):
+    """Bisection fallback of :func:`_solve_heading` on the pending points."""
+    half = 0.5 * np.pi
+    lo = np.full(track.shape, -half)
+    hi = np.full(track.shape, half)
+    f_lo = water_speed(track + lo) * np.sin(lo) + c_perp
+    f_hi = water_speed(track + hi) * np.sin(hi) + c_perp
+    bracketed = pending & (f_lo < 0.0) & (f_hi > 0.0)
+    ok = ok & ~(pending & ~bracketed)
+    if bracketed.any():
+        for _ in range(_BISECTION_STEPS):
+            mid = 0.5 * (lo + hi)
+            f_mid = water_speed(track + mid) * np.sin(mid) + c_perp
+            above = f_mid > 0.0
+            hi = np.where(bracketed & above, mid, hi)
+            lo = np.where(bracketed & ~above, mid, lo)
+        delta = 0.5 * (lo + hi)
+        heading = np.where(bracketed, track + delta, heading)
+        speed = np.where(bracketed, water_speed(heading), speed)
+        residual = np.abs(speed * np.sin(delta) + c_perp)
+        ok = ok & ~(bracketed & ~(residual <= ROOT_TOL_MS))
+    return heading, speed, ok
