@@ -74,7 +74,7 @@ class ConstantSpeed:
         self.calm_speed_ms = kn_to_ms(speed_kn)
 
     def speed(self, hs_m, rel):
-        """Return the calm-water value in m/s, broadcast to ``hs_m`` and ``rel``; NaN where hs is."""
+        """Return the calm-water value (m/s) broadcast to ``hs_m`` and ``rel``; NaN where hs is."""
         hs = np.asarray(hs_m, dtype=float)
         rel = np.asarray(rel, dtype=float)
         out = np.full(np.broadcast_shapes(hs.shape, rel.shape), self.calm_speed_ms)
