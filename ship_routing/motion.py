@@ -18,12 +18,12 @@ import dataclasses
 
 import numpy as np
 
+from ship_routing.fields import UNDEFINED_DIRECTION
+
 #: Fixed-point steps before a point falls back to bisection.
 MAX_FIXED_POINT_STEPS = 30
 #: Convergence tolerance of the heading iteration (rad).
 HEADING_TOL_RAD = 1e-12
-#: A wave-direction vector shorter than this is "undefined" (see Sea).
-UNDEFINED_DIRECTION = 1e-6
 #: Largest residual |V(α)·sin(α − φ) + c⊥| (m/s) a bisected heading may leave.
 ROOT_TOL_MS = 1e-9
 _BISECTION_STEPS = 60
