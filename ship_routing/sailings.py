@@ -144,10 +144,10 @@ def great_circle_points(lat1, lon1, lat2, lon2, n, earth='sphere'):
                                         initial_idx=0, terminus_idx=0,
                                         return_back_azimuth=True)
     lats = np.array(line.lats, dtype=float)
-    lons = _wrap_lon(np.array(line.lons, dtype=float))
+    lons = wrap_lon_deg(np.array(line.lons, dtype=float))
     # PROJ reproduces the end points to rounding; make them exact.
     lats[0], lats[-1] = lat1, lat2
-    lons[0], lons[-1] = _wrap_lon(lon1), _wrap_lon(lon2)
+    lons[0], lons[-1] = wrap_lon_deg(lon1), wrap_lon_deg(lon2)
     return lats, lons
 
 
@@ -164,7 +164,7 @@ def destination(lat, lon, course_deg, distance_m, earth='sphere'):
     dist = _finite('distance_m', distance_m)
     lat, lon, course, dist = np.broadcast_arrays(lat, lon, course, dist)
     lon2, lat2, _ = geod(earth).fwd(lon, lat, course, dist)
-    return _scalar_or_array(lat2, lat), _scalar_or_array(_wrap_lon(lon2), lat)
+    return _scalar_or_array(lat2, lat), _scalar_or_array(wrap_lon_deg(lon2), lat)
 
 
 def rhumb_line(lat1, lon1, lat2, lon2, earth='sphere'):
@@ -217,11 +217,18 @@ def composite_rhumb(lat1, lon1, lat2, lon2, earth='sphere'):
     rhumb_leg = _rhumb_length(dm, dpsi, sign_lam * lam_leg, lat1, lat2, earth)
     parallel_leg = r2 * (abs_lam - lam_leg)
     course = _true_deg(np.degrees(np.arctan2(sign_lam * lam_leg, dpsi)))
-    corner_lon = _wrap_lon(lon1 + np.degrees(sign_lam * lam_leg))
+    corner_lon = wrap_lon_deg(lon1 + np.degrees(sign_lam * lam_leg))
     parallel_course = np.where(dlam < 0.0, 270.0, 90.0)
     values = (rhumb_leg + parallel_leg, course, lat2 + 0.0 * lon1, corner_lon,
               rhumb_leg, parallel_leg, parallel_course)
     return CompositeRhumb(*(_scalar_or_array(v, lat1) for v in values))
+
+
+def wrap_lon_deg(lon_deg):
+    """Return longitudes in degrees wrapped to [-180, 180) (float for scalar input)."""
+    out = np.mod(np.asarray(lon_deg, dtype=float) + 180.0, 360.0) - 180.0
+    out = np.where(out >= 180.0, -180.0, out)
+    return float(out) if np.ndim(lon_deg) == 0 else out
 
 
 def _rhumb_length(dm, dpsi, dlam, lat1, lat2, earth):
@@ -274,12 +281,6 @@ def _true_deg(deg):
     """Return angles in degrees normalised to [0, 360)."""
     out = np.mod(np.asarray(deg, dtype=float), 360.0)
     return np.where(out >= 360.0, 0.0, out)
-
-
-def _wrap_lon(lon_deg):
-    """Return longitudes in degrees wrapped to [-180, 180)."""
-    out = np.mod(np.asarray(lon_deg, dtype=float) + 180.0, 360.0) - 180.0
-    return np.where(out >= 180.0, -180.0, out)
 
 
 def _scalar_or_array(value, like):
