@@ -283,7 +283,8 @@ class LandMask:
             bad = ~np.isin(numeric, (0.0, 1.0))
             if bad.any():
                 k = tuple(int(i) for i in np.argwhere(bad)[0])
-                raise ValueError(f'land must be booleans (or 0/1), got {arr[k]!r} at index {k}')
+                raise ValueError(f'land must be booleans (or 0/1), got {arr[k].item()!r} '
+                                 f'at index {k}')
         self.land = np.array(arr, dtype=bool, copy=True)
         self.land.setflags(write=False)
         self._x_edges = self._edges(self.x)

@@ -1,0 +1,139 @@
+# Copyright 2026 ship_routing contributors
+# SPDX-License-Identifier: Apache-2.0
+"""Speed models of SPEC §2.1: James' sectors and Hamilton's continuous model."""
+
+import math
+
+import numpy as np
+import pytest
+from ship_routing import speed_models
+from ship_routing.units import ft_to_m, kn_to_ms, ms_to_kn
+
+HEAD, BEAM, FOLLOWING = 0.0, math.pi / 2, math.pi
+H_FT = np.array([0.0, 5.0, 12.5, 30.0])
+
+
+def kn(model, h_ft, rel):
+    """Speed in knots at a height given in feet (converted to metres for the API)."""
+    return ms_to_kn(model.speed(ft_to_m(h_ft), rel))
+
+
+@pytest.mark.parametrize('rel, a, b', [
+    (HEAD, 18.29, 0.529), (-0.3, 18.29, 0.529),
+    (BEAM, 17.90, 0.276), (-BEAM, 17.90, 0.276), (1.0, 17.90, 0.276),
+    (FOLLOWING, 18.50, 0.168), (-3.0, 18.50, 0.168), (3.0 * math.pi, 18.50, 0.168),
+])
+def test_james_sectors_reproduce_spec(rel, a, b):
+    """James (1957): head 18.29 − 0.529H, beam 17.90 − 0.276H, following 18.50 − 0.168H."""
+    np.testing.assert_allclose(kn(speed_models.JamesSectors(), H_FT, rel), a - b * H_FT,
+                               rtol=0, atol=1e-12)
+
+
+def test_james_sector_boundaries():
+    """Sectors are 90° wide, centred on bow, beam and stern; the beam sector owns 45°/135°."""
+    model = speed_models.JamesSectors()
+    eps = 1e-9
+    h = 10.0
+    head, beam, follow = 18.29 - 5.29, 17.90 - 2.76, 18.50 - 1.68
+    for deg, expected in [(45 - eps, head), (45, beam), (45 + eps, beam),
+                          (135 - eps, beam), (135, beam), (135 + eps, follow),
+                          (-45 + eps, head), (-135 - eps, follow)]:
+        assert kn(model, h, math.radians(deg)) == pytest.approx(expected, abs=1e-12), deg
+
+
+def test_james_transition_is_linear_and_continuous():
+    """With transition_deg = 4 the speed ramps linearly from head to beam across 43°–47°."""
+    model = speed_models.JamesSectors(transition_deg=4.0)
+    h = 10.0
+    head, beam, follow = 18.29 - 5.29, 17.90 - 2.76, 18.50 - 1.68
+    assert kn(model, h, math.radians(42.9)) == pytest.approx(head, abs=1e-12)
+    assert kn(model, h, math.radians(45.0)) == pytest.approx(0.5 * (head + beam), abs=1e-12)
+    assert kn(model, h, math.radians(46.0)) == pytest.approx(head + 0.75 * (beam - head),
+                                                             abs=1e-12)
+    assert kn(model, h, math.radians(47.1)) == pytest.approx(beam, abs=1e-12)
+    assert kn(model, h, math.radians(134.0)) == pytest.approx(beam + 0.25 * (follow - beam),
+                                                              abs=1e-12)
+    rel = np.radians(np.linspace(0.0, 180.0, 3601))
+    assert np.abs(np.diff(kn(model, h, rel))).max() < 0.1
+
+
+@pytest.mark.parametrize('name, c0, c1, c2', [
+    ('eq11', 18.23, 0.302, 0.189), ('eq12a', 18.23, 0.302, 0.225),
+    ('eq12b', 18.23, 0.302, 0.153), ('eq13', 18.0, 0.30, 0.15),
+])
+def test_continuous_named_sets(name, c0, c1, c2):
+    """Head c0 − (c1 + c2)H, beam c0 − c1·H, following c0 − (c1 − c2)H."""
+    model = speed_models.ContinuousWaveModel.named(name)
+    np.testing.assert_allclose(kn(model, H_FT, HEAD), c0 - (c1 + c2) * H_FT, atol=1e-12)
+    np.testing.assert_allclose(kn(model, H_FT, BEAM), c0 - c1 * H_FT, atol=1e-12)
+    np.testing.assert_allclose(kn(model, H_FT, FOLLOWING), c0 - (c1 - c2) * H_FT, atol=1e-12)
+    assert model.calm_speed_ms == pytest.approx(kn_to_ms(c0), rel=1e-15)
+
+
+def test_eq13_rounded_numbers():
+    """Eq. 13: head 18 − 0.45H, beam 18 − 0.30H, following 18 − 0.15H (H = 10 ft = 3.048 m)."""
+    model = speed_models.ContinuousWaveModel.named('eq13')
+    rel = np.array([HEAD, BEAM, -BEAM, FOLLOWING])
+    np.testing.assert_allclose(ms_to_kn(model.speed(3.048, rel)), [13.5, 15.0, 15.0, 16.5],
+                               atol=1e-12)
+
+
+def test_speed_broadcasts_and_is_even():
+    """speed() broadcasts height against direction and is even in rel."""
+    model = speed_models.ContinuousWaveModel(18.0, 0.3, 0.15)
+    out = model.speed(np.array([[0.0], [1.0], [2.0]]), np.array([-1.0, 0.0, 1.0, 2.5]))
+    assert out.shape == (3, 4)
+    np.testing.assert_array_equal(out[:, 0], out[:, 2])
+
+
+def test_models_do_not_clip():
+    """Speeds at or below zero are returned as they are (Sea's min_speed_ms decides)."""
+    model = speed_models.ContinuousWaveModel.named('eq13')
+    assert kn(model, 40.0, HEAD) == pytest.approx(0.0, abs=1e-12)
+    assert kn(model, 50.0, HEAD) == pytest.approx(-4.5, abs=1e-12)
+    assert kn(speed_models.JamesSectors(), 40.0, HEAD) < 0.0
+
+
+def test_nan_height_gives_nan_and_negative_height_is_refused():
+    """A NaN height (no data) propagates; a negative height is a ValueError naming hs_m."""
+    for model in (speed_models.JamesSectors(), speed_models.ContinuousWaveModel.named('eq11'),
+                  speed_models.ConstantSpeed(12.0)):
+        assert np.isnan(model.speed(np.nan, 0.0))
+    with pytest.raises(ValueError, match=r'hs_m .*-1\.0'):
+        speed_models.ContinuousWaveModel.named('eq13').speed(np.array([1.0, -1.0]), 0.0)
+
+
+def test_constant_speed_ignores_the_sea():
+    """A constant-speed ship keeps its speed for every height and direction."""
+    model = speed_models.ConstantSpeed(12.0)
+    out = model.speed(np.array([0.0, 5.0, 20.0]), np.array([0.0, 1.0, 3.0]))
+    np.testing.assert_allclose(out, kn_to_ms(12.0), rtol=1e-15)
+    assert model.calm_speed_ms == kn_to_ms(12.0)
+
+
+@pytest.mark.parametrize('build, fragment', [
+    (lambda: speed_models.ConstantSpeed(0.0), r'speed_kn must be > 0, got 0\.0'),
+    (lambda: speed_models.ConstantSpeed(float('nan')), 'speed_kn must be finite, got nan'),
+    (lambda: speed_models.ContinuousWaveModel(-1.0, 0.3, 0.1), r'c0_kn .*-1\.0'),
+    (lambda: speed_models.ContinuousWaveModel(18.0, float('inf'), 0.1), 'c1_kn_per_ft .*inf'),
+    (lambda: speed_models.ContinuousWaveModel(18.0, 0.1, 0.3), r'c1_kn_per_ft .*0\.1'),
+    (lambda: speed_models.ContinuousWaveModel.named('eq99'), "name .*'eq99'"),
+    (lambda: speed_models.JamesSectors(head=(0.0, 0.5)), r'head intercept_kn .*0\.0'),
+    (lambda: speed_models.JamesSectors(beam=(17.9, -0.2)), r'beam slope_kn_per_ft .*-0\.2'),
+    (lambda: speed_models.JamesSectors(following=(18.5,)), 'following must be'),
+    (lambda: speed_models.JamesSectors(transition_deg=90.0), r'transition_deg .*90\.0'),
+    (lambda: speed_models.by_name('clipper'), "name .*'clipper'"),
+])
+def test_nonsense_coefficients_are_refused(build, fragment):
+    """Constructors reject nonsense with a ValueError naming the parameter and value."""
+    with pytest.raises(ValueError, match=fragment):
+        build()
+
+
+def test_by_name():
+    """by_name builds every named model."""
+    assert isinstance(speed_models.by_name('james'), speed_models.JamesSectors)
+    assert speed_models.by_name('eq12b').c2_kn_per_ft == 0.153
+    assert speed_models.by_name('constant', speed_kn=15.0).speed_kn == 15.0
+    with pytest.raises(ValueError, match='speed_kn'):
+        speed_models.by_name('constant')
