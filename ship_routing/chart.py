@@ -118,7 +118,7 @@ class LambertChart:
         return _out(x, lat), _out(y, lat)
 
     def to_geographic(self, x, y):
-        """Return positions ``(lat_deg, lon_deg)`` of chart coordinates (longitude in [-180, 180))."""
+        """Return positions ``(lat_deg, lon_deg)`` of chart coordinates (lon in [-180, 180))."""
         x, y = _broadcast(('x', x), ('y', y))
         lon, lat = self.proj(x, y, inverse=True, errcheck=False)
         lon, lat = np.asarray(lon, dtype=float), np.asarray(lat, dtype=float)
@@ -136,7 +136,7 @@ class LambertChart:
         return _out(np.radians(self._factors(lat, lon).meridian_convergence))
 
     def rotate_to_chart(self, east, north, lat, lon):
-        """Return chart components ``(u_x, u_y)`` of a geographic vector (east, north) at a point."""
+        """Return the chart components ``(u_x, u_y)`` of a vector (east, north) at a point."""
         gamma = self.convergence_rad(lat, lon)
         cos_g, sin_g = np.cos(gamma), np.sin(gamma)
         east, north = np.asarray(east, dtype=float), np.asarray(north, dtype=float)
@@ -202,7 +202,8 @@ def _check_latitude(name, lat):
     """Refuse latitudes outside [-90, 90] degrees."""
     bad = np.abs(lat) > 90.0
     if bad.any():
-        raise ValueError(f'{name} must be within [-90, 90] degrees, got {float(lat[bad].flat[0])!r}')
+        raise ValueError(f'{name} must be within [-90, 90] degrees, '
+                         f'got {float(lat[bad].flat[0])!r}')
 
 
 def _open_latitude(name, value):

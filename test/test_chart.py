@@ -30,8 +30,8 @@ def test_scale_is_one_on_the_standard_parallels_and_0966_at_45(earth):
                                rtol=0.0, atol=1e-9)
     assert chart.scale_factor(45.0, 0.0) == pytest.approx(0.966, abs=0.001)
     # Scale depends on latitude only, and exceeds 1 outside the standard parallels.
-    assert chart.scale_factor(45.0, 70.0) == pytest.approx(chart.scale_factor(45.0, -30.0),
-                                                          rel=1e-9)
+    assert chart.scale_factor(45.0, 70.0) == pytest.approx(
+        chart.scale_factor(45.0, -30.0), rel=1e-9)
     assert chart.scale_factor(25.0, 0.0) > 1.0 and chart.scale_factor(65.0, 0.0) > 1.0
 
 
@@ -57,7 +57,7 @@ def test_scale_factor_is_the_ratio_of_chart_to_true_length(earth):
 
 
 def test_cone_constant():
-    """SPEC §2.1: n ≈ 0.716; on the sphere n = ln(cos φ1/cos φ2)/ln(tan(π/4+φ2/2)/tan(π/4+φ1/2))."""
+    """SPEC §2.1: n ≈ 0.716; on the sphere ln(cos φ1/cos φ2)/ln(tan(π/4+φ2/2)/tan(π/4+φ1/2))."""
     sphere = LambertChart(45.0, 0.0)
     phi1, phi2 = math.radians(30.0), math.radians(60.0)
     exact = math.log(math.cos(phi1) / math.cos(phi2)) / math.log(
