@@ -1,0 +1,93 @@
+# Copyright 2026 ship_routing contributors
+# SPDX-License-Identifier: Apache-2.0
+"""The ``ship-routing`` command: nautical reports and stable JSON keys (SPEC §7)."""
+
+import io
+import json
+import math
+import subprocess
+import sys
+
+import pytest
+from ship_routing import cli
+
+RANTA = ['--from', '35', '140.5', '--to', '46.33333333333', '-124.5']
+
+
+def run(argv):
+    """Run the command in-process; return (exit code, stdout text)."""
+    out = io.StringIO()
+    code = cli.main(argv, out=out)
+    return code, out.getvalue()
+
+
+def test_sail_json_ranta_example():
+    """SPEC §2.3: the great circle is 4113.3 n mi at 047.6° on the navigator's sphere."""
+    code, text = run(['sail'] + RANTA + ['--json'])
+    assert code == 0
+    got = json.loads(text)
+    assert set(got) >= {'great_circle_nm', 'initial_heading_deg', 'rhumb_nm',
+                        'rhumb_course_deg', 'composite_nm', 'composite_course_deg'}
+    assert got['great_circle_nm'] == pytest.approx(4113.3, abs=0.05)
+    assert got['initial_heading_deg'] == pytest.approx(47.6, abs=0.05)
+    # The composite lies between the great circle and the rhumb line.
+    assert got['great_circle_nm'] < got['composite_nm'] < got['rhumb_nm']
+
+
+def test_sail_table_and_wgs84_differ():
+    """The table names the sailings; WGS84 gives a different, plausible distance."""
+    code, text = run(['sail'] + RANTA)
+    assert code == 0 and 'great circle' in text and '4113.3' in text and '047.6' in text
+    _, wgs = run(['sail'] + RANTA + ['--json', '--earth', 'wgs84'])
+    nm = json.loads(wgs)['great_circle_nm']
+    assert 4113.3 + 5.0 < nm < 4113.3 * 1.01
+
+
+def test_sail_rejects_a_latitude_out_of_range(capsys):
+    """A latitude beyond 90° is refused with the option and value named."""
+    code, _ = run(['sail', '--from', '95', '0', '--to', '0', '0'])
+    assert code == 2
+    err = capsys.readouterr().err
+    assert '--from' in err and '95' in err
+
+
+def test_fales_json_matches_the_closed_form():
+    """SPEC §2.2 with one band 0..D: V1 = V + (D/2)·sin θ after the correction."""
+    code, text = run(['fales', '--speed-kn', '15', '--perpendicular-nm', '30',
+                      '--along-nm', '200', '--axis-drift-kn', '3', '--json'])
+    assert code == 0
+    got = json.loads(text)
+    assert set(got) >= {'join_distance_nm', 'theta_deg', 'v1_kn', 'v2_kn',
+                        'course_offset_deg', 'time_h', 'direct_time_h', 'joins_axis'}
+    assert got['v2_kn'] == pytest.approx(18.0, rel=1e-12)
+    assert got['joins_axis'] is True
+    # The reported x and θ satisfy x = a·V1/(V2² − V1²)^½ and θ = arctan(x/a) exactly.
+    v1, v2 = got['v1_kn'], got['v2_kn']
+    assert got['join_distance_nm'] == pytest.approx(30.0 * v1 / math.sqrt(v2**2 - v1**2),
+                                                    rel=1e-9)
+    assert math.radians(got['theta_deg']) == pytest.approx(
+        math.atan(got['join_distance_nm'] / 30.0), rel=1e-12)
+    assert got['course_offset_deg'] == pytest.approx(90.0 - got['theta_deg'], abs=1e-9)
+    # Joining pays: T = (a² + x²)^½/V1 + (y − x)/V2 beats the direct course.
+    x = got['join_distance_nm']
+    assert got['time_h'] == pytest.approx(math.hypot(30.0, x) / v1 + (200.0 - x) / v2,
+                                          rel=1e-9)
+    assert got['time_h'] < got['direct_time_h']
+
+
+def test_fales_foul_current_at_ship_speed_is_refused(capsys):
+    """A foul current as fast as the ship is an error naming the drift."""
+    code, _ = run(['fales', '--speed-kn', '10', '--perpendicular-nm', '30',
+                   '--along-nm', '200', '--axis-drift-kn', '-10', '--foul'])
+    assert code == 2
+    assert 'drift' in capsys.readouterr().err
+
+
+def test_bad_band_syntax_is_a_usage_error():
+    """--band wants DRIFT_KN:WIDTH_NM; argparse exits 2 naming the option."""
+    proc = subprocess.run([sys.executable, '-m', 'ship_routing.cli', 'fales',
+                           '--speed-kn', '15', '--perpendicular-nm', '30', '--along-nm',
+                           '200', '--axis-drift-kn', '3', '--band', 'x'],
+                          capture_output=True, text=True, timeout=60)
+    assert proc.returncode == 2
+    assert '--band' in proc.stderr
