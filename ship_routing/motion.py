@@ -22,11 +22,14 @@ from ship_routing.fields import UNDEFINED_DIRECTION
 
 #: Fixed-point steps before a point falls back to bisection.
 MAX_FIXED_POINT_STEPS = 30
-#: Convergence tolerance of the heading iteration (rad).
+#: Convergence tolerance of the heading iteration (rad) ...
 HEADING_TOL_RAD = 1e-12
+#: ... together with this bound on |V(α)·sin(α − φ) + c⊥| (m/s).
+RESIDUAL_TOL_MS = 1e-13
 #: Largest residual |V(α)·sin(α − φ) + c⊥| (m/s) a bisected heading may leave.
 ROOT_TOL_MS = 1e-9
 _BISECTION_STEPS = 60
+_SCAN_POINTS = 33
 
 
 @dataclasses.dataclass(frozen=True)
@@ -199,8 +202,9 @@ def _solve_heading(water_speed, track, c_perp, ok, constant_speed):
     Solve ``V(α)·sin(α − φ) = −c⊥`` for α (SPEC §3).
 
     Fixed-point steps ``α ← φ + arcsin(−c⊥ / V(α))`` until the change is below
-    ``HEADING_TOL_RAD``; points that leave the domain ``|c⊥| < V`` or do not
-    settle within ``MAX_FIXED_POINT_STEPS`` are solved by bisection on
+    ``HEADING_TOL_RAD`` and the residual below ``RESIDUAL_TOL_MS``; points
+    that leave the domain ``|c⊥| < V`` or do not settle within
+    ``MAX_FIXED_POINT_STEPS`` are solved by bisection on
     ``δ = α − φ ∈ [−π/2, π/2]``; they stay infeasible if no root is bracketed
     or if bisection ends on a jump of V rather than a root (a speed model
     discontinuous in heading, e.g. James' sharp sectors, may have no heading
@@ -222,7 +226,8 @@ def _solve_heading(water_speed, track, c_perp, ok, constant_speed):
         change = np.abs(new - heading)
         heading = new
         speed = np.where(pending, water_speed(heading), speed)
-        pending &= ~(change < HEADING_TOL_RAD)
+        residual = np.abs(speed * np.sin(heading - track) + c_perp)
+        pending &= ~((change < HEADING_TOL_RAD) & (residual <= RESIDUAL_TOL_MS))
     if not constant_speed:
         # Not settled within the step budget: solve those points robustly.
         fallback |= pending
@@ -232,21 +237,36 @@ def _solve_heading(water_speed, track, c_perp, ok, constant_speed):
 
 
 def _bisect(water_speed, track, c_perp, ok, pending, heading, speed):
-    """Bisection fallback of :func:`_solve_heading` on the pending points."""
-    half = 0.5 * np.pi
-    lo = np.full(track.shape, -half)
-    hi = np.full(track.shape, half)
-    f_lo = water_speed(track + lo) * np.sin(lo) + c_perp
-    f_hi = water_speed(track + hi) * np.sin(hi) + c_perp
-    bracketed = pending & (f_lo < 0.0) & (f_hi > 0.0)
+    """
+    Bisection fallback of :func:`_solve_heading` on the pending points.
+
+    ``f(δ) = V(φ + δ)·sin δ + c⊥`` is scanned at ``_SCAN_POINTS`` values of
+    ``δ ∈ [−π/2, π/2]``; of the intervals where f changes sign, the one whose
+    ends make the most way along the track (largest ``V·cos δ``) is bisected.
+    Points with no sign change have no heading that holds the track.
+    """
+    deltas = np.linspace(-0.5 * np.pi, 0.5 * np.pi, _SCAN_POINTS)
+    v_scan = np.stack([water_speed(track + d) for d in deltas])
+    shape = (-1,) + (1,) * track.ndim
+    f_scan = v_scan * np.sin(deltas).reshape(shape) + c_perp
+    way = v_scan * np.cos(deltas).reshape(shape)
+    crossing = (((f_scan[:-1] <= 0.0) & (f_scan[1:] >= 0.0))
+                | ((f_scan[:-1] >= 0.0) & (f_scan[1:] <= 0.0)))
+    score = np.where(crossing, 0.5 * (way[:-1] + way[1:]), -np.inf)
+    k = np.argmax(score, axis=0)
+    bracketed = pending & crossing.any(axis=0)
     ok = ok & ~(pending & ~bracketed)
     if bracketed.any():
+        lo = deltas[k]
+        hi = deltas[k + 1]
+        f_lo = np.take_along_axis(f_scan, k[np.newaxis], axis=0)[0]
         for _ in range(_BISECTION_STEPS):
             mid = 0.5 * (lo + hi)
             f_mid = water_speed(track + mid) * np.sin(mid) + c_perp
-            above = f_mid > 0.0
-            hi = np.where(bracketed & above, mid, hi)
-            lo = np.where(bracketed & ~above, mid, lo)
+            same = (f_mid > 0.0) == (f_lo > 0.0)
+            lo = np.where(same, mid, lo)
+            f_lo = np.where(same, f_mid, f_lo)
+            hi = np.where(same, hi, mid)
         delta = 0.5 * (lo + hi)
         heading = np.where(bracketed, track + delta, heading)
         speed = np.where(bracketed, water_speed(heading), speed)
