@@ -453,18 +453,26 @@ def path_to_arrays(path):
 
 # --- markers and diagnostics --------------------------------------------------
 
-def waypoint_label(yaw, eta_ns):
-    """Return a label such as ``047.6°T 2026-01-15 06:00Z`` (heading true, ETA UTC)."""
-    return f'{yaw_to_true_deg(yaw):05.1f}°T {ns_to_utc(eta_ns):%Y-%m-%d %H:%MZ}'
+def waypoint_label(yaw, eta_ns, true_deg=None):
+    """
+    Return a label such as ``047.6°T 2026-01-15 06:00Z`` (heading true, ETA UTC).
+
+    ``true_deg`` overrides the true heading (e.g. corrected for the chart's
+    meridian convergence); by default it is (90° − yaw) mod 360° (SPEC §6).
+    """
+    true_deg = yaw_to_true_deg(yaw) if true_deg is None else float(true_deg)
+    return f'{true_deg:05.1f}°T {ns_to_utc(eta_ns):%Y-%m-%d %H:%MZ}'
 
 
-def route_markers(path, label_every=1, namespace='route', scale_m=20000.0):
+def route_markers(path, label_every=1, namespace='route', scale_m=20000.0, true_heading=None):
     """
     Return a MarkerArray for a planned path: a line strip and text labels.
 
     The first marker deletes earlier ones; labels (heading to steer in
     degrees true, ETA in UTC) sit on every ``label_every``-th waypoint and
-    on the last.  ``scale_m`` is the line width and text height on the chart.
+    on the last.  ``scale_m`` is the line width and text height on the chart;
+    ``true_heading(yaw, x, y) -> degrees`` converts a yaw at a waypoint to
+    degrees true (default (90° − yaw) mod 360°).
     """
     if int(label_every) < 1:
         raise ValueError(f'label_every must be >= 1, got {label_every}')
@@ -491,8 +499,10 @@ def route_markers(path, label_every=1, namespace='route', scale_m=20000.0):
         text.pose.orientation.w = 1.0
         text.scale.z = float(scale_m)
         text.color.r = text.color.g = text.color.b = text.color.a = 1.0
-        text.text = waypoint_label(quaternion_to_yaw(pose.pose.orientation),
-                                   stamp_to_ns(pose.header.stamp))
+        yaw = quaternion_to_yaw(pose.pose.orientation)
+        p = pose.pose.position
+        text.text = waypoint_label(yaw, stamp_to_ns(pose.header.stamp),
+                                   None if true_heading is None else true_heading(yaw, p.x, p.y))
         markers.append(text)
     return MarkerArray(markers=markers)
 

@@ -1,0 +1,66 @@
+# Parameters of the route_planner node (SPEC §6).
+# python -m ship_routing.ros.route_planner --ros-args --params-file config/route_planner.yaml
+# (or: ros2 run ship_routing route_planner --ros-args --params-file ...).
+# Units are in the names where they are not SI; angles in messages are radians.
+route_planner:
+  ros__parameters:
+    # Planning chart frame (REP-103/105): fields, poses and paths must carry it. (read-only)
+    frame_id: map
+    chart:
+      # Chart of the frame: 'lambert' (SPEC §2.1 secant Lambert conformal) or 'flat' (y is north
+      # everywhere); used for degrees true in the markers. One of: lambert, flat. (read-only)
+      projection: lambert
+      # Latitude of the chart origin (deg). (read-only)
+      origin_lat_deg: 45.0
+      # Longitude of the chart origin (deg). (read-only)
+      origin_lon_deg: -35.0
+      # Standard parallels of the Lambert chart (deg). (read-only)
+      standard_parallels_deg: [30.0, 60.0]
+    ship:
+      # Ship speed model (SPEC §2.1): continuous uses ship.continuous_kn_ft, james
+      # ship.james_kn_ft, constant ship.calm_speed_kn; eq11..eq13 are Hamilton's named
+      # coefficients. One of: continuous, james, constant, eq11, eq12a, eq12b, eq13.
+      model: continuous
+      # Continuous model V = c0 − (c1 + c2·cos(rel))·H: [c0 kn, c1 kn/ft, c2 kn/ft].
+      continuous_kn_ft: [18.0, 0.3, 0.15]
+      # James' sectors: [head c0 kn, c1 kn/ft, beam c0, c1, following c0, c1].
+      james_kn_ft: [18.29, 0.529, 17.9, 0.276, 18.5, 0.168]
+      # Width of the linear blend between James' sectors (deg).
+      james_transition_deg: 0.0
+      # Speed of the 'constant' model (kn).
+      calm_speed_kn: 18.0
+    solver:
+      # Hamilton's case: 1 = speed by position (judged along the chord), 2 = by position and
+      # heading (SPEC §2.1, §3).
+      case: 2
+      # Longest leg D between stations (n mi).
+      station_spacing_nm: 60.0
+      # Converged when the largest change of a sweep is below this (n mi).
+      tolerance_nm: 0.001
+      # Sweep limit of each relaxation start.
+      max_sweeps: 3000
+      # With a current, also start from Fales' estimate of where to join or cross it (SPEC §2.2)
+      # and keep the faster route.
+      use_fales: true
+    limits:
+      # Hard limit: water with a higher significant wave height is not navigable (m).
+      max_significant_wave_height_m: 15.0
+      # Hard limit: through-water speeds at or below this are not navigable (kn).
+      min_speed_kn: 1.0
+    # Departure: ISO 8601 UTC (2026-01-15T06:00:00Z), 'now' (the node's clock) or empty (the
+    # valid time of the wave field).
+    departure_time: ''
+    # Replan when a new field, goal or parameter arrives (with a goal and a wave field present).
+    replan_on_field: true
+    # Start (frame metres) used until a start_pose arrives.
+    default_start_xy_m: [0.0, 0.0]
+    land_mask:
+      # Treat unknown (-1) land_mask cells as land.
+      unknown_is_land: false
+    markers:
+      # Label every n-th waypoint (and the last).
+      label_every: 5
+      # Line width and text height of the markers (m).
+      scale_m: 20000.0
+    # Period of the /diagnostics status (s). (read-only)
+    diagnostics_period_s: 1.0

@@ -1,0 +1,182 @@
+# Copyright 2026 ship_routing contributors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Start ROS nodes as subprocesses and talk to them over real DDS, without hanging.
+
+Every run gets its own ROS domain on loopback (``ROS_AUTOMATIC_DISCOVERY_RANGE
+= LOCALHOST``), ``AMENT_PREFIX_PATH`` set to the virtual environment and its
+own ``ROS_LOG_DIR``.  :class:`NodeProcess` stops what it started (SIGINT,
+then terminate, then kill); :class:`Client` is an rclpy context of its own
+spun in a thread, and every wait it offers has a timeout.
+"""
+
+import contextlib
+import os
+import signal
+import subprocess
+import sys
+import threading
+import time
+
+import rclpy
+from rclpy.executors import SingleThreadedExecutor
+
+#: Modules of the nodes, runnable with ``python -m``.
+ROUTE_PLANNER = 'ship_routing.ros.route_planner'
+SYNTHETIC_SEA = 'ship_routing.ros.synthetic_sea'
+
+
+def domain_id(offset=0):
+    """Return a ROS domain id in 1..101 derived from this process id and ``offset``."""
+    return 1 + (os.getpid() * 7 + 13 * int(offset)) % 101
+
+
+def ros_env(domain, log_dir):
+    """Return the environment for nodes in ``domain`` logging to ``log_dir``."""
+    env = dict(os.environ)
+    env.update(ROS_DOMAIN_ID=str(domain), ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST',
+               AMENT_PREFIX_PATH=sys.prefix, ROS_LOG_DIR=str(log_dir),
+               OPENBLAS_NUM_THREADS='1', PYTHONUNBUFFERED='1')
+    env.pop('ROS_STATIC_PEERS', None)
+    return env
+
+
+class NodeProcess:
+    """A node started as ``python -m module --ros-args ...``; stop() always cleans up."""
+
+    def __init__(self, module, domain, log_dir, parameters=None, params_file=None, name=None):
+        self.name = name or module.rsplit('.', 1)[-1]
+        args = [sys.executable, '-m', module, '--ros-args']
+        if params_file is not None:
+            args += ['--params-file', str(params_file)]
+        for key, value in (parameters or {}).items():
+            args += ['-p', f'{key}:={value}']
+        self.log_path = os.path.join(str(log_dir), f'{self.name}.log')
+        self._log = open(self.log_path, 'w')
+        self.process = subprocess.Popen(args, env=ros_env(domain, log_dir), stdout=self._log,
+                                        stderr=subprocess.STDOUT, start_new_session=True)
+
+    @property
+    def pid(self):
+        """Return the process id."""
+        return self.process.pid
+
+    def alive(self):
+        """Return True while the process runs."""
+        return self.process.poll() is None
+
+    def log(self):
+        """Return what the process wrote so far."""
+        self._log.flush()
+        with open(self.log_path) as handle:
+            return handle.read()
+
+    def stop(self, timeout=5.0):
+        """Stop the process: SIGINT, then SIGTERM, then SIGKILL, each after ``timeout``."""
+        for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGKILL):
+            if self.process.poll() is not None:
+                break
+            with contextlib.suppress(ProcessLookupError):
+                self.process.send_signal(sig)
+            with contextlib.suppress(subprocess.TimeoutExpired):
+                self.process.wait(timeout=timeout)
+        self._log.close()
+        return self.process.returncode
+
+
+@contextlib.contextmanager
+def running(*starters):
+    """Start nodes from zero-argument callables; stop every one that started, always."""
+    procs = []
+    try:
+        for start in starters:
+            procs.append(start())
+        yield procs
+    finally:
+        for proc in reversed(procs):
+            proc.stop()
+
+
+def wait_until(predicate, timeout, period=0.05):
+    """Return ``predicate()`` once it is truthy, or the last falsy value after ``timeout`` s."""
+    deadline = time.monotonic() + timeout
+    while True:
+        value = predicate()
+        if value or time.monotonic() > deadline:
+            return value
+        time.sleep(period)
+
+
+class Client:
+    """An rclpy context, node and executor thread of its own in ``domain``."""
+
+    def __init__(self, domain, name='test_client'):
+        os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
+        os.environ.setdefault('AMENT_PREFIX_PATH', sys.prefix)
+        self.context = rclpy.Context()
+        rclpy.init(context=self.context, domain_id=domain)
+        self.node = rclpy.create_node(name, context=self.context)
+        self.executor = SingleThreadedExecutor(context=self.context)
+        self.executor.add_node(self.node)
+        self._lock = threading.Lock()
+        self._inbox = {}
+        self._thread = threading.Thread(target=self._spin, daemon=True)
+        self._thread.start()
+
+    def _spin(self):
+        with contextlib.suppress(Exception):
+            self.executor.spin()
+
+    def close(self):
+        """Stop spinning and shut the context down."""
+        self.executor.shutdown(timeout_sec=2.0)
+        self.node.destroy_node()
+        rclpy.try_shutdown(context=self.context)
+        self._thread.join(timeout=5.0)
+
+    def subscribe(self, msg_type, topic, qos):
+        """Subscribe; received messages collect in :meth:`messages`. Return the key."""
+        key = (topic, len(self._inbox))
+        with self._lock:
+            self._inbox[key] = []
+
+        def keep(msg):
+            with self._lock:
+                self._inbox[key].append(msg)
+        self.node.create_subscription(msg_type, topic, keep, qos)
+        return key
+
+    def messages(self, key):
+        """Return a copy of the messages received on subscription ``key``."""
+        with self._lock:
+            return list(self._inbox[key])
+
+    def clear(self, key):
+        """Forget the messages received so far on ``key``."""
+        with self._lock:
+            self._inbox[key].clear()
+
+    def wait_for_message(self, key, predicate=lambda m: True, timeout=20.0):
+        """Return the newest message on ``key`` satisfying ``predicate``, or None."""
+        def find():
+            for msg in reversed(self.messages(key)):
+                if predicate(msg):
+                    return msg
+            return None
+        return wait_until(find, timeout)
+
+    def call(self, srv_type, name, request, timeout=30.0):
+        """Call a service; return the response, or raise TimeoutError."""
+        client = self.node.create_client(srv_type, name)
+        try:
+            if not client.wait_for_service(timeout_sec=timeout):
+                raise TimeoutError(f'service {name} not available after {timeout} s')
+            done = threading.Event()
+            future = client.call_async(request)
+            future.add_done_callback(lambda _: done.set())
+            if not done.wait(timeout):
+                future.cancel()
+                raise TimeoutError(f'service {name} did not answer within {timeout} s')
+            return future.result()
+        finally:
+            self.node.destroy_client(client)
