@@ -49,6 +49,8 @@ setup(
     entry_points={
         'console_scripts': [
             'ship-routing = ship_routing.cli:main',
+            'route_planner = ship_routing.ros.route_planner:main',
+            'synthetic_sea = ship_routing.ros.synthetic_sea:main',
         ],
     },
 )
