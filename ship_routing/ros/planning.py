@@ -286,7 +286,9 @@ def plan(ship, waves, start_xy, goal_xy, settings, currents=None, land=None,
                                       settings.case, departure_time_s)
     try:
         route = relaxation.relax(sea, start_xy, goal_xy, **kwargs)
-        start, fales_time, note = 'great_circle', math.nan, 'no current'
+        start, fales_time = 'great_circle', math.nan
+        note = ('no current' if currents is None
+                else 'Fales start disabled (solver.use_fales is false)')
         if currents is not None and settings.use_fales:
             water = great_circle.water_speed_ms[great_circle.water_speed_ms > 0.0]
             speed = float(np.median(water)) if water.size else float(ship.calm_speed_ms)

@@ -459,9 +459,13 @@ class RoutePlanner(Node):
             stale = self._plan is not None and self._newest_input > self._plan_inputs
             plan, warning = self._plan, self._warning
             waves, goal = self._waves, self._goal_xy
-        values.update(error_code=int(code), error_msg=reason)
+            inputs = {'has_wave_field': waves is not None,
+                      'has_current_field': self._currents is not None,
+                      'has_land_mask': self._land is not None}
+        values.update(error_code=int(code), error_msg=reason, **inputs)
         if code != ErrorCode.NONE:
-            level, message = DiagnosticStatus.ERROR, f'{source}: {reason}'
+            level = DiagnosticStatus.ERROR
+            message = reason if reason.startswith(source) else f'{source}: {reason}'
         elif plan is None:
             level = DiagnosticStatus.WARN
             message = ('waiting for wave_field' if waves is None
