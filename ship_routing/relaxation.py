@@ -69,8 +69,9 @@ from ship_routing.route import Route
 
 #: The orderings of a sweep.
 ORDERINGS = ('red-black', 'lexicographic')
-#: Default limit on sweeps per start.
-DEFAULT_MAX_SWEEPS = 3000
+#: Default limit on sweeps per start: ``max(DEFAULT_MIN_SWEEPS, 10·N)`` (optimal SOR
+#: needs ≈ N/2π sweeps per factor e of error).
+DEFAULT_MIN_SWEEPS = 500
 #: Default tolerance on the largest |Δη| of a sweep: 1e-3 n mi.
 DEFAULT_TOL_M = 1.852
 
@@ -312,7 +313,7 @@ def _infeasible_leg_message(evaluation):
 
 
 def relax(sea, start_xy, goal_xy, *, case=2, spacing_m=None, n_legs=None, tol_m=DEFAULT_TOL_M,
-          max_sweeps=DEFAULT_MAX_SWEEPS, initial=None, restarts=True, departure_time_s=0.0,
+          max_sweeps=None, initial=None, restarts=True, departure_time_s=0.0,
           ordering='red-black', omega=None, fd_step=trk.DEFAULT_FD_STEP,
           fd_slope_step=trk.DEFAULT_FD_SLOPE_STEP,
           restart_amplitude_m=None, guards=True):
@@ -325,7 +326,7 @@ def relax(sea, start_xy, goal_xy, *, case=2, spacing_m=None, n_legs=None, tol_m=
     position and heading).  Stations: ``spacing_m`` / ``n_legs`` as in
     :func:`ship_routing.track.make_stations`.  ``tol_m``: convergence on the
     largest |Δη| of a sweep (default 1e-3 n mi); ``max_sweeps``: limit per
-    start.  ``initial``: first estimate η at the stations, (N+1,) with zero
+    start (default ``max(500, 10·N)``).  ``initial``: first estimate η at the stations, (N+1,) with zero
     ends or (N−1,) interior (default the great circle).  ``restarts``:
     restart from both sides of the answer (see module doc), amplitude
     ``restart_amplitude_m``.  ``ordering``: 'red-black' or 'lexicographic';
@@ -342,15 +343,18 @@ def relax(sea, start_xy, goal_xy, *, case=2, spacing_m=None, n_legs=None, tol_m=
     """
     case = _check_case(case)
     tol_m = _positive('tol_m', tol_m)
-    if isinstance(max_sweeps, bool) or int(max_sweeps) != max_sweeps or max_sweeps < 1:
-        raise ValueError('max_sweeps must be an integer >= 1, got %r' % (max_sweeps,))
-    max_sweeps = int(max_sweeps)
+    if max_sweeps is not None:
+        if isinstance(max_sweeps, bool) or int(max_sweeps) != max_sweeps or max_sweeps < 1:
+            raise ValueError('max_sweeps must be an integer >= 1, got %r' % (max_sweeps,))
+        max_sweeps = int(max_sweeps)
     if ordering not in ORDERINGS:
         raise ValueError('ordering must be one of %s, got %r' % (ORDERINGS, ordering))
     departure_time_s = float(departure_time_s)
     if not np.isfinite(departure_time_s):
         raise ValueError('departure_time_s must be finite, got %r' % departure_time_s)
     stations = trk.make_stations(start_xy, goal_xy, spacing_m=spacing_m, n_legs=n_legs)
+    if max_sweeps is None:
+        max_sweeps = max(DEFAULT_MIN_SWEEPS, 10 * stations.n_legs)
     if omega is None:
         omega = optimal_omega(stations.n_legs)
     else:

@@ -105,7 +105,9 @@ def test_converged_track_solves_the_discrete_equations():
 
 def test_guards_do_not_move_the_fixed_point():
     _, guarded = solve(2, 30, tol_m=1e-11, restarts=False)
-    _, thesis = solve(2, 30, tol_m=1e-11, restarts=False, guards=False, omega=1.5)
+    _, thesis = solve(2, 30, tol_m=1e-11, restarts=False, guards=False, omega=1.5,
+                      max_sweeps=5000)
+    assert thesis.converged
     assert thesis.offset_m == pytest.approx(guarded.offset_m, abs=1e-8)
 
 
