@@ -17,6 +17,8 @@ from ship_routing import units
 from ship_routing.report import format_table, to_json
 
 DEFAULT_HMAX_FT = (0.0, 5.0, 10.0, 15.0, 20.0, 25.0, 30.0)
+#: Width of the linear blend across James' sector boundaries for Case 1, degrees.
+JAMES_TRANSITION_DEG = 5.0
 
 
 def _positive_float(name):
@@ -51,10 +53,16 @@ def _finite_float(name):
 
 
 def hamilton_ship(case):
-    """Return the ship model SPEC §5 prescribes for ``case`` (1: James, 2: eq. 13)."""
+    """
+    Return the ship model SPEC §5 prescribes for ``case`` (1: James, 2: eq. 13).
+
+    Case 1 smooths James' 45°/135° sector boundaries over 5°, as SPEC §5
+    allows ("a few degrees ... as the thesis did"): with sharp sectors the
+    relaxation bounces across the jump and does not converge.
+    """
     from ship_routing import speed_models
     if case == 1:
-        return speed_models.JamesSectors()
+        return speed_models.JamesSectors(transition_deg=JAMES_TRANSITION_DEG)
     return speed_models.ContinuousWaveModel.named('eq13')
 
 

@@ -63,7 +63,7 @@ def plot_hamilton(solved, case, path, y_half_width_nm=600.0):
     ax.set_xlabel('along the great circle (n mi)')
     ax.set_ylabel('north of the great circle (n mi)')
     ax.set_title('Minimum-time tracks across the Hamilton benchmark sea, Case %d' % case)
-    ax.legend(loc='lower right', fontsize=8, framealpha=0.9)
+    ax.legend(loc='upper left', fontsize=8, framealpha=0.9)
     fig.tight_layout()
     fig.savefig(path)
     plt.close(fig)

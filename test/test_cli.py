@@ -91,3 +91,32 @@ def test_bad_band_syntax_is_a_usage_error():
                           capture_output=True, text=True, timeout=60)
     assert proc.returncode == 2
     assert '--band' in proc.stderr
+
+
+def test_hamilton_case2_calm_sea_is_the_great_circle():
+    """SPEC §5 at Hmax = 0, Case 2: 18 kn everywhere, T = 4800/18 h on the great circle."""
+    code, text = run(['hamilton', '--case', '2', '--hmax', '0', '--json'])
+    assert code == 0
+    (row,) = json.loads(text)
+    assert set(row) == {'case', 'hmax_ft', 'great_circle_time_h', 'min_time_h',
+                        'time_saved_h', 'max_displacement_nm', 'sweeps', 'solve_ms',
+                        'converged'}
+    assert row['case'] == 2 and row['hmax_ft'] == 0.0
+    assert row['great_circle_time_h'] == pytest.approx(4800.0 / 18.0, rel=1e-12)
+    assert row['min_time_h'] == pytest.approx(4800.0 / 18.0, rel=1e-12)
+    assert abs(row['max_displacement_nm']) < 1e-3
+    assert row['converged'] is True
+
+
+def test_hamilton_heavy_seas_route_south_and_save_time(tmp_path):
+    """At Hmax = 20 ft the route leaves the head seas north of W3 for the south."""
+    png = tmp_path / 'route.png'
+    code, text = run(['hamilton', '--case', '2', '--hmax', '20', '--json', '--plot', str(png)])
+    assert code == 0
+    (row,) = json.loads(text)
+    assert row['converged'] is True
+    assert row['max_displacement_nm'] < -100.0          # south of the great circle
+    assert row['time_saved_h'] > 0.1 * row['great_circle_time_h']
+    assert row['min_time_h'] == pytest.approx(
+        row['great_circle_time_h'] - row['time_saved_h'], rel=1e-12)
+    assert png.read_bytes()[:8] == b'\x89PNG\r\n\x1a\n'
