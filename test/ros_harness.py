@@ -11,6 +11,7 @@ spun in a thread, and every wait it offers has a timeout.
 """
 
 import contextlib
+import ctypes
 import os
 import signal
 import subprocess
@@ -29,6 +30,12 @@ SYNTHETIC_SEA = 'ship_routing.ros.synthetic_sea'
 def domain_id(offset=0):
     """Return a ROS domain id in 1..101 derived from this process id and ``offset``."""
     return 1 + (os.getpid() * 7 + 13 * int(offset)) % 101
+
+
+def _die_with_parent():
+    """Ask Linux to SIGTERM the child if the test process dies without cleaning up."""
+    with contextlib.suppress(Exception):
+        ctypes.CDLL(None, use_errno=True).prctl(1, signal.SIGTERM)  # PR_SET_PDEATHSIG
 
 
 def ros_env(domain, log_dir):
@@ -54,7 +61,9 @@ class NodeProcess:
         self.log_path = os.path.join(str(log_dir), f'{self.name}.log')
         self._log = open(self.log_path, 'w')
         self.process = subprocess.Popen(args, env=ros_env(domain, log_dir), stdout=self._log,
-                                        stderr=subprocess.STDOUT, start_new_session=True)
+                                        stderr=subprocess.STDOUT, start_new_session=True,
+                                        preexec_fn=_die_with_parent
+                                        if sys.platform.startswith('linux') else None)
 
     @property
     def pid(self):

@@ -187,6 +187,7 @@ class RoutePlanner(Node):
         self._plan = None
         self._error = (ErrorCode.NONE, '', '')  # code, reason, source
         self._warning = ''
+        self._decode_ms = {}                 # source -> ms to decode its newest message
 
         inputs = MutuallyExclusiveCallbackGroup()
         self._path_pub = self.create_publisher(Path, 'planned_path', LATCHED_QOS)
@@ -263,6 +264,7 @@ class RoutePlanner(Node):
         receipt = time.monotonic()
         try:
             field, stamp = decode(msg)
+            decode_ms = (time.monotonic() - receipt) * 1e3
         except MessageError as err:
             self._refuse(err, source)
             return
@@ -272,6 +274,7 @@ class RoutePlanner(Node):
         with self._lock:
             setattr(self, _SLOTS[source], (field, stamp, receipt))
             self._newest_input = receipt
+            self._decode_ms[source] = decode_ms
         self._accept(source)
         self._request_replan()
 
@@ -461,7 +464,8 @@ class RoutePlanner(Node):
             waves, goal = self._waves, self._goal_xy
             inputs = {'has_wave_field': waves is not None,
                       'has_current_field': self._currents is not None,
-                      'has_land_mask': self._land is not None}
+                      'has_land_mask': self._land is not None,
+                      'wave_decode_ms': self._decode_ms.get('wave_field', math.nan)}
         values.update(error_code=int(code), error_msg=reason, **inputs)
         if code != ErrorCode.NONE:
             level = DiagnosticStatus.ERROR
