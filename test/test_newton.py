@@ -1,0 +1,106 @@
+# Copyright 2026 ship_routing contributors
+# SPDX-License-Identifier: Apache-2.0
+"""Newton's method solves the relaxation's discrete equations (issue #4)."""
+
+import numpy as np
+import pytest
+
+from ship_routing import hamilton_sea, motion, newton, speed_models
+from ship_routing import reference_problems as rp
+from ship_routing import relaxation as rlx
+from ship_routing import track as trk
+
+
+def _hamilton(case, hmax_ft):
+    ship = speed_models.JamesSectors() if case == 1 else \
+        speed_models.ContinuousWaveModel.named('eq13')
+    return motion.Sea(ship, waves=hamilton_sea.HamiltonSea(hmax_ft))
+
+
+def test_batched_residual_is_the_relaxations_residual():
+    sea = _hamilton(2, 20.0)
+    st = trk.make_stations(hamilton_sea.START_XY, hamilton_sea.GOAL_XY, n_legs=40)
+    steps = trk.FiniteDifferenceSteps.for_spacing(st.spacing_m)
+    eta = -3e5 * np.sin(np.pi * st.xi / st.frame.length_m)
+    expected, ok = rlx.residual(sea, st, eta, 2, steps)
+    got, ok_b = newton.batched_residual(sea, st, np.stack((eta, 0.5 * eta)), 2, steps,
+                                        np.zeros(41))
+    np.testing.assert_array_equal(got[0], expected)
+    np.testing.assert_array_equal(ok_b[0], ok)
+    np.testing.assert_array_equal(got[1], rlx.residual(sea, st, 0.5 * eta, 2, steps)[0])
+
+
+@pytest.mark.parametrize('case', [1, 2])
+def test_banded_jacobian_matches_dense_differences(case):
+    pr = rp.problem(2 if case == 1 else 4)
+    st = trk.make_stations(pr.start_xy, pr.goal_xy, n_legs=12)
+    steps = trk.FiniteDifferenceSteps.for_spacing(st.spacing_m)
+    eta = 0.3 * np.sin(np.pi * st.xi / st.frame.length_m) + 0.05 * np.sin(3 * st.xi)
+    eta[0] = eta[-1] = 0.0
+    r0, ok, ab = newton.residual_and_jacobian(pr.medium, st, eta, case, steps, np.zeros(13))
+    assert ok.all()
+    h = 1e-6
+    dense = np.zeros((11, 11))
+    for j in range(11):
+        e = eta.copy()
+        e[j + 1] += h
+        dense[:, j] = (rlx.residual(pr.medium, st, e, case, steps)[0] - r0) / h
+    banded = np.diag(ab[1]) + np.diag(ab[0, 1:], 1) + np.diag(ab[2, :-1], -1)
+    np.testing.assert_allclose(banded, dense, atol=1e-4)
+    # Tridiagonal: nothing outside the band.
+    assert np.max(np.abs(np.triu(dense, 2))) == 0.0
+    assert np.max(np.abs(ab[1])) > 0.5     # the −1 of r = target − η (a lost term shows)
+
+
+@pytest.mark.parametrize('number', [1, 2, 3, 4])
+def test_newton_and_relaxation_agree_on_reference_problems(number):
+    pr = rp.problem(number)
+    st = trk.make_stations(pr.start_xy, pr.goal_xy, n_legs=24)
+    relaxed = rlx.relax(pr.medium, pr.start_xy, pr.goal_xy, case=pr.case, n_legs=24,
+                        tol_m=1e-10, restarts=False)
+    assert relaxed.converged
+    result = newton.solve(pr.medium, st, np.zeros(25), case=pr.case, tol_m=1e-9)
+    assert result.converged, result.message
+    np.testing.assert_allclose(result.eta, relaxed.offset_m, atol=1e-7)
+    t_newton = trk.evaluate_track(pr.medium, st, result.eta, pr.case).travel_time_s
+    assert abs(t_newton / relaxed.travel_time_s - 1.0) < 1e-9
+    # Both near the exact answer of SPEC §4 (discretisation error at 24 legs).
+    assert abs(t_newton / pr.exact_time_s - 1.0) < 2e-3
+    residual, _ = rlx.residual(pr.medium, st, result.eta, pr.case)
+    assert np.max(np.abs(residual)) < 1e-9
+
+
+@pytest.mark.parametrize('case, hmax', [(1, 10.0), (2, 10.0), (2, 20.0)])
+def test_newton_and_relaxation_agree_on_the_hamilton_sea(case, hmax):
+    sea = _hamilton(case, hmax)
+    relaxed = rlx.relax(sea, hamilton_sea.START_XY, hamilton_sea.GOAL_XY, case=case,
+                        n_legs=40, restarts=False, tol_m=1e-3)
+    assert relaxed.converged
+    st = trk.make_stations(hamilton_sea.START_XY, hamilton_sea.GOAL_XY, n_legs=40)
+    # From a first estimate near the answer (the planner brings one: the lattice).
+    result = newton.solve(sea, st, 0.9 * relaxed.offset_m, case=case)
+    assert result.converged, result.message
+    t_newton = trk.evaluate_track(sea, st, result.eta, case).travel_time_s
+    assert abs(t_newton / relaxed.travel_time_s - 1.0) < 1e-6
+    assert np.max(np.abs(result.eta - relaxed.offset_m)) < rlx.DEFAULT_TOL_M
+    assert result.iterations < 15
+
+
+def test_line_search_never_raises_the_travel_time_far_from_the_answer():
+    pr = rp.problem(2)
+    st = trk.make_stations(pr.start_xy, pr.goal_xy, n_legs=32)
+    start = 0.5 * np.sin(np.pi * st.xi / 4.0)
+    t0 = trk.evaluate_track(pr.medium, st, start, 1).travel_time_s
+    result = newton.solve(pr.medium, st, start, case=1, tol_m=1e-9)
+    assert result.converged
+    assert result.travel_time_s < t0
+
+
+def test_levels_and_interpolation():
+    assert newton.level_legs(4800) == [23, 134, 800, 4800]
+    assert newton.level_legs(80) == [14, 80]
+    assert newton.level_legs(20) == [20]
+    a = trk.make_stations((0.0, 0.0), (4.0, 0.0), n_legs=8)
+    b = trk.make_stations((0.0, 0.0), (4.0, 0.0), n_legs=40)
+    eta = a.xi * (4.0 - a.xi)
+    np.testing.assert_allclose(newton.interpolate(a, eta, b), b.xi * (4.0 - b.xi), atol=1e-12)

@@ -1,0 +1,117 @@
+# Copyright 2026 ship_routing contributors
+# SPDX-License-Identifier: Apache-2.0
+"""The planner returns the best of every start, fast and coarse to fine (issue #4)."""
+
+import numpy as np
+import pytest
+
+from ship_routing import hamilton_sea, motion, planner, speed_models
+from ship_routing import reference_problems as rp
+from ship_routing import relaxation as rlx
+from ship_routing import track as trk
+from ship_routing.route import Route
+
+
+def _storm(x, y):
+    """Speed 1 with a slow hump centred just north of the chord (0, 0) -> (4, 0)."""
+    return 1.0 - 0.6 * np.exp(-((x - 2.0) ** 2 + (y - 0.15) ** 2) / 0.5 ** 2)
+
+
+def test_two_minima_the_planner_returns_the_better_side():
+    medium = rp.ZermeloMedium(_storm)
+    st = trk.make_stations((0.0, 0.0), (4.0, 0.0), n_legs=40)
+    north = 0.8 * np.sin(np.pi * st.xi / 4.0)
+    # The thesis' relaxation from the north-side estimate stays north ...
+    relaxed = rlx.relax(medium, (0.0, 0.0), (4.0, 0.0), case=1, n_legs=40, initial=north,
+                        restarts=False, tol_m=1e-6)
+    assert relaxed.converged and relaxed.max_displacement_m > 0.5
+    south = rlx.relax(medium, (0.0, 0.0), (4.0, 0.0), case=1, n_legs=40, initial=-north,
+                      restarts=False, tol_m=1e-6)
+    assert south.max_displacement_m < -0.4
+    # ... a few per cent slower than the south side.
+    assert 1.03 < relaxed.travel_time_s / south.travel_time_s < 1.08
+    route = planner.plan_route(medium, (0.0, 0.0), (4.0, 0.0), case=1, n_legs=40,
+                               initial=north, tol_m=1e-6)
+    assert isinstance(route, Route) and route.converged
+    assert route.max_displacement_m < -0.4
+    assert route.travel_time_s == pytest.approx(south.travel_time_s, rel=1e-7)
+    assert route.starts['initial'] == pytest.approx(relaxed.travel_time_s, rel=1e-7)
+    assert route.travel_time_s == min(route.starts.values())
+    assert route.options['best_start'] in ('lattice', 'port', 'starboard')
+    assert set(route.starts) == {'great_circle', 'initial', 'lattice', 'port', 'starboard'}
+    assert 'initial +' in route.message and route.method == 'fast/newton'
+
+
+def test_without_global_search_or_restarts_only_the_first_estimates_are_solved():
+    medium = rp.ZermeloMedium(_storm)
+    st = trk.make_stations((0.0, 0.0), (4.0, 0.0), n_legs=40)
+    north = 0.8 * np.sin(np.pi * st.xi / 4.0)
+    route = planner.plan_route(medium, (0.0, 0.0), (4.0, 0.0), case=1, n_legs=40,
+                               initial=north[1:-1], restarts=False, global_search=False,
+                               coarse_to_fine=False, tol_m=1e-6)
+    assert set(route.starts) == {'great_circle', 'initial'}
+    assert route.starts['initial'] > 1.03 * route.starts['great_circle']   # north: local
+    assert route.options['best_start'] == 'great_circle'
+
+
+@pytest.mark.parametrize('number', [2, 4])
+def test_fast_and_relaxation_methods_agree(number):
+    pr = rp.problem(number)
+    kwargs = dict(case=pr.case, n_legs=32, tol_m=1e-9, restarts=False, global_search=False)
+    fast = planner.plan_route(pr.medium, pr.start_xy, pr.goal_xy, **kwargs)
+    slow = planner.plan_route(pr.medium, pr.start_xy, pr.goal_xy, method='relaxation',
+                              **kwargs)
+    assert fast.converged and slow.converged
+    assert slow.method.startswith('relaxation')
+    assert abs(fast.travel_time_s / slow.travel_time_s - 1.0) < 1e-6
+    np.testing.assert_allclose(fast.offset_m, slow.offset_m, atol=1e-7)
+    assert fast.sweeps < slow.sweeps / 5
+
+
+def test_refinement_converges_at_second_order_on_problem_2():
+    pr = rp.problem(2)
+    errors = []
+    for legs in (16, 32, 64):
+        route = planner.plan_route(pr.medium, pr.start_xy, pr.goal_xy, case=1, n_legs=legs,
+                                   tol_m=1e-10, restarts=False, global_search=False)
+        assert route.converged
+        errors.append(abs(route.travel_time_s - pr.exact_time_s))
+    order = np.log(errors[0] / errors[2]) / np.log(4.0)
+    assert 1.8 < order < 2.2
+    assert errors[-1] < 5e-4
+
+
+def test_fine_spacing_coarse_to_fine_matches_a_direct_solve():
+    sea = motion.Sea(speed_models.ContinuousWaveModel.named('eq13'),
+                     waves=hamilton_sea.HamiltonSea(10.0))
+    kwargs = dict(case=2, n_legs=480, restarts=False)
+    c2f = planner.plan_route(sea, hamilton_sea.START_XY, hamilton_sea.GOAL_XY, **kwargs)
+    assert c2f.converged and 'lattice' in c2f.starts and c2f.n_legs == 480
+    relaxed = rlx.relax(sea, hamilton_sea.START_XY, hamilton_sea.GOAL_XY, case=2, n_legs=80,
+                        restarts=False)
+    # Same answer as the 80-station relaxation within its discretisation error.
+    assert abs(c2f.travel_time_s / relaxed.travel_time_s - 1.0) < 1e-4
+    assert c2f.max_displacement_m == pytest.approx(relaxed.max_displacement_m, rel=0.05)
+
+
+def test_route_is_a_drop_in_for_relax():
+    pr = rp.problem(1)
+    route = planner.plan_route(pr.medium, pr.start_xy, pr.goal_xy, case=1, n_legs=10)
+    ref = rlx.relax(pr.medium, pr.start_xy, pr.goal_xy, case=1, n_legs=10)
+    assert route.keys() == ref.keys()
+    assert route.travel_time_s == pytest.approx(5.0, rel=1e-12)
+    assert route.xy.shape == (11, 2) and route.eta_s[-1] == route.travel_time_s
+    assert route.time_saved_s == pytest.approx(0.0, abs=1e-12)
+
+
+@pytest.mark.parametrize('kwargs, name', [({'method': 'newton'}, 'method'),
+                                          ({'case': 0}, 'case'),
+                                          ({'tol_m': 0.0}, 'tol_m'),
+                                          ({'max_iter': 0}, 'max_iter'),
+                                          ({'initial': np.ones(7)}, 'initial'),
+                                          ({'fd_step': 2.0}, 'fd_step'),
+                                          ({'lattice_options': {'n_offsets': 4}},
+                                           'n_offsets')])
+def test_bad_input_is_named(kwargs, name):
+    with pytest.raises(ValueError, match=name):
+        planner.plan_route(rp.uniform_medium(1.0), (0.0, 0.0), (1.0, 0.0), n_legs=4, **kwargs)
