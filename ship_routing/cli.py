@@ -67,12 +67,18 @@ def hamilton_ship(case):
 
 
 def solve_hamilton(case, hmax_ft, spacing_nm=60.0, **solver_options):
-    """Solve the Hamilton benchmark for one wave height; return (sea, route, solve_s)."""
-    from ship_routing import hamilton_sea, motion, relaxation
+    """
+    Solve the Hamilton benchmark for one wave height; return (sea, route, solve_s).
+
+    ``solver_options`` go to :func:`ship_routing.planner.plan_route`, e.g.
+    ``method='relaxation'`` for the thesis' relaxation (default ``'fast'``:
+    Newton with the global first estimate and the restarts).
+    """
+    from ship_routing import hamilton_sea, motion, planner
     sea = motion.Sea(hamilton_ship(case), waves=hamilton_sea.HamiltonSea(hmax_ft))
     start = time.perf_counter()
-    route = relaxation.relax(sea, hamilton_sea.START_XY, hamilton_sea.GOAL_XY, case=case,
-                             spacing_m=units.nm_to_m(spacing_nm), **solver_options)
+    route = planner.plan_route(sea, hamilton_sea.START_XY, hamilton_sea.GOAL_XY, case=case,
+                               spacing_m=units.nm_to_m(spacing_nm), **solver_options)
     return sea, route, time.perf_counter() - start
 
 
@@ -107,7 +113,8 @@ def cmd_hamilton(args, out):
     """Run the Hamilton benchmark for each wave height and report it."""
     rows, solved = [], []
     for hmax in args.hmax:
-        sea, route, solve_s = solve_hamilton(args.case, hmax, spacing_nm=args.spacing_nm)
+        sea, route, solve_s = solve_hamilton(args.case, hmax, spacing_nm=args.spacing_nm,
+                                             method=args.method)
         rows.append(hamilton_row(args.case, hmax, route, solve_s))
         solved.append((hmax, sea, route))
     if args.plot:
@@ -284,6 +291,9 @@ def build_parser():
                      help='maximum wave heights in feet (default 0 5 ... 30)')
     ham.add_argument('--spacing-nm', type=_positive_float('--spacing-nm'), default=60.0,
                      help='station spacing in n mi (default 60, the thesis)')
+    ham.add_argument('--method', choices=('fast', 'relaxation'), default='fast',
+                     help="fast: Newton's method from every start, with the global lattice "
+                          'estimate (default); relaxation: the thesis\' relaxation')
     ham.add_argument('--plot', metavar='FILE.png', help='draw the wave field and the tracks')
     ham.add_argument('--json', action='store_true', help='print JSON instead of a table')
     ham.set_defaults(func=cmd_hamilton)
