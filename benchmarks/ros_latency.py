@@ -52,9 +52,9 @@ def parse_args(argv=None):
     parser.add_argument('--nx', type=int, default=500, help='grid cells along x')
     parser.add_argument('--ny', type=int, default=500, help='grid cells along y')
     parser.add_argument('--hmax-ft', type=float, default=20.0, help='Hmax of the sea (ft)')
-    parser.add_argument('--transition-nm', type=float, default=120.0,
+    parser.add_argument('--transition-nm', type=float, default=2.0,
                         help='head/following transition band of the sea (n mi)')
-    parser.add_argument('--tolerance-nm', type=float, default=0.1,
+    parser.add_argument('--tolerance-nm', type=float, default=0.001,
                         help='solver tolerance (n mi)')
     parser.add_argument('--timeout', type=float, default=300.0, help='seconds per run')
     return parser.parse_args(argv)

@@ -59,8 +59,9 @@ TIMEOUT = 60.0
 class Stack:
     """A synthetic_sea and a route_planner in one domain, and a client."""
 
-    def __init__(self, procs, client):
+    def __init__(self, procs, client, has_current):
         self.sea, self.planner = procs
+        self.has_current = has_current
         self.client = client
         self.diag = client.subscribe(DiagnosticArray, '/diagnostics', 10)
         self.waves = client.subscribe(PointCloud2, 'wave_field', rp.LATCHED_QOS)
@@ -106,10 +107,11 @@ class Stack:
         # The first message on each topic is synthetic_sea's; later ones are the tests'.
         assert h.wait_until(lambda: self.client.messages(self.waves), TIMEOUT)
         waves, _ = cv.cloud_to_wave_field(self.client.messages(self.waves)[0], 'map')
-        h.wait_until(lambda: self.client.messages(self.currents), 0.5)
-        current_msgs = self.client.messages(self.currents)
-        currents = (cv.cloud_to_current_field(current_msgs[0], 'map')[0] if current_msgs
-                    else None)
+        currents = None
+        if self.has_current:
+            assert h.wait_until(lambda: self.client.messages(self.currents), TIMEOUT)
+            currents, _ = cv.cloud_to_current_field(self.client.messages(self.currents)[0],
+                                                    'map')
         return waves, currents
 
     def latest_plan(self):
@@ -127,8 +129,8 @@ def _stack(offset, sea_params, tmp_path_factory):
                                          params_file=config)) as procs:
         client = h.Client(domain)
         try:
-            stack = Stack(procs, client)
             want_current = 'current.type' in sea_params
+            stack = Stack(procs, client, want_current)
             ready = stack.status(lambda s: _value(s, 'has_wave_field') == 'true' and (
                 not want_current or _value(s, 'has_current_field') == 'true'))
             assert ready is not None, procs[1].log()
@@ -446,3 +448,23 @@ def test_with_a_current_the_faster_start_is_kept(with_current):
     assert _value(status, 'fales_note')
     late = with_current.latest_plan()
     assert late is not None and _same_path(late, path)
+
+
+# --- last: a burst of new fields (changes the plan the tests above compare with) ----------
+
+def test_a_burst_of_fields_is_coalesced_into_few_plans(waves_only):
+    waves_only.answer()
+    waves, _ = waves_only.fields()
+    paths = waves_only.client.subscribe(Path, 'planned_path', rp.LATCHED_QOS)
+    assert waves_only.client.wait_for_message(paths, timeout=TIMEOUT) is not None
+    waves_only.client.clear(paths)
+    stamps = [cv.parse_utc(VALID_TIME) + k * 10 ** 9 for k in range(1, 11)]
+    for stamp in stamps:
+        waves_only.publish('wave_field', cv.wave_field_to_cloud(waves, 'map', stamp),
+                           PointCloud2)
+    last = waves_only.client.wait_for_message(
+        paths, lambda m: cv.stamp_to_ns(m.header.stamp) == stamps[-1], TIMEOUT)
+    assert last is not None  # the newest field is always planned
+    # Ten fields arrive within one solve: the first wakes the planner, the rest make one more.
+    assert len(waves_only.client.messages(paths)) <= 3
+    assert waves_only.planner.alive()

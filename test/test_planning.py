@@ -1,0 +1,139 @@
+# Copyright 2026 ship_routing contributors
+# SPDX-License-Identifier: Apache-2.0
+"""The planner's glue without ROS: ships, limits, end-point codes, the Fales start."""
+
+import math
+
+import numpy as np
+import pytest
+from ship_routing import currents as fales
+from ship_routing import fields
+from ship_routing import speed_models
+from ship_routing import track as trk
+from ship_routing.ros import planning
+from ship_routing.ros.errors import ErrorCode
+from ship_routing.ros.errors import MessageError
+from ship_routing.units import kn_to_ms
+from ship_routing.units import nm_to_m
+
+X = nm_to_m(np.arange(0.0, 1201.0, 60.0))
+Y = nm_to_m(np.arange(-600.0, 601.0, 60.0))
+
+
+def calm(hs=0.0, nt=1):
+    """Return a uniform sea of height ``hs`` travelling east on the test grid."""
+    shape = (nt, Y.size, X.size)
+    return fields.WaveField(X, Y, np.full(shape, hs), np.ones(shape), np.zeros(shape),
+                            t=np.arange(nt) * 3600.0)
+
+
+def test_make_ship_offers_every_model():
+    assert isinstance(planning.make_ship(), speed_models.ContinuousWaveModel)
+    james = planning.make_ship('james', james=(18.0, 0.5, 17.0, 0.25, 19.0, 0.1))
+    assert james.speed(0.0, 0.0) == pytest.approx(kn_to_ms(18.0))
+    assert planning.make_ship('constant', calm_speed_kn=12.0).calm_speed_ms == kn_to_ms(12.0)
+    assert planning.make_ship('eq11').calm_speed_ms == pytest.approx(kn_to_ms(18.23))
+    with pytest.raises(ValueError, match="model must be one of.*'sailboat'"):
+        planning.make_ship('sailboat')
+    with pytest.raises(ValueError, match='continuous must be'):
+        planning.make_ship('continuous', continuous=(18.0, 0.3))
+
+
+def test_wave_height_limit_marks_cells_not_navigable():
+    waves = calm(2.0)
+    hs = np.array(waves.hs)
+    hs[0, 3, 4] = 9.0
+    waves = fields.WaveField(X, Y, hs, waves.dir_x, waves.dir_y)
+    limited = planning.limit_wave_height(waves, 8.0)
+    assert np.isnan(limited.hs[0, 3, 4]) and np.isfinite(limited.hs).sum() == hs.size - 1
+    assert planning.limit_wave_height(waves, 9.0) is waves
+
+
+def test_held_forecast_and_shifted_times():
+    waves = calm(1.0, nt=2)
+    held = planning.HeldForecast(waves)
+    assert float(held.sample(X[2], Y[2], 1.0e6).hs) == 1.0  # past the last slab: held
+    assert held.t is waves.t
+    with pytest.raises(ValueError):
+        waves.sample(X[2], Y[2], 1.0e6)
+    shifted = planning.shift_times(waves, 1800.0)
+    np.testing.assert_array_equal(shifted.t, [1800.0, 5400.0])
+    assert planning.shift_times(calm(), 99.0).t[0] == 0.0
+
+
+@pytest.mark.parametrize('start, goal, code', [
+    ((nm_to_m(-100.0), 0.0), (nm_to_m(600.0), 0.0), ErrorCode.START_OUTSIDE_MAP),
+    ((0.0, 0.0), (nm_to_m(600.0), nm_to_m(700.0)), ErrorCode.GOAL_OUTSIDE_MAP),
+    ((nm_to_m(300.0), nm_to_m(120.0)), (nm_to_m(600.0), 0.0), ErrorCode.START_OCCUPIED),
+    ((0.0, 0.0), (nm_to_m(900.0), nm_to_m(-300.0)), ErrorCode.GOAL_OCCUPIED),
+    ((0.0, 0.0), (0.0, 0.0), ErrorCode.NO_VALID_PATH),
+])
+def test_end_points_get_nav2_codes(start, goal, code):
+    land = np.zeros((Y.size, X.size), dtype=bool)
+    land[12, 5] = True                      # (300, 120) n mi
+    hs = np.full((Y.size, X.size), 1.0)
+    hs[5, 15] = np.nan                      # (900, -300) n mi: no sea-state data
+    waves = fields.WaveField(X, Y, hs, np.ones_like(hs), np.zeros_like(hs))
+    with pytest.raises(MessageError) as info:
+        planning.check_end_points(start, goal, waves, land=fields.LandMask(X, Y, land))
+    assert info.value.code == code
+
+
+def test_missing_wave_field_is_code_250():
+    with pytest.raises(MessageError) as info:
+        planning.check_end_points((0.0, 0.0), (1.0, 0.0), None)
+    assert info.value.code == ErrorCode.NO_WAVE_FIELD
+
+
+def test_uniform_calm_sea_plans_the_great_circle_at_the_calm_speed():
+    # SPEC §4 problem 1: T = distance / V.
+    ship = planning.make_ship('constant', calm_speed_kn=15.0)
+    goal = (nm_to_m(1200.0), nm_to_m(300.0))
+    result = planning.plan(ship, calm(), (0.0, 0.0), goal, planning.Settings())
+    distance = math.hypot(*goal)
+    assert result.route.travel_time_s == pytest.approx(distance / kn_to_ms(15.0), rel=1e-9)
+    np.testing.assert_allclose(result.route.offset_m, 0.0, atol=1e-6)
+    assert result.start == 'great_circle' and result.fales_note == 'no current'
+
+
+def test_fales_start_joins_a_fair_band_where_fales_says():
+    stations = trk.make_stations((0.0, 0.0), (nm_to_m(1200.0), 0.0), spacing_m=nm_to_m(30.0))
+    band = fields.BandCurrent(kn_to_ms(4.0), nm_to_m(120.0), axis_xy=(0.0, nm_to_m(180.0)))
+    currents = band.to_current_field(X, Y)
+    speed = kn_to_ms(15.0)
+    eta, note = planning.fales_initial(stations, currents, speed)
+    assert eta is not None, note
+    assert eta[0] == eta[-1] == 0.0
+    assert eta.max() == pytest.approx(nm_to_m(180.0))       # the axis, to port
+    # Where the track first reaches the axis agrees with Fales for the half route.
+    profile = band.drift(0.0, nm_to_m(np.arange(0.0, 180.1, 7.5)))
+    mean = float(np.trapezoid(profile, dx=7.5) / 180.0)
+    answer = fales.fales_course(speed, nm_to_m(180.0), nm_to_m(600.0), kn_to_ms(4.0),
+                                [(2.0 * mean, nm_to_m(180.0))])
+    assert answer.joins_axis
+    first = stations.xi[np.argmax(eta >= nm_to_m(180.0) - 1e-6)]
+    assert abs(first - answer.join_distance_m) <= stations.spacing_m
+    assert 'port' in note
+
+
+def test_fales_start_declines_when_the_great_circle_is_in_the_fastest_water():
+    stations = trk.make_stations((0.0, 0.0), (nm_to_m(1200.0), 0.0), spacing_m=nm_to_m(60.0))
+    band = fields.BandCurrent(kn_to_ms(2.0), nm_to_m(120.0))
+    eta, note = planning.fales_initial(stations, band.to_current_field(X, Y), kn_to_ms(15.0))
+    assert eta is None and 'great circle' in note
+
+
+def test_a_current_plan_is_no_slower_than_the_great_circle_start():
+    ship = planning.make_ship('constant', calm_speed_kn=15.0)
+    band = fields.BandCurrent(kn_to_ms(4.0), nm_to_m(120.0), axis_xy=(0.0, nm_to_m(180.0)))
+    settings = planning.Settings(spacing_m=nm_to_m(60.0), tol_m=nm_to_m(0.01))
+    goal = (nm_to_m(1200.0), 0.0)
+    with_fales = planning.plan(ship, calm(), (0.0, 0.0), goal, settings,
+                               currents=band.to_current_field(X, Y))
+    without = planning.plan(ship, calm(), (0.0, 0.0), goal,
+                            planning.Settings(spacing_m=nm_to_m(60.0), tol_m=nm_to_m(0.01),
+                                              use_fales=False),
+                            currents=band.to_current_field(X, Y))
+    assert without.start == 'great_circle' and 'disabled' in without.fales_note
+    assert with_fales.route.travel_time_s <= without.route.travel_time_s * (1.0 + 1e-12)
+    assert with_fales.route.travel_time_s < with_fales.route.great_circle_time_s
