@@ -33,6 +33,10 @@ route_planner:
       # Hamilton's case: 1 = speed by position (judged along the chord), 2 = by position and
       # heading (SPEC §2.1, §3).
       case: 2
+      # relaxation: Hamilton's relaxation from the great circle (and Fales' start); fast: the
+      # Newton planner of issue #4 with all its starts (great circle, Fales, lattice, both
+      # sides). One of: relaxation, fast.
+      method: relaxation
       # Longest leg D between stations (n mi).
       station_spacing_nm: 60.0
       # Converged when the largest change of a sweep is below this (n mi).

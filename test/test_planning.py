@@ -137,3 +137,17 @@ def test_a_current_plan_is_no_slower_than_the_great_circle_start():
     assert without.start == 'great_circle' and 'disabled' in without.fales_note
     assert with_fales.route.travel_time_s <= without.route.travel_time_s * (1.0 + 1e-12)
     assert with_fales.route.travel_time_s < with_fales.route.great_circle_time_s
+
+
+def test_the_fast_method_agrees_with_the_relaxation_in_a_band_current():
+    ship = planning.make_ship('constant', calm_speed_kn=15.0)
+    band = fields.BandCurrent(kn_to_ms(4.0), nm_to_m(120.0), axis_xy=(0.0, nm_to_m(180.0)))
+    goal = (nm_to_m(1200.0), 0.0)
+    plans = {method: planning.plan(ship, calm(), (0.0, 0.0), goal,
+                                   planning.Settings(spacing_m=nm_to_m(60.0),
+                                                     tol_m=nm_to_m(0.01), method=method),
+                                   currents=band.to_current_field(X, Y))
+             for method in ('relaxation', 'fast')}
+    assert plans['fast'].route.travel_time_s == pytest.approx(
+        plans['relaxation'].route.travel_time_s, rel=1e-3)
+    assert plans['fast'].start in ('fales', 'great_circle', 'lattice', 'port', 'starboard')

@@ -19,6 +19,7 @@ import numpy as np
 from ship_routing import currents as currents_mod
 from ship_routing import fields
 from ship_routing import motion
+from ship_routing import planner
 from ship_routing import relaxation
 from ship_routing import speed_models
 from ship_routing import track as trk
@@ -117,6 +118,7 @@ class Settings:
     max_hs_m: float = math.inf
     min_speed_ms: float = 0.0
     use_fales: bool = True
+    method: str = 'relaxation'
 
 
 @dataclasses.dataclass(frozen=True)
@@ -285,14 +287,22 @@ def plan(ship, waves, start_xy, goal_xy, settings, currents=None, land=None,
     great_circle = trk.evaluate_track(sea, stations, np.zeros(stations.n_legs + 1),
                                       settings.case, departure_time_s)
     try:
-        route = relaxation.relax(sea, start_xy, goal_xy, **kwargs)
-        start, fales_time = 'great_circle', math.nan
+        start, fales_time, eta0 = 'great_circle', math.nan, None
         note = ('no current' if currents is None
                 else 'Fales start disabled (solver.use_fales is false)')
         if currents is not None and settings.use_fales:
             water = great_circle.water_speed_ms[great_circle.water_speed_ms > 0.0]
             speed = float(np.median(water)) if water.size else float(ship.calm_speed_ms)
             eta0, note = fales_initial(stations, sea.currents, speed, departure_time_s)
+        if settings.method == 'fast':
+            # The fast planner (issue #4) keeps the best of all its starts itself.
+            route = planner.plan_route(sea, start_xy, goal_xy, method='fast', initial=eta0,
+                                       **kwargs)
+            start = route.options.get('best_start', start)
+            start = 'fales' if start == 'initial' else start
+            fales_time = route.starts.get('initial', math.nan)
+        else:
+            route = relaxation.relax(sea, start_xy, goal_xy, **kwargs)
             if eta0 is not None:
                 other = relaxation.relax(sea, start_xy, goal_xy, initial=eta0, **kwargs)
                 fales_time = other.travel_time_s

@@ -95,6 +95,9 @@ PARAMETERS = (
     prm.Spec('ship.calm_speed_kn', 18.0, "Speed of the 'constant' model (kn).", 0.1, 60.0),
     prm.Spec('solver.case', 2, "Hamilton's case: 1 = speed by position (judged along the "
              'chord), 2 = by position and heading (SPEC §2.1, §3).', 1, 2),
+    prm.Spec('solver.method', 'relaxation', "relaxation: Hamilton's relaxation from the great "
+             "circle (and Fales' start); fast: the Newton planner of issue #4 with all its "
+             'starts (great circle, Fales, lattice, both sides).', choices=('relaxation', 'fast')),
     prm.Spec('solver.station_spacing_nm', 60.0, 'Longest leg D between stations (n mi).',
              0.1, 2000.0),
     prm.Spec('solver.tolerance_nm', 0.001, 'Converged when the largest change of a sweep '
@@ -239,7 +242,8 @@ class RoutePlanner(Node):
             case=p['solver.case'], spacing_m=nm_to_m(p['solver.station_spacing_nm']),
             tol_m=nm_to_m(p['solver.tolerance_nm']), max_sweeps=p['solver.max_sweeps'],
             max_hs_m=p['limits.max_significant_wave_height_m'],
-            min_speed_ms=kn_to_ms(p['limits.min_speed_kn']), use_fales=p['solver.use_fales'])
+            min_speed_ms=kn_to_ms(p['limits.min_speed_kn']), use_fales=p['solver.use_fales'],
+            method=p['solver.method'])
         return ship, settings, p
 
     # --- inputs -------------------------------------------------------------
