@@ -23,7 +23,6 @@ Prints a table and the medians.  Usage::
 
 import argparse
 import os
-import pathlib
 import statistics
 import sys
 import tempfile
@@ -36,11 +35,9 @@ import numpy as np
 from sensor_msgs.msg import PointCloud2
 from ship_routing import hamilton_sea
 from ship_routing.ros import conversions as cv
+from ship_routing.ros import launcher as h
 from ship_routing.ros import route_planner as rp
 from ship_routing.units import nm_to_m
-
-sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent.parent / 'test'))
-import ros_harness as h  # noqa: E402, I100 - the shared test helper lives in test/
 
 VALID_NS = cv.parse_utc('2026-01-15T00:00:00Z')
 

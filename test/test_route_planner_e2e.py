@@ -26,12 +26,12 @@ from rcl_interfaces.msg import Parameter
 from rcl_interfaces.msg import ParameterType
 from rcl_interfaces.msg import ParameterValue
 from rcl_interfaces.srv import SetParameters
-import ros_harness as h
 from sensor_msgs.msg import PointCloud2
 from ship_routing import fields
 from ship_routing import motion
 from ship_routing import relaxation
 from ship_routing.ros import conversions as cv
+from ship_routing.ros import launcher as h
 from ship_routing.ros import planning
 from ship_routing.ros import route_planner as rp
 from ship_routing.ros.errors import ErrorCode

@@ -3,6 +3,9 @@
 """
 Start ROS nodes as subprocesses and talk to them over real DDS, without hanging.
 
+Used by the demo, the latency benchmark and the end-to-end tests, so that all
+three keep DDS on this machine and stop every process they start.
+
 Every run gets its own ROS domain on loopback (``ROS_AUTOMATIC_DISCOVERY_RANGE
 = LOCALHOST``), ``AMENT_PREFIX_PATH`` set to the virtual environment and its
 own ``ROS_LOG_DIR``.  :class:`NodeProcess` stops what it started (SIGINT,
