@@ -28,7 +28,7 @@ $(STAMP): setup.py setup.cfg package.xml requirements-ros.txt
 
 demo: $(STAMP)
 	mkdir -p $(OUT)
-	$(VENV)/bin/ship-routing hamilton --case 2 --plot $(OUT)/hamilton_case2.png
+	$(PY) -m ship_routing.ros.demo --out $(OUT)
 
 test: $(STAMP)
 	mkdir -p $(OUT)

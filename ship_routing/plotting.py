@@ -68,3 +68,45 @@ def plot_hamilton(solved, case, path, y_half_width_nm=600.0):
     fig.savefig(path)
     plt.close(fig)
     return path
+
+
+def plot_route(waves, route_xy, great_circle_xy, path, title, currents=None, labels=None):
+    """
+    Draw one route and its great circle over a wave field (and current arrows).
+
+    ``route_xy`` and ``great_circle_xy`` are (N, 2) chart metres; ``labels``
+    optional ``(xy, text)`` pairs written beside waypoints.
+    """
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(12, 5.2), dpi=110)
+    x_nm = units.m_to_nm(np.linspace(waves.x[0], waves.x[-1], 241))
+    y_nm = units.m_to_nm(np.linspace(waves.y[0], waves.y[-1], 121))
+    mesh = _draw_waves(ax, waves, x_nm, y_nm)
+    fig.colorbar(mesh, ax=ax, label='significant wave height (ft)', pad=0.01)
+    if currents is not None:
+        cx_nm, cy_nm = x_nm[6::12], y_nm[1::3]
+        cx, cy = np.meshgrid(units.nm_to_m(cx_nm), units.nm_to_m(cy_nm))
+        cur = currents.sample(cx, cy, 0.0)
+        speed = np.hypot(cur.u, cur.v)
+        keep = speed > 1e-3 * max(1e-9, float(speed.max()))
+        gx, gy = np.meshgrid(cx_nm, cy_nm)
+        ax.quiver(gx[keep], gy[keep], cur.u[keep], cur.v[keep], color='tab:green',
+                  scale_units='width', scale=30.0, width=0.0022, label='current')
+    gc = units.m_to_nm(np.asarray(great_circle_xy))
+    rt = units.m_to_nm(np.asarray(route_xy))
+    ax.plot(gc[:, 0], gc[:, 1], '--', color='k', lw=1.2, label='great circle')
+    ax.plot(rt[:, 0], rt[:, 1], '-o', color='tab:red', lw=1.8, ms=2.5,
+            label='minimum-time route')
+    for xy, text in labels or ():
+        ax.annotate(text, units.m_to_nm(np.asarray(xy)), fontsize=7, xytext=(3, 4),
+                    textcoords='offset points')
+    ax.set_xlim(x_nm[0], x_nm[-1])
+    ax.set_ylim(y_nm[0], y_nm[-1])
+    ax.set_xlabel('chart x, east (n mi)')
+    ax.set_ylabel('chart y, north (n mi)')
+    ax.set_title(title)
+    ax.legend(loc='upper left', fontsize=8, framealpha=0.9)
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+    return path
