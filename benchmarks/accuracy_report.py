@@ -49,8 +49,8 @@ def main(argv=None):
     parser.add_argument('--json', metavar='FILE', help='also write the rows as JSON')
     args = parser.parse_args(argv)
     rows = rows_for(2) + rows_for(4)
-    print('%7s %5s %9s %12s %12s %11s %6s' % ('problem', 'N', 'D', 'T', 'exact', 'error',
-                                            'order'))
+    print('%7s %5s %9s %12s %12s %11s %6s'
+          % ('problem', 'N', 'D', 'T', 'exact', 'error', 'order'))
     for row in rows:
         print('%7d %5d %9.5f %12.8f %12.8f %+11.3e %6s'
               % (row['problem'], row['n_legs'], row['spacing'], row['travel_time'],

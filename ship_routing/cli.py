@@ -293,7 +293,7 @@ def build_parser():
                      help='station spacing in n mi (default 60, the thesis)')
     ham.add_argument('--method', choices=('fast', 'relaxation'), default='fast',
                      help="fast: Newton's method from every start, with the global lattice "
-                          'estimate (default); relaxation: the thesis\' relaxation')
+                          "estimate (default); relaxation: the thesis' relaxation")
     ham.add_argument('--plot', metavar='FILE.png', help='draw the wave field and the tracks')
     ham.add_argument('--json', action='store_true', help='print JSON instead of a table')
     ham.set_defaults(func=cmd_hamilton)

@@ -326,8 +326,9 @@ def relax(sea, start_xy, goal_xy, *, case=2, spacing_m=None, n_legs=None, tol_m=
     position and heading).  Stations: ``spacing_m`` / ``n_legs`` as in
     :func:`ship_routing.track.make_stations`.  ``tol_m``: convergence on the
     largest |Δη| of a sweep (default 1e-3 n mi); ``max_sweeps``: limit per
-    start (default ``max(500, 10·N)``).  ``initial``: first estimate η at the stations, (N+1,) with zero
-    ends or (N−1,) interior (default the great circle).  ``restarts``:
+    start (default ``max(500, 10·N)``).  ``initial``: first estimate η at
+    the stations, (N+1,) with zero ends or (N−1,) interior (default the
+    great circle).  ``restarts``:
     restart from both sides of the answer (see module doc), amplitude
     ``restart_amplitude_m``.  ``ordering``: 'red-black' or 'lexicographic';
     ``omega``: SOR factor in (0, 2) (default ``2/(1 + sin(π/N))``; 1 = the

@@ -57,7 +57,8 @@ def test_without_global_search_or_restarts_only_the_first_estimates_are_solved()
 @pytest.mark.parametrize('number', [2, 4])
 def test_fast_and_relaxation_methods_agree(number):
     pr = rp.problem(number)
-    kwargs = dict(case=pr.case, n_legs=32, tol_m=1e-9, restarts=False, global_search=False)
+    kwargs = {'case': pr.case, 'n_legs': 32, 'tol_m': 1e-9, 'restarts': False,
+              'global_search': False}
     fast = planner.plan_route(pr.medium, pr.start_xy, pr.goal_xy, **kwargs)
     slow = planner.plan_route(pr.medium, pr.start_xy, pr.goal_xy, method='relaxation',
                               **kwargs)
@@ -84,7 +85,7 @@ def test_refinement_converges_at_second_order_on_problem_2():
 def test_fine_spacing_coarse_to_fine_matches_a_direct_solve():
     sea = motion.Sea(speed_models.ContinuousWaveModel.named('eq13'),
                      waves=hamilton_sea.HamiltonSea(10.0))
-    kwargs = dict(case=2, n_legs=480, restarts=False)
+    kwargs = {'case': 2, 'n_legs': 480, 'restarts': False}
     c2f = planner.plan_route(sea, hamilton_sea.START_XY, hamilton_sea.GOAL_XY, **kwargs)
     assert c2f.converged and 'lattice' in c2f.starts and c2f.n_legs == 480
     relaxed = rlx.relax(sea, hamilton_sea.START_XY, hamilton_sea.GOAL_XY, case=2, n_legs=80,

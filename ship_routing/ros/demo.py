@@ -124,7 +124,7 @@ def _lat_lon_text(lat, lon):
     def dm(value, width, pos, neg):
         hemi = pos if value >= 0 else neg
         minutes = round(abs(value) * 60.0, 1)
-        return '%0*d°%04.1f\'%s' % (width, int(minutes // 60), minutes % 60, hemi)
+        return "%0*d°%04.1f'%s" % (width, int(minutes // 60), minutes % 60, hemi)
     return '%s %s' % (dm(lat, 2, 'N', 'S'), dm(lon, 3, 'E', 'W'))
 
 
