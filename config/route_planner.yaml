@@ -33,10 +33,11 @@ route_planner:
       # Hamilton's case: 1 = speed by position (judged along the chord), 2 = by position and
       # heading (SPEC §2.1, §3).
       case: 2
-      # relaxation: Hamilton's relaxation from the great circle (and Fales' start); fast: the
-      # Newton planner of issue #4 with all its starts (great circle, Fales, lattice, both
-      # sides). One of: relaxation, fast.
-      method: relaxation
+      # fast (default): the banded-Newton planner with its global first estimate, keeping the
+      # best of all its starts (great circle, Fales, lattice search, both sides); relaxation:
+      # Hamilton's relaxation from the great circle (and Fales' start), the thesis' reference.
+      # One of: fast, relaxation.
+      method: fast
       # Longest leg D between stations (n mi).
       station_spacing_nm: 60.0
       # Converged when the largest change of a sweep is below this (n mi).

@@ -134,7 +134,9 @@ def test_a_current_plan_is_no_slower_than_the_great_circle_start():
                             planning.Settings(spacing_m=nm_to_m(60.0), tol_m=nm_to_m(0.01),
                                               use_fales=False),
                             currents=band.to_current_field(X, Y))
-    assert without.start == 'great_circle' and 'disabled' in without.fales_note
+    # Without Fales the winner is one of the planner's own starts, never Fales'.
+    assert without.start != 'fales' and 'disabled' in without.fales_note
+    assert 'initial' not in without.route.starts
     assert with_fales.route.travel_time_s <= without.route.travel_time_s * (1.0 + 1e-12)
     assert with_fales.route.travel_time_s < with_fales.route.great_circle_time_s
 

@@ -7,8 +7,8 @@ The route_planner node end to end over real DDS (loopback, a domain of its own).
 calls ``plan_route`` and listens to the outputs.  The reference answers come
 from the solver itself run here on the very fields the node received (the
 same float32 values), so the node must add nothing but messages.  The sea
-is Hamilton's (Hmax 20 ft) with a 120 n mi head/following transition band,
-which a 60 n mi grid resolves, so that a plan converges in about a second.
+is Hamilton's (SPEC §5, Hmax 20 ft) on the synthetic sea's default 60 n mi
+grid, planned with the node's defaults (the fast planner, 1e-3 n mi).
 """
 
 import math
@@ -43,13 +43,13 @@ from visualization_msgs.msg import MarkerArray
 pytestmark = pytest.mark.ros
 
 VALID_TIME = '2026-01-15T00:00:00Z'
-SEA = {'sea.hmax_ft': 20.0, 'sea.transition_nm': 120.0, 'valid_time': VALID_TIME}
+SEA = {'sea.hmax_ft': 20.0, 'valid_time': VALID_TIME}
 CURRENT = {'current.type': 'band', 'current.drift_kn': 3.0, 'current.half_width_nm': 240.0,
            'current.axis_y_nm': 300.0}
-PLANNER = {'solver.tolerance_nm': 0.1}
+PLANNER = {}
 GOAL_XY = (nm_to_m(4800.0), 0.0)
 #: The node's settings with PLANNER on top of config/route_planner.yaml.
-SETTINGS = planning.Settings(case=2, spacing_m=nm_to_m(60.0), tol_m=nm_to_m(0.1),
+SETTINGS = planning.Settings(case=2, spacing_m=nm_to_m(60.0), tol_m=nm_to_m(0.001),
                              max_sweeps=3000, max_hs_m=15.0, min_speed_ms=kn_to_ms(1.0))
 SHIP = planning.make_ship('continuous', (18.0, 0.30, 0.15))
 STATUS_NAME = 'route_planner: route'
@@ -195,13 +195,17 @@ def test_plan_route_returns_the_solvers_route_with_etas_and_headings(waves_only)
     assert currents is None
     ref = _reference(waves)
     _assert_path_is_route(path, ref.route)
-    # The solver alone on the same sea agrees (no current: no Fales start).
+    # The thesis relaxation alone on the same sea is never faster than the node's plan
+    # (the fast planner keeps the best of its starts; on this gridded sea the relaxation
+    # from the great circle stops in a local minimum about 0.2 % slower) ...
     sea = motion.Sea(SHIP, waves=waves, min_speed_ms=SETTINGS.min_speed_ms, outside='infeasible')
     route = relaxation.relax(sea, (0.0, 0.0), GOAL_XY, case=2, spacing_m=SETTINGS.spacing_m,
                              tol_m=SETTINGS.tol_m, max_sweeps=SETTINGS.max_sweeps)
-    assert cv.path_to_arrays(path)[1][-1] == pytest.approx(route.travel_time_s, rel=1e-3)
-    # ... and is not the great circle, which takes far longer.
-    assert route.great_circle_time_s > 1.1 * route.travel_time_s
+    eta_last = cv.path_to_arrays(path)[1][-1]
+    assert eta_last <= route.travel_time_s * (1.0 + 1e-6)
+    assert eta_last == pytest.approx(route.travel_time_s, rel=1e-2)
+    # ... and the great circle takes far longer.
+    assert route.great_circle_time_s > 1.1 * eta_last
 
 
 def test_published_plan_equals_the_answer_and_reaches_late_joiners(waves_only):
@@ -441,7 +445,9 @@ def test_with_a_current_the_faster_start_is_kept(with_current):
     from_gc = relaxation.relax(sea, (0.0, 0.0), GOAL_XY, case=2, spacing_m=SETTINGS.spacing_m,
                                tol_m=SETTINGS.tol_m, max_sweeps=SETTINGS.max_sweeps)
     eta = cv.path_to_arrays(path)[1][-1]
-    assert eta <= from_gc.travel_time_s * (1.0 + 1e-9)
+    # No slower than relaxing from the great circle, to within what tol_m means for T
+    # (the two solvers stop on the same discrete solution to 1e-3 n mi: ~1e-8 of T).
+    assert eta <= from_gc.travel_time_s * (1.0 + 1e-6)
     status = with_current.status(lambda s: s.level == DiagnosticStatus.OK)
     assert status is not None
     assert _value(status, 'start_estimate') in ('fales', 'great_circle')

@@ -118,7 +118,7 @@ class Settings:
     max_hs_m: float = math.inf
     min_speed_ms: float = 0.0
     use_fales: bool = True
-    method: str = 'relaxation'
+    method: str = 'fast'
 
 
 @dataclasses.dataclass(frozen=True)

@@ -95,9 +95,11 @@ PARAMETERS = (
     prm.Spec('ship.calm_speed_kn', 18.0, "Speed of the 'constant' model (kn).", 0.1, 60.0),
     prm.Spec('solver.case', 2, "Hamilton's case: 1 = speed by position (judged along the "
              'chord), 2 = by position and heading (SPEC §2.1, §3).', 1, 2),
-    prm.Spec('solver.method', 'relaxation', "relaxation: Hamilton's relaxation from the great "
-             "circle (and Fales' start); fast: the Newton planner of issue #4 with all its "
-             'starts (great circle, Fales, lattice, both sides).', choices=('relaxation', 'fast')),
+    prm.Spec('solver.method', 'fast', "fast (default): the banded-Newton planner with its "
+             'global first estimate, keeping the best of all its starts (great circle, '
+             "Fales, lattice search, both sides); relaxation: Hamilton's relaxation from the "
+             "great circle (and Fales' start), the thesis' reference.",
+             choices=('fast', 'relaxation')),
     prm.Spec('solver.station_spacing_nm', 60.0, 'Longest leg D between stations (n mi).',
              0.1, 2000.0),
     prm.Spec('solver.tolerance_nm', 0.001, 'Converged when the largest change of a sweep '
