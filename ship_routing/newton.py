@@ -16,8 +16,13 @@ base residual and the three perturbed ones come from ONE vectorised
 ``made_good`` call (4 × 15 points per station in Case 2, 4 × 5 in Case 1).
 The step solves ``J δ = −r`` with :func:`scipy.linalg.solve_banded`.
 
-**Line search** (backtracking, step halved up to ``MAX_HALVINGS`` times).
-The merit is the discrete travel time ``T`` (midpoint rule,
+**Line search** (backtracking: Newton's step halved up to ``NEWTON_HALVINGS``
+times, then Levenberg–Marquardt damping ``(J − μI) δ = −r``, μ growing, up to
+``MAX_HALVINGS`` trials in all).  Halving keeps Newton's direction, which
+moves the smooth low-frequency modes of the track (J's smallest eigenvalues
+are ≈ π²/2N², the discrete Laplacian's) as far as the others; a damping μ
+larger than those eigenvalues would shrink them to nothing and make the
+iteration linear (tens of iterations on the Hamilton sea).  The merit is the discrete travel time ``T`` (midpoint rule,
 :func:`ship_routing.track.frozen_leg_times`, one call of N points).  A step
 is accepted when
 
@@ -68,8 +73,10 @@ DEFAULT_MAX_ITER = 40
 DEFAULT_TIME_SLACK = 1e-7
 #: Polishing threshold on the largest residual, relative to D (rule 3).
 DEFAULT_POLISH_FRAC = 1e-2
-#: Step halvings of the line search before the iteration gives up.
+#: Trials of the line search before the iteration gives up ...
 MAX_HALVINGS = 30
+#: ... of which the first halve the Newton step (the rest damp it, Levenberg–Marquardt).
+NEWTON_HALVINGS = 12
 #: Smallest Levenberg–Marquardt damping tried after a rejected Newton step.
 MU_MIN = 0.05
 #: Forward-difference step of the Jacobian, relative to D.
@@ -201,7 +208,6 @@ def solve(sea, stations, eta0, *, case=2, steps=None, tol_m=rlx.DEFAULT_TOL_M,
     converged = False
     message = ''
     frozen = np.zeros(0, dtype=int)
-    mu = 0.0
     iteration = 0
     for iteration in range(1, max_iter + 1):
         t_station = departure_time_s + (np.zeros(n + 1) if etas is None else etas)
@@ -214,8 +220,11 @@ def solve(sea, stations, eta0, *, case=2, steps=None, tol_m=rlx.DEFAULT_TOL_M,
             iteration -= 1
             break
         accepted = False
-        for _ in range(MAX_HALVINGS):
-            delta = _damped_step(ab, r, mu)
+        newton_dir = _damped_step(ab, r, 0.0)
+        lam, mu = 1.0, 0.0
+        for attempt in range(MAX_HALVINGS):
+            # Backtrack along Newton's direction first; Levenberg–Marquardt after that.
+            delta = lam * newton_dir if attempt < NEWTON_HALVINGS else _damped_step(ab, r, mu)
             size = float(np.max(np.abs(delta))) if delta.size else 0.0
             if size > max_step_m:
                 delta *= max_step_m / size
@@ -232,14 +241,15 @@ def solve(sea, stations, eta0, *, case=2, steps=None, tol_m=rlx.DEFAULT_TOL_M,
                 accepted = bool(np.max(np.abs(r_trial)) < r_max * (1.0 - 1e-4))
             if accepted:
                 break
-            mu = max(4.0 * mu, MU_MIN)
+            lam *= 0.5
+            if attempt >= NEWTON_HALVINGS - 1:
+                mu = max(4.0 * mu, MU_MIN)
         if not accepted:
             message = 'the damped step failed %d times (no step lowers the travel time or ' \
                       'the residual)' % MAX_HALVINGS
             taken.append(0.0)
             break
-        full_newton = mu == 0.0
-        mu = 0.0 if mu <= MU_MIN else 0.25 * mu
+        full_newton = attempt == 0
         eta = trial
         t_merit, leg_time = t_trial, trial_legs
         best_t = min(best_t, t_merit)
