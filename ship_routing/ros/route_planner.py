@@ -95,7 +95,7 @@ PARAMETERS = (
     prm.Spec('ship.calm_speed_kn', 18.0, "Speed of the 'constant' model (kn).", 0.1, 60.0),
     prm.Spec('solver.case', 2, "Hamilton's case: 1 = speed by position (judged along the "
              'chord), 2 = by position and heading (SPEC §2.1, §3).', 1, 2),
-    prm.Spec('solver.method', 'fast', "fast (default): the banded-Newton planner with its "
+    prm.Spec('solver.method', 'fast', 'fast (default): the banded-Newton planner with its '
              'global first estimate, keeping the best of all its starts (great circle, '
              "Fales, lattice search, both sides); relaxation: Hamilton's relaxation from the "
              "great circle (and Fales' start), the thesis' reference.",
