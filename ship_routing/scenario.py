@@ -1,0 +1,485 @@
+# Copyright 2026 ship_routing contributors
+# SPDX-License-Identifier: Apache-2.0
+"""
+A planning scenario from a YAML file: chart, sea, ship, departure and arrival (SPEC §7).
+
+The file is nautical (degrees true, knots, n mi, feet for Hamilton's sea,
+metres for a significant wave height); :func:`scenario_from_dict` converts
+it, with :mod:`ship_routing.units`, into the solver's SI chart world.
+Every key is checked: an unknown key or a bad value raises ValueError
+naming the key path and the value (``sea.waves.hs_m must be >= 0, got -1``).
+Layout (optional keys show their defaults)::
+
+    name: North Pacific             # default: the file name
+    departure: 2026-01-15T00:00:00Z # ISO 8601 with a time zone (-> UTC)
+    from: {lat: 35.0, lon: 140.5}   # degrees, north and east positive
+    to: {lat: 46.33, lon: -124.5}   # (a [lat, lon] list also works)
+    chart:                          # Lambert conformal (SPEC §2.1)
+      lat0_deg, lon0_deg: the great circle's midpoint
+      lat1_deg: 30, lat2_deg: 60    # (-30, -60 south of the equator)
+      earth: sphere                 # or wgs84
+    ship:
+      model: eq13                   # james | eq11 | eq12a | eq12b | eq13 |
+                                    # continuous | constant
+      c0_kn, c1_kn_per_ft, c2_kn_per_ft   # continuous only (Hamilton eq. 11 form)
+      speed_kn                      # constant only
+      transition_deg: 0             # james only: blend across sector edges
+      min_speed_kn: 0               # steerage floor
+    sea:
+      waves: none                   # or one of
+        {type: uniform, hs_m, from_deg}   # direction the waves come FROM, °T
+        {type: hamilton, hmax_ft, w1_nm: 1200, w2_nm: 3600, w3_nm: -1,
+         decay_x_ft_per_nm: 0.03, decay_y_ft_per_nm: 0.06, transition_nm: 2}
+      currents: none                # or one of
+        {type: uniform, set_deg, drift_kn}  # set: direction the water goes TOWARD, °T
+        {type: band, drift_kn, half_width_nm, lat, lon, set_deg,
+         profile: triangular}       # a Fales band through (lat, lon), flowing set_deg
+        {type: shear, shear_kn_per_nm, y0_nm: 0, u0_kn: 0}  # u along chart x (SPEC §4.4)
+    solver:
+      case: 2                       # 1: position only (chord bearing), 2: with heading
+      spacing_nm: 60                # station spacing D
+      method: fast                  # or relaxation
+
+**Placing the seas on the chart.**  ``uniform`` waves and currents are
+uniform on the *earth*: the same true direction everywhere, turned into
+chart axes by the meridian convergence at each point
+(:meth:`~ship_routing.chart.LambertChart.rotate_to_chart`), the toward-vector
+of the architecture's convention.  The ``hamilton`` pattern (SPEC §5) is laid
+with its origin at the departure and its x axis along the chart chord to the
+arrival, so its great circle is the route's.  A ``band`` is straight on the
+chart, along the chart direction of ``set_deg`` at (lat, lon).  A ``shear``
+is defined in chart axes.
+"""
+
+from dataclasses import dataclass
+import math
+import os
+
+import numpy as np
+
+from ship_routing import units
+from ship_routing.chart import LambertChart
+from ship_routing.export import iso_utc, parse_utc
+from ship_routing.fields import (BandCurrent, CurrentSample, ShearCurrent, WaveField,
+                                 WaveSample)
+from ship_routing.hamilton_sea import HamiltonSea
+from ship_routing.motion import Sea
+from ship_routing.sailings import great_circle, great_circle_points
+from ship_routing.speed_models import (ConstantSpeed, ContinuousWaveModel, JamesSectors,
+                                       NAMED_COEFFICIENTS)
+import yaml
+
+#: Ship model names a scenario accepts.
+SHIP_MODELS = ('james', *sorted(NAMED_COEFFICIENTS), 'continuous', 'constant')
+WAVE_TYPES = ('none', 'uniform', 'hamilton')
+CURRENT_TYPES = ('none', 'uniform', 'band', 'shear')
+METHODS = ('fast', 'relaxation')
+
+
+# --------------------------------------------------------------------------
+# seas uniform on the earth, and a pattern laid on the chart
+
+
+class TrueUniformWaves:
+    """
+    Waves of height ``hs_m`` from ``from_deg`` true everywhere on the earth.
+
+    ``sample`` returns the unit vector the waves travel *toward*
+    (``from_deg + 180°``) in chart axes at each point, rotated by the chart's
+    meridian convergence there.
+    """
+
+    def __init__(self, chart, hs_m, from_deg):
+        self.chart = chart
+        self.hs_m = float(hs_m)
+        self.from_deg = float(from_deg)
+        toward = math.radians(self.from_deg + 180.0)
+        self._east, self._north = math.sin(toward), math.cos(toward)
+
+    def __repr__(self):
+        return f'TrueUniformWaves(hs_m={self.hs_m!r}, from_deg={self.from_deg!r})'
+
+    def sample(self, x, y, t=0.0):
+        """Return the :class:`~ship_routing.fields.WaveSample` at chart (x, y)."""
+        x, y = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
+        lat, lon = self.chart.to_geographic(x, y)
+        dx, dy = self.chart.rotate_to_chart(self._east, self._north, lat, lon)
+        shape = x.shape
+        return WaveSample(np.full(shape, self.hs_m), np.broadcast_to(dx, shape).copy(),
+                          np.broadcast_to(dy, shape).copy(), None)
+
+
+class TrueUniformCurrent:
+    """A current setting ``set_deg`` true at ``drift_ms`` everywhere on the earth."""
+
+    def __init__(self, chart, set_deg, drift_ms):
+        self.chart = chart
+        self.set_deg = float(set_deg)
+        self.drift_ms = float(drift_ms)
+        toward = math.radians(self.set_deg)
+        self._east = self.drift_ms * math.sin(toward)
+        self._north = self.drift_ms * math.cos(toward)
+
+    def __repr__(self):
+        return f'TrueUniformCurrent(set_deg={self.set_deg!r}, drift_ms={self.drift_ms!r})'
+
+    def sample(self, x, y, t=0.0):
+        """Return the :class:`~ship_routing.fields.CurrentSample` at chart (x, y)."""
+        x, y = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
+        lat, lon = self.chart.to_geographic(x, y)
+        u, v = self.chart.rotate_to_chart(self._east, self._north, lat, lon)
+        return CurrentSample(np.broadcast_to(u, x.shape).copy(),
+                             np.broadcast_to(v, x.shape).copy())
+
+
+class PlacedPattern:
+    """A sea pattern defined about its own origin, translated to ``origin_xy`` on the chart."""
+
+    def __init__(self, pattern, origin_xy):
+        self.pattern = pattern
+        self.origin_xy = (float(origin_xy[0]), float(origin_xy[1]))
+
+    def __repr__(self):
+        return f'PlacedPattern({self.pattern!r}, origin_xy={self.origin_xy!r})'
+
+    def sample(self, x, y, t=0.0):
+        """Return the pattern's sample at chart (x, y) less the origin."""
+        return self.pattern.sample(np.asarray(x, dtype=float) - self.origin_xy[0],
+                                   np.asarray(y, dtype=float) - self.origin_xy[1], t)
+
+
+# --------------------------------------------------------------------------
+# the scenario
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """
+    A route to plan: positions, departure, chart, ship, sea and solver settings.
+
+    ``start``, ``goal`` (lat, lon) degrees; ``departure_utc`` aware UTC
+    datetime; ``chart`` a :class:`~ship_routing.chart.LambertChart`; ``ship``
+    a speed model; ``waves``, ``currents`` objects with ``sample`` (or None);
+    ``min_speed_ms``; ``case``, ``spacing_m``, ``method`` for
+    :func:`ship_routing.planner.plan_route`.
+    """
+
+    name: str
+    departure_utc: object
+    start: tuple
+    goal: tuple
+    chart: LambertChart
+    ship: object
+    waves: object
+    currents: object
+    min_speed_ms: float
+    case: int
+    spacing_m: float
+    method: str
+    source: str = '<dict>'
+
+    @property
+    def start_xy(self):
+        """Return the departure in chart metres."""
+        return tuple(float(v) for v in self.chart.to_chart(*self.start))
+
+    @property
+    def goal_xy(self):
+        """Return the arrival in chart metres."""
+        return tuple(float(v) for v in self.chart.to_chart(*self.goal))
+
+    @property
+    def earth(self):
+        """Return the figure of the earth the chart is drawn on: sphere or wgs84."""
+        return self.chart.earth
+
+    def sea(self):
+        """Return the :class:`~ship_routing.motion.Sea` the solver plans through."""
+        return Sea(self.ship, waves=self.waves, currents=self.currents,
+                   min_speed_ms=self.min_speed_ms)
+
+    def plan(self, **options):
+        """Return the :class:`~ship_routing.route.Route` from ``plan_route`` (options override)."""
+        from ship_routing import planner
+        settings = {'case': self.case, 'method': self.method, 'spacing_m': self.spacing_m}
+        settings.update(options)
+        return planner.plan_route(self.sea(), self.start_xy, self.goal_xy, **settings)
+
+    def great_circle_nm(self):
+        """Return the great-circle distance from departure to arrival in n mi."""
+        return units.m_to_nm(great_circle(*self.start, *self.goal, earth=self.earth).distance_m)
+
+    def great_circle_xy(self, n=121):
+        """Return ``n`` points of the true great circle in chart metres, (n, 2)."""
+        lat, lon = great_circle_points(*self.start, *self.goal, n, earth=self.earth)
+        x, y = self.chart.to_chart(lat, lon)
+        return np.column_stack((x, y))
+
+    def wave_field(self, xy, margin_m=None, n=(121, 61)):
+        """
+        Return a :class:`~ship_routing.fields.WaveField` covering the points ``xy`` (for plots).
+
+        The box is the points' extent plus ``margin_m`` (default a sixth of
+        the larger side, at least 100 n mi); calm water is a zero field.
+        """
+        xy = np.asarray(xy, dtype=float)
+        lo, hi = xy.min(axis=0), xy.max(axis=0)
+        if margin_m is None:
+            margin_m = max(units.nm_to_m(100.0), float(np.max(hi - lo)) / 6.0)
+        x = np.linspace(lo[0] - margin_m, hi[0] + margin_m, n[0])
+        y = np.linspace(lo[1] - margin_m, hi[1] + margin_m, n[1])
+        gx, gy = np.meshgrid(x, y)
+        if self.waves is None:
+            zero = np.zeros(gx.shape)
+            return WaveField(x, y, zero, zero + 1.0, zero)
+        s = self.waves.sample(gx, gy, 0.0)
+        return WaveField(x, y, s.hs, s.dir_x, s.dir_y)
+
+    def describe(self):
+        """Return a one-line description of the scenario for reports."""
+        return '%s: departure %s, %s' % (self.name, iso_utc(self.departure_utc), self.chart)
+
+
+def load_scenario(path):
+    """Read a YAML scenario file and return its :class:`Scenario` (ValueError on bad content)."""
+    try:
+        with open(path, encoding='utf-8') as handle:
+            data = yaml.safe_load(handle)
+    except OSError as exc:
+        raise ValueError('scenario file %r cannot be read: %s' % (os.fspath(path), exc)) from None
+    except yaml.YAMLError as exc:
+        raise ValueError('scenario file %r is not valid YAML: %s'
+                         % (os.fspath(path), exc)) from None
+    default_name = os.path.splitext(os.path.basename(os.fspath(path)))[0]
+    return scenario_from_dict(data, default_name=default_name, source=os.fspath(path))
+
+
+def scenario_from_dict(data, default_name='scenario', source='<dict>'):
+    """Return the :class:`Scenario` of a parsed YAML mapping (layout in the module doc)."""
+    top = _Mapping(data, '', required=('departure', 'from', 'to', 'ship'),
+                   optional=('name', 'chart', 'sea', 'solver'))
+    name = top.get('name', default_name)
+    if not isinstance(name, str) or not name.strip():
+        raise ValueError('name must be non-empty text, got %r' % (name,))
+    departure = parse_utc(top.get('departure'), 'departure')
+    start = _position(top.get('from'), 'from')
+    goal = _position(top.get('to'), 'to')
+    if start == goal:
+        raise ValueError('to must differ from from, got %r' % (list(goal),))
+    chart = _chart(top.get('chart', {}), start, goal)
+    ship, min_speed_ms = _ship(top.get('ship'))
+    sea = _Mapping(top.get('sea', {}), 'sea', optional=('waves', 'currents'))
+    start_xy = chart.to_chart(*start)
+    goal_xy = chart.to_chart(*goal)
+    waves = _waves(sea.get('waves', 'none'), chart, start_xy, goal_xy)
+    currents = _currents(sea.get('currents', 'none'), chart)
+    solver = _Mapping(top.get('solver', {}), 'solver',
+                      optional=('case', 'spacing_nm', 'method'))
+    case = solver.get('case', 2)
+    if isinstance(case, bool) or case not in (1, 2):
+        raise ValueError('solver.case must be 1 or 2, got %r' % (case,))
+    spacing_nm = _number(solver.get('spacing_nm', 60.0), 'solver.spacing_nm', above=0.0)
+    method = _choice(solver.get('method', 'fast'), 'solver.method', METHODS)
+    return Scenario(name=name.strip(), departure_utc=departure, start=start, goal=goal,
+                    chart=chart, ship=ship, waves=waves, currents=currents,
+                    min_speed_ms=min_speed_ms, case=int(case),
+                    spacing_m=units.nm_to_m(spacing_nm), method=method, source=source)
+
+
+# --------------------------------------------------------------------------
+# strict reading
+
+
+class _Mapping:
+    """A YAML mapping whose keys are checked against the allowed ones."""
+
+    def __init__(self, data, path, required=(), optional=()):
+        label = path or 'the scenario'
+        if not isinstance(data, dict):
+            raise ValueError('%s must be a mapping, got %r' % (label, data))
+        allowed = tuple(required) + tuple(optional)
+        for key in data:
+            if key not in allowed:
+                raise ValueError('%s is not a known key (allowed in %s: %s), got %r: %r'
+                                 % (self._join(path, key), label, ', '.join(allowed),
+                                    key, data[key]))
+        for key in required:
+            if key not in data:
+                raise ValueError('%s is required, got nothing' % self._join(path, key))
+        self.data = data
+        self.path = path
+
+    @staticmethod
+    def _join(path, key):
+        return '%s.%s' % (path, key) if path else str(key)
+
+    def key(self, key):
+        """Return the full key path of ``key``."""
+        return self._join(self.path, key)
+
+    def get(self, key, default=None):
+        """Return the value at ``key`` (``default`` when absent)."""
+        return self.data.get(key, default)
+
+    def number(self, key, default=None, **limits):
+        """Return the number at ``key`` checked against ``limits`` (see :func:`_number`)."""
+        if key not in self.data:
+            if default is None:
+                raise ValueError('%s is required, got nothing' % self.key(key))
+            return float(default)
+        return _number(self.data[key], self.key(key), **limits)
+
+
+def _number(value, path, above=None, at_least=None, at_most=None):
+    """Return a finite float; ValueError names ``path`` and the value."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise ValueError('%s must be a number, got %r' % (path, value))
+    out = float(value)
+    if not math.isfinite(out):
+        raise ValueError('%s must be finite, got %r' % (path, value))
+    if above is not None and not out > above:
+        raise ValueError('%s must be > %g, got %r' % (path, above, value))
+    if at_least is not None and out < at_least:
+        raise ValueError('%s must be >= %g, got %r' % (path, at_least, value))
+    if at_most is not None and out > at_most:
+        raise ValueError('%s must be <= %g, got %r' % (path, at_most, value))
+    return out
+
+
+def _choice(value, path, choices):
+    if value not in choices:
+        raise ValueError('%s must be one of %s, got %r' % (path, ', '.join(choices), value))
+    return value
+
+
+def _position(value, path):
+    """Return (lat, lon) from {lat, lon} or [lat, lon]."""
+    if isinstance(value, (list, tuple)):
+        if len(value) != 2:
+            raise ValueError('%s must be [lat, lon] or {lat: .., lon: ..}, got %r'
+                             % (path, value))
+        value = {'lat': value[0], 'lon': value[1]}
+    pos = _Mapping(value, path, required=('lat', 'lon'))
+    lat = pos.number('lat', at_least=-90.0, at_most=90.0)
+    lon = pos.number('lon', at_least=-360.0, at_most=360.0)
+    if abs(lat) == 90.0:
+        raise ValueError('%s.lat must not be a pole, got %r' % (path, value['lat']))
+    return (lat, lon)
+
+
+def _chart(value, start, goal):
+    chart = _Mapping(value, 'chart',
+                     optional=('lat0_deg', 'lon0_deg', 'lat1_deg', 'lat2_deg', 'earth'))
+    earth = _choice(chart.get('earth', 'sphere'), 'chart.earth', ('sphere', 'wgs84'))
+    base = LambertChart.for_route(*start, *goal, earth=earth)
+    args = {}
+    for key, default in (('lat0_deg', base.lat0_deg), ('lon0_deg', base.lon0_deg),
+                         ('lat1_deg', base.lat1_deg), ('lat2_deg', base.lat2_deg)):
+        lo, hi = (-360.0, 360.0) if key == 'lon0_deg' else (-89.999999, 89.999999)
+        args[key] = chart.number(key, default, at_least=lo, at_most=hi)
+    if args['lat1_deg'] + args['lat2_deg'] == 0.0:
+        raise ValueError('chart.lat2_deg must not mirror chart.lat1_deg about the equator, '
+                         'got %r' % args['lat2_deg'])
+    return LambertChart(args['lat0_deg'], args['lon0_deg'], args['lat1_deg'],
+                        args['lat2_deg'], earth=earth)
+
+
+def _ship(value):
+    ship = _Mapping(value, 'ship', required=('model',),
+                    optional=('c0_kn', 'c1_kn_per_ft', 'c2_kn_per_ft', 'speed_kn',
+                              'transition_deg', 'min_speed_kn'))
+    model = _choice(ship.get('model'), 'ship.model', SHIP_MODELS)
+    per_model = {'continuous': ('c0_kn', 'c1_kn_per_ft', 'c2_kn_per_ft'),
+                 'constant': ('speed_kn',), 'james': ('transition_deg',)}
+    for key in ('c0_kn', 'c1_kn_per_ft', 'c2_kn_per_ft', 'speed_kn', 'transition_deg'):
+        if key in ship.data and key not in per_model.get(model, ()):
+            raise ValueError('%s does not apply to ship.model %r, got %r'
+                             % (ship.key(key), model, ship.data[key]))
+    min_speed_ms = units.kn_to_ms(ship.number('min_speed_kn', 0.0, at_least=0.0))
+    if model == 'constant':
+        return ConstantSpeed(ship.number('speed_kn', above=0.0)), min_speed_ms
+    if model == 'james':
+        return (JamesSectors(transition_deg=ship.number('transition_deg', 0.0, at_least=0.0,
+                                                        at_most=45.0)), min_speed_ms)
+    if model == 'continuous':
+        c0 = ship.number('c0_kn', above=0.0)
+        c1 = ship.number('c1_kn_per_ft')
+        c2 = ship.number('c2_kn_per_ft')
+        if c1 < abs(c2):
+            raise ValueError('ship.c1_kn_per_ft must be >= |ship.c2_kn_per_ft| = %r '
+                             '(speed never rises with wave height), got %r' % (abs(c2), c1))
+        return ContinuousWaveModel(c0, c1, c2), min_speed_ms
+    return ContinuousWaveModel.named(model), min_speed_ms
+
+
+def _kind(value, path, kinds):
+    """Return (kind, mapping) of a sea component given as a name or {type: ...}."""
+    if isinstance(value, str) or value is None:
+        kind = 'none' if value is None else value
+        _choice(kind, path + '.type', kinds)
+        if kind != 'none':
+            raise ValueError('%s %r needs its parameters: give a mapping with type: %s, got %r'
+                             % (path, kind, kind, value))
+        return kind, None
+    if not isinstance(value, dict):
+        raise ValueError('%s must be none or a mapping with a type, got %r' % (path, value))
+    if 'type' not in value:
+        raise ValueError('%s.type is required (one of %s), got nothing'
+                         % (path, ', '.join(kinds)))
+    return _choice(value['type'], path + '.type', kinds), value
+
+
+def _waves(value, chart, start_xy, goal_xy):
+    kind, data = _kind(value, 'sea.waves', WAVE_TYPES)
+    if kind == 'none':
+        if data is not None:
+            _Mapping(data, 'sea.waves', optional=('type',))
+        return None
+    if kind == 'uniform':
+        waves = _Mapping(data, 'sea.waves', required=('type', 'hs_m', 'from_deg'))
+        return TrueUniformWaves(chart, waves.number('hs_m', at_least=0.0),
+                                waves.number('from_deg', at_least=-360.0, at_most=360.0))
+    keys = ('w1_nm', 'w2_nm', 'w3_nm', 'decay_x_ft_per_nm', 'decay_y_ft_per_nm',
+            'transition_nm')
+    waves = _Mapping(data, 'sea.waves', required=('type', 'hmax_ft'), optional=keys)
+    params = {'hmax_ft': waves.number('hmax_ft', at_least=0.0)}
+    for key in keys:
+        if key in data:
+            minimum = 0.0 if key.startswith(('decay', 'transition')) else None
+            params[key] = waves.number(key, at_least=minimum)
+    if params.get('w2_nm', 3600.0) < params.get('w1_nm', 1200.0):
+        raise ValueError('sea.waves.w2_nm must be >= sea.waves.w1_nm, got %r'
+                         % (params.get('w2_nm', 3600.0),))
+    yaw = math.atan2(goal_xy[1] - start_xy[1], goal_xy[0] - start_xy[0])
+    return PlacedPattern(HamiltonSea(rotation_deg=math.degrees(yaw), **params), start_xy)
+
+
+def _currents(value, chart):
+    kind, data = _kind(value, 'sea.currents', CURRENT_TYPES)
+    if kind == 'none':
+        if data is not None:
+            _Mapping(data, 'sea.currents', optional=('type',))
+        return None
+    if kind == 'uniform':
+        cur = _Mapping(data, 'sea.currents', required=('type', 'set_deg', 'drift_kn'))
+        return TrueUniformCurrent(chart, cur.number('set_deg', at_least=-360.0, at_most=360.0),
+                                  units.kn_to_ms(cur.number('drift_kn', at_least=0.0)))
+    if kind == 'band':
+        cur = _Mapping(data, 'sea.currents',
+                       required=('type', 'drift_kn', 'half_width_nm', 'lat', 'lon', 'set_deg'),
+                       optional=('profile',))
+        lat = cur.number('lat', at_least=-89.999999, at_most=89.999999)
+        lon = cur.number('lon', at_least=-360.0, at_most=360.0)
+        set_deg = cur.number('set_deg', at_least=-360.0, at_most=360.0)
+        profile = _choice(cur.get('profile', 'triangular'), 'sea.currents.profile',
+                          ('triangular', 'uniform'))
+        return BandCurrent(units.kn_to_ms(cur.number('drift_kn')),
+                           units.nm_to_m(cur.number('half_width_nm', above=0.0)),
+                           axis_xy=chart.to_chart(lat, lon),
+                           axis_yaw=float(chart.true_deg_to_yaw(set_deg, lat, lon)),
+                           profile=profile)
+    cur = _Mapping(data, 'sea.currents', required=('type', 'shear_kn_per_nm'),
+                   optional=('y0_nm', 'u0_kn'))
+    return ShearCurrent(units.kn_to_ms(cur.number('shear_kn_per_nm')) / units.nm_to_m(1.0),
+                        y0_m=units.nm_to_m(cur.number('y0_nm', 0.0)),
+                        u0_ms=units.kn_to_ms(cur.number('u0_kn', 0.0)))
