@@ -10,6 +10,7 @@ the solver's SI results are converted back for the report.
 """
 
 import argparse
+import math
 import sys
 import time
 
@@ -111,6 +112,7 @@ HAMILTON_COLUMNS = [
 
 def cmd_hamilton(args, out):
     """Run the Hamilton benchmark for each wave height and report it."""
+    _check_hamilton_export(args)
     rows, solved = [], []
     for hmax in args.hmax:
         sea, route, solve_s = solve_hamilton(args.case, hmax, spacing_nm=args.spacing_nm,
@@ -120,6 +122,7 @@ def cmd_hamilton(args, out):
     if args.plot:
         from ship_routing import plotting
         plotting.plot_hamilton(solved, args.case, args.plot)
+    exported = _hamilton_export(args, solved)
     if args.json:
         out.write(to_json(rows) + '\n')
         return 0
@@ -132,7 +135,233 @@ def cmd_hamilton(args, out):
               'negative = south (starboard of an eastbound ship).\n')
     if args.plot:
         out.write('Picture written to %s\n' % args.plot)
+    for path, fmt in exported:
+        out.write('Route of Hmax %g ft written to %s (%s)\n' % (args.hmax[-1], path, fmt))
     return 0
+
+
+def _check_hamilton_export(args):
+    """Refuse a bad ``--export`` before solving: known extension, ``--origin`` for maps."""
+    from ship_routing import export
+    for path in args.export or ():
+        fmt = export.route_format(path)
+        if fmt in ('gpx', 'geojson') and args.origin is None:
+            raise ValueError('--export %s needs --origin LAT LON: the benchmark chart has no '
+                             'place on the earth until you give one (CSV alone does not)'
+                             % path)
+    if args.origin is not None:
+        _position('--origin', *args.origin)
+        if abs(args.origin[0]) >= 89.0:
+            raise ValueError('--origin latitude must be within (-89, 89) degrees for a '
+                             'Lambert chart, got %r' % args.origin[0])
+    if args.departure is not None:
+        export.parse_utc(args.departure, '--departure')
+
+
+def hamilton_chart(origin):
+    """
+    Return the Lambert chart (SPEC §2.1) placing the benchmark's origin at ``origin``.
+
+    ``origin`` is (lat, lon) of the departure, the chart origin; standard
+    parallels 30° and 60° in its hemisphere, on the navigator's sphere.  The
+    benchmark route then runs 4800 n mi along the chart's +x axis.
+    """
+    from ship_routing.chart import LambertChart
+    sign = -1.0 if origin[0] < 0.0 else 1.0
+    return LambertChart(origin[0], origin[1], 30.0 * sign, 60.0 * sign)
+
+
+def _hamilton_export(args, solved):
+    """Write the route of the LAST Hmax solved to every ``--export`` file; return (path, fmt)."""
+    if not args.export:
+        return []
+    from ship_routing import export
+    hmax, _, route = solved[-1]
+    chart = None if args.origin is None else hamilton_chart(args.origin)
+    waypoints = export.route_waypoints(route, chart, args.departure)
+    name = 'Hamilton benchmark, Case %d, Hmax %g ft' % (args.case, hmax)
+    props = {'case': args.case, 'hmax_ft': hmax, 'great_circle_time_h':
+             units.s_to_h(route.great_circle_time_s)}
+    return [(path, export.write_route(path, waypoints, name=name, properties=props))
+            for path in args.export]
+
+
+# --------------------------------------------------------------------------
+# plan: a route from a scenario file (SPEC §7)
+
+#: Keys of ``plan --json``, in order (stable for scripts).
+PLAN_KEYS = ('scenario', 'source', 'from', 'to', 'departure_utc', 'arrival_utc',
+             'travel_time_h', 'great_circle_time_h', 'time_saved_h', 'distance_nm',
+             'earth_distance_nm', 'great_circle_nm', 'great_circle_course_true_deg',
+             'max_displacement_nm',
+             'initial_heading_true_deg', 'case', 'method', 'converged', 'feasible',
+             'message', 'solve_ms', 'n_waypoints', 'waypoints', 'exports', 'plot')
+#: Keys of each waypoint in ``plan --json`` (the ship_routing.export.Waypoint fields).
+WAYPOINT_KEYS = ('index', 'lat_deg', 'lon_deg', 'x_m', 'y_m', 'elapsed_h', 'eta_utc',
+                 'heading_true_deg', 'course_true_deg', 'sog_kn')
+#: The waypoint table stays under this many rows unless --every is given.
+PLAN_TABLE_ROWS = 24
+
+
+def plan_summary(scenario, route, waypoints, solve_s):
+    """
+    Return the navigator's summary of a planned scenario (nautical units; keys PLAN_KEYS).
+
+    ``distance_nm`` is the route's length on the chart, the length the solver
+    priced (SPEC §2.1 neglects the chart's scale error, ≤ 3 %);
+    ``earth_distance_nm`` the sum of the great-circle legs between the
+    waypoints; ``great_circle_nm`` the great circle from departure to arrival.
+    ``max_displacement_nm`` is signed: + to port (left) of the great circle,
+    − to starboard.  ``exports`` and ``plot`` are filled in by the command.
+    """
+    import numpy as np
+    from ship_routing import export, sailings
+    gc = sailings.great_circle(*scenario.start, *scenario.goal, earth=scenario.earth)
+    lat = np.array([w.lat_deg for w in waypoints])
+    lon = np.array([w.lon_deg for w in waypoints])
+    legs = sailings.great_circle(lat[:-1], lon[:-1], lat[1:], lon[1:], earth=scenario.earth)
+    finite = math.isfinite(route.travel_time_s)
+    summary = {
+        'scenario': scenario.name,
+        'source': scenario.source,
+        'from': list(scenario.start),
+        'to': list(scenario.goal),
+        'departure_utc': export.iso_utc(scenario.departure_utc),
+        'arrival_utc': export.iso_utc(waypoints[-1].eta_utc),
+        'travel_time_h': units.s_to_h(route.travel_time_s),
+        'great_circle_time_h': units.s_to_h(route.great_circle_time_s),
+        'time_saved_h': units.s_to_h(route.time_saved_s) if finite else None,
+        'distance_nm': units.m_to_nm(route.distance_m),
+        'earth_distance_nm': units.m_to_nm(float(np.sum(legs.distance_m))),
+        'great_circle_nm': units.m_to_nm(gc.distance_m),
+        'great_circle_course_true_deg': float(gc.initial_course_deg),
+        'max_displacement_nm': units.m_to_nm(route.max_displacement_m),
+        'initial_heading_true_deg': waypoints[0].heading_true_deg,
+        'case': int(route.case),
+        'method': route.method,
+        'converged': bool(route.converged),
+        'feasible': bool(route.feasible),
+        'message': route.message,
+        'solve_ms': 1e3 * solve_s,
+        'n_waypoints': len(waypoints),
+        'waypoints': [w.to_dict() for w in waypoints],
+        'exports': [],
+        'plot': None,
+    }
+    return {key: summary[key] for key in PLAN_KEYS}
+
+
+def _table_every(n, every=None):
+    """Return the stride of the waypoint table (``--every`` or one that keeps it short)."""
+    if every is not None:
+        return every
+    return max(1, -(-n // PLAN_TABLE_ROWS))
+
+
+def plan_table_rows(waypoints, every):
+    """Return the table rows of every ``every``-th waypoint, always with the arrival."""
+    chosen = list(range(0, len(waypoints), every))
+    if chosen[-1] != len(waypoints) - 1:
+        chosen.append(len(waypoints) - 1)
+    rows = []
+    for i in chosen:
+        w = waypoints[i]
+        rows.append({
+            'wp': w.index,
+            'position': _position_text(w.lat_deg, w.lon_deg),
+            'eta': w.eta_utc.strftime('%d %b %H%MZ') if w.eta_utc is not None else '-',
+            'elapsed_h': w.elapsed_h,
+            'steer': w.heading_true_deg, 'cmg': w.course_true_deg, 'sog': w.sog_kn})
+    return rows
+
+
+def _optional(fmt):
+    """Return a table formatter printing ``fmt`` of a value, or '-' where there is none."""
+    return lambda v: '-' if v is None else format(v, fmt)
+
+
+PLAN_COLUMNS = [
+    ('wp', 'WP', 'd'),
+    ('position', 'position', 's'),
+    ('eta', 'ETA (UTC)', 's'),
+    ('elapsed_h', 'elapsed h', '.1f'),
+    ('steer', 'steer °T', _optional('05.1f')),
+    ('cmg', 'CMG °T', _optional('05.1f')),
+    ('sog', 'SOG kn', _optional('.1f')),
+]
+
+
+def cmd_plan(args, out):
+    """Plan the route of a scenario file, report it, and draw and export it on request."""
+    import numpy as np
+    from ship_routing import export, scenario as scn
+    for path in args.export or ():
+        export.route_format(path)
+    sc = scn.load_scenario(args.scenario)
+    start = time.perf_counter()
+    route = sc.plan()
+    solve_s = time.perf_counter() - start
+    waypoints = export.route_waypoints(route, sc.chart, sc.departure_utc)
+    summary = plan_summary(sc, route, waypoints, solve_s)
+    props = {k: summary[k] for k in ('departure_utc', 'arrival_utc', 'travel_time_h',
+                                     'great_circle_time_h', 'time_saved_h', 'distance_nm',
+                                     'max_displacement_nm')}
+    for path in args.export or ():
+        export.write_route(path, waypoints, name=sc.name, properties=props)
+        summary['exports'].append(path)
+    every = _table_every(len(waypoints), args.every)
+    if args.plot:
+        from ship_routing import plotting
+        gc_xy = sc.great_circle_xy()
+        stride = max(every, len(waypoints) // 6)
+        labels = [(route.xy[r['wp']], 'WP%d %s' % (r['wp'], r['eta']))
+                  for r in plan_table_rows(waypoints, stride)
+                  if r['wp'] == len(waypoints) - 1 or len(waypoints) - 1 - r['wp'] > stride // 2]
+        plotting.plot_route(sc.wave_field(np.vstack((route.xy, gc_xy))), route.xy, gc_xy,
+                            args.plot, '%s: saves %.1f h on the great circle'
+                            % (sc.name, summary['time_saved_h'] or 0.0),
+                            currents=sc.currents, labels=labels)
+        summary['plot'] = args.plot
+    code = 0 if route.feasible else 1
+    if args.json:
+        out.write(to_json(summary) + '\n')
+        return code
+    out.write(_plan_text(summary, waypoints, every))
+    return code
+
+
+def _plan_text(s, waypoints, every):
+    """Return the navigator's plain-text report of a plan summary."""
+    def hours(h):
+        return '-' if h is None or not math.isfinite(h) else '%.1f h' % h
+    lines = [
+        '%s (%s)' % (s['scenario'], s['source']),
+        'From %s to %s' % (_position_text(*s['from']), _position_text(*s['to'])),
+        'Departure %s   arrival %s' % (s['departure_utc'], s['arrival_utc'] or '-'),
+        '  minimum-time route    %-9s %7.1f n mi (%.1f n mi on the chart)'
+        % (hours(s['travel_time_h']), s['earth_distance_nm'], s['distance_nm']),
+        '  great circle          %-9s %7.1f n mi, initial course %05.1f°T'
+        % (hours(s['great_circle_time_h']), s['great_circle_nm'],
+           s['great_circle_course_true_deg']),
+        '  time saved            %s' % hours(s['time_saved_h']),
+        '  largest displacement  %+.1f n mi from the great circle (+ port, − starboard)'
+        % s['max_displacement_nm'],
+        '  first course to steer %05.1f°T' % s['initial_heading_true_deg'],
+        '  solver                Case %d, %s, %s in %.0f ms'
+        % (s['case'], s['method'], 'converged' if s['converged'] else 'NOT converged',
+           s['solve_ms']),
+    ]
+    if not s['feasible']:
+        lines.append('  NO NAVIGABLE ROUTE: %s' % s['message'])
+    lines.append('')
+    lines.append('Waypoints (every %d of %d; steer, CMG and SOG on the leg leaving each):'
+                 % (every, s['n_waypoints']))
+    lines.append(format_table(plan_table_rows(waypoints, every), PLAN_COLUMNS))
+    for path in s['exports']:
+        lines.append('Route written to %s' % path)
+    if s['plot']:
+        lines.append('Picture written to %s' % s['plot'])
+    return '\n'.join(lines) + '\n'
 
 
 # --------------------------------------------------------------------------
@@ -296,7 +525,9 @@ def build_parser():
                           "estimate (default); relaxation: the thesis' relaxation")
     ham.add_argument('--plot', metavar='FILE.png', help='draw the wave field and the tracks')
     ham.add_argument('--json', action='store_true', help='print JSON instead of a table')
+    _add_hamilton_export_options(ham)
     ham.set_defaults(func=cmd_hamilton)
+    _add_plan_parser(sub)
 
     sail = sub.add_parser('sail', help='great circle, rhumb line and composite sailing',
                           description='Sailings between two positions (SPEC §2.3); '
@@ -338,6 +569,61 @@ def build_parser():
     fales.add_argument('--json', action='store_true', help='print JSON instead of a table')
     fales.set_defaults(func=cmd_fales)
     return parser
+
+
+def _add_hamilton_export_options(ham):
+    """Add ``--export``, ``--origin`` and ``--departure`` to the hamilton parser."""
+    ham.add_argument('--export', action='append', metavar='FILE',
+                     help='write the route of the LAST --hmax solved to FILE: .gpx (GPX 1.1), '
+                          '.geojson/.json (GeoJSON) or .csv; repeat for several. GPX and '
+                          'GeoJSON need --origin')
+    ham.add_argument('--origin', nargs=2, type=_finite_float('--origin'), metavar=('LAT', 'LON'),
+                     help='place the benchmark on the earth: the departure (chart origin) at '
+                          'LAT LON degrees, the route 4800 n mi along the chart +x axis of a '
+                          "Lambert chart (30°, 60°) on the navigator's sphere")
+    ham.add_argument('--departure', metavar='ISO_UTC',
+                     help='departure time for the exported ETAs, e.g. 2026-01-15T00:00:00Z '
+                          '(default: none, ETAs only as hours after departure)')
+
+
+def _add_plan_parser(sub):
+    """Add the ``plan`` subcommand."""
+    plan = sub.add_parser(
+        'plan', help='plan the route of a scenario file',
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+        description='Plan the minimum-time route of a YAML scenario (layout: '
+                    'ship_routing/scenario.py, example examples/north_pacific.yaml) and '
+                    'print the summary and waypoints in n mi, knots, degrees true and UTC.',
+        epilog='--json keys: ' + ', '.join(PLAN_KEYS) + '.\nEach of "waypoints": '
+               + ', '.join(WAYPOINT_KEYS) + '.\nHeading, course and SOG are those of '
+               'the leg leaving the waypoint (null at the arrival); max_displacement_nm '
+               '+ port, − starboard of the great circle; distance_nm is on the chart, '
+               'earth_distance_nm along the waypoints. Exit code 1 when no navigable '
+               'route exists.')
+    plan.add_argument('scenario', metavar='SCENARIO.yaml', help='the scenario file')
+    plan.add_argument('--export', action='append', metavar='FILE',
+                      help='write the route to FILE: .gpx (GPX 1.1), .geojson/.json '
+                           '(GeoJSON) or .csv; repeat for several')
+    plan.add_argument('--plot', metavar='FILE.png',
+                      help='draw the route and the great circle over the sea state')
+    plan.add_argument('--every', type=_positive_int('--every'), metavar='N',
+                      help='print every N-th waypoint (default: keep the table under %d '
+                           'rows); the arrival is always printed' % (PLAN_TABLE_ROWS + 1))
+    plan.add_argument('--json', action='store_true', help='print JSON instead of a report')
+    plan.set_defaults(func=cmd_plan)
+
+
+def _positive_int(name):
+    """Return an argparse type that accepts an integer >= 1 for ``name``."""
+    def parse(text):
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError('%s must be an integer, got %r' % (name, text))
+        if value < 1:
+            raise argparse.ArgumentTypeError('%s must be >= 1, got %r' % (name, text))
+        return value
+    return parse
 
 
 def main(argv=None, out=None):
