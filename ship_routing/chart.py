@@ -28,6 +28,8 @@ from .sailings import (destination, EARTHS, geod, great_circle, isometric_latitu
                        NAVIGATOR_RADIUS_M, wrap_lon_deg)
 from .units import wrap_pi
 
+from .validation import finite
+
 
 class LambertChart:
     """
@@ -41,7 +43,7 @@ class LambertChart:
 
     def __init__(self, lat0_deg, lon0_deg, lat1_deg=30.0, lat2_deg=60.0, earth='sphere'):
         self.lat0_deg = _open_latitude('lat0_deg', lat0_deg)
-        self.lon0_deg = _finite_scalar('lon0_deg', lon0_deg)
+        self.lon0_deg = finite('lon0_deg', lon0_deg)
         self.lat1_deg = _open_latitude('lat1_deg', lat1_deg)
         self.lat2_deg = _open_latitude('lat2_deg', lat2_deg)
         if self.lat1_deg + self.lat2_deg == 0.0:
@@ -208,21 +210,10 @@ def _check_latitude(name, lat):
 
 def _open_latitude(name, value):
     """Return a finite latitude strictly between the poles as a float."""
-    lat = _finite_scalar(name, value)
+    lat = finite(name, value)
     if not -90.0 < lat < 90.0:
         raise ValueError(f'{name} must be strictly between -90 and 90 degrees, got {lat!r}')
     return lat
-
-
-def _finite_scalar(name, value):
-    """Return a finite scalar as a float."""
-    try:
-        out = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f'{name} must be a number, got {value!r}') from None
-    if not math.isfinite(out):
-        raise ValueError(f'{name} must be finite, got {out!r}')
-    return out
 
 
 def _out(value, like=None):

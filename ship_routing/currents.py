@@ -48,6 +48,8 @@ import numpy as np
 
 from .units import m_to_nm, ms_to_kn, s_to_h
 
+from .validation import finite, positive, positive_array
+
 
 class Refraction(NamedTuple):
     """Where a track refracts onto a faster axis (SPEC §4 problem 5)."""
@@ -147,9 +149,9 @@ def refraction_join(perpendicular_m, v1_ms, v2_ms):
     :func:`join_time_s` exactly, and sin θ = V1/V2 (Snell's law for a ray
     refracting along the faster medium).  Broadcasts over arrays.
     """
-    a = _positive_array('perpendicular_m', perpendicular_m)
-    v1 = _positive_array('v1_ms', v1_ms)
-    v2 = _positive_array('v2_ms', v2_ms)
+    a = positive_array('perpendicular_m', perpendicular_m)
+    v1 = positive_array('v1_ms', v1_ms)
+    v2 = positive_array('v2_ms', v2_ms)
     a, v1, v2 = np.broadcast_arrays(a, v1, v2)
     slow = v2 <= v1
     if slow.any():
@@ -186,11 +188,11 @@ def fales_course(speed_ms, perpendicular_m, along_m, axis_drift_ms, bands=None, 
     y = BA, ``axis_drift_ms`` D and ``bands`` as in the module notes.
     Returns a :class:`FalesSolution`.
     """
-    speed = _positive('speed_ms', speed_ms)
-    a = _positive('perpendicular_m', perpendicular_m)
-    y = _positive('along_m', along_m)
-    drift = _finite('axis_drift_ms', axis_drift_ms)
-    counter = _finite('counter_drift_ms', counter_drift_ms)
+    speed = positive('speed_ms', speed_ms)
+    a = positive('perpendicular_m', perpendicular_m)
+    y = positive('along_m', along_m)
+    drift = finite('axis_drift_ms', axis_drift_ms)
+    counter = finite('counter_drift_ms', counter_drift_ms)
     if not isinstance(foul, (bool, np.bool_)):
         raise ValueError(f'foul must be True or False, got {foul!r}')
     if foul:
@@ -277,8 +279,8 @@ def _mean_drift(bands, perpendicular_m, speed_ms):
     for k, pair in enumerate(pairs):
         if len(pair) != 2:
             raise ValueError(f'bands[{k}] must be a (max_drift_ms, width_m) pair, got {pair!r}')
-        band_drift = _finite(f'bands[{k}] max_drift_ms', pair[0])
-        width = _positive(f'bands[{k}] width_m', pair[1])
+        band_drift = finite(f'bands[{k}] max_drift_ms', pair[0])
+        width = positive(f'bands[{k}] width_m', pair[1])
         if band_drift <= -speed_ms:
             raise ValueError(f'bands[{k}] max_drift_ms: a foul current of {-band_drift!r} m/s '
                              f'is at or above the ship speed {speed_ms!r} m/s, '
@@ -289,31 +291,3 @@ def _mean_drift(bands, perpendicular_m, speed_ms):
         raise ValueError(f'bands: the widths must sum to perpendicular_m={perpendicular_m!r}, '
                          f'got {total!r}')
     return weighted / (2.0 * perpendicular_m)
-
-
-def _finite(name, value):
-    """Return a finite number as a float."""
-    try:
-        out = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f'{name} must be a number, got {value!r}') from None
-    if not math.isfinite(out):
-        raise ValueError(f'{name} must be finite, got {out!r}')
-    return out
-
-
-def _positive(name, value):
-    """Return a finite positive number as a float."""
-    out = _finite(name, value)
-    if out <= 0.0:
-        raise ValueError(f'{name} must be > 0, got {out!r}')
-    return out
-
-
-def _positive_array(name, value):
-    """Return a float array of finite positive values."""
-    arr = np.asarray(value, dtype=float)
-    bad = ~(np.isfinite(arr) & (arr > 0.0))
-    if bad.any():
-        raise ValueError(f'{name} must be finite and > 0, got {float(arr[bad].flat[0])!r}')
-    return arr

@@ -20,6 +20,8 @@ import math
 
 import numpy as np
 
+from ship_routing.validation import finite
+
 #: Significant wave height (m), unit direction travelled toward, peak period (s or None).
 WaveSample = collections.namedtuple('WaveSample', ['hs', 'dir_x', 'dir_y', 'tp'])
 #: Current (m/s) toward +x and +y.
@@ -318,16 +320,6 @@ class LandMask:
 
 # --- analytic seas --------------------------------------------------------------
 
-def _finite(name, value):
-    try:
-        out = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f'{name} must be a number, got {value!r}') from None
-    if not math.isfinite(out):
-        raise ValueError(f'{name} must be finite, got {value!r}')
-    return out
-
-
 def _mesh(x, y):
     """Validate grid axes and return them with the (ny, nx) mesh of points."""
     x = _axis('x', x, 2, 'm')
@@ -350,8 +342,8 @@ class UniformCurrent(_AnalyticCurrent):
     """The same current ``(u, v)`` m/s everywhere and always (SPEC §4 problem 3)."""
 
     def __init__(self, u, v):
-        self.u = _finite('u', u)
-        self.v = _finite('v', v)
+        self.u = finite('u', u)
+        self.v = finite('v', v)
 
     def __repr__(self):
         return f'UniformCurrent(u={self.u!r}, v={self.v!r})'
@@ -370,9 +362,9 @@ class ShearCurrent(_AnalyticCurrent):
     """
 
     def __init__(self, shear_per_s, y0_m=0.0, u0_ms=0.0):
-        self.shear_per_s = _finite('shear_per_s', shear_per_s)
-        self.y0_m = _finite('y0_m', y0_m)
-        self.u0_ms = _finite('u0_ms', u0_ms)
+        self.shear_per_s = finite('shear_per_s', shear_per_s)
+        self.y0_m = finite('y0_m', y0_m)
+        self.u0_ms = finite('u0_ms', u0_ms)
 
     def __repr__(self):
         return (f'ShearCurrent(shear_per_s={self.shear_per_s!r}, y0_m={self.y0_m!r}, '
@@ -399,16 +391,16 @@ class BandCurrent(_AnalyticCurrent):
 
     def __init__(self, drift_ms, half_width_m, axis_xy=(0.0, 0.0), axis_yaw=0.0,
                  profile='triangular'):
-        self.drift_ms = _finite('drift_ms', drift_ms)
-        self.half_width_m = _finite('half_width_m', half_width_m)
+        self.drift_ms = finite('drift_ms', drift_ms)
+        self.half_width_m = finite('half_width_m', half_width_m)
         if self.half_width_m <= 0.0:
             raise ValueError(f'half_width_m must be > 0, got {half_width_m!r}')
         try:
             ax, ay = axis_xy
         except (TypeError, ValueError):
             raise ValueError(f'axis_xy must be (x, y) in metres, got {axis_xy!r}') from None
-        self.axis_xy = (_finite('axis_xy x', ax), _finite('axis_xy y', ay))
-        self.axis_yaw = _finite('axis_yaw', axis_yaw)
+        self.axis_xy = (finite('axis_xy x', ax), finite('axis_xy y', ay))
+        self.axis_yaw = finite('axis_yaw', axis_yaw)
         if profile not in ('triangular', 'uniform'):
             raise ValueError(f"profile must be 'triangular' or 'uniform', got {profile!r}")
         self.profile = profile
@@ -440,11 +432,11 @@ class UniformWaves:
     """The same sea everywhere: ``hs_m`` travelling toward ``toward_yaw`` (chart yaw, rad)."""
 
     def __init__(self, hs_m, toward_yaw, tp_s=None):
-        self.hs_m = _finite('hs_m', hs_m)
+        self.hs_m = finite('hs_m', hs_m)
         if self.hs_m < 0.0:
             raise ValueError(f'hs_m must be >= 0, got {hs_m!r}')
-        self.toward_yaw = _finite('toward_yaw', toward_yaw)
-        self.tp_s = None if tp_s is None else _finite('tp_s', tp_s)
+        self.toward_yaw = finite('toward_yaw', toward_yaw)
+        self.tp_s = None if tp_s is None else finite('tp_s', tp_s)
         if self.tp_s is not None and self.tp_s < 0.0:
             raise ValueError(f'tp_s must be >= 0, got {tp_s!r}')
 

@@ -36,6 +36,7 @@ import numpy as np
 
 from ship_routing.fields import WaveField, WaveSample
 from ship_routing.units import ft_to_m, nm_to_m
+from ship_routing.validation import at_least, finite
 
 #: Departure (chart metres) of the unrotated benchmark route.
 START_XY = (0.0, 0.0)
@@ -48,18 +49,6 @@ GRID_X_NM = (0.0, 4800.0)
 GRID_Y_NM = (-1200.0, 1200.0)
 #: Default spacing of :meth:`HamiltonSea.default_axes` (n mi).
 DEFAULT_GRID_SPACING_NM = 20.0
-
-
-def _number(name, value, minimum=None):
-    try:
-        out = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f'{name} must be a number, got {value!r}') from None
-    if not math.isfinite(out):
-        raise ValueError(f'{name} must be finite, got {value!r}')
-    if minimum is not None and out < minimum:
-        raise ValueError(f'{name} must be >= {minimum}, got {value!r}')
-    return out
 
 
 class HamiltonSea:
@@ -76,16 +65,16 @@ class HamiltonSea:
     def __init__(self, hmax_ft, w1_nm=1200.0, w2_nm=3600.0, w3_nm=-1.0,
                  decay_x_ft_per_nm=0.03, decay_y_ft_per_nm=0.06, rotation_deg=0.0,
                  transition_nm=2.0):
-        self.hmax_ft = _number('hmax_ft', hmax_ft, 0.0)
-        self.w1_nm = _number('w1_nm', w1_nm)
-        self.w2_nm = _number('w2_nm', w2_nm)
+        self.hmax_ft = at_least('hmax_ft', hmax_ft, 0.0)
+        self.w1_nm = finite('w1_nm', w1_nm)
+        self.w2_nm = finite('w2_nm', w2_nm)
         if self.w2_nm < self.w1_nm:
             raise ValueError(f'w2_nm must be >= w1_nm = {self.w1_nm!r}, got {w2_nm!r}')
-        self.w3_nm = _number('w3_nm', w3_nm)
-        self.decay_x_ft_per_nm = _number('decay_x_ft_per_nm', decay_x_ft_per_nm, 0.0)
-        self.decay_y_ft_per_nm = _number('decay_y_ft_per_nm', decay_y_ft_per_nm, 0.0)
-        self.rotation_deg = _number('rotation_deg', rotation_deg)
-        self.transition_nm = _number('transition_nm', transition_nm, 0.0)
+        self.w3_nm = finite('w3_nm', w3_nm)
+        self.decay_x_ft_per_nm = at_least('decay_x_ft_per_nm', decay_x_ft_per_nm, 0.0)
+        self.decay_y_ft_per_nm = at_least('decay_y_ft_per_nm', decay_y_ft_per_nm, 0.0)
+        self.rotation_deg = finite('rotation_deg', rotation_deg)
+        self.transition_nm = at_least('transition_nm', transition_nm, 0.0)
         self._cos = math.cos(math.radians(self.rotation_deg))
         self._sin = math.sin(math.radians(self.rotation_deg))
 
@@ -175,7 +164,7 @@ class HamiltonSea:
         The region x ∈ [0, 4800], y ∈ [−1200, 1200] n mi, rotated with the
         pattern, is enclosed in a box whose edges are multiples of the spacing.
         """
-        spacing_nm = _number('spacing_nm', spacing_nm)
+        spacing_nm = finite('spacing_nm', spacing_nm)
         if spacing_nm <= 0.0:
             raise ValueError(f'spacing_nm must be > 0, got {spacing_nm!r}')
         corners = np.array([(cx, cy) for cx in GRID_X_NM for cy in GRID_Y_NM])

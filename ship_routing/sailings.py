@@ -32,6 +32,8 @@ import pyproj
 
 from .units import NM_M, wrap_pi
 
+from .validation import finite_array
+
 #: Radius of the navigator's sphere: one nautical mile per minute of arc.
 NAVIGATOR_RADIUS_M = 10800.0 / math.pi * NM_M
 #: Names accepted by every ``earth`` argument.
@@ -159,9 +161,9 @@ def destination(lat, lon, course_deg, distance_m, earth='sphere'):
     lon_deg)``, longitudes in [-180, 180).
     """
     lat = _latitude('lat', lat)
-    lon = _finite('lon', lon)
-    course = _finite('course_deg', course_deg)
-    dist = _finite('distance_m', distance_m)
+    lon = finite_array('lon', lon)
+    course = finite_array('course_deg', course_deg)
+    dist = finite_array('distance_m', distance_m)
     lat, lon, course, dist = np.broadcast_arrays(lat, lon, course, dist)
     lon2, lat2, _ = geod(earth).fwd(lon, lat, course, dist)
     return _scalar_or_array(lat2, lat), _scalar_or_array(wrap_lon_deg(lon2), lat)
@@ -253,23 +255,14 @@ def _delta_lon(lon1, lon2):
 
 def _positions(lat1, lon1, lat2, lon2, poles=True):
     """Validate and broadcast two positions (degrees) to float arrays."""
-    arrays = (_latitude('lat1', lat1, poles), _finite('lon1', lon1),
-              _latitude('lat2', lat2, poles), _finite('lon2', lon2))
+    arrays = (_latitude('lat1', lat1, poles), finite_array('lon1', lon1),
+              _latitude('lat2', lat2, poles), finite_array('lon2', lon2))
     return tuple(np.array(a, dtype=float) for a in np.broadcast_arrays(*arrays))
-
-
-def _finite(name, value):
-    """Return value as a float array, refusing non-finite entries."""
-    arr = np.asarray(value, dtype=float)
-    bad = ~np.isfinite(arr)
-    if bad.any():
-        raise ValueError(f'{name} must be finite, got {arr[bad].flat[0]!r}')
-    return arr
 
 
 def _latitude(name, value, poles=True):
     """Return a latitude array in degrees, refusing values outside [-90, 90] (or the poles)."""
-    arr = _finite(name, value)
+    arr = finite_array(name, value)
     bad = np.abs(arr) > 90.0 if poles else np.abs(arr) >= 90.0
     if bad.any():
         limit = 'within [-90, 90]' if poles else 'strictly between -90 and 90'

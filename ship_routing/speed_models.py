@@ -17,11 +17,10 @@ navigable (its ``min_speed_ms`` is the documented steerage floor).  A NaN wave
 height (no sea-state data) gives a NaN speed; a negative one is refused.
 """
 
-import math
-
 import numpy as np
 
 from ship_routing.units import kn_to_ms, m_to_ft
+from ship_routing.validation import finite
 
 #: Hamilton (1961) continuous-model coefficients (c0 kn, c1 kn/ft, c2 kn/ft).
 NAMED_COEFFICIENTS = {
@@ -35,17 +34,6 @@ NAMED_COEFFICIENTS = {
 JAMES_HEAD = (18.29, 0.529)
 JAMES_BEAM = (17.90, 0.276)
 JAMES_FOLLOWING = (18.50, 0.168)
-
-
-def _finite(name, value):
-    """Return ``value`` as a float, refusing NaN and infinities."""
-    try:
-        out = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f'{name} must be a number, got {value!r}') from None
-    if not math.isfinite(out):
-        raise ValueError(f'{name} must be finite, got {value!r}')
-    return out
 
 
 def _height_ft(hs_m):
@@ -67,7 +55,7 @@ class ConstantSpeed:
     """A ship whose speed through the water ignores the sea."""
 
     def __init__(self, speed_kn):
-        speed_kn = _finite('speed_kn', speed_kn)
+        speed_kn = finite('speed_kn', speed_kn)
         if speed_kn <= 0.0:
             raise ValueError(f'speed_kn must be > 0, got {speed_kn!r}')
         self.speed_kn = speed_kn
@@ -95,9 +83,9 @@ class ContinuousWaveModel:
     """
 
     def __init__(self, c0_kn, c1_kn_per_ft, c2_kn_per_ft):
-        self.c0_kn = _finite('c0_kn', c0_kn)
-        self.c1_kn_per_ft = _finite('c1_kn_per_ft', c1_kn_per_ft)
-        self.c2_kn_per_ft = _finite('c2_kn_per_ft', c2_kn_per_ft)
+        self.c0_kn = finite('c0_kn', c0_kn)
+        self.c1_kn_per_ft = finite('c1_kn_per_ft', c1_kn_per_ft)
+        self.c2_kn_per_ft = finite('c2_kn_per_ft', c2_kn_per_ft)
         if self.c0_kn <= 0.0:
             raise ValueError(f'c0_kn (calm-water speed) must be > 0, got {c0_kn!r}')
         if self.c1_kn_per_ft < abs(self.c2_kn_per_ft):
@@ -146,7 +134,7 @@ class JamesSectors:
         self.head = self._sector('head', head)
         self.beam = self._sector('beam', beam)
         self.following = self._sector('following', following)
-        self.transition_deg = _finite('transition_deg', transition_deg)
+        self.transition_deg = finite('transition_deg', transition_deg)
         if not 0.0 <= self.transition_deg < 90.0:
             raise ValueError(f'transition_deg must be in [0, 90), got {transition_deg!r}')
         self.calm_speed_ms = kn_to_ms(max(self.head[0], self.beam[0], self.following[0]))
@@ -158,8 +146,8 @@ class JamesSectors:
         except (TypeError, ValueError):
             raise ValueError(
                 f'{name} must be (intercept_kn, slope_kn_per_ft), got {coefficients!r}') from None
-        a = _finite(f'{name} intercept_kn', a)
-        b = _finite(f'{name} slope_kn_per_ft', b)
+        a = finite(f'{name} intercept_kn', a)
+        b = finite(f'{name} slope_kn_per_ft', b)
         if a <= 0.0:
             raise ValueError(f'{name} intercept_kn must be > 0, got {a!r}')
         if b < 0.0:
