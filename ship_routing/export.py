@@ -108,10 +108,11 @@ def parse_utc(value, name='departure_utc'):
 
 
 def iso_utc(when):
-    """Return ``when`` as ISO 8601 UTC text ``YYYY-MM-DDThh:mm:ssZ`` (None stays None)."""
+    """Return ``when`` as ISO 8601 UTC text ``YYYY-MM-DDThh:mm:ssZ``, to the nearest second."""
     if when is None:
         return None
-    return when.astimezone(dt.timezone.utc).strftime('%Y-%m-%dT%H:%M:%SZ')
+    when = when.astimezone(dt.timezone.utc) + dt.timedelta(microseconds=500000)
+    return when.strftime('%Y-%m-%dT%H:%M:%SZ')
 
 
 def route_waypoints(route, chart=None, departure_utc=None):
