@@ -1,0 +1,198 @@
+# Copyright 2026 ship_routing contributors
+# SPDX-License-Identifier: Apache-2.0
+"""YAML scenarios: strict validation and seas placed on the chart (SPEC §5, §7)."""
+
+import copy
+import datetime as dt
+import math
+import pathlib
+
+import numpy as np
+import pytest
+from ship_routing import scenario, units
+from ship_routing.chart import LambertChart
+from ship_routing.hamilton_sea import HamiltonSea
+from ship_routing.speed_models import ContinuousWaveModel
+
+EXAMPLE = pathlib.Path(__file__).resolve().parent.parent / 'examples' / 'north_pacific.yaml'
+BASE = {
+    'departure': '2026-01-15T00:00:00Z',
+    'from': {'lat': 35.0, 'lon': 140.5},
+    'to': [46.333333, -124.5],
+    'ship': {'model': 'eq13'},
+}
+
+
+def build(**changes):
+    """Return the scenario of BASE with top-level keys replaced."""
+    data = copy.deepcopy(BASE)
+    data.update(changes)
+    return scenario.scenario_from_dict(data)
+
+
+def test_the_example_loads_with_its_positions_and_chart():
+    """examples/north_pacific.yaml: Ranta's positions, a route chart, Hamilton's eq. 13 ship."""
+    sc = scenario.load_scenario(EXAMPLE)
+    assert sc.name == 'Yokohama to Juan de Fuca' and sc.source == str(EXAMPLE)
+    assert sc.start == (35.0, 140.5) and sc.goal == pytest.approx((46.333333, -124.5))
+    assert sc.departure_utc == dt.datetime(2026, 1, 15, tzinfo=dt.timezone.utc)
+    ref = LambertChart.for_route(*sc.start, *sc.goal)
+    assert (sc.chart.lat0_deg, sc.chart.lon0_deg) == (ref.lat0_deg, ref.lon0_deg)
+    assert (sc.chart.lat1_deg, sc.chart.lat2_deg) == (30.0, 60.0)
+    assert sc.great_circle_nm() == pytest.approx(4113.3, abs=0.05)  # SPEC §2.3
+    assert repr(sc.ship) == repr(ContinuousWaveModel.named('eq13'))
+    assert (sc.case, sc.method) == (2, 'fast')
+    assert sc.spacing_m == units.nm_to_m(60.0)
+    lat, lon = sc.chart.to_geographic(*sc.start_xy)
+    assert (lat, lon) == pytest.approx(sc.start, abs=1e-9)
+
+
+def test_hamilton_pattern_lies_along_the_chord_from_the_departure():
+    """SPEC §5 laid on the chart: origin at the departure, x axis toward the arrival."""
+    sc = build(sea={'waves': {'type': 'hamilton', 'hmax_ft': 20.0, 'w1_nm': 1000.0,
+                              'w2_nm': 3000.0}})
+    (x0, y0), (x1, y1) = sc.start_xy, sc.goal_xy
+    ux, uy = (x1 - x0, y1 - y0) / np.hypot(x1 - x0, y1 - y0)
+    # 2000 n mi along the chord and 100 n mi to its left: H = 20 − 0.06·|100 − (−1)| ft,
+    # waves travelling back along the chord (head seas for the ship).
+    along, left = units.nm_to_m(2000.0), units.nm_to_m(100.0)
+    s = sc.waves.sample(x0 + along * ux - left * uy, y0 + along * uy + left * ux)
+    assert units.m_to_ft(float(s.hs)) == pytest.approx(20.0 - 0.06 * 101.0, abs=1e-9)
+    assert (float(s.dir_x), float(s.dir_y)) == pytest.approx((-ux, -uy), abs=1e-12)
+    # Past the central region the height decays with d_x (0.03 ft per n mi): at 3500 n mi,
+    # on the segment's line y = W3, d_x = 500.
+    s = sc.waves.sample(x0 + units.nm_to_m(3500.0) * ux + units.nm_to_m(1.0) * uy,
+                        y0 + units.nm_to_m(3500.0) * uy - units.nm_to_m(1.0) * ux)
+    assert units.m_to_ft(float(s.hs)) == pytest.approx(20.0 - 0.03 * 500.0, abs=1e-9)
+    assert isinstance(sc.waves.pattern, HamiltonSea)
+
+
+def test_uniform_waves_come_from_a_true_direction_everywhere():
+    """Waves from 270°T travel toward 090°T: chart yaw γ, the meridian convergence."""
+    sc = build(sea={'waves': {'type': 'uniform', 'hs_m': 3.0, 'from_deg': 270.0}})
+    lat = np.array([35.0, 51.7, 46.0])
+    lon = np.array([140.5, -177.3, -124.5])
+    x, y = sc.chart.to_chart(lat, lon)
+    s = sc.waves.sample(x, y)
+    np.testing.assert_allclose(s.hs, 3.0)
+    yaw = np.arctan2(s.dir_y, s.dir_x)
+    gamma = sc.chart.convergence_rad(lat, lon)
+    np.testing.assert_allclose(yaw, gamma, atol=1e-12)
+    assert abs(gamma[0]) > math.radians(20.0)  # a wrong frame would be far off
+    np.testing.assert_allclose(np.hypot(s.dir_x, s.dir_y), 1.0, rtol=1e-12)
+
+
+def test_uniform_current_sets_a_true_direction_at_the_drift():
+    """Set 135°T at 2 kn: |c| = 2 kn along chart.true_deg_to_yaw(135°)."""
+    sc = build(sea={'currents': {'type': 'uniform', 'set_deg': 135.0, 'drift_kn': 2.0}})
+    lat, lon = np.array([35.0, 46.0]), np.array([140.5, -124.5])
+    c = sc.currents.sample(*sc.chart.to_chart(lat, lon))
+    np.testing.assert_allclose(np.hypot(c.u, c.v), units.kn_to_ms(2.0), rtol=1e-12)
+    np.testing.assert_allclose(np.arctan2(c.v, c.u), sc.chart.true_deg_to_yaw(135.0, lat, lon),
+                               atol=1e-12)
+
+
+def test_band_and_shear_currents_convert_to_si():
+    """A band through (lat, lon) carries its drift there; shear kn per n mi becomes 1/s."""
+    sc = build(sea={'currents': {'type': 'band', 'drift_kn': 1.5, 'half_width_nm': 100.0,
+                                 'lat': 42.0, 'lon': 180.0, 'set_deg': 90.0}})
+    c = sc.currents.sample(*sc.chart.to_chart(42.0, 180.0))
+    assert float(np.hypot(c.u, c.v)) == pytest.approx(units.kn_to_ms(1.5), rel=1e-12)
+    assert math.atan2(float(c.v), float(c.u)) == pytest.approx(
+        sc.chart.true_deg_to_yaw(90.0, 42.0, 180.0), abs=1e-12)
+    assert sc.currents.half_width_m == units.nm_to_m(100.0)
+    sc = build(sea={'currents': {'type': 'shear', 'shear_kn_per_nm': 0.01, 'u0_kn': 1.0}})
+    c = sc.currents.sample(0.0, units.nm_to_m(50.0))
+    assert float(c.u) == pytest.approx(units.kn_to_ms(1.0 + 0.01 * 50.0), rel=1e-12)
+
+
+def test_ship_models_and_solver_options():
+    """Named, continuous and constant ships; solver settings in SI."""
+    sc = build(ship={'model': 'continuous', 'c0_kn': 16.0, 'c1_kn_per_ft': 0.3,
+                     'c2_kn_per_ft': 0.1, 'min_speed_kn': 2.0},
+               solver={'case': 1, 'spacing_nm': 120, 'method': 'relaxation'})
+    assert (sc.ship.c0_kn, sc.ship.c1_kn_per_ft, sc.ship.c2_kn_per_ft) == (16.0, 0.3, 0.1)
+    assert sc.min_speed_ms == units.kn_to_ms(2.0)
+    assert (sc.case, sc.spacing_m, sc.method) == (1, units.nm_to_m(120.0), 'relaxation')
+    assert build(ship={'model': 'constant', 'speed_kn': 12}).ship.calm_speed_ms == \
+        units.kn_to_ms(12.0)
+    assert build(ship={'model': 'james', 'transition_deg': 5}).ship.transition_deg == 5.0
+    assert build(chart={'earth': 'wgs84', 'lat0_deg': 45.0, 'lon0_deg': 180.0}).chart.earth \
+        == 'wgs84'
+
+
+@pytest.mark.parametrize('changes, message', [
+    ({'sea': {'waves': {'type': 'uniform', 'hs_m': -1, 'from_deg': 0}}},
+     'sea.waves.hs_m must be >= 0, got -1'),
+    ({'sea': {'waves': {'type': 'uniform', 'hz_m': 1, 'hs_m': 1, 'from_deg': 0}}},
+     "sea.waves.hz_m is not a known key.*got 'hz_m': 1"),
+    ({'sea': {'waves': {'type': 'storm'}}}, "sea.waves.type must be one of.*got 'storm'"),
+    ({'sea': {'waves': 'hamilton'}}, "sea.waves 'hamilton' needs its parameters"),
+    ({'sea': {'waves': {'type': 'hamilton'}}}, 'sea.waves.hmax_ft is required'),
+    ({'sea': {'waves': {'type': 'hamilton', 'hmax_ft': 'big'}}},
+     "sea.waves.hmax_ft must be a number, got 'big'"),
+    ({'sea': {'currents': {'type': 'uniform', 'set_deg': 90, 'drift_kn': True}}},
+     'sea.currents.drift_kn must be a number, got True'),
+    ({'sea': {'currents': {'type': 'band', 'drift_kn': 1, 'half_width_nm': 0, 'lat': 0,
+                           'lon': 0, 'set_deg': 0}}},
+     'sea.currents.half_width_nm must be > 0, got 0'),
+    ({'sea': {'swell': 1}}, "sea.swell is not a known key.*got 'swell': 1"),
+    ({'ship': {'model': 'clipper'}}, "ship.model must be one of.*got 'clipper'"),
+    ({'ship': {'model': 'eq13', 'speed_kn': 12}},
+     "ship.speed_kn does not apply to ship.model 'eq13', got 12"),
+    ({'ship': {'model': 'constant'}}, 'ship.speed_kn is required'),
+    ({'ship': {'model': 'continuous', 'c0_kn': 18, 'c1_kn_per_ft': 0.1, 'c2_kn_per_ft': 0.2}},
+     r'ship.c1_kn_per_ft must be >= \|ship.c2_kn_per_ft\|'),
+    ({'from': {'lat': 95, 'lon': 0}}, 'from.lat must be <= 90, got 95'),
+    ({'to': [1, 2, 3]}, r'to must be \[lat, lon\].*got \[1, 2, 3\]'),
+    ({'to': {'lat': 35.0, 'lon': 140.5}}, 'to must differ from from'),
+    ({'departure': '2026-01-15T00:00:00'}, "departure must give a time zone.*2026-01-15T00:00"),
+    ({'departure': 'soon'}, "departure must be an ISO 8601 time.*got 'soon'"),
+    ({'solver': {'case': 3}}, 'solver.case must be 1 or 2, got 3'),
+    ({'solver': {'spacing_nm': -60}}, 'solver.spacing_nm must be > 0, got -60'),
+    ({'solver': {'method': 'guess'}}, "solver.method must be one of fast, relaxation, got 'guess'"),
+    ({'chart': {'earth': 'flat'}}, "chart.earth must be one of sphere, wgs84, got 'flat'"),
+    ({'chart': {'lat1_deg': 30, 'lat2_deg': -30}}, 'chart.lat2_deg must not mirror'),
+    ({'routing': {}}, "routing is not a known key.*got 'routing'"),
+])
+def test_validation_names_the_key_and_the_value(changes, message):
+    """Every bad key or value raises ValueError naming the key path and the value."""
+    with pytest.raises(ValueError, match=message):
+        build(**changes)
+
+
+def test_required_keys_and_mappings():
+    """A missing key or a non-mapping document is refused by name."""
+    data = copy.deepcopy(BASE)
+    del data['ship']
+    with pytest.raises(ValueError, match='ship is required'):
+        scenario.scenario_from_dict(data)
+    with pytest.raises(ValueError, match='the scenario must be a mapping, got'):
+        scenario.scenario_from_dict(['departure'])
+
+
+def test_load_scenario_reports_unreadable_and_invalid_files(tmp_path):
+    """A missing file or bad YAML is a ValueError naming the file."""
+    with pytest.raises(ValueError, match='nowhere.yaml.*cannot be read'):
+        scenario.load_scenario(tmp_path / 'nowhere.yaml')
+    bad = tmp_path / 'bad.yaml'
+    bad.write_text('from: [1, 2\n', encoding='utf-8')
+    with pytest.raises(ValueError, match='bad.yaml.*not valid YAML'):
+        scenario.load_scenario(bad)
+    good = tmp_path / 'crossing.yaml'
+    good.write_text('departure: 2026-01-15T09:00:00+09:00\nfrom: [35, 140.5]\n'
+                    'to: [46.3, -124.5]\nship: {model: james}\n', encoding='utf-8')
+    sc = scenario.load_scenario(good)
+    assert sc.name == 'crossing'  # the file's name by default
+    assert sc.departure_utc == dt.datetime(2026, 1, 15, tzinfo=dt.timezone.utc)
+
+
+def test_calm_sea_plans_the_straight_chord_at_calm_speed():
+    """SPEC §4 problem 1: calm water, no current -> the chart chord, T = distance / V."""
+    sc = build(ship={'model': 'constant', 'speed_kn': 15.0}, solver={'spacing_nm': 400})
+    route = sc.plan()
+    chord = math.dist(sc.start_xy, sc.goal_xy)
+    assert route.travel_time_s == pytest.approx(chord / units.kn_to_ms(15.0), rel=1e-9)
+    assert abs(route.max_displacement_m) < 1.0
+    field = sc.wave_field(route.xy)
+    assert field.hs.max() == 0.0 and field.x[0] < route.xy[:, 0].min()
