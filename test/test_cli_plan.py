@@ -1,6 +1,6 @@
 # Copyright 2026 ship_routing contributors
 # SPDX-License-Identifier: Apache-2.0
-"""``ship-routing plan`` and ``hamilton --export``: the navigator's report, JSON, files (SPEC §7)."""
+"""``ship-routing plan`` and ``hamilton --export``: report, JSON and files (SPEC §7)."""
 
 import csv
 import datetime as dt

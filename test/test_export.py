@@ -174,7 +174,7 @@ def test_unknown_extension_is_refused_naming_the_path(planned, tmp_path):
     """Refuse it with a ValueError naming the file and the extension; write nothing."""
     _, _, wps = planned
     path = tmp_path / 'route.kml'
-    with pytest.raises(ValueError, match=r"route\.kml.*\.kml"):
+    with pytest.raises(ValueError, match=r'route\.kml.*\.kml'):
         export.write_route(path, wps)
     assert not path.exists()
     with pytest.raises(ValueError, match='fmt'):
