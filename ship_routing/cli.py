@@ -12,6 +12,7 @@ the solver's SI results are converted back for the report.
 import argparse
 import math
 import sys
+import textwrap
 import time
 
 from ship_routing import units
@@ -591,15 +592,19 @@ def _add_plan_parser(sub):
     plan = sub.add_parser(
         'plan', help='plan the route of a scenario file',
         formatter_class=argparse.RawDescriptionHelpFormatter,
-        description='Plan the minimum-time route of a YAML scenario (layout: '
-                    'ship_routing/scenario.py, example examples/north_pacific.yaml) and '
-                    'print the summary and waypoints in n mi, knots, degrees true and UTC.',
-        epilog='--json keys: ' + ', '.join(PLAN_KEYS) + '.\nEach of "waypoints": '
-               + ', '.join(WAYPOINT_KEYS) + '.\nHeading, course and SOG are those of '
-               'the leg leaving the waypoint (null at the arrival); max_displacement_nm '
-               '+ port, − starboard of the great circle; distance_nm is on the chart, '
-               'earth_distance_nm along the waypoints. Exit code 1 when no navigable '
-               'route exists.')
+        description=textwrap.fill(
+            'Plan the minimum-time route of a YAML scenario (layout: the docstring of '
+            'ship_routing/scenario.py; example: examples/north_pacific.yaml) and print the '
+            "navigator's summary and waypoints in n mi, knots, degrees true and UTC.", 79),
+        epilog='\n\n'.join(textwrap.fill(text, 79) for text in (
+            '--json keys: ' + ', '.join(PLAN_KEYS) + '.',
+            'Each of "waypoints": ' + ', '.join(WAYPOINT_KEYS) + '.',
+            'Heading (to steer), course (made good) and SOG are those of the leg leaving '
+            'the waypoint (null at the arrival); times are UTC ISO 8601; '
+            'max_displacement_nm is + to port, − to starboard of the great circle; '
+            'distance_nm is measured on the chart (the length the solver prices), '
+            'earth_distance_nm along the waypoints on the earth.',
+            'Exit code 0 with a route, 1 when no navigable route exists, 2 on bad input.')))
     plan.add_argument('scenario', metavar='SCENARIO.yaml', help='the scenario file')
     plan.add_argument('--export', action='append', metavar='FILE',
                       help='write the route to FILE: .gpx (GPX 1.1), .geojson/.json '
