@@ -307,7 +307,8 @@ def cmd_plan(args, out):
     props = {k: summary[k] for k in ('departure_utc', 'arrival_utc', 'travel_time_h',
                                      'great_circle_time_h', 'time_saved_h', 'distance_nm',
                                      'max_displacement_nm')}
-    for path in args.export or ():
+    # A route that cannot be sailed is reported, never handed to chart software.
+    for path in (args.export or ()) if route.feasible else ():
         export.write_route(path, waypoints, name=sc.name, properties=props)
         summary['exports'].append(path)
     every = _table_every(len(waypoints), args.every)
@@ -353,7 +354,7 @@ def _plan_text(s, waypoints, every):
            s['solve_ms']),
     ]
     if not s['feasible']:
-        lines.append('  NO NAVIGABLE ROUTE: %s' % s['message'])
+        lines.append('  NO NAVIGABLE ROUTE (nothing exported): %s' % s['message'])
     lines.append('')
     lines.append('Waypoints (every %d of %d; steer, CMG and SOG on the leg leaving each):'
                  % (every, s['n_waypoints']))

@@ -182,3 +182,17 @@ def test_hamilton_csv_export_needs_no_origin(tmp_path):
     row = next(csv.DictReader(io.StringIO(path.read_text(encoding='utf-8'))))
     assert row['lat_deg'] == '' and row['eta_utc'] == ''
     assert float(row['heading_true_deg']) == pytest.approx(90.0, abs=1e-9)
+
+
+def test_plan_without_a_navigable_route_exits_1_and_exports_nothing(tmp_path):
+    """A current faster than the ship: exit 1, null times, no file for chart software."""
+    sc = tmp_path / 'adverse.yaml'
+    sc.write_text('departure: 2026-01-15T00:00:00Z\nfrom: [35, 140.5]\nto: [46.3, -124.5]\n'
+                  'ship: {model: constant, speed_kn: 5}\nsolver: {spacing_nm: 800}\n'
+                  'sea: {currents: {type: uniform, set_deg: 270, drift_kn: 8}}\n',
+                  encoding='utf-8')
+    gpx = tmp_path / 'r.gpx'
+    code, text = run(['plan', str(sc), '--json', '--export', str(gpx)])
+    got = json.loads(text)
+    assert code == 1 and not got['feasible'] and not gpx.exists()
+    assert got['travel_time_h'] is None and got['arrival_utc'] is None and got['exports'] == []
