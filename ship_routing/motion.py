@@ -125,11 +125,16 @@ class Sea:
 
         ``x``, ``y`` chart metres, ``t`` seconds after the fields' reference
         time; all four broadcast against each other.  Fields are sampled once
-        per call; only the speed model is iterated.
+        per call, at the broadcast positions of ``x``, ``y``, ``t`` alone (so a
+        ``track`` with more dimensions prices several directions per sample);
+        only the speed model is iterated.
         """
-        x, y, track, t = np.broadcast_arrays(*(np.asarray(a, dtype=float)
-                                               for a in (x, y, track, t)))
-        shape = x.shape
+        x, y, track, t = (np.asarray(a, dtype=float) for a in (x, y, track, t))
+        shape = np.broadcast_shapes(x.shape, y.shape, track.shape, t.shape)
+        # Fields are sampled at the broadcast positions only (x, y, t without the
+        # track): several track directions at one position share one sample.
+        x, y, t = np.broadcast_arrays(x, y, t)
+        track = np.broadcast_to(track, shape)
         ok = np.isfinite(track)
         track_safe = np.where(ok, track, 0.0)
 
@@ -141,8 +146,8 @@ class Sea:
         if self.currents is not None:
             cur = self._sample(self.currents, x, y, t, inside)
             if cur is not None:
-                u = np.where(inside, np.broadcast_to(cur.u, shape), 0.0)
-                v = np.where(inside, np.broadcast_to(cur.v, shape), 0.0)
+                u = np.where(inside, np.broadcast_to(cur.u, x.shape), 0.0)
+                v = np.where(inside, np.broadcast_to(cur.v, x.shape), 0.0)
                 cos_t, sin_t = np.cos(track_safe), np.sin(track_safe)
                 c_par = u * cos_t + v * sin_t
                 c_perp = -u * sin_t + v * cos_t
@@ -159,13 +164,13 @@ class Sea:
         else:
             sample = self._sample(self.waves, x, y, t, inside)
             if sample is None:
-                hs = np.zeros(shape)
-                from_angle = np.zeros(shape)
-                defined = np.zeros(shape, dtype=bool)
+                hs = np.zeros(x.shape)
+                from_angle = np.zeros(x.shape)
+                defined = np.zeros(x.shape, dtype=bool)
             else:
-                hs = np.broadcast_to(np.asarray(sample.hs, dtype=float), shape)
-                dx = np.broadcast_to(np.asarray(sample.dir_x, dtype=float), shape)
-                dy = np.broadcast_to(np.asarray(sample.dir_y, dtype=float), shape)
+                hs = np.broadcast_to(np.asarray(sample.hs, dtype=float), x.shape)
+                dx = np.broadcast_to(np.asarray(sample.dir_x, dtype=float), x.shape)
+                dy = np.broadcast_to(np.asarray(sample.dir_y, dtype=float), x.shape)
                 good = inside & np.isfinite(hs) & np.isfinite(dx) & np.isfinite(dy)
                 ok &= good
                 hs = np.where(good, hs, 0.0)
@@ -173,9 +178,12 @@ class Sea:
                 dy = np.where(good, dy, 0.0)
                 defined = np.hypot(dx, dy) >= UNDEFINED_DIRECTION
                 from_angle = np.arctan2(-dy, -dx)
+            hs = np.broadcast_to(hs, shape)
+            from_angle = np.broadcast_to(from_angle, shape)
+            defined = np.broadcast_to(defined, shape)
 
         if self.land is not None:
-            ok &= ~np.broadcast_to(np.asarray(self.land.is_land(x, y), dtype=bool), shape)
+            ok &= ~np.broadcast_to(np.asarray(self.land.is_land(x, y), dtype=bool), x.shape)
 
         def water_speed(heading):
             if hs is None:

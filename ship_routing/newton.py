@@ -10,47 +10,52 @@ points fixed).  This module solves the SAME system by Newton's method: the
 residual is :func:`ship_routing.relaxation.update_correction` on
 :func:`ship_routing.track.psi_derivatives` (no second copy of eq. 8 / 10),
 and since ``r_i`` depends on three neighbours only, its Jacobian is
-tridiagonal.  It is found by forward differences with three colours: the
-stations ``i ≡ c (mod 3)`` are perturbed together (c = 0, 1, 2), so that the
-base residual and the three perturbed ones come from ONE vectorised
-``made_good`` call (4 × 15 points per station in Case 2, 4 × 5 in Case 1).
-The step solves ``J δ = −r`` with :func:`scipy.linalg.solve_banded`.
+tridiagonal: ``r_i = avg_i + corr(ξ_i, η_i, p̂_i) − η_i`` with
+``p̂_i = (η_{i+1} − η_{i−1})/2D``, so ``∂r_i/∂η_i = −1 + ∂corr/∂η`` and
+``∂r_i/∂η_{i±1} = ½ ± (∂corr/∂p)/2D``.  Two forward differences per station
+(its own offset, its own slope) price every station at once in ONE
+vectorised ``made_good`` call (2 × 15 points per station in Case 2, 2 × 5 in
+Case 1; a :class:`~ship_routing.motion.Sea` samples its fields once per
+position).  The step solves ``J δ = −r`` with
+:func:`scipy.linalg.solve_banded`.
 
-**Line search** (backtracking: Newton's step halved up to ``NEWTON_HALVINGS``
-times, then Levenberg–Marquardt damping ``(J − μI) δ = −r``, μ growing, up to
-``MAX_HALVINGS`` trials in all).  Halving keeps Newton's direction, which
-moves the smooth low-frequency modes of the track (J's smallest eigenvalues
-are ≈ π²/2N², the discrete Laplacian's) as far as the others; a damping μ
-larger than those eigenvalues would shrink them to nothing and make the
-iteration linear (tens of iterations on the Hamilton sea).  The merit is the discrete travel time ``T`` (midpoint rule,
-:func:`ship_routing.track.frozen_leg_times`, one call of N points).  A step
-is accepted when
+**Globalisation.**  A root of ``r`` may be a minimum of the travel time, or
+a saddle or maximum (a track through the middle of a storm), which the
+relaxation is repelled from.  The relaxation converges where ``−J`` is
+positive definite, so every iteration finds the smallest eigenvalue of
+``−J`` (similar to a symmetric tridiagonal matrix; LAPACK ``stebz``):
 
-1. ``T`` does not increase, or
-2. the largest residual ``max|r|`` falls (by ``1e-4·λ`` relative) and ``T``
-   stays within ``time_slack`` (relative, default 1e-7) of the least ``T``
-   seen in this solve.
+* ``−J`` positive definite: Newton's step, halved (up to ``NEWTON_HALVINGS``
+  times) until ``|r|₂`` falls (Armijo, ``1e-4·λ``).  Once the trial's largest
+  residual is inside ``tol_m`` a full step is compared with the largest of the
+  last ``NONMONOTONE`` norms instead (non-monotone: a step that brings the
+  smooth modes home may leave a few stations just across a kink of the sea,
+  which the next step settles).  Halving keeps Newton's direction, which moves
+  the smooth low-frequency modes of the track (J's smallest eigenvalues are
+  ≈ π²/2N², the discrete Laplacian's) as far as the others.
+* otherwise: the shifted step ``(J − μI) δ = −r`` with ``−(J − μI)``
+  positive definite (μ from the eigenvalue), a descent direction of the
+  travel time, accepted when the travel time ``T`` (midpoint rule, priced in
+  the same call) falls.
 
-Rule 2 is the fall-back near convergence: the midpoint-rule travel time and
-the station equations are two second-order discretisations of the same
-problem, so their minimisers differ by O(D²) and the travel time at the
-relaxation's fixed point can exceed the discrete minimum by a second-order
-small amount.  **Guarantee**: every accepted iterate has
-``T <= (1 + time_slack)·T_min_seen <= (1 + time_slack)·T(first estimate)``;
-the returned track is never worse than that bound (static media: ``T`` is the
-exact discrete travel time of :func:`ship_routing.track.evaluate_track`).
-Stations whose stencil is infeasible (or whose Case-2 denominator is not
-positive: ``relaxation.residual``'s ``ok``) are frozen for the step (an
-identity row), as the relaxation keeps such a station's value; a step into
-infeasible water has ``T = inf`` and is halved.
+After ``NEWTON_HALVINGS`` failures Levenberg–Marquardt damping (μ growing
+from ``MU_MIN``) is tried, accepted on a lower ``T`` or residual, up to
+``MAX_HALVINGS`` trials in all.  The residual, not ``T``, decides near the
+answer: the midpoint travel time and the station equations are two
+second-order discretisations whose minimisers differ by O(D²), and Newton
+must end on the relaxation's fixed point (the planner compares the starts by
+:func:`ship_routing.track.evaluate_track`).  Stations whose stencil is
+infeasible (or whose Case-2 denominator is not positive:
+``relaxation.residual``'s ``ok``) are frozen for the step (an identity row),
+as the relaxation keeps such a station's value; a step into infeasible water
+is halved.
 
 **Convergence**: the largest Newton step and the largest residual both below
 ``tol_m`` (the relaxation stops on the largest change of a sweep; Newton's
 step is the error estimate itself, and quadratic convergence makes the error
 left far smaller).  Time-dependent media are asked at departure + the
-station ETAs of the current iterate (frozen within an iteration, as the
-relaxation freezes them within a sweep); the merit then uses the same frozen
-times.
+station ETAs of the track the step starts from (frozen within an iteration,
+as the relaxation freezes them within a sweep).
 
 **Coarse to fine** (:func:`solve_levels`): solve on ``N_0 < N_1 < … < N``
 legs, interpolating each level's track to the next with a cubic spline, so
@@ -62,7 +67,7 @@ from dataclasses import dataclass
 
 import numpy as np
 from scipy.interpolate import CubicSpline
-from scipy.linalg import solve_banded
+from scipy.linalg import eigvalsh_tridiagonal, solve_banded
 
 from ship_routing import relaxation as rlx
 from ship_routing import track as trk
@@ -77,6 +82,8 @@ DEFAULT_POLISH_FRAC = 1e-2
 MAX_HALVINGS = 30
 #: ... of which the first halve the Newton step (the rest damp it, Levenberg–Marquardt).
 NEWTON_HALVINGS = 12
+#: Newton steps are accepted when |r|₂ falls below the largest of this many last norms.
+NONMONOTONE = 3
 #: Smallest Levenberg–Marquardt damping tried after a rejected Newton step.
 MU_MIN = 0.05
 #: Forward-difference step of the Jacobian, relative to D.
@@ -133,51 +140,108 @@ def batched_residual(sea, stations, etas, case, steps, t_station):
     return np.where(ok, avg + corr - etas[:, 1:n], 0.0), ok
 
 
+def _corrections(sea, stations, eta, p, t_station, case, steps, legs=None):
+    """
+    Return ``(corr, ok[, (ψ, ok) of legs])``: eq. 8 / eq. 10's correction at interior stations.
+
+    ``eta`` (m, N−1) station offsets and ``p`` (m, N−1) their central slopes,
+    rows priced together in one medium call (with the leg points ``legs`` of
+    :func:`ship_routing.track.leg_points`, when given).
+    """
+    eta = np.atleast_2d(eta)
+    m, n1 = eta.shape
+    xi = np.broadcast_to(stations.xi[1:-1], (m, n1)).ravel()
+    t = np.broadcast_to(np.asarray(t_station, dtype=float)[1:-1], (m, n1)).ravel()
+    p = np.atleast_2d(p)
+    out = trk.psi_derivatives(sea, stations.frame, xi, eta.ravel(), p.ravel(), t, case, steps,
+                              extra=legs)
+    der, priced = (out, None) if legs is None else out
+    corr, ok, _ = rlx.update_correction(der, p.ravel(), stations.spacing_m, case)
+    return corr.reshape(m, n1), ok.reshape(m, n1), priced
+
+
+def _slopes(stations, eta):
+    """Return ``(avg, p̂)`` of the interior stations: neighbours' mean and central slope."""
+    return 0.5 * (eta[2:] + eta[:-2]), (eta[2:] - eta[:-2]) / (2.0 * stations.spacing_m)
+
+
+def _jacobian(sea, stations, eta, corr0, ok0, case, steps, t_station, h):
+    """
+    Return ``(ab, ok)``: the tridiagonal ``∂r/∂η`` in ``(1, 1)`` banded storage.
+
+    ``r_i = avg_i + corr(η_i, p̂_i) − η_i`` with ``p̂_i = (η_{i+1} − η_{i−1})/2D``,
+    so ``∂r_i/∂η_i = −1 + ∂corr/∂η`` and ``∂r_i/∂η_{i±1} = ½ ± (∂corr/∂p)/2D``:
+    two forward differences per station (η_i + h, p̂_i + h/2D), priced with
+    every station at once in one medium call; ``corr0``, ``ok0`` are the
+    unperturbed values.  Rows whose stencil is infeasible are frozen (an
+    identity row).
+    """
+    spacing = stations.spacing_m
+    _, p = _slopes(stations, eta)
+    inner = eta[1:-1]
+    hp = h / (2.0 * spacing)
+    corr, ok, _ = _corrections(sea, stations, np.stack((inner + h, inner)),
+                               np.stack((p, p + hp)), t_station, case, steps)
+    ok = ok0 & ok[0] & ok[1]
+    d_eta = (corr[0] - corr0) / h
+    d_p = (corr[1] - corr0) / hp / (2.0 * spacing)
+    ab = np.zeros((3, inner.size))
+    ab[1] = -1.0 + d_eta
+    ab[0, 1:] = (0.5 + d_p)[:-1]            # d r_{s−1} / d η_s: the row above's super
+    ab[2, :-1] = (0.5 - d_p)[1:]            # d r_{s+1} / d η_s: the row below's sub
+    frozen = ~ok
+    if frozen.any():
+        ab[1, frozen] = -1.0
+        ab[0, 1:][frozen[:-1]] = 0.0
+        ab[2, :-1][frozen[1:]] = 0.0
+    return ab, ok
+
+
 def residual_and_jacobian(sea, stations, eta, case, steps, t_station, h=None):
     """
     Return ``(r, ok, ab)``: the residual and its tridiagonal Jacobian in banded form.
 
     ``ab`` (3, N−1) is the ``(1, 1)`` banded storage of ``∂r/∂η`` over the
     interior stations (row 0 the super-diagonal, 1 the diagonal, 2 the
-    sub-diagonal), by three-colour forward differences with step ``h``
-    (default ``JACOBIAN_STEP·D``).
+    sub-diagonal), by forward differences with step ``h`` (default
+    ``JACOBIAN_STEP·D``) in each station's own offset and slope
+    (:func:`_jacobian`).  Frozen rows (infeasible stencil) have ``r = 0``.
     """
-    n = stations.n_legs
     h = JACOBIAN_STEP * stations.spacing_m if h is None else h
     eta = np.asarray(eta, dtype=float)
-    colour = np.arange(n + 1) % 3
-    interior = np.zeros(n + 1, dtype=bool)
-    interior[1:n] = True
-    batch = np.empty((4, n + 1))
-    batch[0] = eta
-    for c in range(3):
-        batch[c + 1] = eta + h * ((colour == c) & interior)
-    r_all, ok_all = batched_residual(sea, stations, batch, case, steps, t_station)
-    r0, ok = r_all[0], ok_all[0]
-    ok_jac = ok & np.all(ok_all[1:], axis=0)
-    deriv = (r_all[1:] - r0) / h            # deriv[c, j]: d r_{j+1} / d(stations of colour c)
-    rows = np.arange(1, n)                  # station index of each residual row
-    ab = np.zeros((3, n - 1))
-    # Diagonal: the row's own colour; sub: colour of i−1; super: colour of i+1.
-    ab[1] = deriv[rows % 3, rows - 1]
-    ab[0, 1:] = deriv[rows[1:] % 3, rows[1:] - 2]     # d r_{s−1} / d η_s, s = 2..N−1
-    ab[2, :-1] = deriv[rows[:-1] % 3, rows[:-1]]      # d r_{s+1} / d η_s, s = 1..N−2
-    # Frozen stations (infeasible stencil or perturbation): identity row, r = 0.
-    frozen = ~ok_jac
-    if frozen.any():
-        ab[1, frozen] = -1.0
-        ab[0, 1:][frozen[:-1]] = 0.0
-        ab[2, :-1][frozen[1:]] = 0.0
-        r0 = np.where(frozen, 0.0, r0)
-    return r0, ok_jac, ab
+    avg, p = _slopes(stations, eta)
+    corr0, ok0, _ = _corrections(sea, stations, eta[1:-1], p, t_station, case, steps)
+    corr0, ok0 = corr0[0], ok0[0]
+    ab, ok = _jacobian(sea, stations, eta, corr0, ok0, case, steps, t_station, h)
+    r0 = np.where(ok, avg + corr0 - eta[1:-1], 0.0)
+    return r0, ok, ab
 
 
-def _merit(sea, stations, eta, case, departure_time_s, eta_s):
-    """Return ``(T, leg_times)``: the midpoint travel time with frozen ETAs (+inf infeasible)."""
-    leg_time, ok = trk.frozen_leg_times(sea, stations, eta, departure_time_s, eta_s, case)
-    if not np.all(ok):
-        return float('inf'), leg_time
-    return float(np.sum(leg_time)), leg_time
+class _Iterate:
+    """A track priced in one medium call: its residual, corrections and travel time."""
+
+    def __init__(self, sea, stations, eta, case, steps, departure_time_s, t_station):
+        self.eta = eta
+        self.t_station = t_station
+        avg, p = _slopes(stations, eta)
+        t_legs = 0.5 * (t_station[1:] + t_station[:-1])
+        legs = trk.leg_points(stations, eta, t_legs, case)
+        corr, ok, (leg_psi, leg_ok) = _corrections(sea, stations, eta[1:-1], p, t_station,
+                                                   case, steps, legs)
+        self.corr, self.ok = corr[0], ok[0]
+        self.r = np.where(self.ok, avg + self.corr - eta[1:-1], 0.0)
+        self.r_max = float(np.max(np.abs(self.r))) if self.r.size else 0.0
+        self.r_norm = float(np.sqrt(np.sum(self.r * self.r)))
+        length = trk.leg_geometry(stations, eta)[3]
+        self.feasible = bool(np.all(leg_ok))
+        self.leg_time = np.where(leg_ok, length * leg_psi, np.inf)
+        self.travel_time_s = float(np.sum(self.leg_time)) if self.feasible else float('inf')
+
+    def next_times(self, departure_time_s):
+        """Return the station times of the next iterate: departure + this track's ETAs."""
+        if not self.feasible:
+            return self.t_station
+        return departure_time_s + trk.station_etas(self.leg_time)
 
 
 def solve(sea, stations, eta0, *, case=2, steps=None, tol_m=rlx.DEFAULT_TOL_M,
@@ -187,80 +251,88 @@ def solve(sea, stations, eta0, *, case=2, steps=None, tol_m=rlx.DEFAULT_TOL_M,
     Solve the discrete equations of eq. 8 / eq. 10 on ``stations`` by Newton's method.
 
     ``eta0`` (N+1,) first estimate (its ends are set to 0).  ``max_step_m``
-    caps the largest station move of one step (default a tenth of the chord);
-    ``polish_frac`` sets the polishing threshold ``polish_frac·D`` (rule 3).
-    See the module doc for the damping, the acceptance rules, their
-    guarantee and the convergence test.  Return a :class:`NewtonResult`.
+    caps the largest station move of one step (default a tenth of the chord).
+    ``time_slack`` and ``polish_frac`` are accepted for compatibility (the
+    line search now works on the residual, see the module doc).  Return a
+    :class:`NewtonResult`.
     """
     steps = trk.FiniteDifferenceSteps.for_spacing(stations.spacing_m) if steps is None else steps
     n = stations.n_legs
+    h = JACOBIAN_STEP * stations.spacing_m
     max_step_m = 0.1 * stations.frame.length_m if max_step_m is None else float(max_step_m)
-    polish_m = polish_frac * stations.spacing_m
     eta = np.array(eta0, dtype=float)
     eta[0] = eta[-1] = 0.0
-    etas = None
-    t_merit, leg_time = _merit(sea, stations, eta, case, departure_time_s, None)
-    if np.isfinite(t_merit):
-        etas = trk.station_etas(leg_time)
-        t_merit, leg_time = _merit(sea, stations, eta, case, departure_time_s, etas)
-    best_t = t_merit
-    residuals, taken = [], []
+    t_first = np.full(n + 1, float(departure_time_s))
+    cur = _Iterate(sea, stations, eta, case, steps, departure_time_s, t_first)
+    if cur.feasible:
+        cur = _Iterate(sea, stations, eta, case, steps, departure_time_s,
+                       cur.next_times(departure_time_s))
+    residuals, taken, norms = [], [], []
     converged = False
     message = ''
     frozen = np.zeros(0, dtype=int)
     iteration = 0
     for iteration in range(1, max_iter + 1):
-        t_station = departure_time_s + (np.zeros(n + 1) if etas is None else etas)
-        r, ok, ab = residual_and_jacobian(sea, stations, eta, case, steps, t_station)
+        ab, ok = _jacobian(sea, stations, cur.eta, cur.corr, cur.ok, case, steps,
+                           cur.t_station, h)
+        r = np.where(ok, cur.r, 0.0)
         frozen = np.flatnonzero(~ok) + 1
         r_max = float(np.max(np.abs(r))) if r.size else 0.0
+        r_norm = float(np.sqrt(np.sum(r * r)))
         residuals.append(r_max)
+        norms.append(r_norm)
         if taken and taken[-1] < tol_m and r_max < tol_m and frozen.size == 0:
             converged = True
             iteration -= 1
             break
+        # The trial is priced at the times of the track it steps from (frozen, as the
+        # relaxation freezes them within a sweep); its residual is the next base.
+        t_trial = cur.next_times(departure_time_s)
+        # Where −J is not positive definite (near a saddle or a maximum of the travel
+        # time, which the relaxation is repelled from) shift it until it is, and descend
+        # the travel time; elsewhere Newton's step, accepted on the residual.
+        shift = _definite_shift(ab, n)
+        newton_dir = _damped_step(ab, r, shift)
+        lam, mu = 1.0, shift
         accepted = False
-        newton_dir = _damped_step(ab, r, 0.0)
-        lam, mu = 1.0, 0.0
         for attempt in range(MAX_HALVINGS):
-            # Backtrack along Newton's direction first; Levenberg–Marquardt after that.
-            delta = lam * newton_dir if attempt < NEWTON_HALVINGS else _damped_step(ab, r, mu)
+            # Backtrack along the direction first; Levenberg–Marquardt after that.
+            newton_phase = attempt < NEWTON_HALVINGS
+            delta = lam * newton_dir if newton_phase else _damped_step(ab, r, mu)
             size = float(np.max(np.abs(delta))) if delta.size else 0.0
             if size > max_step_m:
                 delta *= max_step_m / size
                 size = max_step_m
-            trial = eta.copy()
-            trial[1:n] += delta
-            t_trial, trial_legs = _merit(sea, stations, trial, case, departure_time_s, etas)
-            if t_trial <= t_merit:
-                accepted = True
-            elif np.isfinite(t_trial) and (r_max < polish_m
-                                           or t_trial <= best_t * (1.0 + time_slack)):
-                r_trial, _ = batched_residual(sea, stations, trial[None, :], case, steps,
-                                              t_station)
-                accepted = bool(np.max(np.abs(r_trial)) < r_max * (1.0 - 1e-4))
+            eta_trial = cur.eta.copy()
+            eta_trial[1:n] += delta
+            trial = _Iterate(sea, stations, eta_trial, case, steps, departure_time_s, t_trial)
+            if trial.feasible:
+                pure = newton_phase and shift == 0.0
+                # Sufficient decrease of |r|₂ (Armijo on ½|r|², along Newton's direction) ...
+                # Inside the tolerance a full step may raise |r|₂ a little (stations
+                # crossing a kink of the sea) against the last few norms (non-monotone).
+                ref = max(norms[-NONMONOTONE:]) if pure and trial.r_max < tol_m else r_norm
+                falls = trial.r_norm <= (1.0 - 1e-4 * (lam if pure else 0.0)) * ref
+                # ... or, shifted towards the relaxation's direction, a lower travel time.
+                lower = trial.travel_time_s < cur.travel_time_s
+                if pure:
+                    accepted = falls
+                elif newton_phase:
+                    accepted = lower            # the shifted step: descend T
+                else:
+                    accepted = falls or lower   # Levenberg–Marquardt fall-back
             if accepted:
                 break
             lam *= 0.5
             if attempt >= NEWTON_HALVINGS - 1:
                 mu = max(4.0 * mu, MU_MIN)
         if not accepted:
-            message = 'the damped step failed %d times (no step lowers the travel time or ' \
-                      'the residual)' % MAX_HALVINGS
+            message = 'the damped step failed %d times (no step lowers the residual or ' \
+                      'the travel time)' % MAX_HALVINGS
             taken.append(0.0)
             break
-        full_newton = attempt == 0
-        eta = trial
-        t_merit, leg_time = t_trial, trial_legs
-        best_t = min(best_t, t_merit)
+        cur = trial
         taken.append(size)
-        if np.isfinite(t_merit):
-            etas = trk.station_etas(leg_time)
-        if full_newton and size < tol_m and r_max < tol_m and frozen.size == 0:
-            # A full Newton step below the tolerance from a residual below it: the error
-            # left is O(step²), far inside tol_m, so no further evaluation is needed.
-            converged = True
-            break
     else:
         if not converged:
             message = 'did not converge in max_iter=%d Newton iterations' % max_iter
@@ -268,9 +340,36 @@ def solve(sea, stations, eta0, *, case=2, steps=None, tol_m=rlx.DEFAULT_TOL_M,
         message = 'converged in %d Newton iterations (largest step %.3g m, largest residual ' \
                   '%.3g m < tol_m %.3g m)' % (iteration, taken[-1] if taken else 0.0,
                                               residuals[-1], tol_m)
-    return NewtonResult(eta=eta, iterations=iteration, converged=converged,
+    return NewtonResult(eta=cur.eta, iterations=iteration, converged=converged,
                         residuals=residuals, steps=taken, frozen=frozen,
-                        travel_time_s=t_merit, message=message)
+                        travel_time_s=cur.travel_time_s, message=message)
+
+
+def _definite_shift(ab, n_legs):
+    """
+    Return μ >= 0 making ``−(J − μI)`` positive definite: 0 where ``−J`` already is.
+
+    ``J`` is tridiagonal; with ``b_k c_k > 0`` it is similar to the symmetric
+    matrix with off-diagonal ``sign(b)·(b c)^½``, whose smallest eigenvalue
+    (LAPACK ``stebz``) is that of ``−J``.  A negative one is shifted to the
+    discrete Laplacian's ``1 − cos(π/N)`` (the relaxation's slowest mode).
+    """
+    d = -ab[1]
+    if d.size == 0:
+        return 0.0
+    if d.size == 1:
+        low = float(d[0])
+    else:
+        b, c = ab[0, 1:], ab[2, :-1]
+        e = -np.sign(b) * np.sqrt(np.maximum(b * c, 0.0))
+        try:
+            low = float(eigvalsh_tridiagonal(d, e, select='i', select_range=(0, 0),
+                                             check_finite=False)[0])
+        except (np.linalg.LinAlgError, ValueError):
+            return MU_MIN
+    if not np.isfinite(low):
+        return MU_MIN
+    return 0.0 if low > 0.0 else (1.0 - np.cos(np.pi / n_legs)) - low
 
 
 def _damped_step(ab, r, mu):

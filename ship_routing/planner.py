@@ -16,9 +16,14 @@ and, with ``restarts``, the best track so far displaced to both sides,
 ``η* ± A·sin(πξ/L)`` (``A = restart_amplitude_m``, default
 ``max(|η*|max/2, L/50)``, as the relaxation restarts).  Every start is
 polished and priced by :func:`ship_routing.track.evaluate_track`; the least
-travel time wins (ties keep the earlier start).  ``Route.starts`` maps every
-start to its travel time, ``Route.options['best_start']`` names the winner
-and ``Route.message`` says how far behind the others finished.
+travel time wins (ties keep the earlier start).  With ``method='fast'`` a
+winner that did not converge is polished further (``POLISH_ITER_FACTOR·max_iter``
+Newton iterations on the final stations); when that converges it replaces the
+start's record and the least time is chosen again, so the route returned is
+converged whenever one of its starts can be.  ``Route.starts`` maps every
+start to its travel time, ``Route.best_start`` (and
+``Route.options['best_start']``) names the winner and ``Route.message`` says
+how far behind the others finished.
 """
 
 import numpy as np
@@ -31,6 +36,8 @@ from ship_routing.route import Route
 
 #: The solver methods.
 METHODS = ('fast', 'relaxation')
+#: A winner that did not converge gets this many times ``max_iter`` more iterations.
+POLISH_ITER_FACTOR = 2
 
 
 def _check_case(case):
@@ -129,7 +136,7 @@ def _route(stations, solved, best_name, great_circle, case, method, departure_ti
         starts={name: float(s.time) for name, s in solved.items()},
         start_sweeps={name: int(s.iterations) for name, s in solved.items()},
         departure_time_s=departure_time_s, spacing_m=float(stations.spacing_m),
-        n_legs=int(stations.n_legs), options=opts)
+        n_legs=int(stations.n_legs), options=opts, best_start=best_name)
 
 
 def plan_route(sea, start_xy, goal_xy, *, case=2, method='fast', spacing_m=None, n_legs=None,
@@ -156,7 +163,7 @@ def plan_route(sea, start_xy, goal_xy, *, case=2, method='fast', spacing_m=None,
 
     ``Route.sweeps`` counts Newton iterations (or relaxation sweeps) over
     every start and level; ``Route.starts`` / ``start_sweeps`` per start;
-    ``Route.options['best_start']`` the winner.
+    ``Route.best_start`` (and ``Route.options['best_start']``) the winner.
     """
     case = _check_case(case)
     if method not in METHODS:
@@ -211,6 +218,19 @@ def plan_route(sea, start_xy, goal_xy, *, case=2, method='fast', spacing_m=None,
             return _Solved(result.eta, evaluate(result.eta), sum(it for _, it, _ in log),
                            result.converged, result.residuals,
                            '%s; levels %s' % (result.message, levels))
+
+        def polish_more(start):
+            # More Newton iterations on the final stations from a start that did not
+            # converge (e.g. one of two near-tied minima, reached last from afar).
+            result = newton.solve(sea, stations, start.eta, case=case,
+                                  steps=trk.FiniteDifferenceSteps.for_spacing(
+                                      stations.spacing_m, fd_step, fd_slope_step),
+                                  tol_m=tol_m, max_iter=POLISH_ITER_FACTOR * max_iter,
+                                  departure_time_s=departure_time_s, time_slack=time_slack)
+            return _Solved(result.eta, evaluate(result.eta),
+                           start.iterations + result.iterations, result.converged,
+                           result.residuals, '%s; polished: %s' % (start.message,
+                                                                   result.message))
         method_name = 'fast/newton'
     else:
         def polish(eta0):
@@ -236,6 +256,16 @@ def plan_route(sea, start_xy, goal_xy, *, case=2, method='fast', spacing_m=None,
         solved['port'] = polish(best_eta + bump)
         solved['starboard'] = polish(best_eta - bump)
     best_name = min(solved, key=lambda name: solved[name].time)
+    if method == 'fast':
+        # A winner that did not converge is polished further; if that converges it
+        # replaces the start's record, and the least travel time is chosen again.
+        polished = set()
+        while not solved[best_name].converged and best_name not in polished:
+            polished.add(best_name)
+            again = polish_more(solved[best_name])
+            if again.converged:
+                solved[best_name] = again
+            best_name = min(solved, key=lambda name: solved[name].time)
     great_circle = evaluate(np.zeros(stations.n_legs + 1))
     options = {'tol_m': tol_m, 'max_iter': max_iter, 'max_sweeps': max_sweeps,
                'fd_step': float(fd_step), 'fd_slope_step': float(fd_slope_step),

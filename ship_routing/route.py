@@ -34,7 +34,9 @@ class Route:
     feasible), ``message``, ``residuals`` (max |Δη| per sweep of the returned
     start, m), ``case``, ``method``, ``starts`` (start name -> travel time s),
     ``start_sweeps`` (start name -> sweeps), ``departure_time_s``,
-    ``spacing_m`` (D), ``n_legs`` (N), ``options`` (the solver settings used).
+    ``spacing_m`` (D), ``n_legs`` (N), ``options`` (the solver settings used),
+    ``best_start`` (the name of the start in ``starts`` the route comes from;
+    None when the solver did not say).
     """
 
     xy: np.ndarray
@@ -62,6 +64,7 @@ class Route:
     spacing_m: float = float('nan')
     n_legs: int = 0
     options: dict = field(default_factory=dict)
+    best_start: str = None
 
     @property
     def time_saved_s(self):

@@ -136,10 +136,12 @@ def psi(sea, frame, xi, eta, p=None, t=0.0):
     """
     x, y = frame.to_chart(xi, eta)
     yaw = frame.bearing if p is None else frame.track_yaw(p)
-    x, y, yaw = np.broadcast_arrays(x, y, yaw)
+    shape = np.broadcast_shapes(np.shape(x), np.shape(y), np.shape(yaw), np.shape(t))
+    # Not broadcast here: a Sea samples its fields once per position (x, y, t).
     mg = sea.made_good(x, y, yaw, t)
-    speed = np.asarray(mg.ground_speed, dtype=float)
-    ok = np.asarray(mg.feasible, dtype=bool) & np.isfinite(speed) & (speed > 0.0)
+    speed = np.broadcast_to(np.asarray(mg.ground_speed, dtype=float), shape)
+    ok = np.broadcast_to(np.asarray(mg.feasible, dtype=bool), shape) & np.isfinite(speed) \
+        & (speed > 0.0)
     return np.where(ok, 1.0 / np.where(ok, speed, 1.0), np.inf), ok
 
 
@@ -202,12 +204,10 @@ class PsiDerivatives:
     centre_feasible: np.ndarray
 
 
-# Stencil offsets (in units of the steps) of (ξ, η, p) for each case.
-_STENCIL_1 = np.array([(0, 0, 0), (1, 0, 0), (-1, 0, 0), (0, 1, 0), (0, -1, 0)], dtype=float)
-_STENCIL_2 = np.array(
-    [(0, 0, 0), (1, 0, 0), (-1, 0, 0), (0, 1, 0), (0, -1, 0), (0, 0, 1), (0, 0, -1),
-     (1, 0, 1), (1, 0, -1), (-1, 0, 1), (-1, 0, -1),
-     (0, 1, 1), (0, 1, -1), (0, -1, 1), (0, -1, -1)], dtype=float)
+# Stencil offsets (in units of the steps): the positions (ξ, η) of both cases and, in
+# Case 2, the slopes p at every position (5 positions × 3 slopes = 15 points).
+_POSITIONS = np.array([(0, 0), (1, 0), (-1, 0), (0, 1), (0, -1)], dtype=float)
+_SLOPES = np.array([0.0, 1.0, -1.0])
 
 
 def psi_derivatives(sea, frame, xi, eta, p, t, case, steps, extra=None):
@@ -218,8 +218,11 @@ def psi_derivatives(sea, frame, xi, eta, p, t, case, steps, extra=None):
     ψ_pp = (ψ(p+k) − 2ψ + ψ(p−k))/k² (ψ_yy likewise); the mixed ψ_px, ψ_py by
     the four-point cross ``(ψ(+,+) − ψ(+,−) − ψ(−,+) + ψ(−,−))/(4hk)``.  Case 1
     evaluates ψ along the chord bearing (speed by position only, p ignored);
-    Case 2 along ``bearing + atan(p)``.  ``t`` (s, scalar or per station) is
-    the time the medium is asked at.
+    Case 2 along ``bearing + atan(p)``: the 15 points are 5 positions × 3
+    slopes, passed to the medium as positions (5·M) and directions (3, 5·M)
+    so that a :class:`ship_routing.motion.Sea` samples its fields once per
+    position.  ``t`` (s, scalar or per station) is the time the medium is
+    asked at.
 
     ``extra = (xi, eta, p, t)`` (1-D arrays; p ignored in Case 1) adds points
     priced in the same call; then the return is ``(derivatives, (ψ, ok))``.
@@ -227,44 +230,58 @@ def psi_derivatives(sea, frame, xi, eta, p, t, case, steps, extra=None):
     xi = np.asarray(xi, dtype=float)
     eta = np.asarray(eta, dtype=float)
     p = np.asarray(p, dtype=float)
-    stencil = _STENCIL_1 if case == 1 else _STENCIL_2
-    sx = (xi[None, :] + stencil[:, 0:1] * steps.dxi).ravel()
-    sy = (eta[None, :] + stencil[:, 1:2] * steps.deta).ravel()
+    m = xi.size
+    n_pos = len(_POSITIONS)
+    sx = (xi[None, :] + _POSITIONS[:, 0:1] * steps.dxi).ravel()
+    sy = (eta[None, :] + _POSITIONS[:, 1:2] * steps.deta).ravel()
     st = np.broadcast_to(np.broadcast_to(np.asarray(t, dtype=float), xi.shape)[None, :],
-                         (len(stencil), xi.size)).ravel()
-    sp = None if case == 1 else (p[None, :] + stencil[:, 2:3] * steps.dp).ravel()
+                         (n_pos, m)).ravel()
+    sp = None
+    if case != 1:
+        sp = np.broadcast_to((p[None, :] + _SLOPES[:, None] * steps.dp)[:, None, :],
+                             (len(_SLOPES), n_pos, m)).reshape(len(_SLOPES), n_pos * m)
     n_stencil = sx.size
     if extra is not None:
         ex, ey, ep, et = (np.atleast_1d(np.asarray(a, dtype=float)) for a in extra)
         et = np.broadcast_to(et, ex.shape)
         sx, sy, st = np.concatenate((sx, ex)), np.concatenate((sy, ey)), np.concatenate((st, et))
         if sp is not None:
-            sp = np.concatenate((sp, np.broadcast_to(ep, ex.shape)))
+            # The extra points' own slope in every row (the rows past the first unused).
+            ep = np.broadcast_to(np.broadcast_to(ep, ex.shape), (len(_SLOPES), ex.size))
+            sp = np.concatenate((sp, ep), axis=1)
     values, oks = psi(sea, frame, sx, sy, sp, st)
-    val = values[:n_stencil].reshape(len(stencil), xi.size)
-    ok = oks[:n_stencil].reshape(len(stencil), xi.size)
-    feasible = np.all(ok, axis=0)
-    centre_ok = ok[0]
-    val = np.where(feasible[None, :], val, 0.0)
+    if case == 1:
+        val = values[:n_stencil].reshape(1, n_pos, m)
+        ok = oks[:n_stencil].reshape(1, n_pos, m)
+        priced = (values[n_stencil:], oks[n_stencil:])
+    else:
+        val = values[:, :n_stencil].reshape(len(_SLOPES), n_pos, m)
+        ok = oks[:, :n_stencil].reshape(len(_SLOPES), n_pos, m)
+        priced = (values[0, n_stencil:], oks[0, n_stencil:])
+    feasible = np.all(ok, axis=(0, 1))
+    centre_ok = ok[0, 0]
+    val = np.where(feasible[None, None, :], val, 0.0)
     hx, hy, hp = steps.dxi, steps.deta, steps.dp
     zero = np.zeros_like(xi)
-    psi_x = (val[1] - val[2]) / (2.0 * hx)
-    psi_y = (val[3] - val[4]) / (2.0 * hy)
-    psi_yy = (val[3] - 2.0 * val[0] + val[4]) / (hy * hy)
+    v0 = val[0]                             # slope p: positions 0 centre, 1/2 ±ξ, 3/4 ±η
+    psi_x = (v0[1] - v0[2]) / (2.0 * hx)
+    psi_y = (v0[3] - v0[4]) / (2.0 * hy)
+    psi_yy = (v0[3] - 2.0 * v0[0] + v0[4]) / (hy * hy)
     if case == 1:
         psi_p = psi_px = psi_py = psi_pp = zero
     else:
-        psi_p = (val[5] - val[6]) / (2.0 * hp)
-        psi_pp = (val[5] - 2.0 * val[0] + val[6]) / (hp * hp)
-        psi_px = (val[7] - val[8] - val[9] + val[10]) / (4.0 * hx * hp)
-        psi_py = (val[11] - val[12] - val[13] + val[14]) / (4.0 * hy * hp)
-    centre = np.where(feasible, val[0], np.inf)
+        vp, vm = val[1], val[2]             # slopes p + k, p − k
+        psi_p = (vp[0] - vm[0]) / (2.0 * hp)
+        psi_pp = (vp[0] - 2.0 * v0[0] + vm[0]) / (hp * hp)
+        psi_px = (vp[1] - vm[1] - vp[2] + vm[2]) / (4.0 * hx * hp)
+        psi_py = (vp[3] - vm[3] - vp[4] + vm[4]) / (4.0 * hy * hp)
+    centre = np.where(feasible, v0[0], np.inf)
     der = PsiDerivatives(psi=centre, psi_x=psi_x, psi_y=psi_y, psi_p=psi_p, psi_px=psi_px,
                          psi_py=psi_py, psi_pp=psi_pp, psi_yy=psi_yy, feasible=feasible,
                          centre_feasible=centre_ok)
     if extra is None:
         return der
-    return der, (values[n_stencil:], oks[n_stencil:])
+    return der, priced
 
 
 @dataclass(frozen=True)

@@ -37,7 +37,12 @@ def test_two_minima_the_planner_returns_the_better_side():
     assert route.travel_time_s == pytest.approx(south.travel_time_s, rel=1e-7)
     assert route.starts['initial'] == pytest.approx(relaxed.travel_time_s, rel=1e-7)
     assert route.travel_time_s == min(route.starts.values())
-    assert route.options['best_start'] in ('lattice', 'port', 'starboard')
+    # The great circle start goes south, as the relaxation from it does (repelled from
+    # the storm's saddle); the north start stays north.
+    gc = rlx.relax(medium, (0.0, 0.0), (4.0, 0.0), case=1, n_legs=40, restarts=False,
+                   tol_m=1e-6)
+    assert route.starts['great_circle'] == pytest.approx(gc.travel_time_s, rel=1e-7)
+    assert route.options['best_start'] != 'initial' and route.best_start != 'initial'
     assert set(route.starts) == {'great_circle', 'initial', 'lattice', 'port', 'starboard'}
     assert 'initial +' in route.message and route.method == 'fast/newton'
 
