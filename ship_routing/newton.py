@@ -84,6 +84,8 @@ MAX_HALVINGS = 30
 NEWTON_HALVINGS = 12
 #: Newton steps are accepted when |r|₂ falls below the largest of this many last norms.
 NONMONOTONE = 3
+#: Up to this many legs every line-search trial also prices the Jacobian (one call).
+SPECULATIVE_LEGS = 400
 #: Smallest Levenberg–Marquardt damping tried after a rejected Newton step.
 MU_MIN = 0.05
 #: Forward-difference step of the Jacobian, relative to D.
@@ -165,7 +167,7 @@ def _slopes(stations, eta):
     return 0.5 * (eta[2:] + eta[:-2]), (eta[2:] - eta[:-2]) / (2.0 * stations.spacing_m)
 
 
-def _jacobian(sea, stations, eta, corr0, ok0, case, steps, t_station, h):
+def _jacobian(sea, stations, eta, corr0, ok0, case, steps, t_station, h, perturbed=None):
     """
     Return ``(ab, ok)``: the tridiagonal ``∂r/∂η`` in ``(1, 1)`` banded storage.
 
@@ -173,19 +175,22 @@ def _jacobian(sea, stations, eta, corr0, ok0, case, steps, t_station, h):
     so ``∂r_i/∂η_i = −1 + ∂corr/∂η`` and ``∂r_i/∂η_{i±1} = ½ ± (∂corr/∂p)/2D``:
     two forward differences per station (η_i + h, p̂_i + h/2D), priced with
     every station at once in one medium call; ``corr0``, ``ok0`` are the
-    unperturbed values.  Rows whose stencil is infeasible are frozen (an
+    unperturbed values; ``perturbed`` the perturbed ``(corr, ok)`` (2, N−1)
+    when already priced.  Rows whose stencil is infeasible are frozen (an
     identity row).
     """
     spacing = stations.spacing_m
-    _, p = _slopes(stations, eta)
-    inner = eta[1:-1]
     hp = h / (2.0 * spacing)
-    corr, ok, _ = _corrections(sea, stations, np.stack((inner + h, inner)),
-                               np.stack((p, p + hp)), t_station, case, steps)
+    if perturbed is None:
+        inner, p = eta[1:-1], _slopes(stations, eta)[1]
+        corr, ok, _ = _corrections(sea, stations, np.stack((inner + h, inner)),
+                                   np.stack((p, p + hp)), t_station, case, steps)
+    else:
+        corr, ok = perturbed
     ok = ok0 & ok[0] & ok[1]
     d_eta = (corr[0] - corr0) / h
     d_p = (corr[1] - corr0) / hp / (2.0 * spacing)
-    ab = np.zeros((3, inner.size))
+    ab = np.zeros((3, corr0.size))
     ab[1] = -1.0 + d_eta
     ab[0, 1:] = (0.5 + d_p)[:-1]            # d r_{s−1} / d η_s: the row above's super
     ab[2, :-1] = (0.5 - d_p)[1:]            # d r_{s+1} / d η_s: the row below's sub
@@ -220,14 +225,22 @@ def residual_and_jacobian(sea, stations, eta, case, steps, t_station, h=None):
 class _Iterate:
     """A track priced in one medium call: its residual, corrections and travel time."""
 
-    def __init__(self, sea, stations, eta, case, steps, departure_time_s, t_station):
+    def __init__(self, sea, stations, eta, case, steps, departure_time_s, t_station, h=None):
         self.eta = eta
         self.t_station = t_station
         avg, p = _slopes(stations, eta)
         t_legs = 0.5 * (t_station[1:] + t_station[:-1])
         legs = trk.leg_points(stations, eta, t_legs, case)
-        corr, ok, (leg_psi, leg_ok) = _corrections(sea, stations, eta[1:-1], p, t_station,
+        inner = eta[1:-1]
+        if h is None:
+            rows_eta, rows_p = inner, p
+        else:
+            # Also the Jacobian's two perturbations, in the same call (speculative).
+            hp = h / (2.0 * stations.spacing_m)
+            rows_eta, rows_p = np.stack((inner, inner + h, inner)), np.stack((p, p, p + hp))
+        corr, ok, (leg_psi, leg_ok) = _corrections(sea, stations, rows_eta, rows_p, t_station,
                                                    case, steps, legs)
+        self.perturbed = None if h is None else (corr[1:], ok[1:])
         self.corr, self.ok = corr[0], ok[0]
         self.r = np.where(self.ok, avg + self.corr - eta[1:-1], 0.0)
         self.r_max = float(np.max(np.abs(self.r))) if self.r.size else 0.0
@@ -263,10 +276,13 @@ def solve(sea, stations, eta0, *, case=2, steps=None, tol_m=rlx.DEFAULT_TOL_M,
     eta = np.array(eta0, dtype=float)
     eta[0] = eta[-1] = 0.0
     t_first = np.full(n + 1, float(departure_time_s))
+    # Few stations: a medium call costs about the same for 1 or 3 rows, so every trial
+    # also prices the Jacobian's perturbations (used when the trial is accepted).
+    h_spec = h if n <= SPECULATIVE_LEGS else None
     cur = _Iterate(sea, stations, eta, case, steps, departure_time_s, t_first)
     if cur.feasible:
         cur = _Iterate(sea, stations, eta, case, steps, departure_time_s,
-                       cur.next_times(departure_time_s))
+                       cur.next_times(departure_time_s), h_spec)
     residuals, taken, norms = [], [], []
     converged = False
     message = ''
@@ -274,7 +290,7 @@ def solve(sea, stations, eta0, *, case=2, steps=None, tol_m=rlx.DEFAULT_TOL_M,
     iteration = 0
     for iteration in range(1, max_iter + 1):
         ab, ok = _jacobian(sea, stations, cur.eta, cur.corr, cur.ok, case, steps,
-                           cur.t_station, h)
+                           cur.t_station, h, cur.perturbed)
         r = np.where(ok, cur.r, 0.0)
         frozen = np.flatnonzero(~ok) + 1
         r_max = float(np.max(np.abs(r))) if r.size else 0.0
@@ -305,7 +321,8 @@ def solve(sea, stations, eta0, *, case=2, steps=None, tol_m=rlx.DEFAULT_TOL_M,
                 size = max_step_m
             eta_trial = cur.eta.copy()
             eta_trial[1:n] += delta
-            trial = _Iterate(sea, stations, eta_trial, case, steps, departure_time_s, t_trial)
+            trial = _Iterate(sea, stations, eta_trial, case, steps, departure_time_s, t_trial,
+                             h_spec)
             if trial.feasible:
                 pure = newton_phase and shift == 0.0
                 # Sufficient decrease of |r|₂ (Armijo on ½|r|², along Newton's direction) ...
@@ -424,7 +441,9 @@ def solve_levels(sea, stations, eta0_fn, *, case=2, tol_m=rlx.DEFAULT_TOL_M,
     defaults to :func:`level_legs`; ``coarse_to_fine=False`` solves on the
     final stations only.  ``log`` lists ``(n_legs, iterations, converged)``
     per level.  Coarse levels are solved to ``10·tol_m`` (their answer is
-    only a first estimate); the last to ``tol_m``.
+    only a first estimate); the last to ``tol_m``.  The coarsest level uses
+    finite-difference steps relative to its own spacing; every later level
+    those of ``stations`` (the equations the answer must solve).
     """
     n = stations.n_legs
     if not coarse_to_fine:
@@ -440,7 +459,11 @@ def solve_levels(sea, stations, eta0_fn, *, case=2, tol_m=rlx.DEFAULT_TOL_M,
             st = trk.make_stations(stations.frame.start, stations.frame.goal, n_legs=legs)
         eta0 = eta0_fn(st) if prev_st is None else interpolate(prev_st, prev_eta, st)
         last = k == len(levels) - 1
-        steps = trk.FiniteDifferenceSteps.for_spacing(st.spacing_m, fd_step, fd_slope_step)
+        # The coarsest level smooths the sea over its own D; the later ones solve the
+        # final level's equations (its finite-difference steps), so that each level's
+        # answer is already close to the final one where the sea has a kink.
+        steps = trk.FiniteDifferenceSteps.for_spacing(
+            (stations if k > 0 else st).spacing_m, fd_step, fd_slope_step)
         result = solve(sea, st, eta0, case=case, steps=steps,
                        tol_m=tol_m if last else 10.0 * tol_m, max_iter=max_iter,
                        departure_time_s=departure_time_s, time_slack=time_slack)
