@@ -21,12 +21,13 @@ so that the solvers are compared on the same work:
 * ``lbfgsb``: :func:`scipy.optimize.minimize` L-BFGS-B on the same
   discretised travel time (midpoint rule, :func:`ship_routing.track.leg_times`)
   with a two-colour central-difference gradient (4 vectorised evaluations),
-  capped in iterations and wall time.
+  capped in iterations (``LBFGS_MAX_ITER``) and wall time (``LBFGS_MAX_S``):
+  a capped run is marked ``capped`` (its time is then a lower bound).
 
 Columns: iterations (sweeps / Newton iterations / L-BFGS-B iterations),
 median wall time of several runs, travel time, and the ratios of time and
-travel time to ``fast``.  Tolerance 1e-3 n mi (Hamilton) or 1e-6 (SPEC §4,
-dimensionless).  Not a test: nothing is asserted.
+travel time to ``fast``; the note names the planner's winning start.
+Tolerance 1e-3 n mi (Hamilton) or 1e-6 (SPEC §4, dimensionless).  Not a test: nothing is asserted.
 """
 
 import argparse
@@ -49,9 +50,9 @@ from ship_routing import track as trk  # noqa: E402
 from ship_routing import units  # noqa: E402
 
 SIZES = (80, 480, 4800)
-RELAX_CAP = {80: 3000, 480: 2000, 4800: 150}
+RELAX_CAP = {80: 3000, 480: 2000, 4800: 100}
 LBFGS_MAX_ITER = 3000
-LBFGS_MAX_S = 20.0
+LBFGS_MAX_S = 4.0
 
 
 def problems(hmax_list):
@@ -101,7 +102,7 @@ def run_newton_gc(medium, start, goal, case, n, tol):
 
 def run_planner(medium, start, goal, case, n, tol):
     route = planner.plan_route(medium, start, goal, case=case, n_legs=n, tol_m=tol)
-    return route.sweeps, route.travel_time_s, route.converged
+    return route.sweeps, route.travel_time_s, route.converged, route.best_start
 
 
 def run_lbfgsb(medium, start, goal, case, n, tol):
@@ -130,9 +131,11 @@ def run_lbfgsb(medium, start, goal, case, n, tol):
         return float(np.sum(legs)), grad[1:n]
 
     t0 = time.perf_counter()
+    capped = []
 
     def stop(intermediate_result):
         if time.perf_counter() - t0 > LBFGS_MAX_S:
+            capped.append(True)
             raise StopIteration
 
     res = minimize(fun, np.zeros(n - 1), jac=True, method='L-BFGS-B', callback=stop,
@@ -141,7 +144,8 @@ def run_lbfgsb(medium, start, goal, case, n, tol):
     eta = np.zeros(n + 1)
     eta[1:n] = res.x * scale
     t = trk.evaluate_track(medium, st, eta, case).travel_time_s
-    return int(res.nit), t, bool(res.success)
+    capped = bool(capped) or int(res.nit) >= LBFGS_MAX_ITER
+    return int(res.nit), t, bool(res.success) and not capped, 'capped' if capped else None
 
 
 METHODS = (('relaxation', run_relaxation), ('fast', run_fast), ('newton-gc', run_newton_gc),
@@ -157,9 +161,9 @@ def main(argv=None):
     parser.add_argument('--repeats', type=int, default=5, help='runs per fast measurement')
     args = parser.parse_args(argv)
     rows = []
-    header = ('%-18s %5s %-10s %6s %10s %14s %4s %9s %11s'
+    header = ('%-18s %5s %-10s %6s %10s %14s %4s %9s %11s %s'
               % ('problem', 'N', 'method', 'iter', 'time ms', 'travel time', 'conv',
-                 'time/fast', 'T/T_fast-1'))
+                 'time/fast', 'T/T_fast-1', 'note'))
     print(header)
     print('-' * len(header))
     for name, medium, start, goal, case, tol in problems(args.hmax):
@@ -175,19 +179,21 @@ def main(argv=None):
                 if repeats > 1:
                     wall, out = _timed(lambda: fn(medium, start, goal, case, n, tol), repeats)
                 results[method] = (wall, out)
-            fast_wall, (_, fast_t, _) = results['fast']
-            for method, (wall, (iters, travel, conv)) in results.items():
+            fast_wall, fast_t = results['fast'][0], results['fast'][1][1]
+            for method, (wall, out) in results.items():
+                iters, travel, conv = out[:3]
+                note = out[3] if len(out) > 3 else None
                 unit = 3600.0 if name.startswith('Hamilton') else 1.0
                 row = {'problem': name, 'n_legs': n, 'method': method, 'iterations': iters,
                        'time_ms': 1e3 * wall, 'travel_time': travel / unit,
                        'travel_time_unit': 'h' if unit > 1 else 'dimensionless',
                        'converged': bool(conv), 'time_ratio': wall / fast_wall,
-                       'travel_time_excess': travel / fast_t - 1.0}
+                       'travel_time_excess': travel / fast_t - 1.0, 'note': note}
                 rows.append(row)
-                print('%-18s %5d %-10s %6d %10.1f %14.6f %4s %9.2f %+11.2e'
+                print('%-18s %5d %-10s %6d %10.1f %14.6f %4s %9.2f %+11.2e %s'
                       % (name, n, method, iters, row['time_ms'], row['travel_time'],
                          'yes' if conv else 'NO', row['time_ratio'],
-                         row['travel_time_excess']))
+                         row['travel_time_excess'], note or ''))
             sys.stdout.flush()
     print('Hamilton travel times in hours; SPEC §4 dimensionless.  iter: sweeps, Newton '
           'iterations (all levels and starts) or L-BFGS-B iterations; relaxation capped at '

@@ -206,3 +206,27 @@ def test_bad_options_are_refused(kwargs, fragment):
         Sea(EQ13, **kwargs)
     with pytest.raises(ValueError, match='ship must be a speed model'):
         Sea(None)
+
+
+def test_fields_are_sampled_once_per_position_for_several_tracks():
+    """A track array with more dimensions than x, y, t shares one field sample per point."""
+    waves = HamiltonSea(20.0)
+    shapes = []
+
+    class Counting:
+        def sample(self, x, y, t=0.0):
+            shapes.append(np.shape(x))
+            return waves.sample(x, y, t)
+
+    sea = Sea(EQ13, waves=Counting(), currents=fields.ShearCurrent(1e-4))
+    x = nm_to_m(np.array([100.0, 1500.0, 2000.0, 4000.0]))
+    y = nm_to_m(np.array([-300.0, -2.0, 0.5, 40.0]))
+    tracks = np.array([[-0.2], [0.0], [0.3]]) + np.zeros(4)
+    out = sea.made_good(x, y, tracks, 0.0)
+    assert shapes == [(4,)]
+    flat = Sea(EQ13, waves=waves, currents=fields.ShearCurrent(1e-4)).made_good(
+        np.tile(x, 3), np.tile(y, 3), tracks.ravel(), 0.0)
+    assert out.ground_speed.shape == (3, 4)
+    np.testing.assert_array_equal(out.ground_speed.ravel(), flat.ground_speed)
+    np.testing.assert_array_equal(out.heading.ravel(), flat.heading)
+    np.testing.assert_array_equal(out.feasible.ravel(), flat.feasible)

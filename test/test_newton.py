@@ -104,3 +104,32 @@ def test_levels_and_interpolation():
     b = trk.make_stations((0.0, 0.0), (4.0, 0.0), n_legs=40)
     eta = a.xi * (4.0 - a.xi)
     np.testing.assert_allclose(newton.interpolate(a, eta, b), b.xi * (4.0 - b.xi), atol=1e-12)
+
+
+def test_definite_shift_is_zero_for_a_minimum_and_shifts_a_saddle():
+    n = 10
+    lap = np.zeros((3, n - 1))                 # r = (η_{i+1} + η_{i−1})/2 − η_i: −J > 0
+    lap[0, 1:], lap[1], lap[2, :-1] = 0.5, -1.0, 0.5
+    assert newton._definite_shift(lap, n) == 0.0
+    # −J with smallest eigenvalue −0.3 (a saddle): shifted to the Laplacian's 1 − cos(π/N).
+    saddle = lap.copy()
+    saddle[1] -= -1.0 + np.cos(np.pi / n) - 0.3   # −J_sym eigenvalues 1 − cos(kπ/N) − (that)
+    low = np.min(np.linalg.eigvalsh(-(np.diag(saddle[1]) + np.diag(saddle[0, 1:], 1)
+                                      + np.diag(saddle[2, :-1], -1))))
+    assert low == pytest.approx(-0.3, abs=1e-12)
+    assert newton._definite_shift(saddle, n) == pytest.approx(0.3 + 1 - np.cos(np.pi / n))
+
+
+def _storm(x, y):
+    return 1.0 - 0.6 * np.exp(-((x - 2.0) ** 2 + (y - 0.15) ** 2) / 0.5 ** 2)
+
+
+def test_newton_from_a_saddle_goes_where_the_relaxation_goes():
+    # The great circle lies near the storm's saddle; a root finder alone would stay there.
+    medium = rp.ZermeloMedium(_storm)
+    st = trk.make_stations((0.0, 0.0), (4.0, 0.0), n_legs=40)
+    relaxed = rlx.relax(medium, (0.0, 0.0), (4.0, 0.0), case=1, n_legs=40, restarts=False,
+                        tol_m=1e-9)
+    result = newton.solve(medium, st, np.zeros(41), case=1, tol_m=1e-9)
+    assert result.converged and relaxed.max_displacement_m < -0.4
+    np.testing.assert_allclose(result.eta, relaxed.offset_m, atol=1e-7)

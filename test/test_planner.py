@@ -121,3 +121,17 @@ def test_route_is_a_drop_in_for_relax():
 def test_bad_input_is_named(kwargs, name):
     with pytest.raises(ValueError, match=name):
         planner.plan_route(rp.uniform_medium(1.0), (0.0, 0.0), (1.0, 0.0), n_legs=4, **kwargs)
+
+
+def test_a_winner_that_did_not_converge_is_polished():
+    pr = rp.problem(2)
+    kwargs = {'case': 1, 'n_legs': 32, 'tol_m': 1e-9, 'restarts': False,
+              'global_search': False, 'coarse_to_fine': False}
+    # Three Newton iterations from the great circle do not converge; six more do.
+    route = planner.plan_route(pr.medium, pr.start_xy, pr.goal_xy, max_iter=3, **kwargs)
+    assert route.converged and route.success and 'polished: converged' in route.message
+    assert route.best_start == route.options['best_start'] == 'great_circle'
+    assert route.start_sweeps['great_circle'] > 3
+    reference = planner.plan_route(pr.medium, pr.start_xy, pr.goal_xy, **kwargs)
+    assert reference.converged and 'polished' not in reference.message
+    assert route.travel_time_s == pytest.approx(reference.travel_time_s, rel=1e-12)

@@ -5,6 +5,7 @@
 import numpy as np
 import pytest
 
+from ship_routing import hamilton_sea, motion, speed_models
 from ship_routing import reference_problems as rp
 from ship_routing import track as trk
 
@@ -138,3 +139,36 @@ def test_time_dependent_medium_is_priced_at_each_legs_time():
     assert ev.time_s == pytest.approx([1.0, 2.0, 2.0, 2.0])
     ev = trk.evaluate_track(Slowing(), st, np.zeros(5), departure_time_s=5.0)
     assert ev.travel_time_s == pytest.approx(8.0)
+
+
+def test_psi_derivatives_case2_are_the_fifteen_point_stencil():
+    # On the Hamilton sea every derivative of eq. 10 is non-zero somewhere: each must be
+    # its central difference of ψ priced point by point.
+    sea = motion.Sea(speed_models.ContinuousWaveModel.named('eq13'),
+                     waves=hamilton_sea.HamiltonSea(20.0))
+    st = trk.make_stations(hamilton_sea.START_XY, hamilton_sea.GOAL_XY, n_legs=40)
+    steps = trk.FiniteDifferenceSteps.for_spacing(st.spacing_m)
+    xi = st.xi[[12, 20, 28]]
+    eta = np.array([-1.5e5, 3.0e3, 2.0e5])
+    p = np.array([-0.2, -0.01, 0.1])
+    legs = trk.leg_points(st, np.linspace(0.0, 1e5, 41), 0.0)
+    der, (leg_psi, _) = trk.psi_derivatives(sea, st.frame, xi, eta, p, 0.0, 2, steps,
+                                            extra=legs)
+
+    def at(dx, dy, dp):
+        return trk.psi(sea, st.frame, xi + dx * steps.dxi, eta + dy * steps.deta,
+                       p + dp * steps.dp)[0]
+
+    hx, hy, hp = steps.dxi, steps.deta, steps.dp
+    np.testing.assert_array_equal(der.psi, at(0, 0, 0))
+    np.testing.assert_allclose(der.psi_x, (at(1, 0, 0) - at(-1, 0, 0)) / (2 * hx), rtol=1e-12)
+    np.testing.assert_allclose(der.psi_y, (at(0, 1, 0) - at(0, -1, 0)) / (2 * hy), rtol=1e-12)
+    np.testing.assert_allclose(der.psi_p, (at(0, 0, 1) - at(0, 0, -1)) / (2 * hp), rtol=1e-12)
+    np.testing.assert_allclose(der.psi_pp, (at(0, 0, 1) - 2 * at(0, 0, 0) + at(0, 0, -1))
+                               / hp ** 2, rtol=1e-9)
+    np.testing.assert_allclose(der.psi_px, (at(1, 0, 1) - at(1, 0, -1) - at(-1, 0, 1)
+                                            + at(-1, 0, -1)) / (4 * hx * hp), rtol=1e-9)
+    np.testing.assert_allclose(der.psi_py, (at(0, 1, 1) - at(0, 1, -1) - at(0, -1, 1)
+                                            + at(0, -1, -1)) / (4 * hy * hp), rtol=1e-9)
+    assert np.all(np.abs(der.psi_py) > 0) and np.all(np.abs(der.psi_y) > 0)
+    np.testing.assert_array_equal(leg_psi, trk.psi(sea, st.frame, legs[0], legs[1], legs[2])[0])
