@@ -24,10 +24,10 @@ import math
 import numpy as np
 import pyproj
 
+from .fields import ScalarField
 from .sailings import (destination, EARTHS, geod, great_circle, isometric_latitude,
                        NAVIGATOR_RADIUS_M, wrap_lon_deg)
 from .units import wrap_pi
-
 from .validation import finite
 
 
@@ -132,6 +132,22 @@ class LambertChart:
     def scale_factor(self, lat, lon):
         """Return the point scale factor k (chart length / true length), from PROJ."""
         return _out(self._factors(lat, lon).parallel_scale)
+
+    def scale_field(self, x_range_m, y_range_m, n=129):
+        """
+        Return the scale factor k on an ``n`` × ``n`` chart grid, as a :class:`ScalarField`.
+
+        k comes from PROJ at every grid point; between them it is bilinear
+        (k is smooth: on a 129-point grid over an ocean the interpolation
+        error is below 1e-5).  The solver divides chart lengths by k to sail
+        true distances (SPEC §2.1: the thesis neglected this ≤ 3 % error).
+        """
+        (x0, x1), (y0, y1) = x_range_m, y_range_m
+        x = np.linspace(finite('x_range_m[0]', x0), finite('x_range_m[1]', x1), int(n))
+        y = np.linspace(finite('y_range_m[0]', y0), finite('y_range_m[1]', y1), int(n))
+        gx, gy = np.meshgrid(x, y)
+        lat, lon = self.to_geographic(gx, gy)
+        return ScalarField(x, y, self.scale_factor(lat, lon), name='chart scale')
 
     def convergence_rad(self, lat, lon):
         """Return the meridian convergence γ (rad, counter-clockwise from chart +y to north)."""

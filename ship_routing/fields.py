@@ -261,6 +261,28 @@ class CurrentField(_Grid):
         return CurrentSample(self._interp(self.u, loc), self._interp(self.v, loc))
 
 
+class ScalarField(_Grid):
+    """
+    One scalar on a regular chart grid, bilinear (e.g. a chart's scale factor k).
+
+    ``values`` (ny, nx), every one finite; ``name`` names it in errors.
+    """
+
+    _names = ('values',)
+
+    def __init__(self, x, y, values, name='values'):
+        self._what = f'{name} field'
+        self._set_grid(x, y, None)
+        self.values = _values(name, np.asarray(values, dtype=float)[np.newaxis], self.shape)
+
+    def __repr__(self):
+        return f'ScalarField(shape={self.shape})'
+
+    def sample(self, x, y, t=0.0):
+        """Return the interpolated value at (x, y), shaped like the broadcast inputs."""
+        return self._interp(self.values, self._locate(x, y, t))
+
+
 class LandMask:
     """
     Land cells on a grid of cell centres: ``land`` boolean ``(ny, nx)``.

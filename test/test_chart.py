@@ -183,3 +183,21 @@ def test_bad_input_names_the_parameter(call, name):
     """Bad input raises ValueError naming the parameter."""
     with pytest.raises(ValueError, match=name):
         call()
+
+
+def test_scale_field_interpolates_proj_scale_factor():
+    """The gridded k equals PROJ's k at random points to 1e-5, and 1 on the standard parallels."""
+    chart = LambertChart(45.0, -35.0)
+    field = chart.scale_field((-3.0e6, 3.0e6), (-2.0e6, 2.0e6))
+    rng = np.random.default_rng(7)
+    x = rng.uniform(-3.0e6, 3.0e6, 200)
+    y = rng.uniform(-2.0e6, 2.0e6, 200)
+    lat, lon = chart.to_geographic(x, y)
+    np.testing.assert_allclose(field.sample(x, y), chart.scale_factor(lat, lon), rtol=1e-5)
+    # On the 30° and 60° parallels (on the central meridian) k = 1.
+    for lat_deg in (30.0, 60.0):
+        px, py = chart.to_chart(lat_deg, -35.0)
+        if -2.0e6 <= py <= 2.0e6:
+            assert field.sample(px, py) == pytest.approx(1.0, abs=1e-5)
+    with pytest.raises(ValueError, match='chart scale'):
+        field.sample(0.0, 2.5e6)
