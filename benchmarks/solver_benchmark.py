@@ -159,6 +159,9 @@ def main(argv=None):
     parser.add_argument('--sizes', type=int, nargs='+', default=list(SIZES))
     parser.add_argument('--hmax', type=float, nargs='+', default=[10.0, 20.0, 30.0])
     parser.add_argument('--repeats', type=int, default=5, help='runs per fast measurement')
+    parser.add_argument('--methods', nargs='+', default=[name for name, _ in METHODS],
+                        choices=[name for name, _ in METHODS] + ['fast'],
+                        help='methods to run (fast always runs: the ratios refer to it)')
     args = parser.parse_args(argv)
     rows = []
     header = ('%-18s %5s %-10s %6s %10s %14s %4s %9s %11s %s'
@@ -172,6 +175,8 @@ def main(argv=None):
                 RELAX_CAP[n] = max(150, 3000 * 80 // n)
             results = {}
             for method, fn in METHODS:
+                if method not in args.methods and method != 'fast':
+                    continue
                 # Fast methods: median of several runs; slow ones once (they are long).
                 once, out = _timed(lambda: fn(medium, start, goal, case, n, tol), 1)
                 repeats = args.repeats if once < 0.2 else (3 if once < 2.0 else 1)
