@@ -67,7 +67,7 @@ from dataclasses import dataclass
 
 import numpy as np
 from scipy.interpolate import CubicSpline
-from scipy.linalg import eigvalsh_tridiagonal, solve_banded
+from scipy.linalg import cholesky_banded, eigvalsh_tridiagonal, solve_banded
 
 from ship_routing import relaxation as rlx
 from ship_routing import track as trk
@@ -367,8 +367,9 @@ def _definite_shift(ab, n_legs):
     Return μ >= 0 making ``−(J − μI)`` positive definite: 0 where ``−J`` already is.
 
     ``J`` is tridiagonal; with ``b_k c_k > 0`` it is similar to the symmetric
-    matrix with off-diagonal ``sign(b)·(b c)^½``, whose smallest eigenvalue
-    (LAPACK ``stebz``) is that of ``−J``.  A negative one is shifted to the
+    matrix with off-diagonal ``sign(b)·(b c)^½``: positive definite when its
+    Cholesky factorisation succeeds, else its smallest eigenvalue (LAPACK
+    ``stebz``) is that of ``−J``.  A negative one is shifted to the
     discrete Laplacian's ``1 − cos(π/N)`` (the relaxation's slowest mode).
     """
     d = -ab[1]
@@ -379,6 +380,12 @@ def _definite_shift(ab, n_legs):
     else:
         b, c = ab[0, 1:], ab[2, :-1]
         e = -np.sign(b) * np.sqrt(np.maximum(b * c, 0.0))
+        try:
+            # Positive definite (the usual case): a Cholesky factorisation succeeds.
+            cholesky_banded(np.vstack((np.concatenate(([0.0], e)), d)), check_finite=False)
+            return 0.0
+        except (np.linalg.LinAlgError, ValueError):
+            pass
         try:
             low = float(eigvalsh_tridiagonal(d, e, select='i', select_range=(0, 0),
                                              check_finite=False)[0])
@@ -441,9 +448,8 @@ def solve_levels(sea, stations, eta0_fn, *, case=2, tol_m=rlx.DEFAULT_TOL_M,
     defaults to :func:`level_legs`; ``coarse_to_fine=False`` solves on the
     final stations only.  ``log`` lists ``(n_legs, iterations, converged)``
     per level.  Coarse levels are solved to ``10·tol_m`` (their answer is
-    only a first estimate); the last to ``tol_m``.  The coarsest level uses
-    finite-difference steps relative to its own spacing; every later level
-    those of ``stations`` (the equations the answer must solve).
+    only a first estimate); the last to ``tol_m``.  Every level uses
+    finite-difference steps relative to its own spacing.
     """
     n = stations.n_legs
     if not coarse_to_fine:
@@ -459,11 +465,10 @@ def solve_levels(sea, stations, eta0_fn, *, case=2, tol_m=rlx.DEFAULT_TOL_M,
             st = trk.make_stations(stations.frame.start, stations.frame.goal, n_legs=legs)
         eta0 = eta0_fn(st) if prev_st is None else interpolate(prev_st, prev_eta, st)
         last = k == len(levels) - 1
-        # The coarsest level smooths the sea over its own D; the later ones solve the
-        # final level's equations (its finite-difference steps), so that each level's
-        # answer is already close to the final one where the sea has a kink.
-        steps = trk.FiniteDifferenceSteps.for_spacing(
-            (stations if k > 0 else st).spacing_m, fd_step, fd_slope_step)
+        # Each level smooths the sea over its own D (the final level's steps on the
+        # coarse levels resolve a kink too sharply: on the Case-1 Hamilton sea they led
+        # to a fixed point 0.6 % slower than the one found this way).
+        steps = trk.FiniteDifferenceSteps.for_spacing(st.spacing_m, fd_step, fd_slope_step)
         result = solve(sea, st, eta0, case=case, steps=steps,
                        tol_m=tol_m if last else 10.0 * tol_m, max_iter=max_iter,
                        departure_time_s=departure_time_s, time_slack=time_slack)
