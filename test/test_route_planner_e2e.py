@@ -450,7 +450,10 @@ def test_with_a_current_the_faster_start_is_kept(with_current):
     assert eta <= from_gc.travel_time_s * (1.0 + 1e-6)
     status = with_current.status(lambda s: s.level == DiagnosticStatus.OK)
     assert status is not None
-    assert _value(status, 'start_estimate') in ('fales', 'great_circle')
+    # The winning start is one the planner tried (ties between starts that reach the same
+    # fixed point are broken by round-off, so any of them may be named).
+    assert _value(status, 'start_estimate') in ('fales', 'great_circle', 'lattice', 'port',
+                                                'starboard')
     assert _value(status, 'fales_note')
     late = with_current.latest_plan()
     assert late is not None and _same_path(late, path)

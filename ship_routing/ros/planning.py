@@ -298,7 +298,7 @@ def plan(ship, waves, start_xy, goal_xy, settings, currents=None, land=None,
             # The fast planner (issue #4) keeps the best of all its starts itself.
             route = planner.plan_route(sea, start_xy, goal_xy, method='fast', initial=eta0,
                                        **kwargs)
-            start = route.options.get('best_start', start)
+            start = route.best_start or route.options.get('best_start', start)
             start = 'fales' if start == 'initial' else start
             fales_time = route.starts.get('initial', math.nan)
         else:
