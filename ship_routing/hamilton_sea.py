@@ -140,19 +140,44 @@ class HamiltonSea:
         return angle, defined
 
     def sample(self, x, y, t=0.0):
-        """Return the exact :class:`WaveSample` (hs m, unit travel direction, tp None)."""
+        """
+        Return the exact :class:`WaveSample` (hs m, unit travel direction, tp None).
+
+        The same values as :meth:`height_ft` and :meth:`travel_angle` (to
+        round-off), computed for speed from the vector ``r``: ``d_x = |r_x|``
+        and, outside the band, the direction ``(−r_y, r_x)/|r|`` without an
+        angle; only the points inside the band interpolate angles.
+        """
         x, y, t = np.broadcast_arrays(*(np.asarray(a, dtype=float) for a in (x, y, t)))
-        for name, arr in (('x', x), ('y', y), ('t', t)):
-            if not np.isfinite(arr).all():
-                bad = float(arr[~np.isfinite(arr)].flat[0])
-                raise ValueError(f'{name} must be finite, got {bad!r}')
-        px = (self._cos * x + self._sin * y) / nm_to_m(1.0)
-        py = (-self._sin * x + self._cos * y) / nm_to_m(1.0)
-        hs = ft_to_m(self.height_ft(px, py))
-        angle, defined = self.travel_angle(px, py)
-        angle = angle + math.radians(self.rotation_deg)
-        dir_x = np.where(defined, np.cos(angle), 0.0)
-        dir_y = np.where(defined, np.sin(angle), 0.0)
+        if not np.isfinite(x + y + t).all():
+            for name, arr in (('x', x), ('y', y), ('t', t)):
+                if not np.isfinite(arr).all():
+                    bad = float(arr[~np.isfinite(arr)].flat[0])
+                    raise ValueError(f'{name} must be finite, got {bad!r}')
+        nm = nm_to_m(1.0)
+        if self.rotation_deg == 0.0:
+            px, py = x / nm, y / nm
+        else:
+            px = (self._cos * x + self._sin * y) / nm
+            py = (-self._sin * x + self._cos * y) / nm
+        r_x = px - np.clip(px, self.w1_nm, self.w2_nm)    # |r_x| = d_x of SPEC §5
+        r_y = py - self.w3_nm
+        h_ft = self.hmax_ft - self.decay_x_ft_per_nm * np.abs(r_x)
+        h_ft -= self.decay_y_ft_per_nm * np.abs(r_y)
+        hs = ft_to_m(np.maximum(h_ft, 0.0))
+        norm = np.hypot(r_x, r_y)
+        inv = np.divide(1.0, norm, out=np.zeros_like(norm), where=norm > 0.0)
+        dir_x = np.asarray(-r_y * inv)                      # (−r_y, r_x)/|r|; (0, 0) at r = 0
+        dir_y = np.asarray(r_x * inv)
+        half = 0.5 * self.transition_nm
+        if half > 0.0:
+            band = np.abs(r_y) < half
+            if band.any():
+                angle, _ = self.travel_angle(px[band], py[band])
+                dir_x[band] = np.cos(angle)
+                dir_y[band] = np.sin(angle)
+        if self.rotation_deg != 0.0:
+            dir_x, dir_y = self._to_chart(dir_x, dir_y)
         return WaveSample(np.asarray(hs), dir_x, dir_y, None)
 
     # --- on a grid ---------------------------------------------------------------
