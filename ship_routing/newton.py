@@ -53,9 +53,13 @@ is halved.
 **Convergence**: the largest Newton step and the largest residual both below
 ``tol_m`` (the relaxation stops on the largest change of a sweep; Newton's
 step is the error estimate itself, and quadratic convergence makes the error
-left far smaller).  Time-dependent media are asked at departure + the
+left far smaller).  An iteration whose Newton step is already below
+``tol_m`` (residual inside it, ``−J`` definite, nothing frozen) takes that
+step and stops: the stencil is not priced again, only the legs (for the
+travel time and the ETAs).  Time-dependent media are asked at departure + the
 station ETAs of the track the step starts from (frozen within an iteration,
-as the relaxation freezes them within a sweep).
+as the relaxation freezes them within a sweep); a finer level starts at the
+coarser level's ETAs, interpolated.
 
 **Coarse to fine** (:func:`solve_levels`): solve on ``N_0 < N_1 < … < N``
 legs, interpolating each level's track to the next with a cubic spline, so
@@ -104,7 +108,8 @@ class NewtonResult:
     |r| before each iteration and at the end, m), ``steps`` (largest |δ|
     accepted per iteration, m), ``frozen`` (station indices frozen in the
     last iteration: infeasible stencil), ``travel_time_s`` (merit of the
-    returned track), ``message``.
+    returned track), ``message``; ``station_times_s`` (N+1,) departure + the
+    returned track's ETAs (None where it is not feasible).
     """
 
     eta: np.ndarray
@@ -115,6 +120,7 @@ class NewtonResult:
     frozen: np.ndarray
     travel_time_s: float
     message: str
+    station_times_s: np.ndarray = None
 
 
 def batched_residual(sea, stations, etas, case, steps, t_station):
@@ -259,15 +265,17 @@ class _Iterate:
 
 def solve(sea, stations, eta0, *, case=2, steps=None, tol_m=rlx.DEFAULT_TOL_M,
           max_iter=DEFAULT_MAX_ITER, departure_time_s=0.0, time_slack=DEFAULT_TIME_SLACK,
-          max_step_m=None, polish_frac=DEFAULT_POLISH_FRAC):
+          max_step_m=None, polish_frac=DEFAULT_POLISH_FRAC, station_times_s=None):
     """
     Solve the discrete equations of eq. 8 / eq. 10 on ``stations`` by Newton's method.
 
     ``eta0`` (N+1,) first estimate (its ends are set to 0).  ``max_step_m``
     caps the largest station move of one step (default a tenth of the chord).
     ``time_slack`` and ``polish_frac`` are accepted for compatibility (the
-    line search now works on the residual, see the module doc).  Return a
-    :class:`NewtonResult`.
+    line search now works on the residual, see the module doc).
+    ``station_times_s`` (N+1,) are the times the first estimate is priced at
+    (e.g. a coarser level's ETAs interpolated); by default it is priced at
+    departure, then again at its own ETAs.  Return a :class:`NewtonResult`.
     """
     steps = trk.FiniteDifferenceSteps.for_spacing(stations.spacing_m) if steps is None else steps
     n = stations.n_legs
@@ -275,20 +283,34 @@ def solve(sea, stations, eta0, *, case=2, steps=None, tol_m=rlx.DEFAULT_TOL_M,
     max_step_m = 0.1 * stations.frame.length_m if max_step_m is None else float(max_step_m)
     eta = np.array(eta0, dtype=float)
     eta[0] = eta[-1] = 0.0
-    t_first = np.full(n + 1, float(departure_time_s))
     # Few stations: a medium call costs about the same for 1 or 3 rows, so every trial
     # also prices the Jacobian's perturbations (used when the trial is accepted).
     h_spec = h if n <= SPECULATIVE_LEGS else None
-    cur = _Iterate(sea, stations, eta, case, steps, departure_time_s, t_first)
-    if cur.feasible:
-        cur = _Iterate(sea, stations, eta, case, steps, departure_time_s,
-                       cur.next_times(departure_time_s), h_spec)
+    t_given = None if station_times_s is None else np.asarray(station_times_s, dtype=float)
+    if t_given is not None and t_given.shape == (n + 1,) and np.all(np.isfinite(t_given)):
+        cur = _Iterate(sea, stations, eta, case, steps, departure_time_s, t_given, h_spec)
+    else:
+        t_first = np.full(n + 1, float(departure_time_s))
+        cur = _Iterate(sea, stations, eta, case, steps, departure_time_s, t_first)
+        if cur.feasible:
+            cur = _Iterate(sea, stations, eta, case, steps, departure_time_s,
+                           cur.next_times(departure_time_s), h_spec)
     residuals, taken, norms = [], [], []
     converged = False
     message = ''
     frozen = np.zeros(0, dtype=int)
     iteration = 0
+    finished = None
     for iteration in range(1, max_iter + 1):
+        # Converged on the last accepted step and its residual (priced with the trial):
+        # the Jacobian is not needed (it is priced separately above SPECULATIVE_LEGS).
+        if taken and taken[-1] < tol_m and cur.r_max < tol_m and cur.ok.all() and \
+                (cur.perturbed is None or cur.perturbed[1].all()):
+            residuals.append(cur.r_max)
+            frozen = np.zeros(0, dtype=int)
+            converged = True
+            iteration -= 1
+            break
         ab, ok = _jacobian(sea, stations, cur.eta, cur.corr, cur.ok, case, steps,
                            cur.t_station, h, cur.perturbed)
         r = np.where(ok, cur.r, 0.0)
@@ -309,6 +331,17 @@ def solve(sea, stations, eta0, *, case=2, steps=None, tol_m=rlx.DEFAULT_TOL_M,
         # the travel time; elsewhere Newton's step, accepted on the residual.
         shift = _definite_shift(ab, n)
         newton_dir = _damped_step(ab, r, shift)
+        size = float(np.max(np.abs(newton_dir))) if newton_dir.size else 0.0
+        if shift == 0.0 and size < tol_m and r_max < tol_m and frozen.size == 0:
+            # The iteration's step is already below the tolerance, where Newton's
+            # steps are the error estimate: take it and stop (the residual left is
+            # O(step²)); only the legs are priced, for the merit and the ETAs.
+            eta_end = cur.eta.copy()
+            eta_end[1:n] += newton_dir
+            finished = _priced_legs(sea, stations, eta_end, case, cur, departure_time_s)
+            taken.append(size)
+            converged = True
+            break
         lam, mu = 1.0, shift
         accepted = False
         for attempt in range(MAX_HALVINGS):
@@ -357,9 +390,24 @@ def solve(sea, stations, eta0, *, case=2, steps=None, tol_m=rlx.DEFAULT_TOL_M,
         message = 'converged in %d Newton iterations (largest step %.3g m, largest residual ' \
                   '%.3g m < tol_m %.3g m)' % (iteration, taken[-1] if taken else 0.0,
                                               residuals[-1], tol_m)
-    return NewtonResult(eta=cur.eta, iterations=iteration, converged=converged,
+    if finished is not None:
+        eta_end, travel_time_s, times = finished
+    else:
+        eta_end, travel_time_s = cur.eta, cur.travel_time_s
+        times = cur.next_times(departure_time_s) if cur.feasible else None
+    return NewtonResult(eta=eta_end, iterations=iteration, converged=converged,
                         residuals=residuals, steps=taken, frozen=frozen,
-                        travel_time_s=cur.travel_time_s, message=message)
+                        travel_time_s=travel_time_s, message=message, station_times_s=times)
+
+
+def _priced_legs(sea, stations, eta, case, cur, departure_time_s):
+    """Return ``(η, T, station times)`` of a final track, its legs priced at ``cur``'s ETAs."""
+    t_station = cur.next_times(departure_time_s)
+    time_s, ok = trk.leg_times(sea, stations, eta, 0.5 * (t_station[1:] + t_station[:-1]),
+                               case)
+    if not np.all(ok):
+        return cur.eta, cur.travel_time_s, t_station if cur.feasible else None
+    return eta, float(np.sum(time_s)), departure_time_s + trk.station_etas(time_s)
 
 
 def _definite_shift(ab, n_legs):
@@ -469,9 +517,14 @@ def solve_levels(sea, stations, eta0_fn, *, case=2, tol_m=rlx.DEFAULT_TOL_M,
         # coarse levels resolve a kink too sharply: on the Case-1 Hamilton sea they led
         # to a fixed point 0.6 % slower than the one found this way).
         steps = trk.FiniteDifferenceSteps.for_spacing(st.spacing_m, fd_step, fd_slope_step)
+        # A finer level starts at the coarser one's ETAs (one medium call fewer).
+        times = None
+        if prev_st is not None and result.station_times_s is not None:
+            times = np.interp(st.xi, prev_st.xi, result.station_times_s)
         result = solve(sea, st, eta0, case=case, steps=steps,
                        tol_m=tol_m if last else 10.0 * tol_m, max_iter=max_iter,
-                       departure_time_s=departure_time_s, time_slack=time_slack)
+                       departure_time_s=departure_time_s, time_slack=time_slack,
+                       station_times_s=times)
         log.append((legs, result.iterations, result.converged))
         prev_st, prev_eta = st, result.eta
     return result, log
