@@ -7,8 +7,10 @@ route_planner:
     # Planning chart frame (REP-103/105): fields, poses and paths must carry it. (read-only)
     frame_id: map
     chart:
-      # Chart of the frame: 'lambert' (SPEC §2.1 secant Lambert conformal) or 'flat' (y is north
-      # everywhere); used for degrees true in the markers. One of: lambert, flat. (read-only)
+      # Chart of the frame: 'lambert' (SPEC §2.1 secant Lambert conformal: legs are timed over
+      # true distances, chart length / scale factor, and degrees true include the meridian
+      # convergence) or 'flat' (frame metres are true metres and y is north everywhere).
+      # One of: lambert, flat. (read-only)
       projection: lambert
       # Latitude of the chart origin (deg). (read-only)
       origin_lat_deg: 45.0

@@ -208,12 +208,13 @@ def plan_summary(scenario, route, waypoints, solve_s):
     """
     Return the navigator's summary of a planned scenario (nautical units; keys PLAN_KEYS).
 
-    ``distance_nm`` is the route's length on the chart, the length the solver
-    priced (SPEC §2.1 neglects the chart's scale error, ≤ 3 %);
+    ``distance_nm`` is the distance the route sails on the earth, as the
+    solver priced it (chart lengths divided by the chart's scale factor);
     ``earth_distance_nm`` the sum of the great-circle legs between the
-    waypoints; ``great_circle_nm`` the great circle from departure to arrival.
-    ``max_displacement_nm`` is signed: + to port (left) of the great circle,
-    − to starboard.  ``exports`` and ``plot`` are filled in by the command.
+    waypoints (the same to the discretisation); ``great_circle_nm`` the
+    great circle from departure to arrival.  ``max_displacement_nm`` is
+    signed: + to port (left) of the great circle, − to starboard.
+    ``exports`` and ``plot`` are filled in by the command.
     """
     import numpy as np
     from ship_routing import export, sailings
@@ -340,8 +341,8 @@ def _plan_text(s, waypoints, every):
         '%s (%s)' % (s['scenario'], s['source']),
         'From %s to %s' % (_position_text(*s['from']), _position_text(*s['to'])),
         'Departure %s   arrival %s' % (s['departure_utc'], s['arrival_utc'] or '-'),
-        '  minimum-time route    %-9s %7.1f n mi (%.1f n mi on the chart)'
-        % (hours(s['travel_time_h']), s['earth_distance_nm'], s['distance_nm']),
+        '  minimum-time route    %-9s %7.1f n mi'
+        % (hours(s['travel_time_h']), s['distance_nm']),
         '  great circle          %-9s %7.1f n mi, initial course %05.1f°T'
         % (hours(s['great_circle_time_h']), s['great_circle_nm'],
            s['great_circle_course_true_deg']),

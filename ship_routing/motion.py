@@ -39,13 +39,25 @@ class SpeedMadeGood:
 
     ``ground_speed`` G (m/s along the track, 0 where not feasible), ``heading``
     α to steer (chart yaw, rad; the track direction where not feasible),
-    ``water_speed`` V(α) (m/s; 0 where undefined), ``feasible`` (bool).
+    ``water_speed`` V(α) (m/s; 0 where undefined), ``feasible`` (bool), and
+    ``chart_scale`` k, the chart's point scale factor (chart length / true
+    length; None means 1, a chart whose scale error is neglected).
+    :attr:`chart_speed` = k·G is the speed along the track in chart metres
+    per second: the speed the solvers divide chart lengths by.
     """
 
     ground_speed: np.ndarray
     heading: np.ndarray
     water_speed: np.ndarray
     feasible: np.ndarray
+    chart_scale: np.ndarray = None
+
+    @property
+    def chart_speed(self):
+        """Return k·G, the speed along the track in chart metres per second."""
+        if self.chart_scale is None:
+            return self.ground_speed
+        return self.ground_speed * self.chart_scale
 
 
 class Sea:
@@ -72,10 +84,16 @@ class Sea:
     sectors judged for α = 0); ``outside='infeasible'`` marks points outside
     a field's ``contains`` box as not feasible instead of letting the field
     raise ``ValueError`` (the default, ``'raise'``).
+
+    ``chart_scale``: anything with ``sample(x, y)`` giving the chart's point
+    scale factor k (e.g. :meth:`ship_routing.chart.LambertChart.scale_field`),
+    or None.  With it the solvers sail true distances on the chart (a leg of
+    chart length s takes s / (k·G)); without it they neglect the scale error,
+    as Hamilton did (SPEC §2.1, ≤ 3 % between 25° and 65°).
     """
 
     def __init__(self, ship, waves=None, currents=None, land=None, min_speed_ms=0.0, *,
-                 fixed_heading=None, outside='raise'):
+                 fixed_heading=None, outside='raise', chart_scale=None):
         if not (hasattr(ship, 'speed') and hasattr(ship, 'calm_speed_ms')):
             raise ValueError(f'ship must be a speed model with speed() and calm_speed_ms, '
                              f'got {ship!r}')
@@ -95,6 +113,9 @@ class Sea:
         self.min_speed_ms = min_speed_ms
         self.fixed_heading = fixed_heading
         self.outside = outside
+        if chart_scale is not None and not hasattr(chart_scale, 'sample'):
+            raise ValueError(f'chart_scale must have sample(x, y) or be None, got {chart_scale!r}')
+        self.chart_scale = chart_scale
 
     def __repr__(self):
         return (f'Sea(ship={self.ship!r}, waves={self.waves!r}, currents={self.currents!r}, '
@@ -197,11 +218,19 @@ class Sea:
                                             hs is None or self.fixed_heading is not None)
         ground = speed * np.cos(heading - track_safe) + c_par
         ok &= (ground > 0.0) & (speed > self.min_speed_ms) & (np.abs(c_perp) < speed)
+        scale = None
+        if self.chart_scale is not None:
+            inside = self._inside(self.chart_scale, x, y)
+            ok &= np.broadcast_to(inside, shape)
+            k = self._sample(self.chart_scale, x, y, t, inside)
+            k = np.ones(x.shape) if k is None else np.where(inside, k, 1.0)
+            scale = np.broadcast_to(k, shape)
         return SpeedMadeGood(
             ground_speed=np.where(ok, ground, 0.0),
             heading=np.where(ok, heading, track),
             water_speed=np.where(np.isfinite(speed), speed, 0.0),
             feasible=ok,
+            chart_scale=scale,
         )
 
 

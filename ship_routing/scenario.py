@@ -52,6 +52,7 @@ is defined in chart axes.
 """
 
 from dataclasses import dataclass
+import functools
 import math
 import os
 
@@ -194,9 +195,28 @@ class Scenario:
         return self.chart.earth
 
     def sea(self):
-        """Return the :class:`~ship_routing.motion.Sea` the solver plans through."""
+        """
+        Return the :class:`~ship_routing.motion.Sea` the solver plans through.
+
+        It carries the chart's scale factor, so that routes are timed over
+        true distances rather than chart lengths.
+        """
         return Sea(self.ship, waves=self.waves, currents=self.currents,
-                   min_speed_ms=self.min_speed_ms)
+                   min_speed_ms=self.min_speed_ms, chart_scale=self.chart_scale)
+
+    @functools.cached_property
+    def chart_scale(self):
+        """
+        Return the chart's scale factor k as a field over the route's box (computed once).
+
+        The box is departure and arrival plus half the chord on every side,
+        wider than any start the planner tries (its lattice spans a quarter
+        of the chord either side).
+        """
+        (x0, y0), (x1, y1) = self.start_xy, self.goal_xy
+        pad = 0.5 * math.hypot(x1 - x0, y1 - y0)
+        return self.chart.scale_field((min(x0, x1) - pad, max(x0, x1) + pad),
+                                      (min(y0, y1) - pad, max(y0, y1) + pad))
 
     def plan(self, **options):
         """Return the :class:`~ship_routing.route.Route` from ``plan_route`` (options override)."""

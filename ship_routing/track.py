@@ -127,7 +127,11 @@ def make_stations(start_xy, goal_xy, spacing_m=None, n_legs=None):
 
 def psi(sea, frame, xi, eta, p=None, t=0.0):
     """
-    Return ``(ψ, feasible)``: ψ = 1/G (s/m) at route-frame points, broadcasting.
+    Return ``(ψ, feasible)``: ψ = 1/(k·G) (s per chart metre) at route-frame points.
+
+    k is the medium's chart scale (1 when it has none, see
+    :class:`~ship_routing.motion.SpeedMadeGood`), so ψ times a chart length
+    is the time to sail it.
 
     The medium is asked along the track direction ``bearing + atan(p)``; with
     ``p=None`` along the chord bearing (Case 1: the medium judged for the
@@ -139,7 +143,8 @@ def psi(sea, frame, xi, eta, p=None, t=0.0):
     shape = np.broadcast_shapes(np.shape(x), np.shape(y), np.shape(yaw), np.shape(t))
     # Not broadcast here: a Sea samples its fields once per position (x, y, t).
     mg = sea.made_good(x, y, yaw, t)
-    speed = np.broadcast_to(np.asarray(mg.ground_speed, dtype=float), shape)
+    speed = np.broadcast_to(np.asarray(getattr(mg, 'chart_speed', mg.ground_speed),
+                                       dtype=float), shape)
     ok = np.broadcast_to(np.asarray(mg.feasible, dtype=bool), shape) & np.isfinite(speed) \
         & (speed > 0.0)
     return np.where(ok, 1.0 / np.where(ok, speed, 1.0), np.inf), ok
@@ -289,7 +294,8 @@ class TrackEvaluation:
     """
     A discretised track evaluated leg by leg (midpoint rule).
 
-    Per leg k (from station k to k+1), arrays of shape (N,): ``length_m``,
+    Per leg k (from station k to k+1), arrays of shape (N,): ``length_m``
+    (the true length sailed: chart length / k, see :func:`psi`),
     ``course`` (chart yaw of the leg, the course made good), ``ground_speed_ms``
     (0 where infeasible), ``heading`` (heading to steer, chart yaw),
     ``water_speed_ms``, ``feasible``, ``time_s`` (+inf where infeasible).
@@ -395,6 +401,9 @@ def evaluate_track(sea, stations, eta, case=2, departure_time_s=0.0, max_passes=
     feasible_dir = np.asarray(mg.feasible, dtype=bool)
     heading = np.where(feasible_dir, np.asarray(mg.heading, dtype=float), course)
     water = np.where(feasible_dir, np.asarray(mg.water_speed, dtype=float), 0.0)
+    scale = getattr(mg, 'chart_scale', None)
+    if scale is not None:
+        length = length / np.asarray(scale, dtype=float)
     ground = np.where(ok, length / np.where(ok, time_s, 1.0), 0.0)
     x, y = frame.to_chart(stations.xi, eta)
     travel = float(etas[-1]) if np.all(ok) else float('inf')

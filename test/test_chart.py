@@ -201,3 +201,36 @@ def test_scale_field_interpolates_proj_scale_factor():
             assert field.sample(px, py) == pytest.approx(1.0, abs=1e-5)
     with pytest.raises(ValueError, match='chart scale'):
         field.sample(0.0, 2.5e6)
+
+
+def test_calm_water_route_on_the_chart_sails_the_great_circle():
+    """
+    With the chart's scale the solver sails true distances (SPEC §2.1 done better).
+
+    Calm water at 18 kn on a Lambert chart for Ranta's route: the minimum-time
+    track is the geodesic, so T = 4113.3 n mi / 18 kn, where neglecting the
+    scale (the thesis) is out by the chart's ≈ 0.7 % length error.
+    """
+    from ship_routing import motion, planner, speed_models
+    from ship_routing.units import NM_M, KN_MS
+    lat1, lon1, lat2, lon2 = 35.0, 140.5, 46.0 + 20.0 / 60.0, -124.5
+    chart = LambertChart.for_route(lat1, lon1, lat2, lon2)
+    start, goal = chart.to_chart(lat1, lon1), chart.to_chart(lat2, lon2)
+    xs, ys = (start[0], goal[0]), (start[1], goal[1])
+    pad = 0.3 * math.hypot(goal[0] - start[0], goal[1] - start[1])
+    scale = chart.scale_field((min(xs) - pad, max(xs) + pad), (min(ys) - pad, max(ys) + pad))
+    ship = speed_models.ConstantSpeed(18.0)
+    gc_nm = sailings.great_circle(lat1, lon1, lat2, lon2).distance_m / NM_M
+    route = planner.plan_route(motion.Sea(ship, chart_scale=scale), start, goal,
+                               n_legs=120, tol_m=1.0)
+    assert route.converged
+    assert route.travel_time_s == pytest.approx(gc_nm * NM_M / (18.0 * KN_MS), rel=2e-4)
+    assert route.distance_m / NM_M == pytest.approx(gc_nm, rel=2e-4)
+    # The waypoints lie on the great circle: the track bows off the chord as it does.
+    lat, lon = chart.to_geographic(route.xy[:, 0], route.xy[:, 1])
+    mid = len(lat) // 2
+    via = sailings.great_circle(lat1, lon1, lat[mid], lon[mid]).distance_m \
+        + sailings.great_circle(lat[mid], lon[mid], lat2, lon2).distance_m
+    assert via / NM_M == pytest.approx(gc_nm, abs=0.5)
+    flat = planner.plan_route(motion.Sea(ship), start, goal, n_legs=120, tol_m=1.0)
+    assert abs(flat.travel_time_s / route.travel_time_s - 1.0) > 3e-3

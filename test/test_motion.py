@@ -230,3 +230,30 @@ def test_fields_are_sampled_once_per_position_for_several_tracks():
     np.testing.assert_array_equal(out.ground_speed.ravel(), flat.ground_speed)
     np.testing.assert_array_equal(out.heading.ravel(), flat.heading)
     np.testing.assert_array_equal(out.feasible.ravel(), flat.feasible)
+
+
+class _ConstantScale:
+    """A chart whose scale factor is k everywhere."""
+
+    def __init__(self, k):
+        self.k = k
+
+    def sample(self, x, y, t=0.0):
+        return np.full(np.broadcast(np.asarray(x), np.asarray(y)).shape, self.k)
+
+
+def test_chart_scale_multiplies_the_chart_speed_only():
+    """With scale k the speed over the chart is k·G; G, heading and water speed stay true."""
+    ship = ConstantSpeed(15.0)
+    plain = motion.Sea(ship).made_good(0.0, 0.0, 0.3)
+    scaled = motion.Sea(ship, chart_scale=_ConstantScale(1.25)).made_good(0.0, 0.0, 0.3)
+    assert plain.chart_scale is None and plain.chart_speed == plain.ground_speed
+    assert scaled.ground_speed == pytest.approx(plain.ground_speed, rel=1e-15)
+    assert scaled.chart_speed == pytest.approx(1.25 * plain.ground_speed, rel=1e-15)
+    assert scaled.heading == plain.heading
+
+
+def test_chart_scale_must_be_a_field():
+    """A chart scale without sample() is refused, naming the parameter."""
+    with pytest.raises(ValueError, match='chart_scale'):
+        motion.Sea(ConstantSpeed(15.0), chart_scale=1.1)

@@ -30,6 +30,7 @@ from sensor_msgs.msg import PointCloud2
 from ship_routing import fields
 from ship_routing import motion
 from ship_routing import relaxation
+from ship_routing.chart import LambertChart
 from ship_routing.ros import conversions as cv
 from ship_routing.ros import launcher as h
 from ship_routing.ros import planning
@@ -52,6 +53,8 @@ GOAL_XY = (nm_to_m(4800.0), 0.0)
 SETTINGS = planning.Settings(case=2, spacing_m=nm_to_m(60.0), tol_m=nm_to_m(0.001),
                              max_sweeps=3000, max_hs_m=15.0, min_speed_ms=kn_to_ms(1.0))
 SHIP = planning.make_ship('continuous', (18.0, 0.30, 0.15))
+#: The chart of config/route_planner.yaml: the node times legs over true distances on it.
+CHART = LambertChart(45.0, -35.0, 30.0, 60.0)
 STATUS_NAME = 'route_planner: route'
 TIMEOUT = 60.0
 
@@ -160,7 +163,8 @@ def _value(status, key):
 
 def _reference(waves, currents=None):
     """Return the solver's plan for the fields (what the node must publish)."""
-    return planning.plan(SHIP, waves, (0.0, 0.0), GOAL_XY, SETTINGS, currents=currents)
+    return planning.plan(SHIP, waves, (0.0, 0.0), GOAL_XY, SETTINGS, currents=currents,
+                         chart_scale=planning.chart_scale_for(CHART, waves))
 
 
 def _assert_path_is_route(path, route):
@@ -196,14 +200,15 @@ def test_plan_route_returns_the_solvers_route_with_etas_and_headings(waves_only)
     ref = _reference(waves)
     _assert_path_is_route(path, ref.route)
     # The thesis relaxation alone on the same sea is never faster than the node's plan
-    # (the fast planner keeps the best of its starts; on this gridded sea the relaxation
-    # from the great circle stops in a local minimum about 0.2 % slower) ...
-    sea = motion.Sea(SHIP, waves=waves, min_speed_ms=SETTINGS.min_speed_ms, outside='infeasible')
+    # (the fast planner keeps the best of its starts; on this gridded sea, timed over true
+    # distances on the Lambert chart, the relaxation from the great circle stops in a local
+    # minimum about 10 % slower) ...
+    sea = motion.Sea(SHIP, waves=waves, min_speed_ms=SETTINGS.min_speed_ms, outside='infeasible',
+                     chart_scale=planning.chart_scale_for(CHART, waves))
     route = relaxation.relax(sea, (0.0, 0.0), GOAL_XY, case=2, spacing_m=SETTINGS.spacing_m,
                              tol_m=SETTINGS.tol_m, max_sweeps=SETTINGS.max_sweeps)
     eta_last = cv.path_to_arrays(path)[1][-1]
     assert eta_last <= route.travel_time_s * (1.0 + 1e-6)
-    assert eta_last == pytest.approx(route.travel_time_s, rel=1e-2)
     # ... and the great circle takes far longer.
     assert route.great_circle_time_s > 1.1 * eta_last
 
@@ -441,7 +446,8 @@ def test_with_a_current_headings_differ_from_the_course_by_the_crab_angle(with_c
 def test_with_a_current_the_faster_start_is_kept(with_current):
     path = with_current.answer()
     waves, currents = with_current.fields()
-    sea = planning.build_sea(SHIP, waves, currents, None, SETTINGS.min_speed_ms)
+    sea = planning.build_sea(SHIP, waves, currents, None, SETTINGS.min_speed_ms,
+                             planning.chart_scale_for(CHART, waves))
     from_gc = relaxation.relax(sea, (0.0, 0.0), GOAL_XY, case=2, spacing_m=SETTINGS.spacing_m,
                                tol_m=SETTINGS.tol_m, max_sweeps=SETTINGS.max_sweeps)
     eta = cv.path_to_arrays(path)[1][-1]

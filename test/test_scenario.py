@@ -188,12 +188,20 @@ def test_load_scenario_reports_unreadable_and_invalid_files(tmp_path):
     assert sc.departure_utc == dt.datetime(2026, 1, 15, tzinfo=dt.timezone.utc)
 
 
-def test_calm_sea_plans_the_straight_chord_at_calm_speed():
-    """SPEC §4 problem 1: calm water, no current -> the chart chord, T = distance / V."""
-    sc = build(ship={'model': 'constant', 'speed_kn': 15.0}, solver={'spacing_nm': 400})
+def test_calm_sea_plans_the_great_circle_at_calm_speed():
+    """
+    SPEC §4 problem 1 on the earth: calm water, no current -> T = great circle / V.
+
+    The chart's scale factor makes the solver sail true distances, so the
+    minimum-time track is the geodesic (it bows off the chart chord), where
+    chart lengths alone would be ~3 % short on this chart.
+    """
+    sc = build(ship={'model': 'constant', 'speed_kn': 15.0}, solver={'spacing_nm': 60})
     route = sc.plan()
+    gc_m = units.nm_to_m(sc.great_circle_nm())
+    assert route.travel_time_s == pytest.approx(gc_m / units.kn_to_ms(15.0), rel=2e-4)
+    assert route.distance_m == pytest.approx(gc_m, rel=2e-4)
     chord = math.dist(sc.start_xy, sc.goal_xy)
-    assert route.travel_time_s == pytest.approx(chord / units.kn_to_ms(15.0), rel=1e-9)
-    assert abs(route.max_displacement_m) < 1.0
+    assert abs(chord / gc_m - 1.0) > 0.01      # the chord is not what was sailed
     field = sc.wave_field(route.xy)
     assert field.hs.max() == 0.0 and field.x[0] < route.xy[:, 0].min()

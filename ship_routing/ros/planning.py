@@ -143,12 +143,26 @@ class Plan:
     held_forecast: bool
 
 
-def build_sea(ship, waves, currents=None, land=None, min_speed_ms=0.0):
+def chart_scale_for(chart, waves):
+    """
+    Return the chart's scale factor over the wave field's box, or None on a flat chart.
+
+    With it the solver times legs over true distances (chart length / k); the
+    planning frame's metres are chart metres, true only on the standard
+    parallels of a Lambert chart.
+    """
+    if chart is None or waves is None:
+        return None
+    return chart.scale_field((waves.x[0], waves.x[-1]), (waves.y[0], waves.y[-1]))
+
+
+def build_sea(ship, waves, currents=None, land=None, min_speed_ms=0.0, chart_scale=None):
     """Return the :class:`~ship_routing.motion.Sea` of the fields (held forecasts)."""
     def held(field):
         return None if field is None or len(field.t) == 1 else HeldForecast(field)
     return motion.Sea(ship, waves=held(waves) or waves, currents=held(currents) or currents,
-                      land=land, min_speed_ms=min_speed_ms, outside='infeasible')
+                      land=land, min_speed_ms=min_speed_ms, outside='infeasible',
+                      chart_scale=chart_scale)
 
 
 def _end_point(name, xy, waves, currents, land, max_hs_m, t):
@@ -265,12 +279,14 @@ def fales_initial(stations, currents, speed_ms, departure_time_s=0.0):
 
 
 def plan(ship, waves, start_xy, goal_xy, settings, currents=None, land=None,
-         departure_time_s=0.0):
+         departure_time_s=0.0, chart_scale=None):
     """
     Plan a route: check the end points, relax from the great circle (and Fales), keep the best.
 
     ``waves``/``currents`` are fields on a common time reference and
-    ``departure_time_s`` is the departure on it.  Raises MessageError with the
+    ``departure_time_s`` is the departure on it; ``chart_scale`` the frame's
+    scale factor (:func:`chart_scale_for`), or None to time chart lengths as
+    they are.  Raises MessageError with the
     code of SPEC §6 when the request cannot be planned; returns a :class:`Plan`
     whose route may still be unconverged (the caller warns).
     """
@@ -279,7 +295,7 @@ def plan(ship, waves, start_xy, goal_xy, settings, currents=None, land=None,
         waves = limit_wave_height(waves, settings.max_hs_m)
     check_end_points(start_xy, goal_xy, waves, currents, land, settings.max_hs_m,
                      departure_time_s)
-    sea = build_sea(ship, waves, currents, land, settings.min_speed_ms)
+    sea = build_sea(ship, waves, currents, land, settings.min_speed_ms, chart_scale)
     kwargs = {'case': settings.case, 'spacing_m': settings.spacing_m,
               'tol_m': settings.tol_m, 'max_sweeps': settings.max_sweeps,
               'departure_time_s': departure_time_s}

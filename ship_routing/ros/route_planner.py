@@ -75,8 +75,10 @@ PARAMETERS = (
     prm.Spec('frame_id', 'map', 'Planning chart frame (REP-103/105): fields, poses and paths '
              'must carry it.', read_only=True),
     prm.Spec('chart.projection', 'lambert', "Chart of the frame: 'lambert' (SPEC §2.1 secant "
-             "Lambert conformal) or 'flat' (y is north everywhere); used for degrees true in "
-             'the markers.', choices=('lambert', 'flat'), read_only=True),
+             'Lambert conformal: legs are timed over true distances, chart length / scale '
+             "factor, and degrees true include the meridian convergence) or 'flat' (frame "
+             'metres are true metres and y is north everywhere).',
+             choices=('lambert', 'flat'), read_only=True),
     prm.Spec('chart.origin_lat_deg', 45.0, 'Latitude of the chart origin (deg).', -89.0, 89.0,
              read_only=True),
     prm.Spec('chart.origin_lon_deg', -35.0, 'Longitude of the chart origin (deg).',
@@ -173,6 +175,7 @@ class RoutePlanner(Node):
         self.add_post_set_parameters_callback(self._after_set)
         self._frame = p['frame_id']
         self._chart = None
+        self._scale_cache = (None, None)
         if p['chart.projection'] == 'lambert':
             lat1, lat2 = p['chart.standard_parallels_deg']
             self._chart = charts.LambertChart(p['chart.origin_lat_deg'],
@@ -346,6 +349,12 @@ class RoutePlanner(Node):
             if ready:
                 self.plan_now('replan')
 
+    def _chart_scale(self, wave_field):
+        """Return the chart's scale factor over ``wave_field`` (computed once per field)."""
+        if self._scale_cache[0] is not wave_field:
+            self._scale_cache = (wave_field, planning.chart_scale_for(self._chart, wave_field))
+        return self._scale_cache[1]
+
     def _empty_path(self):
         path = Path()
         path.header.frame_id = self._frame
@@ -398,7 +407,8 @@ class RoutePlanner(Node):
                 result = planning.plan(ship, wave_field, start, goal, settings,
                                        currents=current_field,
                                        land=None if land is None else land[0],
-                                       departure_time_s=(departure_ns - wave_stamp) * 1e-9)
+                                       departure_time_s=(departure_ns - wave_stamp) * 1e-9,
+                                       chart_scale=self._chart_scale(wave_field))
                 route = result.route
                 path = cv.route_to_path(route, self._frame, departure_ns)
                 gc_xy, gc_eta, gc_heading = planning.great_circle_arrays(result.great_circle)
