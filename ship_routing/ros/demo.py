@@ -26,6 +26,7 @@ import numpy as np
 from sensor_msgs.msg import PointCloud2
 from ship_routing import chart as charts
 from ship_routing import plotting
+from ship_routing import sailings
 from ship_routing import units
 from ship_routing.report import format_table
 from ship_routing.ros import conversions as cv
@@ -97,7 +98,11 @@ def waypoint_rows(path, chart, every=5):
     leg = np.diff(xy, axis=0)
     leg_s = np.diff(eta_s)
     course = np.append(np.arctan2(leg[:, 1], leg[:, 0]), np.arctan2(leg[-1, 1], leg[-1, 0]))
-    sog_ms = np.append(np.hypot(leg[:, 0], leg[:, 1]) / leg_s, np.nan)
+    # Speed made good over the earth: true leg lengths, not chart lengths (the chart's
+    # scale factor reaches 1.2 toward the equator).
+    leg_m = sailings.great_circle(lat[:-1], lon[:-1], lat[1:], lon[1:],
+                                  earth=chart.earth).distance_m
+    sog_ms = np.append(leg_m / leg_s, np.nan)
     heading_true = chart.yaw_to_true_deg(heading, lat, lon)
     course_true = chart.yaw_to_true_deg(course, lat, lon)
     rows = []
