@@ -162,9 +162,10 @@ class Sea:
         # Currents, split along and across the track.
         inside = self._inside(self.currents, x, y)
         ok &= inside
-        c_par = np.zeros(shape)
-        c_perp = np.zeros(shape)
+        c_par = c_perp = None
         if self.currents is not None:
+            c_par = np.zeros(shape)
+            c_perp = np.zeros(shape)
             cur = self._sample(self.currents, x, y, t, inside)
             if cur is not None:
                 u = np.where(inside, np.broadcast_to(cur.u, x.shape), 0.0)
@@ -193,15 +194,19 @@ class Sea:
                 dx = np.broadcast_to(np.asarray(sample.dir_x, dtype=float), x.shape)
                 dy = np.broadcast_to(np.asarray(sample.dir_y, dtype=float), x.shape)
                 good = inside & np.isfinite(hs) & np.isfinite(dx) & np.isfinite(dy)
-                ok &= good
-                hs = np.where(good, hs, 0.0)
-                dx = np.where(good, dx, 0.0)
-                dy = np.where(good, dy, 0.0)
+                if not good.all():
+                    ok &= good
+                    hs = np.where(good, hs, 0.0)
+                    dx = np.where(good, dx, 0.0)
+                    dy = np.where(good, dy, 0.0)
                 defined = np.hypot(dx, dy) >= UNDEFINED_DIRECTION
+                if defined.all():
+                    defined = None                  # no undefined point: rel needs no mask
                 from_angle = np.arctan2(-dy, -dx)
             hs = np.broadcast_to(hs, shape)
             from_angle = np.broadcast_to(from_angle, shape)
-            defined = np.broadcast_to(defined, shape)
+            if defined is not None:
+                defined = np.broadcast_to(defined, shape)
 
         if self.land is not None:
             ok &= ~np.broadcast_to(np.asarray(self.land.is_land(x, y), dtype=bool), x.shape)
@@ -210,14 +215,25 @@ class Sea:
             if hs is None:
                 return np.full(shape, float(self.ship.calm_speed_ms))
             judged = heading if self.fixed_heading is None else self.fixed_heading
-            rel = np.where(defined, from_angle - judged, 0.0)
-            vel = np.broadcast_to(np.asarray(self.ship.speed(hs, rel), dtype=float), shape)
-            return np.where(np.isfinite(vel), vel, 0.0)
+            rel = from_angle - judged if defined is None else \
+                np.where(defined, from_angle - judged, 0.0)
+            vel = np.asarray(self.ship.speed(hs, rel), dtype=float)
+            finite = np.isfinite(vel)
+            if vel.shape == shape and vel.flags.writeable and finite.all():
+                return vel                          # the model's own fresh array
+            return np.where(finite, np.broadcast_to(vel, shape), 0.0)
 
-        heading, speed, ok = _solve_heading(water_speed, track_safe, c_perp, ok,
-                                            hs is None or self.fixed_heading is not None)
-        ground = speed * np.cos(heading - track_safe) + c_par
-        ok &= (ground > 0.0) & (speed > self.min_speed_ms) & (np.abs(c_perp) < speed)
+        if self.currents is None:
+            # No current (Hamilton's Case 2): α = φ exactly and G = V(φ), the same
+            # values _solve_heading and V·cos(α − φ) + c∥ give, without the work.
+            heading = track_safe
+            speed = ground = water_speed(track_safe)
+            ok &= (ground > 0.0) & (speed > self.min_speed_ms)
+        else:
+            heading, speed, ok = _solve_heading(water_speed, track_safe, c_perp, ok,
+                                                hs is None or self.fixed_heading is not None)
+            ground = speed * np.cos(heading - track_safe) + c_par
+            ok &= (ground > 0.0) & (speed > self.min_speed_ms) & (np.abs(c_perp) < speed)
         scale = None
         if self.chart_scale is not None:
             inside = self._inside(self.chart_scale, x, y)
