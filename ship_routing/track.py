@@ -78,8 +78,16 @@ class RouteFrame:
         return dx * self.along[0] + dy * self.along[1], dx * self.left[0] + dy * self.left[1]
 
     def track_yaw(self, p):
-        """Return the chart yaw (rad) of a track of slope ``p = dη/dξ``."""
-        return units.wrap_pi(self.bearing + np.arctan(np.asarray(p, dtype=float)))
+        """Return the chart yaw (rad, in [−π, π)) of a track of slope ``p = dη/dξ``."""
+        if not np.ndim(p):
+            return units.wrap_pi(self.bearing + np.arctan(float(p)))
+        yaw = self.bearing + np.arctan(np.asarray(p, dtype=float))
+        # Within π/2 of the bearing, so at most one turn off [−π, π): a comparison
+        # instead of wrap_pi's float modulo (a fifth of a large medium call).
+        if yaw.size and (yaw.min() < -np.pi or yaw.max() >= np.pi):
+            yaw = np.where(yaw >= np.pi, yaw - 2.0 * np.pi,
+                           np.where(yaw < -np.pi, yaw + 2.0 * np.pi, yaw))
+        return yaw
 
 
 @dataclass(frozen=True)
@@ -147,6 +155,8 @@ def psi(sea, frame, xi, eta, p=None, t=0.0):
                                        dtype=float), shape)
     ok = np.broadcast_to(np.asarray(mg.feasible, dtype=bool), shape) & np.isfinite(speed) \
         & (speed > 0.0)
+    if ok.all():
+        return 1.0 / speed, ok
     return np.where(ok, 1.0 / np.where(ok, speed, 1.0), np.inf), ok
 
 
