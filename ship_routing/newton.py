@@ -497,7 +497,10 @@ def solve_levels(sea, stations, eta0_fn, *, case=2, tol_m=rlx.DEFAULT_TOL_M,
     final stations only.  ``log`` lists ``(n_legs, iterations, converged)``
     per level.  Coarse levels are solved to ``10·tol_m`` (their answer is
     only a first estimate); the last to ``tol_m``.  Every level uses
-    finite-difference steps relative to its own spacing.
+    finite-difference steps relative to its own spacing.  A finer level's
+    first estimate is priced at the coarser level's ETAs (interpolated); the
+    coarsest level's (when there are several) at departure, its later steps
+    at its own ETAs.
     """
     n = stations.n_legs
     if not coarse_to_fine:
@@ -517,9 +520,12 @@ def solve_levels(sea, stations, eta0_fn, *, case=2, tol_m=rlx.DEFAULT_TOL_M,
         # coarse levels resolve a kink too sharply: on the Case-1 Hamilton sea they led
         # to a fixed point 0.6 % slower than the one found this way).
         steps = trk.FiniteDifferenceSteps.for_spacing(st.spacing_m, fd_step, fd_slope_step)
-        # A finer level starts at the coarser one's ETAs (one medium call fewer).
+        # A finer level starts at the coarser one's ETAs (one medium call fewer); the
+        # coarsest, a first estimate only, at departure (its next steps at its ETAs).
         times = None
-        if prev_st is not None and result.station_times_s is not None:
+        if prev_st is None:
+            times = np.full(legs + 1, float(departure_time_s)) if len(levels) > 1 else None
+        elif result.station_times_s is not None:
             times = np.interp(st.xi, prev_st.xi, result.station_times_s)
         result = solve(sea, st, eta0, case=case, steps=steps,
                        tol_m=tol_m if last else 10.0 * tol_m, max_iter=max_iter,
