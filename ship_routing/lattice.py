@@ -123,17 +123,23 @@ def search(sea, start_xy, goal_xy, *, case=2, n_stages=DEFAULT_STAGES,
                       np.broadcast_to(t_stage[:, None, None], shape))
     cost = np.where(ok & valid[None], leg_len[None] * val, np.inf)
 
-    # Bellman's recursion over the stages.
+    # Bellman's recursion over the stages.  Node b of the next stage is reached from
+    # a = b − j; the candidates are ordered by increasing a, so that ties keep the
+    # lowest a, and an unreachable node keeps parent 0 (a K × K argmin's choices).
     centre = n_offsets // 2
+    src = a[None, :] - jumps[::-1, None]                  # (J, K): [jump, to b]
+    src_ok = (src >= 0) & (src < n_offsets)
+    src_c = np.clip(src, 0, n_offsets - 1)
+    j_of = jumps.size - 1 - np.arange(jumps.size)         # column of cost per row of src
+    into = np.where(src_ok[None], cost[:, src_c, j_of[:, None]], np.inf)   # (S, J, K)
     best = np.full(n_offsets, np.inf)
     best[centre] = 0.0
     parent = np.zeros((n_stages, n_offsets), dtype=int)
     for s in range(n_stages):
-        total = np.full((n_offsets, n_offsets), np.inf)   # [from a, to b]
-        rows = np.broadcast_to(a[:, None], b.shape)[valid]
-        total[rows, b[valid]] = best[rows] + cost[s][valid]
-        parent[s] = np.argmin(total, axis=0)
-        best = total[parent[s], a]
+        total = best[src_c] + into[s]
+        k = np.argmin(total, axis=0)
+        best = total[k, a]
+        parent[s] = np.where(np.isinf(best), 0, src_c[k, a])
     node = centre
     path = np.empty(n_stages + 1, dtype=int)
     path[-1] = node
