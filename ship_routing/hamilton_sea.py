@@ -148,7 +148,9 @@ class HamiltonSea:
         and, outside the band, the direction ``(−r_y, r_x)/|r|`` without an
         angle; only the points inside the band interpolate angles.
         """
-        x, y, t = np.broadcast_arrays(*(np.asarray(a, dtype=float) for a in (x, y, t)))
+        x, y, t = (np.asarray(a, dtype=float) for a in (x, y, t))
+        if not (x.shape == y.shape and t.shape in ((), x.shape)):
+            x, y, t = np.broadcast_arrays(x, y, t)
         if not np.isfinite(x + y + t).all():
             for name, arr in (('x', x), ('y', y), ('t', t)):
                 if not np.isfinite(arr).all():
@@ -160,7 +162,7 @@ class HamiltonSea:
         else:
             px = (self._cos * x + self._sin * y) / nm
             py = (-self._sin * x + self._cos * y) / nm
-        r_x = px - np.clip(px, self.w1_nm, self.w2_nm)    # |r_x| = d_x of SPEC §5
+        r_x = px - np.minimum(np.maximum(px, self.w1_nm), self.w2_nm)   # |r_x| = d_x, SPEC §5
         r_y = py - self.w3_nm
         h_ft = self.hmax_ft - self.decay_x_ft_per_nm * np.abs(r_x)
         h_ft -= self.decay_y_ft_per_nm * np.abs(r_y)

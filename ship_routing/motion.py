@@ -155,15 +155,15 @@ class Sea:
         # Fields are sampled at the broadcast positions only (x, y, t without the
         # track): several track directions at one position share one sample.
         x, y, t = np.broadcast_arrays(x, y, t)
-        track = np.broadcast_to(track, shape)
+        track = _to(track, shape)
         ok = np.isfinite(track)
-        track_safe = np.where(ok, track, 0.0)
+        track_safe = track if ok.all() else np.where(ok, track, 0.0)
 
         # Currents, split along and across the track.
-        inside = self._inside(self.currents, x, y)
-        ok &= inside
         c_par = c_perp = None
         if self.currents is not None:
+            inside = self._inside(self.currents, x, y)
+            ok &= inside
             c_par = np.zeros(shape)
             c_perp = np.zeros(shape)
             cur = self._sample(self.currents, x, y, t, inside)
@@ -179,21 +179,23 @@ class Sea:
                 c_perp = np.where(finite, c_perp, 0.0)
 
         # Waves: height and the direction they come from.
-        inside = self._inside(self.waves, x, y)
-        ok &= inside
         if self.waves is None:
             hs = None
         else:
+            inside = self._inside(self.waves, x, y)
+            ok &= inside
             sample = self._sample(self.waves, x, y, t, inside)
             if sample is None:
                 hs = np.zeros(x.shape)
                 from_angle = np.zeros(x.shape)
                 defined = np.zeros(x.shape, dtype=bool)
             else:
-                hs = np.broadcast_to(np.asarray(sample.hs, dtype=float), x.shape)
-                dx = np.broadcast_to(np.asarray(sample.dir_x, dtype=float), x.shape)
-                dy = np.broadcast_to(np.asarray(sample.dir_y, dtype=float), x.shape)
-                good = inside & np.isfinite(hs) & np.isfinite(dx) & np.isfinite(dy)
+                hs = _to(np.asarray(sample.hs, dtype=float), x.shape)
+                dx = _to(np.asarray(sample.dir_x, dtype=float), x.shape)
+                dy = _to(np.asarray(sample.dir_y, dtype=float), x.shape)
+                # A finite sum proves all three finite (the usual case: one test).
+                good = inside if np.isfinite(hs + dx + dy).all() else \
+                    inside & np.isfinite(hs) & np.isfinite(dx) & np.isfinite(dy)
                 if not good.all():
                     ok &= good
                     hs = np.where(good, hs, 0.0)
@@ -203,10 +205,10 @@ class Sea:
                 if defined.all():
                     defined = None                  # no undefined point: rel needs no mask
                 from_angle = np.arctan2(-dy, -dx)
-            hs = np.broadcast_to(hs, shape)
-            from_angle = np.broadcast_to(from_angle, shape)
+            # hs stays at the positions' shape: the speed model broadcasts it itself.
+            from_angle = _to(from_angle, shape)
             if defined is not None:
-                defined = np.broadcast_to(defined, shape)
+                defined = _to(defined, shape)
 
         if self.land is not None:
             ok &= ~np.broadcast_to(np.asarray(self.land.is_land(x, y), dtype=bool), x.shape)
@@ -227,13 +229,15 @@ class Sea:
             # No current (Hamilton's Case 2): α = φ exactly and G = V(φ), the same
             # values _solve_heading and V·cos(α − φ) + c∥ give, without the work.
             heading = track_safe
-            speed = ground = water_speed(track_safe)
+            speed = ground = water_speed(track_safe)       # finite: water_speed says so
             ok &= (ground > 0.0) & (speed > self.min_speed_ms)
+            water = speed
         else:
             heading, speed, ok = _solve_heading(water_speed, track_safe, c_perp, ok,
                                                 hs is None or self.fixed_heading is not None)
             ground = speed * np.cos(heading - track_safe) + c_par
             ok &= (ground > 0.0) & (speed > self.min_speed_ms) & (np.abs(c_perp) < speed)
+            water = np.where(np.isfinite(speed), speed, 0.0)
         scale = None
         if self.chart_scale is not None:
             inside = self._inside(self.chart_scale, x, y)
@@ -244,10 +248,15 @@ class Sea:
         return SpeedMadeGood(
             ground_speed=np.where(ok, ground, 0.0),
             heading=np.where(ok, heading, track),
-            water_speed=np.where(np.isfinite(speed), speed, 0.0),
+            water_speed=water,
             feasible=ok,
             chart_scale=scale,
         )
+
+
+def _to(arr, shape):
+    """Return ``arr`` broadcast to ``shape`` (itself when it has that shape already)."""
+    return arr if arr.shape == shape else np.broadcast_to(arr, shape)
 
 
 def _solve_heading(water_speed, track, c_perp, ok, constant_speed):
