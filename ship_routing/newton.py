@@ -16,8 +16,8 @@ tridiagonal: ``r_i = avg_i + corr(ξ_i, η_i, p̂_i) − η_i`` with
 (its own offset, its own slope) price every station at once in ONE
 vectorised ``made_good`` call (2 × 15 points per station in Case 2, 2 × 5 in
 Case 1; a :class:`~ship_routing.motion.Sea` samples its fields once per
-position).  The step solves ``J δ = −r`` with
-:func:`scipy.linalg.solve_banded`.
+position).  The step solves ``J δ = −r`` with LAPACK's tridiagonal solver
+``gtsv`` (what :func:`scipy.linalg.solve_banded` calls, without its checks).
 
 **Globalisation.**  A root of ``r`` may be a minimum of the travel time, or
 a saddle or maximum (a track through the middle of a storm), which the
@@ -71,7 +71,7 @@ from dataclasses import dataclass
 
 import numpy as np
 from scipy.interpolate import CubicSpline
-from scipy.linalg import cholesky_banded, eigvalsh_tridiagonal, solve_banded
+from scipy.linalg import eigvalsh_tridiagonal, get_lapack_funcs
 
 from ship_routing import relaxation as rlx
 from ship_routing import track as trk
@@ -94,6 +94,8 @@ SPECULATIVE_LEGS = 400
 MU_MIN = 0.05
 #: Forward-difference step of the Jacobian, relative to D.
 JACOBIAN_STEP = 1e-5
+#: LAPACK's tridiagonal solver and banded Cholesky factorisation (double precision).
+_GTSV, _PBTRF = get_lapack_funcs(('gtsv', 'pbtrf'), (np.zeros(1),))
 #: Default ratio between the leg counts of successive levels, and the coarsest level.
 LEVEL_RATIO = 6
 COARSEST_LEGS = 12
@@ -428,12 +430,11 @@ def _definite_shift(ab, n_legs):
     else:
         b, c = ab[0, 1:], ab[2, :-1]
         e = -np.sign(b) * np.sqrt(np.maximum(b * c, 0.0))
-        try:
-            # Positive definite (the usual case): a Cholesky factorisation succeeds.
-            cholesky_banded(np.vstack((np.concatenate(([0.0], e)), d)), check_finite=False)
+        # Positive definite (the usual case): a Cholesky factorisation succeeds
+        # (LAPACK pbtrf, as scipy's cholesky_banded calls it, without its checks).
+        _, info = _PBTRF(np.vstack((np.concatenate(([0.0], e)), d)), lower=0)
+        if info == 0:
             return 0.0
-        except (np.linalg.LinAlgError, ValueError):
-            pass
         try:
             low = float(eigvalsh_tridiagonal(d, e, select='i', select_range=(0, 0),
                                              check_finite=False)[0])
@@ -452,12 +453,16 @@ def _damped_step(ab, r, mu):
     relaxation's (Jacobi) direction, a descent direction of the travel time.
     A singular system falls back to that direction.
     """
-    ab_mu = ab.copy()
-    ab_mu[1] -= mu
-    try:
-        delta = solve_banded((1, 1), ab_mu, -r, check_finite=False)
-    except (np.linalg.LinAlgError, ValueError):
-        delta = None
+    delta = None
+    if r.size == 1:
+        with np.errstate(divide='ignore', invalid='ignore'):
+            delta = -r / (ab[1] - mu)
+    elif r.size:
+        # LAPACK gtsv, as scipy's solve_banded calls it for (1, 1) bands, without its
+        # checks (a tenth of a millisecond per iteration on small problems).
+        _, _, _, delta, info = _GTSV(ab[2, :-1], ab[1] - mu, ab[0, 1:], -r)
+        if info != 0:
+            delta = None
     if delta is None or not np.all(np.isfinite(delta)):
         delta = r / (1.0 + mu)
     return delta
