@@ -275,7 +275,8 @@ def psi_derivatives(sea, frame, xi, eta, p, t, case, steps, extra=None):
         priced = (values[0, n_stencil:], oks[0, n_stencil:])
     feasible = np.all(ok, axis=(0, 1))
     centre_ok = ok[0, 0]
-    val = np.where(feasible[None, None, :], val, 0.0)
+    if not feasible.all():
+        val = np.where(feasible[None, None, :], val, 0.0)
     hx, hy, hp = steps.dxi, steps.deta, steps.dp
     zero = np.zeros_like(xi)
     v0 = val[0]                             # slope p: positions 0 centre, 1/2 ±ξ, 3/4 ±η
