@@ -180,3 +180,21 @@ def test_bad_sample_points_are_refused():
         sea.sample(0.0, np.nan)
     with pytest.raises(ValueError, match=r'spacing_nm must be > 0, got 0\.0'):
         sea.default_axes(0.0)
+
+
+@pytest.mark.parametrize('rotation, width', [(0.0, 2.0), (0.0, 0.0), (37.0, 2.0), (-120.0, 4.0)])
+def test_sample_is_height_ft_and_travel_angle(rotation, width):
+    """The vector form of sample() gives height_ft and travel_angle's direction, turned."""
+    sea = hamilton_sea.HamiltonSea(20.0, rotation_deg=rotation, transition_nm=width)
+    rng = np.random.default_rng(11)
+    px = np.concatenate((rng.uniform(-300, 5100, 300), [800.0, 2400.0, 4000.0]))
+    py = np.concatenate((rng.uniform(-1300, 1300, 150), rng.uniform(-3.5, 1.5, 150),
+                         [-1.0, -1.0, -1.0]))               # band, and its edges' ends
+    c, s = math.cos(math.radians(rotation)), math.sin(math.radians(rotation))
+    got = sea.sample(nm_to_m(c * px - s * py), nm_to_m(s * px + c * py))
+    np.testing.assert_allclose(m_to_ft(got.hs), sea.height_ft(px, py), rtol=0, atol=1e-12)
+    angle, defined = sea.travel_angle(px, py)
+    angle = angle + math.radians(rotation)
+    np.testing.assert_allclose(got.dir_x, np.where(defined, np.cos(angle), 0.0), atol=1e-13)
+    np.testing.assert_allclose(got.dir_y, np.where(defined, np.sin(angle), 0.0), atol=1e-13)
+    assert np.count_nonzero(np.abs(py + 1.0) < 0.5 * width) > 10 or width == 0.0

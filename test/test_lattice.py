@@ -2,6 +2,8 @@
 # SPDX-License-Identifier: Apache-2.0
 """The lattice search finds the global side of a storm (issue #4)."""
 
+import itertools
+
 import numpy as np
 import pytest
 
@@ -64,3 +66,28 @@ def test_infeasible_everywhere_has_no_path():
 def test_bad_parameters_are_named(kwargs, name):
     with pytest.raises(ValueError, match=name):
         lattice.search(rp.uniform_medium(1.0), (0.0, 0.0), (1.0, 0.0), **kwargs)
+
+
+def test_bellman_finds_the_least_time_path_of_all():
+    # Every path of a small lattice, priced edge by edge as the lattice prices them.
+    medium = rp.ZermeloMedium(_storm)
+    n_stages, n_offsets = 4, 5
+    path = lattice.search(medium, (0.0, 0.0), (4.0, 0.0), case=2, n_stages=n_stages,
+                          n_offsets=n_offsets, max_slope=1.0)
+    st = trk.make_stations((0.0, 0.0), (4.0, 0.0), n_legs=n_stages)
+    offsets = path.offsets_m
+    jump = int(np.floor(st.spacing_m / (offsets[1] - offsets[0]) + 1e-9))
+    best, best_nodes = np.inf, None
+    for inner in itertools.product(range(n_offsets), repeat=n_stages - 1):
+        nodes = (n_offsets // 2,) + inner + (n_offsets // 2,)
+        if max(abs(b - a) for a, b in zip(nodes[:-1], nodes[1:])) > jump:
+            continue
+        eta = offsets[list(nodes)]
+        mid_xi, mid_eta, slope, length = trk.leg_geometry(st, eta)
+        val, ok = trk.psi(medium, st.frame, mid_xi, mid_eta, slope, np.zeros(n_stages))
+        total = float(np.sum(length * val)) if ok.all() else np.inf
+        if total < best:
+            best, best_nodes = total, nodes
+    assert jump >= 2 and min(best_nodes) < n_offsets // 2     # a real choice: south, jumps
+    assert path.travel_time_s == pytest.approx(best, rel=1e-12)
+    np.testing.assert_allclose(path.eta[1:-1], offsets[list(best_nodes[1:-1])], atol=1e-12)

@@ -133,3 +133,39 @@ def test_newton_from_a_saddle_goes_where_the_relaxation_goes():
     result = newton.solve(medium, st, np.zeros(41), case=1, tol_m=1e-9)
     assert result.converged and relaxed.max_displacement_m < -0.4
     np.testing.assert_allclose(result.eta, relaxed.offset_m, atol=1e-7)
+
+
+def test_result_prices_the_track_it_returns():
+    # The last step (below tol_m) is taken without a new stencil: its legs are priced.
+    pr = rp.problem(4)
+    st = trk.make_stations(pr.start_xy, pr.goal_xy, n_legs=24)
+    result = newton.solve(pr.medium, st, np.zeros(25), case=pr.case, tol_m=1e-6,
+                          departure_time_s=100.0)
+    assert result.converged and result.steps[-1] < 1e-6
+    ev = trk.evaluate_track(pr.medium, st, result.eta, pr.case, departure_time_s=100.0)
+    assert result.travel_time_s == pytest.approx(ev.travel_time_s, rel=1e-12)
+    np.testing.assert_allclose(result.station_times_s, 100.0 + ev.eta_s, rtol=1e-12)
+    # A finer level started at those times reaches the same answer.
+    fine = trk.make_stations(pr.start_xy, pr.goal_xy, n_legs=48)
+    again = newton.solve(pr.medium, fine, newton.interpolate(st, result.eta, fine),
+                         case=pr.case, tol_m=1e-6, departure_time_s=100.0,
+                         station_times_s=np.interp(fine.xi, st.xi, result.station_times_s))
+    plain = newton.solve(pr.medium, fine, newton.interpolate(st, result.eta, fine),
+                         case=pr.case, tol_m=1e-6, departure_time_s=100.0)
+    assert again.converged and plain.converged
+    np.testing.assert_allclose(again.eta, plain.eta, atol=1e-6)
+
+
+def test_damped_step_solves_the_shifted_tridiagonal_system():
+    rng = np.random.default_rng(3)
+    for n in (1, 2, 7):
+        ab = rng.normal(size=(3, n))
+        ab[1] -= 3.0
+        r = rng.normal(size=n)
+        before = ab.copy()
+        delta = newton._damped_step(ab, r, 0.25)
+        dense = np.diag(ab[1] - 0.25) + np.diag(ab[0, 1:], 1) + np.diag(ab[2, :-1], -1)
+        np.testing.assert_allclose(dense @ delta, -r, atol=1e-12)
+        np.testing.assert_array_equal(ab, before)        # the Jacobian is not overwritten
+    singular = np.zeros((3, 3))
+    np.testing.assert_allclose(newton._damped_step(singular, np.ones(3), 0.0), 1.0)
