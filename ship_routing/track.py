@@ -146,6 +146,11 @@ def psi(sea, frame, xi, eta, p=None, t=0.0):
     great-circle course, SPEC §5).  Where ``made_good`` says infeasible (or
     G <= 0) ψ is +inf, never NaN.
     """
+    return _psi_made_good(sea, frame, xi, eta, p, t)[:2]
+
+
+def _psi_made_good(sea, frame, xi, eta, p=None, t=0.0):
+    """Return ``(ψ, feasible, made_good)``: :func:`psi` and the medium's answer."""
     x, y = frame.to_chart(xi, eta)
     yaw = frame.bearing if p is None else frame.track_yaw(p)
     shape = np.broadcast_shapes(np.shape(x), np.shape(y), np.shape(yaw), np.shape(t))
@@ -156,8 +161,8 @@ def psi(sea, frame, xi, eta, p=None, t=0.0):
     ok = np.broadcast_to(np.asarray(mg.feasible, dtype=bool), shape) & np.isfinite(speed) \
         & (speed > 0.0)
     if ok.all():
-        return 1.0 / speed, ok
-    return np.where(ok, 1.0 / np.where(ok, speed, 1.0), np.inf), ok
+        return 1.0 / speed, ok, mg
+    return np.where(ok, 1.0 / np.where(ok, speed, 1.0), np.inf), ok, mg
 
 
 @dataclass(frozen=True)
@@ -392,23 +397,35 @@ def evaluate_track(sea, stations, eta, case=2, departure_time_s=0.0, max_passes=
     eta = np.asarray(eta, dtype=float)
     frame = stations.frame
     max_passes = stations.n_legs + 1 if max_passes is None else max_passes
-    time_s, ok = frozen_leg_times(sea, stations, eta, departure_time_s, None, case)
+    mid_xi, mid_eta, slope, length = leg_geometry(stations, eta)
+
+    def priced(t_legs):
+        # A pass of frozen_leg_times, keeping the medium's answer (Case 2 prices the
+        # legs along their own course, as the final call below does).
+        t_legs = np.broadcast_to(np.asarray(t_legs, dtype=float), mid_xi.shape)
+        val, leg_ok, answer = _psi_made_good(sea, frame, mid_xi, mid_eta,
+                                             None if case == 1 else slope, t_legs)
+        return np.where(leg_ok, length * val, np.inf), leg_ok, (t_legs, answer)
+
+    time_s, ok, last = priced(departure_time_s)
     etas = station_etas(time_s)
     for _ in range(max_passes - 1):
         if not np.all(ok):
             break
-        new_time, ok = frozen_leg_times(sea, stations, eta, departure_time_s, etas, case)
+        new_time, ok, last = priced(departure_time_s + 0.5 * (etas[1:] + etas[:-1]))
         new_etas = station_etas(new_time)
         change = np.max(np.abs(new_etas - etas)) if np.all(ok) else 0.0
         time_s, etas = new_time, new_etas
         if change < time_tol_s:
             break
-    mid_xi, mid_eta, slope, length = leg_geometry(stations, eta)
     course = frame.track_yaw(slope)
-    mx, my = frame.to_chart(mid_xi, mid_eta)
     t_mid = departure_time_s + (0.5 * (etas[1:] + etas[:-1]) if np.all(ok)
                                 else np.zeros_like(mid_xi))
-    mg = sea.made_good(mx, my, course, t_mid)
+    if case != 1 and np.array_equal(last[0], t_mid):
+        mg = last[1]                        # the same question was asked last pass
+    else:
+        mx, my = frame.to_chart(mid_xi, mid_eta)
+        mg = sea.made_good(mx, my, course, t_mid)
     feasible_dir = np.asarray(mg.feasible, dtype=bool)
     heading = np.where(feasible_dir, np.asarray(mg.heading, dtype=float), course)
     water = np.where(feasible_dir, np.asarray(mg.water_speed, dtype=float), 0.0)
