@@ -30,6 +30,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ship_routing import track as trk
+from ship_routing.validation import count, positive
 
 #: Defaults: stages along the chord, offsets per stage, half-width / chord, max slope.
 DEFAULT_STAGES = 32
@@ -59,19 +60,6 @@ class LatticePath:
         return out
 
 
-def _count(name, value, minimum):
-    if isinstance(value, bool) or int(value) != value or value < minimum:
-        raise ValueError('%s must be an integer >= %d, got %r' % (name, minimum, value))
-    return int(value)
-
-
-def _positive(name, value):
-    value = float(value)
-    if not (np.isfinite(value) and value > 0.0):
-        raise ValueError('%s must be a finite number > 0, got %r' % (name, value))
-    return value
-
-
 def search(sea, start_xy, goal_xy, *, case=2, n_stages=DEFAULT_STAGES,
            n_offsets=DEFAULT_OFFSETS, width_frac=DEFAULT_WIDTH_FRAC,
            max_slope=DEFAULT_MAX_SLOPE, departure_time_s=0.0):
@@ -86,13 +74,13 @@ def search(sea, start_xy, goal_xy, *, case=2, n_stages=DEFAULT_STAGES,
     """
     if isinstance(case, bool) or case not in (1, 2):
         raise ValueError('case must be 1 or 2, got %r' % (case,))
-    n_stages = _count('n_stages', n_stages, 2)
-    n_offsets = _count('n_offsets', n_offsets, 3)
+    n_stages = count('n_stages', n_stages, 2)
+    n_offsets = count('n_offsets', n_offsets, 3)
     if n_offsets % 2 == 0:
         raise ValueError('n_offsets must be odd (the great circle is a node), got %r'
                          % n_offsets)
-    width_frac = _positive('width_frac', width_frac)
-    max_slope = _positive('max_slope', max_slope)
+    width_frac = positive('width_frac', width_frac)
+    max_slope = positive('max_slope', max_slope)
     stations = trk.make_stations(start_xy, goal_xy, n_legs=n_stages)
     frame = stations.frame
     length = frame.length_m

@@ -33,48 +33,12 @@ from ship_routing import newton
 from ship_routing import relaxation as rlx
 from ship_routing import track as trk
 from ship_routing.route import Route
+from ship_routing.validation import count, positive
 
 #: The solver methods.
 METHODS = ('fast', 'relaxation')
 #: A winner that did not converge gets this many times ``max_iter`` more iterations.
 POLISH_ITER_FACTOR = 2
-
-
-def _check_case(case):
-    if isinstance(case, bool) or case not in (1, 2):
-        raise ValueError('case must be 1 or 2, got %r' % (case,))
-    return int(case)
-
-
-def _positive(name, value):
-    value = float(value)
-    if not (np.isfinite(value) and value > 0.0):
-        raise ValueError('%s must be a finite number > 0, got %r' % (name, value))
-    return value
-
-
-def _count(name, value):
-    if isinstance(value, bool) or int(value) != value or value < 1:
-        raise ValueError('%s must be an integer >= 1, got %r' % (name, value))
-    return int(value)
-
-
-def _initial_estimate(initial, stations):
-    """Return ``initial`` as η (N+1,) with zero ends; ValueError names a bad one."""
-    arr = np.asarray(initial, dtype=float)
-    n = stations.n_legs
-    if arr.shape == (n - 1,):
-        arr = np.concatenate(([0.0], arr, [0.0]))
-    elif arr.shape != (n + 1,):
-        raise ValueError('initial must have shape (%d,) or (%d,), got %r'
-                         % (n + 1, n - 1, arr.shape))
-    if not np.all(np.isfinite(arr)):
-        raise ValueError('initial must be finite, got %r' % (arr,))
-    if max(abs(arr[0]), abs(arr[-1])) > 1e-9 * stations.frame.length_m:
-        raise ValueError('initial must be 0 at both ends (fixed end points), got %r and %r'
-                         % (float(arr[0]), float(arr[-1])))
-    arr[0] = arr[-1] = 0.0
-    return arr
 
 
 def _bump(stations):
@@ -165,25 +129,25 @@ def plan_route(sea, start_xy, goal_xy, *, case=2, method='fast', spacing_m=None,
     every start and level; ``Route.starts`` / ``start_sweeps`` per start;
     ``Route.best_start`` (and ``Route.options['best_start']``) the winner.
     """
-    case = _check_case(case)
+    case = trk.check_case(case)
     if method not in METHODS:
         raise ValueError('method must be one of %s, got %r' % (METHODS, method))
-    tol_m = _positive('tol_m', tol_m)
-    max_iter = _count('max_iter', max_iter)
+    tol_m = positive('tol_m', tol_m)
+    max_iter = count('max_iter', max_iter)
     if max_sweeps is not None:
-        max_sweeps = _count('max_sweeps', max_sweeps)
+        max_sweeps = count('max_sweeps', max_sweeps)
     departure_time_s = float(departure_time_s)
     if not np.isfinite(departure_time_s):
         raise ValueError('departure_time_s must be finite, got %r' % departure_time_s)
     if restart_amplitude_m is not None:
-        restart_amplitude_m = _positive('restart_amplitude_m', restart_amplitude_m)
+        restart_amplitude_m = positive('restart_amplitude_m', restart_amplitude_m)
     lattice_options = dict(lattice_options or {})
     stations = trk.make_stations(start_xy, goal_xy, spacing_m=spacing_m, n_legs=n_legs)
     # Validates fd_step and fd_slope_step (ValueError names them).
     trk.FiniteDifferenceSteps.for_spacing(stations.spacing_m, fd_step, fd_slope_step)
     first = [('great_circle', np.zeros(stations.n_legs + 1))]
     if initial is not None:
-        first.append(('initial', _initial_estimate(initial, stations)))
+        first.append(('initial', trk.initial_estimate(initial, stations)))
     extra = ''
     if global_search:
         try:

@@ -66,6 +66,7 @@ import numpy as np
 
 from ship_routing import track as trk
 from ship_routing.route import Route
+from ship_routing.validation import count, positive
 
 #: The orderings of a sweep.
 ORDERINGS = ('red-black', 'lexicographic')
@@ -146,19 +147,6 @@ def residual(sea, stations, eta, case, steps=None, t=0.0):
     target, ok, _, _ = station_targets(sea, stations, eta, idx, case, steps, t)
     eta = np.asarray(eta, dtype=float)
     return np.where(ok, target - eta[idx], 0.0), ok
-
-
-def _check_case(case):
-    if isinstance(case, bool) or case not in (1, 2):
-        raise ValueError('case must be 1 or 2, got %r' % (case,))
-    return int(case)
-
-
-def _positive(name, value):
-    value = float(value)
-    if not (np.isfinite(value) and value > 0.0):
-        raise ValueError('%s must be a finite number > 0, got %r' % (name, value))
-    return value
 
 
 class _StartResult:
@@ -270,25 +258,6 @@ def _bump(stations):
     return bump
 
 
-def _initial_estimate(initial, stations):
-    if initial is None:
-        return np.zeros(stations.n_legs + 1)
-    arr = np.asarray(initial, dtype=float)
-    n = stations.n_legs
-    if arr.shape == (n - 1,):
-        arr = np.concatenate(([0.0], arr, [0.0]))
-    elif arr.shape != (n + 1,):
-        raise ValueError('initial must have shape (%d,) or (%d,), got %r'
-                         % (n + 1, n - 1, arr.shape))
-    if not np.all(np.isfinite(arr)):
-        raise ValueError('initial must be finite, got %r' % (arr,))
-    if max(abs(arr[0]), abs(arr[-1])) > 1e-9 * stations.frame.length_m:
-        raise ValueError('initial must be 0 at both ends (fixed end points), got %r and %r'
-                         % (float(arr[0]), float(arr[-1])))
-    arr[0] = arr[-1] = 0.0
-    return arr
-
-
 def _describe_rejected(stations, eta, rejected):
     if not rejected:
         return ''
@@ -342,12 +311,10 @@ def relax(sea, start_xy, goal_xy, *, case=2, spacing_m=None, n_legs=None, tol_m=
     Raises ValueError naming the parameter for bad input; a medium's own
     ValueError (e.g. a track leaving a field's grid) propagates.
     """
-    case = _check_case(case)
-    tol_m = _positive('tol_m', tol_m)
+    case = trk.check_case(case)
+    tol_m = positive('tol_m', tol_m)
     if max_sweeps is not None:
-        if isinstance(max_sweeps, bool) or int(max_sweeps) != max_sweeps or max_sweeps < 1:
-            raise ValueError('max_sweeps must be an integer >= 1, got %r' % (max_sweeps,))
-        max_sweeps = int(max_sweeps)
+        max_sweeps = count('max_sweeps', max_sweeps)
     if ordering not in ORDERINGS:
         raise ValueError('ordering must be one of %s, got %r' % (ORDERINGS, ordering))
     departure_time_s = float(departure_time_s)
@@ -363,9 +330,9 @@ def relax(sea, start_xy, goal_xy, *, case=2, spacing_m=None, n_legs=None, tol_m=
         if not (np.isfinite(omega) and 0.0 < omega < 2.0):
             raise ValueError('omega must be a number in (0, 2), got %r' % omega)
     if restart_amplitude_m is not None:
-        restart_amplitude_m = _positive('restart_amplitude_m', restart_amplitude_m)
+        restart_amplitude_m = positive('restart_amplitude_m', restart_amplitude_m)
     steps = trk.FiniteDifferenceSteps.for_spacing(stations.spacing_m, fd_step, fd_slope_step)
-    eta0 = _initial_estimate(initial, stations)
+    eta0 = trk.initial_estimate(initial, stations)
 
     def solve(estimate):
         result = _relax_from(sea, stations, estimate, case, steps, tol_m, max_sweeps, ordering,

@@ -440,3 +440,36 @@ def evaluate_track(sea, stations, eta, case=2, departure_time_s=0.0, max_passes=
                            feasible=ok, time_s=time_s,
                            eta_s=np.where(np.isfinite(etas), etas, np.inf),
                            travel_time_s=travel)
+
+
+def check_case(case):
+    """Return Hamilton's case (1: speed by position, 2: by position and heading) as an int."""
+    if isinstance(case, bool) or case not in (1, 2):
+        raise ValueError('case must be 1 or 2, got %r' % (case,))
+    return int(case)
+
+
+def initial_estimate(initial, stations):
+    """
+    Return a first estimate as η at every station (N+1,), with zero ends.
+
+    ``initial`` None is the great circle (η = 0); an (N−1,) array gives the
+    interior stations; ValueError names a wrong shape, a non-finite value or
+    non-zero ends.
+    """
+    if initial is None:
+        return np.zeros(stations.n_legs + 1)
+    arr = np.array(initial, dtype=float)  # a copy: the caller's array is not touched
+    n = stations.n_legs
+    if arr.shape == (n - 1,):
+        arr = np.concatenate(([0.0], arr, [0.0]))
+    elif arr.shape != (n + 1,):
+        raise ValueError('initial must have shape (%d,) or (%d,), got %r'
+                         % (n + 1, n - 1, arr.shape))
+    if not np.all(np.isfinite(arr)):
+        raise ValueError('initial must be finite, got %r' % (arr,))
+    if max(abs(arr[0]), abs(arr[-1])) > 1e-9 * stations.frame.length_m:
+        raise ValueError('initial must be 0 at both ends (fixed end points), got %r and %r'
+                         % (float(arr[0]), float(arr[-1])))
+    arr[0] = arr[-1] = 0.0
+    return arr

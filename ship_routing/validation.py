@@ -40,6 +40,18 @@ def at_least(name, value, minimum):
     return out
 
 
+def count(name, value, minimum=1):
+    """Return ``value`` as an int >= ``minimum``, refusing booleans and fractions."""
+    try:
+        whole = isinstance(value, (int, float, np.integer, np.floating)) and \
+            not isinstance(value, bool) and int(value) == value
+    except (OverflowError, ValueError):
+        whole = False
+    if not whole or value < minimum:
+        raise ValueError(f'{name} must be an integer >= {minimum}, got {value!r}')
+    return int(value)
+
+
 def finite_array(name, value):
     """Return ``value`` as a float array whose every entry is finite."""
     arr = np.asarray(value, dtype=float)

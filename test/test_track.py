@@ -172,3 +172,16 @@ def test_psi_derivatives_case2_are_the_fifteen_point_stencil():
                                             + at(0, -1, -1)) / (4 * hy * hp), rtol=1e-9)
     assert np.all(np.abs(der.psi_py) > 0) and np.all(np.abs(der.psi_y) > 0)
     np.testing.assert_array_equal(leg_psi, trk.psi(sea, st.frame, legs[0], legs[1], legs[2])[0])
+
+
+def test_initial_estimate_leaves_the_callers_array_alone():
+    """A first estimate with tiny non-zero ends is cleaned in a copy, not in place."""
+    stations = trk.make_stations((0.0, 0.0), (10.0, 0.0), n_legs=4)
+    given = np.array([1e-12, 1.0, 2.0, 1.0, -1e-12])
+    eta = trk.initial_estimate(given, stations)
+    assert eta[0] == 0.0 and eta[-1] == 0.0
+    assert given[0] == 1e-12 and given[-1] == -1e-12
+    np.testing.assert_array_equal(trk.initial_estimate([1.0, 2.0, 1.0], stations),
+                                  [0.0, 1.0, 2.0, 1.0, 0.0])
+    with pytest.raises(ValueError, match='initial must have shape'):
+        trk.initial_estimate([1.0, 2.0], stations)

@@ -44,3 +44,13 @@ def test_array_checks_report_the_first_bad_entry():
         v.finite_array('a', [1.0, math.inf, math.nan])
     with pytest.raises(ValueError, match=r'b must be finite and > 0, got 0.0'):
         v.positive_array('b', [[1.0, 0.0]])
+
+
+def test_count_accepts_whole_numbers_only():
+    """Counts are 3 or 3.0; booleans, fractions, text and values below the minimum are refused."""
+    assert v.count('n', 3) == 3 and v.count('n', 3.0, minimum=3) == 3
+    for bad in (True, 2.5, '4', math.nan, 0):
+        with pytest.raises(ValueError, match=r'n must be an integer >= 1, got'):
+            v.count('n', bad)
+    with pytest.raises(ValueError, match=r'n must be an integer >= 2, got 1'):
+        v.count('n', 1, minimum=2)
