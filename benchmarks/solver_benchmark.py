@@ -160,7 +160,7 @@ def main(argv=None):
     parser.add_argument('--hmax', type=float, nargs='+', default=[10.0, 20.0, 30.0])
     parser.add_argument('--repeats', type=int, default=5, help='runs per fast measurement')
     parser.add_argument('--methods', nargs='+', default=[name for name, _ in METHODS],
-                        choices=[name for name, _ in METHODS] + ['fast'],
+                        choices=[name for name, _ in METHODS],
                         help='methods to run (fast always runs: the ratios refer to it)')
     args = parser.parse_args(argv)
     rows = []
