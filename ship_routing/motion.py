@@ -122,16 +122,16 @@ class Sea:
                 f'land={self.land!r}, min_speed_ms={self.min_speed_ms!r})')
 
     def _inside(self, field, x, y):
-        """Boolean mask of points a field can be sampled at (all when it has no box)."""
+        """Boolean mask of points a field can be sampled at; None when all of them are."""
         contains = getattr(field, 'contains', None)
         if self.outside == 'raise' or field is None or contains is None:
-            return np.ones(x.shape, dtype=bool)
+            return None
         return np.broadcast_to(np.asarray(contains(x, y), dtype=bool), x.shape)
 
     @staticmethod
     def _sample(field, x, y, t, inside):
         """Sample a field at the inside points only; outside ones take an inside stand-in."""
-        if inside.all():
+        if inside is None or inside.all():
             return field.sample(x, y, t)
         if not inside.any():
             return None
@@ -151,10 +151,11 @@ class Sea:
         only the speed model is iterated.
         """
         x, y, track, t = (np.asarray(a, dtype=float) for a in (x, y, track, t))
-        shape = np.broadcast_shapes(x.shape, y.shape, track.shape, t.shape)
+        shape = np.broadcast(x, y, track, t).shape
         # Fields are sampled at the broadcast positions only (x, y, t without the
         # track): several track directions at one position share one sample.
-        x, y, t = np.broadcast_arrays(x, y, t)
+        if not x.shape == y.shape == t.shape:
+            x, y, t = np.broadcast_arrays(x, y, t)
         track = _to(track, shape)
         ok = np.isfinite(track)
         track_safe = track if ok.all() else np.where(ok, track, 0.0)
@@ -163,6 +164,8 @@ class Sea:
         c_par = c_perp = None
         if self.currents is not None:
             inside = self._inside(self.currents, x, y)
+            if inside is None:
+                inside = np.ones(x.shape, dtype=bool)
             ok &= inside
             c_par = np.zeros(shape)
             c_perp = np.zeros(shape)
@@ -183,7 +186,8 @@ class Sea:
             hs = None
         else:
             inside = self._inside(self.waves, x, y)
-            ok &= inside
+            if inside is not None:
+                ok &= inside
             sample = self._sample(self.waves, x, y, t, inside)
             if sample is None:
                 hs = np.zeros(x.shape)
@@ -195,8 +199,9 @@ class Sea:
                 dy = _to(np.asarray(sample.dir_y, dtype=float), x.shape)
                 # A finite sum proves all three finite (the usual case: one test).
                 good = inside if np.isfinite(hs + dx + dy).all() else \
-                    inside & np.isfinite(hs) & np.isfinite(dx) & np.isfinite(dy)
-                if not good.all():
+                    np.isfinite(hs) & np.isfinite(dx) & np.isfinite(dy) & \
+                    (True if inside is None else inside)
+                if good is not None and not good.all():
                     ok &= good
                     hs = np.where(good, hs, 0.0)
                     dx = np.where(good, dx, 0.0)
@@ -241,13 +246,20 @@ class Sea:
         scale = None
         if self.chart_scale is not None:
             inside = self._inside(self.chart_scale, x, y)
+            if inside is None:
+                inside = np.ones(x.shape, dtype=bool)
             ok &= np.broadcast_to(inside, shape)
             k = self._sample(self.chart_scale, x, y, t, inside)
             k = np.ones(x.shape) if k is None else np.where(inside, k, 1.0)
             scale = np.broadcast_to(k, shape)
+        if ok.all():
+            # Every point feasible (the usual case): fresh copies, as np.where makes.
+            ground_out, heading_out = np.array(ground, copy=True), np.array(heading, copy=True)
+        else:
+            ground_out, heading_out = np.where(ok, ground, 0.0), np.where(ok, heading, track)
         return SpeedMadeGood(
-            ground_speed=np.where(ok, ground, 0.0),
-            heading=np.where(ok, heading, track),
+            ground_speed=ground_out,
+            heading=heading_out,
             water_speed=water,
             feasible=ok,
             chart_scale=scale,

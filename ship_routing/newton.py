@@ -68,6 +68,7 @@ two Newton steps: about linear time in N.
 """
 
 from dataclasses import dataclass
+import math
 
 import numpy as np
 from scipy.interpolate import CubicSpline
@@ -160,14 +161,23 @@ def _corrections(sea, stations, eta, p, t_station, case, steps, legs=None):
     """
     eta = np.atleast_2d(eta)
     m, n1 = eta.shape
-    xi = np.broadcast_to(stations.xi[1:-1], (m, n1)).ravel()
-    t = np.broadcast_to(np.asarray(t_station, dtype=float)[1:-1], (m, n1)).ravel()
+    xi = _rows(stations.xi[1:-1], m)
+    t = _rows(np.asarray(t_station, dtype=float)[1:-1], m)
     p = np.atleast_2d(p)
     out = trk.psi_derivatives(sea, stations.frame, xi, eta.ravel(), p.ravel(), t, case, steps,
                               extra=legs)
     der, priced = (out, None) if legs is None else out
     corr, ok, _ = rlx.update_correction(der, p.ravel(), stations.spacing_m, case)
     return corr.reshape(m, n1), ok.reshape(m, n1), priced
+
+
+def _rows(values, m):
+    """Return ``values`` (n,) repeated in ``m`` rows, raveled (m·n,)."""
+    if m == 1:
+        return values
+    out = np.empty((m, values.size))
+    out[...] = values
+    return out.ravel()
 
 
 def _slopes(stations, eta):
@@ -230,6 +240,13 @@ def residual_and_jacobian(sea, stations, eta, case, steps, t_station, h=None):
     return r0, ok, ab
 
 
+def _norms(r):
+    """Return ``(max |r|, |r|₂)`` as floats (0 for no stations)."""
+    if not r.size:
+        return 0.0, 0.0
+    return float(np.abs(r).max()), math.sqrt(float((r * r).sum()))
+
+
 class _Iterate:
     """A track priced in one medium call: its residual, corrections and travel time."""
 
@@ -238,25 +255,31 @@ class _Iterate:
         self.t_station = t_station
         avg, p = _slopes(stations, eta)
         t_legs = 0.5 * (t_station[1:] + t_station[:-1])
-        legs = trk.leg_points(stations, eta, t_legs, case)
+        geometry = trk.leg_geometry(stations, eta)
+        legs = trk.leg_points(stations, eta, t_legs, case, geometry)
         inner = eta[1:-1]
         if h is None:
             rows_eta, rows_p = inner, p
         else:
             # Also the Jacobian's two perturbations, in the same call (speculative).
             hp = h / (2.0 * stations.spacing_m)
-            rows_eta, rows_p = np.stack((inner, inner + h, inner)), np.stack((p, p, p + hp))
+            rows_eta, rows_p = np.empty((3, inner.size)), np.empty((3, inner.size))
+            rows_eta[0] = rows_eta[2] = inner
+            rows_eta[1] = inner + h
+            rows_p[0] = rows_p[1] = p
+            rows_p[2] = p + hp
         corr, ok, (leg_psi, leg_ok) = _corrections(sea, stations, rows_eta, rows_p, t_station,
                                                    case, steps, legs)
         self.perturbed = None if h is None else (corr[1:], ok[1:])
         self.corr, self.ok = corr[0], ok[0]
-        self.r = np.where(self.ok, avg + self.corr - eta[1:-1], 0.0)
-        self.r_max = float(np.max(np.abs(self.r))) if self.r.size else 0.0
-        self.r_norm = float(np.sqrt(np.sum(self.r * self.r)))
-        length = trk.leg_geometry(stations, eta)[3]
-        self.feasible = bool(np.all(leg_ok))
-        self.leg_time = np.where(leg_ok, length * leg_psi, np.inf)
-        self.travel_time_s = float(np.sum(self.leg_time)) if self.feasible else float('inf')
+        r = avg + self.corr - eta[1:-1]
+        self.r = r if self.ok.all() else np.where(self.ok, r, 0.0)
+        self.r_max, self.r_norm = _norms(self.r)
+        length = geometry[3]
+        self.feasible = bool(leg_ok.all())
+        self.leg_time = length * leg_psi if self.feasible else \
+            np.where(leg_ok, length * leg_psi, np.inf)
+        self.travel_time_s = float(self.leg_time.sum()) if self.feasible else float('inf')
 
     def next_times(self, departure_time_s):
         """Return the station times of the next iterate: departure + this track's ETAs."""
@@ -315,10 +338,10 @@ def solve(sea, stations, eta0, *, case=2, steps=None, tol_m=rlx.DEFAULT_TOL_M,
             break
         ab, ok = _jacobian(sea, stations, cur.eta, cur.corr, cur.ok, case, steps,
                            cur.t_station, h, cur.perturbed)
-        r = np.where(ok, cur.r, 0.0)
-        frozen = np.flatnonzero(~ok) + 1
-        r_max = float(np.max(np.abs(r))) if r.size else 0.0
-        r_norm = float(np.sqrt(np.sum(r * r)))
+        all_ok = bool(ok.all())
+        r = cur.r if all_ok else np.where(ok, cur.r, 0.0)
+        frozen = np.zeros(0, dtype=int) if all_ok else np.flatnonzero(~ok) + 1
+        r_max, r_norm = (cur.r_max, cur.r_norm) if all_ok and cur.ok.all() else _norms(r)
         residuals.append(r_max)
         norms.append(r_norm)
         if taken and taken[-1] < tol_m and r_max < tol_m and frozen.size == 0:
@@ -333,7 +356,7 @@ def solve(sea, stations, eta0, *, case=2, steps=None, tol_m=rlx.DEFAULT_TOL_M,
         # the travel time; elsewhere Newton's step, accepted on the residual.
         shift = _definite_shift(ab, n)
         newton_dir = _damped_step(ab, r, shift)
-        size = float(np.max(np.abs(newton_dir))) if newton_dir.size else 0.0
+        size = float(np.abs(newton_dir).max()) if newton_dir.size else 0.0
         if shift == 0.0 and size < tol_m and r_max < tol_m and frozen.size == 0:
             # The iteration's step is already below the tolerance, where Newton's
             # steps are the error estimate: take it and stop (the residual left is
@@ -350,7 +373,7 @@ def solve(sea, stations, eta0, *, case=2, steps=None, tol_m=rlx.DEFAULT_TOL_M,
             # Backtrack along the direction first; Levenberg–Marquardt after that.
             newton_phase = attempt < NEWTON_HALVINGS
             delta = lam * newton_dir if newton_phase else _damped_step(ab, r, mu)
-            size = float(np.max(np.abs(delta))) if delta.size else 0.0
+            size = float(np.abs(delta).max()) if delta.size else 0.0
             if size > max_step_m:
                 delta *= max_step_m / size
                 size = max_step_m
@@ -429,12 +452,18 @@ def _definite_shift(ab, n_legs):
         low = float(d[0])
     else:
         b, c = ab[0, 1:], ab[2, :-1]
-        e = -np.sign(b) * np.sqrt(np.maximum(b * c, 0.0))
         # Positive definite (the usual case): a Cholesky factorisation succeeds
         # (LAPACK pbtrf, as scipy's cholesky_banded calls it, without its checks).
-        _, info = _PBTRF(np.vstack((np.concatenate(([0.0], e)), d)), lower=0)
+        # Its pivots need the off-diagonal's squares only, so |e| (the sign of the
+        # similar symmetric matrix's e is immaterial here).
+        band = np.empty((2, d.size))
+        band[0, 0] = 0.0
+        np.sqrt(np.maximum(b * c, 0.0), out=band[0, 1:])
+        band[1] = d
+        _, info = _PBTRF(band, lower=0)
         if info == 0:
             return 0.0
+        e = -np.sign(b) * band[0, 1:]
         try:
             low = float(eigvalsh_tridiagonal(d, e, select='i', select_range=(0, 0),
                                              check_finite=False)[0])

@@ -153,16 +153,21 @@ def _psi_made_good(sea, frame, xi, eta, p=None, t=0.0):
     """Return ``(ψ, feasible, made_good)``: :func:`psi` and the medium's answer."""
     x, y = frame.to_chart(xi, eta)
     yaw = frame.bearing if p is None else frame.track_yaw(p)
-    shape = np.broadcast_shapes(np.shape(x), np.shape(y), np.shape(yaw), np.shape(t))
+    shape = np.broadcast(x, y, yaw, t).shape
     # Not broadcast here: a Sea samples its fields once per position (x, y, t).
     mg = sea.made_good(x, y, yaw, t)
-    speed = np.broadcast_to(np.asarray(getattr(mg, 'chart_speed', mg.ground_speed),
-                                       dtype=float), shape)
-    ok = np.broadcast_to(np.asarray(mg.feasible, dtype=bool), shape) & np.isfinite(speed) \
+    speed = _shaped(np.asarray(getattr(mg, 'chart_speed', mg.ground_speed), dtype=float),
+                    shape)
+    ok = _shaped(np.asarray(mg.feasible, dtype=bool), shape) & np.isfinite(speed) \
         & (speed > 0.0)
     if ok.all():
         return 1.0 / speed, ok, mg
     return np.where(ok, 1.0 / np.where(ok, speed, 1.0), np.inf), ok, mg
+
+
+def _shaped(arr, shape):
+    """Return ``arr`` broadcast to ``shape`` (itself when it has that shape already)."""
+    return arr if arr.shape == shape else np.broadcast_to(arr, shape)
 
 
 @dataclass(frozen=True)
@@ -252,23 +257,32 @@ def psi_derivatives(sea, frame, xi, eta, p, t, case, steps, extra=None):
     p = np.asarray(p, dtype=float)
     m = xi.size
     n_pos = len(_POSITIONS)
-    sx = (xi[None, :] + _POSITIONS[:, 0:1] * steps.dxi).ravel()
-    sy = (eta[None, :] + _POSITIONS[:, 1:2] * steps.deta).ravel()
-    st = np.broadcast_to(np.broadcast_to(np.asarray(t, dtype=float), xi.shape)[None, :],
-                         (n_pos, m)).ravel()
-    sp = None
-    if case != 1:
-        sp = np.broadcast_to((p[None, :] + _SLOPES[:, None] * steps.dp)[:, None, :],
-                             (len(_SLOPES), n_pos, m)).reshape(len(_SLOPES), n_pos * m)
-    n_stencil = sx.size
+    n_stencil = n_pos * m
     if extra is not None:
         ex, ey, ep, et = (np.atleast_1d(np.asarray(a, dtype=float)) for a in extra)
-        et = np.broadcast_to(et, ex.shape)
-        sx, sy, st = np.concatenate((sx, ex)), np.concatenate((sy, ey)), np.concatenate((st, et))
+        n_extra = ex.size
+    else:
+        n_extra = 0
+    # The points are written into arrays of their final size (no broadcast views, no
+    # concatenation): the same values as stacking the stencil and the extra points.
+    total = n_stencil + n_extra
+    sx, sy, st = np.empty(total), np.empty(total), np.empty(total)
+    sx[:n_stencil].reshape(n_pos, m)[...] = xi[None, :] + _POSITIONS[:, 0:1] * steps.dxi
+    sy[:n_stencil].reshape(n_pos, m)[...] = eta[None, :] + _POSITIONS[:, 1:2] * steps.deta
+    st[:n_stencil].reshape(n_pos, m)[...] = np.asarray(t, dtype=float)
+    sp = None
+    if case != 1:
+        # (3, 5·M [+ extra]): every slope at every position (rows: p, p + k, p − k).
+        sp = np.empty((len(_SLOPES), total))
+        sp[:, :n_stencil].reshape(len(_SLOPES), n_pos, m)[...] = \
+            (p[None, :] + _SLOPES[:, None] * steps.dp)[:, None, :]
+    if n_extra:
+        sx[n_stencil:] = ex
+        sy[n_stencil:] = ey
+        st[n_stencil:] = et
         if sp is not None:
             # The extra points' own slope in every row (the rows past the first unused).
-            ep = np.broadcast_to(np.broadcast_to(ep, ex.shape), (len(_SLOPES), ex.size))
-            sp = np.concatenate((sp, ep), axis=1)
+            sp[:, n_stencil:] = ep
     values, oks = psi(sea, frame, sx, sy, sp, st)
     if case == 1:
         val = values[:n_stencil].reshape(1, n_pos, m)
@@ -278,25 +292,25 @@ def psi_derivatives(sea, frame, xi, eta, p, t, case, steps, extra=None):
         val = values[:, :n_stencil].reshape(len(_SLOPES), n_pos, m)
         ok = oks[:, :n_stencil].reshape(len(_SLOPES), n_pos, m)
         priced = (values[0, n_stencil:], oks[0, n_stencil:])
-    feasible = np.all(ok, axis=(0, 1))
+    feasible = ok.all(axis=(0, 1))
     centre_ok = ok[0, 0]
-    if not feasible.all():
+    all_feasible = bool(feasible.all())
+    if not all_feasible:
         val = np.where(feasible[None, None, :], val, 0.0)
     hx, hy, hp = steps.dxi, steps.deta, steps.dp
-    zero = np.zeros_like(xi)
     v0 = val[0]                             # slope p: positions 0 centre, 1/2 ±ξ, 3/4 ±η
     psi_x = (v0[1] - v0[2]) / (2.0 * hx)
     psi_y = (v0[3] - v0[4]) / (2.0 * hy)
     psi_yy = (v0[3] - 2.0 * v0[0] + v0[4]) / (hy * hy)
     if case == 1:
-        psi_p = psi_px = psi_py = psi_pp = zero
+        psi_p = psi_px = psi_py = psi_pp = np.zeros_like(xi)
     else:
         vp, vm = val[1], val[2]             # slopes p + k, p − k
         psi_p = (vp[0] - vm[0]) / (2.0 * hp)
         psi_pp = (vp[0] - 2.0 * v0[0] + vm[0]) / (hp * hp)
         psi_px = (vp[1] - vm[1] - vp[2] + vm[2]) / (4.0 * hx * hp)
         psi_py = (vp[3] - vm[3] - vp[4] + vm[4]) / (4.0 * hy * hp)
-    centre = np.where(feasible, v0[0], np.inf)
+    centre = v0[0].copy() if all_feasible else np.where(feasible, v0[0], np.inf)
     der = PsiDerivatives(psi=centre, psi_x=psi_x, psi_y=psi_y, psi_p=psi_p, psi_px=psi_px,
                          psi_py=psi_py, psi_pp=psi_pp, psi_yy=psi_yy, feasible=feasible,
                          centre_feasible=centre_ok)
@@ -335,8 +349,8 @@ def leg_geometry(stations, eta):
     """Return ``(mid_xi, mid_eta, slope, length_m)`` of every leg of the track η."""
     eta = np.asarray(eta, dtype=float)
     xi = stations.xi
-    d_xi = np.diff(xi)
-    slope = np.diff(eta) / d_xi
+    d_xi = xi[1:] - xi[:-1]                 # np.diff, without its checks
+    slope = (eta[1:] - eta[:-1]) / d_xi
     return 0.5 * (xi[1:] + xi[:-1]), 0.5 * (eta[1:] + eta[:-1]), slope, d_xi * np.hypot(1.0, slope)
 
 
@@ -355,9 +369,13 @@ def leg_times(sea, stations, eta, t, case=2):
     return np.where(ok, length * val, np.inf), ok
 
 
-def leg_points(stations, eta, t, case=2):
-    """Return ``(xi, eta, p, t)`` of the leg midpoints, as :func:`leg_times` prices them."""
-    mid_xi, mid_eta, slope, _ = leg_geometry(stations, eta)
+def leg_points(stations, eta, t, case=2, geometry=None):
+    """
+    Return ``(xi, eta, p, t)`` of the leg midpoints, as :func:`leg_times` prices them.
+
+    ``geometry`` is the track's :func:`leg_geometry` when already computed.
+    """
+    mid_xi, mid_eta, slope, _ = leg_geometry(stations, eta) if geometry is None else geometry
     return mid_xi, mid_eta, (np.zeros_like(slope) if case == 1 else slope), \
         np.broadcast_to(np.asarray(t, dtype=float), mid_xi.shape)
 

@@ -257,3 +257,25 @@ def test_chart_scale_must_be_a_field():
     """A chart scale without sample() is refused, naming the parameter."""
     with pytest.raises(ValueError, match='chart_scale'):
         motion.Sea(ConstantSpeed(15.0), chart_scale=1.1)
+
+
+def test_all_feasible_answers_are_fresh_arrays():
+    """Every point feasible: heading and ground speed are copies, not the caller's arrays."""
+    sea = Sea(EQ13, waves=HamiltonSea(20.0))
+    x = nm_to_m(np.array([100.0, 1500.0, 4000.0]))
+    y = nm_to_m(np.array([-300.0, 0.5, 40.0]))
+    track = np.array([0.1, -0.2, 0.3])
+    out = sea.made_good(x, y, track)
+    assert out.feasible.all()
+    np.testing.assert_array_equal(out.heading, track)
+    assert not np.shares_memory(out.heading, track)
+    assert not np.shares_memory(out.ground_speed, out.water_speed)
+    out.heading[0] = 5.0
+    out.ground_speed[0] = -1.0
+    assert track[0] == 0.1 and out.water_speed[0] > 0.0
+    # The same answer as a sea that checks every point against the field's box.
+    boxed = HamiltonSea(20.0).to_wave_field()
+    inside = Sea(EQ13, waves=boxed, outside='infeasible').made_good(x, y, track)
+    plain = Sea(EQ13, waves=boxed).made_good(x, y, track)
+    for name in ('ground_speed', 'heading', 'water_speed', 'feasible'):
+        np.testing.assert_array_equal(getattr(inside, name), getattr(plain, name))

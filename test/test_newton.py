@@ -169,3 +169,19 @@ def test_damped_step_solves_the_shifted_tridiagonal_system():
         np.testing.assert_array_equal(ab, before)        # the Jacobian is not overwritten
     singular = np.zeros((3, 3))
     np.testing.assert_allclose(newton._damped_step(singular, np.ones(3), 0.0), 1.0)
+
+
+def test_definite_shift_ignores_the_sign_of_the_couplings():
+    """The similar symmetric matrix's definiteness and eigenvalues need b·c only."""
+    rng = np.random.default_rng(4)
+    for _ in range(20):
+        n = 12
+        ab = np.zeros((3, n - 1))
+        ab[1] = -rng.uniform(0.2, 1.5, n - 1)
+        mag = rng.uniform(0.1, 0.6, n - 2)
+        sign = rng.choice([-1.0, 1.0], n - 2)
+        ab[0, 1:], ab[2, :-1] = sign * mag, sign * rng.uniform(0.1, 0.6, n - 2)
+        e = np.sqrt(ab[0, 1:] * ab[2, :-1])
+        low = np.min(np.linalg.eigvalsh(np.diag(-ab[1]) + np.diag(e, 1) + np.diag(e, -1)))
+        want = 0.0 if low > 0 else 1.0 - np.cos(np.pi / n) - low
+        assert newton._definite_shift(ab, n) == pytest.approx(want, abs=1e-12)

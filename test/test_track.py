@@ -185,3 +185,47 @@ def test_initial_estimate_leaves_the_callers_array_alone():
                                   [0.0, 1.0, 2.0, 1.0, 0.0])
     with pytest.raises(ValueError, match='initial must have shape'):
         trk.initial_estimate([1.0, 2.0], stations)
+
+
+def test_psi_derivatives_price_each_point_at_its_own_time():
+    """Per-station times and the extra points' own times reach the medium point by point."""
+    class Tidal:
+        """Speed 1 + x/10 + t/100 + p/5 along any track (time-dependent, heading-dependent)."""
+
+        def made_good(self, x, y, track, t=0.0):
+            x, y, track, t = np.broadcast_arrays(x, y, track, t)
+            g = 1.0 + 0.1 * x + 0.01 * t + 0.2 * np.tan(track)
+            return rp.SpeedMadeGood(ground_speed=g, heading=track, water_speed=g,
+                                    feasible=np.ones(g.shape, dtype=bool))
+
+    st = trk.make_stations((0.0, 0.0), (4.0, 0.0), n_legs=4)
+    steps = trk.FiniteDifferenceSteps.for_spacing(st.spacing_m)
+    xi, eta, p = st.xi[1:4], np.array([0.1, -0.2, 0.05]), np.array([0.1, 0.0, -0.1])
+    t = np.array([3.0, 7.0, 11.0])
+    legs = trk.leg_points(st, np.array([0.0, 0.1, -0.2, 0.05, 0.0]), [1.0, 2.0, 4.0, 8.0])
+    for case in (1, 2):
+        der, (leg_psi, leg_ok) = trk.psi_derivatives(Tidal(), st.frame, xi, eta, p, t, case,
+                                                     steps, extra=legs)
+        slope = None if case == 1 else p
+        centre = trk.psi(Tidal(), st.frame, xi, eta, slope, t)[0]
+        ahead = trk.psi(Tidal(), st.frame, xi + steps.dxi, eta, slope, t)[0]
+        astern = trk.psi(Tidal(), st.frame, xi - steps.dxi, eta, slope, t)[0]
+        np.testing.assert_array_equal(der.psi, centre)
+        np.testing.assert_allclose(der.psi_x, (ahead - astern) / (2 * steps.dxi), rtol=1e-12)
+        own = trk.psi(Tidal(), st.frame, legs[0], legs[1], None if case == 1 else legs[2],
+                      legs[3])[0]
+        np.testing.assert_array_equal(leg_psi, own)
+        assert leg_ok.all() and der.feasible.all()
+        # Without the extra points: the same stencil.
+        alone = trk.psi_derivatives(Tidal(), st.frame, xi, eta, p, t, case, steps)
+        np.testing.assert_array_equal(alone.psi_x, der.psi_x)
+        np.testing.assert_array_equal(alone.psi_pp, der.psi_pp)
+
+
+def test_leg_points_reuse_a_given_geometry():
+    st = trk.make_stations((0.0, 0.0), (4.0, 0.0), n_legs=4)
+    eta = np.array([0.0, 0.3, -0.1, 0.2, 0.0])
+    geometry = trk.leg_geometry(st, eta)
+    np.testing.assert_array_equal(geometry[2], np.diff(eta) / np.diff(st.xi))
+    for got, want in zip(trk.leg_points(st, eta, 1.0, 2, geometry), trk.leg_points(st, eta, 1.0)):
+        np.testing.assert_array_equal(got, want)
