@@ -164,16 +164,21 @@ class HamiltonSea:
             py = (-self._sin * x + self._cos * y) / nm
         r_x = px - np.minimum(np.maximum(px, self.w1_nm), self.w2_nm)   # |r_x| = d_x, SPEC §5
         r_y = py - self.w3_nm
+        abs_ry = np.abs(r_y)
         h_ft = self.hmax_ft - self.decay_x_ft_per_nm * np.abs(r_x)
-        h_ft -= self.decay_y_ft_per_nm * np.abs(r_y)
+        h_ft -= self.decay_y_ft_per_nm * abs_ry
         hs = ft_to_m(np.maximum(h_ft, 0.0))
         norm = np.hypot(r_x, r_y)
-        inv = np.divide(1.0, norm, out=np.zeros_like(norm), where=norm > 0.0)
+        off_segment = norm > 0.0
+        if off_segment.all():
+            inv = 1.0 / norm                                # the usual case: no point on it
+        else:
+            inv = np.divide(1.0, norm, out=np.zeros_like(norm), where=off_segment)
         dir_x = np.asarray(-r_y * inv)                      # (−r_y, r_x)/|r|; (0, 0) at r = 0
         dir_y = np.asarray(r_x * inv)
         half = 0.5 * self.transition_nm
         if half > 0.0:
-            band = np.abs(r_y) < half
+            band = abs_ry < half
             if band.any():
                 angle, _ = self.travel_angle(px[band], py[band])
                 dir_x[band] = np.cos(angle)

@@ -122,12 +122,14 @@ def search(sea, start_xy, goal_xy, *, case=2, n_stages=DEFAULT_STAGES,
     into = np.where(src_ok[None], cost[:, src_c, j_of[:, None]], np.inf)   # (S, J, K)
     best = np.full(n_offsets, np.inf)
     best[centre] = 0.0
-    parent = np.zeros((n_stages, n_offsets), dtype=int)
+    choice = np.empty((n_stages, n_offsets), dtype=int)
+    reached = np.empty((n_stages, n_offsets))
     for s in range(n_stages):
         total = best[src_c] + into[s]
-        k = np.argmin(total, axis=0)
-        best = total[k, a]
-        parent[s] = np.where(np.isinf(best), 0, src_c[k, a])
+        choice[s] = total.argmin(axis=0)
+        reached[s] = best = total.min(axis=0)     # total[k, a]: the first least candidate
+    # Every stage's parents at once (the loop keeps only the candidate chosen).
+    parent = np.where(np.isinf(reached), 0, src_c[choice, a[None, :]])
     node = centre
     path = np.empty(n_stages + 1, dtype=int)
     path[-1] = node

@@ -28,6 +28,8 @@ HEADING_TOL_RAD = 1e-12
 RESIDUAL_TOL_MS = 1e-13
 #: Largest residual |V(α)·sin(α − φ) + c⊥| (m/s) a bisected heading may leave.
 ROOT_TOL_MS = 1e-9
+#: |d|² above which a wave direction d is surely at least UNDEFINED_DIRECTION long.
+_DEFINED_SQUARED = (1.0 + 1e-9) * UNDEFINED_DIRECTION ** 2
 _BISECTION_STEPS = 60
 _SCAN_POINTS = 33
 
@@ -206,14 +208,17 @@ class Sea:
                     hs = np.where(good, hs, 0.0)
                     dx = np.where(good, dx, 0.0)
                     dy = np.where(good, dy, 0.0)
-                defined = np.hypot(dx, dy) >= UNDEFINED_DIRECTION
-                if defined.all():
+                # Every vector well above the threshold (the usual case): decided by the
+                # squares alone (a margin far above their round-off), without hypot.
+                if (dx * dx + dy * dy).min(initial=np.inf) >= _DEFINED_SQUARED:
                     defined = None                  # no undefined point: rel needs no mask
+                else:
+                    defined = np.hypot(dx, dy) >= UNDEFINED_DIRECTION
+                    if defined.all():
+                        defined = None
                 from_angle = np.arctan2(-dy, -dx)
-            # hs stays at the positions' shape: the speed model broadcasts it itself.
-            from_angle = _to(from_angle, shape)
-            if defined is not None:
-                defined = _to(defined, shape)
+            # hs, from_angle and defined stay at the positions' shape: rel and the speed
+            # model broadcast them against the heading (the same values, no views).
 
         if self.land is not None:
             ok &= ~np.broadcast_to(np.asarray(self.land.is_land(x, y), dtype=bool), x.shape)

@@ -39,8 +39,9 @@ JAMES_FOLLOWING = (18.50, 0.168)
 def _height_ft(hs_m):
     """Wave height in feet from metres; refuse negative heights (NaN passes)."""
     hs = np.asarray(hs_m, dtype=float)
-    if np.any(hs < 0.0):
-        bad = hs[hs < 0.0].flat[0]
+    negative = hs < 0.0
+    if negative.any():
+        bad = hs[negative].flat[0]
         raise ValueError(f'hs_m must be >= 0 (or NaN for no data), got {bad!r}')
     return m_to_ft(hs)
 

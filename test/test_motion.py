@@ -279,3 +279,30 @@ def test_all_feasible_answers_are_fresh_arrays():
     plain = Sea(EQ13, waves=boxed).made_good(x, y, track)
     for name in ('ground_speed', 'heading', 'water_speed', 'feasible'):
         np.testing.assert_array_equal(getattr(inside, name), getattr(plain, name))
+
+
+def test_undefined_direction_threshold_is_hypots():
+    """Shorter than UNDEFINED_DIRECTION is head seas, longer is not, right at the margin."""
+    u = fields.UNDEFINED_DIRECTION
+    lengths = np.array([0.0, u * (1 - 1e-12), u, u * (1 + 1e-12), u * (1 + 1e-6), 1.0])
+    angle = 2.0                                          # travelling toward: from −1.14 rad
+
+    class Given:
+        def __init__(self, scale):
+            self.scale = scale
+
+        def sample(self, x, y, t=0.0):
+            n = np.shape(x)
+            return fields.WaveSample(np.full(n, 2.0), self.scale * np.cos(angle) * np.ones(n),
+                                     self.scale * np.sin(angle) * np.ones(n), None)
+
+    track = np.array([0.3, -1.0, 2.5])
+    for length in lengths:
+        out = Sea(EQ13, waves=Given(length)).made_good(np.zeros(3), np.zeros(3), track)
+        dx, dy = length * np.cos(angle), length * np.sin(angle)
+        defined = np.hypot(dx, dy) >= u
+        rel = np.arctan2(-dy, -dx) - track if defined else np.zeros(3)
+        np.testing.assert_array_equal(out.water_speed, EQ13.speed(2.0, rel))
+    # Both sides of the threshold really differ (head seas are the slowest).
+    assert Sea(EQ13, waves=Given(0.5 * u)).made_good(0.0, 0.0, 2.5).water_speed < \
+        Sea(EQ13, waves=Given(2.0 * u)).made_good(0.0, 0.0, 2.5).water_speed
