@@ -97,6 +97,14 @@ MU_MIN = 0.05
 JACOBIAN_STEP = 1e-5
 #: LAPACK's tridiagonal solver and banded Cholesky factorisation (double precision).
 _GTSV, _PBTRF = get_lapack_funcs(('gtsv', 'pbtrf'), (np.zeros(1),))
+#: Coarse levels stop after this many Newton iterations without a new least |r|₂ ...
+#: (their answer is a first estimate only).  The Case-1 Hamilton sea with James' sharp
+#: sectors has tracks whose discrete equations have no root: a station whose stencil
+#: straddles a sector edge (the intercepts differ, so even calm water has the edges)
+#: sees its residual jump by ~0.075·D·Δψ/ψ as it crosses, and Newton circles the jump.
+STALL_ITER = 8
+#: ... lower than the least before by this fraction.
+STALL_FRACTION = 0.01
 #: Default ratio between the leg counts of successive levels, and the coarsest level.
 LEVEL_RATIO = 6
 COARSEST_LEGS = 12
@@ -290,7 +298,8 @@ class _Iterate:
 
 def solve(sea, stations, eta0, *, case=2, steps=None, tol_m=rlx.DEFAULT_TOL_M,
           max_iter=DEFAULT_MAX_ITER, departure_time_s=0.0, time_slack=DEFAULT_TIME_SLACK,
-          max_step_m=None, polish_frac=DEFAULT_POLISH_FRAC, station_times_s=None):
+          max_step_m=None, polish_frac=DEFAULT_POLISH_FRAC, station_times_s=None,
+          stall_iter=None):
     """
     Solve the discrete equations of eq. 8 / eq. 10 on ``stations`` by Newton's method.
 
@@ -300,7 +309,11 @@ def solve(sea, stations, eta0, *, case=2, steps=None, tol_m=rlx.DEFAULT_TOL_M,
     line search now works on the residual, see the module doc).
     ``station_times_s`` (N+1,) are the times the first estimate is priced at
     (e.g. a coarser level's ETAs interpolated); by default it is priced at
-    departure, then again at its own ETAs.  Return a :class:`NewtonResult`.
+    departure, then again at its own ETAs.  ``stall_iter`` (default None:
+    never) stops, not converged, once that many iterations in a row have not
+    lowered the least ``|r|₂`` so far by ``STALL_FRACTION`` (a track whose
+    discrete equations have no root nearby, see :data:`STALL_ITER`).  Return
+    a :class:`NewtonResult`.
     """
     steps = trk.FiniteDifferenceSteps.for_spacing(stations.spacing_m) if steps is None else steps
     n = stations.n_legs
@@ -344,6 +357,12 @@ def solve(sea, stations, eta0, *, case=2, steps=None, tol_m=rlx.DEFAULT_TOL_M,
         r_max, r_norm = (cur.r_max, cur.r_norm) if all_ok and cur.ok.all() else _norms(r)
         residuals.append(r_max)
         norms.append(r_norm)
+        if stall_iter is not None and len(norms) > stall_iter and \
+                min(norms[-stall_iter:]) > (1.0 - STALL_FRACTION) * min(norms[:-stall_iter]):
+            message = 'stalled: %d Newton iterations lowered |r|2 by less than %g %% ' \
+                      '(largest residual %.3g m)' % (stall_iter, 100.0 * STALL_FRACTION, r_max)
+            iteration -= 1
+            break
         if taken and taken[-1] < tol_m and r_max < tol_m and frozen.size == 0:
             converged = True
             iteration -= 1
@@ -521,7 +540,7 @@ def interpolate(from_stations, eta, to_stations):
 def solve_levels(sea, stations, eta0_fn, *, case=2, tol_m=rlx.DEFAULT_TOL_M,
                  max_iter=DEFAULT_MAX_ITER, departure_time_s=0.0, fd_step=trk.DEFAULT_FD_STEP,
                  fd_slope_step=trk.DEFAULT_FD_SLOPE_STEP, time_slack=DEFAULT_TIME_SLACK,
-                 coarse_to_fine=True, levels=None):
+                 coarse_to_fine=True, levels=None, stall_iter=STALL_ITER):
     """
     Solve coarse to fine, ending on ``stations``; return ``(NewtonResult, log)``.
 
@@ -534,7 +553,9 @@ def solve_levels(sea, stations, eta0_fn, *, case=2, tol_m=rlx.DEFAULT_TOL_M,
     finite-difference steps relative to its own spacing.  A finer level's
     first estimate is priced at the coarser level's ETAs (interpolated); the
     coarsest level's (when there are several) at departure, its later steps
-    at its own ETAs.
+    at its own ETAs.  A coarse level stops when it stalls (``stall_iter``
+    iterations without progress, see :func:`solve`; None: never); the last
+    level never does.
     """
     n = stations.n_legs
     if not coarse_to_fine:
@@ -564,7 +585,7 @@ def solve_levels(sea, stations, eta0_fn, *, case=2, tol_m=rlx.DEFAULT_TOL_M,
         result = solve(sea, st, eta0, case=case, steps=steps,
                        tol_m=tol_m if last else 10.0 * tol_m, max_iter=max_iter,
                        departure_time_s=departure_time_s, time_slack=time_slack,
-                       station_times_s=times)
+                       station_times_s=times, stall_iter=None if last else stall_iter)
         log.append((legs, result.iterations, result.converged))
         prev_st, prev_eta = st, result.eta
     return result, log

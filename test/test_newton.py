@@ -5,7 +5,7 @@
 import numpy as np
 import pytest
 
-from ship_routing import hamilton_sea, motion, newton, speed_models
+from ship_routing import hamilton_sea, lattice, motion, newton, speed_models
 from ship_routing import reference_problems as rp
 from ship_routing import relaxation as rlx
 from ship_routing import track as trk
@@ -185,3 +185,28 @@ def test_definite_shift_ignores_the_sign_of_the_couplings():
         low = np.min(np.linalg.eigvalsh(np.diag(-ab[1]) + np.diag(e, 1) + np.diag(e, -1)))
         want = 0.0 if low > 0 else 1.0 - np.cos(np.pi / n) - low
         assert newton._definite_shift(ab, n) == pytest.approx(want, abs=1e-12)
+
+
+def test_a_coarse_level_without_a_root_stalls_and_the_last_level_ends_the_same():
+    """
+    Case 1 with James' sharp sectors: on 80 legs a station straddles a sector edge.
+
+    Its residual jumps across the edge (no root), so the level stalls; as a coarse
+    level it stops early and the finer level still ends on the same answer.
+    """
+    sea = _hamilton(1, 20.0)
+    st = trk.make_stations(hamilton_sea.START_XY, hamilton_sea.GOAL_XY, n_legs=480)
+    path = lattice.search(sea, hamilton_sea.START_XY, hamilton_sea.GOAL_XY, case=1)
+    quick, quick_log = newton.solve_levels(sea, st, path.at, case=1)
+    slow, slow_log = newton.solve_levels(sea, st, path.at, case=1, stall_iter=None)
+    assert [n for n, _, _ in quick_log] == [14, 80, 480]
+    assert slow_log[1] == (80, newton.DEFAULT_MAX_ITER, False)
+    assert quick_log[1][1] < 20 and not quick_log[1][2]
+    assert quick.converged and slow.converged
+    assert quick.travel_time_s == pytest.approx(slow.travel_time_s, rel=1e-9)
+    np.testing.assert_allclose(quick.eta, slow.eta, atol=1e-3)
+    # The 80-leg level alone: stops with a message, not converged.
+    st80 = trk.make_stations(hamilton_sea.START_XY, hamilton_sea.GOAL_XY, n_legs=80)
+    res = newton.solve(sea, st80, path.at(st80), case=1, stall_iter=5)
+    assert not res.converged and res.message.startswith('stalled: 5 Newton iterations')
+    assert res.iterations < newton.DEFAULT_MAX_ITER
