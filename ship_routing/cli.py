@@ -16,7 +16,7 @@ import textwrap
 import time
 
 from ship_routing import units
-from ship_routing.report import format_table, to_json
+from ship_routing.report import dash_missing, format_table, position_text, to_json
 
 DEFAULT_HMAX_FT = (0.0, 5.0, 10.0, 15.0, 20.0, 25.0, 30.0)
 #: Width of the linear blend across James' sector boundaries for Case 1, degrees.
@@ -270,16 +270,11 @@ def plan_table_rows(waypoints, every):
         w = waypoints[i]
         rows.append({
             'wp': w.index,
-            'position': _position_text(w.lat_deg, w.lon_deg),
+            'position': position_text(w.lat_deg, w.lon_deg),
             'eta': w.eta_utc.strftime('%d %b %H%MZ') if w.eta_utc is not None else '-',
             'elapsed_h': w.elapsed_h,
             'steer': w.heading_true_deg, 'cmg': w.course_true_deg, 'sog': w.sog_kn})
     return rows
-
-
-def _optional(fmt):
-    """Return a table formatter printing ``fmt`` of a value, or '-' where there is none."""
-    return lambda v: '-' if v is None else format(v, fmt)
 
 
 PLAN_COLUMNS = [
@@ -287,9 +282,9 @@ PLAN_COLUMNS = [
     ('position', 'position', 's'),
     ('eta', 'ETA (UTC)', 's'),
     ('elapsed_h', 'elapsed h', '.1f'),
-    ('steer', 'steer °T', _optional('05.1f')),
-    ('cmg', 'CMG °T', _optional('05.1f')),
-    ('sog', 'SOG kn', _optional('.1f')),
+    ('steer', 'steer °T', dash_missing('05.1f')),
+    ('cmg', 'CMG °T', dash_missing('05.1f')),
+    ('sog', 'SOG kn', dash_missing('.1f')),
 ]
 
 
@@ -339,7 +334,7 @@ def _plan_text(s, waypoints, every):
         return '-' if h is None or not math.isfinite(h) else '%.1f h' % h
     lines = [
         '%s (%s)' % (s['scenario'], s['source']),
-        'From %s to %s' % (_position_text(*s['from']), _position_text(*s['to'])),
+        'From %s to %s' % (position_text(*s['from']), position_text(*s['to'])),
         'Departure %s   arrival %s' % (s['departure_utc'], s['arrival_utc'] or '-'),
         '  minimum-time route    %-9s %7.1f n mi'
         % (hours(s['travel_time_h']), s['distance_nm']),
@@ -401,20 +396,6 @@ def sail_summary(lat1, lon1, lat2, lon2, earth='sphere'):
     }
 
 
-def _position_text(lat, lon):
-    """Format a position as degrees and minutes, e.g. 35°00.0'N 140°30.0'E."""
-    def dm(value, pos, neg):
-        hemi = pos if value >= 0 else neg
-        value = abs(value)
-        deg = int(value)
-        minutes = (value - deg) * 60.0
-        if round(minutes, 1) >= 60.0:
-            deg, minutes = deg + 1, 0.0
-        return "%d°%04.1f'%s" % (deg, minutes, hemi)
-    lon = (lon + 180.0) % 360.0 - 180.0
-    return '%s %s' % (dm(lat, 'N', 'S'), dm(lon, 'E', 'W'))
-
-
 def cmd_sail(args, out):
     """Report the great circle, rhumb line and composite sailing."""
     lat1, lon1 = _position('--from', *args.from_)
@@ -430,10 +411,10 @@ def cmd_sail(args, out):
          'course': summary['rhumb_course_deg'], 'note': 'constant course'},
         {'sailing': 'composite (Ranta)', 'nm': summary['composite_nm'],
          'course': summary['composite_course_deg'],
-         'note': 'rhumb to %s, then the parallel' % _position_text(*summary['composite_corner'])},
+         'note': 'rhumb to %s, then the parallel' % position_text(*summary['composite_corner'])},
     ]
     out.write('From %s to %s, on the %s\n' % (
-        _position_text(*summary['from']), _position_text(*summary['to']),
+        position_text(*summary['from']), position_text(*summary['to']),
         "navigator's sphere (1 n mi = 1')" if args.earth == 'sphere' else 'WGS84 ellipsoid'))
     out.write(format_table(rows, [('sailing', 'sailing', 's'), ('nm', 'n mi', '.1f'),
                                   ('course', 'course °T', '05.1f'), ('note', '', 's')]) + '\n')

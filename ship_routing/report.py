@@ -44,6 +44,30 @@ def format_table(rows, columns):
     return '\n'.join(out)
 
 
+def position_text(lat_deg, lon_deg):
+    """
+    Return a position as a navigator writes it: ``35°00.0'N 140°30.0'E``.
+
+    Degrees and minutes to a tenth, latitude in two digits and longitude in
+    three, the longitude wrapped to [-180°, 180°).
+    """
+    def dm(value, width, pos, neg):
+        hemi = pos if value >= 0 else neg
+        minutes = round(abs(value) * 60.0, 1)
+        return "%0*d°%04.1f'%s" % (width, int(minutes // 60), minutes % 60, hemi)
+    lon = (float(lon_deg) + 180.0) % 360.0 - 180.0
+    return '%s %s' % (dm(float(lat_deg), 2, 'N', 'S'), dm(lon, 3, 'E', 'W'))
+
+
+def dash_missing(fmt):
+    """Return a table formatter of ``fmt`` that prints '-' for None or NaN (no value)."""
+    def text(value):
+        if value is None or (isinstance(value, float) and math.isnan(value)):
+            return '-'
+        return format(value, fmt)
+    return text
+
+
 def _jsonable(value):
     """Convert numpy scalars and arrays to plain Python for json."""
     if hasattr(value, 'tolist'):

@@ -28,7 +28,7 @@ from ship_routing import chart as charts
 from ship_routing import plotting
 from ship_routing import sailings
 from ship_routing import units
-from ship_routing.report import format_table
+from ship_routing.report import dash_missing, format_table, position_text
 from ship_routing.ros import conversions as cv
 from ship_routing.ros import launcher
 from ship_routing.ros import route_planner as rp
@@ -115,7 +115,7 @@ def waypoint_rows(path, chart, every=5):
             'wp': k,
             'x_nm': units.m_to_nm(xy[k, 0]),
             'y_nm': units.m_to_nm(xy[k, 1]),
-            'position': _lat_lon_text(lat[k], lon[k]),
+            'position': position_text(lat[k], lon[k]),
             'eta': eta.strftime('%d %b %H:%MZ'),
             'heading': float(heading_true[k]) if k != last else math.nan,
             'course': float(course_true[k]) if k != last else math.nan,
@@ -124,29 +124,15 @@ def waypoint_rows(path, chart, every=5):
     return rows
 
 
-def _lat_lon_text(lat, lon):
-    """Return a position as 45°00.0'N 035°00.0'W."""
-    def dm(value, width, pos, neg):
-        hemi = pos if value >= 0 else neg
-        minutes = round(abs(value) * 60.0, 1)
-        return "%0*d°%04.1f'%s" % (width, int(minutes // 60), minutes % 60, hemi)
-    return '%s %s' % (dm(lat, 2, 'N', 'S'), dm(lon, 3, 'E', 'W'))
-
-
-def _dash_nan(fmt):
-    """Return a formatter printing '-' for NaN (the last waypoint has no leg)."""
-    return lambda v: '-' if isinstance(v, float) and math.isnan(v) else format(v, fmt)
-
-
 COLUMNS = [
     ('wp', 'WP', 'd'),
     ('x_nm', 'x n mi', '.0f'),
     ('y_nm', 'y n mi', '+.0f'),
     ('position', 'position', 's'),
     ('eta', 'ETA (UTC)', 's'),
-    ('heading', 'steer °T', _dash_nan('05.1f')),
-    ('course', 'course °T', _dash_nan('05.1f')),
-    ('sog_kn', 'SOG kn', _dash_nan('.2f')),
+    ('heading', 'steer °T', dash_missing('05.1f')),
+    ('course', 'course °T', dash_missing('05.1f')),
+    ('sog_kn', 'SOG kn', dash_missing('.2f')),
 ]
 
 
@@ -206,7 +192,7 @@ def run(args, out=sys.stdout):
     out.write('\nMinimum-time route across the Hamilton sea (Hmax %g ft) with a %g kn '
               'fair current band, chart origin %s\n'
               % (SEA_PARAMETERS['sea.hmax_ft'], SEA_PARAMETERS['current.drift_kn'],
-                 _lat_lon_text(ORIGIN_LAT_DEG, ORIGIN_LON_DEG)))
+                 position_text(ORIGIN_LAT_DEG, ORIGIN_LON_DEG)))
     out.write(format_table(rows, COLUMNS) + '\n')
     travel_h = float(values['travel_time_h'])
     gc_h = float(values['great_circle_time_h'])
