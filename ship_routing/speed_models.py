@@ -47,9 +47,24 @@ def _height_ft(hs_m):
 
 
 def _abs_rel(rel):
-    """Fold a relative wave direction (rad) onto [0, π]."""
+    """
+    Fold a relative wave direction (rad) onto [0, π]: ``|((rel + π) mod 2π) − π|``.
+
+    Within two turns (``rel + π`` in [−2π, 4π], as a difference of two yaws
+    always is) the float modulo is replaced by comparisons, bitwise the same:
+    numpy's ``s % 2π`` is ``s`` on [0, 2π), ``s − 2π`` (exact, Sterbenz) on
+    [2π, 4π] and ``s + 2π`` rounded on [−2π, 0).
+    """
     rel = np.asarray(rel, dtype=float)
-    return np.abs((rel + np.pi) % (2.0 * np.pi) - np.pi)
+    s = rel + np.pi
+    turn = 2.0 * np.pi
+    if s.size:
+        lo, hi = s.min(), s.max()
+        if lo >= 0.0 and hi < turn:
+            return np.abs(s - np.pi)
+        if lo >= -turn and hi <= 2.0 * turn:
+            return np.abs(np.where(s < 0.0, s + turn, np.where(s >= turn, s - turn, s)) - np.pi)
+    return np.abs(s % turn - np.pi)
 
 
 class ConstantSpeed:

@@ -137,3 +137,22 @@ def test_by_name():
     assert speed_models.by_name('constant', speed_kn=15.0).speed_kn == 15.0
     with pytest.raises(ValueError, match='speed_kn'):
         speed_models.by_name('constant')
+
+
+def test_folding_the_relative_direction_is_the_float_modulo_bitwise():
+    """The comparisons that replace ``% 2π`` give numpy's modulo exactly, edges included."""
+    from ship_routing.speed_models import _abs_rel
+    rng = np.random.default_rng(7)
+    two_pi = 2.0 * np.pi
+    edges = np.array([-np.pi, np.pi, -3 * np.pi, 3 * np.pi, 0.0, -0.0, 1e-300, -1e-17,
+                      np.nextafter(np.pi, 0.0), np.nextafter(-np.pi, -4.0),
+                      np.nextafter(3 * np.pi, 0.0), np.nextafter(-3 * np.pi, 0.0),
+                      two_pi - np.pi, -two_pi - np.pi])
+    for rel in (rng.uniform(-np.pi, np.pi, 1000), rng.uniform(-3 * np.pi, 3 * np.pi, 1000),
+                edges, rng.uniform(-20.0, 20.0, 100), np.array([np.nan, 0.5]),
+                np.zeros(0), np.float64(2.5)):
+        want = np.abs((np.asarray(rel) + np.pi) % two_pi - np.pi)
+        got = _abs_rel(rel)
+        np.testing.assert_array_equal(got, want)
+        assert np.array_equal(np.signbit(got), np.signbit(want))
+        assert np.shape(got) == np.shape(want)
