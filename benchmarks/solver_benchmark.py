@@ -45,7 +45,6 @@ from scipy.optimize import minimize  # noqa: E402
 from ship_routing import hamilton_sea, lattice, motion, newton, planner  # noqa: E402
 from ship_routing import reference_problems as rp  # noqa: E402
 from ship_routing import relaxation as rlx  # noqa: E402
-from ship_routing import speed_models  # noqa: E402
 from ship_routing import track as trk  # noqa: E402
 from ship_routing import units  # noqa: E402
 
@@ -58,8 +57,7 @@ LBFGS_MAX_S = 4.0
 def problems(hmax_list):
     """Yield ``(name, medium, start, goal, case, tol_m)`` of every benchmark problem."""
     for case in (1, 2):
-        ship = speed_models.JamesSectors() if case == 1 else \
-            speed_models.ContinuousWaveModel.named('eq13')
+        ship = hamilton_sea.benchmark_ship(case)   # what `ship-routing hamilton` sails
         for hmax in hmax_list:
             sea = motion.Sea(ship, waves=hamilton_sea.HamiltonSea(hmax))
             yield ('Hamilton C%d H%g' % (case, hmax), sea, hamilton_sea.START_XY,

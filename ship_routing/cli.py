@@ -19,8 +19,6 @@ from ship_routing import units
 from ship_routing.report import dash_missing, format_table, position_text, to_json
 
 DEFAULT_HMAX_FT = (0.0, 5.0, 10.0, 15.0, 20.0, 25.0, 30.0)
-#: Width of the linear blend across James' sector boundaries for Case 1, degrees.
-JAMES_TRANSITION_DEG = 5.0
 
 
 def _positive_float(name):
@@ -54,20 +52,6 @@ def _finite_float(name):
 # hamilton: the benchmark of SPEC §5
 
 
-def hamilton_ship(case):
-    """
-    Return the ship model SPEC §5 prescribes for ``case`` (1: James, 2: eq. 13).
-
-    Case 1 smooths James' 45°/135° sector boundaries over 5°, as SPEC §5
-    allows ("a few degrees ... as the thesis did"): with sharp sectors the
-    relaxation bounces across the jump and does not converge.
-    """
-    from ship_routing import speed_models
-    if case == 1:
-        return speed_models.JamesSectors(transition_deg=JAMES_TRANSITION_DEG)
-    return speed_models.ContinuousWaveModel.named('eq13')
-
-
 def solve_hamilton(case, hmax_ft, spacing_nm=60.0, **solver_options):
     """
     Solve the Hamilton benchmark for one wave height; return (sea, route, solve_s).
@@ -77,7 +61,8 @@ def solve_hamilton(case, hmax_ft, spacing_nm=60.0, **solver_options):
     Newton with the global first estimate and the restarts).
     """
     from ship_routing import hamilton_sea, motion, planner
-    sea = motion.Sea(hamilton_ship(case), waves=hamilton_sea.HamiltonSea(hmax_ft))
+    sea = motion.Sea(hamilton_sea.benchmark_ship(case),
+                     waves=hamilton_sea.HamiltonSea(hmax_ft))
     start = time.perf_counter()
     route = planner.plan_route(sea, hamilton_sea.START_XY, hamilton_sea.GOAL_XY, case=case,
                                spacing_m=units.nm_to_m(spacing_nm), **solver_options)

@@ -34,6 +34,7 @@ import math
 
 import numpy as np
 
+from ship_routing import speed_models
 from ship_routing.fields import WaveField, WaveSample
 from ship_routing.units import ft_to_m, nm_to_m
 from ship_routing.validation import at_least, finite
@@ -224,3 +225,24 @@ class HamiltonSea:
         gx, gy = np.meshgrid(x, y)
         s = self.sample(gx, gy)
         return WaveField(x, y, s.hs, s.dir_x, s.dir_y)
+
+
+#: Width of the linear blend across James' sector boundaries in Case 1, degrees.
+JAMES_TRANSITION_DEG = 5.0
+
+
+def benchmark_ship(case):
+    """
+    Return the ship SPEC §5 prescribes for ``case``: 1, James' sectors; 2, eq. 13.
+
+    Case 1 smooths James' 45°/135° sector boundaries over
+    ``JAMES_TRANSITION_DEG`` (SPEC §5 allows "a few degrees ... as the thesis
+    did"): with sharp sectors ψ jumps by ~3 % across those rays even in calm
+    water, and neither the relaxation nor Newton finds a fixed point at some
+    heights.  Case 2 uses the rounded continuous model (18.0, 0.30, 0.15).
+    """
+    if case == 1:
+        return speed_models.JamesSectors(transition_deg=JAMES_TRANSITION_DEG)
+    if case == 2:
+        return speed_models.ContinuousWaveModel.named('eq13')
+    raise ValueError('case must be 1 or 2, got %r' % (case,))

@@ -10,7 +10,7 @@ from ship_routing import hamilton_sea
 from ship_routing.fields import WaveField
 from ship_routing.motion import Sea
 from ship_routing.speed_models import ContinuousWaveModel
-from ship_routing.units import m_to_ft, ms_to_kn, nm_to_m
+from ship_routing.units import ft_to_m, kn_to_ms, m_to_ft, ms_to_kn, nm_to_m
 
 EQ13 = ContinuousWaveModel.named('eq13')
 
@@ -198,3 +198,16 @@ def test_sample_is_height_ft_and_travel_angle(rotation, width):
     np.testing.assert_allclose(got.dir_x, np.where(defined, np.cos(angle), 0.0), atol=1e-13)
     np.testing.assert_allclose(got.dir_y, np.where(defined, np.sin(angle), 0.0), atol=1e-13)
     assert np.count_nonzero(np.abs(py + 1.0) < 0.5 * width) > 10 or width == 0.0
+
+
+def test_benchmark_ship_is_the_one_spec_5_prescribes():
+    """Case 1: James' sectors smoothed over 5°; Case 2: eq. 13; anything else refused."""
+    from ship_routing import hamilton_sea, speed_models
+    james = hamilton_sea.benchmark_ship(1)
+    assert isinstance(james, speed_models.JamesSectors)
+    # Head seas of 10 ft: 18.29 − 0.529·10 kn, exactly James' head sector.
+    assert james.speed(ft_to_m(10.0), 0.0) == pytest.approx(kn_to_ms(18.29 - 5.29), rel=1e-12)
+    eq13 = hamilton_sea.benchmark_ship(2)
+    assert eq13.speed(ft_to_m(10.0), 0.0) == pytest.approx(kn_to_ms(13.5), rel=1e-12)
+    with pytest.raises(ValueError, match='case must be 1 or 2, got 3'):
+        hamilton_sea.benchmark_ship(3)
