@@ -41,12 +41,6 @@ METHODS = ('fast', 'relaxation')
 POLISH_ITER_FACTOR = 2
 
 
-def _bump(stations):
-    bump = np.sin(np.pi * stations.xi / stations.frame.length_m)
-    bump[0] = bump[-1] = 0.0
-    return bump
-
-
 class _Solved:
     """One start after polishing: track, evaluation and the solver's record."""
 
@@ -212,11 +206,7 @@ def plan_route(sea, start_xy, goal_xy, *, case=2, method='fast', spacing_m=None,
     if restarts:
         best_name = min(solved, key=lambda name: solved[name].time)
         best_eta = solved[best_name].eta
-        amplitude = restart_amplitude_m
-        if amplitude is None:
-            amplitude = max(0.5 * float(np.max(np.abs(best_eta))),
-                            stations.frame.length_m / 50.0)
-        bump = amplitude * _bump(stations)
+        bump = trk.restart_bump(stations, best_eta, restart_amplitude_m)
         solved['port'] = polish(best_eta + bump)
         solved['starboard'] = polish(best_eta - bump)
     best_name = min(solved, key=lambda name: solved[name].time)

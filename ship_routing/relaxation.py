@@ -251,13 +251,6 @@ def _relax_from(sea, stations, eta0, case, steps, tol_m, max_sweeps, ordering, o
     return _StartResult(eta, sweep, converged, residuals, rejected, omega)
 
 
-def _bump(stations):
-    """Return the half-sine ``sin(πξ/L)`` at the stations (zero at both ends)."""
-    bump = np.sin(np.pi * stations.xi / stations.frame.length_m)
-    bump[0] = bump[-1] = 0.0
-    return bump
-
-
 def _describe_rejected(stations, eta, rejected):
     if not rejected:
         return ''
@@ -345,11 +338,7 @@ def relax(sea, start_xy, goal_xy, *, case=2, spacing_m=None, n_legs=None, tol_m=
     solved = {first_name: solve(eta0)}
     if restarts:
         best_eta = solved[first_name][0].eta
-        amplitude = restart_amplitude_m
-        if amplitude is None:
-            amplitude = max(0.5 * float(np.max(np.abs(best_eta))),
-                            stations.frame.length_m / 50.0)
-        bump = amplitude * _bump(stations)
+        bump = trk.restart_bump(stations, best_eta, restart_amplitude_m)
         solved['port'] = solve(best_eta + bump)
         solved['starboard'] = solve(best_eta - bump)
     # The least travel time wins; ties keep the earlier start.

@@ -491,3 +491,18 @@ def initial_estimate(initial, stations):
                          % (float(arr[0]), float(arr[-1])))
     arr[0] = arr[-1] = 0.0
     return arr
+
+
+def restart_bump(stations, eta, amplitude_m=None):
+    """
+    Return the bump ``A·sin(πξ/L)`` the restarts add to and take from a track η.
+
+    The thesis restarts from estimates on both sides of the answer (SPEC
+    §2.1); ``amplitude_m`` A defaults to half the track's largest
+    displacement, at least a fiftieth of the chord.  Zero at both ends.
+    """
+    if amplitude_m is None:
+        amplitude_m = max(0.5 * float(np.max(np.abs(eta))), stations.frame.length_m / 50.0)
+    bump = np.sin(np.pi * stations.xi / stations.frame.length_m)
+    bump[0] = bump[-1] = 0.0
+    return amplitude_m * bump

@@ -229,3 +229,15 @@ def test_leg_points_reuse_a_given_geometry():
     np.testing.assert_array_equal(geometry[2], np.diff(eta) / np.diff(st.xi))
     for got, want in zip(trk.leg_points(st, eta, 1.0, 2, geometry), trk.leg_points(st, eta, 1.0)):
         np.testing.assert_array_equal(got, want)
+
+
+def test_restart_bump_amplitude_and_ends():
+    """The restart bump is A·sin(πξ/L): A = half the largest |η|, at least L/50; zero ends."""
+    stations = trk.make_stations((0.0, 0.0), (1000.0, 0.0), n_legs=4)
+    eta = np.array([0.0, 30.0, -60.0, 10.0, 0.0])
+    bump = trk.restart_bump(stations, eta)
+    np.testing.assert_allclose(bump, 30.0 * np.array([0.0, np.sqrt(0.5), 1.0, np.sqrt(0.5), 0.0]),
+                               atol=1e-12)
+    flat = trk.restart_bump(stations, np.zeros(5))
+    assert flat.max() == pytest.approx(1000.0 / 50.0, rel=1e-12)
+    assert trk.restart_bump(stations, eta, 5.0)[2] == pytest.approx(5.0, rel=1e-12)
