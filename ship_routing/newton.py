@@ -108,6 +108,12 @@ STALL_FRACTION = 0.01
 #: Default ratio between the leg counts of successive levels, and the coarsest level.
 LEVEL_RATIO = 6
 COARSEST_LEGS = 12
+#: Largest ratio of the first step, from a coarsest level a ratio step made, when that
+#: brings it to at most COARSEST_LEGS: under an 80-leg level 14 legs sat on the Hamilton
+#: sea's kinks (Case 2 H30: 8 iterations, 5 rejected trials; Case 1 H10: 9 iterations,
+#: 25 trials), 10 legs do not.  (Under 134 legs, 17 instead of 23 left the Case-2 H30
+#: great-circle start without a root on the 134-leg level.)
+FIRST_RATIO = 8
 
 
 @dataclass
@@ -516,13 +522,25 @@ def _damped_step(ab, r, mu):
     return delta
 
 
-def level_legs(n_legs, ratio=LEVEL_RATIO, coarsest=COARSEST_LEGS):
-    """Return the leg counts of the coarse-to-fine levels ending at ``n_legs`` (increasing)."""
+def level_legs(n_legs, ratio=LEVEL_RATIO, coarsest=COARSEST_LEGS, first_ratio=FIRST_RATIO):
+    """
+    Return the leg counts of the coarse-to-fine levels ending at ``n_legs`` (increasing).
+
+    Each level has ``ratio`` times fewer legs than the next while it is above
+    ``ratio·coarsest``, then ``coarsest`` if still above twice that.  A
+    coarsest level made by a ratio step with more than ``coarsest`` legs is
+    ``first_ratio`` times coarser than the next instead when that brings it
+    to at most ``coarsest`` (see :data:`FIRST_RATIO`).
+    """
     levels = [int(n_legs)]
     while levels[-1] > ratio * coarsest:
         levels.append(int(np.ceil(levels[-1] / ratio)))
     if levels[-1] > 2 * coarsest:
         levels.append(coarsest)
+    elif len(levels) > 1 and levels[-1] > coarsest:
+        first = int(np.ceil(levels[-2] / first_ratio))
+        if first <= coarsest:
+            levels[-1] = first
     return levels[::-1]
 
 

@@ -97,8 +97,10 @@ def test_line_search_never_raises_the_travel_time_far_from_the_answer():
 
 
 def test_levels_and_interpolation():
-    assert newton.level_legs(4800) == [23, 134, 800, 4800]
-    assert newton.level_legs(80) == [14, 80]
+    assert newton.level_legs(4800) == [23, 134, 800, 4800]    # ceil(134 / 8) > 12
+    assert newton.level_legs(80) == [10, 80]
+    assert newton.level_legs(1000) == [12, 28, 167, 1000]     # 28 > 2 * COARSEST_LEGS
+    assert newton.level_legs(50) == [12, 50]
     assert newton.level_legs(20) == [20]
     a = trk.make_stations((0.0, 0.0), (4.0, 0.0), n_legs=8)
     b = trk.make_stations((0.0, 0.0), (4.0, 0.0), n_legs=40)
@@ -197,9 +199,12 @@ def test_a_coarse_level_without_a_root_stalls_and_the_last_level_ends_the_same()
     sea = _hamilton(1, 20.0)
     st = trk.make_stations(hamilton_sea.START_XY, hamilton_sea.GOAL_XY, n_legs=480)
     path = lattice.search(sea, hamilton_sea.START_XY, hamilton_sea.GOAL_XY, case=1)
-    quick, quick_log = newton.solve_levels(sea, st, path.at, case=1)
-    slow, slow_log = newton.solve_levels(sea, st, path.at, case=1, stall_iter=None)
-    assert [n for n, _, _ in quick_log] == [14, 80, 480]
+    # The levels pinned: a 14-leg first level leaves the 80-leg one where it stalls.
+    levels = [14, 80, 480]
+    quick, quick_log = newton.solve_levels(sea, st, path.at, case=1, levels=levels)
+    slow, slow_log = newton.solve_levels(sea, st, path.at, case=1, stall_iter=None,
+                                         levels=levels)
+    assert [n for n, _, _ in quick_log] == levels
     assert slow_log[1] == (80, newton.DEFAULT_MAX_ITER, False)
     assert quick_log[1][1] < 20 and not quick_log[1][2]
     assert quick.converged and slow.converged
