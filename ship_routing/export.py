@@ -36,7 +36,7 @@ import xml.etree.ElementTree as ET
 
 import numpy as np
 
-from ship_routing import units
+from ship_routing import sailings, units
 from ship_routing.report import to_json
 
 #: The GPX 1.1 namespace.
@@ -127,13 +127,40 @@ def route_waypoints(route, chart=None, departure_utc=None):
     ``departure_utc`` (ISO text or aware datetime) turns ``route.eta_s``
     into UTC ETAs.
     """
-    xy = np.asarray(route.xy, dtype=float)
+    return _waypoints('route', route.xy, route.eta_s, route.heading, route.course,
+                      route.ground_speed_ms, chart, departure_utc)
+
+
+def path_waypoints(xy, eta_s, heading, chart, departure_utc=None):
+    """
+    Return the :class:`Waypoint` list of a path known only by its poses (e.g. a nav_msgs/Path).
+
+    ``xy`` (N+1, 2) chart metres, ``eta_s`` seconds after departure,
+    ``heading`` the heading to steer (chart yaw) per waypoint.  The course
+    made good is the direction of each leg on the chart; the speed made good
+    is the leg's true length (the great circle between its ends, on the
+    chart's earth) over its time, not its chart length.
+    """
+    xy = np.asarray(xy, dtype=float)
+    eta_s = np.asarray(eta_s, dtype=float)
+    leg = np.diff(xy, axis=0)
+    course = np.arctan2(leg[:, 1], leg[:, 0])
+    lat, lon = chart.to_geographic(xy[:, 0], xy[:, 1])
+    leg_m = sailings.great_circle(lat[:-1], lon[:-1], lat[1:], lon[1:],
+                                  earth=chart.earth).distance_m
+    return _waypoints('path', xy, eta_s, heading, course, leg_m / np.diff(eta_s), chart,
+                      departure_utc)
+
+
+def _waypoints(what, xy, eta_s, heading, course, ground_speed_ms, chart, departure_utc):
+    """Build the waypoints: positions, true directions and speeds of the legs, UTC ETAs."""
+    xy = np.asarray(xy, dtype=float)
     n = len(xy)
     if n < 2:
-        raise ValueError('route must have at least 2 waypoints, got %d' % n)
+        raise ValueError('%s must have at least 2 waypoints, got %d' % (what, n))
     departure = None if departure_utc is None else parse_utc(departure_utc)
-    heading = np.asarray(route.heading, dtype=float)[:n - 1]
-    course = np.asarray(route.course, dtype=float)[:n - 1]
+    heading = np.asarray(heading, dtype=float)[:n - 1]
+    course = np.asarray(course, dtype=float)[:n - 1]
     if chart is None:
         lat = lon = [None] * n
         heading_true = units.yaw_to_true_deg(heading)
@@ -145,18 +172,18 @@ def route_waypoints(route, chart=None, departure_utc=None):
         course_true = chart.yaw_to_true_deg(course, lat[:-1], lon[:-1])
     heading_true = np.atleast_1d(heading_true)
     course_true = np.atleast_1d(course_true)
-    sog = np.atleast_1d(units.ms_to_kn(np.asarray(route.ground_speed_ms, dtype=float)))
+    sog = np.atleast_1d(units.ms_to_kn(np.asarray(ground_speed_ms, dtype=float)))
     out = []
     for i in range(n):
-        eta_s = float(route.eta_s[i])
+        eta_i = float(eta_s[i])
         leg = i < n - 1
         eta = None
-        if departure is not None and math.isfinite(eta_s):
-            eta = departure + dt.timedelta(seconds=eta_s)
+        if departure is not None and math.isfinite(eta_i):
+            eta = departure + dt.timedelta(seconds=eta_i)
         out.append(Waypoint(
             index=i, lat_deg=lat[i], lon_deg=lon[i],
             x_m=float(xy[i, 0]), y_m=float(xy[i, 1]),
-            elapsed_h=units.s_to_h(eta_s), eta_utc=eta,
+            elapsed_h=units.s_to_h(eta_i), eta_utc=eta,
             heading_true_deg=float(heading_true[i]) if leg else None,
             course_true_deg=float(course_true[i]) if leg else None,
             sog_kn=float(sog[i]) if leg else None))

@@ -226,3 +226,23 @@ def test_parse_utc_refuses_times_without_a_zone(bad):
     """A naive or unparseable time is refused, naming the parameter and the value."""
     with pytest.raises(ValueError, match='departure_utc'):
         export.parse_utc(bad)
+
+
+def test_a_path_known_by_its_poses_gives_the_routes_waypoints(planned):
+    """
+    path_waypoints (what a nav_msgs/Path carries) agrees with route_waypoints.
+
+    Positions, ETAs, headings and courses are the same; the speed made good
+    comes from the legs' great-circle lengths instead of chart length / k,
+    which differ only by the scale factor's variation along a 400 n mi leg.
+    """
+    sc, route, wps = planned
+    from_path = export.path_waypoints(route.xy, route.eta_s, route.heading, sc.chart,
+                                      sc.departure_utc)
+    assert [(w.lat_deg, w.lon_deg, w.eta_utc) for w in from_path] == \
+        [(w.lat_deg, w.lon_deg, w.eta_utc) for w in wps]
+    for a, b in zip(from_path[:-1], wps[:-1]):
+        assert a.heading_true_deg == pytest.approx(b.heading_true_deg, abs=1e-9)
+        assert a.course_true_deg == pytest.approx(b.course_true_deg, abs=1e-9)
+        assert a.sog_kn == pytest.approx(b.sog_kn, rel=1e-3)
+    assert from_path[-1].sog_kn is None and from_path[-1].heading_true_deg is None

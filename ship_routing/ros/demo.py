@@ -22,11 +22,10 @@ from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import Path
 from nav_msgs.srv import GetPlan
-import numpy as np
 from sensor_msgs.msg import PointCloud2
 from ship_routing import chart as charts
+from ship_routing import export
 from ship_routing import plotting
-from ship_routing import sailings
 from ship_routing import units
 from ship_routing.report import dash_missing, format_table, position_text
 from ship_routing.ros import conversions as cv
@@ -94,34 +93,21 @@ def _status_value(array_msg, key, name='route_planner: route'):
 def waypoint_rows(path, chart, every=5):
     """Return the navigator's rows of a planned Path (n mi, degrees true, knots, UTC)."""
     xy, eta_s, heading, departure_ns = cv.path_to_arrays(path)
-    lat, lon = chart.to_geographic(xy[:, 0], xy[:, 1])
-    leg = np.diff(xy, axis=0)
-    leg_s = np.diff(eta_s)
-    course = np.append(np.arctan2(leg[:, 1], leg[:, 0]), np.arctan2(leg[-1, 1], leg[-1, 0]))
-    # Speed made good over the earth: true leg lengths, not chart lengths (the chart's
-    # scale factor reaches 1.2 toward the equator).
-    leg_m = sailings.great_circle(lat[:-1], lon[:-1], lat[1:], lon[1:],
-                                  earth=chart.earth).distance_m
-    sog_ms = np.append(leg_m / leg_s, np.nan)
-    heading_true = chart.yaw_to_true_deg(heading, lat, lon)
-    course_true = chart.yaw_to_true_deg(course, lat, lon)
-    rows = []
-    last = len(xy) - 1
-    for k in range(len(xy)):
-        if k % every and k != last:
-            continue
-        eta = cv.ns_to_utc(departure_ns + int(round(eta_s[k] * 1e9)))
-        rows.append({
-            'wp': k,
-            'x_nm': units.m_to_nm(xy[k, 0]),
-            'y_nm': units.m_to_nm(xy[k, 1]),
-            'position': position_text(lat[k], lon[k]),
-            'eta': eta.strftime('%d %b %H:%MZ'),
-            'heading': float(heading_true[k]) if k != last else math.nan,
-            'course': float(course_true[k]) if k != last else math.nan,
-            'sog_kn': units.ms_to_kn(sog_ms[k]) if k != last else math.nan,
-        })
-    return rows
+    waypoints = export.path_waypoints(xy, eta_s, heading, chart, cv.ns_to_utc(departure_ns))
+    last = len(waypoints) - 1
+
+    def leg(value):   # the arrival has no leg leaving it
+        return math.nan if value is None else value
+    return [{
+        'wp': w.index,
+        'x_nm': units.m_to_nm(w.x_m),
+        'y_nm': units.m_to_nm(w.y_m),
+        'position': position_text(w.lat_deg, w.lon_deg),
+        'eta': w.eta_utc.strftime('%d %b %H:%MZ'),
+        'heading': leg(w.heading_true_deg),
+        'course': leg(w.course_true_deg),
+        'sog_kn': leg(w.sog_kn),
+    } for w in waypoints if w.index % every == 0 or w.index == last]
 
 
 COLUMNS = [
