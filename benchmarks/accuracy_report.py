@@ -19,8 +19,8 @@ import sys
 
 import numpy as np
 
-from ship_routing import planner
-from ship_routing import reference_problems as rp
+from ship_routing.sea import reference_problems as rp
+from ship_routing.solve import planner
 
 LEGS = (8, 16, 32, 64, 128, 256, 512)
 

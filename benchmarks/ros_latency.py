@@ -33,10 +33,10 @@ from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import Path
 import numpy as np
 from sensor_msgs.msg import PointCloud2
-from ship_routing import hamilton_sea
 from ship_routing.ros import conversions as cv
 from ship_routing.ros import launcher as h
 from ship_routing.ros import route_planner as rp
+from ship_routing.sea import hamilton_sea
 from ship_routing.units import nm_to_m
 
 VALID_NS = cv.parse_utc('2026-01-15T00:00:00Z')

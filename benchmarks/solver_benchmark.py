@@ -10,16 +10,16 @@ problems 2 and 4, at 80, 480 and 4800 stations (legs), every method starts
 from the great circle (one start, no restarts; ``fast`` from the lattice)
 so that the solvers are compared on the same work:
 
-* ``relaxation``: :func:`ship_routing.relaxation.relax` (red-black SOR), its
+* ``relaxation``: :func:`ship_routing.solve.relaxation.relax` (red-black SOR), its
   sweeps capped (``RELAX_CAP``) so that the run stays short;
-* ``fast``: the lattice estimate (:func:`ship_routing.lattice.search`)
-  polished by :func:`ship_routing.newton.solve_levels` (Newton, coarse to
+* ``fast``: the lattice estimate (:func:`ship_routing.solve.lattice.search`)
+  polished by :func:`ship_routing.solve.newton.solve_levels` (Newton, coarse to
   fine): the planner's default solver on one start;
 * ``newton-gc``: the same Newton solver from the great circle;
-* ``planner``: :func:`ship_routing.planner.plan_route` with every start
+* ``planner``: :func:`ship_routing.solve.planner.plan_route` with every start
   (great circle, lattice, both sides): what the command line and node run;
 * ``lbfgsb``: :func:`scipy.optimize.minimize` L-BFGS-B on the same
-  discretised travel time (midpoint rule, :func:`ship_routing.track.leg_times`)
+  discretised travel time (midpoint rule, :func:`ship_routing.solve.track.leg_times`)
   with a two-colour central-difference gradient (4 vectorised evaluations),
   capped in iterations (``LBFGS_MAX_ITER``) and wall time (``LBFGS_MAX_S``):
   a capped run is marked ``capped`` (its time is then a lower bound).

@@ -16,7 +16,7 @@ import textwrap
 import time
 
 from ship_routing import units
-from ship_routing.report import dash_missing, format_table, position_text, to_json
+from ship_routing.files.report import dash_missing, format_table, position_text, to_json
 
 DEFAULT_HMAX_FT = (0.0, 5.0, 10.0, 15.0, 20.0, 25.0, 30.0)
 
@@ -56,11 +56,13 @@ def solve_hamilton(case, hmax_ft, spacing_nm=60.0, **solver_options):
     """
     Solve the Hamilton benchmark for one wave height; return (sea, route, solve_s).
 
-    ``solver_options`` go to :func:`ship_routing.planner.plan_route`, e.g.
+    ``solver_options`` go to :func:`ship_routing.solve.planner.plan_route`, e.g.
     ``method='relaxation'`` for the thesis' relaxation (default ``'fast'``:
     Newton with the global first estimate and the restarts).
     """
-    from ship_routing import hamilton_sea, motion, planner
+    from ship_routing.sea import hamilton_sea
+    from ship_routing.sea import motion
+    from ship_routing.solve import planner
     sea = motion.Sea(hamilton_sea.benchmark_ship(case),
                      waves=hamilton_sea.HamiltonSea(hmax_ft))
     start = time.perf_counter()
@@ -106,7 +108,7 @@ def cmd_hamilton(args, out):
         rows.append(hamilton_row(args.case, hmax, route, solve_s))
         solved.append((hmax, sea, route))
     if args.plot:
-        from ship_routing import plotting
+        from ship_routing.files import plotting
         plotting.plot_hamilton(solved, args.case, args.plot)
     exported = _hamilton_export(args, solved)
     if args.json:
@@ -128,7 +130,7 @@ def cmd_hamilton(args, out):
 
 def _check_hamilton_export(args):
     """Refuse a bad ``--export`` before solving: known extension, ``--origin`` for maps."""
-    from ship_routing import export
+    from ship_routing.files import export
     for path in args.export or ():
         fmt = export.route_format(path)
         if fmt in ('gpx', 'geojson') and args.origin is None:
@@ -152,7 +154,7 @@ def hamilton_chart(origin):
     parallels 30° and 60° in its hemisphere, on the navigator's sphere.  The
     benchmark route then runs 4800 n mi along the chart's +x axis.
     """
-    from ship_routing.chart import LambertChart
+    from ship_routing.geo.chart import LambertChart
     sign = -1.0 if origin[0] < 0.0 else 1.0
     return LambertChart(origin[0], origin[1], 30.0 * sign, 60.0 * sign)
 
@@ -161,7 +163,7 @@ def _hamilton_export(args, solved):
     """Write the route of the LAST Hmax solved to every ``--export`` file; return (path, fmt)."""
     if not args.export:
         return []
-    from ship_routing import export
+    from ship_routing.files import export
     hmax, _, route = solved[-1]
     chart = None if args.origin is None else hamilton_chart(args.origin)
     waypoints = export.route_waypoints(route, chart, args.departure)
@@ -182,7 +184,7 @@ PLAN_KEYS = ('scenario', 'source', 'from', 'to', 'departure_utc', 'arrival_utc',
              'max_displacement_nm',
              'initial_heading_true_deg', 'case', 'method', 'converged', 'feasible',
              'message', 'solve_ms', 'n_waypoints', 'waypoints', 'exports', 'plot')
-#: Keys of each waypoint in ``plan --json`` (the ship_routing.export.Waypoint fields).
+#: Keys of each waypoint in ``plan --json`` (the ship_routing.files.export.Waypoint fields).
 WAYPOINT_KEYS = ('index', 'lat_deg', 'lon_deg', 'x_m', 'y_m', 'elapsed_h', 'eta_utc',
                  'heading_true_deg', 'course_true_deg', 'sog_kn')
 #: The waypoint table stays under this many rows unless --every is given.
@@ -202,7 +204,8 @@ def plan_summary(scenario, route, waypoints, solve_s):
     ``exports`` and ``plot`` are filled in by the command.
     """
     import numpy as np
-    from ship_routing import export, sailings
+    from ship_routing.files import export
+    from ship_routing.geo import sailings
     gc = sailings.great_circle(*scenario.start, *scenario.goal, earth=scenario.earth)
     lat = np.array([w.lat_deg for w in waypoints])
     lon = np.array([w.lon_deg for w in waypoints])
@@ -276,7 +279,8 @@ PLAN_COLUMNS = [
 def cmd_plan(args, out):
     """Plan the route of a scenario file, report it, and draw and export it on request."""
     import numpy as np
-    from ship_routing import export, scenario as scn
+    from ship_routing.files import export
+    from ship_routing.files import scenario as scn
     for path in args.export or ():
         export.route_format(path)
     sc = scn.load_scenario(args.scenario)
@@ -294,7 +298,7 @@ def cmd_plan(args, out):
         summary['exports'].append(path)
     every = _table_every(len(waypoints), args.every)
     if args.plot:
-        from ship_routing import plotting
+        from ship_routing.files import plotting
         gc_xy = sc.great_circle_xy()
         stride = max(every, len(waypoints) // 6)
         labels = [(route.xy[r['wp']], 'WP%d %s' % (r['wp'], r['eta']))
@@ -363,7 +367,7 @@ def _position(name, lat, lon):
 
 def sail_summary(lat1, lon1, lat2, lon2, earth='sphere'):
     """Return the three sailings between two positions (n mi, degrees true; stable keys)."""
-    from ship_routing import sailings
+    from ship_routing.geo import sailings
     gc = sailings.great_circle(lat1, lon1, lat2, lon2, earth=earth)
     rl = sailings.rhumb_line(lat1, lon1, lat2, lon2, earth=earth)
     comp = sailings.composite_rhumb(lat1, lon1, lat2, lon2, earth=earth)
@@ -423,7 +427,7 @@ def _band(text):
 def fales_summary(speed_kn, perpendicular_nm, along_nm, axis_drift_kn, bands=None,
                   foul=False, counter_drift_kn=0.0):
     """Solve Fales' problem from nautical inputs; return the nautical JSON dict."""
-    from ship_routing import currents
+    from ship_routing.sea import currents
     si_bands = None
     if bands:
         si_bands = [(units.kn_to_ms(d), units.nm_to_m(w)) for d, w in bands]

@@ -9,7 +9,8 @@ import sys
 
 from conftest import PACKAGE_ROOT
 
-SOLVER = sorted(p for p in (PACKAGE_ROOT / 'ship_routing').glob('*.py'))
+SOLVER = sorted(p for p in (PACKAGE_ROOT / 'ship_routing').rglob('*.py')
+                if 'ros' not in p.relative_to(PACKAGE_ROOT / 'ship_routing').parts)
 ROS_ROOTS = ('rclpy', 'rosidl_runtime_py', 'builtin_interfaces', 'std_msgs', 'geometry_msgs',
              'nav_msgs', 'sensor_msgs', 'visualization_msgs', 'diagnostic_msgs',
              'rcl_interfaces', 'ament_index_python')
@@ -38,13 +39,14 @@ def test_solver_sources_import_no_ros():
         bad = {r for r in _imported_roots(path)
                if r in ROS_ROOTS or r.startswith('ship_routing.ros')}
         if bad:
-            offenders[path.name] = sorted(bad)
+            offenders[str(path.relative_to(PACKAGE_ROOT))] = sorted(bad)
     assert not offenders, offenders
 
 
 def test_importing_every_solver_module_loads_no_ros():
     """Importing the whole solver in a fresh interpreter leaves rclpy and messages unloaded."""
-    modules = ['ship_routing.' + p.stem for p in SOLVER if p.stem != '__init__']
+    modules = ['.'.join(p.relative_to(PACKAGE_ROOT).with_suffix('').parts) for p in SOLVER
+               if p.stem != '__init__']
     code = ('import importlib, json, sys\n'
             'for m in %r: importlib.import_module(m)\n'
             'print(json.dumps(sorted(sys.modules)))' % modules)

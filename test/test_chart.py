@@ -6,8 +6,8 @@ import math
 
 import numpy as np
 import pytest
-from ship_routing import sailings
-from ship_routing.chart import LambertChart
+from ship_routing.geo import sailings
+from ship_routing.geo.chart import LambertChart
 
 EARTHS = sailings.EARTHS
 STEP_M = 10.0      # a short step for numerical directions and scales
@@ -211,7 +211,9 @@ def test_calm_water_route_on_the_chart_sails_the_great_circle():
     track is the geodesic, so T = 4113.3 n mi / 18 kn, where neglecting the
     scale (the thesis) is out by the chart's ≈ 0.7 % length error.
     """
-    from ship_routing import motion, planner, speed_models
+    from ship_routing.sea import motion
+    from ship_routing.solve import planner
+    from ship_routing.sea import speed_models
     from ship_routing.units import NM_M, KN_MS
     lat1, lon1, lat2, lon2 = 35.0, 140.5, 46.0 + 20.0 / 60.0, -124.5
     chart = LambertChart.for_route(lat1, lon1, lat2, lon2)

@@ -12,7 +12,8 @@ import xml.etree.ElementTree as ET
 
 import numpy as np
 import pytest
-from ship_routing import cli, export, units
+from ship_routing import cli, units
+from ship_routing.files import export
 
 EXAMPLE = str(pathlib.Path(__file__).resolve().parent.parent / 'examples'
               / 'north_pacific.yaml')

@@ -10,10 +10,10 @@ import numpy as np
 import pytest
 from sensor_msgs.msg import PointField
 
-from ship_routing import fields
 from ship_routing.ros import conversions as cv
 from ship_routing.ros.errors import ErrorCode
 from ship_routing.ros.errors import MessageError
+from ship_routing.sea import fields
 from ship_routing.units import true_deg_to_yaw
 from ship_routing.units import yaw_to_true_deg
 

@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 from scipy.optimize import minimize_scalar
-from ship_routing.currents import fales_course, join_time_s, refraction_join
+from ship_routing.sea.currents import fales_course, join_time_s, refraction_join
 from ship_routing.units import kn_to_ms, nm_to_m
 
 

@@ -6,8 +6,8 @@ import math
 
 import numpy as np
 import pytest
-from ship_routing import sailings
-from ship_routing.chart import LambertChart
+from ship_routing.geo import sailings
+from ship_routing.geo.chart import LambertChart
 from ship_routing.ros import conversions as cv
 from ship_routing.ros import demo
 from ship_routing.units import KN_MS

@@ -11,9 +11,11 @@ import xml.etree.ElementTree as ET
 
 import numpy as np
 import pytest
-from ship_routing import export, sailings, units
-from ship_routing.route import Route
-from ship_routing.scenario import scenario_from_dict
+from ship_routing import units
+from ship_routing.files import export
+from ship_routing.files.scenario import scenario_from_dict
+from ship_routing.geo import sailings
+from ship_routing.solve.route import Route
 
 GPX = '{%s}' % export.GPX_NS
 EXT = '{%s}' % export.GPX_EXTENSIONS_NS

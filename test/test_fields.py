@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 import pytest
-from ship_routing import fields
+from ship_routing.sea import fields
 
 X = np.array([0.0, 100.0, 250.0, 400.0, 1000.0])   # uneven on purpose
 Y = np.array([-50.0, 0.0, 75.0, 300.0])

@@ -6,10 +6,10 @@ import math
 
 import numpy as np
 import pytest
-from ship_routing import hamilton_sea
-from ship_routing.fields import WaveField
-from ship_routing.motion import Sea
-from ship_routing.speed_models import ContinuousWaveModel
+from ship_routing.sea import hamilton_sea
+from ship_routing.sea.fields import WaveField
+from ship_routing.sea.motion import Sea
+from ship_routing.sea.speed_models import ContinuousWaveModel
 from ship_routing.units import ft_to_m, kn_to_ms, m_to_ft, ms_to_kn, nm_to_m
 
 EQ13 = ContinuousWaveModel.named('eq13')
@@ -202,7 +202,8 @@ def test_sample_is_height_ft_and_travel_angle(rotation, width):
 
 def test_benchmark_ship_is_the_one_spec_5_prescribes():
     """Case 1: James' sectors smoothed over 5°; Case 2: eq. 13; anything else refused."""
-    from ship_routing import hamilton_sea, speed_models
+    from ship_routing.sea import hamilton_sea
+    from ship_routing.sea import speed_models
     james = hamilton_sea.benchmark_ship(1)
     assert isinstance(james, speed_models.JamesSectors)
     # Head seas of 10 ft: 18.29 − 0.529·10 kn, exactly James' head sector.

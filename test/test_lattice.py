@@ -7,9 +7,9 @@ import itertools
 import numpy as np
 import pytest
 
-from ship_routing import lattice
-from ship_routing import reference_problems as rp
-from ship_routing import track as trk
+from ship_routing.sea import reference_problems as rp
+from ship_routing.solve import lattice
+from ship_routing.solve import track as trk
 
 
 def _storm(x, y):

@@ -6,10 +6,11 @@ import math
 
 import numpy as np
 import pytest
-from ship_routing import fields, motion
-from ship_routing.hamilton_sea import HamiltonSea
-from ship_routing.motion import Sea, SpeedMadeGood
-from ship_routing.speed_models import ConstantSpeed, ContinuousWaveModel, JamesSectors
+from ship_routing.sea import fields
+from ship_routing.sea import motion
+from ship_routing.sea.hamilton_sea import HamiltonSea
+from ship_routing.sea.motion import Sea, SpeedMadeGood
+from ship_routing.sea.speed_models import ConstantSpeed, ContinuousWaveModel, JamesSectors
 from ship_routing.units import ft_to_m, kn_to_ms, nm_to_m
 
 V = kn_to_ms(10.0)

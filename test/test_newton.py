@@ -5,10 +5,14 @@
 import numpy as np
 import pytest
 
-from ship_routing import hamilton_sea, lattice, motion, newton, speed_models
-from ship_routing import reference_problems as rp
-from ship_routing import relaxation as rlx
-from ship_routing import track as trk
+from ship_routing.sea import hamilton_sea
+from ship_routing.sea import motion
+from ship_routing.sea import reference_problems as rp
+from ship_routing.sea import speed_models
+from ship_routing.solve import lattice
+from ship_routing.solve import newton
+from ship_routing.solve import relaxation as rlx
+from ship_routing.solve import track as trk
 
 
 def _hamilton(case, hmax_ft):

@@ -5,11 +5,14 @@
 import numpy as np
 import pytest
 
-from ship_routing import hamilton_sea, motion, planner, speed_models
-from ship_routing import reference_problems as rp
-from ship_routing import relaxation as rlx
-from ship_routing import track as trk
-from ship_routing.route import Route
+from ship_routing.sea import hamilton_sea
+from ship_routing.sea import motion
+from ship_routing.sea import reference_problems as rp
+from ship_routing.sea import speed_models
+from ship_routing.solve import planner
+from ship_routing.solve import relaxation as rlx
+from ship_routing.solve import track as trk
+from ship_routing.solve.route import Route
 
 
 def _storm(x, y):

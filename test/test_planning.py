@@ -6,13 +6,13 @@ import math
 
 import numpy as np
 import pytest
-from ship_routing import currents as fales
-from ship_routing import fields
-from ship_routing import speed_models
-from ship_routing import track as trk
 from ship_routing.ros import planning
 from ship_routing.ros.errors import ErrorCode
 from ship_routing.ros.errors import MessageError
+from ship_routing.sea import currents as fales
+from ship_routing.sea import fields
+from ship_routing.sea import speed_models
+from ship_routing.solve import track as trk
 from ship_routing.units import kn_to_ms
 from ship_routing.units import nm_to_m
 

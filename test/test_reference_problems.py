@@ -5,8 +5,8 @@
 import numpy as np
 import pytest
 
-from ship_routing import currents
-from ship_routing import reference_problems as rp
+from ship_routing.sea import currents
+from ship_routing.sea import reference_problems as rp
 
 
 def test_closed_forms_reproduce_the_spec_numbers():

@@ -7,7 +7,7 @@ import math
 
 import numpy as np
 import pytest
-from ship_routing import report
+from ship_routing.files import report
 
 
 @pytest.mark.parametrize('lat, lon, text', [

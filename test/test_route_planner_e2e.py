@@ -27,15 +27,15 @@ from rcl_interfaces.msg import ParameterType
 from rcl_interfaces.msg import ParameterValue
 from rcl_interfaces.srv import SetParameters
 from sensor_msgs.msg import PointCloud2
-from ship_routing import fields
-from ship_routing import motion
-from ship_routing import relaxation
-from ship_routing.chart import LambertChart
+from ship_routing.geo.chart import LambertChart
 from ship_routing.ros import conversions as cv
 from ship_routing.ros import launcher as h
 from ship_routing.ros import planning
 from ship_routing.ros import route_planner as rp
 from ship_routing.ros.errors import ErrorCode
+from ship_routing.sea import fields
+from ship_routing.sea import motion
+from ship_routing.solve import relaxation
 from ship_routing.units import kn_to_ms
 from ship_routing.units import nm_to_m
 from ship_routing.units import wrap_pi

@@ -8,7 +8,7 @@ import numpy as np
 import pyproj
 import pytest
 from scipy.optimize import minimize_scalar
-from ship_routing import sailings
+from ship_routing.geo import sailings
 from ship_routing.units import m_to_nm, NM_M
 
 # Ranta's example (SPEC §2.3): 35°00'N 140°30'E to 46°20'N 124°30'W.

@@ -9,10 +9,11 @@ import pathlib
 
 import numpy as np
 import pytest
-from ship_routing import scenario, units
-from ship_routing.chart import LambertChart
-from ship_routing.hamilton_sea import HamiltonSea
-from ship_routing.speed_models import ContinuousWaveModel
+from ship_routing import units
+from ship_routing.files import scenario
+from ship_routing.geo.chart import LambertChart
+from ship_routing.sea.hamilton_sea import HamiltonSea
+from ship_routing.sea.speed_models import ContinuousWaveModel
 
 EXAMPLE = pathlib.Path(__file__).resolve().parent.parent / 'examples' / 'north_pacific.yaml'
 BASE = {

@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 import pytest
-from ship_routing import speed_models
+from ship_routing.sea import speed_models
 from ship_routing.units import ft_to_m, kn_to_ms, ms_to_kn
 
 HEAD, BEAM, FOLLOWING = 0.0, math.pi / 2, math.pi
@@ -141,7 +141,7 @@ def test_by_name():
 
 def test_folding_the_relative_direction_is_the_float_modulo_bitwise():
     """The comparisons that replace ``% 2π`` give numpy's modulo exactly, edges included."""
-    from ship_routing.speed_models import _abs_rel
+    from ship_routing.sea.speed_models import _abs_rel
     rng = np.random.default_rng(7)
     two_pi = 2.0 * np.pi
     edges = np.array([-np.pi, np.pi, -3 * np.pi, 3 * np.pi, 0.0, -0.0, 1e-300, -1e-17,

@@ -7,10 +7,10 @@ import math
 import numpy as np
 import pytest
 from sensor_msgs.msg import PointCloud2
-from ship_routing import hamilton_sea
 from ship_routing.ros import conversions as cv
 from ship_routing.ros import launcher as h
 from ship_routing.ros import synthetic_sea as ss
+from ship_routing.sea import hamilton_sea
 from ship_routing.units import ft_to_m
 from ship_routing.units import kn_to_ms
 from ship_routing.units import nm_to_m

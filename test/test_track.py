@@ -5,9 +5,11 @@
 import numpy as np
 import pytest
 
-from ship_routing import hamilton_sea, motion, speed_models
-from ship_routing import reference_problems as rp
-from ship_routing import track as trk
+from ship_routing.sea import hamilton_sea
+from ship_routing.sea import motion
+from ship_routing.sea import reference_problems as rp
+from ship_routing.sea import speed_models
+from ship_routing.solve import track as trk
 
 
 def test_route_frame_maps_chord_and_left_side():

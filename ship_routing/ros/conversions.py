@@ -32,9 +32,9 @@ from nav_msgs.msg import Path
 import numpy as np
 from sensor_msgs.msg import PointCloud2
 from sensor_msgs.msg import PointField
-from ship_routing import fields
 from ship_routing.ros.errors import ErrorCode
 from ship_routing.ros.errors import MessageError
+from ship_routing.sea import fields
 from ship_routing.units import yaw_to_true_deg
 from visualization_msgs.msg import Marker
 from visualization_msgs.msg import MarkerArray

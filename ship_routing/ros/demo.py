@@ -23,11 +23,11 @@ from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import Path
 from nav_msgs.srv import GetPlan
 from sensor_msgs.msg import PointCloud2
-from ship_routing import chart as charts
-from ship_routing import export
-from ship_routing import plotting
 from ship_routing import units
-from ship_routing.report import dash_missing, format_table, position_text
+from ship_routing.files import export
+from ship_routing.files import plotting
+from ship_routing.files.report import dash_missing, format_table, position_text
+from ship_routing.geo import chart as charts
 from ship_routing.ros import conversions as cv
 from ship_routing.ros import launcher
 from ship_routing.ros import route_planner as rp

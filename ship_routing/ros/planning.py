@@ -5,7 +5,7 @@ What the route planner node does between messages, without ROS.
 
 The node converts messages to fields (:mod:`ship_routing.ros.conversions`)
 and calls :func:`plan`; this module builds the ship and the
-:class:`~ship_routing.motion.Sea`, checks the end points (the error codes of
+:class:`~ship_routing.sea.motion.Sea`, checks the end points (the error codes of
 SPEC §6), applies the hard limits, starts Hamilton's relaxation from the
 great circle and, with a current, also from Fales' estimate of where to join
 or cross it (SPEC §2.2), and keeps the better answer.
@@ -16,15 +16,15 @@ import math
 import time
 
 import numpy as np
-from ship_routing import currents as currents_mod
-from ship_routing import fields
-from ship_routing import motion
-from ship_routing import planner
-from ship_routing import relaxation
-from ship_routing import speed_models
-from ship_routing import track as trk
 from ship_routing.ros.errors import ErrorCode
 from ship_routing.ros.errors import MessageError
+from ship_routing.sea import currents as currents_mod
+from ship_routing.sea import fields
+from ship_routing.sea import motion
+from ship_routing.sea import speed_models
+from ship_routing.solve import planner
+from ship_routing.solve import relaxation
+from ship_routing.solve import track as trk
 from ship_routing.units import m_to_nm
 from ship_routing.units import nm_to_m
 
@@ -126,8 +126,8 @@ class Plan:
     """
     A plan: the route, its great circle, and how it was found.
 
-    ``route`` (a :class:`~ship_routing.route.Route`), ``great_circle`` (the
-    :class:`~ship_routing.track.TrackEvaluation` of η = 0), ``start`` (which
+    ``route`` (a :class:`~ship_routing.solve.route.Route`), ``great_circle`` (the
+    :class:`~ship_routing.solve.track.TrackEvaluation` of η = 0), ``start`` (which
     first estimate won: 'great_circle' or 'fales'), ``fales_time_s`` (the
     Fales start's travel time, NaN without one), ``fales_note`` (why there was
     none), ``solve_s`` (wall time), ``held_forecast`` (the voyage outlasts a
@@ -157,7 +157,7 @@ def chart_scale_for(chart, waves):
 
 
 def build_sea(ship, waves, currents=None, land=None, min_speed_ms=0.0, chart_scale=None):
-    """Return the :class:`~ship_routing.motion.Sea` of the fields (held forecasts)."""
+    """Return the :class:`~ship_routing.sea.motion.Sea` of the fields (held forecasts)."""
     def held(field):
         return None if field is None or len(field.t) == 1 else HeldForecast(field)
     return motion.Sea(ship, waves=held(waves) or waves, currents=held(currents) or currents,

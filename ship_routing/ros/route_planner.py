@@ -44,7 +44,7 @@ from rclpy.qos import DurabilityPolicy
 from rclpy.qos import QoSProfile
 from rclpy.qos import ReliabilityPolicy
 from sensor_msgs.msg import PointCloud2
-from ship_routing import chart as charts
+from ship_routing.geo import chart as charts
 from ship_routing.ros import conversions as cv
 from ship_routing.ros import params as prm
 from ship_routing.ros import planning

@@ -3,9 +3,9 @@
 """
 The ``synthetic_sea`` node: Hamilton's benchmark sea and analytic currents as fields.
 
-Publishes the SPEC §5 sea (:class:`ship_routing.hamilton_sea.HamiltonSea`) on
+Publishes the SPEC §5 sea (:class:`ship_routing.sea.hamilton_sea.HamiltonSea`) on
 ``wave_field`` and, optionally, a uniform, linear-shear or Fales-style band
-current (:mod:`ship_routing.fields`) on ``current_field``, sampled on one
+current (:mod:`ship_routing.sea.fields`) on ``current_field``, sampled on one
 regular chart grid in the planning frame (SPEC §6 layout), with one or more
 forecast slabs.  Both topics are reliable and transient local, so a planner
 that starts later still gets the last fields; ``publish_rate_hz = 0``
@@ -26,10 +26,10 @@ from rclpy.qos import DurabilityPolicy
 from rclpy.qos import QoSProfile
 from rclpy.qos import ReliabilityPolicy
 from sensor_msgs.msg import PointCloud2
-from ship_routing import fields
-from ship_routing import hamilton_sea
 from ship_routing.ros import conversions as cv
 from ship_routing.ros import params as prm
+from ship_routing.sea import fields
+from ship_routing.sea import hamilton_sea
 from ship_routing.units import h_to_s
 from ship_routing.units import kn_to_ms
 from ship_routing.units import nm_to_m
@@ -129,7 +129,7 @@ def analytic_current(p):
 
 
 def hamilton(p, hmax_ft):
-    """Return the :class:`~ship_routing.hamilton_sea.HamiltonSea` of parameter dict ``p``."""
+    """Return the :class:`~ship_routing.sea.hamilton_sea.HamiltonSea` of parameter dict ``p``."""
     return hamilton_sea.HamiltonSea(hmax_ft, w1_nm=p['sea.w1_nm'], w2_nm=p['sea.w2_nm'],
                                     w3_nm=p['sea.w3_nm'],
                                     decay_x_ft_per_nm=p['sea.decay_x_ft_per_nm'],

@@ -30,9 +30,9 @@ from typing import NamedTuple
 import numpy as np
 import pyproj
 
-from .units import NM_M, wrap_pi
+from ship_routing.units import NM_M, wrap_pi
 
-from .validation import finite_array
+from ship_routing.validation import finite_array
 
 #: Radius of the navigator's sphere: one nautical mile per minute of arc.
 NAVIGATOR_RADIUS_M = 10800.0 / math.pi * NM_M

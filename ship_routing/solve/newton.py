@@ -3,19 +3,19 @@
 """
 Newton's method on Hamilton's discrete Euler–Lagrange equations (SPEC §2.1, issue #4).
 
-The relaxation (:mod:`ship_routing.relaxation`) converges to the track where
+The relaxation (:mod:`ship_routing.solve.relaxation`) converges to the track where
 every station update of eq. 8 (Case 1) or eq. 10 (Case 2) is zero,
 ``r_i(η) = target_i(η_{i−1}, η_i, η_{i+1}) − η_i = 0`` (``i = 1 … N−1``, end
 points fixed).  This module solves the SAME system by Newton's method: the
-residual is :func:`ship_routing.relaxation.update_correction` on
-:func:`ship_routing.track.psi_derivatives` (no second copy of eq. 8 / 10),
+residual is :func:`ship_routing.solve.relaxation.update_correction` on
+:func:`ship_routing.solve.track.psi_derivatives` (no second copy of eq. 8 / 10),
 and since ``r_i`` depends on three neighbours only, its Jacobian is
 tridiagonal: ``r_i = avg_i + corr(ξ_i, η_i, p̂_i) − η_i`` with
 ``p̂_i = (η_{i+1} − η_{i−1})/2D``, so ``∂r_i/∂η_i = −1 + ∂corr/∂η`` and
 ``∂r_i/∂η_{i±1} = ½ ± (∂corr/∂p)/2D``.  Two forward differences per station
 (its own offset, its own slope) price every station at once in ONE
 vectorised ``made_good`` call (2 × 15 points per station in Case 2, 2 × 5 in
-Case 1; a :class:`~ship_routing.motion.Sea` samples its fields once per
+Case 1; a :class:`~ship_routing.sea.motion.Sea` samples its fields once per
 position).  The step solves ``J δ = −r`` with LAPACK's tridiagonal solver
 ``gtsv`` (what :func:`scipy.linalg.solve_banded` calls, without its checks).
 
@@ -44,7 +44,7 @@ from ``MU_MIN``) is tried, accepted on a lower ``T`` or residual, up to
 answer: the midpoint travel time and the station equations are two
 second-order discretisations whose minimisers differ by O(D²), and Newton
 must end on the relaxation's fixed point (the planner compares the starts by
-:func:`ship_routing.track.evaluate_track`).  Stations whose stencil is
+:func:`ship_routing.solve.track.evaluate_track`).  Stations whose stencil is
 infeasible (or whose Case-2 denominator is not positive:
 ``relaxation.residual``'s ``ok``) are frozen for the step (an identity row),
 as the relaxation keeps such a station's value; a step into infeasible water
@@ -74,8 +74,8 @@ import numpy as np
 from scipy.interpolate import CubicSpline
 from scipy.linalg import eigvalsh_tridiagonal, get_lapack_funcs
 
-from ship_routing import relaxation as rlx
-from ship_routing import track as trk
+from ship_routing.solve import relaxation as rlx
+from ship_routing.solve import track as trk
 
 #: Default Newton iterations per level.
 DEFAULT_MAX_ITER = 40
@@ -145,9 +145,9 @@ def batched_residual(sea, stations, etas, case, steps, t_station):
     Return ``(r, ok)`` of eq. 8 / eq. 10 for several tracks at once, shapes (m, N−1).
 
     ``etas`` (m, N+1); ``t_station`` (N+1,) the time each station is judged
-    at.  Row by row identical to :func:`ship_routing.relaxation.residual`
-    (same :func:`~ship_routing.track.psi_derivatives` and
-    :func:`~ship_routing.relaxation.update_correction`), in one medium call.
+    at.  Row by row identical to :func:`ship_routing.solve.relaxation.residual`
+    (same :func:`~ship_routing.solve.track.psi_derivatives` and
+    :func:`~ship_routing.solve.relaxation.update_correction`), in one medium call.
     """
     etas = np.atleast_2d(np.asarray(etas, dtype=float))
     m = etas.shape[0]
@@ -171,7 +171,7 @@ def _corrections(sea, stations, eta, p, t_station, case, steps, legs=None):
 
     ``eta`` (m, N−1) station offsets and ``p`` (m, N−1) their central slopes,
     rows priced together in one medium call (with the leg points ``legs`` of
-    :func:`ship_routing.track.leg_points`, when given).
+    :func:`ship_routing.solve.track.leg_points`, when given).
     """
     eta = np.atleast_2d(eta)
     m, n1 = eta.shape

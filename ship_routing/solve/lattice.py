@@ -3,7 +3,7 @@
 """
 A global first estimate: dynamic programming over a lattice of lateral offsets (issue #4).
 
-In the route frame (:mod:`ship_routing.track`) the chord is cut into
+In the route frame (:mod:`ship_routing.solve.track`) the chord is cut into
 ``n_stages`` equal stages; at every stage boundary ``K = n_offsets`` nodes
 sit at the lateral offsets ``η_k = linspace(−W, W, K)`` with
 ``W = width_frac·L`` (default ±25 % of the chord ``L``; K odd so that η = 0,
@@ -14,7 +14,7 @@ the chord: a physical limit that also keeps the legs short).  Its cost is the
 leg's time, ``length / G`` with G the medium's speed made good at the leg
 midpoint along the leg direction (Case 2, so that the heading dependence and
 currents are honoured; Case 1 along the chord bearing, as the Case-1 solver
-prices legs; :func:`ship_routing.track.psi`); infeasible edges cost +inf.
+prices legs; :func:`ship_routing.solve.track.psi`); infeasible edges cost +inf.
 The least-time path through the lattice (Bellman's recursion, stage by
 stage, all K × K edges of a stage at once) is the global first estimate the
 Newton solver polishes: it sees both sides of a storm.
@@ -29,7 +29,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ship_routing import track as trk
+from ship_routing.solve import track as trk
 from ship_routing.validation import count, positive
 
 #: Defaults: stages along the chord, offsets per stage, half-width / chord, max slope.

@@ -138,7 +138,7 @@ def psi(sea, frame, xi, eta, p=None, t=0.0):
     Return ``(ψ, feasible)``: ψ = 1/(k·G) (s per chart metre) at route-frame points.
 
     k is the medium's chart scale (1 when it has none, see
-    :class:`~ship_routing.motion.SpeedMadeGood`), so ψ times a chart length
+    :class:`~ship_routing.sea.motion.SpeedMadeGood`), so ψ times a chart length
     is the time to sail it.
 
     The medium is asked along the track direction ``bearing + atan(p)``; with
@@ -245,7 +245,7 @@ def psi_derivatives(sea, frame, xi, eta, p, t, case, steps, extra=None):
     evaluates ψ along the chord bearing (speed by position only, p ignored);
     Case 2 along ``bearing + atan(p)``: the 15 points are 5 positions × 3
     slopes, passed to the medium as positions (5·M) and directions (3, 5·M)
-    so that a :class:`ship_routing.motion.Sea` samples its fields once per
+    so that a :class:`ship_routing.sea.motion.Sea` samples its fields once per
     position.  ``t`` (s, scalar or per station) is the time the medium is
     asked at.
 

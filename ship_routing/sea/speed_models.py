@@ -12,7 +12,7 @@ feet (Hamilton 1961, James 1957) convert inside, through
 :mod:`ship_routing.units`.
 
 Models never clip: where the sea is too high they return speeds at or below
-zero, and :class:`ship_routing.motion.Sea` marks ``V <= min_speed_ms`` as not
+zero, and :class:`ship_routing.sea.motion.Sea` marks ``V <= min_speed_ms`` as not
 navigable (its ``min_speed_ms`` is the documented steerage floor).  A NaN wave
 height (no sea-state data) gives a NaN speed; a negative one is refused.
 """

@@ -24,11 +24,11 @@ import math
 import numpy as np
 import pyproj
 
-from .fields import ScalarField
-from .sailings import (destination, EARTHS, geod, great_circle, isometric_latitude,
-                       NAVIGATOR_RADIUS_M, wrap_lon_deg)
-from .units import wrap_pi
-from .validation import finite
+from ship_routing.geo.sailings import (destination, EARTHS, geod, great_circle, isometric_latitude,
+                                       NAVIGATOR_RADIUS_M, wrap_lon_deg)
+from ship_routing.sea.fields import ScalarField
+from ship_routing.units import wrap_pi
+from ship_routing.validation import finite
 
 
 class LambertChart:
@@ -38,7 +38,7 @@ class LambertChart:
     ``LambertChart(lat0_deg, lon0_deg, lat1_deg=30.0, lat2_deg=60.0,
     earth='sphere')``: origin (lat0, lon0) -> (0, 0); standard parallels
     lat1, lat2; ``earth`` the navigator's sphere or WGS84 as in
-    :mod:`ship_routing.sailings`.
+    :mod:`ship_routing.geo.sailings`.
     """
 
     def __init__(self, lat0_deg, lon0_deg, lat1_deg=30.0, lat2_deg=60.0, earth='sphere'):

@@ -3,7 +3,7 @@
 """
 Hamilton's (1961) minimum-time track by relaxation: Case 1 (eq. 8) and Case 2 (eq. 10).
 
-SPEC §2.1.  In the route frame (:mod:`ship_routing.track`) the track η(ξ) with
+SPEC §2.1.  In the route frame (:mod:`ship_routing.solve.track`) the track η(ξ) with
 fixed ends minimises ``T = ∫ ψ (1 + η'²)^½ dξ``, ψ = 1/G.  On stations
 ``ξ_i = i·D`` with ``p̂ = (η_{i+1} − η_{i−1})/2D`` the Euler equation becomes
 the update
@@ -15,7 +15,7 @@ the update
   / {ψ/(1 + p̂²) + 2ψ_p p̂ + ψ_pp (1 + p̂²)}``
 
 with ψ and its derivatives by central finite differences at (ξ_i, η_i, p̂)
-(:func:`ship_routing.track.psi_derivatives`).  :func:`station_targets` and
+(:func:`ship_routing.solve.track.psi_derivatives`).  :func:`station_targets` and
 :func:`residual` expose these discrete equations so that other solvers (a
 Newton solver) can solve exactly the same system ``r_i(η) = 0``.
 
@@ -64,8 +64,8 @@ least travel time (SPEC §2.1: the minimum must not be merely local).
 
 import numpy as np
 
-from ship_routing import track as trk
-from ship_routing.route import Route
+from ship_routing.solve import track as trk
+from ship_routing.solve.route import Route
 from ship_routing.validation import count, positive
 
 #: The orderings of a sweep.
@@ -87,7 +87,7 @@ def update_correction(der, p, spacing_m, case):
     Return ``(correction, ok, stiffness)`` of eq. 8 / eq. 10 at stations.
 
     ``correction`` = target_i − (η_{i+1} + η_{i−1})/2; ``der`` is a
-    :class:`ship_routing.track.PsiDerivatives` at the stations, ``p`` the
+    :class:`ship_routing.solve.track.PsiDerivatives` at the stations, ``p`` the
     central slope p̂.  ``ok`` is False where the stencil is infeasible or the
     denominator (ψ in Case 1) is not positive; there the correction is 0
     (never NaN).  ``stiffness`` ≈ −∂correction/∂η_i, the leading term
@@ -166,7 +166,7 @@ def _half_sweep(sea, stations, eta, idx, case, steps, t_station, omega, rejected
     """
     Update the stations ``idx`` in place from the newest η (one medium call).
 
-    ``legs`` (from :func:`ship_routing.track.leg_points`) are priced in the
+    ``legs`` (from :func:`ship_routing.solve.track.leg_points`) are priced in the
     same call.  Return ``(largest |Δη|, (ψ, ok) of the legs or None)``.
     """
     spacing = stations.spacing_m
@@ -280,13 +280,13 @@ def relax(sea, start_xy, goal_xy, *, case=2, spacing_m=None, n_legs=None, tol_m=
           fd_slope_step=trk.DEFAULT_FD_SLOPE_STEP,
           restart_amplitude_m=None, guards=True):
     """
-    Return the minimum-time :class:`~ship_routing.route.Route` by Hamilton's relaxation.
+    Return the minimum-time :class:`~ship_routing.solve.route.Route` by Hamilton's relaxation.
 
     ``sea``: any medium with ``made_good(x, y, track, t)`` (chart metres, yaw
     rad, seconds).  ``start_xy``, ``goal_xy``: chart metres.  ``case``: 1
     (ψ by position, the medium judged along the chord bearing) or 2 (ψ by
     position and heading).  Stations: ``spacing_m`` / ``n_legs`` as in
-    :func:`ship_routing.track.make_stations`.  ``tol_m``: convergence on the
+    :func:`ship_routing.solve.track.make_stations`.  ``tol_m``: convergence on the
     largest |Δη| of a sweep (default 1e-3 n mi); ``max_sweeps``: limit per
     start (default ``max(500, 10·N)``).  ``initial``: first estimate η at
     the stations, (N+1,) with zero ends or (N−1,) interior (default the
@@ -296,7 +296,7 @@ def relax(sea, start_xy, goal_xy, *, case=2, spacing_m=None, n_legs=None, tol_m=
     ``omega``: SOR factor in (0, 2) (default ``2/(1 + sin(π/N))``; 1 = the
     thesis).  ``fd_step``: finite-difference step in position relative to D,
     ``fd_slope_step``: in the slope p (see
-    :class:`ship_routing.track.FiniteDifferenceSteps`).
+    :class:`ship_routing.solve.track.FiniteDifferenceSteps`).
     ``departure_time_s``: time of the medium at departure.  ``guards``:
     the stiffness scaling and step limit of the module doc (False = the
     thesis' update exactly; the fixed point is the same).

@@ -43,7 +43,7 @@ Layout (optional keys show their defaults)::
 **Placing the seas on the chart.**  ``uniform`` waves and currents are
 uniform on the *earth*: the same true direction everywhere, turned into
 chart axes by the meridian convergence at each point
-(:meth:`~ship_routing.chart.LambertChart.rotate_to_chart`), the toward-vector
+(:meth:`~ship_routing.geo.chart.LambertChart.rotate_to_chart`), the toward-vector
 of the architecture's convention.  The ``hamilton`` pattern (SPEC §5) is laid
 with its origin at the departure and its x axis along the chart chord to the
 arrival, so its great circle is the route's.  A ``band`` is straight on the
@@ -59,15 +59,15 @@ import os
 import numpy as np
 
 from ship_routing import units
-from ship_routing.chart import LambertChart
-from ship_routing.export import iso_utc, parse_utc
-from ship_routing.fields import (BandCurrent, CurrentSample, ShearCurrent, WaveField,
-                                 WaveSample)
-from ship_routing.hamilton_sea import HamiltonSea
-from ship_routing.motion import Sea
-from ship_routing.sailings import great_circle, great_circle_points
-from ship_routing.speed_models import (ConstantSpeed, ContinuousWaveModel, JamesSectors,
-                                       NAMED_COEFFICIENTS)
+from ship_routing.files.export import iso_utc, parse_utc
+from ship_routing.geo.chart import LambertChart
+from ship_routing.geo.sailings import great_circle, great_circle_points
+from ship_routing.sea.fields import (BandCurrent, CurrentSample, ShearCurrent, WaveField,
+                                     WaveSample)
+from ship_routing.sea.hamilton_sea import HamiltonSea
+from ship_routing.sea.motion import Sea
+from ship_routing.sea.speed_models import (ConstantSpeed, ContinuousWaveModel, JamesSectors,
+                                           NAMED_COEFFICIENTS)
 import yaml
 
 #: Ship model names a scenario accepts.
@@ -101,7 +101,7 @@ class TrueUniformWaves:
         return f'TrueUniformWaves(hs_m={self.hs_m!r}, from_deg={self.from_deg!r})'
 
     def sample(self, x, y, t=0.0):
-        """Return the :class:`~ship_routing.fields.WaveSample` at chart (x, y)."""
+        """Return the :class:`~ship_routing.sea.fields.WaveSample` at chart (x, y)."""
         x, y = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
         lat, lon = self.chart.to_geographic(x, y)
         dx, dy = self.chart.rotate_to_chart(self._east, self._north, lat, lon)
@@ -125,7 +125,7 @@ class TrueUniformCurrent:
         return f'TrueUniformCurrent(set_deg={self.set_deg!r}, drift_ms={self.drift_ms!r})'
 
     def sample(self, x, y, t=0.0):
-        """Return the :class:`~ship_routing.fields.CurrentSample` at chart (x, y)."""
+        """Return the :class:`~ship_routing.sea.fields.CurrentSample` at chart (x, y)."""
         x, y = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
         lat, lon = self.chart.to_geographic(x, y)
         u, v = self.chart.rotate_to_chart(self._east, self._north, lat, lon)
@@ -159,10 +159,10 @@ class Scenario:
     A route to plan: positions, departure, chart, ship, sea and solver settings.
 
     ``start``, ``goal`` (lat, lon) degrees; ``departure_utc`` aware UTC
-    datetime; ``chart`` a :class:`~ship_routing.chart.LambertChart`; ``ship``
+    datetime; ``chart`` a :class:`~ship_routing.geo.chart.LambertChart`; ``ship``
     a speed model; ``waves``, ``currents`` objects with ``sample`` (or None);
     ``min_speed_ms``; ``case``, ``spacing_m``, ``method`` for
-    :func:`ship_routing.planner.plan_route`.
+    :func:`ship_routing.solve.planner.plan_route`.
     """
 
     name: str
@@ -196,7 +196,7 @@ class Scenario:
 
     def sea(self):
         """
-        Return the :class:`~ship_routing.motion.Sea` the solver plans through.
+        Return the :class:`~ship_routing.sea.motion.Sea` the solver plans through.
 
         It carries the chart's scale factor, so that routes are timed over
         true distances rather than chart lengths.
@@ -219,8 +219,8 @@ class Scenario:
                                       (min(y0, y1) - pad, max(y0, y1) + pad))
 
     def plan(self, **options):
-        """Return the :class:`~ship_routing.route.Route` from ``plan_route`` (options override)."""
-        from ship_routing import planner
+        """Return the :class:`~ship_routing.solve.route.Route` of ``plan_route`` (options win)."""
+        from ship_routing.solve import planner
         settings = {'case': self.case, 'method': self.method, 'spacing_m': self.spacing_m}
         settings.update(options)
         return planner.plan_route(self.sea(), self.start_xy, self.goal_xy, **settings)
@@ -237,7 +237,7 @@ class Scenario:
 
     def wave_field(self, xy, margin_m=None, n=(121, 61)):
         """
-        Return a :class:`~ship_routing.fields.WaveField` covering the points ``xy`` (for plots).
+        Return a :class:`~ship_routing.sea.fields.WaveField` covering points ``xy`` (plots).
 
         The box is the points' extent plus ``margin_m`` (default a sixth of
         the larger side, at least 100 n mi); calm water is a zero field.

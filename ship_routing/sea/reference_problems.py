@@ -21,7 +21,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.optimize import brentq
 
-from ship_routing.motion import SpeedMadeGood
+from ship_routing.sea.motion import SpeedMadeGood
 
 
 class ZermeloMedium:

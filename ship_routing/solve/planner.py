@@ -3,19 +3,19 @@
 """
 The route planner: the best of every start, solved fast and coarse to fine (issue #4).
 
-:func:`plan_route` is a drop-in for :func:`ship_routing.relaxation.relax`
+:func:`plan_route` is a drop-in for :func:`ship_routing.solve.relaxation.relax`
 (same leading arguments, the same keyword names where they overlap, the same
-:class:`~ship_routing.route.Route`).  With ``method='fast'`` (the default)
+:class:`~ship_routing.solve.route.Route`).  With ``method='fast'`` (the default)
 each first estimate is solved by Newton's method on the discrete equations of
-eq. 8 / eq. 10 (:mod:`ship_routing.newton`), coarse to fine; with
+eq. 8 / eq. 10 (:mod:`ship_routing.solve.newton`), coarse to fine; with
 ``method='relaxation'`` by the thesis' relaxation (the reference).
 
 Starts: the great circle; ``initial`` when given (e.g. a Fales-based track);
-the global lattice estimate (:mod:`ship_routing.lattice`, ``global_search``);
+the global lattice estimate (:mod:`ship_routing.solve.lattice`, ``global_search``);
 and, with ``restarts``, the best track so far displaced to both sides,
 ``η* ± A·sin(πξ/L)`` (``A = restart_amplitude_m``, default
 ``max(|η*|max/2, L/50)``, as the relaxation restarts).  Every start is
-polished and priced by :func:`ship_routing.track.evaluate_track`; the least
+polished and priced by :func:`ship_routing.solve.track.evaluate_track`; the least
 travel time wins (ties keep the earlier start).  With ``method='fast'`` a
 winner that did not converge is polished further (``POLISH_ITER_FACTOR·max_iter``
 Newton iterations on the final stations); when that converges it replaces the
@@ -28,11 +28,11 @@ how far behind the others finished.
 
 import numpy as np
 
-from ship_routing import lattice as lat
-from ship_routing import newton
-from ship_routing import relaxation as rlx
-from ship_routing import track as trk
-from ship_routing.route import Route
+from ship_routing.solve import lattice as lat
+from ship_routing.solve import newton
+from ship_routing.solve import relaxation as rlx
+from ship_routing.solve import track as trk
+from ship_routing.solve.route import Route
 from ship_routing.validation import count, positive
 
 #: The solver methods.
@@ -105,18 +105,18 @@ def plan_route(sea, start_xy, goal_xy, *, case=2, method='fast', spacing_m=None,
                restart_amplitude_m=None, coarse_to_fine=True, lattice_options=None,
                time_slack=newton.DEFAULT_TIME_SLACK, **relax_options):
     """
-    Return the minimum-time :class:`~ship_routing.route.Route`, the best of every start.
+    Return the minimum-time :class:`~ship_routing.solve.route.Route`, the best of every start.
 
-    Arguments as :func:`ship_routing.relaxation.relax` (``sea``, ``start_xy``,
+    Arguments as :func:`ship_routing.solve.relaxation.relax` (``sea``, ``start_xy``,
     ``goal_xy`` chart metres, ``case``, ``spacing_m`` / ``n_legs``,
     ``tol_m``, ``initial``, ``restarts``, ``departure_time_s``, ``fd_step``,
     ``fd_slope_step``,
     ``restart_amplitude_m``; ``max_sweeps`` and ``relax_options`` such as
     ``ordering``, ``omega``, ``guards`` go to the relaxation), plus:
-    ``method`` 'fast' (Newton, :mod:`ship_routing.newton`) or 'relaxation';
+    ``method`` 'fast' (Newton, :mod:`ship_routing.solve.newton`) or 'relaxation';
     ``max_iter`` Newton iterations per level; ``global_search`` adds the
     lattice start (``lattice_options``: keywords of
-    :func:`ship_routing.lattice.search`); ``coarse_to_fine`` solves each
+    :func:`ship_routing.solve.lattice.search`); ``coarse_to_fine`` solves each
     start on coarser stations first; ``time_slack`` the Newton merit slack.
 
     ``Route.sweeps`` counts Newton iterations (or relaxation sweeps) over

@@ -4,10 +4,10 @@
 Routes for chart software: navigator waypoints, GPX 1.1, GeoJSON and CSV (SPEC §7).
 
 :func:`route_waypoints` is the one place that turns a solver's
-:class:`~ship_routing.route.Route` (chart metres, chart yaw, seconds after
+:class:`~ship_routing.solve.route.Route` (chart metres, chart yaw, seconds after
 departure) into what a navigator reads: latitude and longitude, ETAs in UTC,
 the heading to steer and the course made good in degrees true (meridian
-convergence included, :meth:`ship_routing.chart.LambertChart.yaw_to_true_deg`)
+convergence included, :meth:`ship_routing.geo.chart.LambertChart.yaw_to_true_deg`)
 and the speed made good in knots on the leg leaving each waypoint.
 
 Writers take those waypoints:
@@ -36,8 +36,9 @@ import xml.etree.ElementTree as ET
 
 import numpy as np
 
-from ship_routing import sailings, units
-from ship_routing.report import to_json
+from ship_routing import units
+from ship_routing.files.report import to_json
+from ship_routing.geo import sailings
 
 #: The GPX 1.1 namespace.
 GPX_NS = 'http://www.topografix.com/GPX/1/1'
@@ -119,7 +120,7 @@ def route_waypoints(route, chart=None, departure_utc=None):
     """
     Return the route's :class:`Waypoint` list, one per station.
 
-    ``chart`` (a :class:`~ship_routing.chart.LambertChart`) places the chart
+    ``chart`` (a :class:`~ship_routing.geo.chart.LambertChart`) places the chart
     on the earth: positions from ``chart.to_geographic`` and true directions
     from ``chart.yaw_to_true_deg`` at each waypoint (so meridian convergence
     is included).  Without a chart, positions are None and directions are

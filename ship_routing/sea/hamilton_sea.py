@@ -34,8 +34,8 @@ import math
 
 import numpy as np
 
-from ship_routing import speed_models
-from ship_routing.fields import WaveField, WaveSample
+from ship_routing.sea import speed_models
+from ship_routing.sea.fields import WaveField, WaveSample
 from ship_routing.units import ft_to_m, nm_to_m
 from ship_routing.validation import at_least, finite
 

@@ -18,7 +18,7 @@ import dataclasses
 
 import numpy as np
 
-from ship_routing.fields import UNDEFINED_DIRECTION
+from ship_routing.sea.fields import UNDEFINED_DIRECTION
 
 #: Fixed-point steps before a point falls back to bisection.
 MAX_FIXED_POINT_STEPS = 30
@@ -88,7 +88,7 @@ class Sea:
     raise ``ValueError`` (the default, ``'raise'``).
 
     ``chart_scale``: anything with ``sample(x, y)`` giving the chart's point
-    scale factor k (e.g. :meth:`ship_routing.chart.LambertChart.scale_field`),
+    scale factor k (e.g. :meth:`ship_routing.geo.chart.LambertChart.scale_field`),
     or None.  With it the solvers sail true distances on the chart (a leg of
     chart length s takes s / (k·G)); without it they neglect the scale error,
     as Hamilton did (SPEC §2.1, ≤ 3 % between 25° and 65°).

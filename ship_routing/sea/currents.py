@@ -46,9 +46,9 @@ from typing import NamedTuple, Optional
 
 import numpy as np
 
-from .units import m_to_nm, ms_to_kn, s_to_h
+from ship_routing.units import m_to_nm, ms_to_kn, s_to_h
 
-from .validation import finite, positive, positive_array
+from ship_routing.validation import finite, positive, positive_array
 
 
 class Refraction(NamedTuple):
