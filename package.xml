@@ -26,11 +26,17 @@
   <exec_depend>python3-pyproj</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
+  <exec_depend>python3-numba</exec_depend>
+  <exec_depend>python3-xarray</exec_depend>
+  <exec_depend>python3-netcdf4</exec_depend>
+  <exec_depend>python3-cfgrib</exec_depend>
+  <exec_depend>python3-eccodes</exec_depend>
 
   <test_depend>ament_copyright</test_depend>
   <test_depend>ament_flake8</test_depend>
   <test_depend>ament_pep257</test_depend>
   <test_depend>python3-pytest</test_depend>
+  <test_depend>python3-hypothesis</test_depend>
   <test_depend>python3-catkin-pkg-modules</test_depend>
 
   <export>

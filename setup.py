@@ -27,10 +27,16 @@ setup(
         'pyproj>=3.4,<3.8',
         'matplotlib>=3.6',
         'PyYAML>=6',
+        'numba>=0.59',
+        'xarray>=2023.1',
+        'netCDF4>=1.6',
+        'cfgrib>=0.9.10',
+        'eccodes>=2.37',
     ],
     extras_require={
         'test': [
             'pytest>=7',
+            'hypothesis>=6',
             'catkin_pkg>=1.0',
             'flake8>=7',
             'pydocstyle>=6',

@@ -1,0 +1,79 @@
+# Copyright 2026 ship_routing contributors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Straight legs on the chart: are they navigable all along? (issue #7, a hard constraint).
+
+A leg is navigable when every point along it is: not on land, inside every
+field's box and with sea-state data (SPEC §6: NaN ``hs`` is not navigable).
+Checking the end points or the midpoint alone lets a leg cut across an
+island or a cape; here each leg is sampled densely, at most ``step_m``
+apart (default half the sea's finest grid spacing), in one vectorised call.
+"""
+
+import numpy as np
+
+#: Samples per leg when neither ``step_m`` nor the sea's resolution sets them.
+DEFAULT_SAMPLES = 9
+#: Default sample spacing as a fraction of the sea's finest grid spacing.
+RESOLUTION_FRACTION = 0.5
+#: The most samples one leg gets (a guard against a tiny step on a long leg).
+MAX_SAMPLES = 4097
+
+
+def sample_count(length_m, step_m):
+    """Return the samples per leg (ends included) so that they are at most ``step_m`` apart."""
+    length_m = np.asarray(length_m, dtype=float)
+    if step_m is None:
+        return np.full(length_m.shape, DEFAULT_SAMPLES, dtype=int)
+    n = np.ceil(length_m / float(step_m)).astype(int) + 1
+    return np.clip(n, 2, MAX_SAMPLES)
+
+
+def default_step(sea):
+    """Return the sample spacing (m) legs are checked at: half the sea's finest grid spacing."""
+    resolution = getattr(sea, 'resolution_m', None)
+    value = resolution() if callable(resolution) else None
+    return None if value is None else RESOLUTION_FRACTION * float(value)
+
+
+def navigable_points(sea, x, y, t=0.0):
+    """
+    Return a boolean mask: True where the sea is navigable at (x, y, t).
+
+    Uses ``sea.navigable`` when the medium has it (land, boxes, data); any
+    other medium is asked ``made_good`` along +x and its ``feasible`` used.
+    """
+    nav = getattr(sea, 'navigable', None)
+    if callable(nav):
+        return np.asarray(nav(x, y, t), dtype=bool)
+    return np.asarray(sea.made_good(x, y, 0.0, t).feasible, dtype=bool)
+
+
+def segments_navigable(sea, ax, ay, bx, by, t=0.0, step_m=None):
+    """
+    Return a boolean array, one per segment A→B: navigable at every sample along it.
+
+    ``ax, ay, bx, by`` (M,) chart metres; ``t`` scalar or (M,) seconds, the
+    time the whole segment is judged at; ``step_m`` the largest gap between
+    samples (default :func:`default_step`, or ``DEFAULT_SAMPLES`` per leg for
+    an analytic sea).  Both ends are sampled.
+    """
+    ax, ay, bx, by = (np.atleast_1d(np.asarray(a, dtype=float)) for a in (ax, ay, bx, by))
+    ax, ay, bx, by = np.broadcast_arrays(ax, ay, bx, by)
+    if ax.size == 0:
+        return np.zeros(0, dtype=bool)
+    if step_m is None:
+        step_m = default_step(sea)
+    length = np.hypot(bx - ax, by - ay)
+    counts = sample_count(length, step_m)
+    t = np.broadcast_to(np.asarray(t, dtype=float), ax.shape)
+    owner = np.repeat(np.arange(ax.size), counts)
+    # Fraction along each segment: 0, 1/(n-1), ..., 1 for that segment's n.
+    first = np.concatenate(([0], np.cumsum(counts)[:-1]))
+    k = np.arange(owner.size) - first[owner]
+    frac = k / (counts[owner] - 1.0)
+    x = ax[owner] + frac * (bx - ax)[owner]
+    y = ay[owner] + frac * (by - ay)[owner]
+    ok = navigable_points(sea, x, y, t[owner])
+    bad = np.bincount(owner[~ok], minlength=ax.size)
+    return bad == 0
