@@ -1,42 +1,22 @@
 # Copyright 2026 ship_routing contributors
 # SPDX-License-Identifier: Apache-2.0
 """
-Error codes of the route planner (SPEC §6), defined in this one place.
+Error codes of the route planner (SPEC §6) as the ROS layer raises them.
 
 Codes 0 and 200-208 are those of Nav2's ``ComputePathToPose`` action; the
 250s are this project's own for missing or invalid inputs.
 """
 
-import enum
+from ship_routing.solve.errors import ErrorCode, PlanningError
+
+__all__ = ['ErrorCode', 'MessageError']
 
 
-class ErrorCode(enum.IntEnum):
-    """Why a plan failed or an input was refused (published in ``/diagnostics``)."""
-
-    NONE = 0
-    UNKNOWN = 200
-    START_OUTSIDE_MAP = 203
-    GOAL_OUTSIDE_MAP = 204
-    START_OCCUPIED = 205
-    GOAL_OCCUPIED = 206
-    TIMEOUT = 207
-    NO_VALID_PATH = 208
-    NO_WAVE_FIELD = 250
-    INVALID_WAVE_FIELD = 251
-    INVALID_CURRENT_FIELD = 252
-    INVALID_LAND_MASK = 253
-    FRAME_MISMATCH = 254
-    INVALID_POSE = 255
-
-
-class MessageError(ValueError):
+class MessageError(PlanningError):
     """
     A message or request that cannot be used, with the error code that says why.
 
-    A ``ValueError`` subclass, so callers that only know the solver's
-    conventions still catch it; ``code`` is an :class:`ErrorCode`.
+    A :class:`~ship_routing.solve.errors.PlanningError` (so a ``ValueError``):
+    callers that only know the solver's conventions still catch it; ``code``
+    is an :class:`ErrorCode` (defined once, in :mod:`ship_routing.solve.errors`).
     """
-
-    def __init__(self, code, message):
-        super().__init__(message)
-        self.code = ErrorCode(code)

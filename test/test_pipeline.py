@@ -6,13 +6,13 @@ import math
 
 import numpy as np
 import pytest
-from ship_routing.ros import planning
-from ship_routing.ros.errors import ErrorCode
-from ship_routing.ros.errors import MessageError
 from ship_routing.sea import currents as fales
 from ship_routing.sea import fields
 from ship_routing.sea import speed_models
+from ship_routing.solve import pipeline as planning
 from ship_routing.solve import track as trk
+from ship_routing.solve.errors import ErrorCode
+from ship_routing.solve.errors import PlanningError
 from ship_routing.units import kn_to_ms
 from ship_routing.units import nm_to_m
 
@@ -74,13 +74,13 @@ def test_end_points_get_nav2_codes(start, goal, code):
     hs = np.full((Y.size, X.size), 1.0)
     hs[5, 15] = np.nan                      # (900, -300) n mi: no sea-state data
     waves = fields.WaveField(X, Y, hs, np.ones_like(hs), np.zeros_like(hs))
-    with pytest.raises(MessageError) as info:
+    with pytest.raises(PlanningError) as info:
         planning.check_end_points(start, goal, waves, land=fields.LandMask(X, Y, land))
     assert info.value.code == code
 
 
 def test_missing_wave_field_is_code_250():
-    with pytest.raises(MessageError) as info:
+    with pytest.raises(PlanningError) as info:
         planning.check_end_points((0.0, 0.0), (1.0, 0.0), None)
     assert info.value.code == ErrorCode.NO_WAVE_FIELD
 

@@ -1,0 +1,346 @@
+# Copyright 2026 ship_routing contributors
+# SPDX-License-Identifier: Apache-2.0
+"""
+The one planning pipeline: the node, ``ship-routing plan`` and batch jobs call :func:`plan`.
+
+Fields (from messages, files or formulas) and a ship go in; this module
+builds the :class:`~ship_routing.sea.motion.Sea`, applies the hard limits,
+checks the end points (the error codes of SPEC §6), adds Fales' estimate of
+where to join or cross a current as a first estimate (SPEC §2.2) and calls
+the planner (:func:`ship_routing.solve.planner.plan_route`: global search,
+then the local optimiser).  A request that cannot be planned raises
+:class:`PlanningError` with its code; nothing here imports ROS.
+"""
+
+import dataclasses
+import math
+import time
+
+import numpy as np
+from ship_routing.sea import currents as currents_mod
+from ship_routing.sea import fields
+from ship_routing.sea import motion
+from ship_routing.sea import speed_models
+from ship_routing.solve import planner
+from ship_routing.solve import relaxation
+from ship_routing.solve import track as trk
+from ship_routing.solve.errors import ErrorCode
+from ship_routing.solve.errors import PlanningError
+from ship_routing.units import m_to_nm
+from ship_routing.units import nm_to_m
+
+#: Speed models the node offers (parameter ``ship.model``).
+SHIP_MODELS = ('continuous', 'james', 'constant') + tuple(speed_models.NAMED_COEFFICIENTS)
+
+
+def make_ship(model='continuous', continuous=(18.0, 0.30, 0.15),
+              james=speed_models.JAMES_HEAD + speed_models.JAMES_BEAM
+              + speed_models.JAMES_FOLLOWING,
+              james_transition_deg=0.0, calm_speed_kn=18.0):
+    """
+    Return the speed model named ``model`` (SPEC §2.1).
+
+    'continuous' uses ``continuous`` = (c0 kn, c1 kn/ft, c2 kn/ft); 'james'
+    uses ``james`` = (head c0, c1, beam c0, c1, following c0, c1) in kn and
+    kn/ft; 'constant' sails at ``calm_speed_kn``; 'eq11' ... 'eq13' are
+    Hamilton's named coefficients.
+    """
+    if model == 'continuous':
+        if len(continuous) != 3:
+            raise ValueError(f'continuous must be (c0, c1, c2), got {list(continuous)}')
+        return speed_models.ContinuousWaveModel(*continuous)
+    if model == 'james':
+        if len(james) != 6:
+            raise ValueError(f'james must be 6 numbers (head, beam, following pairs), '
+                             f'got {list(james)}')
+        james = [float(c) for c in james]
+        return speed_models.JamesSectors(head=tuple(james[0:2]), beam=tuple(james[2:4]),
+                                         following=tuple(james[4:6]),
+                                         transition_deg=james_transition_deg)
+    if model == 'constant':
+        return speed_models.ConstantSpeed(calm_speed_kn)
+    if model in speed_models.NAMED_COEFFICIENTS:
+        return speed_models.ContinuousWaveModel.named(model)
+    raise ValueError(f'model must be one of {list(SHIP_MODELS)}, got {model!r}')
+
+
+class HeldForecast:
+    """
+    A time-dependent field that holds its first and last slabs outside its times.
+
+    Forecasts end; a voyage may not.  Before ``t[0]`` the first slab holds,
+    after ``t[-1]`` the last (persistence), instead of the field raising.
+    Everything else is the wrapped field's.
+    """
+
+    def __init__(self, field):
+        self.field = field
+
+    def __getattr__(self, name):
+        return getattr(self.field, name)
+
+    def sample(self, x, y, t=0.0):
+        """Sample the field with ``t`` held inside the forecast's times."""
+        times = self.field.t
+        return self.field.sample(x, y, np.clip(t, times[0], times[-1]))
+
+
+def shift_times(field, shift_s):
+    """Return ``field`` with its times moved by ``shift_s`` (to a common reference)."""
+    if shift_s == 0.0 or len(field.t) == 1:
+        return field
+    if isinstance(field, fields.CurrentField):
+        return fields.CurrentField(field.x, field.y, field.u, field.v, t=field.t + shift_s)
+    return fields.WaveField(field.x, field.y, field.hs, field.dir_x, field.dir_y,
+                            tp=field.tp, t=field.t + shift_s)
+
+
+def limit_wave_height(field, max_hs_m):
+    """
+    Return ``field`` with cells above the hard limit ``max_hs_m`` marked not navigable.
+
+    Such cells get NaN ``hs`` (SPEC §6: no navigable sea state).
+    """
+    too_high = field.hs > max_hs_m
+    if not too_high.any():
+        return field
+    return fields.WaveField(field.x, field.y, np.where(too_high, np.nan, field.hs),
+                            field.dir_x, field.dir_y, tp=field.tp, t=field.t)
+
+
+@dataclasses.dataclass(frozen=True)
+class Settings:
+    """Solver settings of a plan (the node's parameters, in SI)."""
+
+    case: int = 2
+    spacing_m: float = nm_to_m(60.0)
+    tol_m: float = relaxation.DEFAULT_TOL_M
+    max_sweeps: int = 2000
+    max_hs_m: float = math.inf
+    min_speed_ms: float = 0.0
+    use_fales: bool = True
+    method: str = 'fast'
+
+
+@dataclasses.dataclass(frozen=True)
+class Plan:
+    """
+    A plan: the route, its great circle, and how it was found.
+
+    ``route`` (a :class:`~ship_routing.solve.route.Route`), ``great_circle`` (the
+    :class:`~ship_routing.solve.track.TrackEvaluation` of η = 0), ``start`` (which
+    first estimate won: 'great_circle' or 'fales'), ``fales_time_s`` (the
+    Fales start's travel time, NaN without one), ``fales_note`` (why there was
+    none), ``solve_s`` (wall time), ``held_forecast`` (the voyage outlasts a
+    forecast: its last slab was held).
+    """
+
+    route: object
+    great_circle: object
+    start: str
+    fales_time_s: float
+    fales_note: str
+    solve_s: float
+    held_forecast: bool
+
+
+def chart_scale_for(chart, waves):
+    """
+    Return the chart's scale factor over the wave field's box, or None on a flat chart.
+
+    With it the solver times legs over true distances (chart length / k); the
+    planning frame's metres are chart metres, true only on the standard
+    parallels of a Lambert chart.
+    """
+    if chart is None or waves is None:
+        return None
+    return chart.scale_field((waves.x[0], waves.x[-1]), (waves.y[0], waves.y[-1]))
+
+
+def build_sea(ship, waves, currents=None, land=None, min_speed_ms=0.0, chart_scale=None):
+    """Return the :class:`~ship_routing.sea.motion.Sea` of the fields (held forecasts)."""
+    def held(field):
+        return None if field is None or len(field.t) == 1 else HeldForecast(field)
+    return motion.Sea(ship, waves=held(waves) or waves, currents=held(currents) or currents,
+                      land=land, min_speed_ms=min_speed_ms, outside='infeasible',
+                      chart_scale=chart_scale)
+
+
+def _end_point(name, xy, waves, currents, land, max_hs_m, t):
+    outside = ErrorCode.START_OUTSIDE_MAP if name == 'start' else ErrorCode.GOAL_OUTSIDE_MAP
+    occupied = ErrorCode.START_OCCUPIED if name == 'start' else ErrorCode.GOAL_OCCUPIED
+    x, y = xy
+    for label, field in (('wave_field', waves), ('current_field', currents)):
+        if field is not None and not bool(field.contains(x, y)):
+            raise PlanningError(outside, f'{name} ({x:.1f}, {y:.1f}) m is outside the '
+                                f'{label} [{field.x[0]:.1f}, {field.x[-1]:.1f}] x '
+                                f'[{field.y[0]:.1f}, {field.y[-1]:.1f}] m')
+    if land is not None and bool(land.is_land(x, y)):
+        raise PlanningError(occupied, f'{name} ({x:.1f}, {y:.1f}) m is on land')
+    times = waves.t
+    hs = float(waves.sample(x, y, float(np.clip(t, times[0], times[-1]))).hs)
+    if not math.isfinite(hs):
+        raise PlanningError(occupied, f'{name} ({x:.1f}, {y:.1f}) m has no sea-state data '
+                            f'(NaN hs: land or outside the forecast)')
+    if hs > max_hs_m:
+        raise PlanningError(occupied, f'{name} ({x:.1f}, {y:.1f}) m has hs {hs:.2f} m above '
+                            f'the limit max_significant_wave_height_m {max_hs_m:.2f}')
+
+
+def check_end_points(start_xy, goal_xy, waves, currents=None, land=None,
+                     max_hs_m=math.inf, departure_time_s=0.0):
+    """
+    Raise PlanningError if the start or goal is outside the fields or not navigable.
+
+    Codes 203/204 (outside a field's grid box) and 205/206 (on land, no
+    sea-state data, or above the wave-height limit), SPEC §6.
+    """
+    if waves is None:
+        raise PlanningError(ErrorCode.NO_WAVE_FIELD, 'no wave_field received yet')
+    _end_point('start', start_xy, waves, currents, land, max_hs_m, departure_time_s)
+    _end_point('goal', goal_xy, waves, currents, land, max_hs_m, departure_time_s)
+    if np.allclose(start_xy, goal_xy, rtol=0.0, atol=1e-6):
+        raise PlanningError(ErrorCode.NO_VALID_PATH, f'goal {tuple(goal_xy)} equals the start')
+
+
+def _along_drift_profile(currents, stations, t):
+    """
+    Return ``(eta_rows, drift)``: the current along the chord, averaged over the stations.
+
+    Rows are parallel to the chord every D/4, as far as the current field
+    reaches and at most half the chord either side; a row counts only if
+    every interior station on it is inside the field.
+    """
+    frame = stations.frame
+    corners = [(x, y) for x in (currents.x[0], currents.x[-1])
+               for y in (currents.y[0], currents.y[-1])]
+    etas = [frame.from_chart(x, y)[1] for x, y in corners]
+    reach = 0.5 * frame.length_m
+    step = 0.25 * stations.spacing_m
+    lo = max(min(etas), -reach)
+    hi = min(max(etas), reach)
+    rows = np.arange(math.ceil(lo / step), math.floor(hi / step) + 1) * step
+    xi = stations.xi[1:-1]
+    gx, gy = frame.to_chart(xi[None, :], rows[:, None])
+    inside = np.asarray(currents.contains(gx, gy), dtype=bool).all(axis=1)
+    rows, gx, gy = rows[inside], gx[inside], gy[inside]
+    if rows.size == 0:
+        return rows, rows
+    sample = currents.sample(gx, gy, t)
+    drift = sample.u * frame.along[0] + sample.v * frame.along[1]
+    return rows, drift.mean(axis=1)
+
+
+def fales_initial(stations, currents, speed_ms, departure_time_s=0.0):
+    """
+    Return ``(eta, note)``: a first track from Fales' optimiser (SPEC §2.2), or ``(None, why)``.
+
+    The dominant current is the row parallel to the chord where the water
+    sets fastest along it (:func:`_along_drift_profile`).  Fales' answer for
+    the half route (P the start, a = the row's offset, y = half the chord,
+    the measured profile between as bands; foul when the chord's own water
+    sets against the ship) gives the joining distance x; the track crosses
+    straight to the row by ξ = x, follows it and leaves it symmetrically.
+    """
+    rows, drift = _along_drift_profile(currents, stations, departure_time_s)
+    if rows.size == 0:
+        return None, 'no row of the current field spans the route'
+    length = stations.frame.length_m
+    k0 = int(np.argmin(np.abs(rows)))
+    best = int(np.argmax(drift))
+    a = abs(float(rows[best]))
+    if a < 0.5 * stations.spacing_m or drift[best] <= drift[k0] + 1e-3 * speed_ms:
+        return None, 'the great circle already lies in the fastest water'
+    between = slice(min(k0, best), max(k0, best) + 1)
+    profile = drift[between] if best > k0 else drift[between][::-1]
+    widths = np.abs(np.diff(rows[between]))
+    bands = [(float(d1 + d2), float(w)) for d1, d2, w in zip(profile[:-1], profile[1:], widths)]
+    scale = a / sum(w for _, w in bands)
+    bands = [(d, w * scale) for d, w in bands]
+    try:
+        if drift[k0] < 0.0:
+            foul_drift = float(min(np.min(profile), -1e-6))
+            answer = currents_mod.fales_course(speed_ms, a, 0.5 * length, foul_drift, bands,
+                                               foul=True,
+                                               counter_drift_ms=max(float(drift[best]), 0.0))
+        else:
+            answer = currents_mod.fales_course(speed_ms, a, 0.5 * length, float(drift[best]),
+                                               bands)
+    except ValueError as err:
+        return None, f'Fales optimiser declined: {err}'
+    if not answer.joins_axis:
+        return None, answer.message
+    x = answer.join_distance_m
+    xi = stations.xi
+    shape = np.clip(np.minimum(xi, length - xi) / x, 0.0, 1.0)
+    eta = math.copysign(a, rows[best]) * shape
+    return eta, (f'join the current {m_to_nm(a):.0f} n mi to '
+                 f'{"port" if rows[best] > 0 else "starboard"} {m_to_nm(x):.0f} n mi '
+                 f'from the start')
+
+
+def plan(ship, waves, start_xy, goal_xy, settings, currents=None, land=None,
+         departure_time_s=0.0, chart_scale=None):
+    """
+    Plan a route: check the end points, relax from the great circle (and Fales), keep the best.
+
+    ``waves``/``currents`` are fields on a common time reference and
+    ``departure_time_s`` is the departure on it; ``chart_scale`` the frame's
+    scale factor (:func:`chart_scale_for`), or None to time chart lengths as
+    they are.  Raises PlanningError with the
+    code of SPEC §6 when the request cannot be planned; returns a :class:`Plan`
+    whose route may still be unconverged (the caller warns).
+    """
+    began = time.perf_counter()
+    if math.isfinite(settings.max_hs_m) and waves is not None:
+        waves = limit_wave_height(waves, settings.max_hs_m)
+    check_end_points(start_xy, goal_xy, waves, currents, land, settings.max_hs_m,
+                     departure_time_s)
+    sea = build_sea(ship, waves, currents, land, settings.min_speed_ms, chart_scale)
+    kwargs = {'case': settings.case, 'spacing_m': settings.spacing_m,
+              'tol_m': settings.tol_m, 'max_sweeps': settings.max_sweeps,
+              'departure_time_s': departure_time_s}
+    stations = trk.make_stations(start_xy, goal_xy, spacing_m=settings.spacing_m)
+    great_circle = trk.evaluate_track(sea, stations, np.zeros(stations.n_legs + 1),
+                                      settings.case, departure_time_s)
+    try:
+        start, fales_time, eta0 = 'great_circle', math.nan, None
+        note = ('no current' if currents is None
+                else 'Fales start disabled (solver.use_fales is false)')
+        if currents is not None and settings.use_fales:
+            water = great_circle.water_speed_ms[great_circle.water_speed_ms > 0.0]
+            speed = float(np.median(water)) if water.size else float(ship.calm_speed_ms)
+            eta0, note = fales_initial(stations, sea.currents, speed, departure_time_s)
+        if settings.method == 'fast':
+            # The fast planner (issue #4) keeps the best of all its starts itself.
+            route = planner.plan_route(sea, start_xy, goal_xy, method='fast', initial=eta0,
+                                       **kwargs)
+            start = route.best_start or route.options.get('best_start', start)
+            start = 'fales' if start == 'initial' else start
+            fales_time = route.starts.get('initial', math.nan)
+        else:
+            route = relaxation.relax(sea, start_xy, goal_xy, **kwargs)
+            if eta0 is not None:
+                other = relaxation.relax(sea, start_xy, goal_xy, initial=eta0, **kwargs)
+                fales_time = other.travel_time_s
+                if other.feasible and other.travel_time_s < route.travel_time_s:
+                    route, start = other, 'fales'
+    except ValueError as err:
+        raise PlanningError(ErrorCode.NO_VALID_PATH, f'solver refused the request: {err}') \
+            from None
+    if not route.feasible or not math.isfinite(route.travel_time_s):
+        raise PlanningError(ErrorCode.NO_VALID_PATH, f'no navigable route: {route.message}')
+    held = any(f is not None and len(f.t) > 1
+               and departure_time_s + route.travel_time_s > f.t[-1]
+               for f in (waves, currents))
+    return Plan(route=route, great_circle=great_circle, start=start, fales_time_s=fales_time,
+                fales_note=note, solve_s=time.perf_counter() - began, held_forecast=held)
+
+
+def great_circle_arrays(evaluation):
+    """Return ``(xy, eta_s, heading)`` of a great-circle evaluation for a Path (last repeats)."""
+    heading = np.append(evaluation.heading, evaluation.heading[-1])
+    eta = evaluation.eta_s
+    if not np.all(np.isfinite(eta)):
+        eta = np.zeros_like(eta)
+    return evaluation.xy, eta, heading
