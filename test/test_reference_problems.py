@@ -5,8 +5,17 @@
 import numpy as np
 import pytest
 
+from ship_routing import units
 from ship_routing.sea import currents
+from ship_routing.sea import fields
+from ship_routing.sea import hamilton_sea
+from ship_routing.sea import motion
 from ship_routing.sea import reference_problems as rp
+from ship_routing.sea import speed_models
+from ship_routing.solve import planner
+
+#: Heavy seas for problem 6: 20 ft (m).
+HEAVY_M = units.ft_to_m(20.0)
 
 
 def test_closed_forms_reproduce_the_spec_numbers():
@@ -77,3 +86,106 @@ def test_refraction_band_speeds():
 def test_problem_rejects_unknown_numbers():
     with pytest.raises(ValueError, match='number.*7'):
         rp.problem(7)
+
+
+def brute_hull_speed(speed_of_heading, bearing, n=720):
+    """
+    Return the best mix of two headings along φ, trying every pair of n headings (§4.6).
+
+    Sailing p_i and p_j for fractions λ and 1 − λ makes good λ·p_i + (1 − λ)·p_j;
+    along u it must have no cross component: λ = u×p_j / (u×p_j − u×p_i).
+    """
+    theta = np.linspace(-np.pi, np.pi, n, endpoint=False)
+    g = speed_of_heading(theta)
+    p = np.column_stack((g * np.cos(theta), g * np.sin(theta)))
+    u = np.array([np.cos(bearing), np.sin(bearing)])
+    cross = u[0] * p[:, 1] - u[1] * p[:, 0]
+    along = p @ u
+    ci, cj = cross[:, None], cross[None, :]
+    same = ci == cj
+    lam = np.where(same, 1.0, cj / np.where(same, 1.0, cj - ci))
+    ok = np.where(same, ci == 0.0, ci * cj <= 0.0)      # the segment meets the ray's line
+    made = lam * along[:, None] + (1.0 - lam) * along[None, :]
+    return float(np.max(np.where(ok, made, -np.inf)))
+
+
+def head_sea(ship):
+    """Return a homogeneous sea of 20 ft waves travelling west: head seas going east."""
+    return motion.Sea(ship, waves=fields.UniformWaves(HEAVY_M, np.pi))
+
+
+def test_problem6_closed_form_is_the_support_of_the_polar():
+    pb = rp.problem(6)
+    assert pb.case == 2 and pb.exact_time_s == 12.0
+    # s(0) = max cos θ − 0.75 cos² θ = 1/3 at cos θ = 2/3: T = 4/s = 12, straight 4/0.25 = 16.
+    assert rp.homogeneous_polar_time(pb.medium, 4.0, 0.0) == pytest.approx(12.0, rel=1e-6)
+    _, points = rp.polar_points(pb.medium)
+    for bearing in (0.0, 0.4, 1.3, np.pi / 2, 2.5, np.pi):
+        assert rp.polar_hull_speed(points, bearing) == pytest.approx(
+            brute_hull_speed(lambda th: 1.0 - 0.75 * np.cos(th), bearing), rel=2e-5), bearing
+    # Not convex at the slow heading (tacking pays), convex opposite it (s is the speed).
+    assert rp.polar_hull_speed(points, 0.0) > 1.3 * 0.25
+    assert rp.polar_hull_speed(points, np.pi) == pytest.approx(1.75, rel=1e-9)
+    # On the axis of symmetry the hull's radial function is its support function.
+    assert rp.polar_support(points, 0.0) == pytest.approx(1.0 / 3.0, rel=1e-6)
+
+
+def test_polar_of_a_convex_medium_is_its_own_support():
+    medium = rp.uniform_current_medium(1.0, (0.3, 0.4))
+    _, points = rp.polar_points(medium)
+    for bearing in (0.0, 1.0, 2.0, -2.5):
+        g = float(medium.made_good(0.0, 0.0, bearing).ground_speed)
+        assert rp.polar_hull_speed(points, bearing) == pytest.approx(g, rel=1e-6)
+    # The support function is not the speed off the polar's axis of symmetry: the
+    # circle of radius 1 about w = (0.3, 0.4) has support 1 + 0.3 along +x, G = 0.9165 + 0.3.
+    assert rp.polar_support(points, 0.0) == pytest.approx(1.3, rel=1e-6)
+    assert float(medium.made_good(0.0, 0.0, 0.0).ground_speed) == pytest.approx(
+        np.sqrt(0.84) + 0.3)
+    with pytest.raises(ValueError, match='n_directions'):
+        rp.polar_points(medium, 4)
+    with pytest.raises(ValueError, match='surround the origin'):
+        rp.polar_hull_speed(points + 5.0, 0.0)
+
+
+def test_eq13_in_20_ft_head_seas_is_convex_no_tacking():
+    """V = 12 − 3·cos(rel) kn: a limaçon with 12 >= 2·3, convex; h(head) = 9 kn exactly."""
+    sea = head_sea(speed_models.ContinuousWaveModel.named('eq13'))
+    h = rp.polar_hull_speed(rp.polar_points(sea)[1], 0.0)
+    assert units.ms_to_kn(h) == pytest.approx(18.0 - 0.45 * 20.0, abs=1e-9)
+
+
+def test_james_in_20_ft_head_seas_needs_tacking():
+    """James (5° transition): head 18.29 − 0.529·20 = 7.71 kn, beam 12.38 kn at 47.5°+."""
+    ship = hamilton_sea.benchmark_ship(1)
+    sea = head_sea(ship)
+    h = rp.polar_hull_speed(rp.polar_points(sea)[1], 0.0)
+    straight = sea.made_good(0.0, 0.0, 0.0).ground_speed
+    assert units.ms_to_kn(straight) == pytest.approx(18.29 - 0.529 * 20.0, abs=1e-9)
+
+    def v(theta):  # the heading's relative wave direction is −θ (waves from +x)
+        return ship.speed(HEAVY_M, -theta)
+
+    assert h == pytest.approx(brute_hull_speed(v, 0.0), rel=1e-9)
+    # The best tack is the beam sector's first heading: 12.38·cos 47.5° = 8.364 kn.
+    assert units.ms_to_kn(h) == pytest.approx((17.90 - 0.276 * 20.0) * np.cos(np.radians(47.5)),
+                                              rel=1e-6)
+    assert h > 1.08 * straight
+
+
+@pytest.mark.xfail(strict=True, reason='the planner does not tack: from the straight line '
+                   '(a stationary point of eq. 10 in a homogeneous sea) it finds only a '
+                   'partial zigzag (T = 12.5 vs 12 for problem 6, the straight line for James)')
+@pytest.mark.parametrize('which', ['problem6', 'james20ft'])
+def test_planner_tacks_in_a_homogeneous_sea(which):
+    if which == 'problem6':
+        pb = rp.problem(6)
+        medium, goal, exact = pb.medium, pb.goal_xy, pb.exact_time_s
+    else:
+        medium = head_sea(hamilton_sea.benchmark_ship(1))
+        goal = (units.nm_to_m(600.0), 0.0)
+        exact = rp.homogeneous_polar_time(medium, goal[0], 0.0)
+    route = planner.plan_route(medium, (0.0, 0.0), goal, case=2, n_legs=40,
+                               tol_m=1e-6 * goal[0])
+    # Any route of legs at the two tack headings meets the bound; 40 legs can.
+    assert route.travel_time_s >= exact * (1.0 - 1e-6)
+    assert route.travel_time_s == pytest.approx(exact, rel=2e-3)

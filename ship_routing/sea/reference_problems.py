@@ -10,7 +10,10 @@ tolerance ``tol_m`` on that scale.  Every medium offers the solver contract
 medium: still-water speed ``V(x, y)`` plus a current ``c(x, y)``, so that
 (SPEC §3) ``c⊥ = c·(−sin φ, cos φ)``, the heading to steer is
 ``α = φ + arcsin(−c⊥/V)`` and ``G = (V² − c⊥²)^½ + c∥``; infeasible where
-``V <= 0``, ``|c⊥| >= V`` or ``G <= 0``.
+``V <= 0``, ``|c⊥| >= V`` or ``G <= 0``.  :class:`HeadingSpeedMedium` is the
+other kind: no current, a speed ``V(x, y, φ)`` that depends on the heading
+(Hamilton's Case 2); problem 6's closed form, the support function of the
+convex hull of a speed polar, is :func:`polar_hull_speed`.
 
 :func:`problem` returns a :class:`ReferenceProblem` (medium, ends, case and
 the exact answer) for benchmarks and tests.
@@ -20,6 +23,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from scipy.optimize import brentq
+from scipy.spatial import ConvexHull
 
 from ship_routing.sea.motion import SpeedMadeGood
 
@@ -57,6 +61,85 @@ class ZermeloMedium:
         return SpeedMadeGood(ground_speed=np.where(ok, ground, 0.0),
                              heading=np.where(ok, track + np.arcsin(ratio), track),
                              water_speed=np.where(np.isfinite(vel), vel, 0.0), feasible=ok)
+
+
+class HeadingSpeedMedium:
+    """
+    No current and a speed ``speed(x, y, heading) -> m/s`` (Hamilton's Case 2, SPEC §2.1).
+
+    The heading to steer is the track itself (α = φ) and ``G = V(x, y, φ)``;
+    infeasible where V is not finite or ``V <= 0``.  ``speed`` broadcasts
+    over numpy arrays; time-independent.
+    """
+
+    def __init__(self, speed):
+        self._speed = speed
+
+    def made_good(self, x, y, track, t=0.0):
+        """Return the :class:`SpeedMadeGood` along ``track`` (chart yaw) at (x, y)."""
+        x, y, track, _ = np.broadcast_arrays(*(np.asarray(a, dtype=float)
+                                               for a in (x, y, track, t)))
+        vel = np.broadcast_to(np.asarray(self._speed(x, y, track), dtype=float), x.shape)
+        ok = np.isfinite(vel) & (vel > 0.0)
+        ground = np.where(ok, vel, 0.0)
+        return SpeedMadeGood(ground_speed=ground, heading=np.array(track, copy=True),
+                             water_speed=ground.copy(), feasible=ok)
+
+
+def polar_points(medium, n_directions=7200, x=0.0, y=0.0, t=0.0):
+    """
+    Return ``(directions, points)``: the speed polar of ``medium`` at (x, y, t).
+
+    ``directions`` (n,) chart yaw on [−π, π); ``points`` (n, 2) the ends of
+    the ground-velocity vectors ``G(φ)·(cos φ, sin φ)`` (m/s), zero where the
+    direction is not feasible.
+    """
+    n_directions = int(n_directions)
+    if n_directions < 8:
+        raise ValueError(f'n_directions must be >= 8, got {n_directions!r}')
+    phi = np.linspace(-np.pi, np.pi, n_directions, endpoint=False)
+    mg = medium.made_good(np.full(phi.shape, float(x)), np.full(phi.shape, float(y)), phi, t)
+    g = np.where(mg.feasible, mg.ground_speed, 0.0)
+    return phi, np.column_stack((g * np.cos(phi), g * np.sin(phi)))
+
+
+def polar_support(points, bearing):
+    """Return the support function ``max_k p_k·(cos φ, sin φ)`` of the polar points (m/s)."""
+    points = np.asarray(points, dtype=float)
+    return float(np.max(points @ np.array([np.cos(bearing), np.sin(bearing)])))
+
+
+def polar_hull_speed(points, bearing):
+    """
+    Return the best speed made good along ``bearing`` by mixing headings (m/s).
+
+    SPEC §4 problem 6: in a homogeneous sea whose speed depends on heading,
+    sailing headings k for fractions λ_k of the time makes good the velocity
+    ``Σ λ_k p_k``, any point of the convex hull of the polar.  The least time
+    over a displacement d along φ is therefore ``T = d / s`` with
+    ``s = max{s : s·(cos φ, sin φ) in the hull}``, the hull's radial function
+    (where the polar is not convex along φ the route tacks between the two
+    hull vertices whose edge the bearing crosses, in any order).  It equals the
+    support function :func:`polar_support` (SPEC §4's wording) only where φ
+    is an axis of symmetry of the polar, e.g. straight into a uniform sea.
+    ``points`` (n, 2) as :func:`polar_points` gives them; the hull is scipy's
+    (Qhull) and must contain the origin.
+    """
+    points = np.asarray(points, dtype=float)
+    hull = ConvexHull(points)
+    normal, offset = hull.equations[:, :2], hull.equations[:, 2]   # n·p + b <= 0 inside
+    if np.any(offset > 0.0):
+        raise ValueError('points must surround the origin (a ship that can make way '
+                         'in every direction by mixing headings), got a hull without it')
+    rate = normal @ np.array([np.cos(bearing), np.sin(bearing)])
+    ahead = rate > 0.0
+    return float(np.min(-offset[ahead] / rate[ahead]))
+
+
+def homogeneous_polar_time(medium, distance_m, bearing, n_directions=7200):
+    """Return problem 6's least time ``d / s(φ)`` (s) in the homogeneous ``medium``."""
+    _, points = polar_points(medium, n_directions)
+    return float(distance_m) / polar_hull_speed(points, bearing)
 
 
 def uniform_medium(speed_ms):
@@ -165,13 +248,17 @@ class ReferenceProblem:
 
 def problem(number):
     """
-    Return SPEC §4 reference problem ``number`` (1–5) with the spec's numbers.
+    Return SPEC §4 reference problem ``number`` (1–6) with the spec's numbers.
 
     1: V = 1 from (0, 0) to (3, 4), T = 5.  2: V = y (k = 1) from (0, 1) to
     (4, 1), T = 2.88727.  3: V = 1 in w = (0.3, 0.4) from (0, 0) to (4, 0).
     4: V = 1, u = 0.5·y from (0, 0) to (4, 0), T = 3.57067.  5: V1 = 1 off
     and V2 = 2 on the axis y = 0 (band half-width 0.1), from P = (0, 1)
-    (a = 1) to A = (3, 0), join point x = 1/√3.
+    (a = 1) to A = (3, 0), join point x = 1/√3.  6: heading-dependent
+    ``V(φ) = 1 − 0.75·cos φ`` (the limaçon of Hamilton's continuous model at
+    an extreme height; slowest heading +x, not convex there) from (0, 0) to
+    (4, 0): ``T = 4 / s(0)`` with ``s(0) = max_θ V(θ)·cos θ = 1/3`` at
+    ``cos θ = 2/3``, T = 12 (the straight line takes 16); Case 2.
     """
     if number == 1:
         return ReferenceProblem('uniform', uniform_medium(1.0), (0.0, 0.0), (3.0, 4.0), 1, 5.0)
@@ -196,4 +283,10 @@ def problem(number):
                                 (along, 0.0), 1, refraction_time(a, along, v1, v2),
                                 {'a': a, 'v1': v1, 'v2': v2, 'half_width': w,
                                  'join_x': refraction_join(a, v1, v2)})
-    raise ValueError('number must be one of 1, 2, 3, 4, 5, got %r' % (number,))
+    if number == 6:
+        medium = HeadingSpeedMedium(lambda x, y, heading: 1.0 - 0.75 * np.cos(heading))
+        return ReferenceProblem('homogeneous polar', medium, (0.0, 0.0), (4.0, 0.0), 2,
+                                12.0,
+                                {'support_speed': 1.0 / 3.0, 'tack_angle': np.arccos(2.0 / 3.0),
+                                 'straight_time': 16.0})
+    raise ValueError('number must be one of 1, 2, 3, 4, 5, 6, got %r' % (number,))
