@@ -32,6 +32,7 @@ setup(
         'netCDF4>=1.6',
         'cfgrib>=0.9.10',
         'eccodes>=2.37',
+        'global-land-mask>=1.0',
     ],
     extras_require={
         'test': [
