@@ -6,6 +6,8 @@ import math
 
 import numpy as np
 import pytest
+
+from ship_routing.sea import hamilton_sea
 from ship_routing.sea import speed_models
 from ship_routing.units import ft_to_m, kn_to_ms, ms_to_kn
 
@@ -156,3 +158,32 @@ def test_folding_the_relative_direction_is_the_float_modulo_bitwise():
         np.testing.assert_array_equal(got, want)
         assert np.array_equal(np.signbit(got), np.signbit(want))
         assert np.shape(got) == np.shape(want)
+
+
+def james_by_hand(h_ft, deg, w):
+    """Return James' speed (kn) at |rel| = deg with a linear blend of total width w (SPEC §2.1)."""
+    head, beam, follow = 18.29 - 0.529 * h_ft, 17.90 - 0.276 * h_ft, 18.50 - 0.168 * h_ft
+    if deg <= 45.0 - w / 2:
+        return head
+    if deg < 45.0 + w / 2:
+        return head + (deg - (45.0 - w / 2)) / w * (beam - head)
+    if deg <= 135.0 - w / 2:
+        return beam
+    if deg < 135.0 + w / 2:
+        return beam + (deg - (135.0 - w / 2)) / w * (follow - beam)
+    return follow
+
+
+@pytest.mark.parametrize('deg', [30.0, 40.0, 42.0, 43.0, 44.0, 45.0, 46.5, 48.0, 50.0, 60.0,
+                                 120.0, 130.0, 132.0, 134.0, 135.0, 136.0, 138.0, 140.0, 150.0])
+def test_benchmark_ship_case1_blends_james_over_5_degrees(deg):
+    """SPEC §5's Case 1 ship: sectors blended over 42.5–47.5° and 132.5–137.5° only."""
+    ship = hamilton_sea.benchmark_ship(1)
+    assert ship.transition_deg == 5.0
+    h = 20.0
+    got = kn(ship, h, math.radians(deg))
+    assert got == pytest.approx(james_by_hand(h, deg, 5.0), abs=1e-9)
+    # A blend three times as wide would differ by knots at 40°, 44°, 48°, 130°, ...:
+    # the tolerance above is far below that.
+    if abs(deg - 45.0) in (1.0, 3.0, 5.0) or abs(deg - 135.0) in (1.0, 3.0, 5.0):
+        assert abs(got - james_by_hand(h, deg, 15.0)) > 0.3
