@@ -1,0 +1,73 @@
+# Copyright 2026 ship_routing contributors
+# SPDX-License-Identifier: Apache-2.0
+"""
+The heading to steer when several hold the track (SPEC §3, motion._bisect; issue #11).
+
+A ship whose speed depends on the relative wave direction, in head seas and a
+cross current larger than its head-sea speed: the fixed-point iteration
+cannot start (|c⊥| > V(φ)), so Sea falls back to bisection, and
+``V(φ + δ)·sin δ = −c⊥`` has three roots.  The heading must be the one that
+makes the most way along the track (largest ``V·cos δ``); the roots and
+their way are found here by a dense scan and brentq.
+"""
+
+import numpy as np
+import pytest
+from scipy.optimize import brentq
+
+from ship_routing.sea import fields
+from ship_routing.sea import motion
+
+#: |rel| (rad) and the speed there (m/s), linear between: slow straight into the sea.
+NODES_RAD = np.array([0.0, 0.2, 0.3, 0.6, 0.8, np.pi])
+NODES_MS = np.array([1.5, 1.5, 5.0, 5.0, 2.2, 2.2])
+CROSS_MS = 2.0
+ALONG_MS = 0.5
+
+
+class PolarShip:
+    """A speed model (SPEC §2.1 contract) given by NODES: V(|rel|) in m/s, even in rel."""
+
+    calm_speed_ms = 5.0
+
+    def speed(self, hs_m, rel):
+        """Return V at the relative wave direction ``rel`` (the height is ignored)."""
+        rel = np.abs(np.asarray(rel, dtype=float))
+        return np.broadcast_to(np.interp(rel, NODES_RAD, NODES_MS),
+                               np.broadcast_shapes(np.shape(hs_m), rel.shape)).copy()
+
+
+def roots_by_hand(c_perp):
+    """Return every δ in [−π/2, π/2] with V(|δ|)·sin δ + c⊥ = 0 (scan, then brentq)."""
+    def f(d):
+        return np.interp(abs(d), NODES_RAD, NODES_MS) * np.sin(d) + c_perp
+
+    grid = np.linspace(-0.5 * np.pi, 0.5 * np.pi, 20001)
+    values = np.interp(np.abs(grid), NODES_RAD, NODES_MS) * np.sin(grid) + c_perp
+    return [brentq(f, a, b, xtol=1e-15) for a, b, fa, fb in
+            zip(grid[:-1], grid[1:], values[:-1], values[1:]) if fa * fb < 0.0]
+
+
+@pytest.mark.parametrize('track', [0.0, 0.9, -2.4])
+@pytest.mark.parametrize('side', [1.0, -1.0])
+def test_the_heading_chosen_makes_the_most_way(track, side):
+    # Waves come from the track direction (head seas): rel = −δ.  Current: ALONG_MS along
+    # the track and side·CROSS_MS to its left, so c⊥ = side·CROSS_MS.
+    c_perp = side * CROSS_MS
+    u = ALONG_MS * np.cos(track) - c_perp * np.sin(track)
+    v = ALONG_MS * np.sin(track) + c_perp * np.cos(track)
+    sea = motion.Sea(PolarShip(), waves=fields.UniformWaves(1.0, track + np.pi),
+                     currents=fields.UniformCurrent(u, v))
+    assert NODES_MS[0] < CROSS_MS                  # no fixed point from α = φ: bisection
+    roots = roots_by_hand(c_perp)
+    assert len(roots) == 3
+    way = [np.interp(abs(d), NODES_RAD, NODES_MS) * np.cos(d) for d in roots]
+    best = roots[int(np.argmax(way))]
+    assert abs(best) == pytest.approx(np.arcsin(CROSS_MS / 5.0), abs=1e-12)
+    assert max(way) > 1.5 * sorted(way)[-2]        # the wrong bracket would be far off
+    mg = sea.made_good(0.0, 0.0, track)
+    assert bool(mg.feasible)
+    delta = np.angle(np.exp(1j * (float(mg.heading) - track)))
+    assert delta == pytest.approx(best, abs=1e-9)
+    assert float(mg.water_speed) == pytest.approx(5.0, abs=1e-9)
+    assert float(mg.ground_speed) == pytest.approx(max(way) + ALONG_MS, abs=1e-9)
