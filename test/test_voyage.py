@@ -1,0 +1,216 @@
+# Copyright 2026 ship_routing contributors
+# SPDX-License-Identifier: Apache-2.0
+"""Routes sailed leg by leg (SPEC §3.1): ETAs against closed forms computed here."""
+
+import numpy as np
+import pytest
+
+from ship_routing.sea import motion
+from ship_routing.sea import reference_problems as rp
+from ship_routing.sea import speed_models
+from ship_routing.sea.fields import CurrentSample, LandMask, ScalarField
+from ship_routing.solve import relaxation
+from ship_routing.solve import voyage
+
+ZIGZAG = np.array([[0.0, 0.0], [3.0, 4.0], [9.0, -4.0], [10.0, 0.0], [10.0, 2.0]])
+
+
+def _legs(xy):
+    d = np.diff(xy, axis=0)
+    return np.hypot(d[:, 0], d[:, 1]), np.arctan2(d[:, 1], d[:, 0])
+
+
+def test_uniform_sea_takes_distance_over_speed():
+    r = voyage.sail(rp.uniform_medium(2.0), ZIGZAG, departure_time_s=100.0)
+    length, course = _legs(ZIGZAG)
+    np.testing.assert_allclose(r.leg_time_s, length / 2.0, rtol=1e-13)
+    np.testing.assert_allclose(r.eta_s, np.concatenate(([0.0], np.cumsum(length / 2.0))),
+                               rtol=1e-13)
+    assert r.travel_time_s == pytest.approx((17.0 + np.sqrt(17.0)) / 2.0, rel=1e-13)
+    np.testing.assert_allclose(r.length_m, length, rtol=1e-13)
+    np.testing.assert_allclose(r.ground_speed_ms, 2.0, rtol=1e-13)
+    np.testing.assert_allclose(r.course, course)
+    np.testing.assert_allclose(r.heading, course)
+    assert r.feasible.all() and r.converged and r.static
+    # A static medium is priced once per interval after the first two passes.
+    assert r.evaluations <= 15 * 4 * 3 + 4
+    mid = voyage.midpoint_times(rp.uniform_medium(2.0), ZIGZAG)
+    np.testing.assert_allclose(mid.eta_s, r.eta_s, rtol=1e-13)
+
+
+def _linear_speed_leg_time(k, p, q):
+    """(1/k)·ln(y1/y0)·(1 + (dx/dy)²)^½ along a straight leg in V = k·y; L/(k·y) if level."""
+    (x0, y0), (x1, y1) = p, q
+    length = np.hypot(x1 - x0, y1 - y0)
+    if abs(y1 - y0) < 1e-12 * y0:
+        return length / (k * y0)
+    # ln(y1/y0)·(1 + (dx/dy)²)^½ = L·ln(y1/y0)/|dy|, with log1p for nearly level legs.
+    return length * np.log1p((y1 - y0) / y0) / (y1 - y0) / k
+
+
+def test_linear_speed_leg_closed_form_is_the_integral():
+    # ds = (1 + (dx/dy)²)^½ dy along the leg, dt = ds / (k·y): checked by brute force.
+    k, p, q = 0.7, (0.3, 0.2), (2.5, 3.1)
+    u = np.linspace(0.0, 1.0, 400001)
+    y = p[1] + u * (q[1] - p[1])
+    f = np.hypot(q[0] - p[0], q[1] - p[1]) / (k * y)
+    brute = np.sum(0.5 * (f[1:] + f[:-1]) * np.diff(u))
+    assert _linear_speed_leg_time(k, p, q) == pytest.approx(brute, rel=1e-9)
+
+
+def test_linear_speed_legs_to_rtol_where_the_midpoint_rule_is_off():
+    k = 0.5
+    xy = np.array([[0.0, 0.2], [1.0, 2.0], [3.0, 2.0], [3.5, 0.3], [6.0, 1.0]])
+    exact = np.array([_linear_speed_leg_time(k, p, q) for p, q in zip(xy[:-1], xy[1:])])
+    medium = rp.linear_speed_medium(k)
+    r = voyage.sail(medium, xy)
+    err = np.abs(r.leg_time_s / exact - 1.0)
+    assert err.max() <= 1e-6
+    assert r.max_abs_error_estimate_s <= 1e-6 * exact.sum()
+    mid = voyage.midpoint_times(medium, xy)
+    mid_err = np.abs(mid.leg_time_s / exact - 1.0)
+    assert mid_err.max() > 1e-2          # the steep legs: 1/y is far from linear
+    assert np.all(mid_err[exact != exact[1]] > 100 * err[exact != exact[1]])
+    # The level leg is exact for both.
+    assert mid.leg_time_s[1] == pytest.approx(2.0 / (k * 2.0), rel=1e-13)
+
+
+class _ReversingCurrent:
+    """A uniform current (c, 0) that reverses to (−c, 0) at t*."""
+
+    def __init__(self, c, t_star):
+        self.c, self.t_star = c, t_star
+
+    def sample(self, x, y, t=0.0):
+        x, y, t = np.broadcast_arrays(*(np.asarray(a, dtype=float) for a in (x, y, t)))
+        return CurrentSample(np.where(t < self.t_star, self.c, -self.c), np.zeros(x.shape))
+
+
+def _reversing_etas(xy, speed, c, t_star, t0, midpoint=False):
+    """Arrival at every waypoint (s after t0): each leg at G before, then after t*."""
+    t = t0
+    etas = [0.0]
+    for length, phi in zip(*_legs(xy)):
+        g1, g2 = (np.sqrt(speed ** 2 - (u * np.sin(phi)) ** 2) + u * np.cos(phi)
+                  for u in (c, -c))
+        if midpoint:                    # τ = L / G(t + τ/2): the consistent branch
+            tau = length / g1
+            t += tau if t + 0.5 * tau < t_star else length / g2
+        elif t >= t_star:
+            t += length / g2
+        elif t + length / g1 <= t_star:
+            t += length / g1
+        else:
+            t = t_star + (length - (t_star - t) * g1) / g2
+        etas.append(t - t0)
+    return np.array(etas)
+
+
+@pytest.mark.parametrize('t0', [0.0, -3000.0, 2000.0, 30000.0])
+def test_current_reversing_in_time(t0):
+    ship = speed_models.ConstantSpeed(10.0)
+    speed, c, t_star = ship.calm_speed_ms, 1.0, 5000.0
+    sea = motion.Sea(ship, currents=_ReversingCurrent(c, t_star))
+    xy = np.array([[0.0, 0.0], [30000.0, 5000.0], [60000.0, -3000.0], [90000.0, 0.0]])
+    exact = _reversing_etas(xy, speed, c, t_star, t0)
+    r = voyage.sail(sea, xy, departure_time_s=t0)
+    np.testing.assert_allclose(r.leg_time_s, np.diff(exact), rtol=1e-6)
+    np.testing.assert_allclose(r.eta_s, exact, rtol=1e-6, atol=1e-6 * exact[-1])
+    assert r.converged and r.feasible.all()
+    assert r.static == (t0 >= t_star)
+    # The ground speed is the true length over the leg time; the heading holds the course.
+    length, course = _legs(xy)
+    np.testing.assert_allclose(r.ground_speed_ms, length / np.diff(exact), rtol=1e-6)
+    mid = voyage.midpoint_times(sea, xy, departure_time_s=t0)
+    np.testing.assert_allclose(mid.eta_s, _reversing_etas(xy, speed, c, t_star, t0, True),
+                               rtol=1e-12)
+
+
+def test_chart_scale_times_the_true_length():
+    # k = 1 + a·x (bilinear, so exact): true length = S/(x1 − x0)·ln(k1/k0)/a.
+    a, knots = 2e-6, 12.0
+    gx = np.linspace(-1000.0, 2e5, 5)
+    gy = np.linspace(-5e4, 5e4, 3)
+    k = ScalarField(gx, gy, np.broadcast_to(1.0 + a * gx, (3, 5)), name='k')
+    ship = speed_models.ConstantSpeed(knots)
+    sea = motion.Sea(ship, chart_scale=k)
+    xy = np.array([[0.0, 0.0], [60000.0, 20000.0], [150000.0, -30000.0]])
+    chart, _ = _legs(xy)
+    true = chart / np.diff(xy[:, 0]) * np.log((1 + a * xy[1:, 0]) / (1 + a * xy[:-1, 0])) / a
+    r = voyage.sail(sea, xy)
+    np.testing.assert_allclose(r.length_m, true, rtol=1e-10)
+    np.testing.assert_allclose(r.leg_time_s, true / ship.calm_speed_ms, rtol=1e-9)
+    np.testing.assert_allclose(r.ground_speed_ms, ship.calm_speed_ms, rtol=1e-9)
+    assert np.all(r.length_m < chart)     # k > 1: the chart stretches the sea
+
+
+def test_case_1_asks_along_the_chord_bearing():
+    w = (0.3, 0.4)
+    medium = rp.uniform_current_medium(1.0, w)
+    xy = np.array([[0.0, 0.0], [2.0, 1.0], [4.0, 0.0]])
+    length, course = _legs(xy)
+
+    def ground(phi):
+        c_par = w[0] * np.cos(phi) + w[1] * np.sin(phi)
+        c_perp = -w[0] * np.sin(phi) + w[1] * np.cos(phi)
+        return np.sqrt(1.0 - c_perp ** 2) + c_par
+
+    r2 = voyage.sail(medium, xy, case=2)
+    np.testing.assert_allclose(r2.leg_time_s, length / ground(course), rtol=1e-12)
+    r1 = voyage.sail(medium, xy, case=1)            # chord bearing 0
+    np.testing.assert_allclose(r1.leg_time_s, length / ground(0.0), rtol=1e-12)
+    r1 = voyage.sail(medium, xy, case=1, chord_bearing=0.5)
+    np.testing.assert_allclose(r1.leg_time_s, length / ground(0.5), rtol=1e-12)
+    # The heading to steer is that of the actual course (SPEC §3).
+    np.testing.assert_allclose(r1.heading, course + np.arcsin(
+        (w[0] * np.sin(course) - w[1] * np.cos(course)) / 1.0))
+
+
+def test_leg_through_land_is_infeasible():
+    gx = np.arange(0.0, 100001.0, 1000.0)
+    gy = np.arange(-10000.0, 10001.0, 1000.0)
+    land = np.zeros((gy.size, gx.size), dtype=bool)
+    land[:, (gx >= 40000.0) & (gx <= 42000.0)] = True
+    ship = speed_models.ConstantSpeed(10.0)
+    sea = motion.Sea(ship, land=LandMask(gx, gy, land))
+    xy = np.array([[0.0, 0.0], [30000.0, 0.0], [60000.0, 5000.0], [60000.0, 8000.0]])
+    r = voyage.sail(sea, xy)
+    assert r.feasible.tolist() == [True, False, True]
+    assert r.leg_time_s[0] == pytest.approx(30000.0 / ship.calm_speed_ms, rel=1e-12)
+    assert r.leg_time_s[1] == np.inf and r.ground_speed_ms[1] == 0.0
+    assert r.leg_time_s[2] == pytest.approx(3000.0 / ship.calm_speed_ms, rel=1e-12)
+    assert np.isfinite(r.eta_s[:2]).all() and np.all(r.eta_s[2:] == np.inf)
+    assert r.travel_time_s == np.inf
+
+
+def test_issue_7_midpoint_below_the_optimum_sailed_above():
+    # SPEC §4 problem 2 with 10 legs: the optimiser's midpoint price of its own route is
+    # below the exact least time, the same legs sailed take longer than it (any path does).
+    prob = rp.problem(2)
+    route = relaxation.relax(prob.medium, prob.start_xy, prob.goal_xy, case=1, n_legs=10,
+                             tol_m=1e-9)
+    best = prob.exact_time_s
+    mid = voyage.midpoint_times(prob.medium, route.xy, case=1)
+    sailed = voyage.sail(prob.medium, route.xy, case=1)
+    assert mid.travel_time_s == pytest.approx(route.travel_time_s, rel=1e-12)
+    assert mid.travel_time_s < best - 1e-4 < best + 1e-4 < sailed.travel_time_s
+    exact = sum(_linear_speed_leg_time(1.0, p, q) for p, q in zip(route.xy[:-1], route.xy[1:]))
+    assert sailed.travel_time_s == pytest.approx(exact, rel=1e-6)
+
+
+@pytest.mark.parametrize('kwargs, name', [
+    ({'xy': np.zeros((1, 2))}, 'xy'),
+    ({'xy': np.zeros((3, 3))}, 'xy'),
+    ({'xy': [[0.0, 0.0], [np.nan, 1.0]]}, 'xy'),
+    ({'rtol': 0.0}, 'rtol'),
+    ({'rtol': 1.5}, 'rtol'),
+    ({'case': 3}, 'case'),
+    ({'departure_time_s': np.inf}, 'departure_time_s'),
+    ({'max_depth': -1}, 'max_depth'),
+    ({'static': 'yes'}, 'static'),
+])
+def test_bad_arguments_raise_naming_them(kwargs, name):
+    args = {'xy': ZIGZAG}
+    args.update(kwargs)
+    with pytest.raises(ValueError, match=name):
+        voyage.sail(rp.uniform_medium(1.0), args.pop('xy'), **args)
