@@ -22,7 +22,7 @@ def make_waves(**overrides):
     gx, gy = np.meshgrid(X, Y)
     hs = np.stack([linear(gx, gy, tk) for tk in T])
     kwargs = {'x': X, 'y': Y, 'hs': hs, 'dir_x': np.ones_like(hs), 'dir_y': np.zeros_like(hs),
-              'tp': hs + 5.0, 't': T}
+              'tp': hs + 5.0, 't': T, 'interpolation': 'linear'}
     kwargs.update(overrides)
     return fields.WaveField(**kwargs)
 
@@ -199,7 +199,7 @@ def test_analytic_currents():
     s = shear.sample(7.0, np.array([2.0, 4.0, -2.0]))
     np.testing.assert_allclose(s.u, [1.0, 2.0, -1.0])
     np.testing.assert_allclose(s.v, 0.0)
-    grid = shear.to_current_field(X, Y)
+    grid = shear.to_current_field(X, Y, interpolation='linear')
     assert isinstance(grid, fields.CurrentField)
     np.testing.assert_allclose(grid.sample(123.0, 45.6).u, 1.0 + 0.5 * (45.6 - 2.0), atol=1e-12)
     np.testing.assert_allclose(grid.gradient('u', 123.0, 45.6), (0.0, 0.5), atol=1e-12)
@@ -224,8 +224,284 @@ def test_band_current_profiles():
 def test_uniform_waves():
     """Uniform waves travel toward their yaw everywhere; the grid copy agrees."""
     waves = fields.UniformWaves(2.5, math.pi / 2, tp_s=9.0)
-    s = waves.to_wave_field(X, Y).sample(300.0, 10.0)
+    s = waves.to_wave_field(X, Y, interpolation='linear').sample(300.0, 10.0)
     assert (float(s.hs), float(s.dir_x), float(s.dir_y), float(s.tp)) == pytest.approx(
         (2.5, 0.0, 1.0, 9.0), abs=1e-15)
+    s = waves.to_wave_field(X, Y).sample(300.0, 10.0)             # cubic: to round-off
+    assert (float(s.hs), float(s.dir_x), float(s.dir_y), float(s.tp)) == pytest.approx(
+        (2.5, 0.0, 1.0, 9.0), abs=1e-14)
     with pytest.raises(ValueError, match=r'hs_m must be >= 0, got -1'):
         fields.UniformWaves(-1, 0.0)
+
+
+# --- cubic B-spline interpolation ---------------------------------------------------------
+
+XU = np.linspace(-3.0, 5.0, 9)                     # evenly spaced axes
+YU = np.linspace(10.0, 14.0, 6)
+
+
+def bicubic(x, y):
+    """Return a polynomial of degree 3 in x and in y (incl. x³y³), and its gradient."""
+    value = (1.0 + x - 2.0 * y + 0.3 * x**3 - 0.2 * x * x * y + 0.1 * y**3
+             + 0.05 * x**3 * y**3)
+    d_dx = 1.0 + 0.9 * x**2 - 0.4 * x * y + 0.15 * x**2 * y**3
+    d_dy = -2.0 - 0.2 * x**2 + 0.3 * y**2 + 0.15 * x**3 * y**2
+    return value, d_dx, d_dy
+
+
+def test_interpolation_is_validated_and_cubic_is_the_default():
+    """Default to 'cubic' for waves and currents; anything else is refused by name."""
+    assert make_waves(interpolation='cubic').interpolation == 'cubic'
+    z = np.zeros((2, 2))
+    assert fields.CurrentField([0, 1], [0, 1], z, z).interpolation == 'cubic'
+    assert fields.WaveField([0, 1], [0, 1], z, z + 1, z).interpolation == 'cubic'
+    assert fields.ScalarField([0, 1], [0, 1], z).interpolation == 'linear'
+    with pytest.raises(ValueError, match="interpolation must be 'cubic' or 'linear', "
+                                         "got 'nearest'"):
+        fields.CurrentField([0, 1], [0, 1], z, z, interpolation='nearest')
+
+
+def test_cubic_reproduces_a_bicubic_polynomial_and_its_gradient_up_to_the_edges():
+    """Not-a-knot ends: a polynomial of degree 3 in x and y is reproduced exactly, edges too."""
+    gx, gy = np.meshgrid(XU, YU)
+    field = fields.CurrentField(XU, YU, bicubic(gx, gy)[0], -bicubic(gx, gy)[0])
+    rng = np.random.default_rng(3)
+    x = np.concatenate([rng.uniform(XU[0], XU[-1], 500), XU[[0, 0, -1, -1]]])
+    y = np.concatenate([rng.uniform(YU[0], YU[-1], 500), YU[[0, -1, 0, -1]]])
+    value, d_dx, d_dy = bicubic(x, y)
+    s = field.sample(x, y)
+    scale = np.abs(value).max()                    # ~1.6e4: round-off of the solve
+    np.testing.assert_allclose(s.u, value, rtol=0, atol=1e-14 * scale)
+    np.testing.assert_allclose(s.v, -value, rtol=0, atol=1e-14 * scale)
+    gu = field.gradient('u', x, y)
+    np.testing.assert_allclose(gu[0], d_dx, rtol=0, atol=1e-14 * scale)
+    np.testing.assert_allclose(gu[1], d_dy, rtol=0, atol=1e-14 * scale)
+    # The bilinear interpolant of the same data is far off (the test can fail).
+    lin = fields.CurrentField(XU, YU, bicubic(gx, gy)[0], 0 * gx, interpolation='linear')
+    assert np.abs(lin.sample(x, y).u - value).max() > 1.0
+
+
+def test_cubic_on_uneven_axes_is_the_spline_in_the_fractional_index():
+    """Map a coordinate to its fractional index (np.interp): cubic in the indices is exact."""
+    rng = np.random.default_rng(4)
+    gi, gj = np.meshgrid(np.arange(X.size, dtype=float), np.arange(Y.size, dtype=float))
+    # Y has 4 nodes (not-a-knot), X has 5: cubic in each index is reproduced.
+    values = 2.0 + gi - 0.5 * gi**3 + 0.25 * gj**2 * gi - 0.1 * gj**3
+    field = fields.WaveField(X, Y, values - values.min(), np.ones_like(values),
+                             np.zeros_like(values), tp=values + 40.0)
+    x = rng.uniform(X[0], X[-1], 400)
+    y = rng.uniform(Y[0], Y[-1], 400)
+    i = np.interp(x, X, np.arange(X.size))
+    j = np.interp(y, Y, np.arange(Y.size))
+    expected = 2.0 + i - 0.5 * i**3 + 0.25 * j**2 * i - 0.1 * j**3
+    np.testing.assert_allclose(field.sample(x, y).tp, expected + 40.0, rtol=0, atol=1e-12)
+    # d/dx of the index is 1 / (cell width): the chain rule, cell by cell.
+    cell = np.clip(np.searchsorted(X, x, side='right') - 1, 0, X.size - 2)
+    d_di = 1.0 - 1.5 * i**2 + 0.25 * j**2
+    np.testing.assert_allclose(field.gradient('tp', x, y)[0], d_di / np.diff(X)[cell],
+                               rtol=1e-10, atol=1e-13)
+
+
+def _natural_or_not_a_knot_2d(ax_values, points_i, points_j):
+    """Brute force: 1-D not-a-knot splines along x at each row, then along y, per point."""
+    from scipy.interpolate import make_interp_spline
+    ny, nx = ax_values.shape
+    rows = make_interp_spline(np.arange(nx), ax_values, k=3, axis=1)(points_i)   # (ny, P)
+    return np.array([make_interp_spline(np.arange(ny), rows[:, p], k=3)(points_j[p])
+                     for p in range(points_i.size)])
+
+
+def test_cubic_is_the_tensor_product_not_a_knot_spline():
+    """Independent check: scipy's 1-D not-a-knot splines applied along x then y agree."""
+    rng = np.random.default_rng(5)
+    values = rng.normal(size=(7, 11))
+    field = fields.CurrentField(np.arange(11.0) * 3.0, np.arange(7.0) * 2.0 - 5.0,
+                                values, values, interpolation='cubic')
+    i = rng.uniform(0, 10, 60)
+    j = rng.uniform(0, 6, 60)
+    expected = _natural_or_not_a_knot_2d(values, i, j)
+    np.testing.assert_allclose(field.sample(3.0 * i, 2.0 * j - 5.0).u, expected,
+                               rtol=0, atol=1e-13)
+
+
+def test_cubic_kernel_agrees_with_ndimage_map_coordinates():
+    """The compiled 4 x 4 evaluation equals map_coordinates(order=3) of the same coefficients."""
+    from scipy import ndimage
+    rng = np.random.default_rng(6)
+    nt, ny, nx = 2, 8, 13
+    u = rng.normal(size=(nt, ny, nx))
+    field = fields.CurrentField(np.arange(nx) * 10.0, np.arange(ny) * 20.0, u, 2 * u,
+                                t=[0.0, 100.0])
+    i = rng.uniform(0, nx - 1, 200)
+    j = rng.uniform(0, ny - 1, 200)
+    coef = field._coef[0]                           # (nt, ny + 2, nx + 2), ghosts included
+    ref = [ndimage.map_coordinates(coef[k], [j + 1.0, i + 1.0], order=3, prefilter=False,
+                                   mode='nearest') for k in range(nt)]
+    s = field.sample(10.0 * i, 20.0 * j, 25.0)
+    np.testing.assert_allclose(s.u, 0.75 * ref[0] + 0.25 * ref[1], rtol=0, atol=1e-13)
+
+
+def test_cubic_passes_through_every_node_of_every_slab():
+    """Exact at grid nodes, uneven axes, each forecast time."""
+    rng = np.random.default_rng(7)
+    hs = rng.uniform(0.0, 5.0, (T.size, Y.size, X.size))
+    waves = make_waves(hs=hs, tp=None, interpolation='cubic')
+    for k, tk in enumerate(T):
+        s = waves.sample(X[np.newaxis, :], Y[:, np.newaxis], tk)
+        np.testing.assert_allclose(s.hs, hs[k], rtol=0, atol=1e-13)
+
+
+def test_cubic_error_is_fourth_order_and_bilinear_second():
+    """On a smooth field the max error falls as h⁴ (cubic) and h² (bilinear), edges included."""
+    def f(x, y):
+        return np.sin(1.3 * x + 0.4) * np.cos(0.9 * y - 0.2)
+
+    q = np.linspace(0.0, 4.0, 301)
+    qx, qy = np.meshgrid(q, q)
+    errors = {'cubic': [], 'linear': []}
+    for n in (21, 41, 81):
+        ax = np.linspace(0.0, 4.0, n)
+        gx, gy = np.meshgrid(ax, ax)
+        for kind in errors:
+            field = fields.CurrentField(ax, ax, f(gx, gy), 0 * gx, interpolation=kind)
+            errors[kind].append(np.abs(field.sample(qx, qy).u - f(qx, qy)).max())
+    cubic_order = np.log2(np.array(errors['cubic'][:-1]) / errors['cubic'][1:])
+    linear_order = np.log2(np.array(errors['linear'][:-1]) / errors['linear'][1:])
+    assert np.all((cubic_order > 3.7) & (cubic_order < 4.5)), cubic_order
+    assert np.all((linear_order > 1.8) & (linear_order < 2.2)), linear_order
+    assert errors['cubic'][-1] < 1e-6 < errors['linear'][-1]
+
+
+def test_cubic_first_derivative_is_continuous_across_cell_edges():
+    """Across a node the cubic's slope does not jump; the bilinear's jumps by Δ²f / h."""
+    ax = np.linspace(0.0, 2.0, 11)
+    h = ax[1] - ax[0]
+    gx, gy = np.meshgrid(ax, ax)
+    values = np.exp(gx) * (1.0 + 0.0 * gy)
+    eps = 1e-9 * h
+    for k in (1, 4, 9):
+        x = np.array([ax[k] - eps, ax[k] + eps])
+        cubic = fields.CurrentField(ax, ax, values, values).gradient('u', x, 0.7)[0]
+        linear = fields.CurrentField(ax, ax, values, values,
+                                     interpolation='linear').gradient('u', x, 0.7)[0]
+        jump = (np.exp(ax[k + 1]) - 2 * np.exp(ax[k]) + np.exp(ax[k - 1])) / h
+        assert abs(cubic[1] - cubic[0]) < 1e-6 * jump
+        assert linear[1] - linear[0] == pytest.approx(jump, rel=1e-6)
+
+
+def test_cubic_time_interpolation_and_held_times():
+    """Linear in time between cubic slabs; hold_time takes the first/last slab outside."""
+    rng = np.random.default_rng(8)
+    hs = rng.uniform(1.0, 4.0, (T.size, Y.size, X.size))
+    waves = make_waves(hs=hs, tp=None, interpolation='cubic')
+    single = [make_waves(hs=hs[k], dir_x=np.ones((Y.size, X.size)),
+                         dir_y=np.zeros((Y.size, X.size)), tp=None, t=None,
+                         interpolation='cubic') for k in range(T.size)]
+    x = rng.uniform(X[0], X[-1], 50)
+    y = rng.uniform(Y[0], Y[-1], 50)
+    a = single[1].sample(x, y).hs
+    b = single[2].sample(x, y).hs
+    np.testing.assert_allclose(waves.sample(x, y, 5400.0).hs, 0.75 * a + 0.25 * b,
+                               rtol=0, atol=1e-13)
+    np.testing.assert_allclose(waves.sample(x, y, -5.0, hold_time=True).hs,
+                               single[0].sample(x, y).hs, rtol=0, atol=1e-13)
+    np.testing.assert_allclose(waves.sample(x, y, 1e7, hold_time=True).hs, b,
+                               rtol=0, atol=1e-13)
+    with pytest.raises(ValueError, match=r't = 10801\.0 s is outside'):
+        waves.sample(x, y, 10801.0)
+    # hold_time on the bilinear path too, equal to the end slab exactly.
+    lin = make_waves(hs=hs, tp=None)
+    np.testing.assert_array_equal(lin.sample(x, y, 2e4, hold_time=True).hs,
+                                  lin.sample(x, y, T[-1]).hs)
+
+
+@pytest.mark.parametrize('point, fragment', [
+    ((1000.5, 0.0, 0.0), r'x = 1000\.5 m is outside the wave field x range \[0\.0, 1000\.0\]'),
+    ((0.0, -51.0, 0.0), r'y = -51\.0 m is outside'),
+    ((0.0, 0.0, -1.0), r't = -1\.0 s is outside the wave field t range'),
+    ((np.nan, 0.0, 0.0), 'x must be finite, got nan'),
+    ((0.0, np.inf, 0.0), 'y must be finite, got inf'),
+    ((0.0, 0.0, np.nan), 't must be finite, got nan'),
+])
+def test_cubic_samples_outside_are_refused_alike(point, fragment):
+    """The cubic path raises the same ValueError, naming the coordinate."""
+    with pytest.raises(ValueError, match=fragment):
+        make_waves(interpolation='cubic').sample(*point)
+    with pytest.raises(ValueError, match=fragment):
+        make_waves(interpolation='cubic').gradient('hs', *point)
+
+
+def test_cubic_nan_does_not_spread_and_follows_the_bilinear_rule():
+    """Fill NaN cells from the nearest valid cell; a sample is NaN only where bilinear's is."""
+    rng = np.random.default_rng(9)
+    ax = np.arange(8) * 10.0
+    hs = rng.uniform(1.0, 3.0, (6, 8))
+    hs[:, 6:] = np.nan                             # no data in the two eastern columns
+    nan_field = fields.WaveField(ax, ax[:6], hs, np.ones_like(hs), np.zeros_like(hs))
+    filled = hs.copy()
+    filled[:, 6:] = hs[:, 5:6]                     # nearest valid cell: the same row, column 5
+    ref = fields.WaveField(ax, ax[:6], filled, np.ones_like(hs), np.zeros_like(hs))
+    lin = fields.WaveField(ax, ax[:6], hs, np.ones_like(hs), np.zeros_like(hs),
+                           interpolation='linear')
+    gx, gy = np.meshgrid(np.linspace(0, 70, 141), np.linspace(0, 50, 101))
+    got = nan_field.sample(gx, gy).hs
+    nan_linear = np.isnan(lin.sample(gx, gy).hs)
+    np.testing.assert_array_equal(np.isnan(got), nan_linear)
+    assert nan_linear.any() and not nan_linear.all()
+    np.testing.assert_allclose(got[~nan_linear], ref.sample(gx, gy).hs[~nan_linear],
+                               rtol=0, atol=1e-14)
+    np.testing.assert_array_equal(nan_field.has_data(gx, gy), ~nan_linear)
+    # The existing 3 x 2 example: NaN only where its weight is non-zero.
+    hs = np.ones((2, 3))
+    hs[0, 2] = np.nan
+    waves = fields.WaveField([0.0, 1.0, 2.0], [0.0, 1.0], hs, np.ones((2, 3)), np.zeros((2, 3)))
+    s = waves.sample(np.array([0.5, 1.0, 1.5, 1.5]), np.array([0.5, 0.5, 0.5, 1.0]))
+    assert np.isnan(s.hs).tolist() == [False, False, True, False]
+
+
+def test_cubic_overshoot_is_floored_at_zero_for_hs_only():
+    """Ringing below a step takes the spline below 0: hs is floored there, a current is not."""
+    ax = np.arange(10) * 1.0
+    step = np.where(ax >= 5, 4.0, 0.0) * np.ones((3, 1))
+    waves = fields.WaveField(ax, [0.0, 1.0, 2.0], step, np.ones_like(step), np.zeros_like(step))
+    current = fields.CurrentField(ax, [0.0, 1.0, 2.0], step, step)
+    x = np.linspace(0.0, 9.0, 901)
+    raw = current.sample(x, 1.0).u
+    hs = waves.sample(x, 1.0).hs
+    assert raw.min() < -0.05                       # the spline really overshoots
+    np.testing.assert_array_equal(hs, np.maximum(raw, 0.0))
+
+
+def test_cubic_direction_is_renormalised_or_undefined():
+    """Cubic directions are unit vectors; where opposite ones cancel, (0, 0)."""
+    ax = np.arange(4.0)
+    dir_x = np.array([[1.0, 1.0, -1.0, -1.0]] * 4)
+    waves = fields.WaveField(ax, ax, np.ones((4, 4)), dir_x, np.full((4, 4), 0.3))
+    s = waves.sample(np.array([0.2, 1.2, 2.7]), 1.5)
+    np.testing.assert_allclose(np.hypot(s.dir_x, s.dir_y), 1.0, rtol=1e-15)
+    # Half way, dir_x cancels and dir_y (0.3 everywhere) is all that is left.
+    s = waves.sample(1.5, 1.5)
+    assert (float(s.dir_x), float(s.dir_y)) == pytest.approx((0.0, 1.0), abs=1e-14)
+    cancel = fields.WaveField(ax, ax, np.ones((4, 4)), dir_x, np.zeros((4, 4)))
+    s = cancel.sample(1.5, np.array([0.0, 2.5]))
+    assert s.dir_x.tolist() == [0.0, 0.0] and s.dir_y.tolist() == [0.0, 0.0]
+
+
+def test_has_data_never_raises():
+    """has_data is False outside the box, for non-finite points and outside the forecast."""
+    waves = make_waves()
+    x = np.array([10.0, 1000.5, np.nan, 10.0, 10.0])
+    t = np.array([0.0, 0.0, 0.0, 10801.0, np.inf])
+    assert waves.has_data(x, 0.0, t).tolist() == [True, False, False, False, False]
+    held = waves.has_data(x, 0.0, t, hold_time=True)
+    assert held.tolist() == [True, False, False, True, False]
+
+
+def test_cubic_broadcasting_shapes():
+    """x, y, t broadcast against each other on the cubic path as on the bilinear one."""
+    waves = make_waves(interpolation='cubic')
+    s = waves.sample(X[:, np.newaxis], Y[np.newaxis, :], T[1])
+    assert s.hs.shape == s.dir_x.shape == s.tp.shape == (X.size, Y.size)
+    np.testing.assert_allclose(s.hs, waves.hs[1].T, rtol=0, atol=1e-12)
+    assert waves.sample(1.0, 2.0, np.array([[0.0, 5.0]])).hs.shape == (1, 2)
+    assert waves.sample(np.zeros((0,)), 2.0).hs.shape == (0,)

@@ -187,11 +187,11 @@ def test_fixed_heading_makes_speed_depend_on_position_only():
 
 
 def test_outside_points_raise_or_are_infeasible():
-    """Fields raise outside their grid unless outside='infeasible' is asked for."""
+    """Outside the grid is infeasible by default; outside='raise' lets the field raise."""
     waves = fields.UniformWaves(1.0, 0.0).to_wave_field([0.0, 10.0], [0.0, 10.0])
     with pytest.raises(ValueError, match=r'x = 11\.0 m is outside'):
-        Sea(EQ13, waves=waves).made_good(np.array([5.0, 11.0]), 5.0, 0.0)
-    out = Sea(EQ13, waves=waves, outside='infeasible').made_good(np.array([5.0, 11.0]), 5.0, 0.0)
+        Sea(EQ13, waves=waves, outside='raise').made_good(np.array([5.0, 11.0]), 5.0, 0.0)
+    out = Sea(EQ13, waves=waves).made_good(np.array([5.0, 11.0]), 5.0, 0.0)
     assert out.feasible.tolist() == [True, False]
 
 
@@ -307,3 +307,143 @@ def test_undefined_direction_threshold_is_hypots():
     # Both sides of the threshold really differ (head seas are the slowest).
     assert Sea(EQ13, waves=Given(0.5 * u)).made_good(0.0, 0.0, 2.5).water_speed < \
         Sea(EQ13, waves=Given(2.0 * u)).made_good(0.0, 0.0, 2.5).water_speed
+
+
+# --- a medium that never raises (issue #7 item 4) ----------------------------------------
+
+def _box_sea():
+    """
+    Return a sea of boxes built by hand.
+
+    Waves on [0, 100] x [0, 50] m (t 0..3600 s, a NaN cell), currents on
+    [10, 120] x [-5, 40] m (t 1800..7200 s), a land cell, a chart scale on
+    [0, 90] x [0, 60] m.
+    """
+    wx, wy = np.arange(0.0, 101.0, 10.0), np.arange(0.0, 51.0, 10.0)
+    hs = np.ones((2, wy.size, wx.size))
+    hs[:, 3, 5] = np.nan                                     # at (50, 30): no data
+    waves = fields.WaveField(wx, wy, hs, np.ones_like(hs), np.zeros_like(hs), t=[0.0, 3600.0])
+    cx, cy = np.linspace(10.0, 120.0, 12), np.linspace(-5.0, 40.0, 4)
+    u = np.full((2, cy.size, cx.size), 0.1)
+    currents = fields.CurrentField(cx, cy, u, 0 * u, t=[1800.0, 7200.0])
+    land = fields.LandMask([20.0, 22.5, 25.0], [20.0, 22.5], [[False, True, False]] * 2)
+    scale = fields.ScalarField([0.0, 90.0], [0.0, 60.0], np.ones((2, 2)), name='k')
+    return Sea(ConstantSpeed(10.0), waves=waves, currents=currents, land=land,
+               chart_scale=scale)
+
+
+def test_navigable_is_box_land_and_data():
+    """Navigable: inside every field's box, not land, wave height not NaN; times held."""
+    sea = _box_sea()
+    points = [((15.0, 10.0), True), ((5.0, 10.0), False),       # west of the currents
+              ((95.0, 10.0), False),                           # east of the chart scale
+              ((15.0, 45.0), False),                           # north of the currents
+              ((22.5, 22.0), False),                           # land
+              ((50.0, 30.0), False), ((45.0, 25.0), False),    # NaN hs weighs on both
+              ((39.0, 20.0), True), ((np.nan, 10.0), False)]
+    x = np.array([p[0][0] for p in points])
+    y = np.array([p[0][1] for p in points])
+    expected = [p[1] for p in points]
+    assert sea.navigable(x, y).tolist() == expected
+    assert sea.navigable(x, y, 1e6).tolist() == expected      # held, not raised
+    assert sea.navigable(x[:, np.newaxis], y[:, np.newaxis], [0.0, 5e3]).shape == (9, 2)
+    # The same through an analytic wave field (no has_data): NaN where hs is NaN.
+
+    class Given:
+        def sample(self, x, y, t=0.0):
+            hs = np.where(np.asarray(x) > 30.0, np.nan, 1.0)
+            return fields.WaveSample(hs, np.ones_like(hs), np.zeros_like(hs), None)
+    analytic = Sea(ConstantSpeed(10.0), waves=Given())
+    assert analytic.navigable([10.0, 40.0], 0.0).tolist() == [True, False]
+
+
+def test_bounds_resolution_and_times_by_hand():
+    """bounds() intersects the gridded boxes (not land); resolution and times as built."""
+    sea = _box_sea()
+    assert sea.bounds() == (10.0, 90.0, 0.0, 40.0)
+    assert sea.resolution_m() == pytest.approx(2.5)                # the land mask's spacing
+    assert Sea(ConstantSpeed(10.0), waves=sea.waves).resolution_m() == 10.0
+    assert sea.time_dependent
+    assert sea.time_range() == (0.0, 7200.0)
+    assert not sea.held_outside([1800.0, 3000.0, 3600.0])
+    assert sea.held_outside([1000.0])                             # before the currents
+    assert sea.held_outside(np.array([2000.0, 7300.0]))           # after both
+    static = Sea(ConstantSpeed(10.0), waves=HamiltonSea(10.0),
+                 currents=fields.UniformCurrent(0.1, 0.0))
+    assert static.bounds() is None and static.resolution_m() is None
+    assert static.time_range() is None and not static.time_dependent
+    assert not static.held_outside([-1e9, 1e9])
+    one_slab = Sea(ConstantSpeed(10.0), waves=HamiltonSea(10.0).to_wave_field())
+    assert one_slab.time_range() is None and one_slab.bounds() is not None
+
+
+def test_made_good_outside_the_box_or_forecast_never_raises():
+    """Outside a box: not feasible; past the last slab: the last slab's answer, held."""
+    sea = _box_sea()
+    x = np.array([15.0, 5.0, 60.0])
+    y = np.array([10.0, 10.0, 20.0])
+    out = sea.made_good(x, y, 0.3, 1e6)
+    assert out.feasible.tolist() == [True, False, True]
+    last = sea.made_good(x, y, 0.3, 7200.0)
+    np.testing.assert_array_equal(out.ground_speed, last.ground_speed)
+    early = sea.made_good(x, y, 0.3, -50.0)
+    np.testing.assert_array_equal(early.ground_speed, sea.made_good(x, y, 0.3, 0.0).ground_speed)
+    # outside='raise' still raises for the box, but holds times.
+    strict = Sea(ConstantSpeed(10.0), waves=sea.waves, currents=sea.currents, outside='raise')
+    np.testing.assert_array_equal(strict.made_good(x[[0, 2]], y[[0, 2]], 0.3, 1e6).ground_speed,
+                                  last.ground_speed[[0, 2]])
+    with pytest.raises(ValueError, match=r'x = 5\.0 m is outside the current field'):
+        strict.made_good(x, y, 0.3, 1e6)
+
+
+def _held_speed(u0, t, t_star):
+    """Return the current of the closed-form sea: u0·(1 − t/t*), held outside [0, 2t*]."""
+    return u0 * (1.0 - np.clip(t, 0.0, 2.0 * t_star) / t_star)
+
+
+def test_time_varying_current_and_waves_through_sea_closed_form():
+    """
+    Issue #11: a current that reverses at t* and waves that switch on after t*.
+
+    The current is c(t) = c0·(1 − t/t*) (two slabs, c0 at 0 and −c0 at 2t*), the wave
+    height 0 until t* then ramping to H at 2t* (travelling toward −x: from the east).
+    At each (x, y, t) the test solves V(α)·sin(α − φ) = −c⊥ by brentq with
+    V(α) = EQ13(H(t), from − α) and compares G = V cos(α − φ) + c∥ (SPEC §3).
+    """
+    from scipy.optimize import brentq
+    t_star = 3600.0
+    c0 = np.array([1.2, -0.9])
+    h_max = ft_to_m(20.0)
+    ax, ay = np.linspace(0.0, 5e4, 6), np.linspace(-2e4, 2e4, 5)
+    ones = np.ones((ay.size, ax.size))
+    currents = fields.CurrentField(ax, ay, np.stack([c0[0] * ones, -c0[0] * ones]),
+                                   np.stack([c0[1] * ones, -c0[1] * ones]),
+                                   t=[0.0, 2 * t_star])
+    waves = fields.WaveField(ax, ay, np.stack([0 * ones, 0 * ones, h_max * ones]),
+                             -np.ones((3,) + ones.shape), np.zeros((3,) + ones.shape),
+                             t=[0.0, t_star, 2 * t_star])
+    sea = Sea(EQ13, waves=waves, currents=currents)
+    rng = np.random.default_rng(12)
+    times = np.array([0.0, 900.0, 3000.0, 3600.0, 4500.0, 6000.0, 7200.0, 9e4])
+    x = rng.uniform(0.0, 5e4, times.size)
+    y = rng.uniform(-2e4, 2e4, times.size)
+    track = rng.uniform(-math.pi, math.pi, times.size)
+    out = sea.made_good(x, y, track, times)
+    assert out.feasible.all()
+    for k, (t, phi) in enumerate(zip(times, track)):
+        c = _held_speed(c0, t, t_star)
+        hs = h_max * np.clip(t / t_star - 1.0, 0.0, 1.0)
+        c_par = c[0] * math.cos(phi) + c[1] * math.sin(phi)
+        c_perp = -c[0] * math.sin(phi) + c[1] * math.cos(phi)
+
+        def speed(alpha, hs=hs):
+            return float(EQ13.speed(hs, 0.0 - alpha))            # waves from the east: 0
+
+        delta = brentq(lambda d: speed(phi + d) * math.sin(d) + c_perp,
+                       -0.5 * math.pi, 0.5 * math.pi, xtol=1e-15)
+        ground = speed(phi + delta) * math.cos(delta) + c_par
+        assert float(out.ground_speed[k]) == pytest.approx(ground, rel=1e-11, abs=1e-12), t
+        assert float(out.heading[k]) == pytest.approx(phi + delta, abs=1e-10), t
+    # A sea that sampled everything at t = 0 would differ by far more than the tolerance.
+    frozen = sea.made_good(x, y, track, 0.0)
+    assert np.abs(frozen.ground_speed - out.ground_speed)[2:].min() > 0.05

@@ -7,8 +7,32 @@ Grids are rectilinear: ``x`` (nx,) and ``y`` (ny,) strictly increasing cell
 centres in chart metres (not necessarily evenly spaced), ``t`` (nt,) strictly
 increasing seconds after the field's reference time, values shaped
 ``(nt, ny, nx)`` (rows in increasing y, x fastest, one slab per time).
-Sampling is bilinear in space and linear in time, fully vectorised.  Fields
-copy their inputs to float64 and make them read-only.
+Sampling is linear in time between slabs and, in space, either bilinear
+(``interpolation='linear'``) or a cubic B-spline (``'cubic'``, the default of
+:class:`WaveField` and :class:`CurrentField`; see :func:`_spline_coefficients`
+and :func:`_cubic_kernel`).  Fields copy their inputs to float64 and make them
+read-only.
+
+Cubic interpolation, precisely: each slab of each value is interpolated in
+*index space* by the tensor-product cubic B-spline on unit knots through
+every node, with not-a-knot ends (natural ends on an axis of 3 nodes; an
+axis of 2 is linear) (:func:`_prefilter`); a coordinate is first mapped to
+its fractional index on the axis (piecewise linear, as
+``np.interp(q, axis, arange(n))``).  So the interpolant passes through every
+node, reproduces a field cubic in the indices exactly up to the edges (any
+cubic polynomial field on evenly spaced axes), has continuous first and
+second derivatives in the index, and its error on a smooth field is O(h⁴).
+On an unevenly spaced axis the derivative in metres jumps at a node by the
+ratio of the spacings either side.  The 4 x 4 weights of a point are
+computed once and shared by every value and both time slabs (one compiled
+pass, numba: about 5 times faster than the bilinear numpy path and than
+``scipy.ndimage.map_coordinates``; benchmarks/interpolation_benchmark.py).
+NaN ``hs`` (no data) does not spread: NaN cells are filled from the nearest
+valid cell (in index space) before the spline is fitted, and a sample is NaN
+exactly where the bilinear rule says so (some bilinear corner with non-zero
+weight, in a slab with non-zero weight, is NaN).  Cubic overshoot may take
+``hs`` slightly below zero near steep gradients: it is floored at 0 (the one
+intended floor; no other value is clipped).
 
 Also here: analytic seas that stand in for fields (anything whose
 ``sample(x, y, t)`` returns a :class:`WaveSample` or :class:`CurrentSample`
@@ -18,7 +42,9 @@ will do), each with a ``to_*_field(x, y)`` that samples it on a grid.
 import collections
 import math
 
+import numba
 import numpy as np
+from scipy import linalg, ndimage
 
 from ship_routing.validation import finite
 
@@ -97,15 +123,20 @@ def _coordinates(**named):
     return arrays
 
 
-def _cell(axis, q, name, what, unit):
-    """Return the lower cell index and fraction of ``q`` on ``axis``, raising outside it."""
+def _cell(axis, q, name, what, unit, hold=False):
+    """
+    Return the lower cell index and fraction of ``q`` on ``axis``, raising outside it.
+
+    ``hold``: a ``q`` outside the axis takes its nearest end instead.
+    """
     lo, hi = axis[0], axis[-1]
-    tol = _EDGE_TOL * (hi - lo)
-    outside = (q < lo - tol) | (q > hi + tol)
-    if outside.any():
-        bad = float(q[outside].flat[0])
-        raise ValueError(f'{name} = {bad!r} {unit} is outside the {what} {name} range '
-                         f'[{float(lo)!r}, {float(hi)!r}] {unit}')
+    if not hold:
+        tol = _EDGE_TOL * (hi - lo)
+        outside = (q < lo - tol) | (q > hi + tol)
+        if outside.any():
+            bad = float(q[outside].flat[0])
+            raise ValueError(f'{name} = {bad!r} {unit} is outside the {what} {name} range '
+                             f'[{float(lo)!r}, {float(hi)!r}] {unit}')
     q = np.clip(q, lo, hi)
     i = np.clip(np.searchsorted(axis, q, side='right') - 1, 0, axis.size - 2)
     frac = (q - axis[i]) / (axis[i + 1] - axis[i])
@@ -117,16 +148,236 @@ def _times(t):
     return _axis('t', [0.0] if t is None else t, 1, 's')
 
 
+INTERPOLATIONS = ('cubic', 'linear')
+
+
+def _interpolation(interpolation):
+    """Validate the interpolation keyword."""
+    if interpolation not in INTERPOLATIONS:
+        raise ValueError(f"interpolation must be 'cubic' or 'linear', got {interpolation!r}")
+    return interpolation
+
+
+def _prefilter(values, axis):
+    """
+    Return the padded cubic B-spline coefficients of ``values`` along ``axis`` (n + 2 of them).
+
+    With unit knot spacing the spline is ``s(i + f) = Σ_b c[i − 1 + b]·w_b(f)``;
+    the n coefficients at the nodes and the ghosts ``c[-1]``, ``c[n]`` solve
+    ``(c[j−1] + 4 c[j] + c[j+1]) / 6 = v[j]`` at every node, closed by
+    not-a-knot ends (continuous third derivative at the second and the last
+    but one node; de Boor, *A Practical Guide to Splines*, ch. IV) when
+    n >= 4, by natural ends (zero second derivative: ghosts
+    ``2 c[0] − c[1]``, ``2 c[n−1] − c[n−2]``) when n <= 3.
+    """
+    moved = np.moveaxis(values, axis, 0)
+    n = moved.shape[0]
+    rhs = moved.reshape(n, -1)
+    if n >= 4:
+        size = n + 2
+        dense = np.zeros((size, size))
+        rows = np.arange(1, n + 1)
+        dense[rows, rows - 1] = 1.0 / 6.0
+        dense[rows, rows] = 4.0 / 6.0
+        dense[rows, rows + 1] = 1.0 / 6.0
+        dense[0, :5] = dense[-1, -5:] = (1.0, -4.0, 6.0, -4.0, 1.0)
+        band = np.zeros((9, size))
+        for i, j in zip(*np.nonzero(dense)):
+            band[4 + i - j, j] = dense[i, j]
+        full = np.zeros((size, rhs.shape[1]))
+        full[1:-1] = rhs
+        coef = linalg.solve_banded((4, 4), band, full, check_finite=False)
+    else:
+        coef = rhs
+        if n == 3:
+            band = np.array([[0.0, 0.0, 1.0 / 6.0], [1.0, 4.0 / 6.0, 1.0],
+                             [1.0 / 6.0, 0.0, 0.0]])
+            coef = linalg.solve_banded((1, 1), band, rhs, check_finite=False)
+        coef = np.concatenate([2.0 * coef[:1] - coef[1:2], coef, 2.0 * coef[-1:] - coef[-2:-1]])
+    return np.moveaxis(coef.reshape((coef.shape[0],) + moved.shape[1:]), 0, axis)
+
+
+def _fill_nan(slab):
+    """Return ``slab`` with NaN cells taking the value of the nearest valid cell (index space)."""
+    missing = np.isnan(slab)
+    if not missing.any():
+        return slab
+    if missing.all():
+        return np.zeros_like(slab)
+    nearest = ndimage.distance_transform_edt(missing, return_distances=False,
+                                             return_indices=True)
+    return slab[tuple(nearest)]
+
+
+def _spline_coefficients(values):
+    """
+    Return the padded spline coefficients, ``(nt, ny + 2, nx + 2)``, of ``(nt, ny, nx)`` values.
+
+    NaN cells are filled from the nearest valid cell first (:func:`_fill_nan`).
+    """
+    filled = np.stack([_fill_nan(slab) for slab in values])
+    return np.ascontiguousarray(_prefilter(_prefilter(filled, 2), 1))
+
+
+def _uniform_step(axis):
+    """Return 1 / spacing if ``axis`` is evenly spaced (to 1e-12 relative), else 0."""
+    steps = np.diff(axis)
+    mean = (axis[-1] - axis[0]) / (axis.size - 1)
+    return 1.0 / mean if np.abs(steps - mean).max() <= 1e-12 * mean else 0.0
+
+
+@numba.njit(cache=True)
+def _find(axis, inv_step, q):
+    """Return the lower cell index and fraction of an in-range ``q`` on ``axis``."""
+    n = axis.size
+    if inv_step > 0.0:
+        u = (q - axis[0]) * inv_step
+        i = min(max(int(u), 0), n - 2)
+        return i, min(max(u - i, 0.0), 1.0)
+    lo, hi = 0, n - 1
+    while hi - lo > 1:                       # largest i with axis[i] <= q
+        mid = (lo + hi) // 2
+        if axis[mid] <= q:
+            lo = mid
+        else:
+            hi = mid
+    return lo, (q - axis[lo]) / (axis[lo + 1] - axis[lo])
+
+
+@numba.njit(cache=True)
+def _weights(f, deriv):
+    """Return the 4 uniform cubic B-spline weights at fraction ``f`` (or their derivatives)."""
+    if deriv:
+        return (-0.5 * (1.0 - f) ** 2, 0.5 * (3.0 * f * f - 4.0 * f),
+                0.5 * (-3.0 * f * f + 2.0 * f + 1.0), 0.5 * f * f)
+    f2 = f * f
+    f3 = f2 * f
+    g = 1.0 - f
+    return (g * g * g / 6.0, (3.0 * f3 - 6.0 * f2 + 4.0) / 6.0,
+            (-3.0 * f3 + 3.0 * f2 + 3.0 * f + 1.0) / 6.0, f3 / 6.0)
+
+
+@numba.njit(cache=True)
+def _cubic_kernel(xq, yq, tq, xa, x_inv, ya, y_inv, ta, hold, coef, nan_mask, wave, deriv,
+                  undefined, out):
+    """
+    Evaluate the padded spline ``coef`` (nv, nt, ny + 2, nx + 2) at points, linear in time.
+
+    ``xq``, ``yq``, ``tq`` of length N or 1; ``out`` (nv, N).  ``deriv`` 0 =
+    values, 1 = d/dx, 2 = d/dy (per metre).  ``nan_mask`` (nt, ny, nx) marks
+    NaN cells of value 0 (empty when none): the bilinear NaN rule.  ``wave``:
+    value 0 is hs (floored at 0), values 1 and 2 a direction (renormalised,
+    (0, 0) when shorter than ``undefined``).  ``hold``: times outside ``ta``
+    take the nearest slab.  Return the index of the first point outside the
+    grid or forecast (or not finite), -1 if none; ``out`` is then incomplete.
+    """
+    n = out.shape[1]
+    nv = coef.shape[0]
+    x_tol = 1e-9 * (xa[-1] - xa[0])
+    y_tol = 1e-9 * (ya[-1] - ya[0])
+    nt = ta.size
+    t_tol = 1e-9 * (ta[-1] - ta[0])
+    check_nan = nan_mask.size > 0
+    for p in range(n):
+        x = xq[p if xq.size > 1 else 0]
+        y = yq[p if yq.size > 1 else 0]
+        t = tq[p if tq.size > 1 else 0]
+        if not (x >= xa[0] - x_tol and x <= xa[-1] + x_tol
+                and y >= ya[0] - y_tol and y <= ya[-1] + y_tol and math.isfinite(t)):
+            return p
+        i, fx = _find(xa, x_inv, min(max(x, xa[0]), xa[-1]))
+        j, fy = _find(ya, y_inv, min(max(y, ya[0]), ya[-1]))
+        k, ft = 0, 0.0
+        if nt > 1:
+            if not hold and not (t >= ta[0] - t_tol and t <= ta[-1] + t_tol):
+                return p
+            k, ft = _find(ta, 0.0, min(max(t, ta[0]), ta[-1]))
+        wx = _weights(fx, deriv == 1)
+        wy = _weights(fy, deriv == 2)
+        sx = 1.0 / (xa[i + 1] - xa[i]) if deriv == 1 else 1.0
+        sy = 1.0 / (ya[j + 1] - ya[j]) if deriv == 2 else 1.0
+        for v in range(nv):
+            total = 0.0
+            for s in range(2):
+                wt = 1.0 - ft if s == 0 else ft
+                if wt == 0.0:
+                    continue
+                c = coef[v, k + s]
+                acc = 0.0
+                for b in range(4):
+                    row = c[j + b]
+                    acc += wy[b] * (wx[0] * row[i] + wx[1] * row[i + 1] + wx[2] * row[i + 2]
+                                    + wx[3] * row[i + 3])
+                total += wt * acc
+            out[v, p] = total * sx * sy
+        if check_nan:
+            bad = False
+            for s in range(2):
+                if (1.0 - ft if s == 0 else ft) == 0.0:
+                    continue
+                m = nan_mask[k + s]
+                bad = bad or (m[j, i] and fx < 1.0 and fy < 1.0) or \
+                    (m[j, i + 1] and fx > 0.0 and fy < 1.0) or \
+                    (m[j + 1, i] and fx < 1.0 and fy > 0.0) or \
+                    (m[j + 1, i + 1] and fx > 0.0 and fy > 0.0)
+            if bad:
+                out[0, p] = np.nan
+        if wave and deriv == 0:
+            if out[0, p] < 0.0:
+                out[0, p] = 0.0
+            norm = math.hypot(out[1, p], out[2, p])
+            if norm >= undefined:
+                out[1, p] /= norm
+                out[2, p] /= norm
+            else:
+                out[1, p] = 0.0
+                out[2, p] = 0.0
+    return -1
+
+
+def _flat(arr, shape):
+    """Return ``arr`` as a contiguous 1-D array: its own values if size 1, else broadcast."""
+    if arr.size == 1:
+        return arr.reshape(1)
+    return np.ascontiguousarray(np.broadcast_to(arr, shape)).reshape(-1)
+
+
 class _Grid:
     """Shared grid geometry, location and bilinear weights of the fields."""
 
     _what = 'field'
 
-    def _set_grid(self, x, y, t):
+    def _set_grid(self, x, y, t, interpolation='linear'):
+        self.interpolation = _interpolation(interpolation)
         self.x = _axis('x', x, 2, 'm')
         self.y = _axis('y', y, 2, 'm')
         self.t = _times(t)
         self.shape = (self.t.size, self.y.size, self.x.size)
+
+    def _fit(self, names):
+        """Store the NaN mask of the first value and, if cubic, the splines of ``names``."""
+        first = getattr(self, names[0])
+        nan = np.isnan(first)
+        self._nan = nan if nan.any() else np.zeros((0, 0, 0), dtype=bool)
+        self._coef_names = tuple(names)
+        self._coef = None
+        if self.interpolation == 'cubic':
+            self._coef = np.stack([_spline_coefficients(getattr(self, n)) for n in names])
+            self._x_inv = _uniform_step(self.x)
+            self._y_inv = _uniform_step(self.y)
+
+    def _cubic(self, x, y, t, hold, coef, nan_mask, wave=False, deriv=0):
+        """Evaluate splines with :func:`_cubic_kernel`; return arrays of the broadcast shape."""
+        x, y, t = (np.asarray(a, dtype=float) for a in (x, y, t))
+        shape = np.broadcast_shapes(x.shape, y.shape, t.shape)
+        out = np.empty((coef.shape[0], math.prod(shape)))
+        bad = _cubic_kernel(_flat(x, shape), _flat(y, shape), _flat(t, shape), self.x,
+                            self._x_inv, self.y, self._y_inv, self.t, hold, coef, nan_mask,
+                            wave, deriv, UNDEFINED_DIRECTION, out)
+        if bad >= 0:
+            self._locate(x, y, t, hold)             # raises, naming the coordinate
+            raise ValueError(f'x, y, t must be inside the {self._what}, got point {bad}')
+        return [row.reshape(shape) for row in out]
 
     def contains(self, x, y):
         """Return a boolean mask of the points inside the grid's cell-centre box."""
@@ -136,7 +387,7 @@ class _Grid:
         return ((x >= self.x[0] - tx) & (x <= self.x[-1] + tx)
                 & (y >= self.y[0] - ty) & (y <= self.y[-1] + ty))
 
-    def _locate(self, x, y, t):
+    def _locate(self, x, y, t, hold=False):
         x, y, t = _coordinates(x=x, y=y, t=t)
         ix, fx = _cell(self.x, x, 'x', self._what, 'm')
         iy, fy = _cell(self.y, y, 'y', self._what, 'm')
@@ -145,7 +396,7 @@ class _Grid:
             ft = np.zeros(x.shape)
             it1 = it
         else:
-            it, ft = _cell(self.t, t, 't', self._what, 's')
+            it, ft = _cell(self.t, t, 't', self._what, 's', hold)
             it1 = it + 1
         return ix, fx, iy, fy, it, ft, it1
 
@@ -184,19 +435,28 @@ class _Grid:
         return (self._weighted([(a[0], 1.0 - ft), (b[0], ft)]),
                 self._weighted([(a[1], 1.0 - ft), (b[1], ft)]))
 
-    def gradient(self, name, x, y, t=0.0):
+    def gradient(self, name, x, y, t=0.0, *, hold_time=False):
         """
         Return ``(d/dx, d/dy)`` (per metre) of the interpolant of value ``name`` at (x, y, t).
 
-        The derivative of the bilinear interpolant inside the cell holding the
-        point (on a cell edge, the cell above/right of it, or the last one).
+        Linear: the derivative of the bilinear interpolant inside the cell
+        holding the point (on a cell edge, the cell above/right of it, or the
+        last one).  Cubic: the spline's own derivative (continuous on an evenly
+        spaced axis; see the module notes), NaN where the sample of ``hs``
+        is, and not floored.  ``hold_time`` as in ``sample``.
         """
         if name not in self._names:
             raise ValueError(f'name must be one of {self._names}, got {name!r}')
         values = getattr(self, name)
         if values is None:
             raise ValueError(f'name {name!r} is not present in this field')
-        return self._gradient(values, self._locate(x, y, t))
+        if self._coef is None:
+            return self._gradient(values, self._locate(x, y, t, hold_time))
+        v = self._coef_names.index(name)
+        nan = self._nan if v == 0 else self._nan[:0]
+        coef = self._coef[v:v + 1]
+        return (self._cubic(x, y, t, hold_time, coef, nan, deriv=1)[0],
+                self._cubic(x, y, t, hold_time, coef, nan, deriv=2)[0])
 
 
 class WaveField(_Grid):
@@ -206,32 +466,41 @@ class WaveField(_Grid):
     ``hs`` metres (NaN = no sea-state data = not navigable; otherwise finite
     and >= 0), ``dir_x``, ``dir_y`` the direction the waves travel toward
     (finite; need not be unit length), ``tp`` peak period in seconds (finite,
-    >= 0) or None.
+    >= 0) or None.  ``interpolation`` ``'cubic'`` (default: cubic B-spline in
+    space, module notes) or ``'linear'`` (bilinear); linear in time either way.
     """
 
     _what = 'wave field'
     _names = ('hs', 'dir_x', 'dir_y', 'tp')
 
-    def __init__(self, x, y, hs, dir_x, dir_y, tp=None, t=None):
-        self._set_grid(x, y, t)
+    def __init__(self, x, y, hs, dir_x, dir_y, tp=None, t=None, *, interpolation='cubic'):
+        self._set_grid(x, y, t, interpolation)
         self.hs = _values('hs', hs, self.shape, allow_nan=True, minimum=0.0)
         self.dir_x = _values('dir_x', dir_x, self.shape)
         self.dir_y = _values('dir_y', dir_y, self.shape)
         self.tp = None if tp is None else _values('tp', tp, self.shape, minimum=0.0)
+        self._fit(('hs', 'dir_x', 'dir_y') + (() if self.tp is None else ('tp',)))
 
     def __repr__(self):
-        return f'WaveField(shape={self.shape}, tp={self.tp is not None})'
+        return (f'WaveField(shape={self.shape}, tp={self.tp is not None}, '
+                f'interpolation={self.interpolation!r})')
 
-    def sample(self, x, y, t=0.0):
+    def sample(self, x, y, t=0.0, *, hold_time=False):
         """
         Return the :class:`WaveSample` at (x, y, t), arrays shaped like the broadcast inputs.
 
         The interpolated direction vector is renormalised to unit length;
         where it is shorter than ``UNDEFINED_DIRECTION`` (opposite directions
         cancelling) the direction is undefined and returned as (0, 0).  A NaN
-        ``hs`` at any corner with non-zero weight gives NaN ``hs``.
+        ``hs`` at any bilinear corner with non-zero weight gives NaN ``hs``;
+        cubic ``hs`` is floored at 0.  A point outside the box, or a time
+        outside ``t``, raises ValueError, unless ``hold_time``: then a time
+        before ``t[0]`` or after ``t[-1]`` takes that slab (persistence).
         """
-        loc = self._locate(x, y, t)
+        if self._coef is not None:
+            hs, dx, dy, *tp = self._cubic(x, y, t, hold_time, self._coef, self._nan, wave=True)
+            return WaveSample(hs, dx, dy, tp[0] if tp else None)
+        loc = self._locate(x, y, t, hold_time)
         dx = self._interp(self.dir_x, loc)
         dy = self._interp(self.dir_y, loc)
         norm = np.hypot(dx, dy)
@@ -240,24 +509,60 @@ class WaveField(_Grid):
         tp = None if self.tp is None else self._interp(self.tp, loc)
         return WaveSample(self._interp(self.hs, loc), dx * scale, dy * scale, tp)
 
+    def has_data(self, x, y, t=0.0, *, hold_time=False):
+        """
+        Return a boolean mask: True where ``sample`` would give a finite ``hs`` without raising.
+
+        False outside the box, for a non-finite coordinate, for a time
+        outside ``t`` (unless ``hold_time``) and where the bilinear NaN rule
+        makes ``hs`` NaN.  No spline work: cheap on dense samples.
+        """
+        x, y, t = np.broadcast_arrays(*(np.asarray(a, dtype=float) for a in (x, y, t)))
+        good = self.contains(x, y) & np.isfinite(t)
+        if self.t.size > 1 and not hold_time:
+            tol = _EDGE_TOL * (self.t[-1] - self.t[0])
+            good &= (t >= self.t[0] - tol) & (t <= self.t[-1] + tol)
+        if self._nan.size == 0 or not good.any():
+            return good
+        xs, ys, ts = (np.where(good, x, self.x[0]), np.where(good, y, self.y[0]),
+                      np.where(good, t, self.t[0]))
+        ix, fx, iy, fy, it, ft, it1 = self._locate(xs, ys, ts, True)
+        missing = np.zeros(x.shape, dtype=bool)
+        for k, wt in ((it, 1.0 - ft), (it1, ft)):
+            for jj, ii, w in ((iy, ix, (1.0 - fx) * (1.0 - fy)), (iy, ix + 1, fx * (1.0 - fy)),
+                              (iy + 1, ix, (1.0 - fx) * fy), (iy + 1, ix + 1, fx * fy)):
+                missing |= (wt != 0.0) & (w != 0.0) & self._nan[k, jj, ii]
+        return good & ~missing
+
 
 class CurrentField(_Grid):
-    """Current (m/s, direction the water moves toward, chart axes) on a grid (SPEC §6)."""
+    """
+    Current (m/s, direction the water moves toward, chart axes) on a grid (SPEC §6).
+
+    ``interpolation`` as for :class:`WaveField` (default ``'cubic'``).
+    """
 
     _what = 'current field'
     _names = ('u', 'v')
 
-    def __init__(self, x, y, u, v, t=None):
-        self._set_grid(x, y, t)
+    def __init__(self, x, y, u, v, t=None, *, interpolation='cubic'):
+        self._set_grid(x, y, t, interpolation)
         self.u = _values('u', u, self.shape)
         self.v = _values('v', v, self.shape)
+        self._fit(('u', 'v'))
 
     def __repr__(self):
-        return f'CurrentField(shape={self.shape})'
+        return f'CurrentField(shape={self.shape}, interpolation={self.interpolation!r})'
 
-    def sample(self, x, y, t=0.0):
-        """Return the :class:`CurrentSample` at (x, y, t), shaped like the broadcast inputs."""
-        loc = self._locate(x, y, t)
+    def sample(self, x, y, t=0.0, *, hold_time=False):
+        """
+        Return the :class:`CurrentSample` at (x, y, t), shaped like the broadcast inputs.
+
+        ``hold_time`` as for :meth:`WaveField.sample`.
+        """
+        if self._coef is not None:
+            return CurrentSample(*self._cubic(x, y, t, hold_time, self._coef, self._nan))
+        loc = self._locate(x, y, t, hold_time)
         return CurrentSample(self._interp(self.u, loc), self._interp(self.v, loc))
 
 
@@ -274,12 +579,13 @@ class ScalarField(_Grid):
         self._what = f'{name} field'
         self._set_grid(x, y, None)
         self.values = _values(name, np.asarray(values, dtype=float)[np.newaxis], self.shape)
+        self._fit(('values',))
 
     def __repr__(self):
         return f'ScalarField(shape={self.shape})'
 
-    def sample(self, x, y, t=0.0):
-        """Return the interpolated value at (x, y), shaped like the broadcast inputs."""
+    def sample(self, x, y, t=0.0, *, hold_time=False):
+        """Return the interpolated value at (x, y), shaped like the broadcast inputs (any t)."""
         return self._interp(self.values, self._locate(x, y, t))
 
 
@@ -353,11 +659,11 @@ def _mesh(x, y):
 class _AnalyticCurrent:
     """A current given by a formula; sampled on a grid by :meth:`to_current_field`."""
 
-    def to_current_field(self, x, y):
+    def to_current_field(self, x, y, *, interpolation='cubic'):
         """Return a one-slab :class:`CurrentField` of this current sampled at the grid points."""
         x, y, gx, gy = _mesh(x, y)
         s = self.sample(gx, gy)
-        return CurrentField(x, y, s.u, s.v)
+        return CurrentField(x, y, s.u, s.v, interpolation=interpolation)
 
 
 class UniformCurrent(_AnalyticCurrent):
@@ -473,8 +779,8 @@ class UniformWaves:
         return WaveSample(np.full(x.shape, self.hs_m), np.full(x.shape, math.cos(self.toward_yaw)),
                           np.full(x.shape, math.sin(self.toward_yaw)), tp)
 
-    def to_wave_field(self, x, y):
+    def to_wave_field(self, x, y, *, interpolation='cubic'):
         """Return a one-slab :class:`WaveField` of this sea sampled at the grid points."""
         x, y, gx, gy = _mesh(x, y)
         s = self.sample(gx, gy)
-        return WaveField(x, y, s.hs, s.dir_x, s.dir_y, tp=s.tp)
+        return WaveField(x, y, s.hs, s.dir_x, s.dir_y, tp=s.tp, interpolation=interpolation)

@@ -18,6 +18,7 @@ import dataclasses
 
 import numpy as np
 
+from ship_routing.sea import fields
 from ship_routing.sea.fields import UNDEFINED_DIRECTION
 
 #: Fixed-point steps before a point falls back to bisection.
@@ -80,12 +81,17 @@ class Sea:
     directions cancels) the sea is judged as head seas (``rel = 0``), the
     slowest case of every published model.
 
+    A trial point never raises (SPEC §3.1): with ``outside='infeasible'``
+    (the default) points outside a field's ``contains`` box are not
+    feasible; ``outside='raise'`` lets the field raise ``ValueError``
+    instead.  Either way a time outside a field's forecast times
+    ``[t[0], t[-1]]`` is held at the nearest slab (persistence; see
+    :meth:`held_outside` to warn about it).
+
     Options beyond the module contract: ``fixed_heading`` (chart yaw, rad)
     judges the relative wave direction for that heading instead of the actual
     one, so that speed depends on position only (SPEC §5 Case 1: James'
-    sectors judged for α = 0); ``outside='infeasible'`` marks points outside
-    a field's ``contains`` box as not feasible instead of letting the field
-    raise ``ValueError`` (the default, ``'raise'``).
+    sectors judged for α = 0).
 
     ``chart_scale``: anything with ``sample(x, y)`` giving the chart's point
     scale factor k (e.g. :meth:`ship_routing.geo.chart.LambertChart.scale_field`),
@@ -95,7 +101,7 @@ class Sea:
     """
 
     def __init__(self, ship, waves=None, currents=None, land=None, min_speed_ms=0.0, *,
-                 fixed_heading=None, outside='raise', chart_scale=None):
+                 fixed_heading=None, outside='infeasible', chart_scale=None):
         if not (hasattr(ship, 'speed') and hasattr(ship, 'calm_speed_ms')):
             raise ValueError(f'ship must be a speed model with speed() and calm_speed_ms, '
                              f'got {ship!r}')
@@ -134,13 +140,101 @@ class Sea:
     def _sample(field, x, y, t, inside):
         """Sample a field at the inside points only; outside ones take an inside stand-in."""
         if inside is None or inside.all():
-            return field.sample(x, y, t)
+            return _held_sample(field, x, y, t)
         if not inside.any():
             return None
         k = np.flatnonzero(inside)[0]
         xs = np.where(inside, x, x.flat[k])
         ys = np.where(inside, y, y.flat[k])
-        return field.sample(xs, ys, t)
+        return _held_sample(field, xs, ys, t)
+
+    def _fields(self):
+        """Return the fields that bound the sea (waves, currents, chart scale) present."""
+        return [f for f in (self.waves, self.currents, self.chart_scale) if f is not None]
+
+    def _gridded(self):
+        """Return the gridded fields: those with ``x``/``y`` axes and ``contains``."""
+        return [f for f in self._fields()
+                if hasattr(f, 'x') and hasattr(f, 'y') and hasattr(f, 'contains')]
+
+    def _timed(self):
+        """Return the fields with more than one forecast time (a ``t`` axis)."""
+        return [f for f in self._fields() if _times(f) is not None]
+
+    def navigable(self, x, y, t=0.0):
+        """
+        Return a boolean mask (the broadcast shape of x, y, t): may a ship be here at all.
+
+        True where the point is not land, inside every field's box (waves,
+        currents, chart scale; whatever ``outside`` says) and the wave height
+        there is finite (not NaN: no data), times held as in :meth:`made_good`.
+        No speed-model work: cheap enough for dense samples along legs.
+        """
+        x, y, t = np.broadcast_arrays(*(np.asarray(a, dtype=float) for a in (x, y, t)))
+        ok = np.isfinite(x) & np.isfinite(y) & np.isfinite(t)
+        for field in self._fields():
+            if hasattr(field, 'contains'):
+                ok &= np.broadcast_to(np.asarray(field.contains(x, y), dtype=bool), x.shape)
+        if self.waves is not None and ok.any():
+            xs, ys, ts = (a if ok.all() else np.where(ok, a, a[ok].flat[0]) for a in (x, y, t))
+            if isinstance(self.waves, fields.WaveField):
+                ok &= self.waves.has_data(xs, ys, ts, hold_time=True)
+            else:
+                hs = np.asarray(_held_sample(self.waves, xs, ys, ts).hs, dtype=float)
+                ok &= np.broadcast_to(np.isfinite(hs), x.shape)
+        if self.land is not None and ok.any():
+            ok &= ~np.broadcast_to(np.asarray(self.land.is_land(np.where(ok, x, 0.0),
+                                                                np.where(ok, y, 0.0)),
+                                              dtype=bool), x.shape)
+        return ok
+
+    def bounds(self):
+        """
+        Return ``(xmin, xmax, ymin, ymax)`` (chart m): the box every gridded field covers.
+
+        The intersection of the cell-centre boxes of the gridded fields
+        (waves, currents, chart scale with ``x``/``y`` axes and ``contains``;
+        empty if ``xmin > xmax`` or ``ymin > ymax``), None when none is
+        gridded (analytic seas).  The land mask does not restrict it.
+        """
+        grids = self._gridded()
+        if not grids:
+            return None
+        return (max(float(f.x[0]) for f in grids), min(float(f.x[-1]) for f in grids),
+                max(float(f.y[0]) for f in grids), min(float(f.y[-1]) for f in grids))
+
+    def resolution_m(self):
+        """Return the finest grid spacing (m) of the gridded fields and the land mask, or None."""
+        steps = []
+        grids = self._gridded() + ([self.land] if hasattr(self.land, 'x') else [])
+        for field in grids:
+            for axis in (np.asarray(field.x, dtype=float), np.asarray(field.y, dtype=float)):
+                if axis.size > 1:
+                    steps.append(float(np.diff(axis).min()))
+        return min(steps) if steps else None
+
+    @property
+    def time_dependent(self):
+        """Return True if some field has more than one forecast time."""
+        return bool(self._timed())
+
+    def time_range(self):
+        """
+        Return ``(t_first, t_last)`` (s): the earliest and latest forecast times, or None.
+
+        Over the fields with more than one time slab (outside the range every
+        field is held, so the sea no longer changes); None if the sea is static.
+        """
+        timed = [_times(f) for f in self._timed()]
+        if not timed:
+            return None
+        return min(float(t[0]) for t in timed), max(float(t[-1]) for t in timed)
+
+    def held_outside(self, t_values):
+        """Return True if any of ``t_values`` (s) is outside a timed field's ``[t[0], t[-1]]``."""
+        t = np.asarray(t_values, dtype=float)
+        return any(bool(((t < times[0]) | (t > times[-1])).any())
+                   for times in (_times(f) for f in self._timed()))
 
     def made_good(self, x, y, track, t=0.0):
         """
@@ -269,6 +363,24 @@ class Sea:
             feasible=ok,
             chart_scale=scale,
         )
+
+
+def _times(field):
+    """Return a field's forecast times if it has more than one, else None."""
+    times = getattr(field, 't', None)
+    if times is None or np.ndim(times) != 1 or len(times) < 2:
+        return None
+    return np.asarray(times, dtype=float)
+
+
+def _held_sample(field, x, y, t):
+    """Sample ``field`` with times outside its forecast held at the nearest slab."""
+    if isinstance(field, fields._Grid):
+        return field.sample(x, y, t, hold_time=True)
+    times = _times(field)
+    if times is not None:
+        t = np.clip(t, times[0], times[-1])
+    return field.sample(x, y, t)
 
 
 def _to(arr, shape):
