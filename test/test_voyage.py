@@ -214,3 +214,41 @@ def test_bad_arguments_raise_naming_them(kwargs, name):
     args.update(kwargs)
     with pytest.raises(ValueError, match=name):
         voyage.sail(rp.uniform_medium(1.0), args.pop('xy'), **args)
+
+
+class _RampCurrent:
+    """A current (β·t, 0) growing linearly in time."""
+
+    def __init__(self, beta):
+        self.beta = beta
+
+    def sample(self, x, y, t=0.0):
+        x, y, t = np.broadcast_arrays(*(np.asarray(a, dtype=float) for a in (x, y, t)))
+        return CurrentSample(self.beta * t, np.zeros(x.shape))
+
+
+def test_current_growing_in_time_over_many_legs():
+    # Along +x: dx/dt = V + β·t, so waypoint x_k is reached at the root of
+    # β·t²/2 + V·t − x_k = 0; 24 legs chained through one time-dependent sea.
+    ship = speed_models.ConstantSpeed(10.0)
+    speed, beta = ship.calm_speed_ms, 2e-4
+    sea = motion.Sea(ship, currents=_RampCurrent(beta))
+    x = np.cumsum(np.concatenate(([0.0], np.linspace(5000.0, 20000.0, 24))))
+    xy = np.column_stack((x, np.zeros_like(x)))
+    exact = (-speed + np.sqrt(speed ** 2 + 2.0 * beta * x)) / beta
+    r = voyage.sail(sea, xy)
+    np.testing.assert_allclose(r.eta_s, exact, rtol=1e-6, atol=1e-9)
+    assert r.converged and not r.static
+    assert r.passes < 24               # the Newton chain, not one pass per leg
+
+
+def test_static_flag_gives_the_same_times_on_a_static_sea():
+    medium = rp.linear_speed_medium(0.5)
+    xy = np.array([[0.0, 0.2], [1.0, 2.0], [3.0, 2.0], [3.5, 0.3]])
+    detected = voyage.sail(medium, xy)
+    forced = voyage.sail(medium, xy, static=True)
+    iterated = voyage.sail(medium, xy, static=False)
+    assert detected.static and forced.static and not iterated.static
+    np.testing.assert_allclose(forced.eta_s, detected.eta_s, rtol=1e-12)
+    np.testing.assert_allclose(iterated.eta_s, detected.eta_s, rtol=1e-12)
+    assert forced.evaluations < detected.evaluations
