@@ -1,0 +1,787 @@
+# Copyright 2026 ship_routing contributors
+# SPDX-License-Identifier: Apache-2.0
+"""
+The global search over the sea in two dimensions (issue #7 item 1).
+
+A regular lattice of nodes ``(x0 + i·h, y0 + j·h)`` covers a box of the chart;
+every node is joined to the nodes of a fan of offsets (8: king moves; 16:
+and knight moves; 32: every coprime ``(i, j)`` with ``|i|, |j| <= 3``), the
+start and the goal are extra nodes joined to the lattice nodes within
+``CONNECT_SPACINGS`` spacings (and to each other when the direct segment is
+navigable).  Routes are free to leave the chord's side, round a peninsula
+or run back towards the start.
+
+* **Navigability** (a hard constraint): an edge exists only if every dense
+  sample along it is navigable (:func:`ship_routing.solve.legs.segments_navigable`:
+  not land, inside every field, with sea-state data), judged at the
+  departure time (land and no-data are static).
+* **Price** (SPEC §3): with ψ = 1/(k·G) from the medium's ``made_good``
+  (:func:`ship_routing.solve.track.psi`), an edge of chart length ℓ in the
+  direction d takes ``ℓ·(ψ(a, d) + ψ(b, d))/2`` (the trapezoid rule on
+  node values: ``made_good`` is asked once per node and direction, in one
+  vectorised call).  Case 2 asks along the edge's own direction, Case 1
+  along the chord bearing (speed by position only, as ``track.psi`` with
+  ``p=None``).  Hard limits (infeasible ``made_good`` at an end) remove the
+  edge.  Start and goal edges, and the direct one, are priced the same way
+  at points no more than one spacing apart along them.
+* **Time** (SPEC §3.1): in a sea that changes the node prices are evaluated
+  at times ``t_0 = departure < t_1 < … < t_{m-1}`` (the forecast's slab
+  times within the horizon, or ``DEFAULT_TIME_SAMPLES`` equal steps), the
+  edge's arrival time ``A_k = t_k + c_k`` is made first-in-first-out by the
+  running minimum over later samples (``A_k ← min(A_k, A_{k+1})``, i.e. a
+  ship may linger at a node rather than arrive later by leaving later) and
+  interpolated linearly between samples (beyond the last the last holds).
+  The time-dependent Dijkstra (label = earliest arrival, edge cost at the
+  node's departure time) is then exact for the graph's cost model.
+* **Kernel**: one compiled Dijkstra (numba, binary heap with lazy deletion)
+  for static (one sample) and time-dependent costs, resumable so that a
+  ``cancel`` callable is polled every ``CANCEL_POPS`` pops.
+
+:func:`pull_string` then removes vertices while the straight segment between
+the kept ones stays navigable: an any-angle simplification before the local
+optimiser (geometry only: the travel time is not checked).
+"""
+
+import dataclasses
+import math
+import time
+
+import numba
+import numpy as np
+
+from ship_routing.solve import legs
+from ship_routing.solve import track as trk
+from ship_routing.validation import count, finite, positive
+
+#: Default lattice spacing: the chord over this many spacings ...
+DEFAULT_DIVISIONS = 60
+#: ... but not finer than this fraction of the sea's finest grid spacing.
+RESOLUTION_FRACTION = 0.5
+#: Default box: the chord's bounding box grown by max(MARGIN_FRAC·chord, MARGIN_SPACINGS·h).
+MARGIN_FRAC = 0.25
+MARGIN_SPACINGS = 4.0
+#: Start and goal are joined to the lattice nodes within this many spacings.
+CONNECT_SPACINGS = 1.5
+#: Time samples over the horizon when the sea gives no slab times.
+DEFAULT_TIME_SAMPLES = 25
+#: Most node prices (time samples x directions x nodes) a search evaluates.
+MAX_PRICES = 4_000_000
+#: Default horizon: the chord at the slowest feasible speed, times this (detours).
+HORIZON_FACTOR = 1.5
+#: The kernel polls ``cancel`` after this many heap pops.
+CANCEL_POPS = 4096
+#: Fine-lattice refinement of the edge check in a sea without a resolution (r + 1 samples).
+ANALYTIC_REFINE = 4
+#: Neighbour fans offered.
+FANS = (8, 16, 32)
+
+
+class SearchCancelled(Exception):
+    """The caller's ``cancel()`` returned True during a :func:`search`."""
+
+
+@dataclasses.dataclass(frozen=True)
+class GraphRoute:
+    """
+    The least-time route on the graph, from the exact start to the exact goal.
+
+    ``xy`` (K, 2) chart metres; ``eta_s`` (K,) seconds after departure at each
+    vertex; ``travel_time_s`` (+inf and ``feasible`` False when the goal is
+    unreachable, ``xy`` then the bare chord); ``spacing_m`` the lattice
+    spacing; ``n_nodes`` and ``n_edges`` the graph's size (edges that
+    exist: navigable, feasible at some time); ``message`` says what was done;
+    ``timings_ms`` the wall time of each phase.
+    """
+
+    xy: np.ndarray
+    eta_s: np.ndarray
+    travel_time_s: float
+    feasible: bool
+    spacing_m: float
+    n_nodes: int
+    n_edges: int
+    message: str
+    timings_ms: dict = dataclasses.field(default_factory=dict)
+
+
+@dataclasses.dataclass(frozen=True)
+class Lattice:
+    """Nodes ``(x0 + i·h, y0 + j·h)``, ``i < nx``, ``j < ny``; node id ``j·nx + i``."""
+
+    x0: float
+    y0: float
+    spacing_m: float
+    nx: int
+    ny: int
+
+    @property
+    def n(self):
+        """Return the number of lattice nodes."""
+        return self.nx * self.ny
+
+    def xy(self):
+        """Return the (n, 2) chart coordinates (m) of the nodes in id order."""
+        gx, gy = np.meshgrid(self.x0 + self.spacing_m * np.arange(self.nx),
+                             self.y0 + self.spacing_m * np.arange(self.ny))
+        return np.column_stack((gx.ravel(), gy.ravel()))
+
+
+@dataclasses.dataclass
+class Graph:
+    """
+    The search graph in CSR form (:func:`build`), ready for :func:`shortest`.
+
+    ``node_xy`` (N, 2) chart m (lattice nodes, then start, then goal);
+    ``indptr`` (N + 1,), ``heads`` (E,): edges leaving node u are
+    ``heads[indptr[u]:indptr[u+1]]``; ``delay`` (m, E) seconds to sail each
+    edge when leaving at ``times[k]`` (FIFO-corrected, +inf = not at that
+    time); ``times`` (m,) seconds, ``times[0]`` the departure.
+    """
+
+    node_xy: np.ndarray
+    indptr: np.ndarray
+    heads: np.ndarray
+    delay: np.ndarray
+    times: np.ndarray
+    source: int
+    target: int
+    lattice: Lattice
+    time_dependent: bool
+    timings_ms: dict
+    notes: list
+
+
+def fan(neighbours):
+    """
+    Return the (ndir, 2) integer offsets of a fan of ``neighbours`` (8, 16 or 32).
+
+    The first half are the offsets with ``j > 0`` or ``j == 0 < i``; the
+    second half their negatives in the same order (``off[d + ndir/2] = −off[d]``).
+    """
+    if neighbours not in FANS:
+        raise ValueError(f'neighbours must be one of {FANS}, got {neighbours!r}')
+    reach = {8: 1, 16: 2, 32: 3}[neighbours]
+    half = []
+    for i in range(-reach, reach + 1):
+        for j in range(0, reach + 1):
+            if (j == 0 and i <= 0) or math.gcd(i, j) != 1:
+                continue
+            if neighbours == 16 and abs(i) + abs(j) > 3:
+                continue
+            half.append((i, j))
+    half.sort(key=lambda o: math.atan2(o[1], o[0]))
+    half = np.array(half, dtype=np.int64)
+    out = np.concatenate((half, -half))
+    if len(out) != neighbours:                      # pragma: no cover - by construction
+        raise AssertionError(f'fan of {neighbours} has {len(out)} offsets')
+    return out
+
+
+def largest_gap_rad(neighbours):
+    """Return the largest angle (rad) between adjacent directions of a fan."""
+    off = fan(neighbours)
+    ang = np.sort(np.arctan2(off[:, 1], off[:, 0]))
+    gaps = np.diff(np.concatenate((ang, [ang[0] + 2.0 * np.pi])))
+    return float(gaps.max())
+
+
+# --- lattice geometry -------------------------------------------------------------
+
+def _box(value):
+    """Return ``(xmin, xmax, ymin, ymax)`` floats of a box, refusing an empty one."""
+    try:
+        arr = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f'box must be (xmin, xmax, ymin, ymax) in m, got {value!r}') from None
+    if arr.shape != (4,) or not np.all(np.isfinite(arr)) or not (
+            arr[0] < arr[1] and arr[2] < arr[3]):
+        raise ValueError(f'box must be (xmin, xmax, ymin, ymax) in m with xmin < xmax and '
+                         f'ymin < ymax, got {value!r}')
+    return tuple(float(v) for v in arr)
+
+
+def _call(sea, name):
+    """Return ``sea.name()`` when the medium has that method, else None."""
+    method = getattr(sea, name, None)
+    return method() if callable(method) else None
+
+
+def make_lattice(frame, spacing_m=None, box=None, max_nodes=40000, resolution_m=None):
+    """
+    Return the :class:`Lattice` over ``box`` for the chord of ``frame`` (a RouteFrame).
+
+    ``spacing_m`` default: ``chord / DEFAULT_DIVISIONS`` but not finer than
+    ``RESOLUTION_FRACTION·resolution_m``; enlarged (by 1 % steps from the
+    area bound) until the node count is at most ``max_nodes``.  ``box``
+    default: the chord's bounding box grown by
+    ``max(MARGIN_FRAC·chord, MARGIN_SPACINGS·h)`` on every side.  The nodes
+    are centred in the box.
+    """
+    chord = frame.length_m
+    if spacing_m is None:
+        spacing = chord / DEFAULT_DIVISIONS
+        if resolution_m is not None:
+            spacing = max(spacing, RESOLUTION_FRACTION * float(resolution_m))
+    else:
+        spacing = positive('spacing_m', spacing_m)
+    if box is None:
+        margin = max(MARGIN_FRAC * chord, MARGIN_SPACINGS * spacing)
+        xs = (frame.start[0], frame.goal[0])
+        ys = (frame.start[1], frame.goal[1])
+        box = (min(xs) - margin, max(xs) + margin, min(ys) - margin, max(ys) + margin)
+    xmin, xmax, ymin, ymax = _box(box)
+    width, height = xmax - xmin, ymax - ymin
+
+    def size(h):
+        return int(width / h * (1 + 1e-12)) + 1, int(height / h * (1 + 1e-12)) + 1
+
+    nx, ny = size(spacing)
+    if nx * ny > max_nodes:
+        # (W/h + 1)(H/h + 1) <= max_nodes, solved for h, then nudged up until it fits.
+        a = max_nodes - 1.0
+        spacing = max(spacing, ((width + height) + math.sqrt((width + height) ** 2
+                                                             + 4.0 * a * width * height))
+                      / (2.0 * a))
+        nx, ny = size(spacing)
+        while nx * ny > max_nodes:
+            spacing *= 1.01
+            nx, ny = size(spacing)
+    x0 = xmin + 0.5 * (width - (nx - 1) * spacing)
+    y0 = ymin + 0.5 * (height - (ny - 1) * spacing)
+    return Lattice(x0=x0, y0=y0, spacing_m=spacing, nx=nx, ny=ny)
+
+
+# --- time samples -------------------------------------------------------------------
+
+def _slab_times(sea):
+    """Return the sorted union of the forecast slab times of the sea's fields (may be empty)."""
+    out = []
+    for name in ('waves', 'currents'):
+        t = getattr(getattr(sea, name, None), 't', None)
+        if t is not None and np.size(t) > 1:
+            out.append(np.asarray(t, dtype=float).ravel())
+    return np.unique(np.concatenate(out)) if out else np.zeros(0)
+
+
+def _is_time_dependent(sea):
+    flag = getattr(sea, 'time_dependent', None)
+    if flag is not None:
+        return bool(flag)
+    return _slab_times(sea).size > 1
+
+
+def _time_range(sea):
+    value = _call(sea, 'time_range')
+    if value is not None:
+        return float(value[0]), float(value[1])
+    slabs = _slab_times(sea)
+    return (float(slabs[0]), float(slabs[-1])) if slabs.size > 1 else None
+
+
+def _sample_times(sea, departure, horizon, budget):
+    """
+    Return ``(times, sampled_at)``: the time samples (from the departure) and the times asked.
+
+    Slab times strictly inside ``(departure, departure + horizon)`` and the
+    horizon's end, or ``DEFAULT_TIME_SAMPLES`` equal steps when the sea
+    gives none; at most ``budget`` samples (evenly thinned).  The medium is
+    asked at the times clipped to its forecast range (the nearest slab holds).
+    """
+    end = departure + horizon
+    slabs = _slab_times(sea)
+    if slabs.size > 1:
+        inner = slabs[(slabs > departure) & (slabs < end)]
+        times = np.concatenate(([departure], inner, [end]))
+    else:
+        times = np.linspace(departure, end, DEFAULT_TIME_SAMPLES)
+    budget = max(2, int(budget))
+    if times.size > budget:
+        keep = np.unique(np.round(np.linspace(0, times.size - 1, budget)).astype(int))
+        times = times[keep]
+    rng = _time_range(sea)
+    asked = times if rng is None else np.clip(times, rng[0], rng[1])
+    return times, asked
+
+
+# --- pricing ------------------------------------------------------------------------
+
+def _psi(sea, x, y, yaw, t):
+    """Return ψ = 1/(k·G) (s per chart m) broadcast over x, y, yaw, t; +inf where infeasible."""
+    mg = sea.made_good(x, y, yaw, t)
+    shape = np.broadcast_shapes(np.shape(x), np.shape(y), np.shape(yaw), np.shape(t))
+    speed = np.broadcast_to(np.asarray(getattr(mg, 'chart_speed', mg.ground_speed),
+                                       dtype=float), shape)
+    ok = np.broadcast_to(np.asarray(mg.feasible, dtype=bool), shape) & np.isfinite(speed) \
+        & (speed > 0.0)
+    return np.where(ok, 1.0 / np.where(ok, speed, 1.0), np.inf)
+
+
+def _polyline_cost(sea, case, frame, ax, ay, bx, by, spacing, asked):
+    """
+    Return ``(m, M)`` seconds to sail segments A→B leaving at each asked time.
+
+    Each segment is cut into pieces no longer than ``spacing`` and priced by
+    the trapezoid rule on ψ at the piece ends, all at the leaving time (the
+    graph's cost model).  One ``made_good`` call for every point.
+    """
+    ax, ay, bx, by = (np.asarray(a, dtype=float) for a in (ax, ay, bx, by))
+    if ax.size == 0:
+        return np.zeros((asked.size, 0))
+    length = np.hypot(bx - ax, by - ay)
+    pieces = np.maximum(1, np.ceil(length / spacing * (1 - 1e-12)).astype(int))
+    counts = pieces + 1
+    owner = np.repeat(np.arange(ax.size), counts)
+    first = np.concatenate(([0], np.cumsum(counts)[:-1]))
+    frac = (np.arange(owner.size) - first[owner]) / pieces[owner]
+    px = ax[owner] + frac * (bx - ax)[owner]
+    py = ay[owner] + frac * (by - ay)[owner]
+    yaw = np.arctan2(by - ay, bx - ax)[owner] if case == 2 else frame.bearing
+    psi = _psi(sea, px[np.newaxis], py[np.newaxis], np.broadcast_to(yaw, px.shape)[np.newaxis],
+               asked[:, np.newaxis])
+    weight = np.ones(owner.size)
+    weight[first] = 0.5
+    weight[first + counts - 1] = 0.5
+    with np.errstate(invalid='ignore'):
+        total = np.add.reduceat(psi * weight, first, axis=1) * (length / pieces)
+    return np.where(np.isnan(total), np.inf, total)
+
+
+def _marched_cost(sea, case, frame, a, b, spacing, times, asked):
+    """
+    Return the time (s) to sail A→B leaving at ``times[0]``, each piece priced when reached.
+
+    ψ at the piece ends is interpolated in time at the moment the ship
+    reaches the piece (a long direct edge in a changing sea).
+    """
+    length = float(np.hypot(b[0] - a[0], b[1] - a[1]))
+    pieces = max(1, int(math.ceil(length / spacing * (1 - 1e-12))))
+    frac = np.arange(pieces + 1) / pieces
+    px = a[0] + frac * (b[0] - a[0])
+    py = a[1] + frac * (b[1] - a[1])
+    yaw = math.atan2(b[1] - a[1], b[0] - a[0]) if case == 2 else frame.bearing
+    psi = _psi(sea, px[np.newaxis], py[np.newaxis], yaw, asked[:, np.newaxis])
+    seg = length / pieces
+    t = float(times[0])
+    for j in range(pieces):
+        p0 = np.interp(t, times, psi[:, j])
+        p1 = np.interp(t, times, psi[:, j + 1])
+        if not (np.isfinite(p0) and np.isfinite(p1)):
+            return math.inf
+        t += 0.5 * seg * (p0 + p1)
+    return t - float(times[0])
+
+
+def _fifo(cost, times):
+    """Return delays whose arrival ``t_k + d_k`` is non-decreasing in k (running minimum)."""
+    if times.size == 1:
+        return cost
+    arrival = times[:, np.newaxis] + cost
+    arrival = np.minimum.accumulate(arrival[::-1], axis=0)[::-1]
+    return arrival - times[:, np.newaxis]
+
+
+def _navigable_pairs(sea, lat, offsets, pairs, t, step):
+    """
+    Return the node pairs of each direction whose edge is navigable all along.
+
+    Each edge is sampled at most ``step`` apart, ends included (the rule of
+    :func:`ship_routing.solve.legs.segments_navigable`).  When it takes
+    fewer points, the samples are shared on a fine lattice of spacing
+    ``h/r`` (``r = ceil(h·|offset|max / step)``: the ``r + 1`` points
+    ``(r·i + di·s, r·j + dj·s)``, ``s = 0..r``, of every edge lie on it),
+    one :func:`legs.navigable_points` call for all; otherwise every edge is
+    sampled on its own by :func:`legs.segments_navigable`.  A sea without a
+    resolution (``step`` None) is judged on the fine lattice with
+    ``r = ANALYTIC_REFINE``.
+    """
+    h = lat.spacing_m
+    longest = max(math.hypot(*o) for o in offsets)
+    if step is None:
+        r = ANALYTIC_REFINE
+        fine = True
+    else:
+        r = max(1, int(math.ceil(h * longest / step * (1 - 1e-12))))
+        per_edge = sum(len(a) * (math.ceil(h * math.hypot(*o) / step) + 1)
+                       for o, (a, _) in zip(offsets, pairs))
+        fine = ((lat.nx - 1) * r + 1) * ((lat.ny - 1) * r + 1) < per_edge
+    if fine:
+        fx = lat.x0 + (h / r) * np.arange((lat.nx - 1) * r + 1)
+        fy = lat.y0 + (h / r) * np.arange((lat.ny - 1) * r + 1)
+        gx, gy = np.meshgrid(fx, fy)
+        ok = legs.navigable_points(sea, gx, gy, t).reshape(gx.shape)
+        s = np.arange(r + 1)
+        out = []
+        for (di, dj), (a, b) in zip(offsets, pairs):
+            col = r * (a % lat.nx)[:, np.newaxis] + int(di) * s
+            row = r * (a // lat.nx)[:, np.newaxis] + int(dj) * s
+            good = ok[row, col].all(axis=1)
+            out.append((a[good], b[good]))
+        return out
+    nodes = lat.xy()
+    sizes = [len(a) for a, _ in pairs]
+    all_a = np.concatenate([a for a, _ in pairs])
+    all_b = np.concatenate([b for _, b in pairs])
+    good = legs.segments_navigable(sea, nodes[all_a, 0], nodes[all_a, 1], nodes[all_b, 0],
+                                   nodes[all_b, 1], t, step)
+    splits = np.cumsum(sizes)[:-1]
+    return [(a[g], b[g]) for (a, b), g in zip(pairs, np.split(good, splits))]
+
+
+# --- the graph -----------------------------------------------------------------------
+
+def _check_cancel(cancel):
+    if cancel is not None and cancel():
+        raise SearchCancelled('search cancelled')
+
+
+def build(sea, start_xy, goal_xy, *, case=2, departure_time_s=0.0, spacing_m=None,
+          neighbours=16, box=None, max_nodes=40000, horizon_s=None, cancel=None):
+    """Return the priced :class:`Graph` of :func:`search` (same arguments)."""
+    clock = time.perf_counter()
+    timings = {}
+    notes = []
+    frame = trk.RouteFrame(start_xy, goal_xy)
+    if case not in (1, 2):
+        raise ValueError(f'case must be 1 or 2, got {case!r}')
+    departure = finite('departure_time_s', departure_time_s)
+    fan_off = fan(neighbours)
+    max_nodes = count('max_nodes', max_nodes, minimum=4)
+    if horizon_s is not None:
+        horizon_s = positive('horizon_s', horizon_s)
+    if cancel is not None and not callable(cancel):
+        raise ValueError(f'cancel must be callable or None, got {cancel!r}')
+    if box is None:
+        box = _call(sea, 'bounds')
+    lat = make_lattice(frame, spacing_m, box, max_nodes, _call(sea, 'resolution_m'))
+    h = lat.spacing_m
+    nodes = lat.xy()
+    n = lat.n
+    node_xy = np.concatenate((nodes, frame.start[np.newaxis], frame.goal[np.newaxis]))
+    source, target = n, n + 1
+    step = legs.default_step(sea)
+
+    def lap(name):
+        nonlocal clock
+        now = time.perf_counter()
+        timings[name] = timings.get(name, 0.0) + 1e3 * (now - clock)
+        clock = now
+
+    lap('lattice')
+    _check_cancel(cancel)
+
+    # Navigability: nodes, then every candidate edge densely (each undirected pair once).
+    nav = legs.navigable_points(sea, nodes[:, 0], nodes[:, 1], departure)
+    ndir = len(fan_off)
+    half = ndir // 2
+    ii = np.arange(n) % lat.nx
+    jj = np.arange(n) // lat.nx
+    pairs = []                          # per half-direction: (tails, heads) navigable
+    for d in range(half):
+        di, dj = (int(v) for v in fan_off[d])
+        ok = (ii + di >= 0) & (ii + di < lat.nx) & (jj + dj < lat.ny) & nav
+        a = np.flatnonzero(ok)
+        b = a + dj * lat.nx + di
+        a, b = a[nav[b]], b[nav[b]]
+        pairs.append((a, b))
+    pairs = _navigable_pairs(sea, lat, fan_off[:half], pairs, departure, step)
+
+    # Start and goal connectors and the direct edge.
+    radius = CONNECT_SPACINGS * h
+    near_s = np.flatnonzero(nav & (np.hypot(*(nodes - frame.start).T) <= radius))
+    near_g = np.flatnonzero(nav & (np.hypot(*(nodes - frame.goal).T) <= radius))
+    sp_tail = np.concatenate((np.full(near_s.size, source), near_g, [source]))
+    sp_head = np.concatenate((near_s, np.full(near_g.size, target), [target]))
+    sp_ok = legs.segments_navigable(sea, node_xy[sp_tail, 0], node_xy[sp_tail, 1],
+                                    node_xy[sp_head, 0], node_xy[sp_head, 1], departure, step)
+    sp_tail, sp_head = sp_tail[sp_ok], sp_head[sp_ok]
+    direct = bool(sp_ok[-1])
+    lap('navigability')
+    _check_cancel(cancel)
+
+    # Node prices at the departure, then (time-dependent) at the later samples.
+    idx = np.flatnonzero(nav)
+    dirs = np.arctan2(fan_off[:, 1], fan_off[:, 0]).astype(float)
+    yaw = dirs[:, np.newaxis] if case == 2 else np.array([[frame.bearing]])
+    psi0 = _psi(sea, nodes[idx, 0][np.newaxis], nodes[idx, 1][np.newaxis], yaw,
+                np.asarray(departure))
+    rng = _time_range(sea)
+    times = np.array([departure])
+    asked = np.array([departure if rng is None else min(max(departure, rng[0]), rng[1])])
+    dependent = _is_time_dependent(sea)
+    if dependent:
+        finite_psi = psi0[np.isfinite(psi0)]
+        if horizon_s is None:
+            if finite_psi.size == 0:
+                horizon_s = 1.0
+            else:
+                horizon_s = HORIZON_FACTOR * frame.length_m * float(finite_psi.max())
+            if rng is not None and rng[1] > departure:
+                horizon_s = min(horizon_s, rng[1] - departure)
+        if rng is not None and rng[1] <= departure:
+            notes.append('forecast ends before the departure: its last slab holds')
+        else:
+            budget = MAX_PRICES // max(1, yaw.shape[0] * idx.size)
+            times, asked = _sample_times(sea, departure, horizon_s, budget)
+    if times.size > 1:
+        later = _psi(sea, nodes[idx, 0][np.newaxis, np.newaxis],
+                     nodes[idx, 1][np.newaxis, np.newaxis], yaw[np.newaxis],
+                     asked[1:, np.newaxis, np.newaxis])
+        psi_nav = np.concatenate((psi0[np.newaxis], later))
+    else:
+        psi_nav = psi0[np.newaxis]
+    m = times.size
+    psi = np.full((m, yaw.shape[0], n), np.inf)
+    psi[:, :, idx] = psi_nav
+    lap('pricing')
+    _check_cancel(cancel)
+
+    # Edge delays (m, E) for both directions of every navigable pair.
+    tails, heads, delays = [], [], []
+    for d in range(half):
+        a, b = pairs[d]
+        length = h * math.hypot(*fan_off[d])
+        for dd, u, v in ((d, a, b), (d + half, b, a)):
+            col = dd if case == 2 else 0
+            c = 0.5 * length * (psi[:, col, u] + psi[:, col, v])
+            tails.append(u)
+            heads.append(v)
+            delays.append(c)
+    sp_cost = _polyline_cost(sea, case, frame, node_xy[sp_tail, 0], node_xy[sp_tail, 1],
+                             node_xy[sp_head, 0], node_xy[sp_head, 1], h, asked)
+    if direct and m > 1:
+        sp_cost[:, -1] = _marched_cost(sea, case, frame, frame.start, frame.goal, h, times,
+                                       asked)
+    tails.append(sp_tail)
+    heads.append(sp_head)
+    delays.append(sp_cost)
+    tails = np.concatenate(tails)
+    heads = np.concatenate(heads)
+    delay = _fifo(np.concatenate(delays, axis=1), times)
+    keep = np.isfinite(delay).any(axis=0)
+    order = np.flatnonzero(keep)
+    order = order[np.argsort(tails[order], kind='stable')]
+    heads = np.ascontiguousarray(heads[order], dtype=np.int64)
+    delay = np.ascontiguousarray(delay[:, order])
+    indptr = np.zeros(n + 3, dtype=np.int64)
+    np.cumsum(np.bincount(tails[order], minlength=n + 2), out=indptr[1:])
+    lap('pricing')
+    return Graph(node_xy=node_xy, indptr=indptr, heads=heads, delay=delay, times=times,
+                 source=source, target=target, lattice=lat, time_dependent=m > 1,
+                 timings_ms=timings, notes=notes)
+
+
+# --- the kernel ----------------------------------------------------------------------
+
+@numba.njit(cache=True)
+def _dijkstra_kernel(indptr, heads, delay, times, arrival, parent, done, heap_key, heap_node,
+                     state, target, budget):
+    """
+    Pop at most ``budget`` heap entries of a time-dependent Dijkstra; resumable.
+
+    ``state[0]`` the heap's size (in and out).  Return 0 when the heap is
+    empty, 1 when ``target`` is settled, 2 when the budget is spent.  The edge
+    ``e`` leaving u at time t arrives at ``t + d(t)``, ``d`` interpolated
+    linearly in ``delay[:, e]`` over ``times`` (held beyond the ends).
+    """
+    m = times.shape[0]
+    size = state[0]
+    pops = 0
+    while size > 0:
+        if pops >= budget:
+            state[0] = size
+            return 2
+        key = heap_key[0]
+        u = heap_node[0]
+        size -= 1
+        if size > 0:
+            lk = heap_key[size]
+            ln = heap_node[size]
+            i = 0
+            while True:
+                c = 2 * i + 1
+                if c >= size:
+                    break
+                if c + 1 < size and heap_key[c + 1] < heap_key[c]:
+                    c += 1
+                if heap_key[c] < lk:
+                    heap_key[i] = heap_key[c]
+                    heap_node[i] = heap_node[c]
+                    i = c
+                else:
+                    break
+            heap_key[i] = lk
+            heap_node[i] = ln
+        pops += 1
+        if done[u]:
+            continue
+        done[u] = True
+        if u == target:
+            state[0] = size
+            return 1
+        k = 0
+        f = 0.0
+        if m > 1:
+            if key >= times[m - 1]:
+                k = m - 1
+            elif key > times[0]:
+                k = np.searchsorted(times, key, side='right') - 1
+                f = (key - times[k]) / (times[k + 1] - times[k])
+        for e in range(indptr[u], indptr[u + 1]):
+            v = heads[e]
+            if done[v]:
+                continue
+            d = delay[k, e]
+            if f > 0.0:
+                d = (1.0 - f) * d + f * delay[k + 1, e]
+            a = key + d
+            if a < arrival[v]:
+                arrival[v] = a
+                parent[v] = u
+                i = size
+                size += 1
+                while i > 0:
+                    p = (i - 1) // 2
+                    if heap_key[p] <= a:
+                        break
+                    heap_key[i] = heap_key[p]
+                    heap_node[i] = heap_node[p]
+                    i = p
+                heap_key[i] = a
+                heap_node[i] = v
+    state[0] = size
+    return 0
+
+
+def shortest(graph, cancel=None, budget=CANCEL_POPS):
+    """
+    Return ``(arrival, parent)``: earliest arrival time (s) at every node and its parent.
+
+    Runs the compiled kernel from ``graph.source`` at ``graph.times[0]``
+    until the target is settled (or nothing is left), polling ``cancel``
+    every ``budget`` pops (raises :class:`SearchCancelled`).  ``parent`` is
+    −1 where no path was found.
+    """
+    n_nodes = graph.node_xy.shape[0]
+    arrival = np.full(n_nodes, np.inf)
+    parent = np.full(n_nodes, -1, dtype=np.int64)
+    done = np.zeros(n_nodes, dtype=np.bool_)
+    cap = graph.heads.size + 2
+    heap_key = np.empty(cap)
+    heap_node = np.empty(cap, dtype=np.int64)
+    arrival[graph.source] = graph.times[0]
+    heap_key[0] = graph.times[0]
+    heap_node[0] = graph.source
+    state = np.array([1], dtype=np.int64)
+    while True:
+        status = _dijkstra_kernel(graph.indptr, graph.heads, graph.delay, graph.times, arrival,
+                                  parent, done, heap_key, heap_node, state, graph.target,
+                                  budget)
+        if status != 2:
+            break
+        _check_cancel(cancel)
+    return arrival, parent
+
+
+def search(sea, start_xy, goal_xy, *, case=2, departure_time_s=0.0, spacing_m=None,
+           neighbours=16, box=None, max_nodes=40000, horizon_s=None, cancel=None):
+    """
+    Return the least-time :class:`GraphRoute` from ``start_xy`` to ``goal_xy`` (chart m).
+
+    ``sea`` the medium (``made_good``; ``navigable``, ``bounds``,
+    ``resolution_m``, ``time_range``, ``time_dependent`` used when present);
+    ``case`` 1 (priced along the chord bearing) or 2 (along each edge);
+    ``departure_time_s`` s; ``spacing_m`` the lattice spacing (default
+    :func:`make_lattice`'s); ``neighbours`` 8, 16 or 32; ``box``
+    ``(xmin, xmax, ymin, ymax)`` m (default ``sea.bounds()``, else the grown
+    chord box); ``max_nodes`` bound on lattice nodes (spacing enlarged to
+    meet it); ``horizon_s`` time covered by the time samples (default
+    ``HORIZON_FACTOR``·chord at the slowest feasible speed, capped by the
+    forecast); ``cancel`` a callable polled between phases and during the
+    kernel (True raises :class:`SearchCancelled`).  See the module docstring.
+    """
+    graph = build(sea, start_xy, goal_xy, case=case, departure_time_s=departure_time_s,
+                  spacing_m=spacing_m, neighbours=neighbours, box=box, max_nodes=max_nodes,
+                  horizon_s=horizon_s, cancel=cancel)
+    clock = time.perf_counter()
+    arrival, parent = shortest(graph, cancel)
+    timings = dict(graph.timings_ms)
+    timings['kernel'] = 1e3 * (time.perf_counter() - clock)
+    n_nodes = graph.node_xy.shape[0]
+    n_edges = int(graph.heads.size)
+    lat = graph.lattice
+    size = f'{lat.nx} x {lat.ny} lattice at {lat.spacing_m:.6g} m, {n_edges} edges'
+    if graph.time_dependent:
+        size += f', {graph.times.size} time samples'
+    notes = ''.join('; ' + note for note in graph.notes)
+    departure = graph.times[0]
+    if not np.isfinite(arrival[graph.target]):
+        return GraphRoute(xy=node_xy_pair(graph), eta_s=np.array([0.0, np.inf]),
+                          travel_time_s=math.inf, feasible=False, spacing_m=lat.spacing_m,
+                          n_nodes=n_nodes, n_edges=n_edges,
+                          message=f'goal unreachable on the graph ({size}){notes}',
+                          timings_ms=timings)
+    path = [graph.target]
+    while path[-1] != graph.source:
+        path.append(int(parent[path[-1]]))
+    path = np.array(path[::-1])
+    eta = arrival[path] - departure
+    return GraphRoute(xy=graph.node_xy[path].copy(), eta_s=eta, travel_time_s=float(eta[-1]),
+                      feasible=True, spacing_m=lat.spacing_m, n_nodes=n_nodes, n_edges=n_edges,
+                      message=f'least-time graph route ({size}){notes}', timings_ms=timings)
+
+
+def node_xy_pair(graph):
+    """Return the (2, 2) chart coordinates of the graph's start and goal."""
+    return graph.node_xy[[graph.source, graph.target]].copy()
+
+
+# --- any-angle simplification ----------------------------------------------------------
+
+#: Candidate segments :func:`pull_string` checks per call.
+PULL_CHUNK = 16
+
+
+def pull_string(sea, xy, t=0.0, step_m=None):
+    """
+    Return ``xy`` with vertices removed while the straight segments stay navigable.
+
+    From each kept vertex the route runs straight to the last vertex before
+    the first one whose straight segment is not navigable
+    (:func:`ship_routing.solve.legs.segments_navigable` at time ``t``, samples
+    at most ``step_m`` apart: default the sea's :func:`legs.default_step`,
+    else a quarter of the route's shortest leg).  Geometry only: the travel
+    time of the simplified route is not checked (a straight cut may cross
+    slow water the graph went round), so a local optimiser should follow.
+    """
+    xy = np.asarray(xy, dtype=float)
+    if xy.ndim != 2 or xy.shape[1] != 2 or xy.shape[0] < 2 or not np.all(np.isfinite(xy)):
+        raise ValueError(f'xy must be (K >= 2, 2) finite chart metres, got shape {xy.shape}')
+    if step_m is None:
+        step_m = legs.default_step(sea)
+        if step_m is None:
+            gaps = np.hypot(*np.diff(xy, axis=0).T)
+            gaps = gaps[gaps > 0.0]
+            step_m = 0.25 * float(gaps.min()) if gaps.size else 1.0
+    else:
+        step_m = positive('step_m', step_m)
+    last = xy.shape[0] - 1
+    keep = [0]
+    i = 0
+    while i < last:
+        best = i + 1
+        lo = i + 2
+        while lo <= last:
+            js = np.arange(lo, min(last, lo + PULL_CHUNK - 1) + 1)
+            ok = legs.segments_navigable(sea, xy[i, 0], xy[i, 1], xy[js, 0], xy[js, 1], t,
+                                         step_m)
+            if ok.all():
+                best = int(js[-1])
+                lo = best + 1
+                continue
+            first_bad = int(np.argmin(ok))
+            if first_bad > 0:
+                best = int(js[first_bad - 1])
+            break
+        keep.append(best)
+        i = best
+    return xy[keep].copy()

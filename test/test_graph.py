@@ -1,0 +1,416 @@
+# Copyright 2026 ship_routing contributors
+# SPDX-License-Identifier: Apache-2.0
+"""The global search over the sea in two dimensions against known answers (issue #7)."""
+
+import itertools
+import math
+
+import numpy as np
+import pytest
+
+from ship_routing.sea import reference_problems as rp
+from ship_routing.sea.fields import LandMask
+from ship_routing.sea.motion import Sea, SpeedMadeGood
+from ship_routing.sea.speed_models import ConstantSpeed
+from ship_routing.solve import graph
+from ship_routing.solve import legs
+
+
+# --- helpers ----------------------------------------------------------------------------
+
+def _small_graph(n, edges, delay, times):
+    """Return a :class:`graph.Graph` of ``n`` nodes from (tail, head) pairs and (m, E) delays."""
+    edges = np.asarray(edges, dtype=np.int64).reshape(-1, 2)
+    order = np.argsort(edges[:, 0], kind='stable')
+    indptr = np.zeros(n + 1, dtype=np.int64)
+    np.cumsum(np.bincount(edges[order, 0], minlength=n), out=indptr[1:])
+    return graph.Graph(node_xy=np.zeros((n, 2)), indptr=indptr,
+                       heads=np.ascontiguousarray(edges[order, 1]),
+                       delay=np.ascontiguousarray(np.asarray(delay, dtype=float)[:, order]),
+                       times=np.asarray(times, dtype=float), source=0, target=n - 1,
+                       lattice=graph.Lattice(0.0, 0.0, 1.0, 1, 1), time_dependent=len(times) > 1,
+                       timings_ms={}, notes=[])
+
+
+def _delay_at(delay_e, times, t):
+    """Piecewise-linear delay of one edge at time t, held beyond the samples (written apart)."""
+    if t <= times[0]:
+        return delay_e[0]
+    if t >= times[-1]:
+        return delay_e[-1]
+    k = int(np.searchsorted(times, t, side='right')) - 1
+    f = (t - times[k]) / (times[k + 1] - times[k])
+    if f == 0.0:
+        return delay_e[k]
+    return (1.0 - f) * delay_e[k] + f * delay_e[k + 1]
+
+
+def _bellman_ford(n, edges, delay, times, t0):
+    """Earliest arrivals by label correcting until nothing changes (FIFO: exact)."""
+    arrival = np.full(n, np.inf)
+    arrival[0] = t0
+    for _ in range(n + 1):
+        changed = False
+        for e, (u, v) in enumerate(edges):
+            if np.isfinite(arrival[u]):
+                a = arrival[u] + _delay_at(delay[:, e], times, arrival[u])
+                if a < arrival[v]:
+                    arrival[v] = a
+                    changed = True
+        if not changed:
+            break
+    return arrival
+
+
+def _enumerate(n, edges, delay, times, t0):
+    """Earliest arrival at the last node over every simple path (exhaustive)."""
+    best = np.inf
+    for length in range(1, n):
+        for mid in itertools.permutations(range(1, n - 1), length - 1):
+            nodes = (0,) + mid + (n - 1,)
+            t = t0
+            for u, v in zip(nodes[:-1], nodes[1:]):
+                es = [e for e, p in enumerate(edges) if tuple(p) == (u, v)]
+                if not es:
+                    t = np.inf
+                    break
+                t = min(t + _delay_at(delay[:, e], times, t) for e in es)
+            best = min(best, t)
+    return best
+
+
+def _without_direct(g):
+    """Remove the start -> goal edge (so that only lattice paths remain)."""
+    for e in range(g.indptr[g.source], g.indptr[g.source + 1]):
+        if g.heads[e] == g.target:
+            g.delay[:, e] = np.inf
+    return g
+
+
+def _lattice_time(sea, start, goal, box, neighbours, spacing=1.0, case=2):
+    g = _without_direct(graph.build(sea, start, goal, case=case, spacing_m=spacing,
+                                    box=box, neighbours=neighbours))
+    arrival, _ = graph.shortest(g)
+    return arrival[g.target]
+
+
+def _route_navigable(sea, xy, step):
+    return legs.segments_navigable(sea, xy[:-1, 0], xy[:-1, 1], xy[1:, 0], xy[1:, 1], 0.0,
+                                   step)
+
+
+def _land_sea(land_fn, cell=500.0, extent=((-40e3, 140e3), (-70e3, 70e3))):
+    """Return a 10 kn ship over a land mask of ``cell`` m cells where ``land_fn(x, y)`` is True."""
+    x = np.arange(extent[0][0] + cell / 2, extent[0][1], cell)
+    y = np.arange(extent[1][0] + cell / 2, extent[1][1], cell)
+    gx, gy = np.meshgrid(x, y)
+    return Sea(ConstantSpeed(10.0), land=LandMask(x, y, land_fn(gx, gy)))
+
+
+# --- the fan ----------------------------------------------------------------------------
+
+@pytest.mark.parametrize('neighbours, gap_deg', [(8, 45.0), (16, math.degrees(math.atan(0.5))),
+                                                 (32, math.degrees(math.atan(1.0 / 3.0)))])
+def test_fan_offsets_are_coprime_symmetric_and_gaps_known(neighbours, gap_deg):
+    off = graph.fan(neighbours)
+    assert off.shape == (neighbours, 2)
+    assert all(math.gcd(int(i), int(j)) == 1 for i, j in off)
+    assert len({tuple(o) for o in off}) == neighbours
+    np.testing.assert_array_equal(off[neighbours // 2:], -off[:neighbours // 2])
+    assert math.degrees(graph.largest_gap_rad(neighbours)) == pytest.approx(gap_deg, abs=1e-9)
+
+
+def test_fan_refuses_other_sizes():
+    with pytest.raises(ValueError, match='neighbours must be one of'):
+        graph.fan(12)
+
+
+# --- the kernel against brute force -----------------------------------------------------
+
+@pytest.mark.parametrize('seed', range(12))
+def test_static_kernel_matches_bellman_ford_and_enumeration(seed):
+    rng = np.random.default_rng(seed)
+    n = 7
+    edges = [(u, v) for u in range(n) for v in range(n) if u != v and rng.random() < 0.4]
+    delay = rng.uniform(0.1, 5.0, (1, len(edges)))
+    delay[0, rng.random(len(edges)) < 0.1] = np.inf
+    g = _small_graph(n, edges, delay, [3.0])
+    arrival, parent = graph.shortest(g)
+    want = _bellman_ford(n, edges, delay, np.array([3.0]), 3.0)
+    best = _enumerate(n, edges, delay, np.array([3.0]), 3.0)
+    assert best == pytest.approx(want[-1], rel=1e-12)
+    np.testing.assert_allclose(arrival[-1], want[-1], rtol=1e-12)
+    settled = np.isfinite(arrival) & (arrival <= arrival[-1])
+    np.testing.assert_allclose(arrival[settled], want[settled], rtol=1e-12)
+    if np.isfinite(want[-1]):
+        # The parents trace a path whose edge delays sum to the arrival.
+        v, total = n - 1, 0.0
+        while v != 0:
+            u = parent[v]
+            total += min(delay[0, e] for e, p in enumerate(edges) if p == (u, v))
+            v = u
+        assert 3.0 + total == pytest.approx(arrival[-1], rel=1e-12)
+
+
+@pytest.mark.parametrize('seed', range(12))
+def test_time_dependent_kernel_matches_bellman_ford_and_enumeration(seed):
+    rng = np.random.default_rng(100 + seed)
+    n = 7
+    edges = [(u, v) for u in range(n) for v in range(n) if u != v and rng.random() < 0.45]
+    times = np.concatenate(([0.0], np.sort(rng.uniform(0.0, 12.0, 5))))
+    raw = rng.uniform(0.2, 6.0, (times.size, len(edges)))
+    raw[rng.random(raw.shape) < 0.15] = np.inf
+    delay = graph._fifo(raw, times)
+    # FIFO: the arrival at every sample is at most the next sample's (to round-off).
+    arrivals = times[:, None] + delay
+    assert np.all(arrivals[:-1] <= arrivals[1:] * (1.0 + 1e-15))
+    g = _small_graph(n, edges, delay, times)
+    arrival, _ = graph.shortest(g)
+    want = _bellman_ford(n, edges, delay, times, 0.0)
+    assert _enumerate(n, edges, delay, times, 0.0) == pytest.approx(want[-1], rel=1e-12)
+    np.testing.assert_allclose(arrival[-1], want[-1], rtol=1e-12)
+
+
+def test_fifo_lets_a_ship_wait_for_an_edge_that_opens_later():
+    times = np.array([0.0, 10.0, 20.0])
+    raw = np.array([[np.inf], [2.0], [1.0]])
+    delay = graph._fifo(raw, times)
+    # Leaving at 0 the edge is closed: wait for it to open at 10, arrive at 12.
+    np.testing.assert_array_equal(delay[:, 0], [12.0, 2.0, 1.0])
+    # A later departure that would arrive earlier is not allowed to: min with later ones.
+    delay = graph._fifo(np.array([[30.0], [5.0], [9.0]]), times)
+    np.testing.assert_array_equal(delay[:, 0], [15.0, 5.0, 9.0])
+
+
+def test_cancel_is_polled_inside_the_kernel_and_between_phases():
+    calls = []
+
+    def cancel():
+        calls.append(1)
+        return len(calls) >= 3
+
+    g = graph.build(rp.uniform_medium(1.0), (0.0, 0.0), (50.0, 0.0), spacing_m=1.0)
+    with pytest.raises(graph.SearchCancelled):
+        graph.shortest(g, cancel, budget=10)
+    assert len(calls) == 3
+    with pytest.raises(graph.SearchCancelled):
+        graph.search(rp.uniform_medium(1.0), (0.0, 0.0), (50.0, 0.0), cancel=lambda: True)
+
+
+# --- uniform seas: the lattice's angular discretisation ---------------------------------
+
+@pytest.mark.parametrize('neighbours, length', [
+    (8, 28.0 + 12.0 * math.sqrt(2.0)),       # (1,0) x 28 + (1,1) x 12
+    (16, 16.0 + 12.0 * math.sqrt(5.0)),      # (1,0) x 16 + (2,1) x 12
+    (32, 4.0 + 12.0 * math.sqrt(10.0)),      # (1,0) x 4 + (3,1) x 12
+])
+def test_uniform_sea_lattice_time_is_the_fan_decomposition(neighbours, length):
+    # Start and goal on nodes: the least lattice path decomposes (40, 12) on the two fan
+    # directions around it (a unimodular pair), so its time is exact, within the bound.
+    speed = 2.0
+    t = _lattice_time(rp.uniform_medium(speed), (0.0, 0.0), (40.0, 12.0), (-8, 48, -8, 20),
+                      neighbours)
+    assert t == pytest.approx(length / speed, rel=1e-12)
+    direct = math.hypot(40.0, 12.0) / speed
+    assert direct <= t <= direct / math.cos(0.5 * graph.largest_gap_rad(neighbours))
+
+
+def test_uniform_sea_search_is_exact_along_a_fan_direction_and_with_the_direct_edge():
+    t16 = _lattice_time(rp.uniform_medium(1.0), (0.0, 0.0), (40.0, 20.0), (-8, 48, -8, 28), 16)
+    assert t16 == pytest.approx(math.hypot(40.0, 20.0), rel=1e-12)
+    t8 = _lattice_time(rp.uniform_medium(1.0), (0.0, 0.0), (40.0, 20.0), (-8, 48, -8, 28), 8)
+    assert t8 == pytest.approx(20.0 + 20.0 * math.sqrt(2.0), rel=1e-12)
+    # Off the lattice, the direct segment is in the graph: the exact d/V.
+    route = graph.search(rp.uniform_medium(3.0), (0.3, 0.1), (37.7, 14.2))
+    assert route.feasible
+    assert route.travel_time_s == pytest.approx(math.hypot(37.4, 14.1) / 3.0, rel=1e-12)
+    np.testing.assert_array_equal(route.xy[[0, -1]], [[0.3, 0.1], [37.7, 14.2]])
+    assert route.eta_s[0] == 0.0
+
+
+def test_default_spacing_box_and_node_budget():
+    route = graph.search(rp.uniform_medium(1.0), (0.0, 0.0), (6000.0, 0.0))
+    assert route.spacing_m == pytest.approx(100.0)           # chord / 60
+    # Box: chord +- max(0.25 chord, 4 h) = 1500 m: (9000 / 100 + 1) x (3000 / 100 + 1).
+    assert route.n_nodes == 91 * 31 + 2
+    small = graph.search(rp.uniform_medium(1.0), (0.0, 0.0), (6000.0, 0.0), max_nodes=500)
+    assert small.n_nodes - 2 <= 500 and small.spacing_m > 100.0
+    assert small.n_nodes - 2 > 400                            # enlarged, but not by far
+
+
+# --- land: an island, a wall, a pocket --------------------------------------------------
+
+def _check_route(sea, route, step=100.0):
+    assert route.feasible
+    assert np.all(_route_navigable(sea, route.xy, step))
+    assert np.all(np.diff(route.eta_s) >= 0.0)
+    np.testing.assert_allclose(route.eta_s[-1], route.travel_time_s)
+
+
+def test_island_on_the_chord_is_rounded_at_the_tangent_path_length():
+    radius, centre = 15e3, 50e3
+    sea = _land_sea(lambda x, y: np.hypot(x - centre, y) < radius)
+    route = graph.search(sea, (0.0, 0.0), (100e3, 0.0))
+    _check_route(sea, route)
+    # Shortest way round a disc from two points at distance D from its centre.
+    dist = centre
+    shortest = 2.0 * math.sqrt(dist ** 2 - radius ** 2) + radius * (
+        math.pi - 2.0 * math.acos(radius / dist))
+    speed = sea.ship.calm_speed_ms
+    gap = 0.5 * graph.largest_gap_rad(16)
+    assert shortest / speed * 0.995 <= route.travel_time_s <= shortest / speed / math.cos(gap)
+    assert np.max(np.abs(route.xy[:, 1])) > 0.95 * radius
+
+
+def test_wall_with_one_open_end_is_passed_round_its_end():
+    top = 10e3
+    sea = _land_sea(lambda x, y: (np.abs(x - 50e3) < 1e3) & (y < top))
+    route = graph.search(sea, (0.0, 0.0), (100e3, 0.0))
+    _check_route(sea, route)
+    assert np.max(route.xy[:, 1]) >= top              # at the open end (cells: y < top)
+    corner = math.hypot(49e3, top)
+    shortest = 2.0 * corner + 2e3
+    speed = sea.ship.calm_speed_ms
+    gap = 0.5 * graph.largest_gap_rad(16)
+    assert shortest / speed * 0.995 <= route.travel_time_s <= shortest / speed / math.cos(gap)
+
+
+def test_pocket_open_to_the_west_routes_back_past_the_start():
+    def pocket(x, y):
+        east = (x > 5e3) & (x < 7e3) & (np.abs(y) < 10e3)
+        sides = (x > -10e3) & (x < 7e3) & (np.abs(y) > 8e3) & (np.abs(y) < 10e3)
+        return east | sides
+
+    sea = _land_sea(pocket)
+    route = graph.search(sea, (0.0, 0.0), (60e3, 0.0))
+    _check_route(sea, route)
+    assert np.min(route.xy[:, 0]) < -10e3                 # out of the pocket's mouth first
+    assert np.any(np.diff(route.xy[:, 0]) < 0.0)          # not monotone along the chord
+    pulled = graph.pull_string(sea, route.xy)
+    assert np.all(_route_navigable(sea, pulled, 100.0))
+    assert len(pulled) < len(route.xy)
+    assert np.min(pulled[:, 0]) < -10e3
+
+
+def test_goal_walled_in_is_unreachable():
+    sea = _land_sea(lambda x, y: np.abs(np.hypot(x - 60e3, y) - 5e3) < 1e3)
+    route = graph.search(sea, (0.0, 0.0), (60e3, 0.0))
+    assert not route.feasible and route.travel_time_s == math.inf
+    np.testing.assert_array_equal(route.xy, [[0.0, 0.0], [60e3, 0.0]])
+    assert 'unreachable' in route.message
+
+
+# --- heading dependence and time ---------------------------------------------------------
+
+def _tacking(x, y, heading):
+    """Speed 0.5 within 30 degrees of +x, 1 elsewhere: upwind sailing, tacks pay."""
+    return np.where(np.abs(np.angle(np.exp(1j * heading))) < math.radians(30.0), 0.5, 1.0)
+
+
+@pytest.mark.parametrize('neighbours, per_x', [(16, math.sqrt(2.0)),
+                                               (32, math.sqrt(13.0) / 3.0)])
+def test_case_1_prices_the_chord_bearing_case_2_tacks(neighbours, per_x):
+    sea = rp.HeadingSpeedMedium(_tacking)
+    kwargs = {'spacing_m': 1.0, 'box': (-6.0, 66.0, -10.0, 10.0), 'neighbours': neighbours}
+    one = graph.search(sea, (0.0, 0.0), (60.0, 0.0), case=1, **kwargs)
+    two = graph.search(sea, (0.0, 0.0), (60.0, 0.0), case=2, **kwargs)
+    # Case 1: every edge at the chord's speed 0.5, so the straight line: 2 d.
+    assert one.travel_time_s == pytest.approx(120.0, rel=1e-12)
+    np.testing.assert_allclose(one.xy[:, 1], 0.0, atol=1e-12)
+    # Case 2: the best fan directions outside the slow cone, alternately up and down.
+    assert two.travel_time_s == pytest.approx(60.0 * per_x, rel=1e-12)
+    assert np.max(np.abs(two.xy[:, 1])) > 0.0
+
+
+class _Blockade:
+    """Speed 10 m/s; a no-go disc (infeasible) that exists only before ``until_s``."""
+
+    def __init__(self, centre, radius, until_s, dependent=True):
+        self.centre, self.radius, self.until_s = centre, radius, until_s
+        self.time_dependent = dependent
+
+    def navigable(self, x, y, t=0.0):
+        return np.ones(np.broadcast_shapes(np.shape(x), np.shape(y), np.shape(t)), dtype=bool)
+
+    def made_good(self, x, y, track, t=0.0):
+        x, y, track, t = np.broadcast_arrays(*(np.asarray(a, dtype=float)
+                                               for a in (x, y, track, t)))
+        ok = ~((np.hypot(x - self.centre[0], y - self.centre[1]) < self.radius)
+               & (t < self.until_s))
+        ground = np.where(ok, 10.0, 0.0)
+        return SpeedMadeGood(ground_speed=ground, heading=track.copy(), water_speed=ground,
+                             feasible=ok)
+
+
+def test_an_obstacle_gone_before_the_ship_arrives_is_sailed_through():
+    box = (-20e3, 120e3, -30e3, 30e3)
+    kwargs = {'spacing_m': 2e3, 'box': box}
+    # The ship reaches the disc (40..60 km) at 4000 s; the disc is gone at 2000 s.
+    gone = _Blockade((50e3, 0.0), 10e3, 2000.0)
+    route = graph.search(gone, (0.0, 0.0), (100e3, 0.0), **kwargs)
+    assert route.travel_time_s == pytest.approx(10000.0, rel=1e-12)
+    # The lattice alone finds it too (nodes on the chord, priced at the time they are left).
+    lattice_only = _without_direct(graph.build(gone, (0.0, 0.0), (100e3, 0.0), **kwargs))
+    arrival, _ = graph.shortest(lattice_only)
+    assert arrival[lattice_only.target] == pytest.approx(10000.0, rel=1e-12)
+    # Judged at the departure (a static sea) or permanent, the disc must be rounded.
+    stays = graph.search(_Blockade((50e3, 0.0), 10e3, np.inf), (0.0, 0.0), (100e3, 0.0),
+                         **kwargs)
+    static = graph.search(_Blockade((50e3, 0.0), 10e3, 2000.0, dependent=False), (0.0, 0.0),
+                          (100e3, 0.0), **kwargs)
+    around = 2.0 * math.sqrt(50e3 ** 2 - 10e3 ** 2) + 10e3 * (math.pi - 2 * math.acos(0.2))
+    for r in (stays, static):
+        assert around / 10.0 * 0.99 <= r.travel_time_s <= around / 10.0 * 1.03
+        assert np.max(np.abs(r.xy[:, 1])) > 9e3
+    assert stays.travel_time_s == pytest.approx(static.travel_time_s, rel=1e-12)
+
+
+def test_time_samples_follow_the_forecast_slabs_and_the_horizon():
+    class _Field:
+        t = np.array([0.0, 3600.0, 7200.0, 10800.0, 14400.0])
+
+    class _Forecast:
+        waves = _Field()
+        currents = None
+
+    times, asked = graph._sample_times(_Forecast(), 1000.0, 9000.0, budget=100)
+    np.testing.assert_array_equal(times, [1000.0, 3600.0, 7200.0, 10000.0])
+    np.testing.assert_array_equal(asked, times)
+    times, asked = graph._sample_times(_Forecast(), 1000.0, 20000.0, budget=100)
+    np.testing.assert_array_equal(times, [1000.0, 3600.0, 7200.0, 10800.0, 14400.0, 21000.0])
+    assert asked[-1] == 14400.0                       # beyond the forecast the last slab holds
+    times, _ = graph._sample_times(_Forecast(), 1000.0, 20000.0, budget=3)
+    assert times.size == 3 and times[0] == 1000.0 and times[-1] == 21000.0
+
+
+# --- input checks and the string pull ---------------------------------------------------
+
+@pytest.mark.parametrize('kwargs, match', [
+    ({'case': 3}, 'case must be 1 or 2'),
+    ({'neighbours': 10}, 'neighbours must be one of'),
+    ({'box': (0, -1, 0, 1)}, 'box must be'),
+    ({'max_nodes': 2}, 'max_nodes must be'),
+    ({'spacing_m': -1.0}, 'spacing_m must be > 0'),
+    ({'horizon_s': 0.0}, 'horizon_s must be > 0'),
+    ({'departure_time_s': np.nan}, 'departure_time_s must be finite'),
+    ({'cancel': 3}, 'cancel must be callable'),
+])
+def test_bad_input_is_refused_by_name(kwargs, match):
+    with pytest.raises(ValueError, match=match):
+        graph.search(rp.uniform_medium(1.0), (0.0, 0.0), (10.0, 0.0), **kwargs)
+
+
+def test_pull_string_straightens_open_water_and_keeps_a_corner():
+    sea = rp.uniform_medium(1.0)
+    zigzag = np.array([[0, 0], [1, 1], [2, 0], [3, 1], [4, 0]], dtype=float)
+    np.testing.assert_array_equal(graph.pull_string(sea, zigzag), [[0, 0], [4, 0]])
+    top = 10e3
+    land = _land_sea(lambda x, y: (np.abs(x - 50e3) < 1e3) & (y < top))
+    route = graph.search(land, (0.0, 0.0), (100e3, 0.0))
+    pulled = graph.pull_string(land, route.xy)
+    assert 3 <= len(pulled) < len(route.xy)
+    assert np.all(_route_navigable(land, pulled, 100.0))
+    assert np.sum(np.hypot(*np.diff(pulled, axis=0).T)) <= np.sum(
+        np.hypot(*np.diff(route.xy, axis=0).T))
+    with pytest.raises(ValueError, match='xy must be'):
+        graph.pull_string(sea, [[0.0, 0.0]])
