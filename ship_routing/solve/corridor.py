@@ -1,0 +1,260 @@
+# Copyright 2026 ship_routing contributors
+# SPDX-License-Identifier: Apache-2.0
+"""
+A route's own corridor: a smooth curved frame round any polyline (issue #7 item 2).
+
+The straight route frame of :mod:`ship_routing.solve.track` (ξ along the
+chord, η to its left) cannot follow a route round a peninsula.  Here a smooth
+reference curve ``C(s)``, parametrised by arc length ``s ∈ [0, S]``, is built
+from the polyline of a global search (Gaussian smoothing of its offset from
+the chord, end points kept, then a cubic spline re-parametrised by arc
+length); a point is ``C(s) + η·N(s)`` with ``N`` the unit LEFT normal
+(port side).  The nearest-point projection ``from_chart`` is unique within
+``half_width_m``, half the curve's least radius of curvature.  A straight
+polyline gives exactly the chord's frame (``s = ξ``, η = η).
+"""
+
+import numpy as np
+from scipy.interpolate import CubicSpline
+from scipy.ndimage import gaussian_filter1d
+from scipy.spatial import cKDTree
+
+from ship_routing.solve import track
+
+#: Half-width of the corridor as a fraction of the least radius of curvature.
+HALF_WIDTH_FRACTION = 0.5
+#: Default smoothing (Gaussian σ) as a fraction of the polyline's length.
+DEFAULT_SMOOTHING_FRACTION = 0.05
+#: Resampled points of the polyline per smoothing σ (and at least MIN_SAMPLES).
+SAMPLES_PER_SIGMA = 8
+MIN_SAMPLES = 64
+MAX_SAMPLES = 8192
+#: Newton steps of the nearest-point projection.
+PROJECTION_STEPS = 12
+
+
+def _polyline(name, polyline_xy):
+    """Return the polyline as an (M, 2) float array without repeated points, or raise."""
+    try:
+        arr = np.array(polyline_xy, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError('%s must be an (M, 2) array of finite chart metres, got %r'
+                         % (name, polyline_xy))
+    if arr.ndim != 2 or arr.shape[1] != 2 or arr.shape[0] < 2 or not np.all(np.isfinite(arr)):
+        raise ValueError('%s must be an (M >= 2, 2) array of finite chart metres, got shape %r'
+                         % (name, arr.shape))
+    step = np.hypot(*np.diff(arr, axis=0).T)
+    keep = np.concatenate(([True], step > 0.0))
+    arr = arr[keep]
+    if arr.shape[0] < 2:
+        raise ValueError('%s must have two distinct points, got %r' % (name, polyline_xy))
+    return arr
+
+
+class CurvedFrame:
+    """
+    A smooth curve ``C(s)`` (arc length s in [0, S]) with unit tangent and left normal.
+
+    ``polyline_xy`` (M, 2) chart metres from start to goal (any shape, e.g. a
+    lattice route round a cape); ``smoothing_m`` the Gaussian σ the offset
+    from the chord is smoothed with (default 5 % of the polyline's length).
+    Attributes: ``length_m`` S, ``start``, ``goal``, ``half_width_m`` (within
+    it the projection is unique; inf for a straight frame), ``straight``.
+    """
+
+    def __init__(self, polyline_xy, smoothing_m=None):
+        pts = _polyline('polyline_xy', polyline_xy)
+        self.start = pts[0].copy()
+        self.goal = pts[-1].copy()
+        chord = self.goal - self.start
+        chord_len = float(np.hypot(*chord))
+        if not chord_len > 0.0:
+            raise ValueError('polyline_xy must end away from its start, got %r for both'
+                             % (tuple(self.start),))
+        along = chord / chord_len
+        left = np.array([-along[1], along[0]])
+        rel = pts - self.start
+        xi, off = rel @ along, rel @ left
+        self.straight = bool(np.all(np.abs(off) <= 1e-12 * chord_len)
+                             and np.all(np.diff(xi) > 0.0))
+        seg = np.hypot(*np.diff(pts, axis=0).T)
+        total = float(seg.sum())
+        if smoothing_m is None:
+            smoothing_m = DEFAULT_SMOOTHING_FRACTION * total
+        smoothing_m = float(smoothing_m)
+        if not (np.isfinite(smoothing_m) and smoothing_m >= 0.0):
+            raise ValueError('smoothing_m must be a finite number >= 0, got %r' % smoothing_m)
+        self.smoothing_m = smoothing_m
+        if self.straight:
+            self._frame = track.RouteFrame(self.start, self.goal)
+            self.length_m = self._frame.length_m
+            self.half_width_m = float('inf')
+            self.bearing = self._frame.bearing
+            return
+        self._frame = None
+        self.bearing = float(np.arctan2(chord[1], chord[0]))
+        # Resample by arc length, smooth the offset from the chord line (odd
+        # reflection about both ends keeps them fixed), spline, re-parametrise.
+        sigma_arc = np.concatenate(([0.0], np.cumsum(seg)))
+        n = int(np.clip(SAMPLES_PER_SIGMA * total / max(smoothing_m, 1e-300), MIN_SAMPLES,
+                        MAX_SAMPLES))
+        n = max(n, min(MAX_SAMPLES, 4 * pts.shape[0]))
+        u = np.linspace(0.0, total, n)
+        q = np.column_stack([np.interp(u, sigma_arc, pts[:, k]) for k in (0, 1)])
+        line = self.start + np.outer(u / total, chord)
+        resid = q - line
+        du = total / (n - 1)
+        if smoothing_m > 0.0:
+            width = smoothing_m / du
+            pad = int(min(4.0 * width + 1, 4 * n))
+            ext = np.pad(resid, ((pad, pad), (0, 0)), mode='reflect', reflect_type='odd')
+            ext = gaussian_filter1d(ext, width, axis=0, mode='nearest')
+            resid = ext[pad:pad + n]
+            resid[0] = resid[-1] = 0.0
+        q = line + resid
+        keep = np.concatenate(([True], np.hypot(*np.diff(q, axis=0).T) > 1e-9 * du))
+        u, q = u[keep], q[keep]
+        first = CubicSpline(u, q, axis=0)
+        # Arc length by 5-point Gauss–Legendre on every interval (the spline is a cubic).
+        gx, gw = np.polynomial.legendre.leggauss(5)
+        a, b = u[:-1, None], u[1:, None]
+        nodes = 0.5 * (a + b) + 0.5 * (b - a) * gx
+        speed = np.hypot(*np.moveaxis(first(nodes, 1), -1, 0))
+        arc = np.concatenate(([0.0], np.cumsum(0.5 * (b - a)[:, 0] * (speed @ gw))))
+        self._spline = CubicSpline(arc, q, axis=0)
+        self.length_m = float(arc[-1])
+        self._d1 = self._spline.derivative(1)
+        self._d2 = self._spline.derivative(2)
+        dense = np.linspace(0.0, self.length_m, 8 * arc.size)
+        d1, d2 = self._d1(dense), self._d2(dense)
+        curv = np.abs(d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0]) / np.hypot(*d1.T) ** 3
+        kmax = float(curv.max())
+        self.half_width_m = HALF_WIDTH_FRACTION / kmax if kmax > 0.0 else float('inf')
+        self._dense_s = dense
+        self._tree = cKDTree(self._spline(dense))
+
+    def _curve(self, s):
+        """Return C(s), C'(s), C''(s) (arrays (..., 2)); straight extension beyond the ends."""
+        s = np.asarray(s, dtype=float)
+        if self._frame is not None:
+            x, y = self._frame.to_chart(s, 0.0)
+            d1 = np.broadcast_to(self._frame.along, s.shape + (2,))
+            return np.stack((x, y), axis=-1), d1, np.zeros(s.shape + (2,))
+        c = np.clip(s, 0.0, self.length_m)
+        pos, d1, d2 = self._spline(c), self._d1(c), self._d2(c)
+        beyond = (s - c)[..., None]
+        if np.any(beyond != 0.0):
+            unit = d1 / np.hypot(d1[..., 0], d1[..., 1])[..., None]
+            pos = pos + beyond * unit
+            d2 = np.where(beyond != 0.0, 0.0, d2)
+        return pos, d1, d2
+
+    def point(self, s):
+        """Return C(s) as an array (..., 2) of chart metres."""
+        return self._curve(s)[0]
+
+    def tangent(self, s):
+        """Return the unit tangent T(s) (..., 2)."""
+        d1 = self._curve(s)[1]
+        return d1 / np.hypot(d1[..., 0], d1[..., 1])[..., None]
+
+    def normal(self, s):
+        """Return the unit LEFT normal N(s) (..., 2): T turned +90°."""
+        t = self.tangent(s)
+        return np.stack((-t[..., 1], t[..., 0]), axis=-1)
+
+    def to_chart(self, s, eta):
+        """Return chart ``(x, y)`` (m) of frame ``(s, η)``: ``C(s) + η·N(s)``, broadcasting."""
+        s, eta = np.broadcast_arrays(np.asarray(s, dtype=float), np.asarray(eta, dtype=float))
+        if self._frame is not None:
+            return self._frame.to_chart(s, eta)
+        pos, nrm = self.point(s), self.normal(s)
+        return pos[..., 0] + eta * nrm[..., 0], pos[..., 1] + eta * nrm[..., 1]
+
+    def from_chart(self, x, y):
+        """
+        Return frame ``(s, η)`` of chart ``(x, y)`` (m): the nearest point of the curve.
+
+        Newton on ``(P − C(s))·C'(s) = 0`` from the nearest dense sample; unique
+        where ``|η| < half_width_m``.  Beyond the ends the curve continues
+        straight along its end tangents.
+        """
+        if self._frame is not None:
+            return self._frame.from_chart(x, y)
+        x, y = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
+        p = np.stack((x, y), axis=-1)
+        _, k = self._tree.query(p)
+        s = self._dense_s[k]
+        for _ in range(PROJECTION_STEPS):
+            pos, d1, d2 = self._curve(s)
+            r = pos - p
+            f = np.sum(r * d1, axis=-1)
+            fp = np.sum(d1 * d1, axis=-1) + np.sum(r * d2, axis=-1)
+            step = f / np.where(fp > 0.0, fp, np.sum(d1 * d1, axis=-1))
+            s = s - step
+            if np.all(np.abs(step) <= 1e-13 * self.length_m):
+                break
+        pos = self.point(s)
+        nrm = self.normal(s)
+        eta = np.sum((p - pos) * nrm, axis=-1)
+        return s, eta
+
+
+def _check_count(name, value, low):
+    """Return an int >= low or raise ValueError naming ``name``."""
+    if isinstance(value, bool) or int(value) != value or value < low:
+        raise ValueError('%s must be an integer >= %d, got %r' % (name, low, value))
+    return int(value)
+
+
+def corridor_stations(frame, polyline_xy, n_legs=None, spacing_m=None):
+    """
+    Return ``(s, eta0)`` (N+1,): stations whose first positions lie ON the polyline.
+
+    Every polyline vertex is a station; each polyline segment is split into
+    equal parts so that no leg exceeds ``spacing_m`` (or, with ``n_legs``,
+    the longest legs are split until there are N; default spacing 60 n mi,
+    SPEC §5).  The stations are the points' projections on ``frame``; the
+    first estimate's legs are the polyline's own segments.  End stations are
+    the frame's ends (η = 0).  ValueError when the polyline leaves the
+    corridor (|η| >= half-width) or runs backwards along the frame.
+    """
+    pts = _polyline('polyline_xy', polyline_xy)
+    seg = np.hypot(*np.diff(pts, axis=0).T)
+    if n_legs is not None and spacing_m is not None:
+        raise ValueError('give n_legs or spacing_m, not both, got %r and %r'
+                         % (n_legs, spacing_m))
+    if n_legs is not None:
+        n_legs = _check_count('n_legs', n_legs, max(2, seg.size))
+        parts = np.ones(seg.size, dtype=int)
+        extra = n_legs - seg.size
+        # Split the segment with the longest parts, one part at a time.
+        for _ in range(extra):
+            parts[np.argmax(seg / parts)] += 1
+    else:
+        spacing_m = track.DEFAULT_SPACING_M if spacing_m is None else float(spacing_m)
+        if not (np.isfinite(spacing_m) and spacing_m > 0.0):
+            raise ValueError('spacing_m must be a finite number > 0, got %r' % spacing_m)
+        parts = np.maximum(1, np.ceil(seg / spacing_m * (1.0 - 1e-12)).astype(int))
+        if parts.sum() < 2:
+            parts[0] = 2
+    owner = np.repeat(np.arange(seg.size), parts)
+    first = np.concatenate(([0], np.cumsum(parts)[:-1]))
+    frac = (np.arange(owner.size) - first[owner]) / parts[owner]
+    xy = pts[owner] + frac[:, None] * (pts[owner + 1] - pts[owner])
+    xy = np.vstack((xy, pts[-1]))
+    s, eta = frame.from_chart(xy[:, 0], xy[:, 1])
+    s, eta = np.array(s, dtype=float), np.array(eta, dtype=float)
+    s[0], eta[0] = 0.0, 0.0
+    s[-1], eta[-1] = frame.length_m, 0.0
+    bad = np.flatnonzero(~(np.abs(eta) < frame.half_width_m))
+    if bad.size:
+        raise ValueError('polyline_xy must stay within the corridor half-width %r m, got '
+                         '|eta| = %r m at station %d' % (frame.half_width_m,
+                                                         abs(float(eta[bad[0]])), bad[0]))
+    back = np.flatnonzero(~(np.diff(s) > 0.0))
+    if back.size:
+        raise ValueError('polyline_xy must advance along the frame, got s = %r after %r at '
+                         'station %d' % (float(s[back[0] + 1]), float(s[back[0]]),
+                                         back[0] + 1))
+    return s, eta

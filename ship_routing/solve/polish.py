@@ -1,0 +1,614 @@
+# Copyright 2026 ship_routing contributors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Local optimiser on a route's own corridor, exact in moving weather (issue #7 item 2).
+
+Stations ``P_i = C(s_i) + η_i·N(s_i)`` of a :class:`~ship_routing.solve.corridor.CurvedFrame`
+(ends fixed) join straight chart legs.  Leg i (``P_{i−1} → P_i``, chart length
+``L_i``, course ``φ_i``) takes the implicit time (SPEC §3.1, Gauss–Legendre
+in place of the midpoint; ``quadrature=1`` is the midpoint rule)
+
+    τ_i = L_i · Σ_j w_j ψ(Q_ij, φ_i, t_{i−1} + u_j τ_i),   t_i = t_{i−1} + τ_i,
+
+``Q_ij = P_{i−1} + u_j (P_i − P_{i−1})``, ``ψ = 1/(k·G)`` from the medium's
+``made_good`` (Case 1 asked along the chord bearing start → goal, Case 2
+along φ_i), +inf where infeasible.  ``T(η) = t_N − t_0`` is minimised by
+Newton's method with the exact gradient of one backward (adjoint) pass,
+
+    μ_N = 1,   μ_{i−1} = μ_i (1 + ∂τ_i/∂t_{i−1}),
+    ∂T/∂η_k = μ_k ∂τ_k/∂η_k + μ_{k+1} ∂τ_{k+1}/∂η_k,
+
+the partials by central differences of the per-leg implicit τ (all stencils
+of all legs in one ``made_good`` call per fixed-point step), the tridiagonal
+Hessian of ``Σ μ_i τ_i`` from the same stencil (shifted positive definite,
+LAPACK pbtrf), and a backtracking line search on T itself.
+
+Land is a hard constraint: a leg is feasible only when
+:func:`ship_routing.solve.legs.segments_navigable` passes it (dense samples)
+and every quadrature point is feasible.  The first estimate must be
+navigable and every accepted step stays so: when a full step makes legs
+infeasible the stations at their ends are frozen (an active set) before
+the step is halved.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.linalg import cho_solve_banded, LinAlgError
+from scipy.linalg.lapack import dpbtrf
+
+from ship_routing.sea.hamilton_sea import HamiltonSea
+from ship_routing.sea.motion import Sea
+from ship_routing.sea.reference_problems import ZermeloMedium
+from ship_routing.solve import legs, track
+
+#: Central-difference step in η, relative to the mean leg length.
+FD_REL = 1e-4
+#: Central-difference step of the Hessian in η, relative to the mean leg length.
+HESS_REL = 1e-2
+#: Central-difference step in time (s), relative to the mean leg time.
+FD_TIME_REL = 1e-4
+#: Relative tolerance of the implicit leg times and the ETAs.
+TIME_RTOL = 1e-14
+#: Fixed-point passes allowed beyond N (time-dependent seas).
+EXTRA_PASSES = 40
+#: Step halvings of the line search.
+MAX_HALVINGS = 30
+#: First trust radius (largest station step) in mean leg lengths.
+TRUST_LEGS = 4.0
+#: Armijo constant of the line search.
+ARMIJO = 1e-4
+
+# Stencil (Δa, Δb) of leg i's start and end station: the centre and the four axis
+# points at the gradient's step h (rows 0-4), then the four axis points and the four
+# corners at the Hessian's step (rows 5-12; second and mixed derivatives).
+_GRAD_STENCIL = np.array([(0, 0), (1, 0), (-1, 0), (0, 1), (0, -1)], dtype=float)
+_HESS_STENCIL = np.array([(1, 0), (-1, 0), (0, 1), (0, -1),
+                          (1, 1), (1, -1), (-1, 1), (-1, -1)], dtype=float)
+
+
+class PolishCancelled(Exception):
+    """Raised by :func:`optimise` when its ``cancel()`` callback returns True."""
+
+
+@dataclass(frozen=True)
+class Polished:
+    """
+    The optimised route (chart metres, seconds, chart yaw radians).
+
+    ``xy`` (N+1, 2), ``s``, ``eta`` (N+1,) on the frame; ``travel_time_s`` the
+    model's T; ``leg_time_s`` (N,) τ_i; ``eta_s`` (N+1,) station ETAs after
+    departure; ``course`` (N,) course made good φ_i; ``heading`` (N,) heading
+    to steer at each leg's midpoint at its time; ``ground_speed_ms`` (N,)
+    true length / τ_i; ``leg_feasible`` (N,); ``feasible`` every leg is;
+    ``converged``, ``iterations``, ``gradient_norm`` (max |∂T/∂η| over the
+    free stations, s/m), ``frozen`` (N+1,) stations held by the land
+    constraint in the last step, ``message``.
+    """
+
+    xy: np.ndarray
+    s: np.ndarray
+    eta: np.ndarray
+    travel_time_s: float
+    leg_time_s: np.ndarray
+    eta_s: np.ndarray
+    course: np.ndarray
+    heading: np.ndarray
+    ground_speed_ms: np.ndarray
+    leg_feasible: np.ndarray
+    feasible: bool
+    converged: bool
+    iterations: int
+    gradient_norm: float
+    frozen: np.ndarray
+    message: str
+
+
+def is_static(sea):
+    """
+    Return True when the medium provably does not change with time.
+
+    A reference-problem medium is static; a :class:`~ship_routing.sea.motion.Sea`
+    is when each of its fields has at most one time slab, is the analytic
+    Hamilton sea, or says ``time_dependent = False`` itself (an analytic
+    field without a ``t`` axis may change with t: it is not assumed static);
+    any other medium by its own ``time_dependent`` attribute.  Anything else
+    is treated as time-dependent (correct, only slower).
+    """
+    if isinstance(sea, ZermeloMedium):
+        return True
+    if not isinstance(sea, Sea):
+        flag = getattr(sea, 'time_dependent', None)
+        return False if flag is None else not flag
+    for fld in (sea.waves, sea.currents, sea.chart_scale):
+        if fld is None or isinstance(fld, HamiltonSea):
+            continue
+        flag = getattr(fld, 'time_dependent', None)
+        if flag is not None:
+            if flag:
+                return False
+            continue
+        times = getattr(fld, 't', None)
+        if times is None or np.size(times) > 1:
+            return False
+    return True
+
+
+def _gauss(quadrature):
+    """Return Gauss–Legendre nodes u (0, 1) and weights summing to 1."""
+    if isinstance(quadrature, bool) or int(quadrature) != quadrature or quadrature < 1:
+        raise ValueError('quadrature must be an integer >= 1, got %r' % (quadrature,))
+    x, w = np.polynomial.legendre.leggauss(int(quadrature))
+    return 0.5 * (x + 1.0), 0.5 * w
+
+
+class _Problem:
+    """The discrete travel time T(η) of SPEC §3.1 on fixed stations s, and its derivatives."""
+
+    def __init__(self, sea, frame, s, case, departure_time_s, quadrature, static, fd_rel,
+                 step_m, hess_rel=None):
+        self.sea = sea
+        self.frame = frame
+        self.s = np.asarray(s, dtype=float)
+        self.n = self.s.size - 1
+        self.case = track.check_case(case)
+        self.dep = float(departure_time_s)
+        self.u, self.w = _gauss(quadrature)
+        self.base = np.asarray(frame.point(self.s), dtype=float)
+        self.nrm = np.asarray(frame.normal(self.s), dtype=float)
+        self.static = static
+        self.h = fd_rel * frame.length_m / self.n
+        self.hh = self.h if hess_rel is None else hess_rel * frame.length_m / self.n
+        self.step_m = step_m
+        self.chord_yaw = float(np.arctan2(frame.goal[1] - frame.start[1],
+                                          frame.goal[0] - frame.start[0]))
+        self.calls = 0
+
+    def points(self, eta):
+        """Return the stations' chart positions (N+1, 2)."""
+        return self.base + eta[:, None] * self.nrm
+
+    def _psi(self, ax, ay, dx, dy, times):
+        """Return Σ_j w_j ψ(Q_j, φ, t_j) per leg (K,) and the legs' course; inf if infeasible."""
+        qx = ax[:, None] + self.u * dx[:, None]
+        qy = ay[:, None] + self.u * dy[:, None]
+        phi = np.arctan2(dy, dx)
+        yaw = self.chord_yaw if self.case == 1 else phi[:, None]
+        mg = self.sea.made_good(qx, qy, yaw, times)
+        self.calls += 1
+        speed = np.asarray(getattr(mg, 'chart_speed', mg.ground_speed), dtype=float)
+        speed = np.broadcast_to(speed, qx.shape)
+        ok = np.broadcast_to(np.asarray(mg.feasible, dtype=bool), qx.shape) & (speed > 0.0) \
+            & np.isfinite(speed)
+        leg_ok = ok.all(axis=1)
+        psi = 1.0 / np.where(ok, speed, 1.0)
+        return np.where(leg_ok, psi @ self.w, np.inf), phi
+
+    def leg_times(self, a, b, t0, guess=None):
+        """
+        Return τ (K,) of legs a → b ((K, 2) each) leaving at ``t0`` (s after departure).
+
+        Solves the implicit τ by fixed-point steps (one for a static sea).
+        """
+        dx, dy = b[:, 0] - a[:, 0], b[:, 1] - a[:, 1]
+        length = np.hypot(dx, dy)
+        t_abs = self.dep + t0
+        if self.static:
+            val, _ = self._psi(a[:, 0], a[:, 1], dx, dy, t_abs[:, None] + 0.0 * self.u)
+            return length * val
+        tau = guess
+        if tau is None or not np.all(np.isfinite(tau)):
+            val, _ = self._psi(a[:, 0], a[:, 1], dx, dy, t_abs[:, None] + 0.0 * self.u)
+            tau = length * val
+        for _ in range(EXTRA_PASSES):
+            good = np.isfinite(tau)
+            times = t_abs[:, None] + self.u * np.where(good, tau, 0.0)[:, None]
+            val, _ = self._psi(a[:, 0], a[:, 1], dx, dy, times)
+            new = length * val
+            change = np.abs(np.where(good & np.isfinite(new), new - tau, 0.0))
+            tau = new
+            if np.all(change <= TIME_RTOL * np.abs(np.where(np.isfinite(tau), tau, 0.0))):
+                break
+        return tau
+
+    def evaluate(self, eta, guess=None):
+        """
+        Return ``(T, τ, t)``: travel time, leg times (N,), station ETAs (N+1,) after departure.
+
+        Time-dependent seas: every pass prices all legs at the previous pass's
+        ETAs and implicit leg times (one ``made_good`` call) until the ETAs
+        settle; T is inf when a leg is infeasible.
+        """
+        p = self.points(eta)
+        a, b = p[:-1], p[1:]
+        if self.static:
+            tau = self.leg_times(a, b, np.zeros(self.n))
+        else:
+            dx, dy = b[:, 0] - a[:, 0], b[:, 1] - a[:, 1]
+            length = np.hypot(dx, dy)
+            if guess is None or not np.all(np.isfinite(guess)):
+                val, _ = self._psi(a[:, 0], a[:, 1], dx, dy,
+                                   np.full((self.n, self.u.size), self.dep))
+                tau = length * val
+            else:
+                tau = np.array(guess, dtype=float)
+            for _ in range(self.n + EXTRA_PASSES):
+                if not np.all(np.isfinite(tau)):
+                    break
+                t0 = np.concatenate(([0.0], np.cumsum(tau)[:-1]))
+                times = self.dep + t0[:, None] + self.u * tau[:, None]
+                val, _ = self._psi(a[:, 0], a[:, 1], dx, dy, times)
+                new = length * val
+                done = np.all(np.isfinite(new)) and \
+                    np.max(np.abs(np.cumsum(new) - np.cumsum(tau))) <= \
+                    TIME_RTOL * np.sum(new)
+                tau = new
+                if done:
+                    break
+        etas = np.concatenate(([0.0], np.cumsum(tau)))
+        total = float(etas[-1]) if np.all(np.isfinite(tau)) else float('inf')
+        return total, tau, etas
+
+    def navigable(self, eta, etas):
+        """Return per-leg navigability (N,) by dense sampling, judged at the legs' mid times."""
+        p = self.points(eta)
+        t_mid = self.dep + 0.5 * (etas[1:] + etas[:-1]) if np.all(np.isfinite(etas)) \
+            else self.dep
+        return legs.segments_navigable(self.sea, p[:-1, 0], p[:-1, 1], p[1:, 0], p[1:, 1],
+                                       t=t_mid, step_m=self.step_m)
+
+    def derivatives(self, eta, tau, etas):
+        """
+        Return ``(g, diag, off, blocked)``: ∂T/∂η (N+1,) by the adjoint pass, the Hessian.
+
+        ``diag`` (N+1,) and ``off`` (N,) (between stations k and k+1) of the
+        Hessian of ``Σ μ_i τ_i`` with μ held fixed; ``blocked`` (N+1,) the
+        stations of legs with an infeasible stencil point (their terms zero).
+        """
+        n, h, hh = self.n, self.h, self.hh
+        p = self.points(eta)
+        same = hh == h
+        hess = _HESS_STENCIL[4:] if same else _HESS_STENCIL
+        offsets = np.concatenate((h * _GRAD_STENCIL, hh * hess))
+        m = offsets.shape[0]
+        # Stencil legs, stacked (m, N, 2) -> (m·N, 2); then the two time stencils.
+        a = p[:-1][None] + offsets[:, 0, None, None] * self.nrm[:-1][None]
+        b = p[1:][None] + offsets[:, 1, None, None] * self.nrm[1:][None]
+        t0 = np.broadcast_to(etas[:-1], (m, n))
+        guess = np.broadcast_to(tau, (m, n))
+        if not self.static:
+            ht = FD_TIME_REL * max(float(np.mean(tau)), 1e-300)
+            a = np.concatenate((a, p[:-1][None], p[:-1][None]))
+            b = np.concatenate((b, p[1:][None], p[1:][None]))
+            t0 = np.concatenate((t0, (etas[:-1] + ht)[None], (etas[:-1] - ht)[None]))
+            guess = np.concatenate((guess, tau[None], tau[None]))
+        rows = a.shape[0]
+        val = self.leg_times(a.reshape(-1, 2), b.reshape(-1, 2), t0.reshape(-1),
+                             guess.reshape(-1)).reshape(rows, n)
+        with np.errstate(invalid='ignore'):     # inf − inf where a stencil hits land
+            return self._assemble(val, n, m, h, hh, ht if not self.static else None, same)
+
+    def _assemble(self, val, n, m, h, hh, ht, same):
+        """Return :meth:`derivatives`' answer from the stencil's leg times ``val``."""
+        c = val[0]
+        da = (val[1] - val[2]) / (2.0 * h)
+        db = (val[3] - val[4]) / (2.0 * h)
+        k = 1 if same else 5                     # rows of the Hessian's axis points
+        daa = (val[k] - 2.0 * c + val[k + 1]) / (hh * hh)
+        dbb = (val[k + 2] - 2.0 * c + val[k + 3]) / (hh * hh)
+        dab = (val[m - 4] - val[m - 3] - val[m - 2] + val[m - 1]) / (4.0 * hh * hh)
+        if self.static:
+            dt = np.zeros(n)
+        else:
+            dt = (val[m] - val[m + 1]) / (2.0 * ht)
+            dt = np.where(np.isfinite(dt), dt, 0.0)
+        # Adjoint: mu[k] = dT/dt_k, mu[N] = 1, mu[i-1] = mu[i](1 + dτ_i/dt_{i-1}).
+        mu = np.ones(n + 1)
+        mu[:-1] = np.cumprod((1.0 + dt)[::-1])[::-1]
+        g = np.zeros(n + 1)
+        g[1:] += mu[1:] * db          # leg k ends at station k: μ_k ∂τ_k/∂η_k
+        g[:-1] += mu[1:] * da         # leg k+1 starts at station k: μ_{k+1} ∂τ_{k+1}/∂η_k
+        diag = np.zeros(n + 1)
+        diag[1:] += mu[1:] * dbb
+        diag[:-1] += mu[1:] * daa
+        off = mu[1:] * dab
+        # Legs with an infeasible stencil point (pressed against land or the fields'
+        # edge): their stations are held this iteration, their terms left out.
+        bad = ~np.all(np.isfinite(val), axis=0)
+        blocked = np.zeros(n + 1, dtype=bool)
+        if bad.any():
+            blocked[:-1] |= bad
+            blocked[1:] |= bad
+            g = np.where(blocked, 0.0, g)
+            diag = np.where(blocked, 1.0, diag)
+            off = np.where(blocked[:-1] | blocked[1:], 0.0, off)
+        return g, diag, off, blocked
+
+
+def _newton_step(g, diag, off, fixed):
+    """
+    Return the step d = −H⁻¹g on the free stations (0 where ``fixed``) and the shift used.
+
+    H tridiagonal symmetric; shifted ``H + μI`` until LAPACK pbtrf factorises it.
+    """
+    free = ~fixed
+    d = np.zeros_like(g)
+    idx = np.flatnonzero(free)
+    if idx.size == 0:
+        return d, 0.0
+    dg = diag[idx].copy()
+    # Coupling between consecutive free stations only.
+    adjacent = np.diff(idx) == 1
+    of = np.where(adjacent, off[idx[:-1]], 0.0)
+    scale = float(np.max(np.abs(dg))) if dg.size else 1.0
+    scale = scale if scale > 0.0 and np.isfinite(scale) else 1.0
+    shift = 0.0
+    for _ in range(40):
+        band = np.empty((2, idx.size))
+        band[0, 0] = 0.0
+        band[0, 1:] = of
+        band[1] = dg + shift
+        c, info = dpbtrf(band, lower=0)
+        if info == 0:
+            try:
+                d[idx] = cho_solve_banded((c, False), -g[idx], check_finite=False)
+                return d, shift
+            except (LinAlgError, ValueError):
+                pass
+        shift = 1e-8 * scale if shift == 0.0 else 10.0 * shift
+    return d, shift
+
+
+def _validate_stations(frame, s, eta0):
+    """Return s, η0 as float arrays or raise ValueError naming the bad one."""
+    s = np.array(s, dtype=float)
+    eta0 = np.array(eta0, dtype=float)
+    if s.ndim != 1 or s.size < 3 or not np.all(np.isfinite(s)):
+        raise ValueError('s must be a 1-D array of >= 3 finite station positions, got %r' % (s,))
+    if not np.all(np.diff(s) > 0.0):
+        raise ValueError('s must increase strictly, got %r' % (s,))
+    if eta0.shape != s.shape or not np.all(np.isfinite(eta0)):
+        raise ValueError('eta0 must be finite with the shape of s %r, got %r'
+                         % (s.shape, eta0))
+    return s, eta0
+
+
+def optimise(sea, frame, s, eta0, *, case=2, departure_time_s=0.0, quadrature=3, tol_m=1.852,
+             max_iter=50, cancel=None, time_dependent=None, fd_rel=FD_REL, hess_rel=HESS_REL,
+             max_step_m=None, step_m=None):
+    """
+    Return the :class:`Polished` route minimising the discrete T(η) on stations s.
+
+    ``frame`` a :class:`~ship_routing.solve.corridor.CurvedFrame` (or anything
+    with ``point``, ``normal``, ``length_m``, ``start``, ``goal``), ``s``
+    (N+1,) station positions along it, ``eta0`` (N+1,) the first estimate's
+    offsets (its legs must be navigable; the ends stay where they are).
+    ``tol_m``: converged when the full Newton step (with the land-constrained
+    stations frozen) is shorter than this, or when no step along Newton's
+    direction nor the diagonally scaled gradient, down to ``tol_m``, lowers
+    T (a kink of the sea).  ``time_dependent`` None decides by
+    :func:`is_static`.  ``fd_rel`` / ``hess_rel``: the gradient's and the
+    Hessian's central-difference steps relative to the mean leg length (a
+    larger Hessian step sees a kink of the sea as a curvature).
+    ``max_step_m`` caps a step (default no cap; a trust radius, first
+    ``TRUST_LEGS`` mean legs, doubles after full capped steps).  ``step_m`` the
+    dense sample spacing of the navigability check (default
+    :func:`ship_routing.solve.legs.default_step`).  ``cancel()`` returning
+    True raises :class:`PolishCancelled`.
+    """
+    s, eta = _validate_stations(frame, s, eta0)
+    tol_m = float(tol_m)
+    if not (np.isfinite(tol_m) and tol_m > 0.0):
+        raise ValueError('tol_m must be a finite number > 0, got %r' % tol_m)
+    if isinstance(max_iter, bool) or int(max_iter) != max_iter or max_iter < 0:
+        raise ValueError('max_iter must be an integer >= 0, got %r' % (max_iter,))
+    static = is_static(sea) if time_dependent is None else not time_dependent
+    prob = _Problem(sea, frame, s, case, departure_time_s, quadrature, static, float(fd_rel),
+                    step_m, hess_rel)
+    n = prob.n
+    cap = np.inf if max_step_m is None else float(max_step_m)
+    if not cap > 0.0:
+        raise ValueError('max_step_m must be a finite number > 0, got %r' % (max_step_m,))
+    ends = np.zeros(n + 1, dtype=bool)
+    ends[0] = ends[-1] = True
+    radius = TRUST_LEGS * frame.length_m / n
+    total, tau, etas = prob.evaluate(eta)
+    nav = prob.navigable(eta, etas)
+    frozen = ends.copy()
+    if not (np.isfinite(total) and nav.all()):
+        return _result(prob, eta, tau, etas, nav, False, 0, float('nan'), frozen,
+                       'first estimate not navigable: legs %s'
+                       % (np.flatnonzero(~(nav & np.isfinite(tau))).tolist(),))
+    converged, message, gnorm, it = False, 'iteration limit reached', float('nan'), 0
+    for it in range(1, int(max_iter) + 1):
+        if cancel is not None and cancel():
+            raise PolishCancelled('polish cancelled at iteration %d' % it)
+        g, diag, off, blocked = prob.derivatives(eta, tau, etas)
+        held = ends | blocked
+        gnorm = float(np.max(np.abs(g[~held]))) if (~held).any() else 0.0
+        frozen = held.copy()
+        d, _ = _newton_step(g, diag, off, frozen)
+        if float(np.max(np.abs(d))) < tol_m:
+            # Newton's step is the error estimate: below the tolerance, take it if it
+            # is navigable and not slower (round-off may say either), and stop.
+            trial = eta + d
+            t_total, t_tau, t_etas = prob.evaluate(trial, tau)
+            if t_total <= total and prob.navigable(trial, t_etas).all():
+                eta, total, tau, etas = trial, t_total, t_tau, t_etas
+            converged, message = True, 'converged'
+            break
+        found = None
+        for direction in ('newton', 'gradient'):
+            if direction == 'gradient':
+                # Newton's direction failed (a kink): the diagonally scaled gradient.
+                frozen = held.copy()
+                scale = np.where(diag > 0.0, diag, np.max(np.abs(diag)) + 1e-300)
+                d = np.where(frozen, 0.0, -g / scale)
+            found = _line_search(prob, g, diag, off, d, eta, total, tau, frozen,
+                                 min(radius, cap), tol_m, direction == 'newton')
+            if found is not None:
+                break
+        if found is None:
+            converged = True
+            message = 'converged at a kink: no step down to tol_m lowers the travel time'
+            break
+        eta, total, tau, etas, frozen, alpha, step, full = found
+        # Trust radius: doubled after a full capped step, the step taken after a cut.
+        radius = 2.0 * radius if full and alpha < 1.0 else max(step, radius if full
+                                                               else 0.5 * radius)
+        if alpha == 1.0 and step < tol_m:
+            converged, message = True, 'converged'
+            break
+    nav = prob.navigable(eta, etas)
+    return _result(prob, eta, tau, etas, nav, converged, it, gnorm, frozen, message)
+
+
+def _line_search(prob, g, diag, off, d, eta, total, tau, frozen, cap, tol_m, newton):
+    """
+    Backtrack along d on T itself, keeping every leg navigable (Armijo).
+
+    Legs a trial makes infeasible freeze the stations at their ends (the
+    step re-solved without them, Newton's direction only) before the step
+    is halved.  Return ``(η, T, τ, ETAs, frozen, α, step, full)`` (α the
+    multiple of d taken, ``full`` True when the first trial was accepted) or
+    None when no navigable step of at least ``tol_m / 2`` lowers T.
+    """
+    frozen = frozen.copy()
+    alpha = 1.0
+    for trial_no in range(MAX_HALVINGS):
+        size = float(np.max(np.abs(d)))
+        limit = min(1.0, cap / size) if size > 0.0 else 1.0
+        step = alpha * limit * size
+        if step < 0.5 * tol_m:
+            return None
+        trial = eta + alpha * limit * d
+        t_total, t_tau, t_etas = prob.evaluate(trial, tau)
+        leg_ok = np.isfinite(t_tau)
+        if leg_ok.all():
+            leg_ok &= prob.navigable(trial, t_etas)
+        if not leg_ok.all():
+            bad = np.flatnonzero(~leg_ok)
+            grow = frozen.copy()
+            grow[bad] = True
+            grow[bad + 1] = True
+            if (grow & ~frozen).any():
+                frozen = grow
+                if newton:
+                    d, _ = _newton_step(g, diag, off, frozen)
+                else:
+                    d = np.where(frozen, 0.0, d)
+                alpha = 1.0
+            else:
+                alpha *= 0.5
+            continue
+        if t_total <= total + ARMIJO * alpha * limit * min(float(g @ d), 0.0):
+            return trial, t_total, t_tau, t_etas, frozen, alpha * limit, step, trial_no == 0
+        alpha *= 0.5
+    return None
+
+
+def _result(prob, eta, tau, etas, nav, converged, iterations, gnorm, frozen, message):
+    """Assemble :class:`Polished` (headings from ``made_good`` at each leg's midpoint)."""
+    p = prob.points(eta)
+    a, b = p[:-1], p[1:]
+    dx, dy = b[:, 0] - a[:, 0], b[:, 1] - a[:, 1]
+    course = np.arctan2(dy, dx)
+    leg_ok = nav & np.isfinite(tau)
+    t_mid = prob.dep + np.where(leg_ok, etas[:-1] + 0.5 * np.where(leg_ok, tau, 0.0), 0.0)
+    mg = prob.sea.made_good(0.5 * (a[:, 0] + b[:, 0]), 0.5 * (a[:, 1] + b[:, 1]), course,
+                            t_mid)
+    fe = np.asarray(mg.feasible, dtype=bool)
+    heading = np.where(fe, np.asarray(mg.heading, dtype=float), course)
+    length = np.hypot(dx, dy)
+    scale = getattr(mg, 'chart_scale', None)
+    if scale is not None:
+        length = length / np.asarray(scale, dtype=float)
+    ground = np.where(leg_ok, length / np.where(leg_ok, tau, 1.0), 0.0)
+    total = float(etas[-1]) if leg_ok.all() else float('inf')
+    return Polished(xy=p, s=prob.s.copy(), eta=np.array(eta, dtype=float), travel_time_s=total,
+                    leg_time_s=np.array(tau, dtype=float), eta_s=etas, course=course,
+                    heading=heading, ground_speed_ms=ground, leg_feasible=leg_ok,
+                    feasible=bool(leg_ok.all()), converged=bool(converged),
+                    iterations=int(iterations), gradient_norm=gnorm, frozen=frozen,
+                    message=message)
+
+
+def travel_time_gradient(sea, frame, s, eta, *, case=2, departure_time_s=0.0, quadrature=3,
+                         time_dependent=None, fd_rel=FD_REL):
+    """Return ``(T, ∂T/∂η)`` (s, s/m, (N+1,) with the ends' entries) by the adjoint pass."""
+    s, eta = _validate_stations(frame, s, eta)
+    static = is_static(sea) if time_dependent is None else not time_dependent
+    prob = _Problem(sea, frame, s, case, departure_time_s, quadrature, static, float(fd_rel),
+                    None)
+    total, tau, etas = prob.evaluate(eta)
+    g = prob.derivatives(eta, tau, etas)[0]
+    return total, g
+
+
+def travel_time(sea, frame, s, eta, *, case=2, departure_time_s=0.0, quadrature=3,
+                time_dependent=None):
+    """Return ``(T, τ, ETAs)`` of the discrete model on stations (s, η) (seconds)."""
+    s, eta = _validate_stations(frame, s, eta)
+    static = is_static(sea) if time_dependent is None else not time_dependent
+    prob = _Problem(sea, frame, s, case, departure_time_s, quadrature, static, FD_REL, None)
+    return prob.evaluate(eta)
+
+
+def _level_counts(n, factors):
+    """Return the leg counts of the levels (coarse to fine), each >= 2, increasing, ending at n."""
+    counts = []
+    for f in factors:
+        c = max(2, int(round(n / float(f))))
+        if c < n and (not counts or c > counts[-1]):
+            counts.append(c)
+    counts.append(n)
+    return counts
+
+
+def optimise_levels(sea, frame, s, eta0, *, factors=(8, 2, 1), **kwargs):
+    """
+    Return :func:`optimise` run coarse to fine (e.g. N/8 → N/2 → N legs).
+
+    A coarse level takes every k-th fine station (and every station of a
+    span whose coarse leg is not navigable, so that its first estimate is);
+    each finer level starts from the coarser answer interpolated in s
+    (blended back towards ``eta0`` until navigable).  ``iterations`` of the
+    result counts every level's.
+    """
+    s, eta0 = _validate_stations(frame, s, eta0)
+    n = s.size - 1
+    counts = _level_counts(n, factors)
+    static = is_static(sea) if kwargs.get('time_dependent') is None \
+        else not kwargs['time_dependent']
+    probe = _Problem(sea, frame, s, kwargs.get('case', 2), kwargs.get('departure_time_s', 0.0),
+                     kwargs.get('quadrature', 3), static, FD_REL, kwargs.get('step_m'))
+    prev, iterations = None, 0
+    for count in counts:
+        if count == n:
+            idx = np.arange(n + 1)
+        else:
+            idx = np.unique(np.concatenate((np.round(np.linspace(0, n, count + 1)).astype(int),
+                                            [0, n])))
+            # Coarse legs that cut land: keep every fine station of their span.
+            p = probe.points(eta0)
+            ok = legs.segments_navigable(sea, p[idx[:-1], 0], p[idx[:-1], 1], p[idx[1:], 0],
+                                         p[idx[1:], 1], t=probe.dep, step_m=probe.step_m)
+            if not ok.all():
+                extra = [np.arange(idx[k], idx[k + 1]) for k in np.flatnonzero(~ok)]
+                idx = np.unique(np.concatenate([idx] + extra))
+        start = eta0[idx]
+        if prev is not None:
+            guess = np.interp(s[idx], prev.s, prev.eta)
+            sub = _Problem(sea, frame, s[idx], probe.case, probe.dep, probe.u.size, static,
+                           FD_REL, probe.step_m)
+            theta = 1.0
+            for _ in range(8):
+                cand = start + theta * (guess - start)
+                tt, _, et = sub.evaluate(cand)
+                if np.isfinite(tt) and sub.navigable(cand, et).all():
+                    start = cand
+                    break
+                theta *= 0.5
+        prev = optimise(sea, frame, s[idx], start, **kwargs)
+        iterations += prev.iterations
+    return Polished(**{**prev.__dict__, 'iterations': iterations})

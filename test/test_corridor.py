@@ -1,0 +1,125 @@
+# Copyright 2026 ship_routing contributors
+# SPDX-License-Identifier: Apache-2.0
+"""The curved corridor frame and its stations on a polyline."""
+
+import numpy as np
+import pytest
+
+from ship_routing.solve import track
+from ship_routing.solve.corridor import corridor_stations, CurvedFrame
+
+# A jagged route round a cape: up, over and down again (chart metres).
+CAPE = np.array([[0.0, 0.0], [30e3, 10e3], [50e3, 40e3], [80e3, 45e3], [100e3, 10e3],
+                 [130e3, 0.0]])
+
+
+def _on_polyline(poly, xy):
+    """Return the distance (m) of each point to the nearest polyline segment."""
+    a, b = poly[:-1], poly[1:]
+    d = b - a
+    rel = xy[:, None, :] - a[None]
+    u = np.clip(np.sum(rel * d, axis=-1) / np.sum(d * d, axis=-1), 0.0, 1.0)
+    foot = a[None] + u[..., None] * d[None]
+    return np.min(np.hypot(*np.moveaxis(xy[:, None, :] - foot, -1, 0)), axis=1)
+
+
+def test_round_trip_on_a_curved_frame():
+    frame = CurvedFrame(CAPE)
+    assert not frame.straight and 0.0 < frame.half_width_m < np.inf
+    rng = np.random.default_rng(1)
+    s = rng.uniform(0.0, frame.length_m, 500)
+    eta = rng.uniform(-0.95, 0.95, 500) * frame.half_width_m
+    x, y = frame.to_chart(s, eta)
+    s2, eta2 = frame.from_chart(x, y)
+    assert np.max(np.abs(s2 - s)) < 1e-9 * 1e3 and np.max(np.abs(eta2 - eta)) < 1e-9 * 1e3
+    # Tight to 1e-9 m at the scale of a metre.
+    small = CurvedFrame(CAPE / 1e4)
+    s = rng.uniform(0.0, small.length_m, 200)
+    eta = rng.uniform(-0.9, 0.9, 200) * small.half_width_m
+    s2, eta2 = small.from_chart(*small.to_chart(s, eta))
+    assert np.max(np.abs(s2 - s)) < 1e-9 and np.max(np.abs(eta2 - eta)) < 1e-9
+
+
+def test_curved_frame_geometry():
+    frame = CurvedFrame(CAPE)
+    # Ends are the polyline's; the normal is the tangent turned left, both unit.
+    assert frame.point(0.0) == pytest.approx(CAPE[0], abs=1e-6)
+    assert frame.point(frame.length_m) == pytest.approx(CAPE[-1], abs=1e-6)
+    s = np.linspace(0.0, frame.length_m, 50)
+    t, n = frame.tangent(s), frame.normal(s)
+    assert np.hypot(*t.T) == pytest.approx(np.ones(50), abs=1e-12)
+    assert np.sum(t * n, axis=1) == pytest.approx(np.zeros(50), abs=1e-12)
+    assert np.all(t[:, 0] * n[:, 1] - t[:, 1] * n[:, 0] > 0.999)     # left: +90°
+    # s is arc length: the length of the dense curve is S.
+    dense = frame.point(np.linspace(0.0, frame.length_m, 20001))
+    dense_length = np.sum(np.hypot(*np.diff(dense, axis=0).T))
+    assert dense_length == pytest.approx(frame.length_m, rel=1e-6)
+    # The bulge of the route is to the left of the chord eastward: +y.
+    assert frame.point(0.5 * frame.length_m)[1] > 20e3
+
+
+def test_straight_frame_equals_route_frame():
+    start, goal = (1e3, -2e3), (51e3, 38e3)
+    frame = CurvedFrame([start, (26e3, 18e3), goal])       # collinear middle vertex
+    ref = track.RouteFrame(start, goal)
+    assert frame.straight and frame.half_width_m == np.inf
+    assert frame.length_m == ref.length_m
+    xi = np.array([-5e3, 0.0, 12e3, 64e3, 70e3])
+    eta = np.array([3e3, -1e3, 0.0, 7e3, -2e3])
+    assert np.array_equal(np.stack(frame.to_chart(xi, eta)), np.stack(ref.to_chart(xi, eta)))
+    x, y = ref.to_chart(xi, eta)
+    assert np.array_equal(np.stack(frame.from_chart(x, y)), np.stack(ref.from_chart(x, y)))
+    assert frame.normal(3.0) == pytest.approx(ref.left, abs=0.0)
+
+
+def test_stations_lie_on_the_polyline_with_every_vertex():
+    frame = CurvedFrame(CAPE)
+    s, eta = corridor_stations(frame, CAPE, spacing_m=7e3)
+    x, y = frame.to_chart(s, eta)
+    xy = np.column_stack((x, y))
+    assert np.max(_on_polyline(CAPE, xy)) < 1e-6
+    for v in CAPE:
+        assert np.min(np.hypot(*(xy - v).T)) < 1e-6
+    assert np.all(np.diff(s) > 0.0) and s[0] == 0.0 and s[-1] == frame.length_m
+    assert eta[0] == 0.0 and eta[-1] == 0.0
+    assert np.max(np.hypot(*np.diff(xy, axis=0).T)) <= 7e3 + 1e-6
+
+
+def test_stations_by_count_split_the_longest_legs():
+    poly = np.array([[0.0, 0.0], [10.0, 0.0], [40.0, 0.0]])
+    frame = CurvedFrame(poly)
+    s, eta = corridor_stations(frame, poly, n_legs=4)
+    assert s.tolist() == [0.0, 10.0, 20.0, 30.0, 40.0] and not eta.any()
+    s, _ = corridor_stations(frame, poly, spacing_m=12.0)
+    assert s.tolist() == [0.0, 10.0, 20.0, 30.0, 40.0]
+
+
+def test_stations_on_a_straight_frame_of_a_detour():
+    # The detour's stations on the chord's frame: η is the detour's offset.
+    poly = np.array([[0.0, 0.0], [50.0, 20.0], [100.0, 0.0]])
+    s, eta = corridor_stations(CurvedFrame([poly[0], poly[-1]]), poly, n_legs=4)
+    assert s == pytest.approx([0.0, 25.0, 50.0, 75.0, 100.0])
+    assert eta == pytest.approx([0.0, 10.0, 20.0, 10.0, 0.0])
+
+
+@pytest.mark.parametrize('kwargs, name', [
+    ({'n_legs': 1}, 'n_legs'), ({'spacing_m': -1.0}, 'spacing_m'),
+    ({'n_legs': 4, 'spacing_m': 1.0}, 'n_legs'),
+])
+def test_bad_station_arguments_raise_naming_them(kwargs, name):
+    frame = CurvedFrame(CAPE)
+    with pytest.raises(ValueError, match=name):
+        corridor_stations(frame, CAPE, **kwargs)
+
+
+def test_bad_polylines_raise():
+    with pytest.raises(ValueError, match='polyline_xy'):
+        CurvedFrame([[0.0, 0.0]])
+    with pytest.raises(ValueError, match='polyline_xy'):
+        CurvedFrame([[0.0, 0.0], [1.0, np.nan]])
+    with pytest.raises(ValueError, match='smoothing_m'):
+        CurvedFrame(CAPE, smoothing_m=-1.0)
+    # A polyline that runs backwards along the chord's frame.
+    back = np.array([[0.0, 0.0], [60.0, 1.0], [40.0, 2.0], [100.0, 0.0]])
+    with pytest.raises(ValueError, match='advance'):
+        corridor_stations(CurvedFrame([back[0], back[-1]]), back, n_legs=6)

@@ -1,0 +1,281 @@
+# Copyright 2026 ship_routing contributors
+# SPDX-License-Identifier: Apache-2.0
+"""The corridor optimiser: adjoint gradient, closed forms, land as a hard constraint."""
+
+import numpy as np
+import pytest
+from scipy.optimize import brentq, fsolve
+
+from ship_routing.sea import motion
+from ship_routing.sea import reference_problems as rp
+from ship_routing.sea import speed_models
+from ship_routing.sea.fields import CurrentSample, LandMask, WaveSample
+from ship_routing.solve import legs, polish
+from ship_routing.solve.corridor import corridor_stations, CurvedFrame
+
+
+class SmoothCurrent:
+    """A current smooth in space and time (m/s): a travelling eddy pattern."""
+
+    def sample(self, x, y, t=0.0):
+        x, y, t = np.broadcast_arrays(*(np.asarray(a, dtype=float) for a in (x, y, t)))
+        u = 0.6 * np.sin(x / 30e3 + t / 9e3) + 0.2 * np.cos(y / 20e3)
+        v = 0.5 * np.cos(y / 25e3 - t / 7e3) * np.cos(x / 40e3)
+        return CurrentSample(u, v)
+
+
+class SmoothWaves:
+    """Waves smooth in space and time: height (m) and a turning direction."""
+
+    def sample(self, x, y, t=0.0):
+        x, y, t = np.broadcast_arrays(*(np.asarray(a, dtype=float) for a in (x, y, t)))
+        hs = 3.0 + 2.0 * np.sin(x / 50e3 - t / 2e4) * np.cos(y / 60e3)
+        ang = 0.3 + x / 80e3 + t / 3e4
+        return WaveSample(hs, np.cos(ang), np.sin(ang), None)
+
+
+class RampCurrent:
+    """A uniform current across the route, ``v = c·(t − t*)/τ``: it reverses at t*."""
+
+    def __init__(self, c, t_star, tau):
+        self.c, self.t_star, self.tau = c, t_star, tau
+
+    def sample(self, x, y, t=0.0):
+        x, t = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(t, dtype=float))
+        return CurrentSample(np.zeros(x.shape), self.c * (t - self.t_star) / self.tau)
+
+    def drift(self, t0, t1):
+        """Return ∫ v dt from t0 to t1 (m)."""
+        f = (lambda t: 0.5 * self.c * (t - self.t_star) ** 2 / self.tau)
+        return f(t1) - f(t0)
+
+
+def _chord(start, goal, n):
+    frame = CurvedFrame([start, goal])
+    s, eta = corridor_stations(frame, [start, goal], n_legs=n)
+    return frame, s, eta
+
+
+def _travel_time_by_legs(sea, frame, s, eta, departure, quadrature, case=2):
+    """Brute force: sail the legs one after the other, each τ by bisection."""
+    u, w = np.polynomial.legendre.leggauss(quadrature)
+    u, w = 0.5 * (u + 1.0), 0.5 * w
+    x, y = frame.to_chart(s, eta)
+    t = departure
+    for i in range(len(s) - 1):
+        a, b = np.array([x[i], y[i]]), np.array([x[i + 1], y[i + 1]])
+        d = b - a
+        length, phi = np.hypot(*d), np.arctan2(d[1], d[0])
+        q = a + np.outer(u, d)
+
+        def residual(tau):
+            mg = sea.made_good(q[:, 0], q[:, 1], phi, t + u * tau)
+            return tau - length * np.sum(w / mg.ground_speed)
+        t0 = length * np.sum(w / sea.made_good(q[:, 0], q[:, 1], phi, t).ground_speed)
+        t += brentq(residual, 0.5 * t0, 2.0 * t0, xtol=1e-12, rtol=1e-15)
+    return t - departure
+
+
+def test_travel_time_is_the_legs_sailed_one_after_another():
+    sea = motion.Sea(speed_models.ContinuousWaveModel.named('eq13'), waves=SmoothWaves(),
+                     currents=SmoothCurrent())
+    frame, s, _ = _chord((0.0, 0.0), (200e3, 50e3), 12)
+    eta = 15e3 * np.sin(np.pi * s / frame.length_m)
+    total, tau, etas = polish.travel_time(sea, frame, s, eta, departure_time_s=4e3)
+    assert total == pytest.approx(_travel_time_by_legs(sea, frame, s, eta, 4e3, 3),
+                                  rel=1e-11)
+    assert etas[-1] == total and np.sum(tau) == pytest.approx(total, rel=1e-14)
+    # The sea does change: departing later changes the answer.
+    later, _, _ = polish.travel_time(sea, frame, s, eta, departure_time_s=9e3)
+    assert abs(later - total) > 1.0
+
+
+@pytest.mark.parametrize('case', [1, 2])
+def test_adjoint_gradient_matches_finite_differences_in_a_changing_sea(case):
+    sea = motion.Sea(speed_models.ContinuousWaveModel.named('eq13'), waves=SmoothWaves(),
+                     currents=SmoothCurrent())
+    frame = CurvedFrame([(0.0, 0.0), (60e3, 40e3), (200e3, 50e3)])
+    s = np.linspace(0.0, frame.length_m, 17)
+    eta = 4e3 * np.sin(3.0 * np.pi * s / frame.length_m)
+    total, grad = polish.travel_time_gradient(sea, frame, s, eta, case=case,
+                                              departure_time_s=2e3)
+    h = 1.0
+    fd = np.zeros_like(eta)
+    for k in range(1, len(s) - 1):
+        e = eta.copy()
+        e[k] += h
+        up = polish.travel_time(sea, frame, s, e, case=case, departure_time_s=2e3)[0]
+        e[k] -= 2.0 * h
+        down = polish.travel_time(sea, frame, s, e, case=case, departure_time_s=2e3)[0]
+        fd[k] = (up - down) / (2.0 * h)
+    scale = np.max(np.abs(fd))
+    assert np.max(np.abs(grad[1:-1] - fd[1:-1])) < 1e-6 * scale
+    # Without the backward pass (μ = 1, ETAs frozen) the gradient is measurably wrong.
+    frozen = polish.travel_time_gradient(sea, frame, s, eta, case=case, departure_time_s=2e3,
+                                         time_dependent=False)[1]
+    assert np.max(np.abs(frozen[1:-1] - fd[1:-1])) > 1e-3 * scale
+
+
+def _orders(errors):
+    errors = np.asarray(errors)
+    return np.log2(errors[:-1] / errors[1:])
+
+
+@pytest.mark.parametrize('number', [2, 4])
+def test_reference_problems_converge_at_second_order(number):
+    prob = rp.problem(number)
+    errors = []
+    for n in (10, 20, 40):
+        frame, s, eta0 = _chord(prob.start_xy, prob.goal_xy, n)
+        res = polish.optimise(prob.medium, frame, s, eta0, case=prob.case, tol_m=1e-10)
+        assert res.converged and res.feasible and res.iterations < 15
+        errors.append(abs(res.travel_time_s - prob.exact_time_s))
+    assert np.all((1.8 < _orders(errors)) & (_orders(errors) < 2.2)), errors
+    assert errors[-1] < 1e-3
+
+
+def _zermelo_exact(speed, shear, goal):
+    """Shoot SPEC §4 problem 4's closed form to ``goal``: return (tan θ0, T)."""
+    def end(q):
+        tau0, total = q
+        tau = tau0 - shear * total
+        area = (lambda r: 0.5 * (r * np.hypot(1.0, r) + np.arcsinh(r)))
+        sec0 = np.hypot(1.0, tau0)
+        # y = (V/s)(sec θ0 − sec θ) (V sec θ + s y constant); x = ∫ (V cos θ + s y) dt.
+        x = speed / shear * (np.arcsinh(tau0) - np.arcsinh(tau) + area(tau) - area(tau0)) \
+            + speed * sec0 * total
+        y = speed / shear * (sec0 - np.hypot(1.0, tau))
+        return [x - goal[0], y - goal[1]]
+    sol = fsolve(end, (0.5, np.hypot(*goal) / speed), xtol=1e-14)
+    assert np.max(np.abs(end(sol))) < 1e-12
+    return sol
+
+
+def test_zermelo_shear_to_an_off_axis_goal():
+    # u = 0.8·y, V = 1, (0, 0) -> (3, -1): the route climbs into the fair current.
+    medium = rp.shear_current_medium(1.0, 0.8)
+    goal = (3.0, -1.0)
+    tau0, exact = _zermelo_exact(1.0, 0.8, goal)
+    assert exact < 3.66 and tau0 > 0.9
+    errors = []
+    for n in (60, 120):
+        frame, s, eta0 = _chord((0.0, 0.0), goal, n)
+        res = polish.optimise(medium, frame, s, eta0, case=2, tol_m=1e-9)
+        assert res.converged and res.feasible
+        assert exact < res.travel_time_s < exact + 0.02
+        # Near the goal the optimum sails back against the foul current (dx/dt < 0):
+        # not a graph over the chord, so re-frame on the route's own corridor.
+        own = CurvedFrame(res.xy)
+        s_own, eta_own = own.from_chart(res.xy[:, 0], res.xy[:, 1])
+        s2 = np.linspace(0.0, own.length_m, n + 1)
+        res2 = polish.optimise(medium, own, s2, np.interp(s2, s_own, eta_own), case=2,
+                               tol_m=1e-9)
+        assert res2.converged and res2.travel_time_s < res.travel_time_s
+        errors.append(res2.travel_time_s - exact)
+    assert np.all(np.asarray(errors) > 0.0)
+    assert 1.8 < _orders(errors)[0] < 2.2
+    assert errors[0] < 2.0 / 60 ** 2
+
+
+def test_a_current_that_reverses_in_time():
+    # V = 5 m/s east across 100 km; a uniform cross current v = c (t − t*)/τ.
+    ramp = RampCurrent(c=1.5, t_star=1.4e4, tau=1.0e4)
+    sea = motion.Sea(speed_models.ConstantSpeed(5.0 / 0.514444), currents=ramp)
+    speed, dep, dist = sea.ship.calm_speed_ms, 3e3, 100e3
+
+    def gap(total):   # constant heading is optimal: |d − ∫w| = V T
+        return np.hypot(dist, -ramp.drift(dep, dep + total)) - speed * total
+    exact = brentq(gap, 1e3, 4e4, xtol=1e-12)
+    straight = _travel_time_by_legs(sea, *_chord((0.0, 0.0), (dist, 0.0), 64), dep, 3)
+    assert straight > exact + 20.0          # a real saving to find
+    errors = []
+    for n in (16, 32, 64):
+        frame, s, eta0 = _chord((0.0, 0.0), (dist, 0.0), n)
+        res = polish.optimise(sea, frame, s, eta0, departure_time_s=dep, tol_m=1e-3)
+        assert res.converged and res.feasible
+        errors.append(res.travel_time_s - exact)
+    assert np.all(np.asarray(errors) > 0.0) and errors[-1] < 0.1
+    assert np.all((1.8 < _orders(errors)) & (_orders(errors) < 2.2)), errors
+
+
+def _island_sea():
+    x = np.linspace(-20e3, 220e3, 481)
+    y = np.linspace(-80e3, 80e3, 321)
+    land = np.hypot(x[None, :] - 100e3, y[:, None] - 5e3) < 25e3
+    return motion.Sea(speed_models.ConstantSpeed(12.0), land=LandMask(x, y, land))
+
+
+@pytest.mark.parametrize('curved', [False, True])
+def test_an_island_on_the_chord_stays_a_hard_constraint(curved):
+    sea = _island_sea()
+    start, goal = (0.0, 0.0), (200e3, 0.0)
+    detour = np.array([start, (60e3, -30e3), (140e3, -30e3), goal])
+    frame = CurvedFrame(detour if curved else [start, goal])
+    s, eta0 = corridor_stations(frame, detour, spacing_m=5e3)
+    first, _, _ = polish.travel_time(sea, frame, s, eta0)
+    res = polish.optimise(sea, frame, s, eta0, tol_m=1.0, step_m=100.0)
+    assert res.feasible
+    assert np.all(legs.segments_navigable(sea, res.xy[:-1, 0], res.xy[:-1, 1], res.xy[1:, 0],
+                                          res.xy[1:, 1], step_m=50.0))
+    assert res.travel_time_s < first - 60.0
+    # The straight chord through the island is not navigable.
+    assert not legs.segments_navigable(sea, 0.0, 0.0, 200e3, 0.0, step_m=100.0)[0]
+    # Pressed against the coast: some stations were held, the rest converged close to
+    # the shortest way round the disc (tangents and the arc), at 12 kn.
+    a = np.hypot(100e3, 5e3)
+    shortest = 2.0 * (np.sqrt(a * a - 25e3 ** 2)
+                      + 25e3 * (np.pi / 2 - np.arccos(25e3 / a) - np.arctan2(5e3, 100e3)))
+    assert res.travel_time_s == pytest.approx(shortest / sea.ship.calm_speed_ms, rel=5e-3)
+
+
+def test_first_estimate_across_land_is_refused():
+    sea = _island_sea()
+    frame, s, eta0 = _chord((0.0, 0.0), (200e3, 0.0), 20)
+    res = polish.optimise(sea, frame, s, eta0, step_m=100.0)
+    assert not res.feasible and not res.converged and 'not navigable' in res.message
+
+
+def test_cancel_raises():
+    prob = rp.problem(4)
+    frame, s, eta0 = _chord(prob.start_xy, prob.goal_xy, 10)
+    with pytest.raises(polish.PolishCancelled):
+        polish.optimise(prob.medium, frame, s, eta0, cancel=lambda: True)
+
+
+def test_levels_reach_the_single_level_answer():
+    prob = rp.problem(2)
+    frame, s, eta0 = _chord(prob.start_xy, prob.goal_xy, 64)
+    one = polish.optimise(prob.medium, frame, s, eta0, case=1, tol_m=1e-9)
+    lev = polish.optimise_levels(prob.medium, frame, s, eta0, case=1, tol_m=1e-9)
+    assert lev.converged and lev.s.size == 65
+    assert lev.travel_time_s == pytest.approx(one.travel_time_s, rel=1e-12)
+    assert np.max(np.abs(lev.eta - one.eta)) < 1e-6
+
+
+def test_result_fields_in_si():
+    prob = rp.problem(4)
+    frame, s, eta0 = _chord(prob.start_xy, prob.goal_xy, 20)
+    res = polish.optimise(prob.medium, frame, s, eta0, tol_m=1e-9)
+    n = 20
+    assert res.xy.shape == (n + 1, 2) and res.leg_time_s.shape == (n,)
+    assert res.eta_s[0] == 0.0 and res.eta_s[-1] == res.travel_time_s
+    d = np.diff(res.xy, axis=0)
+    assert res.course == pytest.approx(np.arctan2(d[:, 1], d[:, 0]))
+    assert res.ground_speed_ms == pytest.approx(np.hypot(*d.T) / res.leg_time_s)
+    # The heading holds the course against u = 0.5 y: V sin(α − φ) = −c⊥ at the midpoint.
+    mid_y = 0.5 * (res.xy[1:, 1] + res.xy[:-1, 1])
+    c_perp = -0.5 * mid_y * np.sin(res.course)
+    assert np.sin(res.heading - res.course) == pytest.approx(-c_perp, abs=1e-12)
+
+
+@pytest.mark.parametrize('kwargs, name', [
+    ({'tol_m': 0.0}, 'tol_m'), ({'max_iter': -1}, 'max_iter'), ({'quadrature': 0}, 'quadrature'),
+    ({'case': 3}, 'case'), ({'max_step_m': -1.0}, 'max_step_m'),
+])
+def test_bad_arguments_raise_naming_them(kwargs, name):
+    prob = rp.problem(4)
+    frame, s, eta0 = _chord(prob.start_xy, prob.goal_xy, 10)
+    with pytest.raises(ValueError, match=name):
+        polish.optimise(prob.medium, frame, s, eta0, **kwargs)
+    with pytest.raises(ValueError, match='eta0'):
+        polish.optimise(prob.medium, frame, s, eta0[:-1])
