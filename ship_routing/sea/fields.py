@@ -170,31 +170,60 @@ def _prefilter(values, axis):
     n >= 4, by natural ends (zero second derivative: ghosts
     ``2 c[0] − c[1]``, ``2 c[n−1] − c[n−2]``) when n <= 3.
     """
-    moved = np.moveaxis(values, axis, 0)
-    n = moved.shape[0]
-    rhs = moved.reshape(n, -1)
+    moved = np.moveaxis(values, axis, -1)
+    n = moved.shape[-1]
+    rows = np.ascontiguousarray(moved).reshape(-1, n)
     if n >= 4:
-        size = n + 2
-        dense = np.zeros((size, size))
-        rows = np.arange(1, n + 1)
-        dense[rows, rows - 1] = 1.0 / 6.0
-        dense[rows, rows] = 4.0 / 6.0
-        dense[rows, rows + 1] = 1.0 / 6.0
-        dense[0, :5] = dense[-1, -5:] = (1.0, -4.0, 6.0, -4.0, 1.0)
-        band = np.zeros((9, size))
-        for i, j in zip(*np.nonzero(dense)):
-            band[4 + i - j, j] = dense[i, j]
-        full = np.zeros((size, rhs.shape[1]))
-        full[1:-1] = rhs
-        coef = linalg.solve_banded((4, 4), band, full, check_finite=False)
+        coef = np.empty((rows.shape[0], n + 2))
+        _not_a_knot_rows(rows, coef)
     else:
-        coef = rhs
+        coef = rows
         if n == 3:
             band = np.array([[0.0, 0.0, 1.0 / 6.0], [1.0, 4.0 / 6.0, 1.0],
                              [1.0 / 6.0, 0.0, 0.0]])
-            coef = linalg.solve_banded((1, 1), band, rhs, check_finite=False)
-        coef = np.concatenate([2.0 * coef[:1] - coef[1:2], coef, 2.0 * coef[-1:] - coef[-2:-1]])
-    return np.moveaxis(coef.reshape((coef.shape[0],) + moved.shape[1:]), 0, axis)
+            coef = linalg.solve_banded((1, 1), band, rows.T, check_finite=False).T
+        coef = np.concatenate([2.0 * coef[:, :1] - coef[:, 1:2], coef,
+                               2.0 * coef[:, -1:] - coef[:, -2:-1]], axis=1)
+    return np.moveaxis(coef.reshape(moved.shape[:-1] + (n + 2,)), -1, axis)
+
+
+@numba.njit(cache=True)
+def _not_a_knot_rows(v, out):
+    """
+    Fill ``out`` (m, n + 2) with the not-a-knot coefficients ``c[-1] … c[n]`` of rows ``v`` (m, n).
+
+    n >= 4.  Eliminating the ghosts, the end conditions give
+    ``c[1] = (8 v[1] − v[0] − v[2]) / 6`` (and its mirror for ``c[n−2]``);
+    the nodes 2 … n−3 leave a (1, 4, 1) tridiagonal system (Thomas'
+    algorithm), then ``c[0]``, ``c[n−1]`` follow from the nodes 1 and n−2 and
+    the ghosts from the not-a-knot conditions.
+    """
+    m, n = v.shape
+    k = n - 4                                # interior unknowns c[2] … c[n−3]
+    cp = np.empty(max(k, 1))
+    if k > 0:
+        cp[0] = 0.25
+        for i in range(1, k):
+            cp[i] = 1.0 / (4.0 - cp[i - 1])
+    dp = np.empty(max(k, 1))
+    for r in range(m):
+        row = v[r]
+        c = out[r, 1:n + 1]
+        c[1] = (8.0 * row[1] - row[0] - row[2]) / 6.0
+        c[n - 2] = (8.0 * row[n - 2] - row[n - 1] - row[n - 3]) / 6.0
+        for i in range(k):
+            d = 6.0 * row[i + 2]
+            if i == 0:
+                d -= c[1]
+            if i == k - 1:
+                d -= c[n - 2]
+            dp[i] = d * 0.25 if i == 0 else (d - dp[i - 1]) * cp[i]
+        for i in range(k - 1, -1, -1):
+            c[i + 2] = dp[i] if i == k - 1 else dp[i] - cp[i] * c[i + 3]
+        c[0] = 6.0 * row[1] - 4.0 * c[1] - c[2]
+        c[n - 1] = 6.0 * row[n - 2] - c[n - 3] - 4.0 * c[n - 2]
+        out[r, 0] = 4.0 * c[0] - 6.0 * c[1] + 4.0 * c[2] - c[3]
+        out[r, n + 1] = 4.0 * c[n - 1] - 6.0 * c[n - 2] + 4.0 * c[n - 3] - c[n - 4]
 
 
 def _fill_nan(slab):
@@ -273,10 +302,10 @@ def _cubic_kernel(xq, yq, tq, xa, x_inv, ya, y_inv, ta, hold, coef, nan_mask, wa
     """
     n = out.shape[1]
     nv = coef.shape[0]
-    x_tol = 1e-9 * (xa[-1] - xa[0])
-    y_tol = 1e-9 * (ya[-1] - ya[0])
+    x_tol = _EDGE_TOL * (xa[-1] - xa[0])               # as _cell: the same points raise
+    y_tol = _EDGE_TOL * (ya[-1] - ya[0])
     nt = ta.size
-    t_tol = 1e-9 * (ta[-1] - ta[0])
+    t_tol = _EDGE_TOL * (ta[-1] - ta[0])
     check_nan = nan_mask.size > 0
     for p in range(n):
         x = xq[p if xq.size > 1 else 0]

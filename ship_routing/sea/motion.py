@@ -88,6 +88,10 @@ class Sea:
     ``[t[0], t[-1]]`` is held at the nearest slab (persistence; see
     :meth:`held_outside` to warn about it).
 
+    For the planners: :meth:`navigable` (cheap: box, land, data),
+    :meth:`bounds`, :meth:`resolution_m`, :meth:`time_range`,
+    :attr:`time_dependent` and :meth:`held_outside`.
+
     Options beyond the module contract: ``fixed_heading`` (chart yaw, rad)
     judges the relative wave direction for that heading instead of the actual
     one, so that speed depends on position only (SPEC §5 Case 1: James'
