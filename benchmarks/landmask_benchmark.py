@@ -6,7 +6,7 @@ Land-mask packages compared (issue #8 item 2): memory, start-up, look-ups, corre
     OPENBLAS_NUM_THREADS=1 .venv/bin/python benchmarks/landmask_benchmark.py [--quick]
 
 Each candidate runs in a fresh interpreter (so that resident memory is its
-own): RSS delta after loading (VmRSS) and the peak (ru_maxrss), start-up
+own): RSS delta after loading (VmRSS) and the peak (VmHWM), start-up
 seconds, look-up seconds for 1e5 and 1e6 random points (ratio to the first
 candidate measured in the same run), and the answers at known points.
 Candidates: roaring-landmask's ``RoaringLandmask`` (raster + GSHHG shapes),
@@ -51,8 +51,9 @@ def _rss_mb():
 
 
 def _peak_mb():
-    import resource
-    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+    """Return this process' peak resident memory (VmHWM; ru_maxrss survives exec)."""
+    with open('/proc/self/status') as status:
+        return int(status.read().split('VmHWM:')[1].split()[0]) / 1024.0
 
 
 def _lookup(name):

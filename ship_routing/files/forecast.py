@@ -66,7 +66,7 @@ class Forecast:
     ``source`` the path; ``variables`` maps the role ('hs', 'dir', 'tp',
     'u', 'v') to the file's variable name; ``box_lonlat`` the cropped box
     (lon_min, lon_max, lat_min, lat_max) degrees; ``missing`` a
-    :class:`LandMask` of the chart cells without data at any time (land in
+    :class:`LandMask` of the chart cells lacking data at some time (land in
     the file, or outside it); ``notes`` human-readable remarks.
     """
 
@@ -434,7 +434,7 @@ def read_waves(path, chart, box_lonlat=None, route=None, margin_deg=5.0, referen
     if tp_name is not None:
         variables['tp'] = tp_name
     return Forecast(field, reference_utc, path, variables, (lons[0], lons[-1], lats[0], lats[-1]),
-                    LandMask(x, y, missing.all(axis=0)), tuple(notes))
+                    LandMask(x, y, missing.any(axis=0)), tuple(notes))
 
 
 # --------------------------------------------------------------------------
