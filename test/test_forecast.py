@@ -340,3 +340,15 @@ def test_describe_grib_and_netcdf(tmp_path):
     assert info['variables']['uo']['units'] == 'm s-1'
     assert info['variables']['uo']['max'] == pytest.approx(9.0, abs=1e-3)
     assert info['variables']['uo']['missing'] > 0
+
+
+def test_several_reference_times_are_refused(tmp_path):
+    lat, lon = _grid()
+    shape = (1, lat.size, lon.size)
+    path = tmp_path / 'two_runs.grib2'
+    values = {'hs': np.full(shape, 1.0), 'dir': np.zeros(shape)}
+    write_grib_waves(path, lat, lon, [0], values, REF)
+    write_grib_waves(path, lat, lon, [0], values, REF + datetime.timedelta(hours=6), mode='ab')
+    with pytest.raises(fc.ForecastError, match="two_runs.grib2: variable 'swh' holds 2 "
+                                               'reference times'):
+        fc.read_waves(path, _chart(), box_lonlat=BOX)
