@@ -10,7 +10,9 @@ A :class:`~ship_routing.sea.fields.WaveField` (hs, direction, period) and a
 time slabs, sampled at 1e3 ... 4e5 random points at a time between the slabs:
 median wall time per call of ``interpolation='linear'`` and ``'cubic'``, and
 of :meth:`ship_routing.sea.motion.Sea.made_good` with both fields of each
-kind.  The ``ndimage`` column evaluates the same splines with
+kind, and of :meth:`~ship_routing.sea.motion.Sea.navigable` (box, land and
+data only: the dense check along legs) on the cubic sea.  The ``ndimage``
+column evaluates the same splines with
 ``scipy.ndimage.map_coordinates(order=3, prefilter=False)`` (one call per
 value and slab), the alternative the compiled kernel was chosen over.
 Ratios are to the linear run in the same process.  Not a test: nothing is
@@ -89,7 +91,8 @@ def main():
     cubic[0].sample(1.0, 1.0, 1.0)                         # compile (or load) the kernel
     header = (f'{"points":>8} | {"waves lin ms":>12} {"cubic ms":>9} {"ratio":>6} '
               f'{"ndimage ms":>10} {"ratio":>6} | {"curr lin ms":>11} {"cubic ms":>9} '
-              f'{"ratio":>6} | {"made_good lin ms":>16} {"cubic ms":>9} {"ratio":>6}')
+              f'{"ratio":>6} | {"made_good lin ms":>16} {"cubic ms":>9} {"ratio":>6} | '
+              f'{"navigable ms":>12} {"/ made_good":>11}')
     print(header)
     print('-' * len(header))
     for n in SIZES:
@@ -105,10 +108,12 @@ def main():
         c_cub = timed(lambda: cubic[1].sample(x, y, t), repeats)
         m_lin = timed(lambda: seas['linear'].made_good(x, y, track, t), repeats)
         m_cub = timed(lambda: seas['cubic'].made_good(x, y, track, t), repeats)
+        nav = timed(lambda: seas['cubic'].navigable(x, y, t), repeats)
         print(f'{n:>8} | {1e3 * w_lin:>12.3f} {1e3 * w_cub:>9.3f} {w_cub / w_lin:>6.2f} '
               f'{1e3 * w_nd:>10.3f} {w_nd / w_lin:>6.2f} | {1e3 * c_lin:>11.3f} '
               f'{1e3 * c_cub:>9.3f} {c_cub / c_lin:>6.2f} | {1e3 * m_lin:>16.3f} '
-              f'{1e3 * m_cub:>9.3f} {m_cub / m_lin:>6.2f}')
+              f'{1e3 * m_cub:>9.3f} {m_cub / m_lin:>6.2f} | {1e3 * nav:>12.3f} '
+              f'{nav / m_cub:>11.3f}')
 
 
 if __name__ == '__main__':
