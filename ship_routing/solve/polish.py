@@ -54,6 +54,10 @@ TIME_RTOL = 1e-14
 EXTRA_PASSES = 40
 #: Step halvings of the line search.
 MAX_HALVINGS = 30
+#: Tolerance of a coarse level of :func:`optimise_levels`, relative to its mean leg.
+COARSE_TOL_REL = 1e-3
+#: A cut step lowering T by less than this (relative) ends the iteration (a kink).
+TIME_STALL_RTOL = 1e-9
 #: First trust radius (largest station step) in mean leg lengths.
 TRUST_LEGS = 4.0
 #: Armijo constant of the line search.
@@ -134,6 +138,21 @@ def is_static(sea):
     return True
 
 
+def _needs_dense_check(sea):
+    """
+    Return False only for a sea navigable everywhere (no land, no box, no missing data).
+
+    That is a :class:`~ship_routing.sea.motion.Sea` without land whose fields
+    are all analytic Hamilton seas (or absent); there the dense samples of
+    :func:`ship_routing.solve.legs.segments_navigable` cannot fail and the
+    quadrature points' feasibility is the whole constraint.
+    """
+    if not isinstance(sea, Sea) or sea.land is not None:
+        return True
+    return not all(f is None or isinstance(f, HamiltonSea)
+                   for f in (sea.waves, sea.currents, sea.chart_scale))
+
+
 def _gauss(quadrature):
     """Return Gauss–Legendre nodes u (0, 1) and weights summing to 1."""
     if isinstance(quadrature, bool) or int(quadrature) != quadrature or quadrature < 1:
@@ -160,6 +179,7 @@ class _Problem:
         self.h = fd_rel * frame.length_m / self.n
         self.hh = self.h if hess_rel is None else hess_rel * frame.length_m / self.n
         self.step_m = step_m
+        self.dense_check = _needs_dense_check(sea)
         self.chord_yaw = float(np.arctan2(frame.goal[1] - frame.start[1],
                                           frame.goal[0] - frame.start[0]))
         self.calls = 0
@@ -251,6 +271,8 @@ class _Problem:
 
     def navigable(self, eta, etas):
         """Return per-leg navigability (N,) by dense sampling, judged at the legs' mid times."""
+        if not self.dense_check:
+            return np.isfinite(np.diff(etas))
         p = self.points(eta)
         t_mid = self.dep + 0.5 * (etas[1:] + etas[:-1]) if np.all(np.isfinite(etas)) \
             else self.dep
@@ -375,7 +397,7 @@ def _validate_stations(frame, s, eta0):
 
 def optimise(sea, frame, s, eta0, *, case=2, departure_time_s=0.0, quadrature=3, tol_m=1.852,
              max_iter=50, cancel=None, time_dependent=None, fd_rel=FD_REL, hess_rel=HESS_REL,
-             max_step_m=None, step_m=None):
+             max_step_m=None, step_m=None, smooth_rel=None, time_rtol=TIME_STALL_RTOL):
     """
     Return the :class:`Polished` route minimising the discrete T(η) on stations s.
 
@@ -386,7 +408,8 @@ def optimise(sea, frame, s, eta0, *, case=2, departure_time_s=0.0, quadrature=3,
     ``tol_m``: converged when the full Newton step (with the land-constrained
     stations frozen) is shorter than this, or when no step along Newton's
     direction nor the diagonally scaled gradient, down to ``tol_m``, lowers
-    T (a kink of the sea).  ``time_dependent`` None decides by
+    T (a kink of the sea), or when a step the line search had to cut lowered T
+    by less than ``time_rtol``·T (also a kink).  ``time_dependent`` None decides by
     :func:`is_static`.  ``fd_rel`` / ``hess_rel``: the gradient's and the
     Hessian's central-difference steps relative to the mean leg length (a
     larger Hessian step sees a kink of the sea as a curvature).
@@ -395,8 +418,28 @@ def optimise(sea, frame, s, eta0, *, case=2, departure_time_s=0.0, quadrature=3,
     dense sample spacing of the navigability check (default
     :func:`ship_routing.solve.legs.default_step`).  ``cancel()`` returning
     True raises :class:`PolishCancelled`.
+
+    ``smooth_rel`` (e.g. 0.1, as the relaxation's finite differences): first
+    run Newton with both steps that large (a kink of the sea seen as a
+    curvature), to ``smooth_rel`` times the mean leg / 100, then the exact
+    derivatives from there; ``iterations`` counts both.
     """
     s, eta = _validate_stations(frame, s, eta0)
+    if smooth_rel is not None:
+        rough = optimise(sea, frame, s, eta, case=case, departure_time_s=departure_time_s,
+                         quadrature=quadrature, tol_m=max(tol_m, 1e-2 * smooth_rel
+                                                          * frame.length_m / (s.size - 1)),
+                         max_iter=max_iter, cancel=cancel, time_dependent=time_dependent,
+                         fd_rel=smooth_rel, hess_rel=smooth_rel, max_step_m=max_step_m,
+                         step_m=step_m, time_rtol=time_rtol)
+        if rough.feasible:
+            fine = optimise(sea, frame, s, rough.eta, case=case,
+                            departure_time_s=departure_time_s, quadrature=quadrature,
+                            tol_m=tol_m, max_iter=max_iter, cancel=cancel,
+                            time_dependent=time_dependent, fd_rel=fd_rel, hess_rel=hess_rel,
+                            max_step_m=max_step_m, step_m=step_m, time_rtol=time_rtol)
+            return Polished(**{**fine.__dict__,
+                               'iterations': rough.iterations + fine.iterations})
     tol_m = float(tol_m)
     if not (np.isfinite(tol_m) and tol_m > 0.0):
         raise ValueError('tol_m must be a finite number > 0, got %r' % tol_m)
@@ -452,10 +495,14 @@ def optimise(sea, frame, s, eta0, *, case=2, departure_time_s=0.0, quadrature=3,
             converged = True
             message = 'converged at a kink: no step down to tol_m lowers the travel time'
             break
+        before = total
         eta, total, tau, etas, frozen, alpha, step, full = found
+        if not full and before - total < time_rtol * total:
+            converged = True
+            message = 'converged in time at a kink: a cut step lowered T by < time_rtol'
+            break
         # Trust radius: doubled after a full capped step, the step taken after a cut.
-        radius = 2.0 * radius if full and alpha < 1.0 else max(step, radius if full
-                                                               else 0.5 * radius)
+        radius = 2.0 * radius if full and alpha < 1.0 else (radius if full else step)
         if alpha == 1.0 and step < tol_m:
             converged, message = True, 'converged'
             break
@@ -565,15 +612,16 @@ def _level_counts(n, factors):
     return counts
 
 
-def optimise_levels(sea, frame, s, eta0, *, factors=(8, 2, 1), **kwargs):
+def optimise_levels(sea, frame, s, eta0, *, factors=(16, 4, 1), **kwargs):
     """
-    Return :func:`optimise` run coarse to fine (e.g. N/8 → N/2 → N legs).
+    Return :func:`optimise` run coarse to fine (default N/16 → N/4 → N legs).
 
     A coarse level takes every k-th fine station (and every station of a
     span whose coarse leg is not navigable, so that its first estimate is);
     each finer level starts from the coarser answer interpolated in s
-    (blended back towards ``eta0`` until navigable).  ``iterations`` of the
-    result counts every level's.
+    (blended back towards ``eta0`` until navigable), coarse levels to a
+    tolerance of ``COARSE_TOL_REL`` of their mean leg.  ``iterations`` of
+    the result counts every level's.
     """
     s, eta0 = _validate_stations(frame, s, eta0)
     n = s.size - 1
@@ -609,6 +657,11 @@ def optimise_levels(sea, frame, s, eta0, *, factors=(8, 2, 1), **kwargs):
                     start = cand
                     break
                 theta *= 0.5
-        prev = optimise(sea, frame, s[idx], start, **kwargs)
+        level = dict(kwargs)
+        if count != n:
+            # A coarse level is only a first estimate: to a tolerance of its spacing.
+            level['tol_m'] = max(kwargs.get('tol_m', 1.852),
+                                 COARSE_TOL_REL * frame.length_m / (idx.size - 1))
+        prev = optimise(sea, frame, s[idx], start, **level)
         iterations += prev.iterations
     return Polished(**{**prev.__dict__, 'iterations': iterations})
