@@ -365,10 +365,17 @@ def _cubic_kernel(xq, yq, tq, xa, x_inv, ya, y_inv, ta, hold, coef, nan_mask, wa
 
 
 def _flat(arr, shape):
-    """Return ``arr`` as a contiguous 1-D array: its own values if size 1, else broadcast."""
+    """
+    Return ``arr`` as a read-only contiguous 1-D array: its own values if size 1, else broadcast.
+
+    Always read-only, so that the kernel is compiled for one array type only.
+    """
     if arr.size == 1:
-        return arr.reshape(1)
-    return np.ascontiguousarray(np.broadcast_to(arr, shape)).reshape(-1)
+        flat = arr.reshape(1).view()
+    else:
+        flat = np.ascontiguousarray(np.broadcast_to(arr, shape)).reshape(-1).view()
+    flat.flags.writeable = False
+    return flat
 
 
 class _Grid:
