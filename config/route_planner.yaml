@@ -49,11 +49,18 @@ route_planner:
       # With a current, also start from Fales' estimate of where to join or cross it (SPEC §2.2)
       # and keep the faster route.
       use_fales: true
+      # Longest solve: a solve still running after this is cancelled and answers 207 TIMEOUT
+      # (s).
+      timeout_s: 30.0
     limits:
       # Hard limit: water with a higher significant wave height is not navigable (m).
       max_significant_wave_height_m: 15.0
       # Hard limit: through-water speeds at or below this are not navigable (kn).
       min_speed_kn: 1.0
+      # Plausibility at the door: a current_field with a faster cell is refused (kn).
+      max_current_speed_kn: 15.0
+      # Plausibility at the door: a wave_field with a higher hs is refused (m).
+      max_field_wave_height_m: 30.0
     # Departure: ISO 8601 UTC (2026-01-15T06:00:00Z), 'now' (the node's clock) or empty (the
     # valid time of the wave field).
     departure_time: ''
@@ -71,3 +78,14 @@ route_planner:
       scale_m: 20000.0
     # Period of the /diagnostics status (s). (read-only)
     diagnostics_period_s: 1.0
+    # Configure and activate at start-up (false: wait for a lifecycle manager). (read-only)
+    autostart: true
+    # How long plan_route waits for the latched fields whose publishers are present before it
+    # answers without them (s).
+    startup_wait_s: 5.0
+    standing_goal:
+      # Plan to standing_goal.xy_m from activation (a goal that survives restarts) until a
+      # goal_pose arrives.
+      enabled: false
+      # The standing goal (frame metres).
+      xy_m: [0.0, 0.0]

@@ -48,8 +48,35 @@ CURRENT_FIELD_NAMES = ('x', 'y', 't', 'u', 'v')
 
 _FLOAT32_SIZE = 4
 _NS = 1_000_000_000
+
+#: Door limits (issue #9): no chart coordinate lies farther than half the Earth's
+#: circumference from the origin.
+MAX_CHART_M = 2.0e7
+#: Grids and poses must stay this far from the poles (deg of latitude).
+MAX_LAT_DEG = 85.0
+#: Largest |t| of a forecast slab, and largest gap between two fields' stamps (s).
+MAX_FORECAST_S = 366 * 86400
+#: Smallest time between two forecast slabs (s).
+MIN_SLAB_STEP_S = 1.0
+#: Header stamps must lie in [0, MAX_STAMP_S] s: room for a forecast and a voyage
+#: after them in int32 seconds (builtin_interfaces/Time).
+MAX_STAMP_S = 2 ** 31 - 1 - 2 * MAX_FORECAST_S
+#: Largest plausible wave peak period (s).
+MAX_TP_S = 100.0
+#: Chart positions that travel out and back through the projection must agree to this (m).
+ROUND_TRIP_M = 1.0
 #: OccupancyGrid values at or above this are land (0 free, 100 land, -1 unknown).
 LAND_THRESHOLD = 50
+
+
+# --- numbers in messages ----------------------------------------------------
+
+def num(value):
+    """Return ``value`` with at most 6 significant digits (never a 300-digit number)."""
+    try:
+        return f'{float(value):.6g}'
+    except (TypeError, ValueError):
+        return repr(value)[:40]
 
 
 # --- time -------------------------------------------------------------------
@@ -404,7 +431,8 @@ def pose_xy(msg, frame_id='map', what='pose'):
                 f'frame_id must be {frame_id!r}, got {msg.header.frame_id!r}')
     p = msg.pose.position
     if not (math.isfinite(p.x) and math.isfinite(p.y)):
-        _refuse(ErrorCode.INVALID_POSE, what, f'position must be finite, got ({p.x}, {p.y})')
+        _refuse(ErrorCode.INVALID_POSE, what,
+                f'position must be finite, got ({num(p.x)}, {num(p.y)})')
     return float(p.x), float(p.y)
 
 
@@ -521,3 +549,105 @@ def diagnostic_status(name, hardware_id, level, message, values):
                             name=name, message=message, hardware_id=hardware_id,
                             values=[KeyValue(key=str(k), value=_value_text(v))
                                     for k, v in values.items()])
+
+
+# --- plausibility at the door (issue #9) ---------------------------------------
+
+def check_stamp(stamp_ns, what, code):
+    """Raise MessageError unless a header stamp lies in [0, MAX_STAMP_S] s."""
+    sec = int(stamp_ns) // _NS
+    if not 0 <= sec <= MAX_STAMP_S:
+        _refuse(code, what, f'header.stamp must be within [0, {MAX_STAMP_S}] s, got {sec} s')
+
+
+def check_time_axis(t, what, code):
+    """Raise MessageError unless slab times lie within ±MAX_FORECAST_S, MIN_SLAB_STEP_S apart."""
+    t = np.asarray(t, dtype=float)
+    big = np.flatnonzero(np.abs(t) > MAX_FORECAST_S)
+    if big.size:
+        _refuse(code, what, f't must be within ±{MAX_FORECAST_S} s of header.stamp, got '
+                f'{num(t[big[0]])} s in slab {int(big[0])}')
+    steps = np.diff(t)
+    close = np.flatnonzero(steps < MIN_SLAB_STEP_S)
+    if close.size:
+        k = int(close[0])
+        _refuse(code, what, f'slabs must be >= {num(MIN_SLAB_STEP_S)} s apart, got '
+                f'{num(t[k])} s then {num(t[k + 1])} s')
+
+
+def check_on_chart(x, y, chart, what, code):
+    """
+    Raise MessageError unless every point (x, y) (m) lies in the chart's valid domain.
+
+    Finite, within MAX_CHART_M of the origin and, on a Lambert chart
+    (``chart`` not None), at most MAX_LAT_DEG from the equator and mapped
+    back onto itself by the projection to within ROUND_TRIP_M.
+    """
+    x = np.atleast_1d(np.asarray(x, dtype=float)).ravel()
+    y = np.atleast_1d(np.asarray(y, dtype=float)).ravel()
+    bad = np.flatnonzero(~(np.isfinite(x) & np.isfinite(y))
+                         | (np.abs(x) > MAX_CHART_M) | (np.abs(y) > MAX_CHART_M))
+    if bad.size:
+        k = int(bad[0])
+        _refuse(code, what, f'({num(x[k])}, {num(y[k])}) m is outside the chart: |x|, |y| '
+                f'must be <= {num(MAX_CHART_M)} m')
+    if chart is None:
+        return
+    try:
+        lat, _ = chart.to_geographic(x, y)
+        lat = np.atleast_1d(lat)
+    except Exception as err:  # noqa: B902 - PROJ may raise its own errors
+        _refuse(code, what, f'({num(x[0])}, {num(y[0])}) m ...: no position on the chart '
+                f'({str(err)[:80]})')
+    polar = np.flatnonzero(~(np.abs(lat) <= MAX_LAT_DEG))
+    if polar.size:
+        k = int(polar[0])
+        _refuse(code, what, f'({num(x[k])}, {num(y[k])}) m lies at latitude {num(lat[k])} deg:'
+                f' the chart is valid within ±{num(MAX_LAT_DEG)} deg')
+    try:
+        lat, lon = chart.to_geographic(x, y)
+        bx, by = chart.to_chart(lat, lon)
+        miss = np.hypot(np.atleast_1d(bx) - x, np.atleast_1d(by) - y)
+    except Exception as err:  # noqa: B902 - PROJ may raise its own errors
+        _refuse(code, what, f'({num(x[0])}, {num(y[0])}) m ...: no position on the chart '
+                f'({str(err)[:80]})')
+    off = np.flatnonzero(~(miss <= ROUND_TRIP_M))
+    if off.size:
+        k = int(off[0])
+        _refuse(code, what, f'({num(x[k])}, {num(y[k])}) m is outside the valid domain of '
+                f'the chart (it projects back {num(miss[k])} m away)')
+
+
+def check_box_on_chart(x_range, y_range, chart, what, code, n=17):
+    """Raise MessageError unless an n×n grid over the box x_range × y_range is on the chart."""
+    gx, gy = np.meshgrid(np.linspace(*map(float, x_range), n),
+                         np.linspace(*map(float, y_range), n))
+    check_on_chart(gx, gy, chart, what, code)
+
+
+def check_wave_values(field, max_hs_m, what='wave_field'):
+    """Raise MessageError if a wave height exceeds ``max_hs_m`` or a period MAX_TP_S."""
+    code = ErrorCode.INVALID_WAVE_FIELD
+    hs = field.hs
+    high = np.flatnonzero(hs.ravel() > max_hs_m)
+    if high.size:
+        k = int(high[0])
+        _refuse(code, what, f'hs {num(hs.flat[k])} m exceeds the plausible '
+                f'limits.max_field_wave_height_m {num(max_hs_m)} m at cell {k}')
+    if field.tp is not None:
+        slow = np.flatnonzero(field.tp.ravel() > MAX_TP_S)
+        if slow.size:
+            k = int(slow[0])
+            _refuse(code, what, f'tp {num(field.tp.flat[k])} s exceeds {num(MAX_TP_S)} s '
+                    f'at cell {k}')
+
+
+def check_current_values(field, max_speed_ms, what='current_field'):
+    """Raise MessageError if a current is faster than ``max_speed_ms`` (m/s)."""
+    speed = np.hypot(field.u, field.v).ravel()
+    fast = np.flatnonzero(~(speed <= max_speed_ms))
+    if fast.size:
+        k = int(fast[0])
+        _refuse(ErrorCode.INVALID_CURRENT_FIELD, what,
+                f'current speed {num(speed[k])} m/s exceeds limits.max_current_speed_kn '
+                f'({num(max_speed_ms)} m/s) at cell {k}')

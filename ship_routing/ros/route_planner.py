@@ -7,23 +7,37 @@ A thin layer (SPEC §6): messages become fields through
 :mod:`ship_routing.ros.conversions`, :func:`ship_routing.ros.planning.plan`
 solves Case 2 (waves and currents together, SPEC §3) and the route goes back
 out as messages.  Inputs: ``wave_field``, ``current_field`` (PointCloud2),
-``land_mask`` (OccupancyGrid), ``goal_pose``, ``start_pose`` (PoseStamped)
-and the ``plan_route`` service (nav_msgs/srv/GetPlan).  Outputs:
-``planned_path``, ``great_circle_path``, ``route_markers`` and
-``/diagnostics``.
+``land_mask`` (OccupancyGrid), ``goal_pose``, ``start_pose`` (PoseStamped,
+received from volatile and from latched publishers) and the ``plan_route``
+service (nav_msgs/srv/GetPlan).  Outputs: ``planned_path``,
+``great_circle_path``, ``route_markers`` and ``/diagnostics``.
+
+A managed (lifecycle) node: with ``autostart`` (default) it configures and
+activates itself; otherwise a lifecycle manager drives it.  Configuring
+creates the topics and the service; only an active node plans: ``plan_route``
+answers 256 NOT_ACTIVE while inactive, and while active waits at most
+``startup_wait_s`` for the latched fields whose publishers are present.
 
 With a goal and a wave field present, every new field (or goal, or
-parameter change) asks the planning thread for a replan; requests that
-arrive while it solves are coalesced into one replan.  A service request is
-solved in its own callback and its answer is also published.  A message that
-cannot be used is refused with a log line and an ERROR diagnostic; the node
-keeps its last good plan on ``planned_path`` (transient local).
+parameter change) asks the planning thread for a replan.  A new goal,
+request or parameter cancels a running replan (its question changed); a new
+field cancels it once (the next replan then finishes, so a steady field
+stream still yields plans).  ``solver.timeout_s`` bounds every solve
+(207 TIMEOUT).  A service request is solved beside the replan (never behind
+it) and its answer is also published.  Every message is checked for
+plausibility when it arrives (the limits of :mod:`conversions`, and
+``limits.max_current_speed_kn``, ``limits.max_field_wave_height_m``) and
+refused there with its topic and the offending value; the node keeps its
+last good plan on ``planned_path`` (transient local).
 
 Run: ``python -m ship_routing.ros.route_planner --ros-args --params-file
-config/route_planner.yaml`` (or ``ros2 run ship_routing route_planner``).
+config/route_planner.yaml`` (or ``ros2 launch ship_routing bringup.launch.py``).
 """
 
+import inspect
 import math
+import os
+import sys
 import threading
 import time
 
@@ -33,13 +47,16 @@ from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import OccupancyGrid
 from nav_msgs.msg import Path
 from nav_msgs.srv import GetPlan
+import numpy as np
 from rcl_interfaces.msg import SetParametersResult
 import rclpy
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
 from rclpy.callback_groups import ReentrantCallbackGroup
+from rclpy.event_handler import SubscriptionEventCallbacks
 from rclpy.executors import ExternalShutdownException
 from rclpy.executors import MultiThreadedExecutor
-from rclpy.node import Node
+from rclpy.lifecycle import LifecycleNode
+from rclpy.lifecycle import TransitionCallbackReturn
 from rclpy.qos import DurabilityPolicy
 from rclpy.qos import QoSProfile
 from rclpy.qos import ReliabilityPolicy
@@ -50,6 +67,8 @@ from ship_routing.ros import params as prm
 from ship_routing.ros import planning
 from ship_routing.ros.errors import ErrorCode
 from ship_routing.ros.errors import MessageError
+from ship_routing.solve import planner as solve_planner
+from ship_routing.solve.errors import PlanningError
 from ship_routing.units import kn_to_ms
 from ship_routing.units import m_to_nm
 from ship_routing.units import nm_to_m
@@ -70,6 +89,16 @@ DIAGNOSTIC_KEYS = ('travel_time_h', 'great_circle_time_h', 'time_saved_h', 'dist
 
 #: Where each input topic's newest accepted message is kept.
 _SLOTS = {'wave_field': '_waves', 'current_field': '_currents', 'land_mask': '_land'}
+#: Inputs whose arrival lets a running replan be cancelled once (not every time).
+_FIELDS = frozenset(_SLOTS)
+
+#: Whether the planning pipeline takes ``cancel`` (a callable returning True to stop).
+PLAN_TAKES_CANCEL = 'cancel' in inspect.signature(
+    getattr(planning, 'pipeline', planning).plan).parameters
+#: What the solver raises when ``cancel`` returned True.
+PlanCancelled = getattr(solve_planner, 'PlanCancelled', None)
+#: plan_route while the node is not active (lifecycle): this node's own code.
+NOT_ACTIVE = int(getattr(ErrorCode, 'NOT_ACTIVE', 256))
 
 PARAMETERS = (
     prm.Spec('frame_id', 'map', 'Planning chart frame (REP-103/105): fields, poses and paths '
@@ -125,6 +154,19 @@ PARAMETERS = (
              1.0, 1.0e7),
     prm.Spec('diagnostics_period_s', 1.0, 'Period of the /diagnostics status (s).', 0.05,
              60.0, read_only=True),
+    prm.Spec('autostart', True, 'Configure and activate at start-up (false: wait for a '
+             'lifecycle manager).', read_only=True),
+    prm.Spec('startup_wait_s', 5.0, 'How long plan_route waits for the latched fields whose '
+             'publishers are present before it answers without them (s).', 0.0, 600.0),
+    prm.Spec('solver.timeout_s', 30.0, 'Longest solve: a solve still running after this '
+             'is cancelled and answers 207 TIMEOUT (s).', 0.01, 3600.0),
+    prm.Spec('limits.max_current_speed_kn', 15.0, 'Plausibility at the door: a '
+             'current_field with a faster cell is refused (kn).', 0.0, 100.0),
+    prm.Spec('limits.max_field_wave_height_m', 30.0, 'Plausibility at the door: a '
+             'wave_field with a higher hs is refused (m).', 0.0, 100.0),
+    prm.Spec('standing_goal.enabled', False, 'Plan to standing_goal.xy_m from activation '
+             '(a goal that survives restarts) until a goal_pose arrives.'),
+    prm.Spec('standing_goal.xy_m', [0.0, 0.0], 'The standing goal (frame metres).'),
 )
 
 
@@ -141,12 +183,15 @@ def check_parameters(p):
         if reason:
             return reason
     for name in ('ship.continuous_kn_ft', 'ship.james_kn_ft', 'default_start_xy_m',
-                 'chart.standard_parallels_deg'):
+                 'chart.standard_parallels_deg', 'standing_goal.xy_m'):
         values = list(p[name])
         if not all(math.isfinite(v) for v in values):
             return f'{name} must be finite, got {values}'
-    if len(p['default_start_xy_m']) != 2:
-        return f'default_start_xy_m must be [x, y], got {list(p["default_start_xy_m"])}'
+    for name in ('default_start_xy_m', 'standing_goal.xy_m'):
+        if len(p[name]) != 2:
+            return f'{name} must be [x, y], got {list(p[name])}'
+        if any(abs(v) > cv.MAX_CHART_M for v in p[name]):
+            return f'{name} must be within ±{cv.MAX_CHART_M:.6g} m, got {list(p[name])}'
     if len(p['chart.standard_parallels_deg']) != 2:
         return ('chart.standard_parallels_deg must be [lat1, lat2], got '
                 f'{list(p["chart.standard_parallels_deg"])}')
@@ -155,13 +200,66 @@ def check_parameters(p):
                            p['ship.james_transition_deg'], p['ship.calm_speed_kn'])
         text = p['departure_time'].strip()
         if text not in ('', 'now'):
-            cv.parse_utc(text)
+            ns = cv.parse_utc(text)
+            if not 0 <= ns // 10 ** 9 <= cv.MAX_STAMP_S:
+                return f'departure_time must be within [0, {cv.MAX_STAMP_S}] s, got {text!r}'
     except ValueError as err:
         return str(err)
     return ''
 
 
-class RoutePlanner(Node):
+class _Cancelled(Exception):
+    """A solve stopped because its question changed (not an error to report)."""
+
+
+class Job:
+    """
+    One solve: the generation of its inputs, its deadline and why it may stop.
+
+    Called with no arguments it is the ``cancel`` callable of
+    :func:`planning.plan`: True once the node stops, the job is cancelled
+    (its question changed), its deadline (``solver.timeout_s``) passed, or a
+    newer field arrived and the job may be pre-empted by fields.
+    """
+
+    def __init__(self, kind, generation, timeout_s, stop, field_preemptible=True):
+        self.kind = kind
+        self.generation = generation
+        self.timeout_s = float(timeout_s)
+        self.deadline = time.monotonic() + self.timeout_s
+        self.field_preemptible = field_preemptible
+        self._stop = stop
+        self._cancelled = threading.Event()
+        self._newer_field = threading.Event()
+
+    def cancel(self):
+        """Cancel: the answer is no longer wanted."""
+        self._cancelled.set()
+
+    def newer_field(self):
+        """Note that a newer field arrived (stops the solve if field-pre-emptible)."""
+        self._newer_field.set()
+
+    @property
+    def cancelled(self):
+        """Return True if the answer is no longer wanted (cancelled or stopping)."""
+        return self._cancelled.is_set() or self._stop.is_set()
+
+    @property
+    def field_preempted(self):
+        """Return True if a newer field pre-empts this solve."""
+        return self.field_preemptible and self._newer_field.is_set()
+
+    def timed_out(self):
+        """Return True once the deadline has passed."""
+        return time.monotonic() > self.deadline
+
+    def __call__(self):
+        """Return True when the solve should stop."""
+        return self.cancelled or self.field_preempted or self.timed_out()
+
+
+class RoutePlanner(LifecycleNode):
     """The route planner node (see the module docstring)."""
 
     def __init__(self, **kwargs):
@@ -175,53 +273,128 @@ class RoutePlanner(Node):
         self.add_post_set_parameters_callback(self._after_set)
         self._frame = p['frame_id']
         self._chart = None
-        self._scale_cache = (None, None)
         if p['chart.projection'] == 'lambert':
             lat1, lat2 = p['chart.standard_parallels_deg']
             self._chart = charts.LambertChart(p['chart.origin_lat_deg'],
                                               p['chart.origin_lon_deg'], lat1, lat2)
 
         self._lock = threading.Lock()        # guards the inputs and the status below
-        self._solve_lock = threading.Lock()  # one solve at a time
-        self._waves = None                   # (WaveField, stamp_ns, receipt monotonic s)
-        self._currents = None                # (CurrentField, stamp_ns, receipt)
-        self._land = None                    # (LandMask, stamp_ns, receipt)
-        self._goal_xy = None
-        self._start_xy = tuple(p['default_start_xy_m'])
-        self._newest_input = 0.0             # receipt of the newest accepted input
-        self._plan_inputs = -1.0             # receipt of the newest input of the last plan
-        self._values = {key: math.nan for key in DIAGNOSTIC_KEYS}
-        self._values.update(sweeps=0, converged=False)
-        self._plan = None
-        self._error = (ErrorCode.NONE, '', '')  # code, reason, source
-        self._warning = ''
-        self._decode_ms = {}                 # source -> ms to decode its newest message
+        self._pub_lock = threading.Lock()    # one publication at a time
+        self._stop = threading.Event()
+        self._wake = threading.Event()
+        self._active = False
+        self._configured = False
+        self._activated_at = math.inf
+        self._entities = []                  # what configure created (cleanup destroys)
+        self._solves = threading.BoundedSemaphore(2)  # service solves running at once
+        self._reset_inputs(p)
+        self._worker = threading.Thread(target=self._replan_loop, name='replan', daemon=True)
+        self._worker.start()
 
+    def _reset_inputs(self, p):
+        with self._lock:
+            self._waves = None               # (WaveField, stamp_ns, receipt, chart scale)
+            self._currents = None            # (CurrentField, stamp_ns, receipt)
+            self._land = None                # (LandMask, stamp_ns, receipt)
+            self._seen = set()               # topics that delivered a message (good or bad)
+            self._goal_xy = None
+            self._goal_msg = None            # (stamp_ns, xy) of the last goal_pose
+            if p['standing_goal.enabled']:
+                self._goal_xy = tuple(p['standing_goal.xy_m'])
+            self._start_xy = tuple(p['default_start_xy_m'])
+            self._generation = 0             # bumped by every accepted input
+            self._published_generation = -1
+            self._replan_job = None
+            self._newest_input = 0.0         # receipt of the newest accepted input
+            self._plan_inputs = -1.0         # receipt of the newest input of the last plan
+            self._values = {key: math.nan for key in DIAGNOSTIC_KEYS}
+            self._values.update(sweeps=0, converged=False)
+            self._plan = None
+            self._error = (ErrorCode.NONE, '', '')  # code, reason, source
+            self._warning = ''
+            self._decode_ms = {}             # source -> ms to decode its newest message
+
+    # --- lifecycle ----------------------------------------------------------
+
+    def on_configure(self, state):
+        """Create the topics, the service and the diagnostics timer (SPEC §6)."""
         inputs = MutuallyExclusiveCallbackGroup()
+        period = self.get_parameter('diagnostics_period_s').value
         self._path_pub = self.create_publisher(Path, 'planned_path', LATCHED_QOS)
         self._gc_pub = self.create_publisher(Path, 'great_circle_path', LATCHED_QOS)
         self._marker_pub = self.create_publisher(MarkerArray, 'route_markers', LATCHED_QOS)
         self._diag_pub = self.create_publisher(DiagnosticArray, '/diagnostics', 10)
-        self.create_subscription(PointCloud2, 'wave_field', self._on_wave_field, LATCHED_QOS,
-                                 callback_group=inputs)
-        self.create_subscription(PointCloud2, 'current_field', self._on_current_field,
-                                 LATCHED_QOS, callback_group=inputs)
-        self.create_subscription(OccupancyGrid, 'land_mask', self._on_land_mask, LATCHED_QOS,
-                                 callback_group=inputs)
-        self.create_subscription(PoseStamped, 'goal_pose', self._on_goal, POSE_QOS,
-                                 callback_group=inputs)
-        self.create_subscription(PoseStamped, 'start_pose', self._on_start, POSE_QOS,
-                                 callback_group=inputs)
-        self.create_service(GetPlan, 'plan_route', self._on_plan_route,
-                            callback_group=ReentrantCallbackGroup())
-        self.create_timer(p['diagnostics_period_s'], self.publish_diagnostics,
-                          callback_group=MutuallyExclusiveCallbackGroup())
+        subs = [self.create_subscription(PointCloud2, 'wave_field', self._on_wave_field,
+                                         LATCHED_QOS, callback_group=inputs),
+                self.create_subscription(PointCloud2, 'current_field',
+                                         self._on_current_field, LATCHED_QOS,
+                                         callback_group=inputs),
+                self.create_subscription(OccupancyGrid, 'land_mask', self._on_land_mask,
+                                         LATCHED_QOS, callback_group=inputs)]
+        # Poses from volatile publishers (RViz) and from latched ones (a goal that
+        # outlives a restart of this node): a latched subscription matches only the latter.
+        # A volatile publisher does not match the latched subscription: not worth a warning.
+        quiet = SubscriptionEventCallbacks(incompatible_qos=lambda event: None)
+        for qos, events in ((POSE_QOS, None), (LATCHED_QOS, quiet)):
+            subs.append(self.create_subscription(PoseStamped, 'goal_pose', self._on_goal, qos,
+                                                 callback_group=inputs,
+                                                 event_callbacks=events))
+            subs.append(self.create_subscription(PoseStamped, 'start_pose', self._on_start,
+                                                 qos, callback_group=inputs,
+                                                 event_callbacks=events))
+        service = self.create_service(GetPlan, 'plan_route', self._on_plan_route,
+                                      callback_group=ReentrantCallbackGroup())
+        timer = self.create_timer(period, self.publish_diagnostics,
+                                  callback_group=MutuallyExclusiveCallbackGroup())
+        self._entities = [('publisher', pub) for pub in (self._path_pub, self._gc_pub,
+                                                         self._marker_pub, self._diag_pub)]
+        self._entities += [('subscription', sub) for sub in subs]
+        self._entities += [('service', service), ('timer', timer)]
+        self._configured = True
+        self.get_logger().info(f'configured: planning in frame {self._frame!r}')
+        return TransitionCallbackReturn.SUCCESS
 
-        self._wake = threading.Event()
-        self._stop = threading.Event()
-        self._worker = threading.Thread(target=self._replan_loop, name='replan', daemon=True)
-        self._worker.start()
-        self.get_logger().info(f'planning in frame {self._frame!r}; waiting for wave_field')
+    def on_activate(self, state):
+        """Start planning: replans run and plan_route is served."""
+        with self._lock:
+            self._active = True
+            self._activated_at = time.monotonic()
+        self.get_logger().info('active: waiting for wave_field' if self._waves is None
+                               else 'active')
+        self._wake.set()
+        return TransitionCallbackReturn.SUCCESS
+
+    def on_deactivate(self, state):
+        """Stop planning: a running replan is cancelled, plan_route answers 256."""
+        with self._lock:
+            self._active = False
+            job = self._replan_job
+        if job is not None:
+            job.cancel()
+        self.get_logger().info('inactive')
+        return TransitionCallbackReturn.SUCCESS
+
+    def on_cleanup(self, state):
+        """Destroy what configure created and forget every input."""
+        self._destroy_entities()
+        self._reset_inputs(prm.values(self, self._specs))
+        return TransitionCallbackReturn.SUCCESS
+
+    def on_shutdown(self, state):
+        """Stop the planning thread and destroy the topics."""
+        self.shutdown()
+        self._destroy_entities()
+        return TransitionCallbackReturn.SUCCESS
+
+    def _destroy_entities(self):
+        with self._pub_lock:
+            self._configured = False
+            entities, self._entities = self._entities, []
+            for kind, entity in entities:
+                getattr(self, f'destroy_{kind}')(entity)
+
+    def _state_label(self):
+        return self._state_machine.current_state[1]
 
     # --- parameters ---------------------------------------------------------
 
@@ -236,6 +409,13 @@ class RoutePlanner(Node):
         return SetParametersResult(successful=not reason, reason=reason)
 
     def _after_set(self, changed):
+        names = {param.name for param in changed}
+        if names & {'standing_goal.enabled', 'standing_goal.xy_m'}:
+            p = prm.values(self, self._specs)
+            if p['standing_goal.enabled']:
+                with self._lock:
+                    self._goal_xy = tuple(p['standing_goal.xy_m'])
+        self._new_input(None)
         self._request_replan()
 
     def _settings(self):
@@ -256,35 +436,107 @@ class RoutePlanner(Node):
     def _refuse(self, err, source):
         """Log and report a refused message or request; the last good plan stays."""
         code = getattr(err, 'code', ErrorCode.UNKNOWN)
-        self.get_logger().error(f'{source} refused ({int(code)} {code.name}): {err}')
+        self._report(int(code), code.name, str(err), source)
+
+    def _report(self, code, name, reason, source):
+        self.get_logger().error(f'{source} refused ({code} {name}): {reason}')
         with self._lock:
-            self._error = (code, str(err), source)
-            self._values.update(error_code=int(code), error_msg=str(err))
+            self._error = (code, reason, source)
+            self._values.update(error_code=code, error_msg=reason)
         self.publish_diagnostics()
 
     def _accept(self, source):
-        """Clear an error that the last message on ``source`` caused."""
+        """Clear an error whose cause went away: the last message on ``source`` was good."""
         with self._lock:
-            if self._error[2] == source:
+            code, _, where = self._error
+            if where == source or (source == 'wave_field' and code == ErrorCode.NO_WAVE_FIELD):
                 self._error = (ErrorCode.NONE, '', '')
                 self._values.update(error_code=0, error_msg='')
 
+    def _new_input(self, source):
+        """Count an accepted input; pre-empt the running replan whose question it changes."""
+        with self._lock:
+            self._generation += 1
+            self._newest_input = time.monotonic()
+            job = self._replan_job
+        if job is None:
+            return
+        if source in _FIELDS:
+            job.newer_field()
+        else:
+            job.cancel()
+
+    def _door(self, field, stamp, source):
+        """Check a decoded field against the plausibility limits (issue #9); return extras."""
+        code = {'wave_field': ErrorCode.INVALID_WAVE_FIELD,
+                'current_field': ErrorCode.INVALID_CURRENT_FIELD,
+                'land_mask': ErrorCode.INVALID_LAND_MASK}[source]
+        cv.check_stamp(stamp, source, code)
+        if source != 'land_mask':
+            cv.check_time_axis(field.t, source, code)
+        cv.check_box_on_chart((field.x[0], field.x[-1]), (field.y[0], field.y[-1]),
+                              self._chart, source, code)
+        if source == 'wave_field':
+            cv.check_wave_values(field, self.get_parameter(
+                'limits.max_field_wave_height_m').value)
+            try:
+                return planning.chart_scale_for(self._chart, field)
+            except Exception as err:  # noqa: B902 - PROJ may raise its own errors
+                raise MessageError(code, f'{source}: grid extent outside the valid domain of the '
+                                   f'chart ({str(err)[:80]})') from None
+        if source == 'current_field':
+            cv.check_current_values(field, kn_to_ms(self.get_parameter(
+                'limits.max_current_speed_kn').value))
+        return None
+
+    def _same_clock(self, waves, currents):
+        """Raise MessageError unless the current's slabs stay increasing on the waves' clock."""
+        if waves is None or currents is None:
+            return
+        shift = (currents[1] - waves[1]) * 1e-9
+        if abs(shift) > cv.MAX_FORECAST_S:
+            raise MessageError(ErrorCode.INVALID_CURRENT_FIELD,
+                               f'current_field: header.stamp is {cv.num(shift)} s from the '
+                               f'wave_field stamp, more than {cv.MAX_FORECAST_S} s')
+        t = currents[0].t + shift
+        if t.size > 1 and not np.all(np.diff(t) > 0.0):
+            raise MessageError(ErrorCode.INVALID_CURRENT_FIELD,
+                               'current_field: slab times collapse on the wave_field clock')
+
     def _on_field(self, msg, source, decode):
         receipt = time.monotonic()
+        with self._lock:
+            self._seen.add(source)
         try:
             field, stamp = decode(msg)
+            extra = self._door(field, stamp, source)
             decode_ms = (time.monotonic() - receipt) * 1e3
-        except MessageError as err:
+            entry = (field, stamp, receipt, extra)
+            with self._lock:
+                waves, currents = self._waves, self._currents
+            if source == 'current_field':
+                self._same_clock(waves, entry)
+        except PlanningError as err:
             self._refuse(err, source)
             return
         except Exception as err:  # noqa: B902 - a message must never kill the node
-            self._refuse(MessageError(ErrorCode.UNKNOWN, f'{source}: {err!r}'), source)
+            self._refuse(MessageError(ErrorCode.UNKNOWN, f'{source}: {str(err)[:200]}'), source)
             return
+        dropped = ''
+        if source == 'wave_field':
+            try:
+                self._same_clock(entry, currents)
+            except PlanningError as err:
+                dropped = str(err)
         with self._lock:
-            setattr(self, _SLOTS[source], (field, stamp, receipt))
-            self._newest_input = receipt
+            setattr(self, _SLOTS[source], entry)
+            if dropped:
+                self._currents = None
             self._decode_ms[source] = decode_ms
+        if dropped:
+            self.get_logger().warning(f'the held current_field is dropped: {dropped}')
         self._accept(source)
+        self._new_input(source)
         self._request_replan()
 
     def _on_wave_field(self, msg):
@@ -299,39 +551,122 @@ class RoutePlanner(Node):
         self._on_field(msg, 'land_mask',
                        lambda m: cv.grid_to_land_mask(m, self._frame, unknown))
 
+    def _position(self, msg, what):
+        """Return the (x, y) of a pose checked at the door (frame, finite, on the chart)."""
+        xy = cv.pose_xy(msg, self._frame, what)
+        cv.check_on_chart(xy[0], xy[1], self._chart, what, ErrorCode.INVALID_POSE)
+        return xy
+
     def _on_goal(self, msg):
         try:
-            goal = cv.pose_xy(msg, self._frame, 'goal_pose')
-        except MessageError as err:
+            goal = self._position(msg, 'goal_pose')
+        except PlanningError as err:
             self._refuse(err, 'goal_pose')
             return
+        key = (cv.stamp_to_ns(msg.header.stamp), goal)
         with self._lock:
+            repeated = key == self._goal_msg   # the same goal from both subscriptions
+            self._goal_msg = key
             self._goal_xy = goal
-            self._newest_input = time.monotonic()
         self._accept('goal_pose')
-        self._request_replan()
+        if not repeated:
+            self._new_input('goal_pose')
+            self._request_replan()
 
     def _on_start(self, msg):
         try:
-            start = cv.pose_xy(msg, self._frame, 'start_pose')
-        except MessageError as err:
+            start = self._position(msg, 'start_pose')
+        except PlanningError as err:
             self._refuse(err, 'start_pose')
             return
         with self._lock:
             self._start_xy = start
         self._accept('start_pose')
 
+    def inputs_ready(self):
+        """
+        Return True once the wave field is in and no latched field is still on its way.
+
+        A field is on its way while its topic has a publisher but delivered
+        nothing yet, for at most ``startup_wait_s`` after activation.
+        """
+        with self._lock:
+            if self._waves is None:
+                return False
+            seen, since = set(self._seen), time.monotonic() - self._activated_at
+        if since > self.get_parameter('startup_wait_s').value:
+            return True
+        return all(source in seen or self.count_publishers(source) == 0
+                   for source in ('current_field', 'land_mask'))
+
     def _on_plan_route(self, request, response):
-        try:
-            start = cv.pose_xy(request.start, self._frame, 'plan_route start')
-            goal = cv.pose_xy(request.goal, self._frame, 'plan_route goal')
-        except MessageError as err:
-            self._refuse(err, 'plan_route')
-            response.plan = self._empty_path()
+        response.plan = self._empty_path()
+        if not self._active:
+            self._report(NOT_ACTIVE, 'NOT_ACTIVE', f'plan_route: the node is '
+                         f'{self._state_label()}, not active', 'plan_route')
             return response
-        path = self.plan_now('plan_route', start, goal)
-        response.plan = self._empty_path() if path is None else path
+        try:
+            if request.start.header.frame_id == '':
+                with self._lock:
+                    start = self._start_xy   # an empty start: the current start
+            else:
+                start = self._position(request.start, 'plan_route start')
+            goal = self._position(request.goal, 'plan_route goal')
+        except PlanningError as err:
+            self._refuse(err, 'plan_route')
+            return response
+        wait_s = self.get_parameter('startup_wait_s').value
+        deadline = time.monotonic() + wait_s
+        while not self.inputs_ready() and time.monotonic() < deadline:
+            if self._stop.wait(0.02):
+                return response
+        with self._lock:
+            missing = self._waves is None
+        if missing:
+            self._refuse(MessageError(ErrorCode.NO_WAVE_FIELD, 'no wave_field received '
+                                      f'within startup_wait_s {cv.num(wait_s)} s'),
+                         'plan_route')
+            return response
+        path = self._serve(start, goal)
+        if path is not None:
+            response.plan = path
         return response
+
+    def _serve(self, start, goal):
+        """Solve a request beside the replan thread; answer within solver.timeout_s."""
+        timeout = self.get_parameter('solver.timeout_s').value
+        with self._lock:
+            job = Job('plan_route', self._generation, timeout, self._stop,
+                      field_preemptible=False)
+            stale = self._replan_job
+        if stale is not None:
+            stale.cancel()   # this request makes the running replan obsolete
+        box = {}
+        done = threading.Event()
+
+        def solve():
+            try:
+                box['path'] = self._run(job, 'plan_route', start, goal)
+            finally:
+                self._solves.release()
+                done.set()
+        path = None
+        if not self._solves.acquire(timeout=timeout):
+            self._timed_out(job, 'plan_route')
+        else:
+            threading.Thread(target=solve, name='plan_route', daemon=True).start()
+            if done.wait(max(0.0, job.deadline - time.monotonic())) or 'path' in box:
+                path = box.get('path')
+            else:
+                self._timed_out(job, 'plan_route')
+        if path is None and stale is not None:
+            self._request_replan()   # the cancelled replan is still wanted
+        return path
+
+    def _timed_out(self, job, source):
+        job.cancel()
+        self._refuse(MessageError(ErrorCode.TIMEOUT, f'{source}: no plan within '
+                                  f'solver.timeout_s {cv.num(job.timeout_s)} s'), source)
 
     # --- planning -----------------------------------------------------------
 
@@ -340,20 +675,33 @@ class RoutePlanner(Node):
             self._wake.set()
 
     def _replan_loop(self):
+        field_preemptible = True
+        pending = False   # a replan waits for inputs_ready (latched fields on their way)
         while not self._stop.is_set():
-            if not self._wake.wait(timeout=0.25):
+            if not self._wake.wait(timeout=0.25) and not pending:
                 continue
             self._wake.clear()
+            if self._stop.is_set():
+                break
+            pending = False
+            if not self._active or self._goal_xy is None:
+                continue
+            if not self.inputs_ready():
+                pending = self._waves is not None
+                continue
             with self._lock:
-                ready = self._waves is not None and self._goal_xy is not None
-            if ready:
-                self.plan_now('replan')
-
-    def _chart_scale(self, wave_field):
-        """Return the chart's scale factor over ``wave_field`` (computed once per field)."""
-        if self._scale_cache[0] is not wave_field:
-            self._scale_cache = (wave_field, planning.chart_scale_for(self._chart, wave_field))
-        return self._scale_cache[1]
+                job = Job('replan', self._generation,
+                          self.get_parameter('solver.timeout_s').value, self._stop,
+                          field_preemptible)
+                self._replan_job = job
+            try:
+                self._run(job, 'replan')
+            finally:
+                with self._lock:
+                    if self._replan_job is job:
+                        self._replan_job = None
+            # A replan a field pre-empted is followed by one that may finish.
+            field_preemptible = not job.field_preempted
 
     def _empty_path(self):
         path = Path()
@@ -365,9 +713,11 @@ class RoutePlanner(Node):
         text = text.strip()
         if text == '':
             return wave_stamp_ns
-        if text == 'now':
-            return self.get_clock().now().nanoseconds
-        return cv.parse_utc(text)
+        departure = self.get_clock().now().nanoseconds if text == 'now' else cv.parse_utc(text)
+        if abs(departure - wave_stamp_ns) > cv.MAX_FORECAST_S * 10 ** 9:
+            raise MessageError(ErrorCode.NO_VALID_PATH, f'departure_time {text!r} is more '
+                               f'than {cv.MAX_FORECAST_S} s from the wave_field valid time')
+        return departure
 
     def _true_heading(self):
         chart = self._chart
@@ -379,94 +729,139 @@ class RoutePlanner(Node):
             return chart.yaw_to_true_deg(yaw, lat, lon)
         return true_deg
 
-    def plan_now(self, source, start_xy=None, goal_xy=None):
+    def _solve(self, job, inputs):
+        """Return the plan's products for ``inputs``; raise MessageError or _Cancelled."""
+        waves, currents, land, start, goal = inputs
+        if waves is None:
+            raise MessageError(ErrorCode.NO_WAVE_FIELD, 'no wave_field received yet')
+        ship, settings, p = self._settings()
+        wave_field, wave_stamp, _, scale = waves
+        departure_ns = self._departure_ns(p['departure_time'], wave_stamp)
+        departure_s = (departure_ns - wave_stamp) * 1e-9
+        current_field = None
+        if currents is not None:
+            current_field = planning.shift_times(currents[0], (currents[1] - wave_stamp) * 1e-9)
+        land_mask = None if land is None else land[0]
+        # The end points against the unlimited sea first: the height limit's own reason.
+        planning.check_end_points(start, goal, wave_field, current_field, land_mask,
+                                  settings.max_hs_m, departure_s)
+        kwargs = {'cancel': job} if PLAN_TAKES_CANCEL else {}
+        try:
+            result = planning.plan(ship, wave_field, start, goal, settings,
+                                   currents=current_field, land=land_mask,
+                                   departure_time_s=departure_s, chart_scale=scale, **kwargs)
+        except Exception as err:  # noqa: B902 - PlanCancelled, whatever its base class
+            if PlanCancelled is None or not isinstance(err, PlanCancelled):
+                raise
+            if job.timed_out() and not job.cancelled:
+                raise MessageError(ErrorCode.TIMEOUT, 'solve cancelled after '
+                                   f'solver.timeout_s {cv.num(job.timeout_s)} s') from None
+            raise _Cancelled() from None
+        if job.cancelled:
+            raise _Cancelled()
+        if job.timed_out():
+            raise MessageError(ErrorCode.TIMEOUT, f'solve took {cv.num(result.solve_s)} s, '
+                               f'longer than solver.timeout_s {cv.num(job.timeout_s)} s')
+        route = result.route
+        eta = np.asarray(route.eta_s, dtype=float)
+        if not (np.all(np.isfinite(eta)) and np.all(np.diff(eta) > 0.0)):
+            raise MessageError(ErrorCode.NO_VALID_PATH, 'the solver ETAs are not finite '
+                               'and strictly increasing: ' + route.message)
+        path = cv.route_to_path(route, self._frame, departure_ns)
+        gc_xy, gc_eta, gc_heading = planning.great_circle_arrays(result.great_circle)
+        gc_path = cv.arrays_to_path(gc_xy, gc_eta, gc_heading, self._frame, departure_ns)
+        markers = cv.route_markers(path, p['markers.label_every'], scale_m=p['markers.scale_m'],
+                                   true_heading=self._true_heading())
+        return result, path, gc_path, markers, departure_ns
+
+    def _run(self, job, source, start_xy=None, goal_xy=None):
         """
-        Plan with the newest inputs, publish and return the path (None if it failed).
+        Plan with the newest inputs, publish and return the path (None if none).
 
         ``start_xy``/``goal_xy`` (a service request) replace the active ones
         when the plan succeeds.  Never raises: failures are refused with the
-        error code of SPEC §6.
+        error code of SPEC §6, unless the job was cancelled (then silent).
         """
-        with self._solve_lock:
-            self._wake.clear()
-            with self._lock:
-                waves, currents, land = self._waves, self._currents, self._land
-                start = self._start_xy if start_xy is None else start_xy
-                goal = self._goal_xy if goal_xy is None else goal_xy
-                newest = self._newest_input
-            try:
-                if waves is None:
-                    raise MessageError(ErrorCode.NO_WAVE_FIELD, 'no wave_field received yet')
-                ship, settings, p = self._settings()
-                wave_field, wave_stamp, _ = waves
-                departure_ns = self._departure_ns(p['departure_time'], wave_stamp)
-                current_field = None
-                if currents is not None:
-                    current_field = planning.shift_times(currents[0],
-                                                         (currents[1] - wave_stamp) * 1e-9)
-                result = planning.plan(ship, wave_field, start, goal, settings,
-                                       currents=current_field,
-                                       land=None if land is None else land[0],
-                                       departure_time_s=(departure_ns - wave_stamp) * 1e-9,
-                                       chart_scale=self._chart_scale(wave_field))
-                route = result.route
-                path = cv.route_to_path(route, self._frame, departure_ns)
-                gc_xy, gc_eta, gc_heading = planning.great_circle_arrays(result.great_circle)
-                gc_path = cv.arrays_to_path(gc_xy, gc_eta, gc_heading, self._frame,
-                                            departure_ns)
-                markers = cv.route_markers(path, p['markers.label_every'],
-                                           scale_m=p['markers.scale_m'],
-                                           true_heading=self._true_heading())
-            except MessageError as err:
+        with self._lock:
+            waves, currents, land = self._waves, self._currents, self._land
+            start = self._start_xy if start_xy is None else start_xy
+            goal = self._goal_xy if goal_xy is None else goal_xy
+            newest = self._newest_input
+        try:
+            result, path, gc_path, markers, departure_ns = self._solve(
+                job, (waves, currents, land, start, goal))
+        except _Cancelled:
+            return None
+        except PlanningError as err:
+            if not job.cancelled:
                 self._refuse(err, source)
+            return None
+        except Exception as err:  # noqa: B902 - the node must keep running
+            if not job.cancelled:
+                self._refuse(MessageError(ErrorCode.UNKNOWN, f'planning failed: '
+                                          f'{str(err)[:200]}'), source)
+            return None
+        route = result.route
+        with self._pub_lock:
+            if job.cancelled or not self._configured or not self.context.ok():
                 return None
-            except Exception as err:  # noqa: B902 - the node must keep running
-                self._refuse(MessageError(ErrorCode.UNKNOWN, f'planning failed: {err!r}'),
-                             source)
-                return None
-            self._path_pub.publish(path)
-            self._gc_pub.publish(gc_path)
-            self._marker_pub.publish(markers)
-            published = time.monotonic()
-            latency = (published - waves[2]) * 1e3 if source == 'replan' else math.nan
-            values = {
-                'travel_time_h': s_to_h(route.travel_time_s),
-                'great_circle_time_h': s_to_h(route.great_circle_time_s),
-                'time_saved_h': s_to_h(route.great_circle_time_s - route.travel_time_s),
-                'distance_nm': m_to_nm(route.distance_m),
-                'max_displacement_nm': m_to_nm(route.max_displacement_m),
-                'sweeps': int(route.sweeps),
-                'solve_ms': result.solve_s * 1e3,
-                'converged': bool(route.converged),
-                'error_code': 0,
-                'error_msg': '',
-                'start_estimate': result.start,
-                'fales_time_h': s_to_h(result.fales_time_s),
-                'fales_note': result.fales_note,
-                'field_to_path_ms': latency,
-                'departure_utc': cv.ns_to_utc(departure_ns).isoformat(),
-                'waypoints': len(path.poses),
-                'solver_message': route.message,
-            }
-            warning = ''
-            if not route.converged:
-                warning = 'solver did not converge: ' + route.message
-            elif result.held_forecast:
-                warning = 'the voyage outlasts the forecast: its last slab was held'
-            with self._lock:
-                self._values = values
-                self._plan = path
-                self._plan_inputs = newest
-                self._error = (ErrorCode.NONE, '', '')
-                self._warning = warning
-                if start_xy is not None:
-                    self._start_xy, self._goal_xy = start_xy, goal_xy
-            self.get_logger().info(
-                f'{source}: {len(path.poses)} waypoints, {values["travel_time_h"]:.2f} h '
-                f'(great circle {values["great_circle_time_h"]:.2f} h), {route.sweeps} sweeps '
-                f'in {values["solve_ms"]:.0f} ms from the {result.start} start')
-            self.publish_diagnostics()
-            return path
+            if job.generation >= self._published_generation:
+                try:
+                    self._path_pub.publish(path)
+                    self._gc_pub.publish(gc_path)
+                    self._marker_pub.publish(markers)
+                except Exception:  # noqa: B902 - the context may end during shutdown
+                    if self._stop.is_set() or not self.context.ok():
+                        return None
+                    raise
+                self._published_generation = job.generation
+        published = time.monotonic()
+        latency = (published - waves[2]) * 1e3 if source == 'replan' else math.nan
+        values = {
+            'travel_time_h': s_to_h(route.travel_time_s),
+            'great_circle_time_h': s_to_h(route.great_circle_time_s),
+            'time_saved_h': s_to_h(route.great_circle_time_s - route.travel_time_s),
+            'distance_nm': m_to_nm(route.distance_m),
+            'max_displacement_nm': m_to_nm(route.max_displacement_m),
+            'sweeps': int(route.sweeps),
+            'solve_ms': result.solve_s * 1e3,
+            'converged': bool(route.converged),
+            'error_code': 0,
+            'error_msg': '',
+            'start_estimate': result.start,
+            'fales_time_h': s_to_h(result.fales_time_s),
+            'fales_note': result.fales_note,
+            'field_to_path_ms': latency,
+            'departure_utc': cv.ns_to_utc(departure_ns).isoformat(),
+            'waypoints': len(path.poses),
+            'solver_message': route.message,
+        }
+        warning = ''
+        if not route.converged:
+            warning = 'solver did not converge: ' + route.message
+        elif result.held_forecast:
+            warning = 'the voyage outlasts the forecast: its last slab was held'
+        with self._lock:
+            self._values = values
+            self._plan = path
+            self._plan_inputs = newest
+            self._error = (ErrorCode.NONE, '', '')
+            self._warning = warning
+            if start_xy is not None:
+                self._start_xy, self._goal_xy = start_xy, goal_xy
+        self.get_logger().info(
+            f'{source}: {len(path.poses)} waypoints, {values["travel_time_h"]:.2f} h '
+            f'(great circle {values["great_circle_time_h"]:.2f} h), {route.sweeps} sweeps '
+            f'in {values["solve_ms"]:.0f} ms from the {result.start} start')
+        self.publish_diagnostics()
+        return path
+
+    def plan_now(self, source='replan', start_xy=None, goal_xy=None):
+        """Plan now in this thread (no timeout beyond solver.timeout_s); return the path."""
+        with self._lock:
+            job = Job(source, self._generation, self.get_parameter('solver.timeout_s').value,
+                      self._stop, field_preemptible=False)
+        return self._run(job, source, start_xy, goal_xy)
 
     # --- diagnostics ----------------------------------------------------------
 
@@ -481,7 +876,8 @@ class RoutePlanner(Node):
             inputs = {'has_wave_field': waves is not None,
                       'has_current_field': self._currents is not None,
                       'has_land_mask': self._land is not None,
-                      'wave_decode_ms': self._decode_ms.get('wave_field', math.nan)}
+                      'wave_decode_ms': self._decode_ms.get('wave_field', math.nan),
+                      'lifecycle_state': self._state_label()}
         values.update(error_code=int(code), error_msg=reason, **inputs)
         if code != ErrorCode.NONE:
             level = DiagnosticStatus.ERROR
@@ -501,35 +897,59 @@ class RoutePlanner(Node):
         return cv.diagnostic_status(f'{name}: route', name, level, message, values)
 
     def publish_diagnostics(self):
-        """Publish the status on /diagnostics."""
+        """Publish the status on /diagnostics (once configured, while the context lives)."""
         msg = DiagnosticArray(status=[self.diagnostic_status()])
         msg.header.stamp = self.get_clock().now().to_msg()
-        self._diag_pub.publish(msg)
+        with self._pub_lock:
+            if not self._configured or self._stop.is_set() or not self.context.ok():
+                return
+            try:
+                self._diag_pub.publish(msg)
+            except Exception:  # noqa: B902 - the context may end during shutdown
+                if not self.context.ok():
+                    return
+                raise
 
     def shutdown(self):
-        """Stop the planning thread (call before destroy_node)."""
+        """Stop the planning thread and cancel running solves (call before destroy_node)."""
         self._stop.set()
         self._wake.set()
-        self._worker.join(timeout=5.0)
+        if self._worker is not threading.current_thread():
+            self._worker.join(timeout=2.0)
+
+    def busy(self):
+        """Return True while a solve thread still runs (the solver could not be cancelled)."""
+        return self._worker.is_alive() or any(
+            t.name == 'plan_route' and t.is_alive() for t in threading.enumerate())
 
 
 def main(args=None):
-    """Run the route_planner node on a multi-threaded executor until interrupted."""
+    """Run the route_planner node until SIGINT or SIGTERM; exit 0 with no traceback."""
     rclpy.init(args=args)
     node = None
     executor = MultiThreadedExecutor(num_threads=4)
     try:
         node = RoutePlanner()
         executor.add_node(node)
+        if node.get_parameter('autostart').value:
+            node.trigger_configure()
+            node.trigger_activate()
         executor.spin()
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:
-        executor.shutdown(timeout_sec=1.0)
         if node is not None:
             node.shutdown()
+        executor.shutdown(timeout_sec=1.0)
+        busy = node is not None and node.busy()
+        if node is not None:
             node.destroy_node()
         rclpy.try_shutdown()
+    if busy:
+        # A solve that cannot be cancelled must not hold the process: nothing is left to do.
+        sys.stdout.flush()
+        sys.stderr.flush()
+        os._exit(0)
 
 
 if __name__ == '__main__':

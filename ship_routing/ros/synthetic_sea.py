@@ -178,7 +178,9 @@ class SyntheticSea(Node):
         self._specs = prm.declare(self, PARAMETERS)
         self._start_ns = self.get_clock().now().nanoseconds
         self._wave_pub = self.create_publisher(PointCloud2, 'wave_field', FIELD_QOS)
-        self._current_pub = self.create_publisher(PointCloud2, 'current_field', FIELD_QOS)
+        # Created with the first current: a planner waits for a latched field whose
+        # publisher exists, so none is offered without a current.
+        self._current_pub = None
         self._messages = self._build(prm.values(self, self._specs))
         self.add_on_set_parameters_callback(self._on_set)
         self.add_post_set_parameters_callback(self._after_set)
@@ -234,6 +236,9 @@ class SyntheticSea(Node):
         waves, currents = self._messages
         self._wave_pub.publish(waves)
         if currents is not None:
+            if self._current_pub is None:
+                self._current_pub = self.create_publisher(PointCloud2, 'current_field',
+                                                          FIELD_QOS)
             self._current_pub.publish(currents)
 
 

@@ -1,0 +1,58 @@
+# Copyright 2026 ship_routing contributors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Bring up a trial: a sea (synthetic_sea, or a forecast publisher) and route_planner.
+
+``ros2 launch ship_routing bringup.launch.py`` starts ``synthetic_sea`` and
+``route_planner`` with the installed ``config/*.yaml``.  Arguments:
+``namespace`` (both nodes), ``planner_params`` and ``sea_params`` (parameter
+files), ``sea`` ('synthetic' or 'none': bring your own forecast publisher on
+``wave_field``/``current_field``), ``autostart`` (false: leave the lifecycle
+to a manager) and ``rviz`` (true: also start RViz with rviz/ship_routing.rviz).
+"""
+
+import os
+
+from ament_index_python.packages import get_package_share_directory
+from launch import LaunchDescription
+from launch.actions import DeclareLaunchArgument
+from launch.conditions import IfCondition
+from launch.substitutions import LaunchConfiguration
+from launch.substitutions import PythonExpression
+from launch_ros.actions import Node
+
+PACKAGE = 'ship_routing'
+
+
+def generate_launch_description():
+    """Return the launch description of the bringup (see the module docstring)."""
+    share = get_package_share_directory(PACKAGE)
+    namespace = LaunchConfiguration('namespace')
+    sea = LaunchConfiguration('sea')
+    return LaunchDescription([
+        DeclareLaunchArgument('namespace', default_value='',
+                              description='Namespace of both nodes.'),
+        DeclareLaunchArgument('planner_params',
+                              default_value=os.path.join(share, 'config', 'route_planner.yaml'),
+                              description='Parameter file of route_planner.'),
+        DeclareLaunchArgument('sea_params',
+                              default_value=os.path.join(share, 'config', 'synthetic_sea.yaml'),
+                              description='Parameter file of synthetic_sea.'),
+        DeclareLaunchArgument('sea', default_value='synthetic',
+                              description="'synthetic' (synthetic_sea) or 'none' (a forecast "
+                                          'publisher of your own).'),
+        DeclareLaunchArgument('autostart', default_value='true',
+                              description='route_planner configures and activates itself.'),
+        DeclareLaunchArgument('rviz', default_value='false', description='Start RViz.'),
+        Node(package=PACKAGE, executable='synthetic_sea', name='synthetic_sea',
+             namespace=namespace, output='screen',
+             parameters=[LaunchConfiguration('sea_params')],
+             condition=IfCondition(PythonExpression(["'", sea, "' == 'synthetic'"]))),
+        Node(package=PACKAGE, executable='route_planner', name='route_planner',
+             namespace=namespace, output='screen',
+             parameters=[LaunchConfiguration('planner_params'),
+                         {'autostart': LaunchConfiguration('autostart')}]),
+        Node(package='rviz2', executable='rviz2', name='rviz2', namespace=namespace,
+             arguments=['-d', os.path.join(share, 'rviz', 'ship_routing.rviz')],
+             condition=IfCondition(LaunchConfiguration('rviz'))),
+    ])
