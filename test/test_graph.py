@@ -414,3 +414,53 @@ def test_pull_string_straightens_open_water_and_keeps_a_corner():
         np.hypot(*np.diff(route.xy, axis=0).T))
     with pytest.raises(ValueError, match='xy must be'):
         graph.pull_string(sea, [[0.0, 0.0]])
+
+
+@pytest.mark.parametrize('spacing', [300.0, 1700.0])
+def test_raster_prefilter_keeps_exactly_the_edges_the_dense_check_keeps(monkeypatch, spacing):
+    rng = np.random.default_rng(7)
+    blobs = rng.uniform((-20e3, -15e3), (80e3, 15e3), (25, 2))
+    sizes = rng.uniform(300.0, 3000.0, 25)
+
+    def land(x, y):
+        out = np.zeros(np.shape(x), dtype=bool)
+        for (cx, cy), r in zip(blobs, sizes):
+            out |= np.hypot(x - cx, y - cy) < r
+        return out
+
+    sea = _land_sea(land, cell=500.0)
+    kwargs = {'spacing_m': spacing, 'box': (-20e3, 80e3, -15e3, 15e3), 'max_nodes': 20000}
+
+    def edges():
+        g = graph.build(sea, (-19e3, 0.0), (79e3, 0.0), **kwargs)
+        tails = np.repeat(np.arange(g.indptr.size - 1), np.diff(g.indptr))
+        return g, {(int(a), int(b)) for a, b in zip(tails, g.heads)}
+
+    fast_graph, fast = edges()
+    monkeypatch.setattr(graph, 'RASTER_PREFILTER', False)
+    _, dense = edges()
+    assert fast == dense
+    # A kept edge may cut a land cell's corner only over less than one dense step: sampled
+    # every 5 m, its longest run of land is shorter than DENSE_FRACTION x the 500 m cell.
+    lat = fast_graph.lattice.n
+    tails = np.repeat(np.arange(fast_graph.indptr.size - 1), np.diff(fast_graph.indptr))
+    inner = (tails < lat) & (fast_graph.heads < lat)
+    a, b = fast_graph.node_xy[tails[inner]], fast_graph.node_xy[fast_graph.heads[inner]]
+    length = np.hypot(*(b - a).T)
+    frac = np.linspace(0.0, 1.0, 1 + int(length.max() / 5.0))
+    px = a[:, :1] + frac * (b - a)[:, :1]
+    py = a[:, 1:] + frac * (b - a)[:, 1:]
+    dry = ~legs.navigable_points(sea, px, py)
+    longest = 0.0
+    for k in np.flatnonzero(dry.any(axis=1)):
+        edges_ = np.diff(np.concatenate(([0], dry[k].astype(int), [0])))
+        runs = np.flatnonzero(edges_ < 0) - np.flatnonzero(edges_ > 0)
+        longest = max(longest, float(runs.max() + 1) * frac[1] * length[k])
+    assert longest < graph.DENSE_FRACTION * 500.0
+    assert len(fast) < 0.97 * fast_graph.lattice.n * 16         # the blobs removed edges
+
+
+def test_start_on_land_is_said_so():
+    sea = _land_sea(lambda x, y: np.hypot(x, y) < 2e3)
+    route = graph.search(sea, (0.0, 0.0), (60e3, 0.0))
+    assert not route.feasible and 'start' in route.message

@@ -72,6 +72,13 @@ HORIZON_FACTOR = 1.5
 CANCEL_POPS = 4096
 #: Fine-lattice refinement of the edge check in a sea without a resolution (r + 1 samples).
 ANALYTIC_REFINE = 4
+#: Clear edges far from every hazard by a raster before the dense check (see _clear_of_hazards).
+RASTER_PREFILTER = True
+#: Sample spacing of the dense check over the sea's resolution (legs' default is 1/2: the
+#: raster leaves few edges to check, so they are checked four times as densely).
+DENSE_FRACTION = 0.125
+#: Raster spacing of that check over the sea's resolution (< 1: a point strictly inside each cell).
+RASTER_FRACTION = 0.99
 #: Neighbour fans offered.
 FANS = (8, 16, 32)
 
@@ -380,31 +387,22 @@ def _fifo(cost, times):
     return arrival - times[:, np.newaxis]
 
 
-def _navigable_pairs(sea, lat, offsets, pairs, t, step):
+def _navigable_pairs(sea, lat, offsets, pairs, t, step, resolution):
     """
     Return the node pairs of each direction whose edge is navigable all along.
 
-    Each edge is sampled at most ``step`` apart, ends included (the rule of
-    :func:`ship_routing.solve.legs.segments_navigable`).  When it takes
-    fewer points, the samples are shared on a fine lattice of spacing
-    ``h/r`` (``r = ceil(h·|offset|max / step)``: the ``r + 1`` points
-    ``(r·i + di·s, r·j + dj·s)``, ``s = 0..r``, of every edge lie on it),
-    one :func:`legs.navigable_points` call for all; otherwise every edge is
-    sampled on its own by :func:`legs.segments_navigable`.  A sea without a
-    resolution (``step`` None) is judged on the fine lattice with
-    ``r = ANALYTIC_REFINE``.
+    A sea with a resolution: every edge is sampled at most ``step`` apart,
+    ends included, by :func:`ship_routing.solve.legs.segments_navigable`, but
+    only the edges near something not navigable (:func:`_clear_of_hazards`
+    clears the others).  A sea without one (``resolution`` None, an analytic
+    sea) is judged on a fine lattice of spacing ``h/r``, ``r = ANALYTIC_REFINE``:
+    the ``r + 1`` points ``(r·i + di·s, r·j + dj·s)``, ``s = 0..r``, of
+    every edge lie on it, shared by the edges, one
+    :func:`legs.navigable_points` call for all.
     """
     h = lat.spacing_m
-    longest = max(math.hypot(*o) for o in offsets)
-    if step is None:
+    if resolution is None:
         r = ANALYTIC_REFINE
-        fine = True
-    else:
-        r = max(1, int(math.ceil(h * longest / step * (1 - 1e-12))))
-        per_edge = sum(len(a) * (math.ceil(h * math.hypot(*o) / step) + 1)
-                       for o, (a, _) in zip(offsets, pairs))
-        fine = ((lat.nx - 1) * r + 1) * ((lat.ny - 1) * r + 1) < per_edge
-    if fine:
         fx = lat.x0 + (h / r) * np.arange((lat.nx - 1) * r + 1)
         fy = lat.y0 + (h / r) * np.arange((lat.ny - 1) * r + 1)
         gx, gy = np.meshgrid(fx, fy)
@@ -421,10 +419,51 @@ def _navigable_pairs(sea, lat, offsets, pairs, t, step):
     sizes = [len(a) for a, _ in pairs]
     all_a = np.concatenate([a for a, _ in pairs])
     all_b = np.concatenate([b for _, b in pairs])
-    good = legs.segments_navigable(sea, nodes[all_a, 0], nodes[all_a, 1], nodes[all_b, 0],
-                                   nodes[all_b, 1], t, step)
+    ax, ay, bx, by = nodes[all_a, 0], nodes[all_a, 1], nodes[all_b, 0], nodes[all_b, 1]
+    good = _clear_of_hazards(sea, lat, resolution, ax, ay, bx, by, t) if RASTER_PREFILTER \
+        else np.zeros(all_a.size, dtype=bool)
+    check = np.flatnonzero(~good)
+    if check.size:
+        good[check] = legs.segments_navigable(sea, ax[check], ay[check], bx[check], by[check],
+                                              t, step)
     splits = np.cumsum(sizes)[:-1]
     return [(a[g], b[g]) for (a, b), g in zip(pairs, np.split(good, splits))]
+
+
+def _clear_of_hazards(sea, lat, resolution, ax, ay, bx, by, t):
+    """
+    Return True for the segments surely navigable: no hazard within a resolution of their box.
+
+    The sea is asked at a raster of spacing ``RASTER_FRACTION·resolution``
+    (``resolution`` the finest grid spacing of its fields and land mask)
+    over the lattice box grown by a resolution.  What is not navigable in a
+    gridded sea is a union of grid cells (land cells, cells with a no-data
+    corner, the outside of a field's box), each at least ``resolution``
+    wide, so each holds a raster point strictly inside it within
+    ``resolution`` (per axis) of any of its points: a segment whose bounding
+    box, grown by that and a raster step, holds no bad raster point meets no
+    hazard.  The others (False) are left to the dense check.
+    Counted with a summed-area table: O(1) per segment.
+    """
+    res = float(resolution)
+    step = RASTER_FRACTION * res
+    x0 = lat.x0 - res
+    y0 = lat.y0 - res
+    kx = int(math.ceil(((lat.nx - 1) * lat.spacing_m + 2 * res) / step)) + 1
+    ky = int(math.ceil(((lat.ny - 1) * lat.spacing_m + 2 * res) / step)) + 1
+    gx, gy = np.meshgrid(x0 + step * np.arange(kx), y0 + step * np.arange(ky))
+    bad = ~legs.navigable_points(sea, gx, gy, t).reshape(gx.shape)
+    if not bad.any():
+        return np.ones(ax.size, dtype=bool)
+    table = np.zeros((ky + 1, kx + 1), dtype=np.int64)
+    np.cumsum(np.cumsum(bad, axis=0), axis=1, out=table[1:, 1:])
+    pad = res + step
+    i0 = np.clip(np.floor((np.minimum(ax, bx) - pad - x0) / step).astype(np.int64), 0, kx - 1)
+    i1 = np.clip(np.ceil((np.maximum(ax, bx) + pad - x0) / step).astype(np.int64), 0, kx - 1)
+    j0 = np.clip(np.floor((np.minimum(ay, by) - pad - y0) / step).astype(np.int64), 0, ky - 1)
+    j1 = np.clip(np.ceil((np.maximum(ay, by) + pad - y0) / step).astype(np.int64), 0, ky - 1)
+    hits = table[j1 + 1, i1 + 1] - table[j0, i1 + 1] - table[j1 + 1, i0] + table[j0, i0]
+    return hits == 0
 
 
 # --- the graph -----------------------------------------------------------------------
@@ -452,13 +491,16 @@ def build(sea, start_xy, goal_xy, *, case=2, departure_time_s=0.0, spacing_m=Non
         raise ValueError(f'cancel must be callable or None, got {cancel!r}')
     if box is None:
         box = _call(sea, 'bounds')
-    lat = make_lattice(frame, spacing_m, box, max_nodes, _call(sea, 'resolution_m'))
+    resolution = _call(sea, 'resolution_m')
+    lat = make_lattice(frame, spacing_m, box, max_nodes, resolution)
     h = lat.spacing_m
     nodes = lat.xy()
     n = lat.n
     node_xy = np.concatenate((nodes, frame.start[np.newaxis], frame.goal[np.newaxis]))
     source, target = n, n + 1
     step = legs.default_step(sea)
+    if step is not None:
+        step = DENSE_FRACTION * resolution
 
     def lap(name):
         nonlocal clock
@@ -483,7 +525,7 @@ def build(sea, start_xy, goal_xy, *, case=2, departure_time_s=0.0, spacing_m=Non
         b = a + dj * lat.nx + di
         a, b = a[nav[b]], b[nav[b]]
         pairs.append((a, b))
-    pairs = _navigable_pairs(sea, lat, fan_off[:half], pairs, departure, step)
+    pairs = _navigable_pairs(sea, lat, fan_off[:half], pairs, departure, step, resolution)
 
     # Start and goal connectors and the direct edge.
     radius = CONNECT_SPACINGS * h
@@ -715,10 +757,14 @@ def search(sea, start_xy, goal_xy, *, case=2, departure_time_s=0.0, spacing_m=No
     notes = ''.join('; ' + note for note in graph.notes)
     departure = graph.times[0]
     if not np.isfinite(arrival[graph.target]):
+        ends = legs.navigable_points(sea, graph.node_xy[[graph.source, graph.target], 0],
+                                     graph.node_xy[[graph.source, graph.target], 1], departure)
+        why = ''.join(f'; the {name} is not navigable'
+                      for name, ok in zip(('start', 'goal'), ends) if not ok)
         return GraphRoute(xy=node_xy_pair(graph), eta_s=np.array([0.0, np.inf]),
                           travel_time_s=math.inf, feasible=False, spacing_m=lat.spacing_m,
                           n_nodes=n_nodes, n_edges=n_edges,
-                          message=f'goal unreachable on the graph ({size}){notes}',
+                          message=f'goal unreachable on the graph ({size}){why}{notes}',
                           timings_ms=timings)
     path = [graph.target]
     while path[-1] != graph.source:
