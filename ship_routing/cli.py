@@ -57,8 +57,9 @@ def solve_hamilton(case, hmax_ft, spacing_nm=60.0, **solver_options):
     Solve the Hamilton benchmark for one wave height; return (sea, route, solve_s).
 
     ``solver_options`` go to :func:`ship_routing.solve.planner.plan_route`, e.g.
-    ``method='relaxation'`` for the thesis' relaxation (default ``'fast'``:
-    Newton with the global first estimate and the restarts).
+    ``method='relaxation'`` for the thesis' relaxation, ``'newton'`` for
+    Newton on the chord frame (default ``'fast'``: the global search and
+    the corridor optimiser).
     """
     from ship_routing.sea import hamilton_sea
     from ship_routing.sea import motion
@@ -493,9 +494,10 @@ def build_parser():
                      help='maximum wave heights in feet (default 0 5 ... 30)')
     ham.add_argument('--spacing-nm', type=_positive_float('--spacing-nm'), default=60.0,
                      help='station spacing in n mi (default 60, the thesis)')
-    ham.add_argument('--method', choices=('fast', 'relaxation'), default='fast',
-                     help="fast: Newton's method from every start, with the global lattice "
-                          "estimate (default); relaxation: the thesis' relaxation")
+    ham.add_argument('--method', choices=('fast', 'newton', 'relaxation'), default='fast',
+                     help='fast: global search over the sea, then the corridor optimiser '
+                          "(default); newton: issue #4's Newton on the chord frame; "
+                          "relaxation: the thesis' relaxation")
     ham.add_argument('--plot', metavar='FILE.png', help='draw the wave field and the tracks')
     ham.add_argument('--json', action='store_true', help='print JSON instead of a table')
     _add_hamilton_export_options(ham)

@@ -51,9 +51,10 @@ def test_wave_height_limit_marks_cells_not_navigable():
 
 def test_held_forecast_and_shifted_times():
     waves = calm(1.0, nt=2)
-    held = planning.HeldForecast(waves)
-    assert float(held.sample(X[2], Y[2], 1.0e6).hs) == 1.0  # past the last slab: held
-    assert held.t is waves.t
+    sea = planning.build_sea(planning.make_ship(), waves)
+    # Past the last slab the Sea holds it (persistence) where the field alone refuses.
+    assert bool(sea.made_good(X[2], Y[2], 0.0, 1.0e6).feasible)
+    assert sea.held_outside([1.0e6]) and not sea.held_outside([1.0])
     with pytest.raises(ValueError):
         waves.sample(X[2], Y[2], 1.0e6)
     shifted = planning.shift_times(waves, 1800.0)

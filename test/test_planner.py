@@ -1,6 +1,8 @@
 # Copyright 2026 ship_routing contributors
 # SPDX-License-Identifier: Apache-2.0
-"""The planner returns the best of every start, fast and coarse to fine (issue #4)."""
+"""The planner returns the best of every start, fast and coarse to fine (issues #4, #7)."""
+
+import functools
 
 import numpy as np
 import pytest
@@ -13,6 +15,9 @@ from ship_routing.solve import planner
 from ship_routing.solve import relaxation as rlx
 from ship_routing.solve import track as trk
 from ship_routing.solve.route import Route
+
+#: Issue #4's planner on the chord frame (method='newton'), the subject of these tests.
+plan_newton = functools.partial(planner.plan_route, method='newton')
 
 
 def _storm(x, y):
@@ -33,8 +38,8 @@ def test_two_minima_the_planner_returns_the_better_side():
     assert south.max_displacement_m < -0.4
     # ... a few per cent slower than the south side.
     assert 1.03 < relaxed.travel_time_s / south.travel_time_s < 1.08
-    route = planner.plan_route(medium, (0.0, 0.0), (4.0, 0.0), case=1, n_legs=40,
-                               initial=north, tol_m=1e-6)
+    route = plan_newton(medium, (0.0, 0.0), (4.0, 0.0), case=1, n_legs=40,
+                        initial=north, tol_m=1e-6)
     assert isinstance(route, Route) and route.converged
     assert route.max_displacement_m < -0.4
     assert route.travel_time_s == pytest.approx(south.travel_time_s, rel=1e-7)
@@ -47,16 +52,16 @@ def test_two_minima_the_planner_returns_the_better_side():
     assert route.starts['great_circle'] == pytest.approx(gc.travel_time_s, rel=1e-7)
     assert route.options['best_start'] != 'initial' and route.best_start != 'initial'
     assert set(route.starts) == {'great_circle', 'initial', 'lattice', 'port', 'starboard'}
-    assert 'initial +' in route.message and route.method == 'fast/newton'
+    assert 'initial +' in route.message and route.method == 'newton'
 
 
 def test_without_global_search_or_restarts_only_the_first_estimates_are_solved():
     medium = rp.ZermeloMedium(_storm)
     st = trk.make_stations((0.0, 0.0), (4.0, 0.0), n_legs=40)
     north = 0.8 * np.sin(np.pi * st.xi / 4.0)
-    route = planner.plan_route(medium, (0.0, 0.0), (4.0, 0.0), case=1, n_legs=40,
-                               initial=north[1:-1], restarts=False, global_search=False,
-                               coarse_to_fine=False, tol_m=1e-6)
+    route = plan_newton(medium, (0.0, 0.0), (4.0, 0.0), case=1, n_legs=40,
+                        initial=north[1:-1], restarts=False, global_search=False,
+                        coarse_to_fine=False, tol_m=1e-6)
     assert set(route.starts) == {'great_circle', 'initial'}
     assert route.starts['initial'] > 1.03 * route.starts['great_circle']   # north: local
     assert route.options['best_start'] == 'great_circle'
@@ -67,9 +72,9 @@ def test_fast_and_relaxation_methods_agree(number):
     pr = rp.problem(number)
     kwargs = {'case': pr.case, 'n_legs': 32, 'tol_m': 1e-9, 'restarts': False,
               'global_search': False}
-    fast = planner.plan_route(pr.medium, pr.start_xy, pr.goal_xy, **kwargs)
-    slow = planner.plan_route(pr.medium, pr.start_xy, pr.goal_xy, method='relaxation',
-                              **kwargs)
+    fast = plan_newton(pr.medium, pr.start_xy, pr.goal_xy, **kwargs)
+    slow = plan_newton(pr.medium, pr.start_xy, pr.goal_xy, method='relaxation',
+                       **kwargs)
     assert fast.converged and slow.converged
     assert slow.method.startswith('relaxation')
     assert abs(fast.travel_time_s / slow.travel_time_s - 1.0) < 1e-6
@@ -81,8 +86,8 @@ def test_refinement_converges_at_second_order_on_problem_2():
     pr = rp.problem(2)
     errors = []
     for legs in (16, 32, 64):
-        route = planner.plan_route(pr.medium, pr.start_xy, pr.goal_xy, case=1, n_legs=legs,
-                                   tol_m=1e-10, restarts=False, global_search=False)
+        route = plan_newton(pr.medium, pr.start_xy, pr.goal_xy, case=1, n_legs=legs,
+                            tol_m=1e-10, restarts=False, global_search=False)
         assert route.converged
         errors.append(abs(route.travel_time_s - pr.exact_time_s))
     order = np.log(errors[0] / errors[2]) / np.log(4.0)
@@ -94,7 +99,7 @@ def test_fine_spacing_coarse_to_fine_matches_a_direct_solve():
     sea = motion.Sea(speed_models.ContinuousWaveModel.named('eq13'),
                      waves=hamilton_sea.HamiltonSea(10.0))
     kwargs = {'case': 2, 'n_legs': 480, 'restarts': False}
-    c2f = planner.plan_route(sea, hamilton_sea.START_XY, hamilton_sea.GOAL_XY, **kwargs)
+    c2f = plan_newton(sea, hamilton_sea.START_XY, hamilton_sea.GOAL_XY, **kwargs)
     assert c2f.converged and 'lattice' in c2f.starts and c2f.n_legs == 480
     relaxed = rlx.relax(sea, hamilton_sea.START_XY, hamilton_sea.GOAL_XY, case=2, n_legs=80,
                         restarts=False)
@@ -105,7 +110,7 @@ def test_fine_spacing_coarse_to_fine_matches_a_direct_solve():
 
 def test_route_is_a_drop_in_for_relax():
     pr = rp.problem(1)
-    route = planner.plan_route(pr.medium, pr.start_xy, pr.goal_xy, case=1, n_legs=10)
+    route = plan_newton(pr.medium, pr.start_xy, pr.goal_xy, case=1, n_legs=10)
     ref = rlx.relax(pr.medium, pr.start_xy, pr.goal_xy, case=1, n_legs=10)
     assert route.keys() == ref.keys()
     assert route.travel_time_s == pytest.approx(5.0, rel=1e-12)
@@ -113,7 +118,7 @@ def test_route_is_a_drop_in_for_relax():
     assert route.time_saved_s == pytest.approx(0.0, abs=1e-12)
 
 
-@pytest.mark.parametrize('kwargs, name', [({'method': 'newton'}, 'method'),
+@pytest.mark.parametrize('kwargs, name', [({'method': 'gradient'}, 'method'),
                                           ({'case': 0}, 'case'),
                                           ({'tol_m': 0.0}, 'tol_m'),
                                           ({'max_iter': 0}, 'max_iter'),
@@ -123,7 +128,7 @@ def test_route_is_a_drop_in_for_relax():
                                            'n_offsets')])
 def test_bad_input_is_named(kwargs, name):
     with pytest.raises(ValueError, match=name):
-        planner.plan_route(rp.uniform_medium(1.0), (0.0, 0.0), (1.0, 0.0), n_legs=4, **kwargs)
+        plan_newton(rp.uniform_medium(1.0), (0.0, 0.0), (1.0, 0.0), n_legs=4, **kwargs)
 
 
 def test_a_winner_that_did_not_converge_is_polished():
@@ -131,10 +136,10 @@ def test_a_winner_that_did_not_converge_is_polished():
     kwargs = {'case': 1, 'n_legs': 32, 'tol_m': 1e-9, 'restarts': False,
               'global_search': False, 'coarse_to_fine': False}
     # Three Newton iterations from the great circle do not converge; six more do.
-    route = planner.plan_route(pr.medium, pr.start_xy, pr.goal_xy, max_iter=3, **kwargs)
+    route = plan_newton(pr.medium, pr.start_xy, pr.goal_xy, max_iter=3, **kwargs)
     assert route.converged and route.success and 'polished: converged' in route.message
     assert route.best_start == route.options['best_start'] == 'great_circle'
     assert route.start_sweeps['great_circle'] > 3
-    reference = planner.plan_route(pr.medium, pr.start_xy, pr.goal_xy, **kwargs)
+    reference = plan_newton(pr.medium, pr.start_xy, pr.goal_xy, **kwargs)
     assert reference.converged and 'polished' not in reference.message
     assert route.travel_time_s == pytest.approx(reference.travel_time_s, rel=1e-12)

@@ -152,7 +152,7 @@ def test_ship_models_and_solver_options():
     ({'solver': {'case': 3}}, 'solver.case must be 1 or 2, got 3'),
     ({'solver': {'spacing_nm': -60}}, 'solver.spacing_nm must be > 0, got -60'),
     ({'solver': {'method': 'guess'}},
-     "solver.method must be one of fast, relaxation, got 'guess'"),
+     "solver.method must be one of fast, newton, relaxation, got 'guess'"),
     ({'chart': {'earth': 'flat'}}, "chart.earth must be one of sphere, wgs84, got 'flat'"),
     ({'chart': {'lat1_deg': 30, 'lat2_deg': -30}}, 'chart.lat2_deg must not mirror'),
     ({'routing': {}}, "routing is not a known key.*got 'routing'"),

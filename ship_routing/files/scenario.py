@@ -38,7 +38,7 @@ Layout (optional keys show their defaults)::
     solver:
       case: 2                       # 1: position only (chord bearing), 2: with heading
       spacing_nm: 60                # station spacing D
-      method: fast                  # or relaxation
+      method: fast                  # fast (global search + corridor), newton, relaxation
 
 **Placing the seas on the chart.**  ``uniform`` waves and currents are
 uniform on the *earth*: the same true direction everywhere, turned into
@@ -74,7 +74,7 @@ import yaml
 SHIP_MODELS = ('james', *sorted(NAMED_COEFFICIENTS), 'continuous', 'constant')
 WAVE_TYPES = ('none', 'uniform', 'hamilton')
 CURRENT_TYPES = ('none', 'uniform', 'band', 'shear')
-METHODS = ('fast', 'relaxation')
+METHODS = ('fast', 'newton', 'relaxation')
 
 
 # --------------------------------------------------------------------------
@@ -218,12 +218,33 @@ class Scenario:
         return self.chart.scale_field((min(x0, x1) - pad, max(x0, x1) + pad),
                                       (min(y0, y1) - pad, max(y0, y1) + pad))
 
-    def plan(self, **options):
-        """Return the :class:`~ship_routing.solve.route.Route` of ``plan_route`` (options win)."""
-        from ship_routing.solve import planner
-        settings = {'case': self.case, 'method': self.method, 'spacing_m': self.spacing_m}
-        settings.update(options)
-        return planner.plan_route(self.sea(), self.start_xy, self.goal_xy, **settings)
+    def plan(self, cancel=None, **settings):
+        """
+        Return the :class:`~ship_routing.solve.route.Route` of the one planning pipeline.
+
+        :func:`ship_routing.solve.pipeline.plan`, as the node calls it (end
+        points checked, Fales' estimate with a current, global search and
+        polish); ``settings`` override fields of
+        :class:`~ship_routing.solve.pipeline.Settings`.  A request that
+        cannot be planned raises :class:`~ship_routing.solve.errors.PlanningError`,
+        except a route the solver found but that cannot be sailed (code 208): it is
+        returned, with ``feasible`` False, so that the report can say so.
+        """
+        from ship_routing.solve import pipeline
+        from ship_routing.solve.errors import ErrorCode, PlanningError
+        chosen = {'case': self.case, 'method': self.method, 'spacing_m': self.spacing_m,
+                  'min_speed_ms': self.min_speed_ms}
+        chosen.update(settings)
+        try:
+            result = pipeline.plan(self.ship, self.waves, self.start_xy, self.goal_xy,
+                                   pipeline.Settings(**chosen), currents=self.currents,
+                                   chart_scale=self.chart_scale, cancel=cancel,
+                                   require_waves=False)
+        except PlanningError as err:
+            if err.code == ErrorCode.NO_VALID_PATH and err.route is not None:
+                return err.route
+            raise
+        return result.route
 
     def great_circle_nm(self):
         """Return the great-circle distance from departure to arrival in n mi."""

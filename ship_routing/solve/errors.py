@@ -34,9 +34,12 @@ class PlanningError(ValueError):
     A request that cannot be planned, with the :class:`ErrorCode` that says why.
 
     A ``ValueError`` subclass, so callers that only know the solver's
-    conventions still catch it; ``code`` is an :class:`ErrorCode`.
+    conventions still catch it; ``code`` is an :class:`ErrorCode`; ``route``
+    the :class:`~ship_routing.solve.route.Route` the solver ended on, when
+    it found one that cannot be sailed (208), for reports that say why.
     """
 
-    def __init__(self, code, message):
+    def __init__(self, code, message, route=None):
         super().__init__(message)
         self.code = ErrorCode(code)
+        self.route = route

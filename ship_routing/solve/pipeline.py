@@ -64,27 +64,6 @@ def make_ship(model='continuous', continuous=(18.0, 0.30, 0.15),
     raise ValueError(f'model must be one of {list(SHIP_MODELS)}, got {model!r}')
 
 
-class HeldForecast:
-    """
-    A time-dependent field that holds its first and last slabs outside its times.
-
-    Forecasts end; a voyage may not.  Before ``t[0]`` the first slab holds,
-    after ``t[-1]`` the last (persistence), instead of the field raising.
-    Everything else is the wrapped field's.
-    """
-
-    def __init__(self, field):
-        self.field = field
-
-    def __getattr__(self, name):
-        return getattr(self.field, name)
-
-    def sample(self, x, y, t=0.0):
-        """Sample the field with ``t`` held inside the forecast's times."""
-        times = self.field.t
-        return self.field.sample(x, y, np.clip(t, times[0], times[-1]))
-
-
 def shift_times(field, shift_s):
     """Return ``field`` with its times moved by ``shift_s`` (to a common reference)."""
     if shift_s == 0.0 or len(field.t) == 1:
@@ -158,12 +137,14 @@ def chart_scale_for(chart, waves):
 
 
 def build_sea(ship, waves, currents=None, land=None, min_speed_ms=0.0, chart_scale=None):
-    """Return the :class:`~ship_routing.sea.motion.Sea` of the fields (held forecasts)."""
-    def held(field):
-        return None if field is None or len(field.t) == 1 else HeldForecast(field)
-    return motion.Sea(ship, waves=held(waves) or waves, currents=held(currents) or currents,
-                      land=land, min_speed_ms=min_speed_ms, outside='infeasible',
-                      chart_scale=chart_scale)
+    """
+    Return the :class:`~ship_routing.sea.motion.Sea` of the fields.
+
+    The Sea itself holds a forecast's first and last slabs outside its times
+    (persistence) and treats points outside a field's box as not navigable.
+    """
+    return motion.Sea(ship, waves=waves, currents=currents, land=land,
+                      min_speed_ms=min_speed_ms, outside='infeasible', chart_scale=chart_scale)
 
 
 def _end_point(name, xy, waves, currents, land, max_hs_m, t):
@@ -171,14 +152,18 @@ def _end_point(name, xy, waves, currents, land, max_hs_m, t):
     occupied = ErrorCode.START_OCCUPIED if name == 'start' else ErrorCode.GOAL_OCCUPIED
     x, y = xy
     for label, field in (('wave_field', waves), ('current_field', currents)):
-        if field is not None and not bool(field.contains(x, y)):
+        if field is not None and hasattr(field, 'contains') and not bool(field.contains(x, y)):
             raise PlanningError(outside, f'{name} ({x:.1f}, {y:.1f}) m is outside the '
                                 f'{label} [{field.x[0]:.1f}, {field.x[-1]:.1f}] x '
                                 f'[{field.y[0]:.1f}, {field.y[-1]:.1f}] m')
     if land is not None and bool(land.is_land(x, y)):
         raise PlanningError(occupied, f'{name} ({x:.1f}, {y:.1f}) m is on land')
-    times = waves.t
-    hs = float(waves.sample(x, y, float(np.clip(t, times[0], times[-1]))).hs)
+    if waves is None:
+        return                              # calm water everywhere
+    times = getattr(waves, 't', None)
+    if times is not None:
+        t = float(np.clip(t, times[0], times[-1]))
+    hs = float(waves.sample(x, y, t).hs)
     if not math.isfinite(hs):
         raise PlanningError(occupied, f'{name} ({x:.1f}, {y:.1f}) m has no sea-state data '
                             f'(NaN hs: land or outside the forecast)')
@@ -188,14 +173,16 @@ def _end_point(name, xy, waves, currents, land, max_hs_m, t):
 
 
 def check_end_points(start_xy, goal_xy, waves, currents=None, land=None,
-                     max_hs_m=math.inf, departure_time_s=0.0):
+                     max_hs_m=math.inf, departure_time_s=0.0, require_waves=True):
     """
     Raise PlanningError if the start or goal is outside the fields or not navigable.
 
     Codes 203/204 (outside a field's grid box) and 205/206 (on land, no
-    sea-state data, or above the wave-height limit), SPEC §6.
+    sea-state data, or above the wave-height limit), SPEC §6; 250 without
+    waves when ``require_waves`` (the node's rule; the command line plans
+    calm water).
     """
-    if waves is None:
+    if waves is None and require_waves:
         raise PlanningError(ErrorCode.NO_WAVE_FIELD, 'no wave_field received yet')
     _end_point('start', start_xy, waves, currents, land, max_hs_m, departure_time_s)
     _end_point('goal', goal_xy, waves, currents, land, max_hs_m, departure_time_s)
@@ -280,22 +267,28 @@ def fales_initial(stations, currents, speed_ms, departure_time_s=0.0):
 
 
 def plan(ship, waves, start_xy, goal_xy, settings, currents=None, land=None,
-         departure_time_s=0.0, chart_scale=None):
+         departure_time_s=0.0, chart_scale=None, cancel=None, require_waves=True):
     """
-    Plan a route: check the end points, relax from the great circle (and Fales), keep the best.
+    Plan a route: check the end points, apply the limits, search and polish, keep the best.
 
-    ``waves``/``currents`` are fields on a common time reference and
-    ``departure_time_s`` is the departure on it; ``chart_scale`` the frame's
-    scale factor (:func:`chart_scale_for`), or None to time chart lengths as
-    they are.  Raises PlanningError with the
-    code of SPEC §6 when the request cannot be planned; returns a :class:`Plan`
-    whose route may still be unconverged (the caller warns).
+    ``waves``/``currents`` are fields (or analytic seas) on a common time
+    reference and ``departure_time_s`` is the departure on it; ``land`` a
+    :class:`~ship_routing.sea.fields.LandMask` or None; ``chart_scale`` the
+    frame's scale factor (:func:`chart_scale_for`), or None to time chart
+    lengths as they are; ``cancel`` a callable that stops the solve
+    (:class:`~ship_routing.solve.planner.PlanCancelled`) when it returns
+    True; ``require_waves`` refuses a plan without waves (code 250, the
+    node's rule).  Raises :class:`PlanningError` with the code of SPEC §6
+    when the request cannot be planned; returns a :class:`Plan` whose route
+    may still be unconverged (the caller warns).
     """
     began = time.perf_counter()
-    if math.isfinite(settings.max_hs_m) and waves is not None:
-        waves = limit_wave_height(waves, settings.max_hs_m)
+    # The end points are judged on the sea as given, so that a height over the limit
+    # is reported as such (not as the missing data the limit turns it into).
     check_end_points(start_xy, goal_xy, waves, currents, land, settings.max_hs_m,
-                     departure_time_s)
+                     departure_time_s, require_waves)
+    if math.isfinite(settings.max_hs_m) and isinstance(waves, fields.WaveField):
+        waves = limit_wave_height(waves, settings.max_hs_m)
     sea = build_sea(ship, waves, currents, land, settings.min_speed_ms, chart_scale)
     kwargs = {'case': settings.case, 'spacing_m': settings.spacing_m,
               'tol_m': settings.tol_m, 'max_sweeps': settings.max_sweeps,
@@ -307,14 +300,17 @@ def plan(ship, waves, start_xy, goal_xy, settings, currents=None, land=None,
         start, fales_time, eta0 = 'great_circle', math.nan, None
         note = ('no current' if currents is None
                 else 'Fales start disabled (solver.use_fales is false)')
-        if currents is not None and settings.use_fales:
+        if currents is not None and settings.use_fales and not hasattr(currents, 'x'):
+            note = 'Fales start needs a gridded current field'
+        elif currents is not None and settings.use_fales:
             water = great_circle.water_speed_ms[great_circle.water_speed_ms > 0.0]
             speed = float(np.median(water)) if water.size else float(ship.calm_speed_ms)
             eta0, note = fales_initial(stations, sea.currents, speed, departure_time_s)
-        if settings.method == 'fast':
-            # The fast planner (issue #4) keeps the best of all its starts itself.
-            route = planner.plan_route(sea, start_xy, goal_xy, method='fast', initial=eta0,
-                                       **kwargs)
+        if settings.method in ('fast', 'newton'):
+            # The planner keeps the best of all its starts itself.
+            extra = {'cancel': cancel} if settings.method == 'fast' else {}
+            route = planner.plan_route(sea, start_xy, goal_xy, method=settings.method,
+                                       initial=eta0, **kwargs, **extra)
             start = route.best_start or route.options.get('best_start', start)
             start = 'fales' if start == 'initial' else start
             fales_time = route.starts.get('initial', math.nan)
@@ -329,10 +325,11 @@ def plan(ship, waves, start_xy, goal_xy, settings, currents=None, land=None,
         raise PlanningError(ErrorCode.NO_VALID_PATH, f'solver refused the request: {err}') \
             from None
     if not route.feasible or not math.isfinite(route.travel_time_s):
-        raise PlanningError(ErrorCode.NO_VALID_PATH, f'no navigable route: {route.message}')
-    held = any(f is not None and len(f.t) > 1
-               and departure_time_s + route.travel_time_s > f.t[-1]
-               for f in (waves, currents))
+        raise PlanningError(ErrorCode.NO_VALID_PATH, f'no navigable route: {route.message}',
+                            route=route)
+    held = bool(route.warnings) or any(
+        f is not None and len(getattr(f, 't', ())) > 1
+        and departure_time_s + route.travel_time_s > f.t[-1] for f in (waves, currents))
     return Plan(route=route, great_circle=great_circle, start=start, fales_time_s=fales_time,
                 fales_note=note, solve_s=time.perf_counter() - began, held_forecast=held)
 

@@ -1,42 +1,62 @@
 # Copyright 2026 ship_routing contributors
 # SPDX-License-Identifier: Apache-2.0
 """
-The route planner: the best of every start, solved fast and coarse to fine (issue #4).
+The route planner: a global search over the sea, then a local optimiser on its corridor.
 
-:func:`plan_route` is a drop-in for :func:`ship_routing.solve.relaxation.relax`
-(same leading arguments, the same keyword names where they overlap, the same
-:class:`~ship_routing.solve.route.Route`).  With ``method='fast'`` (the default)
-each first estimate is solved by Newton's method on the discrete equations of
-eq. 8 / eq. 10 (:mod:`ship_routing.solve.newton`), coarse to fine; with
-``method='relaxation'`` by the thesis' relaxation (the reference).
+:func:`plan_route` with ``method='fast'`` (the default, issue #7):
 
-Starts: the great circle; ``initial`` when given (e.g. a Fales-based track);
-the global lattice estimate (:mod:`ship_routing.solve.lattice`, ``global_search``);
-and, with ``restarts``, the best track so far displaced to both sides,
-``η* ± A·sin(πξ/L)`` (``A = restart_amplitude_m``, default
-``max(|η*|max/2, L/50)``, as the relaxation restarts).  Every start is
-polished and priced by :func:`ship_routing.solve.track.evaluate_track`; the least
-travel time wins (ties keep the earlier start).  With ``method='fast'`` a
-winner that did not converge is polished further (``POLISH_ITER_FACTOR·max_iter``
-Newton iterations on the final stations); when that converges it replaces the
-start's record and the least time is chosen again, so the route returned is
-converged whenever one of its starts can be.  ``Route.starts`` maps every
-start to its travel time, ``Route.best_start`` (and
-``Route.options['best_start']``) names the winner and ``Route.message`` says
-how far behind the others finished.
+1. **Global search** (:mod:`ship_routing.solve.graph`): a time-dependent
+   shortest path over a regular lattice of the sea in two dimensions, every
+   edge priced by the speed made good and checked for land and missing data
+   along its length; routes need not be monotone along the chord.
+2. **Local optimiser** (:mod:`ship_routing.solve.corridor`,
+   :mod:`ship_routing.solve.polish`): stations along the global route's own
+   corridor (a curved route frame with offsets normal to it); Newton on the
+   discrete travel time with its exact (adjoint) gradient, so a station's
+   move changes every later ETA in a changing forecast; no leg may touch
+   land.  The great circle (and ``initial``, e.g. Fales' estimate) are
+   polished too when navigable; the least travel time wins.
+3. **ETAs the ship will see** (:mod:`ship_routing.solve.voyage`): the
+   published legs sailed at constant course, integrated along each leg
+   through the changing sea; ``Route.model_travel_time_s`` keeps the
+   optimiser's own price.
+
+A trial never raises for leaving a field or the forecast (SPEC §3.1); a plan
+fails only when no navigable route exists (``Route.feasible`` False).
+
+``method='newton'`` is issue #4's planner on the straight chord frame
+(Newton on the discrete equations of Hamilton's eq. 8 / eq. 10 from the
+great circle, a lattice over lateral offsets and restarts on both sides;
+a winner that did not converge is polished further, ``POLISH_ITER_FACTOR``
+times ``max_iter``), and ``method='relaxation'`` the thesis' relaxation
+from the same starts.  ``Route.starts`` maps every start to its travel
+time, ``Route.best_start`` names the winner.
 """
 
 import numpy as np
 
+from ship_routing.solve import corridor
+from ship_routing.solve import graph
 from ship_routing.solve import lattice as lat
+from ship_routing.solve import legs
 from ship_routing.solve import newton
+from ship_routing.solve import polish
 from ship_routing.solve import relaxation as rlx
 from ship_routing.solve import track as trk
+from ship_routing.solve import voyage
 from ship_routing.solve.route import Route
 from ship_routing.validation import count, positive
 
 #: The solver methods.
-METHODS = ('fast', 'relaxation')
+METHODS = ('fast', 'newton', 'relaxation')
+#: Default Gauss-Legendre points per leg of the local optimiser's price (1: midpoint rule).
+DEFAULT_QUADRATURE = 3
+
+
+class PlanCancelled(RuntimeError):
+    """A plan stopped because its ``cancel()`` said so (a newer request made it stale)."""
+
+
 #: A winner that did not converge gets this many times ``max_iter`` more iterations.
 POLISH_ITER_FACTOR = 2
 
@@ -103,9 +123,20 @@ def plan_route(sea, start_xy, goal_xy, *, case=2, method='fast', spacing_m=None,
                global_search=True, departure_time_s=0.0, fd_step=trk.DEFAULT_FD_STEP,
                fd_slope_step=trk.DEFAULT_FD_SLOPE_STEP,
                restart_amplitude_m=None, coarse_to_fine=True, lattice_options=None,
-               time_slack=newton.DEFAULT_TIME_SLACK, **relax_options):
+               time_slack=newton.DEFAULT_TIME_SLACK, graph_options=None,
+               quadrature=DEFAULT_QUADRATURE, cancel=None, **relax_options):
     """
     Return the minimum-time :class:`~ship_routing.solve.route.Route`, the best of every start.
+
+    ``method='fast'``: global search then the corridor optimiser (module
+    docstring); ``graph_options`` are keywords of
+    :func:`ship_routing.solve.graph.search` (``neighbours``, ``spacing_m``,
+    ``box``, ...), ``quadrature`` the Gauss-Legendre points of a leg's price,
+    ``global_search`` False polishes only the great circle and ``initial``;
+    ``tol_m``, ``max_iter`` the optimiser's.  ``cancel`` (a callable) stops
+    the plan with :class:`PlanCancelled` when it returns True (checked
+    between phases and iterations).  The other options are those of
+    ``method='newton'`` / ``'relaxation'``:
 
     Arguments as :func:`ship_routing.solve.relaxation.relax` (``sea``, ``start_xy``,
     ``goal_xy`` chart metres, ``case``, ``spacing_m`` / ``n_legs``,
@@ -137,6 +168,12 @@ def plan_route(sea, start_xy, goal_xy, *, case=2, method='fast', spacing_m=None,
         restart_amplitude_m = positive('restart_amplitude_m', restart_amplitude_m)
     lattice_options = dict(lattice_options or {})
     stations = trk.make_stations(start_xy, goal_xy, spacing_m=spacing_m, n_legs=n_legs)
+    if method == 'fast':
+        return _plan_on_corridors(
+            sea, stations, case=case, spacing_m=spacing_m, n_legs=n_legs, tol_m=tol_m,
+            max_iter=max_iter, initial=initial, global_search=global_search,
+            departure_time_s=departure_time_s, graph_options=dict(graph_options or {}),
+            quadrature=count('quadrature', quadrature), cancel=cancel)
     # Validates fd_step and fd_slope_step (ValueError names them).
     trk.FiniteDifferenceSteps.for_spacing(stations.spacing_m, fd_step, fd_slope_step)
     first = [('great_circle', np.zeros(stations.n_legs + 1))]
@@ -161,7 +198,7 @@ def plan_route(sea, start_xy, goal_xy, *, case=2, method='fast', spacing_m=None,
     def evaluate(eta):
         return trk.evaluate_track(sea, stations, eta, case, departure_time_s)
 
-    if method == 'fast':
+    if method == 'newton':
         def polish(eta0):
             def on_level(st):
                 out = np.interp(st.xi, stations.xi, eta0)
@@ -189,7 +226,7 @@ def plan_route(sea, start_xy, goal_xy, *, case=2, method='fast', spacing_m=None,
                            start.iterations + result.iterations, result.converged,
                            result.residuals, '%s; polished: %s' % (start.message,
                                                                    result.message))
-        method_name = 'fast/newton'
+        method_name = 'newton'
     else:
         def polish(eta0):
             route = rlx.relax(sea, start_xy, goal_xy, case=case, spacing_m=spacing_m,
@@ -210,7 +247,7 @@ def plan_route(sea, start_xy, goal_xy, *, case=2, method='fast', spacing_m=None,
         solved['port'] = polish(best_eta + bump)
         solved['starboard'] = polish(best_eta - bump)
     best_name = min(solved, key=lambda name: solved[name].time)
-    if method == 'fast':
+    if method == 'newton':
         # A winner that did not converge is polished further; if that converges it
         # replaces the start's record, and the least travel time is chosen again.
         polished = set()
@@ -228,3 +265,126 @@ def plan_route(sea, start_xy, goal_xy, *, case=2, method='fast', spacing_m=None,
                'time_slack': float(time_slack), 'lattice_options': lattice_options}
     return _route(stations, solved, best_name, great_circle, case, method_name,
                   departure_time_s, options, extra)
+
+
+def _checked(cancel):
+    """Raise :class:`PlanCancelled` when ``cancel()`` says so."""
+    if cancel is not None and cancel():
+        raise PlanCancelled('the plan was cancelled')
+
+
+def _plan_on_corridors(sea, stations, *, case, spacing_m, n_legs, tol_m, max_iter, initial,
+                       global_search, departure_time_s, graph_options, quadrature, cancel):
+    """Global search, corridor optimiser and sailed ETAs (``method='fast'``, issue #7)."""
+    frame0 = stations.frame
+    start, goal = frame0.start, frame0.goal
+    chord_xy = np.column_stack(frame0.to_chart(stations.xi, np.zeros(stations.n_legs + 1)))
+    leg_m = stations.spacing_m if spacing_m is None else float(spacing_m)
+    notes = []
+    firsts = []
+    if bool(legs.segments_navigable(sea, start[0], start[1], goal[0], goal[1],
+                                    departure_time_s)[0]):
+        firsts.append(('great_circle', np.array([start, goal])))
+    else:
+        notes.append('the great circle crosses land or leaves the fields')
+    if initial is not None:
+        eta0 = trk.initial_estimate(initial, stations)
+        xy0 = np.column_stack(frame0.to_chart(stations.xi, eta0))
+        if legs.segments_navigable(sea, xy0[:-1, 0], xy0[:-1, 1], xy0[1:, 0], xy0[1:, 1],
+                                   departure_time_s).all():
+            firsts.append(('initial', xy0))
+        else:
+            notes.append('initial estimate skipped: a leg crosses land or leaves the fields')
+    found = None
+    if global_search:
+        _checked(cancel)
+        try:
+            found = graph.search(sea, start, goal, case=case, departure_time_s=departure_time_s,
+                                 cancel=cancel, **graph_options)
+        except graph.SearchCancelled:
+            raise PlanCancelled('the plan was cancelled during the global search') from None
+        if found.feasible and np.isfinite(found.travel_time_s):
+            firsts.append(('graph', graph.pull_string(sea, found.xy, t=departure_time_s)))
+        else:
+            notes.append('global search: %s' % found.message)
+    solved = {}
+    for name, xy in firsts:
+        _checked(cancel)
+        if name == 'great_circle' and n_legs is not None:
+            xy = chord_xy
+        frame = corridor.CurvedFrame(xy)
+        s, eta = corridor.corridor_stations(frame, xy, n_legs=n_legs,
+                                            spacing_m=None if n_legs is not None else leg_m)
+        try:
+            solved[name] = polish.optimise_levels(
+                sea, frame, s, eta, case=case, departure_time_s=departure_time_s,
+                quadrature=quadrature, tol_m=tol_m, max_iter=max_iter, cancel=cancel)
+        except polish.PolishCancelled:
+            raise PlanCancelled('the plan was cancelled while polishing') from None
+    great_circle = voyage.sail(sea, chord_xy, departure_time_s=departure_time_s, case=case,
+                               chord_bearing=frame0.bearing)
+    gc_ok = legs.segments_navigable(sea, chord_xy[:-1, 0], chord_xy[:-1, 1], chord_xy[1:, 0],
+                                    chord_xy[1:, 1], departure_time_s).all()
+    gc_time = float(great_circle.travel_time_s) if gc_ok else float('inf')
+    if not solved:
+        return _no_route(stations, case, departure_time_s, gc_time,
+                         '; '.join(notes) or 'no navigable first estimate')
+    feasible_names = [n for n in solved if solved[n].feasible] or list(solved)
+    best_name = min(feasible_names, key=lambda n: solved[n].travel_time_s)
+    best = solved[best_name]
+    sailed = voyage.sail(sea, best.xy, departure_time_s=departure_time_s, case=case,
+                         chord_bearing=frame0.bearing)
+    xy = np.asarray(best.xy, dtype=float)
+    along, offset = frame0.from_chart(xy[:, 0], xy[:, 1])
+    imax = int(np.argmax(np.abs(offset)))
+    ok = bool(np.all(sailed.feasible)) and bool(best.feasible) and \
+        bool(legs.segments_navigable(sea, xy[:-1, 0], xy[:-1, 1], xy[1:, 0], xy[1:, 1],
+                                     departure_time_s + sailed.eta_s[:-1]).all())
+    warnings = []
+    held = getattr(sea, 'held_outside', None)
+    if callable(held) and np.all(np.isfinite(sailed.eta_s)) and \
+            held(departure_time_s + np.asarray(sailed.eta_s)):
+        warnings.append('the voyage outlasts a forecast: its last slab was held')
+    others = ', '.join('%s %+.6g s' % (n, solved[n].travel_time_s - best.travel_time_s)
+                       for n in solved if n != best_name)
+    message = 'best start: %s (%s)%s%s' % (
+        best_name, best.message, '; others: ' + others if others else '',
+        ('; ' + '; '.join(notes)) if notes else '')
+    iterations = {n: int(solved[n].iterations) for n in solved}
+    options = {'tol_m': tol_m, 'max_iter': max_iter, 'quadrature': quadrature,
+               'global_search': bool(global_search), 'graph_options': graph_options,
+               'best_start': best_name,
+               'graph_spacing_m': None if found is None else float(found.spacing_m)}
+    n = xy.shape[0] - 1
+    return Route(
+        xy=xy, along_m=np.asarray(along, dtype=float), offset_m=np.asarray(offset, dtype=float),
+        eta_s=np.asarray(sailed.eta_s, dtype=float),
+        heading=np.append(sailed.heading, sailed.heading[-1]),
+        course=np.append(sailed.course, sailed.course[-1]),
+        ground_speed_ms=np.asarray(sailed.ground_speed_ms, dtype=float),
+        travel_time_s=float(sailed.travel_time_s) if ok else float('inf'),
+        great_circle_time_s=gc_time, max_displacement_m=float(offset[imax]),
+        distance_m=float(np.sum(sailed.length_m)), sweeps=int(sum(iterations.values())),
+        converged=bool(best.converged), feasible=ok, success=bool(best.converged) and ok,
+        message=message, residuals=np.asarray(getattr(best, 'steps_m', ()), dtype=float),
+        case=case, method='fast/graph+corridor',
+        starts={k: float(v.travel_time_s) for k, v in solved.items()},
+        start_sweeps=iterations, departure_time_s=departure_time_s,
+        spacing_m=float(np.max(sailed.length_m)) if n else float('nan'), n_legs=n,
+        options=options, best_start=best_name,
+        model_travel_time_s=float(best.travel_time_s), warnings=tuple(warnings))
+
+
+def _no_route(stations, case, departure_time_s, gc_time, message):
+    """Return the infeasible :class:`Route` of a sea with no navigable route found."""
+    xy = np.column_stack(stations.frame.to_chart(stations.xi, np.zeros(stations.n_legs + 1)))
+    n = stations.n_legs
+    return Route(
+        xy=xy, along_m=stations.xi.copy(), offset_m=np.zeros(n + 1),
+        eta_s=np.full(n + 1, np.inf), heading=np.full(n + 1, stations.frame.bearing),
+        course=np.full(n + 1, stations.frame.bearing), ground_speed_ms=np.zeros(n),
+        travel_time_s=float('inf'), great_circle_time_s=gc_time, max_displacement_m=0.0,
+        distance_m=float(stations.frame.length_m), sweeps=0, converged=False, feasible=False,
+        success=False, message='no navigable route: ' + message, residuals=np.zeros(0),
+        case=case, method='fast/graph+corridor', departure_time_s=departure_time_s,
+        spacing_m=float(stations.spacing_m), n_legs=n, model_travel_time_s=float('inf'))

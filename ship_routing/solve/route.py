@@ -37,6 +37,13 @@ class Route:
     ``spacing_m`` (D), ``n_legs`` (N), ``options`` (the solver settings used),
     ``best_start`` (the name of the start in ``starts`` the route comes from;
     None when the solver did not say).
+
+    ``model_travel_time_s`` is the optimiser's own price of the legs (SPEC
+    §3.1's quadrature model); ``travel_time_s`` and ``eta_s`` are the legs
+    sailed as published, integrated along each leg (the times the ship will
+    see; equal to the model where a solver has no separate integration).
+    ``warnings`` (tuple of str): what the user should know (e.g. a forecast
+    held past its last slab).
     """
 
     xy: np.ndarray
@@ -65,6 +72,8 @@ class Route:
     n_legs: int = 0
     options: dict = field(default_factory=dict)
     best_start: str = None
+    model_travel_time_s: float = float('nan')
+    warnings: tuple = ()
 
     @property
     def time_saved_s(self):
@@ -91,6 +100,8 @@ class Route:
             elif isinstance(value, dict):
                 value = {k: (float(v) if isinstance(v, (float, np.floating)) else v)
                          for k, v in value.items()}
+            elif isinstance(value, tuple):
+                value = list(value)
             elif isinstance(value, np.generic):
                 value = value.item()
             out[name] = value
