@@ -154,3 +154,13 @@ def test_the_fast_method_agrees_with_the_relaxation_in_a_band_current():
     assert plans['fast'].route.travel_time_s == pytest.approx(
         plans['relaxation'].route.travel_time_s, rel=1e-3)
     assert plans['fast'].start in ('fales', 'great_circle', 'lattice', 'port', 'starboard')
+
+
+@pytest.mark.parametrize('how', ['linear', 'cubic'])
+def test_rebuilt_fields_keep_their_interpolation(how):
+    """shift_times and limit_wave_height rebuild a field: a linear one must stay linear."""
+    hs = np.outer(np.linspace(1.0, 9.0, Y.size), np.ones(X.size))
+    waves = fields.WaveField(X, Y, np.stack([hs, hs]), np.ones((2, Y.size, X.size)),
+                             np.zeros((2, Y.size, X.size)), t=[0.0, 3600.0], interpolation=how)
+    assert planning.shift_times(waves, 60.0).interpolation == how
+    assert planning.limit_wave_height(waves, 5.0).interpolation == how

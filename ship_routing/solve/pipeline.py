@@ -68,10 +68,12 @@ def shift_times(field, shift_s):
     """Return ``field`` with its times moved by ``shift_s`` (to a common reference)."""
     if shift_s == 0.0 or len(field.t) == 1:
         return field
+    how = getattr(field, 'interpolation', 'linear')
     if isinstance(field, fields.CurrentField):
-        return fields.CurrentField(field.x, field.y, field.u, field.v, t=field.t + shift_s)
+        return fields.CurrentField(field.x, field.y, field.u, field.v, t=field.t + shift_s,
+                                   interpolation=how)
     return fields.WaveField(field.x, field.y, field.hs, field.dir_x, field.dir_y,
-                            tp=field.tp, t=field.t + shift_s)
+                            tp=field.tp, t=field.t + shift_s, interpolation=how)
 
 
 def limit_wave_height(field, max_hs_m):
@@ -84,7 +86,8 @@ def limit_wave_height(field, max_hs_m):
     if not too_high.any():
         return field
     return fields.WaveField(field.x, field.y, np.where(too_high, np.nan, field.hs),
-                            field.dir_x, field.dir_y, tp=field.tp, t=field.t)
+                            field.dir_x, field.dir_y, tp=field.tp, t=field.t,
+                            interpolation=getattr(field, 'interpolation', 'linear'))
 
 
 @dataclasses.dataclass(frozen=True)
