@@ -6,8 +6,8 @@ Time the corridor optimiser (ship_routing.solve.polish) against newton.solve in 
 Rows: the Hamilton sea (SPEC §5, Case 2, Hmax 20 ft) at 80 legs from a
 nearby start (Newton's answer plus a 5 n mi wave), SPEC §4 problem 4 from
 the chord, and the whole 4800 n mi route at 1 n mi legs coarse to fine.
-The baseline is newton.solve (the Euler–Lagrange equations) on the same
-stations from the same start; ratios are polish / baseline.  Median of
+The baseline is newton.solve (the Euler–Lagrange equations, midpoint rule)
+on the same stations from the 5 n mi wave; ratios are polish / baseline.  Median of
 ``--repeat`` runs.
 
     OPENBLAS_NUM_THREADS=1 python benchmarks/polish_benchmark.py --repeat 5
@@ -52,9 +52,15 @@ def main():
     base, nres = _median_ms(lambda: newton.solve(sea, st, near, case=2), args.repeat)
     rows.append(('Hamilton C2 H20 80 legs', 'newton.solve (baseline)', base, base,
                  nres.iterations, nres.travel_time_s / 3600.0))
-    for label, kw in (('polish default', {}), ('polish hess_rel=1e-2', {'hess_rel': 1e-2}),
-                      ('polish tol 0.01 n mi', {'tol_m': units.nm_to_m(0.01)})):
-        ms, res = _median_ms(lambda: polish.optimise(sea, frame, s, near, **kw), args.repeat)
+    for label, first, kw in (
+            ('polish from the Newton answer', ref.eta, {}),
+            ('polish from the Newton answer, midpoint', ref.eta, {'quadrature': 1}),
+            ('polish from the 5 n mi wave', near, {}),
+            ('polish from the 5 n mi wave, midpoint', near, {'quadrature': 1}),
+            ('polish from the 5 n mi wave, tol 0.01 n mi', near,
+             {'tol_m': units.nm_to_m(0.01)}),
+            ('polish from the 5 n mi wave, exact Hessian', near, {'hess_rel': None})):
+        ms, res = _median_ms(lambda: polish.optimise(sea, frame, s, first, **kw), args.repeat)
         rows.append(('Hamilton C2 H20 80 legs', label, ms, base, res.iterations,
                      res.travel_time_s / 3600.0))
 

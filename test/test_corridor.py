@@ -31,8 +31,8 @@ def test_round_trip_on_a_curved_frame():
     eta = rng.uniform(-0.95, 0.95, 500) * frame.half_width_m
     x, y = frame.to_chart(s, eta)
     s2, eta2 = frame.from_chart(x, y)
-    assert np.max(np.abs(s2 - s)) < 1e-9 * 1e3 and np.max(np.abs(eta2 - eta)) < 1e-9 * 1e3
-    # Tight to 1e-9 m at the scale of a metre.
+    assert np.max(np.abs(s2 - s)) < 1e-9 and np.max(np.abs(eta2 - eta)) < 1e-9
+    # Also at the scale of metres.
     small = CurvedFrame(CAPE / 1e4)
     s = rng.uniform(0.0, small.length_m, 200)
     eta = rng.uniform(-0.9, 0.9, 200) * small.half_width_m

@@ -134,6 +134,18 @@ def test_reference_problems_converge_at_second_order(number):
     assert errors[-1] < 1e-3
 
 
+def test_static_newton_converges_quadratically():
+    prob = rp.problem(4)
+    frame, s, eta0 = _chord(prob.start_xy, prob.goal_xy, 40)
+    res = polish.optimise(prob.medium, frame, s, eta0, tol_m=1e-11)
+    steps = np.asarray(res.steps_m)
+    assert res.converged and steps.size <= 8
+    # The last full steps: each about the square of the one before (relative to O(1)).
+    tail = steps[-4:]
+    assert np.all(tail[1:] < 100.0 * tail[:-1] ** 2 + 1e-12), steps
+    assert tail[-1] < 1e-9 and tail[-2] < 1e-4
+
+
 def _zermelo_exact(speed, shear, goal):
     """Shoot SPEC §4 problem 4's closed form to ``goal``: return (tan θ0, T)."""
     def end(q):

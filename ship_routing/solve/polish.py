@@ -46,6 +46,8 @@ from ship_routing.solve import legs, track
 FD_REL = 1e-4
 #: Central-difference step of the Hessian in η, relative to the mean leg length.
 HESS_REL = 1e-2
+#: A full step shorter than this many Hessian steps switches to the gradient's step.
+HESS_SWITCH = 10.0
 #: Central-difference step in time (s), relative to the mean leg time.
 FD_TIME_REL = 1e-4
 #: Relative tolerance of the implicit leg times and the ETAs.
@@ -87,7 +89,8 @@ class Polished:
     true length / τ_i; ``leg_feasible`` (N,); ``feasible`` every leg is;
     ``converged``, ``iterations``, ``gradient_norm`` (max |∂T/∂η| over the
     free stations, s/m), ``frozen`` (N+1,) stations held by the land
-    constraint in the last step, ``message``.
+    constraint in the last step, ``message``, ``steps_m`` the largest station
+    move of every iteration (m; the last may be a step below ``tol_m``).
     """
 
     xy: np.ndarray
@@ -106,6 +109,7 @@ class Polished:
     gradient_norm: float
     frozen: np.ndarray
     message: str
+    steps_m: tuple = ()
 
 
 def is_static(sea):
@@ -412,7 +416,9 @@ def optimise(sea, frame, s, eta0, *, case=2, departure_time_s=0.0, quadrature=3,
     by less than ``time_rtol``·T (also a kink).  ``time_dependent`` None decides by
     :func:`is_static`.  ``fd_rel`` / ``hess_rel``: the gradient's and the
     Hessian's central-difference steps relative to the mean leg length (a
-    larger Hessian step sees a kink of the sea as a curvature).
+    larger Hessian step sees a kink of the sea as a curvature; after a full
+    step shorter than ``HESS_SWITCH`` Hessian steps the gradient's step is
+    used from then on, so that the last steps are quadratic).
     ``max_step_m`` caps a step (default no cap; a trust radius, first
     ``TRUST_LEGS`` mean legs, doubles after full capped steps).  ``step_m`` the
     dense sample spacing of the navigability check (default
@@ -439,7 +445,8 @@ def optimise(sea, frame, s, eta0, *, case=2, departure_time_s=0.0, quadrature=3,
                             time_dependent=time_dependent, fd_rel=fd_rel, hess_rel=hess_rel,
                             max_step_m=max_step_m, step_m=step_m, time_rtol=time_rtol)
             return Polished(**{**fine.__dict__,
-                               'iterations': rough.iterations + fine.iterations})
+                               'iterations': rough.iterations + fine.iterations,
+                               'steps_m': rough.steps_m + fine.steps_m})
     tol_m = float(tol_m)
     if not (np.isfinite(tol_m) and tol_m > 0.0):
         raise ValueError('tol_m must be a finite number > 0, got %r' % tol_m)
@@ -463,6 +470,7 @@ def optimise(sea, frame, s, eta0, *, case=2, departure_time_s=0.0, quadrature=3,
                        'first estimate not navigable: legs %s'
                        % (np.flatnonzero(~(nav & np.isfinite(tau))).tolist(),))
     converged, message, gnorm, it = False, 'iteration limit reached', float('nan'), 0
+    steps = []
     for it in range(1, int(max_iter) + 1):
         if cancel is not None and cancel():
             raise PolishCancelled('polish cancelled at iteration %d' % it)
@@ -478,6 +486,7 @@ def optimise(sea, frame, s, eta0, *, case=2, departure_time_s=0.0, quadrature=3,
             t_total, t_tau, t_etas = prob.evaluate(trial, tau)
             if t_total <= total and prob.navigable(trial, t_etas).all():
                 eta, total, tau, etas = trial, t_total, t_tau, t_etas
+                steps.append(float(np.max(np.abs(d))))
             converged, message = True, 'converged'
             break
         found = None
@@ -497,6 +506,9 @@ def optimise(sea, frame, s, eta0, *, case=2, departure_time_s=0.0, quadrature=3,
             break
         before = total
         eta, total, tau, etas, frozen, alpha, step, full = found
+        steps.append(step)
+        if full and step < HESS_SWITCH * prob.hh:
+            prob.hh = prob.h            # close in: the exact Hessian (quadratic steps)
         if not full and before - total < time_rtol * total:
             converged = True
             message = 'converged in time at a kink: a cut step lowered T by < time_rtol'
@@ -507,7 +519,8 @@ def optimise(sea, frame, s, eta0, *, case=2, departure_time_s=0.0, quadrature=3,
             converged, message = True, 'converged'
             break
     nav = prob.navigable(eta, etas)
-    return _result(prob, eta, tau, etas, nav, converged, it, gnorm, frozen, message)
+    out = _result(prob, eta, tau, etas, nav, converged, it, gnorm, frozen, message)
+    return Polished(**{**out.__dict__, 'steps_m': tuple(steps)})
 
 
 def _line_search(prob, g, diag, off, d, eta, total, tau, frozen, cap, tol_m, newton):
