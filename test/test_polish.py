@@ -240,6 +240,23 @@ def test_an_island_on_the_chord_stays_a_hard_constraint(curved):
     assert res.travel_time_s == pytest.approx(shortest / sea.ship.calm_speed_ms, rel=5e-3)
 
 
+def test_levels_round_an_island_stay_navigable():
+    # Coarse levels whose chords would cut the island keep the fine stations there.
+    sea = _island_sea()
+    start, goal = (0.0, 0.0), (200e3, 0.0)
+    detour = np.array([start, (60e3, -30e3), (140e3, -30e3), goal])
+    frame = CurvedFrame([start, goal])
+    s, eta0 = corridor_stations(frame, detour, spacing_m=1e3)
+    res = polish.optimise_levels(sea, frame, s, eta0, tol_m=1.0, step_m=100.0)
+    assert res.feasible and res.s.size == s.size
+    assert np.all(legs.segments_navigable(sea, res.xy[:-1, 0], res.xy[:-1, 1], res.xy[1:, 0],
+                                          res.xy[1:, 1], step_m=50.0))
+    a = np.hypot(100e3, 5e3)
+    shortest = 2.0 * (np.sqrt(a * a - 25e3 ** 2)
+                      + 25e3 * (np.pi / 2 - np.arccos(25e3 / a) - np.arctan2(5e3, 100e3)))
+    assert res.travel_time_s == pytest.approx(shortest / sea.ship.calm_speed_ms, rel=2e-3)
+
+
 def test_first_estimate_across_land_is_refused():
     sea = _island_sea()
     frame, s, eta0 = _chord((0.0, 0.0), (200e3, 0.0), 20)
