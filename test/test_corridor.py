@@ -58,6 +58,20 @@ def test_curved_frame_geometry():
     assert frame.point(0.5 * frame.length_m)[1] > 20e3
 
 
+def test_a_hairpin_fits_its_corridor():
+    # East, up 20 km, back west, up, east: square corners and legs 20 km apart.
+    hair = np.array([[0.0, 0.0], [100e3, 0.0], [100e3, 20e3], [20e3, 20e3], [20e3, 40e3],
+                     [120e3, 40e3]])
+    frame = CurvedFrame(hair)
+    assert frame.smoothing_m < 0.05 * 320e3             # the default had to shrink
+    assert frame.half_width_m <= 10e3                   # legs 20 km apart: unique within
+    s, eta = corridor_stations(frame, hair, spacing_m=5e3)
+    xy = np.column_stack(frame.to_chart(s, eta))
+    assert np.max(_on_polyline(hair, xy)) < 1e-6 and np.all(np.diff(s) > 0.0)
+    s2, eta2 = frame.from_chart(xy[:, 0], xy[:, 1])
+    assert np.max(np.abs(s2 - s)) < 1e-9 and np.max(np.abs(eta2 - eta)) < 1e-9
+
+
 def test_straight_frame_equals_route_frame():
     start, goal = (1e3, -2e3), (51e3, 38e3)
     frame = CurvedFrame([start, (26e3, 18e3), goal])       # collinear middle vertex

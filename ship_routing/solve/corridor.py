@@ -10,7 +10,8 @@ from the polyline of a global search (Gaussian smoothing of its offset from
 the chord, end points kept, then a cubic spline re-parametrised by arc
 length); a point is ``C(s) + η·N(s)`` with ``N`` the unit LEFT normal
 (port side).  The nearest-point projection ``from_chart`` is unique within
-``half_width_m``, half the curve's least radius of curvature.  A straight
+``half_width_m`` (0.8 of the curve's least radius of curvature, at most
+half the distance to any part of the curve that comes back near).  A straight
 polyline gives exactly the chord's frame (``s = ξ``, η = η).
 """
 
@@ -21,10 +22,16 @@ from scipy.spatial import cKDTree
 
 from ship_routing.solve import track
 
-#: Half-width of the corridor as a fraction of the least radius of curvature.
-HALF_WIDTH_FRACTION = 0.5
+#: Half-width of the corridor as a fraction of the least radius of curvature (the
+#: map (s, η) -> chart has Jacobian 1 − ηκ > 0 within it); also at most half the
+#: distance between parts of the curve that come back near each other.
+HALF_WIDTH_FRACTION = 0.8
 #: Default smoothing (Gaussian σ) as a fraction of the polyline's length.
 DEFAULT_SMOOTHING_FRACTION = 0.05
+#: Halvings of the default smoothing tried so that the polyline fits its corridor.
+ADAPT_HALVINGS = 8
+#: The polyline must lie within this fraction of the half-width (default smoothing).
+HOLD_FRACTION = 0.9
 #: Resampled points of the polyline per smoothing σ (and at least MIN_SAMPLES).
 SAMPLES_PER_SIGMA = 8
 MIN_SAMPLES = 64
@@ -57,13 +64,39 @@ class CurvedFrame:
 
     ``polyline_xy`` (M, 2) chart metres from start to goal (any shape, e.g. a
     lattice route round a cape); ``smoothing_m`` the Gaussian σ the offset
-    from the chord is smoothed with (default 5 % of the polyline's length).
+    from the chord is smoothed with (default 5 % of the polyline's length,
+    halved up to ``ADAPT_HALVINGS`` times until the polyline's vertices and
+    midpoints project in order within ``HOLD_FRACTION`` of the half-width).
     Attributes: ``length_m`` S, ``start``, ``goal``, ``half_width_m`` (within
     it the projection is unique; inf for a straight frame), ``straight``.
     """
 
     def __init__(self, polyline_xy, smoothing_m=None):
         pts = _polyline('polyline_xy', polyline_xy)
+        if smoothing_m is None:
+            # The default smoothing, halved until the polyline's own vertices and
+            # midpoints lie inside the corridor in order (corridor_stations' terms).
+            total = float(np.sum(np.hypot(*np.diff(pts, axis=0).T)))
+            smoothing = DEFAULT_SMOOTHING_FRACTION * total
+            for _ in range(ADAPT_HALVINGS):
+                self._build(pts, smoothing)
+                if self.straight or self._holds(pts):
+                    return
+                smoothing *= 0.5
+            return
+        self._build(pts, smoothing_m)
+
+    def _holds(self, pts):
+        """Return True if the polyline's vertices and midpoints project in order, inside."""
+        mids = 0.5 * (pts[1:] + pts[:-1])
+        dense = np.empty((2 * pts.shape[0] - 1, 2))
+        dense[0::2], dense[1::2] = pts, mids
+        s, eta = self.from_chart(dense[:, 0], dense[:, 1])
+        return bool(np.all(np.abs(eta[1:-1]) < HOLD_FRACTION * self.half_width_m)
+                    and np.all(np.diff(s) > 0.0))
+
+    def _build(self, pts, smoothing_m):
+        """Build the curve of ``pts`` with Gaussian smoothing σ = ``smoothing_m``."""
         self.start = pts[0].copy()
         self.goal = pts[-1].copy()
         chord = self.goal - self.start
@@ -129,9 +162,21 @@ class CurvedFrame:
         d1, d2 = self._d1(dense), self._d2(dense)
         curv = np.abs(d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0]) / np.hypot(*d1.T) ** 3
         kmax = float(curv.max())
-        self.half_width_m = HALF_WIDTH_FRACTION / kmax if kmax > 0.0 else float('inf')
+        half = HALF_WIDTH_FRACTION / kmax if kmax > 0.0 else float('inf')
+        pts_dense = self._spline(dense)
         self._dense_s = dense
-        self._tree = cKDTree(self._spline(dense))
+        self._tree = cKDTree(pts_dense)
+        # Globally unique too: half the least distance between parts of the curve
+        # that come back near each other (further apart along it than π half-widths).
+        r = min(2.0 * half, self.length_m)
+        pairs = self._tree.query_pairs(r, output_type='ndarray')
+        if pairs.size:
+            gap_s = np.abs(dense[pairs[:, 0]] - dense[pairs[:, 1]])
+            far = pairs[gap_s > np.pi * min(half, self.length_m)]
+            if far.size:
+                dist = np.hypot(*(pts_dense[far[:, 0]] - pts_dense[far[:, 1]]).T)
+                half = min(half, 0.5 * float(dist.min()))
+        self.half_width_m = half
 
     def _curve(self, s):
         """Return C(s), C'(s), C''(s) (arrays (..., 2)); straight extension beyond the ends."""
