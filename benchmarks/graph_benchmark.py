@@ -11,7 +11,7 @@ goal (4800 n mi, 0)); a 221 x 121 gridded sea (Hamilton waves sampled every
 (200, 0) and goal (4200, 0) n mi; the same with a land layout (an island on
 the chord and a peninsula from the south); the gridded sea with five forecast
 slabs (time-dependent).  For each: nodes, edges, the median wall time of
-``graph.search`` and of its phases (lattice, navigability, pricing, kernel),
+``graph.search`` and of its phases (lattice, navigability, pricing, assembly, kernel),
 then the static shortest path on the same graph by the numba kernel, by
 :func:`scipy.sparse.csgraph.dijkstra` and by a pure-Python ``heapq``
 Dijkstra, with ratios to the numba kernel (the baseline, measured in the
@@ -137,7 +137,8 @@ def main(argv=None):
                        hs.GOAL_XY)
     graph.shortest(warm)                            # numba compile / cache load
     head = (f'{"sea":26s} {"nodes":>6s} {"edges":>7s} {"search":>7s} {"lattice":>7s} '
-            f'{"navig.":>7s} {"pricing":>7s} {"kernel":>7s} | {"numba":>6s} {"scipy":>6s} '
+            f'{"navig.":>7s} {"pricing":>7s} {"assemb.":>7s} {"kernel":>7s} | {"numba":>6s} '
+            f'{"scipy":>6s} '
             f'{"heapq":>7s} {"scipy/nb":>8s} {"heapq/nb":>8s} {"T h":>8s}')
     print(head)
     print('-' * len(head))
@@ -148,7 +149,7 @@ def main(argv=None):
             runs.append(route)
         total = statistics.median(sum(r.timings_ms.values()) for r in runs)
         phase = {k: statistics.median(r.timings_ms.get(k, 0.0) for r in runs)
-                 for k in ('lattice', 'navigability', 'pricing', 'kernel')}
+                 for k in ('lattice', 'navigability', 'pricing', 'assembly', 'kernel')}
         g = graph.build(sea, start, goal, case=case)
         static = graph.Graph(**{**g.__dict__, 'delay': np.ascontiguousarray(g.delay[:1]),
                                 'times': g.times[:1]})
@@ -166,10 +167,11 @@ def main(argv=None):
             1e-9 * dist[static.target]
         print(f'{name:26s} {route.n_nodes:6d} {route.n_edges:7d} {total:7.1f} '
               f'{phase["lattice"]:7.1f} {phase["navigability"]:7.1f} {phase["pricing"]:7.1f} '
-              f'{phase["kernel"]:7.2f} | {nb_ms:6.2f} {sp_ms:6.2f} {hq_ms:7.1f} '
+              f'{phase["assembly"]:7.1f} {phase["kernel"]:7.2f} | '
+              f'{nb_ms:6.2f} {sp_ms:6.2f} {hq_ms:7.1f} '
               f'{sp_ms / nb_ms:8.1f} {hq_ms / nb_ms:8.1f} '
               f'{units.s_to_h(route.travel_time_s):8.2f}{"" if agree else "  DISAGREE"}')
-    print('times in ms (median); kernel = the search own (time-dependent where the sea is); '
+    print('times in ms (median); kernel = in the search (time-dependent where the sea is); '
           'numba/scipy/heapq = static shortest path on the same graph to the goal '
           '(scipy: all nodes)')
 

@@ -13,8 +13,12 @@ or run back towards the start.
 
 * **Navigability** (a hard constraint): an edge exists only if every dense
   sample along it is navigable (:func:`ship_routing.solve.legs.segments_navigable`:
-  not land, inside every field, with sea-state data), judged at the
-  departure time (land and no-data are static).
+  not land, inside every field, with sea-state data; samples at most
+  ``DENSE_FRACTION`` of the sea's resolution apart), judged at the
+  departure time (land and no-data are static; what changes in time acts
+  through ``made_good``).  Edges far from every hazard are first cleared by
+  a raster of the sea at its resolution (:func:`_clear_of_hazards`), so
+  that only the few near land or the fields' edges are sampled densely.
 * **Price** (SPEC §3): with ψ = 1/(k·G) from the medium's ``made_good``
   (:func:`ship_routing.solve.track.psi`), an edge of chart length ℓ in the
   direction d takes ``ℓ·(ψ(a, d) + ψ(b, d))/2`` (the trapezoid rule on
@@ -70,8 +74,8 @@ MAX_PRICES = 4_000_000
 HORIZON_FACTOR = 1.5
 #: The kernel polls ``cancel`` after this many heap pops.
 CANCEL_POPS = 4096
-#: Fine-lattice refinement of the edge check in a sea without a resolution (r + 1 samples).
-ANALYTIC_REFINE = 4
+#: A sea without a grid (analytic) is checked as if its resolution were this x the spacing.
+ANALYTIC_RESOLUTION = 0.5
 #: Clear edges far from every hazard by a raster before the dense check (see _clear_of_hazards).
 RASTER_PREFILTER = True
 #: Sample spacing of the dense check over the sea's resolution (legs' default is 1/2: the
@@ -387,34 +391,15 @@ def _fifo(cost, times):
     return arrival - times[:, np.newaxis]
 
 
-def _navigable_pairs(sea, lat, offsets, pairs, t, step, resolution):
+def _navigable_pairs(sea, lat, offsets, pairs, t, resolution):
     """
     Return the node pairs of each direction whose edge is navigable all along.
 
-    A sea with a resolution: every edge is sampled at most ``step`` apart,
-    ends included, by :func:`ship_routing.solve.legs.segments_navigable`, but
-    only the edges near something not navigable (:func:`_clear_of_hazards`
-    clears the others).  A sea without one (``resolution`` None, an analytic
-    sea) is judged on a fine lattice of spacing ``h/r``, ``r = ANALYTIC_REFINE``:
-    the ``r + 1`` points ``(r·i + di·s, r·j + dj·s)``, ``s = 0..r``, of
-    every edge lie on it, shared by the edges, one
-    :func:`legs.navigable_points` call for all.
+    Every edge near something not navigable (the others are cleared by
+    :func:`_clear_of_hazards` at ``resolution``) is sampled at most
+    ``DENSE_FRACTION·resolution`` apart, ends included, by
+    :func:`ship_routing.solve.legs.segments_navigable`.
     """
-    h = lat.spacing_m
-    if resolution is None:
-        r = ANALYTIC_REFINE
-        fx = lat.x0 + (h / r) * np.arange((lat.nx - 1) * r + 1)
-        fy = lat.y0 + (h / r) * np.arange((lat.ny - 1) * r + 1)
-        gx, gy = np.meshgrid(fx, fy)
-        ok = legs.navigable_points(sea, gx, gy, t).reshape(gx.shape)
-        s = np.arange(r + 1)
-        out = []
-        for (di, dj), (a, b) in zip(offsets, pairs):
-            col = r * (a % lat.nx)[:, np.newaxis] + int(di) * s
-            row = r * (a // lat.nx)[:, np.newaxis] + int(dj) * s
-            good = ok[row, col].all(axis=1)
-            out.append((a[good], b[good]))
-        return out
     nodes = lat.xy()
     sizes = [len(a) for a, _ in pairs]
     all_a = np.concatenate([a for a, _ in pairs])
@@ -425,7 +410,7 @@ def _navigable_pairs(sea, lat, offsets, pairs, t, step, resolution):
     check = np.flatnonzero(~good)
     if check.size:
         good[check] = legs.segments_navigable(sea, ax[check], ay[check], bx[check], by[check],
-                                              t, step)
+                                              t, DENSE_FRACTION * resolution)
     splits = np.cumsum(sizes)[:-1]
     return [(a[g], b[g]) for (a, b), g in zip(pairs, np.split(good, splits))]
 
@@ -498,9 +483,10 @@ def build(sea, start_xy, goal_xy, *, case=2, departure_time_s=0.0, spacing_m=Non
     n = lat.n
     node_xy = np.concatenate((nodes, frame.start[np.newaxis], frame.goal[np.newaxis]))
     source, target = n, n + 1
-    step = legs.default_step(sea)
-    if step is not None:
-        step = DENSE_FRACTION * resolution
+    # The scale of what is not navigable: the sea's finest grid, or for an analytic sea
+    # (no grid) a fraction of the lattice spacing.
+    scale = ANALYTIC_RESOLUTION * h if resolution is None else float(resolution)
+    step = DENSE_FRACTION * scale
 
     def lap(name):
         nonlocal clock
@@ -525,7 +511,7 @@ def build(sea, start_xy, goal_xy, *, case=2, departure_time_s=0.0, spacing_m=Non
         b = a + dj * lat.nx + di
         a, b = a[nav[b]], b[nav[b]]
         pairs.append((a, b))
-    pairs = _navigable_pairs(sea, lat, fan_off[:half], pairs, departure, step, resolution)
+    pairs = _navigable_pairs(sea, lat, fan_off[:half], pairs, departure, scale)
 
     # Start and goal connectors and the direct edge.
     radius = CONNECT_SPACINGS * h
@@ -577,36 +563,44 @@ def build(sea, start_xy, goal_xy, *, case=2, departure_time_s=0.0, spacing_m=Non
     lap('pricing')
     _check_cancel(cancel)
 
-    # Edge delays (m, E) for both directions of every navigable pair.
-    tails, heads, delays = [], [], []
-    for d in range(half):
-        a, b = pairs[d]
-        length = h * math.hypot(*fan_off[d])
-        for dd, u, v in ((d, a, b), (d + half, b, a)):
-            col = dd if case == 2 else 0
-            c = 0.5 * length * (psi[:, col, u] + psi[:, col, v])
-            tails.append(u)
-            heads.append(v)
-            delays.append(c)
     sp_cost = _polyline_cost(sea, case, frame, node_xy[sp_tail, 0], node_xy[sp_tail, 1],
                              node_xy[sp_head, 0], node_xy[sp_head, 1], h, asked)
     if direct and m > 1:
         sp_cost[:, -1] = _marched_cost(sea, case, frame, frame.start, frame.goal, h, times,
                                        asked)
-    tails.append(sp_tail)
-    heads.append(sp_head)
-    delays.append(sp_cost)
-    tails = np.concatenate(tails)
-    heads = np.concatenate(heads)
-    delay = _fifo(np.concatenate(delays, axis=1), times)
-    keep = np.isfinite(delay).any(axis=0)
-    order = np.flatnonzero(keep)
-    order = order[np.argsort(tails[order], kind='stable')]
-    heads = np.ascontiguousarray(heads[order], dtype=np.int64)
-    delay = np.ascontiguousarray(delay[:, order])
-    indptr = np.zeros(n + 3, dtype=np.int64)
-    np.cumsum(np.bincount(tails[order], minlength=n + 2), out=indptr[1:])
     lap('pricing')
+
+    # Edge delays in slots (m, n, ndir + 1): slot d the edge along fan_off[d], slot ndir the
+    # edge to the goal; +inf where there is none.  Read in row order, they are the CSR rows
+    # of the lattice nodes (no sort); the start's edges follow.
+    slots = np.full((m, n, ndir + 1), np.inf)
+    for d in range(half):
+        a, b = pairs[d]
+        length = h * math.hypot(*fan_off[d])
+        for dd, u, v in ((d, a, b), (d + half, b, a)):
+            col = dd if case == 2 else 0
+            slots[:, u, dd] = 0.5 * length * (psi[:, col, u] + psi[:, col, v])
+    from_start = sp_tail == source
+    to_goal = ~from_start
+    slots[:, sp_tail[to_goal], ndir] = sp_cost[:, to_goal]
+    flat = slots.reshape(m, -1)
+    if m > 1:
+        flat = _fifo(flat, times)
+    sel = np.flatnonzero(np.isfinite(flat).any(axis=0))
+    step_of = np.append(fan_off[:, 1] * lat.nx + fan_off[:, 0], 0)
+    tails, slot = np.divmod(sel, ndir + 1)
+    heads = np.where(slot == ndir, target, tails + step_of[slot])
+    start_cost = _fifo(sp_cost[:, from_start], times)
+    start_keep = np.isfinite(start_cost).any(axis=0)
+    heads = np.ascontiguousarray(np.concatenate((heads, sp_head[from_start][start_keep])),
+                                 dtype=np.int64)
+    delay = np.ascontiguousarray(np.concatenate((flat[:, sel], start_cost[:, start_keep]),
+                                                axis=1))
+    counts = np.bincount(tails, minlength=n + 2)
+    counts[source] = int(start_keep.sum())
+    indptr = np.zeros(n + 3, dtype=np.int64)
+    np.cumsum(counts, out=indptr[1:])
+    lap('assembly')
     return Graph(node_xy=node_xy, indptr=indptr, heads=heads, delay=delay, times=times,
                  source=source, target=target, lattice=lat, time_dependent=m > 1,
                  timings_ms=timings, notes=notes)
