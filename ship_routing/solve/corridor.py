@@ -36,6 +36,8 @@ HOLD_FRACTION = 0.9
 SAMPLES_PER_SIGMA = 8
 MIN_SAMPLES = 64
 MAX_SAMPLES = 8192
+#: Samples of the curve checked for parts that come back near each other.
+GLOBAL_POINTS = 512
 #: Newton steps of the nearest-point projection.
 PROJECTION_STEPS = 12
 
@@ -168,14 +170,15 @@ class CurvedFrame:
         self._tree = cKDTree(pts_dense)
         # Globally unique too: half the least distance between parts of the curve
         # that come back near each other (further apart along it than π half-widths).
-        r = min(2.0 * half, self.length_m)
-        pairs = self._tree.query_pairs(r, output_type='ndarray')
-        if pairs.size:
-            gap_s = np.abs(dense[pairs[:, 0]] - dense[pairs[:, 1]])
-            far = pairs[gap_s > np.pi * min(half, self.length_m)]
-            if far.size:
-                dist = np.hypot(*(pts_dense[far[:, 0]] - pts_dense[far[:, 1]]).T)
-                half = min(half, 0.5 * float(dist.min()))
+        # (On at most GLOBAL_POINTS samples, their spacing taken off the distances.)
+        k = np.unique(np.linspace(0, dense.size - 1, min(dense.size, GLOBAL_POINTS)).astype(int))
+        ss, pp = dense[k], pts_dense[k]
+        far = np.abs(ss[:, None] - ss[None, :]) > np.pi * min(half, self.length_m)
+        if far.any():
+            dist = np.hypot(pp[:, None, 0] - pp[None, :, 0], pp[:, None, 1] - pp[None, :, 1])
+            spacing = float(np.max(np.diff(ss))) if ss.size > 1 else 0.0
+            gap = float(dist[far].min()) - spacing
+            half = min(half, 0.5 * max(gap, 0.0))
         self.half_width_m = half
 
     def _curve(self, s):
