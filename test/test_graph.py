@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from ship_routing.sea import reference_problems as rp
-from ship_routing.sea.fields import LandMask
+from ship_routing.sea.fields import CurrentField, LandMask, WaveField
 from ship_routing.sea.motion import Sea, SpeedMadeGood
 from ship_routing.sea.speed_models import ConstantSpeed
 from ship_routing.solve import graph
@@ -464,3 +464,50 @@ def test_start_on_land_is_said_so():
     sea = _land_sea(lambda x, y: np.hypot(x, y) < 2e3)
     route = graph.search(sea, (0.0, 0.0), (60e3, 0.0))
     assert not route.feasible and 'start' in route.message
+
+
+def test_forecast_current_changing_in_time_is_priced_at_each_departure():
+    # A current uniform in space, +2, -2, +1 m/s at 0, 1 h, 2 h (held after): the graph's
+    # straight row leaves each node at its own time, its price interpolated between slabs.
+    times = np.array([0.0, 3600.0, 7200.0])
+    drift = np.array([2.0, -2.0, 1.0])
+    x = np.linspace(-10e3, 70e3, 9)
+    y = np.linspace(-20e3, 20e3, 5)
+    u = np.broadcast_to(drift[:, None, None], (3, y.size, x.size))
+    sea = Sea(ConstantSpeed(10.0), currents=CurrentField(x, y, u, np.zeros_like(u), t=times))
+    box = (-6e3, 66e3, -10e3, 10e3)
+    route = graph.search(sea, (0.0, 0.0), (60e3, 0.0), spacing_m=1e3, box=box)
+    speed = sea.ship.calm_speed_ms
+    psi = 1.0 / (speed + drift)
+    t = 0.0
+    for _ in range(60):
+        t += 1e3 * np.interp(t, times, psi)
+    assert route.travel_time_s == pytest.approx(t, rel=1e-12)
+    np.testing.assert_allclose(route.xy[:, 1], 0.0, atol=1e-9)
+    g = graph.build(sea, (0.0, 0.0), (60e3, 0.0), spacing_m=1e3, box=box)
+    np.testing.assert_array_equal(g.times, times)       # horizon capped at the forecast's end
+    assert g.time_dependent and route.message.endswith('3 time samples)')
+
+
+def test_default_horizon_is_the_chord_at_the_slowest_speed():
+    sea = _Blockade((50e3, 0.0), 10e3, 2000.0)
+    g = graph.build(sea, (0.0, 0.0), (100e3, 0.0), spacing_m=5e3)
+    np.testing.assert_allclose(g.times, np.linspace(0.0, graph.HORIZON_FACTOR * 1e4,
+                                                    graph.DEFAULT_TIME_SAMPLES))
+    g = graph.build(sea, (0.0, 0.0), (100e3, 0.0), spacing_m=5e3, horizon_s=600.0,
+                    departure_time_s=100.0)
+    assert g.times[0] == 100.0 and g.times[-1] == 700.0
+
+
+def test_default_box_is_the_fields_box_within_a_chord_of_the_route():
+    axis = np.arange(-400e3, 400e3 + 1.0, 5e3)
+    calm = np.zeros((axis.size, axis.size))
+    sea = Sea(ConstantSpeed(10.0), waves=WaveField(axis, axis, calm, calm + 1.0, calm))
+    route = graph.search(sea, (0.0, 0.0), (100e3, 0.0))
+    # Spacing max(chord / 60, half the 5 km grid); box [-100, 200] x [-100, 100] km.
+    assert route.spacing_m == pytest.approx(2.5e3)
+    assert route.n_nodes == 121 * 81 + 2
+    assert route.travel_time_s == pytest.approx(100e3 / sea.ship.calm_speed_ms, rel=1e-12)
+    # Fields beside the route (the route outside them): the chord box, nothing navigable.
+    far = graph.search(sea, (600e3, 0.0), (700e3, 0.0))
+    assert not far.feasible and 'start is not navigable' in far.message

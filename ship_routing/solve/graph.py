@@ -64,6 +64,8 @@ RESOLUTION_FRACTION = 0.5
 #: Default box: the chord's bounding box grown by max(MARGIN_FRAC·chord, MARGIN_SPACINGS·h).
 MARGIN_FRAC = 0.25
 MARGIN_SPACINGS = 4.0
+#: The fields' box is used as far as this many chord lengths beyond the chord's box.
+BOUNDS_MARGIN_CHORDS = 1.0
 #: Start and goal are joined to the lattice nodes within this many spacings.
 CONNECT_SPACINGS = 1.5
 #: Time samples over the horizon when the sea gives no slab times.
@@ -215,6 +217,28 @@ def _call(sea, name):
     """Return ``sea.name()`` when the medium has that method, else None."""
     method = getattr(sea, name, None)
     return method() if callable(method) else None
+
+
+def _fields_box(sea, frame):
+    """
+    Return the default box: ``sea.bounds()`` as far as ``BOUNDS_MARGIN_CHORDS`` beyond the chord.
+
+    None (the grown chord box of :func:`make_lattice`) when the sea has no
+    bounds.  The clip only matters for fields far larger than the route (an
+    ocean forecast and a short passage), whose whole box would force a
+    coarse lattice.
+    """
+    bounds = _call(sea, 'bounds')
+    if bounds is None:
+        return None
+    xmin, xmax, ymin, ymax = (float(v) for v in bounds)
+    reach = BOUNDS_MARGIN_CHORDS * frame.length_m
+    xs = (frame.start[0], frame.goal[0])
+    ys = (frame.start[1], frame.goal[1])
+    box = (max(xmin, min(xs) - reach), min(xmax, max(xs) + reach),
+           max(ymin, min(ys) - reach), min(ymax, max(ys) + reach))
+    # Fields nowhere near the route: the grown chord box (its nodes are not navigable).
+    return box if box[0] < box[1] and box[2] < box[3] else None
 
 
 def make_lattice(frame, spacing_m=None, box=None, max_nodes=40000, resolution_m=None):
@@ -475,7 +499,7 @@ def build(sea, start_xy, goal_xy, *, case=2, departure_time_s=0.0, spacing_m=Non
     if cancel is not None and not callable(cancel):
         raise ValueError(f'cancel must be callable or None, got {cancel!r}')
     if box is None:
-        box = _call(sea, 'bounds')
+        box = _fields_box(sea, frame)
     resolution = _call(sea, 'resolution_m')
     lat = make_lattice(frame, spacing_m, box, max_nodes, resolution)
     h = lat.spacing_m
@@ -728,7 +752,8 @@ def search(sea, start_xy, goal_xy, *, case=2, departure_time_s=0.0, spacing_m=No
     ``case`` 1 (priced along the chord bearing) or 2 (along each edge);
     ``departure_time_s`` s; ``spacing_m`` the lattice spacing (default
     :func:`make_lattice`'s); ``neighbours`` 8, 16 or 32; ``box``
-    ``(xmin, xmax, ymin, ymax)`` m (default ``sea.bounds()``, else the grown
+    ``(xmin, xmax, ymin, ymax)`` m (default ``sea.bounds()`` as far as
+    ``BOUNDS_MARGIN_CHORDS`` chords beyond the chord's box, else the grown
     chord box); ``max_nodes`` bound on lattice nodes (spacing enlarged to
     meet it); ``horizon_s`` time covered by the time samples (default
     ``HORIZON_FACTOR``·chord at the slowest feasible speed, capped by the
