@@ -16,6 +16,8 @@ import numpy as np
 DEFAULT_SAMPLES = 9
 #: Default sample spacing as a fraction of the sea's finest grid spacing.
 RESOLUTION_FRACTION = 0.5
+#: Headings a medium without ``navigable`` is probed along.
+PROBE_DIRECTIONS = 8
 #: The most samples one leg gets (a guard against a tiny step on a long leg).
 MAX_SAMPLES = 4097
 
@@ -41,12 +43,18 @@ def navigable_points(sea, x, y, t=0.0):
     Return a boolean mask: True where the sea is navigable at (x, y, t).
 
     Uses ``sea.navigable`` when the medium has it (land, boxes, data); any
-    other medium is asked ``made_good`` along +x and its ``feasible`` used.
+    other medium is asked ``made_good`` along ``PROBE_DIRECTIONS`` headings
+    and a point is navigable where some heading is feasible (a current
+    against one direction does not close the water).
     """
     nav = getattr(sea, 'navigable', None)
     if callable(nav):
         return np.asarray(nav(x, y, t), dtype=bool)
-    return np.asarray(sea.made_good(x, y, 0.0, t).feasible, dtype=bool)
+    x, y, t = np.broadcast_arrays(*(np.asarray(a, dtype=float) for a in (x, y, t)))
+    yaws = np.linspace(-np.pi, np.pi, PROBE_DIRECTIONS, endpoint=False)
+    track = yaws.reshape((-1,) + (1,) * x.ndim)
+    feasible = np.asarray(sea.made_good(x, y, track, t).feasible, dtype=bool)
+    return np.broadcast_to(feasible, (PROBE_DIRECTIONS,) + x.shape).any(axis=0)
 
 
 def segments_navigable(sea, ax, ay, bx, by, t=0.0, step_m=None):

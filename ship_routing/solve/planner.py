@@ -267,6 +267,37 @@ def plan_route(sea, start_xy, goal_xy, *, case=2, method='fast', spacing_m=None,
                   departure_time_s, options, extra)
 
 
+def resample_route(sea, xy, leg_m, t=0.0):
+    """
+    Return the polyline ``xy`` resampled at about ``leg_m`` along its length, still navigable.
+
+    The global route's vertices are a lattice's (every few miles, zig-zag);
+    the optimiser wants legs of the station spacing that follow its shape.
+    Points are taken at equal arc length (no leg longer than ``leg_m``);
+    where the straight leg between two of them is not navigable (it cuts a
+    cape the route goes round), the route's own vertices between them are
+    kept, so every leg is navigable as the route's own segments are.  Unlike
+    string pulling, the shape (a detour round a storm) is kept.
+    """
+    xy = np.asarray(xy, dtype=float)
+    seg = np.hypot(*np.diff(xy, axis=0).T)
+    keep = np.concatenate(([True], seg > 0.0))
+    xy, arc = xy[keep], np.concatenate(([0.0], np.cumsum(seg[seg > 0.0])))
+    if xy.shape[0] < 3:
+        return xy
+    n = max(1, int(np.ceil(arc[-1] / float(leg_m) * (1.0 - 1e-12))))
+    at = np.linspace(0.0, arc[-1], n + 1)
+    pts = np.column_stack((np.interp(at, arc, xy[:, 0]), np.interp(at, arc, xy[:, 1])))
+    ok = legs.segments_navigable(sea, pts[:-1, 0], pts[:-1, 1], pts[1:, 0], pts[1:, 1], t)
+    out = [pts[0]]
+    for k in range(n):
+        if not ok[k]:
+            inside = (arc > at[k]) & (arc < at[k + 1])
+            out.extend(xy[inside])
+        out.append(pts[k + 1])
+    return np.asarray(out)
+
+
 def _checked(cancel):
     """Raise :class:`PlanCancelled` when ``cancel()`` says so."""
     if cancel is not None and cancel():
@@ -304,7 +335,7 @@ def _plan_on_corridors(sea, stations, *, case, spacing_m, n_legs, tol_m, max_ite
         except graph.SearchCancelled:
             raise PlanCancelled('the plan was cancelled during the global search') from None
         if found.feasible and np.isfinite(found.travel_time_s):
-            firsts.append(('graph', graph.pull_string(sea, found.xy, t=departure_time_s)))
+            firsts.append(('graph', resample_route(sea, found.xy, leg_m, departure_time_s)))
         else:
             notes.append('global search: %s' % found.message)
     solved = {}
@@ -312,9 +343,13 @@ def _plan_on_corridors(sea, stations, *, case, spacing_m, n_legs, tol_m, max_ite
         _checked(cancel)
         if name == 'great_circle' and n_legs is not None:
             xy = chord_xy
-        frame = corridor.CurvedFrame(xy)
-        s, eta = corridor.corridor_stations(frame, xy, n_legs=n_legs,
-                                            spacing_m=None if n_legs is not None else leg_m)
+        try:
+            frame = corridor.CurvedFrame(xy)
+            s, eta = corridor.corridor_stations(
+                frame, xy, n_legs=n_legs, spacing_m=None if n_legs is not None else leg_m)
+        except ValueError as err:          # a route too sharp for its own corridor
+            notes.append('%s start skipped: %s' % (name, err))
+            continue
         try:
             solved[name] = polish.optimise_levels(
                 sea, frame, s, eta, case=case, departure_time_s=departure_time_s,
