@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from ship_routing.sea import reference_problems as rp
-from ship_routing.sea.fields import CurrentField, LandMask, WaveField
+from ship_routing.sea.fields import CurrentField, LandMask, ScalarField, WaveField
 from ship_routing.sea.motion import Sea, SpeedMadeGood
 from ship_routing.sea.speed_models import ConstantSpeed
 from ship_routing.solve import graph
@@ -511,3 +511,27 @@ def test_default_box_is_the_fields_box_within_a_chord_of_the_route():
     # Fields beside the route (the route outside them): the chord box, nothing navigable.
     far = graph.search(sea, (600e3, 0.0), (700e3, 0.0))
     assert not far.feasible and 'start is not navigable' in far.message
+
+
+def test_chart_lengths_are_sailed_at_the_chart_speed():
+    # A chart scale k = 2 everywhere: a chart metre is half a true metre, so T = d / (k V).
+    axis = np.linspace(-50e3, 150e3, 5)
+    scale = ScalarField(axis, axis, np.full((5, 5), 2.0), name='k')
+    plain = Sea(ConstantSpeed(10.0))
+    scaled = Sea(ConstantSpeed(10.0), chart_scale=scale)
+    box = (-10e3, 110e3, -20e3, 20e3)
+    t_plain = _lattice_time(plain, (0.0, 0.0), (100e3, 0.0), box, 16, spacing=2e3)
+    t_scaled = _lattice_time(scaled, (0.0, 0.0), (100e3, 0.0), box, 16, spacing=2e3)
+    assert t_plain == pytest.approx(100e3 / plain.ship.calm_speed_ms, rel=1e-12)
+    assert t_scaled == pytest.approx(0.5 * t_plain, rel=1e-12)
+
+
+def test_edges_are_priced_by_the_trapezoid_rule_on_node_values():
+    # V = y (SPEC §4 problem 2): from (0, 1) up to (0, 5) the least time is the vertical
+    # line; on the lattice its edges cost h (1/y_a + 1/y_b) / 2 each.
+    sea = rp.linear_speed_medium(1.0)
+    h = 0.25
+    t = _lattice_time(sea, (0.0, 1.0), (0.0, 5.0), (-1.0, 1.0, 0.5, 6.0), 16, spacing=h)
+    y = np.arange(1.0, 5.0 + h / 2, h)
+    assert t == pytest.approx(np.sum(h * 0.5 * (1.0 / y[:-1] + 1.0 / y[1:])), rel=1e-12)
+    assert t > math.log(5.0)                       # the exact time: the integral of 1/y

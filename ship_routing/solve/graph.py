@@ -99,11 +99,14 @@ class GraphRoute:
     The least-time route on the graph, from the exact start to the exact goal.
 
     ``xy`` (K, 2) chart metres; ``eta_s`` (K,) seconds after departure at each
-    vertex; ``travel_time_s`` (+inf and ``feasible`` False when the goal is
-    unreachable, ``xy`` then the bare chord); ``spacing_m`` the lattice
-    spacing; ``n_nodes`` and ``n_edges`` the graph's size (edges that
-    exist: navigable, feasible at some time); ``message`` says what was done;
-    ``timings_ms`` the wall time of each phase.
+    vertex, the graph's own pricing (in a changing sea it may include lingering
+    at a vertex where waiting for a hard limit to clear pays: the FIFO
+    repair); ``travel_time_s`` (+inf and ``feasible`` False when the goal is
+    unreachable, ``xy`` then the bare chord and ``eta_s`` ``[0, inf]``);
+    ``spacing_m`` the lattice spacing; ``n_nodes`` and ``n_edges`` the
+    graph's size (edges that exist: navigable, feasible at some time);
+    ``message`` says what was done; ``timings_ms`` the wall time (ms) of each
+    phase (lattice, navigability, pricing, assembly, kernel).
     """
 
     xy: np.ndarray
@@ -780,7 +783,7 @@ def search(sea, start_xy, goal_xy, *, case=2, departure_time_s=0.0, spacing_m=No
                                      graph.node_xy[[graph.source, graph.target], 1], departure)
         why = ''.join(f'; the {name} is not navigable'
                       for name, ok in zip(('start', 'goal'), ends) if not ok)
-        return GraphRoute(xy=node_xy_pair(graph), eta_s=np.array([0.0, np.inf]),
+        return GraphRoute(xy=_ends_xy(graph), eta_s=np.array([0.0, np.inf]),
                           travel_time_s=math.inf, feasible=False, spacing_m=lat.spacing_m,
                           n_nodes=n_nodes, n_edges=n_edges,
                           message=f'goal unreachable on the graph ({size}){why}{notes}',
@@ -795,7 +798,7 @@ def search(sea, start_xy, goal_xy, *, case=2, departure_time_s=0.0, spacing_m=No
                       message=f'least-time graph route ({size}){notes}', timings_ms=timings)
 
 
-def node_xy_pair(graph):
+def _ends_xy(graph):
     """Return the (2, 2) chart coordinates of the graph's start and goal."""
     return graph.node_xy[[graph.source, graph.target]].copy()
 
