@@ -35,6 +35,7 @@ from ship_routing.ros import route_planner as rp
 from ship_routing.ros.errors import ErrorCode
 from ship_routing.sea import fields
 from ship_routing.sea import motion
+from ship_routing.solve import pipeline
 from ship_routing.solve import relaxation
 from ship_routing.units import kn_to_ms
 from ship_routing.units import nm_to_m
@@ -446,7 +447,7 @@ def test_with_a_current_headings_differ_from_the_course_by_the_crab_angle(with_c
 def test_with_a_current_the_faster_start_is_kept(with_current):
     path = with_current.answer()
     waves, currents = with_current.fields()
-    sea = planning.build_sea(SHIP, waves, currents, None, SETTINGS.min_speed_ms,
+    sea = pipeline.build_sea(SHIP, waves, currents, None, SETTINGS.min_speed_ms,
                              planning.chart_scale_for(CHART, waves))
     from_gc = relaxation.relax(sea, (0.0, 0.0), GOAL_XY, case=2, spacing_m=SETTINGS.spacing_m,
                                tol_m=SETTINGS.tol_m, max_sweeps=SETTINGS.max_sweeps)

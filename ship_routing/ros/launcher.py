@@ -79,7 +79,8 @@ class NodeProcess:
 
     def log(self):
         """Return what the process wrote so far."""
-        self._log.flush()
+        if not self._log.closed:
+            self._log.flush()
         with open(self.log_path) as handle:
             return handle.read()
 
@@ -132,6 +133,7 @@ class Client:
         self.executor.add_node(self.node)
         self._lock = threading.Lock()
         self._inbox = {}
+        self._times = {}
         self._thread = threading.Thread(target=self._spin, daemon=True)
         self._thread.start()
 
@@ -151,10 +153,12 @@ class Client:
         key = (topic, len(self._inbox))
         with self._lock:
             self._inbox[key] = []
+            self._times[key] = []
 
         def keep(msg):
             with self._lock:
                 self._inbox[key].append(msg)
+                self._times[key].append(time.monotonic())
         self.node.create_subscription(msg_type, topic, keep, qos)
         return key
 
@@ -163,10 +167,16 @@ class Client:
         with self._lock:
             return list(self._inbox[key])
 
+    def arrivals(self, key):
+        """Return the monotonic receipt times of the messages on ``key`` (as messages())."""
+        with self._lock:
+            return list(self._times[key])
+
     def clear(self, key):
         """Forget the messages received so far on ``key``."""
         with self._lock:
             self._inbox[key].clear()
+            self._times[key].clear()
 
     def wait_for_message(self, key, predicate=lambda m: True, timeout=20.0):
         """Return the newest message on ``key`` satisfying ``predicate``, or None."""
