@@ -535,3 +535,26 @@ def test_edges_are_priced_by_the_trapezoid_rule_on_node_values():
     y = np.arange(1.0, 5.0 + h / 2, h)
     assert t == pytest.approx(np.sum(h * 0.5 * (1.0 / y[:-1] + 1.0 / y[1:])), rel=1e-12)
     assert t > math.log(5.0)                       # the exact time: the integral of 1/y
+
+
+def test_pull_string_with_a_tolerance_keeps_the_shape_in_open_water():
+    sea = rp.uniform_medium(1.0)
+    # A detour north (a storm the graph went round): open water, all navigable.
+    xy = np.array([[0, 0], [1, 1], [2, 2], [3, 2.5], [4, 2.6], [5, 2.5], [6, 2], [7, 1],
+                   [8, 0]], dtype=float)
+    np.testing.assert_array_equal(graph.pull_string(sea, xy), [[0, 0], [8, 0]])
+    kept = graph.pull_string(sea, xy, tolerance_m=0.2)
+    assert 3 <= len(kept) < len(xy)
+    np.testing.assert_array_equal(kept[[0, -1]], [[0, 0], [8, 0]])
+    # Every original vertex within the tolerance of the simplified polyline.
+    for p in xy:
+        d = min(_point_segment(p, a, b) for a, b in zip(kept[:-1], kept[1:]))
+        assert d <= 0.2 + 1e-12
+    assert np.max(kept[:, 1]) >= 2.4
+    with pytest.raises(ValueError, match='tolerance_m must be > 0'):
+        graph.pull_string(sea, xy, tolerance_m=0.0)
+
+
+def _point_segment(p, a, b):
+    f = np.clip(np.dot(p - a, b - a) / np.dot(b - a, b - a), 0.0, 1.0)
+    return float(np.hypot(*(p - a - f * (b - a))))

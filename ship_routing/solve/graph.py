@@ -809,29 +809,38 @@ def _ends_xy(graph):
 PULL_CHUNK = 16
 
 
-def pull_string(sea, xy, t=0.0, step_m=None):
+def pull_string(sea, xy, t=0.0, step_m=None, tolerance_m=None):
     """
     Return ``xy`` with vertices removed while the straight segments stay navigable.
 
     From each kept vertex the route runs straight to the last vertex before
     the first one whose straight segment is not navigable
     (:func:`ship_routing.solve.legs.segments_navigable` at time ``t``, samples
-    at most ``step_m`` apart: default the sea's :func:`legs.default_step`,
-    else a quarter of the route's shortest leg).  Geometry only: the travel
-    time of the simplified route is not checked (a straight cut may cross
-    slow water the graph went round), so a local optimiser should follow.
+    at most ``step_m`` apart: default ``DENSE_FRACTION`` of the sea's
+    resolution, as the graph's edges, else a quarter of the route's shortest
+    leg) or, with ``tolerance_m``, leaves a skipped vertex farther than that
+    from it (so that the route keeps its shape in open water and loses only
+    the lattice's zigzag, e.g. ``tolerance_m = spacing_m``).  Geometry only:
+    the travel time of the simplified route is not checked (without a
+    tolerance a straight cut may cross slow water the graph went round, and
+    in open water only the two ends remain), so a local optimiser should
+    follow.
     """
     xy = np.asarray(xy, dtype=float)
     if xy.ndim != 2 or xy.shape[1] != 2 or xy.shape[0] < 2 or not np.all(np.isfinite(xy)):
         raise ValueError(f'xy must be (K >= 2, 2) finite chart metres, got shape {xy.shape}')
     if step_m is None:
-        step_m = legs.default_step(sea)
-        if step_m is None:
+        resolution = _call(sea, 'resolution_m')
+        if resolution is not None:
+            step_m = DENSE_FRACTION * float(resolution)
+        else:
             gaps = np.hypot(*np.diff(xy, axis=0).T)
             gaps = gaps[gaps > 0.0]
             step_m = 0.25 * float(gaps.min()) if gaps.size else 1.0
     else:
         step_m = positive('step_m', step_m)
+    if tolerance_m is not None:
+        tolerance_m = positive('tolerance_m', tolerance_m)
     last = xy.shape[0] - 1
     keep = [0]
     i = 0
@@ -842,6 +851,8 @@ def pull_string(sea, xy, t=0.0, step_m=None):
             js = np.arange(lo, min(last, lo + PULL_CHUNK - 1) + 1)
             ok = legs.segments_navigable(sea, xy[i, 0], xy[i, 1], xy[js, 0], xy[js, 1], t,
                                          step_m)
+            if tolerance_m is not None:
+                ok &= _largest_offset(xy, i, js) <= tolerance_m
             if ok.all():
                 best = int(js[-1])
                 lo = best + 1
@@ -853,3 +864,18 @@ def pull_string(sea, xy, t=0.0, step_m=None):
         keep.append(best)
         i = best
     return xy[keep].copy()
+
+
+def _largest_offset(xy, i, js):
+    """Return, for each j in ``js``, the largest distance of ``xy[i+1:j]`` from segment i→j."""
+    pts = xy[i + 1:int(js[-1])]                         # (P, 2) every vertex skipped by some j
+    a = xy[i]
+    b = xy[js]                                          # (J, 2)
+    ab = b - a
+    ap = pts[np.newaxis] - a                            # (1, P, 2)
+    den = np.maximum(np.einsum('jk,jk->j', ab, ab), 1e-300)[:, np.newaxis]
+    f = np.clip(np.einsum('jpk,jk->jp', np.broadcast_to(ap, (len(js),) + ap.shape[1:]), ab)
+                / den, 0.0, 1.0)
+    dist = np.hypot(*(ap - f[..., np.newaxis] * ab[:, np.newaxis]).transpose(2, 0, 1))
+    skipped = np.arange(i + 1, int(js[-1]))[np.newaxis] < js[:, np.newaxis]
+    return np.where(skipped, dist, 0.0).max(axis=1, initial=0.0)
