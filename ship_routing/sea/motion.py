@@ -333,6 +333,23 @@ class Sea:
                 return vel                          # the model's own fresh array
             return np.where(finite, np.broadcast_to(vel, shape), 0.0)
 
+        def water_speed_at(where):
+            # V(heading) at the flat indices ``where`` of the broadcast shape only (the
+            # same elementwise values as water_speed): for the bisection fallback.
+            if hs is None:
+                return lambda heading: np.full(np.shape(heading), float(self.ship.calm_speed_ms))
+            hs_w = np.broadcast_to(hs, shape).reshape(-1)[where]
+            from_w = np.broadcast_to(from_angle, shape).reshape(-1)[where]
+            def_w = None if defined is None else \
+                np.broadcast_to(defined, shape).reshape(-1)[where]
+
+            def speed_w(heading):
+                judged = heading if self.fixed_heading is None else self.fixed_heading
+                rel = from_w - judged if def_w is None else np.where(def_w, from_w - judged, 0.0)
+                vel = np.asarray(self.ship.speed(hs_w, rel), dtype=float)
+                return np.where(np.isfinite(vel), np.broadcast_to(vel, np.shape(heading)), 0.0)
+            return speed_w
+
         if self.currents is None:
             # No current (Hamilton's Case 2): α = φ exactly and G = V(φ), the same
             # values _solve_heading and V·cos(α − φ) + c∥ give, without the work.
@@ -342,7 +359,8 @@ class Sea:
             water = speed
         else:
             heading, speed, ok = _solve_heading(water_speed, track_safe, c_perp, ok,
-                                                hs is None or self.fixed_heading is not None)
+                                                hs is None or self.fixed_heading is not None,
+                                                water_speed_at)
             ground = speed * np.cos(heading - track_safe) + c_par
             ok &= (ground > 0.0) & (speed > self.min_speed_ms) & (np.abs(c_perp) < speed)
             water = np.where(np.isfinite(speed), speed, 0.0)
@@ -392,7 +410,7 @@ def _to(arr, shape):
     return arr if arr.shape == shape else np.broadcast_to(arr, shape)
 
 
-def _solve_heading(water_speed, track, c_perp, ok, constant_speed):
+def _solve_heading(water_speed, track, c_perp, ok, constant_speed, water_speed_at=None):
     """
     Solve ``V(α)·sin(α − φ) = −c⊥`` for α (SPEC §3).
 
@@ -404,7 +422,9 @@ def _solve_heading(water_speed, track, c_perp, ok, constant_speed):
     or if bisection ends on a jump of V rather than a root (a speed model
     discontinuous in heading, e.g. James' sharp sectors, may have no heading
     that holds the track: use ``transition_deg > 0`` with currents).
-    Return (heading, V(heading), ok).
+    ``water_speed_at(where)`` gives V(heading) at the flat indices ``where``
+    only (the bisection then works on its points alone); without it the
+    bisection evaluates every point.  Return (heading, V(heading), ok).
     """
     speed = water_speed(track)
     heading = track.copy()
@@ -427,7 +447,59 @@ def _solve_heading(water_speed, track, c_perp, ok, constant_speed):
         # Not settled within the step budget: solve those points robustly.
         fallback |= pending
     if fallback.any():
-        heading, speed, ok = _bisect(water_speed, track, c_perp, ok, fallback, heading, speed)
+        if water_speed_at is None:
+            heading, speed, ok = _bisect(water_speed, track, c_perp, ok, fallback, heading,
+                                         speed)
+        else:
+            heading, speed, ok = _bisect_points(water_speed_at, track, c_perp, ok, fallback,
+                                                heading, speed)
+    return heading, speed, ok
+
+
+def _bisect_points(water_speed_at, track, c_perp, ok, pending, heading, speed):
+    """
+    :func:`_bisect` on the pending points alone (the same values, elementwise).
+
+    The scan and the bisection cost in proportion to the points that need
+    them, not to the whole call (a graph prices every node in every direction
+    and only some of them meet a current too strong for the fixed point).
+    """
+    where = np.flatnonzero(pending)
+    speed_w = water_speed_at(where)
+    tr = np.broadcast_to(track, pending.shape).reshape(-1)[where]
+    cp = np.broadcast_to(c_perp, pending.shape).reshape(-1)[where]
+    deltas = np.linspace(-0.5 * np.pi, 0.5 * np.pi, _SCAN_POINTS)
+    v_scan = np.stack([speed_w(tr + d) for d in deltas])
+    f_scan = v_scan * np.sin(deltas)[:, None] + cp
+    way = v_scan * np.cos(deltas)[:, None]
+    crossing = (((f_scan[:-1] <= 0.0) & (f_scan[1:] >= 0.0))
+                | ((f_scan[:-1] >= 0.0) & (f_scan[1:] <= 0.0)))
+    score = np.where(crossing, 0.5 * (way[:-1] + way[1:]), -np.inf)
+    k = np.argmax(score, axis=0)
+    bracketed = crossing.any(axis=0)
+    ok = np.array(ok, dtype=bool, copy=True)
+    heading = np.array(np.broadcast_to(heading, pending.shape), dtype=float, copy=True)
+    speed = np.array(np.broadcast_to(speed, pending.shape), dtype=float, copy=True)
+    ok_flat, heading_flat, speed_flat = ok.reshape(-1), heading.reshape(-1), speed.reshape(-1)
+    ok_flat[where[~bracketed]] = False
+    if bracketed.any():
+        b = where[bracketed]
+        speed_b = water_speed_at(b)
+        tr_b, cp_b, k_b = tr[bracketed], cp[bracketed], k[bracketed]
+        lo, hi = deltas[k_b], deltas[k_b + 1]
+        f_lo = f_scan[k_b, np.flatnonzero(bracketed)]
+        for _ in range(_BISECTION_STEPS):
+            mid = 0.5 * (lo + hi)
+            f_mid = speed_b(tr_b + mid) * np.sin(mid) + cp_b
+            same = (f_mid > 0.0) == (f_lo > 0.0)
+            lo = np.where(same, mid, lo)
+            f_lo = np.where(same, f_mid, f_lo)
+            hi = np.where(same, hi, mid)
+        delta = 0.5 * (lo + hi)
+        heading_flat[b] = tr_b + delta
+        speed_flat[b] = speed_b(heading_flat[b])
+        residual = np.abs(speed_flat[b] * np.sin(delta) + cp_b)
+        ok_flat[b[~(residual <= ROOT_TOL_MS)]] = False
     return heading, speed, ok
 
 

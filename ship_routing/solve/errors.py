@@ -27,6 +27,7 @@ class ErrorCode(enum.IntEnum):
     INVALID_LAND_MASK = 253
     FRAME_MISMATCH = 254
     INVALID_POSE = 255
+    NOT_ACTIVE = 256
 
 
 class PlanningError(ValueError):
