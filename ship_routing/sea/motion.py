@@ -410,7 +410,7 @@ def _to(arr, shape):
     return arr if arr.shape == shape else np.broadcast_to(arr, shape)
 
 
-def _solve_heading(water_speed, track, c_perp, ok, constant_speed, water_speed_at=None):
+def _solve_heading(water_speed, track, c_perp, ok, constant_speed, water_speed_at):
     """
     Solve ``V(α)·sin(α − φ) = −c⊥`` for α (SPEC §3).
 
@@ -423,8 +423,8 @@ def _solve_heading(water_speed, track, c_perp, ok, constant_speed, water_speed_a
     discontinuous in heading, e.g. James' sharp sectors, may have no heading
     that holds the track: use ``transition_deg > 0`` with currents).
     ``water_speed_at(where)`` gives V(heading) at the flat indices ``where``
-    only (the bisection then works on its points alone); without it the
-    bisection evaluates every point.  Return (heading, V(heading), ok).
+    only (the bisection works on its points alone).  Return (heading,
+    V(heading), ok).
     """
     speed = water_speed(track)
     heading = track.copy()
@@ -447,22 +447,23 @@ def _solve_heading(water_speed, track, c_perp, ok, constant_speed, water_speed_a
         # Not settled within the step budget: solve those points robustly.
         fallback |= pending
     if fallback.any():
-        if water_speed_at is None:
-            heading, speed, ok = _bisect(water_speed, track, c_perp, ok, fallback, heading,
-                                         speed)
-        else:
-            heading, speed, ok = _bisect_points(water_speed_at, track, c_perp, ok, fallback,
-                                                heading, speed)
+        heading, speed, ok = _bisect(water_speed_at, track, c_perp, ok, fallback, heading,
+                                     speed)
     return heading, speed, ok
 
 
-def _bisect_points(water_speed_at, track, c_perp, ok, pending, heading, speed):
+def _bisect(water_speed_at, track, c_perp, ok, pending, heading, speed):
     """
-    :func:`_bisect` on the pending points alone (the same values, elementwise).
+    Bisection fallback of :func:`_solve_heading` on the pending points alone.
 
-    The scan and the bisection cost in proportion to the points that need
-    them, not to the whole call (a graph prices every node in every direction
-    and only some of them meet a current too strong for the fixed point).
+    ``f(δ) = V(φ + δ)·sin δ + c⊥`` is scanned at ``_SCAN_POINTS`` values of
+    ``δ ∈ [−π/2, π/2]``; of the intervals where f changes sign, the one whose
+    ends make the most way along the track (largest ``V·cos δ``) is bisected.
+    Points with no sign change have no heading that holds the track.  The
+    work is in proportion to the pending points, not to the whole call (a
+    graph prices every node in every direction and only some of them meet a
+    current too strong for the fixed point): ``water_speed_at(where)`` gives
+    V(heading) at the flat indices ``where``.
     """
     where = np.flatnonzero(pending)
     speed_w = water_speed_at(where)
@@ -500,43 +501,4 @@ def _bisect_points(water_speed_at, track, c_perp, ok, pending, heading, speed):
         speed_flat[b] = speed_b(heading_flat[b])
         residual = np.abs(speed_flat[b] * np.sin(delta) + cp_b)
         ok_flat[b[~(residual <= ROOT_TOL_MS)]] = False
-    return heading, speed, ok
-
-
-def _bisect(water_speed, track, c_perp, ok, pending, heading, speed):
-    """
-    Bisection fallback of :func:`_solve_heading` on the pending points.
-
-    ``f(δ) = V(φ + δ)·sin δ + c⊥`` is scanned at ``_SCAN_POINTS`` values of
-    ``δ ∈ [−π/2, π/2]``; of the intervals where f changes sign, the one whose
-    ends make the most way along the track (largest ``V·cos δ``) is bisected.
-    Points with no sign change have no heading that holds the track.
-    """
-    deltas = np.linspace(-0.5 * np.pi, 0.5 * np.pi, _SCAN_POINTS)
-    v_scan = np.stack([water_speed(track + d) for d in deltas])
-    shape = (-1,) + (1,) * track.ndim
-    f_scan = v_scan * np.sin(deltas).reshape(shape) + c_perp
-    way = v_scan * np.cos(deltas).reshape(shape)
-    crossing = (((f_scan[:-1] <= 0.0) & (f_scan[1:] >= 0.0))
-                | ((f_scan[:-1] >= 0.0) & (f_scan[1:] <= 0.0)))
-    score = np.where(crossing, 0.5 * (way[:-1] + way[1:]), -np.inf)
-    k = np.argmax(score, axis=0)
-    bracketed = pending & crossing.any(axis=0)
-    ok = ok & ~(pending & ~bracketed)
-    if bracketed.any():
-        lo = deltas[k]
-        hi = deltas[k + 1]
-        f_lo = np.take_along_axis(f_scan, k[np.newaxis], axis=0)[0]
-        for _ in range(_BISECTION_STEPS):
-            mid = 0.5 * (lo + hi)
-            f_mid = water_speed(track + mid) * np.sin(mid) + c_perp
-            same = (f_mid > 0.0) == (f_lo > 0.0)
-            lo = np.where(same, mid, lo)
-            f_lo = np.where(same, f_mid, f_lo)
-            hi = np.where(same, hi, mid)
-        delta = 0.5 * (lo + hi)
-        heading = np.where(bracketed, track + delta, heading)
-        speed = np.where(bracketed, water_speed(heading), speed)
-        residual = np.abs(speed * np.sin(delta) + c_perp)
-        ok = ok & ~(bracketed & ~(residual <= ROOT_TOL_MS))
     return heading, speed, ok
