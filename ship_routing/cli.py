@@ -184,7 +184,8 @@ PLAN_KEYS = ('scenario', 'source', 'from', 'to', 'departure_utc', 'arrival_utc',
              'earth_distance_nm', 'great_circle_nm', 'great_circle_course_true_deg',
              'max_displacement_nm',
              'initial_heading_true_deg', 'case', 'method', 'converged', 'feasible',
-             'message', 'solve_ms', 'n_waypoints', 'waypoints', 'exports', 'plot')
+             'message', 'solve_ms', 'n_waypoints', 'waypoints', 'exports', 'plot',
+             'notes', 'warnings')
 #: Keys of each waypoint in ``plan --json`` (the ship_routing.files.export.Waypoint fields).
 WAYPOINT_KEYS = ('index', 'lat_deg', 'lon_deg', 'x_m', 'y_m', 'elapsed_h', 'eta_utc',
                  'heading_true_deg', 'course_true_deg', 'sog_kn')
@@ -202,7 +203,10 @@ def plan_summary(scenario, route, waypoints, solve_s):
     waypoints (the same to the discretisation); ``great_circle_nm`` the
     great circle from departure to arrival.  ``max_displacement_nm`` is
     signed: + to port (left) of the great circle, − to starboard.
-    ``exports`` and ``plot`` are filled in by the command.
+    ``exports`` and ``plot`` are filled in by the command; ``notes`` are
+    what the forecast readers say about the files; ``warnings`` the
+    scenario's (departure outside a forecast, end points moved off land) and
+    the route's (a forecast held past its valid times).
     """
     import numpy as np
     from ship_routing.files import export
@@ -221,7 +225,8 @@ def plan_summary(scenario, route, waypoints, solve_s):
         'arrival_utc': export.iso_utc(waypoints[-1].eta_utc),
         'travel_time_h': units.s_to_h(route.travel_time_s),
         'great_circle_time_h': units.s_to_h(route.great_circle_time_s),
-        'time_saved_h': units.s_to_h(route.time_saved_s) if finite else None,
+        'time_saved_h': (units.s_to_h(route.time_saved_s)
+                         if finite and math.isfinite(route.great_circle_time_s) else None),
         'distance_nm': units.m_to_nm(route.distance_m),
         'earth_distance_nm': units.m_to_nm(float(np.sum(legs.distance_m))),
         'great_circle_nm': units.m_to_nm(gc.distance_m),
@@ -238,6 +243,8 @@ def plan_summary(scenario, route, waypoints, solve_s):
         'waypoints': [w.to_dict() for w in waypoints],
         'exports': [],
         'plot': None,
+        'notes': list(getattr(scenario, 'notes', ())),
+        'warnings': list(getattr(scenario, 'warnings', ())) + list(route.warnings),
     }
     return {key: summary[key] for key in PLAN_KEYS}
 
@@ -279,12 +286,18 @@ PLAN_COLUMNS = [
 
 def cmd_plan(args, out):
     """Plan the route of a scenario file, report it, and draw and export it on request."""
-    import numpy as np
     from ship_routing.files import export
     from ship_routing.files import scenario as scn
     for path in args.export or ():
         export.route_format(path)
-    sc = scn.load_scenario(args.scenario)
+    sc = scn.load_scenario(args.scenario, waves=args.waves, currents=args.currents,
+                           land=args.land)
+    plot_time = None
+    if args.plot_time is not None:
+        plot_time = export.parse_utc(args.plot_time, '--plot-time')
+    if args.plot:
+        from ship_routing.files import plotting
+        plotting.require_coastline()
     start = time.perf_counter()
     route = sc.plan()
     solve_s = time.perf_counter() - start
@@ -299,16 +312,7 @@ def cmd_plan(args, out):
         summary['exports'].append(path)
     every = _table_every(len(waypoints), args.every)
     if args.plot:
-        from ship_routing.files import plotting
-        gc_xy = sc.great_circle_xy()
-        stride = max(every, len(waypoints) // 6)
-        labels = [(route.xy[r['wp']], 'WP%d %s' % (r['wp'], r['eta']))
-                  for r in plan_table_rows(waypoints, stride)
-                  if r['wp'] == len(waypoints) - 1 or len(waypoints) - 1 - r['wp'] > stride // 2]
-        plotting.plot_route(sc.wave_field(np.vstack((route.xy, gc_xy))), route.xy, gc_xy,
-                            args.plot, '%s: saves %.1f h on the great circle'
-                            % (sc.name, summary['time_saved_h'] or 0.0),
-                            currents=sc.currents, labels=labels)
+        _plan_plot(args.plot, sc, route, waypoints, summary, every, plot_time)
         summary['plot'] = args.plot
     code = 0 if route.feasible else 1
     if args.json:
@@ -316,6 +320,31 @@ def cmd_plan(args, out):
         return code
     out.write(_plan_text(summary, waypoints, every))
     return code
+
+
+def _plan_plot(path, sc, route, waypoints, summary, every, plot_time):
+    """Draw the plan on the earth: coastline, graticule, wave height at ``plot_time``, ETAs."""
+    import numpy as np
+    from ship_routing.files import export
+    from ship_routing.files import plotting
+    gc_xy = sc.great_circle_xy()
+    stride = max(every, len(waypoints) // 6)
+    labels = [(route.xy[r['wp']], 'WP%d %s' % (r['wp'], r['eta']))
+              for r in plan_table_rows(waypoints, stride)
+              if r['wp'] == len(waypoints) - 1 or len(waypoints) - 1 - r['wp'] > stride // 2]
+    when = sc.departure_utc if plot_time is None else plot_time
+    t = sc.departure_time_s + (when - sc.departure_utc).total_seconds()
+    saved = summary['time_saved_h']
+    title = '%s, departure %s: %.1f h' % (sc.name, export.iso_utc(sc.departure_utc),
+                                          summary['travel_time_h'])
+    if saved is not None and math.isfinite(saved):
+        title += ', saves %.1f h on the great circle' % saved
+    elif not math.isfinite(route.great_circle_time_s):
+        title += ' (the great circle is not navigable)'
+    plotting.plot_route(sc.wave_field(np.vstack((route.xy, gc_xy)), n=(241, 161), t=t),
+                        route.xy, gc_xy, path, title, currents=sc.currents, labels=labels,
+                        chart=sc.chart, wave_time_label=export.iso_utc(when),
+                        currents_t=t)
 
 
 def _plan_text(s, waypoints, every):
@@ -341,6 +370,10 @@ def _plan_text(s, waypoints, every):
     ]
     if not s['feasible']:
         lines.append('  NO NAVIGABLE ROUTE (nothing exported): %s' % s['message'])
+    for text in s['notes']:
+        lines.append('  note: %s' % text)
+    for text in s['warnings']:
+        lines.append('  warning: %s' % text)
     lines.append('')
     lines.append('Waypoints (every %d of %d; steer, CMG and SOG on the leg leaving each):'
                  % (every, s['n_waypoints']))
@@ -350,6 +383,59 @@ def _plan_text(s, waypoints, every):
     if s['plot']:
         lines.append('Picture written to %s' % s['plot'])
     return '\n'.join(lines) + '\n'
+
+
+# --------------------------------------------------------------------------
+# fields: what a forecast file holds
+
+FIELDS_COLUMNS = [
+    ('name', 'variable', 's'),
+    ('units', 'units', 's'),
+    ('dims', 'dims', 's'),
+    ('min', 'min', dash_missing('.4g')),
+    ('max', 'max', dash_missing('.4g')),
+    ('missing', 'missing', 'd'),
+    ('long_name', 'long name', 's'),
+]
+
+
+def _axis_text(axis, hemispheres):
+    """Return a grid axis [first, last, step] as text: ``70.000 to 25.000 by -0.167``."""
+    first, last, step = axis
+    return '%.3f to %.3f%s (degrees %s)' % (first, last, '' if step is None else
+                                            ' by %+.4g' % step, hemispheres)
+
+
+def cmd_fields(args, out):
+    """Print what a forecast file holds: variables, grid, valid times, value ranges."""
+    from ship_routing.files import forecast
+    info = forecast.describe(args.file)
+    if args.json:
+        out.write(to_json(info) + '\n')
+        return 0
+    grid, times = info['grid'], info['valid_utc']
+    lines = ['%s (%s)' % (info['path'], info['format']),
+             '  reference time  %s' % (info['reference_utc'] or '-'),
+             '  valid times     %d: %s' % (len(times), ' to '.join(
+                 dict.fromkeys([times[0], times[-1]])) if times else '-')]
+    if len(times) > 1:
+        lines[-1] += ' (first step %s)' % _step_text(times[0], times[1])
+    lines += ['  grid            %d x %d (lat x lon)' % tuple(grid['shape']),
+              '  latitude        %s' % _axis_text(grid['lat'], 'north'),
+              '  longitude       %s' % _axis_text(grid['lon'], 'east'), '']
+    rows = [{'name': name, 'units': v['units'] or '-', 'dims': ' '.join(v['dims']),
+             'min': v['min'], 'max': v['max'], 'missing': v['missing'],
+             'long_name': v['long_name'] or ''} for name, v in info['variables'].items()]
+    lines.append(format_table(rows, FIELDS_COLUMNS))
+    out.write('\n'.join(lines) + '\n')
+    return 0
+
+
+def _step_text(first, second):
+    """Return the interval between two ISO times as text (``6 h``)."""
+    from ship_routing.files import export
+    hours = (export.parse_utc(second) - export.parse_utc(first)).total_seconds() / 3600.0
+    return '%g h' % hours
 
 
 # --------------------------------------------------------------------------
@@ -504,6 +590,14 @@ def build_parser():
     ham.set_defaults(func=cmd_hamilton)
     _add_plan_parser(sub)
 
+    fields = sub.add_parser('fields', help='what a forecast file holds',
+                            description='Print the variables, grid, valid times and value '
+                                        'ranges of a GRIB2 wave or NetCDF current file. '
+                                        'Exit code 2 for a file that cannot be read.')
+    fields.add_argument('file', metavar='FILE', help='a GRIB2 or NetCDF file')
+    fields.add_argument('--json', action='store_true', help='print JSON instead of a table')
+    fields.set_defaults(func=cmd_fields)
+
     sail = sub.add_parser('sail', help='great circle, rhumb line and composite sailing',
                           description='Sailings between two positions (SPEC §2.3); '
                                       'decimal degrees, north and east positive.')
@@ -583,8 +677,21 @@ def _add_plan_parser(sub):
     plan.add_argument('--export', action='append', metavar='FILE',
                       help='write the route to FILE: .gpx (GPX 1.1), .geojson/.json '
                            '(GeoJSON) or .csv; repeat for several')
+    plan.add_argument('--waves', metavar='FILE.grib2',
+                      help='a GRIB2 wave forecast (NOAA WAVEWATCH III or ECMWF layout) '
+                           "replacing the scenario's sea.waves")
+    plan.add_argument('--currents', metavar='FILE.nc',
+                      help='a NetCDF current forecast (Copernicus Marine uo/vo or HYCOM '
+                           "water_u/water_v) replacing the scenario's sea.currents")
+    plan.add_argument('--land', choices=('builtin', 'none'),
+                      help='builtin: the shipped coastline (the default of a scenario); '
+                           'none: no land')
     plan.add_argument('--plot', metavar='FILE.png',
-                      help='draw the route and the great circle over the sea state')
+                      help='draw the route and the great circle on the earth: coastline, '
+                           'latitude-longitude graticule, significant wave height, ETAs')
+    plan.add_argument('--plot-time', metavar='ISO_UTC',
+                      help='the valid time of the wave height drawn by --plot, e.g. '
+                           '2026-01-17T00:00:00Z (default: the departure)')
     plan.add_argument('--every', type=_positive_int('--every'), metavar='N',
                       help='print every N-th waypoint (default: keep the table under %d '
                            'rows); the arrival is always printed' % (PLAN_TABLE_ROWS + 1))
@@ -610,10 +717,12 @@ def main(argv=None, out=None):
     out = out or sys.stdout
     parser = build_parser()
     args = parser.parse_args(argv)
+    from ship_routing.geo.coastline import CoastlineError
     try:
         return args.func(args, out)
-    except ValueError as exc:
-        sys.stderr.write('ship-routing: error: %s\n' % exc)
+    except (ValueError, CoastlineError) as exc:
+        # One line: a reader's message may carry the library's own newlines.
+        sys.stderr.write('ship-routing: error: %s\n' % ' '.join(str(exc).split()))
         return 2
 
 

@@ -30,11 +30,14 @@ Layout (optional keys show their defaults)::
         {type: uniform, hs_m, from_deg}   # direction the waves come FROM, °T
         {type: hamilton, hmax_ft, w1_nm: 1200, w2_nm: 3600, w3_nm: -1,
          decay_x_ft_per_nm: 0.03, decay_y_ft_per_nm: 0.06, transition_nm: 2}
+        {type: grib, path: FILE}    # a GRIB2 wave forecast (WW3 or ECMWF layout)
       currents: none                # or one of
+        {type: netcdf, path: FILE}  # a NetCDF current forecast (Copernicus or HYCOM)
         {type: uniform, set_deg, drift_kn}  # set: direction the water goes TOWARD, °T
         {type: band, drift_kn, half_width_nm, lat, lon, set_deg,
          profile: triangular}       # a Fales band through (lat, lon), flowing set_deg
         {type: shear, shear_kn_per_nm, y0_nm: 0, u0_kn: 0}  # u along chart x (SPEC §4.4)
+    land: builtin                   # the shipped coastline (global-land-mask), or none
     solver:
       case: 2                       # 1: position only (chord bearing), 2: with heading
       spacing_nm: 60                # station spacing D
@@ -49,9 +52,28 @@ with its origin at the departure and its x axis along the chart chord to the
 arrival, so its great circle is the route's.  A ``band`` is straight on the
 chart, along the chart direction of ``set_deg`` at (lat, lon).  A ``shear``
 is defined in chart axes.
+
+**Forecast files** (issue #8).  Paths are relative to the scenario file.
+Each is read (:mod:`ship_routing.files.forecast`) for the route's box
+(:func:`~ship_routing.files.forecast.route_box`, ``FORECAST_MARGIN_DEG``)
+onto the scenario's chart.  Both forecasts share ONE clock: the wave
+forecast's reference time (the current forecast's first valid time
+without waves); the currents are shifted onto it
+(:func:`~ship_routing.solve.pipeline.shift_times`) and the departure becomes
+``departure_time_s`` on it.  A departure outside the forecast's valid times
+is allowed: the Sea holds the nearest slab, and the notes say so.
+
+**Land.**  ``land: builtin`` rasterises the shipped coastline
+(:func:`ship_routing.geo.coastline.for_route`) over the box the planner may
+search, at a cell fit for the station spacing; the forecasts' cells without
+data are not navigable either (:class:`CombinedLand`).  A departure or
+arrival in a land cell (a harbour) is moved to the nearest navigable cell
+(:func:`~ship_routing.geo.coastline.nearest_navigable`, at most
+``MAX_END_MOVE_NM``), with a warning that says how far.
 """
 
 from dataclasses import dataclass
+import datetime as dt
 import functools
 import math
 import os
@@ -59,11 +81,13 @@ import os
 import numpy as np
 
 from ship_routing import units
+from ship_routing.files import forecast
 from ship_routing.files.export import iso_utc, parse_utc
+from ship_routing.files.report import position_text
 from ship_routing.geo.chart import LambertChart
 from ship_routing.geo.sailings import great_circle, great_circle_points
-from ship_routing.sea.fields import (BandCurrent, CurrentSample, ShearCurrent, WaveField,
-                                     WaveSample)
+from ship_routing.sea.fields import (BandCurrent, CurrentSample, LandMask, ShearCurrent,
+                                     WaveField, WaveSample)
 from ship_routing.sea.hamilton_sea import HamiltonSea
 from ship_routing.sea.motion import Sea
 from ship_routing.sea.speed_models import (ConstantSpeed, ContinuousWaveModel, JamesSectors,
@@ -72,9 +96,14 @@ import yaml
 
 #: Ship model names a scenario accepts.
 SHIP_MODELS = ('james', *sorted(NAMED_COEFFICIENTS), 'continuous', 'constant')
-WAVE_TYPES = ('none', 'uniform', 'hamilton')
-CURRENT_TYPES = ('none', 'uniform', 'band', 'shear')
+WAVE_TYPES = ('none', 'uniform', 'hamilton', 'grib')
+CURRENT_TYPES = ('none', 'uniform', 'band', 'shear', 'netcdf')
 METHODS = ('fast', 'newton', 'relaxation')
+LAND_CHOICES = ('builtin', 'none')
+#: Margin (degrees) of the box forecast files are read for, round the great circle.
+FORECAST_MARGIN_DEG = 5.0
+#: The farthest a departure or arrival in a land cell is moved to navigable water.
+MAX_END_MOVE_NM = 30.0
 
 
 # --------------------------------------------------------------------------
@@ -149,6 +178,82 @@ class PlacedPattern:
                                    np.asarray(y, dtype=float) - self.origin_xy[1], t)
 
 
+class CombinedLand:
+    """
+    Land where any of several masks is: the coastline and the forecasts' cells without data.
+
+    Has what :class:`~ship_routing.sea.fields.LandMask` has: ``is_land`` and
+    ``contains`` (exact: the union of the masks'), and ``x``, ``y``,
+    ``land``, the finest mask's grid with every mask's land at its cell
+    centres (for :func:`~ship_routing.geo.coastline.nearest_navigable` and
+    the planner's resolution).  ``masks`` holds the parts.
+    """
+
+    def __init__(self, masks):
+        masks = tuple(m for m in masks if m is not None)
+        if not masks:
+            raise ValueError('masks must hold at least one land mask, got none')
+        self.masks = masks
+        finest = min(masks, key=_cell_m)
+        self.x, self.y = finest.x, finest.y
+        gx, gy = np.meshgrid(self.x, self.y)
+        land = np.array(finest.land, dtype=bool)
+        for mask in masks:
+            if mask is not finest:
+                land |= np.asarray(mask.is_land(gx, gy), dtype=bool)
+        land.setflags(write=False)
+        self.land = land
+
+    def __repr__(self):
+        return 'CombinedLand(%s)' % ', '.join(repr(m) for m in self.masks)
+
+    def contains(self, x, y):
+        """Return a boolean mask of the points inside some mask's cells."""
+        out = False
+        for mask in self.masks:
+            out = out | np.asarray(mask.contains(x, y), dtype=bool)
+        return out
+
+    def is_land(self, x, y):
+        """Return a boolean mask: True where any mask has land (outside all: False)."""
+        out = False
+        for mask in self.masks:
+            out = out | np.asarray(mask.is_land(x, y), dtype=bool)
+        return out
+
+
+def _cell_m(mask):
+    """Return the finest grid spacing (m) of a land mask."""
+    steps = [float(np.min(np.diff(a))) for a in (mask.x, mask.y) if len(a) > 1]
+    return min(steps) if steps else math.inf
+
+
+def no_data_mask(role, fc):
+    """
+    Return the cells of a forecast without data, as a LandMask for the planner.
+
+    For ``role`` 'waves' the forecast's ``missing`` cells grow by one cell
+    (3 × 3): a WaveField's height is NaN wherever a bilinear corner is
+    (the architecture's rule), i.e. up to a whole cell from a missing
+    centre, where the nearest-cell mask alone would call it sea.  Currents
+    are filled, so their ``missing`` cells are taken as they are.
+    """
+    missing = fc.missing
+    if role != 'waves' or not missing.land.any():
+        return missing
+    from scipy import ndimage
+    grown = ndimage.binary_dilation(missing.land, structure=np.ones((3, 3), dtype=bool))
+    return LandMask(missing.x, missing.y, grown)
+
+
+def combine_land(masks):
+    """Return one land mask of ``masks`` (None entries skipped): None, the mask, or the union."""
+    masks = [m for m in masks if m is not None]
+    if not masks:
+        return None
+    return masks[0] if len(masks) == 1 else CombinedLand(masks)
+
+
 # --------------------------------------------------------------------------
 # the scenario
 
@@ -162,7 +267,12 @@ class Scenario:
     datetime; ``chart`` a :class:`~ship_routing.geo.chart.LambertChart`; ``ship``
     a speed model; ``waves``, ``currents`` objects with ``sample`` (or None);
     ``min_speed_ms``; ``case``, ``spacing_m``, ``method`` for
-    :func:`ship_routing.solve.planner.plan_route`.
+    :func:`ship_routing.solve.planner.plan_route`; ``land_source``
+    ('builtin' or 'none'); ``forecasts`` the files read, as
+    ``(role, Forecast)`` pairs (role 'waves' or 'currents'); ``reference_utc``
+    the forecasts' common clock (None without files); ``notes`` what the
+    readers say about the files; ``forecast_warnings`` a departure outside
+    a forecast's valid times.
     """
 
     name: str
@@ -178,16 +288,137 @@ class Scenario:
     spacing_m: float
     method: str
     source: str = '<dict>'
+    land_source: str = 'none'
+    forecasts: tuple = ()
+    reference_utc: object = None
+    notes: tuple = ()
+    forecast_warnings: tuple = ()
 
     @property
     def start_xy(self):
-        """Return the departure in chart metres."""
-        return tuple(float(v) for v in self.chart.to_chart(*self.start))
+        """Return the departure in chart metres (moved off land, see :attr:`end_moves`)."""
+        return self._ends[0][0]
 
     @property
     def goal_xy(self):
-        """Return the arrival in chart metres."""
-        return tuple(float(v) for v in self.chart.to_chart(*self.goal))
+        """Return the arrival in chart metres (moved off land, see :attr:`end_moves`)."""
+        return self._ends[1][0]
+
+    @property
+    def end_moves(self):
+        """Return how far (m) the departure and the arrival were moved off land: (m, m)."""
+        return (self._ends[0][1], self._ends[1][1])
+
+    @property
+    def planned_start(self):
+        """Return the (lat, lon) the route leaves from (the departure, moved off land)."""
+        return self._lat_lon(self.start_xy) if self.end_moves[0] else self.start
+
+    @property
+    def planned_goal(self):
+        """Return the (lat, lon) the route arrives at (the arrival, moved off land)."""
+        return self._lat_lon(self.goal_xy) if self.end_moves[1] else self.goal
+
+    def _lat_lon(self, xy):
+        lat, lon = self.chart.to_geographic(*xy)
+        return (float(lat), float(lon))
+
+    def _given_xy(self, position):
+        return tuple(float(v) for v in self.chart.to_chart(*position))
+
+    @functools.cached_property
+    def _ends(self):
+        """Return ((start_xy, moved_m), (goal_xy, moved_m)): end points off land."""
+        from ship_routing.geo import coastline
+        out = []
+        for label, position in (('from', self.start), ('to', self.goal)):
+            xy = self._given_xy(position)
+            land = self.land
+            if land is None or not bool(land.is_land(*xy)):
+                out.append((xy, 0.0))
+                continue
+            try:
+                moved, dist = coastline.nearest_navigable(land, xy,
+                                                          units.nm_to_m(MAX_END_MOVE_NM))
+            except ValueError:
+                raise ValueError('%s %s is on land (or without forecast data) with no '
+                                 'navigable cell within %g n mi' % (
+                                     label, position_text(*position), MAX_END_MOVE_NM)) \
+                    from None
+            out.append((tuple(float(v) for v in moved), float(dist)))
+        return tuple(out)
+
+    @property
+    def departure_time_s(self):
+        """Return the departure in seconds on the forecasts' clock (0 without files)."""
+        if self.reference_utc is None:
+            return 0.0
+        return (self.departure_utc - self.reference_utc).total_seconds()
+
+    @property
+    def warnings(self):
+        """Return what the user should know: a departure outside a forecast, end points moved."""
+        out = list(self.forecast_warnings)
+        for label, given, planned, moved in (
+                ('departure', self.start, self.planned_start, self.end_moves[0]),
+                ('arrival', self.goal, self.planned_goal, self.end_moves[1])):
+            if moved:
+                out.append('%s %s lies in a cell without navigable sea (land or no forecast '
+                           'data, e.g. a harbour): moved %.1f n mi to the nearest navigable '
+                           'cell, %s' % (label, position_text(*given), units.m_to_nm(moved),
+                                         position_text(*planned)))
+        return tuple(out)
+
+    def search_box_xy(self):
+        """
+        Return ``(x0, x1, y0, y1)`` chart metres: the box the planner may search.
+
+        The chart-scale box (:attr:`chart_scale`) cut to the gridded fields'
+        boxes: what the :class:`~ship_routing.sea.motion.Sea` allows.
+        """
+        k = self.chart_scale
+        x0, x1, y0, y1 = float(k.x[0]), float(k.x[-1]), float(k.y[0]), float(k.y[-1])
+        for field in (self.waves, self.currents):
+            if hasattr(field, 'x') and hasattr(field, 'contains'):
+                x0, x1 = max(x0, float(field.x[0])), min(x1, float(field.x[-1]))
+                y0, y1 = max(y0, float(field.y[0])), min(y1, float(field.y[-1]))
+        return x0, x1, y0, y1
+
+    @functools.cached_property
+    def coastline(self):
+        """
+        Return the shipped coastline over :meth:`search_box_xy` (a LandMask), or None.
+
+        None with ``land: none``; the cell is
+        :func:`~ship_routing.geo.coastline.cell_for_spacing` of the station
+        spacing, widened to at most ``coastline.MAX_CELLS`` cells.  Raises
+        :class:`~ship_routing.geo.coastline.CoastlineError` without the package.
+        """
+        if self.land_source != 'builtin':
+            return None
+        from ship_routing.geo import coastline
+        x0, x1, y0, y1 = self.search_box_xy()
+        cell = coastline.cell_for_spacing(self.spacing_m)
+        while True:
+            nx = max(2, int(math.ceil((x1 - x0) / cell)) + 1)
+            ny = max(2, int(math.ceil((y1 - y0) / cell)) + 1)
+            if nx * ny <= coastline.MAX_CELLS:
+                break
+            cell *= max(1.02, math.sqrt(nx * ny / coastline.MAX_CELLS))
+        return coastline.builtin_land_mask(self.chart, x0 + cell * np.arange(nx),
+                                           y0 + cell * np.arange(ny))
+
+    @functools.cached_property
+    def land(self):
+        """
+        Return what is not navigable for land's sake, or None: coastline and data gaps.
+
+        The coastline (:attr:`coastline`) and every forecast's ``missing``
+        cells (land in the file, or outside it; for waves grown by one cell,
+        :func:`no_data_mask`), as one mask (:func:`combine_land`).
+        """
+        return combine_land([self.coastline] + [no_data_mask(role, f)
+                                                for role, f in self.forecasts])
 
     @property
     def earth(self):
@@ -199,9 +430,9 @@ class Scenario:
         Return the :class:`~ship_routing.sea.motion.Sea` the solver plans through.
 
         It carries the chart's scale factor, so that routes are timed over
-        true distances rather than chart lengths.
+        true distances rather than chart lengths, and the land (:attr:`land`).
         """
-        return Sea(self.ship, waves=self.waves, currents=self.currents,
+        return Sea(self.ship, waves=self.waves, currents=self.currents, land=self.land,
                    min_speed_ms=self.min_speed_ms, chart_scale=self.chart_scale)
 
     @functools.cached_property
@@ -213,7 +444,7 @@ class Scenario:
         wider than any start the planner tries (its lattice spans a quarter
         of the chord either side).
         """
-        (x0, y0), (x1, y1) = self.start_xy, self.goal_xy
+        (x0, y0), (x1, y1) = self._given_xy(self.start), self._given_xy(self.goal)
         pad = 0.5 * math.hypot(x1 - x0, y1 - y0)
         return self.chart.scale_field((min(x0, x1) - pad, max(x0, x1) + pad),
                                       (min(y0, y1) - pad, max(y0, y1) + pad))
@@ -225,7 +456,9 @@ class Scenario:
         :func:`ship_routing.solve.pipeline.plan`, as the node calls it (end
         points checked, Fales' estimate with a current, global search and
         polish); ``settings`` override fields of
-        :class:`~ship_routing.solve.pipeline.Settings`.  A request that
+        :class:`~ship_routing.solve.pipeline.Settings`.  The land
+        (:attr:`land`), the end points moved off it and the departure on the
+        forecasts' clock are passed along.  A request that
         cannot be planned raises :class:`~ship_routing.solve.errors.PlanningError`,
         except a route the solver found but that cannot be sailed (code 208): it is
         returned, with ``feasible`` False, so that the report can say so.
@@ -238,6 +471,7 @@ class Scenario:
         try:
             result = pipeline.plan(self.ship, self.waves, self.start_xy, self.goal_xy,
                                    pipeline.Settings(**chosen), currents=self.currents,
+                                   land=self.land, departure_time_s=self.departure_time_s,
                                    chart_scale=self.chart_scale, cancel=cancel,
                                    require_waves=False)
         except PlanningError as err:
@@ -256,12 +490,15 @@ class Scenario:
         x, y = self.chart.to_chart(lat, lon)
         return np.column_stack((x, y))
 
-    def wave_field(self, xy, margin_m=None, n=(121, 61)):
+    def wave_field(self, xy, margin_m=None, n=(121, 61), t=None):
         """
         Return a :class:`~ship_routing.sea.fields.WaveField` covering points ``xy`` (plots).
 
         The box is the points' extent plus ``margin_m`` (default a sixth of
         the larger side, at least 100 n mi); calm water is a zero field.
+        ``t`` (s on the forecasts' clock, default the departure) is clipped
+        to a forecast's valid times; outside a forecast's box, and where it
+        has no data, ``hs`` is NaN.
         """
         xy = np.asarray(xy, dtype=float)
         lo, hi = xy.min(axis=0), xy.max(axis=0)
@@ -273,16 +510,35 @@ class Scenario:
         if self.waves is None:
             zero = np.zeros(gx.shape)
             return WaveField(x, y, zero, zero + 1.0, zero)
-        s = self.waves.sample(gx, gy, 0.0)
-        return WaveField(x, y, s.hs, s.dir_x, s.dir_y)
+        t = self.departure_time_s if t is None else float(t)
+        times = getattr(self.waves, 't', None)
+        if times is not None:
+            t = float(np.clip(t, times[0], times[-1]))
+        if not hasattr(self.waves, 'contains'):
+            s = self.waves.sample(gx, gy, t)
+            return WaveField(x, y, s.hs, s.dir_x, s.dir_y)
+        inside = np.asarray(self.waves.contains(gx, gy), dtype=bool)
+        hs = np.full(gx.shape, np.nan)
+        dx, dy = np.ones(gx.shape), np.zeros(gx.shape)
+        if inside.any():
+            s = self.waves.sample(gx[inside], gy[inside], t)
+            hs[inside], dx[inside], dy[inside] = s.hs, s.dir_x, s.dir_y
+        return WaveField(x, y, hs, dx, dy)
 
     def describe(self):
         """Return a one-line description of the scenario for reports."""
         return '%s: departure %s, %s' % (self.name, iso_utc(self.departure_utc), self.chart)
 
 
-def load_scenario(path):
-    """Read a YAML scenario file and return its :class:`Scenario` (ValueError on bad content)."""
+def load_scenario(path, waves=None, currents=None, land=None):
+    """
+    Read a YAML scenario file and return its :class:`Scenario` (ValueError on bad content).
+
+    ``waves`` (a GRIB2 file) and ``currents`` (a NetCDF file), paths relative
+    to the working directory, replace ``sea.waves`` and ``sea.currents``;
+    ``land`` ('builtin' or 'none') replaces ``land`` (the command line's
+    ``--waves``, ``--currents``, ``--land``).
+    """
     try:
         with open(path, encoding='utf-8') as handle:
             data = yaml.safe_load(handle)
@@ -292,13 +548,32 @@ def load_scenario(path):
         raise ValueError('scenario file %r is not valid YAML: %s'
                          % (os.fspath(path), exc)) from None
     default_name = os.path.splitext(os.path.basename(os.fspath(path)))[0]
-    return scenario_from_dict(data, default_name=default_name, source=os.fspath(path))
+    if isinstance(data, dict) and (waves or currents or land):
+        data = dict(data)
+        sea = data.get('sea', {})
+        sea = dict(sea) if isinstance(sea, dict) else sea
+        if waves:
+            sea['waves'] = {'type': 'grib', 'path': os.path.abspath(os.fspath(waves))}
+        if currents:
+            sea['currents'] = {'type': 'netcdf', 'path': os.path.abspath(os.fspath(currents))}
+        if waves or currents:
+            data['sea'] = sea
+        if land:
+            data['land'] = land
+    return scenario_from_dict(data, default_name=default_name, source=os.fspath(path),
+                              base_dir=os.path.dirname(os.path.abspath(os.fspath(path))))
 
 
-def scenario_from_dict(data, default_name='scenario', source='<dict>'):
-    """Return the :class:`Scenario` of a parsed YAML mapping (layout in the module doc)."""
+def scenario_from_dict(data, default_name='scenario', source='<dict>', base_dir=None):
+    """
+    Return the :class:`Scenario` of a parsed YAML mapping (layout in the module doc).
+
+    Forecast ``path`` keys are relative to ``base_dir`` (default: the working
+    directory).  A file that cannot be used raises
+    :class:`~ship_routing.files.forecast.ForecastError` (a ValueError) naming it.
+    """
     top = _Mapping(data, '', required=('departure', 'from', 'to', 'ship'),
-                   optional=('name', 'chart', 'sea', 'solver'))
+                   optional=('name', 'chart', 'sea', 'land', 'solver'))
     name = top.get('name', default_name)
     if not isinstance(name, str) or not name.strip():
         raise ValueError('name must be non-empty text, got %r' % (name,))
@@ -312,8 +587,22 @@ def scenario_from_dict(data, default_name='scenario', source='<dict>'):
     sea = _Mapping(top.get('sea', {}), 'sea', optional=('waves', 'currents'))
     start_xy = chart.to_chart(*start)
     goal_xy = chart.to_chart(*goal)
+    land_source = _choice(top.get('land', 'builtin'), 'land', LAND_CHOICES)
+    files = _forecast_files(sea, base_dir)
     waves = _waves(sea.get('waves', 'none'), chart, start_xy, goal_xy)
     currents = _currents(sea.get('currents', 'none'), chart)
+    forecasts, reference, notes, held = _read_forecasts(files, chart, start, goal, departure)
+    for role, fc in forecasts:
+        if role == 'waves':
+            waves = fc.field
+        else:
+            currents = fc.field
+    if reference is not None:
+        for role, fc in forecasts:
+            if role == 'currents':
+                from ship_routing.solve import pipeline
+                currents = pipeline.shift_times(
+                    fc.field, (fc.reference_utc - reference).total_seconds())
     solver = _Mapping(top.get('solver', {}), 'solver',
                       optional=('case', 'spacing_nm', 'method'))
     case = solver.get('case', 2)
@@ -324,7 +613,64 @@ def scenario_from_dict(data, default_name='scenario', source='<dict>'):
     return Scenario(name=name.strip(), departure_utc=departure, start=start, goal=goal,
                     chart=chart, ship=ship, waves=waves, currents=currents,
                     min_speed_ms=min_speed_ms, case=int(case),
-                    spacing_m=units.nm_to_m(spacing_nm), method=method, source=source)
+                    spacing_m=units.nm_to_m(spacing_nm), method=method, source=source,
+                    land_source=land_source, forecasts=tuple(forecasts),
+                    reference_utc=reference, notes=tuple(notes),
+                    forecast_warnings=tuple(held))
+
+
+def _forecast_files(sea, base_dir):
+    """Return ``{'waves': path, 'currents': path}`` of the forecast files a sea names."""
+    files = {}
+    for role, kind, fmt in (('waves', 'grib', 'GRIB2'), ('currents', 'netcdf', 'NetCDF')):
+        value = sea.get(role)
+        if not (isinstance(value, dict) and value.get('type') == kind):
+            continue
+        entry = _Mapping(value, 'sea.' + role, required=('type', 'path'))
+        path = entry.get('path')
+        if not isinstance(path, str) or not path.strip():
+            raise ValueError('%s must be the path of a %s file, got %r'
+                             % (entry.key('path'), fmt, path))
+        path = os.path.expanduser(path.strip())
+        if base_dir is not None and not os.path.isabs(path):
+            path = os.path.join(base_dir, path)
+        files[role] = path
+    return files
+
+
+def _read_forecasts(files, chart, start, goal, departure):
+    """
+    Read the forecast files onto the chart for the route's box, on one clock.
+
+    Return ``(forecasts, reference_utc, notes, warnings)``: ``(role, Forecast)``
+    pairs, the common reference (the waves' reference time, else the
+    currents' first valid time; None without files), the readers' notes and
+    a warning per forecast the departure lies outside of.
+    """
+    route = (*start, *goal)
+    forecasts, notes, warnings, reference = [], [], [], None
+    if 'waves' in files:
+        fc = forecast.read_waves(files['waves'], chart, route=route,
+                                 margin_deg=FORECAST_MARGIN_DEG)
+        forecasts.append(('waves', fc))
+        reference = fc.reference_utc
+    if 'currents' in files:
+        fc = forecast.read_currents(files['currents'], chart, route=route,
+                                    margin_deg=FORECAST_MARGIN_DEG)
+        forecasts.append(('currents', fc))
+        reference = fc.reference_utc if reference is None else reference
+    for role, fc in forecasts:
+        first, last = (fc.reference_utc + dt.timedelta(seconds=float(s))
+                       for s in (fc.field.t[0], fc.field.t[-1]))
+        notes.extend('%s: %s' % (role, note) for note in fc.notes)
+        if len(fc.field.t) > 1 and not first <= departure <= last:
+            before = departure < first
+            warnings.append('%s: the departure %s is %s the forecast (valid %s to %s): '
+                            'its %s slab is held' % (role, iso_utc(departure),
+                                                     'before' if before else 'after',
+                                                     iso_utc(first), iso_utc(last),
+                                                     'first' if before else 'last'))
+    return forecasts, reference, notes, warnings
 
 
 # --------------------------------------------------------------------------
@@ -472,6 +818,8 @@ def _kind(value, path, kinds):
 
 def _waves(value, chart, start_xy, goal_xy):
     kind, data = _kind(value, 'sea.waves', WAVE_TYPES)
+    if kind == 'grib':
+        return None                     # read by _read_forecasts
     if kind == 'none':
         if data is not None:
             _Mapping(data, 'sea.waves', optional=('type',))
@@ -497,6 +845,8 @@ def _waves(value, chart, start_xy, goal_xy):
 
 def _currents(value, chart):
     kind, data = _kind(value, 'sea.currents', CURRENT_TYPES)
+    if kind == 'netcdf':
+        return None                     # read by _read_forecasts
     if kind == 'none':
         if data is not None:
             _Mapping(data, 'sea.currents', optional=('type',))
