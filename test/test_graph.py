@@ -558,3 +558,20 @@ def test_pull_string_with_a_tolerance_keeps_the_shape_in_open_water():
 def _point_segment(p, a, b):
     f = np.clip(np.dot(p - a, b - a) / np.dot(b - a, b - a), 0.0, 1.0)
     return float(np.hypot(*(p - a - f * (b - a))))
+
+
+def test_a_channel_narrower_than_the_lattice_is_found_on_a_finer_one():
+    # A 10 km barrier across the sea at x = 45..55 km, one channel 1.2 km wide (y 0.2..1.4 km):
+    # no lattice row of the default 1667 m spacing lies in it, the 833 m one has one.
+    def barrier(x, y):
+        return (np.abs(x - 50e3) < 5e3) & ~((y > 200.0) & (y < 1400.0))
+
+    sea = _land_sea(barrier, cell=200.0)
+    coarse = graph.search(sea, (0.0, 0.0), (100e3, 0.0), spacing_m=100e3 / 60)
+    assert not coarse.feasible and 'not navigable' not in coarse.message
+    route = graph.search(sea, (0.0, 0.0), (100e3, 0.0))
+    _check_route(sea, route, step=20.0)
+    assert route.spacing_m == pytest.approx(0.5 * coarse.spacing_m)
+    assert 'refined' in route.message
+    inside = np.abs(route.xy[:, 0] - 50e3) < 5e3
+    assert np.all((route.xy[inside, 1] > 200.0) & (route.xy[inside, 1] < 1400.0))

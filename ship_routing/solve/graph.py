@@ -52,6 +52,7 @@ import time
 
 import numba
 import numpy as np
+from scipy import ndimage
 
 from ship_routing.solve import legs
 from ship_routing.solve import track as trk
@@ -71,7 +72,7 @@ CONNECT_SPACINGS = 1.5
 #: Time samples over the horizon when the sea gives no slab times.
 DEFAULT_TIME_SAMPLES = 25
 #: Most node prices (time samples x directions x nodes) a search evaluates.
-MAX_PRICES = 4_000_000
+MAX_PRICES = 1_000_000
 #: Default horizon: the chord at the slowest feasible speed, times this (detours).
 HORIZON_FACTOR = 1.5
 #: The kernel polls ``cancel`` after this many heap pops.
@@ -85,6 +86,12 @@ RASTER_PREFILTER = True
 DENSE_FRACTION = 0.125
 #: Raster spacing of that check over the sea's resolution (< 1: a point strictly inside each cell).
 RASTER_FRACTION = 0.99
+#: Raster steps (per axis) around a segment's samples that must hold no hazard (1 suffices).
+RASTER_REACH = 2
+#: An unreachable goal is searched again at this factor of the spacing ...
+REFINE_FACTOR = 0.5
+#: ... while the node budget lets the spacing shrink at least to this fraction of the last.
+REFINE_MIN_GAIN = 0.95
 #: Neighbour fans offered.
 FANS = (8, 16, 32)
 
@@ -444,18 +451,20 @@ def _navigable_pairs(sea, lat, offsets, pairs, t, resolution):
 
 def _clear_of_hazards(sea, lat, resolution, ax, ay, bx, by, t):
     """
-    Return True for the segments surely navigable: no hazard within a resolution of their box.
+    Return True for the segments surely navigable: no hazard near them.
 
-    The sea is asked at a raster of spacing ``RASTER_FRACTION·resolution``
+    The sea is asked at a raster of spacing ``d = RASTER_FRACTION·resolution``
     (``resolution`` the finest grid spacing of its fields and land mask)
     over the lattice box grown by a resolution.  What is not navigable in a
     gridded sea is a union of grid cells (land cells, cells with a no-data
-    corner, the outside of a field's box), each at least ``resolution``
-    wide, so each holds a raster point strictly inside it within
-    ``resolution`` (per axis) of any of its points: a segment whose bounding
-    box, grown by that and a raster step, holds no bad raster point meets no
-    hazard.  The others (False) are left to the dense check.
-    Counted with a summed-area table: O(1) per segment.
+    corner, the outside of a field's box), each at least ``resolution > d``
+    wide, so a cell met by a segment at p holds a raster point q strictly
+    inside it with ``|q − p| < d`` per axis.  First, a segment whose bounding
+    box grown by ``resolution + d`` holds no bad raster point is clear
+    (summed-area table, O(1) each); the rest are sampled every ``d`` and
+    clear when no bad raster point lies within ``RASTER_REACH`` raster
+    steps (per axis) of any sample's nearest raster point (the bound above
+    needs 1).  The others (False) are left to the dense check.
     """
     res = float(resolution)
     step = RASTER_FRACTION * res
@@ -475,7 +484,23 @@ def _clear_of_hazards(sea, lat, resolution, ax, ay, bx, by, t):
     j0 = np.clip(np.floor((np.minimum(ay, by) - pad - y0) / step).astype(np.int64), 0, ky - 1)
     j1 = np.clip(np.ceil((np.maximum(ay, by) + pad - y0) / step).astype(np.int64), 0, ky - 1)
     hits = table[j1 + 1, i1 + 1] - table[j0, i1 + 1] - table[j1 + 1, i0] + table[j0, i0]
-    return hits == 0
+    clear = hits == 0
+    near = np.flatnonzero(~clear)
+    if near.size:
+        reach = 2 * RASTER_REACH + 1
+        grown = ndimage.binary_dilation(bad, structure=np.ones((reach, reach), dtype=bool))
+        sx, sy, ex, ey = ax[near], ay[near], bx[near], by[near]
+        counts = np.ceil(np.hypot(ex - sx, ey - sy) / step).astype(np.int64) + 1
+        owner = np.repeat(np.arange(near.size), counts)
+        first = np.concatenate(([0], np.cumsum(counts)[:-1]))
+        frac = (np.arange(owner.size) - first[owner]) / np.maximum(counts[owner] - 1, 1)
+        ci = np.clip(np.rint((sx[owner] + frac * (ex - sx)[owner] - x0) / step).astype(np.int64),
+                     0, kx - 1)
+        cj = np.clip(np.rint((sy[owner] + frac * (ey - sy)[owner] - y0) / step).astype(np.int64),
+                     0, ky - 1)
+        touched = np.bincount(owner[grown[cj, ci]], minlength=near.size)
+        clear[near[touched == 0]] = True
+    return clear
 
 
 # --- the graph -----------------------------------------------------------------------
@@ -611,8 +636,7 @@ def build(sea, start_xy, goal_xy, *, case=2, departure_time_s=0.0, spacing_m=Non
     to_goal = ~from_start
     slots[:, sp_tail[to_goal], ndir] = sp_cost[:, to_goal]
     flat = slots.reshape(m, -1)
-    if m > 1:
-        flat = _fifo(flat, times)
+    # Edges feasible at some sample (the FIFO repair keeps exactly these finite).
     sel = np.flatnonzero(np.isfinite(flat).any(axis=0))
     step_of = np.append(fan_off[:, 1] * lat.nx + fan_off[:, 0], 0)
     tails, slot = np.divmod(sel, ndir + 1)
@@ -621,8 +645,8 @@ def build(sea, start_xy, goal_xy, *, case=2, departure_time_s=0.0, spacing_m=Non
     start_keep = np.isfinite(start_cost).any(axis=0)
     heads = np.ascontiguousarray(np.concatenate((heads, sp_head[from_start][start_keep])),
                                  dtype=np.int64)
-    delay = np.ascontiguousarray(np.concatenate((flat[:, sel], start_cost[:, start_keep]),
-                                                axis=1))
+    delay = np.ascontiguousarray(np.concatenate((_fifo(flat[:, sel], times),
+                                                 start_cost[:, start_keep]), axis=1))
     counts = np.bincount(tails, minlength=n + 2)
     counts[source] = int(start_keep.sum())
     indptr = np.zeros(n + 3, dtype=np.int64)
@@ -762,14 +786,48 @@ def search(sea, start_xy, goal_xy, *, case=2, departure_time_s=0.0, spacing_m=No
     ``HORIZON_FACTOR``·chord at the slowest feasible speed, capped by the
     forecast); ``cancel`` a callable polled between phases and during the
     kernel (True raises :class:`SearchCancelled`).  See the module docstring.
+
+    With the default spacing, a goal unreachable although both ends are
+    navigable (a channel narrower than the lattice) is searched again on
+    lattices ``REFINE_FACTOR`` finer while ``max_nodes`` allows a finer one;
+    the message says so and ``timings_ms`` sums every try.
     """
-    graph = build(sea, start_xy, goal_xy, case=case, departure_time_s=departure_time_s,
-                  spacing_m=spacing_m, neighbours=neighbours, box=box, max_nodes=max_nodes,
-                  horizon_s=horizon_s, cancel=cancel)
+    options = {'case': case, 'departure_time_s': departure_time_s, 'neighbours': neighbours,
+               'box': box, 'max_nodes': max_nodes, 'horizon_s': horizon_s, 'cancel': cancel}
+    spacing = spacing_m
+    timings = {}
+    tries = []
+    while True:
+        route, ends_ok = _search_once(sea, start_xy, goal_xy, spacing, options, timings)
+        tries.append(route.spacing_m)
+        # Unreachable at the default spacing though both ends are at sea: a strait or a
+        # channel narrower than the lattice; refine while the node budget allows.
+        if route.feasible or spacing_m is not None or not ends_ok:
+            break
+        finer = REFINE_FACTOR * route.spacing_m
+        lat = make_lattice(trk.RouteFrame(start_xy, goal_xy), finer,
+                           _fields_box(sea, trk.RouteFrame(start_xy, goal_xy))
+                           if box is None else box, count('max_nodes', max_nodes, 4))
+        if lat.spacing_m > REFINE_MIN_GAIN * route.spacing_m:
+            break
+        spacing = finer
+    if len(tries) > 1:
+        tried = ', '.join(f'{h:.6g}' for h in tries[:-1])
+        route = dataclasses.replace(route, message=route.message
+                                    + f'; unreachable at spacing {tried} m, refined')
+    return route
+
+
+def _search_once(sea, start_xy, goal_xy, spacing_m, options, timings):
+    """Return ``(GraphRoute, ends navigable)`` of one lattice; ``timings`` accumulates (ms)."""
+    graph = build(sea, start_xy, goal_xy, spacing_m=spacing_m, **options)
+    cancel = options['cancel']
     clock = time.perf_counter()
     arrival, parent = shortest(graph, cancel)
-    timings = dict(graph.timings_ms)
-    timings['kernel'] = 1e3 * (time.perf_counter() - clock)
+    for name, value in graph.timings_ms.items():
+        timings[name] = timings.get(name, 0.0) + value
+    timings['kernel'] = timings.get('kernel', 0.0) + 1e3 * (time.perf_counter() - clock)
+    timings = dict(timings)
     n_nodes = graph.node_xy.shape[0]
     n_edges = int(graph.heads.size)
     lat = graph.lattice
@@ -787,7 +845,7 @@ def search(sea, start_xy, goal_xy, *, case=2, departure_time_s=0.0, spacing_m=No
                           travel_time_s=math.inf, feasible=False, spacing_m=lat.spacing_m,
                           n_nodes=n_nodes, n_edges=n_edges,
                           message=f'goal unreachable on the graph ({size}){why}{notes}',
-                          timings_ms=timings)
+                          timings_ms=timings), bool(np.all(ends))
     path = [graph.target]
     while path[-1] != graph.source:
         path.append(int(parent[path[-1]]))
@@ -795,7 +853,8 @@ def search(sea, start_xy, goal_xy, *, case=2, departure_time_s=0.0, spacing_m=No
     eta = arrival[path] - departure
     return GraphRoute(xy=graph.node_xy[path].copy(), eta_s=eta, travel_time_s=float(eta[-1]),
                       feasible=True, spacing_m=lat.spacing_m, n_nodes=n_nodes, n_edges=n_edges,
-                      message=f'least-time graph route ({size}){notes}', timings_ms=timings)
+                      message=f'least-time graph route ({size}){notes}',
+                      timings_ms=timings), True
 
 
 def _ends_xy(graph):
