@@ -22,6 +22,7 @@ from ship_routing.solve import newton
 from ship_routing.solve import planner
 from ship_routing.solve import relaxation as rlx
 from ship_routing.solve import track as trk
+from ship_routing.solve import voyage
 
 L_M = 100e3
 V0_MS = 5.0
@@ -105,4 +106,12 @@ def test_planner_meets_the_independent_minimum(reference, method):
     route = planner.plan_route(MEDIUM, (0.0, 0.0), (L_M, 0.0), case=2, n_legs=N_LEGS,
                                tol_m=1e-4, method=method)
     np.testing.assert_allclose(route.offset_m, eta, rtol=0, atol=TRACK_TOL_M)
-    assert route.travel_time_s == pytest.approx(best, rel=1e-9)
+    if method != 'fast':
+        assert route.travel_time_s == pytest.approx(best, rel=1e-9)
+        return
+    # The fast planner reports its legs as sailed (SPEC §3.1), not the midpoint price the
+    # reference minimises: the reference's own legs sailed the same way take no less.
+    xy = np.column_stack(STATIONS.frame.to_chart(STATIONS.xi, eta))
+    sailed = voyage.sail(MEDIUM, xy, case=2).travel_time_s
+    assert route.travel_time_s <= sailed * (1.0 + 1e-9)
+    assert route.travel_time_s == pytest.approx(best, rel=1e-5)   # O(D²) apart

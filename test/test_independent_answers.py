@@ -76,9 +76,6 @@ def test_current_changing_in_time_along_the_track(departure_s):
     assert np.max(np.abs(route.offset_m)) < 1.0
 
 
-@pytest.mark.xfail(strict=True, reason='the planner prices a changing sea at frozen ETAs and '
-                   'solves eq. 10 with ψ_x = ψ_y = 0 here, so it keeps the straight line '
-                   '(0.2 % slow); SPEC §3.1 asks to minimise the time-dependent T itself')
 def test_current_changing_in_time_across_the_track():
     exact = least_time(SLAB_V)
     route = planner.plan_route(current_sea(SLAB_V), (0.0, 0.0), tuple(D_M), n_legs=80)
@@ -142,12 +139,24 @@ def test_hamilton_20ft_case2_against_a_dynamic_programme(hamilton20, method):
     # Not worse than the grid's best; not better by more than the grid can miss.
     assert route.travel_time_s <= t_dp * (1.0 + 1e-9)
     assert route.travel_time_s >= t_dp - resolution
-    # 271.39 h against 415.23 h on the great circle (measured here and by the planner).
+    # 271.39 h against 415.2-415.4 h on the great circle.
     assert units.s_to_h(t_dp) == pytest.approx(271.39, abs=0.01)
-    assert units.s_to_h(route.great_circle_time_s) == pytest.approx(415.23, abs=0.01)
+    # The great circle y = 0 timed in the test by a dense quadrature of 1/V(x): the fast
+    # planner sails its legs (to 1e-6), the chord solvers take the 80-leg midpoint rule.
+    x = np.linspace(0.0, hamilton_sea.GOAL_XY[0], 480001)
+    psi = 1.0 / sea.made_good(x, np.zeros_like(x), 0.0).ground_speed
+    exact = float(np.sum(0.5 * (psi[1:] + psi[:-1]) * np.diff(x)))
+    assert units.s_to_h(exact) == pytest.approx(415.38, abs=0.01)
+    if method == 'fast':
+        assert route.great_circle_time_s == pytest.approx(exact, rel=2e-6)
+    else:
+        assert units.s_to_h(route.great_circle_time_s) == pytest.approx(415.23, abs=0.01)
     # South (following seas), as far as the programme goes, within a few grid steps:
     # the time is flat to O(δη²) around the answer.
     dp_max = eta_dp[np.argmax(np.abs(eta_dp))]
     assert dp_max < units.nm_to_m(-300.0)
     assert route.max_displacement_m == pytest.approx(dp_max, abs=units.nm_to_m(8.0))
-    assert np.max(np.abs(route.offset_m - eta_dp)) < units.nm_to_m(12.0)
+    # (the fast planner's stations need not be the programme's: compare at its stations)
+    xi_dp = np.linspace(0.0, hamilton_sea.GOAL_XY[0], eta_dp.size)
+    track = np.interp(xi_dp, route.along_m, route.offset_m)
+    assert np.max(np.abs(track - eta_dp)) < units.nm_to_m(12.0)

@@ -51,6 +51,12 @@ from ship_routing.validation import count, positive
 METHODS = ('fast', 'newton', 'relaxation')
 #: Default Gauss-Legendre points per leg of the local optimiser's price (1: midpoint rule).
 DEFAULT_QUADRATURE = 3
+#: The corridor optimiser's options: a first phase with finite differences a tenth of a
+#: leg wide, as the relaxation's, sees a kink of the sea (the edge of a calm or of a
+#: storm) as a curvature and slides along it in a few steps instead of dozens.
+DEFAULT_POLISH = {'smooth_rel': 0.1}
+#: A first estimate this fraction slower than the fastest one is not polished.
+START_MARGIN = 0.05
 
 
 class PlanCancelled(RuntimeError):
@@ -124,14 +130,17 @@ def plan_route(sea, start_xy, goal_xy, *, case=2, method='fast', spacing_m=None,
                fd_slope_step=trk.DEFAULT_FD_SLOPE_STEP,
                restart_amplitude_m=None, coarse_to_fine=True, lattice_options=None,
                time_slack=newton.DEFAULT_TIME_SLACK, graph_options=None,
-               quadrature=DEFAULT_QUADRATURE, cancel=None, **relax_options):
+               polish_options=None, quadrature=DEFAULT_QUADRATURE, cancel=None,
+               **relax_options):
     """
     Return the minimum-time :class:`~ship_routing.solve.route.Route`, the best of every start.
 
     ``method='fast'``: global search then the corridor optimiser (module
     docstring); ``graph_options`` are keywords of
     :func:`ship_routing.solve.graph.search` (``neighbours``, ``spacing_m``,
-    ``box``, ...), ``quadrature`` the Gauss-Legendre points of a leg's price,
+    ``box``, ...), ``polish_options`` of
+    :func:`ship_routing.solve.polish.optimise` (default ``DEFAULT_POLISH``),
+    ``quadrature`` the Gauss-Legendre points of a leg's price,
     ``global_search`` False polishes only the great circle and ``initial``;
     ``tol_m``, ``max_iter`` the optimiser's.  ``cancel`` (a callable) stops
     the plan with :class:`PlanCancelled` when it returns True (checked
@@ -173,6 +182,7 @@ def plan_route(sea, start_xy, goal_xy, *, case=2, method='fast', spacing_m=None,
             sea, stations, case=case, spacing_m=spacing_m, n_legs=n_legs, tol_m=tol_m,
             max_iter=max_iter, initial=initial, global_search=global_search,
             departure_time_s=departure_time_s, graph_options=dict(graph_options or {}),
+            polish_options={**DEFAULT_POLISH, **(polish_options or {})},
             quadrature=count('quadrature', quadrature), cancel=cancel)
     # Validates fd_step and fd_slope_step (ValueError names them).
     trk.FiniteDifferenceSteps.for_spacing(stations.spacing_m, fd_step, fd_slope_step)
@@ -305,7 +315,8 @@ def _checked(cancel):
 
 
 def _plan_on_corridors(sea, stations, *, case, spacing_m, n_legs, tol_m, max_iter, initial,
-                       global_search, departure_time_s, graph_options, quadrature, cancel):
+                       global_search, departure_time_s, graph_options, polish_options,
+                       quadrature, cancel):
     """Global search, corridor optimiser and sailed ETAs (``method='fast'``, issue #7)."""
     frame0 = stations.frame
     start, goal = frame0.start, frame0.goal
@@ -338,7 +349,7 @@ def _plan_on_corridors(sea, stations, *, case, spacing_m, n_legs, tol_m, max_ite
             firsts.append(('graph', resample_route(sea, found.xy, leg_m, departure_time_s)))
         else:
             notes.append('global search: %s' % found.message)
-    solved = {}
+    prepared = []
     for name, xy in firsts:
         _checked(cancel)
         if name == 'great_circle' and n_legs is not None:
@@ -350,10 +361,25 @@ def _plan_on_corridors(sea, stations, *, case, spacing_m, n_legs, tol_m, max_ite
         except ValueError as err:          # a route too sharp for its own corridor
             notes.append('%s start skipped: %s' % (name, err))
             continue
+        first_s = polish.travel_time(sea, frame, s, eta, case=case,
+                                     departure_time_s=departure_time_s,
+                                     quadrature=quadrature)[0]
+        prepared.append((name, frame, s, eta, float(first_s)))
+    # Starts far slower than the best first estimate are not polished: the global
+    # search's route is within its lattice's discretisation of the optimum, and a start
+    # START_MARGIN slower lies in a worse basin (their first times stay in the message).
+    fastest = min((p[4] for p in prepared), default=np.inf)
+    solved = {}
+    for name, frame, s, eta, first_s in prepared:
+        if np.isfinite(fastest) and first_s > fastest * (1.0 + START_MARGIN):
+            notes.append('%s start not polished: first estimate %+.1f %% on the best' % (
+                name, 100.0 * (first_s / fastest - 1.0)))
+            continue
         try:
             solved[name] = polish.optimise_levels(
                 sea, frame, s, eta, case=case, departure_time_s=departure_time_s,
-                quadrature=quadrature, tol_m=tol_m, max_iter=max_iter, cancel=cancel)
+                quadrature=quadrature, tol_m=tol_m, max_iter=max_iter, cancel=cancel,
+                **polish_options)
         except polish.PolishCancelled:
             raise PlanCancelled('the plan was cancelled while polishing') from None
     great_circle = voyage.sail(sea, chord_xy, departure_time_s=departure_time_s, case=case,

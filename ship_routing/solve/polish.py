@@ -60,6 +60,8 @@ MAX_HALVINGS = 30
 COARSE_TOL_REL = 1e-3
 #: A cut step lowering T by less than this (relative) ends the iteration (a kink).
 TIME_STALL_RTOL = 1e-9
+#: A step shorter than tol_m that lowers T by less than this fraction ends the polish.
+CRAWL_RTOL = 1e-8
 #: First trust radius (largest station step) in mean leg lengths.
 TRUST_LEGS = 4.0
 #: Armijo constant of the line search.
@@ -512,6 +514,12 @@ def optimise(sea, frame, s, eta0, *, case=2, departure_time_s=0.0, quadrature=3,
         if not full and before - total < time_rtol * total:
             converged = True
             message = 'converged in time at a kink: a cut step lowered T by < time_rtol'
+            break
+        if step < tol_m and before - total < CRAWL_RTOL * total:
+            # Along a kink the steps stay shorter than the tolerance and each gains
+            # almost nothing: the route is within tol_m of where it stops.
+            converged = True
+            message = 'converged: a step shorter than tol_m lowered T by < CRAWL_RTOL'
             break
         # Trust radius: doubled after a full capped step, the step taken after a cut.
         radius = 2.0 * radius if full and alpha < 1.0 else (radius if full else step)
