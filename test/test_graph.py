@@ -423,7 +423,7 @@ def test_raster_prefilter_keeps_exactly_the_edges_the_dense_check_keeps(monkeypa
     sizes = rng.uniform(300.0, 3000.0, 25)
 
     def land(x, y):
-        out = np.zeros(np.shape(x), dtype=bool)
+        out = rng.random(np.shape(x)) < 0.003          # single cells, one resolution wide
         for (cx, cy), r in zip(blobs, sizes):
             out |= np.hypot(x - cx, y - cy) < r
         return out
@@ -575,3 +575,26 @@ def test_a_channel_narrower_than_the_lattice_is_found_on_a_finer_one():
     assert 'refined' in route.message
     inside = np.abs(route.xy[:, 0] - 50e3) < 5e3
     assert np.all((route.xy[inside, 1] > 200.0) & (route.xy[inside, 1] < 1400.0))
+
+
+def test_raster_prefilter_matches_the_dense_check_on_missing_data_and_field_edges(monkeypatch):
+    # No-data cells (NaN hs: a corner with weight makes a point unnavigable) and the field's
+    # own box as the lattice box: the raster must clear exactly what the dense check clears.
+    rng = np.random.default_rng(3)
+    x = np.arange(0.0, 60e3 + 1.0, 1e3)
+    y = np.arange(-20e3, 20e3 + 1.0, 1e3)
+    hs = np.ones((y.size, x.size))
+    hs[rng.random(hs.shape) < 0.04] = np.nan
+    hs[:, 0] = hs[:, -1] = 1.0
+    waves = WaveField(x, y, hs, np.ones_like(hs), np.zeros_like(hs))
+    sea = Sea(ConstantSpeed(10.0), waves=waves)
+
+    def edges():
+        g = graph.build(sea, (1e3, 0.0), (59e3, 0.0), spacing_m=700.0)
+        tails = np.repeat(np.arange(g.indptr.size - 1), np.diff(g.indptr))
+        return {(int(a), int(b)) for a, b in zip(tails, g.heads)}
+
+    fast = edges()
+    monkeypatch.setattr(graph, 'RASTER_PREFILTER', False)
+    assert fast == edges()
+    assert len(fast) > 1000
