@@ -31,6 +31,7 @@
   <exec_depend>python3-netcdf4</exec_depend>
   <exec_depend>python3-cfgrib</exec_depend>
   <exec_depend>python3-eccodes</exec_depend>
+  <exec_depend>python3-distributed</exec_depend>
   <exec_depend>python3-global-land-mask-pip</exec_depend>
 
   <test_depend>ament_copyright</test_depend>

@@ -34,6 +34,7 @@ setup(
         'netCDF4>=1.6',
         'cfgrib>=0.9.10',
         'eccodes>=2.37',
+        'dask[distributed]>=2023.1',
         'global-land-mask>=1.0',
     ],
     extras_require={

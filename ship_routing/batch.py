@@ -1,0 +1,328 @@
+# Copyright 2026 ship_routing contributors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Beyond one route: departure sweeps, ensembles and fleets, as Dask tasks (issue #10).
+
+Each is many independent plans over the same fields.  :func:`run` plans a
+list of :class:`Job` through the one planning pipeline
+(:func:`ship_routing.solve.pipeline.plan`), serially or on a
+``dask.distributed`` cluster: the seas (fields) are scattered to every
+worker once, each task sends only its small job, and the results come back
+in job order, bitwise the same as a serial run (the same function on the
+same float arrays).  Without a client a ``LocalCluster`` on 127.0.0.1 is
+started for the call (workers = cores, one thread each, no dashboard) and
+stopped after it.
+
+* :func:`sweep` — one route per departure time; the best departure is the
+  least travel time (the earliest of equals).
+* :func:`ensemble` — one route per member (and the deterministic forecast),
+  each route then sailed through every member: mean, P90 and worst travel
+  time, and the route that minimises the chosen statistic.
+* :func:`fleet` — a list of voyages against the same forecast.
+"""
+
+import contextlib
+import dataclasses
+import math
+import os
+
+import numpy as np
+
+from ship_routing.solve import pipeline
+from ship_routing.solve import voyage
+from ship_routing.solve.errors import PlanningError
+
+#: Statistics a robust route can minimise.
+OBJECTIVES = ('mean', 'p90', 'worst')
+#: Environment of every worker process (BLAS threads would fight over the cores).
+WORKER_ENV = {'OPENBLAS_NUM_THREADS': '1', 'OMP_NUM_THREADS': '1', 'MKL_NUM_THREADS': '1'}
+
+
+@dataclasses.dataclass(frozen=True)
+class SeaFields:
+    """
+    The fields one plan needs: ``waves``, ``currents``, ``land``, ``chart_scale`` (or None).
+
+    Scattered to the workers once; a :class:`Job` names it by key.
+    """
+
+    waves: object = None
+    currents: object = None
+    land: object = None
+    chart_scale: object = None
+
+    def sea(self, ship, settings):
+        """Return the :class:`~ship_routing.sea.motion.Sea` of these fields (as the pipeline)."""
+        return pipeline.build_sea(ship, self.waves, self.currents, self.land,
+                                  settings.min_speed_ms, self.chart_scale)
+
+
+@dataclasses.dataclass(frozen=True)
+class Job:
+    """One plan: name, ship, start and goal (chart m), settings, departure (s), sea key."""
+
+    name: str
+    ship: object
+    start_xy: tuple
+    goal_xy: tuple
+    settings: pipeline.Settings
+    departure_time_s: float = 0.0
+    sea: str = 'forecast'
+
+
+@dataclasses.dataclass(frozen=True)
+class Outcome:
+    """
+    What one job gave: ``route`` (a :class:`~ship_routing.solve.route.Route`) or ``error``.
+
+    ``error_code`` is the :class:`~ship_routing.solve.errors.ErrorCode` value
+    (0 when planned); ``max_hs_m`` the largest significant wave height met at
+    the waypoints at their ETAs (NaN without waves); ``solve_s`` the plan's
+    wall time in the worker.
+    """
+
+    name: str
+    departure_time_s: float
+    route: object
+    error: str
+    error_code: int
+    max_hs_m: float
+    solve_s: float
+
+
+def plan_job(fields, job):
+    """Plan one :class:`Job` through the pipeline; refusals become an :class:`Outcome` too."""
+    try:
+        result = pipeline.plan(job.ship, fields.waves, job.start_xy, job.goal_xy, job.settings,
+                               currents=fields.currents, land=fields.land,
+                               departure_time_s=job.departure_time_s,
+                               chart_scale=fields.chart_scale, require_waves=False)
+    except PlanningError as err:
+        return Outcome(job.name, job.departure_time_s, None, str(err), int(err.code),
+                       math.nan, 0.0)
+    route = result.route
+    return Outcome(job.name, job.departure_time_s, route, '', 0,
+                   _max_height(fields.waves, route, job.departure_time_s), result.solve_s)
+
+
+def _max_height(waves, route, departure_time_s):
+    """Return the largest hs (m) at the route's waypoints at their ETAs (NaN without waves)."""
+    if waves is None:
+        return math.nan
+    t = departure_time_s + np.asarray(route.eta_s, dtype=float)
+    times = getattr(waves, 't', None)
+    if times is not None:
+        t = np.clip(t, times[0], times[-1])
+    hs = np.asarray(waves.sample(route.xy[:, 0], route.xy[:, 1], t).hs, dtype=float)
+    return float(np.nanmax(hs)) if np.isfinite(hs).any() else math.nan
+
+
+def sail_through(fields_by_name, ship, settings, xy, departure_time_s):
+    """Return the travel time (s) of the waypoints ``xy`` sailed through each named sea."""
+    out = {}
+    for name, fields in fields_by_name.items():
+        sailed = voyage.sail(fields.sea(ship, settings), xy, departure_time_s=departure_time_s,
+                             case=settings.case, chord_bearing=math.atan2(
+                                 xy[-1, 1] - xy[0, 1], xy[-1, 0] - xy[0, 0]))
+        out[name] = float(sailed.travel_time_s) if np.all(sailed.feasible) else math.inf
+    return out
+
+
+@contextlib.contextmanager
+def _client(client, scheduler, n_workers):
+    """Yield a Dask client: the one given, one connected to ``scheduler``, or a LocalCluster's."""
+    if client is not None:
+        yield client
+        return
+    from dask.distributed import Client, LocalCluster
+    if scheduler is not None:
+        with Client(scheduler) as connected:
+            yield connected
+        return
+    n = n_workers or os.cpu_count() or 1
+    with LocalCluster(n_workers=n, threads_per_worker=1, processes=True, host='127.0.0.1',
+                      dashboard_address=None, env=dict(WORKER_ENV)) as cluster, \
+            Client(cluster) as local:
+        yield local
+
+
+def run(jobs, seas, *, serial=False, client=None, scheduler=None, n_workers=None,
+        progress=False):
+    """
+    Plan every :class:`Job` of ``jobs`` through ``seas`` (key -> :class:`SeaFields`).
+
+    ``serial`` runs in this process without Dask; otherwise ``client`` (a
+    ``dask.distributed.Client``), a cluster at ``scheduler`` (an address), or
+    a LocalCluster on loopback with ``n_workers`` (default: cores).  The seas
+    are scattered once (broadcast); ``progress`` draws Dask's progress bar.
+    Return the :class:`Outcome` list in job order.
+    """
+    jobs = list(jobs)
+    missing = sorted({job.sea for job in jobs} - set(seas))
+    if missing:
+        raise ValueError(f'jobs name seas that were not given: {missing}')
+    if serial:
+        return [plan_job(seas[job.sea], job) for job in jobs]
+    with _client(client, scheduler, n_workers) as dask_client:
+        return _gathered(dask_client, plan_job, jobs, seas, progress)
+
+
+def _gathered(dask_client, function, jobs, seas, progress):
+    """Submit ``function(seas[job.sea], job)`` per job with the seas scattered once."""
+    scattered = dask_client.scatter(dict(seas), broadcast=True)
+    futures = [dask_client.submit(function, scattered[job.sea], job, pure=False)
+               for job in jobs]
+    if progress:
+        from dask.distributed import progress as bar
+        bar(futures)
+    return dask_client.gather(futures)
+
+
+# --- departure sweep -------------------------------------------------------------------
+
+@dataclasses.dataclass(frozen=True)
+class Sweep:
+    """The outcomes of a departure sweep, in departure order, and the ``best`` index (or None)."""
+
+    outcomes: list
+    best: int
+
+    def rows(self):
+        """Return one dict per departure (SI: seconds, metres) for tables and JSON."""
+        out = []
+        for k, o in enumerate(self.outcomes):
+            r = o.route
+            out.append({
+                'departure_time_s': o.departure_time_s,
+                'arrival_time_s': None if r is None else o.departure_time_s + r.travel_time_s,
+                'travel_time_s': None if r is None else r.travel_time_s,
+                'time_saved_s': None if r is None else r.great_circle_time_s - r.travel_time_s,
+                'max_hs_m': None if not math.isfinite(o.max_hs_m) else o.max_hs_m,
+                'converged': None if r is None else bool(r.converged),
+                'best': k == self.best, 'error': o.error or None})
+        return out
+
+
+def sweep(ship, fields, start_xy, goal_xy, settings, departures_s, **run_options):
+    """
+    Plan one route per departure (s on the fields' clock); return a :class:`Sweep`.
+
+    The best departure is the least travel time among the planned ones (the
+    earliest of equal times); ``run_options`` go to :func:`run`.
+    """
+    departures = [float(t) for t in departures_s]
+    if not departures:
+        raise ValueError('departures_s must name at least one departure, got []')
+    jobs = [Job(f'departure {k}', ship, tuple(start_xy), tuple(goal_xy), settings, t)
+            for k, t in enumerate(departures)]
+    outcomes = run(jobs, {'forecast': fields}, **run_options)
+    planned = [k for k, o in enumerate(outcomes) if o.route is not None]
+    best = min(planned, key=lambda k: (outcomes[k].route.travel_time_s, k)) if planned else None
+    return Sweep(outcomes, best)
+
+
+# --- ensembles -------------------------------------------------------------------------
+
+@dataclasses.dataclass(frozen=True)
+class Ensemble:
+    """
+    Member routes, each sailed through every member, and the robust choice.
+
+    ``outcomes`` name -> :class:`Outcome` (a route per member, and
+    'deterministic' when given); ``times_s`` name -> {member -> travel time s
+    of that route sailed through that member}; ``stats`` name -> {'mean',
+    'p90', 'worst'}; ``objective`` and ``recommended`` (the route name).
+    """
+
+    outcomes: dict
+    times_s: dict
+    stats: dict
+    objective: str
+    recommended: str
+
+
+def _cross_job(fields_by_name, job_xy):
+    """Dask task: one route's waypoints sailed through every member."""
+    ship, settings, xy, departure = job_xy
+    return sail_through(fields_by_name, ship, settings, xy, departure)
+
+
+def ensemble(ship, members, start_xy, goal_xy, settings, departure_time_s=0.0,
+             deterministic=None, objective='mean', **run_options):
+    """
+    Plan a route per member (name -> :class:`SeaFields`) and recommend a robust one.
+
+    Each member route (and the ``deterministic`` forecast's, when given) is
+    sailed through every member; the statistic ``objective`` ('mean', 'p90'
+    or 'worst') of its travel times picks the recommended route (ties: the
+    earlier name in member order, the deterministic route last).
+    """
+    if objective not in OBJECTIVES:
+        raise ValueError(f'objective must be one of {OBJECTIVES}, got {objective!r}')
+    members = dict(members)
+    if not members:
+        raise ValueError('members must hold at least one forecast, got none')
+    seas = dict(members)
+    if deterministic is not None:
+        seas['deterministic'] = deterministic
+    jobs = [Job(name, ship, tuple(start_xy), tuple(goal_xy), settings, float(departure_time_s),
+                sea=name) for name in seas]
+    outcomes = dict(zip(seas, run(jobs, seas, **run_options)))
+    routes = {name: o.route for name, o in outcomes.items() if o.route is not None}
+    if not routes:
+        raise PlanningError(outcomes[next(iter(outcomes))].error_code or 208,
+                            'no member could be planned: ' +
+                            '; '.join(f'{n}: {o.error}' for n, o in outcomes.items()))
+    cross = [(ship, settings, r.xy, float(departure_time_s)) for r in routes.values()]
+    if run_options.get('serial'):
+        sailed = [_cross_job(members, c) for c in cross]
+    else:
+        options = {k: run_options[k] for k in ('client', 'scheduler', 'n_workers')
+                   if k in run_options}
+        with _client(options.get('client'), options.get('scheduler'),
+                     options.get('n_workers')) as dask_client:
+            scattered = dask_client.scatter(members, broadcast=True)
+            futures = [dask_client.submit(_cross_job, scattered, c, pure=False) for c in cross]
+            sailed = dask_client.gather(futures)
+    times = dict(zip(routes, sailed))
+    stats = {name: _statistics(list(t.values())) for name, t in times.items()}
+    recommended = min(stats, key=lambda name: (stats[name][objective],
+                                               list(stats).index(name)))
+    return Ensemble(outcomes, times, stats, objective, recommended)
+
+
+def _statistics(times):
+    """Return mean, P90 and worst of travel times (inf where a route cannot be sailed)."""
+    arr = np.asarray(times, dtype=float)
+    if not np.all(np.isfinite(arr)):
+        return {'mean': math.inf, 'p90': math.inf, 'worst': math.inf}
+    return {'mean': float(arr.mean()), 'p90': float(np.percentile(arr, 90.0)),
+            'worst': float(arr.max())}
+
+
+# --- fleets ----------------------------------------------------------------------------
+
+@dataclasses.dataclass(frozen=True)
+class Voyage:
+    """One voyage of a fleet: name, start and goal (chart m), departure (s), ship."""
+
+    name: str
+    start_xy: tuple
+    goal_xy: tuple
+    departure_time_s: float
+    ship: object
+
+
+def fleet(voyages, fields, settings, **run_options):
+    """Plan every :class:`Voyage` against the same fields; return the outcomes in order."""
+    voyages = list(voyages)
+    names = [v.name for v in voyages]
+    if len(set(names)) != len(names):
+        raise ValueError(f'voyage names must be unique, got {names}')
+    jobs = [Job(v.name, v.ship, tuple(v.start_xy), tuple(v.goal_xy), settings,
+                float(v.departure_time_s)) for v in voyages]
+    return run(jobs, {'forecast': fields}, **run_options)
+
+
+__all__ = ['Ensemble', 'ensemble', 'fleet', 'Job', 'OBJECTIVES', 'Outcome', 'plan_job', 'run',
+           'sail_through', 'SeaFields', 'Sweep', 'sweep', 'Voyage']

@@ -1,0 +1,121 @@
+# Copyright 2026 ship_routing contributors
+# SPDX-License-Identifier: Apache-2.0
+"""Departure sweeps, ensembles and fleets, serial and on a real Dask LocalCluster (issue #10)."""
+
+import numpy as np
+import pytest
+
+from ship_routing import batch
+from ship_routing.sea import fields
+from ship_routing.sea import speed_models
+from ship_routing.solve import pipeline
+from ship_routing.units import h_to_s, kn_to_ms, nm_to_m
+
+SHIP = speed_models.ContinuousWaveModel.named('eq13')      # 18 - (0.30 + 0.15 cos) H kn
+X = nm_to_m(np.linspace(-60.0, 660.0, 37))
+Y = nm_to_m(np.linspace(-240.0, 240.0, 25))
+START, GOAL = (0.0, 0.0), (nm_to_m(600.0), 0.0)
+SETTINGS = pipeline.Settings(case=2, spacing_m=nm_to_m(60.0), tol_m=nm_to_m(0.01))
+
+
+def _storm_passes(t_calm_h):
+    """Head seas of 8 m everywhere until t_calm_h - 6 h, calm from t_calm_h on (6-hourly slabs)."""
+    t_h = np.arange(0.0, 121.0, 6.0)
+    hs = np.where(t_h < t_calm_h, 8.0, 0.0)[:, None, None] * np.ones((1, Y.size, X.size))
+    towards_west = -np.ones_like(hs)
+    return fields.WaveField(X, Y, hs, towards_west, np.zeros_like(hs), t=h_to_s(t_h))
+
+
+def test_sweep_finds_the_first_departure_after_the_storm_has_crossed():
+    """Storm until 36 h (gone by 42 h): leaving at 42 h sails calm water, 600 n mi / 18 kn."""
+    sea = batch.SeaFields(waves=_storm_passes(42.0))
+    departures = h_to_s(np.arange(0.0, 61.0, 6.0))
+    result = batch.sweep(SHIP, sea, START, GOAL, SETTINGS, departures, serial=True)
+    rows = result.rows()
+    assert result.best == 7 and rows[7]['best'] and sum(r['best'] for r in rows) == 1
+    calm_h = 600.0 / 18.0
+    assert rows[7]['travel_time_s'] == pytest.approx(h_to_s(calm_h), rel=1e-6)
+    # Leaving earlier meets the 8 m head sea (18 - 0.45 x 26.2 ft = 6.2 kn) for a while.
+    for k in range(7):
+        assert rows[k]['travel_time_s'] > h_to_s(calm_h) * 1.05, k
+        assert rows[k]['max_hs_m'] == pytest.approx(8.0, abs=1e-9)
+    assert rows[7]['max_hs_m'] == 0.0
+    assert rows[0]['travel_time_s'] > h_to_s(36.0)       # 6.2 kn for most of 36 h first
+    assert all(r['converged'] for r in rows)
+
+
+def _storm(centre_y_nm, peak_m=10.0, sigma_nm=45.0):
+    gx, gy = np.meshgrid(X, Y)
+    r2 = (gx - nm_to_m(300.0)) ** 2 + (gy - nm_to_m(centre_y_nm)) ** 2
+    return peak_m * np.exp(-0.5 * r2 / nm_to_m(sigma_nm) ** 2)
+
+
+def _member(*centres_nm):
+    hs = np.maximum.reduce([_storm(c) for c in centres_nm])
+    return batch.SeaFields(waves=fields.WaveField(X, Y, hs, -np.ones_like(hs),
+                                                  np.zeros_like(hs)))
+
+
+def test_ensemble_worst_recommends_the_route_that_avoids_every_storm():
+    """Members differ only in where the storm lies; the control holds all three storms."""
+    members = {'north': _member(60.0), 'centre': _member(0.0), 'south': _member(-60.0)}
+    result = batch.ensemble(SHIP, members, START, GOAL, SETTINGS, deterministic=_member(
+        60.0, 0.0, -60.0), objective='worst', serial=True)
+    assert set(result.times_s) == {'north', 'centre', 'south', 'deterministic'}
+    assert result.recommended == 'deterministic'
+    route = result.outcomes['deterministic'].route
+    for name, member in members.items():
+        hs = member.waves.sample(route.xy[:, 0], route.xy[:, 1]).hs
+        assert hs.max() < 2.0, name                       # clear of every storm's core
+    worst = {name: s['worst'] for name, s in result.stats.items()}
+    assert all(worst['deterministic'] < w for n, w in worst.items() if n != 'deterministic')
+    # Each member's own route is the fastest in its own member (it was planned there).
+    for name in members:
+        own = result.times_s[name][name]
+        assert all(own <= result.times_s[other][name] * (1 + 1e-9) for other in result.times_s)
+    stats = result.stats['north']
+    times = sorted(result.times_s['north'].values())
+    assert stats['worst'] == times[-1] and stats['mean'] == pytest.approx(np.mean(times))
+    assert stats['p90'] == pytest.approx(np.percentile(times, 90.0))
+
+
+def test_ensemble_refuses_an_unknown_objective():
+    with pytest.raises(ValueError, match='objective must be one of'):
+        batch.ensemble(SHIP, {'a': _member(0.0)}, START, GOAL, SETTINGS, objective='median',
+                       serial=True)
+
+
+def test_fleet_plans_every_voyage_in_order_and_refuses_duplicate_names():
+    calm = batch.SeaFields()
+    voyages = [batch.Voyage('east', START, GOAL, 0.0, SHIP),
+               batch.Voyage('north', START, (0.0, nm_to_m(120.0)), 0.0,
+                            speed_models.ConstantSpeed(12.0))]
+    out = batch.fleet(voyages, calm, SETTINGS, serial=True)
+    assert [o.name for o in out] == ['east', 'north']
+    assert out[0].route.travel_time_s == pytest.approx(nm_to_m(600.0) / kn_to_ms(18.0),
+                                                       rel=1e-9)
+    assert out[1].route.travel_time_s == pytest.approx(nm_to_m(120.0) / kn_to_ms(12.0),
+                                                       rel=1e-9)
+    with pytest.raises(ValueError, match='voyage names must be unique'):
+        batch.fleet(voyages + voyages[:1], calm, SETTINGS, serial=True)
+
+
+def test_a_refused_job_is_an_outcome_not_an_exception():
+    job = batch.Job('same place', SHIP, START, START, SETTINGS)
+    (out,) = batch.run([job], {'forecast': batch.SeaFields()}, serial=True)
+    assert out.route is None and out.error_code == 208 and 'equals the start' in out.error
+
+
+def test_serial_and_dask_localcluster_give_bitwise_equal_routes():
+    """A real LocalCluster on loopback (2 workers), started and stopped here."""
+    pytest.importorskip('dask.distributed')
+    sea = batch.SeaFields(waves=_storm_passes(30.0))
+    departures = h_to_s(np.array([0.0, 12.0, 24.0, 36.0]))
+    serial = batch.sweep(SHIP, sea, START, GOAL, SETTINGS, departures, serial=True)
+    dask = batch.sweep(SHIP, sea, START, GOAL, SETTINGS, departures, n_workers=2)
+    assert dask.best == serial.best
+    for a, b in zip(serial.outcomes, dask.outcomes):
+        assert a.route.travel_time_s == b.route.travel_time_s
+        assert np.array_equal(a.route.xy, b.route.xy)
+        assert np.array_equal(a.route.eta_s, b.route.eta_s)
+        assert a.max_hs_m == b.max_hs_m or (np.isnan(a.max_hs_m) and np.isnan(b.max_hs_m))
