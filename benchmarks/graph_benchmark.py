@@ -9,9 +9,10 @@ Seas: the analytic Hamilton sea (SPEC §5, Hmax 20 ft, Case 2, start (0, 0),
 goal (4800 n mi, 0)); a 221 x 121 gridded sea (Hamilton waves sampled every
 20 n mi, ``WaveField``, plus a ``CurrentField`` of two 1.5 kn bands), start
 (200, 0) and goal (4200, 0) n mi; the same with a land layout (an island on
-the chord and a peninsula from the south); the gridded sea with five forecast
-slabs (time-dependent).  For each: nodes, edges, the median wall time of
-``graph.search`` and of its phases (lattice, navigability, pricing, assembly, kernel),
+the chord and a peninsula from the south) on the 20 n mi grid and on 5 n mi
+land cells; the gridded sea with five daily forecast slabs (time-dependent).
+For each: nodes, edges, the median wall time of ``graph.search`` and of its
+phases (lattice, navigability, pricing, assembly, kernel),
 then the static shortest path on the same graph by the numba kernel, by
 :func:`scipy.sparse.csgraph.dijkstra` and by a pure-Python ``heapq``
 Dijkstra, with ratios to the numba kernel (the baseline, measured in the
@@ -74,7 +75,10 @@ def _waves(x, y, n_t=1):
     return WaveField(x, y, np.array(hss), np.array(dxs), np.array(dys), t=t)
 
 
-def _land(x, y):
+def _land(x, y, cell_nm=None):
+    if cell_nm is not None:
+        x = np.arange(x[0], x[-1] + 1.0, cell_nm * NM)
+        y = np.arange(y[0], y[-1] + 1.0, cell_nm * NM)
     gx, gy = np.meshgrid(x, y)
     island = np.hypot(gx - 1500 * NM, gy - 20 * NM) < 150 * NM
     peninsula = (np.abs(gx - 3000 * NM) < 60 * NM) & (gy < 500 * NM)
@@ -93,6 +97,8 @@ def scenarios():
                                          **kw), start, goal, 2
     yield 'grid + currents + land', Sea(ship, waves=_waves(x, y), currents=_currents(x, y),
                                         land=_land(x, y), **kw), start, goal, 2
+    yield 'same, land cells 5 n mi', Sea(ship, waves=_waves(x, y), currents=_currents(x, y),
+                                         land=_land(x, y, 5.0), **kw), start, goal, 2
     yield 'grid 5 slabs (time)', Sea(ship, waves=_waves(x, y, 5), currents=_currents(x, y, 5),
                                      **kw), start, goal, 2
 

@@ -598,3 +598,13 @@ def test_raster_prefilter_matches_the_dense_check_on_missing_data_and_field_edge
     monkeypatch.setattr(graph, 'RASTER_PREFILTER', False)
     assert fast == edges()
     assert len(fast) > 1000
+
+
+def test_dilate_is_a_square_max_filter():
+    from scipy import ndimage
+    rng = np.random.default_rng(1)
+    mask = rng.random((9, 13)) < 0.08
+    for reach in (0, 1, 2):
+        want = ndimage.binary_dilation(mask, np.ones((2 * reach + 1,) * 2, dtype=bool)) \
+            if reach else mask
+        np.testing.assert_array_equal(graph._dilate(mask, reach), want)

@@ -52,7 +52,6 @@ import time
 
 import numba
 import numpy as np
-from scipy import ndimage
 
 from ship_routing.solve import legs
 from ship_routing.solve import track as trk
@@ -86,8 +85,10 @@ RASTER_PREFILTER = True
 DENSE_FRACTION = 0.125
 #: Raster spacing of that check over the sea's resolution (< 1: a point strictly inside each cell).
 RASTER_FRACTION = 0.99
-#: Raster steps (per axis) around a segment's samples that must hold no hazard (1 suffices).
-RASTER_REACH = 2
+#: Raster steps (per axis) around a segment's samples that must hold no hazard ...
+RASTER_REACH = 1
+#: ... with the samples this fraction of a raster step apart (see _clear_of_hazards).
+RASTER_SAMPLE_FRACTION = 0.9
 #: An unreachable goal is searched again at this factor of the spacing ...
 REFINE_FACTOR = 0.5
 #: ... while the node budget lets the spacing shrink at least to this fraction of the last.
@@ -429,24 +430,57 @@ def _navigable_pairs(sea, lat, offsets, pairs, t, resolution):
     """
     Return the node pairs of each direction whose edge is navigable all along.
 
-    Every edge near something not navigable (the others are cleared by
-    :func:`_clear_of_hazards` at ``resolution``) is sampled at most
-    ``DENSE_FRACTION·resolution`` apart, ends included, by
-    :func:`ship_routing.solve.legs.segments_navigable`.
+    Every edge is judged on the dense samples of
+    :func:`ship_routing.solve.legs.segments_navigable` at most
+    ``DENSE_FRACTION·resolution`` apart, ends included, but only the
+    samples that can meet a hazard are asked: :func:`_clear_of_hazards`
+    clears the edges far from every hazard and, for the others, says which
+    stretches lie near one (the same verdict as every sample, at a fraction
+    of the points; ``RASTER_PREFILTER = False`` asks them all).
     """
     nodes = lat.xy()
     sizes = [len(a) for a, _ in pairs]
     all_a = np.concatenate([a for a, _ in pairs])
     all_b = np.concatenate([b for _, b in pairs])
     ax, ay, bx, by = nodes[all_a, 0], nodes[all_a, 1], nodes[all_b, 0], nodes[all_b, 1]
-    good = _clear_of_hazards(sea, lat, resolution, ax, ay, bx, by, t) if RASTER_PREFILTER \
-        else np.zeros(all_a.size, dtype=bool)
-    check = np.flatnonzero(~good)
-    if check.size:
-        good[check] = legs.segments_navigable(sea, ax[check], ay[check], bx[check], by[check],
-                                              t, DENSE_FRACTION * resolution)
+    dense = DENSE_FRACTION * resolution
+    if RASTER_PREFILTER:
+        good, (edge, lo, hi) = _clear_of_hazards(sea, lat, resolution, ax, ay, bx, by, t)
+        if edge.size:
+            good[np.unique(edge)] = _stretches_navigable(sea, ax, ay, bx, by, t, dense,
+                                                         edge, lo, hi)
+    else:
+        good = legs.segments_navigable(sea, ax, ay, bx, by, t, dense)
     splits = np.cumsum(sizes)[:-1]
     return [(a[g], b[g]) for (a, b), g in zip(pairs, np.split(good, splits))]
+
+
+def _stretches_navigable(sea, ax, ay, bx, by, t, step, edge, lo, hi):
+    """
+    Return, for each edge in ``np.unique(edge)``, whether its dense samples are navigable.
+
+    The samples are :func:`legs.segments_navigable`'s (``sample_count``
+    points at fractions ``k/(n − 1)``), but only those whose fraction lies
+    in one of the edge's stretches ``[lo, hi]``; the rest are known clear.
+    """
+    ids, inverse = np.unique(edge, return_inverse=True)
+    length = np.hypot(bx[ids] - ax[ids], by[ids] - ay[ids])
+    counts = legs.sample_count(length, step)
+    last = (counts - 1)[inverse]
+    k0 = np.clip(np.floor(lo * last).astype(np.int64), 0, last)
+    k1 = np.clip(np.ceil(hi * last).astype(np.int64), 0, last)
+    span = k1 - k0 + 1
+    owner = np.repeat(inverse, span)
+    first = np.concatenate(([0], np.cumsum(span)[:-1]))
+    k = np.repeat(k0, span) + (np.arange(owner.size) - np.repeat(first, span))
+    key = np.unique(owner * (int(counts.max()) + 1) + k)
+    owner, k = np.divmod(key, int(counts.max()) + 1)
+    e = ids[owner]
+    frac = k / (counts[owner] - 1.0)
+    x = ax[e] + frac * (bx - ax)[e]
+    y = ay[e] + frac * (by - ay)[e]
+    ok = legs.navigable_points(sea, x, y, t)
+    return np.bincount(owner[~ok], minlength=ids.size) == 0
 
 
 def _clear_of_hazards(sea, lat, resolution, ax, ay, bx, by, t):
@@ -461,10 +495,14 @@ def _clear_of_hazards(sea, lat, resolution, ax, ay, bx, by, t):
     wide, so a cell met by a segment at p holds a raster point q strictly
     inside it with ``|q − p| < d`` per axis.  First, a segment whose bounding
     box grown by ``resolution + d`` holds no bad raster point is clear
-    (summed-area table, O(1) each); the rest are sampled every ``d`` and
-    clear when no bad raster point lies within ``RASTER_REACH`` raster
-    steps (per axis) of any sample's nearest raster point (the bound above
-    needs 1).  The others (False) are left to the dense check.
+    (summed-area table, O(1) each); the rest are sampled ``g =
+    RASTER_SAMPLE_FRACTION·d`` apart and clear when no bad raster point lies
+    within ``RASTER_REACH`` raster steps (per axis) of any sample's nearest
+    raster point (q is within ``d + g/2 + d/2 < 2d`` of it, i.e. one step).
+    Return ``(clear, (edge, lo, hi))``: the others (False) are left to the
+    dense check, on the stretches ``[lo, hi]`` (fractions along segment
+    ``edge``) within a sample gap of a sample near a hazard: where the
+    segment can meet one.
     """
     res = float(resolution)
     step = RASTER_FRACTION * res
@@ -475,7 +513,8 @@ def _clear_of_hazards(sea, lat, resolution, ax, ay, bx, by, t):
     gx, gy = np.meshgrid(x0 + step * np.arange(kx), y0 + step * np.arange(ky))
     bad = ~legs.navigable_points(sea, gx, gy, t).reshape(gx.shape)
     if not bad.any():
-        return np.ones(ax.size, dtype=bool)
+        return np.ones(ax.size, dtype=bool), (np.zeros(0, dtype=np.int64), np.zeros(0),
+                                              np.zeros(0))
     table = np.zeros((ky + 1, kx + 1), dtype=np.int64)
     np.cumsum(np.cumsum(bad, axis=0), axis=1, out=table[1:, 1:])
     pad = res + step
@@ -487,10 +526,10 @@ def _clear_of_hazards(sea, lat, resolution, ax, ay, bx, by, t):
     clear = hits == 0
     near = np.flatnonzero(~clear)
     if near.size:
-        reach = 2 * RASTER_REACH + 1
-        grown = ndimage.binary_dilation(bad, structure=np.ones((reach, reach), dtype=bool))
+        grown = _dilate(bad, RASTER_REACH)
         sx, sy, ex, ey = ax[near], ay[near], bx[near], by[near]
-        counts = np.ceil(np.hypot(ex - sx, ey - sy) / step).astype(np.int64) + 1
+        gap = RASTER_SAMPLE_FRACTION * step
+        counts = np.ceil(np.hypot(ex - sx, ey - sy) / gap).astype(np.int64) + 1
         owner = np.repeat(np.arange(near.size), counts)
         first = np.concatenate(([0], np.cumsum(counts)[:-1]))
         frac = (np.arange(owner.size) - first[owner]) / np.maximum(counts[owner] - 1, 1)
@@ -498,9 +537,32 @@ def _clear_of_hazards(sea, lat, resolution, ax, ay, bx, by, t):
                      0, kx - 1)
         cj = np.clip(np.rint((sy[owner] + frac * (ey - sy)[owner] - y0) / step).astype(np.int64),
                      0, ky - 1)
-        touched = np.bincount(owner[grown[cj, ci]], minlength=near.size)
+        hit = grown[cj, ci]
+        touched = np.bincount(owner[hit], minlength=near.size)
         clear[near[touched == 0]] = True
-    return clear
+        # The stretches a hazard can be met on: a gap either side of each sample near one.
+        width = gap / np.maximum(np.hypot(ex - sx, ey - sy), 1e-300)
+        edge = near[owner[hit]]
+        centre = frac[hit]
+        return clear, (edge, np.maximum(centre - width[owner[hit]], 0.0),
+                       np.minimum(centre + width[owner[hit]], 1.0))
+    return clear, (np.zeros(0, dtype=np.int64), np.zeros(0), np.zeros(0))
+
+
+def _dilate(mask, reach):
+    """Return ``mask`` grown by ``reach`` cells along each axis (a square max filter)."""
+    out = mask.copy()
+    for axis in (0, 1):
+        grown = out.copy()
+        n = out.shape[axis]
+        for k in range(1, min(reach, n - 1) + 1):
+            lo = [slice(None)] * 2
+            hi = [slice(None)] * 2
+            lo[axis], hi[axis] = slice(0, n - k), slice(k, n)
+            grown[tuple(lo)] |= out[tuple(hi)]
+            grown[tuple(hi)] |= out[tuple(lo)]
+        out = grown
+    return out
 
 
 # --- the graph -----------------------------------------------------------------------
