@@ -141,7 +141,7 @@ def test_a_sea_in_files_plans_as_the_same_sea_given_analytically(tmp_path):
 
 @pytest.fixture(scope='module')
 def north_atlantic(tmp_path_factory):
-    """The example's forecast (smaller: 1/4° waves every 24 h, 1/2° currents)."""
+    """Write the example's forecast (smaller: 1/4° waves every 24 h, 1/2° currents)."""
     folder = tmp_path_factory.mktemp('north_atlantic')
     make = _example_module()
     make.write_waves(folder / 'ww3.grib2', step_deg=0.25, steps_h=range(0, 241, 24),
@@ -222,8 +222,8 @@ def test_harbour_to_harbour_end_points_move_to_the_nearest_navigable_cell(north_
     for xy in (sc.start_xy, sc.goal_xy):
         assert not sc.land.is_land(*xy)
     text = ' '.join(sc.warnings)
-    assert 'departure 48°27.6\'N 005°05.4\'W' in text and 'moved %.1f n mi' % moved[0] in text
-    assert 'arrival 41°04.2\'N 071°51.6\'W' in text and 'moved %.1f n mi' % moved[1] in text
+    assert "departure 48°27.6'N 005°05.4'W" in text and 'moved %.1f n mi' % moved[0] in text
+    assert "arrival 41°04.2'N 071°51.6'W" in text and 'moved %.1f n mi' % moved[1] in text
     route = sc.plan()
     assert route.feasible
     assert np.allclose(route.xy[0], sc.start_xy) and np.allclose(route.xy[-1], sc.goal_xy)

@@ -206,3 +206,61 @@ def test_calm_sea_plans_the_great_circle_at_calm_speed():
     assert abs(chord / gc_m - 1.0) > 0.01      # the chord is not what was sailed
     field = sc.wave_field(route.xy)
     assert field.hs.max() == 0.0 and field.x[0] < route.xy[:, 0].min()
+
+
+# --------------------------------------------------------------------------
+# forecast files, land and the clock (issue #8)
+
+
+def test_forecast_and_land_keys_are_checked_by_name():
+    """sea.waves grib needs a path; land is builtin or none (builtin by default)."""
+    with pytest.raises(ValueError, match=r'sea\.waves\.path is required'):
+        build(sea={'waves': {'type': 'grib'}})
+    with pytest.raises(ValueError, match=r'sea\.currents\.path must be the path of a NetCDF'):
+        build(sea={'currents': {'type': 'netcdf', 'path': ''}})
+    with pytest.raises(ValueError, match=r"land must be one of builtin, none, got 'gshhg'"):
+        build(land='gshhg')
+    assert build().land_source == 'builtin'
+    assert build(land='none').land is None
+
+
+def test_forecast_paths_are_relative_to_the_scenario_file(tmp_path):
+    """A missing file is named by its full path beside the scenario."""
+    path = tmp_path / 'sc.yaml'
+    path.write_text('departure: 2026-01-15T00:00:00Z\nfrom: [45, -30]\nto: [40, -20]\n'
+                    'ship: {model: eq13}\nsea: {waves: {type: grib, path: w.grib2}}\n',
+                    encoding='utf-8')
+    with pytest.raises(ValueError, match='%s: no such file' % (tmp_path / 'w.grib2')):
+        scenario.load_scenario(path)
+    with pytest.raises(ValueError, match='other.grib2: no such file'):   # --waves wins
+        scenario.load_scenario(path, waves=tmp_path / 'other.grib2', land='none')
+
+
+def test_combined_land_is_the_union_of_its_masks():
+    """is_land/contains are the exact union; the raster is the finest grid's, both at centres."""
+    from ship_routing.sea.fields import LandMask
+    fine = LandMask(np.arange(10.0), np.arange(6.0), np.zeros((6, 10), dtype=bool))
+    coarse_land = np.zeros((3, 3), dtype=bool)
+    coarse_land[1, 1] = True                        # the cell round (4, 4)
+    coarse = LandMask([0.0, 4.0, 8.0], [0.0, 4.0, 8.0], coarse_land)
+    both = scenario.combine_land([None, fine, coarse])
+    assert (both.x is fine.x) and both.land.shape == (6, 10)
+    assert bool(both.is_land(4.0, 4.0)) and bool(both.is_land(5.9, 5.9))
+    assert not bool(both.is_land(6.1, 4.0)) and not bool(both.is_land(1.0, 1.0))
+    assert bool(both.contains(9.5, 9.0)) and not bool(both.contains(11.0, 0.0))
+    assert both.land[4, 4] and both.land[5, 5] and not both.land[4, 6]
+    # The coarse cell spans [2, 6) each way: fine centres 2..5 in x and y.
+    assert both.land.sum() == 16 and both.land[2:6, 2:6].all()
+    assert scenario.combine_land([None]) is None and scenario.combine_land([fine]) is fine
+
+
+def test_wave_data_gaps_grow_by_one_cell():
+    """A WaveField is NaN wherever a bilinear corner is: the mask grows by 3 x 3 cells."""
+    from types import SimpleNamespace
+    from ship_routing.sea.fields import LandMask
+    land = np.zeros((5, 5), dtype=bool)
+    land[2, 2] = True
+    fc = SimpleNamespace(missing=LandMask(np.arange(5.0), np.arange(5.0), land))
+    grown = scenario.no_data_mask('waves', fc)
+    assert grown.land.sum() == 9 and grown.land[1:4, 1:4].all()
+    assert scenario.no_data_mask('currents', fc) is fc.missing
