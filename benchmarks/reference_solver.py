@@ -30,6 +30,11 @@ Shares nothing with :mod:`ship_routing.solve`; it asks only the medium
    Feasibility (no leg touching land at <= 1 n mi samples) is verified at the end.
 
 :func:`reference_route` runs the three and returns a :class:`ReferenceResult`.
+A medium without ``ship`` (a formula) may give ``speed_guess_ms``,
+``max_speed_ms`` (a true upper bound of the chart speed: the buckets need it)
+and ``time_dependent``.  ``python benchmarks/reference_solver.py`` runs
+:func:`self_check` against closed forms (SPEC §4 problems 1 in a changing
+speed, and 2 at 12 and 48 legs: the polyline's O(N⁻²) excess).
 """
 
 import dataclasses
@@ -46,6 +51,8 @@ STEPS = np.array([(a, b) for a in range(-3, 4) for b in range(-3, 4)
                   if (a, b) != (0, 0) and math.gcd(abs(a), abs(b)) == 1], dtype=int)
 #: Land checks sample legs at most this far apart (m).
 LAND_STEP_M = 0.5 * NM
+#: Newton steps at most in a changing sea (each costs ~130 leg-time passes there).
+DYNAMIC_NEWTON_STEPS = 4
 #: Large finite stand-in for the time of a leg that cannot be sailed (s).
 INFEASIBLE_S = 1e12
 
@@ -116,8 +123,19 @@ def chart_speed(sea, x, y, track, t):
     return np.asarray(m.chart_speed, dtype=float), np.asarray(m.feasible, dtype=bool)
 
 
+def _speed_guess(sea):
+    """Return a typical speed (m/s) to start the integrator and the graph's estimates from."""
+    ship = getattr(sea, 'ship', None)
+    if ship is not None:
+        return max(float(ship.calm_speed_ms), 1e-9)
+    return max(float(getattr(sea, 'speed_guess_ms', 1.0)), 1e-9)
+
+
 def max_chart_speed(sea):
     """Return an upper bound (m/s) of the chart speed anywhere (calm speed + fastest current)."""
+    bound = getattr(sea, 'max_speed_ms', None)
+    if bound is not None:
+        return float(bound)
     ship = sea.ship
     rel = np.linspace(-math.pi, math.pi, 721)
     v = max(float(ship.calm_speed_ms), float(np.max(ship.speed(np.zeros_like(rel), rel))))
@@ -238,7 +256,7 @@ def dense_dp(sea, start_xy, goal_xy, *, spacing_m=8.0 * NM, departure_time_s=0.0
         length = step_len[di]
         t_src = g[src]
         # The midpoint price at the time the ship is there (two passes of tau).
-        tau = length / max(float(sea.ship.calm_speed_ms), 1e-9)
+        tau = length / _speed_guess(sea)
         for _ in range(2):
             v, feas = chart_speed(sea, mx, my, step_yaw[di], t_src + 0.5 * tau)
             tau = np.where(feas & (v > 0.0), length / np.where(v > 0.0, v, 1.0), np.inf)
@@ -289,6 +307,9 @@ def _collocation(q):
 
 
 _COLLOCATION = {}
+#: The last collocation times, a warm start for the next polyline of the same shape.
+_WARM = {}
+_STATS = {}
 
 
 def _pieces(sea, xy, extra=None):
@@ -330,14 +351,20 @@ def _picard(sea, xy, fr, q, departure, departures, tol_s, max_iter):
     px = a[:, 0, None, None] + un * d[:, 0, None, None]
     py = a[:, 1, None, None] + un * d[:, 1, None, None]
     track = np.broadcast_to(yaw[:, None, None], px.shape)
-    static = time_window(sea) is None
-    v0 = max(float(sea.ship.calm_speed_ms), 1e-9)
+    static = time_window(sea) is None and not getattr(sea, 'time_dependent', False)
+    v0 = _speed_guess(sea)
     if departures is None:
         base = departure + np.cumsum(np.concatenate(([0.0], length[:-1]))) / v0
     else:
         base = np.asarray(departures, dtype=float)
     t_nodes = base[:, None, None] + un * length[:, None, None] / v0
-    for _ in range(1 if static else max_iter):
+    key = (t_nodes.shape, departures is None)
+    origin = np.full(len(a), float(departure)) if departures is None else base
+    warm = _WARM.get(key)
+    if warm is not None and not static:
+        # The last solution of the same shape (usually a nearby polyline): far fewer sweeps.
+        t_nodes = warm[0] + (origin - warm[1])[:, None, None]
+    for sweep in range(1 if static else max_iter):
         v, feas = chart_speed(sea, px, py, track, t_nodes)
         ok = feas & (v > 0.0)
         f = np.where(ok, 1.0 / np.where(ok, v, 1.0), 0.0)
@@ -354,11 +381,17 @@ def _picard(sea, xy, fr, q, departure, departures, tol_s, max_iter):
         t_nodes = new
         if change <= tol_s:
             break
+    _STATS['sweeps'] = _STATS.get('sweeps', 0) + sweep + 1
+    _STATS['calls'] = _STATS.get('calls', 0) + 1
+    if not static:
+        if len(_WARM) > 16:
+            _WARM.clear()
+        _WARM[key] = (t_nodes, origin)
     return start, t_nodes, piece, ok.reshape(len(a), -1).all(axis=1)
 
 
 def leg_times(sea, xy, departure_time_s=0.0, *, departures=None, nodes=8, tol_s=1e-7,
-              max_iter=60):
+              max_iter=60, split_slabs=True):
     """
     Return ``(tau (N,), feasible (N,))``: the true time of each straight leg of ``xy``.
 
@@ -366,13 +399,14 @@ def leg_times(sea, xy, departure_time_s=0.0, *, departures=None, nodes=8, tol_s=
     the slab times crossed (see the module doc).  ``departures`` (N,) fixes
     each leg's departure time (legs then independent); otherwise the legs
     are sailed one after another from ``departure_time_s``.  Infeasible legs
-    get ``INFEASIBLE_S``.
+    get ``INFEASIBLE_S``.  ``split_slabs=False`` skips the second pass that
+    splits pieces at slab times (the optimiser's cheaper, still smooth price).
     """
     xy = np.asarray(xy, dtype=float)
     fr = _pieces(sea, xy)
     start, t_nodes, piece, ok = _picard(sea, xy, fr, nodes, departure_time_s, departures,
                                         tol_s, max_iter)
-    slabs = _slab_times(sea)
+    slabs = _slab_times(sea) if split_slabs else None
     if slabs is not None:
         # Split pieces where the ship crosses a slab time (the interpolant's kink in t).
         end = start + piece
@@ -454,7 +488,7 @@ def polish(sea, xy0, departure_time_s=0.0, *, fd_step_m=20.0, max_iter=60,
     penalty = _LandPenalty(getattr(sea, 'land', None))
     box = field_box(sea) if box is None else box
     scale = NM
-    dynamic = time_window(sea) is not None
+    dynamic = time_window(sea) is not None or bool(getattr(sea, 'time_dependent', False))
     colours = [np.arange(1, n, 2), np.arange(2, n, 2)]
 
     def unpack(z):
@@ -464,14 +498,14 @@ def polish(sea, xy0, departure_time_s=0.0, *, fd_step_m=20.0, max_iter=60,
 
     def fun(z, weight):
         xy = unpack(z)
-        tau, ok = leg_times(sea, xy, departure_time_s)
+        tau, ok = leg_times(sea, xy, departure_time_s, split_slabs=False)
         pen = penalty(xy)
         value = float(tau.sum() + weight * pen.sum())
         dep = departure_time_s + np.concatenate(([0.0], np.cumsum(tau)[:-1]))
         # Sensitivity of each leg to its departure time, then the adjoint weights.
         if dynamic and ok.all():
-            hi, _ = leg_times(sea, xy, departures=dep + 30.0)
-            lo, _ = leg_times(sea, xy, departures=dep - 30.0)
+            hi, _ = leg_times(sea, xy, departures=dep + 30.0, split_slabs=False)
+            lo, _ = leg_times(sea, xy, departures=dep - 30.0, split_slabs=False)
             a = (hi - lo) / 60.0
         else:
             a = np.zeros(n)
@@ -487,8 +521,8 @@ def polish(sea, xy0, departure_time_s=0.0, *, fd_step_m=20.0, max_iter=60,
                 for sign in (1.0, -1.0):
                     xp = xy.copy()
                     xp[idx, k] += sign * fd_step_m
-                    tp, _ = leg_times(sea, xp, departures=dep) if dynamic else \
-                        leg_times(sea, xp, departure_time_s)
+                    tp, _ = leg_times(sea, xp, departures=dep, split_slabs=False) \
+                        if dynamic else leg_times(sea, xp, departure_time_s)
                     parts.append(lam * tp + weight * penalty(xp))
                 diff = (parts[0] - parts[1]) / (2.0 * fd_step_m)
                 grad[idx, k] = diff[idx - 1] + diff[idx]
@@ -515,7 +549,8 @@ def polish(sea, xy0, departure_time_s=0.0, *, fd_step_m=20.0, max_iter=60,
                                 'maxcor': 20})
         z = res.x
         iterations += int(res.nit)
-        z, steps, message = _newton(lambda zz: fun(zz, weight), z, lower, upper, newton_steps)
+        steps_allowed = min(newton_steps, DYNAMIC_NEWTON_STEPS) if dynamic else newton_steps
+        z, steps, message = _newton(lambda zz: fun(zz, weight), z, lower, upper, steps_allowed)
         iterations += steps
         if not legs_on_land(sea, unpack(z), LAND_STEP_M).any():
             break
@@ -615,3 +650,61 @@ def reference_route(sea, start_xy, goal_xy, n_legs, *, departure_time_s=0.0,
                            feasible=bool(ok and not on_land.any()),
                            legs_on_land=int(on_land.sum()), iterations=iterations,
                            wall_s=time.perf_counter() - t0, message=message)
+
+
+# --- self check against closed forms (SPEC §4) --------------------------------
+
+class _Medium:
+    """A medium from a formula: ``speed(x, y, t)`` (m/s, isotropic, no current)."""
+
+    def __init__(self, speed, max_speed_ms, time_dependent=False):
+        self.speed = speed
+        self.max_speed_ms = max_speed_ms
+        self.speed_guess_ms = max_speed_ms
+        self.time_dependent = time_dependent
+
+    def made_good(self, x, y, track, t=0.0):
+        """Return an object with ``chart_speed`` and ``feasible`` at the broadcast points."""
+        x, y, track, t = np.broadcast_arrays(*(np.asarray(a, dtype=float)
+                                               for a in (x, y, track, t)))
+        v = np.asarray(self.speed(x, y, t), dtype=float) * np.ones(x.shape)
+        ok = v > 0.0
+        return _Made(np.where(ok, v, 0.0), ok)
+
+
+@dataclasses.dataclass
+class _Made:
+    chart_speed: np.ndarray
+    feasible: np.ndarray
+
+
+def self_check():
+    """Return ``[(name, computed, exact, relative error)]`` for three closed forms."""
+    out = []
+    # SPEC §4 problem 1 in a speed that grows in time, V = V0(1 + a·t): the straight
+    # line, V0(T + a·T²/2) = L.
+    v0, a, length = 10.0, 1e-5, 4e5
+    clock = _Medium(lambda x, y, t: v0 * (1.0 + a * t), v0 * 10.0, time_dependent=True)
+    xy = np.column_stack([np.linspace(0.0, length, 11), np.zeros(11)])
+    got, _, _ = travel_time(clock, xy, tol_s=1e-10)
+    exact = (-1.0 + math.sqrt(1.0 + 2.0 * a * length / v0)) / a
+    out.append(('time-dependent straight leg', got, exact, abs(got - exact) / exact))
+    # SPEC §4 problem 2, V = k·y: circular arcs, T = (1/k)·arccosh(1 + d²/(2·h1·h2)).
+    k, h = 1e-4, 1e5
+    arcs = _Medium(lambda x, y, t: k * y, k * 3.2e5)
+    res = reference_route(arcs, (0.0, h), (4.0 * h, h), 48, spacing_m=4e3,
+                          box=(-1e5, 5e5, 2e3, 3.2e5))
+    exact = math.acosh(1.0 + 16.0 / 2.0) / k
+    out.append(('linear speed, 48 legs (O(N^-2) above)', res.travel_time_s, exact,
+                (res.travel_time_s - exact) / exact))
+    # The same problem, 12 legs: the polyline error (N^-2) sixteen times as large.
+    res16 = reference_route(arcs, (0.0, h), (4.0 * h, h), 12, spacing_m=4e3,
+                            box=(-1e5, 5e5, 2e3, 3.2e5))
+    out.append(('linear speed, 12 legs', res16.travel_time_s, exact,
+                (res16.travel_time_s - exact) / exact))
+    return out
+
+
+if __name__ == '__main__':
+    for name, got, exact, err in self_check():
+        print('%-40s %.10g  exact %.10g  error %+.3g' % (name, got, exact, err))
