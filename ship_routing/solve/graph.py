@@ -684,33 +684,43 @@ def build(sea, start_xy, goal_xy, *, case=2, departure_time_s=0.0, spacing_m=Non
                                        asked)
     lap('pricing')
 
-    # Edge delays in slots (m, n, ndir + 1): slot d the edge along fan_off[d], slot ndir the
-    # edge to the goal; +inf where there is none.  Read in row order, they are the CSR rows
-    # of the lattice nodes (no sort); the start's edges follow.
-    slots = np.full((m, n, ndir + 1), np.inf)
+    # Edges in slots (n, ndir + 1): slot d the edge along fan_off[d], slot ndir the edge to
+    # the goal.  The kept slots read in row order are the CSR rows of the lattice nodes (no
+    # sort); each edge's delays are written straight to its place; the start's edges follow.
+    from_start = sp_tail == source
+    to_goal = ~from_start
+    parts = []                                  # (tails, slot, delays (m, k)) of every kind
     for d in range(half):
         a, b = pairs[d]
         length = h * math.hypot(*fan_off[d])
         for dd, u, v in ((d, a, b), (d + half, b, a)):
             col = dd if case == 2 else 0
-            slots[:, u, dd] = 0.5 * length * (psi[:, col, u] + psi[:, col, v])
-    from_start = sp_tail == source
-    to_goal = ~from_start
-    slots[:, sp_tail[to_goal], ndir] = sp_cost[:, to_goal]
-    flat = slots.reshape(m, -1)
-    # Edges feasible at some sample (the FIFO repair keeps exactly these finite).
-    sel = np.flatnonzero(np.isfinite(flat).any(axis=0))
-    step_of = np.append(fan_off[:, 1] * lat.nx + fan_off[:, 0], 0)
-    tails, slot = np.divmod(sel, ndir + 1)
-    heads = np.where(slot == ndir, target, tails + step_of[slot])
+            parts.append((u, dd, 0.5 * length * (psi[:, col, u] + psi[:, col, v])))
+    parts.append((sp_tail[to_goal], ndir, sp_cost[:, to_goal]))
+    position = np.full((n, ndir + 1), -1, dtype=np.int64)
+    kept = []
+    for u, dd, c in parts:
+        ok = np.isfinite(c).any(axis=0)         # feasible at some sample (FIFO keeps these)
+        position[u[ok], dd] = 0
+        kept.append((u[ok], dd, c[:, ok]))
+    filled = position.ravel() >= 0
+    position.ravel()[filled] = np.arange(int(filled.sum()))
+    n_lattice = int(filled.sum())
     start_cost = _fifo(sp_cost[:, from_start], times)
     start_keep = np.isfinite(start_cost).any(axis=0)
-    heads = np.ascontiguousarray(np.concatenate((heads, sp_head[from_start][start_keep])),
-                                 dtype=np.int64)
-    delay = np.ascontiguousarray(np.concatenate((_fifo(flat[:, sel], times),
-                                                 start_cost[:, start_keep]), axis=1))
-    counts = np.bincount(tails, minlength=n + 2)
-    counts[source] = int(start_keep.sum())
+    n_start = int(start_keep.sum())
+    delay = np.empty((m, n_lattice + n_start))
+    heads = np.empty(n_lattice + n_start, dtype=np.int64)
+    step_of = np.append(fan_off[:, 1] * lat.nx + fan_off[:, 0], 0)
+    for u, dd, c in kept:
+        at = position[u, dd]
+        delay[:, at] = _fifo(c, times)
+        heads[at] = target if dd == ndir else u + step_of[dd]
+    delay[:, n_lattice:] = start_cost[:, start_keep]
+    heads[n_lattice:] = sp_head[from_start][start_keep]
+    counts = np.zeros(n + 2, dtype=np.int64)
+    counts[:n] = (position >= 0).sum(axis=1)
+    counts[source] = n_start
     indptr = np.zeros(n + 3, dtype=np.int64)
     np.cumsum(counts, out=indptr[1:])
     lap('assembly')
