@@ -61,6 +61,7 @@ setup(
             'ship-routing = ship_routing.cli:main',
             'route_planner = ship_routing.ros.route_planner:main',
             'synthetic_sea = ship_routing.ros.synthetic_sea:main',
+            'forecast_publisher = ship_routing.ros.forecast_publisher:main',
         ],
     },
 )
