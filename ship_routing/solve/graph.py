@@ -39,7 +39,10 @@ or run back towards the start.
   node's departure time) is then exact for the graph's cost model.
 * **Kernel**: one compiled Dijkstra (numba, binary heap with lazy deletion)
   for static (one sample) and time-dependent costs, resumable so that a
-  ``cancel`` callable is polled every ``CANCEL_POPS`` pops.
+  ``cancel`` callable is polled every ``CANCEL_POPS`` pops.  It is compiled
+  eagerly for one signature with ``cache=True``: about a second the first
+  time, then loaded from numba's cache when this module is imported (no
+  typing on the first search).
 
 :func:`pull_string` then removes vertices while the straight segment between
 the kept ones stays navigable: an any-angle simplification before the local
@@ -731,7 +734,9 @@ def build(sea, start_xy, goal_xy, *, case=2, departure_time_s=0.0, spacing_m=Non
 
 # --- the kernel ----------------------------------------------------------------------
 
-@numba.njit(cache=True)
+@numba.njit('int64(int64[::1], int64[::1], float64[:, ::1], float64[::1], float64[::1], '
+            'int64[::1], boolean[::1], float64[::1], int64[::1], int64[::1], int64, int64)',
+            cache=True)
 def _dijkstra_kernel(indptr, heads, delay, times, arrival, parent, done, heap_key, heap_node,
                      state, target, budget):
     """
@@ -831,10 +836,15 @@ def shortest(graph, cancel=None, budget=CANCEL_POPS):
     heap_key[0] = graph.times[0]
     heap_node[0] = graph.source
     state = np.array([1], dtype=np.int64)
+    # The kernel is compiled for exactly these types (eagerly, so that a cached build loads
+    # at import instead of being typed on the first call).
+    indptr = np.ascontiguousarray(graph.indptr, dtype=np.int64)
+    heads = np.ascontiguousarray(graph.heads, dtype=np.int64)
+    delay = np.ascontiguousarray(graph.delay, dtype=np.float64)
+    times = np.ascontiguousarray(graph.times, dtype=np.float64)
     while True:
-        status = _dijkstra_kernel(graph.indptr, graph.heads, graph.delay, graph.times, arrival,
-                                  parent, done, heap_key, heap_node, state, graph.target,
-                                  budget)
+        status = _dijkstra_kernel(indptr, heads, delay, times, arrival, parent, done, heap_key,
+                                  heap_node, state, int(graph.target), int(budget))
         if status != 2:
             break
         _check_cancel(cancel)
