@@ -70,7 +70,7 @@ def main(argv=None):
     domain = h.domain_id(77)
     log_dir = tempfile.mkdtemp(prefix='ros_latency_')
     os.environ.update(ROS_LOG_DIR=log_dir)
-    params = {'solver.tolerance_nm': args.tolerance_nm}
+    params = {'solver.tolerance_nm': args.tolerance_nm, 'land.builtin': 'false'}
     rows = []
     with h.running(lambda: h.NodeProcess(h.ROUTE_PLANNER, domain, log_dir, params)) as procs:
         client = h.Client(domain, 'ros_latency')

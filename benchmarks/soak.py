@@ -207,7 +207,8 @@ def main(argv=None):
     log_dir = tempfile.mkdtemp(prefix='soak_')
     os.environ.update(ROS_LOG_DIR=log_dir)
     report = {}
-    with h.running(lambda: h.NodeProcess(h.ROUTE_PLANNER, domain, log_dir)) as procs:
+    with h.running(lambda: h.NodeProcess(h.ROUTE_PLANNER, domain, log_dir,
+                                         {'land.builtin': 'false'})) as procs:
         planner = procs[0]
         client = h.Client(domain, 'soak')
         try:

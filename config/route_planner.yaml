@@ -89,3 +89,9 @@ route_planner:
       enabled: false
       # The standing goal (frame metres).
       xy_m: [0.0, 0.0]
+    land:
+      # Without a land_mask message, plan round the shipped coastline (global-land-mask)
+      # rasterised over the wave field box on the chart (cell: solver.station_spacing_nm / 10,
+      # at least 1 km); a land_mask message overrides it. Needs chart.projection lambert.
+      # (The bringup launch turns it off for the synthetic sea, which is not on the earth.)
+      builtin: true

@@ -9,6 +9,8 @@ Bring up a trial: a sea (synthetic_sea, or a forecast publisher) and route_plann
 files), ``sea`` ('synthetic' or 'none': bring your own forecast publisher on
 ``wave_field``/``current_field``), ``autostart`` (false: leave the lifecycle
 to a manager) and ``rviz`` (true: also start RViz with rviz/ship_routing.rviz).
+With the synthetic sea, route_planner's ``land.builtin`` is off (Hamilton's
+sea is not on the earth); with ``sea:=none`` it is on.
 """
 
 import os
@@ -51,7 +53,9 @@ def generate_launch_description():
         Node(package=PACKAGE, executable='route_planner', name='route_planner',
              namespace=namespace, output='screen',
              parameters=[LaunchConfiguration('planner_params'),
-                         {'autostart': LaunchConfiguration('autostart')}]),
+                         {'autostart': LaunchConfiguration('autostart'),
+                          # The synthetic sea is not on the earth: no shipped coastline.
+                          'land.builtin': PythonExpression(["'", sea, "' != 'synthetic'"])}]),
         Node(package='rviz2', executable='rviz2', name='rviz2', namespace=namespace,
              arguments=['-d', os.path.join(share, 'rviz', 'ship_routing.rviz')],
              condition=IfCondition(LaunchConfiguration('rviz'))),

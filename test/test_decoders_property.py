@@ -22,6 +22,7 @@ from hypothesis import strategies as st
 import numpy as np
 import pytest
 from rclpy.parameter import Parameter
+from sensor_msgs.msg import NavSatFix
 from ship_routing.ros import conversions as cv
 from ship_routing.ros.errors import ErrorCode
 from ship_routing.ros.errors import MessageError
@@ -187,7 +188,9 @@ def node():
     rclpy.init(context=context, domain_id=cv_domain())
     planner = rp.RoutePlanner(context=context, parameter_overrides=[
         Parameter('solver.station_spacing_nm', value=300.0),
-        Parameter('startup_wait_s', value=0.0)])
+        Parameter('startup_wait_s', value=0.0),
+        # Random boxes anywhere on the chart: the shipped coastline is tested elsewhere.
+        Parameter('land.builtin', value=False)])
     planner.trigger_configure()
     planner.trigger_activate()
     yield planner
@@ -276,3 +279,35 @@ def test_node_goal_path(node, x, y, frame):
     assert (code == 0) == (frame == 'map' and abs(x) <= cv.MAX_CHART_M
                            and abs(y) <= cv.MAX_CHART_M and code == 0)
     assert len(node._error[1]) < MAX_REASON
+
+
+@FAST
+@given(st.floats(allow_nan=True, allow_infinity=True),
+       st.floats(allow_nan=True, allow_infinity=True), st.integers(-2, 2),
+       st.sampled_from(['goal_fix', 'start_fix']))
+def test_node_fix_path(node, lat, lon, status, topic):
+    """A NavSatFix is taken exactly when it is a fix at a finite position on the chart."""
+    fix = NavSatFix()
+    fix.header.frame_id = 'gps'
+    fix.status.status = status
+    fix.latitude, fix.longitude = lat, lon
+    with node._lock:
+        node._error = (ErrorCode.NONE, '', '')
+        node._goal_xy, node._start_xy, node._goal_msg = None, (0.0, 0.0), None
+    getattr(node, f'_on_{topic}')(fix)
+    code = _code(node)
+    assert code in (0, ErrorCode.INVALID_POSE)
+    reason = node._error[1]
+    assert len(reason) < MAX_REASON
+    plausible = status >= 0 and abs(lat) <= cv.MAX_LAT_DEG and abs(lon) <= 360.0
+    if not plausible:
+        assert code == ErrorCode.INVALID_POSE and reason.startswith(topic), reason
+        return
+    if code == 0:
+        xy = node._goal_xy if topic == 'goal_fix' else node._start_xy
+        # The position is the chart's image of the fix, and comes back to it.
+        back_lat, back_lon = node._chart.to_geographic(*xy)
+        assert float(back_lat) == pytest.approx(lat, abs=1e-7)
+        assert math.cos(math.radians(float(back_lon) - lon)) == pytest.approx(1.0, abs=1e-12)
+    else:
+        assert reason.startswith(topic), reason

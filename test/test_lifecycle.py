@@ -59,8 +59,10 @@ class Trial:
         return proc
 
     def planner(self, params=None, name='route_planner'):
-        """Start route_planner with config/route_planner.yaml and ``params``."""
-        return self.start(h.ROUTE_PLANNER, params, CONFIG, name)
+        """Start route_planner with config/route_planner.yaml and ``params`` (no coastline)."""
+        # Hamilton's sea is not on the earth: the shipped coastline would cover its goal.
+        return self.start(h.ROUTE_PLANNER, {'land.builtin': 'false', **(params or {})}, CONFIG,
+                          name)
 
     def close(self):
         """Stop every node and the client."""

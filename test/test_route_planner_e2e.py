@@ -48,7 +48,8 @@ VALID_TIME = '2026-01-15T00:00:00Z'
 SEA = {'sea.hmax_ft': 20.0, 'valid_time': VALID_TIME}
 CURRENT = {'current.type': 'band', 'current.drift_kn': 3.0, 'current.half_width_nm': 240.0,
            'current.axis_y_nm': 300.0}
-PLANNER = {}
+#: Hamilton's sea is not on the earth: the shipped coastline would cover its goal.
+PLANNER = {'land.builtin': 'false'}
 GOAL_XY = (nm_to_m(4800.0), 0.0)
 #: The node's settings with PLANNER on top of config/route_planner.yaml.
 SETTINGS = planning.Settings(case=2, spacing_m=nm_to_m(60.0), tol_m=nm_to_m(0.001),

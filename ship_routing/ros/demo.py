@@ -53,6 +53,7 @@ PLANNER_PARAMETERS = {
     'chart.origin_lat_deg': ORIGIN_LAT_DEG,
     'chart.origin_lon_deg': ORIGIN_LON_DEG,
     'solver.station_spacing_nm': 60.0,
+    'land.builtin': 'false',   # Hamilton's sea is not on the earth
 }
 
 

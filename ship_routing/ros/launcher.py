@@ -28,6 +28,7 @@ from rclpy.executors import SingleThreadedExecutor
 #: Modules of the nodes, runnable with ``python -m``.
 ROUTE_PLANNER = 'ship_routing.ros.route_planner'
 SYNTHETIC_SEA = 'ship_routing.ros.synthetic_sea'
+FORECAST_PUBLISHER = 'ship_routing.ros.forecast_publisher'
 
 
 def domain_id(offset=0):

@@ -8,9 +8,14 @@ A thin layer (SPEC §6): messages become fields through
 solves Case 2 (waves and currents together, SPEC §3) and the route goes back
 out as messages.  Inputs: ``wave_field``, ``current_field`` (PointCloud2),
 ``land_mask`` (OccupancyGrid), ``goal_pose``, ``start_pose`` (PoseStamped,
-received from volatile and from latched publishers) and the ``plan_route``
-service (nav_msgs/srv/GetPlan).  Outputs: ``planned_path``,
-``great_circle_path``, ``route_markers`` and ``/diagnostics``.
+received from volatile and from latched publishers), ``goal_fix``,
+``start_fix`` (sensor_msgs/NavSatFix: latitude and longitude, converted with
+the chart parameters) and the ``plan_route`` service (nav_msgs/srv/GetPlan).
+With ``land.builtin`` (default) and no ``land_mask`` message, the shipped
+coastline (:mod:`ship_routing.geo.coastline`) is rasterised over the wave
+field's box on the chart, cached per box; a ``land_mask`` message overrides
+it.  Outputs: ``planned_path``, ``great_circle_path``, ``route_markers`` and
+``/diagnostics``.
 
 A managed (lifecycle) node: with ``autostart`` (default) it configures and
 activates itself; otherwise a lifecycle manager drives it.  Configuring
@@ -60,8 +65,11 @@ from rclpy.lifecycle import TransitionCallbackReturn
 from rclpy.qos import DurabilityPolicy
 from rclpy.qos import QoSProfile
 from rclpy.qos import ReliabilityPolicy
+from sensor_msgs.msg import NavSatFix
+from sensor_msgs.msg import NavSatStatus
 from sensor_msgs.msg import PointCloud2
 from ship_routing.geo import chart as charts
+from ship_routing.geo import coastline
 from ship_routing.ros import conversions as cv
 from ship_routing.ros import params as prm
 from ship_routing.ros import planning
@@ -167,6 +175,10 @@ PARAMETERS = (
     prm.Spec('standing_goal.enabled', False, 'Plan to standing_goal.xy_m from activation '
              '(a goal that survives restarts) until a goal_pose arrives.'),
     prm.Spec('standing_goal.xy_m', [0.0, 0.0], 'The standing goal (frame metres).'),
+    prm.Spec('land.builtin', True, 'Without a land_mask message, plan round the shipped '
+             'coastline (global-land-mask) rasterised over the wave field box on the chart '
+             '(cell: solver.station_spacing_nm / 10, at least 1 km); a land_mask message '
+             'overrides it. Needs chart.projection lambert.'),
 )
 
 
@@ -287,6 +299,8 @@ class RoutePlanner(LifecycleNode):
         self._activated_at = math.inf
         self._entities = []                  # what configure created (cleanup destroys)
         self._solves = threading.BoundedSemaphore(2)  # service solves running at once
+        self._coast_lock = threading.Lock()  # one rasterisation of the coastline at a time
+        self._coast = (None, None)           # (box key, LandMask) of the built-in coastline
         self._reset_inputs(p)
         self._worker = threading.Thread(target=self._replan_loop, name='replan', daemon=True)
         self._worker.start()
@@ -298,7 +312,7 @@ class RoutePlanner(LifecycleNode):
             self._land = None                # (LandMask, stamp_ns, receipt)
             self._seen = set()               # topics that delivered a message (good or bad)
             self._goal_xy = None
-            self._goal_msg = None            # (stamp_ns, xy) of the last goal_pose
+            self._goal_msg = None            # (topic, stamp_ns, xy) of the last goal
             if p['standing_goal.enabled']:
                 self._goal_xy = tuple(p['standing_goal.xy_m'])
             self._start_xy = tuple(p['default_start_xy_m'])
@@ -340,6 +354,12 @@ class RoutePlanner(LifecycleNode):
                                                  callback_group=inputs,
                                                  event_callbacks=events))
             subs.append(self.create_subscription(PoseStamped, 'start_pose', self._on_start,
+                                                 qos, callback_group=inputs,
+                                                 event_callbacks=events))
+            subs.append(self.create_subscription(NavSatFix, 'goal_fix', self._on_goal_fix,
+                                                 qos, callback_group=inputs,
+                                                 event_callbacks=events))
+            subs.append(self.create_subscription(NavSatFix, 'start_fix', self._on_start_fix,
                                                  qos, callback_group=inputs,
                                                  event_callbacks=events))
         service = self.create_service(GetPlan, 'plan_route', self._on_plan_route,
@@ -563,14 +583,17 @@ class RoutePlanner(LifecycleNode):
         except PlanningError as err:
             self._refuse(err, 'goal_pose')
             return
-        key = (cv.stamp_to_ns(msg.header.stamp), goal)
+        self._set_goal(goal, cv.stamp_to_ns(msg.header.stamp), 'goal_pose')
+
+    def _set_goal(self, goal, stamp_ns, source):
+        key = (source, stamp_ns, goal)
         with self._lock:
             repeated = key == self._goal_msg   # the same goal from both subscriptions
             self._goal_msg = key
             self._goal_xy = goal
-        self._accept('goal_pose')
+        self._accept(source)
         if not repeated:
-            self._new_input('goal_pose')
+            self._new_input(source)
             self._request_replan()
 
     def _on_start(self, msg):
@@ -582,6 +605,86 @@ class RoutePlanner(LifecycleNode):
         with self._lock:
             self._start_xy = start
         self._accept('start_pose')
+
+    def _fix_xy(self, msg, what):
+        """
+        Return the chart (x, y) of a NavSatFix checked at the door.
+
+        Refused (INVALID_POSE) with the topic and value: a status of NO_FIX,
+        a non-finite or out-of-range latitude or longitude, a flat chart
+        (no place on the earth), or a position off the chart's valid domain.
+        """
+        code = ErrorCode.INVALID_POSE
+        if msg.status.status <= NavSatStatus.STATUS_NO_FIX:
+            raise MessageError(code, f'{what}: status must be a fix (>= 0), got '
+                               f'{int(msg.status.status)} (NO_FIX)')
+        lat, lon = float(msg.latitude), float(msg.longitude)
+        if not (math.isfinite(lat) and math.isfinite(lon)):
+            raise MessageError(code, f'{what}: latitude and longitude must be finite, got '
+                               f'({cv.num(lat)}, {cv.num(lon)}) deg')
+        if abs(lat) > cv.MAX_LAT_DEG or abs(lon) > 360.0:
+            raise MessageError(code, f'{what}: latitude must be within ±{cv.num(cv.MAX_LAT_DEG)}'
+                               f' deg and longitude within ±360 deg, got ({cv.num(lat)}, '
+                               f'{cv.num(lon)}) deg')
+        if self._chart is None:
+            raise MessageError(code, f'{what}: a fix needs chart.projection lambert (the '
+                               'flat chart has no place on the earth)')
+        x, y = self._chart.to_chart(lat, lon)
+        x, y = float(x), float(y)
+        cv.check_on_chart(x, y, self._chart, what, code)
+        return x, y
+
+    def _on_goal_fix(self, msg):
+        try:
+            goal = self._fix_xy(msg, 'goal_fix')
+        except PlanningError as err:
+            self._refuse(err, 'goal_fix')
+            return
+        self._set_goal(goal, cv.stamp_to_ns(msg.header.stamp), 'goal_fix')
+
+    def _on_start_fix(self, msg):
+        try:
+            start = self._fix_xy(msg, 'start_fix')
+        except PlanningError as err:
+            self._refuse(err, 'start_fix')
+            return
+        with self._lock:
+            self._start_xy = start
+        self._accept('start_fix')
+
+    def builtin_land(self, wave_field, spacing_m):
+        """
+        Return the shipped coastline over the wave field's box on the chart (a LandMask).
+
+        Cell :func:`~ship_routing.geo.coastline.cell_for_spacing` of the
+        station spacing, widened to at most ``coastline.MAX_CELLS`` cells;
+        computed once per box and cell.  Raises MessageError (253) when the
+        coastline cannot be loaded.
+        """
+        x0, x1 = float(wave_field.x[0]), float(wave_field.x[-1])
+        y0, y1 = float(wave_field.y[0]), float(wave_field.y[-1])
+        cell = coastline.cell_for_spacing(spacing_m)
+        key = (x0, x1, y0, y1, cell)
+        with self._coast_lock:
+            if self._coast[0] == key:
+                return self._coast[1]
+            while True:
+                nx = max(2, int(math.ceil((x1 - x0) / cell)) + 1)
+                ny = max(2, int(math.ceil((y1 - y0) / cell)) + 1)
+                if nx * ny <= coastline.MAX_CELLS:
+                    break
+                cell *= max(1.02, math.sqrt(nx * ny / coastline.MAX_CELLS))
+            began = time.monotonic()
+            try:
+                mask = coastline.builtin_land_mask(self._chart, x0 + cell * np.arange(nx),
+                                                   y0 + cell * np.arange(ny))
+            except (coastline.CoastlineError, ValueError) as err:
+                raise MessageError(ErrorCode.INVALID_LAND_MASK, f'land.builtin: {err}') \
+                    from None
+            self._coast = (key, mask)
+        self.get_logger().info(f'land.builtin: the shipped coastline on {nx}x{ny} cells of '
+                               f'{cv.num(cell)} m in {time.monotonic() - began:.2f} s')
+        return mask
 
     def inputs_ready(self):
         """
@@ -742,6 +845,8 @@ class RoutePlanner(LifecycleNode):
         if currents is not None:
             current_field = planning.shift_times(currents[0], (currents[1] - wave_stamp) * 1e-9)
         land_mask = None if land is None else land[0]
+        if land_mask is None and p['land.builtin'] and self._chart is not None:
+            land_mask = self.builtin_land(wave_field, settings.spacing_m)
         # The end points against the unlimited sea first: the height limit's own reason.
         planning.check_end_points(start, goal, wave_field, current_field, land_mask,
                                   settings.max_hs_m, departure_s)
