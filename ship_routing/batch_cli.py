@@ -1,0 +1,844 @@
+# Copyright 2026 ship_routing contributors
+# SPDX-License-Identifier: Apache-2.0
+"""
+The batch subcommands of ``ship-routing``: ``sweep``, ``ensemble`` and ``fleet`` (issue #10).
+
+Each is many plans through :mod:`ship_routing.batch` (serial, on a
+LocalCluster on loopback, or on a cluster at ``--scheduler``), reported as
+a table a navigator reads or stable-keyed JSON (``--json``): n mi, knots,
+hours, degrees true, UTC ISO 8601, metres for wave heights; non-SI units
+in the key names.  :func:`add_parsers` adds the three subparsers to
+``ship-routing``'s; each ``func(args, out)`` writes its report to ``out``
+and returns the exit code (0 planned, 1 nothing (or not everything)
+planned; bad input raises ValueError naming the option, exit 2 in
+``ship_routing.cli.main``).
+
+Departures are on the forecasts' clock (SPEC §7, issue #8): seconds after
+the scenario's ``reference_utc`` (the wave forecast's reference time), or
+after the scenario's departure when it reads no forecast files.
+"""
+
+import contextlib
+import csv
+import datetime as dt
+import math
+import os
+import sys
+
+from ship_routing import units
+from ship_routing.files.report import format_table, to_json
+
+#: Most departures one sweep plans.
+MAX_DEPARTURES = 1000
+#: Keys of ``sweep --json`` and of each of its ``departures``, in order.
+SWEEP_KEYS = ('scenario', 'source', 'from', 'to', 'clock_utc', 'window_from_utc',
+              'window_to_utc', 'every_h', 'n_departures', 'n_planned', 'best_index',
+              'best_departure_utc', 'departures', 'plot', 'warnings')
+SWEEP_ROW_KEYS = ('index', 'departure_utc', 'arrival_utc', 'travel_time_h',
+                  'great_circle_time_h', 'time_saved_h', 'distance_nm', 'max_hs_m',
+                  'converged', 'best', 'solve_ms', 'error')
+#: Keys of ``ensemble --json`` and of each of its ``routes``, in order.
+ENSEMBLE_KEYS = ('scenario', 'source', 'from', 'to', 'departure_utc', 'objective',
+                 'members', 'recommended', 'routes', 'plot', 'warnings')
+ENSEMBLE_ROUTE_KEYS = ('name', 'file', 'travel_time_h', 'arrival_utc', 'max_hs_m',
+                       'converged', 'mean_h', 'p90_h', 'worst_h', 'times_h', 'recommended',
+                       'error')
+#: Keys of ``fleet --json`` and of each of its ``voyages``, in order.
+FLEET_KEYS = ('scenario', 'source', 'n_voyages', 'n_planned', 'voyages', 'exports',
+              'warnings')
+FLEET_VOYAGE_KEYS = ('name', 'from', 'to', 'ship', 'departure_utc', 'arrival_utc',
+                     'travel_time_h', 'great_circle_time_h', 'time_saved_h', 'distance_nm',
+                     'max_hs_m', 'converged', 'n_waypoints', 'error', 'warnings')
+#: Columns of a fleet CSV of voyages (speed_kn only for the 'constant' ship model).
+VOYAGE_CSV_COLUMNS = ('name', 'from_lat', 'from_lon', 'to_lat', 'to_lon', 'departure',
+                      'ship', 'speed_kn')
+#: Name of the deterministic forecast's route in an ensemble (batch.ensemble's key).
+DETERMINISTIC = 'deterministic'
+
+
+def _hours(seconds):
+    """Return seconds as hours, None for None or a time that does not exist (inf/NaN)."""
+    if seconds is None or not math.isfinite(seconds):
+        return None
+    return units.s_to_h(seconds)
+
+
+def _text_h(value, fmt='.1f'):
+    """Return hours as table text, '-' when missing."""
+    return '-' if value is None else format(value, fmt)
+
+
+def _yes(value):
+    """Return a converged flag as table text."""
+    return '-' if value is None else ('yes' if value else 'NO')
+
+
+# --------------------------------------------------------------------------
+# shared: the scenario, the clock, the run options
+
+
+def _load(args, waves=None):
+    """Return the scenario of ``args`` (``waves`` replaces the file's sea.waves)."""
+    from ship_routing.files import scenario as scn
+    return scn.load_scenario(args.scenario, waves=waves or getattr(args, 'waves', None),
+                             currents=getattr(args, 'currents', None),
+                             land=getattr(args, 'land', None))
+
+
+def clock_zero(sc):
+    """Return the UTC time of t = 0 on a scenario's clock (its forecasts', else its departure)."""
+    return sc.reference_utc if sc.reference_utc is not None else sc.departure_utc
+
+
+def seconds_on_clock(sc, when):
+    """Return the aware UTC datetime ``when`` in seconds on the scenario's clock."""
+    return (when - clock_zero(sc)).total_seconds()
+
+
+def utc_on_clock(sc, seconds):
+    """Return the UTC datetime of ``seconds`` on the scenario's clock (None for None/inf)."""
+    if seconds is None or not math.isfinite(seconds):
+        return None
+    return clock_zero(sc) + dt.timedelta(seconds=float(seconds))
+
+
+def settings_of(sc, min_speed_ms=None):
+    """Return the :class:`~ship_routing.solve.pipeline.Settings` a scenario plans with."""
+    from ship_routing.solve import pipeline
+    return pipeline.Settings(case=sc.case, method=sc.method, spacing_m=sc.spacing_m,
+                             min_speed_ms=sc.min_speed_ms if min_speed_ms is None
+                             else min_speed_ms)
+
+
+def fields_of(sc, shift_s=0.0):
+    """
+    Return the :class:`~ship_routing.batch.SeaFields` of a scenario.
+
+    ``shift_s`` moves gridded fields' times onto another clock
+    (:func:`~ship_routing.solve.pipeline.shift_times`); analytic seas do not
+    change in time and are kept.
+    """
+    from ship_routing import batch
+    from ship_routing.solve import pipeline
+
+    def shifted(field):
+        if field is None or shift_s == 0.0 or not hasattr(field, 't'):
+            return field
+        return pipeline.shift_times(field, shift_s)
+    return batch.SeaFields(waves=shifted(sc.waves), currents=shifted(sc.currents),
+                           land=sc.land, chart_scale=sc.chart_scale)
+
+
+def _own_warnings(sc):
+    """Return the scenario's warnings except those about its own departure (moved ends)."""
+    held = set(sc.forecast_warnings)
+    return [w for w in sc.warnings if w not in held]
+
+
+def _outside_forecast(sc, departures_s, label):
+    """Return a warning when departures lie outside a forecast's valid times, else None."""
+    out = []
+    for role, field in (('waves', sc.waves), ('currents', sc.currents)):
+        times = getattr(field, 't', None)
+        if times is None or len(times) < 2:
+            continue
+        early = [t for t in departures_s if t < times[0]]
+        late = [t for t in departures_s if t > times[-1]]
+        if early or late:
+            out.append('%s: %d %s outside the forecast (valid %s to %s): the nearest slab '
+                       'is held' % (role, len(early) + len(late), label,
+                                    _iso(utc_on_clock(sc, times[0])),
+                                    _iso(utc_on_clock(sc, times[-1]))))
+    return out
+
+
+def _iso(when):
+    from ship_routing.files.export import iso_utc
+    return iso_utc(when)
+
+
+def _check_run_options(args):
+    """Refuse ``--workers`` < 1 (ValueError names the option)."""
+    if args.workers is not None and args.workers < 1:
+        raise ValueError('--workers must be >= 1, got %r' % args.workers)
+
+
+@contextlib.contextmanager
+def _run_options(args):
+    """
+    Yield the :func:`ship_routing.batch.run` options of ``args``, with one client for all.
+
+    ``--serial``: no Dask; ``--scheduler``: the cluster there; otherwise a
+    LocalCluster of ``--workers`` (default: cores) on loopback, started and
+    stopped here.  Without ``--json`` Dask's progress bar is drawn on stderr.
+    """
+    if args.serial:
+        yield {'serial': True}
+        return
+    from ship_routing import batch
+    with batch._client(None, args.scheduler, args.workers) as client, \
+            contextlib.redirect_stdout(sys.stderr):
+        yield {'client': client, 'progress': not args.json}
+
+
+def _add_run_options(parser):
+    """Add ``--serial``, ``--scheduler``, ``--workers`` (one of them) and ``--json``."""
+    how = parser.add_mutually_exclusive_group()
+    how.add_argument('--serial', action='store_true',
+                     help='plan in this process, without Dask')
+    how.add_argument('--scheduler', metavar='ADDRESS',
+                     help='plan on the Dask cluster at ADDRESS (e.g. tcp://10.0.0.5:8786); '
+                          'its workers need ship_routing installed')
+    how.add_argument('--workers', type=int, metavar='N',
+                     help='plan on a LocalCluster of N worker processes on 127.0.0.1 '
+                          '(default: one per core), started and stopped by the command')
+    parser.add_argument('--json', action='store_true', help='print JSON instead of a table')
+
+
+def _add_forecast_options(parser, waves=True):
+    """Add ``--waves``, ``--currents`` and ``--land`` (as ``plan`` has them)."""
+    if waves:
+        parser.add_argument('--waves', metavar='FILE.grib2',
+                            help="a GRIB2 wave forecast replacing the scenario's sea.waves")
+    parser.add_argument('--currents', metavar='FILE.nc',
+                        help="a NetCDF current forecast replacing the scenario's sea.currents")
+    parser.add_argument('--land', choices=('builtin', 'none'),
+                        help='builtin: the shipped coastline (the default of a scenario); '
+                             'none: no land')
+
+
+def _epilog(*parts):
+    import textwrap
+    return '\n\n'.join(textwrap.fill(text, 79) for text in parts)
+
+
+# --------------------------------------------------------------------------
+# sweep: the best departure over a window
+
+
+def departure_times(start_utc, end_utc, every_h):
+    """
+    Return the departures (aware UTC) from ``start_utc`` to ``end_utc`` every ``every_h`` hours.
+
+    Both ends included when the step lands on ``end_utc``; ValueError names
+    ``--to`` (before ``--from``), ``--every-h`` (not > 0) or the count (over
+    :data:`MAX_DEPARTURES`).
+    """
+    if not (isinstance(every_h, (int, float)) and math.isfinite(every_h) and every_h > 0.0):
+        raise ValueError('--every-h must be a finite number of hours > 0, got %r' % (every_h,))
+    if end_utc < start_utc:
+        raise ValueError('--to must not be before --from, got --from %s --to %s'
+                         % (_iso(start_utc), _iso(end_utc)))
+    span_h = (end_utc - start_utc).total_seconds() / 3600.0
+    count = int(math.floor(span_h / every_h + 1e-9)) + 1
+    if count > MAX_DEPARTURES:
+        raise ValueError('--from %s --to %s --every-h %g gives %d departures, more than %d: '
+                         'a larger --every-h or a shorter window'
+                         % (_iso(start_utc), _iso(end_utc), every_h, count, MAX_DEPARTURES))
+    return [start_utc + dt.timedelta(hours=every_h * k) for k in range(count)]
+
+
+def sweep_summary(sc, result, departures_utc, every_h, solve_note=None):
+    """Return the report of a :class:`~ship_routing.batch.Sweep` (keys :data:`SWEEP_KEYS`)."""
+    rows = []
+    for k, (row, outcome) in enumerate(zip(result.rows(), result.outcomes)):
+        route = outcome.route
+        rows.append({
+            'index': k,
+            'departure_utc': _iso(departures_utc[k]),
+            'arrival_utc': _iso(utc_on_clock(sc, row['arrival_time_s'])),
+            'travel_time_h': _hours(row['travel_time_s']),
+            'great_circle_time_h': None if route is None else _hours(
+                route.great_circle_time_s),
+            'time_saved_h': _hours(row['time_saved_s']),
+            'distance_nm': None if route is None else units.m_to_nm(route.distance_m),
+            'max_hs_m': row['max_hs_m'],
+            'converged': row['converged'],
+            'best': row['best'],
+            'solve_ms': 1e3 * outcome.solve_s,
+            'error': row['error']})
+    best = result.best
+    summary = {
+        'scenario': sc.name, 'source': sc.source,
+        'from': list(sc.start), 'to': list(sc.goal),
+        'clock_utc': _iso(clock_zero(sc)),
+        'window_from_utc': _iso(departures_utc[0]),
+        'window_to_utc': _iso(departures_utc[-1]),
+        'every_h': every_h,
+        'n_departures': len(rows),
+        'n_planned': sum(r['travel_time_h'] is not None for r in rows),
+        'best_index': best,
+        'best_departure_utc': None if best is None else rows[best]['departure_utc'],
+        'departures': [{key: r[key] for key in SWEEP_ROW_KEYS} for r in rows],
+        'plot': None,
+        'warnings': _own_warnings(sc) + _outside_forecast(
+            sc, [seconds_on_clock(sc, d) for d in departures_utc], 'departures')}
+    return {key: summary[key] for key in SWEEP_KEYS}
+
+
+SWEEP_COLUMNS = [
+    ('mark', '', 's'),
+    ('departure_utc', 'departure (UTC)', 's'),
+    ('arrival_utc', 'arrival (UTC)', lambda v: v or '-'),
+    ('travel_time_h', 'travel h', _text_h),
+    ('time_saved_h', 'saved h', _text_h),
+    ('max_hs_m', 'max Hs m', lambda v: _text_h(v)),
+    ('converged', 'converged', _yes),
+    ('error', 'note', lambda v: v or ''),
+]
+
+
+def cmd_sweep(args, out):
+    """Plan one route per departure over a window; report them and the best departure."""
+    from ship_routing import batch
+    from ship_routing.files.export import parse_utc
+    _check_run_options(args)
+    start = parse_utc(args.from_, '--from')
+    end = parse_utc(args.to, '--to')
+    departures = departure_times(start, end, args.every_h)
+    if args.plot:
+        _check_png('--plot', args.plot)
+    sc = _load(args)
+    times_s = [seconds_on_clock(sc, d) for d in departures]
+    with _run_options(args) as options:
+        result = batch.sweep(sc.ship, fields_of(sc), sc.start_xy, sc.goal_xy, settings_of(sc),
+                             times_s, **options)
+    summary = sweep_summary(sc, result, departures, args.every_h)
+    if args.plot:
+        from ship_routing.files import batch_report
+        batch_report.plot_sweep(summary, args.plot)
+        summary['plot'] = args.plot
+    code = 0 if summary['n_planned'] else 1
+    if args.json:
+        out.write(to_json(summary) + '\n')
+        return code
+    out.write(sweep_text(summary))
+    return code
+
+
+def sweep_text(s):
+    """Return the plain-text report of a sweep summary."""
+    from ship_routing.files.report import position_text
+    rows = [dict(r, mark='*' if r['best'] else '') for r in s['departures']]
+    lines = ['%s (%s)' % (s['scenario'], s['source']),
+             'From %s to %s' % (position_text(*s['from']), position_text(*s['to'])),
+             'Departures %s to %s every %g h: %d planned of %d'
+             % (s['window_from_utc'], s['window_to_utc'], s['every_h'], s['n_planned'],
+                s['n_departures']), '',
+             format_table(rows, SWEEP_COLUMNS), '']
+    if s['best_index'] is None:
+        lines.append('No departure could be planned.')
+    else:
+        b = s['departures'][s['best_index']]
+        lines.append('* best departure %s: arrival %s, %.1f h%s' % (
+            b['departure_utc'], b['arrival_utc'], b['travel_time_h'],
+            '' if b['time_saved_h'] is None else
+            ', %.1f h saved on the great circle' % b['time_saved_h']))
+    lines.append('saved h: against the great circle sailed at the same departure; '
+                 'max Hs m: the largest significant wave height at the waypoints.')
+    for text in s['warnings']:
+        lines.append('warning: %s' % text)
+    if s['plot']:
+        lines.append('Picture written to %s' % s['plot'])
+    return '\n'.join(lines) + '\n'
+
+
+def _check_png(option, path):
+    """Refuse a picture file that is not .png (ValueError names the option)."""
+    if os.path.splitext(os.fspath(path))[1].lower() != '.png':
+        raise ValueError('%s must name a .png file, got %r' % (option, path))
+
+
+# --------------------------------------------------------------------------
+# ensemble: a robust route over the members
+
+
+def member_names(paths):
+    """Return a unique name per member file: its base name without extension (#2 for repeats)."""
+    names = []
+    for path in paths:
+        stem = os.path.splitext(os.path.basename(os.fspath(path)))[0] or 'member'
+        name, k = stem, 1
+        while name in names or name == DETERMINISTIC:
+            k += 1
+            name = '%s#%d' % (stem, k)
+        names.append(name)
+    return names
+
+
+def ensemble_inputs(args):
+    """
+    Return ``(scenario, members, deterministic, departure_s, clock_sc)`` for an ensemble.
+
+    Each member is the scenario read again with ``waves=FILE`` (the same
+    chart, box, currents and land); all seas are put on the first member's
+    clock.  ``deterministic`` is the scenario's own sea when it has waves
+    (None otherwise); ``departure_s`` the departure on that clock.
+    """
+    if not args.member:
+        raise ValueError('--member must name at least one GRIB2 wave file, got none')
+    sc = _load(args)
+    loaded = [_load(args, waves=path) for path in args.member]
+    clock = loaded[0]
+    zero = clock_zero(clock)
+    members = {}
+    for name, msc in zip(member_names(args.member), loaded):
+        members[name] = fields_of(msc, (clock_zero(msc) - zero).total_seconds())
+    deterministic = None
+    if sc.waves is not None:
+        deterministic = fields_of(sc, (clock_zero(sc) - zero).total_seconds())
+    departure = sc.departure_utc
+    if args.departure is not None:
+        from ship_routing.files.export import parse_utc
+        departure = parse_utc(args.departure, '--departure')
+    return sc, members, deterministic, (departure - zero).total_seconds(), clock
+
+
+def ensemble_summary(sc, clock, result, files, departure_s):
+    """Return the report of a :class:`~ship_routing.batch.Ensemble` (keys ENSEMBLE_KEYS)."""
+    routes = []
+    for name, outcome in result.outcomes.items():
+        route = outcome.route
+        stats = result.stats.get(name, {})
+        routes.append({
+            'name': name,
+            'file': files.get(name),
+            'travel_time_h': None if route is None else _hours(route.travel_time_s),
+            'arrival_utc': None if route is None else _iso(
+                utc_on_clock(clock, departure_s + route.travel_time_s)),
+            'max_hs_m': None if not math.isfinite(outcome.max_hs_m) else outcome.max_hs_m,
+            'converged': None if route is None else bool(route.converged),
+            'mean_h': _hours(stats.get('mean')),
+            'p90_h': _hours(stats.get('p90')),
+            'worst_h': _hours(stats.get('worst')),
+            'times_h': {m: _hours(t) for m, t in result.times_s.get(name, {}).items()},
+            'recommended': name == result.recommended,
+            'error': outcome.error or None})
+    summary = {
+        'scenario': sc.name, 'source': sc.source,
+        'from': list(sc.start), 'to': list(sc.goal),
+        'departure_utc': _iso(utc_on_clock(clock, departure_s)),
+        'objective': result.objective,
+        'members': [{'name': n, 'file': f} for n, f in files.items() if n != DETERMINISTIC],
+        'recommended': result.recommended,
+        'routes': [{key: r[key] for key in ENSEMBLE_ROUTE_KEYS} for r in routes],
+        'plot': None,
+        'warnings': _own_warnings(sc) + _outside_forecast(clock, [departure_s], 'departure')}
+    return {key: summary[key] for key in ENSEMBLE_KEYS}
+
+
+ENSEMBLE_COLUMNS = [
+    ('mark', '', 's'),
+    ('name', 'route planned in', 's'),
+    ('travel_time_h', 'own h', _text_h),
+    ('mean_h', 'mean h', _text_h),
+    ('p90_h', 'P90 h', _text_h),
+    ('worst_h', 'worst h', _text_h),
+    ('max_hs_m', 'max Hs m', _text_h),
+    ('converged', 'converged', _yes),
+    ('error', 'note', lambda v: v or ''),
+]
+
+
+def cmd_ensemble(args, out):
+    """Plan a route per ensemble member and recommend the one of least mean, P90 or worst time."""
+    from ship_routing import batch
+    from ship_routing.solve.errors import PlanningError
+    _check_run_options(args)
+    if args.plot:
+        _check_png('--plot', args.plot)
+    sc, members, deterministic, departure_s, clock = ensemble_inputs(args)
+    files = dict(zip(members, args.member))
+    if deterministic is not None:
+        files[DETERMINISTIC] = next((os.fspath(f.source) for role, f in sc.forecasts
+                                     if role == 'waves'), 'scenario sea.waves')
+    try:
+        with _run_options(args) as options:
+            result = batch.ensemble(sc.ship, members, sc.start_xy, sc.goal_xy, settings_of(sc),
+                                    departure_time_s=departure_s, deterministic=deterministic,
+                                    objective=args.objective, **options)
+    except PlanningError as err:
+        if args.json:
+            out.write(to_json({'error': str(err)}) + '\n')
+        else:
+            out.write('No route could be planned in any member: %s\n' % err)
+        return 1
+    summary = ensemble_summary(sc, clock, result, files, departure_s)
+    if args.plot:
+        from ship_routing.files import batch_report
+        batch_report.plot_ensemble(clock, members, result, departure_s, args.plot,
+                                   title='%s, departure %s: %s route by %s travel time'
+                                   % (sc.name, summary['departure_utc'], result.recommended,
+                                      result.objective))
+        summary['plot'] = args.plot
+    if args.json:
+        out.write(to_json(summary) + '\n')
+        return 0
+    out.write(ensemble_text(summary))
+    return 0
+
+
+def ensemble_text(s):
+    """Return the plain-text report of an ensemble summary."""
+    from ship_routing.files.report import position_text
+    rows = [dict(r, mark='*' if r['recommended'] else '') for r in s['routes']]
+    lines = ['%s (%s)' % (s['scenario'], s['source']),
+             'From %s to %s, departure %s' % (position_text(*s['from']),
+                                              position_text(*s['to']), s['departure_utc']),
+             '%d members: %s' % (len(s['members']), ', '.join(
+                 '%s (%s)' % (m['name'], m['file']) for m in s['members'])), '',
+             format_table(rows, ENSEMBLE_COLUMNS), '',
+             '* recommended: the route %s, least %s travel time over the members'
+             % (s['recommended'], s['objective']),
+             'own h: the route sailed in the forecast it was planned in; mean, P90, worst: '
+             'sailed through every member.']
+    for text in s['warnings']:
+        lines.append('warning: %s' % text)
+    if s['plot']:
+        lines.append('Picture written to %s' % s['plot'])
+    return '\n'.join(lines) + '\n'
+
+
+# --------------------------------------------------------------------------
+# fleet: many voyages against one forecast
+
+
+def read_voyages(path):
+    """
+    Return the voyages of a YAML or CSV file as dicts: name, from, to, departure, ship.
+
+    YAML: a list (or ``voyages:`` list) of ``{name, from: {lat, lon}, to,
+    departure: ISO, ship: MODEL or {model: .., speed_kn: ..}}``.  CSV: the
+    header :data:`VOYAGE_CSV_COLUMNS` (``speed_kn`` optional, for
+    ``ship: constant``).  ValueError names the file, row and key.
+    """
+    ext = os.path.splitext(os.fspath(path))[1].lower()
+    try:
+        with open(path, encoding='utf-8', newline='') as handle:
+            text = handle.read()
+    except OSError as exc:
+        raise ValueError('voyages file %r cannot be read: %s' % (os.fspath(path), exc)) from None
+    if ext == '.csv':
+        return _voyages_csv(text, path)
+    if ext not in ('.yaml', '.yml'):
+        raise ValueError('voyages file %r must end in .yaml, .yml or .csv, got %r'
+                         % (os.fspath(path), ext))
+    import yaml
+    try:
+        data = yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        raise ValueError('voyages file %r is not valid YAML: %s' % (os.fspath(path), exc)) \
+            from None
+    if isinstance(data, dict) and set(data) == {'voyages'}:
+        data = data['voyages']
+    if not isinstance(data, list) or not data:
+        raise ValueError('voyages file %r must hold a non-empty list of voyages (or '
+                         'voyages: [...]), got %r' % (os.fspath(path), data))
+    out = []
+    for k, item in enumerate(data):
+        if not isinstance(item, dict):
+            raise ValueError('voyages[%d] must be a mapping, got %r' % (k, item))
+        unknown = sorted(set(item) - {'name', 'from', 'to', 'departure', 'ship'})
+        missing = [key for key in ('name', 'from', 'to', 'departure', 'ship') if key not in item]
+        if unknown or missing:
+            raise ValueError('voyages[%d] must have the keys name, from, to, departure, ship '
+                             '(missing %s, unknown %s), got %r' % (k, missing, unknown, item))
+        ship = item['ship']
+        out.append({'name': str(item['name']), 'from': item['from'], 'to': item['to'],
+                    'departure': item['departure'],
+                    'ship': {'model': ship} if isinstance(ship, str) else ship})
+    return out
+
+
+def _voyages_csv(text, path):
+    """Return the voyages of CSV text (header :data:`VOYAGE_CSV_COLUMNS`)."""
+    reader = csv.DictReader(text.splitlines())
+    header = reader.fieldnames or []
+    missing = [c for c in VOYAGE_CSV_COLUMNS if c != 'speed_kn' and c not in header]
+    if missing:
+        raise ValueError('voyages file %r must have the columns %s, missing %s'
+                         % (os.fspath(path), ', '.join(VOYAGE_CSV_COLUMNS[:-1]), missing))
+    out = []
+    for k, row in enumerate(reader):
+        where = 'voyages file %r row %d' % (os.fspath(path), k + 2)
+
+        def number(key):
+            try:
+                return float(row[key])
+            except (TypeError, ValueError):
+                raise ValueError('%s: %s must be a number, got %r' % (where, key, row[key])) \
+                    from None
+        ship = {'model': (row['ship'] or '').strip()}
+        if (row.get('speed_kn') or '').strip():
+            ship['speed_kn'] = number('speed_kn')
+        out.append({'name': (row['name'] or '').strip(),
+                    'from': [number('from_lat'), number('from_lon')],
+                    'to': [number('to_lat'), number('to_lon')],
+                    'departure': (row['departure'] or '').strip(), 'ship': ship})
+    if not out:
+        raise ValueError('voyages file %r holds no voyage' % os.fspath(path))
+    return out
+
+
+def fleet_jobs(sc, voyages):
+    """
+    Return ``(jobs, notes)``: a :class:`~ship_routing.batch.Job` per voyage, scenario's chart.
+
+    Each voyage's ends must lie in the scenario's forecast box
+    (:meth:`~ship_routing.files.scenario.Scenario.search_box_xy`); an end on
+    land (a harbour) is moved to the nearest navigable cell within
+    ``MAX_END_MOVE_NM``, with a note.  ValueError names the voyage.
+    """
+    from ship_routing import batch
+    from ship_routing.files import export
+    from ship_routing.files import scenario as scn
+    from ship_routing.files.report import position_text
+    from ship_routing.geo import coastline
+    names = [v['name'] for v in voyages]
+    for name in names:
+        if not name:
+            raise ValueError('voyage name must be non-empty text, got %r' % (name,))
+    if len(set(names)) != len(names):
+        raise ValueError('voyage names must be unique, got %s' % names)
+    x0, x1, y0, y1 = sc.search_box_xy()
+    jobs, notes = [], {}
+    for v in voyages:
+        label = 'voyage %r' % v['name']
+        try:
+            ends = [scn._position(v[key], key) for key in ('from', 'to')]
+            departure = export.parse_utc(v['departure'], 'departure')
+            ship, min_speed_ms = scn._ship(v['ship'])
+        except ValueError as exc:
+            raise ValueError('%s: %s' % (label, exc)) from None
+        notes[v['name']] = []
+        xys = []
+        for key, position in zip(('from', 'to'), ends):
+            xy = tuple(float(c) for c in sc.chart.to_chart(*position))
+            if not (x0 <= xy[0] <= x1 and y0 <= xy[1] <= y1):
+                raise ValueError('%s: %s %s lies outside the forecast box of the scenario %r; '
+                                 'plan it with a scenario of its own'
+                                 % (label, key, position_text(*position), sc.source))
+            if sc.land is not None and bool(sc.land.is_land(*xy)):
+                try:
+                    moved, dist = coastline.nearest_navigable(
+                        sc.land, xy, units.nm_to_m(scn.MAX_END_MOVE_NM))
+                except ValueError:
+                    raise ValueError('%s: %s %s is on land with no navigable cell within %g '
+                                     'n mi' % (label, key, position_text(*position),
+                                               scn.MAX_END_MOVE_NM)) from None
+                xy = tuple(float(c) for c in moved)
+                notes[v['name']].append('%s %s is on land: moved %.1f n mi to navigable water'
+                                        % (key, position_text(*position),
+                                           units.m_to_nm(dist)))
+            xys.append(xy)
+        if xys[0] == xys[1]:
+            raise ValueError('%s: to must differ from from, got %r' % (label, ends[1]))
+        jobs.append(batch.Job(v['name'], ship, xys[0], xys[1],
+                              settings_of(sc, max(min_speed_ms, sc.min_speed_ms)),
+                              seconds_on_clock(sc, departure)))
+        v['_ends'], v['_departure'] = ends, departure
+    return jobs, notes
+
+
+def fleet_summary(sc, voyages, outcomes, notes):
+    """Return the report of a fleet (keys :data:`FLEET_KEYS`) and the waypoints per voyage."""
+    from ship_routing.files import export
+    rows, waypoints = [], {}
+    for v, o in zip(voyages, outcomes):
+        route = o.route
+        if route is not None:
+            waypoints[v['name']] = export.route_waypoints(route, sc.chart, v['_departure'])
+        ship = dict(v['ship'])
+        rows.append({
+            'name': v['name'], 'from': list(v['_ends'][0]), 'to': list(v['_ends'][1]),
+            'ship': ship.pop('model') if len(ship) == 1 else ship,
+            'departure_utc': _iso(v['_departure']),
+            'arrival_utc': None if route is None else _iso(
+                v['_departure'] + dt.timedelta(seconds=route.travel_time_s)),
+            'travel_time_h': None if route is None else _hours(route.travel_time_s),
+            'great_circle_time_h': None if route is None else _hours(route.great_circle_time_s),
+            'time_saved_h': None if route is None else _hours(
+                route.great_circle_time_s - route.travel_time_s),
+            'distance_nm': None if route is None else units.m_to_nm(route.distance_m),
+            'max_hs_m': None if not math.isfinite(o.max_hs_m) else o.max_hs_m,
+            'converged': None if route is None else bool(route.converged),
+            'n_waypoints': len(waypoints.get(v['name'], ())),
+            'error': o.error or None,
+            'warnings': notes[v['name']] + ([] if route is None else list(route.warnings))})
+    summary = {'scenario': sc.name, 'source': sc.source, 'n_voyages': len(rows),
+               'n_planned': len(waypoints),
+               'voyages': [{key: r[key] for key in FLEET_VOYAGE_KEYS} for r in rows],
+               'exports': [],
+               'warnings': _outside_forecast(sc, [o.departure_time_s for o in outcomes],
+                                             'departures')}
+    return {key: summary[key] for key in FLEET_KEYS}, waypoints
+
+
+def fleet_geojson(summary, waypoints):
+    """Return one RFC 7946 FeatureCollection: a route feature per planned voyage."""
+    from ship_routing.files import export
+    features = []
+    for row in summary['voyages']:
+        if row['name'] not in waypoints:
+            continue
+        props = {k: row[k] for k in ('ship', 'travel_time_h', 'great_circle_time_h',
+                                     'time_saved_h', 'distance_nm', 'max_hs_m')}
+        collection = export.to_geojson(waypoints[row['name']], name=row['name'],
+                                       properties=props)
+        features.append(collection['features'][0])
+    return {'type': 'FeatureCollection', 'features': features}
+
+
+def fleet_csv(waypoints):
+    """Return CSV text: ``name`` and the export.CSV_COLUMNS, one waypoint of a voyage a row."""
+    import io
+    from ship_routing.files import export
+    buffer = io.StringIO()
+    writer = csv.writer(buffer, lineterminator='\n')
+    writer.writerow(('name',) + export.CSV_COLUMNS)
+    for name, points in waypoints.items():
+        for w in points:
+            writer.writerow([name] + [export._csv_cell(getattr(w, key))
+                                      for key in export.CSV_COLUMNS])
+    return buffer.getvalue()
+
+
+FLEET_COLUMNS = [
+    ('name', 'voyage', 's'),
+    ('ship', 'ship', lambda v: v if isinstance(v, str) else ', '.join(
+        '%s %s' % (k, x) for k, x in v.items())),
+    ('departure_utc', 'departure (UTC)', 's'),
+    ('arrival_utc', 'arrival (UTC)', lambda v: v or '-'),
+    ('travel_time_h', 'travel h', _text_h),
+    ('time_saved_h', 'saved h', _text_h),
+    ('distance_nm', 'n mi', lambda v: _text_h(v, '.0f')),
+    ('max_hs_m', 'max Hs m', _text_h),
+    ('converged', 'converged', _yes),
+    ('error', 'note', lambda v: v or ''),
+]
+
+
+def cmd_fleet(args, out):
+    """Plan every voyage of a file against one scenario's forecast; report and export them."""
+    from ship_routing import batch
+    _check_run_options(args)
+    for option, path, ext in (('--export-geojson', args.export_geojson, ('.geojson', '.json')),
+                              ('--export-csv', args.export_csv, ('.csv',))):
+        if path is not None and os.path.splitext(path)[1].lower() not in ext:
+            raise ValueError('%s must name a %s file, got %r' % (option, ' or '.join(ext), path))
+    voyages = read_voyages(args.voyages)
+    sc = _load(args)
+    jobs, notes = fleet_jobs(sc, voyages)
+    with _run_options(args) as options:
+        outcomes = batch.run(jobs, {'forecast': fields_of(sc)}, **options)
+    summary, waypoints = fleet_summary(sc, voyages, outcomes, notes)
+    if args.export_geojson:
+        with open(args.export_geojson, 'w', encoding='utf-8') as handle:
+            handle.write(to_json(fleet_geojson(summary, waypoints)) + '\n')
+        summary['exports'].append(args.export_geojson)
+    if args.export_csv:
+        with open(args.export_csv, 'w', encoding='utf-8', newline='') as handle:
+            handle.write(fleet_csv(waypoints))
+        summary['exports'].append(args.export_csv)
+    code = 0 if summary['n_planned'] == summary['n_voyages'] else 1
+    if args.json:
+        out.write(to_json(summary) + '\n')
+        return code
+    lines = ['Fleet of %d voyages against %s (%s): %d planned'
+             % (summary['n_voyages'], sc.name, sc.source, summary['n_planned']), '',
+             format_table(summary['voyages'], FLEET_COLUMNS), '']
+    for row in summary['voyages']:
+        for text in row['warnings']:
+            lines.append('%s: warning: %s' % (row['name'], text))
+    for text in summary['warnings']:
+        lines.append('warning: %s' % text)
+    for path in summary['exports']:
+        lines.append('Routes written to %s' % path)
+    out.write('\n'.join(lines) + '\n')
+    return code
+
+
+# --------------------------------------------------------------------------
+# the parsers
+
+
+def add_parsers(sub):
+    """Add the subcommands ``sweep``, ``ensemble`` and ``fleet`` to ``ship-routing``'s ``sub``."""
+    import argparse
+    raw = argparse.RawDescriptionHelpFormatter
+    sweep = sub.add_parser(
+        'sweep', help='the best departure time over a window', formatter_class=raw,
+        description=_epilog('Plan one route of a scenario per departure from --from to --to '
+                            "every --every-h hours (on the forecasts' clock) and mark the "
+                            'departure of least travel time.'),
+        epilog=_epilog('--json keys: ' + ', '.join(SWEEP_KEYS) + '.',
+                       'Each of "departures": ' + ', '.join(SWEEP_ROW_KEYS) + '.',
+                       'Exit code 0 with a route, 1 when no departure could be planned, '
+                       '2 on bad input.'))
+    sweep.add_argument('scenario', metavar='SCENARIO.yaml', help='the scenario file')
+    sweep.add_argument('--from', dest='from_', required=True, metavar='ISO_UTC',
+                       help='the first departure, e.g. 2026-01-15T00:00:00Z')
+    sweep.add_argument('--to', required=True, metavar='ISO_UTC',
+                       help='the last departure (included when a step lands on it)')
+    sweep.add_argument('--every-h', type=float, required=True, metavar='H',
+                       help='hours between departures (at most %d departures)'
+                       % MAX_DEPARTURES)
+    _add_forecast_options(sweep)
+    sweep.add_argument('--plot', metavar='FILE.png',
+                       help='draw travel time and arrival against departure')
+    _add_run_options(sweep)
+    sweep.set_defaults(func=cmd_sweep)
+
+    ens = sub.add_parser(
+        'ensemble', help='a robust route over the members of an ensemble forecast',
+        formatter_class=raw,
+        description=_epilog('Plan a route in each --member (a GRIB2 wave file read as the '
+                            "scenario's sea.waves) and in the scenario's own waves (the "
+                            'deterministic forecast), sail every route through every member '
+                            'and recommend the one of least --objective travel time.'),
+        epilog=_epilog('--json keys: ' + ', '.join(ENSEMBLE_KEYS) + '.',
+                       'Each of "routes": ' + ', '.join(ENSEMBLE_ROUTE_KEYS) + '.',
+                       'Exit code 0 with a recommendation, 1 when no member could be '
+                       'planned, 2 on bad input.'))
+    ens.add_argument('scenario', metavar='SCENARIO.yaml', help='the scenario file')
+    ens.add_argument('--member', action='append', metavar='FILE.grib2',
+                     help="a member's GRIB2 wave forecast; repeat for each member")
+    ens.add_argument('--objective', choices=('mean', 'p90', 'worst'), default='mean',
+                     help='the statistic of the travel times over the members the '
+                          'recommended route minimises (default mean)')
+    ens.add_argument('--departure', metavar='ISO_UTC',
+                     help="the departure (default: the scenario's)")
+    _add_forecast_options(ens)
+    ens.add_argument('--plot', metavar='FILE.png',
+                     help='draw the member routes and the recommended one over the mean '
+                          'significant wave height of the members')
+    _add_run_options(ens)
+    ens.set_defaults(func=cmd_ensemble)
+
+    fleet = sub.add_parser(
+        'fleet', help='plan a list of voyages against one forecast', formatter_class=raw,
+        description=_epilog('Plan every voyage of a YAML or CSV file against the forecast '
+                            'of --scenario (its chart, sea, land and solver settings) and '
+                            'export them together. YAML: a list of {name, from: {lat, lon}, '
+                            'to, departure, ship: MODEL or {model, speed_kn}}; CSV columns: '
+                            + ', '.join(VOYAGE_CSV_COLUMNS) + ' (speed_kn optional).'),
+        epilog=_epilog('--json keys: ' + ', '.join(FLEET_KEYS) + '.',
+                       'Each of "voyages": ' + ', '.join(FLEET_VOYAGE_KEYS) + '.',
+                       'Exit code 0 when every voyage is planned, 1 when one is not, '
+                       '2 on bad input.'))
+    fleet.add_argument('voyages', metavar='VOYAGES.yaml|.csv', help='the voyages file')
+    fleet.add_argument('--scenario', required=True, metavar='SCENARIO.yaml',
+                       help='the scenario whose forecast, chart, land and settings are used')
+    _add_forecast_options(fleet)
+    fleet.add_argument('--export-geojson', metavar='FILE.geojson',
+                       help='write one FeatureCollection: a route LineString per voyage')
+    fleet.add_argument('--export-csv', metavar='FILE.csv',
+                       help='write one CSV: name and the waypoint columns of every voyage')
+    _add_run_options(fleet)
+    fleet.set_defaults(func=cmd_fleet)
+    return sub
+
+
+__all__ = ['add_parsers', 'clock_zero', 'cmd_ensemble', 'cmd_fleet', 'cmd_sweep',
+           'departure_times', 'ensemble_inputs', 'fleet_csv', 'fleet_geojson', 'fleet_jobs',
+           'member_names', 'read_voyages']

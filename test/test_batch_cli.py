@@ -1,0 +1,336 @@
+# Copyright 2026 ship_routing contributors
+# SPDX-License-Identifier: Apache-2.0
+"""``ship-routing sweep``, ``ensemble`` and ``fleet`` on small GRIB2 forecasts (issue #10)."""
+
+import argparse
+import csv
+import datetime as dt
+import io
+import json
+
+import numpy as np
+import pytest
+from ship_routing import batch_cli
+from ship_routing.files.forecast_writer import write_grib_waves
+from ship_routing.geo import sailings
+from ship_routing.units import kn_to_ms, s_to_h
+
+REF = dt.datetime(2026, 1, 15, tzinfo=dt.timezone.utc)
+START, GOAL = (40.0, -45.0), (40.0, -33.0)
+#: The storm blows until 30 h and is gone at 36 h (linear between the 6-hourly steps).
+CALM_FROM_H = 36.0
+
+
+def run(argv):
+    """Run a batch subcommand as ``ship-routing`` does; return (exit code, stdout, stderr)."""
+    parser = argparse.ArgumentParser(prog='ship-routing')
+    sub = parser.add_subparsers(dest='command', required=True)
+    batch_cli.add_parsers(sub)
+    args = parser.parse_args(argv)
+    out = io.StringIO()
+    try:
+        return args.func(args, out), out.getvalue()
+    except ValueError as exc:              # as ship_routing.cli.main: exit code 2, the message
+        return 2, str(exc)
+
+
+def _scenario(folder, name, waves_file, departure='2026-01-15T00:00:00Z', spacing_nm=60):
+    path = folder / name
+    path.write_text('\n'.join([
+        'name: %s' % name,
+        'departure: %s' % departure,
+        'from: {lat: %r, lon: %r}' % START,
+        'to: {lat: %r, lon: %r}' % GOAL,
+        'ship: {model: eq13}',
+        'sea:',
+        '  waves: {type: grib, path: %s}' % waves_file,
+        'land: none',
+        'solver: {spacing_nm: %d}' % spacing_nm, '']), encoding='utf-8')
+    return path
+
+
+def _calm_time_h(start=START, goal=GOAL, speed_kn=18.0):
+    """Hours to sail the great circle (navigator's sphere) at speed_kn."""
+    return s_to_h(sailings.great_circle(*start, *goal).distance_m / kn_to_ms(speed_kn))
+
+
+@pytest.fixture(scope='module')
+def storm(tmp_path_factory):
+    """8 m head seas (from 090°T) everywhere until 30 h, calm from 36 h: WW3 GRIB2 layout."""
+    folder = tmp_path_factory.mktemp('storm')
+    lat = np.arange(50.0, 29.9, -1.0)
+    lon = np.arange(306.0, 336.5, 1.0)
+    steps = list(range(0, 121, 6))
+    shape = (len(steps), lat.size, lon.size)
+    hs = np.where(np.array(steps) < CALM_FROM_H, 8.0, 0.0)[:, None, None] * np.ones(shape)
+    write_grib_waves(folder / 'storm.grib2', lat, lon, steps,
+                     {'hs': hs, 'dir': np.full(shape, 90.0), 'tp': np.full(shape, 10.0)}, REF)
+    return _scenario(folder, 'storm.yaml', 'storm.grib2', departure='2026-01-16T00:00:00Z')
+
+
+# --------------------------------------------------------------------------
+# sweep
+
+
+def test_sweep_finds_the_first_departure_after_the_storm(storm, tmp_path):
+    """Departures 0…60 h every 6 h: leaving at 36 h sails calm water, the great circle at 18 kn."""
+    plot = tmp_path / 'sweep.png'
+    code, text = run(['sweep', str(storm), '--from', '2026-01-15T00:00:00Z', '--to',
+                      '2026-01-17T12:00:00Z', '--every-h', '6', '--serial', '--json',
+                      '--plot', str(plot)])
+    assert code == 0, text
+    got = json.loads(text)
+    assert tuple(got) == batch_cli.SWEEP_KEYS
+    assert all(tuple(r) == batch_cli.SWEEP_ROW_KEYS for r in got['departures'])
+    rows = got['departures']
+    assert got['n_departures'] == len(rows) == 11 and got['n_planned'] == 11
+    assert got['clock_utc'] == '2026-01-15T00:00:00Z'        # the GRIB2 reference time
+    assert [r['departure_utc'] for r in rows[:3]] == [
+        '2026-01-15T00:00:00Z', '2026-01-15T06:00:00Z', '2026-01-15T12:00:00Z']
+    assert got['best_index'] == 6 and got['best_departure_utc'] == '2026-01-16T12:00:00Z'
+    assert [r['best'] for r in rows] == [k == 6 for k in range(11)]
+    calm = _calm_time_h()
+    best = rows[6]
+    assert best['travel_time_h'] == pytest.approx(calm, rel=2e-3)
+    assert best['time_saved_h'] == pytest.approx(0.0, abs=0.01 * calm)
+    assert best['max_hs_m'] == pytest.approx(0.0, abs=1e-3)
+    arrival = dt.datetime(2026, 1, 16, 12, tzinfo=dt.timezone.utc) + dt.timedelta(
+        hours=best['travel_time_h'])
+    assert abs((arrival - dt.datetime.fromisoformat(best['arrival_utc'][:-1] + '+00:00'))
+               .total_seconds()) <= 1.0
+    # Earlier departures meet the 8 m head sea (18 - 0.45 x 26.2 ft = 6.2 kn) for a while.
+    for k in range(6):
+        assert rows[k]['travel_time_h'] > 1.05 * calm, k
+        assert rows[k]['max_hs_m'] == pytest.approx(8.0, abs=1e-3), k
+    assert rows[0]['travel_time_h'] > 30.0                      # 6.2 kn until 30 h
+    for k in range(7, 11):                                      # as calm: equal, not better
+        assert rows[k]['travel_time_h'] == pytest.approx(calm, rel=2e-3)
+        assert rows[k]['travel_time_h'] >= best['travel_time_h']
+    assert got['plot'] == str(plot) and plot.read_bytes()[:8] == b'\x89PNG\r\n\x1a\n'
+
+
+def test_sweep_table_marks_the_best_departure(storm):
+    code, text = run(['sweep', str(storm), '--from', '2026-01-16T06:00:00Z', '--to',
+                      '2026-01-16T12:00:00Z', '--every-h', '6', '--serial'])
+    assert code == 0, text
+    lines = text.splitlines()
+    marked = [line for line in lines if line.startswith('*  ')]
+    assert len(marked) == 1 and '2026-01-16T12:00:00Z' in marked[0]
+    assert any(line.startswith('* best departure 2026-01-16T12:00:00Z') for line in lines)
+
+
+@pytest.mark.parametrize('options, option', [
+    (['--from', '2026-01-16T00:00:00Z', '--to', '2026-01-15T00:00:00Z', '--every-h', '6'],
+     '--to must not be before --from'),
+    (['--from', '2026-01-15T00:00:00Z', '--to', '2026-01-16T00:00:00Z', '--every-h', '0'],
+     '--every-h must be'),
+    (['--from', '2026-01-15T00:00:00Z', '--to', '2026-01-16T00:00:00Z', '--every-h', '-3'],
+     '--every-h must be'),
+    (['--from', '2026-01-15T00:00:00Z', '--to', '2026-03-15T00:00:00Z', '--every-h', '1'],
+     'more than 1000'),
+    (['--from', '2026-01-15', '--to', '2026-01-16T00:00:00Z', '--every-h', '6'],
+     '--from must give a time zone'),
+    (['--from', 'tomorrow', '--to', '2026-01-16T00:00:00Z', '--every-h', '6'],
+     '--from must be an ISO 8601 time'),
+    (['--from', '2026-01-15T00:00:00Z', '--to', '2026-01-16T00:00:00Z', '--every-h', '6',
+      '--workers', '0'], '--workers must be >= 1'),
+    (['--from', '2026-01-15T00:00:00Z', '--to', '2026-01-16T00:00:00Z', '--every-h', '6',
+      '--plot', 'sweep.jpg'], '--plot must name a .png file'),
+])
+def test_sweep_refuses_bad_options_naming_them(storm, options, option):
+    code, message = run(['sweep', str(storm), '--serial'] + options
+                        if '--workers' not in options else ['sweep', str(storm)] + options)
+    assert code == 2 and option in message, message
+
+
+def test_departure_times_include_both_ends_when_a_step_lands_on_the_last():
+    t0 = dt.datetime(2026, 1, 15, tzinfo=dt.timezone.utc)
+    got = batch_cli.departure_times(t0, t0 + dt.timedelta(hours=216), 3.0)
+    assert len(got) == 73 and got[-1] == t0 + dt.timedelta(hours=216)
+    assert batch_cli.departure_times(t0, t0 + dt.timedelta(hours=10), 3.0)[-1] == \
+        t0 + dt.timedelta(hours=9)
+    assert batch_cli.departure_times(t0, t0, 6.0) == [t0]
+    assert len(batch_cli.departure_times(t0, t0 + dt.timedelta(hours=999), 1.0)) == 1000
+    with pytest.raises(ValueError, match='1001 departures, more than 1000'):
+        batch_cli.departure_times(t0, t0 + dt.timedelta(hours=1000), 1.0)
+
+
+def test_sweep_on_a_real_localcluster_equals_the_serial_sweep_bitwise(storm):
+    """Two worker processes on loopback, started and stopped by the command."""
+    pytest.importorskip('dask.distributed')
+    argv = ['sweep', str(storm), '--from', '2026-01-15T18:00:00Z', '--to',
+            '2026-01-16T12:00:00Z', '--every-h', '6', '--json']
+    code_s, serial = run(argv + ['--serial'])
+    code_d, dask = run(argv + ['--workers', '2'])
+    assert code_s == code_d == 0, dask
+    serial, dask = json.loads(serial), json.loads(dask)
+    for got in (serial, dask):
+        for row in got['departures']:
+            row.pop('solve_ms')
+    assert dask == serial                    # floats printed in full: bitwise the same
+    assert serial['best_departure_utc'] == '2026-01-16T12:00:00Z'
+
+
+# --------------------------------------------------------------------------
+# ensemble
+
+LAT_E = np.arange(46.0, 33.9, -0.25)
+LON_E = np.arange(309.0, 333.01, 0.25)
+STORM_LON = -39.0
+
+
+def _storm_hs(*centre_lats, peak_m=10.0, sigma_nm=45.0):
+    """Round storms of peak_m at (lat, 39°W), sigma_nm wide (max where they overlap)."""
+    glon, glat = np.meshgrid(LON_E - 360.0, LAT_E)
+    out = np.zeros(glat.shape)
+    for lat in centre_lats:
+        dy = (glat - lat) * 60.0
+        dx = (glon - STORM_LON) * 60.0 * np.cos(np.radians(lat))
+        out = np.maximum(out, peak_m * np.exp(-0.5 * (dx * dx + dy * dy) / sigma_nm ** 2))
+    return out
+
+
+@pytest.fixture(scope='module')
+def members(tmp_path_factory):
+    """Three members, a storm north of, on and south of the route; the control holds all three."""
+    folder = tmp_path_factory.mktemp('ensemble')
+    on = 40.2                               # the great circle's latitude at 39°W
+    paths = {}
+    for name, lats in (('north', (on + 1.0,)), ('centre', (on,)), ('south', (on - 1.0,)),
+                       ('control', (on + 1.0, on, on - 1.0))):
+        hs = _storm_hs(*lats)[None]
+        paths[name] = folder / ('%s.grib2' % name)
+        write_grib_waves(paths[name], LAT_E, LON_E, [0], {'hs': hs, 'dir': np.full(
+            hs.shape, 90.0), 'tp': np.full(hs.shape, 10.0)}, REF)
+    scenario = _scenario(folder, 'ensemble.yaml', 'control.grib2')
+    return scenario, paths
+
+
+def test_ensemble_worst_recommends_the_route_that_avoids_every_storm(members, tmp_path):
+    scenario, paths = members
+    plot = tmp_path / 'ensemble.png'
+    code, text = run(['ensemble', str(scenario), '--objective', 'worst', '--serial', '--json',
+                      '--plot', str(plot)] + sum((['--member', str(paths[n])] for n in
+                                                  ('north', 'centre', 'south')), []))
+    assert code == 0, text
+    got = json.loads(text)
+    assert tuple(got) == batch_cli.ENSEMBLE_KEYS
+    assert all(tuple(r) == batch_cli.ENSEMBLE_ROUTE_KEYS for r in got['routes'])
+    assert [m['name'] for m in got['members']] == ['north', 'centre', 'south']
+    routes = {r['name']: r for r in got['routes']}
+    assert list(routes) == ['north', 'centre', 'south', 'deterministic']
+    assert got['recommended'] == 'deterministic' and routes['deterministic']['recommended']
+    assert sum(r['recommended'] for r in routes.values()) == 1
+    worst = routes['deterministic']['worst_h']
+    for name in ('north', 'centre', 'south'):
+        assert routes[name]['worst_h'] > worst * 1.005, name
+    calm = _calm_time_h()
+    assert calm < worst < 1.25 * calm            # round all three, at most a quarter longer
+    for r in routes.values():                     # the statistics are those of times_h
+        times = list(r['times_h'].values())
+        assert list(r['times_h']) == ['north', 'centre', 'south']
+        assert r['worst_h'] == max(times)
+        assert r['mean_h'] == pytest.approx(np.mean(times), rel=1e-12)
+        assert r['p90_h'] == pytest.approx(np.percentile(times, 90.0), rel=1e-12)
+    # A member's own route through its own storm-free side is its fastest there.
+    for name in ('north', 'centre', 'south'):
+        own = routes[name]['times_h'][name]
+        assert own == pytest.approx(routes[name]['travel_time_h'], rel=2e-3)
+        assert all(own <= r['times_h'][name] * 1.002 for r in routes.values()), name
+    assert plot.read_bytes()[:8] == b'\x89PNG\r\n\x1a\n'
+
+
+def test_ensemble_refuses_no_member_and_names_repeated_files(members):
+    scenario, paths = members
+    code, message = run(['ensemble', str(scenario), '--serial'])
+    assert code == 2 and '--member must name at least one' in message
+    assert batch_cli.member_names(['a/m.grib2', 'b/m.grib2', 'deterministic.grib2']) == [
+        'm', 'm#2', 'deterministic#2']
+
+
+# --------------------------------------------------------------------------
+# fleet
+
+VOYAGES = [
+    {'name': 'east', 'from': [40.0, -45.0], 'to': [40.0, -33.0],
+     'departure': '2026-01-17T00:00:00Z', 'ship': 'eq13'},
+    {'name': 'north', 'from': {'lat': 37.0, 'lon': -40.0}, 'to': {'lat': 43.0, 'lon': -38.0},
+     'departure': '2026-01-17T06:00:00+01:00', 'ship': {'model': 'constant', 'speed_kn': 12}},
+]
+
+
+def _voyages_csv(path):
+    with open(path, 'w', encoding='utf-8', newline='') as handle:
+        writer = csv.writer(handle)
+        writer.writerow(batch_cli.VOYAGE_CSV_COLUMNS)
+        writer.writerow(['east', 40.0, -45.0, 40.0, -33.0, '2026-01-17T00:00:00Z', 'eq13', ''])
+        writer.writerow(['north', 37.0, -40.0, 43.0, -38.0, '2026-01-17T05:00:00Z',
+                         'constant', 12])
+    return path
+
+
+def test_fleet_exports_one_geojson_and_one_csv_for_all_voyages(storm, tmp_path):
+    """Calm water after the storm: each voyage sails its great circle at its ship's speed."""
+    import yaml
+    voyages = tmp_path / 'fleet.yaml'
+    voyages.write_text(yaml.safe_dump({'voyages': VOYAGES}), encoding='utf-8')
+    geo, table = tmp_path / 'fleet.geojson', tmp_path / 'fleet.csv'
+    code, text = run(['fleet', str(voyages), '--scenario', str(storm), '--serial', '--json',
+                      '--export-geojson', str(geo), '--export-csv', str(table)])
+    assert code == 0, text
+    got = json.loads(text)
+    assert tuple(got) == batch_cli.FLEET_KEYS
+    assert all(tuple(v) == batch_cli.FLEET_VOYAGE_KEYS for v in got['voyages'])
+    assert got['n_voyages'] == got['n_planned'] == 2
+    east, north = got['voyages']
+    assert north['departure_utc'] == '2026-01-17T05:00:00Z'
+    assert east['ship'] == 'eq13' and north['ship'] == {'model': 'constant', 'speed_kn': 12}
+    expect = {'east': _calm_time_h((40.0, -45.0), (40.0, -33.0), 18.0),
+              'north': _calm_time_h((37.0, -40.0), (43.0, -38.0), 12.0)}
+    for v in got['voyages']:
+        assert v['travel_time_h'] == pytest.approx(expect[v['name']], rel=2e-3), v['name']
+    collection = json.loads(geo.read_text(encoding='utf-8'))
+    assert collection['type'] == 'FeatureCollection'
+    assert [f['properties']['name'] for f in collection['features']] == ['east', 'north']
+    assert all(f['geometry']['type'] == 'LineString' for f in collection['features'])
+    first = collection['features'][1]['geometry']['coordinates']
+    assert first[0] == pytest.approx([-40.0, 37.0], abs=1e-9)
+    assert first[-1] == pytest.approx([-38.0, 43.0], abs=1e-9)
+    with open(table, encoding='utf-8', newline='') as handle:
+        rows = list(csv.DictReader(handle))
+    assert list(rows[0]) == ['name', 'index', 'lat_deg', 'lon_deg', 'x_m', 'y_m', 'eta_utc',
+                             'elapsed_h', 'heading_true_deg', 'course_true_deg', 'sog_kn']
+    assert [r['name'] for r in rows] == (['east'] * east['n_waypoints'] +
+                                         ['north'] * north['n_waypoints'])
+    last = [r for r in rows if r['name'] == 'north'][-1]
+    assert float(last['elapsed_h']) == pytest.approx(north['travel_time_h'], rel=1e-12)
+    assert last['eta_utc'] == north['arrival_utc']
+    # The same voyages in CSV plan the same routes.
+    code, again = run(['fleet', str(_voyages_csv(tmp_path / 'fleet.csv.in.csv')),
+                       '--scenario', str(storm), '--serial', '--json'])
+    assert code == 0
+    again = json.loads(again)['voyages']
+    for a, b in zip(again, got['voyages']):
+        assert a['travel_time_h'] == b['travel_time_h'] and a['arrival_utc'] == b['arrival_utc']
+
+
+def test_fleet_refuses_bad_voyages_naming_them(storm, tmp_path):
+    import yaml
+    cases = [
+        (VOYAGES + VOYAGES[:1], 'voyage names must be unique'),
+        ([dict(VOYAGES[0], ship='tanker')], "voyage 'east': ship.model must be one of"),
+        ([dict(VOYAGES[0], to=[10.0, -33.0])], "voyage 'east': to 10°00.0'N"),
+        ([dict(VOYAGES[0], departure='soon')], "voyage 'east': departure must be an ISO"),
+        ([{'name': 'x', 'from': [40, -30]}], 'voyages[0] must have the keys'),
+    ]
+    for voyages, message in cases:
+        path = tmp_path / 'bad.yaml'
+        path.write_text(yaml.safe_dump(voyages), encoding='utf-8')
+        code, text = run(['fleet', str(path), '--scenario', str(storm), '--serial'])
+        assert code == 2 and message in text, (message, text)
+    code, text = run(['fleet', str(tmp_path / 'bad.yaml'), '--scenario', str(storm),
+                      '--serial', '--export-geojson', 'out.gpx'])
+    assert code == 2 and '--export-geojson must name a .geojson or .json file' in text
+    code, text = run(['fleet', str(tmp_path / 'bad.txt'), '--scenario', str(storm),
+                      '--serial'])
+    assert code == 2 and 'voyages file' in text
