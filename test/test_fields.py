@@ -505,3 +505,37 @@ def test_cubic_broadcasting_shapes():
     np.testing.assert_allclose(s.hs, waves.hs[1].T, rtol=0, atol=1e-12)
     assert waves.sample(1.0, 2.0, np.array([[0.0, 5.0]])).hs.shape == (1, 2)
     assert waves.sample(np.zeros((0,)), 2.0).hs.shape == (0,)
+
+
+def test_land_mask_lookup_is_the_same_on_even_and_uneven_axes():
+    """Evenly spaced centres take the arithmetic path; it must agree with searchsorted's."""
+    rng = np.random.default_rng(3)
+    x = np.arange(40) * 2500.0 - 3e4
+    y = np.arange(30) * 2500.0 + 1e4
+    land = rng.random((30, 40)) < 0.4
+    even = fields.LandMask(x, y, land)
+    uneven = fields.LandMask(x, y, land)
+    uneven._x_step = uneven._y_step = None               # force the searchsorted path
+    px = rng.uniform(x[0] - 5e3, x[-1] + 5e3, 20000)
+    py = rng.uniform(y[0] - 5e3, y[-1] + 5e3, 20000)
+    px[:39] = 0.5 * (x[:-1] + x[1:])                     # exactly on the cells' edges
+    np.testing.assert_array_equal(even.is_land(px, py), uneven.is_land(px, py))
+
+
+def test_segments_hit_finds_every_land_cell_a_segment_crosses():
+    """Against a brute force of 20000 samples per segment on a random mask."""
+    rng = np.random.default_rng(4)
+    x = np.arange(25) * 1000.0
+    y = np.arange(20) * 1000.0
+    mask = fields.LandMask(x, y, rng.random((20, 25)) < 0.08)
+    a = rng.uniform((-2e3, -2e3), (26e3, 21e3), (300, 2))
+    b = rng.uniform((-2e3, -2e3), (26e3, 21e3), (300, 2))
+    u = np.linspace(0.0, 1.0, 20001)[:, None]
+    brute = mask.is_land(a[:, 0] + u * (b[:, 0] - a[:, 0]),
+                         a[:, 1] + u * (b[:, 1] - a[:, 1])).any(axis=0)
+    hit = mask.segments_hit(a[:, 0], a[:, 1], b[:, 0], b[:, 1])
+    # The samples are 1/20000 of a segment apart: a clip shorter than that is the only
+    # way they may miss what the exact test finds, never the other way round.
+    assert not (brute & ~hit).any()
+    assert (hit & ~brute).sum() <= 2 and brute.sum() > 100
+    assert not mask.segments_hit(-5e3, -5e3, -5e3, 30e3)[0]      # outside the mask

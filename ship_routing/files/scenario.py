@@ -214,6 +214,17 @@ class CombinedLand:
             out = out | np.asarray(mask.contains(x, y), dtype=bool)
         return out
 
+    def segments_hit(self, ax, ay, bx, by):
+        """Return, per segment A→B, whether it passes through land in any mask (exact)."""
+        out = np.zeros(np.broadcast(np.atleast_1d(ax), np.atleast_1d(ay), np.atleast_1d(bx),
+                                    np.atleast_1d(by)).shape, dtype=bool)
+        for mask in self.masks:
+            hit = getattr(mask, 'segments_hit', None)
+            if hit is None:
+                raise ValueError(f'masks must have segments_hit, got {mask!r}')
+            out |= np.asarray(hit(ax, ay, bx, by), dtype=bool)
+        return out
+
     def is_land(self, x, y):
         """Return a boolean mask: True where any mask has land (outside all: False)."""
         out = False

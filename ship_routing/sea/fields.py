@@ -655,6 +655,8 @@ class LandMask:
         self.land.setflags(write=False)
         self._x_edges = self._edges(self.x)
         self._y_edges = self._edges(self.y)
+        self._x_step = self._regular_step(self.x)
+        self._y_step = self._regular_step(self.y)
 
     def __repr__(self):
         return f'LandMask(shape={self.land.shape}, land_cells={int(self.land.sum())})'
@@ -667,18 +669,73 @@ class LandMask:
         return np.concatenate([[axis[0] - (mid[0] - axis[0])], mid,
                                [axis[-1] + (axis[-1] - mid[-1])]])
 
+    @staticmethod
+    def _regular_step(axis):
+        """Return the spacing of an evenly spaced axis (to 1e-9 of it), else None."""
+        if axis.size < 2:
+            return None
+        steps = np.diff(axis)
+        step = float(steps.mean())
+        return step if np.all(np.abs(steps - step) <= 1e-9 * step) else None
+
+    def _cell(self, q, axis, edges, step):
+        """Return the nearest cell index along one axis (clipped; the caller masks outside)."""
+        if step is None:
+            return np.clip(np.searchsorted(edges, q, side='right') - 1, 0, axis.size - 1)
+        # Evenly spaced centres: the nearest one by arithmetic, as searchsorted on the edges
+        # would find it (a point on an edge belongs to the cell above, as side='right').
+        return np.clip(np.floor((q - edges[0]) / step).astype(np.intp), 0, axis.size - 1)
+
     def contains(self, x, y):
         """Return a boolean mask of the points inside the mask's cells."""
         x, y = _coordinates(x=x, y=y)
         return ((x >= self._x_edges[0]) & (x <= self._x_edges[-1])
                 & (y >= self._y_edges[0]) & (y <= self._y_edges[-1]))
 
+    def segments_hit(self, ax, ay, bx, by):
+        """
+        Return a boolean array, one per segment A→B: True where it passes through a land cell.
+
+        Exact on the mask's cells: the segment is cut where it crosses the cells'
+        edges, and the midpoint of every piece (one per cell traversed) is looked
+        up, so a leg that clips the corner of a land cell is caught however
+        short the clip (dense sampling finds it only if a sample falls there).
+        """
+        ax, ay, bx, by = np.broadcast_arrays(*(np.atleast_1d(np.asarray(a, dtype=float))
+                                               for a in (ax, ay, bx, by)))
+        m = ax.size
+        if m == 0:
+            return np.zeros(0, dtype=bool)
+        owners = [np.arange(m), np.arange(m)]
+        params = [np.zeros(m), np.ones(m)]
+        for a, b, edges in ((ax, bx, self._x_edges), (ay, by, self._y_edges)):
+            lo, hi = np.minimum(a, b), np.maximum(a, b)
+            first = np.searchsorted(edges, lo, side='right')
+            count = np.maximum(np.searchsorted(edges, hi, side='left') - first, 0)
+            count[a == b] = 0
+            owner = np.repeat(np.arange(m), count)
+            start = np.concatenate(([0], np.cumsum(count)[:-1]))
+            k = first[owner] + np.arange(owner.size) - start[owner]
+            owners.append(owner)
+            params.append((edges[k] - a[owner]) / (b - a)[owner])
+        owner = np.concatenate(owners)
+        u = np.concatenate(params)
+        order = np.lexsort((u, owner))
+        owner, u = owner[order], u[order]
+        same = owner[1:] == owner[:-1]
+        pieces = owner[1:][same]
+        mid = 0.5 * (u[1:] + u[:-1])[same]
+        x = ax[pieces] + mid * (bx - ax)[pieces]
+        y = ay[pieces] + mid * (by - ay)[pieces]
+        hit = np.asarray(self.is_land(x, y), dtype=bool)
+        return np.bincount(pieces[hit], minlength=m) > 0
+
     def is_land(self, x, y):
         """Return a boolean mask: True where the nearest cell is land (outside: False)."""
         x, y = _coordinates(x=x, y=y)
         inside = self.contains(x, y)
-        ix = np.clip(np.searchsorted(self._x_edges, x, side='right') - 1, 0, self.x.size - 1)
-        iy = np.clip(np.searchsorted(self._y_edges, y, side='right') - 1, 0, self.y.size - 1)
+        ix = self._cell(x, self.x, self._x_edges, self._x_step)
+        iy = self._cell(y, self.y, self._y_edges, self._y_step)
         return inside & self.land[iy, ix]
 
 

@@ -450,8 +450,9 @@ def _navigable_pairs(sea, lat, offsets, pairs, t, resolution):
     if RASTER_PREFILTER:
         good, (edge, lo, hi) = _clear_of_hazards(sea, lat, resolution, ax, ay, bx, by, t)
         if edge.size:
-            good[np.unique(edge)] = _stretches_navigable(sea, ax, ay, bx, by, t, dense,
-                                                         edge, lo, hi)
+            near = np.unique(edge)
+            good[near] = _stretches_navigable(sea, ax, ay, bx, by, t, dense, edge, lo, hi) \
+                & ~legs.segments_on_land(sea, ax[near], ay[near], bx[near], by[near])
     else:
         good = legs.segments_navigable(sea, ax, ay, bx, by, t, dense)
     splits = np.cumsum(sizes)[:-1]

@@ -7,7 +7,10 @@ A leg is navigable when every point along it is: not on land, inside every
 field's box and with sea-state data (SPEC §6: NaN ``hs`` is not navigable).
 Checking the end points or the midpoint alone lets a leg cut across an
 island or a cape; here each leg is sampled densely, at most ``step_m``
-apart (default half the sea's finest grid spacing), in one vectorised call.
+apart (default half the sea's finest grid spacing), in one vectorised call,
+and a land mask that can say so (``segments_hit``) is asked exactly which
+cells the leg passes through, so that no clipped corner of a land cell is
+missed.
 """
 
 import numpy as np
@@ -57,6 +60,23 @@ def navigable_points(sea, x, y, t=0.0):
     return np.broadcast_to(feasible, (PROBE_DIRECTIONS,) + x.shape).any(axis=0)
 
 
+def _samples(ax, ay, bx, by, t, step_m, sea):
+    """Return ``(owner, x, y, t, m)``: dense samples of every segment and their segment."""
+    ax, ay, bx, by = (np.atleast_1d(np.asarray(a, dtype=float)) for a in (ax, ay, bx, by))
+    ax, ay, bx, by = np.broadcast_arrays(ax, ay, bx, by)
+    if step_m is None:
+        step_m = default_step(sea)
+    counts = sample_count(np.hypot(bx - ax, by - ay), step_m)
+    t = np.broadcast_to(np.asarray(t, dtype=float), ax.shape)
+    owner = np.repeat(np.arange(ax.size), counts)
+    # Fraction along each segment: 0, 1/(n-1), ..., 1 for that segment's n.
+    first = np.concatenate(([0], np.cumsum(counts)[:-1]))
+    frac = (np.arange(owner.size) - first[owner]) / (counts[owner] - 1.0)
+    x = ax[owner] + frac * (bx - ax)[owner]
+    y = ay[owner] + frac * (by - ay)[owner]
+    return owner, x, y, t[owner], ax.size
+
+
 def segments_navigable(sea, ax, ay, bx, by, t=0.0, step_m=None):
     """
     Return a boolean array, one per segment A→B: navigable at every sample along it.
@@ -66,22 +86,46 @@ def segments_navigable(sea, ax, ay, bx, by, t=0.0, step_m=None):
     samples (default :func:`default_step`, or ``DEFAULT_SAMPLES`` per leg for
     an analytic sea).  Both ends are sampled.
     """
-    ax, ay, bx, by = (np.atleast_1d(np.asarray(a, dtype=float)) for a in (ax, ay, bx, by))
-    ax, ay, bx, by = np.broadcast_arrays(ax, ay, bx, by)
-    if ax.size == 0:
+    owner, x, y, ts, m = _samples(ax, ay, bx, by, t, step_m, sea)
+    if m == 0:
         return np.zeros(0, dtype=bool)
-    if step_m is None:
-        step_m = default_step(sea)
-    length = np.hypot(bx - ax, by - ay)
-    counts = sample_count(length, step_m)
-    t = np.broadcast_to(np.asarray(t, dtype=float), ax.shape)
-    owner = np.repeat(np.arange(ax.size), counts)
-    # Fraction along each segment: 0, 1/(n-1), ..., 1 for that segment's n.
-    first = np.concatenate(([0], np.cumsum(counts)[:-1]))
-    k = np.arange(owner.size) - first[owner]
-    frac = k / (counts[owner] - 1.0)
-    x = ax[owner] + frac * (bx - ax)[owner]
-    y = ay[owner] + frac * (by - ay)[owner]
-    ok = navigable_points(sea, x, y, t[owner])
-    bad = np.bincount(owner[~ok], minlength=ax.size)
-    return bad == 0
+    ok = navigable_points(sea, x, y, ts)
+    return (np.bincount(owner[~ok], minlength=m) == 0) & ~segments_on_land(sea, ax, ay, bx, by)
+
+
+def segments_on_land(sea, ax, ay, bx, by):
+    """
+    Return per segment whether it passes through a land cell of the sea's mask (exact).
+
+    Asks the mask's ``segments_hit`` (every cell the segment crosses); a sea
+    without land, or with a mask that cannot say, gives False (its land is
+    then judged by the dense samples alone).
+    """
+    m = np.broadcast(*(np.atleast_1d(a) for a in (ax, ay, bx, by))).size
+    hit = getattr(getattr(sea, 'land', None), 'segments_hit', None)
+    if hit is None:
+        return np.zeros(m, dtype=bool)
+    return np.broadcast_to(np.asarray(hit(ax, ay, bx, by), dtype=bool), (m,))
+
+
+def segments_sailable(sea, ax, ay, bx, by, t=0.0, step_m=None, track=None):
+    """
+    Return a boolean array, one per segment: navigable and sailable at every dense sample.
+
+    As :func:`segments_navigable`, and the speed made good along the
+    segment's course (or ``track``, chart yaw per segment, e.g. the chord
+    bearing of Case 1) is feasible at every sample too: a leg whose course
+    cannot be held somewhere along it (a cross current as fast as the ship,
+    a sea over the hard limits) cannot be sailed as published, though its
+    quadrature points may all miss the patch.
+    """
+    owner, x, y, ts, m = _samples(ax, ay, bx, by, t, step_m, sea)
+    if m == 0:
+        return np.zeros(0, dtype=bool)
+    ax, ay, bx, by = (np.broadcast_to(np.atleast_1d(np.asarray(a, dtype=float)), (m,))
+                      for a in (ax, ay, bx, by))
+    yaw = np.arctan2(by - ay, bx - ax) if track is None else \
+        np.broadcast_to(np.asarray(track, dtype=float), (m,))
+    ok = navigable_points(sea, x, y, ts)
+    ok &= np.asarray(sea.made_good(x, y, yaw[owner], ts).feasible, dtype=bool)
+    return (np.bincount(owner[~ok], minlength=m) == 0) & ~segments_on_land(sea, ax, ay, bx, by)

@@ -298,7 +298,7 @@ def resample_route(sea, xy, leg_m, t=0.0):
     n = max(1, int(np.ceil(arc[-1] / float(leg_m) * (1.0 - 1e-12))))
     at = np.linspace(0.0, arc[-1], n + 1)
     pts = np.column_stack((np.interp(at, arc, xy[:, 0]), np.interp(at, arc, xy[:, 1])))
-    ok = legs.segments_navigable(sea, pts[:-1, 0], pts[:-1, 1], pts[1:, 0], pts[1:, 1], t)
+    ok = legs.segments_sailable(sea, pts[:-1, 0], pts[:-1, 1], pts[1:, 0], pts[1:, 1], t)
     out = [pts[0]]
     for k in range(n):
         if not ok[k]:
@@ -399,8 +399,9 @@ def _plan_on_corridors(sea, stations, *, case, spacing_m, n_legs, tol_m, max_ite
     along, offset = frame0.from_chart(xy[:, 0], xy[:, 1])
     imax = int(np.argmax(np.abs(offset)))
     ok = bool(np.all(sailed.feasible)) and bool(best.feasible) and \
-        bool(legs.segments_navigable(sea, xy[:-1, 0], xy[:-1, 1], xy[1:, 0], xy[1:, 1],
-                                     departure_time_s + sailed.eta_s[:-1]).all())
+        bool(legs.segments_sailable(sea, xy[:-1, 0], xy[:-1, 1], xy[1:, 0], xy[1:, 1],
+                                    departure_time_s + sailed.eta_s[:-1],
+                                    track=frame0.bearing if case == 1 else None).all())
     warnings = []
     held = getattr(sea, 'held_outside', None)
     if callable(held) and np.all(np.isfinite(sailed.eta_s)) and \

@@ -231,7 +231,8 @@ class _Problem:
             times = t_abs[:, None] + self.u * np.where(good, tau, 0.0)[:, None]
             val, _ = self._psi(a[:, 0], a[:, 1], dx, dy, times)
             new = length * val
-            change = np.abs(np.where(good & np.isfinite(new), new - tau, 0.0))
+            both = good & np.isfinite(new)
+            change = np.abs(np.where(both, new, 0.0) - np.where(both, tau, 0.0))
             tau = new
             if np.all(change <= TIME_RTOL * np.abs(np.where(np.isfinite(tau), tau, 0.0))):
                 break
@@ -276,14 +277,20 @@ class _Problem:
         return total, tau, etas
 
     def navigable(self, eta, etas):
-        """Return per-leg navigability (N,) by dense sampling, judged at the legs' mid times."""
+        """
+        Return per-leg sailability (N,) by dense sampling, judged at the legs' mid times.
+
+        Navigable (no land, inside the fields, with data) and the course held at every
+        sample (:func:`ship_routing.solve.legs.segments_sailable`).
+        """
         if not self.dense_check:
             return np.isfinite(np.diff(etas))
         p = self.points(eta)
         t_mid = self.dep + 0.5 * (etas[1:] + etas[:-1]) if np.all(np.isfinite(etas)) \
             else self.dep
-        return legs.segments_navigable(self.sea, p[:-1, 0], p[:-1, 1], p[1:, 0], p[1:, 1],
-                                       t=t_mid, step_m=self.step_m)
+        return legs.segments_sailable(self.sea, p[:-1, 0], p[:-1, 1], p[1:, 0], p[1:, 1],
+                                      t=t_mid, step_m=self.step_m,
+                                      track=self.chord_yaw if self.case == 1 else None)
 
     def derivatives(self, eta, tau, etas):
         """
