@@ -470,7 +470,7 @@ def read_currents(path, chart, box_lonlat=None, route=None, margin_deg=5.0,
             if dim in ds.coords and dim in ('depth', 'lev', 'level', 'z', 'deptht', 'elevation'):
                 depth = np.abs(np.asarray(ds[dim].values, dtype=float))
                 extra[dim] = int(np.argmin(depth))
-                notes.append(f'depth: {dim} = {float(ds[dim].values[extra[dim]])!r} '
+                notes.append(f'depth: {dim} = {float(ds[dim].values[extra[dim]]):.6g} '
                              f'{ds[dim].attrs.get("units", "")} (the shallowest)'.rstrip())
             else:
                 extra[dim] = 0
