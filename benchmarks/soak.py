@@ -345,7 +345,13 @@ def _print(args, report, log):
             print(f'  {at:7.1f} s  {mb:7.1f}')
         load = memory[1:]
         if len(load) > 1:
-            print(f'memory growth over the load: {load[-1][1] - load[0][1]:+.1f} MB, '
+            # One sample against another is noisy (the allocator returns memory in steps):
+            # the trend compares the medians of the first and the last ten seconds.
+            k = min(10, len(load) // 2) or 1
+            trend = (statistics.median(m for _, m in load[-k:])
+                     - statistics.median(m for _, m in load[:k]))
+            print(f'memory growth over the load: {load[-1][1] - load[0][1]:+.1f} MB last vs '
+                  f'first sample, {trend:+.1f} MB median of the last {k} s vs the first {k} s, '
                   f'median {statistics.median(m for _, m in load):.1f} MB')
 
 
