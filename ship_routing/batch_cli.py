@@ -170,15 +170,17 @@ def _run_options(args):
 
     ``--serial``: no Dask; ``--scheduler``: the cluster there; otherwise a
     LocalCluster of ``--workers`` (default: cores) on loopback, started and
-    stopped here.  Without ``--json`` Dask's progress bar is drawn on stderr.
+    stopped here.  Without ``--json``, and when stderr is a terminal, Dask's
+    progress bar is drawn there (never into a report, a pipe or a log).
     """
     if args.serial:
         yield {'serial': True}
         return
     from ship_routing import batch
+    bar = not args.json and sys.stderr.isatty()
     with batch._client(None, args.scheduler, args.workers) as client, \
-            contextlib.redirect_stdout(sys.stderr):
-        yield {'client': client, 'progress': not args.json}
+            contextlib.redirect_stdout(sys.stderr if bar else sys.stdout):
+        yield {'client': client, 'progress': bar}
 
 
 def _add_run_options(parser):
@@ -627,9 +629,11 @@ def fleet_jobs(sc, voyages):
                                      'n mi' % (label, key, position_text(*position),
                                                scn.MAX_END_MOVE_NM)) from None
                 xy = tuple(float(c) for c in moved)
-                notes[v['name']].append('%s %s is on land: moved %.1f n mi to navigable water'
-                                        % (key, position_text(*position),
-                                           units.m_to_nm(dist)))
+                notes[v['name']].append('%s %s lies in a cell without navigable sea (land '
+                                        'or no forecast data): moved %.1f n mi to the '
+                                        'nearest navigable cell' % (
+                                            key, position_text(*position),
+                                            units.m_to_nm(dist)))
             xys.append(xy)
         if xys[0] == xys[1]:
             raise ValueError('%s: to must differ from from, got %r' % (label, ends[1]))
@@ -705,8 +709,8 @@ def fleet_csv(waypoints):
 
 FLEET_COLUMNS = [
     ('name', 'voyage', 's'),
-    ('ship', 'ship', lambda v: v if isinstance(v, str) else ', '.join(
-        '%s %s' % (k, x) for k, x in v.items())),
+    ('ship', 'ship', lambda v: v if isinstance(v, str) else ' '.join(
+        [str(v.get('model'))] + ['%s %g' % (k, x) for k, x in v.items() if k != 'model'])),
     ('departure_utc', 'departure (UTC)', 's'),
     ('arrival_utc', 'arrival (UTC)', lambda v: v or '-'),
     ('travel_time_h', 'travel h', _text_h),

@@ -334,3 +334,37 @@ def test_fleet_refuses_bad_voyages_naming_them(storm, tmp_path):
     code, text = run(['fleet', str(tmp_path / 'bad.txt'), '--scenario', str(storm),
                       '--serial'])
     assert code == 2 and 'voyages file' in text
+
+
+def test_a_scenario_without_files_sweeps_on_its_departure_clock(tmp_path):
+    """No forecast files: t = 0 is the scenario's departure; a steady sea, equal times."""
+    path = tmp_path / 'uniform.yaml'
+    path.write_text('\n'.join([
+        'departure: 2026-02-01T12:00:00Z',
+        'from: {lat: 40.0, lon: -45.0}', 'to: {lat: 40.0, lon: -40.0}',
+        'ship: {model: constant, speed_kn: 15}', 'land: none', '']), encoding='utf-8')
+    code, text = run(['sweep', str(path), '--from', '2026-02-01T00:00:00Z', '--to',
+                      '2026-02-02T00:00:00Z', '--every-h', '12', '--serial', '--json'])
+    assert code == 0, text
+    got = json.loads(text)
+    assert got['clock_utc'] == '2026-02-01T12:00:00Z' and got['n_planned'] == 3
+    expect = _calm_time_h((40.0, -45.0), (40.0, -40.0), 15.0)
+    times = [r['travel_time_h'] for r in got['departures']]
+    assert times == pytest.approx([expect] * 3, rel=1e-6) and got['best_index'] == 0
+    assert [r['max_hs_m'] for r in got['departures']] == [None] * 3      # no waves
+
+
+def test_mean_wave_height_averages_members_and_times():
+    from ship_routing import batch
+    from ship_routing.files import batch_report
+    from ship_routing.sea.fields import WaveField
+    x, y = np.array([0.0, 1e5, 2e5]), np.array([0.0, 1e5])
+    ones = np.ones((2, y.size, x.size))
+
+    def member(hs_by_time):
+        hs = np.asarray(hs_by_time, dtype=float)[:, None, None] * ones
+        return batch.SeaFields(waves=WaveField(x, y, hs, ones, 0 * ones, t=[0.0, 3600.0]))
+    members = {'a': member([1.0, 3.0]), 'b': member([5.0, 5.0])}
+    got = batch_report.mean_wave_height(members, x, y[:1], [0.0, 3600.0, 7200.0])
+    # a: 1, 3, 3 (held after its last time); b: 5, 5, 5 -> mean 22 / 6
+    assert got.shape == (1, 3) and got == pytest.approx(np.full((1, 3), 22.0 / 6.0), rel=1e-12)

@@ -15,6 +15,10 @@ import numpy as np
 from ship_routing import units
 from ship_routing.files import plotting
 
+#: Colours of the routes that are not recommended (the recommended one is red).
+ROUTE_COLOURS = ('tab:blue', 'tab:orange', 'tab:green', 'tab:purple', 'tab:brown', 'tab:pink',
+                 'tab:gray', 'tab:olive', 'tab:cyan')
+
 
 def _utc(text):
     """Return a naive UTC datetime of ISO text (matplotlib's date axis), None for None."""
@@ -134,12 +138,10 @@ def plot_ensemble(scenario, members, result, departure_s, path, title=None, n=(2
         plotting._draw_earth(ax, chart, (x_nm[0], x_nm[-1], y_nm[0], y_nm[-1]))
     gc = units.m_to_nm(scenario.great_circle_xy())
     ax.plot(gc[:, 0], gc[:, 1], '--', color='k', lw=1.0, label='great circle', zorder=5)
-    colours = plt.get_cmap('tab10')
-    for k, (name, route) in enumerate(routes.items()):
-        if name == result.recommended:
-            continue
-        r = units.m_to_nm(route.xy)
-        ax.plot(r[:, 0], r[:, 1], '-', color=colours(k % 10), lw=1.0, alpha=0.85,
+    others = [name for name in routes if name != result.recommended]
+    for k, name in enumerate(others):
+        r = units.m_to_nm(routes[name].xy)
+        ax.plot(r[:, 0], r[:, 1], '-', color=ROUTE_COLOURS[k % len(ROUTE_COLOURS)], lw=1.1,
                 label='route of %s' % name, zorder=6)
     r = units.m_to_nm(best.xy)
     ax.plot(r[:, 0], r[:, 1], '-o', color='tab:red', lw=2.4, ms=2.5, zorder=7,
