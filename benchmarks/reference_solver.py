@@ -51,6 +51,12 @@ STEPS = np.array([(a, b) for a in range(-3, 4) for b in range(-3, 4)
                   if (a, b) != (0, 0) and math.gcd(abs(a), abs(b)) == 1], dtype=int)
 #: Land checks sample legs at most this far apart (m).
 LAND_STEP_M = 0.5 * NM
+#: Land cells are split this many times each way for the polish's penalty ...
+UPSAMPLE = 4
+#: ... unless the fine mask would have more cells than this.
+MAX_FINE_CELLS = 16_000_000
+#: The reference's second start is polished on N / COARSE_DIVISOR legs first.
+COARSE_DIVISOR = 6
 #: Newton steps at most in a changing sea (each costs ~130 leg-time passes there).
 DYNAMIC_NEWTON_STEPS = 4
 #: Large finite stand-in for the time of a leg that cannot be sailed (s).
@@ -437,31 +443,54 @@ def travel_time(sea, xy, departure_time_s=0.0, **options):
 # --- 3. the polish -----------------------------------------------------------
 
 class _LandPenalty:
-    """Squared bilinear depth into land (n mi) along each leg, beyond ``allow`` cells."""
+    """
+    Squared bilinear depth into land (n mi) along each leg, beyond a fifth of a cell.
+
+    On a uniform mask the cells are first split ``UPSAMPLE`` x ``UPSAMPLE``
+    (the same nearest-cell land), so that the allowance, and the water the
+    penalty gives away beside the coast, is a fifth of a fine cell.
+    """
 
     def __init__(self, land):
         self.land = land
+        self.samples = None
         self.active = land is not None and bool(np.any(land.land))
         if not self.active:
             return
-        cell = min(float(np.min(np.diff(land.x))), float(np.min(np.diff(land.y))))
+        x, y, mask = land.x, land.y, land.land
+        dx, dy = np.diff(x), np.diff(y)
+        if (x.size > 1 and y.size > 1 and np.allclose(dx, dx[0]) and np.allclose(dy, dy[0])
+                and mask.size * UPSAMPLE ** 2 <= MAX_FINE_CELLS):
+            f = UPSAMPLE
+            offsets = (np.arange(f) - 0.5 * (f - 1)) / f
+            x = (x[:, None] + offsets * dx[0]).ravel()
+            y = (y[:, None] + offsets * dy[0]).ravel()
+            mask = np.repeat(np.repeat(mask, f, axis=0), f, axis=1)
+        self.x, self.y = x, y
+        cell = min(float(np.min(np.diff(x))), float(np.min(np.diff(y))))
         self.cell = cell
-        self.depth = ndimage.distance_transform_edt(land.land) * cell / NM
-        self.allow = 0.4 * cell / NM
+        self.depth = ndimage.distance_transform_edt(mask) * cell / NM
+        # Below a quarter cell: a point just inside a land cell at a convex corner
+        # (three water neighbours) has a bilinear depth of at least a quarter cell.
+        self.allow = 0.2 * cell / NM
 
     def __call__(self, xy, step_m=LAND_STEP_M):
         """Return the penalty per leg (N,) in n mi² (summed over samples)."""
         if not self.active:
             return np.zeros(len(xy) - 1)
         a, b = xy[:-1], xy[1:]
-        n = int(np.ceil(np.max(np.hypot(*(b - a).T)) / min(step_m, 0.5 * self.cell))) + 1
-        u = np.linspace(0.0, 1.0, n)
+        if self.samples is None:
+            # Fixed once (twice the first longest leg's need): the penalty must not jump
+            # when a perturbed leg would change the count.
+            longest = float(np.max(np.hypot(*(b - a).T)))
+            self.samples = int(np.ceil(2.0 * longest / min(step_m, 0.5 * self.cell))) + 1
+        u = np.linspace(0.0, 1.0, self.samples)
         px = a[:, 0, None] + u * (b - a)[:, 0, None]
         py = a[:, 1, None] + u * (b - a)[:, 1, None]
-        fx = np.interp(px, self.land.x, np.arange(self.land.x.size))
-        fy = np.interp(py, self.land.y, np.arange(self.land.y.size))
-        i0 = np.clip(np.floor(fx).astype(int), 0, self.land.x.size - 2)
-        j0 = np.clip(np.floor(fy).astype(int), 0, self.land.y.size - 2)
+        fx = np.interp(px, self.x, np.arange(self.x.size))
+        fy = np.interp(py, self.y, np.arange(self.y.size))
+        i0 = np.clip(np.floor(fx).astype(int), 0, self.x.size - 2)
+        j0 = np.clip(np.floor(fy).astype(int), 0, self.y.size - 2)
         tx, ty = fx - i0, fy - j0
         d = self.depth
         val = ((1 - tx) * (1 - ty) * d[j0, i0] + tx * (1 - ty) * d[j0, i0 + 1]
@@ -630,24 +659,45 @@ def reference_route(sea, start_xy, goal_xy, n_legs, *, departure_time_s=0.0,
     """
     Return the :class:`ReferenceResult` of ``n_legs`` straight legs: dense DP, then polish.
 
+    Two starts from the graph path, each polished: resampled to ``n_legs``, and
+    polished on ``n_legs // COARSE_DIVISOR`` legs first; the best feasible wins
+    (``message`` names it).
+
     ``sea`` a medium with ``made_good`` (and optionally ``waves``,
     ``currents``, ``land``, ``chart_scale``); chart metres, seconds.
     """
     t0 = time.perf_counter()
     dp_xy, dp_time = dense_dp(sea, start_xy, goal_xy, spacing_m=spacing_m,
                               departure_time_s=departure_time_s, box=box)
-    xy0 = resample(dp_xy, int(n_legs))
+    n_legs = int(n_legs)
+    xy0 = resample(dp_xy, n_legs)
     initial, _, _ = travel_time(sea, xy0, departure_time_s)
-    xy, iterations, message = polish(sea, xy0, departure_time_s, max_iter=max_iter, box=box)
-    total, eta, ok = travel_time(sea, xy, departure_time_s, tol_s=1e-9)
-    on_land = legs_on_land(sea, xy, LAND_STEP_M)
-    if initial < total and not legs_on_land(sea, xy0, LAND_STEP_M).any():
-        xy, total = xy0, initial                   # the polish made it worse: keep the start
-        _, eta, ok = travel_time(sea, xy, departure_time_s, tol_s=1e-9)
+    best = None
+    iterations = 0
+    coarse = max(2, n_legs // COARSE_DIVISOR)
+    for name in ('dp', 'dp-coarse'):
+        if name == 'dp':
+            start = xy0
+        elif coarse < n_legs:
+            # Coarse to fine: the graph path polished on N/6 legs first (a smoother
+            # landscape that sometimes leads to a better basin), then subdivided.
+            xc, it, _ = polish(sea, resample(dp_xy, coarse), departure_time_s,
+                               max_iter=max_iter, box=box)
+            iterations += it
+            start = resample(xc, n_legs)
+        else:
+            continue
+        xy, it, message = polish(sea, start, departure_time_s, max_iter=max_iter, box=box)
+        iterations += it
+        total, eta, ok = travel_time(sea, xy, departure_time_s, tol_s=1e-9)
         on_land = legs_on_land(sea, xy, LAND_STEP_M)
+        good = bool(ok and not on_land.any())
+        key = (not good, total)
+        if best is None or key < best[0]:
+            best = (key, xy, total, eta, good, on_land, '%s: %s' % (name, message))
+    _, xy, total, eta, good, on_land, message = best
     return ReferenceResult(xy=xy, travel_time_s=total, eta_s=eta, dp_xy=dp_xy,
-                           dp_time_s=dp_time, initial_time_s=initial,
-                           feasible=bool(ok and not on_land.any()),
+                           dp_time_s=dp_time, initial_time_s=initial, feasible=good,
                            legs_on_land=int(on_land.sum()), iterations=iterations,
                            wall_s=time.perf_counter() - t0, message=message)
 
