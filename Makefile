@@ -15,7 +15,7 @@ export ROS_AUTOMATIC_DISCOVERY_RANGE := LOCALHOST
 export OPENBLAS_NUM_THREADS ?= 1
 export MPLBACKEND := Agg
 
-.PHONY: venv demo test lint benchmark clean
+.PHONY: venv demo test lint benchmark mutants clean
 
 venv: $(STAMP)
 
@@ -36,6 +36,12 @@ test: $(STAMP)
 
 benchmark: $(STAMP)
 	$(PY) benchmarks/solver_benchmark.py
+
+# Mutation testing of the solver modules against their fast unit tests (not part of
+# `make test`; slow): kill rate per module and the survivors (doc/mutation-testing.md).
+mutants: $(STAMP)
+	$(PY) -m pip install --quiet 'mutmut>=3,<4'
+	$(PY) benchmarks/mutants.py
 
 clean:
 	rm -rf $(VENV) $(OUT) build install log *.egg-info

@@ -589,6 +589,8 @@ def build_parser():
     _add_hamilton_export_options(ham)
     ham.set_defaults(func=cmd_hamilton)
     _add_plan_parser(sub)
+    from ship_routing import batch_cli
+    batch_cli.add_parsers(sub)          # sweep, ensemble, fleet (issue #10)
 
     fields = sub.add_parser('fields', help='what a forecast file holds',
                             description='Print the variables, grid, valid times and value '
