@@ -145,10 +145,12 @@ def _outside_forecast(sc, departures_s, label):
         early = [t for t in departures_s if t < times[0]]
         late = [t for t in departures_s if t > times[-1]]
         if early or late:
-            out.append('%s: %d %s outside the forecast (valid %s to %s): the nearest slab '
-                       'is held' % (role, len(early) + len(late), label,
-                                    _iso(utc_on_clock(sc, times[0])),
-                                    _iso(utc_on_clock(sc, times[-1]))))
+            n = len(departures_s)
+            what = ('the %s is' % label if n == 1 else
+                    '%d of the %d %ss are' % (len(early) + len(late), n, label))
+            out.append('%s: %s outside the forecast (valid %s to %s): the nearest slab is '
+                       'held' % (role, what, _iso(utc_on_clock(sc, times[0])),
+                                 _iso(utc_on_clock(sc, times[-1]))))
     return out
 
 
@@ -274,7 +276,7 @@ def sweep_summary(sc, result, departures_utc, every_h, solve_note=None):
         'departures': [{key: r[key] for key in SWEEP_ROW_KEYS} for r in rows],
         'plot': None,
         'warnings': _own_warnings(sc) + _outside_forecast(
-            sc, [seconds_on_clock(sc, d) for d in departures_utc], 'departures')}
+            sc, [seconds_on_clock(sc, d) for d in departures_utc], 'departure')}
     return {key: summary[key] for key in SWEEP_KEYS}
 
 
@@ -674,7 +676,7 @@ def fleet_summary(sc, voyages, outcomes, notes):
                'voyages': [{key: r[key] for key in FLEET_VOYAGE_KEYS} for r in rows],
                'exports': [],
                'warnings': _outside_forecast(sc, [o.departure_time_s for o in outcomes],
-                                             'departures')}
+                                             'departure')}
     return {key: summary[key] for key in FLEET_KEYS}, waypoints
 
 

@@ -368,3 +368,12 @@ def test_mean_wave_height_averages_members_and_times():
     got = batch_report.mean_wave_height(members, x, y[:1], [0.0, 3600.0, 7200.0])
     # a: 1, 3, 3 (held after its last time); b: 5, 5, 5 -> mean 22 / 6
     assert got.shape == (1, 3) and got == pytest.approx(np.full((1, 3), 22.0 / 6.0), rel=1e-12)
+
+
+def test_sweep_warns_of_departures_outside_the_forecast(storm):
+    code, text = run(['sweep', str(storm), '--from', '2026-01-19T18:00:00Z', '--to',
+                      '2026-01-20T06:00:00Z', '--every-h', '6', '--serial', '--json'])
+    assert code == 0, text
+    assert json.loads(text)['warnings'] == [
+        'waves: 1 of the 3 departures are outside the forecast (valid 2026-01-15T00:00:00Z '
+        'to 2026-01-20T00:00:00Z): the nearest slab is held']
