@@ -148,8 +148,8 @@ def test_plan_with_forecast_files_on_the_command_line(files):
                       '--json'])
     assert code == 0
     got = json.loads(text)
-    assert got['feasible'] and got['notes'] == ['currents: depth: depth = 0.49399998784065247 '
-                                                'm (the shallowest)']
+    assert got['feasible'] and got['notes'] == ['currents: depth: depth = 0.494 m '
+                                                '(the shallowest)']
     # The voyage outlasts the 12 h wave forecast: the last slab is held, and said so.
     assert any('held' in w or 'last' in w for w in got['warnings'])
     calm_code, calm = run(['plan', str(scenario), '--json'])
