@@ -264,7 +264,8 @@ def dense_dp(sea, start_xy, goal_xy, *, spacing_m=8.0 * NM, departure_time_s=0.0
         # The midpoint price at the time the ship is there (two passes of tau).
         tau = length / _speed_guess(sea)
         for _ in range(2):
-            v, feas = chart_speed(sea, mx, my, step_yaw[di], t_src + 0.5 * tau)
+            when = t_src + 0.5 * np.where(np.isfinite(tau), tau, length / _speed_guess(sea))
+            v, feas = chart_speed(sea, mx, my, step_yaw[di], when)
             tau = np.where(feas & (v > 0.0), length / np.where(v > 0.0, v, 1.0), np.inf)
         arrive = t_src + tau
         better = arrive < g[dst]
