@@ -129,10 +129,16 @@ def sail_through(fields_by_name, ship, settings, xy, departure_time_s):
 
 
 @contextlib.contextmanager
-def _client(client, scheduler, n_workers):
-    """Yield a Dask client: the one given, one connected to ``scheduler``, or a LocalCluster's."""
-    if client is not None:
-        yield client
+def client(given=None, scheduler=None, n_workers=None):
+    """
+    Yield a Dask client: ``given``, one connected to ``scheduler``, or a LocalCluster's.
+
+    The LocalCluster (``n_workers``, default the cores; one thread each, on
+    127.0.0.1, no dashboard, ``WORKER_ENV``) and a connection made here are
+    closed when the block ends; a given client is left open.
+    """
+    if given is not None:
+        yield given
         return
     from dask.distributed import Client, LocalCluster
     if scheduler is not None:
@@ -163,7 +169,7 @@ def run(jobs, seas, *, serial=False, client=None, scheduler=None, n_workers=None
         raise ValueError(f'jobs name seas that were not given: {missing}')
     if serial:
         return [plan_job(seas[job.sea], job) for job in jobs]
-    with _client(client, scheduler, n_workers) as dask_client:
+    with batch_client(client, scheduler, n_workers) as dask_client:
         return _gathered(dask_client, plan_job, jobs, seas, progress)
 
 
@@ -267,20 +273,26 @@ def ensemble(ship, members, start_xy, goal_xy, settings, departure_time_s=0.0,
         seas['deterministic'] = deterministic
     jobs = [Job(name, ship, tuple(start_xy), tuple(goal_xy), settings, float(departure_time_s),
                 sea=name) for name in seas]
-    outcomes = dict(zip(seas, run(jobs, seas, **run_options)))
-    routes = {name: o.route for name, o in outcomes.items() if o.route is not None}
-    if not routes:
-        raise PlanningError(outcomes[next(iter(outcomes))].error_code or 208,
-                            'no member could be planned: ' +
-                            '; '.join(f'{n}: {o.error}' for n, o in outcomes.items()))
-    cross = [(ship, settings, r.xy, float(departure_time_s)) for r in routes.values()]
-    if run_options.get('serial'):
-        sailed = [_cross_job(members, c) for c in cross]
-    else:
-        options = {k: run_options[k] for k in ('client', 'scheduler', 'n_workers')
-                   if k in run_options}
-        with _client(options.get('client'), options.get('scheduler'),
-                     options.get('n_workers')) as dask_client:
+    serial = bool(run_options.get('serial'))
+    options = {'given': run_options.get('client'), 'scheduler': run_options.get('scheduler'),
+               'n_workers': run_options.get('n_workers')}
+    # One client for both phases: the plans, then every route sailed through every member.
+    with contextlib.nullcontext() if serial else batch_client(**options) as dask_client:
+        if serial:
+            planned = run(jobs, seas, serial=True)
+        else:
+            planned = run(jobs, seas, client=dask_client,
+                          progress=run_options.get('progress', False))
+        outcomes = dict(zip(seas, planned))
+        routes = {name: o.route for name, o in outcomes.items() if o.route is not None}
+        if not routes:
+            raise PlanningError(outcomes[next(iter(outcomes))].error_code or 208,
+                                'no member could be planned: ' +
+                                '; '.join(f'{n}: {o.error}' for n, o in outcomes.items()))
+        cross = [(ship, settings, r.xy, float(departure_time_s)) for r in routes.values()]
+        if serial:
+            sailed = [_cross_job(members, c) for c in cross]
+        else:
             scattered = dask_client.scatter(members, broadcast=True)
             futures = [dask_client.submit(_cross_job, scattered, c, pure=False) for c in cross]
             sailed = dask_client.gather(futures)
@@ -324,5 +336,8 @@ def fleet(voyages, fields, settings, **run_options):
     return run(jobs, {'forecast': fields}, **run_options)
 
 
-__all__ = ['Ensemble', 'ensemble', 'fleet', 'Job', 'OBJECTIVES', 'Outcome', 'plan_job', 'run',
-           'sail_through', 'SeaFields', 'Sweep', 'sweep', 'Voyage']
+#: :func:`client` under the name the functions of this module use (their argument is ``client``).
+batch_client = client
+
+__all__ = ['client', 'Ensemble', 'ensemble', 'fleet', 'Job', 'OBJECTIVES', 'Outcome', 'plan_job',
+           'run', 'sail_through', 'SeaFields', 'Sweep', 'sweep', 'Voyage']

@@ -180,7 +180,7 @@ def _run_options(args):
         return
     from ship_routing import batch
     bar = not args.json and sys.stderr.isatty()
-    with batch._client(None, args.scheduler, args.workers) as client, \
+    with batch.client(None, args.scheduler, args.workers) as client, \
             contextlib.redirect_stdout(sys.stderr if bar else sys.stdout):
         yield {'client': client, 'progress': bar}
 
