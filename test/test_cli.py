@@ -8,8 +8,13 @@ import math
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 from ship_routing import cli
+from ship_routing import units
+from ship_routing.sea import hamilton_sea
+from ship_routing.sea import motion
+from test_independent_answers import dynamic_programme
 
 RANTA = ['--from', '35', '140.5', '--to', '46.33333333333', '-124.5']
 
@@ -115,8 +120,25 @@ def test_hamilton_heavy_seas_route_south_and_save_time(tmp_path):
     assert code == 0
     (row,) = json.loads(text)
     assert row['converged'] is True
-    assert row['max_displacement_nm'] < -100.0          # south of the great circle
-    assert row['time_saved_h'] > 0.1 * row['great_circle_time_h']
+    # Expected values computed here: the great circle y = 0 by a dense quadrature of 1/V
+    # (the fast planner reports sailed legs, to 1e-6), the least time and the displacement
+    # by test_independent_answers' dynamic programme over 2 and 4 n mi offsets.
+    sea = motion.Sea(hamilton_sea.benchmark_ship(2), waves=hamilton_sea.HamiltonSea(20.0))
+    x = np.linspace(0.0, hamilton_sea.GOAL_XY[0], 480001)
+    psi = 1.0 / sea.made_good(x, np.zeros_like(x), 0.0).ground_speed
+    great_circle_h = units.s_to_h(float(np.sum(0.5 * (psi[1:] + psi[:-1]) * np.diff(x))))
+    assert row['great_circle_time_h'] == pytest.approx(great_circle_h, rel=2e-6)
+    assert great_circle_h == pytest.approx(415.38, abs=0.01)
+    t_fine, eta_fine = dynamic_programme(sea, 2.0)
+    t_coarse, _ = dynamic_programme(sea, 4.0)
+    fine_h, resolution_h = units.s_to_h(t_fine), units.s_to_h(abs(t_coarse - t_fine))
+    assert resolution_h < 0.03
+    # Not worse than the grid's best; not better by more than the grid can miss (271.39 h).
+    assert fine_h - resolution_h <= row['min_time_h'] <= fine_h * (1.0 + 1e-9)
+    assert row['time_saved_h'] == pytest.approx(great_circle_h - fine_h, abs=resolution_h)
     assert row['min_time_h'] == pytest.approx(
         row['great_circle_time_h'] - row['time_saved_h'], rel=1e-12)
+    # South of the great circle (following seas) as far as the programme goes (−336 n mi).
+    dp_max_nm = units.m_to_nm(eta_fine[np.argmax(np.abs(eta_fine))])
+    assert row['max_displacement_nm'] == pytest.approx(dp_max_nm, abs=8.0)
     assert png.read_bytes()[:8] == b'\x89PNG\r\n\x1a\n'

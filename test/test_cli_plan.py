@@ -6,6 +6,7 @@ import csv
 import datetime as dt
 import io
 import json
+import math
 import pathlib
 import re
 import xml.etree.ElementTree as ET
@@ -65,7 +66,11 @@ def test_plan_json_numbers_agree(planned):
     assert got['converged'] and got['feasible'] and got['case'] == 2
     assert got['time_saved_h'] == pytest.approx(
         got['great_circle_time_h'] - got['travel_time_h'], abs=1e-9)
-    assert 0.0 < got['time_saved_h'] < got['great_circle_time_h']
+    # The headline numbers of the example (README): 230.40 h, 128.04 h saved, −382.1 n mi
+    # (to starboard: south of the great circle, away from the storm's head seas).
+    assert got['travel_time_h'] == pytest.approx(230.40, abs=0.05)
+    assert got['time_saved_h'] == pytest.approx(128.04, abs=0.1)
+    assert got['max_displacement_nm'] == pytest.approx(-382.1, abs=1.0)
     departure = dt.datetime.fromisoformat(got['departure_utc'].replace('Z', '+00:00'))
     arrival = dt.datetime.fromisoformat(got['arrival_utc'].replace('Z', '+00:00'))
     assert got['departure_utc'] == '2026-01-15T00:00:00Z'
@@ -76,9 +81,27 @@ def test_plan_json_numbers_agree(planned):
     assert [last['lat_deg'], last['lon_deg']] == pytest.approx([46.333333, -124.5], abs=1e-9)
     assert last['eta_utc'] == got['arrival_utc'] and last['sog_kn'] is None
     assert got['initial_heading_true_deg'] == first['heading_true_deg']
-    # The chart chord is shorter than the earth (scale < 1 between the standard parallels).
-    assert got['distance_nm'] < got['earth_distance_nm']
-    assert got['earth_distance_nm'] > got['great_circle_nm']
+    # Distances computed here on the navigator's sphere (1' = 1 n mi) by the haversine
+    # formula: the great circle, and the sum of the great-circle legs between the waypoints.
+    lat = np.radians([w['lat_deg'] for w in got['waypoints']])
+    lon = np.radians([w['lon_deg'] for w in got['waypoints']])
+    arc = 2.0 * np.arcsin(np.sqrt(np.sin(0.5 * np.diff(lat)) ** 2 + np.cos(lat[:-1])
+                                  * np.cos(lat[1:]) * np.sin(0.5 * np.diff(lon)) ** 2))
+    minutes = np.degrees(arc) * 60.0
+    assert got['earth_distance_nm'] == pytest.approx(float(np.sum(minutes)), rel=1e-12)
+    a1, a2 = np.radians([35.0, 46.333333])
+    dlon = np.radians(-124.5 - 140.5)
+    gc = 2.0 * math.asin(math.sqrt(math.sin(0.5 * (a2 - a1)) ** 2 + math.cos(a1)
+                                   * math.cos(a2) * math.sin(0.5 * dlon) ** 2))
+    assert got['great_circle_nm'] == pytest.approx(math.degrees(gc) * 60.0, rel=1e-12)
+    course = math.atan2(math.sin(dlon) * math.cos(a2), math.cos(a1) * math.sin(a2)
+                        - math.sin(a1) * math.cos(a2) * math.cos(dlon))
+    assert got['great_circle_course_true_deg'] == pytest.approx(
+        math.degrees(course) % 360.0, abs=1e-9)
+    # The solver's length (chart lengths / scale) is the earth's to the discretisation of
+    # 60 n mi legs (measured 1.3e-5); the detour south is 107 n mi longer than the circle.
+    assert got['distance_nm'] == pytest.approx(got['earth_distance_nm'], rel=1e-4)
+    assert got['earth_distance_nm'] - got['great_circle_nm'] == pytest.approx(107.06, abs=0.5)
 
 
 def test_plan_exports_every_format(planned):

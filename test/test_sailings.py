@@ -34,15 +34,22 @@ def test_ranta_great_circle_on_the_navigator_sphere():
     assert back.distance_m == pytest.approx(gc.distance_m, rel=1e-12)
 
 
-def test_ranta_great_circle_on_wgs84_differs_plausibly():
-    """On WGS84 the same route is longer by a few tenths of a percent, the course alike."""
-    sphere = sailings.great_circle(*RANTA)
+def test_ranta_great_circle_on_wgs84_is_the_geodesic():
+    """On WGS84 the route is the ellipsoid's geodesic: 7 641 232.646 m, initial 047.6606°."""
     wgs84 = sailings.great_circle(*RANTA, earth='wgs84')
-    ratio = wgs84.distance_m / sphere.distance_m
-    # The navigator's sphere (R = 6366.7 km) is smaller than WGS84 at these latitudes.
-    assert 1.001 < ratio < 1.005
-    assert abs(wgs84.initial_course_deg - sphere.initial_course_deg) < 0.1
-    assert wgs84.initial_course_deg != sphere.initial_course_deg
+    # Karney's inverse problem, asked here of pyproj directly (lon, lat order).
+    az12, az21, dist = pyproj.Geod(ellps='WGS84').inv(RANTA[1], RANTA[0], RANTA[3], RANTA[2])
+    assert wgs84.distance_m == pytest.approx(dist, rel=1e-9)
+    assert wgs84.distance_m == pytest.approx(7641232.646, abs=1e-3)
+    assert wgs84.initial_course_deg == pytest.approx(az12 % 360.0, abs=1e-9)
+    assert wgs84.initial_course_deg == pytest.approx(47.6606, abs=5e-5)
+    # The arrival course is the forward azimuth at the end: the back azimuth + 180°.
+    assert wgs84.final_course_deg == pytest.approx((az21 + 180.0) % 360.0, abs=1e-9)
+    # Not the navigator's sphere's answer (4113.3 n mi, 047.646°): 0.31 % longer.
+    sphere = sailings.great_circle(*RANTA)
+    assert wgs84.distance_m / sphere.distance_m == pytest.approx(dist / (4113.3 * NM_M),
+                                                                 abs=2e-5)
+    assert abs(wgs84.initial_course_deg - sphere.initial_course_deg) > 0.01
 
 
 def test_wgs84_meridian_quadrant():
