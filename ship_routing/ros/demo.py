@@ -200,7 +200,8 @@ def run(args, out=sys.stdout):
     picture = out_dir / 'demo_route.png'
     plotting.plot_route(waves, xy, gc_xy, picture,
                         'Route from plan_route over the synthetic sea: %.1f h, saves %.1f h'
-                        % (travel_h, gc_h - travel_h), currents=currents)
+                        % (travel_h, gc_h - travel_h), currents=currents, chart=chart,
+                        wave_time_label=VALID_TIME)
     out.write('Picture written to %s\n' % picture)
     return 0
 
