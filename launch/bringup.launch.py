@@ -1,16 +1,17 @@
 # Copyright 2026 ship_routing contributors
 # SPDX-License-Identifier: Apache-2.0
 """
-Bring up a trial: a sea (synthetic_sea, or a forecast publisher) and route_planner.
+Bring up a trial: a sea (synthetic_sea or forecast_publisher) and route_planner.
 
 ``ros2 launch ship_routing bringup.launch.py`` starts ``synthetic_sea`` and
 ``route_planner`` with the installed ``config/*.yaml``.  Arguments:
-``namespace`` (both nodes), ``planner_params`` and ``sea_params`` (parameter
-files), ``sea`` ('synthetic' or 'none': bring your own forecast publisher on
-``wave_field``/``current_field``), ``autostart`` (false: leave the lifecycle
-to a manager) and ``rviz`` (true: also start RViz with rviz/ship_routing.rviz).
-With the synthetic sea, route_planner's ``land.builtin`` is off (Hamilton's
-sea is not on the earth); with ``sea:=none`` it is on.
+``namespace`` (every node), ``planner_params``, ``sea_params`` and
+``forecast_params`` (parameter files), ``sea`` ('synthetic', 'forecast': the
+forecast_publisher reading the files its parameters name, or 'none': bring
+your own publisher on ``wave_field``/``current_field``), ``autostart``
+(false: leave the lifecycle to a manager) and ``rviz`` (true: also start
+RViz with rviz/ship_routing.rviz).  With the synthetic sea, route_planner's
+``land.builtin`` is off (Hamilton's sea is not on the earth); otherwise on.
 """
 
 import os
@@ -40,9 +41,14 @@ def generate_launch_description():
         DeclareLaunchArgument('sea_params',
                               default_value=os.path.join(share, 'config', 'synthetic_sea.yaml'),
                               description='Parameter file of synthetic_sea.'),
+        DeclareLaunchArgument('forecast_params',
+                              default_value=os.path.join(share, 'config',
+                                                         'forecast_publisher.yaml'),
+                              description='Parameter file of forecast_publisher.'),
         DeclareLaunchArgument('sea', default_value='synthetic',
-                              description="'synthetic' (synthetic_sea) or 'none' (a forecast "
-                                          'publisher of your own).'),
+                              description="'synthetic' (synthetic_sea), 'forecast' "
+                                          "(forecast_publisher) or 'none' (a publisher of "
+                                          'your own).'),
         DeclareLaunchArgument('autostart', default_value='true',
                               description='route_planner configures and activates itself.'),
         DeclareLaunchArgument('rviz', default_value='false', description='Start RViz.'),
@@ -50,6 +56,10 @@ def generate_launch_description():
              namespace=namespace, output='screen',
              parameters=[LaunchConfiguration('sea_params')],
              condition=IfCondition(PythonExpression(["'", sea, "' == 'synthetic'"]))),
+        Node(package=PACKAGE, executable='forecast_publisher', name='forecast_publisher',
+             namespace=namespace, output='screen',
+             parameters=[LaunchConfiguration('forecast_params')],
+             condition=IfCondition(PythonExpression(["'", sea, "' == 'forecast'"]))),
         Node(package=PACKAGE, executable='route_planner', name='route_planner',
              namespace=namespace, output='screen',
              parameters=[LaunchConfiguration('planner_params'),

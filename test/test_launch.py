@@ -51,14 +51,15 @@ def test_launch_file_starts_the_installed_executables_with_the_config_files():
     scripts = {s.split('=')[0].strip() for s in _strings(setup) if ' = ship_routing.' in s}
     executables = {_literal(tree, _keywords(c)['executable']) for c in _calls(tree, 'Node')
                    if _literal(tree, _keywords(c)['package']) == 'ship_routing'}
-    assert executables == {'route_planner', 'synthetic_sea'}
+    assert executables == {'route_planner', 'synthetic_sea', 'forecast_publisher'}
     assert executables <= scripts
     names = _strings(tree)
-    for config in ('route_planner.yaml', 'synthetic_sea.yaml'):
+    for config in ('route_planner.yaml', 'synthetic_sea.yaml', 'forecast_publisher.yaml'):
         assert config in names and (PACKAGE_ROOT / 'config' / config).is_file()
     assert 'ship_routing.rviz' in names and RVIZ.is_file()
     arguments = {ast.literal_eval(c.args[0]) for c in _calls(tree, 'DeclareLaunchArgument')}
-    assert {'namespace', 'planner_params', 'sea_params', 'sea', 'autostart', 'rviz'} <= arguments
+    assert {'namespace', 'planner_params', 'sea_params', 'forecast_params', 'sea', 'autostart',
+            'rviz'} <= arguments
     # Every node takes the namespace argument.
     for call in _calls(tree, 'Node'):
         assert ast.unparse(_keywords(call)['namespace']) == 'namespace'
@@ -82,3 +83,22 @@ def test_rviz_shows_the_nodes_topics_latched():
     goal_tool = next(t for t in config['Visualization Manager']['Tools']
                      if t['Class'].endswith('SetGoal'))
     assert goal_tool['Topic']['Value'] == 'goal_pose'
+
+
+def test_forecast_publisher_config_names_only_declared_parameters_with_their_defaults():
+    """config/forecast_publisher.yaml is loadable by --params-file: every key is declared."""
+    from ship_routing.ros import forecast_publisher as fp
+
+    def flat(tree, prefix=''):
+        for key, value in tree.items():
+            if isinstance(value, dict):
+                yield from flat(value, prefix + key + '.')
+            else:
+                yield prefix + key, value
+
+    config = yaml.safe_load((PACKAGE_ROOT / 'config' / 'forecast_publisher.yaml').read_text())
+    given = dict(flat(config['forecast_publisher']['ros__parameters']))
+    declared = {spec.name: spec.default for spec in fp.PARAMETERS}
+    assert set(given) <= set(declared)
+    for name, value in given.items():
+        assert value == declared[name], name
