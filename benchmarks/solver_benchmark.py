@@ -14,10 +14,12 @@ so that the solvers are compared on the same work:
   sweeps capped (``RELAX_CAP``) so that the run stays short;
 * ``fast``: the lattice estimate (:func:`ship_routing.solve.lattice.search`)
   polished by :func:`ship_routing.solve.newton.solve_levels` (Newton, coarse to
-  fine): the planner's default solver on one start;
+  fine): issue #4's solver on one start;
 * ``newton-gc``: the same Newton solver from the great circle;
-* ``planner``: :func:`ship_routing.solve.planner.plan_route` with every start
-  (great circle, lattice, both sides): what the command line and node run;
+* ``planner``: :func:`ship_routing.solve.planner.plan_route` (the default, issue #7:
+  global search and corridor optimiser; its travel time is the legs sailed);
+  ``planner-newton``: ``method='newton'`` (issue #4) with every start
+  (great circle, lattice, both sides), what the command line and node ran before;
 * ``lbfgsb``: :func:`scipy.optimize.minimize` L-BFGS-B on the same
   discretised travel time (midpoint rule, :func:`ship_routing.solve.track.leg_times`)
   with a two-colour central-difference gradient (4 vectorised evaluations),
@@ -103,6 +105,12 @@ def run_planner(medium, start, goal, case, n, tol):
     return route.sweeps, route.travel_time_s, route.converged, route.best_start
 
 
+def run_planner_newton(medium, start, goal, case, n, tol):
+    route = planner.plan_route(medium, start, goal, case=case, n_legs=n, tol_m=tol,
+                               method='newton')
+    return route.sweeps, route.travel_time_s, route.converged, route.best_start
+
+
 def run_lbfgsb(medium, start, goal, case, n, tol):
     st = trk.make_stations(start, goal, n_legs=n)
     scale = st.spacing_m
@@ -147,7 +155,8 @@ def run_lbfgsb(medium, start, goal, case, n, tol):
 
 
 METHODS = (('relaxation', run_relaxation), ('fast', run_fast), ('newton-gc', run_newton_gc),
-           ('planner', run_planner), ('lbfgsb', run_lbfgsb))
+           ('planner', run_planner), ('planner-newton', run_planner_newton),
+           ('lbfgsb', run_lbfgsb))
 
 
 def main(argv=None):
