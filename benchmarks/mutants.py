@@ -42,10 +42,17 @@ MODULES = {
     'newton': ('ship_routing/solve/newton.py',
                ['test/test_newton.py', 'test/test_case2_terms.py']),
     'sailings': ('ship_routing/geo/sailings.py', ['test/test_sailings.py']),
+    'legs': ('ship_routing/solve/legs.py', ['test/test_legs.py']),
+    'voyage': ('ship_routing/solve/voyage.py', ['test/test_voyage.py']),
+    'graph': ('ship_routing/solve/graph.py', ['test/test_graph.py']),
+    'polish': ('ship_routing/solve/polish.py', ['test/test_polish.py']),
+    'forecast': ('ship_routing/files/forecast.py', ['test/test_forecast.py']),
 }
-#: Default set for `make mutants`.
-DEFAULT = ('speed_models', 'currents', 'fields', 'motion', 'track', 'relaxation', 'newton',
-           'sailings')
+#: Test helpers (not tests) copied with every module's tests.
+HELPERS = ['test/conftest.py', 'test/forecast_files.py']
+#: Default set for `make mutants`: the solver modules, most important first.
+DEFAULT = ('motion', 'legs', 'voyage', 'speed_models', 'currents', 'sailings', 'track',
+           'fields', 'relaxation', 'newton', 'graph', 'polish', 'forecast')
 
 
 def prepare(workdir, module):
@@ -57,8 +64,9 @@ def prepare(workdir, module):
     shutil.copytree(ROOT / 'ship_routing', workdir / 'ship_routing',
                     ignore=shutil.ignore_patterns('__pycache__'))
     (workdir / 'test').mkdir()
-    for name in ['test/conftest.py', *tests]:
-        shutil.copy2(ROOT / name, workdir / name)
+    for name in [*HELPERS, *tests]:
+        if (ROOT / name).exists():
+            shutil.copy2(ROOT / name, workdir / name)
     for name in ('package.xml', 'setup.py'):
         if (ROOT / name).exists():
             shutil.copy2(ROOT / name, workdir / name)

@@ -447,3 +447,148 @@ def test_time_varying_current_and_waves_through_sea_closed_form():
     # A sea that sampled everything at t = 0 would differ by far more than the tolerance.
     frozen = sea.made_good(x, y, track, 0.0)
     assert np.abs(frozen.ground_speed - out.ground_speed)[2:].min() > 0.05
+
+
+# --- known answers that mutation testing found missing (issue #11, doc/mutation-testing.md) ---
+
+class _TimedCurrent:
+    """An analytic current with forecast times [0, 100, 200] s: u = t / 100 m/s, v = y / 1000."""
+
+    t = np.array([0.0, 100.0, 200.0])
+
+    def sample(self, x, y, t=0.0):
+        x, y, t = np.broadcast_arrays(*(np.asarray(a, dtype=float) for a in (x, y, t)))
+        return fields.CurrentSample(t / 100.0, y / 1000.0)
+
+
+class _LateStorm:
+    """Analytic waves: 1 m for t <= 0.5 s, then no data (NaN); no data above y = 50 m."""
+
+    def sample(self, x, y, t=0.0):
+        x, y, t = np.broadcast_arrays(*(np.asarray(a, dtype=float) for a in (x, y, t)))
+        hs = np.where((t <= 0.5) & (y <= 50.0), 1.0, np.nan)
+        return fields.WaveSample(hs, np.ones_like(hs), np.zeros_like(hs), None)
+
+
+def test_analytic_timed_field_is_held_at_its_first_and_last_times():
+    """A non-grid field with times: t clipped to [t0, t_last] before sampling (u = t/100)."""
+    sea = Sea(ConstantSpeed(10.0), currents=_TimedCurrent())
+    assert sea.time_range() == (0.0, 200.0)
+    assert not sea.held_outside([0.0, 150.0, 200.0])
+    assert sea.held_outside([250.0]) and sea.held_outside([-1.0])
+    t = np.array([-50.0, 0.0, 150.0, 200.0, 500.0])
+    out = sea.made_good(np.zeros(5), np.zeros(5), 0.0, t)
+    # Along the track (yaw 0) with v = 0 at y = 0: G = V + u(clip(t)).
+    np.testing.assert_allclose(out.ground_speed, V + np.array([0.0, 0.0, 1.5, 2.0, 2.0]),
+                               rtol=1e-15)
+    # y is sampled too: v = 0.2 m/s across the track at y = 200 m needs a crab angle.
+    cross = sea.made_good(0.0, 200.0, 0.0, 100.0)
+    assert float(cross.heading) == pytest.approx(math.asin(-0.2 / V), abs=1e-12)
+
+
+def test_time_range_and_held_outside_use_the_last_of_three_slabs():
+    x, y = np.array([0.0, 10.0]), np.array([0.0, 10.0])
+    u = np.zeros((3, 2, 2))
+    sea = Sea(ConstantSpeed(10.0), currents=fields.CurrentField(x, y, u, u, t=[0.0, 50.0, 80.0]))
+    assert sea.time_range() == (0.0, 80.0)
+    assert not sea.held_outside([60.0, 80.0])
+    assert sea.held_outside([80.5])
+
+
+def test_defaults_sample_at_t0_and_floor_at_zero_speed():
+    """made_good and navigable default to t = 0; min_speed_ms defaults to 0 (any speed > 0)."""
+    sea = Sea(ConstantSpeed(10.0), waves=_LateStorm())
+    assert sea.navigable(0.0, 0.0).tolist() is True
+    assert sea.navigable(0.0, 0.0, 1.0).tolist() is False
+    assert bool(sea.made_good(0.0, 0.0, 0.0).feasible)
+    timed = Sea(ConstantSpeed(10.0), currents=_TimedCurrent())
+    assert float(timed.made_good(0.0, 0.0, 0.0).ground_speed) == V
+    slow = Sea(ConstantSpeed(0.5))                       # 0.257 m/s: slow, but navigable
+    out = slow.made_good(0.0, 0.0, 0.0)
+    assert bool(out.feasible) and float(out.ground_speed) == kn_to_ms(0.5)
+
+
+def test_a_ship_needs_both_speed_and_calm_speed():
+    class SpeedOnly:
+        def speed(self, hs, rel):
+            return np.full(np.shape(hs), 5.0)
+    with pytest.raises(ValueError, match=r'^ship must be a speed model with speed\(\) and '):
+        Sea(SpeedOnly())
+
+
+def test_navigable_without_waves_with_nan_coordinates_and_analytic_waves():
+    """Each of x, y, t non-finite makes a point not navigable; the others keep their answer."""
+    calm = Sea(ConstantSpeed(10.0))
+    assert calm.navigable([0.0, 1.0], [0.0, 2.0]).tolist() == [True, True]
+    x = np.array([np.nan, 0.0, 0.0, 0.0, 0.0])
+    y = np.array([0.0, np.nan, 0.0, 0.0, 60.0])
+    t = np.array([0.0, 0.0, np.nan, 0.0, 0.0])
+    assert calm.navigable(x, y, t).tolist() == [False, False, False, True, True]
+    # Analytic waves: one finite point among non-finite ones (its own y and t are sampled).
+    stormy = Sea(ConstantSpeed(10.0), waves=_LateStorm())
+    assert stormy.navigable(x, y, t).tolist() == [False, False, False, True, False]
+    assert stormy.navigable([np.nan, 0.0], [0.0, 0.0]).tolist() == [False, True]
+    assert stormy.navigable([np.nan, 0.0], [0.0, 0.0], 1.0).tolist() == [False, False]
+
+
+def test_navigable_samples_a_wave_grid_at_its_own_time():
+    """A WaveField whose second slab has no data at a cell: navigable at t = 0, not at t = 3600."""
+    wx, wy = np.arange(0.0, 31.0, 10.0), np.arange(0.0, 31.0, 10.0)
+    hs = np.ones((2, wy.size, wx.size))
+    hs[1] = np.nan
+    sea = Sea(ConstantSpeed(10.0), waves=fields.WaveField(wx, wy, hs, np.ones_like(hs),
+                                                          np.zeros_like(hs), t=[0.0, 3600.0]))
+    assert sea.navigable([5.0, np.nan], [5.0, 5.0], 0.0).tolist() == [True, False]
+    assert sea.navigable([5.0, np.nan], [5.0, 5.0], 3600.0).tolist() == [False, False]
+
+
+def test_resolution_reads_both_axes_including_two_point_ones():
+    x2, y3 = np.array([0.0, 1.0]), np.array([0.0, 10.0, 20.0])
+    z = np.zeros((y3.size, x2.size))
+    fine_x = Sea(ConstantSpeed(10.0), currents=fields.CurrentField(x2, y3, z, z))
+    assert fine_x.resolution_m() == 1.0
+    zt = z.T
+    fine_y = Sea(ConstantSpeed(10.0), currents=fields.CurrentField(y3, x2, zt, zt))
+    assert fine_y.resolution_m() == 1.0
+
+
+def test_exact_feasibility_boundaries():
+    """G = 0 and V = min_speed_ms are not navigable (SPEC §3: G <= 0); G = 0.5 m/s is."""
+    head_on = Sea(ConstantSpeed(10.0), currents=fields.UniformCurrent(-V, 0.0))
+    out = head_on.made_good(0.0, 0.0, 0.0)
+    assert float(out.ground_speed) == 0.0 and not bool(out.feasible)
+    slow = Sea(ConstantSpeed(10.0), currents=fields.UniformCurrent(0.5 - V, 0.0))
+    out = slow.made_good(0.0, 0.0, 0.0)
+    assert bool(out.feasible) and float(out.ground_speed) == pytest.approx(0.5, rel=1e-12)
+    at_floor = Sea(ConstantSpeed(10.0), min_speed_ms=V)
+    assert not bool(at_floor.made_good(0.0, 0.0, 0.0).feasible)
+    at_floor_current = Sea(ConstantSpeed(10.0), currents=fields.UniformCurrent(0.1, 0.0),
+                           min_speed_ms=V)
+    assert not bool(at_floor_current.made_good(0.0, 0.0, 0.0).feasible)
+
+
+def test_headings_of_feasible_points_survive_an_infeasible_neighbour():
+    """One NaN track among feasible ones: the others keep their crab angle (SPEC §3)."""
+    sea = Sea(ConstantSpeed(10.0), currents=fields.UniformCurrent(0.0, 1.0))
+    track = np.array([0.0, np.nan, 0.5])
+    out = sea.made_good(np.zeros(3), np.zeros(3), track)
+    assert out.feasible.tolist() == [True, False, True]
+    c_perp = np.cos(track[[0, 2]])                          # (0, 1) across each track
+    np.testing.assert_allclose(out.heading[[0, 2]], track[[0, 2]] + np.arcsin(-c_perp / V),
+                               atol=1e-12)
+    np.testing.assert_allclose(out.ground_speed[[0, 2]],
+                               V * np.sqrt(1.0 - (c_perp / V) ** 2) + np.sin(track[[0, 2]]),
+                               rtol=1e-12)
+    assert out.ground_speed[1] == 0.0
+
+
+def test_chart_scale_outside_its_box_is_infeasible():
+    """A chart scale on [0, 10]²: inside, its value; outside, not feasible (never raises)."""
+    scale = fields.ScalarField([0.0, 10.0], [0.0, 10.0], np.full((2, 2), 0.5), name='k')
+    sea = Sea(ConstantSpeed(10.0), chart_scale=scale)
+    out = sea.made_good(np.array([5.0, 20.0]), np.array([5.0, 5.0]), 0.0)
+    assert out.feasible.tolist() == [True, False]
+    assert out.chart_scale.tolist() == [0.5, 1.0]
+    none_inside = sea.made_good(np.array([20.0, 30.0]), np.array([5.0, 5.0]), 0.0)
+    assert none_inside.feasible.tolist() == [False, False]
+    assert none_inside.chart_scale.tolist() == [1.0, 1.0]

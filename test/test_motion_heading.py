@@ -71,3 +71,62 @@ def test_the_heading_chosen_makes_the_most_way(track, side):
     assert delta == pytest.approx(best, abs=1e-9)
     assert float(mg.water_speed) == pytest.approx(5.0, abs=1e-9)
     assert float(mg.ground_speed) == pytest.approx(max(way) + ALONG_MS, abs=1e-9)
+
+
+#: A second polar: the same fast band, and a third root near δ = 1.35 rad where V·cos δ is
+#: small but V / cos δ is the largest (a score of V / cos δ would pick it).
+NODES2_RAD = np.array([0.0, 0.2, 0.3, 0.6, 0.8, 1.3, 1.4, np.pi])
+NODES2_MS = np.array([1.5, 1.5, 5.0, 5.0, 1.9, 1.9, 2.3, 2.3])
+
+
+class PolarShip2(PolarShip):
+    """PolarShip with NODES2."""
+
+    def speed(self, hs_m, rel):
+        """Return V at the relative wave direction ``rel`` (the height is ignored)."""
+        rel = np.abs(np.asarray(rel, dtype=float))
+        return np.broadcast_to(np.interp(rel, NODES2_RAD, NODES2_MS),
+                               np.broadcast_shapes(np.shape(hs_m), rel.shape)).copy()
+
+
+def _sea(ship, track, c_perp, c_par=ALONG_MS):
+    u = c_par * np.cos(track) - c_perp * np.sin(track)
+    v = c_par * np.sin(track) + c_perp * np.cos(track)
+    return motion.Sea(ship, waves=fields.UniformWaves(1.0, track + np.pi),
+                      currents=fields.UniformCurrent(u, v))
+
+
+@pytest.mark.parametrize('side', [1.0, -1.0])
+def test_the_way_is_v_cos_delta_not_v_over_cos_delta(side):
+    c_perp = side * CROSS_MS
+
+    def f(d):
+        return np.interp(abs(d), NODES2_RAD, NODES2_MS) * np.sin(d) + c_perp
+    grid = np.linspace(-0.5 * np.pi, 0.5 * np.pi, 20001)
+    values = f(grid)
+    roots = [brentq(f, a, b, xtol=1e-15) for a, b, fa, fb in
+             zip(grid[:-1], grid[1:], values[:-1], values[1:]) if fa * fb < 0.0]
+    assert len(roots) == 3
+    speeds = [np.interp(abs(d), NODES2_RAD, NODES2_MS) for d in roots]
+    way = [s * np.cos(d) for s, d in zip(speeds, roots)]
+    over = [s / np.cos(d) for s, d in zip(speeds, roots)]
+    assert np.argmax(way) != np.argmax(over)
+    best = roots[int(np.argmax(way))]
+    mg = _sea(PolarShip2(), 0.3, c_perp).made_good(0.0, 0.0, 0.3)
+    assert bool(mg.feasible)
+    assert float(mg.heading) - 0.3 == pytest.approx(best, abs=1e-9)
+    assert float(mg.ground_speed) == pytest.approx(max(way) + ALONG_MS, abs=1e-9)
+
+
+def test_batched_headings_equal_one_by_one():
+    """Many tracks in one call (some by fixed point, some by bisection) = each alone."""
+    sea = _sea(PolarShip(), 0.0, CROSS_MS)
+    tracks = np.linspace(-np.pi, np.pi, 73)
+    batch = sea.made_good(np.zeros(tracks.size), np.zeros(tracks.size), tracks)
+    alone = [sea.made_good(0.0, 0.0, tr) for tr in tracks]
+    assert batch.feasible.tolist() == [bool(a.feasible) for a in alone]
+    # Track 0 needs the bisection (|c⊥| > V(φ)), most others a few fixed-point steps.
+    assert bool(alone[36].feasible) and float(alone[36].water_speed) == pytest.approx(5.0)
+    np.testing.assert_allclose(batch.heading, [float(a.heading) for a in alone], atol=1e-12)
+    np.testing.assert_allclose(batch.ground_speed, [float(a.ground_speed) for a in alone],
+                               atol=1e-12)
