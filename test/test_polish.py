@@ -308,3 +308,25 @@ def test_bad_arguments_raise_naming_them(kwargs, name):
         polish.optimise(prob.medium, frame, s, eta0, **kwargs)
     with pytest.raises(ValueError, match='eta0'):
         polish.optimise(prob.medium, frame, s, eta0[:-1])
+
+
+def test_levels_never_end_slower_than_their_first_estimate():
+    """A coarse level's long legs cut across a current band the fine legs ride (storm sea 8).
+
+    Starting the fine level from the coarse answer ended 4 % slower than the
+    first estimate itself; a level now starts from the coarse answer only where
+    that is no slower than the first estimate.
+    """
+    from ship_routing.sea import synthetic
+    from ship_routing.solve import graph, planner
+    from ship_routing.units import nm_to_m
+    waves, currents = synthetic.storm_sea(8)
+    sea = motion.Sea(speed_models.ContinuousWaveModel.named('eq13'), waves=waves,
+                     currents=currents)
+    found = graph.search(sea, synthetic.START_XY, synthetic.GOAL_XY, case=2)
+    xy = planner.resample_route(sea, found.xy, nm_to_m(60.0))
+    frame = CurvedFrame(xy)
+    s, eta = corridor_stations(frame, xy, spacing_m=nm_to_m(60.0))
+    first = polish.travel_time(sea, frame, s, eta)[0]
+    out = polish.optimise_levels(sea, frame, s, eta, smooth_rel=0.1)
+    assert out.feasible and out.travel_time_s <= first

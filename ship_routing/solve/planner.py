@@ -55,6 +55,10 @@ DEFAULT_QUADRATURE = 3
 #: leg wide, as the relaxation's, sees a kink of the sea (the edge of a calm or of a
 #: storm) as a curvature and slides along it in a few steps instead of dozens.
 DEFAULT_POLISH = {'smooth_rel': 0.1}
+#: The global search's options: a fan of 32 headings (coprime steps up to 3 cells); with
+#: 16 the lattice's angular error (up to 13° off a heading) hid the better basin of one
+#: random storm sea in twenty (0.75 % slower than the reference).
+DEFAULT_GRAPH = {'neighbours': 32}
 #: A first estimate this fraction slower than the fastest one is not polished.
 START_MARGIN = 0.05
 
@@ -138,7 +142,7 @@ def plan_route(sea, start_xy, goal_xy, *, case=2, method='fast', spacing_m=None,
     ``method='fast'``: global search then the corridor optimiser (module
     docstring); ``graph_options`` are keywords of
     :func:`ship_routing.solve.graph.search` (``neighbours``, ``spacing_m``,
-    ``box``, ...), ``polish_options`` of
+    ``box``, ...; default ``DEFAULT_GRAPH``), ``polish_options`` of
     :func:`ship_routing.solve.polish.optimise` (default ``DEFAULT_POLISH``),
     ``quadrature`` the Gauss-Legendre points of a leg's price,
     ``global_search`` False polishes only the great circle and ``initial``;
@@ -181,7 +185,8 @@ def plan_route(sea, start_xy, goal_xy, *, case=2, method='fast', spacing_m=None,
         return _plan_on_corridors(
             sea, stations, case=case, spacing_m=spacing_m, n_legs=n_legs, tol_m=tol_m,
             max_iter=max_iter, initial=initial, global_search=global_search,
-            departure_time_s=departure_time_s, graph_options=dict(graph_options or {}),
+            departure_time_s=departure_time_s,
+            graph_options={**DEFAULT_GRAPH, **(graph_options or {})},
             polish_options={**DEFAULT_POLISH, **(polish_options or {})},
             quadrature=count('quadrature', quadrature), cancel=cancel)
     # Validates fd_step and fd_slope_step (ValueError names them).

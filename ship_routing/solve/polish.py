@@ -677,12 +677,18 @@ def optimise_levels(sea, frame, s, eta0, *, factors=(16, 4, 1), **kwargs):
             guess = np.interp(s[idx], prev.s, prev.eta)
             sub = _Problem(sea, frame, s[idx], probe.case, probe.dep, probe.u.size, static,
                            FD_REL, probe.step_m)
+            # The coarser answer is only a proposal: this level starts from it (blended back
+            # towards the first estimate until navigable) only where that is no slower than
+            # the first estimate itself, so the levels never make a route worse (a coarse
+            # level's long legs may cut across a current band the fine legs ride).
+            first_t = sub.evaluate(start)[0]
             theta = 1.0
             for _ in range(8):
                 cand = start + theta * (guess - start)
                 tt, _, et = sub.evaluate(cand)
                 if np.isfinite(tt) and sub.navigable(cand, et).all():
-                    start = cand
+                    if not tt > first_t:
+                        start = cand
                     break
                 theta *= 0.5
         level = dict(kwargs)
