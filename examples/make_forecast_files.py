@@ -171,14 +171,39 @@ def main(argv=None):
                         help='wave grid spacing, degrees (default 1/6: 10 arc-minutes)')
     parser.add_argument('--current-step-deg', type=float, default=0.25,
                         help='current grid spacing, degrees (default 0.25)')
+    parser.add_argument('--members', action='store_true',
+                        help='also write three wave ensemble members: the storm track moved '
+                             '4 degrees north, 4 degrees south, and 24 h later '
+                             '(member_north/south/late.grib2)')
     args = parser.parse_args(argv)
     os.makedirs(args.out, exist_ok=True)
     waves = write_waves(os.path.join(args.out, 'ww3_north_atlantic.grib2'), args.wave_step_deg)
     currents = write_currents(os.path.join(args.out, 'cmems_north_atlantic.nc'),
                               args.current_step_deg)
-    for path in (waves, currents):
+    written = [waves, currents]
+    if args.members:
+        written += write_members(args.out, args.wave_step_deg)
+    for path in written:
         print('wrote %s (%.1f MB)' % (path, os.path.getsize(path) / 1e6))
     return 0
+
+
+#: Ensemble members: (name, latitude shift deg, delay h) of the storm's track.
+MEMBERS = (('north', 4.0, 0.0), ('south', -4.0, 0.0), ('late', 0.0, 24.0))
+
+
+def write_members(out, step_deg=1.0 / 6.0):
+    """Write the :data:`MEMBERS` wave files into ``out``; return their paths."""
+    global STORM_TRACK
+    base = STORM_TRACK
+    paths = []
+    try:
+        for name, dlat, delay_h in MEMBERS:
+            STORM_TRACK = tuple((lat + dlat, lon, h + delay_h) for lat, lon, h in base)
+            paths.append(write_waves(os.path.join(out, 'member_%s.grib2' % name), step_deg))
+    finally:
+        STORM_TRACK = base
+    return paths
 
 
 if __name__ == '__main__':
