@@ -592,3 +592,18 @@ def test_chart_scale_outside_its_box_is_infeasible():
     none_inside = sea.made_good(np.array([20.0, 30.0]), np.array([5.0, 5.0]), 0.0)
     assert none_inside.feasible.tolist() == [False, False]
     assert none_inside.chart_scale.tolist() == [1.0, 1.0]
+
+
+def test_a_trial_at_a_non_finite_place_or_time_is_infeasible_not_an_exception():
+    """An ETA past an infeasible leg is +inf; asking the sea there must not raise (issue #7)."""
+    x = np.linspace(0.0, 1.0e5, 5)
+    waves = fields.WaveField(x, x, np.ones((5, 5)), np.ones((5, 5)), np.zeros((5, 5)),
+                             interpolation='linear')
+    currents = fields.CurrentField(x, x, np.zeros((5, 5)), np.full((5, 5), 0.5))
+    sea = Sea(ContinuousWaveModel.named('eq13'), waves=waves, currents=currents)
+    out = sea.made_good([5e4, 5e4, np.nan, 5e4], [5e4, 5e4, 5e4, np.inf], 0.0,
+                        [0.0, np.inf, 0.0, 0.0])
+    np.testing.assert_array_equal(out.feasible, [True, False, False, False])
+    assert np.all(out.ground_speed[1:] == 0.0) and out.ground_speed[0] > 0.0
+    with pytest.raises(ValueError):
+        waves.sample(5e4, 5e4, np.inf)                  # the field alone still refuses

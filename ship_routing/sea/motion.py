@@ -248,7 +248,8 @@ class Sea:
         time; all four broadcast against each other.  Fields are sampled once
         per call, at the broadcast positions of ``x``, ``y``, ``t`` alone (so a
         ``track`` with more dimensions prices several directions per sample);
-        only the speed model is iterated.
+        only the speed model is iterated.  A non-finite x, y or t (a trial past an
+        infeasible leg) is not feasible there, never an exception.
         """
         x, y, track, t = (np.asarray(a, dtype=float) for a in (x, y, track, t))
         shape = np.broadcast(x, y, track, t).shape
@@ -259,6 +260,12 @@ class Sea:
         track = _to(track, shape)
         ok = np.isfinite(track)
         track_safe = track if ok.all() else np.where(ok, track, 0.0)
+        # A trial may ask where or when no ship can be (an ETA after an infeasible leg is
+        # +inf): not navigable there, never an exception (issue #7).
+        where_ok = np.isfinite(x + y + t)
+        if not where_ok.all():
+            ok = ok & np.broadcast_to(where_ok, shape)
+            x, y, t = (np.where(where_ok, a, 0.0) for a in (x, y, t))
 
         # Currents, split along and across the track.
         c_par = c_perp = None
