@@ -607,3 +607,93 @@ def test_a_trial_at_a_non_finite_place_or_time_is_infeasible_not_an_exception():
     assert np.all(out.ground_speed[1:] == 0.0) and out.ground_speed[0] > 0.0
     with pytest.raises(ValueError):
         waves.sample(5e4, 5e4, np.inf)                  # the field alone still refuses
+
+
+def test_undefined_and_defined_directions_in_one_call():
+    """A batch mixing (0, 0) and real wave directions: each point its own rel (SPEC §3)."""
+    angle = 2.0
+    scale = np.array([0.0, 1.0, 0.0, 1.0])
+
+    class Mixed:
+        def sample(self, x, y, t=0.0):
+            n = np.shape(x)
+            return fields.WaveSample(np.full(n, 2.0), scale * np.cos(angle),
+                                     scale * np.sin(angle), None)
+
+    track = np.array([0.3, -1.0, 2.5, 0.7])
+    out = Sea(EQ13, waves=Mixed()).made_good(np.zeros(4), np.zeros(4), track)
+    rel = np.where(scale > 0.0, np.arctan2(-np.sin(angle), -np.cos(angle)) - track, 0.0)
+    np.testing.assert_array_equal(out.water_speed, EQ13.speed(2.0, rel))
+    # The same with a current strong enough across the track for the bisection fallback.
+    strong = Sea(EQ13, waves=Mixed(), currents=fields.UniformCurrent(0.0, 7.0))
+    out = strong.made_good(np.zeros(4), np.zeros(4), np.zeros(4))
+    for k in range(4):
+        alone = Sea(EQ13, waves=fields.UniformWaves(2.0, angle) if scale[k] else None,
+                    currents=fields.UniformCurrent(0.0, 7.0))
+        if scale[k]:
+            ref = alone.made_good(0.0, 0.0, 0.0)
+        else:    # undefined direction: judged as head seas, V = 18 − 0.45 H
+            ref = Sea(ConstantSpeed(18.0 - 0.45 * 2.0 / 0.3048),
+                      currents=fields.UniformCurrent(0.0, 7.0)).made_good(0.0, 0.0, 0.0)
+        assert bool(out.feasible[k]) == bool(ref.feasible)
+        assert out.heading[k] == pytest.approx(float(ref.heading), abs=1e-9)
+        assert out.ground_speed[k] == pytest.approx(float(ref.ground_speed), abs=1e-9)
+
+
+def test_shapes_broadcast_from_any_argument():
+    """The answer takes the broadcast shape of x, y, track and t, whichever is largest."""
+    sea = Sea(EQ13, waves=HamiltonSea(10.0), currents=fields.UniformCurrent(0.3, 0.1))
+    ys = np.array([0.0, 1e5, 2e5])
+    by_y = sea.made_good(0.0, ys, 0.2)
+    assert by_y.ground_speed.shape == (3,)
+    for k, yk in enumerate(ys):
+        assert by_y.ground_speed[k] == float(sea.made_good(0.0, yk, 0.2).ground_speed)
+    timed = Sea(ConstantSpeed(10.0), currents=_TimedCurrent())
+    by_t = timed.made_good(0.0, 0.0, 0.0, np.array([0.0, 100.0, 200.0]))
+    np.testing.assert_allclose(by_t.ground_speed, V + np.array([0.0, 1.0, 2.0]), rtol=1e-15)
+    assert sea.made_good(np.zeros(0), np.zeros(0), 0.0).ground_speed.shape == (0,)
+    waves = HamiltonSea(10.0).to_wave_field()
+    empty = Sea(EQ13, waves=waves).made_good(np.zeros(0), np.zeros(0), 0.0)
+    assert empty.ground_speed.shape == (0,) and empty.feasible.shape == (0,)
+
+
+def test_every_point_outside_the_fields_is_infeasible_without_raising():
+    wx = np.array([0.0, 10.0])
+    ones = np.ones((2, 2))
+    waves = fields.WaveField(wx, wx, ones, ones, 0 * ones)
+    currents = fields.CurrentField(wx, wx, ones, ones)
+    x, y = np.array([50.0, 60.0]), np.array([5.0, 5.0])
+    for sea in (Sea(EQ13, waves=waves), Sea(EQ13, currents=currents),
+                Sea(EQ13, waves=waves, currents=currents)):
+        out = sea.made_good(x, y, 0.4)
+        assert out.feasible.tolist() == [False, False]
+        assert out.ground_speed.tolist() == [0.0, 0.0]
+        assert out.heading.tolist() == [0.4, 0.4]
+
+
+def test_a_model_speed_that_is_not_finite_is_zero_and_infeasible():
+    """SpeedMadeGood: water_speed is 0 where undefined (here the model answers NaN)."""
+    class Undefined:
+        calm_speed_ms = 5.0
+
+        def speed(self, hs, rel):
+            return np.where(np.asarray(hs) > 5.0, np.nan, 5.0) + 0.0 * np.asarray(rel)
+    sea = Sea(Undefined(), waves=fields.UniformWaves(6.0, 0.0))
+    out = sea.made_good(np.zeros(3), np.zeros(3), np.array([0.0, 1.0, 2.0]))
+    assert out.water_speed.tolist() == [0.0, 0.0, 0.0]
+    assert out.feasible.tolist() == [False, False, False]
+
+
+def test_bounds_only_from_fields_with_both_axes_and_contains():
+    class OnlyContains:
+        def contains(self, x, y):
+            return np.ones(np.shape(x), dtype=bool)
+
+        def sample(self, x, y, t=0.0):
+            return fields.CurrentSample(np.zeros(np.shape(x)), np.zeros(np.shape(x)))
+
+    class OnlyX(OnlyContains):
+        x = np.array([0.0, 1.0])
+    for field in (OnlyContains(), OnlyX()):
+        sea = Sea(ConstantSpeed(10.0), currents=field)
+        assert sea.bounds() is None and sea.resolution_m() is None
