@@ -98,3 +98,101 @@ def test_a_clipped_corner_of_a_land_cell_is_caught_however_short():
     # Dense samples alone (every 500 m) would have missed the clip.
     x = np.linspace(a[0], b[0], 57)
     assert not sea.land.is_land(x, x - 0.999e3).any()
+
+
+class _Recorder:
+    """A medium that records where it is asked (navigable or made_good) and says yes."""
+
+    def __init__(self, with_navigable=True, open_yaw=None):
+        self.asked = []
+        self.open_yaw = open_yaw
+        if with_navigable:
+            self.navigable = self._navigable
+
+    def _navigable(self, x, y, t):
+        self.asked.append(('navigable', *np.broadcast_arrays(x, y, t)))
+        return np.ones(np.broadcast(x, y, t).shape, dtype=bool)
+
+    def made_good(self, x, y, track, t=0.0):
+        shape = np.broadcast(x, y, track, t).shape
+        self.asked.append(('made_good', *(np.broadcast_to(a, shape) for a in (x, y, track, t))))
+        ok = np.ones(shape, dtype=bool) if self.open_yaw is None else \
+            np.broadcast_to(np.abs(np.angle(np.exp(1j * (track - self.open_yaw)))) < 1e-9, shape)
+        return motion.SpeedMadeGood(np.ones(shape), np.broadcast_to(track, shape) * 1.0,
+                                    np.ones(shape), ok)
+
+
+def test_samples_are_evenly_spaced_with_both_ends_and_their_segments_time():
+    medium = _Recorder()
+    ok = legs.segments_navigable(medium, [0.0, 10.0], [0.0, 5.0], [100.0, 10.0], [0.0, 35.0],
+                                 t=[7.0, 9.0], step_m=30.0)
+    assert ok.tolist() == [True, True]
+    (_, x, y, t), = medium.asked
+    # 100 m at <= 30 m: 5 samples (25 m apart); 30 m at <= 30 m: 2 samples.
+    np.testing.assert_allclose(x, [0.0, 25.0, 50.0, 75.0, 100.0, 10.0, 10.0], atol=1e-12)
+    np.testing.assert_allclose(y, [0.0, 0.0, 0.0, 0.0, 0.0, 5.0, 35.0], atol=1e-12)
+    np.testing.assert_array_equal(t, [7.0] * 5 + [9.0] * 2)
+    # One non-navigable sample condemns its own segment only.
+    x, y = np.array([0.0, 0.0]), np.array([0.0, 100.0])
+
+    class Blocked(_Recorder):
+        def _navigable(self, px, py, pt):
+            return ~((np.abs(px - 50.0) < 1.0) & (np.abs(py) < 1.0))
+    blocked = Blocked()
+    assert legs.segments_navigable(blocked, x, y, x + 100.0, y, step_m=30.0).tolist() == \
+        [False, True]
+
+
+def test_a_medium_without_navigable_is_probed_along_eight_headings():
+    """PROBE_DIRECTIONS yaws −π, −3π/4, ..., 3π/4: open along one of them is enough."""
+    expected = np.linspace(-np.pi, np.pi, 8, endpoint=False)
+    for k, yaw in enumerate(expected):
+        medium = _Recorder(with_navigable=False, open_yaw=yaw)
+        assert bool(legs.navigable_points(medium, 1.0, 2.0)), k
+        (_, _, _, track, _), = medium.asked
+        np.testing.assert_allclose(np.unique(track), expected, atol=1e-15)
+    shut = _Recorder(with_navigable=False, open_yaw=0.3)  # open only between the probes
+    assert not bool(legs.navigable_points(shut, 1.0, 2.0))
+    assert legs.navigable_points(shut, np.zeros((2, 3)), 0.0).shape == (2, 3)
+
+
+def test_default_step_needs_a_resolution():
+    assert legs.default_step(_Recorder()) is None                      # no resolution_m
+    assert legs.default_step(motion.Sea(speed_models.ConstantSpeed(10.0))) is None
+    assert legs.default_step(_sea_with_wall(50.0, 0.0, 1.0)) == 500.0
+    # Without a resolution, DEFAULT_SAMPLES per leg whatever its length.
+    medium = _Recorder()
+    legs.segments_navigable(medium, [0.0, 0.0], [0.0, 0.0], [1.0, 1e6], [0.0, 0.0])
+    assert medium.asked[0][1].size == 2 * legs.DEFAULT_SAMPLES
+    np.testing.assert_array_equal(legs.sample_count(np.zeros((2, 2)), None),
+                                  np.full((2, 2), legs.DEFAULT_SAMPLES))
+
+
+def test_a_leg_through_a_current_as_fast_as_the_ship_is_navigable_but_not_sailable():
+    """V = 10 kn; a 6 m/s northward current on 40 < x < 60 km: no eastward heading holds."""
+    x = y = np.arange(0.0, 100e3 + 1.0, 10e3)
+    gx, _ = np.meshgrid(x, y)
+    v = np.where((gx > 35e3) & (gx < 65e3), 6.0, 0.0)[np.newaxis]
+    currents = fields.CurrentField(x, y, 0.0 * v, v, interpolation='linear')
+    sea = motion.Sea(speed_models.ConstantSpeed(10.0), currents=currents)
+    ax, ay, bx, by = [5e3, 50e3, 5e3], [50e3, 5e3, 50e3], [95e3, 50e3, 30e3], [50e3, 95e3, 50e3]
+    assert legs.segments_navigable(sea, ax, ay, bx, by).tolist() == [True, True, True]
+    # East across the band: closed; north along it, or east short of it: sailable.
+    assert legs.segments_sailable(sea, ax, ay, bx, by).tolist() == [False, True, True]
+    # Judged along a given track (north, as Case 1 judges the chord) the first leg holds.
+    north = np.full(3, 0.5 * np.pi)
+    assert legs.segments_sailable(sea, ax, ay, bx, by, track=north).tolist() == \
+        [True, True, True]
+    assert legs.segments_sailable(sea, [], [], [], []).size == 0
+    # Land is checked by the cells a leg crosses here too.
+    walled = _sea_with_wall(50.0, 20.0, 80.0)
+    assert legs.segments_sailable(walled, 10e3, 50e3, 90e3, 50e3, step_m=4e3).tolist() == \
+        [False]
+
+
+def test_segments_on_land_without_a_mask_that_can_say():
+    sea = motion.Sea(speed_models.ConstantSpeed(10.0))
+    assert legs.segments_on_land(sea, [0.0, 1.0], 0.0, 1.0, 1.0).tolist() == [False, False]
+    walled = _sea_with_wall(50.0, 20.0, 80.0)
+    assert legs.segments_on_land(walled, [10e3, 10e3], [50e3, 10e3], 90e3, [50e3, 10e3]) \
+        .tolist() == [True, False]
