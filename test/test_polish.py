@@ -330,3 +330,28 @@ def test_levels_never_end_slower_than_their_first_estimate():
     first = polish.travel_time(sea, frame, s, eta)[0]
     out = polish.optimise_levels(sea, frame, s, eta, smooth_rel=0.1)
     assert out.feasible and out.travel_time_s <= first
+
+
+def test_a_route_through_a_gap_straightens_along_its_edge():
+    """A wall 40 km thick with a 10 km gap; the chord runs 1 km inside its southern edge.
+
+    The first estimate bulges through the middle of the gap; the optimum in calm water
+    is the chord itself, d / V.  Stations pressed against the gap's edges must still
+    move (one-sided differences, shorter steps before freezing).
+    """
+    cell = 500.0
+    x = np.arange(-2e3, 102e3 + 1.0, cell)
+    y = np.arange(-30e3, 30e3 + 1.0, cell)
+    gx, gy = np.meshgrid(x, y)
+    land = (np.abs(gx - 50e3) <= 20e3) & ~((gy >= -1e3) & (gy <= 9e3))
+    sea = motion.Sea(speed_models.ConstantSpeed(10.0), land=LandMask(x, y, land))
+    xy = np.array([[0.0, 0.0], [29e3, 6e3], [50e3, 7e3], [71e3, 6e3], [100e3, 0.0]])
+    frame = CurvedFrame(xy)
+    s, eta = corridor_stations(frame, xy, n_legs=12)
+    first = polish.travel_time(sea, frame, s, eta)[0]
+    out = polish.optimise(sea, frame, s, eta, tol_m=1.0, smooth_rel=0.1)
+    exact = 100e3 / (10.0 * 1852.0 / 3600.0)
+    assert out.feasible and first > exact * 1.005
+    assert out.travel_time_s == pytest.approx(exact, rel=2e-5)
+    p = out.xy
+    assert legs.segments_navigable(sea, p[:-1, 0], p[:-1, 1], p[1:, 0], p[1:, 1]).all()

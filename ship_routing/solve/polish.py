@@ -62,6 +62,8 @@ COARSE_TOL_REL = 1e-3
 TIME_STALL_RTOL = 1e-9
 #: A step shorter than tol_m that lowers T by less than this fraction ends the polish.
 CRAWL_RTOL = 1e-8
+#: Halvings of a step that puts legs on land before their stations are frozen.
+CUTS_BEFORE_FREEZE = 3
 #: First trust radius (largest station step) in mean leg lengths.
 TRUST_LEGS = 4.0
 #: Armijo constant of the line search.
@@ -324,14 +326,40 @@ class _Problem:
             return self._assemble(val, n, m, h, hh, ht if not self.static else None, same)
 
     def _assemble(self, val, n, m, h, hh, ht, same):
-        """Return :meth:`derivatives`' answer from the stencil's leg times ``val``."""
+        """
+        Return :meth:`derivatives`' answer from the stencil's leg times ``val``.
+
+        Central differences where both sides of a station's move are feasible; where
+        one side is not (the leg pressed against land or the fields' edge) the
+        one-sided difference of the feasible side, so a station beside a coast can
+        still move away from it or along it; a curvature or a cross term that needs
+        an infeasible point is left out (the Newton matrix is shifted definite
+        anyway).  A station is blocked only when neither side of its own move is
+        feasible on a leg it ends.
+        """
+        fin = np.isfinite(val)
         c = val[0]
-        da = (val[1] - val[2]) / (2.0 * h)
-        db = (val[3] - val[4]) / (2.0 * h)
+
+        def slope(plus, minus, step):
+            central = (val[plus] - val[minus]) / (2.0 * step)
+            forward = (val[plus] - c) / step
+            backward = (c - val[minus]) / step
+            out = np.where(fin[plus] & fin[minus], central,
+                           np.where(fin[plus], forward, np.where(fin[minus], backward, 0.0)))
+            return np.where(fin[0], out, 0.0), fin[0] & (fin[plus] | fin[minus])
+
+        def curvature(plus, minus, step):
+            ok = fin[0] & fin[plus] & fin[minus]
+            return np.where(ok, (val[plus] - 2.0 * c + val[minus]) / (step * step), 0.0)
+
+        da, ok_a = slope(1, 2, h)
+        db, ok_b = slope(3, 4, h)
         k = 1 if same else 5                     # rows of the Hessian's axis points
-        daa = (val[k] - 2.0 * c + val[k + 1]) / (hh * hh)
-        dbb = (val[k + 2] - 2.0 * c + val[k + 3]) / (hh * hh)
-        dab = (val[m - 4] - val[m - 3] - val[m - 2] + val[m - 1]) / (4.0 * hh * hh)
+        daa = curvature(k, k + 1, hh)
+        dbb = curvature(k + 2, k + 3, hh)
+        cross = fin[m - 4] & fin[m - 3] & fin[m - 2] & fin[m - 1]
+        dab = np.where(cross, (val[m - 4] - val[m - 3] - val[m - 2] + val[m - 1])
+                       / (4.0 * hh * hh), 0.0)
         if self.static:
             dt = np.zeros(n)
         else:
@@ -347,15 +375,13 @@ class _Problem:
         diag[1:] += mu[1:] * dbb
         diag[:-1] += mu[1:] * daa
         off = mu[1:] * dab
-        # Legs with an infeasible stencil point (pressed against land or the fields'
-        # edge): their stations are held this iteration, their terms left out.
-        bad = ~np.all(np.isfinite(val), axis=0)
+        # A station neither of whose moves is feasible on one of its legs is held.
         blocked = np.zeros(n + 1, dtype=bool)
-        if bad.any():
-            blocked[:-1] |= bad
-            blocked[1:] |= bad
+        blocked[1:] |= ~ok_b
+        blocked[:-1] |= ~ok_a
+        if blocked.any():
             g = np.where(blocked, 0.0, g)
-            diag = np.where(blocked, 1.0, diag)
+            diag = np.where(blocked, np.where(diag > 0.0, diag, 1.0), diag)
             off = np.where(blocked[:-1] | blocked[1:], 0.0, off)
         return g, diag, off, blocked
 
@@ -542,14 +568,15 @@ def _line_search(prob, g, diag, off, d, eta, total, tau, frozen, cap, tol_m, new
     """
     Backtrack along d on T itself, keeping every leg navigable (Armijo).
 
-    Legs a trial makes infeasible freeze the stations at their ends (the
-    step re-solved without them, Newton's direction only) before the step
-    is halved.  Return ``(η, T, τ, ETAs, frozen, α, step, full)`` (α the
+    A trial that makes legs infeasible is first halved (``CUTS_BEFORE_FREEZE``
+    times), then the stations at the ends of those legs are frozen (the step
+    re-solved without them, Newton's direction only) and the search goes on.  Return ``(η, T, τ, ETAs, frozen, α, step, full)`` (α the
     multiple of d taken, ``full`` True when the first trial was accepted) or
     None when no navigable step of at least ``tol_m / 2`` lowers T.
     """
     frozen = frozen.copy()
     alpha = 1.0
+    cuts = 0                    # halvings since the last freeze
     for trial_no in range(MAX_HALVINGS):
         size = float(np.max(np.abs(d)))
         limit = min(1.0, cap / size) if size > 0.0 else 1.0
@@ -566,6 +593,13 @@ def _line_search(prob, g, diag, off, d, eta, total, tau, frozen, cap, tol_m, new
             grow = frozen.copy()
             grow[bad] = True
             grow[bad + 1] = True
+            if cuts < CUTS_BEFORE_FREEZE:
+                # A shorter step first: a station pressed against a coast may still move
+                # towards it (the last stretch to the wall), which freezing forbids.
+                alpha *= 0.5
+                cuts += 1
+                continue
+            cuts = 0
             if (grow & ~frozen).any():
                 frozen = grow
                 if newton:
