@@ -697,3 +697,17 @@ def test_bounds_only_from_fields_with_both_axes_and_contains():
     for field in (OnlyContains(), OnlyX()):
         sea = Sea(ConstantSpeed(10.0), currents=field)
         assert sea.bounds() is None and sea.resolution_m() is None
+
+
+def test_inside_points_keep_their_own_samples_beside_outside_and_non_finite_ones():
+    """Scale 1 + x/100 + y/1000 on [0, 10]²: inside points their own k; NaN/inf t masked."""
+    gx = np.array([0.0, 10.0])
+    values = 1.0 + gx[np.newaxis, :] / 100.0 + gx[:, np.newaxis] / 1000.0
+    sea = Sea(ConstantSpeed(10.0), chart_scale=fields.ScalarField(gx, gx, values, name='k'))
+    out = sea.made_good(np.array([20.0, 2.0, 8.0]), np.array([5.0, 3.0, 9.0]), 0.0)
+    assert out.feasible.tolist() == [False, True, True]
+    np.testing.assert_allclose(out.chart_scale, [1.0, 1.023, 1.089], rtol=1e-15)
+    timed = Sea(ConstantSpeed(10.0), currents=_TimedCurrent())
+    out = timed.made_good(np.zeros(3), np.zeros(3), 0.0, np.array([0.0, np.inf, 150.0]))
+    assert out.feasible.tolist() == [True, False, True]
+    np.testing.assert_allclose(out.ground_speed, [V, 0.0, V + 1.5], rtol=1e-15)
