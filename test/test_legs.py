@@ -196,3 +196,58 @@ def test_segments_on_land_without_a_mask_that_can_say():
     walled = _sea_with_wall(50.0, 20.0, 80.0)
     assert legs.segments_on_land(walled, [10e3, 10e3], [50e3, 10e3], 90e3, [50e3, 10e3]) \
         .tolist() == [True, False]
+
+
+class _Gridded(_Recorder):
+    """A recorder with a 10 m grid (default step 5 m) that closes the water at (50, 0)."""
+
+    def resolution_m(self):
+        return 10.0
+
+    def _navigable(self, x, y, t):
+        super()._navigable(x, y, t)
+        return ~((np.abs(np.asarray(x) - 50.0) < 1e-9) & (np.abs(np.asarray(y)) < 1e-9))
+
+
+def test_what_each_check_asks_the_medium():
+    """Defaults t = 0 and the sea's own step; sailable asks navigable and made_good alike."""
+    medium = _Gridded()
+    assert legs.segments_navigable(medium, 0.0, 0.0, 100.0, 0.0).tolist() == [False]
+    (_, x, _, t), = medium.asked
+    assert x.size == 21 and np.all(t == 0.0)                  # 100 m at 5 m, t = 0
+    medium = _Gridded()
+    assert legs.segments_sailable(medium, 0.0, 1.0, 100.0, 1.0).tolist() == [True]
+    (_, x, y, t), (_, mx, my, track, mt) = medium.asked
+    assert x.size == 21 and np.all(t == 0.0) and np.all(y == 1.0)
+    np.testing.assert_array_equal(mx, x)
+    np.testing.assert_array_equal(my, y)
+    assert np.all(mt == 0.0) and np.all(track == 0.0)
+    # A diagonal leg off the origin is asked along its own course; times per segment.
+    medium = _Gridded()
+    legs.segments_sailable(medium, [30.0, 0.0], [40.0, 0.0], [60.0, 0.0], [80.0, 10.0],
+                           t=[5.0, 6.0], step_m=25.0)
+    (_, x, y, t), (_, mx, my, track, mt) = medium.asked
+    assert x.size == 3 + 2                                   # 50 m at 25 m; 10 m
+    np.testing.assert_allclose(track, [np.arctan2(40.0, 30.0)] * 3 + [0.5 * np.pi] * 2)
+    np.testing.assert_array_equal(mt, [5.0] * 3 + [6.0] * 2)
+    np.testing.assert_array_equal(t, mt)
+    # Closed water stays closed though every course is feasible.
+    assert legs.segments_sailable(_Gridded(), 0.0, 0.0, 100.0, 0.0).tolist() == [False]
+    # The probe path: positions and times as given, t = 0 by default.
+    probe = _Recorder(with_navigable=False)
+    legs.navigable_points(probe, 3.0, 4.0)
+    legs.navigable_points(probe, 3.0, 4.0, 9.0)
+    for (_, px, py, _, pt), t_given in zip(probe.asked, (0.0, 9.0)):
+        assert np.all(px == 3.0) and np.all(py == 4.0) and np.all(pt == t_given)
+
+
+def test_empty_answers_are_boolean_and_land_is_by_cells_in_sailable_too():
+    sea = motion.Sea(speed_models.ConstantSpeed(10.0))
+    assert legs.segments_navigable(sea, [], [], [], []).dtype == bool
+    assert legs.segments_sailable(sea, [], [], [], []).dtype == bool
+    walled = _sea_with_wall(50.0, 20.0, 80.0)
+    # Samples every 4 km from x = 11 km (47, 51 km) miss the 1 km cell: the cells do not.
+    x = np.arange(11e3, 91e3 + 1.0, 4e3)
+    assert not walled.land.is_land(x, np.full_like(x, 50e3)).any()
+    assert legs.segments_sailable(walled, 11e3, 50e3, 91e3, 50e3, step_m=4e3).tolist() == \
+        [False]
