@@ -624,20 +624,25 @@ def test_undefined_and_defined_directions_in_one_call():
     out = Sea(EQ13, waves=Mixed()).made_good(np.zeros(4), np.zeros(4), track)
     rel = np.where(scale > 0.0, np.arctan2(-np.sin(angle), -np.cos(angle)) - track, 0.0)
     np.testing.assert_array_equal(out.water_speed, EQ13.speed(2.0, rel))
-    # The same with a current strong enough across the track for the bisection fallback.
-    strong = Sea(EQ13, waves=Mixed(), currents=fields.UniformCurrent(0.0, 7.0))
-    out = strong.made_good(np.zeros(4), np.zeros(4), np.zeros(4))
-    for k in range(4):
-        alone = Sea(EQ13, waves=fields.UniformWaves(2.0, angle) if scale[k] else None,
-                    currents=fields.UniformCurrent(0.0, 7.0))
-        if scale[k]:
-            ref = alone.made_good(0.0, 0.0, 0.0)
-        else:    # undefined direction: judged as head seas, V = 18 − 0.45 H
-            ref = Sea(ConstantSpeed(18.0 - 0.45 * 2.0 / 0.3048),
-                      currents=fields.UniformCurrent(0.0, 7.0)).made_good(0.0, 0.0, 0.0)
-        assert bool(out.feasible[k]) == bool(ref.feasible)
-        assert out.heading[k] == pytest.approx(float(ref.heading), abs=1e-9)
-        assert out.ground_speed[k] == pytest.approx(float(ref.ground_speed), abs=1e-9)
+    # Nearly head seas (from 0.3 rad off the bow) and 7.9 m/s across the track, more than
+    # V(φ) = 7.76 m/s: the defined point needs the bisection, each with its own rel.
+    near_head = np.pi - 0.3
+
+    class MixedHead:
+        def sample(self, x, y, t=0.0):
+            n = np.shape(x)
+            return fields.WaveSample(np.full(n, 2.0), scale * np.cos(near_head),
+                                     scale * np.sin(near_head), None)
+
+    current = fields.UniformCurrent(0.0, 7.9)
+    out = Sea(EQ13, waves=MixedHead(), currents=current).made_good(np.zeros(4), np.zeros(4),
+                                                                   np.zeros(4))
+    alone = Sea(EQ13, waves=fields.UniformWaves(2.0, near_head), currents=current)
+    ref = alone.made_good(0.0, 0.0, 0.0)
+    assert float(EQ13.speed(2.0, -0.3)) < 7.9 and bool(ref.feasible)
+    assert out.feasible.tolist() == [False, True, False, True]    # head seas: V < 7.9
+    np.testing.assert_allclose(out.heading[[1, 3]], float(ref.heading), atol=1e-9)
+    np.testing.assert_allclose(out.ground_speed[[1, 3]], float(ref.ground_speed), atol=1e-9)
 
 
 def test_shapes_broadcast_from_any_argument():
