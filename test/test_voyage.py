@@ -5,6 +5,7 @@
 import numpy as np
 import pytest
 
+from ship_routing.sea import fields
 from ship_routing.sea import motion
 from ship_routing.sea import reference_problems as rp
 from ship_routing.sea import speed_models
@@ -252,3 +253,118 @@ def test_static_flag_gives_the_same_times_on_a_static_sea():
     np.testing.assert_allclose(forced.eta_s, detected.eta_s, rtol=1e-12)
     np.testing.assert_allclose(iterated.eta_s, detected.eta_s, rtol=1e-12)
     assert forced.evaluations < detected.evaluations
+
+
+# --- known answers that mutation testing found missing (issue #11) ------------------------
+
+class _Counting:
+    """Wrap a medium; count its calls and the points it is asked at."""
+
+    def __init__(self, sea):
+        self.sea, self.calls, self.points = sea, 0, 0
+
+    def made_good(self, x, y, track, t=0.0):
+        self.calls += 1
+        self.points += int(np.broadcast(x, y, track, t).size)
+        return self.sea.made_good(x, y, track, t)
+
+
+class _Ripple:
+    """V(x) = V0·(1 + B sin(2π x / P)) along x, any heading: ∫ dx/V has a closed form."""
+
+    V0, B, P = 3.0, 0.9, 100.0
+
+    def made_good(self, x, y, track, t=0.0):
+        x = np.broadcast_to(np.asarray(x, dtype=float), np.broadcast(x, y, track, t).shape)
+        v = self.V0 * (1.0 + self.B * np.sin(2.0 * np.pi * x / self.P))
+        return motion.SpeedMadeGood(v, np.broadcast_to(track, x.shape) * 1.0, v,
+                                    np.ones(x.shape, dtype=bool))
+
+
+def test_a_rippling_speed_is_integrated_to_rtol_by_splitting():
+    """Over whole periods ∫ dx / (V0 (1 + B sin)) = L / (V0 √(1 − B²)): GL5 alone is far off."""
+    medium = _Ripple()
+    length = 10 * medium.P
+    exact = length / (medium.V0 * np.sqrt(1.0 - medium.B ** 2))
+    xy = np.array([[0.0, 0.0], [length, 0.0]])
+    counted = _Counting(medium)
+    r = voyage.sail(counted, xy, rtol=1e-6)
+    assert r.converged
+    assert r.travel_time_s == pytest.approx(exact, rel=1e-6)
+    assert abs(r.travel_time_s - exact) <= r.max_abs_error_estimate_s + 1e-9 * exact
+    assert (r.calls, r.evaluations) == (counted.calls, counted.points)
+    # One interval is not enough (the rule needs the splits) and a depth cap says so.
+    capped = voyage.sail(medium, xy, rtol=1e-6, max_depth=1)
+    assert not capped.converged
+    assert abs(capped.travel_time_s - exact) > 1e-4 * exact
+    # Two legs meeting mid-period: the same integral, split at the waypoint.
+    two = voyage.sail(medium, np.array([[0.0, 0.0], [437.0, 0.0], [length, 0.0]]), rtol=1e-6)
+    assert two.travel_time_s == pytest.approx(exact, rel=1e-6)
+
+
+def test_heading_water_speed_and_bookkeeping_of_a_sailed_route():
+    """A uniform cross current: α = φ + asin(−c⊥/V) on every leg, V(α) = V, G = L/τ."""
+    ship = speed_models.ConstantSpeed(10.0)
+    v = ship.calm_speed_ms
+    current = (0.6, -0.8)
+    sea = _Counting(motion.Sea(ship, currents=fields.UniformCurrent(*current)))
+    xy = ZIGZAG * 1000.0
+    r = voyage.sail(sea, xy, departure_time_s=50.0)
+    length, course = _legs(xy)
+    c_perp = -current[0] * np.sin(course) + current[1] * np.cos(course)
+    c_par = current[0] * np.cos(course) + current[1] * np.sin(course)
+    heading = course + np.arcsin(-c_perp / v)
+    ground = v * np.cos(heading - course) + c_par
+    np.testing.assert_allclose(r.heading, heading, atol=1e-12)
+    np.testing.assert_allclose(r.water_speed_ms, v, rtol=1e-15)
+    np.testing.assert_allclose(r.leg_time_s, length / ground, rtol=1e-12)
+    np.testing.assert_allclose(r.ground_speed_ms, ground, rtol=1e-12)
+    np.testing.assert_array_equal(r.xy, xy)
+    assert r.departure_time_s == 50.0 and r.static
+    assert (r.calls, r.evaluations) == (sea.calls, sea.points)
+
+
+def test_midpoint_times_closed_form_in_a_current_growing_in_time():
+    """τ_i (V + β (t_{i−1} + τ_i / 2)) = L_i: the quadratic's root, leg after leg."""
+    ship = speed_models.ConstantSpeed(10.0)
+    speed, beta = ship.calm_speed_ms, 2e-4
+    sea = _Counting(motion.Sea(ship, currents=_RampCurrent(beta)))
+    x = np.cumsum(np.concatenate(([0.0], np.linspace(5000.0, 20000.0, 6))))
+    xy = np.column_stack((x, np.zeros_like(x)))
+    t, expected = 0.0, [0.0]
+    for leg in np.diff(x):
+        a, b = 0.5 * beta, speed + beta * t
+        tau = (-b + np.sqrt(b * b + 4.0 * a * leg)) / (2.0 * a)
+        t += tau
+        expected.append(t)
+    m = voyage.midpoint_times(sea, xy, rtol=1e-12, max_passes=50)
+    np.testing.assert_allclose(m.eta_s, expected, rtol=1e-10)
+    assert m.travel_time_s == m.eta_s[-1] and m.feasible.all()
+    assert 2 <= m.passes < 50 and m.evaluations == 6 * m.passes == sea.points
+    # The default pass limit (N + 2 = 8 Jacobi passes) reaches 1e-8; one pass does not.
+    assert voyage.midpoint_times(sea, xy).eta_s[-1] == pytest.approx(expected[-1], rel=1e-8)
+    one = voyage.midpoint_times(sea, xy, max_passes=1)
+    assert one.passes == 1 and abs(one.eta_s[-1] - expected[-1]) > 1e-4 * expected[-1]
+
+
+def test_midpoint_times_after_an_infeasible_leg_are_infinite():
+    """Leg 2 of 4 closed (its midpoint on land): ETAs 0..2 finite, 3.. infinite."""
+    land = LandMask([4.5, 5.5, 6.5], [-0.5, 0.5], [[False, True, False]] * 2)
+    sea = motion.Sea(speed_models.ConstantSpeed(10.0), land=land)
+    xy = np.array([[0.0, 0.0], [2.0, 0.0], [4.0, 0.0], [7.0, 0.0], [9.0, 0.0]])
+    m = voyage.midpoint_times(sea, xy)
+    assert m.feasible.tolist() == [True, True, False, True]
+    assert np.isfinite(m.eta_s[:3]).all() and np.isinf(m.eta_s[3:]).all()
+    assert m.eta_s[2] == pytest.approx(4.0 / sea.ship.calm_speed_ms, rel=1e-15)
+    r = voyage.sail(sea, xy)
+    assert r.feasible.tolist() == [True, True, False, True]
+    assert np.isfinite(r.eta_s[:3]).all() and np.isinf(r.eta_s[3:]).all()
+
+
+def test_a_changing_sea_needs_few_passes():
+    """The Newton chain: 24 legs in a current growing in time in 9 passes (measured)."""
+    ship = speed_models.ConstantSpeed(10.0)
+    sea = motion.Sea(ship, currents=_RampCurrent(2e-4))
+    x = np.cumsum(np.concatenate(([0.0], np.linspace(5000.0, 20000.0, 24))))
+    r = voyage.sail(sea, np.column_stack((x, np.zeros_like(x))))
+    assert r.passes <= 10
