@@ -11,6 +11,7 @@ import pytest
 from ship_routing.geo import coastline
 from ship_routing.geo.chart import LambertChart
 from ship_routing.sea.fields import LandMask
+from ship_routing.units import nm_to_m
 
 
 @pytest.fixture(scope='module')
@@ -134,3 +135,15 @@ def test_bad_boxes():
         coastline.read_land(-10.0, 0.0, 50.0, 45.0)
     with pytest.raises(ValueError, match='box must be'):
         coastline.for_route(LambertChart(48.0, -5.0), (0.0, -10.0, 45.0, 50.0), 1e4)
+
+
+def test_box_axes_cells_fit_the_spacing_and_stay_under_the_cap():
+    """A tenth of the spacing (at least 1 km), widened only past MAX_CELLS cells."""
+    x, y = coastline.box_axes(0.0, 100e3, -50e3, 50e3, nm_to_m(60.0))
+    assert x[1] - x[0] == pytest.approx(nm_to_m(6.0)) and y[0] == -50e3
+    assert x[-1] >= 100e3 - 1e-6 and x[-2] < 100e3 and y[-1] >= 50e3 - 1e-6
+    x, y = coastline.box_axes(0.0, 3e7, 0.0, 3e7, nm_to_m(60.0))   # 2700² cells at 6 n mi
+    assert x.size * y.size <= coastline.MAX_CELLS
+    assert x[1] - x[0] > nm_to_m(6.0) and x[1] - x[0] == pytest.approx(y[1] - y[0])
+    x, _ = coastline.box_axes(0.0, 5e3, 0.0, 5e3, 100.0)
+    assert x[1] - x[0] == pytest.approx(coastline.MIN_CELL_M)

@@ -408,16 +408,8 @@ class Scenario:
         if self.land_source != 'builtin':
             return None
         from ship_routing.geo import coastline
-        x0, x1, y0, y1 = self.search_box_xy()
-        cell = coastline.cell_for_spacing(self.spacing_m)
-        while True:
-            nx = max(2, int(math.ceil((x1 - x0) / cell)) + 1)
-            ny = max(2, int(math.ceil((y1 - y0) / cell)) + 1)
-            if nx * ny <= coastline.MAX_CELLS:
-                break
-            cell *= max(1.02, math.sqrt(nx * ny / coastline.MAX_CELLS))
-        return coastline.builtin_land_mask(self.chart, x0 + cell * np.arange(nx),
-                                           y0 + cell * np.arange(ny))
+        x, y = coastline.box_axes(*self.search_box_xy(), self.spacing_m)
+        return coastline.builtin_land_mask(self.chart, x, y)
 
     @functools.cached_property
     def land(self):

@@ -206,6 +206,24 @@ def cell_for_spacing(spacing_m):
     return max(MIN_CELL_M, positive('spacing_m', spacing_m) / CELLS_PER_SPACING)
 
 
+def box_axes(x0, x1, y0, y1, spacing_m):
+    """
+    Return cell-centre axes ``(x, y)`` from (x0, y0) over a chart box, fit for a station spacing.
+
+    The cell is :func:`cell_for_spacing` of ``spacing_m``, widened until the
+    grid has at most :data:`MAX_CELLS` cells (the one rule for every chart
+    raster of the coastline: the command line's, the node's and the
+    forecast publisher's).
+    """
+    cell = cell_for_spacing(spacing_m)
+    while True:
+        nx = max(2, int(math.ceil((x1 - x0) / cell)) + 1)
+        ny = max(2, int(math.ceil((y1 - y0) / cell)) + 1)
+        if nx * ny <= MAX_CELLS:
+            return x0 + cell * np.arange(nx), y0 + cell * np.arange(ny)
+        cell *= max(1.02, math.sqrt(nx * ny / MAX_CELLS))
+
+
 def for_route(chart, box, spacing_m):
     """
     Return the built-in land mask on a chart grid covering a lon/lat box.

@@ -161,17 +161,9 @@ def land_grid(chart, base, spacing_m, no_data=()):
     cell centre over its box, plus every cell whose centre is in a mask of
     ``no_data`` (the forecasts' cells without data).
     """
-    x0, x1 = float(base.x[0]), float(base.x[-1])
-    y0, y1 = float(base.y[0]), float(base.y[-1])
-    cell = coastline.cell_for_spacing(spacing_m)
-    while True:
-        nx = max(2, int(math.ceil((x1 - x0) / cell)) + 1)
-        ny = max(2, int(math.ceil((y1 - y0) / cell)) + 1)
-        if nx * ny <= coastline.MAX_CELLS:
-            break
-        cell *= max(1.02, math.sqrt(nx * ny / coastline.MAX_CELLS))
-    mask = coastline.builtin_land_mask(chart, x0 + cell * np.arange(nx),
-                                       y0 + cell * np.arange(ny))
+    x, y = coastline.box_axes(float(base.x[0]), float(base.x[-1]), float(base.y[0]),
+                              float(base.y[-1]), spacing_m)
+    mask = coastline.builtin_land_mask(chart, x, y)
     land = mask.land.copy()
     gx, gy = np.meshgrid(mask.x, mask.y)
     for gap in no_data:

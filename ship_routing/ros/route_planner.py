@@ -668,16 +668,11 @@ class RoutePlanner(LifecycleNode):
         with self._coast_lock:
             if self._coast[0] == key:
                 return self._coast[1]
-            while True:
-                nx = max(2, int(math.ceil((x1 - x0) / cell)) + 1)
-                ny = max(2, int(math.ceil((y1 - y0) / cell)) + 1)
-                if nx * ny <= coastline.MAX_CELLS:
-                    break
-                cell *= max(1.02, math.sqrt(nx * ny / coastline.MAX_CELLS))
+            x, y = coastline.box_axes(x0, x1, y0, y1, spacing_m)
+            nx, ny, cell = x.size, y.size, float(x[1] - x[0])
             began = time.monotonic()
             try:
-                mask = coastline.builtin_land_mask(self._chart, x0 + cell * np.arange(nx),
-                                                   y0 + cell * np.arange(ny))
+                mask = coastline.builtin_land_mask(self._chart, x, y)
             except (coastline.CoastlineError, ValueError) as err:
                 raise MessageError(ErrorCode.INVALID_LAND_MASK, f'land.builtin: {err}') \
                     from None
