@@ -368,3 +368,52 @@ def test_a_changing_sea_needs_few_passes():
     x = np.cumsum(np.concatenate(([0.0], np.linspace(5000.0, 20000.0, 24))))
     r = voyage.sail(sea, np.column_stack((x, np.zeros_like(x))))
     assert r.passes <= 10
+
+
+class _Slowing:
+    """V(t) = V0 − K·t everywhere, any heading; answers without chart_speed or chart_scale."""
+
+    V0, K = 5.0, 1e-4
+
+    def made_good(self, x, y, track, t=0.0):
+        shape = np.broadcast(x, y, track, t).shape
+        v = np.broadcast_to(self.V0 - self.K * np.asarray(t, dtype=float), shape)
+        return type('Answer', (), {'ground_speed': v, 'water_speed': v,
+                                   'heading': np.broadcast_to(track, shape) * 1.0,
+                                   'feasible': np.ones(shape, dtype=bool)})()
+
+
+def test_water_speed_is_read_at_the_sailed_midpoint_time():
+    """s(t) = V0·t − K·t²/2: ETAs and each leg's midpoint time are the quadratic's roots."""
+    medium = _Slowing()
+    xy = np.array([[0.0, 0.0], [6000.0, 0.0], [6000.0, 9000.0], [20000.0, 9000.0]])
+    length, course = _legs(xy)
+    s_end = np.cumsum(length)
+
+    def time_at(s):
+        return (medium.V0 - np.sqrt(medium.V0 ** 2 - 2.0 * medium.K * s)) / medium.K
+    r = voyage.sail(medium, xy, departure_time_s=0.0, rtol=1e-9)
+    np.testing.assert_allclose(r.eta_s[1:], time_at(s_end), rtol=1e-9)
+    t_mid = time_at(s_end - 0.5 * length)
+    np.testing.assert_allclose(r.water_speed_ms, medium.V0 - medium.K * t_mid, rtol=1e-9)
+    np.testing.assert_allclose(r.heading, course, atol=1e-15)
+    assert not r.static
+    # Leaving 1000 s later: every time shifts on the medium's clock.
+    late = voyage.sail(medium, xy, departure_time_s=1000.0, rtol=1e-9)
+    np.testing.assert_allclose(late.eta_s[1:], time_at(s_end + medium.V0 * 1000.0
+                                                       - 0.5 * medium.K * 1000.0 ** 2)
+                               - 1000.0, rtol=1e-9)
+
+
+def test_a_leg_is_closed_by_a_wall_between_its_nodes_or_a_current_it_cannot_hold():
+    land = LandMask([61.9, 62.1], [-0.5, 0.5], [[True, True]] * 2)
+    sea = motion.Sea(speed_models.ConstantSpeed(10.0), land=land)
+    xy = np.array([[0.0, 0.0], [100.0, 0.0], [100.0, 50.0]])
+    r = voyage.sail(sea, xy)
+    assert r.feasible.tolist() == [False, True]
+    assert np.isinf(r.eta_s[1:]).all() and r.ground_speed_ms[0] == 0.0
+    strong = motion.Sea(speed_models.ConstantSpeed(10.0),
+                        currents=fields.UniformCurrent(0.0, 20.0))
+    assert bool(strong.navigable(50.0, 0.0))
+    r = voyage.sail(strong, xy)
+    assert r.feasible.tolist() == [False, True] and np.isinf(r.travel_time_s)
