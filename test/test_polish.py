@@ -311,7 +311,8 @@ def test_bad_arguments_raise_naming_them(kwargs, name):
 
 
 def test_levels_never_end_slower_than_their_first_estimate():
-    """A coarse level's long legs cut across a current band the fine legs ride (storm sea 8).
+    """
+    A coarse level's long legs cut across a current band the fine legs ride (storm sea 8).
 
     Starting the fine level from the coarse answer ended 4 % slower than the
     first estimate itself; a level now starts from the coarse answer only where
@@ -333,7 +334,8 @@ def test_levels_never_end_slower_than_their_first_estimate():
 
 
 def test_a_route_through_a_gap_straightens_along_its_edge():
-    """A wall 40 km thick with a 10 km gap; the chord runs 1 km inside its southern edge.
+    """
+    A wall 40 km thick with a 10 km gap; the chord runs 1 km inside its southern edge.
 
     The first estimate bulges through the middle of the gap; the optimum in calm water
     is the chord itself, d / V.  Stations pressed against the gap's edges must still

@@ -570,9 +570,10 @@ def _line_search(prob, g, diag, off, d, eta, total, tau, frozen, cap, tol_m, new
 
     A trial that makes legs infeasible is first halved (``CUTS_BEFORE_FREEZE``
     times), then the stations at the ends of those legs are frozen (the step
-    re-solved without them, Newton's direction only) and the search goes on.  Return ``(η, T, τ, ETAs, frozen, α, step, full)`` (α the
-    multiple of d taken, ``full`` True when the first trial was accepted) or
-    None when no navigable step of at least ``tol_m / 2`` lowers T.
+    re-solved without them, Newton's direction only) and the search goes on.
+    Return ``(η, T, τ, ETAs, frozen, α, step, full)`` (α the multiple of d
+    taken, ``full`` True when the first trial was accepted) or None when no
+    navigable step of at least ``tol_m / 2`` lowers T.
     """
     frozen = frozen.copy()
     alpha = 1.0
