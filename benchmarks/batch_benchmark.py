@@ -72,6 +72,7 @@ def main(argv=None):
                and np.array_equal(a.route.xy, b.route.xy)
                for a, b in zip(serial.outcomes, dask.outcomes))
     plan_s = [o.solve_s for o in serial.outcomes]
+    worker_s = [o.solve_s for o in dask.outcomes]
     scattered = len(pickle.dumps(fields, protocol=pickle.HIGHEST_PROTOCOL))
     per_task = len(pickle.dumps(batch.Job('departure 0', ship, start, goal, settings, 0.0),
                                 protocol=pickle.HIGHEST_PROTOCOL))
@@ -80,6 +81,8 @@ def main(argv=None):
         'departures': int(args.departures), 'workers': int(args.workers),
         'serial_s': serial_s, 'dask_s': dask_s, 'speed_up': serial_s / dask_s,
         'plan_ms_median': 1e3 * statistics.median(plan_s), 'plan_ms_max': 1e3 * max(plan_s),
+        'worker_plan_ms_median': 1e3 * statistics.median(worker_s),
+        'worker_busy_fraction': sum(worker_s) / (args.workers * dask_s),
         'tasks_per_plan': 1, 'bytes_scattered_per_worker': scattered,
         'bytes_per_task': per_task, 'bitwise_equal': bool(same),
         'best_departure_h': s_to_h(best['departure_time_s']),
@@ -90,6 +93,7 @@ def main(argv=None):
     print('%-28s %12s' % ('', 'value'))
     for key, fmt in (('serial_s', '%.2f s'), ('dask_s', '%.2f s'), ('speed_up', '%.2fx'),
                      ('plan_ms_median', '%.0f ms'), ('plan_ms_max', '%.0f ms'),
+                     ('worker_plan_ms_median', '%.0f ms'), ('worker_busy_fraction', '%.2f'),
                      ('tasks_per_plan', '%d'), ('bytes_scattered_per_worker', '%d B'),
                      ('bytes_per_task', '%d B'), ('bitwise_equal', '%s'),
                      ('best_departure_h', '%.0f h'), ('best_travel_time_h', '%.2f h')):
