@@ -146,24 +146,7 @@ def plot_ensemble(scenario, members, result, departure_s, path, title=None, n=(2
     r = units.m_to_nm(best.xy)
     ax.plot(r[:, 0], r[:, 1], '-o', color='tab:red', lw=2.4, ms=2.5, zorder=7,
             label='recommended: %s (least %s)' % (result.recommended, result.objective))
-    ax.set_xlim(x_nm[0], x_nm[-1])
-    ax.set_ylim(y_nm[0], y_nm[-1])
-    if chart is None:
-        ax.set_xlabel('chart x, east (n mi)')
-        ax.set_ylabel('chart y, north (n mi)')
-    else:
-        ax.set_aspect('equal')
-        ax.set_xticks([])
-        ax.set_yticks([])
-        ax.set_xlabel('Lambert conformal chart, standard parallels %g° and %g°'
-                      % (chart.lat1_deg, chart.lat2_deg), labelpad=14)
-    if title:
-        ax.set_title(title)
-    ax.legend(loc='upper left', fontsize=8, framealpha=0.9)
-    fig.tight_layout()
-    fig.savefig(path)
-    plt.close(fig)
-    return path
+    return plotting.finish_map(plt, fig, ax, chart, x_nm, y_nm, title, path)
 
 
 __all__ = ['mean_wave_height', 'plot_ensemble', 'plot_sweep']

@@ -230,6 +230,18 @@ def plot_route(waves, route_xy, great_circle_xy, path, title, currents=None, lab
                     textcoords='offset points', zorder=7,
                     bbox={'boxstyle': 'round,pad=0.15', 'fc': 'white', 'ec': 'none',
                           'alpha': 0.75} if chart is not None else None)
+    if chart is not None:
+        ax.plot([], [], 's', color=LAND_COLOUR, mec='0.35', label='land (shipped coastline)')
+    return finish_map(plt, fig, ax, chart, x_nm, y_nm, title, path)
+
+
+def finish_map(plt, fig, ax, chart, x_nm, y_nm, title, path):
+    """
+    Frame a map of chart n mi (axes, or the chart's name on the earth), title, legend; save it.
+
+    The one ending of every picture over the sea (:func:`plot_route`, the
+    batch reports); return ``path``.
+    """
     ax.set_xlim(x_nm[0], x_nm[-1])
     ax.set_ylim(y_nm[0], y_nm[-1])
     if chart is None:
@@ -239,10 +251,10 @@ def plot_route(waves, route_xy, great_circle_xy, path, title, currents=None, lab
         ax.set_aspect('equal')
         ax.set_xticks([])
         ax.set_yticks([])
-        ax.plot([], [], 's', color=LAND_COLOUR, mec='0.35', label='land (shipped coastline)')
         ax.set_xlabel('Lambert conformal chart, standard parallels %g° and %g°'
                       % (chart.lat1_deg, chart.lat2_deg), labelpad=14)
-    ax.set_title(title)
+    if title:
+        ax.set_title(title)
     ax.legend(loc='upper left', fontsize=8, framealpha=0.9)
     fig.tight_layout()
     fig.savefig(path)
