@@ -220,11 +220,7 @@ class ForecastPublisher(Node):
 
     def __init__(self, **kwargs):
         super().__init__('forecast_publisher', **kwargs)
-        self._specs = prm.declare(self, PARAMETERS)
-        p = prm.values(self, self._specs)
-        reason = check_parameters(p)
-        if reason:
-            raise ValueError(f'invalid parameters: {reason}')
+        self._specs, p = prm.declare_checked(self, PARAMETERS, check_parameters)
         self._chart = make_chart(p)
         self._lock = threading.Lock()
         self._field_pubs = {}

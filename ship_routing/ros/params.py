@@ -56,6 +56,21 @@ def declare(node, specs):
     return {spec.name: spec for spec in specs}
 
 
+def declare_checked(node, specs, check):
+    """
+    Declare ``specs`` on ``node``; return ``(specs by name, values)`` once ``check`` passes them.
+
+    ``check(values)`` returns why the combination is refused ('' when it is
+    fine); a refusal at start-up is a ValueError (the node does not start).
+    """
+    declared = declare(node, specs)
+    current = values(node, declared)
+    reason = check(current)
+    if reason:
+        raise ValueError(f'invalid parameters: {reason}')
+    return declared, current
+
+
 def refusal(spec, value):
     """Return why ``value`` breaks ``spec``'s choices, or '' when it is fine."""
     if spec.choices and value not in spec.choices:

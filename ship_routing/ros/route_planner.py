@@ -276,11 +276,7 @@ class RoutePlanner(LifecycleNode):
 
     def __init__(self, **kwargs):
         super().__init__('route_planner', **kwargs)
-        self._specs = prm.declare(self, PARAMETERS)
-        p = prm.values(self, self._specs)
-        reason = check_parameters(p)
-        if reason:
-            raise ValueError(f'invalid parameters: {reason}')
+        self._specs, p = prm.declare_checked(self, PARAMETERS, check_parameters)
         self.add_on_set_parameters_callback(self._on_set)
         self.add_post_set_parameters_callback(self._after_set)
         self._frame = p['frame_id']
