@@ -187,3 +187,100 @@ def test_benchmark_ship_case1_blends_james_over_5_degrees(deg):
     # the tolerance above is far below that.
     if abs(deg - 45.0) in (1.0, 3.0, 5.0) or abs(deg - 135.0) in (1.0, 3.0, 5.0):
         assert abs(got - james_by_hand(h, deg, 15.0)) > 0.3
+
+
+@pytest.mark.parametrize('rel', [
+    [0.0, 2.5 * math.pi],      # s = rel + π from π to 3.5π: only the upper turn folds
+    [-2.0 * math.pi, -0.2],    # s from −π to π − 0.2: only the lower turn folds
+    [-10.0, 1.0],              # s below −2π: the float modulo, not the comparisons
+    [0.5, 3.5 * math.pi],      # s up to 4.5π, beyond two turns
+])
+def test_folding_beyond_one_side_of_a_turn(rel):
+    """|rel| folded onto [0, π] by hand (rel ± 2πk) when only one end leaves [−π, π)."""
+    want = []
+    for r in rel:
+        while r >= math.pi:
+            r -= 2.0 * math.pi
+        while r < -math.pi:
+            r += 2.0 * math.pi
+        want.append(abs(r))
+    got = speed_models._abs_rel(np.array(rel))
+    np.testing.assert_allclose(got, want, rtol=0, atol=1e-12)
+
+
+def test_folding_a_single_precision_direction_computes_in_double():
+    """A float32 direction (as read from a forecast file) is folded in float64 arithmetic."""
+    rel = np.array([0.7, -2.9, 4.1], dtype=np.float32)
+    got = speed_models._abs_rel(rel)
+    assert got.dtype == np.float64
+    np.testing.assert_array_equal(got, np.abs((rel.astype(float) + np.pi) % (2 * np.pi) - np.pi))
+
+
+def test_constant_speed_broadcasts_from_either_argument():
+    """The answer has the broadcast shape of hs_m and rel, whichever is the array."""
+    model = speed_models.ConstantSpeed(0.5)
+    v = kn_to_ms(0.5)
+    np.testing.assert_array_equal(model.speed(2.0, np.array([0.0, 1.0, 2.0])), [v, v, v])
+    np.testing.assert_array_equal(model.speed(np.array([2.0, np.nan]), 1.0), [v, np.nan])
+    assert model.speed(np.zeros((2, 1)), np.zeros(3)).shape == (2, 3)
+
+
+def test_smallest_legal_coefficients_are_accepted():
+    """Bounds are c0 > 0, c1 >= |c2|, intercepts > 0, slopes >= 0 and speed_kn > 0, not 1."""
+    model = speed_models.ContinuousWaveModel(0.5, 0.2, -0.2)
+    # c1 = |c2| with c2 < 0: head seas (cos 0 = 1) keep the calm speed at any height.
+    assert kn(model, 10.0, HEAD) == pytest.approx(0.5, abs=1e-12)
+    assert kn(model, 10.0, FOLLOWING) == pytest.approx(0.5 - 4.0, abs=1e-12)
+    assert speed_models.ContinuousWaveModel(18.0, 0.2, 0.2).c1_kn_per_ft == 0.2
+    james = speed_models.JamesSectors(head=(0.5, 0.0))
+    assert kn(james, 10.0, HEAD) == pytest.approx(0.5, abs=1e-12)
+    assert speed_models.ConstantSpeed(0.5).calm_speed_ms == kn_to_ms(0.5)
+    with pytest.raises(ValueError, match=r'^c0_kn \(calm-water speed\) must be > 0, got 0\.0$'):
+        speed_models.ContinuousWaveModel(0.0, 0.3, 0.1)
+
+
+@pytest.mark.parametrize('build, message', [
+    (lambda: speed_models.ContinuousWaveModel(float('nan'), 0.3, 0.1),
+     'c0_kn must be finite, got nan'),
+    (lambda: speed_models.ContinuousWaveModel(18.0, 0.3, float('inf')),
+     'c2_kn_per_ft must be finite, got inf'),
+    (lambda: speed_models.JamesSectors(transition_deg=float('nan')),
+     'transition_deg must be finite, got nan'),
+    (lambda: speed_models.JamesSectors(beam=(float('nan'), 0.2)),
+     'beam intercept_kn must be finite, got nan'),
+    (lambda: speed_models.JamesSectors(following=(18.5, float('inf'))),
+     'following slope_kn_per_ft must be finite, got inf'),
+    (lambda: speed_models.by_name('constant'),
+     "speed_kn is required for the 'constant' model, got None"),
+    (lambda: speed_models.by_name('clipper'),
+     "name must be one of ['constant', 'james', 'eq11', 'eq12a', 'eq12b', 'eq13'], "
+     "got 'clipper'"),
+    (lambda: speed_models.ContinuousWaveModel.named('eq13').speed(np.array([1, -1]), 0.0),
+     'hs_m must be >= 0 (or NaN for no data), got np.float64(-1.0)'),
+])
+def test_refusals_word_the_whole_message(build, message):
+    """The whole message: the parameter's own name and the value as given (not a fragment)."""
+    with pytest.raises(ValueError) as info:
+        build()
+    assert str(info.value) == message
+
+
+@pytest.mark.parametrize('head, beam, following, top', [
+    ((20.0, 0.5), (17.9, 0.276), (18.5, 0.168), 20.0),
+    ((18.29, 0.529), (21.0, 0.276), (18.5, 0.168), 21.0),
+    ((18.29, 30.0), (17.9, 25.0), (19.5, 20.0), 19.5),
+])
+def test_james_calm_speed_is_the_largest_intercept(head, beam, following, top):
+    """calm_speed_ms is max(a_head, a_beam, a_following) in m/s, whichever sector has it."""
+    model = speed_models.JamesSectors(head=head, beam=beam, following=following)
+    assert model.calm_speed_ms == pytest.approx(kn_to_ms(top), rel=1e-15)
+    assert speed_models.JamesSectors().calm_speed_ms == pytest.approx(kn_to_ms(18.50), rel=1e-15)
+
+
+@pytest.mark.parametrize('w, deg', [(0.5, 45.0), (0.5, 45.1), (0.5, 134.9), (89.0, 90.7),
+                                    (89.0, 91.0), (89.0, 60.0), (89.0, 100.0)])
+def test_james_narrow_and_wide_blends(w, deg):
+    """Blends narrower than 1° still blend; one 89° wide ramps up from 90.5° (SPEC §2.1)."""
+    model = speed_models.JamesSectors(transition_deg=w)
+    h = 10.0
+    assert kn(model, h, math.radians(deg)) == pytest.approx(james_by_hand(h, deg, w), abs=1e-9)
