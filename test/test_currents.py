@@ -208,3 +208,135 @@ def test_json_keys_for_the_command_line():
                 'time_h', 'direct_time_h', 'joins_axis'):
         assert key in out
     assert all(isinstance(v, (bool, float, str)) for v in out.values())
+
+
+ARGS = {'speed_ms': 5.0, 'perpendicular_m': 100.0, 'along_m': 1000.0, 'axis_drift_ms': 2.0}
+STEER_DIRECT = 'steer the direct course to A'
+
+
+@pytest.mark.parametrize('kwargs, message', [
+    ({'speed_ms': 0.0}, 'speed_ms must be > 0, got 0.0'),
+    ({'perpendicular_m': -1.0}, 'perpendicular_m must be > 0, got -1.0'),
+    ({'along_m': 0.0}, 'along_m must be > 0, got 0.0'),
+    ({'axis_drift_ms': float('inf')}, 'axis_drift_ms must be finite, got inf'),
+    ({'counter_drift_ms': float('nan')}, 'counter_drift_ms must be finite, got nan'),
+    ({'axis_drift_ms': 0.0, 'foul': True},
+     'axis_drift_ms must be negative (foul drifts are negative) when foul=True, got 0.0'),
+    ({'axis_drift_ms': 0.5, 'foul': True},
+     'axis_drift_ms must be negative (foul drifts are negative) when foul=True, got 0.5'),
+    ({'axis_drift_ms': -6.0, 'foul': True},
+     'axis_drift_ms: a foul current of 6.0 m/s is at or above the ship speed 5.0 m/s, '
+     'got -6.0'),
+    ({'axis_drift_ms': -0.5},
+     'axis_drift_ms must be >= 0 for a fair current (use foul=True for a foul one), '
+     'got -0.5'),
+    ({'bands': [(float('nan'), 100.0)]}, 'bands[0] max_drift_ms must be finite, got nan'),
+    ({'bands': [(1.0, 50.0), (-7.0, 50.0)]},
+     'bands[1] max_drift_ms: a foul current of 7.0 m/s is at or above the ship speed '
+     '5.0 m/s, got -7.0'),
+    ({'bands': 5}, 'bands must be a sequence of (max_drift_ms, width_m) pairs, got 5'),
+])
+def test_refusals_word_the_whole_message(kwargs, message):
+    """Every refusal names its own parameter and the value given, in full."""
+    with pytest.raises(ValueError) as info:
+        fales_course(**dict(ARGS, **kwargs))
+    assert str(info.value) == message
+
+
+def test_the_set_across_the_track_must_stay_below_the_ship_speed():
+    """Mean drift 15 m/s on a 1 m/s ship: 15·cos θA ≈ 1.49 m/s across PA cannot be held."""
+    with pytest.raises(ValueError, match=r'^bands: the set across the track, 1\.49\d* m/s '
+                                         r'\(mean drift 15\.0 m/s\), is at or above the ship '
+                                         r'speed 1\.0 m/s$'):
+        fales_course(1.0, 100.0, 1000.0, 0.0, bands=[(30.0, 100.0)])
+
+
+@pytest.mark.parametrize('args, message', [
+    ((0.0, 1.0, 2.0), 'perpendicular_m must be finite and > 0, got 0.0'),
+    ((1.0, -1.0, 2.0), 'v1_ms must be finite and > 0, got -1.0'),
+    ((1.0, 1.0, float('nan')), 'v2_ms must be finite, got nan'),
+    ((1.0, 3.0, 2.0),
+     'v2_ms must exceed v1_ms (no refraction onto slower water), got v2_ms=2.0 with v1_ms=3.0'),
+])
+def test_refraction_refusals_word_the_whole_message(args, message):
+    """refraction_join names a, V1 or V2 and the value given."""
+    with pytest.raises(ValueError) as info:
+        refraction_join(*args)
+    assert str(info.value) == message
+
+
+def test_band_widths_sum_to_the_perpendicular_within_a_micrometre():
+    """The sum of widths may miss a = PB by rounding (1e-6 m or 1e-9 a), not by half a metre."""
+    near = fales_course(5.0, 100.0, 1000.0, 2.0, bands=[(2.0, 60.0), (2.0, 40.0 + 5e-7)])
+    assert near.mean_drift_ms == pytest.approx(1.0, rel=1e-8)
+    with pytest.raises(ValueError, match=r'^bands: the widths must sum to perpendicular_m=100\.0'
+                                         r', got 100\.5$'):
+        fales_course(5.0, 100.0, 1000.0, 2.0, bands=[(2.0, 60.0), (2.0, 40.5)])
+
+
+def test_answer_words_and_track_lengths():
+    """The three answers' messages in full, |PX| or |PA|, θA and V + D̄·sin θA (SPEC §2.2)."""
+    joined = _hand_case()
+    a, y = nm_to_m(20.0), nm_to_m(100.0)
+    assert joined.message == ('join the axis: steer 90° − θ off the axis to meet it at X, '
+                              'then follow it to A')
+    assert joined.track_distance_m == pytest.approx(math.hypot(a, joined.join_distance_m),
+                                                    rel=1e-15)
+    theta_a = math.atan(y / a)
+    assert joined.direct_theta_rad == pytest.approx(theta_a, rel=1e-15)
+    assert joined.direct_v1_ms == pytest.approx(kn_to_ms(10.0 + 2.0 * math.sin(theta_a)),
+                                                rel=1e-14)
+    beyond = fales_course(kn_to_ms(10.0), a, nm_to_m(25.0), kn_to_ms(4.0))
+    assert beyond.message == ('no gain: the best joining point lies at or beyond A (x >= y); '
+                              + STEER_DIRECT)
+    assert beyond.track_distance_m == pytest.approx(math.hypot(a, nm_to_m(25.0)), rel=1e-15)
+    slower = fales_course(2.0, 20.0, 30.0, 4.0)
+    assert slower.message == ('no gain: joining the axis takes no less time than the direct '
+                              'course; ' + STEER_DIRECT)
+
+
+def test_still_water_everywhere_is_the_direct_course():
+    """Fair drift 0: V1 = V2 = V, no refraction, the straight course at V (T = |PA|/V)."""
+    sol = fales_course(5.0, 300.0, 400.0, 0.0)
+    assert not sol.joins_axis
+    assert sol.message == ('no gain: the axis (V2) is no faster than the water on the way (V1); '
+                           + STEER_DIRECT)
+    assert sol.time_s == pytest.approx(500.0 / 5.0, rel=1e-15)
+    assert sol.v1_ms == 5.0 and sol.v2_ms == 5.0 and sol.crab_rad == 0.0
+    assert sol.iterations[0].v1_ms == 5.0
+    assert sol.track_distance_m == pytest.approx(500.0, rel=1e-15)
+
+
+def test_scalars_give_floats_and_arrays_give_arrays():
+    """join_time_s and refraction_join return floats for scalars, arrays when any input is one."""
+    t = join_time_s(3.0, 10.0, 4.0, 5.0, 2.0)
+    assert type(t) is float and t == pytest.approx(5.0 / 5.0 + 6.0 / 2.0, rel=1e-15)
+    t = join_time_s(np.array([3.0, 6.0]), 10.0, 4.0, 5.0, 2.0)
+    np.testing.assert_allclose(t, [1.0 + 3.0, math.hypot(6.0, 4.0) / 5.0 + 3.0], rtol=1e-15)
+    # float32 places are computed in double: the hypotenuse of 3 and 4·(1 + 2^-20).
+    x = np.float32(4.0 + 2.0 ** -20 * 4.0)
+    t = join_time_s(np.float32(3.0), np.float32(10.0), x, 5.0, 2.0)
+    assert t == pytest.approx(math.hypot(3.0, float(x)) / 5.0 + (10.0 - float(x)) / 2.0,
+                              rel=1e-15)
+    x, theta = refraction_join(3.0, 3.0, 5.0)
+    assert type(x) is float and type(theta) is float
+    for args in ((np.array([3.0, 6.0]), 3.0, 5.0), (3.0, np.array([3.0, 4.0]), 5.0),
+                 (3.0, 3.0, np.array([5.0, 6.0]))):
+        x, theta = refraction_join(*args)
+        a, v1, v2 = np.broadcast_arrays(*args)
+        np.testing.assert_allclose(x, a * v1 / np.sqrt(v2 ** 2 - v1 ** 2), rtol=1e-15)
+        assert x.shape == theta.shape == (2,)
+
+
+def test_to_nautical_keys_are_stable():
+    """The JSON keys of to_nautical, in order (the CLI's --json promises them)."""
+    sol = _hand_case()
+    out = sol.to_nautical()
+    assert list(out) == ['join_distance_nm', 'theta_deg', 'v1_kn', 'v2_kn', 'course_offset_deg',
+                         'time_h', 'direct_time_h', 'joins_axis', 'crab_deg', 'steer_offset_deg',
+                         'mean_drift_kn', 'time_saved_h', 'message']
+    assert out['crab_deg'] == pytest.approx(math.degrees(sol.crab_rad), rel=1e-15)
+    assert out['steer_offset_deg'] == pytest.approx(math.degrees(sol.steer_offset_rad),
+                                                    rel=1e-15)
+    assert out['time_saved_h'] == pytest.approx(8.5260 - 8.0778, abs=2e-4)
+    assert out['message'] == sol.message
