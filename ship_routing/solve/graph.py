@@ -510,11 +510,20 @@ def _clear_of_hazards(sea, lat, resolution, ax, ay, bx, by, t):
     """
     res = float(resolution)
     step = RASTER_FRACTION * res
-    x0 = lat.x0 - res
-    y0 = lat.y0 - res
-    kx = int(math.ceil(((lat.nx - 1) * lat.spacing_m + 2 * res) / step)) + 1
-    ky = int(math.ceil(((lat.ny - 1) * lat.spacing_m + 2 * res) / step)) + 1
-    gx, gy = np.meshgrid(x0 + step * np.arange(kx), y0 + step * np.arange(ky))
+    x0, x1 = lat.x0 - res, lat.x0 + (lat.nx - 1) * lat.spacing_m + res
+    y0, y1 = lat.y0 - res, lat.y0 + (lat.ny - 1) * lat.spacing_m + res
+    # The segments join points inside the fields' box (a rectangle holds its chords), so
+    # the outside of the box is no hazard to them: the raster covers the box only (its
+    # last point on the box's edge), and an open sea has no hazard at all.
+    inside = _inside_bounds(sea, ax, ay, bx, by)
+    if inside is not None:
+        bounds = inside
+        x0, x1 = max(x0, bounds[0]), min(x1, bounds[1])
+        y0, y1 = max(y0, bounds[2]), min(y1, bounds[3])
+    kx = int(math.ceil((x1 - x0) / step)) + 1
+    ky = int(math.ceil((y1 - y0) / step)) + 1
+    gx, gy = np.meshgrid(np.minimum(x0 + step * np.arange(kx), x1),
+                         np.minimum(y0 + step * np.arange(ky), y1))
     bad = ~legs.navigable_points(sea, gx, gy, t).reshape(gx.shape)
     if not bad.any():
         return np.ones(ax.size, dtype=bool), (np.zeros(0, dtype=np.int64), np.zeros(0),
@@ -551,6 +560,27 @@ def _clear_of_hazards(sea, lat, resolution, ax, ay, bx, by, t):
         return clear, (edge, np.maximum(centre - width[owner[hit]], 0.0),
                        np.minimum(centre + width[owner[hit]], 1.0))
     return clear, (np.zeros(0, dtype=np.int64), np.zeros(0), np.zeros(0))
+
+
+def _inside_bounds(sea, ax, ay, bx, by):
+    """
+    Return ``sea.bounds()`` when every segment's two ends lie inside it, else None.
+
+    Then every segment lies inside the box too, and the raster of
+    :func:`_clear_of_hazards` need not look beyond it.
+    """
+    bounds = _call(sea, 'bounds')
+    if bounds is None:
+        return None
+    xmin, xmax, ymin, ymax = (float(v) for v in bounds)
+    if not (xmin < xmax and ymin < ymax):
+        return None
+    ends_x = np.concatenate((ax, bx))
+    ends_y = np.concatenate((ay, by))
+    if ends_x.size and (ends_x.min() >= xmin and ends_x.max() <= xmax
+                        and ends_y.min() >= ymin and ends_y.max() <= ymax):
+        return xmin, xmax, ymin, ymax
+    return None
 
 
 def _dilate(mask, reach):

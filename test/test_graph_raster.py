@@ -1,0 +1,61 @@
+# Copyright 2026 ship_routing contributors
+# SPDX-License-Identifier: Apache-2.0
+"""The graph's hazard raster stays inside the fields' box (issue #7 speed, graph.py)."""
+
+import numpy as np
+
+from ship_routing.sea.fields import WaveField
+from ship_routing.sea.motion import Sea
+from ship_routing.sea.speed_models import ConstantSpeed
+from ship_routing.solve import graph
+
+
+def _open_sea(nan_at=None):
+    """Return a 10 kn ship over a 1 km wave grid of 60 x 40 km (NaN cells at ``nan_at``)."""
+    x = np.arange(0.0, 60e3 + 1.0, 1e3)
+    y = np.arange(-20e3, 20e3 + 1.0, 1e3)
+    hs = np.ones((y.size, x.size))
+    for j, i in nan_at or ():
+        hs[j, i] = np.nan
+    return Sea(ConstantSpeed(10.0), waves=WaveField(x, y, hs, np.ones_like(hs),
+                                                    np.zeros_like(hs)))
+
+
+def _edges(sea, **kwargs):
+    g = graph.build(sea, (1e3, 0.0), (59e3, 0.0), spacing_m=2e3, **kwargs)
+    tails = np.repeat(np.arange(g.indptr.size - 1), np.diff(g.indptr))
+    return g, {(int(a), int(b)) for a, b in zip(tails, g.heads)}
+
+
+def test_open_gridded_sea_has_no_hazard_inside_its_box():
+    # Every lattice node lies in the box, so every edge does: the raster over the box
+    # holds no hazard and no edge is sent to the dense check.
+    sea = _open_sea()
+    g, _ = _edges(sea)
+    lat = g.lattice
+    nodes = lat.xy()
+    ax, ay = nodes[:-1, 0], nodes[:-1, 1]
+    bx, by = nodes[1:, 0], nodes[1:, 1]
+    clear, (edge, lo, hi) = graph._clear_of_hazards(sea, lat, 1e3, ax, ay, bx, by, 0.0)
+    assert clear.all() and edge.size == 0
+    # The box reaches the grid's last row and column: edges along it are kept too.
+    assert nodes[:, 0].max() == 60e3 and nodes[:, 1].min() == -20e3
+
+
+def test_box_edges_and_missing_data_agree_with_the_dense_check(monkeypatch):
+    # A missing cell next to the box's edge and one inside: the clipped raster keeps
+    # exactly the edges that sampling every edge densely keeps.
+    sea = _open_sea(nan_at=[(0, 30), (20, 10), (39, 59)])
+    _, fast = _edges(sea)
+    monkeypatch.setattr(graph, 'RASTER_PREFILTER', False)
+    _, dense = _edges(sea)
+    assert fast == dense
+    assert len(fast) > 5000
+
+
+def test_segment_leaving_the_box_is_not_cleared_by_the_box():
+    sea = _open_sea()
+    assert graph._inside_bounds(sea, np.array([1e3]), np.array([0.0]), np.array([61e3]),
+                                np.array([0.0])) is None
+    assert graph._inside_bounds(sea, np.array([1e3]), np.array([0.0]), np.array([60e3]),
+                                np.array([20e3])) == (0.0, 60e3, -20e3, 20e3)
