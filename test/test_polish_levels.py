@@ -1,0 +1,68 @@
+# Copyright 2026 ship_routing contributors
+# SPDX-License-Identifier: Apache-2.0
+"""The levels of polish.optimise_levels: which leg counts, which smoothing (issue #7 speed)."""
+
+import numpy as np
+import pytest
+
+from ship_routing.sea import reference_problems as rp
+from ship_routing.solve import corridor, polish
+
+
+@pytest.mark.parametrize('n, factors, min_legs, want', [
+    (68, (16, 4, 1), 8, [17, 68]),          # 68 / 16 = 4 legs: too coarse, dropped
+    (68, (16, 4, 1), 2, [4, 17, 68]),
+    (80, (16, 4, 1), 8, [20, 80]),
+    (4000, (16, 4, 1), 8, [250, 1000, 4000]),
+    (10, (16, 4, 1), 8, [10]),              # 10 / 4 = 2 legs: the fine level alone
+    (128, (16, 4, 1), 8, [8, 32, 128]),     # exactly min_legs is kept
+])
+def test_level_counts(n, factors, min_legs, want):
+    assert polish._level_counts(n, factors, min_legs) == want
+
+
+def test_default_drops_levels_below_eight_legs():
+    assert polish.MIN_LEVEL_LEGS == 8
+    assert polish._level_counts(68, (16, 4, 1)) == [4, 17, 68]   # the helper's own default
+
+
+def _problem(n_legs=40):
+    # SPEC §4 problem 2 (V = y): the optimum is a circular arc, T = 2.88727.
+    prob = rp.problem(2)
+    xy = np.array([prob.start_xy, prob.goal_xy], dtype=float)
+    frame = corridor.CurvedFrame(xy)
+    s, eta = corridor.corridor_stations(frame, xy, n_legs=n_legs)
+    return prob, frame, s, eta
+
+
+@pytest.mark.parametrize('smooth_levels, smoothed', [('all', [True, True]),
+                                                     ('first', [True, False])])
+def test_levels_reach_the_closed_form(monkeypatch, smooth_levels, smoothed):
+    prob, frame, s, eta = _problem()
+    seen = []
+    optimise = polish.optimise
+
+    def spy(*args, **kwargs):
+        seen.append((args[2].size - 1, kwargs.get('smooth_rel') is not None))
+        return optimise(*args, **kwargs)
+    monkeypatch.setattr(polish, 'optimise', spy)
+    out = polish.optimise_levels(prob.medium, frame, s, eta, case=1, tol_m=1e-7,
+                                 smooth_rel=0.1, smooth_levels=smooth_levels, min_legs=8)
+    # Levels of 10 and 40 legs: the first call of each level is optimise_levels' own (a
+    # smoothed level then calls optimise twice more itself, without smooth_rel).
+    outer = [seen[0]] + [seen[k] for k in range(1, len(seen)) if seen[k][0] != seen[k - 1][0]]
+    assert [n for n, _ in outer] == [10, 40]
+    assert [sm for _, sm in outer] == smoothed
+    assert out.converged and out.s.size == 41
+    # 40 legs: the polyline's excess over the arc is O(N^-2), about 1e-4 here.
+    assert out.travel_time_s == pytest.approx(prob.exact_time_s, rel=5e-4)
+    assert out.travel_time_s >= prob.exact_time_s * (1.0 - 1e-9)
+
+
+@pytest.mark.parametrize('bad, match', [({'smooth_levels': 'some'}, 'smooth_levels'),
+                                        ({'min_legs': 1}, 'min_legs'),
+                                        ({'min_legs': 2.5}, 'min_legs')])
+def test_bad_level_options_are_named(bad, match):
+    prob, frame, s, eta = _problem()
+    with pytest.raises(ValueError, match=match):
+        polish.optimise_levels(prob.medium, frame, s, eta, case=1, **bad)
