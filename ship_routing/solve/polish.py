@@ -37,6 +37,7 @@ import numpy as np
 from scipy.linalg import cho_solve_banded, LinAlgError
 from scipy.linalg.lapack import dpbtrf
 
+from ship_routing import validation
 from ship_routing.sea.hamilton_sea import HamiltonSea
 from ship_routing.sea.motion import Sea
 from ship_routing.sea.reference_problems import ZermeloMedium
@@ -68,6 +69,10 @@ CUTS_BEFORE_FREEZE = 3
 TRUST_LEGS = 4.0
 #: Armijo constant of the line search.
 ARMIJO = 1e-4
+#: A coarse level of :func:`optimise_levels` has at least this many legs (coarser, its long
+#: legs see little of the sea: on the realistic seas 4 legs of 1000 n mi cost a third of the
+#: polish and led to worse basins as often as to better ones).
+MIN_LEVEL_LEGS = 8
 
 # Stencil (Δa, Δb) of leg i's start and end station: the centre and the four axis
 # points at the gradient's step h (rows 0-4), then the four axis points and the four
@@ -664,18 +669,19 @@ def travel_time(sea, frame, s, eta, *, case=2, departure_time_s=0.0, quadrature=
     return prob.evaluate(eta)
 
 
-def _level_counts(n, factors):
-    """Return the leg counts of the levels (coarse to fine), each >= 2, increasing, ending at n."""
+def _level_counts(n, factors, min_legs=2):
+    """Return the leg counts of the levels (coarse to fine), each >= min_legs, ending at n."""
     counts = []
     for f in factors:
         c = max(2, int(round(n / float(f))))
-        if c < n and (not counts or c > counts[-1]):
+        if min_legs <= c < n and (not counts or c > counts[-1]):
             counts.append(c)
     counts.append(n)
     return counts
 
 
-def optimise_levels(sea, frame, s, eta0, *, factors=(16, 4, 1), **kwargs):
+def optimise_levels(sea, frame, s, eta0, *, factors=(16, 4, 1), min_legs=MIN_LEVEL_LEGS,
+                    smooth_levels='all', **kwargs):
     """
     Return :func:`optimise` run coarse to fine (default N/16 → N/4 → N legs).
 
@@ -683,12 +689,16 @@ def optimise_levels(sea, frame, s, eta0, *, factors=(16, 4, 1), **kwargs):
     span whose coarse leg is not navigable, so that its first estimate is);
     each finer level starts from the coarser answer interpolated in s
     (blended back towards ``eta0`` until navigable), coarse levels to a
-    tolerance of ``COARSE_TOL_REL`` of their mean leg.  ``iterations`` of
-    the result counts every level's.
+    tolerance of ``COARSE_TOL_REL`` of their mean leg.  A coarse level of
+    fewer than ``min_legs`` legs is skipped.  ``smooth_levels`` 'all' passes
+    ``smooth_rel`` to every level, 'first' to the coarsest only.
+    ``iterations`` of the result counts every level's.
     """
     s, eta0 = _validate_stations(frame, s, eta0)
+    if smooth_levels not in ('all', 'first'):
+        raise ValueError("smooth_levels must be 'all' or 'first', got %r" % (smooth_levels,))
     n = s.size - 1
-    counts = _level_counts(n, factors)
+    counts = _level_counts(n, factors, validation.count('min_legs', min_legs, 2))
     static = is_static(sea) if kwargs.get('time_dependent') is None \
         else not kwargs['time_dependent']
     probe = _Problem(sea, frame, s, kwargs.get('case', 2), kwargs.get('departure_time_s', 0.0),
@@ -727,6 +737,8 @@ def optimise_levels(sea, frame, s, eta0, *, factors=(16, 4, 1), **kwargs):
                     break
                 theta *= 0.5
         level = dict(kwargs)
+        if smooth_levels == 'first' and count != counts[0]:
+            level.pop('smooth_rel', None)
         if count != n:
             # A coarse level is only a first estimate: to a tolerance of its spacing.
             level['tol_m'] = max(kwargs.get('tol_m', 1.852),
