@@ -98,9 +98,20 @@ def test_waves_and_current_fixed_point_to_1e_12():
                                rtol=1e-13)
 
 
+class _NoSlope:
+    """A speed model with ``speed`` only (no ``speed_slope``): the fixed point solves."""
+
+    def __init__(self, model):
+        self.model = model
+        self.calm_speed_ms = model.calm_speed_ms
+
+    def speed(self, hs_m, rel):
+        return self.model.speed(hs_m, rel)
+
+
 def test_strong_heading_dependence_falls_back_to_bisection():
     """Where the fixed point cannot settle, bisection still finds the heading that holds."""
-    model = ContinuousWaveModel(18.0, 0.25, 0.25)
+    model = _NoSlope(ContinuousWaveModel(18.0, 0.25, 0.25))
     waves = fields.UniformWaves(ft_to_m(30.0), -math.pi / 2)   # from the north
     current = (0.0, -1.0)
     calls = []
@@ -119,6 +130,67 @@ def test_strong_heading_dependence_falls_back_to_bisection():
     assert calls and calls[0] > 0
     assert out.feasible.all()
     assert residual(model, waves, out, 0.0, 0.0, TRACKS, current).max() <= 1e-12
+
+
+def test_newton_with_the_models_slope_settles_where_the_fixed_point_cannot():
+    """ContinuousWaveModel.speed_slope: Newton's steps hold the track without bisection."""
+    model = ContinuousWaveModel(18.0, 0.25, 0.25)
+    waves = fields.UniformWaves(ft_to_m(30.0), -math.pi / 2)   # from the north
+    current = (0.0, -1.0)
+    calls = []
+    original = motion._bisect
+
+    def spy(*args):
+        calls.append(int(args[4].sum()))
+        return original(*args)
+
+    motion._bisect = spy
+    try:
+        out = Sea(model, waves=waves, currents=fields.UniformCurrent(*current)).made_good(
+            0.0, 0.0, TRACKS)
+        newton_calls = list(calls)
+        slow = Sea(_NoSlope(model), waves=waves,
+                   currents=fields.UniformCurrent(*current)).made_good(0.0, 0.0, TRACKS)
+    finally:
+        motion._bisect = original
+    assert newton_calls == [] and len(calls) == 1 and calls[0] > 0   # only the fixed point's
+    assert out.feasible.all()
+    assert residual(model, waves, out, 0.0, 0.0, TRACKS, current).max() <= 1e-12
+    # The same root as the fixed point with bisection (the one of most way).
+    np.testing.assert_allclose(out.heading, slow.heading, atol=1e-9)
+    np.testing.assert_allclose(out.ground_speed, slow.ground_speed, rtol=1e-12)
+
+
+def test_newton_and_fixed_point_agree_in_a_random_sea():
+    rng = np.random.default_rng(3)
+    x = np.arange(-100e3, 100e3 + 1.0, 10e3)
+    hs = rng.uniform(0.5, 9.0, (x.size, x.size))
+    dx, dy = rng.normal(size=(2, x.size, x.size))
+    waves = fields.WaveField(x, x, hs, dx, dy)
+    u, v = rng.uniform(-1.5, 1.5, (2, x.size, x.size))
+    cur = fields.CurrentField(x, x, u, v)
+    px, py = rng.uniform(-95e3, 95e3, (2, 4000))
+    track = rng.uniform(-math.pi, math.pi, 4000)
+    fast = Sea(EQ13, waves=waves, currents=cur).made_good(px, py, track)
+    slow = Sea(_NoSlope(EQ13), waves=waves, currents=cur).made_good(px, py, track)
+    np.testing.assert_array_equal(fast.feasible, slow.feasible)
+    assert fast.feasible.mean() > 0.8
+    f = fast.feasible
+    np.testing.assert_allclose(fast.heading[f], slow.heading[f], atol=1e-11)
+    np.testing.assert_allclose(fast.ground_speed[f], slow.ground_speed[f], rtol=1e-12)
+
+
+def test_continuous_model_slope_is_the_derivative_of_its_speed():
+    rel = np.linspace(-3.0, 3.0, 61)
+    hs = np.full(rel.shape, 4.0)
+    v, dv = EQ13.speed_slope(hs, rel)
+    np.testing.assert_array_equal(v, EQ13.speed(hs, rel))
+    h = 1e-6
+    numeric = (EQ13.speed(hs, rel + h) - EQ13.speed(hs, rel - h)) / (2 * h)
+    np.testing.assert_allclose(dv, numeric, atol=1e-8)
+    # c2·sin(rel)·H in knots: 0.15 kn/ft x 4 m in ft at rel = π/2 is 1.9685 kn = 1.0127 m/s.
+    assert EQ13.speed_slope(4.0, math.pi / 2)[1] == pytest.approx(
+        0.15 * 4.0 / 0.3048 * 1852.0 / 3600.0, rel=1e-12)
 
 
 def test_sharp_james_sectors_may_have_no_heading_that_holds():

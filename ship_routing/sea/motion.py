@@ -357,6 +357,24 @@ class Sea:
                 return np.where(np.isfinite(vel), np.broadcast_to(vel, np.shape(heading)), 0.0)
             return speed_w
 
+        slope_model = getattr(self.ship, 'speed_slope', None)
+        if hs is None or not callable(slope_model):
+            water_speed_slope = None
+        else:
+            def water_speed_slope(heading):
+                # (V, ∂V/∂heading) with the same V as water_speed: rel = from − heading.
+                if self.fixed_heading is not None:
+                    vel = water_speed(heading)
+                    return vel, np.zeros(shape)
+                rel = from_angle - heading if defined is None else \
+                    np.where(defined, from_angle - heading, 0.0)
+                vel, dv = (np.asarray(a, dtype=float) for a in slope_model(hs, rel))
+                finite = np.isfinite(vel) & np.isfinite(dv)
+                if defined is not None:
+                    dv = np.where(defined, dv, 0.0)
+                return (np.where(finite, np.broadcast_to(vel, shape), 0.0),
+                        np.where(finite, -np.broadcast_to(dv, shape), 0.0))
+
         if self.currents is None:
             # No current (Hamilton's Case 2): α = φ exactly and G = V(φ), the same
             # values _solve_heading and V·cos(α − φ) + c∥ give, without the work.
@@ -367,7 +385,7 @@ class Sea:
         else:
             heading, speed, ok = _solve_heading(water_speed, track_safe, c_perp, ok,
                                                 hs is None or self.fixed_heading is not None,
-                                                water_speed_at)
+                                                water_speed_at, water_speed_slope)
             ground = speed * np.cos(heading - track_safe) + c_par
             ok &= (ground > 0.0) & (speed > self.min_speed_ms) & (np.abs(c_perp) < speed)
             water = np.where(np.isfinite(speed), speed, 0.0)
@@ -417,12 +435,16 @@ def _to(arr, shape):
     return arr if arr.shape == shape else np.broadcast_to(arr, shape)
 
 
-def _solve_heading(water_speed, track, c_perp, ok, constant_speed, water_speed_at):
+def _solve_heading(water_speed, track, c_perp, ok, constant_speed, water_speed_at,
+                   water_speed_slope=None):
     """
     Solve ``V(α)·sin(α − φ) = −c⊥`` for α (SPEC §3).
 
     Fixed-point steps ``α ← φ + arcsin(−c⊥ / V(α))`` until the change is below
-    ``HEADING_TOL_RAD`` and the residual below ``RESIDUAL_TOL_MS``; points
+    ``HEADING_TOL_RAD`` and the residual below ``RESIDUAL_TOL_MS`` (with
+    ``water_speed_slope(α) -> (V, ∂V/∂α)``, from the model's ``speed_slope``:
+    the first such step, then Newton's steps on ``f(δ) = V(φ + δ)·sin δ + c⊥``,
+    ``δ ← δ − f / (V'·sin δ + V·cos δ)``, quadratic instead of linear); points
     that leave the domain ``|c⊥| < V`` or do not settle within
     ``MAX_FIXED_POINT_STEPS`` are solved by bisection on
     ``δ = α − φ ∈ [−π/2, π/2]``; they stay infeasible if no root is bracketed
@@ -437,6 +459,9 @@ def _solve_heading(water_speed, track, c_perp, ok, constant_speed, water_speed_a
     heading = track.copy()
     pending = ok & (c_perp != 0.0)
     fallback = np.zeros(track.shape, dtype=bool)
+    if water_speed_slope is not None and not constant_speed and pending.any():
+        return _newton_heading(water_speed, water_speed_slope, track, c_perp, ok, speed,
+                               pending, water_speed_at)
     for _ in range(1 if constant_speed else MAX_FIXED_POINT_STEPS):
         if not pending.any():
             break
@@ -453,6 +478,56 @@ def _solve_heading(water_speed, track, c_perp, ok, constant_speed, water_speed_a
     if not constant_speed:
         # Not settled within the step budget: solve those points robustly.
         fallback |= pending
+    if fallback.any():
+        heading, speed, ok = _bisect(water_speed_at, track, c_perp, ok, fallback, heading,
+                                     speed)
+    return heading, speed, ok
+
+
+def _newton_heading(water_speed, water_speed_slope, track, c_perp, ok, speed, pending,
+                    water_speed_at):
+    """
+    Newton's method of :func:`_solve_heading` (a model with ``speed_slope``).
+
+    From the first fixed-point step ``δ = arcsin(−c⊥ / V(φ))``, steps
+    ``δ ← δ − f(δ) / f'(δ)`` with ``f(δ) = V(φ + δ)·sin δ + c⊥`` until the
+    change is below ``HEADING_TOL_RAD`` and ``|f|`` below ``RESIDUAL_TOL_MS``.
+    A point whose step leaves ``|δ| < π/2``, whose ``f'`` is not positive
+    (the root of most way is where f rises) or that does not settle within
+    ``MAX_FIXED_POINT_STEPS`` goes to the bisection, as do points with
+    ``|c⊥| >= V(φ)``.
+    """
+    half_pi = 0.5 * np.pi
+    inside = pending & (speed > np.abs(c_perp))
+    fallback = pending & ~inside
+    pending = inside
+    delta = np.where(pending, np.arcsin(np.where(pending, -c_perp / np.where(pending, speed,
+                                                                             1.0), 0.0)), 0.0)
+    heading = track + delta
+    vel, dv = water_speed_slope(heading)
+    speed = np.where(pending, vel, speed)
+    for _ in range(MAX_FIXED_POINT_STEPS):
+        if not pending.any():
+            break
+        sin_d, cos_d = np.sin(delta), np.cos(delta)
+        f = vel * sin_d + c_perp
+        slope = dv * sin_d + vel * cos_d
+        good = pending & (slope > 0.0) & np.isfinite(f)
+        fallback |= pending & ~good
+        pending = good
+        step = np.where(pending, f / np.where(pending, slope, 1.0), 0.0)
+        new = delta - step
+        escaped = pending & ~(np.abs(new) < half_pi)
+        fallback |= escaped
+        pending &= ~escaped
+        delta = np.where(pending, new, delta)
+        heading = track + delta
+        vel, dv = water_speed_slope(heading)
+        speed = np.where(pending, vel, speed)
+        residual = np.abs(vel * np.sin(delta) + c_perp)
+        pending &= ~((np.abs(step) < HEADING_TOL_RAD) & (residual <= RESIDUAL_TOL_MS))
+    fallback |= pending
+    heading = np.where(ok, heading, track)
     if fallback.any():
         heading, speed, ok = _bisect(water_speed_at, track, c_perp, ok, fallback, heading,
                                      speed)

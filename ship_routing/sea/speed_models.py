@@ -125,6 +125,17 @@ class ContinuousWaveModel:
         v_kn = self.c0_kn - (self.c1_kn_per_ft + self.c2_kn_per_ft * np.cos(rel)) * h_ft
         return kn_to_ms(v_kn)
 
+    def speed_slope(self, hs_m, rel):
+        """
+        Return ``(V, ∂V/∂rel)`` in m/s and m/s per radian (eq. 11 and its derivative).
+
+        ``∂V/∂rel = c2·sin(rel)·H``; :class:`ship_routing.sea.motion.Sea` uses it
+        for Newton's method on the heading that holds a track in a current.
+        """
+        h_ft = _height_ft(hs_m)
+        v_kn = self.c0_kn - (self.c1_kn_per_ft + self.c2_kn_per_ft * np.cos(rel)) * h_ft
+        return kn_to_ms(v_kn), kn_to_ms(self.c2_kn_per_ft * np.sin(rel) * h_ft)
+
     def __repr__(self):
         return (f'ContinuousWaveModel({self.c0_kn!r}, {self.c1_kn_per_ft!r}, '
                 f'{self.c2_kn_per_ft!r})')
