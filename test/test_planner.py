@@ -143,3 +143,21 @@ def test_a_winner_that_did_not_converge_is_polished():
     reference = plan_newton(pr.medium, pr.start_xy, pr.goal_xy, **kwargs)
     assert reference.converged and 'polished' not in reference.message
     assert route.travel_time_s == pytest.approx(reference.travel_time_s, rel=1e-12)
+
+
+def test_n_legs_keeps_the_global_search_start():
+    # Hamilton's sea at 20 ft, Case 2, 80 legs: the graph route is longer than the chord, so
+    # resampled at the chord's spacing it had more than 80 pieces and was dropped; in N
+    # pieces of its own length it is polished (and wins: the great circle's first estimate
+    # runs through the storm).
+    sea = motion.Sea(hamilton_sea.benchmark_ship(2), hamilton_sea.HamiltonSea(hmax_ft=20.0))
+    route = planner.plan_route(sea, hamilton_sea.START_XY, hamilton_sea.GOAL_XY, case=2,
+                               n_legs=80)
+    assert 'graph' in route.starts and 'graph start skipped' not in route.message
+    assert route.best_start == 'graph' and route.n_legs == 80 and route.success
+    # No slower than the chord solver of issue #4 on the same 80 legs (271.381 h), and
+    # within its discretisation of it (the sailed ETAs, not a model's).
+    chord = planner.plan_route(sea, hamilton_sea.START_XY, hamilton_sea.GOAL_XY, case=2,
+                               n_legs=80, method='newton')
+    assert route.travel_time_s <= chord.travel_time_s * (1.0 + 1e-6)
+    assert route.travel_time_s == pytest.approx(chord.travel_time_s, rel=1e-4)

@@ -351,7 +351,12 @@ def _plan_on_corridors(sea, stations, *, case, spacing_m, n_legs, tol_m, max_ite
         except graph.SearchCancelled:
             raise PlanCancelled('the plan was cancelled during the global search') from None
         if found.feasible and np.isfinite(found.travel_time_s):
-            firsts.append(('graph', resample_route(sea, found.xy, leg_m, departure_time_s)))
+            graph_leg = leg_m
+            if n_legs is not None:
+                # N legs asked for: the graph route in N pieces of its own length (the
+                # chord's spacing would give more pieces than N on a longer route).
+                graph_leg = float(np.sum(np.hypot(*np.diff(found.xy, axis=0).T))) / n_legs
+            firsts.append(('graph', resample_route(sea, found.xy, graph_leg, departure_time_s)))
         else:
             notes.append('global search: %s' % found.message)
     prepared = []
