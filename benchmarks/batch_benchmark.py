@@ -6,10 +6,11 @@ Departure sweep, serial against a Dask LocalCluster on this machine (issue #10).
 72 departures, 3-hourly over 9 days, through a moving-storm forecast
 (:func:`ship_routing.sea.synthetic.moving_storm_sea`, 221 x 121 cells at
 20 n mi, slabs every 3 h to 480 h, a current band), planned once serially
-in this process and once as Dask tasks on ``LocalCluster(n_workers=2)``
-(127.0.0.1, one thread per worker).  Prints the wall times, the speed-up,
-the per-plan times, and what sets the scaling: tasks per plan, bytes
-scattered (once per worker), bytes per task, and the serial fraction.
+in this process and once as Dask tasks on the ``LocalCluster(n_workers=2)``
+of :func:`ship_routing.batch.client` (127.0.0.1, one thread per worker, its
+malloc tuned).  Prints the wall times, the speed-up, the per-plan times in
+this process and in the workers, and what sets the scaling: tasks per plan,
+bytes scattered (once per worker), bytes per task, and the serial fraction.
 
     python benchmarks/batch_benchmark.py [--departures 72] [--workers 2] [--json FILE]
 """
@@ -57,10 +58,7 @@ def main(argv=None):
     serial = batch.sweep(ship, fields, start, goal, settings, departures, serial=True)
     serial_s = time.perf_counter() - began
 
-    from dask.distributed import Client, LocalCluster
-    with LocalCluster(n_workers=args.workers, threads_per_worker=1, processes=True,
-                      host='127.0.0.1', dashboard_address=None,
-                      env=dict(batch.WORKER_ENV)) as cluster, Client(cluster) as client:
+    with batch.client(n_workers=args.workers) as client:     # the LocalCluster of batch.run
         batch.sweep(ship, fields, start, goal, settings, departures[:args.workers],
                     client=client)                        # warm every worker
         began = time.perf_counter()
@@ -82,6 +80,7 @@ def main(argv=None):
         'serial_s': serial_s, 'dask_s': dask_s, 'speed_up': serial_s / dask_s,
         'plan_ms_median': 1e3 * statistics.median(plan_s), 'plan_ms_max': 1e3 * max(plan_s),
         'worker_plan_ms_median': 1e3 * statistics.median(worker_s),
+        'worker_over_parent_plan': statistics.median(worker_s) / statistics.median(plan_s),
         'worker_busy_fraction': sum(worker_s) / (args.workers * dask_s),
         'tasks_per_plan': 1, 'bytes_scattered_per_worker': scattered,
         'bytes_per_task': per_task, 'bitwise_equal': bool(same),
@@ -93,7 +92,8 @@ def main(argv=None):
     print('%-28s %12s' % ('', 'value'))
     for key, fmt in (('serial_s', '%.2f s'), ('dask_s', '%.2f s'), ('speed_up', '%.2fx'),
                      ('plan_ms_median', '%.0f ms'), ('plan_ms_max', '%.0f ms'),
-                     ('worker_plan_ms_median', '%.0f ms'), ('worker_busy_fraction', '%.2f'),
+                     ('worker_plan_ms_median', '%.0f ms'), ('worker_over_parent_plan', '%.2fx'),
+                     ('worker_busy_fraction', '%.2f'),
                      ('tasks_per_plan', '%d'), ('bytes_scattered_per_worker', '%d B'),
                      ('bytes_per_task', '%d B'), ('bitwise_equal', '%s'),
                      ('best_departure_h', '%.0f h'), ('best_travel_time_h', '%.2f h')):

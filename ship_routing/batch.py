@@ -11,7 +11,8 @@ worker once, each task sends only its small job, and the results come back
 in job order, bitwise the same as a serial run (the same function on the
 same float arrays).  Without a client a ``LocalCluster`` on 127.0.0.1 is
 started for the call (workers = cores, one thread each, no dashboard) and
-stopped after it.
+stopped after it, its workers' malloc tuned as a plain process's
+(:func:`tune_malloc`).
 
 * :func:`sweep` — one route per departure time; the best departure is the
   least travel time (the earliest of equals).
@@ -22,6 +23,7 @@ stopped after it.
 """
 
 import contextlib
+import ctypes
 import dataclasses
 import math
 import os
@@ -36,6 +38,9 @@ from ship_routing.solve.errors import PlanningError
 OBJECTIVES = ('mean', 'p90', 'worst')
 #: Environment of every worker process (BLAS threads would fight over the cores).
 WORKER_ENV = {'OPENBLAS_NUM_THREADS': '1', 'OMP_NUM_THREADS': '1', 'MKL_NUM_THREADS': '1'}
+#: glibc ``mallopt`` parameters and the values :func:`tune_malloc` sets: the largest the
+#: dynamic thresholds of a plain process reach (mmap above 32 MiB, trim the heap top past 64 MiB).
+WORKER_MALLOC = ((-3, 32 * 2 ** 20), (-1, 64 * 2 ** 20))   # M_MMAP_THRESHOLD, M_TRIM_THRESHOLD
 
 
 @dataclasses.dataclass(frozen=True)
@@ -128,14 +133,39 @@ def sail_through(fields_by_name, ship, settings, xy, departure_time_s):
     return out
 
 
+def tune_malloc():
+    """
+    Give this process's glibc malloc the thresholds of a plain process; return True if set.
+
+    Dask's nanny starts every worker with ``MALLOC_TRIM_THRESHOLD_=65536``
+    (``distributed.nanny.pre-spawn-environ``, and leaked into the parent's
+    environment for later clusters), which turns glibc's dynamic mmap
+    threshold off: every numpy temporary above 128 KiB is then mapped afresh
+    and its pages faulted in (measured per plan of batch_benchmark: 330 000
+    minor faults and 0.84 s system time in a worker against 18 000 and
+    0.06 s in the parent; the plan about 1.5-2x slower).  This sets the
+    thresholds to ``WORKER_MALLOC``; without glibc's ``mallopt`` it does
+    nothing and returns False.  Run it on a cluster of your own with
+    ``client.run(tune_malloc)``.
+    """
+    try:
+        mallopt = ctypes.CDLL(None).mallopt
+    except (OSError, AttributeError):
+        return False
+    mallopt.argtypes = (ctypes.c_int, ctypes.c_int)
+    done = [mallopt(param, value) == 1 for param, value in WORKER_MALLOC]    # both, always
+    return all(done)
+
+
 @contextlib.contextmanager
 def client(given=None, scheduler=None, n_workers=None):
     """
     Yield a Dask client: ``given``, one connected to ``scheduler``, or a LocalCluster's.
 
     The LocalCluster (``n_workers``, default the cores; one thread each, on
-    127.0.0.1, no dashboard, ``WORKER_ENV``) and a connection made here are
-    closed when the block ends; a given client is left open.
+    127.0.0.1, no dashboard, ``WORKER_ENV``, :func:`tune_malloc` run on
+    every worker) and a connection made here are closed when the block ends;
+    a given client is left open.
     """
     if given is not None:
         yield given
@@ -149,6 +179,8 @@ def client(given=None, scheduler=None, n_workers=None):
     with LocalCluster(n_workers=n, threads_per_worker=1, processes=True, host='127.0.0.1',
                       dashboard_address=None, env=dict(WORKER_ENV)) as cluster, \
             Client(cluster) as local:
+        local.wait_for_workers(n)
+        local.run(tune_malloc)
         yield local
 
 
@@ -340,4 +372,4 @@ def fleet(voyages, fields, settings, **run_options):
 batch_client = client
 
 __all__ = ['client', 'Ensemble', 'ensemble', 'fleet', 'Job', 'OBJECTIVES', 'Outcome', 'plan_job',
-           'run', 'sail_through', 'SeaFields', 'Sweep', 'sweep', 'Voyage']
+           'run', 'sail_through', 'SeaFields', 'Sweep', 'sweep', 'tune_malloc', 'Voyage']

@@ -2,6 +2,10 @@
 # SPDX-License-Identifier: Apache-2.0
 """Departure sweeps, ensembles and fleets, serial and on a real Dask LocalCluster (issue #10)."""
 
+import os
+import subprocess
+import sys
+
 import numpy as np
 import pytest
 
@@ -106,13 +110,59 @@ def test_a_refused_job_is_an_outcome_not_an_exception():
     assert out.route is None and out.error_code == 208 and 'equals the start' in out.error
 
 
+#: Page faults met by allocating, filling and freeing a 1 MiB (256-page) array 20 times.
+FAULT_PROBE = """
+import resource
+import numpy as np
+
+def faults():
+    before = resource.getrusage(resource.RUSAGE_SELF).ru_minflt
+    for _ in range(20):
+        np.ones(2 ** 17).sum()
+    return resource.getrusage(resource.RUSAGE_SELF).ru_minflt - before
+"""
+
+
+def _fault_probe():
+    """Return the probe's page faults in this process (a Dask task runs this in a worker)."""
+    space = {}
+    exec(FAULT_PROBE, space)        # defined here so that it pickles by value to a worker
+    return space['faults']()
+
+
+@pytest.mark.skipif(not sys.platform.startswith('linux'), reason='glibc mallopt')
+def test_tune_malloc_undoes_dasks_trim_threshold():
+    """
+    Under Dask's MALLOC_TRIM_THRESHOLD_=65536 every freed 1 MiB buffer is unmapped.
+
+    The next one is then mapped and faulted in afresh (256 pages each of the
+    20 times); after :func:`batch.tune_malloc` the freed buffer is reused.
+    """
+    script = FAULT_PROBE + (
+        'from ship_routing import batch\n'
+        'faults()\n'
+        'print(faults(), batch.tune_malloc(), faults(), faults())\n')
+    env = dict(os.environ, MALLOC_TRIM_THRESHOLD_='65536')
+    out = subprocess.run([sys.executable, '-c', script], env=env, check=True,
+                         capture_output=True, text=True).stdout.split()
+    untuned, tuned = int(out[0]), int(out[3])
+    assert out[1] == 'True'
+    assert untuned >= 20 * 256                  # every array faulted in afresh
+    assert tuned < 256                           # not one array's worth in 20
+
+
 def test_serial_and_dask_localcluster_give_bitwise_equal_routes():
-    """A real LocalCluster on loopback (2 workers), started and stopped here."""
+    """A real LocalCluster on loopback (2 workers) from batch.client, its malloc tuned."""
     pytest.importorskip('dask.distributed')
     sea = batch.SeaFields(waves=_storm_passes(30.0))
     departures = h_to_s(np.array([0.0, 12.0, 24.0, 36.0]))
     serial = batch.sweep(SHIP, sea, START, GOAL, SETTINGS, departures, serial=True)
-    dask = batch.sweep(SHIP, sea, START, GOAL, SETTINGS, departures, n_workers=2)
+    with batch.client(n_workers=2) as client:
+        dask = batch.sweep(SHIP, sea, START, GOAL, SETTINGS, departures, client=client)
+        faults = client.run(_fault_probe)
+    assert len(faults) == 2
+    if sys.platform.startswith('linux'):
+        assert all(f < 256 for f in faults.values()), faults
     assert dask.best == serial.best
     for a, b in zip(serial.outcomes, dask.outcomes):
         assert a.route.travel_time_s == b.route.travel_time_s
