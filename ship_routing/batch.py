@@ -145,8 +145,9 @@ def tune_malloc():
     minor faults and 0.84 s system time in a worker against 18 000 and
     0.06 s in the parent; the plan about 1.5-2x slower).  This sets the
     thresholds to ``WORKER_MALLOC``; without glibc's ``mallopt`` it does
-    nothing and returns False.  Run it on a cluster of your own with
-    ``client.run(tune_malloc)``.
+    nothing and returns False.  Workers of a cluster of your own run it when
+    started with ``dask worker ... --preload ship_routing.batch``
+    (:func:`dask_setup`).
     """
     try:
         mallopt = ctypes.CDLL(None).mallopt
@@ -157,15 +158,20 @@ def tune_malloc():
     return all(done)
 
 
+def dask_setup(worker):
+    """Dask's preload hook (``--preload ship_routing.batch``): :func:`tune_malloc` at start."""
+    tune_malloc()
+
+
 @contextlib.contextmanager
 def client(given=None, scheduler=None, n_workers=None):
     """
     Yield a Dask client: ``given``, one connected to ``scheduler``, or a LocalCluster's.
 
     The LocalCluster (``n_workers``, default the cores; one thread each, on
-    127.0.0.1, no dashboard, ``WORKER_ENV``, :func:`tune_malloc` run on
-    every worker) and a connection made here are closed when the block ends;
-    a given client is left open.
+    127.0.0.1, no dashboard, ``WORKER_ENV``, this module preloaded so that
+    every worker runs :func:`tune_malloc`) and a connection made here are
+    closed when the block ends; a given client is left open.
     """
     if given is not None:
         yield given
@@ -177,10 +183,8 @@ def client(given=None, scheduler=None, n_workers=None):
         return
     n = n_workers or os.cpu_count() or 1
     with LocalCluster(n_workers=n, threads_per_worker=1, processes=True, host='127.0.0.1',
-                      dashboard_address=None, env=dict(WORKER_ENV)) as cluster, \
-            Client(cluster) as local:
-        local.wait_for_workers(n)
-        local.run(tune_malloc)
+                      dashboard_address=None, env=dict(WORKER_ENV),
+                      preload=[__name__]) as cluster, Client(cluster) as local:
         yield local
 
 
