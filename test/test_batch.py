@@ -124,9 +124,10 @@ def faults():
 
 
 def _fault_probe():
-    """Return the probe's page faults in this process (a Dask task runs this in a worker)."""
+    """Return the probe's page faults in this process, its second run (the heap has grown)."""
     space = {}
-    exec(FAULT_PROBE, space)        # defined here so that it pickles by value to a worker
+    exec(FAULT_PROBE, space)
+    space['faults']()
     return space['faults']()
 
 
@@ -152,7 +153,11 @@ def test_tune_malloc_undoes_dasks_trim_threshold():
 
 
 def test_serial_and_dask_localcluster_give_bitwise_equal_routes():
-    """A real LocalCluster on loopback (2 workers) from batch.client, its malloc tuned."""
+    """
+    A real LocalCluster on loopback (2 workers) from batch.client, its malloc tuned.
+
+    Untuned (Dask's MALLOC_TRIM_THRESHOLD_) a worker's probe meets 20 x 256 faults.
+    """
     pytest.importorskip('dask.distributed')
     sea = batch.SeaFields(waves=_storm_passes(30.0))
     departures = h_to_s(np.array([0.0, 12.0, 24.0, 36.0]))
