@@ -4,7 +4,8 @@
 Realistic-sea benchmark (issue #7 "Done when"): the planner against an independent reference.
 
     OPENBLAS_NUM_THREADS=1 .venv/bin/python benchmarks/realistic_seas.py [--quick]
-        [--cases NAME,...] [--json FILE] [--no-speed]
+        [--cases NAME,...] [--json FILE] [--no-speed] [--free-vertices]
+        [--reference-cache FILE]
 
 Cases (:mod:`ship_routing.sea.synthetic`, 221 x 121 grid at 20 n mi, the route
 4000 n mi along +x, Case 2, the eq. 13 ship, 60 n mi legs): 20 storm seas
@@ -14,7 +15,10 @@ moving-storm forecasts (``moving-N``).  For each: (a) the planner
 ``plan_route(sea, start, goal, case=2, spacing_m=60 n mi)`` (its default
 method), (b) the old planner (``method='newton'`` when it exists, else the
 default) and (c) the reference (``benchmarks/reference_solver.py``: dense
-time-dependent DP, then the N-leg polyline polished on the true sailed time).
+time-dependent DP, then the N-leg polyline polished on the true sailed time,
+its legs held within 10 % of the 60 n mi spacing: the planner's problem, whose
+stations are at that spacing; ``--free-vertices`` lets them slide freely, the
+richer problem of N vertices placed anywhere).
 
 Columns: planner wall ms, iterations (``route.sweeps``), planner T
 (``route.travel_time_s``) and, as a check, the same legs timed by the
@@ -120,8 +124,27 @@ def _h(seconds):
     return s_to_h(seconds) if np.isfinite(seconds) else float('inf')
 
 
-def run_case(name, build, with_reference=True):
-    """Run (a) the planner, (b) the old planner, (c) the reference on one case."""
+def _cached_reference(cache, key, compute):
+    """Return the reference row for ``key`` from ``cache`` (a dict) or ``compute()`` it."""
+    if cache is not None and key in cache:
+        return cache[key]
+    out = compute()
+    if cache is not None:
+        cache[key] = out
+    return out
+
+
+def run_case(name, build, with_reference=True, free_vertices=False, cache=None):
+    """
+    Run (a) the planner, (b) the old planner, (c) the reference on one case.
+
+    The reference holds its legs within ``reference_solver.LEG_BAND`` of the
+    planner's leg spacing (the planner's problem: stations at that spacing),
+    or with ``free_vertices`` lets its waypoints slide along the route (a
+    richer problem).  ``cache`` (a dict, e.g. loaded from ``--reference-cache``)
+    keeps the reference's answers by case, leg count and mode: they do not
+    depend on the planner.
+    """
     sea, start, goal = build()
     row = {'case': name}
     route, ms, error = run_planner(sea, start, goal, spacing_m=LEG_M)
@@ -153,11 +176,15 @@ def run_case(name, build, with_reference=True):
             row['old_T_int_h'] = None
     row['ratio_ms'] = ms / old_ms if old_ms > 0 else None
     if with_reference:
+        def compute():
+            r = ref.reference_route(sea, start, goal, n_legs,
+                                    leg_m=None if free_vertices else LEG_M)
+            return {'reference_T_h': _h(r.travel_time_s), 'reference_s': r.wall_s,
+                    'reference_feasible': bool(r.feasible), 'reference_message': r.message,
+                    'reference_dp_T_h': _h(r.dp_time_s)}
+        key = '%s/%d/%s' % (name, n_legs, 'free' if free_vertices else 'legs')
         try:
-            r = ref.reference_route(sea, start, goal, n_legs)
-            row.update(reference_T_h=_h(r.travel_time_s), reference_s=r.wall_s,
-                       reference_feasible=r.feasible, reference_message=r.message,
-                       reference_dp_T_h=_h(r.dp_time_s))
+            row.update(_cached_reference(cache, key, compute))
         except Exception as exc:  # noqa: B902
             row.update(reference_T_h=None, reference_error='%s: %s' % (type(exc).__name__, exc))
             traceback.print_exc()
@@ -260,7 +287,19 @@ def main(argv=None):
     parser.add_argument('--json', default=None, help='write the rows and summary here')
     parser.add_argument('--no-reference', action='store_true', help='skip the reference')
     parser.add_argument('--no-speed', action='store_true', help='skip the speed rows')
+    parser.add_argument('--free-vertices', action='store_true',
+                        help="the reference's waypoints slide freely along the route (legs of "
+                             "any length) instead of keeping the planner's leg spacing")
+    parser.add_argument('--reference-cache', default=None,
+                        help='a JSON file keeping the reference answers between runs (they do '
+                             'not depend on the planner)')
     args = parser.parse_args(argv)
+    cache = None
+    if args.reference_cache:
+        cache = {}
+        if os.path.exists(args.reference_cache):
+            with open(args.reference_cache) as fh:
+                cache = json.load(fh)
     chosen = cases()
     if args.cases:
         wanted = [w.strip() for w in args.cases.split(',') if w.strip()]
@@ -272,8 +311,12 @@ def main(argv=None):
           '(benchmarks/reference_solver.py)' % (old_method() or 'default'))
     rows = []
     for name, build in chosen:
-        row = run_case(name, build, with_reference=not args.no_reference)
+        row = run_case(name, build, with_reference=not args.no_reference,
+                       free_vertices=args.free_vertices, cache=cache)
         rows.append(row)
+        if args.reference_cache:
+            with open(args.reference_cache, 'w') as fh:
+                json.dump(cache, fh, indent=1, default=float)
         print('  %s done (planner %.0f ms, reference %s s)' % (
             name, row['planner_ms'], _f(row.get('reference_s'), '%.1f')), flush=True)
     print()

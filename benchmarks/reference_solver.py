@@ -61,6 +61,10 @@ COARSE_DIVISOR = 6
 DYNAMIC_NEWTON_STEPS = 4
 #: Large finite stand-in for the time of a leg that cannot be sailed (s).
 INFEASIBLE_S = 1e12
+#: With ``leg_m``, every leg is held within this fraction of it ...
+LEG_BAND = 0.10
+#: ... by a penalty of this many seconds per n mi² outside the band.
+LEG_WEIGHT_S = 1000.0
 
 
 @dataclasses.dataclass
@@ -499,10 +503,33 @@ class _LandPenalty:
         return (np.maximum(val - self.allow, 0.0) ** 2).sum(axis=1)
 
 
+def _leg_penalty(leg_m):
+    """
+    Return ``f(xy) -> (N,)``: squared n mi by which each leg leaves ``leg_m·(1 ± LEG_BAND)``.
+
+    None without ``leg_m`` (the waypoints slide freely along the route).
+    """
+    if leg_m is None:
+        return None
+    lo, hi = (1.0 - LEG_BAND) * leg_m, (1.0 + LEG_BAND) * leg_m
+
+    def penalty(xy):
+        length = np.hypot(*np.diff(xy, axis=0).T)
+        return (np.maximum(length - hi, 0.0) ** 2 + np.maximum(lo - length, 0.0) ** 2) / NM ** 2
+    return penalty
+
+
 def polish(sea, xy0, departure_time_s=0.0, *, fd_step_m=20.0, max_iter=60,
-           newton_steps=12, weight_s=100.0, box=None):
+           newton_steps=12, weight_s=100.0, box=None, leg_m=None):
     """
     Return ``(xy, iterations, message)``: L-BFGS-B then Newton on the waypoints of ``xy0``.
+
+    ``leg_m``: the legs are held within ``LEG_BAND`` of it (a penalty of
+    ``LEG_WEIGHT_S`` s per n mi² outside), so that the reference solves the
+    planner's problem, stations at the requested spacing (SPEC §1: stations
+    x_i = x_0 + iD); None lets the waypoints slide along the route freely
+    (legs of any length: a richer problem, with N vertices placed where the
+    route bends).
 
     ``max_iter`` L-BFGS-B iterations first, then up to ``newton_steps`` damped
     Newton steps on a block-tridiagonal finite-difference Hessian (the slow
@@ -515,7 +542,13 @@ def polish(sea, xy0, departure_time_s=0.0, *, fd_step_m=20.0, max_iter=60,
     """
     xy0 = np.asarray(xy0, dtype=float)
     n = len(xy0) - 1
-    penalty = _LandPenalty(getattr(sea, 'land', None))
+    land_penalty = _LandPenalty(getattr(sea, 'land', None))
+    leg_penalty = _leg_penalty(leg_m)
+
+    def penalty(xy):
+        out = land_penalty(xy)
+        return out if leg_penalty is None else out + (LEG_WEIGHT_S / weight_now[0]) * \
+            leg_penalty(xy)
     box = field_box(sea) if box is None else box
     scale = NM
     dynamic = time_window(sea) is not None or bool(getattr(sea, 'time_dependent', False))
@@ -571,6 +604,7 @@ def polish(sea, xy0, departure_time_s=0.0, *, fd_step_m=20.0, max_iter=60,
     iterations = 0
     message = ''
     weight = weight_s
+    weight_now = [weight]            # the land weight in use (the leg penalty's is fixed)
     lower = np.array([-np.inf if b[0] is None else b[0] for b in bounds])
     upper = np.array([np.inf if b[1] is None else b[1] for b in bounds])
     for _ in range(4):
@@ -585,6 +619,10 @@ def polish(sea, xy0, departure_time_s=0.0, *, fd_step_m=20.0, max_iter=60,
         if not legs_on_land(sea, unpack(z), LAND_STEP_M).any():
             break
         weight *= 100.0
+        weight_now[0] = weight
+    if leg_m is not None:
+        length = np.hypot(*np.diff(unpack(z), axis=0).T)
+        message += '; legs %.3g-%.3g of leg_m' % (length.min() / leg_m, length.max() / leg_m)
     return unpack(z), iterations, message
 
 
@@ -656,13 +694,14 @@ def _newton(fun, z, lower, upper, max_steps, step=0.05, tol=1e-4, rtol=1e-8):
 
 
 def reference_route(sea, start_xy, goal_xy, n_legs, *, departure_time_s=0.0,
-                    spacing_m=8.0 * NM, box=None, max_iter=60):
+                    spacing_m=8.0 * NM, box=None, max_iter=60, leg_m=None):
     """
     Return the :class:`ReferenceResult` of ``n_legs`` straight legs: dense DP, then polish.
 
     Two starts from the graph path, each polished: resampled to ``n_legs``, and
     polished on ``n_legs // COARSE_DIVISOR`` legs first; the best feasible wins
-    (``message`` names it).
+    (``message`` names it).  ``leg_m``: legs held near that length (see
+    :func:`polish`; the coarse start's near ``leg_m·n_legs/coarse``).
 
     ``sea`` a medium with ``made_good`` (and optionally ``waves``,
     ``currents``, ``land``, ``chart_scale``); chart metres, seconds.
@@ -683,12 +722,14 @@ def reference_route(sea, start_xy, goal_xy, n_legs, *, departure_time_s=0.0,
             # Coarse to fine: the graph path polished on N/6 legs first (a smoother
             # landscape that sometimes leads to a better basin), then subdivided.
             xc, it, _ = polish(sea, resample(dp_xy, coarse), departure_time_s,
-                               max_iter=max_iter, box=box)
+                               max_iter=max_iter, box=box,
+                               leg_m=None if leg_m is None else leg_m * n_legs / coarse)
             iterations += it
             start = resample(xc, n_legs)
         else:
             continue
-        xy, it, message = polish(sea, start, departure_time_s, max_iter=max_iter, box=box)
+        xy, it, message = polish(sea, start, departure_time_s, max_iter=max_iter, box=box,
+                                 leg_m=leg_m)
         iterations += it
         total, eta, ok = travel_time(sea, xy, departure_time_s, tol_s=1e-9)
         on_land = legs_on_land(sea, xy, LAND_STEP_M)
