@@ -417,3 +417,273 @@ def test_a_leg_is_closed_by_a_wall_between_its_nodes_or_a_current_it_cannot_hold
     assert bool(strong.navigable(50.0, 0.0))
     r = voyage.sail(strong, xy)
     assert r.feasible.tolist() == [False, True] and np.isinf(r.travel_time_s)
+
+
+class _Answer:
+    """A made_good answer with only the fields a medium must give."""
+
+    def __init__(self, ground, heading, water, feasible, **extra):
+        self.ground_speed, self.heading, self.water_speed = ground, heading, water
+        self.feasible = feasible
+        for key, val in extra.items():
+            setattr(self, key, val)
+
+
+class _RippleSlowing:
+    """V(x, t) = V0 (1 + B sin(2π x / P)) (1 − K t), any heading (separable: closed forms)."""
+
+    V0, B, P, K = 3.0, 0.9, 100.0, 2e-4
+
+    def made_good(self, x, y, track, t=0.0):
+        shape = np.broadcast(x, y, track, t).shape
+        x = np.broadcast_to(np.asarray(x, dtype=float), shape)
+        t = np.broadcast_to(np.asarray(t, dtype=float), shape)
+        v = self.V0 * (1.0 + self.B * np.sin(2.0 * np.pi * x / self.P)) * (1.0 - self.K * t)
+        return _Answer(v, np.broadcast_to(track, shape) * 1.0, v, np.ones(shape, dtype=bool))
+
+    def time_at(self, f):
+        """Return t with ∫0^t (1 − K u) du = f, f = ∫ ds / (V0 (1 + B sin))."""
+        return (1.0 - np.sqrt(1.0 - 2.0 * self.K * f)) / self.K
+
+
+def test_split_legs_read_the_sea_at_their_sailed_midpoints():
+    """
+    Leg 1 runs 11 ripple periods from a crest, leg 2 along a crest line (SPEC §3.1).
+
+    dx / V0 (1 + B sin) over a whole or a crest-to-trough half period is P / (V0 √(1 − B²))
+    per period, and ∫ (1 − K t) dt = t − K t² / 2, so the midpoint times and ETAs are the
+    quadratic's roots; the water speed at leg 1's midpoint (a trough) is V0 (1 − B) g(t).
+    """
+    m = _RippleSlowing()
+    per_period = m.P / (m.V0 * np.sqrt(1.0 - m.B ** 2))
+    xy = np.array([[25.0, 0.0], [1125.0, 0.0], [1125.0, 600.0]])
+    r = voyage.sail(m, xy, rtol=1e-9)
+    f_leg1 = 11.0 * per_period
+    f_eta = np.array([0.0, f_leg1, f_leg1 + 600.0 / (m.V0 * (1.0 + m.B))])
+    np.testing.assert_allclose(r.eta_s, m.time_at(f_eta), rtol=1e-8)
+    t_mid = m.time_at(np.array([5.5 * per_period, f_leg1 + 300.0 / (m.V0 * (1.0 + m.B))]))
+    water = m.V0 * np.array([1.0 - m.B, 1.0 + m.B]) * (1.0 - m.K * t_mid)
+    np.testing.assert_allclose(r.water_speed_ms, water, rtol=1e-8)
+    assert r.converged and not r.static
+
+
+def test_the_heading_is_read_at_the_midpoint_time_in_a_sea_that_looks_static():
+    """A cross current flipping side at t*: G (and ψ) never change, the heading to steer does."""
+    v, c = 5.0, 3.0
+    t_mid = 0.5 * 1000.0 / np.sqrt(v * v - c * c)      # 125 s
+
+    class Flip:
+        def sample(self, x, y, t=0.0):
+            x, y, t = np.broadcast_arrays(*(np.asarray(a, dtype=float) for a in (x, y, t)))
+            return CurrentSample(np.zeros(x.shape), np.where(t < t_mid + 0.5, c, -c))
+
+    sea = motion.Sea(speed_models.ConstantSpeed(v / 0.514444), currents=Flip())
+    speed = sea.ship.calm_speed_ms
+    r = voyage.sail(sea, np.array([[0.0, 0.0], [1000.0, 0.0]]))
+    assert r.static
+    assert r.travel_time_s == pytest.approx(1000.0 / np.sqrt(speed ** 2 - c * c), rel=1e-12)
+    # Before t*: c⊥ = +c, so α = −asin(c / V) (into the set); 1 s later it is +asin(c / V).
+    assert r.heading[0] == pytest.approx(-np.arcsin(c / speed), abs=1e-12)
+
+
+def test_legs_after_a_closed_leg_are_timed_as_if_it_took_no_time():
+    """A current growing in time and land on leg 2: leg 3 starts at leg 2's start (doc)."""
+    ship = speed_models.ConstantSpeed(10.0)
+    speed, beta = ship.calm_speed_ms, 2e-4
+    land = LandMask([14000.0, 16000.0], [-500.0, 500.0], [[True, True]] * 2)
+    sea = motion.Sea(ship, currents=_RampCurrent(beta), land=land)
+    x = np.array([0.0, 10000.0, 20000.0, 35000.0])
+    xy = np.column_stack((x, np.zeros_like(x)))
+
+    def leg_time(length, ts):      # V τ + β (2 ts τ + τ²) / 2 = L
+        b = speed + beta * ts
+        return (-b + np.sqrt(b * b + 2.0 * beta * length)) / beta
+
+    def leg_time_mid(length, ts):  # τ (V + β (ts + τ / 2)) = L
+        b = speed + beta * ts
+        return (-b + np.sqrt(b * b + 2.0 * beta * length)) / beta
+
+    t1 = leg_time(10000.0, 0.0)
+    r = voyage.sail(sea, xy)
+    assert r.feasible.tolist() == [True, False, True]
+    assert r.leg_time_s[0] == pytest.approx(t1, rel=1e-6)
+    assert r.leg_time_s[2] == pytest.approx(leg_time(15000.0, t1), rel=1e-6)
+    assert r.max_abs_error_estimate_s < 1e-6
+    m = voyage.midpoint_times(sea, xy, rtol=1e-12, max_passes=40)
+    tm1 = leg_time_mid(10000.0, 0.0)
+    assert m.leg_time_s[0] == pytest.approx(tm1, rel=1e-10)
+    assert m.leg_time_s[2] == pytest.approx(leg_time_mid(15000.0, tm1), rel=1e-10)
+
+
+class _Gated:
+    """
+    Speed 1; navigable except a strip y ∈ (5.9, 6.1) or, given t*, the instant t* ± 0.25 s.
+
+    With ``wall`` the answer itself is infeasible on y = 10, 4 < x < 6.
+    """
+
+    def __init__(self, t_star=None, wall=False):
+        self.t_star, self.wall = t_star, wall
+
+    def made_good(self, x, y, track, t=0.0):
+        shape = np.broadcast(x, y, track, t).shape
+        x, y = (np.broadcast_to(np.asarray(v, dtype=float), shape) for v in (x, y))
+        one = np.ones(shape)
+        ok = ~((y > 9.5) & (x > 4.0) & (x < 6.0)) if self.wall else one > 0.0
+        return _Answer(one, np.broadcast_to(track, shape) * 1.0, one, ok)
+
+    def navigable(self, x, y, t=0.0):
+        y, t = np.broadcast_arrays(np.asarray(y, dtype=float), np.asarray(t, dtype=float))
+        shut = (np.abs(y - 6.0) < 0.1) if self.t_star is None else \
+            (np.abs(t - self.t_star) < 0.25)
+        return ~shut
+
+
+def test_the_dense_check_uses_check_step_m_and_each_legs_start_time():
+    """Legs are judged navigable at samples check_step_m apart, at the time they begin."""
+    xy = np.array([[0.0, 0.0], [0.0, 10.0], [10.0, 10.0]])
+    # Nine samples per leg (y = 0, 1.25, ..., 10) miss the strip at y = 6; 0.05 m do not.
+    assert voyage.sail(_Gated(), xy).feasible.tolist() == [True, True]
+    assert voyage.sail(_Gated(), xy, check_step_m=0.05).feasible.tolist() == [False, True]
+    # Closed at t* = departure + 10 s only: leg 2 begins then, leg 3 10 s later.
+    xy = np.array([[0.0, 0.0], [0.0, 10.0], [10.0, 10.0], [10.0, 30.0]])
+    r = voyage.sail(_Gated(t_star=1010.0), xy, departure_time_s=1000.0)
+    assert r.feasible.tolist() == [True, False, True]
+    assert r.leg_time_s[0] == pytest.approx(10.0, rel=1e-12)
+    # Leg 2 closed by the answer itself takes no time: leg 3 begins at t* as well.
+    r = voyage.sail(_Gated(t_star=1010.0, wall=True), xy, departure_time_s=1000.0)
+    assert r.feasible.tolist() == [True, False, False]
+    assert voyage.sail(_Gated(t_star=1000.0), xy,
+                       departure_time_s=1000.0).feasible.tolist() == [False, True, True]
+
+
+def test_a_repeated_waypoint_is_a_leg_of_no_time():
+    """A zero-length leg takes 0 s at ground speed 0, and is read at its ETA (V = V0 − K t)."""
+    medium = _Slowing()
+    xy = np.array([[0.0, 0.0], [6000.0, 0.0], [6000.0, 0.0], [6000.0, 9000.0]])
+    r = voyage.sail(medium, xy, rtol=1e-9)
+    eta1 = (medium.V0 - np.sqrt(medium.V0 ** 2 - 2.0 * medium.K * 6000.0)) / medium.K
+    assert r.feasible.all()
+    assert r.leg_time_s[1] == 0.0 and r.ground_speed_ms[1] == 0.0 and r.length_m[1] == 0.0
+    assert r.eta_s[2] == pytest.approx(eta1, rel=1e-9)
+    assert r.water_speed_ms[1] == pytest.approx(medium.V0 - medium.K * eta1, rel=1e-9)
+
+
+def test_an_answer_marked_infeasible_closes_the_leg_whatever_its_speed():
+    """An answer feasible False at a finite positive speed, or NaN marked feasible, closes."""
+
+    class Marked:
+        def made_good(self, x, y, track, t=0.0):
+            shape = np.broadcast(x, y, track, t).shape
+            x = np.broadcast_to(np.asarray(x, dtype=float), shape)
+            g = np.where(x > 60.0, np.nan, 2.0)
+            return _Answer(g, np.broadcast_to(track, shape) * 1.0, g,
+                           (x < 20.0) | (x > 40.0))
+
+    xy = np.array([[0.0, 0.0], [10.0, 0.0], [45.0, 0.0], [55.0, 0.0], [70.0, 0.0]])
+    r = voyage.sail(Marked(), xy)
+    assert r.feasible.tolist() == [True, False, True, False]
+    assert r.leg_time_s[0] == pytest.approx(5.0, rel=1e-13)
+    assert r.leg_time_s[2] == pytest.approx(5.0, rel=1e-13)
+
+
+def test_single_precision_answers_are_integrated_in_double():
+    """A medium answering in float32: L / float64(V) and L / float64(k), not float32 quotients."""
+    v32, k32 = np.float32(1.0 / 3.0), np.float32(1.1)
+
+    class Single:
+        def made_good(self, x, y, track, t=0.0):
+            shape = np.broadcast(x, y, track, t).shape
+            g = np.full(shape, v32, dtype=np.float32)
+            return _Answer(g, np.broadcast_to(track, shape) * 1.0, g,
+                           np.ones(shape, dtype=bool), chart_speed=g * k32,
+                           chart_scale=np.full(shape, k32, dtype=np.float32))
+
+    r = voyage.sail(Single(), np.array([[0.0, 0.0], [30.0, 40.0]]))
+    assert r.length_m[0] == pytest.approx(50.0 / float(k32), rel=1e-14)
+    assert r.leg_time_s[0] == pytest.approx(50.0 / float(np.float32(v32 * k32)), rel=1e-14)
+
+
+def test_default_chord_bearing_and_midpoint_times_of_case_1():
+    """Case 1 asks along xy[0] → xy[-1] (here atan2(0.5, 4), off the origin), or as given."""
+    w = (0.3, 0.4)
+    medium = rp.uniform_current_medium(1.0, w)
+    xy = np.array([[10.0, 20.0], [12.0, 21.0], [14.0, 20.5]])
+    length, _ = _legs(xy)
+
+    def ground(phi):
+        c_par = w[0] * np.cos(phi) + w[1] * np.sin(phi)
+        c_perp = -w[0] * np.sin(phi) + w[1] * np.cos(phi)
+        return np.sqrt(1.0 - c_perp ** 2) + c_par
+    bearing = np.arctan2(0.5, 4.0)
+    r = voyage.sail(medium, xy, case=1)
+    np.testing.assert_allclose(r.leg_time_s, length / ground(bearing), rtol=1e-12)
+    m = voyage.midpoint_times(medium, xy, case=1)
+    np.testing.assert_allclose(m.leg_time_s, length / ground(bearing), rtol=1e-12)
+    m = voyage.midpoint_times(medium, xy, case=1, chord_bearing=0.5)
+    np.testing.assert_allclose(m.leg_time_s, length / ground(0.5), rtol=1e-12)
+
+
+def test_depth_and_pass_limits():
+    """max_depth 0 keeps one interval per leg (GL5 on each half); max_passes 2 stops there."""
+    medium = _Ripple()
+    xy = np.array([[0.0, 0.0], [1000.0, 0.0]])
+    x, w = np.polynomial.legendre.leggauss(5)
+    halves = sum(np.sum(250.0 * w / (medium.V0 * (1.0 + medium.B * np.sin(
+        2.0 * np.pi * (c + 250.0 * x) / medium.P)))) for c in (250.0, 750.0))
+    flat = voyage.sail(medium, xy, max_depth=0)
+    assert flat.travel_time_s == pytest.approx(halves, rel=1e-13)
+    assert not flat.converged
+    assert abs(flat.travel_time_s - 1000.0 / (medium.V0 * np.sqrt(1.0 - medium.B ** 2))) \
+        <= flat.max_abs_error_estimate_s
+    short = voyage.sail(_Slowing(), np.array([[0.0, 0.0], [6000.0, 0.0]]), max_passes=2)
+    assert short.passes == 2 and not short.converged
+    assert voyage.sail(rp.uniform_medium(2.0), ZIGZAG, static=False).static is False
+
+
+def test_midpoint_passes_on_a_static_sea_and_a_closed_route():
+    """A static sea: one pass prices, the second sees no change; a route all on land the same."""
+    assert voyage.midpoint_times(rp.uniform_medium(2.0), ZIGZAG).passes == 2
+    land = LandMask([-1.0, 11.0], [-5.0, 5.0], [[True, True]] * 2)
+    sea = motion.Sea(speed_models.ConstantSpeed(10.0), land=land)
+    m = voyage.midpoint_times(sea, ZIGZAG)
+    assert m.passes == 2 and not m.feasible.any() and np.isinf(m.eta_s[1:]).all()
+    # The default limit is N + 2 passes: the growing current needs more to reach 1e-9.
+    ship = speed_models.ConstantSpeed(10.0)
+    x = np.cumsum(np.concatenate(([0.0], np.linspace(5000.0, 20000.0, 6))))
+    ramp = motion.Sea(ship, currents=_RampCurrent(2e-4))
+    assert voyage.midpoint_times(ramp, np.column_stack((x, 0.0 * x))).passes == 6 + 2
+
+
+def test_fast_legs_ground_speed_and_closed_midpoints():
+    """Legs under a second keep G = L / τ; a leg whose midpoint is on land: V 0, α = φ."""
+    r = voyage.sail(rp.uniform_medium(10.0), ZIGZAG)
+    np.testing.assert_allclose(r.ground_speed_ms, 10.0, rtol=1e-13)
+    land = LandMask([4.5, 5.5, 6.5], [-0.5, 0.5], [[False, True, False]] * 2)
+    sea = motion.Sea(speed_models.ConstantSpeed(10.0), land=land)
+    xy = np.array([[0.0, 0.0], [2.0, 0.0], [4.0, 0.0], [7.0, 1.0], [9.0, 0.0]])
+    r = voyage.sail(sea, xy)
+    assert r.water_speed_ms[2] == 0.0
+    assert r.heading[2] == pytest.approx(np.arctan2(1.0, 3.0), abs=1e-15)
+
+
+@pytest.mark.parametrize('call, message', [
+    (lambda m: voyage.sail(m, [[0.0, 0.0], [np.nan, 1.0]]), 'xy must be finite, got nan'),
+    (lambda m: voyage.sail(m, ZIGZAG, departure_time_s=np.inf),
+     'departure_time_s must be finite, got inf'),
+    (lambda m: voyage.sail(m, ZIGZAG, rtol=-1.0), 'rtol must be > 0, got -1.0'),
+    (lambda m: voyage.sail(m, ZIGZAG, rtol=1.0), 'rtol must be < 1, got 1.0'),
+    (lambda m: voyage.sail(m, ZIGZAG, case=1, chord_bearing=np.nan),
+     'chord_bearing must be finite, got nan'),
+    (lambda m: voyage.sail(m, ZIGZAG, max_depth=-1),
+     'max_depth must be an integer >= 0, got -1'),
+    (lambda m: voyage.sail(m, ZIGZAG, max_passes=1),
+     'max_passes must be an integer >= 2, got 1'),
+    (lambda m: voyage.midpoint_times(m, ZIGZAG, max_passes=0),
+     'max_passes must be an integer >= 1, got 0'),
+])
+def test_refusals_word_the_whole_message(call, message):
+    """Each refusal names its own parameter and the value given."""
+    with pytest.raises(ValueError) as info:
+        call(rp.uniform_medium(1.0))
+    assert str(info.value) == message
