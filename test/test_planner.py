@@ -161,3 +161,16 @@ def test_n_legs_keeps_the_global_search_start():
                                n_legs=80, method='newton')
     assert route.travel_time_s <= chord.travel_time_s * (1.0 + 1e-6)
     assert route.travel_time_s == pytest.approx(chord.travel_time_s, rel=1e-4)
+
+
+def test_great_circle_time_is_the_chord_sailed_whatever_the_legs():
+    # The great circle is one chart line at one course: its reported time is that line
+    # sailed (voyage.sail integrates it to 1e-6), the same as sailing it in the N legs.
+    from ship_routing.solve import voyage
+    sea = motion.Sea(hamilton_sea.benchmark_ship(2), hamilton_sea.HamiltonSea(hmax_ft=20.0))
+    start, goal = np.array(hamilton_sea.START_XY), np.array(hamilton_sea.GOAL_XY)
+    route = planner.plan_route(sea, start, goal, case=2, n_legs=40)
+    legs40 = np.column_stack([np.linspace(start[k], goal[k], 41) for k in (0, 1)])
+    sailed = voyage.sail(sea, legs40, case=2).travel_time_s
+    assert route.great_circle_time_s == pytest.approx(sailed, rel=3e-6)
+    assert route.great_circle_time_s > route.travel_time_s * 1.4     # through the storm

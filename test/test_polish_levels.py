@@ -66,3 +66,55 @@ def test_bad_level_options_are_named(bad, match):
     prob, frame, s, eta = _problem()
     with pytest.raises(ValueError, match=match):
         polish.optimise_levels(prob.medium, frame, s, eta, case=1, **bad)
+
+
+def _gridded_sea(cell_m):
+    """Return a gridded calm sea (waves 1 m from the west) of ``cell_m`` cells, a 10 kn ship."""
+    from ship_routing.sea.fields import WaveField
+    from ship_routing.sea.motion import Sea
+    from ship_routing.sea.speed_models import ConstantSpeed
+    x = np.arange(-10 * cell_m, 110 * cell_m + 1.0, cell_m)
+    y = np.arange(-30 * cell_m, 30 * cell_m + 1.0, cell_m)
+    hs = np.ones((y.size, x.size))
+    return Sea(ConstantSpeed(10.0), waves=WaveField(x, y, hs, np.ones_like(hs),
+                                                    np.zeros_like(hs)))
+
+
+def test_smoothing_is_skipped_where_its_step_is_below_the_grid_scale():
+    sea = _gridded_sea(1000.0)
+    assert polish.SMOOTH_MIN_RESOLUTION == 0.05
+    assert polish._smoothing_sees_the_sea(sea, 50.0)           # 5 % of a 1 km cell
+    assert not polish._smoothing_sees_the_sea(sea, 49.0)
+    assert polish._smoothing_sees_the_sea(rp.problem(2).medium, 1e-9)   # analytic
+
+
+@pytest.mark.parametrize('n_legs, smoothed', [(20, True), (400, False)])
+def test_fine_legs_on_a_grid_skip_the_smoothing_phase(monkeypatch, n_legs, smoothed):
+    # 100 km on 1 km cells: 20 legs of 5 km smooth with 0.1 x 5 km = 500 m steps (half a
+    # cell), 400 legs of 250 m would use 25 m steps (2.5 % of a cell): skipped.
+    sea = _gridded_sea(1000.0)
+    xy = np.array([(0.0, 0.0), (100e3, 0.0)])
+    frame = corridor.CurvedFrame(xy)
+    s, eta = corridor.corridor_stations(frame, xy, n_legs=n_legs)
+    calls = []
+    optimise = polish.optimise
+
+    def spy(*args, **kwargs):
+        calls.append(kwargs.get('fd_rel'))
+        return optimise(*args, **kwargs)
+    monkeypatch.setattr(polish, 'optimise', spy)
+    out = polish.optimise(sea, frame, s, eta, smooth_rel=0.1, max_iter=3)
+    assert (0.1 in calls) == smoothed
+    assert out.converged
+    # Calm uniform sea: the straight line at 10 kn.
+    assert out.travel_time_s == pytest.approx(100e3 / (10.0 * 1852.0 / 3600.0), rel=1e-12)
+
+
+def test_gain_rtol_ends_the_iteration():
+    prob, frame, s, eta = _problem(20)
+    full = polish.optimise(prob.medium, frame, s, eta, case=1, tol_m=1e-9)
+    one = polish.optimise(prob.medium, frame, s, eta, case=1, tol_m=1e-9, gain_rtol=1.0)
+    assert one.iterations == 1 and one.converged
+    assert one.message == 'converged in time: a step lowered T by < gain_rtol'
+    assert full.iterations > 1
+    assert one.travel_time_s > full.travel_time_s

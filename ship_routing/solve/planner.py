@@ -331,7 +331,7 @@ def _plan_on_corridors(sea, stations, *, case, spacing_m, n_legs, tol_m, max_ite
     firsts = []
     if bool(legs.segments_navigable(sea, start[0], start[1], goal[0], goal[1],
                                     departure_time_s)[0]):
-        firsts.append(('great_circle', np.array([start, goal])))
+        firsts.append(('great_circle', np.array([start, goal]), None))
     else:
         notes.append('the great circle crosses land or leaves the fields')
     if initial is not None:
@@ -339,7 +339,7 @@ def _plan_on_corridors(sea, stations, *, case, spacing_m, n_legs, tol_m, max_ite
         xy0 = np.column_stack(frame0.to_chart(stations.xi, eta0))
         if legs.segments_navigable(sea, xy0[:-1, 0], xy0[:-1, 1], xy0[1:, 0], xy0[1:, 1],
                                    departure_time_s).all():
-            firsts.append(('initial', xy0))
+            firsts.append(('initial', xy0, None))
         else:
             notes.append('initial estimate skipped: a leg crosses land or leaves the fields')
     found = None
@@ -356,18 +356,30 @@ def _plan_on_corridors(sea, stations, *, case, spacing_m, n_legs, tol_m, max_ite
                 # N legs asked for: the graph route in N pieces of its own length (the
                 # chord's spacing would give more pieces than N on a longer route).
                 graph_leg = float(np.sum(np.hypot(*np.diff(found.xy, axis=0).T))) / n_legs
-            firsts.append(('graph', resample_route(sea, found.xy, graph_leg, departure_time_s)))
+            firsts.append(('graph', resample_route(sea, found.xy, graph_leg, departure_time_s),
+                           found.xy))
         else:
             notes.append('global search: %s' % found.message)
     prepared = []
-    for name, xy in firsts:
+    for name, xy, shape in firsts:
         _checked(cancel)
         if name == 'great_circle' and n_legs is not None:
             xy = chord_xy
         try:
-            frame = corridor.CurvedFrame(xy)
-            s, eta = corridor.corridor_stations(
-                frame, xy, n_legs=n_legs, spacing_m=None if n_legs is not None else leg_m)
+            # The frame is a smoothed curve (σ a few % of the route): the graph's own
+            # polyline gives it as well as the resampled one, at a fraction of the points
+            # (1 n mi legs: 4000 vertices); the stations are then put on the resampled one.
+            spacing = None if n_legs is not None else leg_m
+            try:
+                frame = corridor.CurvedFrame(xy if shape is None else shape)
+                s, eta = corridor.corridor_stations(frame, xy, n_legs=n_legs,
+                                                    spacing_m=spacing)
+            except ValueError:
+                if shape is None:
+                    raise
+                frame = corridor.CurvedFrame(xy)
+                s, eta = corridor.corridor_stations(frame, xy, n_legs=n_legs,
+                                                    spacing_m=spacing)
         except ValueError as err:          # a route too sharp for its own corridor
             notes.append('%s start skipped: %s' % (name, err))
             continue
@@ -392,8 +404,10 @@ def _plan_on_corridors(sea, stations, *, case, spacing_m, n_legs, tol_m, max_ite
                 **polish_options)
         except polish.PolishCancelled:
             raise PlanCancelled('the plan was cancelled while polishing') from None
-    great_circle = voyage.sail(sea, chord_xy, departure_time_s=departure_time_s, case=case,
-                               chord_bearing=frame0.bearing)
+    # The great circle is one straight chart line at one course: sailed as a single leg
+    # (the integration splits it where the sea needs), the same time as its N legs.
+    great_circle = voyage.sail(sea, np.array([start, goal]), departure_time_s=departure_time_s,
+                               case=case, chord_bearing=frame0.bearing)
     gc_ok = legs.segments_navigable(sea, chord_xy[:-1, 0], chord_xy[:-1, 1], chord_xy[1:, 0],
                                     chord_xy[1:, 1], departure_time_s).all()
     gc_time = float(great_circle.travel_time_s) if gc_ok else float('inf')

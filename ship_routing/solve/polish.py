@@ -69,6 +69,11 @@ CUTS_BEFORE_FREEZE = 3
 TRUST_LEGS = 4.0
 #: Armijo constant of the line search.
 ARMIJO = 1e-4
+#: The smoothing phase (``smooth_rel``) ends when a step the line search cut lowered T by
+#: less than this (relative): it only prepares the exact phase, which refines from there.
+SMOOTH_GAIN_RTOL = 1e-7
+#: A smoothing step below this fraction of a gridded sea's resolution is skipped.
+SMOOTH_MIN_RESOLUTION = 0.05
 #: A coarse level of :func:`optimise_levels` has at least this many legs (coarser, its long
 #: legs see little of the sea: on the realistic seas 4 legs of 1000 n mi cost a third of the
 #: polish and led to worse basins as often as to better ones).
@@ -425,6 +430,21 @@ def _newton_step(g, diag, off, fixed):
     return d, shift
 
 
+def _smoothing_sees_the_sea(sea, step_m):
+    """
+    Return False when a smoothing step of ``step_m`` is too fine to see a gridded sea's kinks.
+
+    A gridded sea varies on the scale of its grid (``sea.resolution_m()``):
+    finite differences narrower than ``SMOOTH_MIN_RESOLUTION`` of it see the
+    same local slope as the exact ones (1 n mi legs on a 20 n mi grid), so a
+    smoothing phase there only repeats the exact phase's work.  An analytic
+    sea (no resolution) is always smoothed.
+    """
+    resolution = getattr(sea, 'resolution_m', None)
+    resolution = resolution() if callable(resolution) else None
+    return resolution is None or step_m >= SMOOTH_MIN_RESOLUTION * float(resolution)
+
+
 def _validate_stations(frame, s, eta0):
     """Return s, η0 as float arrays or raise ValueError naming the bad one."""
     s = np.array(s, dtype=float)
@@ -441,7 +461,8 @@ def _validate_stations(frame, s, eta0):
 
 def optimise(sea, frame, s, eta0, *, case=2, departure_time_s=0.0, quadrature=3, tol_m=1.852,
              max_iter=50, cancel=None, time_dependent=None, fd_rel=FD_REL, hess_rel=HESS_REL,
-             max_step_m=None, step_m=None, smooth_rel=None, time_rtol=TIME_STALL_RTOL):
+             max_step_m=None, step_m=None, smooth_rel=None, time_rtol=TIME_STALL_RTOL,
+             gain_rtol=None):
     """
     Return the :class:`Polished` route minimising the discrete T(η) on stations s.
 
@@ -468,16 +489,21 @@ def optimise(sea, frame, s, eta0, *, case=2, departure_time_s=0.0, quadrature=3,
     ``smooth_rel`` (e.g. 0.1, as the relaxation's finite differences): first
     run Newton with both steps that large (a kink of the sea seen as a
     curvature), to ``smooth_rel`` times the mean leg / 100, then the exact
-    derivatives from there; ``iterations`` counts both.
+    derivatives from there; ``iterations`` counts both.  The smoothing phase
+    stops when a step gains less than ``SMOOTH_GAIN_RTOL``·T, and is skipped
+    where its step is below ``SMOOTH_MIN_RESOLUTION`` of a gridded sea's
+    resolution.  ``gain_rtol`` (default None): stop when any step lowers T by
+    less than that fraction.
     """
     s, eta = _validate_stations(frame, s, eta0)
-    if smooth_rel is not None:
+    if smooth_rel is not None and _smoothing_sees_the_sea(sea, smooth_rel * frame.length_m
+                                                          / (s.size - 1)):
         rough = optimise(sea, frame, s, eta, case=case, departure_time_s=departure_time_s,
                          quadrature=quadrature, tol_m=max(tol_m, 1e-2 * smooth_rel
                                                           * frame.length_m / (s.size - 1)),
                          max_iter=max_iter, cancel=cancel, time_dependent=time_dependent,
                          fd_rel=smooth_rel, hess_rel=smooth_rel, max_step_m=max_step_m,
-                         step_m=step_m, time_rtol=time_rtol)
+                         step_m=step_m, time_rtol=time_rtol, gain_rtol=SMOOTH_GAIN_RTOL)
         if rough.feasible:
             fine = optimise(sea, frame, s, rough.eta, case=case,
                             departure_time_s=departure_time_s, quadrature=quadrature,
@@ -552,6 +578,10 @@ def optimise(sea, frame, s, eta0, *, case=2, departure_time_s=0.0, quadrature=3,
         if not full and before - total < time_rtol * total:
             converged = True
             message = 'converged in time at a kink: a cut step lowered T by < time_rtol'
+            break
+        if gain_rtol is not None and before - total < gain_rtol * total:
+            converged = True
+            message = 'converged in time: a step lowered T by < gain_rtol'
             break
         if step < tol_m and before - total < CRAWL_RTOL * total:
             # Along a kink the steps stay shorter than the tolerance and each gains
