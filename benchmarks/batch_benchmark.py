@@ -54,16 +54,20 @@ def main(argv=None):
     # Warm both paths once (numba's cache, imports), outside the timings.
     batch.sweep(ship, fields, start, goal, settings, departures[:1], serial=True)
 
-    began = time.perf_counter()
+    load_before = os.getloadavg()[0]
+    began, cpu = time.perf_counter(), time.process_time()
     serial = batch.sweep(ship, fields, start, goal, settings, departures, serial=True)
-    serial_s = time.perf_counter() - began
+    serial_s, serial_cpu_s = time.perf_counter() - began, time.process_time() - cpu
 
     with batch.client(n_workers=args.workers) as client:     # the LocalCluster of batch.run
         batch.sweep(ship, fields, start, goal, settings, departures[:args.workers],
                     client=client)                        # warm every worker
+        cpu = client.run(time.process_time)
         began = time.perf_counter()
         dask = batch.sweep(ship, fields, start, goal, settings, departures, client=client)
         dask_s = time.perf_counter() - began
+        workers_cpu_s = sum(client.run(time.process_time).values()) - sum(cpu.values())
+    load_after = os.getloadavg()[0]
 
     same = all(a.route is not None and b.route is not None
                and a.route.travel_time_s == b.route.travel_time_s
@@ -82,6 +86,10 @@ def main(argv=None):
         'worker_plan_ms_median': 1e3 * statistics.median(worker_s),
         'worker_over_parent_plan': statistics.median(worker_s) / statistics.median(plan_s),
         'worker_busy_fraction': sum(worker_s) / (args.workers * dask_s),
+        'serial_cpu_ms_per_plan': 1e3 * serial_cpu_s / args.departures,
+        'worker_cpu_ms_per_plan': 1e3 * workers_cpu_s / args.departures,
+        'cpu_bound_speed_up': args.workers * serial_cpu_s / workers_cpu_s,
+        'load_before': load_before, 'load_after': load_after,
         'tasks_per_plan': 1, 'bytes_scattered_per_worker': scattered,
         'bytes_per_task': per_task, 'bitwise_equal': bool(same),
         'best_departure_h': s_to_h(best['departure_time_s']),
@@ -93,13 +101,18 @@ def main(argv=None):
     for key, fmt in (('serial_s', '%.2f s'), ('dask_s', '%.2f s'), ('speed_up', '%.2fx'),
                      ('plan_ms_median', '%.0f ms'), ('plan_ms_max', '%.0f ms'),
                      ('worker_plan_ms_median', '%.0f ms'), ('worker_over_parent_plan', '%.2fx'),
-                     ('worker_busy_fraction', '%.2f'),
+                     ('worker_busy_fraction', '%.2f'), ('serial_cpu_ms_per_plan', '%.0f ms'),
+                     ('worker_cpu_ms_per_plan', '%.0f ms'), ('cpu_bound_speed_up', '%.2fx'),
+                     ('load_before', '%.2f'), ('load_after', '%.2f'),
                      ('tasks_per_plan', '%d'), ('bytes_scattered_per_worker', '%d B'),
                      ('bytes_per_task', '%d B'), ('bitwise_equal', '%s'),
                      ('best_departure_h', '%.0f h'), ('best_travel_time_h', '%.2f h')):
         print('%-28s %12s' % (key, fmt % rows[key]))
     ideal = args.workers
-    print('\nScaling: one task per plan, the forecast scattered once per worker '
+    print('\nCPU seconds per plan in this process and in the workers (their whole '
+          'processes); cpu_bound_speed_up = workers x their ratio, the speed-up '
+          'when nothing else uses the cores; load_* = the 1-minute load average.')
+    print('Scaling: one task per plan, the forecast scattered once per worker '
           '(%.1f MB), %d B sent per task; the speed-up is bound by the workers (ideal %dx)'
           ' and the serial part (submit, gather, the first numba load per worker).'
           % (scattered / 1e6, per_task, ideal))
