@@ -137,3 +137,35 @@ def test_bad_polylines_raise():
     back = np.array([[0.0, 0.0], [60.0, 1.0], [40.0, 2.0], [100.0, 0.0]])
     with pytest.raises(ValueError, match='advance'):
         corridor_stations(CurvedFrame([back[0], back[-1]]), back, n_legs=6)
+
+
+@pytest.mark.parametrize('wiggle', [0.0, 2e4, 2e5])
+def test_gentle_routes_skip_the_pairwise_check_with_the_same_half_width(monkeypatch, wiggle):
+    # Tangents within 50° of the chord: no far part of the curve can come back within two
+    # half-widths, so the pairwise distances (forced below) do not change the half-width.
+    from ship_routing.solve import corridor
+    t = np.linspace(0.0, 1.0, 70)
+    xy = np.column_stack((t * 8.9e6, 1e6 * np.sin(np.pi * t) + wiggle * np.sin(40 * t)))
+    fast = CurvedFrame(xy)
+    calls = []
+    hypot = np.hypot
+
+    def spy(*args, **kwargs):
+        calls.append(np.shape(args[0]))
+        return hypot(*args, **kwargs)
+    monkeypatch.setattr(corridor.np, 'hypot', spy)
+    again = CurvedFrame(xy)
+    assert again.half_width_m == fast.half_width_m
+    square = [c for c in calls if len(c) == 2 and c[0] == c[1] and c[0] > 100]
+    d1 = fast._d1(np.linspace(0.0, fast.length_m, 2000))
+    steep = np.min(d1[:, 0] / np.hypot(*d1.T)) < 2.0 / np.pi
+    assert bool(square) == steep            # the (k, k) distance matrix only when steep
+
+
+def test_a_route_that_comes_back_is_held_by_its_own_gap():
+    # Out 100 km, across 6 km, back: a far part of the curve 6 km away bounds the half-width
+    # by half that gap (the check the gentle routes skip).
+    xy = np.array([(0.0, 0.0), (100e3, 0.0), (100e3, 6e3), (20e3, 6e3), (20e3, 30e3),
+                   (150e3, 30e3)])
+    frame = CurvedFrame(xy, smoothing_m=500.0)
+    assert frame.half_width_m <= 3.1e3

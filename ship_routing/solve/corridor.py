@@ -171,9 +171,14 @@ class CurvedFrame:
         # Globally unique too: half the least distance between parts of the curve
         # that come back near each other (further apart along it than π half-widths).
         # (On at most GLOBAL_POINTS samples, their spacing taken off the distances.)
+        # Not needed when every tangent is within acos(2/π) ≈ 50° of the chord: then two
+        # points Δs > π·h apart along the curve are more than cos·Δs > 2h apart along
+        # the chord, so no far part comes within 2h and h stands.
+        cos_chord = (d1 @ along) / np.hypot(*d1.T)
         k = np.unique(np.linspace(0, dense.size - 1, min(dense.size, GLOBAL_POINTS)).astype(int))
         ss, pp = dense[k], pts_dense[k]
-        far = np.abs(ss[:, None] - ss[None, :]) > np.pi * min(half, self.length_m)
+        far = np.abs(ss[:, None] - ss[None, :]) > np.pi * min(half, self.length_m) \
+            if float(cos_chord.min()) < 2.0 / np.pi else np.zeros((1, 1), dtype=bool)
         if far.any():
             dist = np.hypot(pp[:, None, 0] - pp[None, :, 0], pp[:, None, 1] - pp[None, :, 1])
             spacing = float(np.max(np.diff(ss))) if ss.size > 1 else 0.0
