@@ -59,3 +59,14 @@ def test_segment_leaving_the_box_is_not_cleared_by_the_box():
                                 np.array([0.0])) is None
     assert graph._inside_bounds(sea, np.array([1e3]), np.array([0.0]), np.array([60e3]),
                                 np.array([20e3])) == (0.0, 60e3, -20e3, 20e3)
+
+
+def test_unique_ints_is_numpys_unique():
+    rng = np.random.default_rng(5)
+    for values in (rng.integers(0, 50, 1000), rng.integers(-5, 10**12, 300),
+                   np.arange(7)[::-1], np.zeros(0, dtype=np.int64), np.array([3])):
+        want, inv = np.unique(values, return_inverse=True)
+        got, got_inv = graph._unique_ints(values, return_inverse=True)
+        np.testing.assert_array_equal(got, want)
+        np.testing.assert_array_equal(got_inv, inv)
+        np.testing.assert_array_equal(graph._unique_ints(values), want)

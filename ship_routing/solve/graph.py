@@ -450,13 +450,33 @@ def _navigable_pairs(sea, lat, offsets, pairs, t, resolution):
     if RASTER_PREFILTER:
         good, (edge, lo, hi) = _clear_of_hazards(sea, lat, resolution, ax, ay, bx, by, t)
         if edge.size:
-            near = np.unique(edge)
+            near = _unique_ints(edge)
             good[near] = _stretches_navigable(sea, ax, ay, bx, by, t, dense, edge, lo, hi) \
                 & ~legs.segments_on_land(sea, ax[near], ay[near], bx[near], by[near])
     else:
         good = legs.segments_navigable(sea, ax, ay, bx, by, t, dense)
     splits = np.cumsum(sizes)[:-1]
     return [(a[g], b[g]) for (a, b), g in zip(pairs, np.split(good, splits))]
+
+
+def _unique_ints(values, return_inverse=False):
+    """
+    Return ``np.unique(values)`` of an integer array (and the inverse), by one sort.
+
+    The same answer as :func:`numpy.unique`, whose hash-based path for integers
+    was several times slower here (a million keys of a few thousand edges).
+    """
+    values = np.asarray(values)
+    order = np.argsort(values, kind='stable')
+    ordered = values[order]
+    first = np.ones(ordered.size, dtype=bool)
+    first[1:] = ordered[1:] != ordered[:-1]
+    unique = ordered[first]
+    if not return_inverse:
+        return unique
+    inverse = np.empty(values.size, dtype=np.intp)
+    inverse[order] = np.cumsum(first) - 1
+    return unique, inverse
 
 
 def _stretches_navigable(sea, ax, ay, bx, by, t, step, edge, lo, hi):
@@ -467,7 +487,7 @@ def _stretches_navigable(sea, ax, ay, bx, by, t, step, edge, lo, hi):
     points at fractions ``k/(n − 1)``), but only those whose fraction lies
     in one of the edge's stretches ``[lo, hi]``; the rest are known clear.
     """
-    ids, inverse = np.unique(edge, return_inverse=True)
+    ids, inverse = _unique_ints(edge, return_inverse=True)
     length = np.hypot(bx[ids] - ax[ids], by[ids] - ay[ids])
     counts = legs.sample_count(length, step)
     last = (counts - 1)[inverse]
@@ -477,7 +497,7 @@ def _stretches_navigable(sea, ax, ay, bx, by, t, step, edge, lo, hi):
     owner = np.repeat(inverse, span)
     first = np.concatenate(([0], np.cumsum(span)[:-1]))
     k = np.repeat(k0, span) + (np.arange(owner.size) - np.repeat(first, span))
-    key = np.unique(owner * (int(counts.max()) + 1) + k)
+    key = _unique_ints(owner * (int(counts.max()) + 1) + k)
     owner, k = np.divmod(key, int(counts.max()) + 1)
     e = ids[owner]
     frac = k / (counts[owner] - 1.0)
