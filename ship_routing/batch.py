@@ -169,22 +169,27 @@ def client(given=None, scheduler=None, n_workers=None):
     Yield a Dask client: ``given``, one connected to ``scheduler``, or a LocalCluster's.
 
     The LocalCluster (``n_workers``, default the cores; one thread each, on
-    127.0.0.1, no dashboard, ``WORKER_ENV``, this module preloaded so that
-    every worker runs :func:`tune_malloc`) and a connection made here are
-    closed when the block ends; a given client is left open.
+    127.0.0.1, no dashboard nor profiler, ``WORKER_ENV``, this module
+    preloaded so that every worker runs :func:`tune_malloc`) and a
+    connection made here are closed when the block ends; a given client is
+    left open.
     """
     if given is not None:
         yield given
         return
+    import dask
     from dask.distributed import Client, LocalCluster
     if scheduler is not None:
         with Client(scheduler) as connected:
             yield connected
         return
     n = n_workers or os.cpu_count() or 1
-    with LocalCluster(n_workers=n, threads_per_worker=1, processes=True, host='127.0.0.1',
-                      dashboard_address=None, env=dict(WORKER_ENV),
-                      preload=[__name__]) as cluster, Client(cluster) as local:
+    # No dashboard, so no one reads the workers' statistical profile (3 % of their CPU).
+    with dask.config.set({'distributed.worker.profile.enabled': False}):
+        cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
+                               host='127.0.0.1', dashboard_address=None, env=dict(WORKER_ENV),
+                               preload=[__name__])
+    with cluster, Client(cluster) as local:
         yield local
 
 

@@ -165,7 +165,8 @@ def test_serial_and_dask_localcluster_give_bitwise_equal_routes():
     with batch.client(n_workers=2) as client:
         dask = batch.sweep(SHIP, sea, START, GOAL, SETTINGS, departures, client=client)
         faults = client.run(_fault_probe)
-    assert len(faults) == 2
+        profiled = client.run(lambda dask_worker: 'profile' in dask_worker.periodic_callbacks)
+    assert len(faults) == 2 and not any(profiled.values())      # no dashboard reads it
     if sys.platform.startswith('linux'):
         assert all(f < 256 for f in faults.values()), faults
     assert dask.best == serial.best
