@@ -192,7 +192,8 @@ def _add_run_options(parser):
                      help='plan in this process, without Dask')
     how.add_argument('--scheduler', metavar='ADDRESS',
                      help='plan on the Dask cluster at ADDRESS (e.g. tcp://10.0.0.5:8786); '
-                          'its workers need ship_routing installed')
+                          'its workers need ship_routing installed, and plan up to twice as '
+                          'fast started with dask worker ... --preload ship_routing.batch')
     how.add_argument('--workers', type=int, metavar='N',
                      help='plan on a LocalCluster of N worker processes on 127.0.0.1 '
                           '(default: one per core), started and stopped by the command')
