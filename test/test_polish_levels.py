@@ -118,17 +118,3 @@ def test_gain_rtol_ends_the_iteration():
     assert one.message == 'converged in time: a step lowered T by < gain_rtol'
     assert full.iterations > 1
     assert one.travel_time_s > full.travel_time_s
-
-
-def test_hamiltons_smooth_open_sea_is_not_smoothed():
-    from ship_routing.sea import hamilton_sea
-    from ship_routing.sea.motion import Sea
-    sea = Sea(hamilton_sea.benchmark_ship(2), hamilton_sea.HamiltonSea(hmax_ft=20.0))
-    assert not polish._smoothing_sees_the_sea(sea, 1e6)
-    # With land it is smoothed again (the coast is a kink of the travel time).
-    from ship_routing.sea.fields import LandMask
-    x = np.linspace(-1e6, 10e6, 12)
-    land = LandMask(x, x, np.zeros((12, 12), dtype=bool))
-    with_land = Sea(hamilton_sea.benchmark_ship(2), hamilton_sea.HamiltonSea(hmax_ft=20.0),
-                    land=land)
-    assert polish._smoothing_sees_the_sea(with_land, 1e6)

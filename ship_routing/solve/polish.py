@@ -437,13 +437,9 @@ def _smoothing_sees_the_sea(sea, step_m):
     A gridded sea varies on the scale of its grid (``sea.resolution_m()``):
     finite differences narrower than ``SMOOTH_MIN_RESOLUTION`` of it see the
     same local slope as the exact ones (1 n mi legs on a 20 n mi grid), so a
-    smoothing phase there only repeats the exact phase's work.  Hamilton's
-    analytic sea (smooth, no land: see :func:`_needs_dense_check`) is never
-    smoothed, any other analytic medium (no resolution, e.g. SPEC §4 problem
-    5's band edge) always.
+    smoothing phase there only repeats the exact phase's work.  An analytic
+    sea (no resolution) is always smoothed.
     """
-    if not _needs_dense_check(sea):
-        return False                # Hamilton's analytic sea: smooth, navigable everywhere
     resolution = getattr(sea, 'resolution_m', None)
     resolution = resolution() if callable(resolution) else None
     return resolution is None or step_m >= SMOOTH_MIN_RESOLUTION * float(resolution)
