@@ -118,3 +118,40 @@ def test_gain_rtol_ends_the_iteration():
     assert one.message == 'converged in time: a step lowered T by < gain_rtol'
     assert full.iterations > 1
     assert one.travel_time_s > full.travel_time_s
+
+
+def _kink_problem():
+    """Return a medium whose optimum rides a kink: speed 1 on y = 0.3, 1/(1 + 2|y − 0.3|) off."""
+    medium = rp.ZermeloMedium(lambda x, y: 1.0 / (1.0 + 2.0 * np.abs(y - 0.3)))
+    bent = np.array([(0.0, 0.3), (2.0, 0.8), (4.0, 0.3)])
+    frame = corridor.CurvedFrame(bent)
+    s, eta = corridor.corridor_stations(frame, bent, n_legs=40)
+    return medium, frame, s, eta            # exact answer: the line y = 0.3, T = 4
+
+
+def test_a_cut_step_with_the_exact_hessian_backs_off_to_the_wide_one(monkeypatch):
+    medium, frame, s, eta = _kink_problem()
+    errors = {}
+    for back in (True, False):
+        monkeypatch.setattr(polish, 'HESS_BACKOFF', back)
+        out = polish.optimise(medium, frame, s, eta, case=1, tol_m=1e-6, max_iter=50)
+        errors[back] = out.travel_time_s - 4.0
+    # The exact curvature at a kink is that of the legs' lengths only: Newton with it
+    # overshoots across the kink and is cut every step; the wide Hessian sees the kink.
+    assert 0.0 < errors[True] < 3e-4 < 1e-3 < errors[False]
+
+
+def test_smoothing_then_exact_phase_converges_on_the_kink():
+    medium, frame, s, eta = _kink_problem()
+    out = polish.optimise(medium, frame, s, eta, case=1, tol_m=1e-6, smooth_rel=0.1)
+    assert out.converged
+    assert 0.0 <= out.travel_time_s - 4.0 < 1e-5
+    assert np.max(np.abs(out.xy[:, 1] - 0.3)) < 1e-5
+
+
+def test_linear_stop_ends_a_phase_whose_steps_shrink_slowly():
+    medium, frame, s, eta = _kink_problem()
+    out = polish.optimise(medium, frame, s, eta, case=1, tol_m=1e-6, linear_stop=0.0)
+    assert out.message == 'stopped: the steps shrink only linearly'
+    assert out.iterations == polish.LINEAR_STEPS + 1
+    assert polish.SMOOTH_LINEAR_RATIO == 0.6 and polish.LINEAR_STEPS == 4

@@ -72,6 +72,13 @@ ARMIJO = 1e-4
 #: The smoothing phase (``smooth_rel``) ends when a step the line search cut lowered T by
 #: less than this (relative): it only prepares the exact phase, which refines from there.
 SMOOTH_GAIN_RTOL = 1e-7
+#: The smoothing phase also stops after LINEAR_STEPS steps each longer than this fraction
+#: of the one before (linear convergence: the exact phase does better from there).
+SMOOTH_LINEAR_RATIO = 0.6
+LINEAR_STEPS = 4
+#: A step the line search had to cut, taken with the exact Hessian, brings back the wide
+#: one (the exact curvature at a kink is only the legs' geometry: Newton overshoots it).
+HESS_BACKOFF = True
 #: A smoothing step below this fraction of a gridded sea's resolution is skipped.
 SMOOTH_MIN_RESOLUTION = 0.05
 #: A coarse level of :func:`optimise_levels` has at least this many legs (coarser, its long
@@ -462,7 +469,7 @@ def _validate_stations(frame, s, eta0):
 def optimise(sea, frame, s, eta0, *, case=2, departure_time_s=0.0, quadrature=3, tol_m=1.852,
              max_iter=50, cancel=None, time_dependent=None, fd_rel=FD_REL, hess_rel=HESS_REL,
              max_step_m=None, step_m=None, smooth_rel=None, time_rtol=TIME_STALL_RTOL,
-             gain_rtol=None):
+             gain_rtol=None, linear_stop=None):
     """
     Return the :class:`Polished` route minimising the discrete T(η) on stations s.
 
@@ -493,7 +500,10 @@ def optimise(sea, frame, s, eta0, *, case=2, departure_time_s=0.0, quadrature=3,
     stops when a step gains less than ``SMOOTH_GAIN_RTOL``·T, and is skipped
     where its step is below ``SMOOTH_MIN_RESOLUTION`` of a gridded sea's
     resolution.  ``gain_rtol`` (default None): stop when any step lowers T by
-    less than that fraction.
+    less than that fraction; ``linear_stop`` (default None; the smoothing
+    phase's ``SMOOTH_LINEAR_RATIO``): stop after ``LINEAR_STEPS`` steps each
+    longer than that fraction of the one before.  A step cut by the line
+    search with the exact Hessian brings back the wide one (``HESS_BACKOFF``).
     """
     s, eta = _validate_stations(frame, s, eta0)
     if smooth_rel is not None and _smoothing_sees_the_sea(sea, smooth_rel * frame.length_m
@@ -503,7 +513,8 @@ def optimise(sea, frame, s, eta0, *, case=2, departure_time_s=0.0, quadrature=3,
                                                           * frame.length_m / (s.size - 1)),
                          max_iter=max_iter, cancel=cancel, time_dependent=time_dependent,
                          fd_rel=smooth_rel, hess_rel=smooth_rel, max_step_m=max_step_m,
-                         step_m=step_m, time_rtol=time_rtol, gain_rtol=SMOOTH_GAIN_RTOL)
+                         step_m=step_m, time_rtol=time_rtol, gain_rtol=SMOOTH_GAIN_RTOL,
+                         linear_stop=SMOOTH_LINEAR_RATIO)
         if rough.feasible:
             fine = optimise(sea, frame, s, rough.eta, case=case,
                             departure_time_s=departure_time_s, quadrature=quadrature,
@@ -528,6 +539,7 @@ def optimise(sea, frame, s, eta0, *, case=2, departure_time_s=0.0, quadrature=3,
     ends = np.zeros(n + 1, dtype=bool)
     ends[0] = ends[-1] = True
     radius = TRUST_LEGS * frame.length_m / n
+    wide_hh = prob.hh
     total, tau, etas = prob.evaluate(eta)
     nav = prob.navigable(eta, etas)
     frozen = ends.copy()
@@ -575,6 +587,8 @@ def optimise(sea, frame, s, eta0, *, case=2, departure_time_s=0.0, quadrature=3,
         steps.append(step)
         if full and step < HESS_SWITCH * prob.hh:
             prob.hh = prob.h            # close in: the exact Hessian (quadratic steps)
+        elif not full and prob.hh < wide_hh and HESS_BACKOFF:
+            prob.hh = wide_hh           # cut with the exact Hessian: a kink; the wide one again
         if not full and before - total < time_rtol * total:
             converged = True
             message = 'converged in time at a kink: a cut step lowered T by < time_rtol'
@@ -582,6 +596,13 @@ def optimise(sea, frame, s, eta0, *, case=2, departure_time_s=0.0, quadrature=3,
         if gain_rtol is not None and before - total < gain_rtol * total:
             converged = True
             message = 'converged in time: a step lowered T by < gain_rtol'
+            break
+        if linear_stop is not None and len(steps) > LINEAR_STEPS and \
+                all(steps[-k] > linear_stop * steps[-k - 1] for k in range(1, LINEAR_STEPS + 1)):
+            # Steps shrinking only linearly (a kink, or differences too wide for the
+            # curvature): the phase has done what it can.
+            converged = True
+            message = 'stopped: the steps shrink only linearly'
             break
         if step < tol_m and before - total < CRAWL_RTOL * total:
             # Along a kink the steps stay shorter than the tolerance and each gains
