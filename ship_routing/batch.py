@@ -185,12 +185,32 @@ def client(given=None, scheduler=None, n_workers=None):
         return
     n = n_workers or os.cpu_count() or 1
     # No dashboard, so no one reads the workers' statistical profile (3 % of their CPU).
-    with dask.config.set({'distributed.worker.profile.enabled': False}):
+    with dask.config.set({'distributed.worker.profile.enabled': False}), _environment_kept():
         cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
                                host='127.0.0.1', dashboard_address=None, env=dict(WORKER_ENV),
                                preload=[__name__])
     with cluster, Client(cluster) as local:
         yield local
+
+
+@contextlib.contextmanager
+def _environment_kept():
+    """
+    Undo the block's changes to ``os.environ``.
+
+    Dask's nanny writes its ``pre-spawn-environ`` (``MALLOC_TRIM_THRESHOLD_``,
+    ``PYTHONHASHSEED``, BLAS threads) into this process's environment to
+    spawn a worker and leaves it there, for every process started later.
+    """
+    before = dict(os.environ)
+    try:
+        yield
+    finally:
+        for key in set(os.environ) | set(before):
+            if key not in before:
+                del os.environ[key]
+            elif os.environ.get(key) != before[key]:
+                os.environ[key] = before[key]
 
 
 def run(jobs, seas, *, serial=False, client=None, scheduler=None, n_workers=None,

@@ -162,7 +162,9 @@ def test_serial_and_dask_localcluster_give_bitwise_equal_routes():
     sea = batch.SeaFields(waves=_storm_passes(30.0))
     departures = h_to_s(np.array([0.0, 12.0, 24.0, 36.0]))
     serial = batch.sweep(SHIP, sea, START, GOAL, SETTINGS, departures, serial=True)
+    environment = dict(os.environ)
     with batch.client(n_workers=2) as client:
+        assert dict(os.environ) == environment       # not Dask's MALLOC_TRIM_THRESHOLD_ etc.
         dask = batch.sweep(SHIP, sea, START, GOAL, SETTINGS, departures, client=client)
         faults = client.run(_fault_probe)
         profiled = client.run(lambda dask_worker: 'profile' in dask_worker.periodic_callbacks)
