@@ -3,6 +3,7 @@
 """Great circle, rhumb line and Ranta's composite against known answers (SPEC §2.3)."""
 
 import math
+import warnings
 
 import numpy as np
 import pyproj
@@ -259,3 +260,136 @@ def test_bad_input_names_the_parameter(call, name):
     """Bad input raises ValueError naming the parameter."""
     with pytest.raises(ValueError, match=name):
         call()
+
+
+@pytest.mark.parametrize('call, message', [
+    (lambda: sailings.great_circle(91.0, 0.0, 0.0, 0.0),
+     'lat1 must be within [-90, 90] degrees, got 91.0'),
+    (lambda: sailings.great_circle(float('nan'), 0.0, 0.0, 0.0), 'lat1 must be finite, got nan'),
+    (lambda: sailings.great_circle(0.0, float('nan'), 0.0, 0.0), 'lon1 must be finite, got nan'),
+    (lambda: sailings.great_circle(0.0, 0.0, float('nan'), 0.0), 'lat2 must be finite, got nan'),
+    (lambda: sailings.great_circle(0.0, 0.0, 0.0, float('inf')), 'lon2 must be finite, got inf'),
+    (lambda: sailings.rhumb_line(90.0, 0.0, 0.0, 0.0),
+     'lat1 must be strictly between -90 and 90 degrees, got 90.0'),
+    (lambda: sailings.composite_rhumb(0.0, 0.0, -90.0, 0.0),
+     'lat2 must be strictly between -90 and 90 degrees, got -90.0'),
+    (lambda: sailings.isometric_latitude(90.0),
+     'lat_deg must be strictly between -90 and 90 degrees, got 90.0'),
+    (lambda: sailings.parallel_radius_m(-90.5),
+     'lat_deg must be within [-90, 90] degrees, got -90.5'),
+    (lambda: sailings.destination(float('nan'), 0.0, 0.0, 0.0), 'lat must be finite, got nan'),
+    (lambda: sailings.destination(0.0, float('inf'), 0.0, 0.0), 'lon must be finite, got inf'),
+    (lambda: sailings.destination(0.0, 0.0, float('nan'), 0.0),
+     'course_deg must be finite, got nan'),
+    (lambda: sailings.destination(0.0, 0.0, 0.0, float('-inf')),
+     'distance_m must be finite, got -inf'),
+    (lambda: sailings.great_circle_points(0.0, 0.0, 10.0, 0.0, n=1),
+     'n must be an integer >= 2, got 1'),
+    (lambda: sailings.great_circle(0.0, 0.0, 10.0, 0.0, earth='mars'),
+     "earth must be one of ('sphere', 'wgs84'), got 'mars'"),
+])
+def test_refusals_word_the_whole_message(call, message):
+    """Each refusal names the parameter, the rule and the value, word for word."""
+    with pytest.raises(ValueError) as err:
+        call()
+    assert str(err.value) == message
+
+
+def test_a_pole_is_a_position_where_no_rhumb_line_is_asked():
+    """Great circles, destinations and parallel radii accept the poles (90° exactly)."""
+    quarter = sailings.NAVIGATOR_RADIUS_M * math.pi / 2.0
+    gc = sailings.great_circle(90.0, 0.0, 0.0, 30.0)
+    assert gc.distance_m == pytest.approx(quarter, rel=1e-12)
+    assert gc.final_course_deg == pytest.approx(180.0, abs=1e-9)
+    assert sailings.great_circle(-90.0, 0.0, 0.0, 0.0).distance_m == pytest.approx(quarter,
+                                                                                   rel=1e-12)
+    # R·cos 90° is zero but for cos's rounding (6e-17 of R).
+    assert sailings.parallel_radius_m(90.0) == pytest.approx(0.0, abs=1e-6)
+    lat, _ = sailings.destination(-90.0, 0.0, 0.0, quarter)
+    assert lat == pytest.approx(0.0, abs=1e-9)
+
+
+def test_the_default_earth_is_the_navigators_sphere():
+    """Every ``earth`` defaults to the sphere: e = 0, ψ = arsinh(tan φ), r = R cos φ."""
+    radius = sailings.NAVIGATOR_RADIUS_M
+    assert sailings.eccentricity() == 0.0
+    f = 1.0 / 298.257223563                                  # WGS84's flattening
+    assert sailings.eccentricity('wgs84') == pytest.approx(math.sqrt(f * (2.0 - f)), rel=1e-12)
+    assert sailings.isometric_latitude(40.0) == pytest.approx(
+        math.asinh(math.tan(math.radians(40.0))), rel=1e-14)
+    assert sailings.parallel_radius_m(60.0) == pytest.approx(0.5 * radius, rel=1e-14)
+    # Ten degrees of arc east along the equator, 600 n mi on the navigator's sphere.
+    lat, lon = sailings.destination(0.0, -175.0, 90.0, 600.0 * NM_M)
+    assert (lat, lon) == pytest.approx((0.0, -165.0), abs=1e-9)
+    assert isinstance(lat, float) and isinstance(lon, float)
+
+
+def test_two_great_circle_points_are_the_end_points():
+    """Two points (n = 2, the fewest allowed) are the departure and the arrival."""
+    lats, lons = sailings.great_circle_points(10.0, 20.0, -5.0, 190.0, n=2)
+    assert lats.tolist() == [10.0, -5.0]
+    assert lons.tolist() == [20.0, -170.0]
+
+
+def test_a_due_north_course_is_000_not_360():
+    """Courses lie in [0, 360): a hair west of north rounds to 000, never to 360."""
+    # PROJ's azimuth here is -6e-15°, whose float modulo 360 is exactly 360.0.
+    gc = sailings.great_circle(0.0, 0.0, 60.0, -1e-14)
+    assert gc.initial_course_deg == 0.0
+    # Δλ = -4.4e-16 rad (one step below π before wrap_pi subtracts it): -2.5e-14°.
+    assert sailings.rhumb_line(0.0, 0.0, 60.0, -2e-14).course_deg == 0.0
+    assert sailings.composite_rhumb(0.0, 0.0, 60.0, -2e-14).course_deg == 0.0
+
+
+def test_wrap_lon_deg_is_half_open():
+    """Longitudes wrap into [-180, 180): 180 is -180, and so is a hair below -180."""
+    assert sailings.wrap_lon_deg(200.0) == -160.0
+    assert isinstance(sailings.wrap_lon_deg(200.0), float)
+    # nextafter(-180) + 180 = -2.8e-14, whose float modulo 360 is 360: wrapped again.
+    assert sailings.wrap_lon_deg(np.nextafter(-180.0, -np.inf)) == -180.0
+    np.testing.assert_array_equal(
+        sailings.wrap_lon_deg(np.array([180.0, -180.0, 540.0, 359.5, -190.0, 3])),
+        [-180.0, -180.0, -180.0, -0.5, 170.0, 3.0])
+
+
+def test_composite_with_a_latitude_change_under_a_metre():
+    """Ranta's closed form holds for a sub-metre Δφ: the corner lies well short of λ2."""
+    lat1, lat2, dlon = 60.0, 60.0 + 5e-6, 1.0                 # Δφ = 0.56 m, poleward
+    phi1, phi2 = math.radians(lat1), math.radians(lat2)
+    radius = sailings.NAVIGATOR_RADIUS_M
+    dpsi = math.asinh(math.tan(phi2)) - math.asinh(math.tan(phi1))
+    sin_theta = dpsi * math.cos(phi2) / (phi2 - phi1)         # SPEC §2.3
+    lam_leg = dpsi * math.tan(math.asin(sin_theta))
+    comp = sailings.composite_rhumb(lat1, 0.0, lat2, dlon)
+    assert radius * (phi2 - phi1) < 1.0
+    assert math.degrees(lam_leg) < 0.1 * dlon                 # a short rhumb leg first
+    # Δψ's rounding (1e-16 of ψ) is 1e-9 of it, a percent of 1 − sin θ: 1 % on tan θ.
+    assert comp.corner_lon_deg == pytest.approx(math.degrees(lam_leg), rel=2e-2)
+    assert comp.parallel_distance_m == pytest.approx(
+        radius * math.cos(phi2) * (math.radians(dlon) - lam_leg), rel=2e-3)
+    assert comp.parallel_course_deg == 90.0
+
+
+def test_composite_corner_and_parallel_course_of_degenerate_routes():
+    """A meridian's corner is the arrival and its (empty) parallel leg is 090; east is 090."""
+    mer = sailings.composite_rhumb(10.0, 0.0, 40.0, 0.0)
+    assert (mer.corner_lat_deg, mer.corner_lon_deg) == (40.0, 0.0)
+    assert mer.parallel_distance_m == 0.0 and mer.parallel_course_deg == 90.0
+    par = sailings.composite_rhumb(40.0, 0.0, 40.0, 10.0)
+    assert par.parallel_course_deg == 90.0 and par.corner_lat_deg == 40.0
+    assert sailings.composite_rhumb(40.0, 0.0, 40.0, -10.0).parallel_course_deg == 270.0
+    # 90° east: more than a radian of longitude, still east.
+    assert sailings.composite_rhumb(10.0, 0.0, 20.0, 90.0).parallel_course_deg == 90.0
+
+
+def test_degenerate_sailings_raise_no_floating_point_warning():
+    """0/0 along a parallel and sin θ > 1 toward the equator are handled, not warned about."""
+    with warnings.catch_warnings():
+        warnings.simplefilter('error')
+        rl = sailings.rhumb_line(40.0, 0.0, 40.0, 10.0)
+        par = sailings.composite_rhumb(40.0, 0.0, 40.0, 10.0)
+        equatorward = sailings.composite_rhumb(50.0, -10.0, 20.0, -60.0)
+    departure = sailings.NAVIGATOR_RADIUS_M * math.cos(math.radians(40.0)) * math.radians(10.0)
+    assert rl.distance_m == pytest.approx(departure, rel=1e-12)
+    assert par.distance_m == pytest.approx(departure, rel=1e-12)
+    assert equatorward.parallel_distance_m == 0.0
