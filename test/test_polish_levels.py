@@ -155,3 +155,54 @@ def test_linear_stop_ends_a_phase_whose_steps_shrink_slowly():
     assert out.message == 'stopped: the steps shrink only linearly'
     assert out.iterations == polish.LINEAR_STEPS + 1
     assert polish.SMOOTH_LINEAR_RATIO == 0.6 and polish.LINEAR_STEPS == 4
+
+
+def _spy_quadratures(monkeypatch):
+    seen = []
+    optimise = polish.optimise
+
+    def spy(*args, **kwargs):
+        seen.append(kwargs.get('quadrature', 3))
+        return optimise(*args, **kwargs)
+    monkeypatch.setattr(polish, 'optimise', spy)
+    return seen
+
+
+@pytest.mark.parametrize('n_legs, final', [(10, True), (200, False)])
+def test_final_quadrature_where_legs_span_cells(monkeypatch, n_legs, final):
+    # 100 km on 1 km cells: 10 legs of 10 km cross ten cells each (polished again with 6
+    # points), 200 legs of 500 m lie within one (not).
+    sea = _gridded_sea(1000.0)
+    xy = np.array([(0.0, 0.0), (100e3, 0.0)])
+    frame = corridor.CurvedFrame(xy)
+    s, eta = corridor.corridor_stations(frame, xy, n_legs=n_legs)
+    seen = _spy_quadratures(monkeypatch)
+    out = polish.optimise_levels(sea, frame, s, eta, final_quadrature=6, min_legs=4)
+    assert (6 in seen) == final and seen.count(6) <= 1
+    assert out.travel_time_s == pytest.approx(100e3 / (10.0 * 1852.0 / 3600.0), rel=1e-12)
+
+
+def test_no_final_quadrature_on_an_analytic_sea(monkeypatch):
+    prob, frame, s, eta = _problem(20)
+    seen = _spy_quadratures(monkeypatch)
+    polish.optimise_levels(prob.medium, frame, s, eta, case=1, final_quadrature=6)
+    assert 6 not in seen
+
+
+def test_final_quadrature_prices_a_storm_sea_closer_to_sailed():
+    # A random storm sea on a 20 n mi grid, 60 n mi legs: legs near a storm's eye see the
+    # wave direction turn fast, and Gauss-Legendre converges slowly there (3 points: 8e-5
+    # of T off the legs sailed to 1e-6; 8 points: 1e-5).  The final 8-point polish is
+    # priced within 2e-5 of the legs as sailed.
+    from ship_routing.sea import motion, speed_models, synthetic
+    from ship_routing.solve import voyage
+    waves, currents = synthetic.storm_sea(3)
+    sea = motion.Sea(speed_models.ContinuousWaveModel.named('eq13'), waves, currents)
+    xy = np.array([synthetic.START_XY, synthetic.GOAL_XY], dtype=float)
+    frame = corridor.CurvedFrame(xy)
+    s, eta = corridor.corridor_stations(frame, xy, spacing_m=60 * 1852.0)
+    out = polish.optimise_levels(sea, frame, s, eta, smooth_rel=0.1, final_quadrature=8)
+    sailed = voyage.sail(sea, out.xy).travel_time_s
+    q3 = polish.travel_time(sea, frame, out.s, out.eta, quadrature=3)[0]
+    assert abs(out.travel_time_s / sailed - 1.0) < 2e-5
+    assert abs(q3 / sailed - 1.0) > 5e-5

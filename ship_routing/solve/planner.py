@@ -53,8 +53,11 @@ METHODS = ('fast', 'newton', 'relaxation')
 DEFAULT_QUADRATURE = 3
 #: The corridor optimiser's options: a first phase with finite differences a tenth of a
 #: leg wide, as the relaxation's, sees a kink of the sea (the edge of a calm or of a
-#: storm) as a curvature and slides along it in a few steps instead of dozens.
-DEFAULT_POLISH = {'smooth_rel': 0.1}
+#: storm) as a curvature and slides along it in a few steps instead of dozens; a last
+#: polish with 8 Gauss-Legendre points per leg where legs span several grid cells (near
+#: a storm's eye the 3-point price is off by up to 1e-4 of T, 8 points by about 1e-5: on
+#: the realistic seas the 3-point optimum was up to 0.013 % slower as sailed).
+DEFAULT_POLISH = {'smooth_rel': 0.1, 'final_quadrature': 8}
 #: The global search's options: a fan of 32 headings (coprime steps up to 3 cells); with
 #: 16 the lattice's angular error (up to 13° off a heading) hid the better basin of one
 #: random storm sea in twenty (0.75 % slower than the reference).

@@ -452,6 +452,20 @@ def _smoothing_sees_the_sea(sea, step_m):
     return resolution is None or step_m >= SMOOTH_MIN_RESOLUTION * float(resolution)
 
 
+def _legs_span_cells(sea, leg_m):
+    """
+    Return True when legs of ``leg_m`` are longer than a gridded sea's cell.
+
+    Then a leg's price crosses several pieces of the fields' splines and a
+    few Gauss–Legendre points misjudge it; within one cell they are exact
+    enough (the integrand is smooth there).  False for an analytic sea (no
+    grid: nothing measured says its legs need more points).
+    """
+    resolution = getattr(sea, 'resolution_m', None)
+    resolution = resolution() if callable(resolution) else None
+    return resolution is not None and leg_m > float(resolution)
+
+
 def _validate_stations(frame, s, eta0):
     """Return s, η0 as float arrays or raise ValueError naming the bad one."""
     s = np.array(s, dtype=float)
@@ -732,7 +746,7 @@ def _level_counts(n, factors, min_legs=2):
 
 
 def optimise_levels(sea, frame, s, eta0, *, factors=(16, 4, 1), min_legs=MIN_LEVEL_LEGS,
-                    smooth_levels='all', **kwargs):
+                    smooth_levels='all', final_quadrature=None, **kwargs):
     """
     Return :func:`optimise` run coarse to fine (default N/16 → N/4 → N legs).
 
@@ -743,6 +757,12 @@ def optimise_levels(sea, frame, s, eta0, *, factors=(16, 4, 1), min_legs=MIN_LEV
     tolerance of ``COARSE_TOL_REL`` of their mean leg.  A coarse level of
     fewer than ``min_legs`` legs is skipped.  ``smooth_levels`` 'all' passes
     ``smooth_rel`` to every level, 'first' to the coarsest only.
+    ``final_quadrature`` (e.g. 8): the finest level's answer is polished once
+    more with that many Gauss–Legendre points per leg (exact differences)
+    where the legs are longer than the sea's cells: the optimiser then
+    minimises a price closer to the legs' sailed time instead of exploiting
+    the 3-point rule's error (up to 1e-4 of T on 60 n mi legs near a storm's
+    eye on a 20 n mi grid, 1e-5 with 8 points).
     ``iterations`` of the result counts every level's.
     """
     s, eta0 = _validate_stations(frame, s, eta0)
@@ -796,4 +816,15 @@ def optimise_levels(sea, frame, s, eta0, *, factors=(16, 4, 1), min_legs=MIN_LEV
                                  COARSE_TOL_REL * frame.length_m / (idx.size - 1))
         prev = optimise(sea, frame, s[idx], start, **level)
         iterations += prev.iterations
+    if final_quadrature is not None and prev.feasible and \
+            final_quadrature != kwargs.get('quadrature', 3) and \
+            _legs_span_cells(sea, frame.length_m / n):
+        level = dict(kwargs)
+        level.pop('smooth_rel', None)
+        level['quadrature'] = final_quadrature
+        level['linear_stop'] = SMOOTH_LINEAR_RATIO
+        last = optimise(sea, frame, s, prev.eta, **level)
+        iterations += last.iterations
+        if last.feasible:
+            prev = last
     return Polished(**{**prev.__dict__, 'iterations': iterations})
