@@ -219,3 +219,154 @@ def test_a_coarse_level_without_a_root_stalls_and_the_last_level_ends_the_same()
     res = newton.solve(sea, st80, path.at(st80), case=1, stall_iter=5)
     assert not res.converged and res.message.startswith('stalled: 5 Newton iterations')
     assert res.iterations < newton.DEFAULT_MAX_ITER
+
+
+# --- mutation survivors (issue #11) -------------------------------------------------
+
+def _sinus_sea(b=0.2, c=0.3):
+    """Return ``V = (1 + b·y)·(1 + c·sin φ)`` (m/s): Case 1 (chord bearing) differs from 2."""
+    return rp.HeadingSpeedMedium(lambda x, y, h: (1.0 + b * y) * (1.0 + c * np.sin(h)))
+
+
+class _TimeShear:
+    """``V = 1 + 0.1·y·(1 + t/4)`` (m/s), no current: a cross gradient growing in time."""
+
+    def made_good(self, x, y, track, t=0.0):
+        x, y, track, t = np.broadcast_arrays(*(np.asarray(a, dtype=float)
+                                               for a in (x, y, track, t)))
+        medium = rp.ZermeloMedium(lambda xx, yy: 1.0 + 0.1 * yy * (1.0 + t / 4.0))
+        return medium.made_good(x, y, track)
+
+
+def test_case1_residual_and_jacobian_on_an_anisotropic_sea():
+    """Case 1 judges the chord bearing: batched rows and the Jacobian follow the case asked."""
+    sea = _sinus_sea()
+    st = trk.make_stations((0.0, 0.0), (4.0, 0.0), n_legs=10)
+    steps = trk.FiniteDifferenceSteps.for_spacing(st.spacing_m)
+    eta = 0.3 * np.sin(np.pi * st.xi / 4.0) + 0.05 * np.sin(3.0 * st.xi)
+    eta[0] = eta[-1] = 0.0
+    t = np.zeros(11)
+    for case in (1, 2):
+        expected, _ = rlx.residual(sea, st, eta, case, steps)
+        got, _ = newton.batched_residual(sea, st, np.stack((eta, eta)), case, steps, t)
+        np.testing.assert_array_equal(got[1], expected)
+        # Forward differences of the same step h in each station: the diagonal and the
+        # super-diagonal are exactly the dense ones (r_i sees η_i through its centre,
+        # η_i+1 through avg and p̂ + h/2D); the sub-diagonal is 1 − the row's super.
+        for h in (None, 0.2):
+            step = newton.JACOBIAN_STEP * st.spacing_m if h is None else h
+            r0, ok, ab = newton.residual_and_jacobian(sea, st, eta, case, steps, t, h=h)
+            np.testing.assert_array_equal(r0, expected)
+            dense = np.zeros((9, 9))
+            for j in range(9):
+                e = eta.copy()
+                e[j + 1] += step
+                dense[:, j] = (rlx.residual(sea, st, e, case, steps)[0] - r0) / step
+            upper = np.diag(ab[1]) + np.diag(ab[0, 1:], 1)
+            np.testing.assert_allclose(upper, np.triu(dense), rtol=0, atol=1e-7 / step)
+            np.testing.assert_allclose(ab[2, :-2], 1.0 - ab[0, 2:], rtol=0, atol=1e-12)
+            if h is None:
+                np.testing.assert_allclose(ab[2, :-1], np.diag(dense, -1), atol=1e-4)
+    one, _ = rlx.residual(sea, st, eta, 1, steps)
+    two, _ = rlx.residual(sea, st, eta, 2, steps)
+    assert np.max(np.abs(one - two)) > 1e-3
+
+
+def test_infeasible_stations_have_zero_residual_rows():
+    """A station in closed water: r = 0 and an identity row (−1 on the diagonal, no couplings)."""
+    st = trk.make_stations((0.0, 1.0), (4.0, 1.0), n_legs=4)
+    eta = np.array([0.0, 0.1, -2.0, 0.1, 0.0])
+    steps = trk.FiniteDifferenceSteps.for_spacing(st.spacing_m)
+    medium = rp.linear_speed_medium(1.0)
+    r, ok = newton.batched_residual(medium, st, eta, 1, steps, np.zeros(5))
+    assert list(ok[0]) == [True, False, True] and r[0, 1] == 0.0
+    r0, ok, ab = newton.residual_and_jacobian(medium, st, eta, 1, steps, np.zeros(5))
+    assert list(ok) == [True, False, True] and r0[1] == 0.0
+    assert ab[1, 1] == -1.0 and ab[0, 2] == 0.0 and ab[2, 0] == 0.0   # its own couplings
+
+
+def test_level_legs_at_the_boundaries():
+    """Each rule's edge: 2·coarsest stays one level, FIRST_RATIO exactly reaching coarsest."""
+    assert newton.level_legs(24) == [24]             # not above 2·12
+    assert newton.level_legs(25) == [12, 25]
+    assert newton.level_legs(144) == [24, 144]       # ceil(144/8) = 18 > 12: kept
+    assert newton.level_legs(96) == [12, 96]         # ceil(96/6) = 16 -> ceil(96/8) = 12
+    assert newton.level_legs(480) == [10, 80, 480]   # the last of three levels replaced
+
+
+def test_interpolate_from_few_legs():
+    """Three legs: the cubic spline (not-a-knot) is exact on a quadratic; two legs: linear."""
+    fine = trk.make_stations((0.0, 0.0), (6.0, 0.0), n_legs=12)
+    three = trk.make_stations((0.0, 0.0), (6.0, 0.0), n_legs=3)
+    out = newton.interpolate(three, three.xi * (6.0 - three.xi), fine)
+    np.testing.assert_allclose(out, fine.xi * (6.0 - fine.xi), atol=1e-12)
+    two = trk.make_stations((0.0, 0.0), (6.0, 0.0), n_legs=2)
+    out = newton.interpolate(two, [0.0, 3.0, 0.0], fine)
+    np.testing.assert_allclose(out, 3.0 - np.abs(fine.xi - 3.0), atol=1e-12)
+
+
+def test_newton_converges_quadratically():
+    """
+    Each step below a tenth of a spacing is at most ~ step² / D of the one before.
+
+    (Above the floor of the forward-difference Jacobian, ≈ 1e-9 m here; a
+    Jacobian with a wrong coupling converges linearly, b/a² ~ 1/a.)
+    """
+    for number, case in ((4, 2), (2, 1)):
+        pr = rp.problem(number)
+        st = trk.make_stations(pr.start_xy, pr.goal_xy, n_legs=24)
+        result = newton.solve(pr.medium, st, np.zeros(25), case=case, tol_m=1e-10)
+        assert result.converged
+        pairs = [(a, b) for a, b in zip(result.steps, result.steps[1:])
+                 if a < 0.1 * st.spacing_m and b > 1e-9]
+        assert pairs
+        for a, b in pairs:
+            assert b < 10.0 * a * a / st.spacing_m, (number, a, b)
+
+
+def test_case1_newton_prices_its_legs_along_the_chord():
+    sea = _sinus_sea()
+    st = trk.make_stations((0.0, 0.0), (4.0, 0.0), n_legs=10)
+    result = newton.solve(sea, st, np.zeros(11), case=1, tol_m=1e-9)
+    assert result.converged
+    r, _ = rlx.residual(sea, st, result.eta, 1)
+    assert np.max(np.abs(r)) < 1e-8
+    ev = trk.evaluate_track(sea, st, result.eta, 1)
+    assert result.travel_time_s == pytest.approx(ev.travel_time_s, rel=1e-12)
+
+
+def test_solve_levels_passes_its_options_to_every_level():
+    """Defaults (Case 2, departure 0), the final tolerance, max_iter, steps and departure."""
+    sea = _sinus_sea()
+    st = trk.make_stations((0.0, 0.0), (4.0, 0.0), n_legs=30)
+
+    def zero(s):
+        return np.zeros(s.n_legs + 1)
+
+    default, log = newton.solve_levels(sea, st, zero, tol_m=1e-6)
+    explicit, _ = newton.solve_levels(sea, st, zero, case=2, departure_time_s=0.0, tol_m=1e-6)
+    np.testing.assert_array_equal(default.eta, explicit.eta)
+    assert [legs for legs, _, _ in log] == [12, 30] and default.converged
+    assert default.message.endswith('< tol_m 1e-06 m)')
+    r2, _ = rlx.residual(sea, st, default.eta, 2)
+    assert np.max(np.abs(r2)) < 1e-6
+    single, log = newton.solve_levels(sea, st, zero, tol_m=1e-6, coarse_to_fine=False)
+    assert [legs for legs, _, _ in log] == [30] and single.converged
+    np.testing.assert_allclose(single.eta, default.eta, atol=1e-5)
+    short, _ = newton.solve_levels(sea, st, zero, tol_m=1e-9, max_iter=1)
+    assert not short.converged
+    assert short.message == 'did not converge in max_iter=1 Newton iterations'
+    coarse, _ = newton.solve_levels(sea, st, zero, tol_m=1e-10, fd_step=0.3, fd_slope_step=0.5)
+    own = trk.FiniteDifferenceSteps.for_spacing(st.spacing_m, 0.3, 0.5)
+    r, _ = rlx.residual(sea, st, coarse.eta, 2, own)
+    assert np.max(np.abs(r)) < 1e-9
+    assert np.max(np.abs(rlx.residual(sea, st, coarse.eta, 2)[0])) > 1e-6
+    # A sea changing in time: the answer's legs are priced from the departure asked for.
+    sea = _TimeShear()
+    moving, _ = newton.solve_levels(sea, st, zero, tol_m=1e-9, departure_time_s=3.0)
+    assert moving.converged
+    ev = trk.evaluate_track(sea, st, moving.eta, 2, 3.0, time_tol_s=1e-13)
+    assert moving.travel_time_s == pytest.approx(ev.travel_time_s, rel=1e-9)
+    np.testing.assert_allclose(moving.station_times_s, 3.0 + ev.eta_s, rtol=1e-9)
+    r, _ = rlx.residual(sea, st, moving.eta, 2, t=3.0 + ev.eta_s)
+    assert np.max(np.abs(r)) < 1e-8
