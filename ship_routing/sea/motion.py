@@ -19,7 +19,10 @@ import dataclasses
 import numpy as np
 
 from ship_routing.sea import fields
+from ship_routing.sea import heading as heading_kernel
+from ship_routing.sea import speed_models
 from ship_routing.sea.fields import UNDEFINED_DIRECTION
+from ship_routing.units import m_to_ft
 
 #: Fixed-point steps before a point falls back to bisection.
 MAX_FIXED_POINT_STEPS = 30
@@ -383,9 +386,16 @@ class Sea:
             ok &= (ground > 0.0) & (speed > self.min_speed_ms)
             water = speed
         else:
-            heading, speed, ok = _solve_heading(water_speed, track_safe, c_perp, ok,
-                                                hs is None or self.fixed_heading is not None,
-                                                water_speed_at, water_speed_slope)
+            if hs is not None and self.fixed_heading is None and \
+                    type(self.ship) is speed_models.ContinuousWaveModel:
+                heading, speed, ok = _compiled_heading(
+                    self.ship, hs, from_angle, defined, track_safe, c_perp, ok, shape,
+                    water_speed, water_speed_at)
+            else:
+                heading, speed, ok = _solve_heading(
+                    water_speed, track_safe, c_perp, ok,
+                    hs is None or self.fixed_heading is not None, water_speed_at,
+                    water_speed_slope)
             ground = speed * np.cos(heading - track_safe) + c_par
             ok &= (ground > 0.0) & (speed > self.min_speed_ms) & (np.abs(c_perp) < speed)
             water = np.where(np.isfinite(speed), speed, 0.0)
@@ -481,6 +491,34 @@ def _solve_heading(water_speed, track, c_perp, ok, constant_speed, water_speed_a
     if fallback.any():
         heading, speed, ok = _bisect(water_speed_at, track, c_perp, ok, fallback, heading,
                                      speed)
+    return heading, speed, ok
+
+
+def _compiled_heading(model, hs, from_angle, defined, track, c_perp, ok, shape, water_speed,
+                      water_speed_at):
+    """
+    :func:`_newton_heading` for Hamilton's continuous model, compiled (:mod:`.heading`).
+
+    The same steps per point; points that do not settle go to :func:`_bisect`.
+    Return (heading, V(heading), ok) of the broadcast ``shape``.
+    """
+    def flat(a, dtype=float):
+        return np.array(np.broadcast_to(a, shape), dtype=dtype).reshape(-1)   # writable
+    speed = np.array(np.broadcast_to(water_speed(track), shape), dtype=float).reshape(-1)
+    heading = flat(track)
+    pending = flat(ok & (c_perp != 0.0), bool)
+    fallback = heading_kernel.solve(
+        model, flat(m_to_ft(hs)), flat(from_angle),
+        np.ones(heading.size, dtype=bool) if defined is None else flat(defined, bool),
+        flat(track), flat(c_perp), pending, heading, speed,
+        max_steps=MAX_FIXED_POINT_STEPS, heading_tol=HEADING_TOL_RAD,
+        residual_tol=RESIDUAL_TOL_MS)
+    heading = heading.reshape(shape)
+    speed = speed.reshape(shape)
+    heading = np.where(ok, heading, track)
+    if fallback.any():
+        heading, speed, ok = _bisect(water_speed_at, track, c_perp, ok,
+                                     fallback.reshape(shape), heading, speed)
     return heading, speed, ok
 
 

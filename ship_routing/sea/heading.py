@@ -1,0 +1,91 @@
+# Copyright 2026 ship_routing contributors
+# SPDX-License-Identifier: Apache-2.0
+"""
+The heading that holds a track in a current, compiled for Hamilton's continuous model.
+
+SPEC §3: the heading α solves ``V(α)·sin(α − φ) = −c⊥``.  For
+``V = k·(c0 − (c1 + c2·cos(β − α))·H)`` (Hamilton 1961 eqs. 11–13, ``k`` knots
+to m/s, ``H`` feet, β the direction the waves come from) Newton's method on
+``f(δ) = V(φ + δ)·sin δ + c⊥`` with ``∂V/∂α = −k·c2·sin(β − α)·H`` runs per
+point in one compiled loop: the same steps as
+:func:`ship_routing.sea.motion._newton_heading` (numpy, any model with
+``speed_slope``), without an array temporary per step.  A point that leaves
+``|δ| < π/2``, meets ``f' <= 0`` or does not settle is marked for the
+bisection of :mod:`ship_routing.sea.motion`, as there.
+"""
+
+import math
+
+import numba
+import numpy as np
+
+from ship_routing.units import kn_to_ms
+
+
+@numba.njit('void(float64[::1], float64[::1], boolean[::1], float64[::1], float64[::1], '
+            'boolean[::1], float64, float64, float64, float64, int64, float64, float64, '
+            'float64[::1], float64[::1], boolean[::1])', cache=True)
+def _kernel(h_ft, from_angle, defined, track, c_perp, pending, c0, c1, c2, kn, max_steps,
+            heading_tol, residual_tol, heading, speed, fallback):
+    """Newton per pending point; ``heading``, ``speed`` in place, ``fallback`` marked."""
+    half_pi = 0.5 * math.pi
+    for i in range(track.size):
+        if not pending[i]:
+            continue
+        h = h_ft[i]
+        rel0 = from_angle[i] - track[i] if defined[i] else 0.0
+        v = kn * (c0 - (c1 + c2 * math.cos(rel0)) * h)
+        if not math.isfinite(v):
+            v = 0.0
+        cp = c_perp[i]
+        if not v > abs(cp):
+            fallback[i] = True
+            continue
+        delta = math.asin(-cp / v)
+        done = False
+        for _ in range(max_steps):
+            rel = from_angle[i] - (track[i] + delta) if defined[i] else 0.0
+            v = kn * (c0 - (c1 + c2 * math.cos(rel)) * h)
+            dv = -kn * c2 * math.sin(rel) * h if defined[i] else 0.0
+            if not (math.isfinite(v) and math.isfinite(dv)):
+                v, dv = 0.0, 0.0
+            sin_d, cos_d = math.sin(delta), math.cos(delta)
+            f = v * sin_d + cp
+            slope = dv * sin_d + v * cos_d
+            if not (slope > 0.0 and math.isfinite(f)):
+                break
+            step = f / slope
+            new = delta - step
+            if not abs(new) < half_pi:
+                break
+            delta = new
+            rel = from_angle[i] - (track[i] + delta) if defined[i] else 0.0
+            v = kn * (c0 - (c1 + c2 * math.cos(rel)) * h)
+            if not math.isfinite(v):
+                v = 0.0
+            if abs(step) < heading_tol and abs(v * math.sin(delta) + cp) <= residual_tol:
+                done = True
+                break
+        heading[i] = track[i] + delta
+        speed[i] = v
+        if not done:
+            fallback[i] = True
+
+
+def solve(model, h_ft, from_angle, defined, track, c_perp, pending, heading, speed, *,
+          max_steps, heading_tol, residual_tol):
+    """
+    Solve the pending points of ``track`` (flat float arrays of one length) in place.
+
+    ``model`` a :class:`~ship_routing.sea.speed_models.ContinuousWaveModel`;
+    ``h_ft`` wave height (ft), ``from_angle`` (rad), ``defined`` (bool: False
+    where the wave direction is undefined and ``rel`` is 0), ``c_perp`` (m/s),
+    ``pending`` (bool) the points to solve.  ``heading``, ``speed`` are
+    written at the pending points that settle; return the bool mask of
+    points left to the bisection.
+    """
+    fallback = np.zeros(track.size, dtype=bool)
+    _kernel(h_ft, from_angle, defined, track, c_perp, pending, float(model.c0_kn),
+            float(model.c1_kn_per_ft), float(model.c2_kn_per_ft), kn_to_ms(1.0),
+            int(max_steps), float(heading_tol), float(residual_tol), heading, speed, fallback)
+    return fallback
