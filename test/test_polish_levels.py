@@ -206,3 +206,23 @@ def test_final_quadrature_prices_a_storm_sea_closer_to_sailed():
     q3 = polish.travel_time(sea, frame, out.s, out.eta, quadrature=3)[0]
     assert abs(out.travel_time_s / sailed - 1.0) < 2e-5
     assert abs(q3 / sailed - 1.0) > 5e-5
+
+
+def test_coarse_levels_run_only_the_smoothing_phase(monkeypatch):
+    # A coarse level is a first estimate: its smoothing phase alone (exact=False), the
+    # finest level both phases; the answer still reaches problem 2's closed form.
+    prob, frame, s, eta = _problem(40)
+    seen = []
+    optimise = polish.optimise
+
+    def spy(*args, **kwargs):
+        seen.append((args[2].size - 1, kwargs.get('fd_rel'), kwargs.get('exact', True)))
+        return optimise(*args, **kwargs)
+    monkeypatch.setattr(polish, 'optimise', spy)
+    out = polish.optimise_levels(prob.medium, frame, s, eta, case=1, tol_m=1e-7,
+                                 smooth_rel=0.1, min_legs=8)
+    assert polish.COARSE_EXACT is False
+    assert [(n, fd) for n, fd, _ in seen] == [(10, None), (10, 0.1), (40, None), (40, 0.1),
+                                              (40, polish.FD_REL)]
+    assert seen[0][2] is False and seen[2][2] is True
+    assert out.travel_time_s == pytest.approx(prob.exact_time_s, rel=5e-4)

@@ -79,6 +79,8 @@ LINEAR_STEPS = 4
 #: A step the line search had to cut, taken with the exact Hessian, brings back the wide
 #: one (the exact curvature at a kink is only the legs' geometry: Newton overshoots it).
 HESS_BACKOFF = True
+#: A coarse level of :func:`optimise_levels` runs the exact phase after the smoothing one.
+COARSE_EXACT = False
 #: A smoothing step below this fraction of a gridded sea's resolution is skipped.
 SMOOTH_MIN_RESOLUTION = 0.05
 #: A coarse level of :func:`optimise_levels` has at least this many legs (coarser, its long
@@ -483,7 +485,7 @@ def _validate_stations(frame, s, eta0):
 def optimise(sea, frame, s, eta0, *, case=2, departure_time_s=0.0, quadrature=3, tol_m=1.852,
              max_iter=50, cancel=None, time_dependent=None, fd_rel=FD_REL, hess_rel=HESS_REL,
              max_step_m=None, step_m=None, smooth_rel=None, time_rtol=TIME_STALL_RTOL,
-             gain_rtol=None, linear_stop=None):
+             gain_rtol=None, linear_stop=None, exact=True):
     """
     Return the :class:`Polished` route minimising the discrete T(η) on stations s.
 
@@ -529,6 +531,8 @@ def optimise(sea, frame, s, eta0, *, case=2, departure_time_s=0.0, quadrature=3,
                          fd_rel=smooth_rel, hess_rel=smooth_rel, max_step_m=max_step_m,
                          step_m=step_m, time_rtol=time_rtol, gain_rtol=SMOOTH_GAIN_RTOL,
                          linear_stop=SMOOTH_LINEAR_RATIO)
+        if rough.feasible and not exact:
+            return rough
         if rough.feasible:
             fine = optimise(sea, frame, s, rough.eta, case=case,
                             departure_time_s=departure_time_s, quadrature=quadrature,
@@ -814,6 +818,7 @@ def optimise_levels(sea, frame, s, eta0, *, factors=(16, 4, 1), min_legs=MIN_LEV
             # A coarse level is only a first estimate: to a tolerance of its spacing.
             level['tol_m'] = max(kwargs.get('tol_m', 1.852),
                                  COARSE_TOL_REL * frame.length_m / (idx.size - 1))
+            level['exact'] = COARSE_EXACT
         prev = optimise(sea, frame, s[idx], start, **level)
         iterations += prev.iterations
     if final_quadrature is not None and prev.feasible and \
