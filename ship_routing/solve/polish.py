@@ -520,6 +520,7 @@ def optimise(sea, frame, s, eta0, *, case=2, departure_time_s=0.0, quadrature=3,
     phase's ``SMOOTH_LINEAR_RATIO``): stop after ``LINEAR_STEPS`` steps each
     longer than that fraction of the one before.  A step cut by the line
     search with the exact Hessian brings back the wide one (``HESS_BACKOFF``).
+    ``exact`` False (with ``smooth_rel``): return after the smoothing phase.
     """
     s, eta = _validate_stations(frame, s, eta0)
     if smooth_rel is not None and _smoothing_sees_the_sea(sea, smooth_rel * frame.length_m
@@ -758,7 +759,8 @@ def optimise_levels(sea, frame, s, eta0, *, factors=(16, 4, 1), min_legs=MIN_LEV
     span whose coarse leg is not navigable, so that its first estimate is);
     each finer level starts from the coarser answer interpolated in s
     (blended back towards ``eta0`` until navigable), coarse levels to a
-    tolerance of ``COARSE_TOL_REL`` of their mean leg.  A coarse level of
+    tolerance of ``COARSE_TOL_REL`` of their mean leg and, with
+    ``smooth_rel``, its smoothing phase only (``COARSE_EXACT``).  A coarse level of
     fewer than ``min_legs`` legs is skipped.  ``smooth_levels`` 'all' passes
     ``smooth_rel`` to every level, 'first' to the coarsest only.
     ``final_quadrature`` (e.g. 8): the finest level's answer is polished once
