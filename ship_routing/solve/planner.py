@@ -62,6 +62,8 @@ DEFAULT_POLISH = {'smooth_rel': 0.1, 'final_quadrature': 8}
 #: 16 the lattice's angular error (up to 13° off a heading) hid the better basin of one
 #: random storm sea in twenty (0.75 % slower than the reference).
 DEFAULT_GRAPH = {'neighbours': 32}
+#: The great circle's time is sailed in at most this many equal legs.
+GREAT_CIRCLE_LEGS = 128
 #: A first estimate this fraction slower than the fastest one is not polished.
 START_MARGIN = 0.05
 
@@ -407,9 +409,12 @@ def _plan_on_corridors(sea, stations, *, case, spacing_m, n_legs, tol_m, max_ite
                 **polish_options)
         except polish.PolishCancelled:
             raise PlanCancelled('the plan was cancelled while polishing') from None
-    # The great circle is one straight chart line at one course: sailed as a single leg
-    # (the integration splits it where the sea needs), the same time as its N legs.
-    great_circle = voyage.sail(sea, np.array([start, goal]), departure_time_s=departure_time_s,
+    # The great circle is one straight chart line at one course: its time is the same
+    # sailed in N legs or in fewer (at most GREAT_CIRCLE_LEGS: 1 n mi legs would make
+    # 4000 of them; one leg would be split serially, pass after pass, by the integrator).
+    k = min(stations.n_legs, GREAT_CIRCLE_LEGS)
+    gc_xy = np.column_stack([np.linspace(start[i], goal[i], k + 1) for i in (0, 1)])
+    great_circle = voyage.sail(sea, gc_xy, departure_time_s=departure_time_s,
                                case=case, chord_bearing=frame0.bearing)
     gc_ok = legs.segments_navigable(sea, chord_xy[:-1, 0], chord_xy[:-1, 1], chord_xy[1:, 0],
                                     chord_xy[1:, 1], departure_time_s).all()
