@@ -370,3 +370,60 @@ def test_solve_levels_passes_its_options_to_every_level():
     np.testing.assert_allclose(moving.station_times_s, 3.0 + ev.eta_s, rtol=1e-9)
     r, _ = rlx.residual(sea, st, moving.eta, 2, t=3.0 + ev.eta_s)
     assert np.max(np.abs(r)) < 1e-8
+
+
+def test_result_counts_iterations_steps_and_residuals():
+    """Iterations = steps taken; residuals[0] = the first estimate's largest |r|; the message."""
+    sea = _sinus_sea()
+    st = trk.make_stations((0.0, 0.0), (4.0, 0.0), n_legs=10)
+    eta0 = 0.1 * np.sin(np.pi * st.xi / 4.0)
+    eta0[-1] = 0.0
+    for case in (1, 2):
+        result = newton.solve(sea, st, eta0, case=case, tol_m=1e-8)
+        assert result.converged and result.iterations == len(result.steps) >= 2
+        r0, _ = rlx.residual(sea, st, eta0, case)
+        assert result.residuals[0] == pytest.approx(np.max(np.abs(r0)), rel=1e-9)
+        assert all(isinstance(r, float) for r in result.residuals)
+        assert result.frozen.size == 0
+        assert result.message == (
+            'converged in %d Newton iterations (largest step %.3g m, largest residual '
+            '%.3g m < tol_m %.3g m)' % (result.iterations, result.steps[-1],
+                                        result.residuals[-1], 1e-8))
+    none = newton.solve(sea, st, eta0, case=2, max_iter=0)
+    assert none.iterations == 0 and not none.converged and none.steps == []
+    assert none.message == 'did not converge in max_iter=0 Newton iterations'
+    np.testing.assert_array_equal(none.eta, eta0)
+
+
+def test_frozen_stations_are_reported():
+    """V = y with every stencil reaching below y = 0: all stations frozen, nothing moves."""
+    st = trk.make_stations((0.0, 0.1), (4.0, 0.1), n_legs=4)
+    result = newton.solve(rp.linear_speed_medium(1.0), st, np.zeros(5), case=1, max_iter=3)
+    assert not result.converged and result.iterations == 3
+    assert list(result.frozen) == [1, 2, 3]
+    assert result.message == 'did not converge in max_iter=3 Newton iterations'
+    np.testing.assert_array_equal(result.eta, np.zeros(5))
+
+
+def test_given_station_times_price_the_first_estimate():
+    """``station_times_s``: the legs of η0 are sailed at the given times' midpoints."""
+    sea = _TimeShear()
+    st = trk.make_stations((0.0, 0.0), (4.0, 0.0), n_legs=8)
+    eta0 = 0.2 * np.sin(np.pi * st.xi / 4.0)
+    given = np.linspace(5.0, 12.0, 9)
+    result = newton.solve(sea, st, eta0, case=2, max_iter=0, station_times_s=given,
+                          departure_time_s=5.0)
+    legs, ok = trk.leg_times(sea, st, eta0, 0.5 * (given[1:] + given[:-1]), 2)
+    assert np.all(ok)
+    assert result.travel_time_s == pytest.approx(float(np.sum(legs)), rel=1e-12)
+    np.testing.assert_allclose(result.station_times_s,
+                               5.0 + np.concatenate(([0.0], np.cumsum(legs))), rtol=1e-12)
+    # Times of the wrong shape or not finite are ignored: priced at departure, then at the
+    # first estimate's own ETAs (SPEC §3.1, one pass after the departure's).
+    first, _ = trk.leg_times(sea, st, eta0, np.full(8, 5.0), 2)
+    t1 = 5.0 + np.concatenate(([0.0], np.cumsum(first)))
+    second, _ = trk.leg_times(sea, st, eta0, 0.5 * (t1[1:] + t1[:-1]), 2)
+    for bad in (given[:-1], np.append(given, 13.0), np.where(given > 9, np.nan, given), None):
+        result = newton.solve(sea, st, eta0, case=2, max_iter=0, station_times_s=bad,
+                              departure_time_s=5.0)
+        assert result.travel_time_s == pytest.approx(float(np.sum(second)), rel=1e-12)
