@@ -172,10 +172,15 @@ def test_james_in_20_ft_head_seas_needs_tacking():
     assert h > 1.08 * straight
 
 
-@pytest.mark.xfail(strict=True, reason='the planner does not tack: from the straight line '
-                   '(a stationary point of eq. 10 in a homogeneous sea) it finds only a '
-                   'partial zigzag (T = 12.5 vs 12 for problem 6, the straight line for James)')
-@pytest.mark.parametrize('which', ['problem6', 'james20ft'])
+@pytest.mark.parametrize('which', [
+    # The graph search's route zigzags at the lattice's headings; polished in N pieces of
+    # its own length (planner.py, n_legs), it reaches the tacking bound T = 12.
+    'problem6',
+    pytest.param('james20ft', marks=pytest.mark.xfail(
+        strict=True, reason="James' sharp sectors at 20 ft in head seas: the graph search "
+        'itself returns the straight line, 8.5 % above the tacking bound (its 45° edges lie '
+        "on the sectors' jump; not investigated further)")),
+])
 def test_planner_tacks_in_a_homogeneous_sea(which):
     if which == 'problem6':
         pb = rp.problem(6)
