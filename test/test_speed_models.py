@@ -284,3 +284,33 @@ def test_james_narrow_and_wide_blends(w, deg):
     model = speed_models.JamesSectors(transition_deg=w)
     h = 10.0
     assert kn(model, h, math.radians(deg)) == pytest.approx(james_by_hand(h, deg, w), abs=1e-9)
+
+
+def test_speed_slope_is_eq11_and_its_derivative():
+    """speed_slope gives eq. 11's V and ∂V/∂rel = c2·sin(rel)·H (kn per rad, H in feet)."""
+    c0, c1, c2 = 18.0, 0.30, 0.15
+    model = speed_models.ContinuousWaveModel(c0, c1, c2)
+    h_ft = np.array([[0.0], [4.0], [25.0]])
+    rel = np.array([-2.5, -0.4, 0.0, 0.7, 1.6, 3.0])
+    vel, dv = model.speed_slope(ft_to_m(h_ft), rel)
+    assert vel.shape == dv.shape == (3, 6)
+    np.testing.assert_allclose(ms_to_kn(vel), c0 - (c1 + c2 * np.cos(rel)) * h_ft,
+                               rtol=0, atol=1e-12)
+    np.testing.assert_allclose(ms_to_kn(dv), c2 * np.sin(rel) * h_ft, rtol=0, atol=1e-12)
+    # The slope is the derivative of speed(): a central difference of eq. 11 agrees.
+    h = 1e-6
+    numeric = (model.speed(ft_to_m(h_ft), rel + h) - model.speed(ft_to_m(h_ft), rel - h)) / (2 * h)
+    np.testing.assert_allclose(dv, numeric, rtol=1e-7, atol=1e-12)
+    # V rises as the sea comes round from the bow (rel = 0) to the stern: the slope has its sign.
+    assert dv[2, 3] > 0.0 > dv[2, 1]
+
+
+def test_speed_slope_with_a_negative_c2_and_no_data():
+    """A negative c2 turns the slope's sign; a NaN height gives NaN for both."""
+    model = speed_models.ContinuousWaveModel(12.0, 0.4, -0.25)
+    vel, dv = model.speed_slope(ft_to_m(8.0), 1.2)
+    assert ms_to_kn(vel) == pytest.approx(12.0 - (0.4 - 0.25 * math.cos(1.2)) * 8.0, abs=1e-12)
+    assert ms_to_kn(dv) == pytest.approx(-0.25 * math.sin(1.2) * 8.0, abs=1e-12)
+    vel, dv = model.speed_slope(np.array([np.nan, 0.0]), 0.5)
+    assert np.isnan(vel[0]) and np.isnan(dv[0]) and dv[1] == 0.0
+    assert ms_to_kn(vel[1]) == pytest.approx(12.0, abs=1e-12)
