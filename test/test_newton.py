@@ -219,6 +219,9 @@ def test_a_coarse_level_without_a_root_stalls_and_the_last_level_ends_the_same()
     res = newton.solve(sea, st80, path.at(st80), case=1, stall_iter=5)
     assert not res.converged and res.message.startswith('stalled: 5 Newton iterations')
     assert res.iterations < newton.DEFAULT_MAX_ITER
+    assert res.message == ('stalled: 5 Newton iterations lowered |r|2 by less than 1 %% '
+                           '(largest residual %.3g m)' % res.residuals[-1])
+    assert res.iterations == len(res.steps) == len(res.residuals) - 1
 
 
 # --- mutation survivors (issue #11) -------------------------------------------------
@@ -427,3 +430,16 @@ def test_given_station_times_price_the_first_estimate():
         result = newton.solve(sea, st, eta0, case=2, max_iter=0, station_times_s=bad,
                               departure_time_s=5.0)
         assert result.travel_time_s == pytest.approx(float(np.sum(second)), rel=1e-12)
+
+
+def test_steps_are_capped_at_max_step_m():
+    """The largest station move of a step: ``max_step_m``, by default a tenth of the chord."""
+    pr = rp.problem(2)
+    st = trk.make_stations(pr.start_xy, pr.goal_xy, n_legs=8)
+    full = newton.solve(pr.medium, st, np.zeros(9), case=1, max_iter=1, tol_m=1e-6)
+    assert full.steps == [pytest.approx(0.4, rel=1e-12)]          # 0.1 × chord of 4
+    assert np.max(np.abs(full.eta)) == pytest.approx(0.4, rel=1e-12)
+    short = newton.solve(pr.medium, st, np.zeros(9), case=1, max_iter=1, max_step_m=0.01,
+                         tol_m=1e-6)
+    assert short.steps == [pytest.approx(0.01, rel=1e-12)]
+    np.testing.assert_allclose(short.eta, full.eta * 0.01 / 0.4, rtol=1e-9, atol=1e-15)
