@@ -80,6 +80,15 @@ def _gridded_sea(cell_m):
                                                     np.zeros_like(hs)))
 
 
+def _calm_crossing(n_legs):
+    """Return (sea, frame, s, eta): 100 km east on the 1 km calm grid in ``n_legs`` legs."""
+    sea = _gridded_sea(1000.0)
+    xy = np.array([(0.0, 0.0), (100e3, 0.0)])
+    frame = corridor.CurvedFrame(xy)
+    s, eta = corridor.corridor_stations(frame, xy, n_legs=n_legs)
+    return sea, frame, s, eta
+
+
 def test_smoothing_is_skipped_where_its_step_is_below_the_grid_scale():
     sea = _gridded_sea(1000.0)
     assert polish.SMOOTH_MIN_RESOLUTION == 0.05
@@ -92,10 +101,7 @@ def test_smoothing_is_skipped_where_its_step_is_below_the_grid_scale():
 def test_fine_legs_on_a_grid_skip_the_smoothing_phase(monkeypatch, n_legs, smoothed):
     # 100 km on 1 km cells: 20 legs of 5 km smooth with 0.1 x 5 km = 500 m steps (half a
     # cell), 400 legs of 250 m would use 25 m steps (2.5 % of a cell): skipped.
-    sea = _gridded_sea(1000.0)
-    xy = np.array([(0.0, 0.0), (100e3, 0.0)])
-    frame = corridor.CurvedFrame(xy)
-    s, eta = corridor.corridor_stations(frame, xy, n_legs=n_legs)
+    sea, frame, s, eta = _calm_crossing(n_legs)
     calls = []
     optimise = polish.optimise
 
@@ -172,10 +178,7 @@ def _spy_quadratures(monkeypatch):
 def test_final_quadrature_where_legs_span_cells(monkeypatch, n_legs, final):
     # 100 km on 1 km cells: 10 legs of 10 km cross ten cells each (polished again with 6
     # points), 200 legs of 500 m lie within one (not).
-    sea = _gridded_sea(1000.0)
-    xy = np.array([(0.0, 0.0), (100e3, 0.0)])
-    frame = corridor.CurvedFrame(xy)
-    s, eta = corridor.corridor_stations(frame, xy, n_legs=n_legs)
+    sea, frame, s, eta = _calm_crossing(n_legs)
     seen = _spy_quadratures(monkeypatch)
     out = polish.optimise_levels(sea, frame, s, eta, final_quadrature=6, min_legs=4)
     assert (6 in seen) == final and seen.count(6) <= 1
