@@ -539,3 +539,328 @@ def test_segments_hit_finds_every_land_cell_a_segment_crosses():
     assert not (brute & ~hit).any()
     assert (hit & ~brute).sum() <= 2 and brute.sum() > 100
     assert not mask.segments_hit(-5e3, -5e3, -5e3, 30e3)[0]      # outside the mask
+
+
+# --- known answers for the mutation run (issue #11) --------------------------------------
+
+def bilinear_nan_by_hand(hs, xa, ya, ta, x, y, t, hold=False):
+    """Return True where a corner of non-zero weight, in a slab of non-zero weight, is NaN."""
+    def cell(axis, q):
+        q = min(max(q, axis[0]), axis[-1])
+        i = min(int(np.searchsorted(axis, q, side='right')) - 1, axis.size - 2)
+        return i, (q - axis[i]) / (axis[i + 1] - axis[i])
+
+    out = []
+    for xq, yq, tq in zip(x, y, t):
+        i, fx = cell(xa, xq)
+        j, fy = cell(ya, yq)
+        k, ft = cell(ta, tq)
+        bad = False
+        for kk, wt in ((k, 1.0 - ft), (k + 1, ft)):
+            for jj, ii, w in ((j, i, (1 - fx) * (1 - fy)), (j, i + 1, fx * (1 - fy)),
+                              (j + 1, i, (1 - fx) * fy), (j + 1, i + 1, fx * fy)):
+                bad = bad or (wt != 0.0 and w != 0.0 and np.isnan(hs[kk, jj, ii]))
+        out.append(bad)
+    return np.array(out)
+
+
+def test_has_data_is_the_bilinear_nan_rule_point_by_point():
+    """has_data = inside, finite, in the forecast and no NaN corner of non-zero weight."""
+    xa, ya, ta = np.array([10.0, 20.0, 40.0, 50.0]), np.array([-5.0, 5.0, 15.0]), \
+        np.array([100.0, 200.0, 400.0])
+    hs = np.ones((3, 3, 4))
+    hs[0, 1, 1] = hs[1, 0, 3] = hs[2, 2, 0] = np.nan
+    for interpolation in ('linear', 'cubic'):
+        waves = fields.WaveField(xa, ya, hs, np.ones_like(hs), np.zeros_like(hs), t=ta,
+                                 interpolation=interpolation)
+        rng = np.random.default_rng(11)
+        x = np.concatenate([rng.uniform(10.0, 50.0, 300), np.repeat(xa, 9)])
+        y = np.concatenate([rng.uniform(-5.0, 15.0, 300), np.tile(np.repeat(ya, 3), 4)])
+        t = np.concatenate([rng.uniform(100.0, 400.0, 300), np.tile(ta, 12)])
+        want = ~bilinear_nan_by_hand(hs, xa, ya, ta, x, y, t)
+        np.testing.assert_array_equal(waves.has_data(x, y, t), want)
+        np.testing.assert_array_equal(np.isfinite(waves.sample(x, y, t).hs), want)
+        # Held times take the end slabs; without hold they are not in the forecast.
+        early = waves.has_data(x[:50], y[:50], 50.0, hold_time=True)
+        np.testing.assert_array_equal(early, ~bilinear_nan_by_hand(hs, xa, ya, ta, x[:50],
+                                                                   y[:50], np.full(50, 100.0)))
+        assert not waves.has_data(x[:50], y[:50], 50.0).any()
+        late = waves.has_data(x[:50], y[:50], 1e6, hold_time=True)
+        np.testing.assert_array_equal(late, ~bilinear_nan_by_hand(hs, xa, ya, ta, x[:50],
+                                                                  y[:50], np.full(50, 400.0)))
+    # The forecast's ends, within 1e-9 of its span (300 s): 3e-7 s.
+    waves = fields.WaveField(xa, ya, np.ones((3, 3, 4)), np.ones((3, 3, 4)), np.zeros((3, 3, 4)),
+                             t=ta)
+    t_edge = np.array([100.0 - 2e-7, 100.0 - 4e-7, 400.0 + 2e-7, 400.0 + 4e-7, 100.0, 400.0])
+    assert waves.has_data(30.0, 0.0, t_edge).tolist() == [True, False, True, False, True, True]
+    assert waves.has_data(30.0, 0.0).tolist() is False            # t = 0 by default
+    single = fields.WaveField(xa, ya, np.ones((3, 4)), np.ones((3, 4)), np.zeros((3, 4)))
+    assert single.has_data(30.0, 0.0, 1e9).tolist() is True       # one slab: every time
+    two = fields.WaveField(xa, ya, np.ones((2, 3, 4)), np.ones((2, 3, 4)), np.zeros((2, 3, 4)),
+                           t=[0.0, 10.0])
+    assert two.has_data(30.0, 0.0, [5.0, 11.0]).tolist() == [True, False]
+
+
+def test_contains_and_locate_edges_are_a_billionth_of_the_span():
+    """Points within 1e-9 of an axis' span beyond its ends are on the edge, and clipped there."""
+    xa, ya = np.array([100.0, 150.0, 300.0]), np.array([1000.0, 1200.0])
+    z = np.zeros((2, 3))
+    cur = fields.CurrentField(xa, ya, z + xa, z + ya[:, None], interpolation='linear')
+    # Spans 200 m and 200 m: a tolerance of 2e-7 m.
+    x = np.array([100.0 - 1e-7, 100.0 - 3e-7, 300.0 + 1e-7, 300.0 + 3e-7, 200.0, 200.0, 200.0,
+                  200.0])
+    y = np.array([1100.0, 1100.0, 1100.0, 1100.0, 1000.0 - 1e-7, 1000.0 - 3e-7, 1200.0 + 1e-7,
+                  1200.0 + 3e-7])
+    assert cur.contains(x, y).tolist() == [True, False, True, False, True, False, True, False]
+    inside = cur.contains(x, y)
+    s = cur.sample(x[inside], y[inside])
+    np.testing.assert_array_equal(s.u, [100.0, 300.0, 200.0, 200.0])   # clipped to the ends
+    np.testing.assert_array_equal(s.v, [1100.0, 1100.0, 1000.0, 1200.0])
+    for xq, yq in zip(x[~inside], y[~inside]):
+        with pytest.raises(ValueError, match='is outside the current field'):
+            cur.sample(xq, yq)
+
+
+def test_linear_gradient_on_a_node_is_the_cell_above():
+    """On a cell edge the bilinear gradient is that of the cell above/right of it."""
+    xa = np.array([0.0, 1.0, 3.0])
+    u = np.array([[0.0, 2.0, 3.0], [0.0, 2.0, 3.0]])             # slopes 2, then 0.5
+    cur = fields.CurrentField(xa, [0.0, 1.0], u, np.zeros((2, 3)), interpolation='linear')
+    dx, dy = cur.gradient('u', np.array([0.5, 1.0, 3.0]), 0.5)
+    assert dx.tolist() == [2.0, 0.5, 0.5] and dy.tolist() == [0.0, 0.0, 0.0]
+
+
+def test_gradient_times_default_to_zero_and_hold_only_when_asked():
+    """gradient() is asked at t = 0 by default; a time outside raises unless held."""
+    gx, gy = np.meshgrid(X, Y)
+    u = np.stack([linear(gx, gy, tk) * (1.0 + tk / 3600.0) for tk in T])
+    cur = fields.CurrentField(X, Y, u, np.zeros_like(u), t=T, interpolation='linear')
+    assert cur.gradient('u', 300.0, 10.0)[0] == pytest.approx(0.002, rel=1e-12)
+    assert cur.gradient('u', 300.0, 10.0, 10800.0)[0] == pytest.approx(0.002 * 4.0, rel=1e-12)
+    assert cur.gradient('u', 300.0, 10.0, 2e5, hold_time=True)[0] == pytest.approx(0.008,
+                                                                                   rel=1e-12)
+    with pytest.raises(ValueError, match='t = 200000.0 s is outside the current field t range'):
+        cur.gradient('u', 300.0, 10.0, 2e5)
+
+
+def test_cubic_gradient_of_a_direction_ignores_nan_heights():
+    """The NaN mask belongs to hs: a direction's gradient is finite where hs has no data."""
+    hs = np.ones((4, 5))
+    hs[1, 2] = np.nan
+    gx, gy = np.meshgrid(np.arange(5.0), np.arange(4.0))
+    waves = fields.WaveField(np.arange(5.0), np.arange(4.0), hs, 1.0 + 0.1 * gx, 0.2 * gy)
+    dxx, dxy = waves.gradient('dir_x', 2.0, 1.0)
+    assert (float(dxx), float(dxy)) == pytest.approx((0.1, 0.0), abs=1e-12)
+    assert np.isnan(waves.gradient('hs', 2.0, 1.0)[0])
+    dyx, dyy = waves.gradient('dir_y', 2.2, 1.3)
+    assert (float(dyx), float(dyy)) == pytest.approx((0.0, 0.2), abs=1e-12)
+
+
+def test_linear_direction_of_any_length_is_renormalised():
+    """Direction vectors (3, 4) sample as (0.6, 0.8); cancelling ones as (0, 0)."""
+    z = np.zeros((2, 2))
+    waves = fields.WaveField([0, 1], [0, 1], z + 1.0, z + 3.0, z + 4.0, interpolation='linear')
+    s = waves.sample(0.3, 0.6)
+    assert (float(s.dir_x), float(s.dir_y)) == pytest.approx((0.6, 0.8), abs=1e-15)
+    cancel = fields.WaveField([0, 1], [0, 1], z + 1.0, [[3.0, -3.0], [3.0, -3.0]],
+                              [[4.0, -4.0], [4.0, -4.0]], interpolation='linear')
+    s = cancel.sample(0.5, 0.5)
+    assert (float(s.dir_x), float(s.dir_y)) == (0.0, 0.0)
+    # Just defined: a vector of length 2e-6 after interpolation is still renormalised.
+    short = fields.WaveField([0, 1], [0, 1], z + 1.0, [[1.0, -1.0 + 4e-6], [1.0, -1.0 + 4e-6]],
+                             z, interpolation='linear')
+    assert float(short.sample(0.5, 0.5).dir_x) == pytest.approx(1.0, abs=1e-9)
+
+
+def test_linear_current_field_in_time():
+    """A linear current field: both components, t = 0 by default, held times only when asked."""
+    gx, gy = np.meshgrid(X, Y)
+    u = np.stack([linear(gx, gy, tk) for tk in T])
+    cur = fields.CurrentField(X, Y, u, -2.0 * u, t=T, interpolation='linear')
+    s = cur.sample(300.0, 10.0)
+    assert (float(s.u), float(s.v)) == pytest.approx((linear(300.0, 10.0),
+                                                      -2.0 * linear(300.0, 10.0)), rel=1e-12)
+    s = cur.sample(300.0, 10.0, -50.0, hold_time=True)
+    assert float(s.u) == pytest.approx(linear(300.0, 10.0, 0.0), rel=1e-12)
+    with pytest.raises(ValueError, match='t = -50.0 s is outside the current field t range'):
+        cur.sample(300.0, 10.0, -50.0)
+    cubic = fields.CurrentField(X, Y, u, -2.0 * u, t=T)
+    with pytest.raises(ValueError, match='t = -50.0 s is outside the current field t range'):
+        cubic.sample(300.0, 10.0, -50.0)
+    # Held: the first slab's value (the cubic is in index space: not linear on uneven axes).
+    assert cubic.sample(300.0, 10.0, -50.0, hold_time=True).u == cubic.sample(300.0, 10.0, 0.0).u
+    waves = make_waves()
+    assert float(waves.sample(300.0, 10.0).hs) == pytest.approx(linear(300.0, 10.0), rel=1e-12)
+
+
+def test_cubic_on_three_nodes_is_the_natural_spline():
+    """An axis of 3 nodes takes the natural cubic spline (zero second derivative at its ends)."""
+    from scipy.interpolate import CubicSpline
+    xa = np.array([0.0, 1.0, 2.0])
+    row = np.array([1.0, 4.0, 2.0])
+    u = np.vstack([row, row])
+    cur = fields.CurrentField(xa, [0.0, 1.0], u, np.zeros((2, 3)))
+    q = np.linspace(0.0, 2.0, 17)
+    np.testing.assert_allclose(cur.sample(q, 0.5).u, CubicSpline(xa, row, bc_type='natural')(q),
+                               rtol=0, atol=1e-13)
+    # Two time slabs of 3 x 3 nodes, the second a different natural spline in y.
+    col = np.array([0.0, -3.0, 5.0])
+    v = np.stack([np.tile(row, (3, 1)), np.tile(col[:, None], (1, 3))])
+    cur = fields.CurrentField(xa, xa, v, v, t=[0.0, 1.0])
+    np.testing.assert_allclose(cur.sample(1.0, q, 1.0).v,
+                               CubicSpline(xa, col, bc_type='natural')(q), rtol=0, atol=1e-13)
+
+
+def test_a_slab_wholly_without_data():
+    """A slab that is all NaN has no data anywhere; the other slab keeps its values."""
+    hs = np.stack([np.full((4, 4), np.nan), np.full((4, 4), 2.0)])
+    waves = fields.WaveField(np.arange(4.0), np.arange(4.0), hs, np.ones_like(hs),
+                             np.zeros_like(hs), t=[0.0, 10.0])
+    assert np.isnan(waves.sample(1.5, 1.5, 0.0).hs)
+    assert float(waves.sample(1.5, 1.5, 10.0).hs) == pytest.approx(2.0, abs=1e-14)
+    assert waves.has_data(1.5, 1.5, [0.0, 10.0]).tolist() == [False, True]
+
+
+def test_inputs_are_copied_float_and_the_callers_arrays_left_writable():
+    """Axes, values and land are float/bool copies; the caller's arrays stay theirs."""
+    x, y = np.array([0.0, 1.0]), np.array([0.0, 1.0])
+    hs = np.ones((2, 2))
+    waves = fields.WaveField(x, y, hs, hs, 0 * hs)
+    x[0] = hs[0, 0] = -7.0                       # writable, and not the field's
+    assert waves.x[0] == 0.0 and waves.hs[0, 0, 0] == 1.0
+    ints = fields.CurrentField([0, 1], [0, 1], [[0, 1], [2, 3]], [[0, 0], [0, 0]])
+    assert ints.x.dtype == ints.y.dtype == ints.u.dtype == np.float64
+    land = np.zeros((2, 2), dtype=bool)
+    mask = fields.LandMask([0.0, 1.0], [0.0, 1.0], land)
+    land[0, 0] = True
+    assert not mask.land[0, 0]
+    with pytest.raises(ValueError):
+        mask.land[0, 0] = True
+    assert fields.LandMask([0.0, 1.0], [0.0, 1.0], [[0, 1], [1, 0]]).land.dtype == bool
+
+
+@pytest.mark.parametrize('call, message', [
+    (lambda: fields.WaveField([0.0, 0.5, 0.4], [0, 1], np.ones((2, 3)), np.ones((2, 3)),
+                              np.zeros((2, 3))),
+     'x must increase strictly, got 0.5 m then 0.4 m at index 2'),
+    (lambda: fields.WaveField([0, 1], [0, 1], np.ones((2, 2)), np.ones((2, 2)),
+                              np.zeros((2, 2)), t=[5.0, 1.0]),
+     't must increase strictly, got 5.0 s then 1.0 s at index 1'),
+    (lambda: fields.WaveField([0, 1], [0, 1], [[1.0, 0.0], [-2.0, 1.0]], np.ones((2, 2)),
+                              np.zeros((2, 2))),
+     'hs must be >= 0.0, got -2.0 at index (0, 1, 0)'),
+    (lambda: fields.WaveField([0, 1], [0, 1], np.ones((2, 2)), np.ones((2, 2)),
+                              np.zeros((2, 2)), tp=[[1.0, 1.0], [1.0, -0.5]]),
+     'tp must be >= 0.0, got -0.5 at index (0, 1, 1)'),
+    (lambda: fields.CurrentField([0, 1], [0, 1], [[0.0, np.inf], [0.0, 0.0]], np.zeros((2, 2))),
+     'u must be finite, got inf at index (0, 0, 1)'),
+    (lambda: fields.CurrentField({'a': 1}, [0, 1], np.zeros((2, 2)), np.zeros((2, 2))),
+     "x must be a 1-D array of numbers, got {'a': 1}"),
+    (lambda: fields.CurrentField([0, 1], [0, 1], 'calm', np.zeros((2, 2))),
+     "u must be an array of numbers, got 'calm'"),
+    (lambda: fields.UniformCurrent(0.0, 0.0).to_current_field([0.0], [0.0, 1.0]),
+     'x must be a 1-D array of at least 2 values, got shape (1,)'),
+    (lambda: fields.UniformCurrent(0.0, 0.0).to_current_field([0.0, 1.0], [2.0, 1.0]),
+     'y must increase strictly, got 2.0 m then 1.0 m at index 1'),
+    (lambda: fields.UniformCurrent(0.0, 0.0).to_current_field([1.0, 0.0], [0.0, 1.0]),
+     'x must increase strictly, got 1.0 m then 0.0 m at index 1'),
+    (lambda: fields.UniformWaves(1.0, 0.0).to_wave_field([0.0, 1.0], [np.nan, 1.0]),
+     'y must be finite, got nan at index 0'),
+    (lambda: fields.LandMask([0.0, 1.0], [1.0, 0.0], np.zeros((2, 2))),
+     'y must increase strictly, got 1.0 m then 0.0 m at index 1'),
+    (lambda: fields.LandMask([1.0, 0.0], [0.0, 1.0], np.zeros((2, 2))),
+     'x must increase strictly, got 1.0 m then 0.0 m at index 1'),
+    (lambda: fields.LandMask([0.0, 1.0], [0.0, 1.0], np.array([['a', 'b'], ['c', 'd']])),
+     'land must be booleans, got dtype <U1'),
+    (lambda: fields.UniformCurrent(np.nan, 0.0), 'u must be finite, got nan'),
+    (lambda: fields.UniformCurrent(0.0, np.inf), 'v must be finite, got inf'),
+    (lambda: fields.ShearCurrent(np.nan), 'shear_per_s must be finite, got nan'),
+    (lambda: fields.ShearCurrent(0.1, y0_m=np.inf), 'y0_m must be finite, got inf'),
+    (lambda: fields.ShearCurrent(0.1, u0_ms=np.nan), 'u0_ms must be finite, got nan'),
+    (lambda: fields.BandCurrent(np.nan, 1.0), 'drift_ms must be finite, got nan'),
+    (lambda: fields.BandCurrent(1.0, np.inf), 'half_width_m must be finite, got inf'),
+    (lambda: fields.BandCurrent(1.0, 1.0, axis_xy=5.0),
+     'axis_xy must be (x, y) in metres, got 5.0'),
+    (lambda: fields.BandCurrent(1.0, 1.0, axis_xy=(np.nan, 0.0)),
+     'axis_xy x must be finite, got nan'),
+    (lambda: fields.BandCurrent(1.0, 1.0, axis_xy=(0.0, np.inf)),
+     'axis_xy y must be finite, got inf'),
+    (lambda: fields.BandCurrent(1.0, 1.0, axis_yaw=np.nan), 'axis_yaw must be finite, got nan'),
+    (lambda: fields.UniformWaves(np.nan, 0.0), 'hs_m must be finite, got nan'),
+    (lambda: fields.UniformWaves(1.0, np.inf), 'toward_yaw must be finite, got inf'),
+    (lambda: fields.UniformWaves(1.0, 0.0, tp_s=np.nan), 'tp_s must be finite, got nan'),
+    (lambda: fields.UniformWaves(1.0, 0.0, tp_s=-2.0), 'tp_s must be >= 0, got -2.0'),
+    (lambda: fields.ScalarField([0.0, 1.0], [0.0, 1.0], [[1.0, np.nan], [1.0, 1.0]]),
+     'values must be finite, got nan at index (0, 0, 1)'),
+    (lambda: fields.ScalarField([0.0, 1.0], [0.0, 1.0], np.ones((2, 2)), 'k').sample(2.0, 0.5),
+     'x = 2.0 m is outside the k field x range [0.0, 1.0] m'),
+    (lambda: make_waves().sample(10.0, 400.0, 0.0),
+     'y = 400.0 m is outside the wave field y range [-50.0, 300.0] m'),
+])
+def test_refusals_word_the_whole_message(call, message):
+    """Each refusal names the parameter (and unit), the rule and the value, word for word."""
+    with pytest.raises(ValueError) as err:
+        call()
+    assert str(err.value) == message
+
+
+def test_smallest_legal_analytic_seas_and_their_defaults():
+    """Heights and periods of 0 are legal; tp defaults to None; analytic grids to cubic."""
+    calm = fields.UniformWaves(0.0, 0.0)
+    assert calm.tp_s is None and calm.sample(0.0, 0.0).tp is None
+    assert fields.UniformWaves(0.5, 0.0, tp_s=0.0).tp_s == 0.0
+    assert fields.UniformWaves(0.5, 0.0, tp_s=0.5).sample(0.0, 0.0).tp == 0.5
+    assert fields.WaveField([0, 1], [0, 1], np.ones((2, 2)), np.ones((2, 2)), np.zeros((2, 2)),
+                            tp=np.full((2, 2), 0.5)).tp[0, 0, 0] == 0.5
+    assert fields.ShearCurrent(0.5).sample(0.0, 3.0).u == pytest.approx(1.5, abs=1e-15)
+    grid = fields.UniformCurrent(0.5, 0.0).to_current_field([0.0, 1.0], [0.0, 1.0])
+    assert grid.interpolation == 'cubic' and float(grid.sample(0.5, 0.5).u) == 0.5
+
+
+def test_band_current_off_the_origin_at_an_angle():
+    """The distance across an axis through (10, 20) at 30°, and the drift's components."""
+    yaw = math.radians(30.0)
+    band = fields.BandCurrent(2.0, 100.0, axis_xy=(10.0, 20.0), axis_yaw=yaw)
+    along, across = np.array([0.0, 40.0, -70.0]), np.array([25.0, -50.0, 80.0])
+    x = 10.0 + along * math.cos(yaw) - across * math.sin(yaw)
+    y = 20.0 + along * math.sin(yaw) + across * math.cos(yaw)
+    drift = 2.0 * (1.0 - np.abs(across) / 100.0)
+    np.testing.assert_allclose(band.drift(x, y), drift, rtol=1e-12)
+    s = band.sample(x, y)
+    np.testing.assert_allclose(s.u, drift * math.cos(yaw), rtol=1e-12)
+    np.testing.assert_allclose(s.v, drift * math.sin(yaw), rtol=1e-12)
+
+
+def test_scalar_field_is_bilinear_at_any_time():
+    """A scalar field samples bilinearly, its time ignored."""
+    k = fields.ScalarField([0.0, 2.0], [0.0, 1.0], [[1.0, 3.0], [2.0, 6.0]], name='k')
+    np.testing.assert_allclose(k.sample(np.array([1.0, 0.0, 2.0]), np.array([0.5, 1.0, 0.0]),
+                                        5e9), [3.0, 2.0, 3.0], rtol=1e-15)
+
+
+def test_land_masks_on_strongly_uneven_axes_and_their_first_cell():
+    """Uneven centres take their own edges; a point in the first half cell is in the mask."""
+    xa = np.array([0.0, 1.0, 10.0, 11.0])           # edges -0.5, 0.5, 5.5, 10.5, 11.5
+    land = np.array([[False, False, True, False]])
+    mask = fields.LandMask(xa, [0.0], land)
+    x = np.array([5.4, 5.6, 10.4, 10.6, -0.4, 11.4])
+    assert mask.is_land(x, 0.0).tolist() == [False, True, True, False, False, False]
+    first = fields.LandMask([0.0, 1.0, 2.0], [0.0, 1.0], [[True, False, False]] * 2)
+    assert first.is_land([-0.4, -0.6], 0.5).tolist() == [True, False]
+    assert first.contains([-0.4, -0.6], 0.5).tolist() == [True, False]
+
+
+def test_segments_touching_a_land_cell_only_at_an_edge_do_not_hit_it():
+    """Exact on the cells: a segment from or to a land cell's edge, away from it, misses."""
+    land = np.array([[False, True, False]])
+    mask = fields.LandMask([0.0, 1.0, 2.0], [0.0], land)      # land for 0.5 <= x < 1.5
+    # From the edge x = 0.5 away to the west; to the edge x = 0.5 from the west.
+    hit = mask.segments_hit(np.array([0.5, -0.4, 0.2]), np.zeros(3),
+                            np.array([-0.4, 0.5, 0.4]), np.zeros(3))
+    assert hit.tolist() == [False, False, False]
+    # From inside cell 0 east into cell 2 crosses the land cell; a segment wholly in cell 2,
+    # next to it, does not.
+    hit = mask.segments_hit(np.array([0.2, 1.6]), np.zeros(2), np.array([1.8, 2.4]), np.zeros(2))
+    assert hit.tolist() == [True, False]
+    empty = mask.segments_hit(np.zeros(0), np.zeros(0), np.zeros(0), np.zeros(0))
+    assert empty.shape == (0,) and empty.dtype == bool
