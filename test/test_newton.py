@@ -227,8 +227,8 @@ def test_a_coarse_level_without_a_root_stalls_and_the_last_level_ends_the_same()
 # --- mutation survivors (issue #11) -------------------------------------------------
 
 def _sinus_sea(b=0.2, c=0.3):
-    """Return ``V = (1 + b·y)·(1 + c·sin φ)`` (m/s): Case 1 (chord bearing) differs from 2."""
-    return rp.HeadingSpeedMedium(lambda x, y, h: (1.0 + b * y) * (1.0 + c * np.sin(h)))
+    """Return ``V = 1 + b·y + c·(1 + 2y)·sin φ`` (m/s): Case 1 (chord bearing) differs from 2."""
+    return rp.HeadingSpeedMedium(lambda x, y, h: 1.0 + b * y + c * (1.0 + 2.0 * y) * np.sin(h))
 
 
 class _TimeShear:

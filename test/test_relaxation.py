@@ -200,16 +200,18 @@ def test_hamilton_sea_case2_goes_south_into_following_seas():
 
 class TimeShear:
     """
-    ``V = V0·(1 + b·y·(1 + t/T0))`` (m/s), no current: a cross gradient growing in time.
+    ``V = V0·(1 + t/T1)·(1 + b·y·(1 + t/T0))`` (m/s), no current: a gradient growing in time.
 
     Uniform along x, isotropic (Case 1 = Case 2); the track bends towards +y,
     and the more so the later a station is sailed.
     """
 
-    V0, B, T0 = 1.0, 0.1, 4.0
+    V0, B, T0, T1 = 1.0, 0.1, 4.0, 20.0
 
     def speed(self, y, t):
-        return self.V0 * (1.0 + self.B * y * (1.0 + t / self.T0))
+        # (the factor 1 + t/T1 leaves ψ_y/ψ alone but makes the great circle's time depend
+        # on the departure)
+        return self.V0 * (1.0 + t / self.T1) * (1.0 + self.B * y * (1.0 + t / self.T0))
 
     def made_good(self, x, y, track, t=0.0):
         x, y, track, t = np.broadcast_arrays(*(np.asarray(a, dtype=float)
@@ -218,8 +220,12 @@ class TimeShear:
 
 
 def sinus_heading_medium(b, c):
-    """Return ``V = (1 + b·y)·(1 + c·sin φ)`` (m/s), φ the chart course (anisotropic)."""
-    return rp.HeadingSpeedMedium(lambda x, y, h: (1.0 + b * y) * (1.0 + c * np.sin(h)))
+    """
+    Return ``V = 1 + b·y + c·(1 + 2y)·sin φ`` (m/s), φ the chart course (anisotropic).
+
+    Along the chord (φ = 0) V = 1 + b·y; along a track V_y depends on φ too.
+    """
+    return rp.HeadingSpeedMedium(lambda x, y, h: 1.0 + b * y + c * (1.0 + 2.0 * y) * np.sin(h))
 
 
 def red_black_sweep(eta, omega):
@@ -360,6 +366,7 @@ def test_restarts_start_port_and_starboard_of_the_answer():
                      max_sweeps=2, restart_amplitude_m=3.0, guards=False, omega=1.0)
     assert np.isfinite(route.starts['port']) and np.isfinite(route.starts['great_circle'])
     assert route.starts['starboard'] == np.inf
+    assert route.options['restarts'] is True
     route = rx.relax(medium, (0.0, 0.0), (4.0, 0.0), case=1, n_legs=8, tol_m=1e-6,
                      max_sweeps=2, guards=False, omega=1.0)
     assert np.all(np.isfinite(list(route.starts.values())))   # default amplitude: small
@@ -386,8 +393,10 @@ def test_a_changing_sea_is_judged_at_each_station_eta():
     assert np.all(ok) and np.max(np.abs(r)) < 1e-8
     r_dep, _ = rx.residual(sea, st, route.offset_m, 1, t=departure)
     assert np.max(np.abs(r_dep)) > 1e-4
-    # The great circle is priced from the departure too: V(0, t) = V0, T = 4 m / V0.
-    assert route.great_circle_time_s == pytest.approx(4.0, rel=1e-12)
+    # The great circle is priced from the departure too.
+    gc = trk.evaluate_track(sea, st, np.zeros(17), 1, departure).travel_time_s
+    assert route.great_circle_time_s == pytest.approx(gc, abs=1e-3)
+    assert gc < trk.evaluate_track(sea, st, np.zeros(17), 1).travel_time_s - 0.1
 
 
 def test_residual_and_station_targets_closed_form():
@@ -432,9 +441,10 @@ def test_residual_and_station_targets_closed_form():
 
 def test_case1_is_judged_along_the_chord_case2_along_the_track():
     """
-    V = (1 + b·y)(1 + c·sin φ): Case 1 sees the chord's speed (c drops out), Case 2 does not.
+    Case 1 sees the chord's speed (c drops out), Case 2 does not.
 
-    Case 1 target, closed form: avg + (1 + p̂²)·(D²/2)·b/(1 + b·η).
+    Case 1 target, closed form: avg + (1 + p̂²)·(D²/2)·b/(1 + b·η).  (V = 1 + b·y +
+    c·(1 + 2y)·sin φ: along the track ψ_y/ψ depends on φ, so the case shows.)
     """
     sea = sinus_heading_medium(0.2, 0.3)
     st = trk.make_stations((0.0, 0.0), (4.0, 0.0), n_legs=8)
