@@ -130,3 +130,123 @@ def test_batched_headings_equal_one_by_one():
     np.testing.assert_allclose(batch.heading, [float(a.heading) for a in alone], atol=1e-12)
     np.testing.assert_allclose(batch.ground_speed, [float(a.ground_speed) for a in alone],
                                atol=1e-12)
+
+
+# --- Newton's method on the heading (motion._newton_heading), for models with speed_slope ---
+
+class SlopedShip:
+    """Hamilton's eq. 11 model with its slope, not a ContinuousWaveModel (no compiled path)."""
+
+    def __init__(self, c0, c1, c2):
+        from ship_routing.sea.speed_models import ContinuousWaveModel
+        self.model = ContinuousWaveModel(c0, c1, c2)
+        self.c = (c0, c1, c2)
+        self.calm_speed_ms = self.model.calm_speed_ms
+
+    def speed(self, hs_m, rel):
+        """Return eq. 11's V (m/s)."""
+        return self.model.speed(hs_m, rel)
+
+    def speed_slope(self, hs_m, rel):
+        """Return (V, dV/drel) (m/s, m/s per rad)."""
+        return self.model.speed_slope(hs_m, rel)
+
+
+def eq11_ms(c, h_m, rel):
+    """Eq. 11 by hand: V = c0 − (c1 + c2·cos rel)·H in knots with H in feet, as m/s."""
+    return (c[0] - (c[1] + c[2] * np.cos(rel)) * h_m / 0.3048) * 1852.0 / 3600.0
+
+
+def most_way_root(c, h_m, from_angle, track, c_perp):
+    """Return the most-way δ (largest V·cos δ) of the roots of V(φ + δ)·sin δ + c⊥ (brentq)."""
+    def f(d):
+        return eq11_ms(c, h_m, from_angle - (track + d)) * np.sin(d) + c_perp
+
+    grid = np.linspace(-0.5 * np.pi, 0.5 * np.pi, 1201)
+    values = f(grid)
+    roots = [brentq(f, a, b, xtol=1e-15) for a, b, fa, fb in
+             zip(grid[:-1], grid[1:], values[:-1], values[1:]) if fa * fb < 0.0]
+    if not roots:
+        return None
+    way = [eq11_ms(c, h_m, from_angle - (track + d)) * np.cos(d) for d in roots]
+    return roots[int(np.argmax(way))]
+
+
+@pytest.mark.parametrize('c, hs_ft, current', [
+    ((18.0, 0.30, 0.15), 20.0, (0.8, -1.7)),      # eq. 13, a gentle slope
+    ((18.0, 0.25, 0.25), 30.0, (0.0, -1.0)),      # strong heading dependence
+    ((12.0, 0.30, -0.25), 15.0, (2.5, 1.5)),      # c2 < 0, a current near V across
+])
+def test_newton_heading_is_the_root_of_most_way(c, hs_ft, current):
+    """Through Newton's steps (a model with speed_slope): the most-way root, to 1e-9 rad."""
+    ship = SlopedShip(*c)
+    from_angle = -0.4                                 # waves come from yaw −0.4
+    waves = fields.UniformWaves(hs_ft * 0.3048, from_angle + np.pi)
+    sea = motion.Sea(ship, waves=waves, currents=fields.UniformCurrent(*current))
+    tracks = np.linspace(-np.pi, np.pi, 25)[:-1]
+    mg = sea.made_good(np.zeros(tracks.size), np.zeros(tracks.size), tracks)
+    u, v = current
+    for k, track in enumerate(tracks):
+        c_perp = -u * np.sin(track) + v * np.cos(track)
+        c_par = u * np.cos(track) + v * np.sin(track)
+        best = most_way_root(c, hs_ft * 0.3048, from_angle, track, c_perp)
+        speed = None if best is None else eq11_ms(c, hs_ft * 0.3048, from_angle - track - best)
+        if best is None or speed * np.cos(best) + c_par <= 0.0:
+            assert not mg.feasible[k], track
+            continue
+        assert mg.feasible[k], track
+        delta = np.angle(np.exp(1j * (mg.heading[k] - track)))
+        assert delta == pytest.approx(best, abs=1e-9), track
+        assert mg.water_speed[k] == pytest.approx(speed, rel=1e-9)
+        assert mg.ground_speed[k] == pytest.approx(speed * np.cos(best) + c_par, rel=1e-9)
+
+
+def test_newton_heading_where_the_wave_direction_is_undefined_or_missing():
+    """Cancelled directions judge the head-sea speed (rel = 0, no slope); NaN hs is infeasible."""
+    c = (18.0, 0.30, 0.15)
+    x = np.array([0.0, 1.0, 2.0, 3.0])
+    gx, _ = np.meshgrid(x, x)
+    dir_x = np.where(gx < 1.5, 1.0, -1.0)            # cancels half way, x = 1.5
+    hs = np.full((4, 4), 6.0)
+    hs[3, 3] = np.nan
+    waves = fields.WaveField(x, x, hs, dir_x, np.zeros((4, 4)), interpolation='linear')
+    current = (0.3, 2.0)
+    sea = motion.Sea(SlopedShip(*c), waves=waves, currents=fields.UniformCurrent(*current))
+    tracks = np.array([0.1, 0.7, -2.5])
+    mg = sea.made_good(1.5, 1.0, tracks)
+    v_head = eq11_ms(c, 6.0, 0.0)
+    c_perp = -current[0] * np.sin(tracks) + current[1] * np.cos(tracks)
+    c_par = current[0] * np.cos(tracks) + current[1] * np.sin(tracks)
+    assert mg.feasible.all()
+    np.testing.assert_allclose(mg.heading, tracks + np.arcsin(-c_perp / v_head), atol=1e-12)
+    np.testing.assert_allclose(mg.water_speed, v_head, rtol=1e-13)
+    np.testing.assert_allclose(mg.ground_speed, np.sqrt(v_head ** 2 - c_perp ** 2) + c_par,
+                               rtol=1e-12)
+    assert not sea.made_good(2.9, 2.9, 0.1).feasible
+
+
+def test_newton_and_the_fixed_point_agree_point_by_point_in_a_random_sea():
+    """A model with speed_slope (Newton) and without (fixed point) give the same answer."""
+    c = (18.0, 0.30, 0.15)
+    rng = np.random.default_rng(5)
+    x = np.arange(0.0, 50e3 + 1.0, 10e3)
+    hs = rng.uniform(0.0, 8.0, (6, 6))
+    ang = rng.uniform(-np.pi, np.pi, (6, 6))
+    waves = fields.WaveField(x, x, hs, np.cos(ang), np.sin(ang))
+    current = fields.UniformCurrent(1.1, -0.9)
+    px, py = rng.uniform(0.0, 50e3, 400), rng.uniform(0.0, 50e3, 400)
+    tracks = rng.uniform(-np.pi, np.pi, 400)
+
+    class NoSlope:
+        calm_speed_ms = SlopedShip(*c).calm_speed_ms
+
+        def speed(self, hs_m, rel):
+            return eq11_ms(c, np.asarray(hs_m, dtype=float), rel)
+
+    newton = motion.Sea(SlopedShip(*c), waves=waves, currents=current).made_good(px, py, tracks)
+    fixed = motion.Sea(NoSlope(), waves=waves, currents=current).made_good(px, py, tracks)
+    np.testing.assert_array_equal(newton.feasible, fixed.feasible)
+    ok = newton.feasible
+    assert ok.mean() > 0.9
+    np.testing.assert_allclose(newton.heading[ok], fixed.heading[ok], atol=1e-10)
+    np.testing.assert_allclose(newton.ground_speed[ok], fixed.ground_speed[ok], rtol=1e-11)
