@@ -46,7 +46,8 @@ MODULES = {
     'voyage': ('ship_routing/solve/voyage.py', ['test/test_voyage.py']),
     'graph': ('ship_routing/solve/graph.py', ['test/test_graph.py']),
     'polish': ('ship_routing/solve/polish.py', ['test/test_polish.py']),
-    'forecast': ('ship_routing/files/forecast.py', ['test/test_forecast.py']),
+    'forecast': ('ship_routing/files/forecast.py',
+                 ['test/test_forecast.py', 'test/test_forecast_mutants.py']),
 }
 #: Test helpers (not tests) copied with every module's tests.
 HELPERS = ['test/conftest.py', 'test/forecast_files.py']
