@@ -251,3 +251,58 @@ def test_currents_on_x_y_axes_and_a_standard_name(monkeypatch):
     assert out.variables == {'u': 'east', 'v': 'north'}
     s = out.field.sample(0.0, 0.0)
     assert float(s.u) == pytest.approx(0.2, abs=1e-9)
+
+
+def _classic_netcdf(path, lat_name, lon_name, lon, with_time):
+    """Write a small NetCDF-3 classic file by hand; return the values of ``speed``."""
+    import netCDF4
+    lat = np.array([50.0, 48.0, 46.0])
+    values = np.arange(lat.size * len(lon), dtype=float).reshape(lat.size, len(lon)) - 1.5
+    values[0, 0] = np.nan
+    with netCDF4.Dataset(path, 'w', format='NETCDF3_CLASSIC') as ds:
+        ds.createDimension(lat_name, lat.size)
+        ds.createDimension(lon_name, len(lon))
+        ds.createVariable(lat_name, 'f8', (lat_name,))[:] = lat
+        ds.createVariable(lon_name, 'f8', (lon_name,))[:] = lon
+        dims = (lat_name, lon_name)
+        if with_time:
+            ds.createDimension('time', 1)
+            tv = ds.createVariable('time', 'f8', ('time',))
+            tv.units = 'hours since 2026-01-02 00:00:00'
+            tv[:] = [6.0]
+            dims = ('time',) + dims
+        var = ds.createVariable('speed', 'f8', dims, fill_value=-999.0)
+        var.units = 'm s-1'
+        var.long_name = 'a speed'
+        var[:] = np.ma.masked_invalid(values)
+        blank = ds.createVariable('blank', 'f8', (lat_name, lon_name), fill_value=-999.0)
+        blank[:] = np.ma.masked_all((lat.size, len(lon)))
+    return values
+
+
+def test_describe_a_classic_netcdf_file_in_full(tmp_path):
+    path = tmp_path / 'classic.nc'
+    values = _classic_netcdf(path, 'y', 'x', [10.0, 10.5, 11.0, 11.5], True)
+    assert path.read_bytes()[:3] == b'CDF'
+    finite = values[np.isfinite(values)]
+    assert fc.describe(path) == {
+        'path': str(path), 'format': 'NetCDF', 'reference_utc': None,
+        'valid_utc': ['2026-01-02T06:00:00+00:00'],
+        'grid': {'shape': [3, 4], 'lat': [50.0, 46.0, -2.0], 'lon': [10.0, 11.5, 0.5]},
+        'variables': {
+            'speed': {'units': 'm s-1', 'long_name': 'a speed', 'dims': ['time', 'y', 'x'],
+                      'min': float(finite.min()), 'max': float(finite.max()), 'missing': 1},
+            'blank': {'units': None, 'long_name': None, 'dims': ['y', 'x'], 'min': None,
+                      'max': None, 'missing': 12}}}
+    # One longitude: no step; no time coordinate: no valid times.
+    path = tmp_path / 'one.nc'
+    _classic_netcdf(path, 'lat', 'lon', [10.0], False)
+    info = fc.describe(path)
+    assert info['grid'] == {'shape': [3, 1], 'lat': [50.0, 46.0, -2.0], 'lon': [10.0, 10.0, None]}
+    assert info['valid_utc'] == [] and info['variables']['speed']['dims'] == ['lat', 'lon']
+    absent = tmp_path / 'absent.nc'
+    _refusal(lambda: fc.describe(absent), f'{absent}: no such file')
+    path = tmp_path / 'axes.nc'
+    _classic_netcdf(path, 'phi', 'lam', [10.0, 11.0], False)
+    _refusal(lambda: fc.describe(path), f'{path}: no latitude coordinate (looked for latitude, '
+             'lat, y); found lam, phi')
