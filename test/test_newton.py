@@ -443,3 +443,20 @@ def test_steps_are_capped_at_max_step_m():
                          tol_m=1e-6)
     assert short.steps == [pytest.approx(0.01, rel=1e-12)]
     np.testing.assert_allclose(short.eta, full.eta * 0.01 / 0.4, rtol=1e-9, atol=1e-15)
+
+
+def test_definite_shift_of_one_station_and_a_frozen_neighbour_row():
+    """One station: −J is the number −ab[1, 0]; a frozen row leaves its neighbours' rows be."""
+    assert newton._definite_shift(np.array([[0.0], [-0.5], [0.0]]), 2) == 0.0
+    assert newton._definite_shift(np.array([[0.0], [0.3], [0.0]]), 2) == pytest.approx(
+        0.3 + 1.0 - np.cos(np.pi / 2), rel=1e-14)
+    st = trk.make_stations((0.0, 1.0), (4.0, 1.0), n_legs=4)
+    eta = np.array([0.0, 0.1, -2.0, 0.1, 0.0])
+    steps = trk.FiniteDifferenceSteps.for_spacing(st.spacing_m)
+    medium = rp.linear_speed_medium(1.0)
+    r0, ok, ab = newton.residual_and_jacobian(medium, st, eta, 1, steps, np.zeros(5))
+    h = newton.JACOBIAN_STEP * st.spacing_m
+    moved = eta.copy()
+    moved[2] += h                      # row 2 (station 3) seen from the frozen station 2
+    column = (rlx.residual(medium, st, moved, 1, steps)[0] - r0) / h
+    assert ab[2, 1] == pytest.approx(column[2], abs=1e-4)
