@@ -172,14 +172,16 @@ def most_way_root(c, h_m, from_angle, track, c_perp):
     return roots[int(np.argmax(way))]
 
 
+@pytest.mark.parametrize('compiled', [False, True])
 @pytest.mark.parametrize('c, hs_ft, current', [
     ((18.0, 0.30, 0.15), 20.0, (0.8, -1.7)),      # eq. 13, a gentle slope
     ((18.0, 0.25, 0.25), 30.0, (0.0, -1.0)),      # strong heading dependence
+    ((18.0, 0.25, 0.25), 30.0, (0.0, -2.5)),      # |c⊥| > V(φ) into the sea: bisection
     ((12.0, 0.30, -0.25), 15.0, (2.5, 1.5)),      # c2 < 0, a current near V across
 ])
-def test_newton_heading_is_the_root_of_most_way(c, hs_ft, current):
-    """Through Newton's steps (a model with speed_slope): the most-way root, to 1e-9 rad."""
-    ship = SlopedShip(*c)
+def test_newton_heading_is_the_root_of_most_way(c, hs_ft, current, compiled):
+    """Newton's steps (numpy, or compiled for the model itself): the most-way root, to 1e-9."""
+    ship = SlopedShip(*c).model if compiled else SlopedShip(*c)
     from_angle = -0.4                                 # waves come from yaw −0.4
     waves = fields.UniformWaves(hs_ft * 0.3048, from_angle + np.pi)
     sea = motion.Sea(ship, waves=waves, currents=fields.UniformCurrent(*current))
@@ -201,9 +203,11 @@ def test_newton_heading_is_the_root_of_most_way(c, hs_ft, current):
         assert mg.ground_speed[k] == pytest.approx(speed * np.cos(best) + c_par, rel=1e-9)
 
 
-def test_newton_heading_where_the_wave_direction_is_undefined_or_missing():
+@pytest.mark.parametrize('compiled', [False, True])
+def test_newton_heading_where_the_wave_direction_is_undefined_or_missing(compiled):
     """Cancelled directions judge the head-sea speed (rel = 0, no slope); NaN hs is infeasible."""
     c = (18.0, 0.30, 0.15)
+    ship = SlopedShip(*c).model if compiled else SlopedShip(*c)
     x = np.array([0.0, 1.0, 2.0, 3.0])
     gx, _ = np.meshgrid(x, x)
     dir_x = np.where(gx < 1.5, 1.0, -1.0)            # cancels half way, x = 1.5
@@ -211,7 +215,7 @@ def test_newton_heading_where_the_wave_direction_is_undefined_or_missing():
     hs[3, 3] = np.nan
     waves = fields.WaveField(x, x, hs, dir_x, np.zeros((4, 4)), interpolation='linear')
     current = (0.3, 2.0)
-    sea = motion.Sea(SlopedShip(*c), waves=waves, currents=fields.UniformCurrent(*current))
+    sea = motion.Sea(ship, waves=waves, currents=fields.UniformCurrent(*current))
     tracks = np.array([0.1, 0.7, -2.5])
     mg = sea.made_good(1.5, 1.0, tracks)
     v_head = eq11_ms(c, 6.0, 0.0)
