@@ -864,3 +864,53 @@ def test_segments_touching_a_land_cell_only_at_an_edge_do_not_hit_it():
     assert hit.tolist() == [True, False]
     empty = mask.segments_hit(np.zeros(0), np.zeros(0), np.zeros(0), np.zeros(0))
     assert empty.shape == (0,) and empty.dtype == bool
+
+
+def test_has_data_at_the_last_nodes_and_for_mixed_points():
+    """On the last x or y node the lower cell's far corners have no weight; outside is False."""
+    xa, ya = np.array([0.0, 1.0, 2.0]), np.array([0.0, 1.0, 2.0])
+    hs = np.ones((3, 3))
+    hs[1, 1] = np.nan                                   # the centre node: no data
+    waves = fields.WaveField(xa, ya, np.stack([hs, hs]), np.ones((2, 3, 3)), np.zeros((2, 3, 3)),
+                             t=[0.5, 9.0], interpolation='linear')
+    # (2, 0.5), (2, 1.5), (0.5, 2): the NaN node is a corner of their cell with zero weight.
+    x = np.array([2.0, 2.0, 0.5, 2.0, 1.0, 5.0, 0.2])
+    y = np.array([0.5, 1.5, 2.0, 1.0, 1.0, 0.2, 0.2])
+    want = [True, True, True, True, False, False, False]
+    assert waves.has_data(x, y, 3.0).tolist() == want
+    assert waves.has_data(x, y, np.array([3.0] * 5 + [3.0, 20.0])).tolist() == want[:6] + [False]
+    assert waves.has_data(2.0, 0.5).tolist() is False          # t = 0 by default, before 0.5
+    assert waves.has_data(2.0, 0.5, 1.0).tolist() is True
+
+
+def test_a_direction_shorter_than_the_threshold_is_undefined():
+    """An interpolated direction shorter than 1e-6 (not zero) is returned as (0, 0)."""
+    z = np.zeros((2, 2))
+    waves = fields.WaveField([0, 1], [0, 1], z + 1.0, [[1.0, -1.0 + 1e-7], [1.0, -1.0 + 1e-7]],
+                             z, interpolation='linear')
+    s = waves.sample(0.5, 0.5)
+    assert (float(s.dir_x), float(s.dir_y)) == (0.0, 0.0)
+
+
+def test_edges_are_a_billionth_of_the_whole_span_not_of_a_step():
+    """The edge tolerance is 1e-9 of x[-1] − x[0] (and y), however the axis is spaced."""
+    xa, ya = np.array([0.0, 900.0, 1000.0]), np.array([0.0, 900.0, 1000.0])
+    waves = make_waves(x=xa, y=ya, hs=np.ones((3, 3)), dir_x=np.ones((3, 3)),
+                       dir_y=np.zeros((3, 3)), tp=None, t=None)
+    # Tolerance 1e-6 m; one of the first step (900 m) would be 9e-7 m.
+    assert waves.contains([1000.0 + 9.5e-7, 500.0], [500.0, 1000.0 + 9.5e-7]).tolist() == \
+        [True, True]
+
+
+def test_a_segment_crossing_several_cells_is_looked_up_in_each():
+    """One segment across four cells finds land in the last one only."""
+    mask = fields.LandMask([0.0, 1.0, 2.0, 3.0], [0.0], [[False, False, False, True]])
+    assert mask.segments_hit(0.6, 0.0, 3.4, 0.0).tolist() == [True]
+    assert mask.segments_hit(0.6, 0.0, 2.4, 0.0).tolist() == [False]
+
+
+def test_nearly_even_land_axes_are_not_taken_for_even_ones():
+    """Steps 1, 1.5, 1 are uneven: each centre keeps its own cell."""
+    mask = fields.LandMask([0.0, 1.0, 2.5, 3.5], [0.0], [[False, True, False, False]])
+    # Edges -0.5, 0.5, 1.75, 3.0, 4.0: x = 1.7 is in cell 1 (land), x = 1.8 in cell 2.
+    assert mask.is_land([1.7, 1.8, 0.4], 0.0).tolist() == [True, False, False]
