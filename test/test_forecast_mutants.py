@@ -306,3 +306,29 @@ def test_describe_a_classic_netcdf_file_in_full(tmp_path):
     _classic_netcdf(path, 'phi', 'lam', [10.0, 11.0], False)
     _refusal(lambda: fc.describe(path), f'{path}: no latitude coordinate (looked for latitude, '
              'lat, y); found lam, phi')
+
+
+def test_currents_reference_source_repeats_and_default_margin(monkeypatch):
+    _open_as(monkeypatch, _currents())
+    out = fc.read_currents('c.nc', _chart(), box_lonlat=BOX,
+                           reference_utc=REF - datetime.timedelta(hours=1))
+    np.testing.assert_array_equal(out.field.t, [3600.0, 25 * 3600.0])
+    assert out.source == 'c.nc' and out.reference_utc == REF - datetime.timedelta(hours=1)
+    # The default margin is 5 degrees; the crop adds one source column each side.
+    out = fc.read_currents('c.nc', _chart(), box_lonlat=(178.0, 182.0, 44.0, 46.0))
+    assert out.box_lonlat == (172.0, 188.0, 40.0, 50.0)
+    _open_as(monkeypatch, _currents(time=False))
+    out = fc.read_currents('c.nc', _chart(), box_lonlat=BOX, reference_utc=REF)
+    assert out.reference_utc == REF
+    ds = _currents().assign_coords(time=('time', [REF64, REF64]))
+    _open_as(monkeypatch, ds)
+    _refusal(lambda: fc.read_currents('c.nc', _chart(), box_lonlat=BOX),
+             "c.nc: repeated valid times in 'water_u'")
+
+
+def test_waves_mean_period_note_and_default_margin(monkeypatch):
+    _open_as(monkeypatch, _waves().rename({'pp1d': 'mwp'}))
+    out = fc.read_waves('w.grib2', _chart(), box_lonlat=(178.0, 182.0, 44.0, 46.0))
+    assert out.notes == ('period: mean wave period mwp (no peak period in the file)',)
+    assert out.variables['tp'] == 'mwp'
+    assert out.box_lonlat == (172.0, 188.0, 40.0, 50.0)
