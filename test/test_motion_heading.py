@@ -254,3 +254,35 @@ def test_newton_and_the_fixed_point_agree_point_by_point_in_a_random_sea():
     assert ok.mean() > 0.9
     np.testing.assert_allclose(newton.heading[ok], fixed.heading[ok], atol=1e-10)
     np.testing.assert_allclose(newton.ground_speed[ok], fixed.ground_speed[ok], rtol=1e-11)
+
+
+@pytest.mark.parametrize('c, hs_ft, current', [
+    ((18.0, 0.30, 0.15), 20.0, (0.8, -1.7)),
+    ((18.0, 0.25, 0.25), 30.0, (0.0, -1.0)),
+])
+def test_newton_settles_without_the_bisection_where_a_fixed_point_exists(c, hs_ft, current):
+    """Where |c⊥| < V(φ) Newton's steps settle on their own: no point goes to _bisect."""
+    calls = []
+    original = motion._bisect
+
+    def spy(*args):
+        calls.append(int(args[4].sum()))
+        return original(*args)
+
+    tracks = np.linspace(-np.pi, np.pi, 25)[:-1]
+    waves = fields.UniformWaves(hs_ft * 0.3048, -0.4 + np.pi)
+    sea = motion.Sea(SlopedShip(*c), waves=waves, currents=fields.UniformCurrent(*current))
+    u, v = current
+    c_perp = -u * np.sin(tracks) + v * np.cos(tracks)
+    start = eq11_ms(c, hs_ft * 0.3048, -0.4 - tracks)
+    assert np.all(np.abs(c_perp) < start)              # Newton can start everywhere
+    motion._bisect = spy
+    try:
+        mg = sea.made_good(np.zeros(tracks.size), np.zeros(tracks.size), tracks)
+    finally:
+        motion._bisect = original
+    assert calls == []
+    assert mg.feasible.all()
+    rel = -0.4 - mg.heading
+    res = np.abs(eq11_ms(c, hs_ft * 0.3048, rel) * np.sin(mg.heading - tracks) + c_perp)
+    assert res.max() <= 1e-12
