@@ -78,6 +78,13 @@ def prepare(workdir, module):
         'pytest_add_cli_args_test_selection': '\n' + '\n'.join(tests),
         'pytest_add_cli_args': '\n-p\nno:cacheprovider\n-q',
     }
+    # The repository's own pytest settings (markers, and RuntimeWarnings of the package as
+    # errors): a mutant that only warns must fail here as it would in make test.
+    repo = configparser.ConfigParser(interpolation=None)
+    repo.read(ROOT / 'setup.cfg')
+    if repo.has_section('tool:pytest'):
+        cfg['tool:pytest'] = {k: v for k, v in repo['tool:pytest'].items()
+                              if k != 'testpaths'}
     with open(workdir / 'setup.cfg', 'w') as f:
         cfg.write(f)
 
