@@ -8,7 +8,6 @@ import numpy as np
 import pytest
 
 from ship_routing.sea import fields
-from ship_routing.sea import motion
 from ship_routing.sea.motion import Sea
 from ship_routing.sea.speed_models import ContinuousWaveModel
 
@@ -67,18 +66,12 @@ def test_kernel_holds_the_track_spec_3():
                                                      + c_par)[f], rtol=1e-13)
 
 
-def test_points_the_kernel_cannot_settle_go_to_the_bisection(monkeypatch):
+def test_points_the_kernel_cannot_settle_go_to_the_bisection(bisections):
     # 30 ft seas from the north and a 2.5 m/s current: where V(φ) <= |c⊥| Newton cannot
     # start (as numpy's Newton), the bisection solves those tracks.
     model = ContinuousWaveModel(18.0, 0.25, 0.25)
     waves = fields.UniformWaves(30.0 * 0.3048, -math.pi / 2)
-    calls = []
-    original = motion._bisect
-
-    def spy(*args):
-        calls.append(int(args[4].sum()))
-        return original(*args)
-    monkeypatch.setattr(motion, '_bisect', spy)
+    calls = bisections
     tracks = np.linspace(-math.pi, math.pi, 721)
     out = Sea(model, waves=waves, currents=fields.UniformCurrent(2.5, 1.0)).made_good(
         0.0, 0.0, tracks)

@@ -109,24 +109,12 @@ class _NoSlope:
         return self.model.speed(hs_m, rel)
 
 
-def _bisections(monkeypatch):
-    """Return the list that counts, per call of motion._bisect, its pending points."""
-    calls = []
-    original = motion._bisect
-
-    def spy(*args):
-        calls.append(int(args[4].sum()))
-        return original(*args)
-    monkeypatch.setattr(motion, '_bisect', spy)
-    return calls
-
-
-def test_strong_heading_dependence_falls_back_to_bisection(monkeypatch):
+def test_strong_heading_dependence_falls_back_to_bisection(bisections):
     """Where the fixed point cannot settle, bisection still finds the heading that holds."""
     model = _NoSlope(ContinuousWaveModel(18.0, 0.25, 0.25))
     waves = fields.UniformWaves(ft_to_m(30.0), -math.pi / 2)   # from the north
     current = (0.0, -1.0)
-    calls = _bisections(monkeypatch)
+    calls = bisections
     out = Sea(model, waves=waves, currents=fields.UniformCurrent(*current)).made_good(
         0.0, 0.0, TRACKS)
     assert calls and calls[0] > 0
@@ -134,12 +122,12 @@ def test_strong_heading_dependence_falls_back_to_bisection(monkeypatch):
     assert residual(model, waves, out, 0.0, 0.0, TRACKS, current).max() <= 1e-12
 
 
-def test_newton_with_the_models_slope_settles_where_the_fixed_point_cannot(monkeypatch):
+def test_newton_with_the_models_slope_settles_where_the_fixed_point_cannot(bisections):
     """ContinuousWaveModel.speed_slope: Newton's steps hold the track without bisection."""
     model = ContinuousWaveModel(18.0, 0.25, 0.25)
     waves = fields.UniformWaves(ft_to_m(30.0), -math.pi / 2)   # from the north
     current = (0.0, -1.0)
-    calls = _bisections(monkeypatch)
+    calls = bisections
     out = Sea(model, waves=waves, currents=fields.UniformCurrent(*current)).made_good(
         0.0, 0.0, TRACKS)
     newton_calls = list(calls)
