@@ -34,11 +34,17 @@ def sample_count(length_m, step_m):
     return np.clip(n, 2, MAX_SAMPLES)
 
 
+def resolution(sea):
+    """Return the sea's finest grid spacing (m) from its ``resolution_m()``, or None (analytic)."""
+    method = getattr(sea, 'resolution_m', None)
+    value = method() if callable(method) else None
+    return None if value is None else float(value)
+
+
 def default_step(sea):
     """Return the sample spacing (m) legs are checked at: half the sea's finest grid spacing."""
-    resolution = getattr(sea, 'resolution_m', None)
-    value = resolution() if callable(resolution) else None
-    return None if value is None else RESOLUTION_FRACTION * float(value)
+    value = resolution(sea)
+    return None if value is None else RESOLUTION_FRACTION * value
 
 
 def navigable_points(sea, x, y, t=0.0):

@@ -449,9 +449,8 @@ def _smoothing_sees_the_sea(sea, step_m):
     smoothing phase there only repeats the exact phase's work.  An analytic
     sea (no resolution) is always smoothed.
     """
-    resolution = getattr(sea, 'resolution_m', None)
-    resolution = resolution() if callable(resolution) else None
-    return resolution is None or step_m >= SMOOTH_MIN_RESOLUTION * float(resolution)
+    resolution = legs.resolution(sea)
+    return resolution is None or step_m >= SMOOTH_MIN_RESOLUTION * resolution
 
 
 def _legs_span_cells(sea, leg_m):
@@ -463,9 +462,8 @@ def _legs_span_cells(sea, leg_m):
     enough (the integrand is smooth there).  False for an analytic sea (no
     grid: nothing measured says its legs need more points).
     """
-    resolution = getattr(sea, 'resolution_m', None)
-    resolution = resolution() if callable(resolution) else None
-    return resolution is not None and leg_m > float(resolution)
+    resolution = legs.resolution(sea)
+    return resolution is not None and leg_m > resolution
 
 
 def _validate_stations(frame, s, eta0):
