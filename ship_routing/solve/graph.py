@@ -535,9 +535,8 @@ def _clear_of_hazards(sea, lat, resolution, ax, ay, bx, by, t):
     # The segments join points inside the fields' box (a rectangle holds its chords), so
     # the outside of the box is no hazard to them: the raster covers the box only (its
     # last point on the box's edge), and an open sea has no hazard at all.
-    inside = _inside_bounds(sea, ax, ay, bx, by)
-    if inside is not None:
-        bounds = inside
+    bounds = _inside_bounds(sea, ax, ay, bx, by)
+    if bounds is not None:
         x0, x1 = max(x0, bounds[0]), min(x1, bounds[1])
         y0, y1 = max(y0, bounds[2]), min(y1, bounds[3])
     kx = int(math.ceil((x1 - x0) / step)) + 1
