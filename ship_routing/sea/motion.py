@@ -361,14 +361,11 @@ class Sea:
             return speed_w
 
         slope_model = getattr(self.ship, 'speed_slope', None)
-        if hs is None or not callable(slope_model):
-            water_speed_slope = None
+        if hs is None or self.fixed_heading is not None or not callable(slope_model):
+            water_speed_slope = None        # (a fixed heading: V is constant, no Newton)
         else:
             def water_speed_slope(heading):
                 # (V, ∂V/∂heading) with the same V as water_speed: rel = from − heading.
-                if self.fixed_heading is not None:
-                    vel = water_speed(heading)
-                    return vel, np.zeros(shape)
                 rel = from_angle - heading if defined is None else \
                     np.where(defined, from_angle - heading, 0.0)
                 vel, dv = (np.asarray(a, dtype=float) for a in slope_model(hs, rel))
