@@ -132,9 +132,8 @@ class ContinuousWaveModel:
         ``∂V/∂rel = c2·sin(rel)·H``; :class:`ship_routing.sea.motion.Sea` uses it
         for Newton's method on the heading that holds a track in a current.
         """
-        h_ft = _height_ft(hs_m)
-        v_kn = self.c0_kn - (self.c1_kn_per_ft + self.c2_kn_per_ft * np.cos(rel)) * h_ft
-        return kn_to_ms(v_kn), kn_to_ms(self.c2_kn_per_ft * np.sin(rel) * h_ft)
+        slope_kn = self.c2_kn_per_ft * np.sin(rel) * _height_ft(hs_m)
+        return self.speed(hs_m, rel), kn_to_ms(slope_kn)
 
     def __repr__(self):
         return (f'ContinuousWaveModel({self.c0_kn!r}, {self.c1_kn_per_ft!r}, '
