@@ -22,6 +22,13 @@ import numpy as np
 from ship_routing.units import kn_to_ms
 
 
+@numba.njit('float64(float64, float64, float64, float64, float64, float64)', cache=True)
+def _speed(c0, c1, c2, kn, h, rel):
+    """Return eq. 11's V (m/s) at height ``h`` (ft) and ``rel`` (rad), 0 where not finite."""
+    v = kn * (c0 - (c1 + c2 * math.cos(rel)) * h)
+    return v if math.isfinite(v) else 0.0
+
+
 @numba.njit('void(float64[::1], float64[::1], boolean[::1], float64[::1], float64[::1], '
             'boolean[::1], float64, float64, float64, float64, int64, float64, float64, '
             'float64[::1], float64[::1], boolean[::1])', cache=True)
@@ -33,10 +40,7 @@ def _kernel(h_ft, from_angle, defined, track, c_perp, pending, c0, c1, c2, kn, m
         if not pending[i]:
             continue
         h = h_ft[i]
-        rel0 = from_angle[i] - track[i] if defined[i] else 0.0
-        v = kn * (c0 - (c1 + c2 * math.cos(rel0)) * h)
-        if not math.isfinite(v):
-            v = 0.0
+        v = _speed(c0, c1, c2, kn, h, from_angle[i] - track[i] if defined[i] else 0.0)
         cp = c_perp[i]
         if not v > abs(cp):
             fallback[i] = True
@@ -45,9 +49,9 @@ def _kernel(h_ft, from_angle, defined, track, c_perp, pending, c0, c1, c2, kn, m
         done = False
         for _ in range(max_steps):
             rel = from_angle[i] - (track[i] + delta) if defined[i] else 0.0
-            v = kn * (c0 - (c1 + c2 * math.cos(rel)) * h)
+            v = _speed(c0, c1, c2, kn, h, rel)
             dv = -kn * c2 * math.sin(rel) * h if defined[i] else 0.0
-            if not (math.isfinite(v) and math.isfinite(dv)):
+            if not math.isfinite(dv):           # (a non-finite V is 0 already)
                 v, dv = 0.0, 0.0
             sin_d, cos_d = math.sin(delta), math.cos(delta)
             f = v * sin_d + cp
@@ -59,10 +63,8 @@ def _kernel(h_ft, from_angle, defined, track, c_perp, pending, c0, c1, c2, kn, m
             if not abs(new) < half_pi:
                 break
             delta = new
-            rel = from_angle[i] - (track[i] + delta) if defined[i] else 0.0
-            v = kn * (c0 - (c1 + c2 * math.cos(rel)) * h)
-            if not math.isfinite(v):
-                v = 0.0
+            v = _speed(c0, c1, c2, kn, h,
+                       from_angle[i] - (track[i] + delta) if defined[i] else 0.0)
             if abs(step) < heading_tol and abs(v * math.sin(delta) + cp) <= residual_tol:
                 done = True
                 break
