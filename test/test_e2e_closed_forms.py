@@ -104,12 +104,8 @@ def plan_over_dds(offset, log_dir, waves, currents=None):
             if currents is not None:
                 sent.append(('current_field', cv.current_field_to_cloud(currents, 'map',
                                                                         VALID_NS)))
-            pubs = []
             for topic, msg in sent:
-                pub = client.node.create_publisher(PointCloud2, topic, rp.LATCHED_QOS)
-                assert h.wait_until(lambda: pub.get_subscription_count() > 0, TIMEOUT)
-                pub.publish(msg)
-                pubs.append(pub)
+                client.publish(PointCloud2, topic, msg, rp.LATCHED_QOS, TIMEOUT)
             want = 'true' if currents is not None else 'false'
 
             def ready(msg):
@@ -119,9 +115,7 @@ def plan_over_dds(offset, log_dir, waves, currents=None):
             goal = PoseStamped()
             goal.header.frame_id = 'map'
             goal.pose.position.x, goal.pose.position.y = GOAL
-            pub = client.node.create_publisher(PoseStamped, 'goal_pose', rp.POSE_QOS)
-            assert h.wait_until(lambda: pub.get_subscription_count() > 0, TIMEOUT)
-            pub.publish(goal)
+            client.publish(PoseStamped, 'goal_pose', goal, rp.POSE_QOS, TIMEOUT)
             path = client.wait_for_message(paths, lambda m: len(m.poses) > 2, TIMEOUT)
             assert path is not None, procs[0].log()[-3000:]
             assert procs[0].alive(), procs[0].log()[-3000:]

@@ -107,13 +107,9 @@ def planned(tmp_path_factory):
             paths = client.subscribe(Path, 'planned_path', rp.LATCHED_QOS)
             grid = cv.land_mask_to_grid(island_mask(), 'map', VALID_NS)
             cloud = cv.wave_field_to_cloud(storm_field(), 'map', VALID_NS)
-            pubs = []
             for topic, kind, msg, qos in (('land_mask', OccupancyGrid, grid, rp.LATCHED_QOS),
                                           ('wave_field', PointCloud2, cloud, rp.LATCHED_QOS)):
-                pub = client.node.create_publisher(kind, topic, qos)
-                assert h.wait_until(lambda: pub.get_subscription_count() > 0, TIMEOUT)
-                pub.publish(msg)
-                pubs.append(pub)
+                client.publish(kind, topic, msg, qos, TIMEOUT)
 
             def ready(msg):
                 return any(s.name == STATUS and _value(s, 'has_wave_field') == 'true'
@@ -122,9 +118,7 @@ def planned(tmp_path_factory):
             goal = PoseStamped()
             goal.header.frame_id = 'map'
             goal.pose.position.x, goal.pose.position.y = GOAL
-            pub = client.node.create_publisher(PoseStamped, 'goal_pose', rp.POSE_QOS)
-            assert h.wait_until(lambda: pub.get_subscription_count() > 0, TIMEOUT)
-            pub.publish(goal)
+            client.publish(PoseStamped, 'goal_pose', goal, rp.POSE_QOS, TIMEOUT)
             path = client.wait_for_message(paths, lambda m: len(m.poses) > 2, TIMEOUT)
             assert path is not None, procs[0].log()[-3000:]
             yield path, cloud, grid

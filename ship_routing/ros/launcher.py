@@ -179,6 +179,19 @@ class Client:
             self._inbox[key].clear()
             self._times[key].clear()
 
+    def publish(self, msg_type, topic, msg, qos, timeout=20.0):
+        """
+        Publish ``msg`` on ``topic`` once a subscriber has matched; return the publisher.
+
+        The node keeps the publisher (a latched topic's last message stays
+        offered to late joiners); TimeoutError when no subscriber matches.
+        """
+        pub = self.node.create_publisher(msg_type, topic, qos)
+        if not wait_until(lambda: pub.get_subscription_count() > 0, timeout):
+            raise TimeoutError(f'no subscriber on {topic} after {timeout} s')
+        pub.publish(msg)
+        return pub
+
     def wait_for_message(self, key, predicate=lambda m: True, timeout=20.0):
         """Return the newest message on ``key`` satisfying ``predicate``, or None."""
         def find():
