@@ -353,3 +353,10 @@ def test_pose_xy_checks_frame_and_finiteness():
     with pytest.raises(MessageError, match='finite') as info:
         cv.pose_xy(pose, 'map')
     assert info.value.code == ErrorCode.INVALID_POSE
+
+
+def test_xy_to_pose_round_trips_through_pose_xy():
+    pose = cv.xy_to_pose((1234.5, -6789.25), 'map', 2_000_000_123)
+    assert cv.pose_xy(pose) == (1234.5, -6789.25)
+    assert cv.stamp_to_ns(pose.header.stamp) == 2_000_000_123
+    assert pose.pose.orientation.w == 1.0 and pose.header.frame_id == 'map'

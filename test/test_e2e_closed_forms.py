@@ -112,10 +112,8 @@ def plan_over_dds(offset, log_dir, waves, currents=None):
                 return any(s.name == STATUS and _value(s, 'has_wave_field') == 'true'
                            and _value(s, 'has_current_field') == want for s in msg.status)
             assert client.wait_for_message(diag, ready, TIMEOUT) is not None, procs[0].log()
-            goal = PoseStamped()
-            goal.header.frame_id = 'map'
-            goal.pose.position.x, goal.pose.position.y = GOAL
-            client.publish(PoseStamped, 'goal_pose', goal, rp.POSE_QOS, TIMEOUT)
+            client.publish(PoseStamped, 'goal_pose', cv.xy_to_pose(GOAL), rp.POSE_QOS,
+                           TIMEOUT)
             path = client.wait_for_message(paths, lambda m: len(m.poses) > 2, TIMEOUT)
             assert path is not None, procs[0].log()[-3000:]
             assert procs[0].alive(), procs[0].log()[-3000:]

@@ -14,7 +14,6 @@ import time
 
 from conftest import PACKAGE_ROOT
 from diagnostic_msgs.msg import DiagnosticArray
-from geometry_msgs.msg import PoseStamped
 from lifecycle_msgs.msg import Transition
 from lifecycle_msgs.srv import ChangeState
 from lifecycle_msgs.srv import GetState
@@ -131,12 +130,7 @@ def trials(tmp_path):
 
 def goal_pose(xy=GOAL_XY, stamp_ns=0):
     """Return a goal PoseStamped in 'map'."""
-    pose = PoseStamped()
-    pose.header.frame_id = 'map'
-    pose.header.stamp = cv.ns_to_stamp(stamp_ns)
-    pose.pose.position.x, pose.pose.position.y = map(float, xy)
-    pose.pose.orientation.w = 1.0
-    return pose
+    return cv.xy_to_pose(xy, 'map', stamp_ns)
 
 
 # --- (1) clean shutdown -------------------------------------------------------------

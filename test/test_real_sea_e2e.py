@@ -115,10 +115,8 @@ def planned(tmp_path_factory):
                 return any(s.name == STATUS and _value(s, 'has_wave_field') == 'true'
                            and _value(s, 'has_land_mask') == 'true' for s in msg.status)
             assert client.wait_for_message(diag, ready, TIMEOUT) is not None, procs[0].log()
-            goal = PoseStamped()
-            goal.header.frame_id = 'map'
-            goal.pose.position.x, goal.pose.position.y = GOAL
-            client.publish(PoseStamped, 'goal_pose', goal, rp.POSE_QOS, TIMEOUT)
+            client.publish(PoseStamped, 'goal_pose', cv.xy_to_pose(GOAL), rp.POSE_QOS,
+                           TIMEOUT)
             path = client.wait_for_message(paths, lambda m: len(m.poses) > 2, TIMEOUT)
             assert path is not None, procs[0].log()[-3000:]
             yield path, cloud, grid

@@ -436,6 +436,16 @@ def pose_xy(msg, frame_id='map', what='pose'):
     return float(p.x), float(p.y)
 
 
+def xy_to_pose(xy, frame_id='map', stamp_ns=0):
+    """Return a PoseStamped at chart position ``xy`` (m), unit orientation; pose_xy's inverse."""
+    pose = PoseStamped()
+    pose.header.frame_id = frame_id
+    pose.header.stamp = ns_to_stamp(stamp_ns)
+    pose.pose.position.x, pose.pose.position.y = (float(v) for v in xy)
+    pose.pose.orientation.w = 1.0
+    return pose
+
+
 def arrays_to_path(xy, eta_s, heading, frame_id, departure_ns):
     """
     Return a nav_msgs/Path of waypoints (SPEC §6).
