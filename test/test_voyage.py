@@ -2,6 +2,8 @@
 # SPDX-License-Identifier: Apache-2.0
 """Routes sailed leg by leg (SPEC §3.1): ETAs against closed forms computed here."""
 
+import functools
+
 import numpy as np
 import pytest
 
@@ -14,6 +16,13 @@ from ship_routing.solve import relaxation
 from ship_routing.solve import voyage
 
 ZIGZAG = np.array([[0.0, 0.0], [3.0, 4.0], [9.0, -4.0], [10.0, 0.0], [10.0, 2.0]])
+
+
+def _ground_in_current(w, phi):
+    """Return SPEC §3's G along ``phi`` for V = 1 in the uniform current ``w`` (closed form)."""
+    c_par = w[0] * np.cos(phi) + w[1] * np.sin(phi)
+    c_perp = -w[0] * np.sin(phi) + w[1] * np.cos(phi)
+    return np.sqrt(1.0 - c_perp ** 2) + c_par
 
 
 def _legs(xy):
@@ -151,10 +160,7 @@ def test_case_1_asks_along_the_chord_bearing():
     xy = np.array([[0.0, 0.0], [2.0, 1.0], [4.0, 0.0]])
     length, course = _legs(xy)
 
-    def ground(phi):
-        c_par = w[0] * np.cos(phi) + w[1] * np.sin(phi)
-        c_perp = -w[0] * np.sin(phi) + w[1] * np.cos(phi)
-        return np.sqrt(1.0 - c_perp ** 2) + c_par
+    ground = functools.partial(_ground_in_current, w)
 
     r2 = voyage.sail(medium, xy, case=2)
     np.testing.assert_allclose(r2.leg_time_s, length / ground(course), rtol=1e-12)
@@ -611,10 +617,7 @@ def test_default_chord_bearing_and_midpoint_times_of_case_1():
     xy = np.array([[10.0, 20.0], [12.0, 21.0], [14.0, 20.5]])
     length, _ = _legs(xy)
 
-    def ground(phi):
-        c_par = w[0] * np.cos(phi) + w[1] * np.sin(phi)
-        c_perp = -w[0] * np.sin(phi) + w[1] * np.cos(phi)
-        return np.sqrt(1.0 - c_perp ** 2) + c_par
+    ground = functools.partial(_ground_in_current, w)
     bearing = np.arctan2(0.5, 4.0)
     r = voyage.sail(medium, xy, case=1)
     np.testing.assert_allclose(r.leg_time_s, length / ground(bearing), rtol=1e-12)
