@@ -229,3 +229,16 @@ def test_coarse_levels_run_only_the_smoothing_phase(monkeypatch):
                                               (40, polish.FD_REL)]
     assert seen[0][2] is False and seen[2][2] is True
     assert out.travel_time_s == pytest.approx(prob.exact_time_s, rel=5e-4)
+
+
+def test_gain_rtol_reaches_the_exact_phase():
+    # With smooth_rel the exact phase after the smoothing one stops on gain_rtol too (the
+    # planner's EXACT_GAIN_RTOL): gain_rtol = 1 lets it take exactly one step.
+    medium, frame, s, eta = _kink_problem()
+    rough = polish.optimise(medium, frame, s, eta, case=1, tol_m=1e-6, smooth_rel=0.1,
+                            exact=False)
+    out = polish.optimise(medium, frame, s, eta, case=1, tol_m=1e-6, smooth_rel=0.1,
+                          gain_rtol=1.0)
+    assert out.message == 'converged in time: a step lowered T by < gain_rtol'
+    assert out.iterations == rough.iterations + 1
+    assert 0.0 < out.travel_time_s - 4.0 < rough.travel_time_s - 4.0

@@ -57,7 +57,8 @@ DEFAULT_QUADRATURE = 3
 #: polish with 8 Gauss-Legendre points per leg where legs span several grid cells (near
 #: a storm's eye the 3-point price is off by up to 1e-4 of T, 8 points by about 1e-5: on
 #: the realistic seas the 3-point optimum was up to 0.013 % slower as sailed).
-DEFAULT_POLISH = {'smooth_rel': 0.1, 'final_quadrature': 8}
+DEFAULT_POLISH = {'smooth_rel': 0.1, 'final_quadrature': 8,
+                  'gain_rtol': polish.EXACT_GAIN_RTOL}
 #: The global search's options: a fan of 32 headings (coprime steps up to 3 cells); with
 #: 16 the lattice's angular error (up to 13° off a heading) hid the better basin of one
 #: random storm sea in twenty (0.75 % slower than the reference).
@@ -413,9 +414,11 @@ def _plan_on_corridors(sea, stations, *, case, spacing_m, n_legs, tol_m, max_ite
     # sailed in N legs or in fewer (at most GREAT_CIRCLE_LEGS: 1 n mi legs would make
     # 4000 of them; one leg would be split serially, pass after pass, by the integrator).
     k = min(stations.n_legs, GREAT_CIRCLE_LEGS)
+    # A sea that provably does not change is sailed without the integrator's time probe.
+    static = True if polish.is_static(sea) else None
     gc_xy = np.column_stack([np.linspace(start[i], goal[i], k + 1) for i in (0, 1)])
     great_circle = voyage.sail(sea, gc_xy, departure_time_s=departure_time_s,
-                               case=case, chord_bearing=frame0.bearing)
+                               case=case, chord_bearing=frame0.bearing, static=static)
     gc_ok = legs.segments_navigable(sea, chord_xy[:-1, 0], chord_xy[:-1, 1], chord_xy[1:, 0],
                                     chord_xy[1:, 1], departure_time_s).all()
     gc_time = float(great_circle.travel_time_s) if gc_ok else float('inf')
@@ -426,7 +429,7 @@ def _plan_on_corridors(sea, stations, *, case, spacing_m, n_legs, tol_m, max_ite
     best_name = min(feasible_names, key=lambda n: solved[n].travel_time_s)
     best = solved[best_name]
     sailed = voyage.sail(sea, best.xy, departure_time_s=departure_time_s, case=case,
-                         chord_bearing=frame0.bearing)
+                         chord_bearing=frame0.bearing, static=static)
     xy = np.asarray(best.xy, dtype=float)
     along, offset = frame0.from_chart(xy[:, 0], xy[:, 1])
     imax = int(np.argmax(np.abs(offset)))

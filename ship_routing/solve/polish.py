@@ -72,6 +72,11 @@ ARMIJO = 1e-4
 #: The smoothing phase (``smooth_rel``) ends when a step the line search cut lowered T by
 #: less than this (relative): it only prepares the exact phase, which refines from there.
 SMOOTH_GAIN_RTOL = 1e-7
+#: The planner's exact phase stops when a step lowers T by less than this (relative): where
+#: Newton converges quadratically that step was the last one that mattered; along a kink
+#: (a calm's edge, a coast) the steps crawl on, each gaining a few 1e-8 of T (on
+#: Hamilton's sea 8 more steps for 1.4e-7 of T in all).
+EXACT_GAIN_RTOL = 1e-7
 #: The smoothing phase also stops after LINEAR_STEPS steps each longer than this fraction
 #: of the one before (linear convergence: the exact phase does better from there).
 SMOOTH_LINEAR_RATIO = 0.6
@@ -537,7 +542,8 @@ def optimise(sea, frame, s, eta0, *, case=2, departure_time_s=0.0, quadrature=3,
                             departure_time_s=departure_time_s, quadrature=quadrature,
                             tol_m=tol_m, max_iter=max_iter, cancel=cancel,
                             time_dependent=time_dependent, fd_rel=fd_rel, hess_rel=hess_rel,
-                            max_step_m=max_step_m, step_m=step_m, time_rtol=time_rtol)
+                            max_step_m=max_step_m, step_m=step_m, time_rtol=time_rtol,
+                            gain_rtol=gain_rtol, linear_stop=linear_stop)
             return Polished(**{**fine.__dict__,
                                'iterations': rough.iterations + fine.iterations,
                                'steps_m': rough.steps_m + fine.steps_m})
