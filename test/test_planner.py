@@ -210,3 +210,23 @@ def test_the_polish_stops_on_a_tiny_gain_and_a_static_sea_is_sailed_without_prob
             return prob.medium.made_good(*args)
     route = planner.plan_route(Changing(), prob.start_xy, prob.goal_xy, case=1, n_legs=10)
     assert sails == [None, None] and route.success
+
+
+def test_a_great_circle_far_slower_is_not_given_a_corridor(monkeypatch):
+    # Hamilton's sea at 20 ft: the great circle runs through the storm, 52 % slower than
+    # the graph's first estimate; its sailed time says so, and its corridor (frame,
+    # stations, first price) is never built: one CurvedFrame, the graph start's.
+    from ship_routing.solve import corridor
+    frames = []
+    curved = corridor.CurvedFrame
+
+    def spy(*args, **kwargs):
+        frames.append(args)
+        return curved(*args, **kwargs)
+    monkeypatch.setattr(corridor, 'CurvedFrame', spy)
+    sea = motion.Sea(hamilton_sea.benchmark_ship(2), hamilton_sea.HamiltonSea(hmax_ft=20.0))
+    route = planner.plan_route(sea, hamilton_sea.START_XY, hamilton_sea.GOAL_XY, case=2,
+                               n_legs=80)
+    assert len(frames) == 1 and list(route.starts) == ['graph']
+    assert 'great_circle start not polished: first estimate +52.' in route.message
+    assert route.great_circle_time_s / route.travel_time_s == pytest.approx(1.5306, abs=1e-3)

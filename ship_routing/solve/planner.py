@@ -366,11 +366,33 @@ def _plan_on_corridors(sea, stations, *, case, spacing_m, n_legs, tol_m, max_ite
                            found.xy))
         else:
             notes.append('global search: %s' % found.message)
+    # The great circle is one straight chart line at one course: its time is the same
+    # sailed in N legs or in fewer (at most GREAT_CIRCLE_LEGS: 1 n mi legs would make
+    # 4000 of them; one leg would be split serially, pass after pass, by the integrator).
+    k = min(stations.n_legs, GREAT_CIRCLE_LEGS)
+    # A sea that provably does not change is sailed without the integrator's time probe.
+    static = True if polish.is_static(sea) else None
+    gc_xy = np.column_stack([np.linspace(start[i], goal[i], k + 1) for i in (0, 1)])
+    great_circle = voyage.sail(sea, gc_xy, departure_time_s=departure_time_s,
+                               case=case, chord_bearing=frame0.bearing, static=static)
+    gc_ok = legs.segments_navigable(sea, chord_xy[:-1, 0], chord_xy[:-1, 1], chord_xy[1:, 0],
+                                    chord_xy[1:, 1], departure_time_s).all()
+    gc_time = float(great_circle.travel_time_s) if gc_ok else float('inf')
+    # The great circle's sailed time is its first estimate's (one chart line at one
+    # course): when it is START_MARGIN slower than another start's, its corridor is not
+    # built at all.
     prepared = []
-    for name, xy, shape in firsts:
+    order = [name for name, _, _ in firsts]
+    for name, xy, shape in sorted(firsts, key=lambda f: f[0] == 'great_circle'):
         _checked(cancel)
-        if name == 'great_circle' and n_legs is not None:
-            xy = chord_xy
+        if name == 'great_circle':
+            fastest = min((p[4] for p in prepared), default=np.inf)
+            if np.isfinite(fastest) and gc_time > fastest * (1.0 + START_MARGIN):
+                notes.append('great_circle start not polished: first estimate %+.1f %% on '
+                             'the best' % (100.0 * (gc_time / fastest - 1.0)))
+                continue
+            if n_legs is not None:
+                xy = chord_xy
         try:
             # The frame is a smoothed curve (σ a few % of the route): the graph's own
             # polyline gives it as well as the resampled one, at a fraction of the points
@@ -393,6 +415,7 @@ def _plan_on_corridors(sea, stations, *, case, spacing_m, n_legs, tol_m, max_ite
                                      departure_time_s=departure_time_s,
                                      quadrature=quadrature)[0]
         prepared.append((name, frame, s, eta, float(first_s)))
+    prepared.sort(key=lambda p: order.index(p[0]))
     # Starts far slower than the best first estimate are not polished: the global
     # search's route is within its lattice's discretisation of the optimum, and a start
     # START_MARGIN slower lies in a worse basin (their first times stay in the message).
@@ -410,18 +433,6 @@ def _plan_on_corridors(sea, stations, *, case, spacing_m, n_legs, tol_m, max_ite
                 **polish_options)
         except polish.PolishCancelled:
             raise PlanCancelled('the plan was cancelled while polishing') from None
-    # The great circle is one straight chart line at one course: its time is the same
-    # sailed in N legs or in fewer (at most GREAT_CIRCLE_LEGS: 1 n mi legs would make
-    # 4000 of them; one leg would be split serially, pass after pass, by the integrator).
-    k = min(stations.n_legs, GREAT_CIRCLE_LEGS)
-    # A sea that provably does not change is sailed without the integrator's time probe.
-    static = True if polish.is_static(sea) else None
-    gc_xy = np.column_stack([np.linspace(start[i], goal[i], k + 1) for i in (0, 1)])
-    great_circle = voyage.sail(sea, gc_xy, departure_time_s=departure_time_s,
-                               case=case, chord_bearing=frame0.bearing, static=static)
-    gc_ok = legs.segments_navigable(sea, chord_xy[:-1, 0], chord_xy[:-1, 1], chord_xy[1:, 0],
-                                    chord_xy[1:, 1], departure_time_s).all()
-    gc_time = float(great_circle.travel_time_s) if gc_ok else float('inf')
     if not solved:
         return _no_route(stations, case, departure_time_s, gc_time,
                          '; '.join(notes) or 'no navigable first estimate')
