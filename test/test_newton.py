@@ -460,3 +460,292 @@ def test_definite_shift_of_one_station_and_a_frozen_neighbour_row():
     moved[2] += h                      # row 2 (station 3) seen from the frozen station 2
     column = (rlx.residual(medium, st, moved, 1, steps)[0] - r0) / h
     assert ab[2, 1] == pytest.approx(column[2], abs=1e-4)
+
+
+def test_damped_step_falls_back_to_the_relaxation_direction_r_over_one_plus_mu():
+    """A singular ``J − μI`` (here J = μI, no couplings): δ = r/(1 + μ), for 1 and 3 stations."""
+    mu = 0.25
+    for n in (1, 3):
+        ab = np.zeros((3, n))
+        ab[1] = mu                                  # J − μI = 0: gtsv fails, −r/0 is not finite
+        r = np.arange(1.0, n + 1.0)
+        np.testing.assert_allclose(newton._damped_step(ab, r, mu), r / 1.25, rtol=1e-15)
+
+
+def test_jacobian_freezes_rows_whose_stencil_or_either_perturbation_is_infeasible():
+    """
+    ``ok = ok0 & ok_η & ok_p`` station by station, every combination; frozen rows identity.
+
+    The perturbed corrections are handed in (``perturbed``), so the band is the
+    module doc's formula on known numbers: ∂r/∂η = −1 + (c_η − c0)/h,
+    ∂r_i/∂η_{i±1} = ½ ± (c_p − c0)/(h/2D)/2D.
+    """
+    st = trk.make_stations((0.0, 0.0), (9.0, 0.0), n_legs=9)        # D = 1, 8 stations
+    combos = np.array(list(np.ndindex(2, 2, 2)), dtype=bool)         # (ok0, ok_eta, ok_p)
+    ok0, ok_eta, ok_p = combos.T
+    corr0 = np.linspace(0.1, 0.8, 8)
+    c_eta = corr0 + 0.01 * np.arange(1.0, 9.0)
+    c_p = corr0 - 0.002 * np.arange(1.0, 9.0)
+    h = 0.5
+    ab, ok = newton._jacobian(None, st, np.zeros(10), corr0, ok0, 2, None, None, h,
+                              perturbed=(np.stack((c_eta, c_p)), np.stack((ok_eta, ok_p))))
+    np.testing.assert_array_equal(ok, ok0 & ok_eta & ok_p)
+    assert list(ok) == [False] * 7 + [True]
+    d_eta = 0.01 * np.arange(1.0, 9.0) / h
+    d_p = -0.002 * np.arange(1.0, 9.0) / (h / 2.0) / 2.0
+    diag = np.where(ok, -1.0 + d_eta, -1.0)
+    np.testing.assert_allclose(ab[1], diag, rtol=1e-12)
+    # Only the last station is live: its row's sub-diagonal (ab[2, 6]: d r_8 / d η_7) stays,
+    # every coupling of a frozen row is 0.
+    np.testing.assert_allclose(ab[2, 6], 0.5 - d_p[7], rtol=1e-12)
+    assert np.count_nonzero(ab[0]) == 0 and np.count_nonzero(ab[2, :6]) == 0
+
+
+def test_iterate_residual_is_zero_at_frozen_stations_and_the_relaxations_elsewhere():
+    """``_Iterate.r`` (and its norms) = ``relaxation.residual``: 0 where the stencil is closed."""
+    st = trk.make_stations((0.0, 1.0), (4.0, 1.0), n_legs=4)
+    eta = np.array([0.0, 0.1, -2.0, 0.1, 0.0])
+    steps = trk.FiniteDifferenceSteps.for_spacing(st.spacing_m)
+    medium = rp.linear_speed_medium(1.0)
+    expected, ok = rlx.residual(medium, st, eta, 1, steps)
+    assert list(ok) == [True, False, True] and np.all(expected[[0, 2]] != 0.0)
+    cur = newton._Iterate(medium, st, eta, 1, steps, 0.0, np.zeros(5))
+    np.testing.assert_allclose(cur.r, expected, rtol=1e-12, atol=0.0)
+    assert cur.r[1] == 0.0
+    assert cur.r_max == pytest.approx(np.max(np.abs(expected)), rel=1e-12)
+    assert cur.r_norm == pytest.approx(np.linalg.norm(expected), rel=1e-12)
+    legs, legs_ok = trk.leg_times(medium, st, eta, 0.0, 1)        # leg midpoints at y > 0
+    assert cur.feasible and np.all(legs_ok)
+    assert cur.travel_time_s == pytest.approx(float(np.sum(legs)), rel=1e-12)
+
+
+def test_priced_legs_of_the_final_step_at_the_current_etas_or_the_current_track():
+    """
+    ``_priced_legs``: the final track's legs at the midpoints of ``cur``'s ETAs.
+
+    If a leg of the final track is closed, ``cur``'s own track, time and ETAs
+    are returned (no ETAs when ``cur`` is not feasible either).
+    """
+    sea = _TimeShear()
+    st = trk.make_stations((0.0, 0.0), (4.0, 0.0), n_legs=8)
+    steps = trk.FiniteDifferenceSteps.for_spacing(st.spacing_m)
+    eta_cur = 0.2 * np.sin(np.pi * st.xi / 4.0)
+    cur = newton._Iterate(sea, st, eta_cur, 2, steps, 5.0, np.linspace(5.0, 12.0, 9))
+    t_cur = cur.next_times(5.0)
+    eta_end = 0.25 * np.sin(np.pi * st.xi / 4.0)
+    legs, ok = trk.leg_times(sea, st, eta_end, 0.5 * (t_cur[1:] + t_cur[:-1]), 2)
+    assert np.all(ok)
+    eta, travel, times = newton._priced_legs(sea, st, eta_end, 2, cur, 5.0)
+    np.testing.assert_array_equal(eta, eta_end)
+    assert travel == pytest.approx(float(np.sum(legs)), rel=1e-13)
+    np.testing.assert_allclose(times, 5.0 + np.concatenate(([0.0], np.cumsum(legs))),
+                               rtol=1e-13)
+    # The legs at t = 0 are slower (the gradient grows in time): the ETAs' times matter.
+    at_zero, _ = trk.leg_times(sea, st, eta_end, 0.0, 2)
+    assert abs(float(np.sum(at_zero)) / travel - 1.0) > 1e-4
+    # A final track through closed water (V = y below y = 0 is not navigable).
+    medium = rp.linear_speed_medium(1.0)
+    line = trk.make_stations((0.0, 1.0), (4.0, 1.0), n_legs=4)
+    good = newton._Iterate(medium, line, np.zeros(5), 1, steps, 2.0, np.full(5, 2.0))
+    assert good.feasible
+    closed = np.array([0.0, 0.1, -2.5, 0.1, 0.0])
+    eta, travel, times = newton._priced_legs(medium, line, closed, 1, good, 2.0)
+    np.testing.assert_array_equal(eta, np.zeros(5))
+    assert travel == pytest.approx(4.0, rel=1e-12)                 # 4 m at V = 1 m/s
+    np.testing.assert_allclose(times, 2.0 + np.arange(5.0), rtol=1e-12)
+    bad = newton._Iterate(medium, line, closed, 1, steps, 2.0, np.full(5, 2.0))
+    assert not bad.feasible
+    eta, travel, times = newton._priced_legs(medium, line, closed, 1, bad, 2.0)
+    assert travel == np.inf and times is None
+    np.testing.assert_array_equal(eta, closed)
+
+
+def test_defaults_depart_at_zero():
+    """``solve`` and ``solve_levels`` default to departure 0: the returned ETAs start at 0."""
+    sea = _sinus_sea()
+    st = trk.make_stations((0.0, 0.0), (4.0, 0.0), n_legs=10)
+    result = newton.solve(sea, st, np.zeros(11), tol_m=1e-6)
+    levels, _ = newton.solve_levels(sea, st, lambda s: np.zeros(s.n_legs + 1), tol_m=1e-6,
+                                    levels=[5, 10])
+    for res in (result, levels):
+        assert res.converged and res.station_times_s[0] == 0.0
+        ev = trk.evaluate_track(sea, st, res.eta, 2)
+        np.testing.assert_allclose(res.station_times_s, ev.eta_s, rtol=1e-12)
+
+
+class _TimeSinus:
+    """``V = (1 + 0.1·y·(1 + t/4))·(1 + 0.3·sin φ)`` (m/s): heading and time both matter."""
+
+    def made_good(self, x, y, track, t=0.0):
+        x, y, track, t = np.broadcast_arrays(*(np.asarray(a, dtype=float)
+                                               for a in (x, y, track, t)))
+        medium = rp.HeadingSpeedMedium(
+            lambda xx, yy, hh: (1.0 + 0.1 * yy * (1.0 + t / 4.0)) * (1.0 + 0.3 * np.sin(hh)))
+        return medium.made_good(x, y, track)
+
+
+class _ClosesAfter:
+    """A medium that answers as ``medium`` for ``calls`` calls, then is closed everywhere."""
+
+    def __init__(self, medium, calls):
+        self.medium, self.left = medium, calls
+
+    def made_good(self, x, y, track, t=0.0):
+        mg = self.medium.made_good(x, y, track, t)
+        self.left -= 1
+        if self.left >= 0:
+            return mg
+        return motion.SpeedMadeGood(ground_speed=np.zeros_like(mg.ground_speed),
+                                    heading=mg.heading, water_speed=mg.water_speed,
+                                    feasible=np.zeros(np.shape(mg.feasible), dtype=bool))
+
+
+def test_definite_shift_first_pivot_two_stations_and_a_zero_eigenvalue():
+    """Against numpy's eigenvalues: a first pivot ≤ 0, N = 3 legs, and −J = 0 (not definite)."""
+    def want(ab, n):
+        e = np.sqrt(ab[0, 1:] * ab[2, :-1])
+        low = np.min(np.linalg.eigvalsh(np.diag(-ab[1]) + np.diag(e, 1) + np.diag(e, -1)))
+        return 0.0 if low > 0.0 else 1.0 - np.cos(np.pi / n) - low
+
+    first = np.array([[0.0, 0.2, 0.2], [0.5, -1.0, -1.0], [0.2, 0.2, 0.0]])   # −J: −0.5, 1, 1
+    assert newton._definite_shift(first, 4) == pytest.approx(want(first, 4), abs=1e-12)
+    assert want(first, 4) > 0.5
+    two = np.array([[0.0, 0.9], [-1.0, 0.5], [0.9, 0.0]])     # −J: 1, −0.5, e = 0.9
+    low = 0.25 - np.sqrt(0.75 ** 2 + 0.81)                     # (1 − 0.5)/2 − √(0.75² + e²)
+    assert newton._definite_shift(two, 3) == pytest.approx(1.0 - np.cos(np.pi / 3) - low,
+                                                           abs=1e-12)
+    pd = np.array([[0.0, 0.3], [-1.0, -0.5], [0.3, 0.0]])     # −J: 1, 0.5, e = 0.3: definite
+    assert newton._definite_shift(pd, 3) == 0.0
+    zero = np.zeros((3, 1))                                   # −J = 0: shifted to 1 − cos(π/2)
+    assert newton._definite_shift(zero, 2) == pytest.approx(1.0 - np.cos(np.pi / 2), rel=1e-15)
+
+
+def test_damped_step_on_a_zero_residual_of_a_singular_station():
+    """0/0 at one station (no RuntimeWarning): the fall-back, δ = 0."""
+    np.testing.assert_array_equal(newton._damped_step(np.array([[0.0], [0.25], [0.0]]),
+                                                      np.array([0.0]), 0.25), [0.0])
+
+
+def test_level_legs_with_a_small_ratio():
+    """``ratio`` 2: 24 legs are not above 2·12, one level; 25 are (13 > 12: ceil(25/8))."""
+    assert newton.level_legs(24, ratio=2) == [24]
+    assert newton.level_legs(25, ratio=2) == [4, 25]
+
+
+def test_default_jacobian_step_and_band_shape():
+    """``h`` defaults to ``JACOBIAN_STEP·D`` (the same band bit for bit); ``ab`` is (3, N−1)."""
+    st = trk.make_stations((0.0, 0.0), (4000.0, 0.0), n_legs=10)     # D = 400 m, not 1
+    steps = trk.FiniteDifferenceSteps.for_spacing(st.spacing_m)
+    eta = 30.0 * np.sin(np.pi * st.xi / 4000.0)
+    sea = rp.HeadingSpeedMedium(lambda x, y, h: 1.0 + 1e-4 * y + 0.3 * np.sin(h)
+                                + 1e-8 * (x - 2000.0) * y)
+    _, _, default = newton.residual_and_jacobian(sea, st, eta, 2, steps, np.zeros(11))
+    _, _, explicit = newton.residual_and_jacobian(sea, st, eta, 2, steps, np.zeros(11),
+                                                  h=newton.JACOBIAN_STEP * 400.0)
+    _, _, other = newton.residual_and_jacobian(sea, st, eta, 2, steps, np.zeros(11),
+                                               h=newton.JACOBIAN_STEP / 400.0)
+    assert default.shape == (3, 9)
+    np.testing.assert_array_equal(default, explicit)
+    assert np.max(np.abs(other - default)) > 0.0
+
+
+def test_integer_first_estimates_and_reported_frozen_indices():
+    """
+    A list of ints as η0 solves as the floats do; ``frozen`` indexes η (ints, empty).
+
+    Also after ``max_iter`` = 0 and 1, and a first estimate through closed water
+    has no ETAs (+inf travel time).
+    """
+    sea = _sinus_sea()
+    st = trk.make_stations((0.0, 0.0), (4.0, 0.0), n_legs=10)
+    ints = newton.solve(sea, st, [0] * 11, tol_m=1e-8)
+    floats = newton.solve(sea, st, np.zeros(11), tol_m=1e-8)
+    assert ints.converged
+    np.testing.assert_array_equal(ints.eta, floats.eta)
+    for max_iter in (0, 1, 40):
+        res = newton.solve(sea, st, np.zeros(11), max_iter=max_iter, tol_m=1e-8)
+        assert res.frozen.size == 0 and res.eta[res.frozen].size == 0
+    medium = rp.linear_speed_medium(1.0)
+    line = trk.make_stations((0.0, 1.0), (4.0, 1.0), n_legs=4)
+    closed = newton.solve(medium, line, [0.0, 0.1, -2.5, 0.1, 0.0], case=1, max_iter=0)
+    assert closed.travel_time_s == np.inf and closed.station_times_s is None
+
+
+def test_solve_levels_hands_the_coarsest_stations_to_the_first_estimate():
+    """``eta0_fn`` is called once, with the coarsest level's stations (12 legs of 30)."""
+    sea = _sinus_sea()
+    st = trk.make_stations((0.0, 0.0), (4.0, 0.0), n_legs=30)
+    seen = []
+
+    def zero(s):
+        seen.append((s.n_legs, s.spacing_m))
+        return np.zeros(s.n_legs + 1)
+
+    result, _ = newton.solve_levels(sea, st, zero, tol_m=1e-6)
+    assert result.converged and seen == [(12, pytest.approx(4.0 / 12, rel=1e-14))]
+
+
+def test_case1_first_estimate_is_priced_at_departure_then_at_its_case1_etas():
+    """A Case-1 first estimate: legs along the chord at departure, then at those ETAs."""
+    sea = _TimeSinus()
+    st = trk.make_stations((0.0, 0.0), (4.0, 0.0), n_legs=8)
+    eta0 = 0.3 * np.sin(np.pi * st.xi / 4.0)
+    result = newton.solve(sea, st, eta0, case=1, max_iter=0, departure_time_s=2.0)
+    first, _ = trk.leg_times(sea, st, eta0, 2.0, 1)
+    t1 = 2.0 + trk.station_etas(first)
+    second, _ = trk.leg_times(sea, st, eta0, 0.5 * (t1[1:] + t1[:-1]), 1)
+    assert result.travel_time_s == pytest.approx(float(np.sum(second)), rel=1e-13)
+    along, _ = trk.leg_times(sea, st, eta0, 2.0, 2)          # Case 2's ETAs differ
+    assert abs(float(np.sum(along)) / float(np.sum(first)) - 1.0) > 1e-3
+
+
+def test_a_step_that_fails_every_trial_ends_with_the_message():
+    """Every trial in closed water: 30 trials, one iteration, no move, step 0 reported."""
+    sea = _ClosesAfter(_sinus_sea(), 2)         # the first estimate at departure and its ETAs
+    st = trk.make_stations((0.0, 0.0), (4.0, 0.0), n_legs=10)
+    result = newton.solve(sea, st, np.zeros(11), tol_m=1e-8)
+    assert not result.converged and result.iterations == 1
+    assert result.message == ('the damped step failed 30 times (no step lowers the residual '
+                              'or the travel time)')
+    assert result.steps == [0.0] and len(result.residuals) == 1
+    np.testing.assert_array_equal(result.eta, np.zeros(11))
+
+
+def test_convergence_on_a_step_below_tol_whose_residual_was_not():
+    """
+    A stiff station: the step below ``tol_m`` leaves |r| above it; the next check stops.
+
+    The storm sea on 4 legs, Case 1, tol 2.5e-4 m: the 4th step is 1.7e-4 m from
+    a residual of 2.9e-4 m; the 5th check finds 6e-8 m and ends (the residual
+    recorded, the iteration not counted).  The answer is the relaxation's.
+    """
+    medium = rp.ZermeloMedium(_storm)
+    st = trk.make_stations((0.0, 0.0), (4.0, 0.0), n_legs=4)
+    tol = 2.5e-4
+    result = newton.solve(medium, st, np.zeros(5), case=1, tol_m=tol)
+    assert result.converged and result.iterations == len(result.steps) == 4
+    assert len(result.residuals) == 5
+    assert result.steps[-1] < tol <= result.residuals[-2] and result.residuals[-1] < 1e-6
+    assert result.frozen.size == 0 and result.eta[result.frozen].size == 0
+    assert result.message == (
+        'converged in 4 Newton iterations (largest step %.3g m, largest residual %.3g m < '
+        'tol_m %.3g m)' % (result.steps[-1], result.residuals[-1], tol))
+    relaxed = rlx.relax(medium, (0.0, 0.0), (4.0, 0.0), case=1, n_legs=4, restarts=False,
+                        tol_m=1e-12)
+    np.testing.assert_allclose(result.eta, relaxed.offset_m, atol=1e-6)
+
+
+def test_a_newton_step_with_a_frozen_station_solves_the_reduced_system():
+    """One iteration: δ = −J⁻¹ r with the frozen station's identity row and r = 0 there."""
+    medium = rp.linear_speed_medium(1.0)
+    st = trk.make_stations((0.0, 1.0), (4.0, 1.0), n_legs=4)
+    eta0 = np.array([0.0, 0.1, -1.0, 0.1, 0.0])             # station 2 on y = 0: closed
+    steps = trk.FiniteDifferenceSteps.for_spacing(st.spacing_m)
+    r0, ok, ab = newton.residual_and_jacobian(medium, st, eta0, 1, steps, np.zeros(5))
+    assert list(ok) == [True, False, True] and np.all(r0[[0, 2]] != 0.0)
+    dense = np.diag(ab[1]) + np.diag(ab[0, 1:], 1) + np.diag(ab[2, :-1], -1)
+    delta = np.linalg.solve(dense, -r0)
+    assert delta[1] == 0.0
+    result = newton.solve(medium, st, eta0, case=1, max_iter=1, max_step_m=10.0)
+    assert list(result.frozen) == [2]
+    np.testing.assert_allclose(result.eta[1:4], eta0[1:4] + delta, rtol=0, atol=1e-12)
