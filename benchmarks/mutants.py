@@ -44,8 +44,12 @@ MODULES = {
     'sailings': ('ship_routing/geo/sailings.py', ['test/test_sailings.py']),
     'legs': ('ship_routing/solve/legs.py', ['test/test_legs.py']),
     'voyage': ('ship_routing/solve/voyage.py', ['test/test_voyage.py']),
-    'graph': ('ship_routing/solve/graph.py', ['test/test_graph.py']),
-    'polish': ('ship_routing/solve/polish.py', ['test/test_polish.py']),
+    # test_graph's 300 m raster case alone takes 20 s (its 1700 m twin stays): deselected.
+    'graph': ('ship_routing/solve/graph.py',
+              ['test/test_graph.py', '--deselect=test/test_graph.py::test_raster_prefilter_'
+               'keeps_exactly_the_edges_the_dense_check_keeps[300.0]']),
+    'polish': ('ship_routing/solve/polish.py',
+               ['test/test_polish.py', 'test/test_polish_levels.py']),
     'forecast': ('ship_routing/files/forecast.py',
                  ['test/test_forecast.py', 'test/test_forecast_mutants.py']),
 }

@@ -310,7 +310,8 @@ class _Problem:
         sample (:func:`ship_routing.solve.legs.segments_sailable`).
         """
         if not self.dense_check:
-            return np.isfinite(np.diff(etas))
+            with np.errstate(invalid='ignore'):     # inf − inf after an infeasible leg
+                return np.isfinite(np.diff(etas))
         p = self.points(eta)
         t_mid = self.dep + 0.5 * (etas[1:] + etas[:-1]) if np.all(np.isfinite(etas)) \
             else self.dep

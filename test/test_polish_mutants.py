@@ -1,0 +1,471 @@
+# Copyright 2026 ship_routing contributors
+# SPDX-License-Identifier: Apache-2.0
+"""
+The corridor optimiser's details that a mutation run showed untested (issue #11).
+
+Each test has an answer of its own: a closed form, the documented definition
+of a result field, or an exact property of the linear algebra.
+"""
+
+import numpy as np
+import pytest
+
+from ship_routing.sea import motion
+from ship_routing.sea import reference_problems as rp
+from ship_routing.sea import speed_models
+from ship_routing.sea.fields import CurrentSample, LandMask, ScalarField, WaveSample
+from ship_routing.solve import legs, polish
+from ship_routing.solve.corridor import corridor_stations, CurvedFrame
+
+
+class CrossRamp:
+    """A uniform current across an eastward route, ``v = c·(t − t*)/τ`` (m/s)."""
+
+    def __init__(self, c=1.5, t_star=1.4e4, tau=1.0e4):
+        self.c, self.t_star, self.tau = c, t_star, tau
+
+    def sample(self, x, y, t=0.0):
+        x, t = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(t, dtype=float))
+        return CurrentSample(np.zeros(x.shape), self.c * (t - self.t_star) / self.tau)
+
+
+class Eddies:
+    """A current that changes in x, y and t (m/s)."""
+
+    def sample(self, x, y, t=0.0):
+        x, y, t = np.broadcast_arrays(*(np.asarray(a, dtype=float) for a in (x, y, t)))
+        return CurrentSample(0.6 * np.sin(x / 30e3 + t / 9e3) + 0.2 * np.cos(y / 20e3),
+                             0.5 * np.cos(y / 25e3 - t / 7e3) * np.cos(x / 40e3))
+
+
+class TurningWaves:
+    """Waves whose height and direction change in x and t."""
+
+    def sample(self, x, y, t=0.0):
+        x, y, t = np.broadcast_arrays(*(np.asarray(a, dtype=float) for a in (x, y, t)))
+        ang = 0.3 + x / 80e3 + t / 3e4
+        return WaveSample(3.0 + 2.0 * np.sin(x / 50e3 - t / 2e4), np.cos(ang), np.sin(ang),
+                          None)
+
+
+SPEED_MS = 5.0
+
+
+def _ramp_sea():
+    return motion.Sea(speed_models.ConstantSpeed(SPEED_MS / 0.514444), currents=CrossRamp())
+
+
+def _chord(start, goal, n):
+    frame = CurvedFrame([start, goal])
+    s, eta = corridor_stations(frame, [start, goal], n_legs=n)
+    return frame, s, eta
+
+
+def _bent(n=12):
+    """Return a frame along x and offsets of a gentle arc to the north (100 km)."""
+    frame, s, _ = _chord((0.0, 0.0), (100e3, 0.0), n)
+    return frame, s, 8e3 * np.sin(np.pi * s / s[-1])
+
+
+# --- _result: the documented fields -------------------------------------------------
+
+def test_headings_are_asked_at_each_legs_midpoint_at_its_mid_time():
+    # "heading to steer at each leg's midpoint at its time": in a sea changing in x, y
+    # and t the heading is made_good's at (mid x, mid y, course, dep + ETA_i + τ_i/2).
+    sea = motion.Sea(speed_models.ContinuousWaveModel(18.0, 0.25, 0.25),
+                     waves=TurningWaves(), currents=Eddies())
+    frame, s, eta = _bent()
+    dep = 5e3
+    res = polish.optimise(sea, frame, s, eta, departure_time_s=dep, max_iter=0)
+    mid = 0.5 * (res.xy[1:] + res.xy[:-1])
+    want = sea.made_good(mid[:, 0], mid[:, 1], res.course,
+                         dep + res.eta_s[:-1] + 0.5 * res.leg_time_s)
+    assert np.all(want.feasible)
+    assert res.heading == pytest.approx(want.heading, abs=1e-12)
+    # ... and not at the departure time nor the legs' ends (they differ by far more).
+    at_dep = sea.made_good(mid[:, 0], mid[:, 1], res.course, dep + 0.0 * mid[:, 0])
+    at_start = sea.made_good(res.xy[:-1, 0], res.xy[:-1, 1], res.course,
+                             dep + res.eta_s[:-1] + 0.5 * res.leg_time_s)
+    assert np.max(np.abs(at_dep.heading - res.heading)) > 1e-3
+    assert np.max(np.abs(at_start.heading - res.heading)) > 1e-3
+
+
+def test_ground_speed_is_the_true_length_over_the_leg_time_on_a_scaled_chart():
+    # A chart of uniform scale k = 1.25: chart metres are 1.25 true metres; the ground
+    # speed reported is true length / τ = chart length / k / τ, i.e. the calm speed.
+    x = np.linspace(-50e3, 150e3, 5)
+    y = np.linspace(-50e3, 50e3, 5)
+    k = 1.25
+    sea = motion.Sea(speed_models.ConstantSpeed(10.0),
+                     chart_scale=ScalarField(x, y, np.full((5, 5), k), name='scale'))
+    frame, s, eta = _bent()
+    res = polish.optimise(sea, frame, s, eta, max_iter=0)
+    chart = np.hypot(*np.diff(res.xy, axis=0).T)
+    calm = 10.0 * 1852.0 / 3600.0
+    assert res.leg_time_s == pytest.approx(chart / k / calm, rel=1e-12)
+    assert res.ground_speed_ms == pytest.approx(np.full(12, calm), rel=1e-12)
+    assert res.travel_time_s == pytest.approx(np.sum(chart) / k / calm, rel=1e-12)
+
+
+def _island_sea():
+    x = np.linspace(-20e3, 220e3, 241)
+    y = np.linspace(-80e3, 80e3, 161)
+    land = np.hypot(x[None, :] - 100e3, y[:, None] - 5e3) < 25e3
+    return motion.Sea(speed_models.ConstantSpeed(12.0), land=LandMask(x, y, land))
+
+
+def test_a_first_estimate_across_land_reports_which_legs():
+    sea = _island_sea()
+    frame, s, eta = _chord((0.0, 0.0), (200e3, 0.0), 20)
+    res = polish.optimise(sea, frame, s, eta, step_m=100.0)
+    nav = legs.segments_navigable(sea, res.xy[:-1, 0], res.xy[:-1, 1], res.xy[1:, 0],
+                                  res.xy[1:, 1], step_m=100.0)
+    assert 0 < int(np.sum(~nav)) < 20
+    assert np.array_equal(res.leg_feasible, nav)
+    assert res.travel_time_s == np.inf and not res.feasible
+    assert np.all(res.ground_speed_ms[~nav] == 0.0)
+    assert res.ground_speed_ms[nav] == pytest.approx(np.full(int(nav.sum()),
+                                                             12.0 * 1852.0 / 3600.0))
+    assert np.array_equal(res.frozen, np.r_[True, np.zeros(19, dtype=bool), True])
+    assert res.iterations == 0 and np.isnan(res.gradient_norm)
+    assert res.message == 'first estimate not navigable: legs %s' % (
+        np.flatnonzero(~nav).tolist(),)
+
+
+def test_gradient_norm_is_the_largest_free_component_of_the_adjoint_gradient():
+    prob = rp.problem(4)
+    frame, s, eta = _chord(prob.start_xy, prob.goal_xy, 16)
+    eta = eta + 0.05 * np.sin(np.pi * s / s[-1])
+    _, g = polish.travel_time_gradient(prob.medium, frame, s, eta)
+    res = polish.optimise(prob.medium, frame, s, eta, max_iter=1, tol_m=1e-12)
+    assert res.iterations == 1
+    assert res.gradient_norm == pytest.approx(np.max(np.abs(g[1:-1])), rel=1e-12)
+    assert res.gradient_norm > 0.0
+    assert res.frozen[0] and res.frozen[-1] and not res.frozen[1:-1].any()
+
+
+# --- travel_time and travel_time_gradient: static or not -----------------------------
+
+def test_time_dependent_false_prices_every_leg_at_the_departure():
+    # Uniform cross current v(t): priced at the departure alone (time_dependent=False),
+    # the straight chord takes D / sqrt(V² − v(dep)²) exactly; priced along the voyage
+    # (None: the medium is not provably static; True) it takes longer (v grows).
+    sea = _ramp_sea()
+    frame, s, eta = _chord((0.0, 0.0), (100e3, 0.0), 16)
+    dep = 2e4
+    v_dep = CrossRamp().sample(0.0, 0.0, dep).v
+    static = polish.travel_time(sea, frame, s, eta, departure_time_s=dep,
+                                time_dependent=False)[0]
+    speed = sea.ship.calm_speed_ms
+    assert static == pytest.approx(100e3 / np.sqrt(speed ** 2 - v_dep ** 2), rel=1e-12)
+    moving = polish.travel_time(sea, frame, s, eta, departure_time_s=dep)[0]
+    forced = polish.travel_time(sea, frame, s, eta, departure_time_s=dep,
+                                time_dependent=True)[0]
+    assert moving == forced and moving > static * 1.01
+    t_static, _ = polish.travel_time_gradient(sea, frame, s, eta, departure_time_s=dep,
+                                              time_dependent=False)
+    t_moving, _ = polish.travel_time_gradient(sea, frame, s, eta, departure_time_s=dep)
+    assert t_static == static and t_moving == moving
+
+
+# --- _newton_step: the shifted banded Cholesky ---------------------------------------
+
+def test_newton_step_of_one_free_station():
+    d, shift = polish._newton_step(np.array([0.0, 4.0, 0.0]), np.array([1.0, 2.0, 1.0]),
+                                   np.array([0.5, 0.5]), np.array([True, False, True]))
+    assert d == pytest.approx([0.0, -2.0, 0.0], rel=1e-15) and shift == 0.0
+
+
+def test_newton_step_with_every_station_fixed_is_zero_without_shift():
+    d, shift = polish._newton_step(np.ones(3), np.ones(3), np.ones(2), np.ones(3, dtype=bool))
+    assert d.tolist() == [0.0, 0.0, 0.0] and shift == 0.0
+
+
+def test_newton_step_shifts_an_indefinite_matrix_by_decades_of_its_diagonal():
+    # [[-1, 0], [0, 4]]: definite once shifted past 1; the shifts are 1e-8·max|diag|·10^k,
+    # so 4e-8, 4e-7, ..., 4 (the first above 1).
+    d, shift = polish._newton_step(np.array([0.0, 1.0, 1.0, 0.0]),
+                                   np.array([1.0, -1.0, 4.0, 1.0]), np.zeros(3),
+                                   np.array([True, False, False, True]))
+    assert shift == pytest.approx(4.0, rel=1e-9)
+    assert d[1:3] == pytest.approx([-1.0 / 3.0, -1.0 / 8.0], rel=1e-9)
+    # A zero diagonal: the scale is 1, [[0, 1], [1, 0]] needs a shift above 1: 10.
+    d, shift = polish._newton_step(np.array([0.0, 1.0, 0.0, 0.0]), np.zeros(4),
+                                   np.array([0.0, 1.0, 0.0]),
+                                   np.array([True, False, False, True]))
+    assert shift == pytest.approx(10.0, rel=1e-9)
+    assert d[1:3] == pytest.approx(np.linalg.solve([[10.0, 1.0], [1.0, 10.0]], [-1.0, 0.0]))
+
+
+# --- levels ---------------------------------------------------------------------------
+
+def test_level_counts_at_the_smallest_level():
+    # 10 legs / 16 rounds to 1: held at 2 legs; 10 / 4 = 2.5 -> 2 again: not repeated.
+    assert polish._level_counts(10, (16, 4, 1), 2) == [2, 10]
+    assert polish._level_counts(30, (16, 4, 1), 2) == [2, 8, 30]
+
+
+def test_legs_span_cells_only_when_longer_than_a_cell():
+    x = np.arange(0.0, 10001.0, 1000.0)
+    sea = motion.Sea(speed_models.ConstantSpeed(10.0),
+                     chart_scale=ScalarField(x, x, np.ones((11, 11))))
+    assert not polish._legs_span_cells(sea, 1000.0)
+    assert polish._legs_span_cells(sea, 1000.001)
+    assert not polish._legs_span_cells(rp.problem(2).medium, 1e9)
+
+
+def test_levels_count_every_levels_iterations(monkeypatch):
+    prob = rp.problem(2)
+    frame, s, eta = _chord(prob.start_xy, prob.goal_xy, 64)
+    its = []
+    optimise = polish.optimise
+
+    def spy(*args, **kwargs):
+        out = optimise(*args, **kwargs)
+        its.append(out.iterations)
+        return out
+    monkeypatch.setattr(polish, 'optimise', spy)
+    res = polish.optimise_levels(prob.medium, frame, s, eta, case=1, tol_m=1e-9)
+    assert len(its) == 2 and min(its) >= 1            # 16 and 64 legs (4: too coarse)
+    assert res.iterations == sum(its)
+
+
+def test_levels_validate_their_own_arguments():
+    prob = rp.problem(2)
+    frame, s, eta = _chord(prob.start_xy, prob.goal_xy, 16)
+    with pytest.raises(ValueError, match=r"^smooth_levels must be 'all' or 'first', got 'x'$"):
+        polish.optimise_levels(prob.medium, frame, s, eta, smooth_levels='x')
+    with pytest.raises(ValueError, match='min_legs'):
+        polish.optimise_levels(prob.medium, frame, s, eta, min_legs=1)
+    res = polish.optimise_levels(prob.medium, frame, s, eta, case=1, min_legs=2)
+    assert res.converged and res.s.size == 17
+
+
+def test_levels_price_with_the_callers_case_departure_quadrature_and_step(monkeypatch):
+    # Every problem optimise_levels builds (its probe, the blends of each level) prices
+    # with the caller's case, departure, quadrature, static flag and dense step.
+    seen = []
+    problem = polish._Problem
+
+    class Spy(problem):
+        def __init__(self, sea, frame, s, case, dep, quadrature, static, fd_rel, step_m,
+                     hess_rel=None):
+            seen.append((case, dep, quadrature, static, step_m))
+            super().__init__(sea, frame, s, case, dep, quadrature, static, fd_rel, step_m,
+                             hess_rel)
+    monkeypatch.setattr(polish, '_Problem', Spy)
+    sea = _ramp_sea()
+    frame, s, eta = _chord((0.0, 0.0), (100e3, 0.0), 32)
+    polish.optimise_levels(sea, frame, s, eta, case=1, departure_time_s=7e3, quadrature=2,
+                           step_m=250.0, time_dependent=False, min_legs=2, max_iter=2)
+    assert len(seen) >= 4
+    assert set(seen) == {(1, 7e3, 2, True, 250.0)}
+    seen.clear()
+    polish.optimise_levels(sea, frame, s, eta, min_legs=2, max_iter=2)
+    assert {c for c, *_ in seen} == {2} and {q for _, _, q, _, _ in seen} == {3}
+    assert {d for _, d, *_ in seen} == {0.0} and {st for *_, st, _ in seen} == {False}
+    assert {m for *_, m in seen} == {None}
+
+
+def test_coarse_legs_across_land_keep_every_fine_station_of_their_span(monkeypatch):
+    # A detour hugging the island's south coast 1 km off on 2 km stations: a coarse leg
+    # joining every 16th station (32 km) cuts the coast (a 4.8 km sagitta on the 26 km
+    # arc); those spans keep all their stations, the straight ones do not.
+    sea = _island_sea()
+    start, goal = (0.0, 0.0), (200e3, 0.0)
+    angle = np.linspace(np.radians(-160.0), np.radians(-20.0), 15)
+    arc = np.column_stack((100e3 + 26e3 * np.cos(angle), 5e3 + 26e3 * np.sin(angle)))
+    detour = np.vstack((start, arc, goal))
+    frame = CurvedFrame([start, goal])
+    s, eta = corridor_stations(frame, detour, spacing_m=2e3)
+    n = s.size - 1
+    levels = []
+    optimise = polish.optimise
+
+    def spy(sea_, frame_, s_, eta_, **kwargs):
+        levels.append(np.asarray(s_))
+        return optimise(sea_, frame_, s_, eta_, **kwargs)
+    monkeypatch.setattr(polish, 'optimise', spy)
+    res = polish.optimise_levels(sea, frame, s, eta, factors=(16, 1), min_legs=2, tol_m=1.0,
+                                 step_m=100.0, max_iter=3)
+    assert len(levels) == 2
+    idx = np.flatnonzero(np.isin(s, levels[0]))
+    regular = np.round(np.linspace(0, n, round(n / 16) + 1)).astype(int)
+    p = frame.point(s) + eta[:, None] * frame.normal(s)
+    cut = ~legs.segments_navigable(sea, p[regular[:-1], 0], p[regular[:-1], 1],
+                                   p[regular[1:], 0], p[regular[1:], 1], step_m=100.0)
+    assert cut.any() and not cut.all()
+    for k in np.flatnonzero(cut):                     # every station of a cut span is kept
+        assert set(range(regular[k], regular[k + 1] + 1)) <= set(idx.tolist())
+    for k in np.flatnonzero(~cut):                    # and only those: the others skip
+        assert not set(range(regular[k] + 1, regular[k + 1])) & set(idx.tolist())
+    assert res.feasible
+
+
+# --- optimise: convergence, limits, messages, the phases' settings --------------------
+
+def _problem2(n=32):
+    prob = rp.problem(2)
+    frame, s, eta = _chord(prob.start_xy, prob.goal_xy, n)
+    return prob.medium, frame, s, eta
+
+
+def test_newton_converges_quadratically_to_the_discrete_minimum():
+    from scipy.optimize import minimize
+    medium, frame, s, eta = _problem2()
+    res = polish.optimise(medium, frame, s, eta, case=1, tol_m=1e-9)
+    assert res.converged and res.message == 'converged' and res.iterations <= 8
+    steps = np.asarray(res.steps_m)
+    assert steps.size == res.iterations
+    assert np.all(steps[-3:-1] <= 10.0 * steps[-4:-2] ** 2)        # quadratic at the end
+
+    def price(inner):
+        return polish.travel_time(medium, frame, s, np.r_[0.0, inner, 0.0], case=1)[0]
+    best = minimize(price, res.eta[1:-1], method='BFGS', options={'gtol': 1e-12})
+    assert res.travel_time_s <= best.fun * (1.0 + 1e-13)
+    first = polish.travel_time(medium, frame, s, eta, case=1)[0]
+    assert res.travel_time_s < first - 0.3                          # 3.19 -> 2.888
+
+
+def test_the_iteration_limit_is_reported():
+    medium, frame, s, eta = _problem2()
+    two = polish.optimise(medium, frame, s, eta, case=1, tol_m=1e-12, max_iter=2)
+    assert two.iterations == 2 and len(two.steps_m) == 2 and not two.converged
+    assert two.message == 'iteration limit reached'
+    none = polish.optimise(medium, frame, s, eta, case=1, max_iter=0)
+    assert none.iterations == 0 and none.message == 'iteration limit reached'
+    assert not none.converged and np.isnan(none.gradient_norm)
+    assert np.array_equal(none.eta, eta) and none.steps_m == ()
+
+
+def test_a_kink_ends_the_polish_with_its_message():
+    medium, frame, s, eta = _kink_problem()
+    res = polish.optimise(medium, frame, s, eta, case=1, tol_m=1e-6, smooth_rel=0.1)
+    assert res.converged
+    assert res.message == 'converged at a kink: no step down to tol_m lowers the travel time'
+    assert 0.0 < res.travel_time_s - 4.0 < 1e-5
+
+
+def _kink_problem():
+    """Speed 1 on y = 0.3 and 1/(1 + 2|y − 0.3|) off it: the line y = 0.3, T = 4."""
+    medium = rp.ZermeloMedium(lambda x, y: 1.0 / (1.0 + 2.0 * np.abs(y - 0.3)))
+    bent = np.array([(0.0, 0.3), (2.0, 0.8), (4.0, 0.3)])
+    frame = CurvedFrame(bent)
+    s, eta = corridor_stations(frame, bent, n_legs=40)
+    return medium, frame, s, eta
+
+
+def test_cancel_names_the_iteration():
+    medium, frame, s, eta = _problem2(8)
+    calls = []
+
+    def cancel():
+        calls.append(1)
+        return len(calls) > 2
+    with pytest.raises(polish.PolishCancelled, match=r'^polish cancelled at iteration 3$'):
+        polish.optimise(medium, frame, s, eta, case=1, tol_m=1e-12, cancel=cancel)
+
+
+@pytest.mark.parametrize('kwargs, message', [
+    ({'tol_m': 0.0}, 'tol_m must be a finite number > 0, got 0.0'),
+    ({'tol_m': float('nan')}, 'tol_m must be a finite number > 0, got nan'),
+    ({'max_iter': True}, 'max_iter must be an integer >= 0, got True'),
+    ({'max_iter': 1.5}, 'max_iter must be an integer >= 0, got 1.5'),
+    ({'max_iter': -1}, 'max_iter must be an integer >= 0, got -1'),
+    ({'max_step_m': 0.0}, 'max_step_m must be a finite number > 0, got 0.0'),
+])
+def test_optimise_names_a_bad_argument(kwargs, message):
+    medium, frame, s, eta = _problem2(8)
+    with pytest.raises(ValueError) as err:
+        polish.optimise(medium, frame, s, eta, case=1, **kwargs)
+    assert str(err.value) == message
+
+
+def test_max_step_caps_every_step_of_both_phases():
+    medium, frame, s, eta = _problem2(16)
+    res = polish.optimise(medium, frame, s, eta, case=1, tol_m=1e-9, max_step_m=0.05,
+                          smooth_rel=0.1)
+    assert res.converged and max(res.steps_m) <= 0.05 * (1.0 + 1e-12)
+    free = polish.optimise(medium, frame, s, eta, case=1, tol_m=1e-9)
+    assert max(free.steps_m) > 0.4
+    assert res.travel_time_s == pytest.approx(free.travel_time_s, rel=1e-9)
+
+
+def test_the_phases_run_with_the_callers_settings(monkeypatch):
+    # smooth_rel: the smoothing phase takes the caller's settings with both steps at
+    # smooth_rel, its own stops and a tolerance of 1e-2·smooth_rel mean legs; the exact
+    # phase then the caller's own, from the smoothing phase's answer.
+    medium, frame, s, eta = _problem2(16)
+    seen = []
+    optimise = polish.optimise
+
+    def spy(*args, **kwargs):
+        seen.append(kwargs)
+        return optimise(*args, **kwargs)
+    monkeypatch.setattr(polish, 'optimise', spy)
+
+    def cancel():
+        return False
+    settings = {'case': 1, 'departure_time_s': 3.0, 'quadrature': 2, 'max_iter': 7,
+                'cancel': cancel, 'time_dependent': False, 'max_step_m': 0.2,
+                'step_m': 0.01, 'time_rtol': 1e-10}
+    optimise(medium, frame, s, eta, tol_m=1e-9, smooth_rel=0.1, fd_rel=2e-4, hess_rel=3e-2,
+             gain_rtol=1e-12, linear_stop=0.9, **settings)
+    rough, fine = seen
+    mean_leg = frame.length_m / 16
+    assert rough == {**settings, 'tol_m': pytest.approx(1e-2 * 0.1 * mean_leg, rel=1e-12),
+                     'fd_rel': 0.1, 'hess_rel': 0.1, 'gain_rtol': polish.SMOOTH_GAIN_RTOL,
+                     'linear_stop': polish.SMOOTH_LINEAR_RATIO}
+    assert fine == {**settings, 'tol_m': 1e-9, 'fd_rel': 2e-4, 'hess_rel': 3e-2,
+                    'gain_rtol': 1e-12, 'linear_stop': 0.9}
+
+
+def test_optimise_minimises_the_price_it_is_told(monkeypatch):
+    # time_dependent=False on a sea whose cross current grows: the optimiser minimises the
+    # legs priced at the departure (its T is that price at its answer), not the voyage's.
+    sea = _ramp_sea()
+    frame, s, eta = _chord((0.0, 0.0), (100e3, 0.0), 16)
+    dep = 2e4
+    res = polish.optimise(sea, frame, s, eta, departure_time_s=dep, time_dependent=False,
+                          max_iter=3)
+    static = polish.travel_time(sea, frame, res.s, res.eta, departure_time_s=dep,
+                                time_dependent=False)[0]
+    moving = polish.travel_time(sea, frame, res.s, res.eta, departure_time_s=dep)[0]
+    assert res.travel_time_s == pytest.approx(static, rel=1e-12)
+    assert moving > static * 1.01
+    dyn = polish.optimise(sea, frame, s, eta, departure_time_s=dep, max_iter=3)
+    assert dyn.travel_time_s == pytest.approx(
+        polish.travel_time(sea, frame, dyn.s, dyn.eta, departure_time_s=dep)[0], rel=1e-9)
+
+
+def test_navigable_judges_legs_at_their_mid_times_along_the_track(monkeypatch):
+    sea = _island_sea()
+    frame, s, eta = _chord((0.0, -60e3), (200e3, -50e3), 4)
+    seen = []
+    sailable = legs.segments_sailable
+
+    def spy(*args, **kwargs):
+        seen.append(kwargs)
+        return sailable(*args, **kwargs)
+    monkeypatch.setattr(legs, 'segments_sailable', spy)
+    etas = np.array([0.0, 10.0, 30.0, 60.0, 100.0])
+    for case, track in ((1, np.arctan2(10e3, 200e3)), (2, None)):
+        prob = polish._Problem(sea, frame, s, case, 500.0, 3, True, polish.FD_REL, 123.0)
+        assert prob.navigable(eta, etas).all()
+        got = seen.pop()
+        assert got['t'] == pytest.approx([505.0, 520.0, 545.0, 580.0])
+        assert got['step_m'] == 123.0
+        assert (got['track'] is None) if track is None else \
+            got['track'] == pytest.approx(track, rel=1e-12)
+    # Not finite ETAs (a leg priced infeasible): judged at the departure.
+    prob.navigable(eta, np.array([0.0, 10.0, np.inf, np.inf, np.inf]))
+    assert seen.pop()['t'] == 500.0
+    # A sea navigable everywhere (Hamilton's, no land): the legs with a finite time are the
+    # navigable ones, without dense samples.
+    from ship_routing.sea import hamilton_sea
+    sea = motion.Sea(hamilton_sea.benchmark_ship(2), hamilton_sea.HamiltonSea(hmax_ft=20.0))
+    frame, s, eta = _chord(hamilton_sea.START_XY, hamilton_sea.GOAL_XY, 4)
+    prob = polish._Problem(sea, frame, s, 2, 0.0, 3, True, polish.FD_REL, None)
+    assert prob.navigable(eta, np.array([0.0, 1.0, 2.0, np.inf, np.inf])).tolist() == [
+        True, True, False, False]
+    assert not seen
