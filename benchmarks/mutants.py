@@ -49,7 +49,8 @@ MODULES = {
               ['test/test_graph.py', '--deselect=test/test_graph.py::test_raster_prefilter_'
                'keeps_exactly_the_edges_the_dense_check_keeps[300.0]']),
     'polish': ('ship_routing/solve/polish.py',
-               ['test/test_polish.py', 'test/test_polish_levels.py']),
+               ['test/test_polish.py', 'test/test_polish_levels.py',
+                'test/test_polish_mutants.py']),
     'forecast': ('ship_routing/files/forecast.py',
                  ['test/test_forecast.py', 'test/test_forecast_mutants.py']),
 }
