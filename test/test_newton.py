@@ -749,3 +749,41 @@ def test_a_newton_step_with_a_frozen_station_solves_the_reduced_system():
     result = newton.solve(medium, st, eta0, case=1, max_iter=1, max_step_m=10.0)
     assert list(result.frozen) == [2]
     np.testing.assert_allclose(result.eta[1:4], eta0[1:4] + delta, rtol=0, atol=1e-12)
+
+
+def test_a_trial_step_into_closed_water_is_halved():
+    """
+    The full Newton step puts a leg into a closed disc: the step is halved, not taken.
+
+    The disc (radius D/10) is centred on that leg's midpoint
+    after the full step; the first estimate's stencils and the half step's
+    legs are clear of it, so the iteration takes exactly δ/2.
+    """
+    def speed(x, y, h):
+        return 1.0 + 0.2 * y + 0.3 * (1.0 + 2.0 * y) * np.sin(h)
+
+    open_sea = rp.HeadingSpeedMedium(speed)
+    st = trk.make_stations((0.0, 0.0), (4.0, 0.0), n_legs=10)
+    steps = trk.FiniteDifferenceSteps.for_spacing(st.spacing_m)
+    eta0 = np.zeros(11)
+    r0, ok, ab = newton.residual_and_jacobian(open_sea, st, eta0, 2, steps, np.zeros(11))
+    assert ok.all() and newton._definite_shift(ab, 10) == 0.0
+    dense = np.diag(ab[1]) + np.diag(ab[0, 1:], 1) + np.diag(ab[2, :-1], -1)
+    full = eta0.copy()
+    full[1:10] += np.linalg.solve(dense, -r0)
+    mid = 0.5 * (full[1:] + full[:-1])
+    k = int(np.argmax(np.abs(mid)))
+    centre = (0.5 * (st.xi[k] + st.xi[k + 1]), mid[k])
+    radius = 0.1 * st.spacing_m
+    assert radius < 0.5 * abs(mid[k])
+
+    def closed(x, y, h):
+        return np.where(np.hypot(x - centre[0], y - centre[1]) < radius, 0.0, speed(x, y, h))
+
+    sea = rp.HeadingSpeedMedium(closed)
+    np.testing.assert_array_equal(newton.residual_and_jacobian(sea, st, eta0, 2, steps,
+                                                               np.zeros(11))[0], r0)
+    result = newton.solve(sea, st, eta0, case=2, max_iter=1, max_step_m=10.0, tol_m=1e-9)
+    np.testing.assert_allclose(result.eta, 0.5 * full, rtol=0, atol=1e-12)
+    assert np.isfinite(result.travel_time_s)
+    assert result.steps == [pytest.approx(0.5 * np.max(np.abs(full)), rel=1e-9)]
