@@ -14,6 +14,7 @@ from ship_routing.sea.motion import Sea, SpeedMadeGood
 from ship_routing.sea.speed_models import ConstantSpeed
 from ship_routing.solve import graph
 from ship_routing.solve import legs
+from ship_routing.solve import track as trk
 
 
 # --- helpers ----------------------------------------------------------------------------
@@ -608,3 +609,92 @@ def test_dilate_is_a_square_max_filter():
         want = ndimage.binary_dilation(mask, np.ones((2 * reach + 1,) * 2, dtype=bool)) \
             if reach else mask
         np.testing.assert_array_equal(graph._dilate(mask, reach), want)
+
+
+# --- mutation survivors (issue #11) ------------------------------------------------------
+
+class _Disc:
+    """An analytic sea: navigable outside a disc (closed while ``t < open_at_s``)."""
+
+    def __init__(self, centre, radius, open_at_s=np.inf, resolution=None):
+        self.centre, self.radius, self.open_at_s = centre, radius, open_at_s
+        if resolution is not None:
+            self.resolution_m = lambda: resolution
+
+    def navigable(self, x, y, t=0.0):
+        outside = np.hypot(np.asarray(x) - self.centre[0], np.asarray(y) - self.centre[1]) \
+            >= self.radius
+        return outside | (np.asarray(t) >= self.open_at_s)
+
+    def made_good(self, x, y, track, t=0.0):
+        return rp.uniform_medium(1.0).made_good(x, y, track, t)
+
+
+#: Around a disc on the chord: the cut 0 -> 3 crosses it, 0 -> 2 and 2 -> 3 do not.
+_AROUND = np.array([[0.0, 0.0], [0.4, 0.4], [0.8, 0.4], [1.2, 0.0]])
+
+
+def test_largest_offset_is_the_distance_to_the_segment_clipped_at_its_ends():
+    """Per end vertex j: the largest distance of the skipped vertices from segment i -> j."""
+    xy = np.array([[10.0, 5.0], [9.8, 5.1], [10.3, 5.25], [10.9, 4.9], [10.6, 5.0]])
+    js = np.array([2, 3, 4])
+    got = graph._largest_offset(xy, 0, js)
+    want = [max(_point_segment(xy[k], xy[0], xy[j]) for k in range(1, j)) for j in js]
+    assert got.shape == (3,)
+    np.testing.assert_allclose(got, want, rtol=1e-12)
+    # Vertex 1 lies behind the start (distance to it), vertex 3 beyond the end of 0 -> 4.
+    assert want[0] == pytest.approx(math.hypot(0.2, 0.1), rel=1e-12)
+    assert want[2] == pytest.approx(math.hypot(0.3, 0.1), rel=1e-12)
+
+
+def test_pull_string_samples_at_a_quarter_of_the_shortest_leg_without_a_resolution():
+    """Samples 0.1 apart (a quarter of the 0.4 leg) see the disc a 1.0 or 0.15 spacing misses."""
+    sea = _Disc((0.2, 0.0), 0.03)
+    np.testing.assert_array_equal(graph.pull_string(sea, _AROUND), _AROUND[[0, 2, 3]])
+    np.testing.assert_array_equal(graph.pull_string(sea, _AROUND, tolerance_m=10.0),
+                                  _AROUND[[0, 2, 3]])
+    # A coarser step asked for (samples at 0, 0.6, 1.2) misses the disc: the cut is kept.
+    np.testing.assert_array_equal(graph.pull_string(sea, _AROUND, step_m=1.0), _AROUND[[0, 3]])
+    with pytest.raises(ValueError, match='step_m must be > 0'):
+        graph.pull_string(sea, _AROUND, step_m=0.0)
+    # Judged at t (default 0): a disc gone at t = 0.5 is no obstacle at t = 1.
+    later = _Disc((0.2, 0.0), 0.03, open_at_s=0.5)
+    np.testing.assert_array_equal(graph.pull_string(later, _AROUND), _AROUND[[0, 2, 3]])
+    np.testing.assert_array_equal(graph.pull_string(later, _AROUND, t=1.0), _AROUND[[0, 3]])
+
+
+def test_pull_string_samples_at_the_dense_fraction_of_the_resolution():
+    """Resolution 0.4: samples DENSE_FRACTION·0.4 = 0.05 apart, not the legs' 0.1."""
+    sea = _Disc((0.35, 0.0), 0.02, resolution=0.4)
+    np.testing.assert_array_equal(graph.pull_string(sea, _AROUND), _AROUND[[0, 2, 3]])
+    coarse = _Disc((0.35, 0.0), 0.02)                      # no resolution: 0.1 apart
+    np.testing.assert_array_equal(graph.pull_string(coarse, _AROUND), _AROUND[[0, 3]])
+
+
+def test_pull_string_small_routes_chunks_and_input():
+    """Two points stay; three in open water become two; 30 (two chunks) too; floats out."""
+    sea = rp.uniform_medium(1.0)
+    np.testing.assert_array_equal(graph.pull_string(sea, [[0.0, 0.0], [1.0, 2.0]]),
+                                  [[0.0, 0.0], [1.0, 2.0]])
+    out = graph.pull_string(sea, [[0, 0], [1, 1], [2, 0]])
+    np.testing.assert_array_equal(out, [[0.0, 0.0], [2.0, 0.0]])
+    assert out.dtype == np.float64
+    long = np.column_stack((np.arange(30.0), 0.3 * (np.arange(30) % 2)))
+    np.testing.assert_array_equal(graph.pull_string(sea, long), long[[0, -1]])
+    # A repeated vertex (a zero leg) and a route of one point twice.
+    np.testing.assert_array_equal(graph.pull_string(sea, [[0, 0], [0, 0], [1, 1]]),
+                                  [[0.0, 0.0], [1.0, 1.0]])
+    np.testing.assert_array_equal(graph.pull_string(sea, [[1, 1], [1, 1]]), [[1.0, 1.0]] * 2)
+    with pytest.raises(ValueError, match='xy must be'):
+        graph.pull_string(sea, np.zeros((3, 3)))
+
+
+def test_fields_box_is_the_bounds_within_a_chord_of_the_route_ends():
+    """Start (30, −20) km, goal (130, −20) km, a chord of 100 km: each side a chord out."""
+    class _Bounded:
+        def bounds(self):
+            return (-400e3, 400e3, -400e3, 400e3)
+
+    frame = trk.RouteFrame((30e3, -20e3), (130e3, -20e3))
+    assert graph._fields_box(_Bounded(), frame) == pytest.approx(
+        (-70e3, 230e3, -120e3, 80e3), rel=1e-12)
