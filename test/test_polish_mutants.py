@@ -469,3 +469,200 @@ def test_navigable_judges_legs_at_their_mid_times_along_the_track(monkeypatch):
     assert prob.navigable(eta, np.array([0.0, 1.0, 2.0, np.inf, np.inf])).tolist() == [
         True, True, False, False]
     assert not seen
+
+
+# --- is_static, the dense check, Gauss–Legendre -----------------------------------------
+
+class _Slabs:
+    """A field with forecast times ``t`` (and optionally a time_dependent flag)."""
+
+    def __init__(self, t=None, flag=None):
+        if t is not None:
+            self.t = np.asarray(t, dtype=float)
+        if flag is not None:
+            self.time_dependent = flag
+
+    def sample(self, x, y, t=0.0):
+        x = np.asarray(x, dtype=float)
+        return CurrentSample(np.zeros(x.shape), np.zeros(x.shape))
+
+
+def test_is_static_proves_only_what_it_can():
+    from ship_routing.sea import hamilton_sea
+    ship = speed_models.ConstantSpeed(10.0)
+    assert polish.is_static(rp.problem(2).medium)
+    for flag, want in ((None, False), (True, False), (False, True)):
+        medium = type('M', (), {} if flag is None else {'time_dependent': flag})()
+        assert polish.is_static(medium) is want
+    assert polish.is_static(motion.Sea(ship))
+    assert polish.is_static(motion.Sea(hamilton_sea.benchmark_ship(2),
+                                       hamilton_sea.HamiltonSea(hmax_ft=20.0)))
+    assert polish.is_static(motion.Sea(ship, currents=_Slabs(t=[0.0])))
+    assert not polish.is_static(motion.Sea(ship, currents=_Slabs(t=[0.0, 3600.0])))
+    assert not polish.is_static(motion.Sea(ship, currents=_Slabs()))      # no t axis
+    assert polish.is_static(motion.Sea(ship, currents=_Slabs(flag=False)))
+    assert not polish.is_static(motion.Sea(ship, currents=_Slabs(t=[0.0], flag=True)))
+    # Every field is asked: a static first field does not end the question.
+    assert not polish.is_static(motion.Sea(ship, waves=_Waves(flag=False),
+                                           currents=_Slabs(t=[0.0, 1.0])))
+    assert not polish.is_static(motion.Sea(ship, waves=_Waves(t=[0.0]),
+                                           currents=_Slabs(flag=True)))
+
+
+class _Waves(_Slabs):
+    def sample(self, x, y, t=0.0):
+        x = np.asarray(x, dtype=float)
+        return WaveSample(np.ones(x.shape), np.ones(x.shape), np.zeros(x.shape), None)
+
+
+def test_only_a_land_free_analytic_sea_skips_the_dense_check():
+    from ship_routing.sea import hamilton_sea
+    ham = hamilton_sea.HamiltonSea(hmax_ft=20.0)
+    ship = hamilton_sea.benchmark_ship(2)
+    assert not polish._needs_dense_check(motion.Sea(ship, ham))
+    assert not polish._needs_dense_check(motion.Sea(ship))
+    assert polish._needs_dense_check(motion.Sea(ship, ham, currents=_Slabs(t=[0.0])))
+    assert polish._needs_dense_check(_island_sea())
+    assert polish._needs_dense_check(rp.problem(2).medium)
+
+
+def test_gauss_legendre_nodes_and_the_midpoint():
+    u, w = polish._gauss(1)
+    assert u.tolist() == [0.5] and w.tolist() == [1.0]
+    u, w = polish._gauss(3)
+    assert u == pytest.approx(0.5 + 0.5 * np.sqrt(0.6) * np.array([-1.0, 0.0, 1.0]))
+    assert w == pytest.approx([5 / 18, 8 / 18, 5 / 18])
+    for bad in (0, True, 2.5):
+        with pytest.raises(ValueError) as err:
+            polish._gauss(bad)
+        assert str(err.value) == 'quadrature must be an integer >= 1, got %r' % (bad,)
+
+
+# --- the problem: chord yaw, calls, Case 1 pricing, zero speed, implicit times ----------
+
+def test_case_1_legs_are_priced_along_the_chord_bearing():
+    # Waves make the speed depend on the heading: Case 1 asks the medium along the chord
+    # bearing start -> goal for every leg, Case 2 along the leg's own course.
+    sea = motion.Sea(speed_models.ContinuousWaveModel(18.0, 0.25, 0.25), waves=TurningWaves())
+    frame, s, _ = _chord((10e3, 20e3), (40e3, 60e3), 4)
+    eta = np.array([0.0, 3e3, -2e3, 4e3, 0.0])
+    bearing = np.arctan2(40e3, 30e3)
+    for case in (1, 2):
+        prob = polish._Problem(sea, frame, s, case, 0.0, 1, True, polish.FD_REL, None)
+        assert prob.chord_yaw == pytest.approx(bearing, rel=1e-15) and prob.calls == 0
+        total, tau, _ = prob.evaluate(eta)
+        assert prob.calls == 1
+        p = prob.points(eta)
+        d = np.diff(p, axis=0)
+        mid = 0.5 * (p[1:] + p[:-1])
+        yaw = np.full(4, bearing) if case == 1 else np.arctan2(d[:, 1], d[:, 0])
+        mg = sea.made_good(mid[:, 0], mid[:, 1], yaw, 0.0)
+        assert tau == pytest.approx(np.hypot(*d.T) / mg.ground_speed, rel=1e-13)
+
+
+def test_a_point_where_the_ship_makes_no_way_makes_its_leg_infeasible():
+    medium = rp.ZermeloMedium(lambda x, y: np.maximum(np.abs(y - 0.5) - 0.2, 0.0) + 1.0
+                              * (np.abs(y - 0.5) >= 0.2))
+    frame, s, eta = _chord((0.0, 0.0), (0.0, 1.0), 4)     # north through the dead band
+    prob = polish._Problem(medium, frame, s, 1, 0.0, 1, True, polish.FD_REL, None)
+    total, tau, _ = prob.evaluate(eta)
+    assert total == np.inf
+    assert np.isinf(tau[1]) and np.isinf(tau[2]) and np.isfinite(tau[[0, 3]]).all()
+
+
+def test_implicit_leg_times_without_a_guess_in_a_changing_sea():
+    # τ = L / G(t0 + u τ) with the cross current v = c (t − t*)/τ_c, midpoint rule:
+    # τ = L / sqrt(V² − v(t0 + τ/2)²), solved here by brentq for each leg.
+    from scipy.optimize import brentq
+    sea = _ramp_sea()
+    frame, s, _ = _chord((0.0, 0.0), (100e3, 0.0), 4)
+    prob = polish._Problem(sea, frame, s, 2, 1e3, 1, False, polish.FD_REL, None)
+    p = prob.points(np.zeros(5))
+    t0 = np.array([0.0, 5e3, 1e4, 1.5e4])
+    tau = prob.leg_times(p[:-1], p[1:], t0)
+    ramp, speed = CrossRamp(), sea.ship.calm_speed_ms
+    for k in range(4):
+        def gap(t, k=k):
+            v = ramp.sample(0.0, 0.0, 1e3 + t0[k] + 0.5 * t).v
+            return t - 25e3 / np.sqrt(speed ** 2 - v ** 2)
+        assert tau[k] == pytest.approx(brentq(gap, 1e3, 2e4, xtol=1e-9), rel=1e-12)
+    again = prob.leg_times(p[:-1], p[1:], t0, guess=np.full(4, np.inf))
+    assert again == pytest.approx(tau, rel=1e-13)
+
+
+# --- _assemble: differences, one-sided where a stencil point is infeasible ----------------
+
+def _assemble(me, *args):
+    with np.errstate(invalid='ignore'):     # inf − inf where a stencil hits land
+        return polish._Problem._assemble(me, *args)
+
+
+def _stencil_values(n, h, hh, coef, ht=None, rate=None):
+    """Leg prices f_i(Δa, Δb) = c + p a + q b + A a²/2 + B b²/2 + C a b at the stencil."""
+    offsets = np.concatenate((h * polish._GRAD_STENCIL, hh * polish._HESS_STENCIL))
+    c, p, q, a2, b2, ab = coef
+    da, db = offsets[:, 0, None], offsets[:, 1, None]
+    val = c + p * da + q * db + 0.5 * a2 * da ** 2 + 0.5 * b2 * db ** 2 + ab * da * db
+    if ht is not None:
+        val = np.vstack((val, c + rate * ht, c - rate * ht))
+    return val
+
+
+def test_assemble_is_exact_on_quadratic_leg_prices():
+    from types import SimpleNamespace
+    n, h, hh = 2, 0.1, 0.5
+    coef = (np.array([10.0, 12.0]), np.array([0.3, -0.2]), np.array([0.7, 0.4]),
+            np.array([2.0, 3.0]), np.array([5.0, 1.5]), np.array([0.25, -0.5]))
+    c, p, q, a2, b2, ab = coef
+    val = _stencil_values(n, h, hh, coef)
+    static = SimpleNamespace(static=True)
+    g, diag, off, blocked = _assemble(static, val, n, 13, h, hh, None, False)
+    assert g == pytest.approx([p[0], q[0] + p[1], q[1]], rel=1e-9)
+    assert diag == pytest.approx([a2[0], b2[0] + a2[1], b2[1]], rel=1e-9)
+    assert off == pytest.approx(ab, rel=1e-9) and not blocked.any()
+    # A changing sea: μ from the time rows, μ_N = 1, μ_{i−1} = μ_i (1 + dτ_i/dt).
+    rate = np.array([0.1, -0.3])
+    val = _stencil_values(n, h, hh, coef, ht=2.0, rate=rate)
+    moving = SimpleNamespace(static=False)
+    g, diag, off, _ = _assemble(moving, val, n, 13, h, hh, 2.0, False)
+    mu = np.array([(1 + rate[0]) * (1 + rate[1]), 1 + rate[1], 1.0])
+    assert g == pytest.approx([mu[1] * p[0], mu[1] * q[0] + mu[2] * p[1], mu[2] * q[1]])
+    assert diag == pytest.approx([mu[1] * a2[0], mu[1] * b2[0] + mu[2] * a2[1],
+                                  mu[2] * b2[1]])
+    assert off == pytest.approx(mu[1:] * ab)
+
+
+def test_assemble_takes_the_feasible_side_next_to_land():
+    from types import SimpleNamespace
+    n, h, hh = 2, 0.1, 0.5
+    coef = (np.array([10.0, 12.0]), np.array([0.3, -0.2]), np.array([0.7, 0.4]),
+            np.array([2.0, 3.0]), np.array([5.0, 1.5]), np.array([0.25, -0.5]))
+    c, p, q, a2, b2, ab = coef
+    val = _stencil_values(n, h, hh, coef)
+    val[2, 0] = np.inf            # leg 0: its start moved by −h is on land
+    val[3, 1] = np.inf            # leg 1: its end moved by +h is on land
+    val[9, 0] = np.inf            # leg 0: a corner of the cross term
+    me = SimpleNamespace(static=True)
+    g, diag, off, blocked = _assemble(me, val, n, 13, h, hh, None, False)
+    forward_a0 = p[0] + 0.5 * a2[0] * h             # (f(h) − f(0)) / h
+    backward_b1 = q[1] - 0.5 * b2[1] * h            # (f(0) − f(−h)) / h
+    assert g == pytest.approx([forward_a0, q[0] + p[1], backward_b1], rel=1e-9)
+    # Curvatures need both sides: leg 0's start and leg 1's end curvatures at hh are
+    # still there (only the h points are infeasible); the cross term of leg 0 is dropped.
+    assert diag == pytest.approx([a2[0], b2[0] + a2[1], b2[1]], rel=1e-9)
+    assert off == pytest.approx([0.0, ab[1]], rel=1e-9) and not blocked.any()
+    # Both sides of a station's move infeasible: the station is blocked (held).
+    val = _stencil_values(n, h, hh, coef)
+    val[1, 1] = val[2, 1] = np.inf
+    g, diag, off, blocked = _assemble(me, val, n, 13, h, hh, None, False)
+    assert blocked.tolist() == [False, True, False]
+    assert g[1] == 0.0 and off.tolist() == [0.0, 0.0]
+    assert diag[1] == pytest.approx(b2[0] + a2[1]) and g[0] == pytest.approx(p[0])
+    # An infeasible centre: that leg's terms are all zero and its stations are blocked.
+    val = _stencil_values(n, h, hh, coef)
+    val[:, 0] = np.inf
+    val[0, 0] = np.inf
+    g, diag, off, blocked = _assemble(me, val, n, 13, h, hh, None, False)
+    assert blocked.tolist() == [True, True, False]
+    assert g.tolist()[:2] == [0.0, 0.0] and g[2] == pytest.approx(q[1])
+    assert diag[0] == 1.0 and diag[1] == pytest.approx(a2[1]) and off[0] == 0.0
