@@ -698,3 +698,107 @@ def test_fields_box_is_the_bounds_within_a_chord_of_the_route_ends():
     frame = trk.RouteFrame((30e3, -20e3), (130e3, -20e3))
     assert graph._fields_box(_Bounded(), frame) == pytest.approx(
         (-70e3, 230e3, -120e3, 80e3), rel=1e-12)
+
+
+class _SlowingSea:
+    """``V = (1 + 2e-6·x − 3e-6·y)·(1 + 0.2·sin φ)/(1 + t/2e4)`` m/s: place, heading, time."""
+
+    @staticmethod
+    def speed(x, y, track, t):
+        return (1.0 + 2e-6 * x - 3e-6 * y) * (1.0 + 0.2 * np.sin(track)) / (1.0 + t / 2e4)
+
+    def made_good(self, x, y, track, t=0.0):
+        x, y, track, t = np.broadcast_arrays(*(np.asarray(a, dtype=float)
+                                               for a in (x, y, track, t)))
+        v = self.speed(x, y, track, t)
+        return SpeedMadeGood(ground_speed=v, heading=track.copy(), water_speed=v,
+                             feasible=v > 0.0)
+
+
+def test_marched_cost_prices_each_piece_when_the_ship_reaches_it():
+    """
+    The direct edge in a changing sea: pieces ≤ h, ψ at both piece ends at the reach time.
+
+    ψ at the samples interpolated linearly in time (SPEC §3.1), the march
+    written out here; Case 1 asks the chord bearing, which the direct edge has.
+    """
+    sea = _SlowingSea()
+    a, b = np.array([1e3, 2e3]), np.array([31e3, 12e3])
+    frame = trk.RouteFrame(a, b)
+    times = np.array([100.0, 3700.0, 7300.0, 10900.0, 14500.0])
+    length = math.hypot(*(b - a))
+    pieces = math.ceil(length / 2.3e3)
+    assert pieces == 14
+    frac = np.arange(pieces + 1) / pieces
+    px, py = a[0] + frac * (b[0] - a[0]), a[1] + frac * (b[1] - a[1])
+    yaw = math.atan2(b[1] - a[1], b[0] - a[0])
+    psi = 1.0 / sea.speed(px[None], py[None], yaw, times[:, None])
+    t = times[0]
+    for j in range(pieces):
+        t += 0.5 * length / pieces * (np.interp(t, times, psi[:, j])
+                                      + np.interp(t, times, psi[:, j + 1]))
+    for case in (1, 2):
+        got = graph._marched_cost(sea, case, frame, a, b, 2.3e3, times, times)
+        assert got == pytest.approx(t - times[0], rel=1e-12)
+    assert t - times[0] > 1.01 * length * psi[0].mean()       # the sea slows: time matters
+    # Shorter than a spacing: one piece (the trapezoid of the two ends at departure).
+    short = graph._marched_cost(sea, 2, frame, a, a + (b - a) / 20.0, 2.3e3, times, times)
+    ends = 1.0 / sea.speed(np.array([a[0], a[0] + 1.5e3]), np.array([a[1], a[1] + 500.0]),
+                           yaw, times[0])
+    assert short == pytest.approx(0.5 * length / 20.0 * ends.sum(), rel=1e-12)
+    # A piece in closed water at the time it is reached: the edge is not sailable.
+    shut = _Blockade((16e3, 7e3), 1e3, np.inf)
+    assert graph._marched_cost(shut, 2, frame, a, b, 2.3e3, times, times) == math.inf
+
+
+def test_time_samples_of_two_slabs_a_small_budget_and_an_early_departure():
+    """Two slab times are slabs; a budget of 2 (or less) keeps the ends; asked clipped up."""
+    class _Field:
+        t = np.array([0.0, 3600.0])
+
+    class _Forecast:
+        waves = _Field()
+        currents = None
+
+    times, asked = graph._sample_times(_Forecast(), 1000.0, 9000.0, budget=100)
+    np.testing.assert_array_equal(times, [1000.0, 3600.0, 10000.0])
+    np.testing.assert_array_equal(asked, [1000.0, 3600.0, 3600.0])
+    for budget in (2, 1):
+        times, _ = graph._sample_times(_Forecast(), 1000.0, 9000.0, budget=budget)
+        np.testing.assert_array_equal(times, [1000.0, 10000.0])
+    times, asked = graph._sample_times(_Forecast(), -1000.0, 3000.0, budget=100)
+    np.testing.assert_array_equal(times, [-1000.0, 0.0, 2000.0])
+    np.testing.assert_array_equal(asked, [0.0, 0.0, 2000.0])   # before the forecast: its first
+
+
+def test_dilate_on_masks_of_two_rows_and_columns():
+    """Axes of 2 cells grow too (the reach is cut at n − 1), against scipy."""
+    from scipy import ndimage
+    for shape, where in (((2, 5), (0, 2)), ((5, 2), (3, 1)), ((2, 2), (1, 0))):
+        mask = np.zeros(shape, dtype=bool)
+        mask[where] = True
+        for reach in (1, 2, 3):
+            want = ndimage.binary_dilation(mask, np.ones((2 * reach + 1,) * 2, dtype=bool))
+            np.testing.assert_array_equal(graph._dilate(mask, reach), want)
+
+
+def test_refinement_stops_when_the_node_budget_allows_no_finer_lattice():
+    """
+    The channel of the refinement test in a sea with a wave field (bounds): at 10 000 nodes.
+
+    The fields' box (180 x 140 km) holds 9265 nodes at the default 1667 m but
+    no lattice 5 % finer: the unreachable route is returned, not refined (the
+    check uses the fields' box and the budget given, as the build does).
+    """
+    def barrier(x, y):
+        return (np.abs(x - 50e3) < 5e3) & ~((y > 200.0) & (y < 1400.0))
+
+    land = _land_sea(barrier, cell=200.0).land
+    axis_x, axis_y = np.arange(-40e3, 140e3 + 1.0, 5e3), np.arange(-70e3, 70e3 + 1.0, 5e3)
+    calm = np.zeros((axis_y.size, axis_x.size))
+    sea = Sea(ConstantSpeed(10.0), waves=WaveField(axis_x, axis_y, calm, calm + 1.0, calm),
+              land=land)
+    route = graph.search(sea, (0.0, 0.0), (100e3, 0.0), max_nodes=10000)
+    assert not route.feasible and 'refined' not in route.message
+    assert route.spacing_m == pytest.approx(100e3 / 60)
+    assert route.n_nodes == 109 * 85 + 2
