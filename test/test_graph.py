@@ -2,6 +2,7 @@
 # SPDX-License-Identifier: Apache-2.0
 """The global search over the sea in two dimensions against known answers (issue #7)."""
 
+import dataclasses
 import itertools
 import math
 
@@ -802,3 +803,86 @@ def test_refinement_stops_when_the_node_budget_allows_no_finer_lattice():
     assert not route.feasible and 'refined' not in route.message
     assert route.spacing_m == pytest.approx(100e3 / 60)
     assert route.n_nodes == 109 * 85 + 2
+
+
+def test_route_reports_the_graph_it_was_found_on():
+    """``n_nodes``, ``n_edges``, the message, the phase timings and ETAs from the departure."""
+    sea = rp.uniform_medium(3.0)
+    kwargs = {'spacing_m': 2.0, 'box': (-4.0, 42.0, -4.0, 18.0)}
+    g = graph.build(sea, (0.3, 0.1), (37.7, 14.2), **kwargs)
+    route = graph.search(sea, (0.3, 0.1), (37.7, 14.2), departure_time_s=100.0, **kwargs)
+    assert route.feasible is True
+    assert (route.n_nodes, route.n_edges) == (g.node_xy.shape[0], g.heads.size)
+    lat = g.lattice
+    assert route.message == (f'least-time graph route ({lat.nx} x {lat.ny} lattice at '
+                             f'{lat.spacing_m:.6g} m, {g.heads.size} edges)')
+    assert route.eta_s[0] == 0.0
+    assert route.travel_time_s == pytest.approx(math.hypot(37.4, 14.1) / 3.0, rel=1e-12)
+    assert set(route.timings_ms) == {'lattice', 'navigability', 'pricing', 'assembly',
+                                     'kernel'}
+    assert all(isinstance(v, float) and 0.0 <= v < math.inf for v in route.timings_ms.values())
+
+
+def test_unreachable_route_names_the_ends_on_land():
+    """Both ends on land: no route, ``eta_s`` [0, inf], and both named in the message."""
+    sea = _land_sea(lambda x, y: (np.hypot(x, y - 20e3) < 2e3)
+                    | (np.hypot(x - 60e3, y - 20e3) < 2e3))
+    kwargs = {'spacing_m': 4e3, 'box': (-10e3, 70e3, 0.0, 40e3)}
+    g = graph.build(sea, (0.0, 20e3), (60e3, 20e3), **kwargs)
+    route = graph.search(sea, (0.0, 20e3), (60e3, 20e3), **kwargs)
+    assert route.feasible is False and route.travel_time_s == math.inf
+    np.testing.assert_array_equal(route.eta_s, [0.0, np.inf])
+    assert (route.n_nodes, route.n_edges) == (g.node_xy.shape[0], g.heads.size)
+    lat = g.lattice
+    assert route.message == (f'goal unreachable on the graph ({lat.nx} x {lat.ny} lattice at '
+                             f'{lat.spacing_m:.6g} m, {g.heads.size} edges); the start is '
+                             f'not navigable; the goal is not navigable')
+    assert set(route.timings_ms) == {'lattice', 'navigability', 'pricing', 'assembly',
+                                     'kernel'}
+
+
+def test_time_dependent_route_message_and_the_forecast_ending_before_departure():
+    """'… lattice …, N time samples)'; a departure after the forecast's end is noted."""
+    times = np.array([0.0, 3600.0, 7200.0])
+    x = np.linspace(-10e3, 70e3, 9)
+    y = np.linspace(-20e3, 20e3, 5)
+    u = np.broadcast_to(np.array([2.0, -2.0, 1.0])[:, None, None], (3, y.size, x.size))
+    sea = Sea(ConstantSpeed(10.0), currents=CurrentField(x, y, u, np.zeros_like(u), t=times))
+    kwargs = {'spacing_m': 4e3, 'box': (-6e3, 66e3, -10e3, 10e3)}
+    g = graph.build(sea, (0.0, 0.0), (60e3, 0.0), **kwargs)
+    route = graph.search(sea, (0.0, 0.0), (60e3, 0.0), **kwargs)
+    lat = g.lattice
+    assert route.message == (f'least-time graph route ({lat.nx} x {lat.ny} lattice at '
+                             f'{lat.spacing_m:.6g} m, {g.heads.size} edges, 3 time samples)')
+    late = graph.search(sea, (0.0, 0.0), (60e3, 0.0), departure_time_s=8000.0, **kwargs)
+    assert late.message.endswith(' edges); forecast ends before the departure: its last '
+                                 'slab holds')
+    speed = sea.ship.calm_speed_ms + 1.0                  # the last slab's +1 m/s holds
+    assert late.travel_time_s == pytest.approx(60e3 / speed, rel=1e-12)
+
+
+def test_a_search_polls_cancel_inside_the_kernel():
+    """The three phase checks pass, the fourth call (after 4096 pops) cancels the search."""
+    calls = []
+
+    def cancel():
+        calls.append(1)
+        return len(calls) >= 4
+
+    with pytest.raises(graph.SearchCancelled):
+        graph.search(rp.uniform_medium(1.0), (0.0, 0.0), (99.0, 59.0), spacing_m=1.0,
+                     box=(0.0, 99.0, 0.0, 59.0), cancel=cancel)
+    assert len(calls) == 4
+
+
+def test_shortest_leaves_unreached_nodes_without_a_parent_from_any_source():
+    """``parent`` −1 where no path was found; the source need not be node 0."""
+    g = _small_graph(4, [(0, 1), (1, 3)], [[2.0, 3.0]], [0.0])
+    arrival, parent = graph.shortest(g)
+    np.testing.assert_array_equal(parent, [-1, 0, -1, 1])
+    np.testing.assert_array_equal(arrival, [0.0, 2.0, np.inf, 5.0])
+    back = dataclasses.replace(_small_graph(4, [(3, 2), (2, 0)], [[1.5, 2.5]], [7.0]),
+                               source=3, target=0)
+    arrival, parent = graph.shortest(back)
+    np.testing.assert_array_equal(parent, [2, -1, 3, -1])
+    np.testing.assert_array_equal(arrival, [11.0, np.inf, 8.5, 7.0])
