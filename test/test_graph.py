@@ -886,3 +886,52 @@ def test_shortest_leaves_unreached_nodes_without_a_parent_from_any_source():
     arrival, parent = graph.shortest(back)
     np.testing.assert_array_equal(parent, [2, -1, 3, -1])
     np.testing.assert_array_equal(arrival, [11.0, np.inf, 8.5, 7.0])
+
+
+def test_polyline_cost_is_the_trapezoid_rule_on_pieces_of_at_most_a_spacing():
+    """Each segment cut into ceil(ℓ/h) pieces, ψ at the piece ends, all at the asked times."""
+    sea = _SlowingSea()
+    frame = trk.RouteFrame((0.0, 0.0), (50e3, 0.0))                # chord bearing 0
+    ax, ay = np.array([1e3, 20e3, 5e3]), np.array([2e3, -3e3, 7e3])
+    bx, by = np.array([9e3, 21e3, 5e3]), np.array([8e3, -2e3, 1e3])
+    asked = np.array([0.0, 5000.0])
+    for case in (1, 2):
+        got = graph._polyline_cost(sea, case, frame, ax, ay, bx, by, 2.5e3, asked)
+        assert got.shape == (2, 3)
+        for k in range(3):
+            length = math.hypot(bx[k] - ax[k], by[k] - ay[k])
+            pieces = max(1, math.ceil(length / 2.5e3))
+            f = np.arange(pieces + 1) / pieces
+            yaw = math.atan2(by[k] - ay[k], bx[k] - ax[k]) if case == 2 else 0.0
+            psi = 1.0 / sea.speed(ax[k] + f * (bx[k] - ax[k]), ay[k] + f * (by[k] - ay[k]),
+                                  yaw, asked[:, None])
+            want = length / pieces * (psi.sum(axis=1) - 0.5 * (psi[:, 0] + psi[:, -1]))
+            np.testing.assert_allclose(got[:, k], want, rtol=1e-12)
+    assert graph._polyline_cost(sea, 2, frame, [], [], [], [], 2.5e3, asked).shape == (2, 0)
+
+
+def test_psi_is_one_over_the_chart_speed_where_feasible_and_positive():
+    """ψ = 1/G; +inf where infeasible (whatever speed is reported), G = 0 or not finite."""
+    class _Reported:
+        def made_good(self, x, y, track, t=0.0):
+            return SpeedMadeGood(ground_speed=np.array([2.0, 3.0, 0.0, np.inf]),
+                                 heading=np.zeros(4), water_speed=np.ones(4),
+                                 feasible=np.array([True, False, True, True]))
+
+    psi = graph._psi(_Reported(), np.zeros(4), np.zeros(4), 0.0, 0.0)
+    np.testing.assert_array_equal(psi, [0.5, np.inf, np.inf, np.inf])
+
+
+def test_a_sea_without_a_time_dependent_flag_changes_when_it_has_two_slabs():
+    """No ``time_dependent`` attribute: time-dependent when its fields have slab times."""
+    class _Field:
+        def __init__(self, t):
+            self.t = np.asarray(t, dtype=float)
+
+    class _Forecast:
+        def __init__(self, t):
+            self.waves, self.currents = _Field(t), None
+
+    assert graph._is_time_dependent(_Forecast([0.0, 3600.0]))
+    assert not graph._is_time_dependent(_Forecast([0.0]))
+    assert not graph._is_time_dependent(rp.uniform_medium(1.0))
