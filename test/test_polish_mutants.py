@@ -666,3 +666,84 @@ def test_assemble_takes_the_feasible_side_next_to_land():
     assert blocked.tolist() == [True, True, False]
     assert g.tolist()[:2] == [0.0, 0.0] and g[2] == pytest.approx(q[1])
     assert diag[0] == 1.0 and diag[1] == pytest.approx(a2[1]) and off[0] == 0.0
+
+
+# --- the exits' messages, validation of the stations, legs judged densely ----------------
+
+def test_a_cut_step_that_gains_too_little_ends_with_its_message():
+    medium, frame, s, eta = _kink_problem()
+    res = polish.optimise(medium, frame, s, eta, case=1, tol_m=1e-6, time_rtol=1e-3)
+    assert res.converged
+    assert res.message == 'converged in time at a kink: a cut step lowered T by < time_rtol'
+    # Stopped early on purpose: 3 % above the kink's T = 4, but below the first estimate.
+    first = polish.travel_time(medium, frame, s, eta, case=1)[0]
+    assert 4.0 < res.travel_time_s < 4.05 < first
+
+
+def test_linear_stop_looks_at_the_last_steps_only():
+    # Steps that stay the same length (the kink, no smoothing): the stop after
+    # LINEAR_STEPS of them, each longer than linear_stop of the one before.
+    medium, frame, s, eta = _kink_problem()
+    res = polish.optimise(medium, frame, s, eta, case=1, tol_m=1e-6, linear_stop=0.6)
+    steps = np.asarray(res.steps_m)
+    assert res.message == 'stopped: the steps shrink only linearly'
+    k = polish.LINEAR_STEPS
+    assert np.all(steps[-k:] > 0.6 * steps[-k - 1:-1])
+    # ... and it did not stop at any earlier step where that held.
+    for end in range(k + 1, steps.size):
+        window = steps[end - k - 1:end]
+        assert not np.all(window[1:] > 0.6 * window[:-1])
+
+
+@pytest.mark.parametrize('s, eta, message', [
+    ([[0.0, 1.0, 2.0]], [0.0, 0.0, 0.0],
+     's must be a 1-D array of >= 3 finite station positions, got array([[0., 1., 2.]])'),
+    ([0.0, 1.0], [0.0, 0.0],
+     's must be a 1-D array of >= 3 finite station positions, got array([0., 1.])'),
+    ([0.0, np.nan, 2.0], [0.0, 0.0, 0.0],
+     's must be a 1-D array of >= 3 finite station positions, got array([ 0., nan,  2.])'),
+    ([0.0, 1.0, 1.0], [0.0, 0.0, 0.0], 's must increase strictly, got array([0., 1., 1.])'),
+    ([0.0, 1.0, 2.0], [0.0, 0.0], 'eta0 must be finite with the shape of s (3,), got '
+     'array([0., 0.])'),
+    ([0.0, 1.0, 2.0], [0.0, np.inf, 0.0], 'eta0 must be finite with the shape of s (3,), '
+     'got array([ 0., inf,  0.])'),
+])
+def test_stations_are_validated_by_name(s, eta, message):
+    prob = rp.problem(2)
+    frame = CurvedFrame([prob.start_xy, prob.goal_xy])
+    with pytest.raises(ValueError) as err:
+        polish.optimise(prob.medium, frame, s, eta)
+    assert str(err.value) == message
+    assert polish._validate_stations(frame, [0, 1, 2], [0, 0, 0])[0].dtype == float
+
+
+def test_a_wall_between_the_quadrature_points_makes_the_first_estimate_infeasible():
+    # A 1 km wall across a 25 km leg at 7 km: no Gauss-Legendre point (2.8, 12.5, 22.2 km)
+    # is on it, so every leg has a finite price; the dense check finds it, and T is inf.
+    x = np.arange(-5e3, 105e3 + 1.0, 500.0)
+    y = np.arange(-20e3, 20e3 + 1.0, 500.0)
+    wall = (np.abs(x[None, :] - 7e3) <= 500.0) & (np.abs(y[:, None]) < 10e3)
+    sea = motion.Sea(speed_models.ConstantSpeed(12.0), land=LandMask(x, y, wall))
+    frame, s, eta = _chord((0.0, 0.0), (100e3, 0.0), 4)
+    res = polish.optimise(sea, frame, s, eta, max_iter=0)
+    assert np.all(np.isfinite(res.leg_time_s))
+    assert res.leg_feasible.tolist() == [False, True, True, True]
+    assert res.travel_time_s == np.inf and res.message == \
+        'first estimate not navigable: legs [0]'
+
+
+def test_a_changing_sea_prices_from_scratch_without_a_usable_guess():
+    sea = _ramp_sea()
+    frame, s, eta = _chord((0.0, 0.0), (100e3, 0.0), 8)
+    prob = polish._Problem(sea, frame, s, 2, 1e3, 3, False, polish.FD_REL, None)
+    total, tau, etas = prob.evaluate(eta)
+    again = prob.evaluate(eta, guess=np.full(8, np.inf))
+    assert again[0] == pytest.approx(total, rel=1e-13)
+    assert again[1] == pytest.approx(tau, rel=1e-13)
+    # A leg on land in a changing sea: T is inf, the legs before it are priced.
+    island = motion.Sea(speed_models.ConstantSpeed(SPEED_MS / 0.514444),
+                        currents=CrossRamp(), land=_island_sea().land)
+    frame, s, eta = _chord((0.0, 0.0), (200e3, 0.0), 8)
+    prob = polish._Problem(island, frame, s, 2, 1e3, 3, False, polish.FD_REL, None)
+    total, tau, etas = prob.evaluate(eta)
+    assert total == np.inf and np.isfinite(tau[:3]).all() and not np.isfinite(tau).all()
