@@ -738,41 +738,33 @@ def build(sea, start_xy, goal_xy, *, case=2, departure_time_s=0.0, spacing_m=Non
     lap('pricing')
 
     # Edges in slots (n, ndir + 1): slot d the edge along fan_off[d], slot ndir the edge to
-    # the goal.  The kept slots read in row order are the CSR rows of the lattice nodes (no
-    # sort); each edge's delays are written straight to its place; the start's edges follow.
+    # the goal; pair (a, b) of half-direction d is the edge a -> b in slot d and b -> a in
+    # slot d + half, priced by the trapezoid of its end nodes' ψ.  The kept slots read in
+    # row order are the CSR rows of the lattice nodes, written by one compiled pass
+    # (_assemble_kernel); the start's edges follow.
     from_start = sp_tail == source
     to_goal = ~from_start
-    parts = []                                  # (tails, slot, delays (m, k)) of every kind
+    exists = np.zeros((ndir + 1, n), dtype=np.bool_)
     for d in range(half):
         a, b = pairs[d]
-        length = h * math.hypot(*fan_off[d])
-        for dd, u, v in ((d, a, b), (d + half, b, a)):
-            col = dd if case == 2 else 0
-            parts.append((u, dd, 0.5 * length * (psi[:, col, u] + psi[:, col, v])))
-    parts.append((sp_tail[to_goal], ndir, sp_cost[:, to_goal]))
-    position = np.full((n, ndir + 1), -1, dtype=np.int64)
-    kept = []
-    for u, dd, c in parts:
-        ok = np.isfinite(c).any(axis=0)         # feasible at some sample (FIFO keeps these)
-        position[u[ok], dd] = 0
-        kept.append((u[ok], dd, c[:, ok]))
-    filled = position.ravel() >= 0
-    position.ravel()[filled] = np.arange(int(filled.sum()))
-    n_lattice = int(filled.sum())
+        exists[d, a] = True
+        exists[d + half, b] = True
+    goal_cost = np.full((m, n), np.inf)
+    goal_cost[:, sp_tail[to_goal]] = sp_cost[:, to_goal]
+    exists[ndir, sp_tail[to_goal]] = True
+    length = np.array([h * math.hypot(*fan_off[d % half]) for d in range(ndir)])
+    step_of = np.append(fan_off[:, 1] * lat.nx + fan_off[:, 0], 0).astype(np.int64)
+    counts = np.zeros(n + 2, dtype=np.int64)
+    n_lattice = _count_kernel(exists, psi, length, step_of, goal_cost, case == 2, counts)
     start_cost = _fifo(sp_cost[:, from_start], times)
     start_keep = np.isfinite(start_cost).any(axis=0)
     n_start = int(start_keep.sum())
     delay = np.empty((m, n_lattice + n_start))
     heads = np.empty(n_lattice + n_start, dtype=np.int64)
-    step_of = np.append(fan_off[:, 1] * lat.nx + fan_off[:, 0], 0)
-    for u, dd, c in kept:
-        at = position[u, dd]
-        delay[:, at] = _fifo(c, times)
-        heads[at] = target if dd == ndir else u + step_of[dd]
+    _assemble_kernel(exists, psi, length, step_of, goal_cost, case == 2, times, target,
+                     delay, heads)
     delay[:, n_lattice:] = start_cost[:, start_keep]
     heads[n_lattice:] = sp_head[from_start][start_keep]
-    counts = np.zeros(n + 2, dtype=np.int64)
-    counts[:n] = (position >= 0).sum(axis=1)
     counts[source] = n_start
     indptr = np.zeros(n + 3, dtype=np.int64)
     np.cumsum(counts, out=indptr[1:])
@@ -780,6 +772,72 @@ def build(sea, start_xy, goal_xy, *, case=2, departure_time_s=0.0, spacing_m=Non
     return Graph(node_xy=node_xy, indptr=indptr, heads=heads, delay=delay, times=times,
                  source=source, target=target, lattice=lat, time_dependent=m > 1,
                  timings_ms=timings, notes=notes)
+
+
+# --- the edges -------------------------------------------------------------------------
+
+@numba.njit(cache=True)
+def _edge_cost(psi, length, step_of, goal_cost, case2, u, d, k):
+    """Return the delay of the edge in slot ``d`` leaving node ``u`` at time sample ``k``."""
+    ndir = length.shape[0]
+    if d == ndir:
+        return goal_cost[k, u]
+    col = d if case2 else 0
+    return 0.5 * length[d] * (psi[k, col, u] + psi[k, col, u + step_of[d]])
+
+
+@numba.njit(cache=True)
+def _count_kernel(exists, psi, length, step_of, goal_cost, case2, counts):
+    """Write each node's number of kept edges to ``counts``; return their sum."""
+    slots, n = exists.shape
+    m = psi.shape[0]
+    total = 0
+    for u in range(n):
+        for d in range(slots):
+            if not exists[d, u]:
+                continue
+            for k in range(m):
+                if np.isfinite(_edge_cost(psi, length, step_of, goal_cost, case2, u, d, k)):
+                    counts[u] += 1
+                    total += 1
+                    break
+    return total
+
+
+@numba.njit(cache=True)
+def _assemble_kernel(exists, psi, length, step_of, goal_cost, case2, times, target, delay,
+                     heads):
+    """
+    Write the kept lattice edges' heads and FIFO delays in CSR order (rows u, then slot).
+
+    An edge is kept when it is feasible at some time sample; its delays are
+    made FIFO as :func:`_fifo` does (arrivals a running minimum from the end).
+    """
+    slots, n = exists.shape
+    m = psi.shape[0]
+    ndir = slots - 1
+    cost = np.empty(m)
+    at = 0
+    for u in range(n):
+        for d in range(slots):
+            if not exists[d, u]:
+                continue
+            keep = False
+            for k in range(m):
+                cost[k] = _edge_cost(psi, length, step_of, goal_cost, case2, u, d, k)
+                if np.isfinite(cost[k]):
+                    keep = True
+            if not keep:
+                continue
+            best = times[m - 1] + cost[m - 1]
+            delay[m - 1, at] = best - times[m - 1]
+            for k in range(m - 2, -1, -1):
+                arrival = times[k] + cost[k]
+                if arrival < best:
+                    best = arrival
+                delay[k, at] = best - times[k]
+            heads[at] = target if d == ndir else u + step_of[d]
+            at += 1
 
 
 # --- the kernel ----------------------------------------------------------------------
