@@ -60,6 +60,10 @@ def _polyline(name, polyline_xy):
     return arr
 
 
+#: 5-point Gauss–Legendre nodes and weights on [-1, 1] (a spline interval's arc length).
+_GX5, _GW5 = np.polynomial.legendre.leggauss(5)
+
+
 class CurvedFrame:
     """
     A smooth curve ``C(s)`` (arc length s in [0, S]) with unit tangent and left normal.
@@ -151,7 +155,7 @@ class CurvedFrame:
         u, q = u[keep], q[keep]
         first = CubicSpline(u, q, axis=0)
         # Arc length by 5-point Gauss–Legendre on every interval (the spline is a cubic).
-        gx, gw = np.polynomial.legendre.leggauss(5)
+        gx, gw = _GX5, _GW5
         a, b = u[:-1, None], u[1:, None]
         nodes = 0.5 * (a + b) + 0.5 * (b - a) * gx
         speed = np.hypot(*np.moveaxis(first(nodes, 1), -1, 0))

@@ -32,6 +32,7 @@ the step is halved.
 """
 
 from dataclasses import dataclass
+import functools
 
 import numpy as np
 from scipy.linalg import cho_solve_banded, LinAlgError
@@ -186,11 +187,20 @@ def _needs_dense_check(sea):
 
 
 def _gauss(quadrature):
-    """Return Gauss–Legendre nodes u (0, 1) and weights summing to 1."""
+    """Return Gauss–Legendre nodes u (0, 1) and weights summing to 1 (read-only arrays)."""
     if isinstance(quadrature, bool) or int(quadrature) != quadrature or quadrature < 1:
         raise ValueError('quadrature must be an integer >= 1, got %r' % (quadrature,))
-    x, w = np.polynomial.legendre.leggauss(int(quadrature))
-    return 0.5 * (x + 1.0), 0.5 * w
+    return _gauss_rule(int(quadrature))
+
+
+@functools.lru_cache(maxsize=16)
+def _gauss_rule(points):
+    # numpy's leggauss costs 0.1-0.2 ms (an eigenvalue problem): a plan asks for the same
+    # two or three rules a dozen times.
+    x, w = np.polynomial.legendre.leggauss(points)
+    u, w = 0.5 * (x + 1.0), 0.5 * w
+    u.flags.writeable = w.flags.writeable = False
+    return u, w
 
 
 class _Problem:
