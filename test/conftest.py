@@ -26,3 +26,26 @@ def bisections(monkeypatch):
         return original(*args)
     monkeypatch.setattr(motion, '_bisect', spy)
     return calls
+
+
+@pytest.fixture
+def spy(monkeypatch):
+    """
+    Return ``watch(owner, name)``: ``owner.name`` wrapped, and the list of its calls.
+
+    Each call is recorded (after it returns) as a namespace with ``args``,
+    ``kwargs`` and ``result``; the wrapped function still does its work.
+    """
+    from types import SimpleNamespace
+
+    def watch(owner, name):
+        calls = []
+        original = getattr(owner, name)
+
+        def wrapper(*args, **kwargs):
+            result = original(*args, **kwargs)
+            calls.append(SimpleNamespace(args=args, kwargs=kwargs, result=result))
+            return result
+        monkeypatch.setattr(owner, name, wrapper)
+        return calls
+    return watch

@@ -176,31 +176,20 @@ def test_great_circle_time_is_the_chord_sailed_whatever_the_legs():
     assert route.great_circle_time_s > route.travel_time_s * 1.4     # through the storm
 
 
-def test_the_polish_stops_on_a_tiny_gain_and_a_static_sea_is_sailed_without_probe(
-        monkeypatch):
+def test_the_polish_stops_on_a_tiny_gain_and_a_static_sea_is_sailed_without_probe(spy):
     # The planner's polish stops when a step gains < 1e-7 of T (polish.EXACT_GAIN_RTOL) and
     # a sea that provably does not change is sailed with static=True (no time probe).
     from ship_routing.solve import polish, voyage
-    seen, sails = [], []
-    levels, sail = polish.optimise_levels, voyage.sail
-
-    def spy_levels(*args, **kwargs):
-        seen.append(kwargs.get('gain_rtol'))
-        return levels(*args, **kwargs)
-
-    def spy_sail(*args, **kwargs):
-        sails.append(kwargs.get('static'))
-        return sail(*args, **kwargs)
-    monkeypatch.setattr(polish, 'optimise_levels', spy_levels)
-    monkeypatch.setattr(voyage, 'sail', spy_sail)
+    levels = spy(polish, 'optimise_levels')
+    sailed = spy(voyage, 'sail')
     sea = motion.Sea(hamilton_sea.benchmark_ship(2), hamilton_sea.HamiltonSea(hmax_ft=20.0))
     route = planner.plan_route(sea, hamilton_sea.START_XY, hamilton_sea.GOAL_XY, case=2,
                                n_legs=20)
     assert polish.EXACT_GAIN_RTOL == 1e-7
-    assert seen and all(g == 1e-7 for g in seen)
-    assert sails == [True, True] and route.success
+    assert levels and all(c.kwargs.get('gain_rtol') == 1e-7 for c in levels)
+    assert [c.kwargs.get('static') for c in sailed] == [True, True] and route.success
     # A medium that says it changes with time is left to the integrator to judge.
-    sails.clear()
+    sailed.clear()
     prob = rp.problem(2)
 
     class Changing:
@@ -209,21 +198,15 @@ def test_the_polish_stops_on_a_tiny_gain_and_a_static_sea_is_sailed_without_prob
         def made_good(self, *args):
             return prob.medium.made_good(*args)
     route = planner.plan_route(Changing(), prob.start_xy, prob.goal_xy, case=1, n_legs=10)
-    assert sails == [None, None] and route.success
+    assert [c.kwargs.get('static') for c in sailed] == [None, None] and route.success
 
 
-def test_a_great_circle_far_slower_is_not_given_a_corridor(monkeypatch):
+def test_a_great_circle_far_slower_is_not_given_a_corridor(spy):
     # Hamilton's sea at 20 ft: the great circle runs through the storm, 52 % slower than
     # the graph's first estimate; its sailed time says so, and its corridor (frame,
     # stations, first price) is never built: one CurvedFrame, the graph start's.
     from ship_routing.solve import corridor
-    frames = []
-    curved = corridor.CurvedFrame
-
-    def spy(*args, **kwargs):
-        frames.append(args)
-        return curved(*args, **kwargs)
-    monkeypatch.setattr(corridor, 'CurvedFrame', spy)
+    frames = spy(corridor, 'CurvedFrame')
     sea = motion.Sea(hamilton_sea.benchmark_ship(2), hamilton_sea.HamiltonSea(hmax_ft=20.0))
     route = planner.plan_route(sea, hamilton_sea.START_XY, hamilton_sea.GOAL_XY, case=2,
                                n_legs=80)

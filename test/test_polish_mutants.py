@@ -214,18 +214,12 @@ def test_legs_span_cells_only_when_longer_than_a_cell():
     assert not polish._legs_span_cells(rp.problem(2).medium, 1e9)
 
 
-def test_levels_count_every_levels_iterations(monkeypatch):
+def test_levels_count_every_levels_iterations(spy):
     prob = rp.problem(2)
     frame, s, eta = _chord(prob.start_xy, prob.goal_xy, 64)
-    its = []
-    optimise = polish.optimise
-
-    def spy(*args, **kwargs):
-        out = optimise(*args, **kwargs)
-        its.append(out.iterations)
-        return out
-    monkeypatch.setattr(polish, 'optimise', spy)
+    calls = spy(polish, 'optimise')
     res = polish.optimise_levels(prob.medium, frame, s, eta, case=1, tol_m=1e-9)
+    its = [c.result.iterations for c in calls]
     assert len(its) == 2 and min(its) >= 1            # 16 and 64 legs (4: too coarse)
     assert res.iterations == sum(its)
 
@@ -267,7 +261,7 @@ def test_levels_price_with_the_callers_case_departure_quadrature_and_step(monkey
     assert {m for *_, m in seen} == {None}
 
 
-def test_coarse_legs_across_land_keep_every_fine_station_of_their_span(monkeypatch):
+def test_coarse_legs_across_land_keep_every_fine_station_of_their_span(spy):
     # A detour hugging the island's south coast 1 km off on 2 km stations: a coarse leg
     # joining every 16th station (32 km) cuts the coast (a 4.8 km sagitta on the 26 km
     # arc); those spans keep all their stations, the straight ones do not.
@@ -279,17 +273,11 @@ def test_coarse_legs_across_land_keep_every_fine_station_of_their_span(monkeypat
     frame = CurvedFrame([start, goal])
     s, eta = corridor_stations(frame, detour, spacing_m=2e3)
     n = s.size - 1
-    levels = []
-    optimise = polish.optimise
-
-    def spy(sea_, frame_, s_, eta_, **kwargs):
-        levels.append(np.asarray(s_))
-        return optimise(sea_, frame_, s_, eta_, **kwargs)
-    monkeypatch.setattr(polish, 'optimise', spy)
+    calls = spy(polish, 'optimise')
     res = polish.optimise_levels(sea, frame, s, eta, factors=(16, 1), min_legs=2, tol_m=1.0,
                                  step_m=100.0, max_iter=3)
-    assert len(levels) == 2
-    idx = np.flatnonzero(np.isin(s, levels[0]))
+    assert len(calls) == 2
+    idx = np.flatnonzero(np.isin(s, calls[0].args[2]))
     regular = np.round(np.linspace(0, n, round(n / 16) + 1)).astype(int)
     p = frame.point(s) + eta[:, None] * frame.normal(s)
     cut = ~legs.segments_navigable(sea, p[regular[:-1], 0], p[regular[:-1], 1],
@@ -391,18 +379,13 @@ def test_max_step_caps_every_step_of_both_phases():
     assert res.travel_time_s == pytest.approx(free.travel_time_s, rel=1e-9)
 
 
-def test_the_phases_run_with_the_callers_settings(monkeypatch):
+def test_the_phases_run_with_the_callers_settings(spy):
     # smooth_rel: the smoothing phase takes the caller's settings with both steps at
     # smooth_rel, its own stops and a tolerance of 1e-2·smooth_rel mean legs; the exact
     # phase then the caller's own, from the smoothing phase's answer.
     medium, frame, s, eta = _problem2(16)
-    seen = []
     optimise = polish.optimise
-
-    def spy(*args, **kwargs):
-        seen.append(kwargs)
-        return optimise(*args, **kwargs)
-    monkeypatch.setattr(polish, 'optimise', spy)
+    calls = spy(polish, 'optimise')
 
     def cancel():
         return False
@@ -411,7 +394,7 @@ def test_the_phases_run_with_the_callers_settings(monkeypatch):
                 'step_m': 0.01, 'time_rtol': 1e-10}
     optimise(medium, frame, s, eta, tol_m=1e-9, smooth_rel=0.1, fd_rel=2e-4, hess_rel=3e-2,
              gain_rtol=1e-12, linear_stop=0.9, **settings)
-    rough, fine = seen
+    rough, fine = (c.kwargs for c in calls)
     mean_leg = frame.length_m / 16
     assert rough == {**settings, 'tol_m': pytest.approx(1e-2 * 0.1 * mean_leg, rel=1e-12),
                      'fd_rel': 0.1, 'hess_rel': 0.1, 'gain_rtol': polish.SMOOTH_GAIN_RTOL,
@@ -438,28 +421,22 @@ def test_optimise_minimises_the_price_it_is_told(monkeypatch):
         polish.travel_time(sea, frame, dyn.s, dyn.eta, departure_time_s=dep)[0], rel=1e-9)
 
 
-def test_navigable_judges_legs_at_their_mid_times_along_the_track(monkeypatch):
+def test_navigable_judges_legs_at_their_mid_times_along_the_track(spy):
     sea = _island_sea()
     frame, s, eta = _chord((0.0, -60e3), (200e3, -50e3), 4)
-    seen = []
-    sailable = legs.segments_sailable
-
-    def spy(*args, **kwargs):
-        seen.append(kwargs)
-        return sailable(*args, **kwargs)
-    monkeypatch.setattr(legs, 'segments_sailable', spy)
+    seen = spy(legs, 'segments_sailable')
     etas = np.array([0.0, 10.0, 30.0, 60.0, 100.0])
     for case, track in ((1, np.arctan2(10e3, 200e3)), (2, None)):
         prob = polish._Problem(sea, frame, s, case, 500.0, 3, True, polish.FD_REL, 123.0)
         assert prob.navigable(eta, etas).all()
-        got = seen.pop()
+        got = seen.pop().kwargs
         assert got['t'] == pytest.approx([505.0, 520.0, 545.0, 580.0])
         assert got['step_m'] == 123.0
         assert (got['track'] is None) if track is None else \
             got['track'] == pytest.approx(track, rel=1e-12)
     # Not finite ETAs (a leg priced infeasible): judged at the departure.
     prob.navigable(eta, np.array([0.0, 10.0, np.inf, np.inf, np.inf]))
-    assert seen.pop()['t'] == 500.0
+    assert seen.pop().kwargs['t'] == 500.0
     # A sea navigable everywhere (Hamilton's, no land): the legs with a finite time are the
     # navigable ones, without dense samples.
     from ship_routing.sea import hamilton_sea
@@ -597,6 +574,18 @@ def _assemble(me, *args):
         return polish._Problem._assemble(me, *args)
 
 
+#: Two legs' prices c + p a + q b + A a²/2 + B b²/2 + C a b: (c, p, q, A, B, C) per leg.
+_QUADRATIC = (np.array([10.0, 12.0]), np.array([0.3, -0.2]), np.array([0.7, 0.4]),
+              np.array([2.0, 3.0]), np.array([5.0, 1.5]), np.array([0.25, -0.5]))
+
+
+class _Static:
+    """What _assemble reads of its problem: whether the sea is static."""
+
+    def __init__(self, static):
+        self.static = static
+
+
 def _stencil_values(n, h, hh, coef, ht=None, rate=None):
     """Leg prices f_i(Δa, Δb) = c + p a + q b + A a²/2 + B b²/2 + C a b at the stencil."""
     offsets = np.concatenate((h * polish._GRAD_STENCIL, hh * polish._HESS_STENCIL))
@@ -609,13 +598,11 @@ def _stencil_values(n, h, hh, coef, ht=None, rate=None):
 
 
 def test_assemble_is_exact_on_quadratic_leg_prices():
-    from types import SimpleNamespace
     n, h, hh = 2, 0.1, 0.5
-    coef = (np.array([10.0, 12.0]), np.array([0.3, -0.2]), np.array([0.7, 0.4]),
-            np.array([2.0, 3.0]), np.array([5.0, 1.5]), np.array([0.25, -0.5]))
+    coef = _QUADRATIC
     c, p, q, a2, b2, ab = coef
     val = _stencil_values(n, h, hh, coef)
-    static = SimpleNamespace(static=True)
+    static = _Static(True)
     g, diag, off, blocked = _assemble(static, val, n, 13, h, hh, None, False)
     assert g == pytest.approx([p[0], q[0] + p[1], q[1]], rel=1e-9)
     assert diag == pytest.approx([a2[0], b2[0] + a2[1], b2[1]], rel=1e-9)
@@ -623,7 +610,7 @@ def test_assemble_is_exact_on_quadratic_leg_prices():
     # A changing sea: μ from the time rows, μ_N = 1, μ_{i−1} = μ_i (1 + dτ_i/dt).
     rate = np.array([0.1, -0.3])
     val = _stencil_values(n, h, hh, coef, ht=2.0, rate=rate)
-    moving = SimpleNamespace(static=False)
+    moving = _Static(False)
     g, diag, off, _ = _assemble(moving, val, n, 13, h, hh, 2.0, False)
     mu = np.array([(1 + rate[0]) * (1 + rate[1]), 1 + rate[1], 1.0])
     assert g == pytest.approx([mu[1] * p[0], mu[1] * q[0] + mu[2] * p[1], mu[2] * q[1]])
@@ -633,16 +620,14 @@ def test_assemble_is_exact_on_quadratic_leg_prices():
 
 
 def test_assemble_takes_the_feasible_side_next_to_land():
-    from types import SimpleNamespace
     n, h, hh = 2, 0.1, 0.5
-    coef = (np.array([10.0, 12.0]), np.array([0.3, -0.2]), np.array([0.7, 0.4]),
-            np.array([2.0, 3.0]), np.array([5.0, 1.5]), np.array([0.25, -0.5]))
+    coef = _QUADRATIC
     c, p, q, a2, b2, ab = coef
     val = _stencil_values(n, h, hh, coef)
     val[2, 0] = np.inf            # leg 0: its start moved by −h is on land
     val[3, 1] = np.inf            # leg 1: its end moved by +h is on land
     val[9, 0] = np.inf            # leg 0: a corner of the cross term
-    me = SimpleNamespace(static=True)
+    me = _Static(True)
     g, diag, off, blocked = _assemble(me, val, n, 13, h, hh, None, False)
     forward_a0 = p[0] + 0.5 * a2[0] * h             # (f(h) − f(0)) / h
     backward_b1 = q[1] - 0.5 * b2[1] * h            # (f(0) − f(−h)) / h
