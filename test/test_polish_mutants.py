@@ -732,3 +732,111 @@ def test_a_changing_sea_prices_from_scratch_without_a_usable_guess():
     prob = polish._Problem(island, frame, s, 2, 1e3, 3, False, polish.FD_REL, None)
     total, tau, etas = prob.evaluate(eta)
     assert total == np.inf and np.isfinite(tau[:3]).all() and not np.isfinite(tau).all()
+
+
+# --- the levels' settings, their blend, the final polish, the default limit -------------
+
+def _calm_grid(n_legs):
+    """100 km east in ``n_legs`` legs on a calm 1 km grid (waves 1 m), a 10 kn ship."""
+    from ship_routing.sea.fields import WaveField
+    x = np.arange(-10e3, 110e3 + 1.0, 1e3)
+    y = np.arange(-30e3, 30e3 + 1.0, 1e3)
+    hs = np.ones((y.size, x.size))
+    sea = motion.Sea(speed_models.ConstantSpeed(10.0),
+                     waves=WaveField(x, y, hs, np.ones_like(hs), np.zeros_like(hs)))
+    frame, s, eta = _chord((0.0, 0.0), (100e3, 0.0), n_legs)
+    return sea, frame, s, eta + 2e3 * np.sin(np.pi * s / s[-1])
+
+
+def test_coarse_levels_run_to_their_own_tolerance_and_smoothing_only(spy):
+    medium, frame, s, eta = _problem2(64)
+    calls = spy(polish, 'optimise')
+
+    def levels(**kwargs):
+        # The levels' own calls (recorded after their phases', which set fd_rel).
+        calls.clear()
+        polish.optimise_levels(medium, frame, s, eta, case=1, **kwargs)
+        return [c.kwargs for c in calls if 'fd_rel' not in c.kwargs]
+    coarse, fine = levels(tol_m=0.01, smooth_rel=0.1)
+    # 16 legs: max(tol_m, COARSE_TOL_REL·S/16) = the caller's 0.01 here; no exact phase.
+    assert coarse['tol_m'] == 0.01 and coarse['exact'] is polish.COARSE_EXACT is False
+    assert fine['tol_m'] == 0.01 and 'exact' not in fine
+    coarse, fine = levels()                                       # tol_m not given: 1.852
+    assert coarse['tol_m'] == max(1.852, 1e-3 * frame.length_m / 16)
+    assert 'tol_m' not in fine
+    coarse, fine = levels(tol_m=1e-9)
+    assert coarse['tol_m'] == pytest.approx(1e-3 * frame.length_m / 16, rel=1e-12)
+    # smooth_levels='first': the finer levels run without smoothing.
+    coarse, fine = levels(smooth_rel=0.1, smooth_levels='first')
+    assert coarse['smooth_rel'] == 0.1 and 'smooth_rel' not in fine
+
+
+def test_a_finer_level_starts_from_the_coarser_answer(spy):
+    # No land and a coarse answer faster than the first estimate: the next level starts
+    # exactly from the coarse offsets interpolated along the frame.
+    medium, frame, s, eta = _problem2(64)
+    calls = spy(polish, 'optimise')
+    polish.optimise_levels(medium, frame, s, eta, case=1, tol_m=1e-6)
+    coarse, fine = calls
+    want = np.interp(s, coarse.result.s, coarse.result.eta)
+    assert np.array_equal(fine.args[3], want)
+    first = polish.travel_time(medium, frame, s, eta, case=1)[0]
+    assert polish.travel_time(medium, frame, s, want, case=1)[0] < first
+
+
+def test_a_coarser_answer_slower_than_the_first_estimate_is_not_taken(spy, monkeypatch):
+    # Levels never make a route worse: a coarse answer that is slower on the fine stations
+    # than the first estimate (here a coarse level forced to return a route pushed away
+    # from the kink's fast line) is dropped; the fine level starts from the first estimate.
+    medium, frame, s, eta = _kink_problem()
+    optimise = polish.optimise
+
+    def bad_coarse(sea, frame_, s_, eta_, **kwargs):
+        out = optimise(sea, frame_, s_, eta_, **kwargs)
+        if s_.size < s.size:
+            return polish.Polished(**{**out.__dict__, 'eta': out.eta + 1.0 * np.sin(
+                np.pi * out.s / out.s[-1])})
+        return out
+    monkeypatch.setattr(polish, 'optimise', bad_coarse)
+    calls = spy(polish, 'optimise')
+    polish.optimise_levels(medium, frame, s, eta, case=1, tol_m=1e-6, min_legs=4,
+                           max_iter=5)
+    assert len(calls) == 2 and calls[0].args[2].size < s.size
+    bad = np.interp(s, calls[0].result.s, calls[0].result.eta)
+    first = polish.travel_time(medium, frame, s, eta, case=1)[0]
+    assert polish.travel_time(medium, frame, s, bad, case=1)[0] > first
+    assert np.array_equal(calls[-1].args[3], eta)
+
+
+def test_the_final_polish_runs_exact_with_the_final_rule(spy):
+    sea, frame, s, eta = _calm_grid(10)
+    calls = spy(polish, 'optimise')
+    res = polish.optimise_levels(sea, frame, s, eta, final_quadrature=6, min_legs=4,
+                                 smooth_rel=0.1)
+    last = calls[-1].kwargs
+    assert last['quadrature'] == 6 and 'smooth_rel' not in last
+    assert last['linear_stop'] == polish.SMOOTH_LINEAR_RATIO
+    outer = [c for c in calls if c.args[2].size in (3, 11) and 'fd_rel' not in c.kwargs]
+    assert res.iterations == sum(c.result.iterations for c in outer)
+    # The final rule equal to the levels' own (given or the default 3): no final polish.
+    for kwargs in ({'final_quadrature': 3}, {'final_quadrature': 6, 'quadrature': 6}):
+        calls.clear()
+        polish.optimise_levels(sea, frame, s, eta, min_legs=4, **kwargs)
+        assert all(c.kwargs.get('quadrature', 3) == kwargs.get('quadrature', 3)
+                   for c in calls)
+
+
+@pytest.mark.parametrize('n_legs, smoothed', [(200, True), (201, False)])
+def test_the_smoothing_step_at_five_percent_of_a_cell(spy, n_legs, smoothed):
+    # 100 km on 1 km cells: smooth_rel 0.1 of a 500 m leg is 50 m, exactly 5 % of a cell
+    # (smoothed); of a 497.5 m leg 49.75 m (not).
+    sea, frame, s, eta = _calm_grid(n_legs)
+    calls = spy(polish, 'optimise')
+    polish.optimise(sea, frame, s, eta, smooth_rel=0.1, max_iter=1)
+    assert any(c.kwargs.get('fd_rel') == 0.1 for c in calls) == smoothed
+
+
+def test_the_default_iteration_limit_is_fifty():
+    medium, frame, s, eta = _kink_problem()
+    res = polish.optimise(medium, frame, s, eta, case=1, tol_m=1e-6)
+    assert res.iterations == 50 and res.message == 'iteration limit reached'
