@@ -935,3 +935,129 @@ def test_a_sea_without_a_time_dependent_flag_changes_when_it_has_two_slabs():
     assert graph._is_time_dependent(_Forecast([0.0, 3600.0]))
     assert not graph._is_time_dependent(_Forecast([0.0]))
     assert not graph._is_time_dependent(rp.uniform_medium(1.0))
+
+
+def test_lattice_spacing_from_the_node_budget_margin_and_centring():
+    """(W/h + 1)(H/h + 1) = max_nodes solved for h; the default margin; nodes centred."""
+    frame = trk.RouteFrame((0.0, 0.0), (1900.0, 0.0))
+    square = graph.make_lattice(frame, box=(0.0, 1900.0, 0.0, 1900.0), max_nodes=400)
+    assert (square.nx, square.ny) == (20, 20)               # exactly 400: not enlarged
+    assert square.spacing_m == pytest.approx(100.0, rel=1e-12)
+    wide = graph.make_lattice(frame, box=(0.0, 1000.0, 0.0, 400.0), max_nodes=50)
+    w, hgt, a = 1000.0, 400.0, 49.0
+    want = ((w + hgt) + math.sqrt((w + hgt) ** 2 + 4.0 * a * w * hgt)) / (2.0 * a)
+    assert wide.spacing_m == pytest.approx(want, rel=1e-12)
+    assert wide.nx * wide.ny <= 50
+    big = graph.make_lattice(frame, box=(0.0, 2e4, 0.0, 2e4))
+    assert big.spacing_m == graph.make_lattice(frame, box=(0.0, 2e4, 0.0, 2e4),
+                                               max_nodes=40000).spacing_m
+    # Not a whole number of spacings: the nodes are centred in the box.
+    lat = graph.make_lattice(frame, spacing_m=300.0, box=(0.0, 1000.0, 0.0, 500.0))
+    assert (lat.nx, lat.ny, lat.x0, lat.y0) == (4, 2, 50.0, 100.0)
+    # Default box: the chord's box grown by max(chord / 4, 4 h) on every side.
+    off = trk.RouteFrame((10.0, 0.0), (110.0, 0.0))
+    lat = graph.make_lattice(off, spacing_m=10.0)            # 4 h = 40 > 25
+    assert (lat.nx, lat.ny) == (19, 9)
+    assert (lat.x0, lat.y0) == pytest.approx((-30.0, -40.0), abs=1e-9)
+
+
+@pytest.mark.parametrize('box', [('a', 'b', 'c', 'd'), (0.0, 1.0, 2.0), (0.0, 0.0, 0.0, 1.0),
+                                 (0.0, 1.0, 1.0, 1.0)])
+def test_box_refusals(box):
+    """Not four numbers, three of them, or an empty extent: refused by name."""
+    with pytest.raises(ValueError, match=r'box must be \(xmin, xmax, ymin, ymax\) in m'):
+        graph.search(rp.uniform_medium(1.0), (0.0, 0.0), (10.0, 0.0), box=box)
+
+
+def test_slab_times_and_time_range_of_fields_and_of_a_sea_that_says():
+    """One-slab fields add no slab time; a medium's own ``time_range`` is used when it has one."""
+    class _Field:
+        def __init__(self, t):
+            self.t = np.asarray(t, dtype=float)
+
+    class _Forecast:
+        def __init__(self, waves, currents):
+            self.waves, self.currents = _Field(waves), _Field(currents)
+
+    sea = _Forecast([500.0], [0.0, 3600.0])
+    np.testing.assert_array_equal(graph._slab_times(sea), [0.0, 3600.0])
+    assert graph._time_range(sea) == (0.0, 3600.0)
+
+    class _Says:
+        def time_range(self):
+            return (5.0, 50.0)
+
+    assert graph._time_range(_Says()) == (5.0, 50.0)
+    assert graph._time_range(rp.uniform_medium(1.0)) is None
+
+
+def test_start_and_goal_connectors_reach_one_and_a_half_spacings():
+    """Every navigable node within 1.5 h (ends included) is joined, along a navigable line."""
+    kwargs = {'spacing_m': 2.0, 'box': (0.0, 8.0, 0.0, 8.0)}
+    g = graph.build(rp.uniform_medium(1.0), (3.0, 2.0), (7.0, 6.0), **kwargs)
+    # Start (3, 2): 8 nodes within 3 m ((0, 2) and (6, 2) at exactly 3), and the direct edge.
+    assert g.indptr[g.source + 1] - g.indptr[g.source] == 9
+    # Goal (7, 6): (6, 6), (8, 6), (4, 6) at exactly 3, four at √5; and the direct edge.
+    assert int(np.sum(g.heads == g.target)) == 8
+    # h = 1: the connector from (1.5, 1) to (0, 1) crosses a disc of 0.1 m that samples
+    # DENSE_FRACTION x h/2 apart see (9 per leg, or 0.25 m apart, would not).
+    disc = _Disc((0.65, 1.0), 0.05)
+    g = graph.build(disc, (1.5, 1.0), (3.5, 3.0), spacing_m=1.0, box=(0.0, 4.0, 0.0, 4.0))
+    heads = g.heads[g.indptr[g.source]:g.indptr[g.source + 1]]
+    assert len(heads) == 8                      # 8 nodes within 1.5, one blocked, direct
+    np.testing.assert_array_equal(g.node_xy[heads[heads != g.target]].min(axis=0), [1.0, 0.0])
+
+
+def test_navigability_is_judged_at_the_departure():
+    """A disc closed until t = 0.5: at departure 1 the graph is the open sea's."""
+    kwargs = {'spacing_m': 1.0, 'box': (0.0, 6.0, 0.0, 4.0), 'departure_time_s': 1.0}
+    closed = graph.build(_Disc((3.0, 2.0), 1.2, open_at_s=0.5), (0.5, 2.0), (5.5, 2.0),
+                         **kwargs)
+    open_sea = graph.build(_Disc((3.0, 2.0), 0.0), (0.5, 2.0), (5.5, 2.0), **kwargs)
+    np.testing.assert_array_equal(closed.indptr, open_sea.indptr)
+    np.testing.assert_array_equal(closed.heads, open_sea.heads)
+    shut = graph.build(_Disc((3.0, 2.0), 1.2, open_at_s=0.5), (0.5, 2.0), (5.5, 2.0),
+                       **dict(kwargs, departure_time_s=0.0))
+    assert shut.heads.size < open_sea.heads.size
+
+
+def test_lattice_edges_of_a_king_graph():
+    """3 x 3 nodes, 8 neighbours: 20 undirected lattice edges, both ways."""
+    g = graph.build(rp.uniform_medium(1.0), (0.0, 0.0), (2.0, 2.0), spacing_m=1.0,
+                    box=(0.0, 2.0, 0.0, 2.0), neighbours=8)
+    tails = np.repeat(np.arange(g.indptr.size - 1), np.diff(g.indptr))
+    inner = (tails < 9) & (g.heads < 9)
+    pairs = {(int(a), int(b)) for a, b in zip(tails[inner], g.heads[inner])}
+    want = {(a, b) for a in range(9) for b in range(9)
+            if a != b and max(abs(a % 3 - b % 3), abs(a // 3 - b // 3)) == 1}
+    assert pairs == want and len(want) == 40
+
+
+def test_case_1_prices_the_chord_bearing_north_too():
+    """The tacking sea with the chord to the north: Case 1 sails it at 1 m/s (not east's 0.5)."""
+    sea = rp.HeadingSpeedMedium(_tacking)
+    one = graph.search(sea, (0.0, 0.0), (0.0, 60.0), case=1, spacing_m=1.0,
+                       box=(-10.0, 10.0, -6.0, 66.0))
+    assert one.travel_time_s == pytest.approx(60.0, rel=1e-12)
+
+
+def test_time_dependent_connectors_and_horizon_from_a_later_departure():
+    """Departing at 1000 s: the horizon ends at the forecast's end; connectors at departure."""
+    times = np.array([0.0, 3600.0, 7200.0])
+    x = np.linspace(-10e3, 70e3, 9)
+    y = np.linspace(-20e3, 20e3, 5)
+    u = np.broadcast_to(np.array([2.0, -2.0, 1.0])[:, None, None], (3, y.size, x.size))
+    sea = Sea(ConstantSpeed(10.0), currents=CurrentField(x, y, u, np.zeros_like(u), t=times))
+    g = graph.build(sea, (500.0, 0.0), (60e3, 0.0), spacing_m=1e3,
+                    box=(-6e3, 66e3, -10e3, 10e3), departure_time_s=1000.0)
+    np.testing.assert_array_equal(g.times, [1000.0, 3600.0, 7200.0])
+    edges = range(g.indptr[g.source], g.indptr[g.source + 1])
+    to_next = [e for e in edges if tuple(g.node_xy[g.heads[e]]) == (1000.0, 0.0)]
+    assert len(to_next) == 1
+    drift = np.interp(1000.0, times, [2.0, -2.0, 1.0])       # the field's current at 1000 s
+    assert g.delay[0, to_next[0]] == pytest.approx(500.0 / (sea.ship.calm_speed_ms + drift),
+                                                   rel=1e-9)
+    at_end = graph.build(sea, (500.0, 0.0), (60e3, 0.0), spacing_m=1e3,
+                         box=(-6e3, 66e3, -10e3, 10e3), departure_time_s=7200.0)
+    assert not at_end.time_dependent
+    assert at_end.notes == ['forecast ends before the departure: its last slab holds']
