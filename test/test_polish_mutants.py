@@ -195,6 +195,11 @@ def test_newton_step_shifts_an_indefinite_matrix_by_decades_of_its_diagonal():
                                    np.array([True, False, False, True]))
     assert shift == pytest.approx(10.0, rel=1e-9)
     assert d[1:3] == pytest.approx(np.linalg.solve([[10.0, 1.0], [1.0, 10.0]], [-1.0, 0.0]))
+    # A diagonal below 1: the decades are of its own scale, 0.5: 5e-9 ... 0.5, 5.
+    d, shift = polish._newton_step(np.array([0.0, 1.0, 1.0, 0.0]),
+                                   np.array([1.0, -0.3, 0.5, 1.0]), np.zeros(3),
+                                   np.array([True, False, False, True]))
+    assert shift == pytest.approx(0.5, rel=1e-9)
 
 
 # --- levels ---------------------------------------------------------------------------
@@ -229,8 +234,12 @@ def test_levels_validate_their_own_arguments():
     frame, s, eta = _chord(prob.start_xy, prob.goal_xy, 16)
     with pytest.raises(ValueError, match=r"^smooth_levels must be 'all' or 'first', got 'x'$"):
         polish.optimise_levels(prob.medium, frame, s, eta, smooth_levels='x')
-    with pytest.raises(ValueError, match='min_legs'):
+    with pytest.raises(ValueError, match=r'^min_legs must be '):
         polish.optimise_levels(prob.medium, frame, s, eta, min_legs=1)
+    # smooth_levels='first' without smooth_rel: nothing to drop on the finer levels.
+    res = polish.optimise_levels(prob.medium, frame, s, eta, case=1, min_legs=2,
+                                 smooth_levels='first')
+    assert res.converged
     res = polish.optimise_levels(prob.medium, frame, s, eta, case=1, min_legs=2)
     assert res.converged and res.s.size == 17
 
@@ -775,9 +784,11 @@ def test_a_finer_level_starts_from_the_coarser_answer(spy):
     # No land and a coarse answer faster than the first estimate: the next level starts
     # exactly from the coarse offsets interpolated along the frame.
     medium, frame, s, eta = _problem2(64)
+    eta = eta + 0.05 * np.sin(np.pi * s / s[-1])        # a first estimate off the chord
     calls = spy(polish, 'optimise')
     polish.optimise_levels(medium, frame, s, eta, case=1, tol_m=1e-6)
     coarse, fine = calls
+    assert np.array_equal(coarse.args[3], eta[::4])
     want = np.interp(s, coarse.result.s, coarse.result.eta)
     assert np.array_equal(fine.args[3], want)
     first = polish.travel_time(medium, frame, s, eta, case=1)[0]
@@ -818,12 +829,14 @@ def test_the_final_polish_runs_exact_with_the_final_rule(spy):
     assert last['linear_stop'] == polish.SMOOTH_LINEAR_RATIO
     outer = [c for c in calls if c.args[2].size in (3, 11) and 'fd_rel' not in c.kwargs]
     assert res.iterations == sum(c.result.iterations for c in outer)
-    # The final rule equal to the levels' own (given or the default 3): no final polish.
-    for kwargs in ({'final_quadrature': 3}, {'final_quadrature': 6, 'quadrature': 6}):
+    # The final rule equal to the levels' own (given or the default 3): no final polish,
+    # the one level (10 legs) alone.
+    for kwargs in ({'final_quadrature': 3}, {'final_quadrature': 6, 'quadrature': 6},
+                   {'final_quadrature': 4, 'quadrature': 4}):
         calls.clear()
         polish.optimise_levels(sea, frame, s, eta, min_legs=4, **kwargs)
-        assert all(c.kwargs.get('quadrature', 3) == kwargs.get('quadrature', 3)
-                   for c in calls)
+        assert len(calls) == 1
+        assert calls[0].kwargs.get('quadrature', 3) == kwargs.get('quadrature', 3)
 
 
 @pytest.mark.parametrize('n_legs, smoothed', [(200, True), (201, False)])
