@@ -1061,3 +1061,14 @@ def test_time_dependent_connectors_and_horizon_from_a_later_departure():
                          box=(-6e3, 66e3, -10e3, 10e3), departure_time_s=7200.0)
     assert not at_end.time_dependent
     assert at_end.notes == ['forecast ends before the departure: its last slab holds']
+
+
+def test_a_refined_route_names_the_spacings_tried():
+    """The channel found on the second lattice: '; unreachable at spacing <first> m, refined'."""
+    def barrier(x, y):
+        return (np.abs(x - 50e3) < 5e3) & ~((y > 200.0) & (y < 1400.0))
+
+    sea = _land_sea(barrier, cell=200.0)
+    route = graph.search(sea, (0.0, 0.0), (100e3, 0.0))
+    assert route.feasible
+    assert route.message.endswith(f'; unreachable at spacing {100e3 / 60:.6g} m, refined')
