@@ -869,7 +869,7 @@ def test_a_search_polls_cancel_inside_the_kernel():
         calls.append(1)
         return len(calls) >= 4
 
-    with pytest.raises(graph.SearchCancelled):
+    with pytest.raises(graph.SearchCancelled, match='^search cancelled$'):
         graph.search(rp.uniform_medium(1.0), (0.0, 0.0), (99.0, 59.0), spacing_m=1.0,
                      box=(0.0, 99.0, 0.0, 59.0), cancel=cancel)
     assert len(calls) == 4
