@@ -853,3 +853,15 @@ def test_the_default_iteration_limit_is_fifty():
     medium, frame, s, eta = _kink_problem()
     res = polish.optimise(medium, frame, s, eta, case=1, tol_m=1e-6)
     assert res.iterations == 50 and res.message == 'iteration limit reached'
+
+
+def test_defaults_depart_at_zero_and_keep_two_leg_levels():
+    sea = _ramp_sea()
+    frame, s, eta = _chord((0.0, 0.0), (100e3, 0.0), 8)
+    at_zero = polish.travel_time(sea, frame, s, eta, departure_time_s=0.0)[0]
+    assert polish.travel_time(sea, frame, s, eta)[0] == at_zero
+    assert polish.travel_time(sea, frame, s, eta, departure_time_s=1.0)[0] != at_zero
+    t0, g0 = polish.travel_time_gradient(sea, frame, s, eta, departure_time_s=0.0)
+    t, g = polish.travel_time_gradient(sea, frame, s, eta)
+    assert t == t0 and np.array_equal(g, g0)
+    assert polish._level_counts(10, (16, 4, 1)) == [2, 10]
