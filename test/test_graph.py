@@ -1072,3 +1072,9 @@ def test_a_refined_route_names_the_spacings_tried():
     route = graph.search(sea, (0.0, 0.0), (100e3, 0.0))
     assert route.feasible
     assert route.message.endswith(f'; unreachable at spacing {100e3 / 60:.6g} m, refined')
+
+
+def test_fifo_with_two_samples():
+    """Two samples are made FIFO too: closed at 0, open at 10 with 2 s: leave at 10."""
+    delay = graph._fifo(np.array([[np.inf, 7.0], [2.0, 1.0]]), np.array([0.0, 10.0]))
+    np.testing.assert_array_equal(delay, [[12.0, 7.0], [2.0, 1.0]])
