@@ -1078,3 +1078,20 @@ def test_fifo_with_two_samples():
     """Two samples are made FIFO too: closed at 0, open at 10 with 2 s: leave at 10."""
     delay = graph._fifo(np.array([[np.inf, 7.0], [2.0, 1.0]]), np.array([0.0, 10.0]))
     np.testing.assert_array_equal(delay, [[12.0, 7.0], [2.0, 1.0]])
+
+
+def test_two_time_samples_price_the_later_one_at_its_time():
+    """Slabs at 0 and 1 h, departure 1000 s, horizon 2000 s: samples 1000 and 3000 s."""
+    times = np.array([0.0, 3600.0])
+    x = np.linspace(-10e3, 70e3, 9)
+    y = np.linspace(-20e3, 20e3, 5)
+    u = np.broadcast_to(np.array([2.0, -2.0])[:, None, None], (2, y.size, x.size))
+    sea = Sea(ConstantSpeed(10.0), currents=CurrentField(x, y, u, np.zeros_like(u), t=times))
+    g = graph.build(sea, (0.0, 0.0), (60e3, 0.0), spacing_m=1e3, box=(-6e3, 66e3, -10e3, 10e3),
+                    departure_time_s=1000.0, horizon_s=2000.0)
+    np.testing.assert_array_equal(g.times, [1000.0, 3000.0])
+    tails = np.repeat(np.arange(g.indptr.size - 1), np.diff(g.indptr))
+    east = np.flatnonzero((tails < g.lattice.n) & (g.heads == tails + 1))[0]
+    drift = np.interp([1000.0, 3000.0], times, [2.0, -2.0])
+    np.testing.assert_allclose(g.delay[:, east], 1e3 / (sea.ship.calm_speed_ms + drift),
+                               rtol=1e-9)
