@@ -1,0 +1,151 @@
+# Copyright 2026 ship_routing contributors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Known answers for motion.Sea's heading paths the mutation run found untested (issue #11).
+
+* A ``fixed_heading`` with currents: the speed is V judged for the fixed heading
+  α₀, a constant V₀ = V(from − α₀) at each point, so the heading steered solves
+  ``V₀·sin(α − φ) = −c⊥`` in closed form, ``α = φ + arcsin(−c⊥ / V₀)``, and
+  ``G = V₀·cos(α − φ) + c∥ = √(V₀² − c⊥²) + c∥`` (SPEC §3).  Hamilton's model
+  itself must not take the compiled path, which judges the actual heading.
+* One call mixing points whose wave direction is defined and undefined (cancelled
+  by interpolation): the undefined ones are head seas (rel = 0, V the head-sea
+  speed, the closed form above), the defined ones the most-way root (brentq),
+  and every point the same as asked alone, on Newton's path (a model with
+  ``speed_slope``) and on the compiled path (the model itself).
+"""
+
+import numpy as np
+import pytest
+from scipy.optimize import brentq
+
+from ship_routing.sea import fields
+from ship_routing.sea import motion
+from ship_routing.sea.speed_models import ContinuousWaveModel
+
+C = (18.0, 0.30, 0.15)                 # Hamilton's eq. 13 coefficients (knots, feet)
+
+
+class SlopedShip:
+    """Eq. 11 with its slope but not a ContinuousWaveModel: Newton's numpy path."""
+
+    def __init__(self, c0, c1, c2):
+        self.model = ContinuousWaveModel(c0, c1, c2)
+        self.calm_speed_ms = self.model.calm_speed_ms
+
+    def speed(self, hs_m, rel):
+        """Return eq. 11's V (m/s)."""
+        return self.model.speed(hs_m, rel)
+
+    def speed_slope(self, hs_m, rel):
+        """Return (V, dV/drel) (m/s, m/s per rad)."""
+        return self.model.speed_slope(hs_m, rel)
+
+
+def eq11_ms(c, h_m, rel):
+    """Eq. 11 by hand: V = c0 − (c1 + c2·cos rel)·H in knots with H in feet, as m/s."""
+    return (c[0] - (c[1] + c[2] * np.cos(rel)) * h_m / 0.3048) * 1852.0 / 3600.0
+
+
+def most_way_root(c, h_m, from_angle, track, c_perp):
+    """Return the most-way δ of the roots of V(φ + δ)·sin δ + c⊥ (scan, brentq), or None."""
+    def f(d):
+        return eq11_ms(c, h_m, from_angle - (track + d)) * np.sin(d) + c_perp
+
+    grid = np.linspace(-0.5 * np.pi, 0.5 * np.pi, 1201)
+    values = f(grid)
+    roots = [brentq(f, a, b, xtol=1e-15) for a, b, fa, fb in
+             zip(grid[:-1], grid[1:], values[:-1], values[1:]) if fa * fb < 0.0]
+    if not roots:
+        return None
+    way = [eq11_ms(c, h_m, from_angle - (track + d)) * np.cos(d) for d in roots]
+    return roots[int(np.argmax(way))]
+
+
+def _ship(kind):
+    return ContinuousWaveModel(*C) if kind == 'model' else SlopedShip(*C)
+
+
+@pytest.mark.parametrize('kind', ['model', 'sloped'])
+def test_fixed_heading_with_a_current_steers_the_closed_form(kind):
+    """V is judged at α₀ only: α = φ + arcsin(−c⊥/V₀), G = √(V₀² − c⊥²) + c∥."""
+    h_m, from_angle, fixed = 20.0 * 0.3048, -0.4, 0.9
+    u, v = 0.8, -1.7
+    sea = motion.Sea(_ship(kind), waves=fields.UniformWaves(h_m, from_angle + np.pi),
+                     currents=fields.UniformCurrent(u, v), fixed_heading=fixed)
+    tracks = np.linspace(-np.pi, np.pi, 25)[:-1]
+    mg = sea.made_good(np.zeros(tracks.size), np.zeros(tracks.size), tracks)
+    v0 = eq11_ms(C, h_m, from_angle - fixed)         # 7.28 m/s, the same for every track
+    c_perp = -u * np.sin(tracks) + v * np.cos(tracks)
+    c_par = u * np.cos(tracks) + v * np.sin(tracks)
+    assert mg.feasible.all()
+    np.testing.assert_allclose(mg.water_speed, v0, rtol=1e-13)
+    np.testing.assert_allclose(np.angle(np.exp(1j * (mg.heading - tracks))),
+                               np.arcsin(-c_perp / v0), atol=1e-12)
+    np.testing.assert_allclose(mg.ground_speed, np.sqrt(v0 ** 2 - c_perp ** 2) + c_par,
+                               rtol=1e-12)
+    # The actual heading's V differs from V₀ by far more than the tolerances above.
+    assert np.abs(eq11_ms(C, h_m, from_angle - mg.heading) - v0).max() > 0.1
+
+
+@pytest.mark.parametrize('kind', ['model', 'sloped'])
+def test_fixed_heading_bisects_where_the_cross_current_beats_v0(kind):
+    """|c⊥| > V₀: no heading holds the track whatever α₀'s sea (V constant): infeasible."""
+    h_m, from_angle, fixed = 20.0 * 0.3048, -0.4, 0.9
+    v0 = eq11_ms(C, h_m, from_angle - fixed)
+    sea = motion.Sea(_ship(kind), waves=fields.UniformWaves(h_m, from_angle + np.pi),
+                     currents=fields.UniformCurrent(0.0, v0 + 0.5), fixed_heading=fixed)
+    mg = sea.made_good(np.zeros(3), np.zeros(3), np.array([0.0, 0.1, np.pi]))
+    assert not mg.feasible.any()
+    np.testing.assert_array_equal(mg.ground_speed, 0.0)
+
+
+def _mixed_sea(kind, current):
+    # Directions toward +x for x < 1.5 and −x beyond: linear interpolation cancels them at
+    # x = 1.5 (undefined), and they come from π at x = 0.5, from 0 at x = 2.5.
+    x = np.array([0.0, 1.0, 2.0, 3.0])
+    gx, gy = np.meshgrid(x, x)
+    dir_x = np.where(gx < 1.5, 1.0, -1.0)
+    hs = 4.0 + 0.5 * gx + 0.25 * gy                  # 4.75 .. 5.75 m at y = 1
+    waves = fields.WaveField(x, x, hs, dir_x, np.zeros((4, 4)), interpolation='linear')
+    return motion.Sea(_ship(kind), waves=waves, currents=fields.UniformCurrent(*current))
+
+
+@pytest.mark.parametrize('kind', ['model', 'sloped'])
+def test_defined_and_undefined_directions_in_one_call(kind):
+    """Head seas where the direction cancels, the most-way root elsewhere, as asked alone."""
+    current = (0.3, 2.0)
+    sea = _mixed_sea(kind, current)
+    px = np.array([0.5, 1.5, 2.5, 1.5, 0.5, 2.5, 1.5, 0.5])
+    tracks = np.array([0.1, 0.1, 0.1, 0.7, 0.7, -2.5, -2.5, 2.0])
+    from_of = {0.5: np.pi, 1.5: None, 2.5: 0.0}
+    mg = sea.made_good(px, np.ones(px.size), tracks)
+    u, v = current
+    for k, (x, track) in enumerate(zip(px, tracks)):
+        h_m = 4.0 + 0.5 * x + 0.25
+        c_perp = -u * np.sin(track) + v * np.cos(track)
+        c_par = u * np.cos(track) + v * np.sin(track)
+        if from_of[x] is None:
+            speed = eq11_ms(C, h_m, 0.0)               # head seas, whatever the heading
+            delta = np.arcsin(-c_perp / speed)
+        else:
+            delta = most_way_root(C, h_m, from_of[x], track, c_perp)
+            speed = eq11_ms(C, h_m, from_of[x] - track - delta)
+        assert mg.feasible[k], k
+        assert np.angle(np.exp(1j * (mg.heading[k] - track))) == pytest.approx(delta, abs=1e-9)
+        assert mg.water_speed[k] == pytest.approx(speed, rel=1e-9)
+        assert mg.ground_speed[k] == pytest.approx(speed * np.cos(delta) + c_par, rel=1e-9)
+        alone = sea.made_good(x, 1.0, track)
+        assert float(alone.heading) == pytest.approx(mg.heading[k], abs=1e-12)
+        assert float(alone.ground_speed) == pytest.approx(mg.ground_speed[k], rel=1e-12)
+
+
+@pytest.mark.parametrize('kind', ['model', 'sloped'])
+def test_undefined_direction_judges_head_seas_for_every_heading(kind):
+    """With the direction undefined V is the head-sea speed: the heading does not change it."""
+    sea = _mixed_sea(kind, (0.0, 0.0))
+    tracks = np.linspace(-np.pi, np.pi, 9)
+    mg = sea.made_good(np.array([[1.5], [2.5]]), 1.0, tracks)
+    head = eq11_ms(C, 4.0 + 0.75 + 0.25, 0.0)
+    np.testing.assert_allclose(mg.ground_speed[0], head, rtol=1e-13)
+    np.testing.assert_allclose(mg.ground_speed[1], eq11_ms(C, 5.5, 0.0 - tracks), rtol=1e-13)
