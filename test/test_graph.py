@@ -1036,9 +1036,8 @@ def test_lattice_edges_of_a_king_graph():
 def test_case_1_prices_the_chord_bearing_north_too():
     """The tacking sea with the chord to the north: Case 1 sails it at 1 m/s (not east's 0.5)."""
     sea = rp.HeadingSpeedMedium(_tacking)
-    one = graph.search(sea, (0.0, 0.0), (0.0, 60.0), case=1, spacing_m=1.0,
-                       box=(-10.0, 10.0, -6.0, 66.0))
-    assert one.travel_time_s == pytest.approx(60.0, rel=1e-12)
+    t = _lattice_time(sea, (0.0, 0.0), (0.0, 60.0), (-10.0, 10.0, -6.0, 66.0), 16, case=1)
+    assert t == pytest.approx(60.0, rel=1e-12)                # the lattice alone, no direct edge
 
 
 def test_time_dependent_connectors_and_horizon_from_a_later_departure():
