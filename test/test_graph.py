@@ -841,13 +841,18 @@ def test_unreachable_route_names_the_ends_on_land():
                                      'kernel'}
 
 
-def test_time_dependent_route_message_and_the_forecast_ending_before_departure():
-    """'… lattice …, N time samples)'; a departure after the forecast's end is noted."""
+def _three_slab_current():
+    """Return a 10 kn ship in a uniform east current of 2, -2, 1 m/s at 0, 1 and 2 h."""
     times = np.array([0.0, 3600.0, 7200.0])
     x = np.linspace(-10e3, 70e3, 9)
     y = np.linspace(-20e3, 20e3, 5)
     u = np.broadcast_to(np.array([2.0, -2.0, 1.0])[:, None, None], (3, y.size, x.size))
-    sea = Sea(ConstantSpeed(10.0), currents=CurrentField(x, y, u, np.zeros_like(u), t=times))
+    return Sea(ConstantSpeed(10.0), currents=CurrentField(x, y, u, np.zeros_like(u), t=times))
+
+
+def test_time_dependent_route_message_and_the_forecast_ending_before_departure():
+    """'… lattice …, N time samples)'; a departure after the forecast's end is noted."""
+    sea = _three_slab_current()
     kwargs = {'spacing_m': 4e3, 'box': (-6e3, 66e3, -10e3, 10e3)}
     g = graph.build(sea, (0.0, 0.0), (60e3, 0.0), **kwargs)
     route = graph.search(sea, (0.0, 0.0), (60e3, 0.0), **kwargs)
@@ -1042,18 +1047,14 @@ def test_case_1_prices_the_chord_bearing_north_too():
 
 def test_time_dependent_connectors_and_horizon_from_a_later_departure():
     """Departing at 1000 s: the horizon ends at the forecast's end; connectors at departure."""
-    times = np.array([0.0, 3600.0, 7200.0])
-    x = np.linspace(-10e3, 70e3, 9)
-    y = np.linspace(-20e3, 20e3, 5)
-    u = np.broadcast_to(np.array([2.0, -2.0, 1.0])[:, None, None], (3, y.size, x.size))
-    sea = Sea(ConstantSpeed(10.0), currents=CurrentField(x, y, u, np.zeros_like(u), t=times))
+    sea = _three_slab_current()
     g = graph.build(sea, (500.0, 0.0), (60e3, 0.0), spacing_m=1e3,
                     box=(-6e3, 66e3, -10e3, 10e3), departure_time_s=1000.0)
     np.testing.assert_array_equal(g.times, [1000.0, 3600.0, 7200.0])
     edges = range(g.indptr[g.source], g.indptr[g.source + 1])
     to_next = [e for e in edges if tuple(g.node_xy[g.heads[e]]) == (1000.0, 0.0)]
     assert len(to_next) == 1
-    drift = np.interp(1000.0, times, [2.0, -2.0, 1.0])       # the field's current at 1000 s
+    drift = np.interp(1000.0, [0.0, 3600.0, 7200.0], [2.0, -2.0, 1.0])   # u at 1000 s
     assert g.delay[0, to_next[0]] == pytest.approx(500.0 / (sea.ship.calm_speed_ms + drift),
                                                    rel=1e-9)
     at_end = graph.build(sea, (500.0, 0.0), (60e3, 0.0), spacing_m=1e3,
