@@ -787,3 +787,29 @@ def test_a_trial_step_into_closed_water_is_halved():
     np.testing.assert_allclose(result.eta, 0.5 * full, rtol=0, atol=1e-12)
     assert np.isfinite(result.travel_time_s)
     assert result.steps == [pytest.approx(0.5 * np.max(np.abs(full)), rel=1e-9)]
+
+
+def test_a_final_step_into_closed_water_is_reported_as_not_taken():
+    """The finishing step (below tol_m) would enter the disc: η stays, its step is 0."""
+    def speed(x, y, h):
+        return 1.0 + 0.2 * y + 0.3 * (1.0 + 2.0 * y) * np.sin(h)
+
+    st = trk.make_stations((0.0, 0.0), (4.0, 0.0), n_legs=10)
+    steps = trk.FiniteDifferenceSteps.for_spacing(st.spacing_m)
+    eta0 = np.zeros(11)
+    r0, _, ab = newton.residual_and_jacobian(rp.HeadingSpeedMedium(speed), st, eta0, 2,
+                                             steps, np.zeros(11))
+    dense = np.diag(ab[1]) + np.diag(ab[0, 1:], 1) + np.diag(ab[2, :-1], -1)
+    full = eta0.copy()
+    full[1:10] += np.linalg.solve(dense, -r0)
+    mid = 0.5 * (full[1:] + full[:-1])
+    k = int(np.argmax(np.abs(mid)))
+    centre = (0.5 * (st.xi[k] + st.xi[k + 1]), mid[k])
+
+    def closed(x, y, h):
+        near = np.hypot(x - centre[0], y - centre[1]) < 0.1 * st.spacing_m
+        return np.where(near, 0.0, speed(x, y, h))
+    result = newton.solve(rp.HeadingSpeedMedium(closed), st, eta0, case=2, max_iter=5)
+    assert result.converged and np.array_equal(result.eta, eta0)
+    assert result.steps == [0.0]
+    assert 'largest step 0 m' in result.message

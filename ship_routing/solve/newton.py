@@ -389,7 +389,9 @@ def solve(sea, stations, eta0, *, case=2, steps=None, tol_m=rlx.DEFAULT_TOL_M,
             eta_end = cur.eta.copy()
             eta_end[1:n] += newton_dir
             finished = _priced_legs(sea, stations, eta_end, case, cur, departure_time_s)
-            taken.append(size)
+            # A final step that would put a leg in closed water is not taken (the
+            # track it starts from is kept): its length is then 0.
+            taken.append(size if finished[0] is eta_end else 0.0)
             converged = True
             break
         lam, mu = 1.0, shift
