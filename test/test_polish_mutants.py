@@ -865,3 +865,40 @@ def test_defaults_depart_at_zero_and_keep_two_leg_levels():
     t, g = polish.travel_time_gradient(sea, frame, s, eta)
     assert t == t0 and np.array_equal(g, g0)
     assert polish._level_counts(10, (16, 4, 1)) == [2, 10]
+
+
+def test_the_line_search_checks_densely_only_trials_that_lower_the_time():
+    # The dense check is the costliest part of a trial near a coast: a trial priced but
+    # not lower by Armijo's rule is halved without it.
+    sea = _island_sea()
+    start, goal = (0.0, 0.0), (200e3, 0.0)
+    detour = np.array([start, (60e3, -30e3), (140e3, -30e3), goal])
+    frame = CurvedFrame([start, goal])
+    s, eta = corridor_stations(frame, detour, spacing_m=5e3)
+    prob = polish._Problem(sea, frame, s, 2, 0.0, 3, True, polish.FD_REL, 100.0)
+    total, tau, etas = prob.evaluate(eta)
+    g, diag, off, blocked = prob.derivatives(eta, tau, etas)
+    held = blocked.copy()
+    held[[0, -1]] = True
+    d, _ = polish._newton_step(g, diag, off, held)
+    priced, checked = [], []
+    evaluate, navigable = prob.evaluate, prob.navigable
+
+    def spy_evaluate(trial, guess=None):
+        out = evaluate(trial, guess)
+        priced.append(out[0])
+        return out
+
+    def spy_navigable(trial, t_etas):
+        checked.append(priced[-1])
+        return navigable(trial, t_etas)
+    prob.evaluate, prob.navigable = spy_evaluate, spy_navigable
+    for scale in (1.0, 8.0):                      # Newton's step, and one far too long
+        priced.clear()
+        checked.clear()
+        found = polish._line_search(prob, g, diag, off, scale * d, eta, total, tau, held,
+                                    np.inf, 1.0, True)
+        assert found is not None and found[1] < total
+        assert all(t < total for t in checked)
+        if scale > 1.0:
+            assert len(checked) < len(priced)     # some trials were priced only

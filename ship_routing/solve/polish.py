@@ -677,6 +677,12 @@ def _line_search(prob, g, diag, off, d, eta, total, tau, frozen, cap, tol_m, new
         trial = eta + alpha * limit * d
         t_total, t_tau, t_etas = prob.evaluate(trial, tau)
         leg_ok = np.isfinite(t_tau)
+        armijo = t_total <= total + ARMIJO * alpha * limit * min(float(g @ d), 0.0)
+        if leg_ok.all() and not armijo:
+            # Priced but not lower: halved as any such trial, without the dense check
+            # (the costliest part of a trial near a coast).
+            alpha *= 0.5
+            continue
         if leg_ok.all():
             leg_ok &= prob.navigable(trial, t_etas)
         if not leg_ok.all():
@@ -701,9 +707,7 @@ def _line_search(prob, g, diag, off, d, eta, total, tau, frozen, cap, tol_m, new
             else:
                 alpha *= 0.5
             continue
-        if t_total <= total + ARMIJO * alpha * limit * min(float(g @ d), 0.0):
-            return trial, t_total, t_tau, t_etas, frozen, alpha * limit, step, trial_no == 0
-        alpha *= 0.5
+        return trial, t_total, t_tau, t_etas, frozen, alpha * limit, step, trial_no == 0
     return None
 
 
