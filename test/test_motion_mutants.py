@@ -75,7 +75,7 @@ def test_fixed_heading_with_a_current_steers_the_closed_form(kind):
                      currents=fields.UniformCurrent(u, v), fixed_heading=fixed)
     tracks = np.linspace(-np.pi, np.pi, 25)[:-1]
     mg = sea.made_good(np.zeros(tracks.size), np.zeros(tracks.size), tracks)
-    v0 = eq11_ms(C, h_m, from_angle - fixed)         # 7.28 m/s, the same for every track
+    v0 = eq11_ms(C, h_m, from_angle - fixed)         # 5.76 m/s, the same for every track
     c_perp = -u * np.sin(tracks) + v * np.cos(tracks)
     c_par = u * np.cos(tracks) + v * np.sin(tracks)
     assert mg.feasible.all()
@@ -89,25 +89,39 @@ def test_fixed_heading_with_a_current_steers_the_closed_form(kind):
 
 
 @pytest.mark.parametrize('kind', ['model', 'sloped'])
-def test_fixed_heading_bisects_where_the_cross_current_beats_v0(kind):
-    """|c⊥| > V₀: no heading holds the track whatever α₀'s sea (V constant): infeasible."""
+def test_fixed_heading_where_the_cross_current_beats_v0(kind):
+    """|c⊥| >= V₀ is infeasible though the actual heading's V (up to 7.7 m/s) would beat it."""
     h_m, from_angle, fixed = 20.0 * 0.3048, -0.4, 0.9
     v0 = eq11_ms(C, h_m, from_angle - fixed)
+    drift = 7.0                                       # V₀ < 7 < V in following seas
     sea = motion.Sea(_ship(kind), waves=fields.UniformWaves(h_m, from_angle + np.pi),
-                     currents=fields.UniformCurrent(0.0, v0 + 0.5), fixed_heading=fixed)
-    mg = sea.made_good(np.zeros(3), np.zeros(3), np.array([0.0, 0.1, np.pi]))
-    assert not mg.feasible.any()
-    np.testing.assert_array_equal(mg.ground_speed, 0.0)
+                     currents=fields.UniformCurrent(0.0, drift), fixed_heading=fixed)
+    tracks = np.linspace(-np.pi, np.pi, 73)[:-1]
+    mg = sea.made_good(np.zeros(tracks.size), np.zeros(tracks.size), tracks)
+    c_perp, c_par = drift * np.cos(tracks), drift * np.sin(tracks)
+    expected = (np.abs(c_perp) < v0) & (np.sqrt(np.maximum(v0 ** 2 - c_perp ** 2, 0.0))
+                                        + c_par > 0.0)
+    assert 0 < expected.sum() < tracks.size
+    np.testing.assert_array_equal(mg.feasible, expected)
+    np.testing.assert_array_equal(mg.ground_speed[~expected], 0.0)
+    np.testing.assert_allclose(mg.ground_speed[expected],
+                               np.sqrt(v0 ** 2 - c_perp[expected] ** 2) + c_par[expected],
+                               rtol=1e-12)
+
+
+FROM_WEST = np.arctan2(-0.5, -1.0)
+FROM_EAST = np.arctan2(0.5, 1.0)
 
 
 def _mixed_sea(kind, current):
-    # Directions toward +x for x < 1.5 and −x beyond: linear interpolation cancels them at
-    # x = 1.5 (undefined), and they come from π at x = 0.5, from 0 at x = 2.5.
+    # Directions toward (1, 0.5) for x < 1.5 and (−1, −0.5) beyond: linear interpolation
+    # cancels them at x = 1.5 (undefined); they come from FROM_WEST at x = 0.5, FROM_EAST at
+    # x = 2.5 (not 0 or π, so the sign of rel matters to eq. 11).
     x = np.array([0.0, 1.0, 2.0, 3.0])
     gx, gy = np.meshgrid(x, x)
-    dir_x = np.where(gx < 1.5, 1.0, -1.0)
+    sign = np.where(gx < 1.5, 1.0, -1.0)
     hs = 4.0 + 0.5 * gx + 0.25 * gy                  # 4.75 .. 5.75 m at y = 1
-    waves = fields.WaveField(x, x, hs, dir_x, np.zeros((4, 4)), interpolation='linear')
+    waves = fields.WaveField(x, x, hs, sign, 0.5 * sign, interpolation='linear')
     return motion.Sea(_ship(kind), waves=waves, currents=fields.UniformCurrent(*current))
 
 
@@ -118,7 +132,7 @@ def test_defined_and_undefined_directions_in_one_call(kind):
     sea = _mixed_sea(kind, current)
     px = np.array([0.5, 1.5, 2.5, 1.5, 0.5, 2.5, 1.5, 0.5])
     tracks = np.array([0.1, 0.1, 0.1, 0.7, 0.7, -2.5, -2.5, 2.0])
-    from_of = {0.5: np.pi, 1.5: None, 2.5: 0.0}
+    from_of = {0.5: FROM_WEST, 1.5: None, 2.5: FROM_EAST}
     mg = sea.made_good(px, np.ones(px.size), tracks)
     u, v = current
     for k, (x, track) in enumerate(zip(px, tracks)):
@@ -148,4 +162,61 @@ def test_undefined_direction_judges_head_seas_for_every_heading(kind):
     mg = sea.made_good(np.array([[1.5], [2.5]]), 1.0, tracks)
     head = eq11_ms(C, 4.0 + 0.75 + 0.25, 0.0)
     np.testing.assert_allclose(mg.ground_speed[0], head, rtol=1e-13)
-    np.testing.assert_allclose(mg.ground_speed[1], eq11_ms(C, 5.5, 0.0 - tracks), rtol=1e-13)
+    np.testing.assert_allclose(mg.ground_speed[1], eq11_ms(C, 5.5, FROM_EAST - tracks),
+                               rtol=1e-13)
+
+
+@pytest.mark.parametrize('kind', ['model', 'sloped'])
+def test_a_track_along_the_current_keeps_its_heading_beside_newtons_points(kind):
+    """c⊥ = 0 exactly: α = φ and G = V(φ) + c∥, while other tracks of the call need Newton."""
+    h_m, from_angle, drift = 20.0 * 0.3048, -0.4, 1.3
+    sea = motion.Sea(_ship(kind), waves=fields.UniformWaves(h_m, from_angle + np.pi),
+                     currents=fields.UniformCurrent(drift, 0.0))
+    tracks = np.array([0.0, 0.5, 0.0, -1.0])          # cos 0 = 1, sin 0 = 0: c⊥ = 0 exactly
+    mg = sea.made_good(np.zeros(4), np.zeros(4), tracks)
+    assert mg.feasible.all()
+    np.testing.assert_array_equal(mg.heading[[0, 2]], 0.0)
+    np.testing.assert_allclose(mg.ground_speed[[0, 2]], eq11_ms(C, h_m, from_angle) + drift,
+                               rtol=1e-13)
+    c_perp = -drift * np.sin(tracks[[1, 3]])
+    delta = [most_way_root(C, h_m, from_angle, tr, cp) for tr, cp in zip(tracks[[1, 3]], c_perp)]
+    np.testing.assert_allclose(mg.heading[[1, 3]] - tracks[[1, 3]], delta, atol=1e-9)
+
+
+@pytest.mark.parametrize('outside', ['infeasible', 'raise'])
+def test_no_wave_data_at_some_points_of_one_call(outside):
+    """Points whose height is NaN are infeasible; the others keep eq. 11's V for their sea."""
+    x = np.array([0.0, 1.0, 2.0, 3.0])
+    gx, gy = np.meshgrid(x, x)
+    hs = 3.0 + 0.5 * gx + gy
+    hs[3, 3] = np.nan                                 # no data near (3, 3)
+    waves = fields.WaveField(x, x, hs, np.full((4, 4), 0.6), np.full((4, 4), 0.8),
+                             interpolation='linear')
+    sea = motion.Sea(ContinuousWaveModel(*C), waves=waves, outside=outside)
+    px, py = np.array([0.5, 2.9, 1.0, 2.0]), np.array([0.5, 2.9, 2.0, 1.0])
+    track = np.array([0.3, 0.3, -2.0, 1.5])
+    mg = sea.made_good(px, py, track)
+    np.testing.assert_array_equal(mg.feasible, [True, False, True, True])
+    good = mg.feasible
+    speed = eq11_ms(C, 3.0 + 0.5 * px[good] + py[good], np.arctan2(-0.8, -0.6) - track[good])
+    np.testing.assert_allclose(mg.ground_speed[good], speed, rtol=1e-12)
+    np.testing.assert_allclose(mg.water_speed[good], speed, rtol=1e-12)
+    assert mg.ground_speed[1] == 0.0
+
+
+def test_positions_times_and_tracks_broadcast_against_each_other():
+    """A scalar x with y and t arrays, and tracks × times: each answer as asked alone."""
+    sea = _mixed_sea('model', (0.3, 2.0))
+    ys, ts = np.array([0.5, 1.0, 2.5]), np.array([0.0, 60.0, 120.0])
+    mg = sea.made_good(0.5, ys, 0.7, t=ts)
+    assert mg.ground_speed.shape == (3,)
+    for k in range(3):
+        alone = sea.made_good(0.5, ys[k], 0.7, t=ts[k])
+        assert mg.ground_speed[k] == pytest.approx(float(alone.ground_speed), rel=1e-12)
+    tracks = np.array([[0.1], [0.7], [-2.5]])
+    grid = sea.made_good(2.5, 1.0, tracks, t=np.array([0.0, 30.0]))
+    assert grid.ground_speed.shape == grid.heading.shape == (3, 2)
+    for k in range(3):
+        alone = sea.made_good(2.5, 1.0, float(tracks[k, 0]))
+        np.testing.assert_allclose(grid.heading[k], float(alone.heading), atol=1e-12)
+        np.testing.assert_allclose(grid.ground_speed[k], float(alone.ground_speed), rtol=1e-12)
