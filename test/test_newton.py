@@ -751,23 +751,22 @@ def test_a_newton_step_with_a_frozen_station_solves_the_reduced_system():
     np.testing.assert_allclose(result.eta[1:4], eta0[1:4] + delta, rtol=0, atol=1e-12)
 
 
-def test_a_trial_step_into_closed_water_is_halved():
+def _disc_where_the_full_step_lands():
     """
-    The full Newton step puts a leg into a closed disc: the step is halved, not taken.
+    Return (open speed, stations, steps, η0, r0, Jacobian band, full step, disc).
 
-    The disc (radius D/10) is centred on that leg's midpoint
-    after the full step; the first estimate's stencils and the half step's
-    legs are clear of it, so the iteration takes exactly δ/2.
+    A heading-dependent sea on a 10-leg chord; the disc (radius D/10) is centred on the
+    midpoint of the leg that moves most under the full Newton step from η0 = 0.
     """
     def speed(x, y, h):
         return 1.0 + 0.2 * y + 0.3 * (1.0 + 2.0 * y) * np.sin(h)
 
-    open_sea = rp.HeadingSpeedMedium(speed)
     st = trk.make_stations((0.0, 0.0), (4.0, 0.0), n_legs=10)
     steps = trk.FiniteDifferenceSteps.for_spacing(st.spacing_m)
     eta0 = np.zeros(11)
-    r0, ok, ab = newton.residual_and_jacobian(open_sea, st, eta0, 2, steps, np.zeros(11))
-    assert ok.all() and newton._definite_shift(ab, 10) == 0.0
+    r0, ok, ab = newton.residual_and_jacobian(rp.HeadingSpeedMedium(speed), st, eta0, 2,
+                                              steps, np.zeros(11))
+    assert ok.all()
     dense = np.diag(ab[1]) + np.diag(ab[0, 1:], 1) + np.diag(ab[2, :-1], -1)
     full = eta0.copy()
     full[1:10] += np.linalg.solve(dense, -r0)
@@ -779,8 +778,19 @@ def test_a_trial_step_into_closed_water_is_halved():
 
     def closed(x, y, h):
         return np.where(np.hypot(x - centre[0], y - centre[1]) < radius, 0.0, speed(x, y, h))
+    return st, steps, eta0, r0, ab, full, rp.HeadingSpeedMedium(closed)
 
-    sea = rp.HeadingSpeedMedium(closed)
+
+def test_a_trial_step_into_closed_water_is_halved():
+    """
+    The full Newton step puts a leg into a closed disc: the step is halved, not taken.
+
+    The disc (radius D/10) is centred on that leg's midpoint
+    after the full step; the first estimate's stencils and the half step's
+    legs are clear of it, so the iteration takes exactly δ/2.
+    """
+    st, steps, eta0, r0, ab, full, sea = _disc_where_the_full_step_lands()
+    assert newton._definite_shift(ab, 10) == 0.0
     np.testing.assert_array_equal(newton.residual_and_jacobian(sea, st, eta0, 2, steps,
                                                                np.zeros(11))[0], r0)
     result = newton.solve(sea, st, eta0, case=2, max_iter=1, max_step_m=10.0, tol_m=1e-9)
@@ -791,25 +801,8 @@ def test_a_trial_step_into_closed_water_is_halved():
 
 def test_a_final_step_into_closed_water_is_reported_as_not_taken():
     """The finishing step (below tol_m) would enter the disc: η stays, its step is 0."""
-    def speed(x, y, h):
-        return 1.0 + 0.2 * y + 0.3 * (1.0 + 2.0 * y) * np.sin(h)
-
-    st = trk.make_stations((0.0, 0.0), (4.0, 0.0), n_legs=10)
-    steps = trk.FiniteDifferenceSteps.for_spacing(st.spacing_m)
-    eta0 = np.zeros(11)
-    r0, _, ab = newton.residual_and_jacobian(rp.HeadingSpeedMedium(speed), st, eta0, 2,
-                                             steps, np.zeros(11))
-    dense = np.diag(ab[1]) + np.diag(ab[0, 1:], 1) + np.diag(ab[2, :-1], -1)
-    full = eta0.copy()
-    full[1:10] += np.linalg.solve(dense, -r0)
-    mid = 0.5 * (full[1:] + full[:-1])
-    k = int(np.argmax(np.abs(mid)))
-    centre = (0.5 * (st.xi[k] + st.xi[k + 1]), mid[k])
-
-    def closed(x, y, h):
-        near = np.hypot(x - centre[0], y - centre[1]) < 0.1 * st.spacing_m
-        return np.where(near, 0.0, speed(x, y, h))
-    result = newton.solve(rp.HeadingSpeedMedium(closed), st, eta0, case=2, max_iter=5)
+    st, _, eta0, _, _, _, sea = _disc_where_the_full_step_lands()
+    result = newton.solve(sea, st, eta0, case=2, max_iter=5)
     assert result.converged and np.array_equal(result.eta, eta0)
     assert result.steps == [0.0]
     assert 'largest step 0 m' in result.message
