@@ -56,7 +56,8 @@ MODULES = {
                  ['test/test_forecast.py', 'test/test_forecast_mutants.py']),
 }
 #: Test helpers (not tests) copied with every module's tests.
-HELPERS = ['test/conftest.py', 'test/forecast_files.py', 'test/heading_answers.py']
+HELPERS = ['test/conftest.py', 'test/forecast_files.py', 'test/heading_answers.py',
+           'test/polish_seas.py']
 #: Default set for `make mutants`: the solver modules, most important first.
 DEFAULT = ('motion', 'legs', 'voyage', 'speed_models', 'currents', 'sailings', 'track',
            'fields', 'relaxation', 'newton', 'graph', 'polish', 'forecast')

@@ -3,57 +3,16 @@
 """The corridor optimiser: adjoint gradient, closed forms, land as a hard constraint."""
 
 import numpy as np
+from polish_seas import chord, island_sea, RampCurrent, SmoothCurrent, SmoothWaves
 import pytest
 from scipy.optimize import brentq, fsolve
 
 from ship_routing.sea import motion
 from ship_routing.sea import reference_problems as rp
 from ship_routing.sea import speed_models
-from ship_routing.sea.fields import CurrentSample, LandMask, WaveSample
+from ship_routing.sea.fields import LandMask
 from ship_routing.solve import legs, polish
 from ship_routing.solve.corridor import corridor_stations, CurvedFrame
-
-
-class SmoothCurrent:
-    """A current smooth in space and time (m/s): a travelling eddy pattern."""
-
-    def sample(self, x, y, t=0.0):
-        x, y, t = np.broadcast_arrays(*(np.asarray(a, dtype=float) for a in (x, y, t)))
-        u = 0.6 * np.sin(x / 30e3 + t / 9e3) + 0.2 * np.cos(y / 20e3)
-        v = 0.5 * np.cos(y / 25e3 - t / 7e3) * np.cos(x / 40e3)
-        return CurrentSample(u, v)
-
-
-class SmoothWaves:
-    """Waves smooth in space and time: height (m) and a turning direction."""
-
-    def sample(self, x, y, t=0.0):
-        x, y, t = np.broadcast_arrays(*(np.asarray(a, dtype=float) for a in (x, y, t)))
-        hs = 3.0 + 2.0 * np.sin(x / 50e3 - t / 2e4) * np.cos(y / 60e3)
-        ang = 0.3 + x / 80e3 + t / 3e4
-        return WaveSample(hs, np.cos(ang), np.sin(ang), None)
-
-
-class RampCurrent:
-    """A uniform current across the route, ``v = c·(t − t*)/τ``: it reverses at t*."""
-
-    def __init__(self, c, t_star, tau):
-        self.c, self.t_star, self.tau = c, t_star, tau
-
-    def sample(self, x, y, t=0.0):
-        x, t = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(t, dtype=float))
-        return CurrentSample(np.zeros(x.shape), self.c * (t - self.t_star) / self.tau)
-
-    def drift(self, t0, t1):
-        """Return ∫ v dt from t0 to t1 (m)."""
-        f = (lambda t: 0.5 * self.c * (t - self.t_star) ** 2 / self.tau)
-        return f(t1) - f(t0)
-
-
-def _chord(start, goal, n):
-    frame = CurvedFrame([start, goal])
-    s, eta = corridor_stations(frame, [start, goal], n_legs=n)
-    return frame, s, eta
 
 
 def _travel_time_by_legs(sea, frame, s, eta, departure, quadrature, case=2):
@@ -79,7 +38,7 @@ def _travel_time_by_legs(sea, frame, s, eta, departure, quadrature, case=2):
 def test_travel_time_is_the_legs_sailed_one_after_another():
     sea = motion.Sea(speed_models.ContinuousWaveModel.named('eq13'), waves=SmoothWaves(),
                      currents=SmoothCurrent())
-    frame, s, _ = _chord((0.0, 0.0), (200e3, 50e3), 12)
+    frame, s, _ = chord((0.0, 0.0), (200e3, 50e3), 12)
     eta = 15e3 * np.sin(np.pi * s / frame.length_m)
     total, tau, etas = polish.travel_time(sea, frame, s, eta, departure_time_s=4e3)
     assert total == pytest.approx(_travel_time_by_legs(sea, frame, s, eta, 4e3, 3),
@@ -126,7 +85,7 @@ def test_reference_problems_converge_at_second_order(number):
     prob = rp.problem(number)
     errors = []
     for n in (10, 20, 40):
-        frame, s, eta0 = _chord(prob.start_xy, prob.goal_xy, n)
+        frame, s, eta0 = chord(prob.start_xy, prob.goal_xy, n)
         res = polish.optimise(prob.medium, frame, s, eta0, case=prob.case, tol_m=1e-10)
         assert res.converged and res.feasible and res.iterations < 15
         errors.append(abs(res.travel_time_s - prob.exact_time_s))
@@ -136,7 +95,7 @@ def test_reference_problems_converge_at_second_order(number):
 
 def test_static_newton_converges_quadratically():
     prob = rp.problem(4)
-    frame, s, eta0 = _chord(prob.start_xy, prob.goal_xy, 40)
+    frame, s, eta0 = chord(prob.start_xy, prob.goal_xy, 40)
     res = polish.optimise(prob.medium, frame, s, eta0, tol_m=1e-11)
     steps = np.asarray(res.steps_m)
     assert res.converged and steps.size <= 8
@@ -171,7 +130,7 @@ def test_zermelo_shear_to_an_off_axis_goal():
     assert exact < 3.66 and tau0 > 0.9
     errors = []
     for n in (60, 120):
-        frame, s, eta0 = _chord((0.0, 0.0), goal, n)
+        frame, s, eta0 = chord((0.0, 0.0), goal, n)
         res = polish.optimise(medium, frame, s, eta0, case=2, tol_m=1e-9)
         assert res.converged and res.feasible
         assert exact < res.travel_time_s < exact + 0.02
@@ -198,11 +157,11 @@ def test_a_current_that_reverses_in_time():
     def gap(total):   # constant heading is optimal: |d − ∫w| = V T
         return np.hypot(dist, -ramp.drift(dep, dep + total)) - speed * total
     exact = brentq(gap, 1e3, 4e4, xtol=1e-12)
-    straight = _travel_time_by_legs(sea, *_chord((0.0, 0.0), (dist, 0.0), 64), dep, 3)
+    straight = _travel_time_by_legs(sea, *chord((0.0, 0.0), (dist, 0.0), 64), dep, 3)
     assert straight > exact + 20.0          # a real saving to find
     errors = []
     for n in (16, 32, 64):
-        frame, s, eta0 = _chord((0.0, 0.0), (dist, 0.0), n)
+        frame, s, eta0 = chord((0.0, 0.0), (dist, 0.0), n)
         res = polish.optimise(sea, frame, s, eta0, departure_time_s=dep, tol_m=1e-3)
         assert res.converged and res.feasible
         errors.append(res.travel_time_s - exact)
@@ -210,16 +169,9 @@ def test_a_current_that_reverses_in_time():
     assert np.all((1.8 < _orders(errors)) & (_orders(errors) < 2.2)), errors
 
 
-def _island_sea():
-    x = np.linspace(-20e3, 220e3, 481)
-    y = np.linspace(-80e3, 80e3, 321)
-    land = np.hypot(x[None, :] - 100e3, y[:, None] - 5e3) < 25e3
-    return motion.Sea(speed_models.ConstantSpeed(12.0), land=LandMask(x, y, land))
-
-
 @pytest.mark.parametrize('curved', [False, True])
 def test_an_island_on_the_chord_stays_a_hard_constraint(curved):
-    sea = _island_sea()
+    sea = island_sea()
     start, goal = (0.0, 0.0), (200e3, 0.0)
     detour = np.array([start, (60e3, -30e3), (140e3, -30e3), goal])
     frame = CurvedFrame(detour if curved else [start, goal])
@@ -242,7 +194,7 @@ def test_an_island_on_the_chord_stays_a_hard_constraint(curved):
 
 def test_levels_round_an_island_stay_navigable():
     # Coarse levels whose chords would cut the island keep the fine stations there.
-    sea = _island_sea()
+    sea = island_sea()
     start, goal = (0.0, 0.0), (200e3, 0.0)
     detour = np.array([start, (60e3, -30e3), (140e3, -30e3), goal])
     frame = CurvedFrame([start, goal])
@@ -258,22 +210,22 @@ def test_levels_round_an_island_stay_navigable():
 
 
 def test_first_estimate_across_land_is_refused():
-    sea = _island_sea()
-    frame, s, eta0 = _chord((0.0, 0.0), (200e3, 0.0), 20)
+    sea = island_sea()
+    frame, s, eta0 = chord((0.0, 0.0), (200e3, 0.0), 20)
     res = polish.optimise(sea, frame, s, eta0, step_m=100.0)
     assert not res.feasible and not res.converged and 'not navigable' in res.message
 
 
 def test_cancel_raises():
     prob = rp.problem(4)
-    frame, s, eta0 = _chord(prob.start_xy, prob.goal_xy, 10)
+    frame, s, eta0 = chord(prob.start_xy, prob.goal_xy, 10)
     with pytest.raises(polish.PolishCancelled):
         polish.optimise(prob.medium, frame, s, eta0, cancel=lambda: True)
 
 
 def test_levels_reach_the_single_level_answer():
     prob = rp.problem(2)
-    frame, s, eta0 = _chord(prob.start_xy, prob.goal_xy, 64)
+    frame, s, eta0 = chord(prob.start_xy, prob.goal_xy, 64)
     one = polish.optimise(prob.medium, frame, s, eta0, case=1, tol_m=1e-9)
     lev = polish.optimise_levels(prob.medium, frame, s, eta0, case=1, tol_m=1e-9)
     assert lev.converged and lev.s.size == 65
@@ -283,7 +235,7 @@ def test_levels_reach_the_single_level_answer():
 
 def test_result_fields_in_si():
     prob = rp.problem(4)
-    frame, s, eta0 = _chord(prob.start_xy, prob.goal_xy, 20)
+    frame, s, eta0 = chord(prob.start_xy, prob.goal_xy, 20)
     res = polish.optimise(prob.medium, frame, s, eta0, tol_m=1e-9)
     n = 20
     assert res.xy.shape == (n + 1, 2) and res.leg_time_s.shape == (n,)
@@ -303,7 +255,7 @@ def test_result_fields_in_si():
 ])
 def test_bad_arguments_raise_naming_them(kwargs, name):
     prob = rp.problem(4)
-    frame, s, eta0 = _chord(prob.start_xy, prob.goal_xy, 10)
+    frame, s, eta0 = chord(prob.start_xy, prob.goal_xy, 10)
     with pytest.raises(ValueError, match=name):
         polish.optimise(prob.medium, frame, s, eta0, **kwargs)
     with pytest.raises(ValueError, match='eta0'):

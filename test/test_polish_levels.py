@@ -3,6 +3,7 @@
 """The levels of polish.optimise_levels: which leg counts, which smoothing (issue #7 speed)."""
 
 import numpy as np
+from polish_seas import calm_crossing, gridded_sea, kink_problem
 import pytest
 
 from ship_routing.sea import reference_problems as rp
@@ -68,29 +69,8 @@ def test_bad_level_options_are_named(bad, match):
         polish.optimise_levels(prob.medium, frame, s, eta, case=1, **bad)
 
 
-def _gridded_sea(cell_m):
-    """Return a gridded calm sea (waves 1 m from the west) of ``cell_m`` cells, a 10 kn ship."""
-    from ship_routing.sea.fields import WaveField
-    from ship_routing.sea.motion import Sea
-    from ship_routing.sea.speed_models import ConstantSpeed
-    x = np.arange(-10 * cell_m, 110 * cell_m + 1.0, cell_m)
-    y = np.arange(-30 * cell_m, 30 * cell_m + 1.0, cell_m)
-    hs = np.ones((y.size, x.size))
-    return Sea(ConstantSpeed(10.0), waves=WaveField(x, y, hs, np.ones_like(hs),
-                                                    np.zeros_like(hs)))
-
-
-def _calm_crossing(n_legs):
-    """Return (sea, frame, s, eta): 100 km east on the 1 km calm grid in ``n_legs`` legs."""
-    sea = _gridded_sea(1000.0)
-    xy = np.array([(0.0, 0.0), (100e3, 0.0)])
-    frame = corridor.CurvedFrame(xy)
-    s, eta = corridor.corridor_stations(frame, xy, n_legs=n_legs)
-    return sea, frame, s, eta
-
-
 def test_smoothing_is_skipped_where_its_step_is_below_the_grid_scale():
-    sea = _gridded_sea(1000.0)
+    sea = gridded_sea(1000.0)
     assert polish.SMOOTH_MIN_RESOLUTION == 0.05
     assert polish._smoothing_sees_the_sea(sea, 50.0)           # 5 % of a 1 km cell
     assert not polish._smoothing_sees_the_sea(sea, 49.0)
@@ -101,7 +81,7 @@ def test_smoothing_is_skipped_where_its_step_is_below_the_grid_scale():
 def test_fine_legs_on_a_grid_skip_the_smoothing_phase(monkeypatch, n_legs, smoothed):
     # 100 km on 1 km cells: 20 legs of 5 km smooth with 0.1 x 5 km = 500 m steps (half a
     # cell), 400 legs of 250 m would use 25 m steps (2.5 % of a cell): skipped.
-    sea, frame, s, eta = _calm_crossing(n_legs)
+    sea, frame, s, eta = calm_crossing(n_legs)
     calls = []
     optimise = polish.optimise
 
@@ -126,17 +106,8 @@ def test_gain_rtol_ends_the_iteration():
     assert one.travel_time_s > full.travel_time_s
 
 
-def _kink_problem():
-    """Return a medium whose optimum rides a kink: speed 1 on y = 0.3, 1/(1 + 2|y − 0.3|) off."""
-    medium = rp.ZermeloMedium(lambda x, y: 1.0 / (1.0 + 2.0 * np.abs(y - 0.3)))
-    bent = np.array([(0.0, 0.3), (2.0, 0.8), (4.0, 0.3)])
-    frame = corridor.CurvedFrame(bent)
-    s, eta = corridor.corridor_stations(frame, bent, n_legs=40)
-    return medium, frame, s, eta            # exact answer: the line y = 0.3, T = 4
-
-
 def test_a_cut_step_with_the_exact_hessian_backs_off_to_the_wide_one(monkeypatch):
-    medium, frame, s, eta = _kink_problem()
+    medium, frame, s, eta = kink_problem()
     errors = {}
     for back in (True, False):
         monkeypatch.setattr(polish, 'HESS_BACKOFF', back)
@@ -148,7 +119,7 @@ def test_a_cut_step_with_the_exact_hessian_backs_off_to_the_wide_one(monkeypatch
 
 
 def test_smoothing_then_exact_phase_converges_on_the_kink():
-    medium, frame, s, eta = _kink_problem()
+    medium, frame, s, eta = kink_problem()
     out = polish.optimise(medium, frame, s, eta, case=1, tol_m=1e-6, smooth_rel=0.1)
     assert out.converged
     assert 0.0 <= out.travel_time_s - 4.0 < 1e-5
@@ -156,7 +127,7 @@ def test_smoothing_then_exact_phase_converges_on_the_kink():
 
 
 def test_linear_stop_ends_a_phase_whose_steps_shrink_slowly():
-    medium, frame, s, eta = _kink_problem()
+    medium, frame, s, eta = kink_problem()
     out = polish.optimise(medium, frame, s, eta, case=1, tol_m=1e-6, linear_stop=0.0)
     assert out.message == 'stopped: the steps shrink only linearly'
     assert out.iterations == polish.LINEAR_STEPS + 1
@@ -178,7 +149,7 @@ def _spy_quadratures(monkeypatch):
 def test_final_quadrature_where_legs_span_cells(monkeypatch, n_legs, final):
     # 100 km on 1 km cells: 10 legs of 10 km cross ten cells each (polished again with 6
     # points), 200 legs of 500 m lie within one (not).
-    sea, frame, s, eta = _calm_crossing(n_legs)
+    sea, frame, s, eta = calm_crossing(n_legs)
     seen = _spy_quadratures(monkeypatch)
     out = polish.optimise_levels(sea, frame, s, eta, final_quadrature=6, min_legs=4)
     assert (6 in seen) == final and seen.count(6) <= 1
@@ -234,7 +205,7 @@ def test_coarse_levels_run_only_the_smoothing_phase(monkeypatch):
 def test_gain_rtol_reaches_the_exact_phase():
     # With smooth_rel the exact phase after the smoothing one stops on gain_rtol too (the
     # planner's EXACT_GAIN_RTOL): gain_rtol = 1 lets it take exactly one step.
-    medium, frame, s, eta = _kink_problem()
+    medium, frame, s, eta = kink_problem()
     rough = polish.optimise(medium, frame, s, eta, case=1, tol_m=1e-6, smooth_rel=0.1,
                             exact=False)
     out = polish.optimise(medium, frame, s, eta, case=1, tol_m=1e-6, smooth_rel=0.1,

@@ -8,6 +8,9 @@ of a result field, or an exact property of the linear algebra.
 """
 
 import numpy as np
+from polish_seas import calm_crossing, chord, island_sea, kink_problem, RampCurrent
+from polish_seas import SmoothCurrent
+from polish_seas import SmoothWaves
 import pytest
 
 from ship_routing.sea import motion
@@ -18,52 +21,16 @@ from ship_routing.solve import legs, polish
 from ship_routing.solve.corridor import corridor_stations, CurvedFrame
 
 
-class CrossRamp:
-    """A uniform current across an eastward route, ``v = c·(t − t*)/τ`` (m/s)."""
-
-    def __init__(self, c=1.5, t_star=1.4e4, tau=1.0e4):
-        self.c, self.t_star, self.tau = c, t_star, tau
-
-    def sample(self, x, y, t=0.0):
-        x, t = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(t, dtype=float))
-        return CurrentSample(np.zeros(x.shape), self.c * (t - self.t_star) / self.tau)
-
-
-class Eddies:
-    """A current that changes in x, y and t (m/s)."""
-
-    def sample(self, x, y, t=0.0):
-        x, y, t = np.broadcast_arrays(*(np.asarray(a, dtype=float) for a in (x, y, t)))
-        return CurrentSample(0.6 * np.sin(x / 30e3 + t / 9e3) + 0.2 * np.cos(y / 20e3),
-                             0.5 * np.cos(y / 25e3 - t / 7e3) * np.cos(x / 40e3))
-
-
-class TurningWaves:
-    """Waves whose height and direction change in x and t."""
-
-    def sample(self, x, y, t=0.0):
-        x, y, t = np.broadcast_arrays(*(np.asarray(a, dtype=float) for a in (x, y, t)))
-        ang = 0.3 + x / 80e3 + t / 3e4
-        return WaveSample(3.0 + 2.0 * np.sin(x / 50e3 - t / 2e4), np.cos(ang), np.sin(ang),
-                          None)
-
-
 SPEED_MS = 5.0
 
 
 def _ramp_sea():
-    return motion.Sea(speed_models.ConstantSpeed(SPEED_MS / 0.514444), currents=CrossRamp())
-
-
-def _chord(start, goal, n):
-    frame = CurvedFrame([start, goal])
-    s, eta = corridor_stations(frame, [start, goal], n_legs=n)
-    return frame, s, eta
+    return motion.Sea(speed_models.ConstantSpeed(SPEED_MS / 0.514444), currents=RampCurrent())
 
 
 def _bent(n=12):
     """Return a frame along x and offsets of a gentle arc to the north (100 km)."""
-    frame, s, _ = _chord((0.0, 0.0), (100e3, 0.0), n)
+    frame, s, _ = chord((0.0, 0.0), (100e3, 0.0), n)
     return frame, s, 8e3 * np.sin(np.pi * s / s[-1])
 
 
@@ -73,7 +40,7 @@ def test_headings_are_asked_at_each_legs_midpoint_at_its_mid_time():
     # "heading to steer at each leg's midpoint at its time": in a sea changing in x, y
     # and t the heading is made_good's at (mid x, mid y, course, dep + ETA_i + τ_i/2).
     sea = motion.Sea(speed_models.ContinuousWaveModel(18.0, 0.25, 0.25),
-                     waves=TurningWaves(), currents=Eddies())
+                     waves=SmoothWaves(), currents=SmoothCurrent())
     frame, s, eta = _bent()
     dep = 5e3
     res = polish.optimise(sea, frame, s, eta, departure_time_s=dep, max_iter=0)
@@ -107,16 +74,9 @@ def test_ground_speed_is_the_true_length_over_the_leg_time_on_a_scaled_chart():
     assert res.travel_time_s == pytest.approx(np.sum(chart) / k / calm, rel=1e-12)
 
 
-def _island_sea():
-    x = np.linspace(-20e3, 220e3, 241)
-    y = np.linspace(-80e3, 80e3, 161)
-    land = np.hypot(x[None, :] - 100e3, y[:, None] - 5e3) < 25e3
-    return motion.Sea(speed_models.ConstantSpeed(12.0), land=LandMask(x, y, land))
-
-
 def test_a_first_estimate_across_land_reports_which_legs():
-    sea = _island_sea()
-    frame, s, eta = _chord((0.0, 0.0), (200e3, 0.0), 20)
+    sea = island_sea(1000.0)
+    frame, s, eta = chord((0.0, 0.0), (200e3, 0.0), 20)
     res = polish.optimise(sea, frame, s, eta, step_m=100.0)
     nav = legs.segments_navigable(sea, res.xy[:-1, 0], res.xy[:-1, 1], res.xy[1:, 0],
                                   res.xy[1:, 1], step_m=100.0)
@@ -134,7 +94,7 @@ def test_a_first_estimate_across_land_reports_which_legs():
 
 def test_gradient_norm_is_the_largest_free_component_of_the_adjoint_gradient():
     prob = rp.problem(4)
-    frame, s, eta = _chord(prob.start_xy, prob.goal_xy, 16)
+    frame, s, eta = chord(prob.start_xy, prob.goal_xy, 16)
     eta = eta + 0.05 * np.sin(np.pi * s / s[-1])
     _, g = polish.travel_time_gradient(prob.medium, frame, s, eta)
     res = polish.optimise(prob.medium, frame, s, eta, max_iter=1, tol_m=1e-12)
@@ -151,9 +111,9 @@ def test_time_dependent_false_prices_every_leg_at_the_departure():
     # the straight chord takes D / sqrt(V² − v(dep)²) exactly; priced along the voyage
     # (None: the medium is not provably static; True) it takes longer (v grows).
     sea = _ramp_sea()
-    frame, s, eta = _chord((0.0, 0.0), (100e3, 0.0), 16)
+    frame, s, eta = chord((0.0, 0.0), (100e3, 0.0), 16)
     dep = 2e4
-    v_dep = CrossRamp().sample(0.0, 0.0, dep).v
+    v_dep = RampCurrent().sample(0.0, 0.0, dep).v
     static = polish.travel_time(sea, frame, s, eta, departure_time_s=dep,
                                 time_dependent=False)[0]
     speed = sea.ship.calm_speed_ms
@@ -221,7 +181,7 @@ def test_legs_span_cells_only_when_longer_than_a_cell():
 
 def test_levels_count_every_levels_iterations(spy):
     prob = rp.problem(2)
-    frame, s, eta = _chord(prob.start_xy, prob.goal_xy, 64)
+    frame, s, eta = chord(prob.start_xy, prob.goal_xy, 64)
     calls = spy(polish, 'optimise')
     res = polish.optimise_levels(prob.medium, frame, s, eta, case=1, tol_m=1e-9)
     its = [c.result.iterations for c in calls]
@@ -231,7 +191,7 @@ def test_levels_count_every_levels_iterations(spy):
 
 def test_levels_validate_their_own_arguments():
     prob = rp.problem(2)
-    frame, s, eta = _chord(prob.start_xy, prob.goal_xy, 16)
+    frame, s, eta = chord(prob.start_xy, prob.goal_xy, 16)
     with pytest.raises(ValueError, match=r"^smooth_levels must be 'all' or 'first', got 'x'$"):
         polish.optimise_levels(prob.medium, frame, s, eta, smooth_levels='x')
     with pytest.raises(ValueError, match=r'^min_legs must be '):
@@ -258,7 +218,7 @@ def test_levels_price_with_the_callers_case_departure_quadrature_and_step(monkey
                              hess_rel)
     monkeypatch.setattr(polish, '_Problem', Spy)
     sea = _ramp_sea()
-    frame, s, eta = _chord((0.0, 0.0), (100e3, 0.0), 32)
+    frame, s, eta = chord((0.0, 0.0), (100e3, 0.0), 32)
     polish.optimise_levels(sea, frame, s, eta, case=1, departure_time_s=7e3, quadrature=2,
                            step_m=250.0, time_dependent=False, min_legs=2, max_iter=2)
     assert len(seen) >= 4
@@ -274,7 +234,7 @@ def test_coarse_legs_across_land_keep_every_fine_station_of_their_span(spy):
     # A detour hugging the island's south coast 1 km off on 2 km stations: a coarse leg
     # joining every 16th station (32 km) cuts the coast (a 4.8 km sagitta on the 26 km
     # arc); those spans keep all their stations, the straight ones do not.
-    sea = _island_sea()
+    sea = island_sea(1000.0)
     start, goal = (0.0, 0.0), (200e3, 0.0)
     angle = np.linspace(np.radians(-160.0), np.radians(-20.0), 15)
     arc = np.column_stack((100e3 + 26e3 * np.cos(angle), 5e3 + 26e3 * np.sin(angle)))
@@ -303,7 +263,7 @@ def test_coarse_legs_across_land_keep_every_fine_station_of_their_span(spy):
 
 def _problem2(n=32):
     prob = rp.problem(2)
-    frame, s, eta = _chord(prob.start_xy, prob.goal_xy, n)
+    frame, s, eta = chord(prob.start_xy, prob.goal_xy, n)
     return prob.medium, frame, s, eta
 
 
@@ -336,20 +296,11 @@ def test_the_iteration_limit_is_reported():
 
 
 def test_a_kink_ends_the_polish_with_its_message():
-    medium, frame, s, eta = _kink_problem()
+    medium, frame, s, eta = kink_problem()
     res = polish.optimise(medium, frame, s, eta, case=1, tol_m=1e-6, smooth_rel=0.1)
     assert res.converged
     assert res.message == 'converged at a kink: no step down to tol_m lowers the travel time'
     assert 0.0 < res.travel_time_s - 4.0 < 1e-5
-
-
-def _kink_problem():
-    """Speed 1 on y = 0.3 and 1/(1 + 2|y − 0.3|) off it: the line y = 0.3, T = 4."""
-    medium = rp.ZermeloMedium(lambda x, y: 1.0 / (1.0 + 2.0 * np.abs(y - 0.3)))
-    bent = np.array([(0.0, 0.3), (2.0, 0.8), (4.0, 0.3)])
-    frame = CurvedFrame(bent)
-    s, eta = corridor_stations(frame, bent, n_legs=40)
-    return medium, frame, s, eta
 
 
 def test_cancel_names_the_iteration():
@@ -416,7 +367,7 @@ def test_optimise_minimises_the_price_it_is_told(monkeypatch):
     # time_dependent=False on a sea whose cross current grows: the optimiser minimises the
     # legs priced at the departure (its T is that price at its answer), not the voyage's.
     sea = _ramp_sea()
-    frame, s, eta = _chord((0.0, 0.0), (100e3, 0.0), 16)
+    frame, s, eta = chord((0.0, 0.0), (100e3, 0.0), 16)
     dep = 2e4
     res = polish.optimise(sea, frame, s, eta, departure_time_s=dep, time_dependent=False,
                           max_iter=3)
@@ -431,8 +382,8 @@ def test_optimise_minimises_the_price_it_is_told(monkeypatch):
 
 
 def test_navigable_judges_legs_at_their_mid_times_along_the_track(spy):
-    sea = _island_sea()
-    frame, s, eta = _chord((0.0, -60e3), (200e3, -50e3), 4)
+    sea = island_sea(1000.0)
+    frame, s, eta = chord((0.0, -60e3), (200e3, -50e3), 4)
     seen = spy(legs, 'segments_sailable')
     etas = np.array([0.0, 10.0, 30.0, 60.0, 100.0])
     for case, track in ((1, np.arctan2(10e3, 200e3)), (2, None)):
@@ -450,7 +401,7 @@ def test_navigable_judges_legs_at_their_mid_times_along_the_track(spy):
     # navigable ones, without dense samples.
     from ship_routing.sea import hamilton_sea
     sea = motion.Sea(hamilton_sea.benchmark_ship(2), hamilton_sea.HamiltonSea(hmax_ft=20.0))
-    frame, s, eta = _chord(hamilton_sea.START_XY, hamilton_sea.GOAL_XY, 4)
+    frame, s, eta = chord(hamilton_sea.START_XY, hamilton_sea.GOAL_XY, 4)
     prob = polish._Problem(sea, frame, s, 2, 0.0, 3, True, polish.FD_REL, None)
     assert prob.navigable(eta, np.array([0.0, 1.0, 2.0, np.inf, np.inf])).tolist() == [
         True, True, False, False]
@@ -508,7 +459,7 @@ def test_only_a_land_free_analytic_sea_skips_the_dense_check():
     assert not polish._needs_dense_check(motion.Sea(ship, ham))
     assert not polish._needs_dense_check(motion.Sea(ship))
     assert polish._needs_dense_check(motion.Sea(ship, ham, currents=_Slabs(t=[0.0])))
-    assert polish._needs_dense_check(_island_sea())
+    assert polish._needs_dense_check(island_sea(1000.0))
     assert polish._needs_dense_check(rp.problem(2).medium)
 
 
@@ -529,8 +480,8 @@ def test_gauss_legendre_nodes_and_the_midpoint():
 def test_case_1_legs_are_priced_along_the_chord_bearing():
     # Waves make the speed depend on the heading: Case 1 asks the medium along the chord
     # bearing start -> goal for every leg, Case 2 along the leg's own course.
-    sea = motion.Sea(speed_models.ContinuousWaveModel(18.0, 0.25, 0.25), waves=TurningWaves())
-    frame, s, _ = _chord((10e3, 20e3), (40e3, 60e3), 4)
+    sea = motion.Sea(speed_models.ContinuousWaveModel(18.0, 0.25, 0.25), waves=SmoothWaves())
+    frame, s, _ = chord((10e3, 20e3), (40e3, 60e3), 4)
     eta = np.array([0.0, 3e3, -2e3, 4e3, 0.0])
     bearing = np.arctan2(40e3, 30e3)
     for case in (1, 2):
@@ -549,7 +500,7 @@ def test_case_1_legs_are_priced_along_the_chord_bearing():
 def test_a_point_where_the_ship_makes_no_way_makes_its_leg_infeasible():
     medium = rp.ZermeloMedium(lambda x, y: np.maximum(np.abs(y - 0.5) - 0.2, 0.0) + 1.0
                               * (np.abs(y - 0.5) >= 0.2))
-    frame, s, eta = _chord((0.0, 0.0), (0.0, 1.0), 4)     # north through the dead band
+    frame, s, eta = chord((0.0, 0.0), (0.0, 1.0), 4)     # north through the dead band
     prob = polish._Problem(medium, frame, s, 1, 0.0, 1, True, polish.FD_REL, None)
     total, tau, _ = prob.evaluate(eta)
     assert total == np.inf
@@ -561,12 +512,12 @@ def test_implicit_leg_times_without_a_guess_in_a_changing_sea():
     # τ = L / sqrt(V² − v(t0 + τ/2)²), solved here by brentq for each leg.
     from scipy.optimize import brentq
     sea = _ramp_sea()
-    frame, s, _ = _chord((0.0, 0.0), (100e3, 0.0), 4)
+    frame, s, _ = chord((0.0, 0.0), (100e3, 0.0), 4)
     prob = polish._Problem(sea, frame, s, 2, 1e3, 1, False, polish.FD_REL, None)
     p = prob.points(np.zeros(5))
     t0 = np.array([0.0, 5e3, 1e4, 1.5e4])
     tau = prob.leg_times(p[:-1], p[1:], t0)
-    ramp, speed = CrossRamp(), sea.ship.calm_speed_ms
+    ramp, speed = RampCurrent(), sea.ship.calm_speed_ms
     for k in range(4):
         def gap(t, k=k):
             v = ramp.sample(0.0, 0.0, 1e3 + t0[k] + 0.5 * t).v
@@ -665,7 +616,7 @@ def test_assemble_takes_the_feasible_side_next_to_land():
 # --- the exits' messages, validation of the stations, legs judged densely ----------------
 
 def test_a_cut_step_that_gains_too_little_ends_with_its_message():
-    medium, frame, s, eta = _kink_problem()
+    medium, frame, s, eta = kink_problem()
     res = polish.optimise(medium, frame, s, eta, case=1, tol_m=1e-6, time_rtol=1e-3)
     assert res.converged
     assert res.message == 'converged in time at a kink: a cut step lowered T by < time_rtol'
@@ -677,7 +628,7 @@ def test_a_cut_step_that_gains_too_little_ends_with_its_message():
 def test_linear_stop_looks_at_the_last_steps_only():
     # Steps that stay the same length (the kink, no smoothing): the stop after
     # LINEAR_STEPS of them, each longer than linear_stop of the one before.
-    medium, frame, s, eta = _kink_problem()
+    medium, frame, s, eta = kink_problem()
     res = polish.optimise(medium, frame, s, eta, case=1, tol_m=1e-6, linear_stop=0.6)
     steps = np.asarray(res.steps_m)
     assert res.message == 'stopped: the steps shrink only linearly'
@@ -718,7 +669,7 @@ def test_a_wall_between_the_quadrature_points_makes_the_first_estimate_infeasibl
     y = np.arange(-20e3, 20e3 + 1.0, 500.0)
     wall = (np.abs(x[None, :] - 7e3) <= 500.0) & (np.abs(y[:, None]) < 10e3)
     sea = motion.Sea(speed_models.ConstantSpeed(12.0), land=LandMask(x, y, wall))
-    frame, s, eta = _chord((0.0, 0.0), (100e3, 0.0), 4)
+    frame, s, eta = chord((0.0, 0.0), (100e3, 0.0), 4)
     res = polish.optimise(sea, frame, s, eta, max_iter=0)
     assert np.all(np.isfinite(res.leg_time_s))
     assert res.leg_feasible.tolist() == [False, True, True, True]
@@ -728,7 +679,7 @@ def test_a_wall_between_the_quadrature_points_makes_the_first_estimate_infeasibl
 
 def test_a_changing_sea_prices_from_scratch_without_a_usable_guess():
     sea = _ramp_sea()
-    frame, s, eta = _chord((0.0, 0.0), (100e3, 0.0), 8)
+    frame, s, eta = chord((0.0, 0.0), (100e3, 0.0), 8)
     prob = polish._Problem(sea, frame, s, 2, 1e3, 3, False, polish.FD_REL, None)
     total, tau, etas = prob.evaluate(eta)
     again = prob.evaluate(eta, guess=np.full(8, np.inf))
@@ -736,8 +687,8 @@ def test_a_changing_sea_prices_from_scratch_without_a_usable_guess():
     assert again[1] == pytest.approx(tau, rel=1e-13)
     # A leg on land in a changing sea: T is inf, the legs before it are priced.
     island = motion.Sea(speed_models.ConstantSpeed(SPEED_MS / 0.514444),
-                        currents=CrossRamp(), land=_island_sea().land)
-    frame, s, eta = _chord((0.0, 0.0), (200e3, 0.0), 8)
+                        currents=RampCurrent(), land=island_sea(1000.0).land)
+    frame, s, eta = chord((0.0, 0.0), (200e3, 0.0), 8)
     prob = polish._Problem(island, frame, s, 2, 1e3, 3, False, polish.FD_REL, None)
     total, tau, etas = prob.evaluate(eta)
     assert total == np.inf and np.isfinite(tau[:3]).all() and not np.isfinite(tau).all()
@@ -746,14 +697,8 @@ def test_a_changing_sea_prices_from_scratch_without_a_usable_guess():
 # --- the levels' settings, their blend, the final polish, the default limit -------------
 
 def _calm_grid(n_legs):
-    """100 km east in ``n_legs`` legs on a calm 1 km grid (waves 1 m), a 10 kn ship."""
-    from ship_routing.sea.fields import WaveField
-    x = np.arange(-10e3, 110e3 + 1.0, 1e3)
-    y = np.arange(-30e3, 30e3 + 1.0, 1e3)
-    hs = np.ones((y.size, x.size))
-    sea = motion.Sea(speed_models.ConstantSpeed(10.0),
-                     waves=WaveField(x, y, hs, np.ones_like(hs), np.zeros_like(hs)))
-    frame, s, eta = _chord((0.0, 0.0), (100e3, 0.0), n_legs)
+    """100 km east in ``n_legs`` legs on the calm 1 km grid, a 2 km bump off the chord."""
+    sea, frame, s, eta = calm_crossing(n_legs)
     return sea, frame, s, eta + 2e3 * np.sin(np.pi * s / s[-1])
 
 
@@ -799,7 +744,7 @@ def test_a_coarser_answer_slower_than_the_first_estimate_is_not_taken(spy, monke
     # Levels never make a route worse: a coarse answer that is slower on the fine stations
     # than the first estimate (here a coarse level forced to return a route pushed away
     # from the kink's fast line) is dropped; the fine level starts from the first estimate.
-    medium, frame, s, eta = _kink_problem()
+    medium, frame, s, eta = kink_problem()
     optimise = polish.optimise
 
     def bad_coarse(sea, frame_, s_, eta_, **kwargs):
@@ -850,14 +795,14 @@ def test_the_smoothing_step_at_five_percent_of_a_cell(spy, n_legs, smoothed):
 
 
 def test_the_default_iteration_limit_is_fifty():
-    medium, frame, s, eta = _kink_problem()
+    medium, frame, s, eta = kink_problem()
     res = polish.optimise(medium, frame, s, eta, case=1, tol_m=1e-6)
     assert res.iterations == 50 and res.message == 'iteration limit reached'
 
 
 def test_defaults_depart_at_zero_and_keep_two_leg_levels():
     sea = _ramp_sea()
-    frame, s, eta = _chord((0.0, 0.0), (100e3, 0.0), 8)
+    frame, s, eta = chord((0.0, 0.0), (100e3, 0.0), 8)
     at_zero = polish.travel_time(sea, frame, s, eta, departure_time_s=0.0)[0]
     assert polish.travel_time(sea, frame, s, eta)[0] == at_zero
     assert polish.travel_time(sea, frame, s, eta, departure_time_s=1.0)[0] != at_zero
@@ -870,7 +815,7 @@ def test_defaults_depart_at_zero_and_keep_two_leg_levels():
 def test_the_line_search_checks_densely_only_trials_that_lower_the_time():
     # The dense check is the costliest part of a trial near a coast: a trial priced but
     # not lower by Armijo's rule is halved without it.
-    sea = _island_sea()
+    sea = island_sea(1000.0)
     start, goal = (0.0, 0.0), (200e3, 0.0)
     detour = np.array([start, (60e3, -30e3), (140e3, -30e3), goal])
     frame = CurvedFrame([start, goal])
