@@ -32,11 +32,12 @@ heights and directions, about the chart origin, the departure point.
 
 import math
 
+import numba
 import numpy as np
 
 from ship_routing.sea import speed_models
 from ship_routing.sea.fields import WaveField, WaveSample
-from ship_routing.units import ft_to_m, nm_to_m
+from ship_routing.units import FT_M, NM_M, nm_to_m
 from ship_routing.validation import at_least, finite
 
 #: Departure (chart metres) of the unrotated benchmark route.
@@ -50,6 +51,44 @@ GRID_X_NM = (0.0, 4800.0)
 GRID_Y_NM = (-1200.0, 1200.0)
 #: Default spacing of :meth:`HamiltonSea.default_axes` (n mi).
 DEFAULT_GRID_SPACING_NM = 20.0
+
+
+@numba.njit('void(float64[::1], float64[::1], float64, float64, float64, float64, float64, '
+            'float64, float64, float64, float64, float64[::1], float64[::1], float64[::1])',
+            cache=True)
+def _sample_kernel(x, y, cos_r, sin_r, hmax_ft, w1, w2, w3, decay_x, decay_y, width, hs, dir_x,
+                   dir_y):  # pragma: no cover - compiled; tested against height_ft/travel_angle
+    """
+    Write H (m) and the unit travel direction at chart points (x, y) m: the module's formulas.
+
+    Per point, in the pattern frame (n mi): ``r = (x − clip(x, W1, W2), y − W3)``,
+    ``H = max(Hmax − a·|r_x| − b·|r_y|, 0)``, direction ``(−r_y, r_x)/|r|``
+    ((0, 0) at r = 0), inside the band ``|r_y| < w/2`` the angle interpolated
+    between the band's edges the short way round; turned back to the chart.
+    """
+    half = 0.5 * width
+    two_pi = 2.0 * math.pi
+    for i in range(x.size):
+        px = (cos_r * x[i] + sin_r * y[i]) / NM_M
+        py = (-sin_r * x[i] + cos_r * y[i]) / NM_M
+        r_x = px - min(max(px, w1), w2)
+        r_y = py - w3
+        h = hmax_ft - decay_x * abs(r_x)
+        h -= decay_y * abs(r_y)
+        hs[i] = max(h, 0.0) * FT_M
+        if half > 0.0 and abs(r_y) < half:
+            lo = math.atan2(r_x, half)      # travel at y = W3 − w/2: (w/2, r_x)
+            hi = math.atan2(r_x, -half)     # travel at y = W3 + w/2: (−w/2, r_x)
+            arg = math.pi - (hi - lo)
+            turn = math.pi - (arg - two_pi * math.floor(arg / two_pi))     # in (−π, π]
+            angle = lo + turn * ((r_y + half) / width)
+            ux, uy = math.cos(angle), math.sin(angle)
+        else:
+            norm = math.hypot(r_x, r_y)
+            inv = 1.0 / norm if norm > 0.0 else 0.0
+            ux, uy = -r_y * inv, r_x * inv
+        dir_x[i] = cos_r * ux - sin_r * uy
+        dir_y[i] = sin_r * ux + cos_r * uy
 
 
 class HamiltonSea:
@@ -145,9 +184,11 @@ class HamiltonSea:
         Return the exact :class:`WaveSample` (hs m, unit travel direction, tp None).
 
         The same values as :meth:`height_ft` and :meth:`travel_angle` (to
-        round-off), computed for speed from the vector ``r``: ``d_x = |r_x|``
-        and, outside the band, the direction ``(−r_y, r_x)/|r|`` without an
-        angle; only the points inside the band interpolate angles.
+        round-off), computed point by point by a compiled loop from the vector
+        ``r``: ``d_x = |r_x|`` and, outside the band, the direction
+        ``(−r_y, r_x)/|r|`` without an angle; only the points inside the band
+        interpolate angles.  (The planners ask it dozens of times a plan at a
+        few hundred points: the numpy form's fixed cost was most of a call.)
         """
         x, y, t = (np.asarray(a, dtype=float) for a in (x, y, t))
         if not (x.shape == y.shape and t.shape in ((), x.shape)):
@@ -157,36 +198,13 @@ class HamiltonSea:
                 if not np.isfinite(arr).all():
                     bad = float(arr[~np.isfinite(arr)].flat[0])
                     raise ValueError(f'{name} must be finite, got {bad!r}')
-        nm = nm_to_m(1.0)
-        if self.rotation_deg == 0.0:
-            px, py = x / nm, y / nm
-        else:
-            px = (self._cos * x + self._sin * y) / nm
-            py = (-self._sin * x + self._cos * y) / nm
-        r_x = px - np.minimum(np.maximum(px, self.w1_nm), self.w2_nm)   # |r_x| = d_x, SPEC §5
-        r_y = py - self.w3_nm
-        abs_ry = np.abs(r_y)
-        h_ft = self.hmax_ft - self.decay_x_ft_per_nm * np.abs(r_x)
-        h_ft -= self.decay_y_ft_per_nm * abs_ry
-        hs = ft_to_m(np.maximum(h_ft, 0.0))
-        norm = np.hypot(r_x, r_y)
-        off_segment = norm > 0.0
-        if off_segment.all():
-            inv = 1.0 / norm                                # the usual case: no point on it
-        else:
-            inv = np.divide(1.0, norm, out=np.zeros_like(norm), where=off_segment)
-        dir_x = np.asarray(-r_y * inv)                      # (−r_y, r_x)/|r|; (0, 0) at r = 0
-        dir_y = np.asarray(r_x * inv)
-        half = 0.5 * self.transition_nm
-        if half > 0.0:
-            band = abs_ry < half
-            if band.any():
-                angle, _ = self.travel_angle(px[band], py[band])
-                dir_x[band] = np.cos(angle)
-                dir_y[band] = np.sin(angle)
-        if self.rotation_deg != 0.0:
-            dir_x, dir_y = self._to_chart(dir_x, dir_y)
-        return WaveSample(np.asarray(hs), dir_x, dir_y, None)
+        shape = x.shape
+        hs, dir_x, dir_y = (np.empty(shape) for _ in range(3))
+        _sample_kernel(np.ascontiguousarray(x).reshape(-1), np.ascontiguousarray(y).reshape(-1),
+                       self._cos, self._sin, self.hmax_ft, self.w1_nm, self.w2_nm, self.w3_nm,
+                       self.decay_x_ft_per_nm, self.decay_y_ft_per_nm, self.transition_nm,
+                       hs.reshape(-1), dir_x.reshape(-1), dir_y.reshape(-1))
+        return WaveSample(hs, dir_x, dir_y, None)
 
     # --- on a grid ---------------------------------------------------------------
 
