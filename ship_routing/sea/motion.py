@@ -318,7 +318,9 @@ class Sea:
                     dy = np.where(good, dy, 0.0)
                 # Every vector well above the threshold (the usual case): decided by the
                 # squares alone (a margin far above their round-off), without hypot.
-                if (dx * dx + dy * dy).min(initial=np.inf) >= _DEFINED_SQUARED:
+                squared = dx * dx
+                squared += dy * dy
+                if squared.size == 0 or squared.min() >= _DEFINED_SQUARED:
                     defined = None                  # no undefined point: rel needs no mask
                 else:
                     defined = np.hypot(dx, dy) >= UNDEFINED_DIRECTION
@@ -439,7 +441,13 @@ def _held_sample(field, x, y, t):
 
 def _to(arr, shape):
     """Return ``arr`` broadcast to ``shape`` (itself when it has that shape already)."""
-    return arr if arr.shape == shape else np.broadcast_to(arr, shape)
+    if arr.shape == shape:
+        return arr
+    # A broadcast copy: for the few hundred points of a planner's call cheaper than
+    # np.broadcast_to's view (whose iterator set-up costs several microseconds).
+    out = np.empty(shape, dtype=arr.dtype)
+    out[...] = arr
+    return out
 
 
 def _solve_heading(water_speed, track, c_perp, ok, constant_speed, water_speed_at,
