@@ -445,10 +445,22 @@ def _navigable_pairs(sea, lat, offsets, pairs, t, resolution):
     sizes = [len(a) for a, _ in pairs]
     all_a = np.concatenate([a for a, _ in pairs])
     all_b = np.concatenate([b for _, b in pairs])
-    ax, ay, bx, by = nodes[all_a, 0], nodes[all_a, 1], nodes[all_b, 0], nodes[all_b, 1]
     dense = DENSE_FRACTION * resolution
+    raster = None
     if RASTER_PREFILTER:
-        good, (edge, lo, hi) = _clear_of_hazards(sea, lat, resolution, ax, ay, bx, by, t)
+        # The raster first: on an open sea (no hazard in it) every pair stands, and the
+        # segments' coordinates are never gathered.
+        used = np.zeros(lat.n, dtype=bool)
+        used[all_a] = True
+        used[all_b] = True
+        ends = nodes[used]
+        raster = _hazard_raster(sea, lat, resolution, t, ends[:, 0], ends[:, 1])
+        if not raster[0].any():
+            return pairs
+    ax, ay, bx, by = nodes[all_a, 0], nodes[all_a, 1], nodes[all_b, 0], nodes[all_b, 1]
+    if RASTER_PREFILTER:
+        good, (edge, lo, hi) = _clear_of_hazards(sea, lat, resolution, ax, ay, bx, by, t,
+                                                 raster)
         if edge.size:
             near = _unique_ints(edge)
             good[near] = _stretches_navigable(sea, ax, ay, bx, by, t, dense, edge, lo, hi) \
@@ -507,7 +519,32 @@ def _stretches_navigable(sea, ax, ay, bx, by, t, step, edge, lo, hi):
     return np.bincount(owner[~ok], minlength=ids.size) == 0
 
 
-def _clear_of_hazards(sea, lat, resolution, ax, ay, bx, by, t):
+def _hazard_raster(sea, lat, resolution, t, ends_x, ends_y):
+    """
+    Return ``(bad, x0, y0, step)``: :func:`_clear_of_hazards`' raster of what is not navigable.
+
+    Spacing ``RASTER_FRACTION·resolution`` over the lattice box grown by a
+    resolution, cut to ``sea.bounds()`` when every segment end (``ends_x``,
+    ``ends_y``) lies inside it (a rectangle holds its chords, so the outside
+    of the fields' box is no hazard to the segments); ``bad`` (ky, kx).
+    """
+    res = float(resolution)
+    step = RASTER_FRACTION * res
+    x0, x1 = lat.x0 - res, lat.x0 + (lat.nx - 1) * lat.spacing_m + res
+    y0, y1 = lat.y0 - res, lat.y0 + (lat.ny - 1) * lat.spacing_m + res
+    bounds = _inside_bounds(sea, ends_x, ends_y, ends_x[:0], ends_y[:0])
+    if bounds is not None:
+        x0, x1 = max(x0, bounds[0]), min(x1, bounds[1])
+        y0, y1 = max(y0, bounds[2]), min(y1, bounds[3])
+    kx = int(math.ceil((x1 - x0) / step)) + 1
+    ky = int(math.ceil((y1 - y0) / step)) + 1
+    gx, gy = np.meshgrid(np.minimum(x0 + step * np.arange(kx), x1),
+                         np.minimum(y0 + step * np.arange(ky), y1))
+    bad = ~legs.navigable_points(sea, gx, gy, t).reshape(gx.shape)
+    return bad, x0, y0, step
+
+
+def _clear_of_hazards(sea, lat, resolution, ax, ay, bx, by, t, raster=None):
     """
     Return True for the segments surely navigable: no hazard near them.
 
@@ -526,24 +563,18 @@ def _clear_of_hazards(sea, lat, resolution, ax, ay, bx, by, t):
     Return ``(clear, (edge, lo, hi))``: the others (False) are left to the
     dense check, on the stretches ``[lo, hi]`` (fractions along segment
     ``edge``) within a sample gap of a sample near a hazard: where the
-    segment can meet one.
+    segment can meet one.  ``raster``: :func:`_hazard_raster`'s answer for
+    these segments' ends, if already made.
     """
     res = float(resolution)
-    step = RASTER_FRACTION * res
-    x0, x1 = lat.x0 - res, lat.x0 + (lat.nx - 1) * lat.spacing_m + res
-    y0, y1 = lat.y0 - res, lat.y0 + (lat.ny - 1) * lat.spacing_m + res
-    # The segments join points inside the fields' box (a rectangle holds its chords), so
-    # the outside of the box is no hazard to them: the raster covers the box only (its
-    # last point on the box's edge), and an open sea has no hazard at all.
-    bounds = _inside_bounds(sea, ax, ay, bx, by)
-    if bounds is not None:
-        x0, x1 = max(x0, bounds[0]), min(x1, bounds[1])
-        y0, y1 = max(y0, bounds[2]), min(y1, bounds[3])
-    kx = int(math.ceil((x1 - x0) / step)) + 1
-    ky = int(math.ceil((y1 - y0) / step)) + 1
-    gx, gy = np.meshgrid(np.minimum(x0 + step * np.arange(kx), x1),
-                         np.minimum(y0 + step * np.arange(ky), y1))
-    bad = ~legs.navigable_points(sea, gx, gy, t).reshape(gx.shape)
+    if raster is None:
+        # The segments join points inside the fields' box (a rectangle holds its chords),
+        # so the outside of the box is no hazard to them: the raster covers the box only
+        # (its last point on the box's edge), and an open sea has no hazard at all.
+        raster = _hazard_raster(sea, lat, resolution, t, np.concatenate((ax, bx)),
+                                np.concatenate((ay, by)))
+    bad, x0, y0, step = raster
+    ky, kx = bad.shape
     if not bad.any():
         return np.ones(ax.size, dtype=bool), (np.zeros(0, dtype=np.int64), np.zeros(0),
                                               np.zeros(0))
