@@ -35,8 +35,7 @@ from dataclasses import dataclass
 import functools
 
 import numpy as np
-from scipy.linalg import cho_solve_banded, LinAlgError
-from scipy.linalg.lapack import dpbtrf
+from scipy.linalg.lapack import dpbtrf, dpbtrs
 
 from ship_routing import validation
 from ship_routing.sea.hamilton_sea import HamiltonSea
@@ -238,10 +237,12 @@ class _Problem:
         yaw = self.chord_yaw if self.case == 1 else phi[:, None]
         mg = self.sea.made_good(qx, qy, yaw, times)
         self.calls += 1
-        speed = np.asarray(getattr(mg, 'chart_speed', mg.ground_speed), dtype=float)
-        speed = np.broadcast_to(speed, qx.shape)
-        ok = np.broadcast_to(np.asarray(mg.feasible, dtype=bool), qx.shape) & (speed > 0.0) \
+        speed = _shaped(np.asarray(getattr(mg, 'chart_speed', mg.ground_speed), dtype=float),
+                        qx.shape)
+        ok = _shaped(np.asarray(mg.feasible, dtype=bool), qx.shape) & (speed > 0.0) \
             & np.isfinite(speed)
+        if ok.all():                        # the usual case: every point feasible
+            return (1.0 / speed) @ self.w, phi
         leg_ok = ok.all(axis=1)
         psi = 1.0 / np.where(ok, speed, 1.0)
         return np.where(leg_ok, psi @ self.w, np.inf), phi
@@ -421,6 +422,11 @@ class _Problem:
         return g, diag, off, blocked
 
 
+def _shaped(arr, shape):
+    """Return ``arr`` broadcast to ``shape`` (itself when it has it: no broadcast_to set-up)."""
+    return arr if arr.shape == shape else np.broadcast_to(arr, shape)
+
+
 def _newton_step(g, diag, off, fixed):
     """
     Return the step d = −H⁻¹g on the free stations (0 where ``fixed``) and the shift used.
@@ -446,11 +452,12 @@ def _newton_step(g, diag, off, fixed):
         band[1] = dg + shift
         c, info = dpbtrf(band, lower=0)
         if info == 0:
-            try:
-                d[idx] = cho_solve_banded((c, False), -g[idx], check_finite=False)
+            # LAPACK's pbtrs on the factor (what scipy's cho_solve_banded calls, without
+            # its argument checks: a tenth of a millisecond a step).
+            x, info = dpbtrs(c, -g[idx][:, None], lower=0)
+            if info == 0:
+                d[idx] = x[:, 0]
                 return d, shift
-            except (LinAlgError, ValueError):
-                pass
         shift = 1e-8 * scale if shift == 0.0 else 10.0 * shift
     return d, shift
 
