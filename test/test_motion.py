@@ -714,6 +714,27 @@ def test_shapes_broadcast_from_any_argument():
     assert empty.ground_speed.shape == (0,) and empty.feasible.shape == (0,)
 
 
+def test_directions_times_positions_price_as_each_direction_alone():
+    """The graph's outer product (eq. 11 by the angle-sum identity) gives the per-call speeds."""
+    sea = Sea(EQ13, waves=HamiltonSea(20.0, transition_nm=0.0))
+    rng = np.random.default_rng(5)
+    x = rng.uniform(0.0, nm_to_m(4800.0), (1, 40))
+    y = rng.uniform(-nm_to_m(300.0), nm_to_m(300.0), (1, 40))
+    yaw = np.linspace(-math.pi, math.pi, 16, endpoint=False)[:, None]
+    both = sea.made_good(x, y, yaw)
+    assert both.ground_speed.shape == (16, 40)
+    for k in range(16):
+        alone = sea.made_good(x[0], y[0], float(yaw[k, 0]))
+        np.testing.assert_allclose(both.ground_speed[k], alone.ground_speed, rtol=1e-14)
+        assert both.feasible[k].tolist() == alone.feasible.tolist()
+    # A point on the central segment (undefined direction: head seas) takes the other path.
+    x[0, 0], y[0, 0] = nm_to_m(2400.0), nm_to_m(-1.0)
+    both = sea.made_good(x, y, yaw)
+    alone = sea.made_good(x[0, 0], y[0, 0], yaw[:, 0])
+    np.testing.assert_array_equal(both.ground_speed[:, 0], alone.ground_speed)
+    assert np.ptp(alone.ground_speed) == 0.0
+
+
 def test_every_point_outside_the_fields_is_infeasible_without_raising():
     wx = np.array([0.0, 10.0])
     ones = np.ones((2, 2))

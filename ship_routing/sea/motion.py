@@ -260,6 +260,7 @@ class Sea:
         # track): several track directions at one position share one sample.
         if not x.shape == y.shape == t.shape:
             x, y, t = np.broadcast_arrays(x, y, t)
+        narrow = track                      # the track as given (e.g. one per direction)
         track = _to(track, shape)
         ok = np.isfinite(track)
         track_safe = track if ok.all() else np.where(ok, track, 0.0)
@@ -333,13 +334,26 @@ class Sea:
         if self.land is not None:
             ok &= ~np.broadcast_to(np.asarray(self.land.is_land(x, y), dtype=bool), x.shape)
 
-        def water_speed(heading):
+        # The graph's pattern: a few directions at many positions (their outer product).
+        # Eq. 11 then takes cos(from − heading) by the angle-sum identity, four cosines
+        # and sines of the inputs instead of one cosine per pair (numpy's float64 cosine
+        # costs about 12 ns a value, the most of such a call).
+        outer = hs is not None and defined is None and self.fixed_heading is None and \
+            type(self.ship) is speed_models.ContinuousWaveModel and \
+            4 * (from_angle.size + narrow.size) <= int(np.prod(shape)) and \
+            bool(np.isfinite(narrow).all())
+
+        def water_speed(heading, narrow_heading=None):
             if hs is None:
                 return np.full(shape, float(self.ship.calm_speed_ms))
-            judged = heading if self.fixed_heading is None else self.fixed_heading
-            rel = from_angle - judged if defined is None else \
-                np.where(defined, from_angle - judged, 0.0)
-            vel = np.asarray(self.ship.speed(hs, rel), dtype=float)
+            if narrow_heading is not None:
+                vel = _to(np.asarray(self.ship.speed_toward(hs, from_angle, narrow_heading),
+                                     dtype=float), shape)
+            else:
+                judged = heading if self.fixed_heading is None else self.fixed_heading
+                rel = from_angle - judged if defined is None else \
+                    np.where(defined, from_angle - judged, 0.0)
+                vel = np.asarray(self.ship.speed(hs, rel), dtype=float)
             finite = np.isfinite(vel)
             if vel.shape == shape and vel.flags.writeable and finite.all():
                 return vel                          # the model's own fresh array
@@ -381,7 +395,7 @@ class Sea:
             # No current (Hamilton's Case 2): α = φ exactly and G = V(φ), the same
             # values _solve_heading and V·cos(α − φ) + c∥ give, without the work.
             heading = track_safe
-            speed = ground = water_speed(track_safe)       # finite: water_speed says so
+            speed = ground = water_speed(track_safe, narrow if outer else None)   # finite
             ok &= (ground > 0.0) & (speed > self.min_speed_ms)
             water = speed
         else:

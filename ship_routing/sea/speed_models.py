@@ -125,6 +125,19 @@ class ContinuousWaveModel:
         v_kn = self.c0_kn - (self.c1_kn_per_ft + self.c2_kn_per_ft * np.cos(rel)) * h_ft
         return kn_to_ms(v_kn)
 
+    def speed_toward(self, hs_m, from_angle, heading):
+        """
+        Return V (m/s) as ``speed(hs_m, from_angle − heading)``, broadcasting, to round-off.
+
+        ``cos(from − heading) = cos(from)·cos(heading) + sin(from)·sin(heading)``:
+        for many positions times a few headings (an outer product) the cosines
+        and sines of the inputs alone are taken, not one cosine per pair.
+        """
+        h_ft = _height_ft(hs_m)
+        cos_rel = np.cos(from_angle) * np.cos(heading) + np.sin(from_angle) * np.sin(heading)
+        v_kn = self.c0_kn - (self.c1_kn_per_ft + self.c2_kn_per_ft * cos_rel) * h_ft
+        return kn_to_ms(v_kn)
+
     def speed_slope(self, hs_m, rel):
         """
         Return ``(V, ∂V/∂rel)`` in m/s and m/s per radian (eq. 11 and its derivative).
