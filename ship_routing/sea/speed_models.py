@@ -19,7 +19,7 @@ height (no sea-state data) gives a NaN speed; a negative one is refused.
 
 import numpy as np
 
-from ship_routing.units import kn_to_ms, m_to_ft
+from ship_routing.units import KN_MS, kn_to_ms, m_to_ft
 from ship_routing.validation import finite
 
 #: Hamilton (1961) continuous-model coefficients (c0 kn, c1 kn/ft, c2 kn/ft).
@@ -134,9 +134,17 @@ class ContinuousWaveModel:
         and sines of the inputs alone are taken, not one cosine per pair.
         """
         h_ft = _height_ft(hs_m)
-        cos_rel = np.cos(from_angle) * np.cos(heading) + np.sin(from_angle) * np.sin(heading)
-        v_kn = self.c0_kn - (self.c1_kn_per_ft + self.c2_kn_per_ft * cos_rel) * h_ft
-        return kn_to_ms(v_kn)
+        # In place on the one broadcast array (the outer product is large: fewer temporaries).
+        v = np.empty(np.broadcast_shapes(np.shape(h_ft), np.shape(from_angle),
+                                         np.shape(heading)))
+        np.multiply(np.cos(from_angle), np.cos(heading), out=v)
+        v += np.sin(from_angle) * np.sin(heading)            # cos(rel)
+        v *= self.c2_kn_per_ft
+        v += self.c1_kn_per_ft
+        v *= h_ft
+        np.subtract(self.c0_kn, v, out=v)                     # V in knots
+        v *= KN_MS
+        return v
 
     def speed_slope(self, hs_m, rel):
         """

@@ -362,6 +362,8 @@ def _psi(sea, x, y, yaw, t):
                                        dtype=float), shape)
     ok = np.broadcast_to(np.asarray(mg.feasible, dtype=bool), shape) & np.isfinite(speed) \
         & (speed > 0.0)
+    if ok.all():
+        return 1.0 / speed
     return np.where(ok, 1.0 / np.where(ok, speed, 1.0), np.inf)
 
 
