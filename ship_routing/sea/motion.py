@@ -292,7 +292,14 @@ class Sea:
                 c_par = np.where(finite, c_par, 0.0)
                 c_perp = np.where(finite, c_perp, 0.0)
 
-        # Waves: height and the direction they come from.
+        # Waves: height and the direction they come from.  Hamilton's eq. 11 with no
+        # current depends on rel through cos(rel) alone: cos(from)·cos(φ) + sin(from)·sin(φ)
+        # from the waves' unit vector and the track as given (a few directions at many
+        # positions, the graph's pattern, take the cosines of the directions alone);
+        # numpy's float64 arctan2 and cosine, about 10 ns a value each, were most of a call.
+        by_cosine = self.currents is None and self.fixed_heading is None and \
+            type(self.ship) is speed_models.ContinuousWaveModel
+        from_unit = from_angle = None
         if self.waves is None:
             hs = None
         else:
@@ -327,28 +334,27 @@ class Sea:
                     defined = np.hypot(dx, dy) >= UNDEFINED_DIRECTION
                     if defined.all():
                         defined = None
-                from_angle = np.arctan2(-dy, -dx)
+                if by_cosine and defined is None:
+                    # Eq. 11 needs cos(rel) only: from the unit vector the waves come
+                    # from, (cos, sin)(from) = −(dx, dy)/|d|, without an angle.
+                    inv = -1.0 / np.sqrt(squared)
+                    from_unit = (dx * inv, dy * inv)
+                else:
+                    from_angle = np.arctan2(-dy, -dx)
             # hs, from_angle and defined stay at the positions' shape: rel and the speed
             # model broadcast them against the heading (the same values, no views).
 
         if self.land is not None:
             ok &= ~np.broadcast_to(np.asarray(self.land.is_land(x, y), dtype=bool), x.shape)
 
-        # The graph's pattern: a few directions at many positions (their outer product).
-        # Eq. 11 then takes cos(from − heading) by the angle-sum identity, four cosines
-        # and sines of the inputs instead of one cosine per pair (numpy's float64 cosine
-        # costs about 12 ns a value, the most of such a call).
-        outer = hs is not None and defined is None and self.fixed_heading is None and \
-            type(self.ship) is speed_models.ContinuousWaveModel and \
-            4 * (from_angle.size + narrow.size) <= int(np.prod(shape)) and \
-            bool(np.isfinite(narrow).all())
-
         def water_speed(heading, narrow_heading=None):
             if hs is None:
                 return np.full(shape, float(self.ship.calm_speed_ms))
-            if narrow_heading is not None:
-                vel = _to(np.asarray(self.ship.speed_toward(hs, from_angle, narrow_heading),
-                                     dtype=float), shape)
+            if from_unit is not None:
+                # rel = from − heading by the angle-sum identity (heading = the narrow track).
+                cos_rel = from_unit[0] * np.cos(narrow_heading)
+                cos_rel = cos_rel + from_unit[1] * np.sin(narrow_heading)
+                vel = _to(np.asarray(self.ship.speed_cos(hs, cos_rel), dtype=float), shape)
             else:
                 judged = heading if self.fixed_heading is None else self.fixed_heading
                 rel = from_angle - judged if defined is None else \
@@ -395,7 +401,9 @@ class Sea:
             # No current (Hamilton's Case 2): α = φ exactly and G = V(φ), the same
             # values _solve_heading and V·cos(α − φ) + c∥ give, without the work.
             heading = track_safe
-            speed = ground = water_speed(track_safe, narrow if outer else None)   # finite
+            narrow_safe = narrow if from_unit is None or np.isfinite(narrow).all() else \
+                np.where(np.isfinite(narrow), narrow, 0.0)
+            speed = ground = water_speed(track_safe, narrow_safe)   # finite: water_speed says so
             ok &= (ground > 0.0) & (speed > self.min_speed_ms)
             water = speed
         else:

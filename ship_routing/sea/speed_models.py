@@ -125,23 +125,23 @@ class ContinuousWaveModel:
         v_kn = self.c0_kn - (self.c1_kn_per_ft + self.c2_kn_per_ft * np.cos(rel)) * h_ft
         return kn_to_ms(v_kn)
 
-    def speed_toward(self, hs_m, from_angle, heading):
+    def speed_cos(self, hs_m, cos_rel):
         """
-        Return V (m/s) as ``speed(hs_m, from_angle − heading)``, broadcasting, to round-off.
+        Return V (m/s) from the cosine of the relative direction (eq. 11, as ``speed``).
 
-        ``cos(from − heading) = cos(from)·cos(heading) + sin(from)·sin(heading)``:
-        for many positions times a few headings (an outer product) the cosines
-        and sines of the inputs alone are taken, not one cosine per pair.
+        ``speed(hs_m, rel)`` equals this with ``cos_rel = cos(rel)``: eq. 11
+        depends on the relative direction through its cosine alone, which
+        :class:`ship_routing.sea.motion.Sea` gives from the waves' unit vector
+        and the track (no angle taken).  Broadcasts; in place on the broadcast
+        array (the graph's many positions times directions).
         """
         h_ft = _height_ft(hs_m)
-        # In place on the one broadcast array (the outer product is large: fewer temporaries).
-        v = np.empty(np.broadcast_shapes(np.shape(h_ft), np.shape(from_angle),
-                                         np.shape(heading)))
-        np.multiply(np.cos(from_angle), np.cos(heading), out=v)
-        v += np.sin(from_angle) * np.sin(heading)            # cos(rel)
-        v *= self.c2_kn_per_ft
+        v = np.asarray(self.c2_kn_per_ft * np.asarray(cos_rel, dtype=float))   # 0-d: an array
         v += self.c1_kn_per_ft
-        v *= h_ft
+        if np.shape(h_ft) == v.shape:
+            v *= h_ft
+        else:
+            v = v * h_ft
         np.subtract(self.c0_kn, v, out=v)                     # V in knots
         v *= KN_MS
         return v
