@@ -690,3 +690,160 @@ def test_refusals_word_the_whole_message(call, message):
     with pytest.raises(ValueError) as info:
         call(rp.uniform_medium(1.0))
     assert str(info.value) == message
+
+
+# --- an interval holding a kink of ψ is split into 2**j pieces at once ----------------------
+
+class _Kink:
+    """
+    Along x, ψ = (ψ0 + β |x − x_k|)·(1 + K t) s per chart m and 1/k = 1 + γ |x − x_k|.
+
+    With K = 0 the time of [0, S] is F = ψ0 S + β (x_k² + (S − x_k)²) / 2 and the
+    true length S + γ (x_k² + (S − x_k)²) / 2; with K > 0, dt / (1 + K t) = ψ ds gives
+    t = (exp(K F) − 1) / K.  ψ is linear on either side of the kink, so 5-point
+    Gauss–Legendre is exact on every interval but the one holding x_k = S / 3, which lies
+    at 1/3 or 2/3 of it at every depth: its |whole − halves| is β h² G exactly.
+    """
+
+    PSI0, BETA, GAMMA, S = 0.5, 1e-3, 2e-4, 1000.0
+    XK = S / 3.0
+
+    def __init__(self, k=0.0):
+        self.k = k
+
+    def made_good(self, x, y, track, t=0.0):
+        shape = np.broadcast(x, y, track, t).shape
+        x, t = (np.broadcast_to(np.asarray(v, dtype=float), shape) for v in (x, t))
+        d = np.abs(x - self.XK)
+        chart = 1.0 / ((self.PSI0 + self.BETA * d) * (1.0 + self.k * t))
+        inv_k = 1.0 + self.GAMMA * d
+        return _Answer(chart * inv_k, np.broadcast_to(track, shape) * 1.0, chart * inv_k,
+                       np.ones(shape, dtype=bool), chart_speed=chart, chart_scale=1.0 / inv_k)
+
+    def integral(self, coefficient):
+        """Return ∫0^S (c0 + coefficient |x − x_k|) dx without c0 (the kink's part)."""
+        return 0.5 * coefficient * (self.XK ** 2 + (self.S - self.XK) ** 2)
+
+    def time(self):
+        f = self.PSI0 * self.S + self.integral(self.BETA)
+        return f if self.k == 0.0 else np.expm1(self.k * f) / self.k
+
+
+def _kink_rules():
+    """Return (|Lobatto − GL halves|, GL halves − exact) of |u − 1/3| on [0, 1]."""
+    x, w = np.polynomial.legendre.leggauss(5)
+    c, w = 0.5 * (x + 1.0), 0.5 * w
+    cl = 0.5 * (1.0 + np.array([-1.0, -np.sqrt(3.0 / 7.0), 0.0, np.sqrt(3.0 / 7.0), 1.0]))
+    wl = 0.5 * np.array([1.0, 49.0 / 9.0, 64.0 / 9.0, 49.0 / 9.0, 1.0]) / 10.0
+
+    def f(u):
+        return np.abs(u - 1.0 / 3.0)
+    halves = 0.5 * (f(0.5 * c) @ w + f(0.5 + 0.5 * c) @ w)
+    return abs(f(cl) @ wl - halves), halves - 5.0 / 18.0
+
+
+def _kink_depth(medium, rtol):
+    """Return the depth D where the kink's interval first meets rtol·τ·max(h / S, MIN_SHARE)."""
+    estimate, _ = _kink_rules()
+    ratios = []
+    for d in range(31):
+        h = medium.S / 2.0 ** d
+        ratios.append(medium.BETA * h * h * estimate
+                      / (rtol * medium.time() * max(h / medium.S, voyage.MIN_SHARE)))
+        if ratios[-1] <= 1.0:
+            return d, ratios
+    raise AssertionError('no depth meets the tolerance')
+
+
+def test_a_kink_of_psi_is_split_several_levels_per_pass(monkeypatch):
+    """
+    One halving per pass needs D + 1 passes; 2**j pieces at once 2 + ceil((D − 1) / 3).
+
+    The kink's estimate falls as h² exactly (order 2 observed from its first halving on),
+    so every split after the first predicts the depth the kink's piece meets its share:
+    three levels a pass (MAX_SPLIT_LEVELS), the last split only as deep as needed.
+    """
+    m, rtol = _Kink(), 1e-9
+    depth, ratios = _kink_depth(m, rtol)
+    assert depth >= 10 and ratios[-1] < 0.98 and ratios[-2] > 1.02     # clear of the edge
+    estimate, bias = _kink_rules()
+    xy = np.array([[0.0, 0.0], [m.S, 0.0]])
+    r = voyage.sail(m, xy, rtol=rtol, static=True)
+    assert r.converged and r.static
+    bound = 2 + int(np.ceil((depth - 1) / voyage.MAX_SPLIT_LEVELS))
+    assert r.passes <= bound < depth + 1
+    h = m.S / 2.0 ** depth
+    # The pieces cover the leg: the time and the true length are the closed forms'
+    # (the leg's only error the kink's piece's, at depth D exactly).
+    assert r.travel_time_s == pytest.approx(m.time() + m.BETA * h * h * bias, rel=1e-12)
+    assert r.travel_time_s == pytest.approx(m.time(), rel=rtol)
+    assert r.max_abs_error_estimate_s == pytest.approx(m.BETA * h * h * estimate, rel=1e-4)
+    assert r.length_m[0] == pytest.approx(m.S + m.integral(m.GAMMA) + m.GAMMA * h * h * bias,
+                                          rel=1e-12)
+    # One halving per pass: the same answer, D + 1 passes.
+    monkeypatch.setattr(voyage, 'MAX_SPLIT_LEVELS', 1)
+    halving = voyage.sail(m, xy, rtol=rtol, static=True)
+    assert halving.passes == depth + 1 and halving.converged
+    assert halving.travel_time_s == pytest.approx(r.travel_time_s, rel=1e-13)
+    assert halving.evaluations < r.evaluations
+
+
+def test_max_depth_bounds_a_split_of_several_levels():
+    """max_depth 5 stops the kink's piece at h = S / 32 (1 → 4 → 5, not 1 → 4 → 7)."""
+    m = _Kink()
+    estimate, bias = _kink_rules()
+    r = voyage.sail(m, np.array([[0.0, 0.0], [m.S, 0.0]]), rtol=1e-9, max_depth=5)
+    assert not r.converged
+    h = m.S / 32.0
+    assert r.max_abs_error_estimate_s == pytest.approx(m.BETA * h * h * estimate, rel=1e-9)
+    assert r.travel_time_s == pytest.approx(m.time() + m.BETA * h * h * bias, rel=1e-13)
+
+
+def test_a_kink_in_a_sea_slowing_in_time(monkeypatch):
+    """ψ (1 + K t): t = (exp(K F) − 1) / K, through the Newton chain and its probes."""
+    m, rtol = _Kink(k=1e-4), 1e-9
+    xy = np.array([[0.0, 0.0], [0.5 * m.S, 0.0], [m.S, 0.0]])
+    r = voyage.sail(m, xy, rtol=rtol)
+    assert r.converged and not r.static
+    assert r.travel_time_s == pytest.approx(m.time(), rel=2 * rtol)
+    f_mid = m.PSI0 * 0.5 * m.S + 0.5 * m.BETA * (m.XK ** 2 + (0.5 * m.S - m.XK) ** 2)
+    assert r.eta_s[1] == pytest.approx(np.expm1(m.k * f_mid) / m.k, rel=2 * rtol)
+    assert r.length_m.sum() == pytest.approx(m.S + m.integral(m.GAMMA), rel=rtol)
+    monkeypatch.setattr(voyage, 'MAX_SPLIT_LEVELS', 1)
+    halving = voyage.sail(m, xy, rtol=rtol)
+    assert halving.travel_time_s == pytest.approx(r.travel_time_s, rel=rtol)
+    assert r.passes < halving.passes - 5
+
+
+class _Recording:
+    """Wrap a medium; keep the (x, t) of every call (the first of a probe's two stacks)."""
+
+    def __init__(self, sea):
+        self.sea, self.asked = sea, []
+
+    def made_good(self, x, y, track, t=0.0):
+        x_, t_ = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(t, dtype=float))
+        self.asked.append((x_[0], t_[0]) if x_.ndim == 3 else (x_, t_))
+        return self.sea.made_good(x, y, track, t)
+
+
+def test_the_pieces_of_a_split_start_from_their_parents_interpolant():
+    """
+    Pieces are first asked at the times the parent's half's ψ interpolant gives them.
+
+    Iterated (static False) on the static kink: pass 1 halves [0, S], pass 2 splits
+    [0, S/2] into 8 (the order observed is 2); on [0, S/4], where ψ is linear, the parent's
+    interpolant is exact, so pass 3 asks its 4 pieces at the exact times t(x) = F(x).
+    """
+    m = _Kink()
+    sea = _Recording(m)
+    voyage.sail(sea, np.array([[0.0, 0.0], [m.S, 0.0]]), rtol=1e-9, static=False)
+    x, t = sea.asked[2]
+    near = x[:, 0] < 0.25 * m.S         # the pieces (rows of 15 nodes) starting below S / 4
+    assert near.sum() == 4 and np.all(x[near] <= 0.25 * m.S)
+    assert np.allclose(x[near].max(axis=1) - x[near].min(axis=1), m.S / 16.0)
+    f = m.PSI0 * x + 0.5 * m.BETA * (m.XK ** 2 - (m.XK - x) ** 2)
+    np.testing.assert_allclose(t[near], f[near], rtol=1e-13, atol=1e-13 * m.time())
+    # A leg's first split keeps the midpoint a boundary: the halves were asked in pass 2.
+    x2, _ = sea.asked[1]
+    assert np.isclose(x2, 0.5 * m.S).sum() == 2

@@ -23,6 +23,25 @@ halves').  In a changing sea the
 same nodes are Gauss collocation points of the ODE ``dt/ds = ψ(s, t)``
 (implicit Runge–Kutta of order 10): node times ``t_a + h·Σ A_jk ψ_k``.
 
+**Splitting.**  An interval above its share is split into ``2**j`` equal
+pieces at once (j halvings; ``max_depth`` bounds the halvings, so the
+intervals stay dyadic and a leg's first split, a halving, keeps s = S/2 a
+boundary).  A leg's first interval is halved (no history).  After that the
+order observed between an interval and its parent, ``p = log2(e_parent /
+e) / j_parent`` per halving, predicts ``e·2**(−p·j)`` for the pieces, and j
+is the fewest halvings whose pieces meet ``rtol · τ_leg · max(h / (2**j
+S_leg), MIN_SHARE)``, at most ``MAX_SPLIT_LEVELS`` (that many also when the
+error did not fall).  A kink of ψ (e ∝ h², its share ∝ h: p = 2) thus
+descends up to three levels a pass instead of one; a smooth interval (p ≈
+10) just above its share is halved.  The estimate at a kink also depends on
+where in the interval the kink lies, so the observed order is rough: a poor
+prediction costs a pass or some extra pieces, not accuracy (every piece is
+held to its own share as before).  The pieces start from the parent's half:
+its Gauss–Legendre node ψ interpolated (degree 4) at their nodes, the
+interpolant's integral as their value and, from the half's start, their
+start time, the parent's D / 2**j as theirs (first guesses of their node
+times in a changing sea).
+
 **Passes.**  Every interval of every leg is priced in ONE medium call per
 pass, at node times from the previous pass (Jacobi over legs).  The start
 times then follow from the linearised chain ``t_{j+1} = t_j + I_j +
@@ -33,7 +52,8 @@ one per leg.  An interval is asked again when its node times moved by more
 than ``rtol · T``; passes end when no interval moved that far and none
 needs splitting.  A medium whose answer does not change at all between the
 first two passes' times and the probe's is taken as static (``static``
-overrides): then each interval is priced once.
+overrides): then each interval is priced once, only the new intervals' node
+times are formed, and the passes end at the first that splits nothing.
 """
 
 from dataclasses import dataclass
@@ -48,13 +68,16 @@ from ship_routing.solve import track as trk
 GL_POINTS = 5
 #: Default relative tolerance of every leg's time.
 DEFAULT_RTOL = 1e-6
-#: Default largest number of interval halvings (60 n mi / 2**30 ≈ 0.1 mm).
+#: Default largest number of interval halvings (60 n mi / 2**30 ≈ 0.1 mm), counted as
+#: halvings also where an interval is split into 2**j pieces at once.
 DEFAULT_MAX_DEPTH = 30
 #: Default largest number of passes (refinement levels and time iterations).
 DEFAULT_MAX_PASSES = 200
 #: Smallest share of a leg's tolerance an interval is held to (so that an interval
 #: holding a jump of ψ, whose error falls only as h, is accepted at a finite depth).
 MIN_SHARE = 2.0 ** -10
+#: Most halvings an interval above its tolerance is split by in one pass (into 2**j pieces).
+MAX_SPLIT_LEVELS = 3
 #: Node times are asked again when they moved by more than this share of rtol·T.
 TIME_TOL_SHARE = 0.1
 #: Time probe (s) of an interval: this fraction of its duration, at least PROBE_MIN_S.
@@ -84,6 +107,13 @@ _AL = _collocation(_CL)
 # The 3·m nodes of an interval [a, a + h] as fractions of h: whole, left half, right half.
 _FRAC = np.concatenate((_CL, 0.5 * _C, 0.5 + 0.5 * _C))
 _M = GL_POINTS
+# Node times from node ψ, in units of h: the whole's own (Lobatto) collocation, the left
+# half's, and the right half's after the whole left half.
+_NODE_TIMES = np.zeros((3 * _M, 3 * _M))
+_NODE_TIMES[:_M, :_M] = _AL.T
+_NODE_TIMES[_M:2 * _M, _M:2 * _M] = 0.5 * _A.T
+_NODE_TIMES[_M:2 * _M, 2 * _M:] = 0.5 * _W[:, None]
+_NODE_TIMES[2 * _M:, 2 * _M:] = 0.5 * _A.T
 
 
 @dataclass(frozen=True)
@@ -169,15 +199,18 @@ def _ask(sea, x, y, yaw, t):
     """Return ``(ψ, 1/k, made_good)`` at points (ψ = +inf where infeasible, SPEC §3)."""
     mg = sea.made_good(x, y, yaw, t)
     shape = np.broadcast(x, y, yaw, t).shape
-    speed = np.broadcast_to(np.asarray(getattr(mg, 'chart_speed', mg.ground_speed),
-                                       dtype=float), shape)
-    ok = np.broadcast_to(np.asarray(mg.feasible, dtype=bool), shape) & np.isfinite(speed) \
-        & (speed > 0.0)
+    speed = _shaped(getattr(mg, 'chart_speed', mg.ground_speed), float, shape)
+    ok = _shaped(mg.feasible, bool, shape) & np.isfinite(speed) & (speed > 0.0)
     psi = np.where(ok, 1.0 / np.where(ok, speed, 1.0), np.inf)
     scale = getattr(mg, 'chart_scale', None)
-    inv_k = np.ones(shape) if scale is None else \
-        1.0 / np.broadcast_to(np.asarray(scale, dtype=float), shape)
+    inv_k = np.ones(shape) if scale is None else 1.0 / _shaped(scale, float, shape)
     return psi, inv_k, mg
+
+
+def _shaped(values, dtype, shape):
+    """Return ``values`` as an array of ``dtype`` broadcast to ``shape``."""
+    values = np.asarray(values, dtype=dtype)
+    return values if values.shape == shape else np.broadcast_to(values, shape)
 
 
 def _chain(value, slope, t_eval):
@@ -197,13 +230,73 @@ def _chain(value, slope, t_eval):
 
 def _node_times(t_start, h, psi):
     """Return (M, 3m) collocation node times of intervals starting at ``t_start`` (SPEC §3.1)."""
-    half = 0.5 * h[:, None]
     finite = np.where(np.isfinite(psi), psi, 0.0)
-    pw, pl, pr = finite[:, :_M], finite[:, _M:2 * _M], finite[:, 2 * _M:]
-    whole = h[:, None] * (pw @ _AL.T)
-    left = half * (pl @ _A.T)
-    right = half * (pl @ _W)[:, None] + half * (pr @ _A.T)
-    return t_start[:, None] + np.concatenate((whole, left, right), axis=1)
+    return t_start[:, None] + h[:, None] * (finite @ _NODE_TIMES)
+
+
+def _split_tables(levels):
+    """
+    Return the tables of splits into ``2**j`` pieces, j = 1 .. ``levels``, row ``2**j − 2 + i``.
+
+    Piece i of 2**j lies in the parent's half ``HALF`` (False left, True
+    right); from that half's m Gauss–Legendre node ψ (their degree m − 1
+    interpolant p on the half as [0, 1]) ``INTERP`` (3m, m) gives the
+    piece's node ψ, ``VALUE`` (m,) ∫ p over the piece and ``OFFSET`` (m,) ∫
+    p from the half's start to the piece's (in units of the half's length);
+    ``START`` is the piece's start as a fraction of the parent.
+    """
+    powers = np.arange(_M)
+    basis = np.linalg.inv(_C[:, None] ** powers[None, :])
+
+    def lagrange(u):
+        return (u[:, None] ** powers[None, :]) @ basis
+
+    def integral(u):
+        return (u[:, None] ** (powers[None, :] + 1) / (powers[None, :] + 1)) @ basis
+
+    half, start, interp, value, offset = [], [], [], [], []
+    for j in range(1, levels + 1):
+        per_half = 2 ** (j - 1)
+        for i in range(2 ** j):
+            side, k = divmod(i, per_half)
+            lo, hi = np.array([k / per_half]), np.array([(k + 1) / per_half])
+            half.append(side)
+            start.append(i / 2 ** j)
+            interp.append(lagrange(lo + _FRAC / per_half))
+            value.append((integral(hi) - integral(lo))[0])
+            offset.append(integral(lo)[0])
+    return (np.array(half, dtype=bool), np.array(start), np.array(interp), np.array(value),
+            np.array(offset))
+
+
+# Built for up to 6 levels, so that MAX_SPLIT_LEVELS may be set to any of 1 .. 6.
+_HALF, _START, _INTERP, _VALUE, _OFFSET = _split_tables(6)
+
+
+def _split_levels(error, parent_error, parent_levels, tol, share, room):
+    """
+    Return how many halvings j each interval above its tolerance is split by at once.
+
+    ``error`` |whole − halves| of the intervals, ``parent_error`` that of their
+    parent when it was split into ``2**parent_levels`` pieces (NaN for a leg's
+    first interval: then j = 1), ``tol`` rtol·τ_leg and ``share`` h / S_leg.
+    The observed order ``p = log2(parent_error / error) / parent_levels`` (per
+    halving) predicts ``error · 2**(−p·j)`` for the pieces of a split by j; j
+    is the fewest halvings whose pieces meet ``tol · max(share / 2**j,
+    MIN_SHARE)``, at most ``MAX_SPLIT_LEVELS`` (also when the error did not
+    fall) and at most ``room`` (``max_depth`` − depth).
+    """
+    first = np.isnan(parent_error)
+    if first.all():
+        return np.minimum(1, room)
+    j = np.arange(1, MAX_SPLIT_LEVELS + 1)
+    with np.errstate(divide='ignore', invalid='ignore'):
+        order = np.log2(parent_error / error) / parent_levels
+        predicted = error[:, None] * 2.0 ** (-order[:, None] * j)
+        meets = (order[:, None] > 0.0) & (
+            predicted <= tol[:, None] * np.maximum(share[:, None] / 2.0 ** j, MIN_SHARE))
+    levels = np.where(meets.any(axis=1), np.argmax(meets, axis=1) + 1, MAX_SPLIT_LEVELS)
+    return np.minimum(np.where(first, 1, levels), room)
 
 
 def sail(sea, xy, *, departure_time_s=0.0, case=2, chord_bearing=None, rtol=DEFAULT_RTOL,
@@ -232,13 +325,18 @@ def sail(sea, xy, *, departure_time_s=0.0, case=2, chord_bearing=None, rtol=DEFA
         raise ValueError(f'static must be None, True or False, got {static!r}')
     n = course.size
     chord = np.hypot(*np.diff(xy, axis=0).T)
+    scale = np.where(chord > 0.0, chord, 1.0)
+    dxy = xy[1:] - xy[:-1]
 
-    # Intervals, sorted by (leg, a): start a and length h (chart m along the leg), depth.
+    # Intervals, sorted by (leg, a): start a and length h (chart m along the leg), depth
+    # (in halvings), and the error of the parent when it was split into 2**levels.
     leg = np.arange(n)
     a = np.zeros(n)
     h = chord.copy()
     depth = np.zeros(n, dtype=int)
-    psi = np.full((n, 3 * _M), np.nan)        # node ψ of the last evaluation (or a guess)
+    parent_error = np.full(n, np.nan)
+    parent_levels = np.ones(n, dtype=int)
+    psi = np.zeros((n, 3 * _M))               # node ψ of the last evaluation (or a guess)
     inv_k = np.ones((n, 3 * _M))
     t_nodes = np.full((n, 3 * _M), np.nan)    # node times of the last evaluation
     value = np.zeros(n)                       # the halves' GL value at t_eval
@@ -249,36 +347,34 @@ def sail(sea, xy, *, departure_time_s=0.0, case=2, chord_bearing=None, rtol=DEFA
     is_static = static
     evaluations = calls = passes = 0
     converged = False
-    t_start = np.zeros(n)
     first = True
     probed = False
     while passes < max_passes:
         passes += 1
-        finite_value = np.where(np.isfinite(value), value, 0.0)
-        starts = _chain(finite_value, slope, t_eval)
-        t_start = starts[:-1]
-        total = float(starts[-1])
-        tol_t = TIME_TOL_SHARE * rtol * max(total, 0.0)
-        guess = np.where(np.isnan(psi), 0.0, psi)
-        new_nodes = _node_times(t_start, h, guess)
         if first:
-            need = fresh.copy()
-        elif is_static:
-            need = fresh
+            idx = np.arange(n)
+            tn = np.zeros((n, 3 * _M))
         else:
-            moved = np.abs(new_nodes - t_nodes)
-            moved = np.where(np.isfinite(moved), moved, 0.0).max(axis=1)
-            need = fresh | (moved > tol_t)
-        probe = (not first) and (is_static is None or is_static is False)
-        if need.any():
-            idx = np.flatnonzero(need)
+            starts = _chain(np.where(np.isfinite(value), value, 0.0), slope, t_eval)
+            if is_static:
+                # Only the new intervals are asked; their times matter no more than a guess.
+                idx = np.flatnonzero(fresh)
+                tn = _node_times(starts[idx], h[idx], psi[idx])
+            else:
+                new_nodes = _node_times(starts[:-1], h, psi)
+                tol_t = TIME_TOL_SHARE * rtol * max(float(starts[-1]), 0.0)
+                moved = np.abs(new_nodes - t_nodes)
+                moved = np.where(np.isfinite(moved), moved, 0.0).max(axis=1)
+                idx = np.flatnonzero(fresh | (moved > tol_t))
+                tn = new_nodes[idx]
+        probe = not (first or is_static)
+        if idx.size:
             s = a[idx, None] + h[idx, None] * _FRAC[None, :]
             lg = leg[idx]
-            frac = s / np.where(chord[lg] > 0.0, chord[lg], 1.0)[:, None]
-            px = xy[lg, 0, None] + frac * (xy[lg + 1, 0] - xy[lg, 0])[:, None]
-            py = xy[lg, 1, None] + frac * (xy[lg + 1, 1] - xy[lg, 1])[:, None]
-            yaw = np.broadcast_to(asked[lg, None], px.shape)
-            tn = new_nodes[idx] if not first else np.zeros_like(px)
+            frac = s / scale[lg, None]
+            px = xy[lg, 0, None] + frac * dxy[lg, 0, None]
+            py = xy[lg, 1, None] + frac * dxy[lg, 1, None]
+            yaw = asked[lg, None].repeat(3 * _M, axis=1)
             if probe:
                 dt = np.maximum(PROBE_MIN_S, PROBE_FRACTION * np.where(
                     np.isfinite(value[idx]), value[idx], 0.0))[:, None] * np.ones_like(px)
@@ -290,11 +386,12 @@ def sail(sea, xy, *, departure_time_s=0.0, case=2, chord_bearing=None, rtol=DEFA
                 q_now, ik, _ = _ask(sea, px, py, yaw, t0 + tn)
                 evaluations += px.size
             calls += 1
-            previous = psi[idx]
+            previous = psi[idx] if is_static is None else None
             psi[idx] = q_now
             inv_k[idx] = ik
-            t_nodes[idx] = tn
-            t_eval[idx] = t_start[idx]
+            t_eval[idx] = starts[idx] if not first else 0.0
+            if not is_static:
+                t_nodes[idx] = tn
             half = 0.5 * h[idx]
             halves = half * (q_now[:, _M:2 * _M] @ _W + q_now[:, 2 * _M:] @ _W)
             whole = h[idx] * (q_now[:, :_M] @ _WL)
@@ -320,44 +417,51 @@ def sail(sea, xy, *, departure_time_s=0.0, case=2, chord_bearing=None, rtol=DEFA
             if passes == 1 and static is None:
                 continue
         # Split the intervals above their share of the leg's tolerance.
-        leg_time = np.bincount(leg, weights=np.where(np.isfinite(value), value, np.inf),
-                               minlength=n)
+        finite = np.isfinite(value)
+        leg_time = np.bincount(leg, weights=np.where(finite, value, np.inf), minlength=n)
+        tol = rtol * leg_time[leg]
+        share = h / scale[leg]
         with np.errstate(invalid='ignore'):
-            share = np.maximum(h / np.where(chord[leg] > 0.0, chord[leg], 1.0), MIN_SHARE)
-            allowed = rtol * leg_time[leg] * share
-            above = np.isfinite(value) & (error > allowed)
+            above = finite & (error > tol * np.maximum(share, MIN_SHARE))
         split = above & (depth < max_depth)
         if not split.any():
-            if not need.any():
+            if is_static or not idx.size:
                 converged = not above.any()
                 break
             continue
-        # Each split interval becomes its two halves (children start with the parent's
-        # halves' values and node ψ as the first guess of their node times).
-        rep = np.where(split, 2, 1)
+        # Each split interval becomes 2**j pieces (children start with the parent's
+        # half's interpolant as the first guess of their node ψ, values and times).
+        where = np.flatnonzero(split)
+        levels = _split_levels(error[where], parent_error[where], parent_levels[where],
+                               tol[where], share[where], max_depth - depth[where])
+        rep = np.ones(leg.size, dtype=int)
+        rep[where] = 2 ** levels
         pos = np.repeat(np.arange(leg.size), rep)
-        child = np.zeros(pos.size, dtype=bool)
-        starts_out = np.concatenate(([0], np.cumsum(rep)[:-1]))
-        child[starts_out[split] + 1] = True       # the right half of each split interval
-        is_split = split[pos]
-        new_h = np.where(is_split, 0.5 * h[pos], h[pos])
-        new_a = a[pos] + np.where(child, 0.5 * h[pos], 0.0)
-        left_half = psi[pos, _M:2 * _M]
-        right_half = psi[pos, 2 * _M:]
-        half_guess = np.where(child[:, None], right_half, left_half)
-        new_psi = np.where(is_split[:, None], np.tile(half_guess, 3), psi[pos])
-        half_val = 0.5 * h[pos] * np.where(child, right_half @ _W, left_half @ _W)
-        new_value = np.where(is_split, half_val, value[pos])
-        new_t_eval = np.where(is_split, t_eval[pos] + np.where(
-            child, 0.5 * h[pos] * (left_half @ _W), 0.0), t_eval[pos])
-        leg, a, h = leg[pos], new_a, new_h
-        depth = depth[pos] + is_split
-        psi, inv_k = new_psi, inv_k[pos]
-        t_nodes = np.where(is_split[:, None], np.nan, t_nodes[pos])
-        value, error = new_value, np.where(is_split, 0.0, error[pos])
-        slope = np.where(is_split, 0.5 * slope[pos], slope[pos])
-        t_eval = new_t_eval
-        fresh = is_split | fresh[pos]
+        kid = np.flatnonzero(np.repeat(split, rep))         # the pieces, in order
+        par = pos[kid]
+        kid_levels = np.repeat(levels, 2 ** levels)
+        row = 2 ** kid_levels - 2 + kid - (np.cumsum(rep) - rep)[par]
+        right = _HALF[row]
+        psi_par = psi[par]
+        side = np.where(right[:, None], psi_par[:, 2 * _M:], psi_par[:, _M:2 * _M])
+        half_par = 0.5 * h[par]
+        leg, a, h, depth = leg[pos], a[pos], h[pos], depth[pos]
+        psi, inv_k, t_nodes = psi[pos], inv_k[pos], t_nodes[pos]
+        value, error, slope, t_eval = value[pos], error[pos], slope[pos], t_eval[pos]
+        fresh, parent_error, parent_levels = fresh[pos], parent_error[pos], parent_levels[pos]
+        a[kid] = a[kid] + _START[row] * h[kid]
+        h[kid] = h[kid] / 2.0 ** kid_levels
+        depth[kid] += kid_levels
+        parent_error[kid] = error[kid]
+        parent_levels[kid] = kid_levels
+        psi[kid] = (_INTERP[row] @ side[:, :, None])[:, :, 0]
+        value[kid] = half_par * (_VALUE[row] * side).sum(axis=1)
+        t_eval[kid] += half_par * (np.where(right, psi_par[:, _M:2 * _M] @ _W, 0.0)
+                                   + (_OFFSET[row] * side).sum(axis=1))
+        t_nodes[kid] = np.nan
+        error[kid] = 0.0
+        slope[kid] = slope[kid] / 2.0 ** kid_levels
+        fresh[kid] = True
 
     return _result(sea, xy, case, asked, course, t0, leg, a, h, chord, psi, inv_k, value,
                    error, slope, t_eval, is_static, evaluations, calls, passes, converged,
