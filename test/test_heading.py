@@ -1,6 +1,6 @@
 # Copyright 2026 ship_routing contributors
 # SPDX-License-Identifier: Apache-2.0
-"""The compiled heading solve (sea/heading.py) against numpy's Newton and SPEC §3."""
+"""The compiled heading solve and still-water speed (sea/heading.py) against numpy and SPEC §3."""
 
 import math
 
@@ -8,8 +8,10 @@ import numpy as np
 import pytest
 
 from ship_routing.sea import fields
+from ship_routing.sea import heading
 from ship_routing.sea.motion import Sea
 from ship_routing.sea.speed_models import ContinuousWaveModel
+from ship_routing.units import ft_to_m, kn_to_ms
 
 
 class _NumpyNewton(ContinuousWaveModel):
@@ -82,3 +84,36 @@ def test_points_the_kernel_cannot_settle_go_to_the_bisection(bisections):
                                atol=1e-12)
     assert len(calls) == 2 and calls[0] == calls[1] > 100    # the same points both ways
     assert out.feasible.all()
+
+
+def test_still_water_speed_is_eq11_of_the_relative_direction():
+    """With no current V(φ) = eq. 11 at rel = from − φ; a NaN direction is head seas."""
+    model = ContinuousWaveModel.named('eq13')
+    rng = np.random.default_rng(9)
+    hs = rng.uniform(0.0, 9.0, (1, 60))
+    came_from = rng.uniform(-math.pi, math.pi, (1, 60))
+    fx, fy = np.cos(came_from), np.sin(came_from)
+    fx[0, ::7] = fy[0, ::7] = np.nan                                  # no direction there
+    track = np.linspace(-math.pi, math.pi, 9)[:, None]
+    got = heading.still_water_speed(model, hs, fx, fy, track)
+    assert got.shape == (9, 60)
+    rel = np.where(np.isnan(fx), 0.0, came_from - track)
+    np.testing.assert_allclose(got, model.speed(hs, rel), rtol=1e-14, atol=0)
+    # Eq. 13 at 10 ft by hand: head seas 18 − 0.45·10 kn, beam 18 − 0.30·10, following
+    # 18 − 0.15·10 (the waves come from +x, yaw 0).
+    h = ft_to_m(10.0)
+    for yaw, kn in ((0.0, 13.5), (math.pi / 2, 15.0), (math.pi, 16.5)):
+        assert heading.still_water_speed(model, h, 1.0, 0.0, yaw) == pytest.approx(
+            kn_to_ms(kn), rel=1e-14)
+    assert heading.still_water_speed(model, h, np.nan, np.nan, math.pi) == pytest.approx(
+        kn_to_ms(13.5), rel=1e-14)                                  # undefined: head seas
+
+
+def test_sea_refuses_a_negative_height_on_the_compiled_path():
+    """Sea.made_good with eq. 11 and no current still refuses a negative hs (the model's error)."""
+    class Negative:
+        def sample(self, x, y, t=0.0):
+            n = np.shape(x)
+            return fields.WaveSample(np.full(n, -1.0), np.ones(n), np.zeros(n), None)
+    with pytest.raises(ValueError, match=r'hs_m must be >= 0.*-1\.0'):
+        Sea(ContinuousWaveModel.named('eq13'), waves=Negative()).made_good(0.0, 0.0, 0.3)

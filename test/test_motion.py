@@ -675,7 +675,8 @@ def test_undefined_and_defined_directions_in_one_call():
     track = np.array([0.3, -1.0, 2.5, 0.7])
     out = Sea(EQ13, waves=Mixed()).made_good(np.zeros(4), np.zeros(4), track)
     rel = np.where(scale > 0.0, np.arctan2(-np.sin(angle), -np.cos(angle)) - track, 0.0)
-    np.testing.assert_array_equal(out.water_speed, EQ13.speed(2.0, rel))
+    # (Eq. 11 with no current is compiled, cos(rel) from the unit vector: to round-off.)
+    np.testing.assert_allclose(out.water_speed, EQ13.speed(2.0, rel), rtol=1e-15, atol=0)
     # Nearly head seas (from 0.3 rad off the bow) and 7.9 m/s across the track, more than
     # V(φ) = 7.76 m/s: the defined point needs the bisection, each with its own rel.
     near_head = np.pi - 0.3

@@ -88,24 +88,6 @@ def test_speed_broadcasts_and_is_even():
     np.testing.assert_array_equal(out[:, 0], out[:, 2])
 
 
-def test_speed_cos_is_speed_of_the_angle():
-    """speed_cos(H, cos(rel)) = speed(H, rel), broadcast, to round-off; eq. 13 by hand."""
-    model = speed_models.ContinuousWaveModel.named('eq13')
-    rng = np.random.default_rng(3)
-    hs = rng.uniform(0.0, 9.0, (1, 50))
-    rel = rng.uniform(-math.pi, math.pi, (7, 50))
-    got = model.speed_cos(hs, np.cos(rel))
-    assert got.shape == (7, 50)
-    np.testing.assert_allclose(got, model.speed(hs, rel), rtol=0, atol=1e-14)
-    # Eq. 13 at 10 ft: head seas (cos 1) 18 - 0.45·10 kn, beam 18 - 0.30·10, following
-    # 18 - 0.15·10.
-    for cos_rel, expected in ((1.0, 13.5), (0.0, 15.0), (-1.0, 16.5)):
-        assert ms_to_kn(model.speed_cos(ft_to_m(10.0), cos_rel)) == pytest.approx(
-            expected, abs=1e-12)
-    with pytest.raises(ValueError, match=r'hs_m .*-1\.0'):
-        model.speed_cos(np.array([1.0, -1.0]), 0.0)
-
-
 def test_models_do_not_clip():
     """Speeds at or below zero are returned as they are (Sea's min_speed_ms decides)."""
     model = speed_models.ContinuousWaveModel.named('eq13')

@@ -12,6 +12,11 @@ point in one compiled loop: the same steps as
 ``speed_slope``), without an array temporary per step.  A point that leaves
 ``|δ| < π/2``, meets ``f' <= 0`` or does not settle is marked for the
 bisection of :mod:`ship_routing.sea.motion`, as there.
+
+With no current the heading is the track itself and :func:`still_water_speed`
+gives eq. 11's V along it in one compiled pass (a numpy ufunc, broadcasting):
+``cos(rel) = cos(β − φ)`` from the waves' unit vector and the track's cosine
+and sine, no angle taken.
 """
 
 import math
@@ -19,7 +24,7 @@ import math
 import numba
 import numpy as np
 
-from ship_routing.units import kn_to_ms
+from ship_routing.units import FT_M, KN_MS, kn_to_ms
 
 
 @numba.njit('float64(float64, float64, float64, float64, float64, float64)', cache=True)
@@ -91,3 +96,31 @@ def solve(model, h_ft, from_angle, defined, track, c_perp, pending, heading, spe
             float(model.c1_kn_per_ft), float(model.c2_kn_per_ft), kn_to_ms(1.0),
             int(max_steps), float(heading_tol), float(residual_tol), heading, speed, fallback)
     return fallback
+
+
+@numba.vectorize('float64(float64, float64, float64, float64, float64, float64, float64, '
+                 'float64)', cache=True)
+def _still_water_speed(h_ft, from_x, from_y, cos_track, sin_track, c0, c1, c2
+                       ):  # pragma: no cover - compiled; tested against the model
+    """Eq. 11's V (m/s) along the track; NaN ``from_x``: no direction (head seas)."""
+    cos_rel = 1.0 if from_x != from_x else from_x * cos_track + from_y * sin_track
+    v = (c0 - (c1 + c2 * cos_rel) * h_ft) * KN_MS
+    return v if math.isfinite(v) else 0.0
+
+
+def still_water_speed(model, hs_m, from_x, from_y, track):
+    """
+    Return eq. 11's V (m/s) along ``track`` (rad) with no current, broadcasting.
+
+    ``model`` a :class:`~ship_routing.sea.speed_models.ContinuousWaveModel`;
+    ``hs_m`` (>= 0) and the unit vector the waves come from, ``(from_x,
+    from_y)`` (NaN where the direction is undefined: head seas), at the
+    positions; ``track`` broadcasting against them (its cosine and sine are
+    taken at its own shape: a few directions at many positions take a few).
+    The same V as ``model.speed(hs_m, atan2(from_y, from_x) − track)`` to
+    round-off; 0 where V is not finite.
+    """
+    track = np.asarray(track, dtype=float)
+    return _still_water_speed(np.asarray(hs_m, dtype=float) / FT_M, from_x, from_y,
+                              np.cos(track), np.sin(track), float(model.c0_kn),
+                              float(model.c1_kn_per_ft), float(model.c2_kn_per_ft))

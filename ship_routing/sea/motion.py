@@ -293,13 +293,13 @@ class Sea:
                 c_perp = np.where(finite, c_perp, 0.0)
 
         # Waves: height and the direction they come from.  Hamilton's eq. 11 with no
-        # current depends on rel through cos(rel) alone: cos(from)·cos(φ) + sin(from)·sin(φ)
-        # from the waves' unit vector and the track as given (a few directions at many
-        # positions, the graph's pattern, take the cosines of the directions alone);
-        # numpy's float64 arctan2 and cosine, about 10 ns a value each, were most of a call.
-        by_cosine = self.currents is None and self.fixed_heading is None and \
+        # current is priced by one compiled pass (heading_kernel.still_water_speed:
+        # cos(rel) from the waves' unit vector and the track as given, no angle taken);
+        # numpy's float64 arctan2 and cosine, about 10 ns a value each, and the dozen
+        # array operations of the general path were most of a planner's call.
+        compiled = self.currents is None and self.fixed_heading is None and \
             type(self.ship) is speed_models.ContinuousWaveModel
-        from_unit = from_angle = None
+        still = from_angle = defined = None
         if self.waves is None:
             hs = None
         else:
@@ -334,11 +334,14 @@ class Sea:
                     defined = np.hypot(dx, dy) >= UNDEFINED_DIRECTION
                     if defined.all():
                         defined = None
-                if by_cosine and defined is None:
-                    # Eq. 11 needs cos(rel) only: from the unit vector the waves come
-                    # from, (cos, sin)(from) = −(dx, dy)/|d|, without an angle.
-                    inv = -1.0 / np.sqrt(squared)
-                    from_unit = (dx * inv, dy * inv)
+                if compiled:
+                    # The unit vector the waves come from (NaN: no direction, head seas).
+                    if defined is None:
+                        inv = -1.0 / np.sqrt(squared)
+                    else:
+                        inv = np.where(defined, -1.0 / np.sqrt(np.where(defined, squared, 1.0)),
+                                       np.nan)
+                    still = (dx * inv, dy * inv)
                 else:
                     from_angle = np.arctan2(-dy, -dx)
             # hs, from_angle and defined stay at the positions' shape: rel and the speed
@@ -347,19 +350,13 @@ class Sea:
         if self.land is not None:
             ok &= ~np.broadcast_to(np.asarray(self.land.is_land(x, y), dtype=bool), x.shape)
 
-        def water_speed(heading, narrow_heading=None):
+        def water_speed(heading):
             if hs is None:
                 return np.full(shape, float(self.ship.calm_speed_ms))
-            if from_unit is not None:
-                # rel = from − heading by the angle-sum identity (heading = the narrow track).
-                cos_rel = from_unit[0] * np.cos(narrow_heading)
-                cos_rel = cos_rel + from_unit[1] * np.sin(narrow_heading)
-                vel = _to(np.asarray(self.ship.speed_cos(hs, cos_rel), dtype=float), shape)
-            else:
-                judged = heading if self.fixed_heading is None else self.fixed_heading
-                rel = from_angle - judged if defined is None else \
-                    np.where(defined, from_angle - judged, 0.0)
-                vel = np.asarray(self.ship.speed(hs, rel), dtype=float)
+            judged = heading if self.fixed_heading is None else self.fixed_heading
+            rel = from_angle - judged if defined is None else \
+                np.where(defined, from_angle - judged, 0.0)
+            vel = np.asarray(self.ship.speed(hs, rel), dtype=float)
             finite = np.isfinite(vel)
             if vel.shape == shape and vel.flags.writeable and finite.all():
                 return vel                          # the model's own fresh array
@@ -401,9 +398,15 @@ class Sea:
             # No current (Hamilton's Case 2): α = φ exactly and G = V(φ), the same
             # values _solve_heading and V·cos(α − φ) + c∥ give, without the work.
             heading = track_safe
-            narrow_safe = narrow if from_unit is None or np.isfinite(narrow).all() else \
-                np.where(np.isfinite(narrow), narrow, 0.0)
-            speed = ground = water_speed(track_safe, narrow_safe)   # finite: water_speed says so
+            if still is not None:
+                if (hs < 0.0).any():
+                    speed_models.ContinuousWaveModel.speed(self.ship, hs, 0.0)    # refuses
+                narrow_safe = narrow if np.isfinite(narrow).all() else \
+                    np.where(np.isfinite(narrow), narrow, 0.0)
+                speed = ground = _to(heading_kernel.still_water_speed(
+                    self.ship, hs, still[0], still[1], narrow_safe), shape)
+            else:
+                speed = ground = water_speed(track_safe)    # finite: water_speed says so
             ok &= (ground > 0.0) & (speed > self.min_speed_ms)
             water = speed
         else:

@@ -19,7 +19,7 @@ height (no sea-state data) gives a NaN speed; a negative one is refused.
 
 import numpy as np
 
-from ship_routing.units import KN_MS, kn_to_ms, m_to_ft
+from ship_routing.units import kn_to_ms, m_to_ft
 from ship_routing.validation import finite
 
 #: Hamilton (1961) continuous-model coefficients (c0 kn, c1 kn/ft, c2 kn/ft).
@@ -124,27 +124,6 @@ class ContinuousWaveModel:
         h_ft = _height_ft(hs_m)
         v_kn = self.c0_kn - (self.c1_kn_per_ft + self.c2_kn_per_ft * np.cos(rel)) * h_ft
         return kn_to_ms(v_kn)
-
-    def speed_cos(self, hs_m, cos_rel):
-        """
-        Return V (m/s) from the cosine of the relative direction (eq. 11, as ``speed``).
-
-        ``speed(hs_m, rel)`` equals this with ``cos_rel = cos(rel)``: eq. 11
-        depends on the relative direction through its cosine alone, which
-        :class:`ship_routing.sea.motion.Sea` gives from the waves' unit vector
-        and the track (no angle taken).  Broadcasts; in place on the broadcast
-        array (the graph's many positions times directions).
-        """
-        h_ft = _height_ft(hs_m)
-        v = np.asarray(self.c2_kn_per_ft * np.asarray(cos_rel, dtype=float))   # 0-d: an array
-        v += self.c1_kn_per_ft
-        if np.shape(h_ft) == v.shape:
-            v *= h_ft
-        else:
-            v = v * h_ft
-        np.subtract(self.c0_kn, v, out=v)                     # V in knots
-        v *= KN_MS
-        return v
 
     def speed_slope(self, hs_m, rel):
         """
