@@ -208,11 +208,23 @@ class CurvedFrame:
 
     def point(self, s):
         """Return C(s) as an array (..., 2) of chart metres."""
-        return self._curve(s)[0]
+        s = np.asarray(s, dtype=float)
+        if self._frame is not None:
+            return self._curve(s)[0]
+        c = np.clip(s, 0.0, self.length_m)
+        pos = self._spline(c)
+        beyond = (s - c)[..., None]
+        if np.any(beyond != 0.0):           # straight on along the end tangent
+            d1 = self._d1(c)
+            unit = d1 / np.hypot(d1[..., 0], d1[..., 1])[..., None]
+            pos = pos + beyond * unit
+        return pos
 
     def tangent(self, s):
         """Return the unit tangent T(s) (..., 2)."""
-        d1 = self._curve(s)[1]
+        s = np.asarray(s, dtype=float)
+        d1 = self._curve(s)[1] if self._frame is not None else \
+            self._d1(np.clip(s, 0.0, self.length_m))
         return d1 / np.hypot(d1[..., 0], d1[..., 1])[..., None]
 
     def normal(self, s):
