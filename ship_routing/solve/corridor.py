@@ -16,7 +16,7 @@ polyline gives exactly the chord's frame (``s = ξ``, η = η).
 """
 
 import numpy as np
-from scipy.interpolate import CubicSpline
+from scipy.interpolate import CubicSpline, make_interp_spline
 from scipy.ndimage import gaussian_filter1d
 from scipy.spatial import cKDTree
 
@@ -153,7 +153,7 @@ class CurvedFrame:
         q = line + resid
         keep = np.concatenate(([True], np.hypot(*np.diff(q, axis=0).T) > 1e-9 * du))
         u, q = u[keep], q[keep]
-        first = CubicSpline(u, q, axis=0)
+        first = make_interp_spline(u, q, k=3, axis=0)     # not-a-knot, as CubicSpline's
         # Arc length by 5-point Gauss–Legendre on every interval (the spline is a cubic).
         gx, gw = _GX5, _GW5
         a, b = u[:-1, None], u[1:, None]
@@ -179,10 +179,12 @@ class CurvedFrame:
         # points Δs > π·h apart along the curve are more than cos·Δs > 2h apart along
         # the chord, so no far part comes within 2h and h stands.
         cos_chord = (d1 @ along) / np.hypot(*d1.T)
-        k = np.unique(np.linspace(0, dense.size - 1, min(dense.size, GLOBAL_POINTS)).astype(int))
-        ss, pp = dense[k], pts_dense[k]
-        far = np.abs(ss[:, None] - ss[None, :]) > np.pi * min(half, self.length_m) \
-            if float(cos_chord.min()) < 2.0 / np.pi else np.zeros((1, 1), dtype=bool)
+        far = np.zeros((1, 1), dtype=bool)
+        if float(cos_chord.min()) < 2.0 / np.pi:
+            k = np.unique(np.linspace(0, dense.size - 1,
+                                      min(dense.size, GLOBAL_POINTS)).astype(int))
+            ss, pp = dense[k], pts_dense[k]
+            far = np.abs(ss[:, None] - ss[None, :]) > np.pi * min(half, self.length_m)
         if far.any():
             dist = np.hypot(pp[:, None, 0] - pp[None, :, 0], pp[:, None, 1] - pp[None, :, 1])
             spacing = float(np.max(np.diff(ss))) if ss.size > 1 else 0.0
