@@ -561,6 +561,12 @@ def test_the_dense_check_uses_check_step_m_and_each_legs_start_time():
     assert r.feasible.tolist() == [True, False, False]
     assert voyage.sail(_Gated(t_star=1000.0), xy,
                        departure_time_s=1000.0).feasible.tolist() == [False, True, True]
+    # dense_check=False leaves the samples to the caller: only the answer's own nodes count.
+    xy = np.array([[0.0, 0.0], [0.0, 10.0], [10.0, 10.0]])
+    free = voyage.sail(_Gated(), xy, check_step_m=0.05, dense_check=False)
+    assert free.feasible.tolist() == [True, True] and free.travel_time_s == pytest.approx(20.0)
+    walled = voyage.sail(_Gated(wall=True), xy, dense_check=False)
+    assert walled.feasible.tolist() == [True, False]
 
 
 def test_a_repeated_waypoint_is_a_leg_of_no_time():

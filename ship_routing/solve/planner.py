@@ -373,11 +373,10 @@ def _plan_on_corridors(sea, stations, *, case, spacing_m, n_legs, tol_m, max_ite
     # A sea that provably does not change is sailed without the integrator's time probe.
     static = True if polish.is_static(sea) else None
     gc_xy = np.column_stack([np.linspace(start[i], goal[i], k + 1) for i in (0, 1)])
+    # (Its legs are checked densely by the integrator: +inf if one is not navigable.)
     great_circle = voyage.sail(sea, gc_xy, departure_time_s=departure_time_s,
                                case=case, chord_bearing=frame0.bearing, static=static)
-    gc_ok = legs.segments_navigable(sea, chord_xy[:-1, 0], chord_xy[:-1, 1], chord_xy[1:, 0],
-                                    chord_xy[1:, 1], departure_time_s).all()
-    gc_time = float(great_circle.travel_time_s) if gc_ok else float('inf')
+    gc_time = float(great_circle.travel_time_s)
     # The great circle's sailed time is its first estimate's (one chart line at one
     # course): when it is START_MARGIN slower than another start's, its corridor is not
     # built at all.
@@ -439,19 +438,23 @@ def _plan_on_corridors(sea, stations, *, case, spacing_m, n_legs, tol_m, max_ite
     feasible_names = [n for n in solved if solved[n].feasible] or list(solved)
     best_name = min(feasible_names, key=lambda n: solved[n].travel_time_s)
     best = solved[best_name]
+    # The legs are checked densely below (sailable: navigable and the course held).
     sailed = voyage.sail(sea, best.xy, departure_time_s=departure_time_s, case=case,
-                         chord_bearing=frame0.bearing, static=static)
+                         chord_bearing=frame0.bearing, static=static, dense_check=False)
     xy = np.asarray(best.xy, dtype=float)
     along, offset = frame0.from_chart(xy[:, 0], xy[:, 1])
     imax = int(np.argmax(np.abs(offset)))
-    ok = bool(np.all(sailed.feasible)) and bool(best.feasible) and \
-        bool(legs.segments_sailable(sea, xy[:-1, 0], xy[:-1, 1], xy[1:, 0], xy[1:, 1],
-                                    departure_time_s + sailed.eta_s[:-1],
-                                    track=frame0.bearing if case == 1 else None).all())
+    sailable = legs.segments_sailable(sea, xy[:-1, 0], xy[:-1, 1], xy[1:, 0], xy[1:, 1],
+                                      departure_time_s + sailed.eta_s[:-1],
+                                      track=frame0.bearing if case == 1 else None)
+    eta_s = np.array(sailed.eta_s, dtype=float)
+    if not sailable.all():
+        eta_s[np.flatnonzero(~sailable)[0] + 1:] = np.inf     # as the integrator marks them
+    ok = bool(np.all(sailed.feasible)) and bool(best.feasible) and bool(sailable.all())
     warnings = []
     held = getattr(sea, 'held_outside', None)
-    if callable(held) and np.all(np.isfinite(sailed.eta_s)) and \
-            held(departure_time_s + np.asarray(sailed.eta_s)):
+    if callable(held) and np.all(np.isfinite(eta_s)) and \
+            held(departure_time_s + eta_s):
         warnings.append('the voyage outlasts a forecast: its last slab was held')
     others = ', '.join('%s %+.6g s' % (n, solved[n].travel_time_s - best.travel_time_s)
                        for n in solved if n != best_name)
@@ -466,7 +469,7 @@ def _plan_on_corridors(sea, stations, *, case, spacing_m, n_legs, tol_m, max_ite
     n = xy.shape[0] - 1
     return Route(
         xy=xy, along_m=np.asarray(along, dtype=float), offset_m=np.asarray(offset, dtype=float),
-        eta_s=np.asarray(sailed.eta_s, dtype=float),
+        eta_s=eta_s,
         heading=np.append(sailed.heading, sailed.heading[-1]),
         course=np.append(sailed.course, sailed.course[-1]),
         ground_speed_ms=np.asarray(sailed.ground_speed_ms, dtype=float),

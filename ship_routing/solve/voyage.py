@@ -301,7 +301,7 @@ def _split_levels(error, parent_error, parent_levels, tol, share, room):
 
 def sail(sea, xy, *, departure_time_s=0.0, case=2, chord_bearing=None, rtol=DEFAULT_RTOL,
          max_depth=DEFAULT_MAX_DEPTH, max_passes=DEFAULT_MAX_PASSES, static=None,
-         check_step_m=None):
+         check_step_m=None, dense_check=True):
     """
     Return the :class:`Sailed` route ``xy`` (N+1, 2) chart metres, SPEC §3.1 last paragraph.
 
@@ -316,6 +316,9 @@ def sail(sea, xy, *, departure_time_s=0.0, case=2, chord_bearing=None, rtol=DEFA
     infeasible sea at any node (or, for a medium with ``navigable``, at any
     dense sample ``check_step_m`` apart, :mod:`ship_routing.solve.legs`)
     takes +inf; the legs after it are timed as if it took no time.
+    ``dense_check`` False leaves the dense samples to the caller (the
+    planner checks its legs by :func:`ship_routing.solve.legs.segments_sailable`,
+    a stricter test, right after).
     """
     xy, case, asked, course, t0, rtol = _route(
         xy, case, chord_bearing, departure_time_s, rtol)
@@ -465,11 +468,12 @@ def sail(sea, xy, *, departure_time_s=0.0, case=2, chord_bearing=None, rtol=DEFA
 
     return _result(sea, xy, case, asked, course, t0, leg, a, h, chord, psi, inv_k, value,
                    error, slope, t_eval, is_static, evaluations, calls, passes, converged,
-                   check_step_m)
+                   check_step_m, dense_check)
 
 
 def _result(sea, xy, case, asked, course, t0, leg, a, h, chord, psi, inv_k, value, error,
-            slope, t_eval, is_static, evaluations, calls, passes, converged, check_step_m):
+            slope, t_eval, is_static, evaluations, calls, passes, converged, check_step_m,
+            dense_check=True):
     """Assemble the :class:`Sailed` from the final intervals."""
     n = course.size
     finite = np.isfinite(value)
@@ -479,7 +483,7 @@ def _result(sea, xy, case, asked, course, t0, leg, a, h, chord, psi, inv_k, valu
     leg_time = np.bincount(leg, weights=now, minlength=n)
     feasible = np.isfinite(leg_time)
     # Dense check of navigability (land, boxes, data) for media that offer it.
-    if callable(getattr(sea, 'navigable', None)):
+    if dense_check and callable(getattr(sea, 'navigable', None)):
         leg_start = np.concatenate(([0.0], np.cumsum(np.where(feasible, leg_time, 0.0))))
         nav = legs_mod.segments_navigable(sea, xy[:-1, 0], xy[:-1, 1], xy[1:, 0], xy[1:, 1],
                                           t0 + leg_start[:-1], step_m=check_step_m)
