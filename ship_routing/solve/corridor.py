@@ -16,7 +16,7 @@ polyline gives exactly the chord's frame (``s = ξ``, η = η).
 """
 
 import numpy as np
-from scipy.interpolate import CubicSpline, make_interp_spline
+from scipy.interpolate import CubicSpline
 from scipy.ndimage import gaussian_filter1d
 from scipy.spatial import cKDTree
 
@@ -153,7 +153,7 @@ class CurvedFrame:
         q = line + resid
         keep = np.concatenate(([True], np.hypot(*np.diff(q, axis=0).T) > 1e-9 * du))
         u, q = u[keep], q[keep]
-        first = make_interp_spline(u, q, k=3, axis=0)     # not-a-knot, as CubicSpline's
+        first = CubicSpline(u, q, axis=0)
         # Arc length by 5-point Gauss–Legendre on every interval (the spline is a cubic).
         gx, gw = _GX5, _GW5
         a, b = u[:-1, None], u[1:, None]
