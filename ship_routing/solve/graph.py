@@ -774,7 +774,7 @@ def build(sea, start_xy, goal_xy, *, case=2, departure_time_s=0.0, spacing_m=Non
     # the goal; pair (a, b) of half-direction d is the edge a -> b in slot d and b -> a in
     # slot d + half, priced by the trapezoid of its end nodes' ψ.  The kept slots read in
     # row order are the CSR rows of the lattice nodes, written by one compiled pass
-    # (_assemble_kernel); the start's edges follow.
+    # (_assemble_kernel) into room for every existing slot; the start's edges follow.
     from_start = sp_tail == source
     to_goal = ~from_start
     exists = np.zeros((ndir + 1, n), dtype=np.bool_)
@@ -788,16 +788,19 @@ def build(sea, start_xy, goal_xy, *, case=2, departure_time_s=0.0, spacing_m=Non
     length = np.array([h * math.hypot(*fan_off[d % half]) for d in range(ndir)])
     step_of = np.append(fan_off[:, 1] * lat.nx + fan_off[:, 0], 0).astype(np.int64)
     counts = np.zeros(n + 2, dtype=np.int64)
-    n_lattice = _count_kernel(exists, psi, length, step_of, goal_cost, case == 2, counts)
     start_cost = _fifo(sp_cost[:, from_start], times)
     start_keep = np.isfinite(start_cost).any(axis=0)
     n_start = int(start_keep.sum())
-    delay = np.empty((m, n_lattice + n_start))
-    heads = np.empty(n_lattice + n_start, dtype=np.int64)
-    _assemble_kernel(exists, psi, length, step_of, goal_cost, case == 2, times, target,
-                     delay, heads)
-    delay[:, n_lattice:] = start_cost[:, start_keep]
-    heads[n_lattice:] = sp_head[from_start][start_keep]
+    # Room for every slot that exists; the pass keeps those feasible at some sample.
+    room = int(np.count_nonzero(exists)) + n_start
+    delay = np.empty((m, room))
+    heads = np.empty(room, dtype=np.int64)
+    n_lattice = _assemble_kernel(exists, psi, length, step_of, goal_cost, case == 2, times,
+                                 target, delay, heads, counts)
+    kept = n_lattice + n_start
+    delay[:, n_lattice:kept] = start_cost[:, start_keep]
+    heads[n_lattice:kept] = sp_head[from_start][start_keep]
+    delay, heads = np.ascontiguousarray(delay[:, :kept]), heads[:kept]
     counts[source] = n_start
     indptr = np.zeros(n + 3, dtype=np.int64)
     np.cumsum(counts, out=indptr[1:])
@@ -820,31 +823,14 @@ def _edge_cost(psi, length, step_of, goal_cost, case2, u, d, k):
 
 
 @numba.njit(cache=True)
-def _count_kernel(exists, psi, length, step_of, goal_cost, case2, counts):
-    """Write each node's number of kept edges to ``counts``; return their sum."""
-    slots, n = exists.shape
-    m = psi.shape[0]
-    total = 0
-    for u in range(n):
-        for d in range(slots):
-            if not exists[d, u]:
-                continue
-            for k in range(m):
-                if np.isfinite(_edge_cost(psi, length, step_of, goal_cost, case2, u, d, k)):
-                    counts[u] += 1
-                    total += 1
-                    break
-    return total
-
-
-@numba.njit(cache=True)
 def _assemble_kernel(exists, psi, length, step_of, goal_cost, case2, times, target, delay,
-                     heads):
+                     heads, counts):
     """
     Write the kept lattice edges' heads and FIFO delays in CSR order (rows u, then slot).
 
     An edge is kept when it is feasible at some time sample; its delays are
     made FIFO as :func:`_fifo` does (arrivals a running minimum from the end).
+    ``counts[u]`` gets node u's number of kept edges; return their sum.
     """
     slots, n = exists.shape
     m = psi.shape[0]
@@ -870,7 +856,9 @@ def _assemble_kernel(exists, psi, length, step_of, goal_cost, case2, times, targ
                     best = arrival
                 delay[k, at] = best - times[k]
             heads[at] = target if d == ndir else u + step_of[d]
+            counts[u] += 1
             at += 1
+    return at
 
 
 # --- the kernel ----------------------------------------------------------------------
