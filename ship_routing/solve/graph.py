@@ -701,16 +701,18 @@ def build(sea, start_xy, goal_xy, *, case=2, departure_time_s=0.0, spacing_m=Non
     nav = legs.navigable_points(sea, nodes[:, 0], nodes[:, 1], departure)
     ndir = len(fan_off)
     half = ndir // 2
-    ii = np.arange(n) % lat.nx
-    jj = np.arange(n) // lat.nx
+    nav2 = nav.reshape(lat.ny, lat.nx)
     pairs = []                          # per half-direction: (tails, heads) navigable
     for d in range(half):
         di, dj = (int(v) for v in fan_off[d])
-        ok = (ii + di >= 0) & (ii + di < lat.nx) & (jj + dj < lat.ny) & nav
-        a = np.flatnonzero(ok)
-        b = a + dj * lat.nx + di
-        a, b = a[nav[b]], b[nav[b]]
-        pairs.append((a, b))
+        # Tails (j, i) and heads (j + dj, i + di) both on the lattice and navigable, in
+        # row-major order of the tail.
+        i0, i1 = max(0, -di), min(lat.nx, lat.nx - di)
+        j0, j1 = max(0, -dj), min(lat.ny, lat.ny - dj)
+        both = nav2[j0:j1, i0:i1] & nav2[j0 + dj:j1 + dj, i0 + di:i1 + di]
+        rows, cols = np.nonzero(both)
+        a = (rows + j0) * lat.nx + (cols + i0)
+        pairs.append((a, a + (dj * lat.nx + di)))
     pairs = _navigable_pairs(sea, lat, fan_off[:half], pairs, departure, scale)
 
     # Start and goal connectors and the direct edge.
