@@ -790,3 +790,14 @@ def test_inside_points_keep_their_own_samples_beside_outside_and_non_finite_ones
     out = timed.made_good(np.zeros(3), np.zeros(3), 0.0, np.array([0.0, np.inf, 150.0]))
     assert out.feasible.tolist() == [True, False, True]
     np.testing.assert_allclose(out.ground_speed, [V, 0.0, V + 1.5], rtol=1e-15)
+
+
+def test_the_answer_never_shares_memory_with_the_callers_track():
+    """The heading (α = φ with no current) is a fresh array, track broadcast or not."""
+    sea = Sea(EQ13, waves=HamiltonSea(20.0))
+    x = np.linspace(0.0, nm_to_m(4800.0), 6)
+    for track in (np.linspace(-1.0, 1.0, 6), np.array([0.3]), np.linspace(-1.0, 1.0, 4)[:, None]):
+        out = sea.made_good(x, 0.0 * x, track)
+        assert not np.may_share_memory(out.heading, track)
+        assert not np.may_share_memory(out.ground_speed, out.water_speed)
+        np.testing.assert_array_equal(out.heading, np.broadcast_to(track, out.heading.shape))

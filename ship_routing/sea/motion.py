@@ -433,8 +433,11 @@ class Sea:
             k = np.ones(x.shape) if k is None else np.where(inside, k, 1.0)
             scale = np.broadcast_to(k, shape)
         if ok.all():
-            # Every point feasible (the usual case): fresh copies, as np.where makes.
-            ground_out, heading_out = np.array(ground, copy=True), np.array(heading, copy=True)
+            # Every point feasible (the usual case): fresh copies, as np.where makes (the
+            # heading needs none when it is this call's own broadcast of the track).
+            ground_out = np.array(ground, copy=True)
+            heading_out = heading if heading is not narrow and \
+                not np.may_share_memory(heading, narrow) else np.array(heading, copy=True)
         else:
             ground_out, heading_out = np.where(ok, ground, 0.0), np.where(ok, heading, track)
         return SpeedMadeGood(

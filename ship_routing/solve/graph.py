@@ -760,8 +760,11 @@ def build(sea, start_xy, goal_xy, *, case=2, departure_time_s=0.0, spacing_m=Non
     else:
         psi_nav = psi0[np.newaxis]
     m = times.size
-    psi = np.full((m, yaw.shape[0], n), np.inf)
-    psi[:, :, idx] = psi_nav
+    if idx.size == n:
+        psi = np.ascontiguousarray(psi_nav)          # every node navigable
+    else:
+        psi = np.full((m, yaw.shape[0], n), np.inf)
+        psi[:, :, idx] = psi_nav
     lap('pricing')
     _check_cancel(cancel)
 
