@@ -388,31 +388,48 @@ class _Problem:
             ok = fin[0] & fin[plus] & fin[minus]
             return np.where(ok, (val[plus] - 2.0 * c + val[minus]) / (step * step), 0.0)
 
-        da, ok_a = slope(1, 2, h)
-        db, ok_b = slope(3, 4, h)
         k = 1 if same else 5                     # rows of the Hessian's axis points
-        daa = curvature(k, k + 1, hh)
-        dbb = curvature(k + 2, k + 3, hh)
-        cross = fin[m - 4] & fin[m - 3] & fin[m - 2] & fin[m - 1]
-        dab = np.where(cross, (val[m - 4] - val[m - 3] - val[m - 2] + val[m - 1])
-                       / (4.0 * hh * hh), 0.0)
+        everywhere = bool(fin.all())
+        if everywhere:
+            # Every stencil point priced (the usual case): the central differences, as
+            # the masked forms below give them, without the masks.
+            da = (val[1] - val[2]) / (2.0 * h)
+            db = (val[3] - val[4]) / (2.0 * h)
+            daa = (val[k] - 2.0 * c + val[k + 1]) / (hh * hh)
+            dbb = (val[k + 2] - 2.0 * c + val[k + 3]) / (hh * hh)
+            dab = (val[m - 4] - val[m - 3] - val[m - 2] + val[m - 1]) / (4.0 * hh * hh)
+        else:
+            da, ok_a = slope(1, 2, h)
+            db, ok_b = slope(3, 4, h)
+            daa = curvature(k, k + 1, hh)
+            dbb = curvature(k + 2, k + 3, hh)
+            cross = fin[m - 4] & fin[m - 3] & fin[m - 2] & fin[m - 1]
+            dab = np.where(cross, (val[m - 4] - val[m - 3] - val[m - 2] + val[m - 1])
+                           / (4.0 * hh * hh), 0.0)
+        g = np.zeros(n + 1)
+        diag = np.zeros(n + 1)
         if self.static:
-            dt = np.zeros(n)
+            # μ = 1 (no leg's time depends on when it starts).
+            g[1:] += db
+            g[:-1] += da
+            diag[1:] += dbb
+            diag[:-1] += daa
+            off = dab
         else:
             dt = (val[m] - val[m + 1]) / (2.0 * ht)
             dt = np.where(np.isfinite(dt), dt, 0.0)
-        # Adjoint: mu[k] = dT/dt_k, mu[N] = 1, mu[i-1] = mu[i](1 + dτ_i/dt_{i-1}).
-        mu = np.ones(n + 1)
-        mu[:-1] = np.cumprod((1.0 + dt)[::-1])[::-1]
-        g = np.zeros(n + 1)
-        g[1:] += mu[1:] * db          # leg k ends at station k: μ_k ∂τ_k/∂η_k
-        g[:-1] += mu[1:] * da         # leg k+1 starts at station k: μ_{k+1} ∂τ_{k+1}/∂η_k
-        diag = np.zeros(n + 1)
-        diag[1:] += mu[1:] * dbb
-        diag[:-1] += mu[1:] * daa
-        off = mu[1:] * dab
+            # Adjoint: mu[k] = dT/dt_k, mu[N] = 1, mu[i-1] = mu[i](1 + dτ_i/dt_{i-1}).
+            mu = np.ones(n + 1)
+            mu[:-1] = np.cumprod((1.0 + dt)[::-1])[::-1]
+            g[1:] += mu[1:] * db      # leg k ends at station k: μ_k ∂τ_k/∂η_k
+            g[:-1] += mu[1:] * da     # leg k+1 starts at station k: μ_{k+1} ∂τ_{k+1}/∂η_k
+            diag[1:] += mu[1:] * dbb
+            diag[:-1] += mu[1:] * daa
+            off = mu[1:] * dab
         # A station neither of whose moves is feasible on one of its legs is held.
         blocked = np.zeros(n + 1, dtype=bool)
+        if everywhere:
+            return g, diag, off, blocked
         blocked[1:] |= ~ok_b
         blocked[:-1] |= ~ok_a
         if blocked.any():
