@@ -347,17 +347,24 @@ class _Problem:
         # Stencil legs, stacked (m, N, 2) -> (m·N, 2); then the two time stencils.
         a = p[:-1][None] + offsets[:, 0, None, None] * self.nrm[:-1][None]
         b = p[1:][None] + offsets[:, 1, None, None] * self.nrm[1:][None]
-        t0 = np.broadcast_to(etas[:-1], (m, n))
-        guess = np.broadcast_to(tau, (m, n))
-        if not self.static:
+        if self.static:
+            # The centre row is the legs' own times τ (the same points, no time): priced
+            # are the other rows only, at no particular time.
+            val = np.empty((m, n))
+            val[0] = tau
+            val[1:] = self.leg_times(a[1:].reshape(-1, 2), b[1:].reshape(-1, 2),
+                                     np.zeros((m - 1) * n)).reshape(m - 1, n)
+        else:
+            t0 = np.broadcast_to(etas[:-1], (m, n))
+            guess = np.broadcast_to(tau, (m, n))
             ht = FD_TIME_REL * max(float(np.mean(tau)), 1e-300)
             a = np.concatenate((a, p[:-1][None], p[:-1][None]))
             b = np.concatenate((b, p[1:][None], p[1:][None]))
             t0 = np.concatenate((t0, (etas[:-1] + ht)[None], (etas[:-1] - ht)[None]))
             guess = np.concatenate((guess, tau[None], tau[None]))
-        rows = a.shape[0]
-        val = self.leg_times(a.reshape(-1, 2), b.reshape(-1, 2), t0.reshape(-1),
-                             guess.reshape(-1)).reshape(rows, n)
+            rows = a.shape[0]
+            val = self.leg_times(a.reshape(-1, 2), b.reshape(-1, 2), t0.reshape(-1),
+                                 guess.reshape(-1)).reshape(rows, n)
         with np.errstate(invalid='ignore'):     # inf − inf where a stencil hits land
             return self._assemble(val, n, m, h, hh, ht if not self.static else None, same)
 
