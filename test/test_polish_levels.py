@@ -213,3 +213,23 @@ def test_gain_rtol_reaches_the_exact_phase():
     assert out.message == 'converged in time: a step lowered T by < gain_rtol'
     assert out.iterations == rough.iterations + 1
     assert 0.0 < out.travel_time_s - 4.0 < rough.travel_time_s - 4.0
+
+
+def test_a_start_already_priced_is_not_priced_again(monkeypatch):
+    """optimise(first=(T, τ, ETAs)) takes the start's price as given: one price fewer."""
+    medium, frame, s, eta = kink_problem()
+    priced = []
+    evaluate = polish._Problem.evaluate
+
+    def counted(self, *args, **kwargs):
+        priced.append(self.n)
+        return evaluate(self, *args, **kwargs)
+    monkeypatch.setattr(polish._Problem, 'evaluate', counted)
+    plain = polish.optimise(medium, frame, s, eta, case=1, max_iter=4)
+    n_plain = len(priced)
+    known = polish.travel_time(medium, frame, s, eta, case=1)
+    priced.clear()
+    given = polish.optimise(medium, frame, s, eta, case=1, max_iter=4, first=known)
+    assert len(priced) == n_plain - 1
+    np.testing.assert_array_equal(given.eta, plain.eta)
+    assert given.travel_time_s == plain.travel_time_s

@@ -354,8 +354,14 @@ def test_the_phases_run_with_the_callers_settings(spy):
                 'step_m': 0.01, 'time_rtol': 1e-10}
     optimise(medium, frame, s, eta, tol_m=1e-9, smooth_rel=0.1, fd_rel=2e-4, hess_rel=3e-2,
              gain_rtol=1e-12, linear_stop=0.9, **settings)
-    rough, fine = (c.kwargs for c in calls)
+    (rough, rough_out), (fine, _) = ((dict(c.kwargs), c.result) for c in calls)
     mean_leg = frame.length_m / 16
+    # The exact phase is handed the smoothing phase's answer already priced.
+    assert rough.pop('first') is None
+    known = fine.pop('first')
+    assert known[0] == rough_out.travel_time_s
+    np.testing.assert_array_equal(known[1], rough_out.leg_time_s)
+    np.testing.assert_array_equal(known[2], rough_out.eta_s)
     assert rough == {**settings, 'tol_m': pytest.approx(1e-2 * 0.1 * mean_leg, rel=1e-12),
                      'fd_rel': 0.1, 'hess_rel': 0.1, 'gain_rtol': polish.SMOOTH_GAIN_RTOL,
                      'linear_stop': polish.SMOOTH_LINEAR_RATIO}

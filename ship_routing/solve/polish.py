@@ -530,7 +530,7 @@ def _validate_stations(frame, s, eta0):
 def optimise(sea, frame, s, eta0, *, case=2, departure_time_s=0.0, quadrature=3, tol_m=1.852,
              max_iter=50, cancel=None, time_dependent=None, fd_rel=FD_REL, hess_rel=HESS_REL,
              max_step_m=None, step_m=None, smooth_rel=None, time_rtol=TIME_STALL_RTOL,
-             gain_rtol=None, linear_stop=None, exact=True):
+             gain_rtol=None, linear_stop=None, exact=True, first=None):
     """
     Return the :class:`Polished` route minimising the discrete T(η) on stations s.
 
@@ -566,6 +566,8 @@ def optimise(sea, frame, s, eta0, *, case=2, departure_time_s=0.0, quadrature=3,
     longer than that fraction of the one before.  A step cut by the line
     search with the exact Hessian brings back the wide one (``HESS_BACKOFF``).
     ``exact`` False (with ``smooth_rel``): return after the smoothing phase.
+    ``first``: ``(T, τ, ETAs)`` of ``eta0`` on these stations when already
+    priced (:meth:`_Problem.evaluate`'s answer; not priced again).
     """
     s, eta = _validate_stations(frame, s, eta0)
     if smooth_rel is not None and _smoothing_sees_the_sea(sea, smooth_rel * frame.length_m
@@ -576,7 +578,7 @@ def optimise(sea, frame, s, eta0, *, case=2, departure_time_s=0.0, quadrature=3,
                          max_iter=max_iter, cancel=cancel, time_dependent=time_dependent,
                          fd_rel=smooth_rel, hess_rel=smooth_rel, max_step_m=max_step_m,
                          step_m=step_m, time_rtol=time_rtol, gain_rtol=SMOOTH_GAIN_RTOL,
-                         linear_stop=SMOOTH_LINEAR_RATIO)
+                         linear_stop=SMOOTH_LINEAR_RATIO, first=first)
         if rough.feasible and not exact:
             return rough
         if rough.feasible:
@@ -585,7 +587,8 @@ def optimise(sea, frame, s, eta0, *, case=2, departure_time_s=0.0, quadrature=3,
                             tol_m=tol_m, max_iter=max_iter, cancel=cancel,
                             time_dependent=time_dependent, fd_rel=fd_rel, hess_rel=hess_rel,
                             max_step_m=max_step_m, step_m=step_m, time_rtol=time_rtol,
-                            gain_rtol=gain_rtol, linear_stop=linear_stop)
+                            gain_rtol=gain_rtol, linear_stop=linear_stop,
+                            first=(rough.travel_time_s, rough.leg_time_s, rough.eta_s))
             return Polished(**{**fine.__dict__,
                                'iterations': rough.iterations + fine.iterations,
                                'steps_m': rough.steps_m + fine.steps_m})
@@ -605,7 +608,7 @@ def optimise(sea, frame, s, eta0, *, case=2, departure_time_s=0.0, quadrature=3,
     ends[0] = ends[-1] = True
     radius = TRUST_LEGS * frame.length_m / n
     wide_hh = prob.hh
-    total, tau, etas = prob.evaluate(eta)
+    total, tau, etas = prob.evaluate(eta) if first is None else first
     nav = prob.navigable(eta, etas)
     frozen = ends.copy()
     if not (np.isfinite(total) and nav.all()):
@@ -845,6 +848,7 @@ def optimise_levels(sea, frame, s, eta0, *, factors=(16, 4, 1), min_legs=MIN_LEV
                 extra = [np.arange(idx[k], idx[k + 1]) for k in np.flatnonzero(~ok)]
                 idx = np.unique(np.concatenate([idx] + extra))
         start = eta0[idx]
+        known = None                    # the start's (T, τ, ETAs) when priced here
         if prev is not None:
             guess = np.interp(s[idx], prev.s, prev.eta)
             sub = _Problem(sea, frame, s[idx], probe.case, probe.dep, probe.u.size, static,
@@ -853,14 +857,16 @@ def optimise_levels(sea, frame, s, eta0, *, factors=(16, 4, 1), min_legs=MIN_LEV
             # towards the first estimate until navigable) only where that is no slower than
             # the first estimate itself, so the levels never make a route worse (a coarse
             # level's long legs may cut across a current band the fine legs ride).
-            first_t = sub.evaluate(start)[0]
+            known = sub.evaluate(start)
+            first_t = known[0]
             theta = 1.0
             for _ in range(8):
                 cand = start + theta * (guess - start)
-                tt, _, et = sub.evaluate(cand)
+                priced = sub.evaluate(cand)
+                tt, _, et = priced
                 if np.isfinite(tt) and sub.navigable(cand, et).all():
                     if not tt > first_t:
-                        start = cand
+                        start, known = cand, priced
                     break
                 theta *= 0.5
         level = dict(kwargs)
@@ -871,7 +877,7 @@ def optimise_levels(sea, frame, s, eta0, *, factors=(16, 4, 1), min_legs=MIN_LEV
             level['tol_m'] = max(kwargs.get('tol_m', 1.852),
                                  COARSE_TOL_REL * frame.length_m / (idx.size - 1))
             level['exact'] = COARSE_EXACT
-        prev = optimise(sea, frame, s[idx], start, **level)
+        prev = optimise(sea, frame, s[idx], start, first=known, **level)
         iterations += prev.iterations
     if final_quadrature is not None and prev.feasible and \
             final_quadrature != kwargs.get('quadrature', 3) and \
