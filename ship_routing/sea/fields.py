@@ -372,6 +372,8 @@ def _flat(arr, shape):
     """
     if arr.size == 1:
         flat = arr.reshape(1).view()
+    elif arr.shape == tuple(shape):
+        flat = np.ascontiguousarray(arr).reshape(-1).view()
     else:
         flat = np.ascontiguousarray(np.broadcast_to(arr, shape)).reshape(-1).view()
     flat.flags.writeable = False

@@ -141,7 +141,7 @@ class Sea:
         contains = getattr(field, 'contains', None)
         if self.outside == 'raise' or field is None or contains is None:
             return None
-        return np.broadcast_to(np.asarray(contains(x, y), dtype=bool), x.shape)
+        return _view(np.asarray(contains(x, y), dtype=bool), x.shape)
 
     @staticmethod
     def _sample(field, x, y, t, inside):
@@ -181,18 +181,18 @@ class Sea:
         ok = np.isfinite(x) & np.isfinite(y) & np.isfinite(t)
         for field in self._fields():
             if hasattr(field, 'contains'):
-                ok &= np.broadcast_to(np.asarray(field.contains(x, y), dtype=bool), x.shape)
+                ok &= _view(np.asarray(field.contains(x, y), dtype=bool), x.shape)
         if self.waves is not None and ok.any():
             xs, ys, ts = (a if ok.all() else np.where(ok, a, a[ok].flat[0]) for a in (x, y, t))
             if isinstance(self.waves, fields.WaveField):
                 ok &= self.waves.has_data(xs, ys, ts, hold_time=True)
             else:
                 hs = np.asarray(_held_sample(self.waves, xs, ys, ts).hs, dtype=float)
-                ok &= np.broadcast_to(np.isfinite(hs), x.shape)
+                ok &= _view(np.isfinite(hs), x.shape)
         if self.land is not None and ok.any():
-            ok &= ~np.broadcast_to(np.asarray(self.land.is_land(np.where(ok, x, 0.0),
-                                                                np.where(ok, y, 0.0)),
-                                              dtype=bool), x.shape)
+            ok &= ~_view(np.asarray(self.land.is_land(np.where(ok, x, 0.0),
+                                                      np.where(ok, y, 0.0)),
+                                    dtype=bool), x.shape)
         return ok
 
     def bounds(self):
@@ -268,7 +268,7 @@ class Sea:
         # +inf): not navigable there, never an exception (issue #7).
         where_ok = np.isfinite(x + y + t)
         if not where_ok.all():
-            ok = ok & np.broadcast_to(where_ok, shape)
+            ok = ok & _view(where_ok, shape)
             x, y, t = (np.where(where_ok, a, 0.0) for a in (x, y, t))
 
         # Currents, split along and across the track.
@@ -282,8 +282,8 @@ class Sea:
             c_perp = np.zeros(shape)
             cur = self._sample(self.currents, x, y, t, inside)
             if cur is not None:
-                u = np.where(inside, np.broadcast_to(cur.u, x.shape), 0.0)
-                v = np.where(inside, np.broadcast_to(cur.v, x.shape), 0.0)
+                u = np.where(inside, _view(cur.u, x.shape), 0.0)
+                v = np.where(inside, _view(cur.v, x.shape), 0.0)
                 cos_t, sin_t = np.cos(track_safe), np.sin(track_safe)
                 c_par = u * cos_t + v * sin_t
                 c_perp = -u * sin_t + v * cos_t
@@ -348,7 +348,7 @@ class Sea:
             # model broadcast them against the heading (the same values, no views).
 
         if self.land is not None:
-            ok &= ~np.broadcast_to(np.asarray(self.land.is_land(x, y), dtype=bool), x.shape)
+            ok &= ~_view(np.asarray(self.land.is_land(x, y), dtype=bool), x.shape)
 
         def water_speed(heading):
             if hs is None:
@@ -360,7 +360,7 @@ class Sea:
             finite = np.isfinite(vel)
             if vel.shape == shape and vel.flags.writeable and finite.all():
                 return vel                          # the model's own fresh array
-            return np.where(finite, np.broadcast_to(vel, shape), 0.0)
+            return np.where(finite, _view(vel, shape), 0.0)
 
         def water_speed_at(where):
             # V(heading) at the flat indices ``where`` of the broadcast shape only (the
@@ -428,10 +428,10 @@ class Sea:
             inside = self._inside(self.chart_scale, x, y)
             if inside is None:
                 inside = np.ones(x.shape, dtype=bool)
-            ok &= np.broadcast_to(inside, shape)
+            ok &= _view(inside, shape)
             k = self._sample(self.chart_scale, x, y, t, inside)
             k = np.ones(x.shape) if k is None else np.where(inside, k, 1.0)
-            scale = np.broadcast_to(k, shape)
+            scale = _view(k, shape)
         if ok.all():
             # Every point feasible (the usual case): fresh copies, as np.where makes (the
             # heading needs none when it is this call's own broadcast of the track).
@@ -465,6 +465,11 @@ def _held_sample(field, x, y, t):
     if times is not None:
         t = np.clip(t, times[0], times[-1])
     return field.sample(x, y, t)
+
+
+def _view(arr, shape):
+    """Return ``arr`` broadcast to ``shape`` (read it only): itself when it has that shape."""
+    return arr if np.shape(arr) == shape else np.broadcast_to(arr, shape)
 
 
 def _to(arr, shape):
@@ -536,8 +541,8 @@ def _compiled_heading(model, hs, from_angle, defined, track, c_perp, ok, shape, 
     Return (heading, V(heading), ok) of the broadcast ``shape``.
     """
     def flat(a, dtype=float):
-        return np.array(np.broadcast_to(a, shape), dtype=dtype).reshape(-1)   # writable
-    speed = np.array(np.broadcast_to(water_speed(track), shape), dtype=float).reshape(-1)
+        return np.array(_view(a, shape), dtype=dtype).reshape(-1)   # writable
+    speed = np.array(_view(water_speed(track), shape), dtype=float).reshape(-1)
     heading = flat(track)
     pending = flat(ok & (c_perp != 0.0), bool)
     fallback = heading_kernel.solve(
@@ -620,8 +625,8 @@ def _bisect(water_speed_at, track, c_perp, ok, pending, heading, speed):
     """
     where = np.flatnonzero(pending)
     speed_w = water_speed_at(where)
-    tr = np.broadcast_to(track, pending.shape).reshape(-1)[where]
-    cp = np.broadcast_to(c_perp, pending.shape).reshape(-1)[where]
+    tr = _view(track, pending.shape).reshape(-1)[where]
+    cp = _view(c_perp, pending.shape).reshape(-1)[where]
     deltas = np.linspace(-0.5 * np.pi, 0.5 * np.pi, _SCAN_POINTS)
     v_scan = np.stack([speed_w(tr + d) for d in deltas])
     f_scan = v_scan * np.sin(deltas)[:, None] + cp
@@ -632,8 +637,8 @@ def _bisect(water_speed_at, track, c_perp, ok, pending, heading, speed):
     k = np.argmax(score, axis=0)
     bracketed = crossing.any(axis=0)
     ok = np.array(ok, dtype=bool, copy=True)
-    heading = np.array(np.broadcast_to(heading, pending.shape), dtype=float, copy=True)
-    speed = np.array(np.broadcast_to(speed, pending.shape), dtype=float, copy=True)
+    heading = np.array(_view(heading, pending.shape), dtype=float, copy=True)
+    speed = np.array(_view(speed, pending.shape), dtype=float, copy=True)
     ok_flat, heading_flat, speed_flat = ok.reshape(-1), heading.reshape(-1), speed.reshape(-1)
     ok_flat[where[~bracketed]] = False
     if bracketed.any():
