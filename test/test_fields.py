@@ -180,6 +180,29 @@ def test_land_mask_nearest_cell():
     assert fields.LandMask([5.0], [5.0], [[1]]).is_land([5.0, 5.1], 5.0).tolist() == [True, False]
 
 
+@pytest.mark.parametrize('irregular', [False, True])
+def test_land_mask_cells_against_brute_force(irregular):
+    """Every point takes the cell of the nearest centre (ties upward), even or uneven axes."""
+    rng = np.random.default_rng(4)
+    x = np.cumsum(rng.uniform(1.0, 3.0, 12)) if irregular else np.arange(12) * 2.0
+    y = np.cumsum(rng.uniform(1.0, 3.0, 9)) if irregular else np.arange(9) * 2.0 - 5.0
+    land = rng.random((9, 12)) < 0.5
+    mask = fields.LandMask(x, y, land)
+    ex, ey = mask._x_edges, mask._y_edges
+    px = np.concatenate((rng.uniform(ex[0] - 3.0, ex[-1] + 3.0, 400), ex))      # and edges
+    py = np.concatenate((rng.uniform(ey[0] - 3.0, ey[-1] + 3.0, 400), ey[:1].repeat(ex.size)))
+    got = mask.is_land(px, py)
+    ix = np.searchsorted(ex, px, side='right') - 1
+    iy = np.searchsorted(ey, py, side='right') - 1
+    inside = (px >= ex[0]) & (px <= ex[-1]) & (py >= ey[0]) & (py <= ey[-1])
+    want = inside & land[np.clip(iy, 0, 8), np.clip(ix, 0, 11)]
+    assert got.tolist() == want.tolist()
+    assert mask.is_land(px[:400].reshape(20, 20), py[:400].reshape(20, 20)).tolist() == \
+        want[:400].reshape(20, 20).tolist()
+    with pytest.raises(ValueError, match='y must be finite, got nan'):
+        mask.is_land(1.0, np.nan)
+
+
 @pytest.mark.parametrize('args, fragment', [
     (([0, 1], [0, 1], np.ones((2, 3), dtype=bool)), r'land must have shape \(ny, nx\) = \(2, 2\)'),
     (([0, 1], [0, 1], [[0, 2], [0, 0]]), r'land must be booleans \(or 0/1\), got 2'),

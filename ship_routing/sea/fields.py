@@ -627,6 +627,35 @@ class ScalarField(_Grid):
         return self._interp(self.values, self._locate(x, y, t))
 
 
+@numba.njit(cache=True)
+def _land_cell(q, edges, step, n):
+    """
+    Return the nearest cell of ``q`` (inside the edges), clipped to ``0 … n − 1``.
+
+    Evenly spaced centres (``step`` > 0): by arithmetic, as a search of the
+    cells' edges finds it (a point on an edge belongs to the cell above);
+    otherwise that search (``side='right'``).
+    """
+    if step > 0.0:
+        k = int(math.floor((q - edges[0]) / step))
+    else:
+        k = np.searchsorted(edges, q, side='right') - 1
+    return min(max(k, 0), n - 1)
+
+
+@numba.njit(cache=True)
+def _land_kernel(x, y, land, x_edges, y_edges, x_step, y_step,
+                 out):  # pragma: no cover - compiled; tested against the cells by hand
+    """Write ``land[cell(y), cell(x)]`` inside the cells' box, False outside (flat arrays)."""
+    ny, nx = land.shape
+    for i in range(x.size):
+        xi, yi = x[i], y[i]
+        if not (x_edges[0] <= xi <= x_edges[-1] and y_edges[0] <= yi <= y_edges[-1]):
+            out[i] = False
+            continue
+        out[i] = land[_land_cell(yi, y_edges, y_step, ny), _land_cell(xi, x_edges, x_step, nx)]
+
+
 class LandMask:
     """
     Land cells on a grid of cell centres: ``land`` boolean ``(ny, nx)``.
@@ -680,14 +709,6 @@ class LandMask:
         step = float(steps.mean())
         return step if np.all(np.abs(steps - step) <= 1e-9 * step) else None
 
-    def _cell(self, q, axis, edges, step):
-        """Return the nearest cell index along one axis (clipped; the caller masks outside)."""
-        if step is None:
-            return np.clip(np.searchsorted(edges, q, side='right') - 1, 0, axis.size - 1)
-        # Evenly spaced centres: the nearest one by arithmetic, as searchsorted on the edges
-        # would find it (a point on an edge belongs to the cell above, as side='right').
-        return np.clip(np.floor((q - edges[0]) / step).astype(np.intp), 0, axis.size - 1)
-
     def contains(self, x, y):
         """Return a boolean mask of the points inside the mask's cells."""
         x, y = _coordinates(x=x, y=y)
@@ -734,11 +755,19 @@ class LandMask:
 
     def is_land(self, x, y):
         """Return a boolean mask: True where the nearest cell is land (outside: False)."""
-        x, y = _coordinates(x=x, y=y)
-        inside = self.contains(x, y)
-        ix = self._cell(x, self.x, self._x_edges, self._x_step)
-        iy = self._cell(y, self.y, self._y_edges, self._y_step)
-        return inside & self.land[iy, ix]
+        x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+        if x.shape != y.shape:
+            x, y = np.broadcast_arrays(x, y)
+        if not np.isfinite(x + y).all():
+            x, y = _coordinates(x=x, y=y)           # raises, naming the coordinate
+        out = np.empty(x.shape, dtype=bool)
+        # One compiled pass (the planners ask it at every dense sample of every trial):
+        # the same cells as contains() and _cell() give.
+        _land_kernel(np.ascontiguousarray(x).reshape(-1), np.ascontiguousarray(y).reshape(-1),
+                     self.land, self._x_edges, self._y_edges,
+                     -1.0 if self._x_step is None else self._x_step,
+                     -1.0 if self._y_step is None else self._y_step, out.reshape(-1))
+        return out
 
 
 # --- analytic seas --------------------------------------------------------------
