@@ -419,11 +419,16 @@ class _Grid:
 
     def contains(self, x, y):
         """Return a boolean mask of the points inside the grid's cell-centre box."""
-        x, y = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
+        x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+        if x.shape != y.shape:
+            x, y = np.broadcast_arrays(x, y)
         tx = _EDGE_TOL * (self.x[-1] - self.x[0])
         ty = _EDGE_TOL * (self.y[-1] - self.y[0])
-        return ((x >= self.x[0] - tx) & (x <= self.x[-1] + tx)
-                & (y >= self.y[0] - ty) & (y <= self.y[-1] + ty))
+        inside = x >= self.x[0] - tx
+        inside &= x <= self.x[-1] + tx
+        inside &= y >= self.y[0] - ty
+        inside &= y <= self.y[-1] + ty
+        return inside
 
     def _locate(self, x, y, t, hold=False):
         x, y, t = _coordinates(x=x, y=y, t=t)
