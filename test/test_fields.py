@@ -545,11 +545,15 @@ def test_land_mask_lookup_is_the_same_on_even_and_uneven_axes():
     np.testing.assert_array_equal(even.is_land(px, py), uneven.is_land(px, py))
 
 
-def test_segments_hit_finds_every_land_cell_a_segment_crosses():
+@pytest.mark.parametrize('uneven', [False, True])
+def test_segments_hit_finds_every_land_cell_a_segment_crosses(uneven):
     """Against a brute force of 20000 samples per segment on a random mask."""
     rng = np.random.default_rng(4)
     x = np.arange(25) * 1000.0
     y = np.arange(20) * 1000.0
+    if uneven:                          # cells of 500 m to 1.5 km (the edges' search)
+        x, y = (np.concatenate(([0.0], np.cumsum(rng.uniform(500.0, 1500.0, v.size - 1))))
+                for v in (x, y))
     mask = fields.LandMask(x, y, rng.random((20, 25)) < 0.08)
     a = rng.uniform((-2e3, -2e3), (26e3, 21e3), (300, 2))
     b = rng.uniform((-2e3, -2e3), (26e3, 21e3), (300, 2))

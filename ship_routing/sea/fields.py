@@ -661,6 +661,51 @@ def _land_kernel(x, y, land, x_edges, y_edges, x_step, y_step,
         out[i] = land[_land_cell(yi, y_edges, y_step, ny), _land_cell(xi, x_edges, x_step, nx)]
 
 
+@numba.njit(cache=True)
+def _segments_hit_kernel(ax, ay, bx, by, land, x_edges, y_edges, x_step, y_step,
+                         out):  # pragma: no cover - compiled; tested against the cells
+    """
+    Write per segment whether a piece between its cell-edge crossings lies on land.
+
+    The parameters u ∈ [0, 1] where the segment crosses the cells' x and y
+    edges, with 0 and 1, sorted; the midpoint of every piece between two
+    consecutive ones (one per cell traversed; a crossing through a corner
+    gives a piece of no length, looked up on the corner) is looked up as
+    :meth:`LandMask.is_land` does.
+    """
+    ny, nx = land.shape
+    for i in range(ax.size):
+        a0, a1, b0, b1 = ax[i], ay[i], bx[i], by[i]
+        counts = np.zeros(2, dtype=np.int64)
+        firsts = np.zeros(2, dtype=np.int64)
+        for axis in range(2):
+            edges = x_edges if axis == 0 else y_edges
+            a, b = (a0, b0) if axis == 0 else (a1, b1)
+            if a != b:
+                first = np.searchsorted(edges, min(a, b), side='right')
+                last = np.searchsorted(edges, max(a, b), side='left')
+                firsts[axis] = first
+                counts[axis] = max(last - first, 0)
+        u = np.empty(2 + counts[0] + counts[1])
+        u[0], u[1] = 0.0, 1.0
+        at = 2
+        for axis in range(2):
+            edges = x_edges if axis == 0 else y_edges
+            a, b = (a0, b0) if axis == 0 else (a1, b1)
+            for k in range(firsts[axis], firsts[axis] + counts[axis]):
+                u[at] = (edges[k] - a) / (b - a)
+                at += 1
+        u.sort()
+        for p in range(u.size - 1):
+            mid = 0.5 * (u[p + 1] + u[p])
+            x = a0 + mid * (b0 - a0)
+            y = a1 + mid * (b1 - a1)
+            if x_edges[0] <= x <= x_edges[-1] and y_edges[0] <= y <= y_edges[-1] and \
+                    land[_land_cell(y, y_edges, y_step, ny), _land_cell(x, x_edges, x_step, nx)]:
+                out[i] = True
+                break
+
+
 class LandMask:
     """
     Land cells on a grid of cell centres: ``land`` boolean ``(ny, nx)``.
@@ -731,32 +776,14 @@ class LandMask:
         """
         ax, ay, bx, by = np.broadcast_arrays(*(np.atleast_1d(np.asarray(a, dtype=float))
                                                for a in (ax, ay, bx, by)))
-        m = ax.size
-        if m == 0:
-            return np.zeros(0, dtype=bool)
-        owners = [np.arange(m), np.arange(m)]
-        params = [np.zeros(m), np.ones(m)]
-        for a, b, edges in ((ax, bx, self._x_edges), (ay, by, self._y_edges)):
-            lo, hi = np.minimum(a, b), np.maximum(a, b)
-            first = np.searchsorted(edges, lo, side='right')
-            count = np.maximum(np.searchsorted(edges, hi, side='left') - first, 0)
-            count[a == b] = 0
-            owner = np.repeat(np.arange(m), count)
-            start = np.concatenate(([0], np.cumsum(count)[:-1]))
-            k = first[owner] + np.arange(owner.size) - start[owner]
-            owners.append(owner)
-            params.append((edges[k] - a[owner]) / (b - a)[owner])
-        owner = np.concatenate(owners)
-        u = np.concatenate(params)
-        order = np.lexsort((u, owner))
-        owner, u = owner[order], u[order]
-        same = owner[1:] == owner[:-1]
-        pieces = owner[1:][same]
-        mid = 0.5 * (u[1:] + u[:-1])[same]
-        x = ax[pieces] + mid * (bx - ax)[pieces]
-        y = ay[pieces] + mid * (by - ay)[pieces]
-        hit = np.asarray(self.is_land(x, y), dtype=bool)
-        return np.bincount(pieces[hit], minlength=m) > 0
+        if not np.isfinite(ax + ay + bx + by).all():
+            _coordinates(ax=ax, ay=ay, bx=bx, by=by)        # raises, naming the coordinate
+        out = np.zeros(ax.shape, dtype=bool)
+        _segments_hit_kernel(*(np.ascontiguousarray(a).reshape(-1) for a in (ax, ay, bx, by)),
+                             self.land, self._x_edges, self._y_edges,
+                             -1.0 if self._x_step is None else self._x_step,
+                             -1.0 if self._y_step is None else self._y_step, out.reshape(-1))
+        return out
 
     def is_land(self, x, y):
         """Return a boolean mask: True where the nearest cell is land (outside: False)."""
