@@ -53,6 +53,9 @@ LEG_M = nm_to_m(60.0)
 LAND_SPACING_M = nm_to_m(5.0)
 N_STORMS = 20
 N_MOVING = 3
+#: Runs of each planner (alternated) for the Hamilton row: a 16 ms plan on a shared
+#: machine varies by a few ms from run to run.
+HAMILTON_RUNS = 15
 CHECK_STEP_M = nm_to_m(0.5)
 
 
@@ -236,15 +239,19 @@ def summary(rows):
 
 
 def _timed(sea, start, goal, runs=1, **options):
-    """Best wall ms over ``runs`` of the planner and of the old planner, same options."""
-    out = []
-    for method in (None, old_method()):
-        best, error = None, ''
-        for _ in range(runs):
-            _, ms, error = run_planner(sea, start, goal, method, **options)
-            best = ms if best is None else min(best, ms)
-        out.append((best, error))
-    return out
+    """
+    Best wall ms over ``runs`` of the planner and of the old planner, same options.
+
+    The two alternate, run by run, so that a slow spell of a shared machine
+    falls on both rather than on one of them.
+    """
+    methods = (None, old_method())
+    best, errors = [None, None], ['', '']
+    for _ in range(runs):
+        for k, method in enumerate(methods):
+            _, ms, errors[k] = run_planner(sea, start, goal, method, **options)
+            best[k] = ms if best[k] is None else min(best[k], ms)
+    return list(zip(best, errors))
 
 
 def speed_rows(rows, quick=False):
@@ -271,9 +278,12 @@ def speed_rows(rows, quick=False):
                     'old_ms': r['old_ms'], 'ratio': r['ratio_ms']})
     ham = hamilton_sea.HamiltonSea(hmax_ft=20.0)
     sea = motion.Sea(hamilton_sea.benchmark_ship(2), ham)
-    (p, pe), (o, oe) = _timed(sea, hamilton_sea.START_XY, hamilton_sea.GOAL_XY, runs=3,
-                              n_legs=80)
-    out.append({'row': 'Hamilton H=20 ft, Case 2, 80 legs (best of 3)', 'planner_ms': p,
+    for method in (None, old_method()):                                         # warm
+        run_planner(sea, hamilton_sea.START_XY, hamilton_sea.GOAL_XY, method, n_legs=80)
+    (p, pe), (o, oe) = _timed(sea, hamilton_sea.START_XY, hamilton_sea.GOAL_XY,
+                              runs=HAMILTON_RUNS, n_legs=80)
+    out.append({'row': 'Hamilton H=20 ft, Case 2, 80 legs (best of %d)' % HAMILTON_RUNS,
+                'planner_ms': p,
                 'old_ms': o, 'ratio': p / o, 'errors': pe + oe})
     return out
 
