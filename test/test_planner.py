@@ -213,3 +213,33 @@ def test_a_great_circle_far_slower_is_not_given_a_corridor(spy):
     assert len(frames) == 1 and list(route.starts) == ['graph']
     assert 'great_circle start not polished: first estimate +52.' in route.message
     assert route.great_circle_time_s / route.travel_time_s == pytest.approx(1.5306, abs=1e-3)
+
+
+def test_a_published_leg_that_cannot_be_sailed_closes_the_route_from_there(monkeypatch, spy):
+    # The winner is sailed without the integrator's dense check (dense_check=False) because
+    # segments_sailable checks every leg right after; a leg it refuses makes the route
+    # infeasible and every ETA after that leg +inf, as the integrator would mark them.
+    from ship_routing.solve import legs, voyage
+    sailed = spy(voyage, 'sail')
+    sea = motion.Sea(hamilton_sea.benchmark_ship(2), hamilton_sea.HamiltonSea(hmax_ft=20.0))
+    good = planner.plan_route(sea, hamilton_sea.START_XY, hamilton_sea.GOAL_XY, case=2,
+                              n_legs=20)
+    assert [c.kwargs.get('dense_check', True) for c in sailed] == [True, False]
+    assert good.feasible and np.isfinite(good.eta_s).all()
+
+    def refuse_leg_7(sea_, ax, *args, **kwargs):
+        ok = legs.segments_sailable(sea_, ax, *args, **kwargs)
+        if np.ndim(args[3]) == 1:               # the winner's check (at each leg's ETA)
+            ok = ok.copy()
+            ok[7] = False
+        return ok
+    # Only the planner's own check refuses (the optimiser's checks stay as they are).
+    from types import SimpleNamespace
+    proxy = {name: getattr(legs, name) for name in dir(legs) if not name.startswith('__')}
+    proxy['segments_sailable'] = refuse_leg_7
+    monkeypatch.setattr(planner, 'legs', SimpleNamespace(**proxy))
+    bad = planner.plan_route(sea, hamilton_sea.START_XY, hamilton_sea.GOAL_XY, case=2,
+                             n_legs=20)
+    assert not bad.feasible and not bad.success and bad.travel_time_s == float('inf')
+    np.testing.assert_array_equal(bad.eta_s[:8], good.eta_s[:8])
+    assert np.isinf(bad.eta_s[8:]).all()
