@@ -853,3 +853,37 @@ def test_the_line_search_checks_densely_only_trials_that_lower_the_time():
         assert all(t < total for t in checked)
         if scale > 1.0:
             assert len(checked) < len(priced)     # some trials were priced only
+
+
+@pytest.mark.parametrize('static', [True, False])
+def test_the_masked_derivatives_agree_with_the_unmasked_away_from_a_closed_stencil(static):
+    # Every stencil point priced takes the fast path (no masks); one closed point anywhere
+    # takes the masked path for all stations: where their own stencils are open, the
+    # masked central differences, curvatures, cross terms and adjoint weights must be the
+    # fast path's to round-off.
+    medium, frame, s, eta = _problem2(24)
+    eta = eta + 0.05 * np.sin(np.linspace(0.0, 3.0, eta.size))
+    eta[[0, -1]] = 0.0
+    prob = polish._Problem(medium, frame, s, 1, 0.0, 3, static, polish.FD_REL, None,
+                           polish.HESS_REL)
+    total, tau, etas = prob.evaluate(eta)
+    captured = {}
+    assemble = prob._assemble
+
+    def keep(val, *args):
+        captured['val'], captured['args'] = val.copy(), args
+        return assemble(val, *args)
+    prob._assemble = keep
+    g, diag, off, blocked = prob.derivatives(eta, tau, etas)
+    assert not blocked.any()
+    val = captured['val']
+    val[2, 20] = np.inf                         # leg 20's start moved down: closed
+    with np.errstate(invalid='ignore'):
+        g2, diag2, off2, blocked2 = assemble(val, *captured['args'])
+    keep_station = np.ones(eta.size, dtype=bool)
+    keep_station[[20, 21]] = False              # the stations of leg 20
+    np.testing.assert_allclose(g2[keep_station], g[keep_station], rtol=1e-12, atol=1e-18)
+    np.testing.assert_allclose(diag2[keep_station], diag[keep_station], rtol=1e-12)
+    both = keep_station[:-1] & keep_station[1:]
+    np.testing.assert_allclose(off2[both], off[both], rtol=1e-12, atol=1e-18)
+    assert not blocked2.any()                   # the station may still move up
