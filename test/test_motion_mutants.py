@@ -200,3 +200,47 @@ def test_positions_times_and_tracks_broadcast_against_each_other():
         alone = sea.made_good(2.5, 1.0, float(tracks[k, 0]))
         np.testing.assert_allclose(grid.heading[k], float(alone.heading), atol=1e-12)
         np.testing.assert_allclose(grid.ground_speed[k], float(alone.ground_speed), rtol=1e-12)
+
+
+# --- eq. 11 with no current, compiled (heading.still_water_speed) ------------------------
+
+class _Sampled:
+    """Waves given point by point: heights and travel-direction vectors of any length."""
+
+    def __init__(self, hs, dir_x, dir_y):
+        self.hs, self.dir_x, self.dir_y = (np.asarray(a, dtype=float) for a in (hs, dir_x, dir_y))
+
+    def sample(self, x, y, t=0.0):
+        return fields.WaveSample(self.hs + 0.0 * np.asarray(x), self.dir_x + 0.0 * np.asarray(x),
+                                 self.dir_y + 0.0 * np.asarray(x), None)
+
+
+def test_the_compiled_still_water_speed_normalises_each_direction_and_spares_undefined():
+    # Direction vectors of lengths 0.5, 0 (undefined: head seas) and 2 in one call: the
+    # compiled path takes cos(rel) from each unit vector, eq. 11 by hand gives V.
+    model = ContinuousWaveModel.named('eq13')
+    toward = np.array([0.4, 1.0, -2.0, 2.9])
+    length = np.array([0.5, 0.0, 2.0, 1.0])
+    hs = np.array([3.0, 2.0, 5.0, 1.0])
+    sea = motion.Sea(model, waves=_Sampled(hs, length * np.cos(toward), length * np.sin(toward)))
+    track = np.array([0.1, -0.7, 1.2, 3.0])
+    out = sea.made_good(np.zeros(4), np.zeros(4), track)
+    rel = np.where(length > 0.0, toward + np.pi - track, 0.0)
+    want = np.array([eq11_ms((18.0, 0.30, 0.15), h, r) for h, r in zip(hs, rel)])
+    np.testing.assert_allclose(out.ground_speed, want, rtol=1e-13)
+    np.testing.assert_allclose(out.water_speed, want, rtol=1e-13)
+    assert out.feasible.all() and np.array_equal(out.heading, track)
+
+
+def test_the_compiled_path_refuses_a_negative_height_and_survives_a_nan_track():
+    model = ContinuousWaveModel.named('eq13')
+    with pytest.raises(ValueError, match=r'hs_m must be >= 0.*-1\.0'):
+        motion.Sea(model, waves=_Sampled([1.0, -1.0], [1.0, 1.0], [0.0, 0.0])).made_good(
+            np.zeros(2), np.zeros(2), 0.3)
+    sea = motion.Sea(model, waves=_Sampled([2.0, 2.0, 2.0], [1.0, 0.0, -1.0], [0.0, 1.0, 0.0]))
+    track = np.array([0.3, np.nan, -0.4])
+    out = sea.made_good(np.zeros(3), np.zeros(3), track)
+    assert out.feasible.tolist() == [True, False, True]
+    assert out.ground_speed[1] == 0.0 and np.isnan(out.heading[1])
+    alone = sea.made_good(np.zeros(3), np.zeros(3), np.array([0.3, 0.0, -0.4]))
+    np.testing.assert_array_equal(out.ground_speed[[0, 2]], alone.ground_speed[[0, 2]])
