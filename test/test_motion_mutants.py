@@ -244,3 +244,25 @@ def test_the_compiled_path_refuses_a_negative_height_and_survives_a_nan_track():
     assert out.ground_speed[1] == 0.0 and np.isnan(out.heading[1])
     alone = sea.made_good(np.zeros(3), np.zeros(3), np.array([0.3, 0.0, -0.4]))
     np.testing.assert_array_equal(out.ground_speed[[0, 2]], alone.ground_speed[[0, 2]])
+
+
+class _Numpy(ContinuousWaveModel):
+    """The same model; a subclass takes motion's numpy path, not the compiled one."""
+
+
+@pytest.mark.parametrize('model_cls', [ContinuousWaveModel, _Numpy])
+def test_a_point_with_no_wave_direction_data_is_not_navigable(model_cls):
+    # A NaN direction with a finite height is missing data, not "no direction" (head
+    # seas): infeasible there, on the compiled path and numpy's; the others keep eq. 11.
+    model = model_cls(*C)
+    hs = np.array([2.0, 3.0, 2.5, 1.0])
+    dx = np.array([0.6, np.nan, -0.6, 0.0])
+    dy = np.array([0.8, 0.8, 0.8, 0.0])                 # the last: no direction (0, 0)
+    sea = motion.Sea(model, waves=_Sampled(hs, dx, dy))
+    track = np.array([0.3, 0.3, -1.0, 2.0])
+    mg = sea.made_good(np.zeros(4), np.zeros(4), track)
+    assert mg.feasible.tolist() == [True, False, True, True]
+    rel = np.array([np.arctan2(-0.8, -0.6) - 0.3, 0.0, np.arctan2(-0.8, 0.6) + 1.0, 0.0])
+    ok = mg.feasible
+    np.testing.assert_allclose(mg.ground_speed[ok], eq11_ms(C, hs[ok], rel[ok]), rtol=1e-12)
+    assert mg.ground_speed[1] == 0.0
