@@ -941,3 +941,31 @@ def test_nearly_even_land_axes_are_not_taken_for_even_ones():
     mask = fields.LandMask([0.0, 1.0, 2.5, 3.5], [0.0], [[False, True, False, False]])
     # Edges -0.5, 0.5, 1.75, 3.0, 4.0: x = 1.7 is in cell 1 (land), x = 1.8 in cell 2.
     assert mask.is_land([1.7, 1.8, 0.4], 0.0).tolist() == [True, False, False]
+
+
+def test_land_mask_refuses_non_finite_points_and_segments_naming_them():
+    mask = fields.LandMask([0.0, 10.0, 20.0], [0.0, 10.0], [[False, True, False]] * 2)
+    with pytest.raises(ValueError, match='x must be finite, got nan'):
+        mask.is_land(np.nan, 1.0)
+    with pytest.raises(ValueError, match='y must be finite, got inf'):
+        mask.is_land(1.0, np.inf)
+    good = (0.0, 1.0, 20.0, 9.0)
+    for k, name in enumerate(('ax', 'ay', 'bx', 'by')):
+        bad = list(good)
+        bad[k] = np.nan
+        with pytest.raises(ValueError, match=f'{name} must be finite, got nan'):
+            mask.segments_hit(*bad)
+    assert mask.segments_hit(*good).tolist() == [True]
+
+
+def test_box_tests_include_their_edges_and_broadcast():
+    """LandMask.contains: the cells' outer edges are inside; a grid's contains broadcasts."""
+    mask = fields.LandMask([0.0, 10.0, 20.0], [0.0, 10.0], [[False] * 3] * 2)
+    ex, ey = mask._x_edges, mask._y_edges                 # −5 … 25 and −5 … 15
+    x = np.array([ex[0], ex[-1], ex[0] - 1e-9, ex[-1] + 1e-9, 10.0, 10.0, 10.0, 10.0])
+    y = np.array([5.0, 5.0, 5.0, 5.0, ey[0], ey[-1], ey[0] - 1e-9, ey[-1] + 1e-9])
+    assert mask.contains(x, y).tolist() == [True, True, False, False, True, True, False, False]
+    waves = make_waves()
+    ys = np.array([waves.y[0], waves.y[-1], waves.y[-1] + 1.0])
+    assert waves.contains(waves.x[0], ys).tolist() == [True, True, False]
+    assert waves.contains(ys * 0.0 + waves.x[-1] + 1.0, waves.y[0]).tolist() == [False] * 3
