@@ -358,13 +358,7 @@ def _psi(sea, x, y, yaw, t):
     """Return ψ = 1/(k·G) (s per chart m) broadcast over x, y, yaw, t; +inf where infeasible."""
     mg = sea.made_good(x, y, yaw, t)
     shape = np.broadcast_shapes(np.shape(x), np.shape(y), np.shape(yaw), np.shape(t))
-    speed = np.broadcast_to(np.asarray(getattr(mg, 'chart_speed', mg.ground_speed),
-                                       dtype=float), shape)
-    ok = np.broadcast_to(np.asarray(mg.feasible, dtype=bool), shape) & np.isfinite(speed) \
-        & (speed > 0.0)
-    if ok.all():
-        return 1.0 / speed
-    return np.where(ok, 1.0 / np.where(ok, speed, 1.0), np.inf)
+    return trk.psi_from(mg, shape)[0]
 
 
 def _polyline_cost(sea, case, frame, ax, ay, bx, by, spacing, asked):

@@ -237,15 +237,10 @@ class _Problem:
         yaw = self.chord_yaw if self.case == 1 else phi[:, None]
         mg = self.sea.made_good(qx, qy, yaw, times)
         self.calls += 1
-        speed = _shaped(np.asarray(getattr(mg, 'chart_speed', mg.ground_speed), dtype=float),
-                        qx.shape)
-        ok = _shaped(np.asarray(mg.feasible, dtype=bool), qx.shape) & (speed > 0.0) \
-            & np.isfinite(speed)
+        psi, ok = track.psi_from(mg, qx.shape)
         if ok.all():                        # the usual case: every point feasible
-            return (1.0 / speed) @ self.w, phi
-        leg_ok = ok.all(axis=1)
-        psi = 1.0 / np.where(ok, speed, 1.0)
-        return np.where(leg_ok, psi @ self.w, np.inf), phi
+            return psi @ self.w, phi
+        return np.where(ok.all(axis=1), np.where(ok, psi, 0.0) @ self.w, np.inf), phi
 
     def leg_times(self, a, b, t0, guess=None):
         """
@@ -444,11 +439,6 @@ class _Problem:
             diag = np.where(blocked, np.where(diag > 0.0, diag, 1.0), diag)
             off = np.where(blocked[:-1] | blocked[1:], 0.0, off)
         return g, diag, off, blocked
-
-
-def _shaped(arr, shape):
-    """Return ``arr`` broadcast to ``shape`` (itself when it has it: no broadcast_to set-up)."""
-    return arr if arr.shape == shape else np.broadcast_to(arr, shape)
 
 
 def _newton_step(g, diag, off, fixed):

@@ -156,13 +156,25 @@ def _psi_made_good(sea, frame, xi, eta, p=None, t=0.0):
     shape = np.broadcast(x, y, yaw, t).shape
     # Not broadcast here: a Sea samples its fields once per position (x, y, t).
     mg = sea.made_good(x, y, yaw, t)
+    return psi_from(mg, shape) + (mg,)
+
+
+def psi_from(mg, shape):
+    """
+    Return ``(ψ, feasible)`` of shape ``shape`` from a ``made_good`` answer ``mg``.
+
+    ψ = 1/(k·G) (s per chart metre; ``chart_speed`` k·G where the answer has
+    it, else ``ground_speed``), +inf where the answer is infeasible, G is not
+    finite or G <= 0; the one place every solver turns the medium's speed
+    into time.
+    """
     speed = _shaped(np.asarray(getattr(mg, 'chart_speed', mg.ground_speed), dtype=float),
                     shape)
     ok = _shaped(np.asarray(mg.feasible, dtype=bool), shape) & np.isfinite(speed) \
         & (speed > 0.0)
     if ok.all():
-        return 1.0 / speed, ok, mg
-    return np.where(ok, 1.0 / np.where(ok, speed, 1.0), np.inf), ok, mg
+        return 1.0 / speed, ok
+    return np.where(ok, 1.0 / np.where(ok, speed, 1.0), np.inf), ok
 
 
 def _shaped(arr, shape):

@@ -199,9 +199,7 @@ def _ask(sea, x, y, yaw, t):
     """Return ``(ψ, 1/k, made_good)`` at points (ψ = +inf where infeasible, SPEC §3)."""
     mg = sea.made_good(x, y, yaw, t)
     shape = np.broadcast(x, y, yaw, t).shape
-    speed = _shaped(getattr(mg, 'chart_speed', mg.ground_speed), float, shape)
-    ok = _shaped(mg.feasible, bool, shape) & np.isfinite(speed) & (speed > 0.0)
-    psi = np.where(ok, 1.0 / np.where(ok, speed, 1.0), np.inf)
+    psi = trk.psi_from(mg, shape)[0]
     scale = getattr(mg, 'chart_scale', None)
     inv_k = np.ones(shape) if scale is None else 1.0 / _shaped(scale, float, shape)
     return psi, inv_k, mg
