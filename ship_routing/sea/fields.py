@@ -780,9 +780,7 @@ class LandMask:
             _coordinates(ax=ax, ay=ay, bx=bx, by=by)        # raises, naming the coordinate
         out = np.zeros(ax.shape, dtype=bool)
         _segments_hit_kernel(*(np.ascontiguousarray(a).reshape(-1) for a in (ax, ay, bx, by)),
-                             self.land, self._x_edges, self._y_edges,
-                             -1.0 if self._x_step is None else self._x_step,
-                             -1.0 if self._y_step is None else self._y_step, out.reshape(-1))
+                             *self._kernel_grid(), out.reshape(-1))
         return out
 
     def is_land(self, x, y):
@@ -794,12 +792,16 @@ class LandMask:
             x, y = _coordinates(x=x, y=y)           # raises, naming the coordinate
         out = np.empty(x.shape, dtype=bool)
         # One compiled pass (the planners ask it at every dense sample of every trial):
-        # the same cells as contains() and _cell() give.
+        # inside contains()'s box, the nearest cell (_land_cell).
         _land_kernel(np.ascontiguousarray(x).reshape(-1), np.ascontiguousarray(y).reshape(-1),
-                     self.land, self._x_edges, self._y_edges,
-                     -1.0 if self._x_step is None else self._x_step,
-                     -1.0 if self._y_step is None else self._y_step, out.reshape(-1))
+                     *self._kernel_grid(), out.reshape(-1))
         return out
+
+    def _kernel_grid(self):
+        """Return the kernels' grid: mask, cell edges and even steps (-1: uneven, search)."""
+        return (self.land, self._x_edges, self._y_edges,
+                -1.0 if self._x_step is None else self._x_step,
+                -1.0 if self._y_step is None else self._y_step)
 
 
 # --- analytic seas --------------------------------------------------------------
