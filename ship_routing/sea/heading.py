@@ -24,7 +24,8 @@ import math
 import numba
 import numpy as np
 
-from ship_routing.units import FT_M, KN_MS, kn_to_ms
+from ship_routing.sea import speed_models
+from ship_routing.units import KN_MS, kn_to_ms
 
 
 @numba.njit('float64(float64, float64, float64, float64, float64, float64)', cache=True)
@@ -113,14 +114,14 @@ def still_water_speed(model, hs_m, from_x, from_y, track):
     Return eq. 11's V (m/s) along ``track`` (rad) with no current, broadcasting.
 
     ``model`` a :class:`~ship_routing.sea.speed_models.ContinuousWaveModel`;
-    ``hs_m`` (>= 0) and the unit vector the waves come from, ``(from_x,
-    from_y)`` (NaN where the direction is undefined: head seas), at the
-    positions; ``track`` broadcasting against them (its cosine and sine are
-    taken at its own shape: a few directions at many positions take a few).
-    The same V as ``model.speed(hs_m, atan2(from_y, from_x) − track)`` to
-    round-off; 0 where V is not finite.
+    ``hs_m`` and the unit vector the waves come from, ``(from_x, from_y)``
+    (NaN where the direction is undefined: head seas), at the positions;
+    ``track`` broadcasting against them (its cosine and sine are taken at its
+    own shape: a few directions at many positions take a few).  The same V
+    as ``model.speed(hs_m, atan2(from_y, from_x) − track)`` to round-off, a
+    negative height refused as the model refuses it; 0 where V is not finite.
     """
     track = np.asarray(track, dtype=float)
-    return _still_water_speed(np.asarray(hs_m, dtype=float) / FT_M, from_x, from_y,
+    return _still_water_speed(speed_models._height_ft(hs_m), from_x, from_y,
                               np.cos(track), np.sin(track), float(model.c0_kn),
                               float(model.c1_kn_per_ft), float(model.c2_kn_per_ft))

@@ -399,8 +399,6 @@ class Sea:
             # values _solve_heading and V·cos(α − φ) + c∥ give, without the work.
             heading = track_safe
             if still is not None:
-                if (hs < 0.0).any():
-                    speed_models.ContinuousWaveModel.speed(self.ship, hs, 0.0)    # refuses
                 narrow_safe = narrow if np.isfinite(narrow).all() else \
                     np.where(np.isfinite(narrow), narrow, 0.0)
                 speed = ground = _to(heading_kernel.still_water_speed(
@@ -436,8 +434,8 @@ class Sea:
             # Every point feasible (the usual case): fresh copies, as np.where makes (the
             # heading needs none when it is this call's own broadcast of the track).
             ground_out = np.array(ground, copy=True)
-            heading_out = heading if heading is not narrow and \
-                not np.may_share_memory(heading, narrow) else np.array(heading, copy=True)
+            heading_out = heading if not np.may_share_memory(heading, narrow) else \
+                np.array(heading, copy=True)
         else:
             ground_out, heading_out = np.where(ok, ground, 0.0), np.where(ok, heading, track)
         return SpeedMadeGood(
