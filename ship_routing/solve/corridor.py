@@ -192,35 +192,38 @@ class CurvedFrame:
             half = min(half, 0.5 * max(gap, 0.0))
         self.half_width_m = half
 
-    def _curve(self, s):
-        """Return C(s), C'(s), C''(s) (arrays (..., 2)); straight extension beyond the ends."""
+    def _curve(self, s, order=2):
+        """
+        Return ``(C(s), C'(s), C''(s))[:order + 1]`` (arrays (..., 2)).
+
+        Beyond the ends the curve goes straight on along its end tangents (C''
+        = 0 there); a derivative not asked for is not evaluated.
+        """
         s = np.asarray(s, dtype=float)
         if self._frame is not None:
             x, y = self._frame.to_chart(s, 0.0)
             d1 = np.broadcast_to(self._frame.along, s.shape + (2,))
-            return np.stack((x, y), axis=-1), d1, np.zeros(s.shape + (2,))
+            return (np.stack((x, y), axis=-1), d1, np.zeros(s.shape + (2,)))[:order + 1]
         c = np.clip(s, 0.0, self.length_m)
-        pos, d1, d2 = self._spline(c), self._d1(c), self._d2(c)
         beyond = (s - c)[..., None]
-        if np.any(beyond != 0.0):
+        extend = bool(np.any(beyond != 0.0))
+        pos = self._spline(c)
+        d1 = self._d1(c) if order >= 1 or extend else None
+        if extend:
             unit = d1 / np.hypot(d1[..., 0], d1[..., 1])[..., None]
             pos = pos + beyond * unit
+        if order == 0:
+            return (pos,)
+        if order == 1:
+            return pos, d1
+        d2 = self._d2(c)
+        if extend:
             d2 = np.where(beyond != 0.0, 0.0, d2)
         return pos, d1, d2
 
     def point(self, s):
         """Return C(s) as an array (..., 2) of chart metres."""
-        s = np.asarray(s, dtype=float)
-        if self._frame is not None:
-            return self._curve(s)[0]
-        c = np.clip(s, 0.0, self.length_m)
-        pos = self._spline(c)
-        beyond = (s - c)[..., None]
-        if np.any(beyond != 0.0):           # straight on along the end tangent
-            d1 = self._d1(c)
-            unit = d1 / np.hypot(d1[..., 0], d1[..., 1])[..., None]
-            pos = pos + beyond * unit
-        return pos
+        return self._curve(s, 0)[0]
 
     def tangent(self, s):
         """Return the unit tangent T(s) (..., 2)."""
