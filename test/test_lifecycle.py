@@ -272,5 +272,6 @@ def test_plan_route_during_a_slow_solve_answers_within_the_timeout(trials):
     assert status is not None and 'solver.timeout_s 2 s' in status.message
     assert planner.alive()
     planner.process.send_signal(signal.SIGINT)
-    assert planner.process.wait(timeout=20.0) == 0
-    assert 'Traceback' not in planner.log()
+    assert planner.process.wait(timeout=20.0) == 0, planner.log()
+    log = planner.log()
+    assert 'Traceback' not in log, log[log.find('Traceback') - 300:]

@@ -979,6 +979,13 @@ class RoutePlanner(LifecycleNode):
             self._wake.set()
 
     def _replan_loop(self):
+        try:
+            self._replan_forever()
+        except Exception:  # noqa: B902 - rclpy's SIGINT handler ends the context first
+            if self.context.ok() and not self._stop.is_set():
+                raise
+
+    def _replan_forever(self):
         field_preemptible = True
         pending = False   # a replan waits for inputs_ready (latched fields on their way)
         while not self._stop.is_set():
