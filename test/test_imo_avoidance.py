@@ -186,6 +186,46 @@ def test_a_heading_with_no_safe_speed_is_turned_away_from():
     assert not a.synchronous_rolling.any()
 
 
+@pytest.mark.parametrize('method', ['newton', 'relaxation'])
+def test_every_solver_method_honours_avoid(method):
+    """
+    Avoid is in the speed model, so newton and the relaxation honour it as fast does.
+
+    Following seas, L = 100 m, 20 kn, 600 n mi east: every method sails at the
+    surf-riding limit 1.8·√100 = 18 kn (600/18 = 33.33 h), no leg in the
+    region.  Beam seas with T_W = T_R (no safe speed on the chord's heading):
+    newton turns at least 10.5° off the beam (see the test above); the
+    relaxation, which starts on the chord, refuses (no navigable route)
+    rather than return a route in the region.
+    """
+    from ship_routing.sea.motion import Sea
+    from ship_routing.solve import pipeline
+    from ship_routing.solve.errors import PlanningError
+    settings = pipeline.Settings(method=method)
+    ship = aw.ShipParticulars(100.0)
+    model = imo.Avoidance(ConstantSpeed(20.0), ship, ['surf_riding'])
+    waves = _waves(hs=3.0, tp=10.0)
+    route = pipeline.plan(model, waves, (0.0, 0.0), (nm_to_m(600.0), 0.0), settings).route
+    assert route.feasible
+    assert route.travel_time_s / 3600.0 == pytest.approx(600.0 / 18.0, rel=1e-6)
+    assert not aw.assess_route(Sea(model, waves=waves), route, ship).assessment \
+        .surf_riding.any()
+    ship = aw.ShipParticulars(150.0, roll_period_s=10.0)
+    model = imo.Avoidance(ConstantSpeed(15.0), ship, ['synchronous_rolling'])
+    waves = _waves(toward_x=0.0, toward_y=-1.0, hs=2.0, tp=10.0)
+    if method == 'relaxation':
+        with pytest.raises(PlanningError, match='no navigable route'):
+            pipeline.plan(model, waves, (0.0, 0.0), (nm_to_m(600.0), 0.0), settings)
+        return
+    route = pipeline.plan(model, waves, (0.0, 0.0), (nm_to_m(600.0), 0.0), settings).route
+    assert route.feasible
+    assert route.travel_time_s / 3600.0 >= 600.0 / (15.0 * math.cos(math.radians(10.5))) - 1e-6
+    alpha = aw.encounter_angle_deg(route.heading[:-1], 0.0, -1.0)
+    assert np.all(np.abs(np.abs(alpha - 180.0) - 90.0) >= 10.4)
+    a = aw.assess(ms_to_kn(route.ground_speed_ms), alpha, 10.0, 2.0, ship)
+    assert not a.synchronous_rolling.any()
+
+
 def test_without_drops_one_rule_and_unwraps_the_last():
     """``without`` gives the ship of the same rules but one, and the bare model at the end."""
     bare = ConstantSpeed(15.0)

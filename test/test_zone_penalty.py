@@ -169,6 +169,27 @@ def test_other_methods_refuse_penalty_zones():
                       penalty=_wall_sea(0.1).penalty)
 
 
+def test_a_scenario_refuses_penalty_zones_with_a_method_that_does_not_price_them(tmp_path):
+    """solver.method newton or relaxation with a penalty zone: one line naming both."""
+    path = tmp_path / 'eca.geojson'
+    path.write_text(json.dumps({'type': 'Feature', 'properties': {'name': 'ECA'},
+                                'geometry': {'type': 'Polygon', 'coordinates': [
+                                    [[-26, 8], [-24, 8], [-24, 12], [-26, 12], [-26, 8]]]}}))
+    base = {'departure': '2026-01-15T00:00:00Z', 'from': [10.0, -30.0], 'to': [10.0, -20.0],
+            'ship': {'model': 'constant', 'speed_kn': 15.0}, 'land': 'none',
+            'zones': [{'file': str(path), 'penalty_h_per_nm': 0.05}]}
+    for method in ('newton', 'relaxation'):
+        with pytest.raises(ValueError) as err:
+            scenario_from_dict({**base, 'solver': {'method': method}})
+        assert str(err.value) == (f'solver.method {method} does not price penalty zones '
+                                  "(zone 'ECA': penalty_h_per_nm 0.05): use solver.method "
+                                  'fast, or rule avoid')
+    # A keep-out zone is honoured by every method (it is land to them): accepted.
+    kept = scenario_from_dict({**base, 'zones': [{'file': str(path)}],
+                               'solver': {'method': 'newton'}})
+    assert kept.method == 'newton' and kept.penalty is None
+
+
 def _geodesic_inside_nm(route, chart, box, per_leg=2000):
     """Return the true n mi of the route inside the lon/lat box (dense points, great circles)."""
     xy = np.asarray(route.xy)

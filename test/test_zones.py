@@ -131,3 +131,35 @@ def test_bad_geojson_is_refused_naming_the_member(tmp_path):
                             'to': [0, 5], 'ship': {'model': 'constant', 'speed_kn': 10},
                             'zones': [{'file': 'x.geojson', 'rule': 'avoid',
                                        'penalty_h_per_nm': 0.1}]})
+
+
+def test_each_feature_s_properties_give_its_rule_unless_the_caller_does(tmp_path):
+    """A feature's rule / penalty_h_per_nm properties decide; a contradiction is refused."""
+    path = tmp_path / 'mixed.geojson'
+    path.write_text(json.dumps({'type': 'FeatureCollection', 'features': [
+        {'type': 'Feature', 'properties': {'name': 'TSS lane'}, 'geometry': BOX},
+        {'type': 'Feature', 'properties': {'name': 'ECA', 'penalty_h_per_nm': 0.02},
+         'geometry': PAST_180},
+        {'type': 'Feature', 'properties': {'name': 'HRA', 'rule': 'penalty',
+                                           'penalty_h_per_nm': 0.5}, 'geometry': SPLIT}]}))
+    got = [(z.name, z.rule, z.penalty_h_per_nm) for z in zm.read_zones(path)]
+    assert got == [('TSS lane', 'avoid', None), ('ECA', 'penalty', 0.02),
+                   ('HRA', 'penalty', 0.5)]
+    # A scenario entry without rule or price leaves them to the file, as the node does.
+    sc = scenario_from_dict({'departure': '2026-01-15T00:00:00Z', 'from': [10, -30],
+                             'to': [10, -20], 'ship': {'model': 'constant', 'speed_kn': 15},
+                             'land': 'none', 'zones': [{'file': str(path)}]})
+    assert [z.rule for z in sc.zones] == ['avoid', 'penalty', 'penalty']
+    assert sc.penalty.names == ['ECA', 'HRA']
+    with pytest.raises(ValueError, match=r"features\[1\].properties say rule 'penalty', "
+                                         r'penalty_h_per_nm 0.02, but the zone is given rule '
+                                         r"'avoid'"):
+        zm.read_zones(path, rule='avoid')
+    bad = {'type': 'Feature', 'properties': {'rule': 'toll'}, 'geometry': BOX}
+    with pytest.raises(ValueError, match=r"properties.rule must be one of \['avoid', "
+                                         r"'penalty'\], got 'toll'"):
+        zm.read_zones(bad)
+    for price in (0, True, 'cheap', float('nan')):
+        bad = {'type': 'Feature', 'properties': {'penalty_h_per_nm': price}, 'geometry': BOX}
+        with pytest.raises(ValueError, match='penalty_h_per_nm must be a finite number > 0'):
+            zm.read_zones(bad)

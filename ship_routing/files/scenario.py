@@ -52,7 +52,9 @@ Layout (optional keys show their defaults)::
     land: builtin                   # the shipped coastline (global-land-mask), or none
     zones: []                       # [{file: x.geojson, rule: avoid, name: ..}] keep out,
                                     # or {file: .., penalty_h_per_nm: 0.1}: crossed at a
-                                    # price (GeoJSON polygons, multipolygons)
+                                    # price (GeoJSON polygons, multipolygons); with
+                                    # neither, each feature's rule / penalty_h_per_nm
+                                    # properties decide (default avoid)
     bathymetry: none                # {file: x.nc}: GEBCO-style elevation(lat, lon) or CF
     limits:
       min_ukc_m: 0                  # under-keel clearance over ship.draught_m
@@ -120,7 +122,9 @@ departure or arrival inside a zone is refused with the zone's name, one in
 shallow water is moved as one on land is.  A zone with ``penalty_h_per_nm``
 (rule ``penalty``) is not kept out of: each leg pays that many hours per
 n mi it sails inside, exactly, in the objective the 'fast' planner minimises
-(:attr:`Scenario.penalty`, :mod:`ship_routing.sea.zone_penalty`).
+(:attr:`Scenario.penalty`, :mod:`ship_routing.sea.zone_penalty`); a scenario
+with a penalty zone and ``solver.method`` newton or relaxation (which do not
+price it) is refused.
 """
 
 from dataclasses import dataclass, replace
@@ -745,6 +749,7 @@ def scenario_from_dict(data, default_name='scenario', source='<dict>', base_dir=
         raise ValueError('solver.case must be 1 or 2, got %r' % (case,))
     spacing_nm = _number(solver.get('spacing_nm', 60.0), 'solver.spacing_nm', above=0.0)
     method = _choice(solver.get('method', 'fast'), 'solver.method', METHODS)
+    _check_method(method, zones)
     return Scenario(name=name.strip(), departure_utc=departure, start=start, goal=goal,
                     chart=chart, ship=ship, waves=waves, currents=currents,
                     min_speed_ms=min_speed_ms, case=int(case),
@@ -865,8 +870,9 @@ def _zones(value, base_dir):
             if item.get('rule', 'penalty') != 'penalty':
                 raise ValueError('%s goes with rule: penalty (or no rule), got rule %r'
                                  % (item.key('penalty_h_per_nm'), item.get('rule')))
-        rule = _choice(item.get('rule', 'avoid' if penalty is None else 'penalty'),
-                       item.key('rule'), zone_files.RULES)
+        rule = None         # neither given: each feature's properties decide (default avoid)
+        if 'rule' in item.data or penalty is not None:
+            rule = _choice(item.get('rule', 'penalty'), item.key('rule'), zone_files.RULES)
         if rule == 'penalty' and penalty is None:
             raise ValueError('%s is required with rule: penalty, got nothing'
                              % item.key('penalty_h_per_nm'))
@@ -880,6 +886,15 @@ def _zones(value, base_dir):
         except ValueError as exc:
             raise ValueError('%s: %s' % (item.key('file'), exc)) from None
     return tuple(out)
+
+
+def _check_method(method, zones):
+    """Refuse penalty zones with a method that does not price them (never ignore them)."""
+    priced = [z for z in zones if z.rule == 'penalty']
+    if priced and method != 'fast':
+        raise ValueError('solver.method %s does not price penalty zones (zone %r: '
+                         'penalty_h_per_nm %g): use solver.method fast, or rule avoid'
+                         % (method, priced[0].name, priced[0].penalty_h_per_nm))
 
 
 def _depth(top, chart, start, goal, ship_model, base_dir):

@@ -8,7 +8,9 @@ latitude in degrees; an edge is straight in longitude and latitude).  Read
 by :func:`read_zones` from a file or a parsed mapping (a
 ``FeatureCollection``, a ``Feature`` or a bare geometry); each feature is
 one :class:`Zone`, named by its ``name`` property (else the file's stem and
-the feature's index).
+the feature's index), kept out of (``rule: avoid``, the default) or crossed
+at a price (``penalty_h_per_nm``): the caller's rule for every feature, or
+each feature's own ``rule`` and ``penalty_h_per_nm`` properties.
 
 **Across the antimeridian.**  RFC 7946 splits such a polygon into a
 MultiPolygon at ±180°; that works as it is.  A ring written with
@@ -166,11 +168,46 @@ def _geometry(geometry, where):
     raise ValueError(f'{where}.type must be Polygon or MultiPolygon, got {kind!r}')
 
 
-def read_zones(source, rule='avoid', name=None, penalty_h_per_nm=None):
+def _feature_rule(props, where, rule, penalty_h_per_nm):
+    """
+    Return ``(rule, penalty_h_per_nm)`` of one feature: the caller's, else its properties'.
+
+    A feature's ``rule`` property ('avoid' or 'penalty') and
+    ``penalty_h_per_nm`` property (a number > 0; alone it means rule
+    'penalty') say how it is treated when the caller gives neither; a
+    property that contradicts what the caller gives is refused, not ignored.
+    """
+    own_rule = props.get('rule')
+    own_penalty = props.get('penalty_h_per_nm')
+    if own_rule is not None and own_rule not in RULES:
+        raise ValueError(f'{where}.properties.rule must be one of {list(RULES)}, '
+                         f'got {own_rule!r}')
+    if own_penalty is not None:
+        if isinstance(own_penalty, bool) or not isinstance(own_penalty, (int, float)) or \
+                not math.isfinite(own_penalty) or own_penalty <= 0.0:
+            raise ValueError(f'{where}.properties.penalty_h_per_nm must be a finite number '
+                             f'> 0, got {own_penalty!r}')
+        own_penalty = float(own_penalty)
+    if own_rule is None and own_penalty is not None:
+        own_rule = 'penalty'
+    if rule is None and penalty_h_per_nm is None:
+        return own_rule or 'avoid', own_penalty
+    rule = rule or 'penalty'
+    if (own_rule is not None and own_rule != rule) or \
+            (own_penalty is not None and own_penalty != penalty_h_per_nm):
+        raise ValueError(f'{where}.properties say rule {own_rule!r}, penalty_h_per_nm '
+                         f'{own_penalty!r}, but the zone is given rule {rule!r}, '
+                         f'penalty_h_per_nm {penalty_h_per_nm!r}: give one or the other')
+    return rule, penalty_h_per_nm
+
+
+def read_zones(source, rule=None, name=None, penalty_h_per_nm=None):
     """
     Return the :class:`Zone` tuple of a GeoJSON file (path) or parsed mapping.
 
-    ``rule`` (and ``penalty_h_per_nm``) apply to every zone; ``name`` names the zone of a
+    ``rule`` (and ``penalty_h_per_nm``) apply to every zone; without them
+    each feature's ``rule`` and ``penalty_h_per_nm`` properties decide
+    (default 'avoid', :func:`_feature_rule`).  ``name`` names the zone of a
     single-feature source (else each feature's ``name`` property, else
     ``<stem>#<index>``).  Bad content raises ValueError naming the source
     and the member.
@@ -206,10 +243,13 @@ def read_zones(source, rule='avoid', name=None, penalty_h_per_nm=None):
         if not isinstance(feature, dict):
             raise ValueError(f'{where} must be a GeoJSON Feature, got {feature!r}')
         props = feature.get('properties') or {}
+        if not isinstance(props, dict):
+            raise ValueError(f'{where}.properties must be a mapping, got {props!r}')
         zone_name = name if name is not None else props.get('name', f'{stem}#{k}')
+        zone_rule, penalty = _feature_rule(props, where, rule, penalty_h_per_nm)
         zones.append(Zone(str(zone_name), _geometry(feature.get('geometry'),
-                                                    where + '.geometry'), rule,
-                          penalty_h_per_nm))
+                                                    where + '.geometry'), zone_rule,
+                          penalty))
     return tuple(zones)
 
 
