@@ -24,8 +24,14 @@
       # Length between perpendiculars (m; 0: not given), needed by the safety.* rules.
       length_m: 0.0
       # Natural roll period T_R (s; 0: not given), needed by safety.synchronous_rolling and
-      # safety.parametric_rolling.
+      # safety.parametric_rolling; without it estimated from gm_m, beam_m and draught_m (IS
+      # Code 2008 Part A 2.3.4: T_R = 2·C·B/√GM).
       roll_period_s: 0.0
+      # Metacentric height GM (m; 0: not given), beam B (m) and waterline length (m; 0:
+      # length_m), to estimate roll_period_s.
+      gm_m: 0.0
+      beam_m: 0.0
+      waterline_length_m: 0.0
       # Ship speed model (SPEC §2.1): continuous uses ship.continuous_kn_ft, james
       # ship.james_kn_ft, constant ship.calm_speed_kn; eq11..eq13 are Hamilton's named
       # coefficients. One of: continuous, james, constant, eq11, eq12a, eq12b, eq13.
@@ -76,6 +82,19 @@
       parametric_rolling: 'off'
       # No safety.* rule at or below this significant wave height (m).
       min_hs_m: 0.0
+      # The circular's numbers and what its "nearly" means (the scenario's safety keys):
+      # surf-riding above factor·√L/cos(180° − α) kn within sector_deg of following seas;
+      # successive high waves where λ > length_ratio·L, Hs > height_ratio·L and T_E/T_W in
+      # the band; |T_E/T_R − 1| < synchronous; |T_E/(T_R/2) − 1| < parametric within
+      # parametric_sector_deg of head or following seas.
+      surf_riding_factor: 1.8
+      surf_sector_deg: 45.0
+      high_wave_length_ratio: 0.8
+      high_wave_height_ratio: 0.04
+      high_wave_band: [1.8, 3.0]
+      synchronous: 0.1
+      parametric: 0.1
+      parametric_sector_deg: 45.0
     limits:
       # Hard limit: water with a higher significant wave height is not navigable (m).
       max_significant_wave_height_m: 15.0
@@ -127,7 +146,9 @@
     sea_over_land_cells: 3
     # Keep-out zones (issue #21): a GeoJSON file path, or GeoJSON text starting with '{':
     # Polygon / MultiPolygon features named by their name property; a start or goal inside
-    # one is refused with its name. Empty: none. Needs chart.projection lambert.
+    # one is refused with its name. A feature whose properties give penalty_h_per_nm (rule:
+    # penalty) is crossed at that many hours per n mi inside instead (solver.method fast).
+    # Empty: none. Needs chart.projection lambert.
     zones: ''
     # A bathymetry file (GEBCO-style NetCDF elevation(lat, lon), or a CF depth grid): water
     # shallower than ship.draught_m + limits.min_ukc_m is not navigable. Empty: none.

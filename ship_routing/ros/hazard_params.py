@@ -6,8 +6,13 @@ The route planner's keep-out zones and depth, from parameters (issue #21).
 ``zones`` is GeoJSON (a file path, or the GeoJSON text itself when it starts
 with ``{``): Polygon and MultiPolygon features (across the antimeridian as
 :mod:`ship_routing.geo.zones` reads them), each named by its ``name``
-property.  ``bathymetry`` a NetCDF file (:mod:`ship_routing.files.bathymetry`)
-with ``ship.draught_m`` and ``limits.min_ukc_m``.  Parameters rather than a
+property, kept out of (``rule: avoid``, the default) or crossed at a price
+when its properties say ``penalty_h_per_nm`` (``rule: penalty``), as a
+scenario's zones: each leg pays that many hours per n mi sailed inside in
+the objective of ``solver.method`` fast (:mod:`ship_routing.sea.zone_penalty`);
+another method with a penalty zone is refused when set, naming both.
+``bathymetry`` a NetCDF file (:mod:`ship_routing.files.bathymetry`) with
+``ship.draught_m`` and ``limits.min_ukc_m``.  Parameters rather than a
 topic: zones and charts change with a voyage's orders, not at a sensor's
 rate, and a latched parameter is checked (and refused) as a whole when it is
 set, with the node's other parameters.
@@ -16,7 +21,9 @@ set, with the node's other parameters.
 read once per path and modification time); :class:`HazardCache` rasterises
 them on the wave field's box at the coastline's cell (cached per box) into
 the masks the pipeline keeps out of (``pipeline.plan(hazards=...)``), which
-also refuses a start or goal inside a zone with its name.
+also refuses a start or goal inside a zone with its name, and
+:meth:`HazardCache.penalty` draws the penalty zones on the chart
+(``pipeline.plan(penalty=...)``).
 """
 
 import functools
@@ -28,7 +35,7 @@ from ship_routing.geo import coastline
 from ship_routing.sea import depth
 
 #: The parameters this module reads.
-NAMES = ('zones', 'bathymetry', 'ship.draught_m', 'limits.min_ukc_m')
+NAMES = ('zones', 'bathymetry', 'ship.draught_m', 'limits.min_ukc_m', 'solver.method')
 
 
 def _stamp(path):
@@ -83,7 +90,12 @@ def check(p, chart):
         return ('zones and bathymetry need chart.projection lambert (they are in latitude '
                 f'and longitude), got {p["chart.projection"]!r}')
     try:
-        read_zones(zones)
+        priced = [z for z in read_zones(zones) if z.rule == 'penalty']
+        method = p.get('solver.method', 'fast')
+        if priced and method != 'fast':
+            return (f'solver.method {method} does not price penalty zones (zone '
+                    f'{priced[0].name!r}: penalty_h_per_nm {priced[0].penalty_h_per_nm:g}): '
+                    'use solver.method fast, or rule avoid')
         if bathymetry:
             if not p['ship.draught_m'] > 0.0:
                 return ('ship.draught_m must be > 0 with a bathymetry file, got '
@@ -101,6 +113,31 @@ class HazardCache:
         self.chart = chart
         self._lock = threading.Lock()
         self._key, self._masks = None, ()
+        self._penalty_key, self._penalty = None, None
+
+    def penalty(self, p):
+        """
+        Return the penalty zones of ``p['zones']`` on the chart, or None (cached per text).
+
+        A :class:`~ship_routing.sea.zone_penalty.ZonePenalty` of the zones
+        whose rule is 'penalty'; ValueError names ``zones``.
+        """
+        text = p['zones'].strip()
+        key = (text, None if text.startswith('{') else _stamp(text))
+        with self._lock:
+            if key == self._penalty_key:
+                return self._penalty
+        priced = [z for z in read_zones(text) if z.rule == 'penalty']
+        out = None
+        if priced:
+            from ship_routing.sea.zone_penalty import ZonePenalty
+            try:
+                out = ZonePenalty.from_zones(priced, self.chart)
+            except ValueError as exc:
+                raise ValueError(f'zones: {exc}') from None
+        with self._lock:
+            self._penalty_key, self._penalty = key, out
+        return out
 
     def masks(self, p, wave_field, spacing_m):
         """

@@ -83,12 +83,11 @@ from ship_routing.ros import nav2_action
 from ship_routing.ros import navsat
 from ship_routing.ros import params as prm
 from ship_routing.ros import planning
+from ship_routing.ros import safety_params
 from ship_routing.ros import underway_link
 from ship_routing.ros.errors import ErrorCode
 from ship_routing.ros.errors import MessageError
-from ship_routing.sea import adverse_weather
 from ship_routing.sea import fields
-from ship_routing.sea import imo_avoidance
 from ship_routing.sea import sea_over_land
 from ship_routing.solve import planner as solve_planner
 from ship_routing.solve import safety_report
@@ -152,15 +151,6 @@ PARAMETERS = (
     prm.Spec('ship.james_transition_deg', 0.0, "Width of the linear blend between James' "
              'sectors (deg).', 0.0, 45.0),
     prm.Spec('ship.calm_speed_kn', 18.0, "Speed of the 'constant' model (kn).", 0.1, 60.0),
-    prm.Spec('ship.length_m', 0.0, 'Length between perpendiculars (m; 0: not given), needed '
-             'by the safety.* rules.', 0.0, 1000.0),
-    prm.Spec('ship.roll_period_s', 0.0, 'Natural roll period T_R (s; 0: not given), needed '
-             'by safety.synchronous_rolling and safety.parametric_rolling.', 0.0, 200.0),
-    *(prm.Spec('safety.' + name, 'off', 'IMO MSC.1/Circ.1228: off, warn (listed on '
-               '/diagnostics per waypoint) or avoid (never sailed: the ship slows or turns).',
-               choices=imo_avoidance.RULES) for name in adverse_weather.PHENOMENA),
-    prm.Spec('safety.min_hs_m', 0.0, 'No safety.* rule at or below this significant wave '
-             'height (m).', 0.0, 100.0),
     prm.Spec('solver.case', 2, "Hamilton's case: 1 = speed by position (judged along the "
              'chord), 2 = by position and heading (SPEC §2.1, §3).', 1, 2),
     prm.Spec('solver.method', 'fast', 'fast (default): the banded-Newton planner with its '
@@ -222,10 +212,13 @@ PARAMETERS = (
              'land_mask alone; 0: off.', 0, sea_over_land.MAX_CELLS),
 )
 PARAMETERS += (
-    prm.Spec('zones', '', 'Keep-out zones (issue #21): a GeoJSON file path, or GeoJSON text '
-             "starting with '{': Polygon / MultiPolygon features named by their name "
-             'property (across the antimeridian split or unwrapped); a start or goal inside '
-             'one is refused with its name. Empty: none. Needs chart.projection lambert.'),
+    prm.Spec('zones', '', 'Keep-out and penalty zones (issue #21): a GeoJSON file path, or '
+             "GeoJSON text starting with '{': Polygon / MultiPolygon features named by their "
+             'name property (across the antimeridian split or unwrapped); kept out of, or, '
+             "where a feature's properties give penalty_h_per_nm (rule: penalty), crossed "
+             'at that many hours per n mi inside (solver.method fast only); a start or goal '
+             'inside a keep-out zone is refused with its name. Empty: none. Needs '
+             'chart.projection lambert.'),
     prm.Spec('bathymetry', '', 'A bathymetry file (GEBCO-style NetCDF elevation(lat, lon), '
              'or a CF depth grid): water shallower than ship.draught_m + limits.min_ukc_m is '
              'not navigable. Empty: the coastline alone decides. Needs chart.projection '
@@ -236,6 +229,7 @@ PARAMETERS += (
              'bathymetry (m).', 0.0, 100.0),
 )
 PARAMETERS += underway_link.PARAMETERS   # issue #19: underway.* (ros/underway_link.py)
+PARAMETERS += safety_params.PARAMETERS   # issue #21: safety.*, ship particulars (IMO)
 
 
 def check_parameters(p):
@@ -280,9 +274,7 @@ def check_parameters(p):
 
 def safety_rules(p):
     """Return the IMO rules of the parameters ``p`` (None when all are off; ValueError)."""
-    return imo_avoidance.rules_from_parameters(
-        {name: p['safety.' + name] for name in adverse_weather.PHENOMENA},
-        p['ship.length_m'], p['ship.roll_period_s'], p['safety.min_hs_m'])
+    return safety_params.rules(p)
 
 
 def guarded_land(land_mask, given, filled):
@@ -1070,10 +1062,13 @@ class RoutePlanner(LifecycleNode):
         kwargs = {'cancel': job} if PLAN_TAKES_CANCEL else {}
         try:
             hazards = self._hazards.masks(p, wave_field, settings.spacing_m)
+            penalty = self._hazards.penalty(p)
         except ValueError as err:
             raise MessageError(ErrorCode.NO_VALID_PATH, str(err)) from None
         if hazards:
             kwargs['hazards'] = hazards      # zones and shallow water, as land (issue #21)
+        if penalty is not None:
+            kwargs['penalty'] = penalty      # zones crossed at a price (issue #21)
         try:
             result = planning.plan(ship, wave_field, start, goal, settings,
                                    currents=current_field, land=land_mask,
@@ -1117,7 +1112,7 @@ class RoutePlanner(LifecycleNode):
                                    true_heading=self._true_heading())
         safety = safety_report.plan_values(ship, wave_field, route, safety_rules(p),
                                            current_field, land_mask, settings.min_speed_ms,
-                                           scale)
+                                           scale, penalty)
         return result, path, gc_path, markers, departure_ns, goal, safety
 
     def _off_land(self, start, goal, land):

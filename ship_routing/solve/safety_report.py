@@ -16,6 +16,10 @@ What IMO MSC.1/Circ.1228's rules did on a planned route, leg by leg (issue #21's
 A route that turned away from a region instead of slowing shows no event on
 its legs: what turning cost is the route with the rule against the route
 without it (``ship-routing plan --explain``).
+
+:func:`zone_costs` is what each penalty zone charged the route (its true
+n mi inside and the hours paid, :mod:`ship_routing.sea.zone_penalty`), and
+:func:`batch_safety` the one-row summary the batch tables show.
 """
 
 import copy
@@ -26,6 +30,7 @@ import numpy as np
 
 from ship_routing.sea import adverse_weather as aw
 from ship_routing.sea.imo_avoidance import Avoidance
+from ship_routing.units import HOUR_S, NM_M
 
 
 @dataclass(frozen=True)
@@ -144,7 +149,8 @@ def diagnostic_values(events, rules, wave_period=True):
     Return the flat values a status message carries (``/diagnostics``, issue #21).
 
     ``safety_rules`` (the rules on, '' for none), ``safety_events``,
-    ``safety_avoided_cost_h`` and one ``safety_wpNNN`` per waypoint with
+    ``safety_avoided_cost_h``, ``safety_roll_period_s`` (the roll period
+    judged with, measured or estimated) and one ``safety_wpNNN`` per waypoint with
     events (their texts); ``safety_note`` when a rule needs the waves' period
     and ``wave_period`` is False (those rules judged nothing).
     """
@@ -155,6 +161,8 @@ def diagnostic_values(events, rules, wave_period=True):
                                      if r != 'off'),
            'safety_events': len(events),
            'safety_avoided_cost_h': summary(events, rules)['avoided_cost_h']}
+    if rules.ship.roll_period_s is not None:
+        out['safety_roll_period_s'] = float(rules.ship.roll_period_s)
     blind = [n for n in NEED_PERIOD if rules.rules[n] != 'off']
     if blind and not wave_period:
         out['safety_note'] = ('the wave_field has no period (tp): %s judged nothing'
@@ -164,12 +172,67 @@ def diagnostic_values(events, rules, wave_period=True):
     return out
 
 
+def zone_costs(penalty, route, chart_scale=None):
+    """
+    Return what each penalty zone charged ``route``: ``[{zone, inside_nm, paid_h}]``.
+
+    ``penalty`` a :class:`~ship_routing.sea.zone_penalty.ZonePenalty` (None:
+    ``[]``), priced as the planner priced it: the true length of each leg
+    inside each zone (``∫ ds / k`` with the chart's scale ``chart_scale``)
+    times its rate.
+    """
+    if penalty is None:
+        return []
+    xy = np.asarray(route.xy, dtype=float)
+    inside = penalty.inside_m(xy[:-1, 0], xy[:-1, 1], xy[1:, 0], xy[1:, 1],
+                              chart_scale).sum(axis=0)
+    return [{'zone': name, 'inside_nm': float(m) / NM_M, 'paid_h': float(m) * rate / HOUR_S}
+            for name, m, rate in zip(penalty.names, inside, penalty.rates)]
+
+
+def zone_values(costs):
+    """Return the status values of :func:`zone_costs`: total hours and one line of text."""
+    if not costs:
+        return {}
+    return {'zone_penalty_h': sum(c['paid_h'] for c in costs),
+            'zone_penalties': '; '.join('%s: %.1f n mi inside, %.2f h' % (
+                c['zone'], c['inside_nm'], c['paid_h']) for c in costs)}
+
+
+def batch_safety(events, rules, costs):
+    """
+    Return a batch row's safety summary (None when no rule and no penalty zone is on).
+
+    ``avoided`` the number of avoid events and ``avoided_cost_h`` what
+    slowing cost (:func:`summary`), ``warnings`` the number of warn events,
+    ``zones`` :func:`zone_costs`; ``text`` all of it in one table cell.
+    """
+    if (rules is None or not (rules.avoided or rules.warned)) and not costs:
+        return None
+    cost_h = summary(events, rules)['avoided_cost_h']
+    avoided = sum(e.rule == 'avoid' for e in events)
+    warned = sum(e.rule == 'warn' for e in events)
+    parts = []
+    if rules is not None and rules.avoided:
+        parts.append('avoided %d (+%.2f h)' % (avoided, cost_h))
+    if rules is not None and rules.warned:
+        parts.append('warn %d' % warned)
+    parts.extend('%s %.2f h' % (c['zone'], c['paid_h']) for c in costs)
+    return {'avoided': avoided, 'avoided_cost_h': cost_h, 'warnings': warned,
+            'zones': costs, 'text': ', '.join(parts)}
+
+
 def plan_values(ship, waves, route, rules, currents=None, land=None, min_speed_ms=0.0,
-                chart_scale=None):
-    """Return :func:`diagnostic_values` of a route planned by the pipeline from these fields."""
+                chart_scale=None, penalty=None):
+    """
+    Return :func:`diagnostic_values` of a route planned by the pipeline from these fields.
+
+    With ``penalty`` zones, also :func:`zone_values` (``zone_penalty_h``, ``zone_penalties``).
+    """
+    zones = zone_values(zone_costs(penalty, route, chart_scale))
     if rules is None:
-        return diagnostic_values((), None)
+        return {**diagnostic_values((), None), **zones}
     from ship_routing.solve import pipeline
     sea = pipeline.build_sea(ship, waves, currents, land, min_speed_ms, chart_scale)
-    return diagnostic_values(route_events(sea, route, rules), rules,
-                             getattr(waves, 'tp', None) is not None)
+    return {**diagnostic_values(route_events(sea, route, rules), rules,
+                                getattr(waves, 'tp', None) is not None), **zones}
