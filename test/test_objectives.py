@@ -243,10 +243,14 @@ def test_fleet_voyages_with_a_ship_file_and_an_rta_show_fuel(tmp_path, capsys):
 
 def test_a_ship_files_particulars_reach_the_imo_rules(tmp_path):
     """The file's length (and, for the rolling rules, T_R or GM beside ship.file) drive IMO."""
-    surf = dict(SCENARIO, safety={'surf_riding': 'avoid'})
+    surf = dict(SCENARIO, safety={'surf_riding': 'warn'})
     sc = load_scenario(_write(tmp_path, surf))
     assert sc.safety.ship.length_m == CUBE_SHIP['length_m']
     assert sc.voyage is not None
+    # avoid is not honoured by a voyage's speed schedule: refused, never silently ignored.
+    with pytest.raises(ValueError, match='safety.surf_riding: avoid is not honoured with a '
+                                         'ship file yet'):
+        load_scenario(_write(tmp_path, dict(SCENARIO, safety={'surf_riding': 'avoid'})))
     rolling = dict(SCENARIO, safety={'synchronous_rolling': 'warn'})
     with pytest.raises(ValueError, match=r'ship.roll_period_s \(or ship.gm_m'):
         load_scenario(_write(tmp_path, rolling))

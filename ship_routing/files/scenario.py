@@ -717,6 +717,7 @@ def scenario_from_dict(data, default_name='scenario', source='<dict>', base_dir=
                                    top.get('objective'), top.get('arrive_by'),
                                    top.get('cost'), departure)
     ship, safety = _safety(top.get('safety', {}), top.get('ship'), ship)
+    check_voyage_safety(voyage, safety)
     zones = _zones(top.get('zones', []), base_dir)
     bathymetry, required = _depth(top, chart, start, goal, ship, base_dir)
     sea = _Mapping(top.get('sea', {}), 'sea', optional=('waves', 'currents', SEA_OVER_LAND))
@@ -808,6 +809,23 @@ def _safety(value, ship_value, model):
     rules = imo.SafetyRules(rules, aw.ShipParticulars(length, roll), margins,
                             safety.number('min_hs_m', 0.0, at_least=0.0))
     return rules.limit(model), rules
+
+
+def check_voyage_safety(voyage, safety, where='safety'):
+    """
+    Refuse an IMO ``avoid`` rule with a ship file's voyage (its speeds do not honour it yet).
+
+    A ship file plans by power and schedules each leg's speed for its
+    objective (:func:`ship_routing.solve.objective.plan_voyage`) from its own
+    speed-power model, not the speed model the rule wraps: the rule would be
+    silently ignored.  ``warn`` is judged on the route as sailed and stays.
+    """
+    if voyage is None or safety is None or not safety.avoided:
+        return
+    name = safety.avoided[0]
+    raise ValueError('%s.%s: avoid is not honoured with a ship file yet (its speeds are '
+                     'scheduled by power and fuel, not slowed out of the region): use %s.%s: '
+                     'warn, or a ship.model' % (where, name, where, name))
 
 
 def _roll_period(ship, length, rolling, rules):
