@@ -37,20 +37,20 @@ SWEEP_KEYS = ('scenario', 'source', 'from', 'to', 'clock_utc', 'window_from_utc'
               'arrive_by_utc')
 SWEEP_ROW_KEYS = ('index', 'departure_utc', 'arrival_utc', 'travel_time_h',
                   'great_circle_time_h', 'time_saved_h', 'distance_nm', 'max_hs_m',
-                  'converged', 'best', 'solve_ms', 'error', 'fuel_t', 'late_h')
+                  'converged', 'best', 'solve_ms', 'error', 'fuel_t', 'late_h', 'safety')
 #: Keys of ``ensemble --json`` and of each of its ``routes``, in order.
 ENSEMBLE_KEYS = ('scenario', 'source', 'from', 'to', 'departure_utc', 'objective',
                  'members', 'recommended', 'routes', 'plot', 'warnings')
 ENSEMBLE_ROUTE_KEYS = ('name', 'file', 'travel_time_h', 'arrival_utc', 'max_hs_m',
                        'converged', 'mean_h', 'p90_h', 'worst_h', 'times_h', 'recommended',
-                       'error')
+                       'error', 'safety')
 #: Keys of ``fleet --json`` and of each of its ``voyages``, in order.
 FLEET_KEYS = ('scenario', 'source', 'n_voyages', 'n_planned', 'voyages', 'exports',
               'warnings')
 FLEET_VOYAGE_KEYS = ('name', 'from', 'to', 'ship', 'departure_utc', 'arrival_utc',
                      'travel_time_h', 'great_circle_time_h', 'time_saved_h', 'distance_nm',
                      'max_hs_m', 'converged', 'n_waypoints', 'error', 'warnings',
-                     'objective', 'arrive_by_utc', 'late_h', 'fuel_t', 'co2_t')
+                     'objective', 'arrive_by_utc', 'late_h', 'fuel_t', 'co2_t', 'safety')
 #: Columns of a fleet CSV of voyages (speed_kn only for the 'constant' ship model).
 VOYAGE_CSV_COLUMNS = ('name', 'from_lat', 'from_lon', 'to_lat', 'to_lon', 'departure',
                       'ship', 'speed_kn')
@@ -131,6 +131,28 @@ def fields_of(sc, shift_s=0.0):
         return pipeline.shift_times(field, shift_s)
     return batch.SeaFields(waves=shifted(sc.waves), currents=shifted(sc.currents),
                            land=sc.land, chart_scale=sc.chart_scale, penalty=sc.penalty)
+
+
+def route_safety(rules, fields, ship, settings, route):
+    """
+    Return what the safety rules and zones did on a planned route (None: nothing on).
+
+    :func:`ship_routing.solve.safety_report.batch_safety` of the route judged in
+    its own sea (``fields`` a :class:`~ship_routing.batch.SeaFields`, ``ship``
+    the speed model it was planned with, ``rules`` the IMO
+    :class:`~ship_routing.sea.imo_avoidance.SafetyRules` or None): avoid
+    events and what slowing cost, warn events, and each penalty zone's n mi
+    inside and hours paid, as ``plan``'s report gives them.
+    """
+    if route is None:
+        return None
+    on = rules is not None and bool(rules.avoided or rules.warned)
+    if not on and fields.penalty is None:
+        return None
+    from ship_routing.solve import safety_report
+    events = safety_report.route_events(fields.sea(ship, settings), route, rules) if on else ()
+    costs = safety_report.zone_costs(fields.penalty, route, fields.chart_scale)
+    return safety_report.batch_safety(events, rules if on else None, costs)
 
 
 def _own_warnings(sc):
@@ -254,6 +276,7 @@ def departure_times(start_utc, end_utc, every_h):
 def sweep_summary(sc, result, departures_utc, every_h, solve_note=None):
     """Return the report of a :class:`~ship_routing.batch.Sweep` (keys :data:`SWEEP_KEYS`)."""
     rows = []
+    fields, settings = fields_of(sc), settings_of(sc)
     for k, (row, outcome) in enumerate(zip(result.rows(), result.outcomes)):
         route = outcome.route
         rows.append({
@@ -271,7 +294,8 @@ def sweep_summary(sc, result, departures_utc, every_h, solve_note=None):
             'solve_ms': 1e3 * outcome.solve_s,
             'error': row['error'],
             'fuel_t': None if row['fuel_kg'] is None else row['fuel_kg'] / 1000.0,
-            'late_h': _hours(row['late_s'])})
+            'late_h': _hours(row['late_s']),
+            'safety': route_safety(sc.safety, fields, sc.ship, settings, route)})
     best = result.best
     voyage = getattr(sc, 'voyage', None)
     required = math.nan if voyage is None else voyage.required_s
@@ -310,11 +334,17 @@ SWEEP_COLUMNS = [
 FUEL_COLUMN = ('fuel_t', 'fuel t', lambda v: _text_h(v))
 
 
+#: The column of the safety rules and zones (issue #21), shown when one is on.
+SAFETY_COLUMN = ('safety', 'safety', lambda v: '' if not v else v['text'])
+
+
 def _with_fuel(columns, rows):
-    """Return ``columns`` with the fuel column before the note when a row has fuel."""
-    if not any(r.get('fuel_t') is not None for r in rows):
-        return columns
-    return columns[:-1] + [FUEL_COLUMN] + columns[-1:]
+    """Return ``columns`` with the fuel and safety columns before the note when a row has them."""
+    if any(r.get('fuel_t') is not None for r in rows):
+        columns = columns[:-1] + [FUEL_COLUMN] + columns[-1:]
+    if any(r.get('safety') for r in rows):
+        columns = columns[:-1] + [SAFETY_COLUMN] + columns[-1:]
+    return columns
 
 
 def cmd_sweep(args, out):
@@ -373,11 +403,18 @@ def sweep_text(s):
             ', %.1f h saved on the great circle' % b['time_saved_h']))
     lines.append('saved h: against the great circle sailed at the same departure; '
                  'max Hs m: the largest significant wave height at the waypoints.')
+    if any(r['safety'] for r in rows):
+        lines.append(SAFETY_NOTE)
     for text in s['warnings']:
         lines.append('warning: %s' % text)
     if s['plot']:
         lines.append('Picture written to %s' % s['plot'])
     return '\n'.join(lines) + '\n'
+
+
+#: What the safety column says, under a table that has one.
+SAFETY_NOTE = ('safety: IMO avoid events (and the hours slowing cost), warn events, and the '
+               'hours paid in each penalty zone.')
 
 
 def _check_png(option, path):
@@ -452,9 +489,15 @@ def ensemble_inputs(args):
     return sc, members, deterministic, (departure - zero).total_seconds(), clock
 
 
-def ensemble_summary(sc, clock, result, files, departure_s):
-    """Return the report of a :class:`~ship_routing.batch.Ensemble` (keys ENSEMBLE_KEYS)."""
+def ensemble_summary(sc, clock, result, files, departure_s, seas=None):
+    """
+    Return the report of a :class:`~ship_routing.batch.Ensemble` (keys ENSEMBLE_KEYS).
+
+    ``seas`` (name -> SeaFields, each route's own sea) gives each route's
+    ``safety`` (:func:`route_safety`; None without it).
+    """
     routes = []
+    settings = settings_of(sc)
     for name, outcome in result.outcomes.items():
         route = outcome.route
         stats = result.stats.get(name, {})
@@ -471,7 +514,9 @@ def ensemble_summary(sc, clock, result, files, departure_s):
             'worst_h': _hours(stats.get('worst')),
             'times_h': {m: _hours(t) for m, t in result.times_s.get(name, {}).items()},
             'recommended': name == result.recommended,
-            'error': outcome.error or None})
+            'error': outcome.error or None,
+            'safety': None if not seas or name not in seas else route_safety(
+                sc.safety, seas[name], sc.ship, settings, route)})
     summary = {
         'scenario': sc.name, 'source': sc.source,
         'from': list(sc.start), 'to': list(sc.goal),
@@ -521,7 +566,10 @@ def cmd_ensemble(args, out):
         else:
             out.write('No route could be planned in any member: %s\n' % err)
         return 1
-    summary = ensemble_summary(sc, clock, result, files, departure_s)
+    seas = dict(members)
+    if deterministic is not None:
+        seas[DETERMINISTIC] = deterministic
+    summary = ensemble_summary(sc, clock, result, files, departure_s, seas)
     if args.plot:
         from ship_routing.files import batch_report
         batch_report.plot_ensemble(clock, members, result, departure_s, args.plot,
@@ -545,11 +593,13 @@ def ensemble_text(s):
                                               position_text(*s['to']), s['departure_utc']),
              '%d members: %s' % (len(s['members']), ', '.join(
                  '%s (%s)' % (m['name'], m['file']) for m in s['members'])), '',
-             format_table(rows, ENSEMBLE_COLUMNS), '',
+             format_table(rows, _with_fuel(ENSEMBLE_COLUMNS, rows)), '',
              '* recommended: the route %s, least %s travel time over the members'
              % (s['recommended'], s['objective']),
              'own h: the route sailed in the forecast it was planned in; mean, P90, worst: '
              'sailed through every member.']
+    if any(r['safety'] for r in rows):
+        lines.append(SAFETY_NOTE + ' Each route in its own forecast.')
     for text in s['warnings']:
         lines.append('warning: %s' % text)
     if s['plot']:
@@ -672,15 +722,21 @@ def fleet_jobs(sc, voyages):
             departure = export.parse_utc(v['departure'], 'departure')
             voyage = None
             if objective_keys.is_ship_file(v['ship']):
-                performance, _, given = objective_keys.read_ship(v['ship'], v.get('_base'))
+                performance, particulars, given = objective_keys.read_ship(v['ship'],
+                                                                           v.get('_base'))
                 voyage = objective_keys.voyage(performance, given, v.get('objective'),
                                                v.get('arrive_by'), v.get('cost'), departure)
                 ship, min_speed_ms = voyage.ship_at(voyage.power_limit_kw), \
                     given['min_speed_ms']
             else:
+                particulars = v['ship']
                 ship, min_speed_ms = scn._ship(v['ship'])
                 objective_keys.voyage(None, None, v.get('objective'), v.get('arrive_by'),
                                       v.get('cost'), departure)
+            rules = voyage_rules(sc.safety, particulars)
+            scn.check_voyage_safety(voyage, rules)
+            if rules is not None:
+                ship = rules.limit(ship)         # the scenario's avoid rules, this ship's size
         except ValueError as exc:
             raise ValueError('%s: %s' % (label, exc)) from None
         notes[v['name']] = []
@@ -711,18 +767,69 @@ def fleet_jobs(sc, voyages):
         jobs.append(batch.Job(v['name'], ship, xys[0], xys[1],
                               settings_of(sc, max(min_speed_ms, sc.min_speed_ms)),
                               seconds_on_clock(sc, departure), voyage=voyage))
-        v['_ends'], v['_departure'] = ends, departure
+        v['_ends'], v['_departure'], v['_rules'] = ends, departure, rules
     return jobs, notes
 
 
-def fleet_summary(sc, voyages, outcomes, notes):
-    """Return the report of a fleet (keys :data:`FLEET_KEYS`) and the waypoints per voyage."""
+#: A voyage's ship keys that make it a ship of its own size for the IMO rules.
+OWN_PARTICULARS = ('length_m', 'roll_period_s', 'gm_m', 'beam_m', 'draught_m')
+
+
+def voyage_rules(rules, ship):
+    """
+    Return the scenario's IMO ``rules`` for a voyage's ship (None when none is on).
+
+    The scenario's rules and margins; the ship's particulars (length, roll
+    period or GM and beam, as a scenario's ``ship`` gives them) when the
+    voyage's ship (or its ship file) gives any, else the scenario's.
+    ValueError names the missing key (e.g. the roll period of a rolling rule).
+    """
+    if rules is None:
+        return None
+    own = ship if isinstance(ship, dict) else {}
+    if not any(k in own for k in OWN_PARTICULARS):
+        return rules
+    from ship_routing.files import scenario as scn
+    from ship_routing.sea import adverse_weather as aw
+    from ship_routing.sea import imo_avoidance as imo
+    used = [n for n, r in rules.rules.items() if r != 'off']
+    if own.get('length_m') is None:
+        raise ValueError('ship.length_m is required with safety.%s: %s, got nothing'
+                         % (used[0], rules.rules[used[0]]))
+    length = scn._number(own['length_m'], 'ship.length_m', above=0.0)
+    roll = scn._roll_period(own, length, [n for n in used if n in imo.NEED_ROLL], rules.rules)
+    return imo.SafetyRules(rules.rules, aw.ShipParticulars(length, roll), rules.margins,
+                           rules.min_hs_m)
+
+
+def fleet_summary(sc, voyages, outcomes, notes, jobs=None):
+    """
+    Return the report of a fleet (keys :data:`FLEET_KEYS`) and the waypoints per voyage.
+
+    With ``jobs`` (:func:`fleet_jobs`' own), each voyage's ``safety``
+    (:func:`route_safety` with its ship) and the waypoints' safety notes.
+    """
+    import dataclasses
     from ship_routing.files import export
+    from ship_routing.solve import safety_report
     rows, waypoints = [], {}
-    for v, o in zip(voyages, outcomes):
+    fields = fields_of(sc)
+    for k, (v, o) in enumerate(zip(voyages, outcomes)):
         route = o.route
+        safety = None
         if route is not None:
             waypoints[v['name']] = export.route_waypoints(route, sc.chart, v['_departure'])
+        if route is not None and jobs is not None:
+            rules = v.get('_rules')
+            on = rules is not None and bool(rules.avoided or rules.warned)
+            sea = fields.sea(jobs[k].ship, jobs[k].settings)
+            events = safety_report.route_events(sea, route, rules) if on else ()
+            safety = safety_report.batch_safety(
+                events, rules if on else None,
+                safety_report.zone_costs(fields.penalty, route, fields.chart_scale))
+            notes_of = safety_report.leg_notes(events, len(waypoints[v['name']]))
+            waypoints[v['name']] = [dataclasses.replace(w, safety=n) for w, n in
+                                    zip(waypoints[v['name']], notes_of)]
         ship = dict(v['ship'])
         rows.append({
             'name': v['name'], 'from': list(v['_ends'][0]), 'to': list(v['_ends'][1]),
@@ -739,7 +846,8 @@ def fleet_summary(sc, voyages, outcomes, notes):
             'converged': None if route is None else bool(route.converged),
             'n_waypoints': len(waypoints.get(v['name'], ())),
             'error': o.error or None,
-            'warnings': notes[v['name']] + ([] if route is None else list(route.warnings))})
+            'warnings': notes[v['name']] + ([] if route is None else list(route.warnings)),
+            'safety': safety})
         rows[-1].update(_voyage_keys(route, v['_departure']))
     summary = {'scenario': sc.name, 'source': sc.source, 'n_voyages': len(rows),
                'n_planned': len(waypoints),
@@ -773,7 +881,7 @@ def fleet_geojson(summary, waypoints):
             continue
         props = {k: row[k] for k in ('ship', 'travel_time_h', 'great_circle_time_h',
                                      'time_saved_h', 'distance_nm', 'max_hs_m', 'objective',
-                                     'arrive_by_utc', 'late_h', 'fuel_t', 'co2_t')}
+                                     'arrive_by_utc', 'late_h', 'fuel_t', 'co2_t', 'safety')}
         collection = export.to_geojson(waypoints[row['name']], name=row['name'],
                                        properties=props)
         features.append(collection['features'][0])
@@ -823,7 +931,7 @@ def cmd_fleet(args, out):
     jobs, notes = fleet_jobs(sc, voyages)
     with _run_options(args) as options:
         outcomes = batch.run(jobs, {'forecast': fields_of(sc)}, **options)
-    summary, waypoints = fleet_summary(sc, voyages, outcomes, notes)
+    summary, waypoints = fleet_summary(sc, voyages, outcomes, notes, jobs)
     if args.export_geojson:
         with open(args.export_geojson, 'w', encoding='utf-8') as handle:
             handle.write(to_json(fleet_geojson(summary, waypoints)) + '\n')
@@ -840,6 +948,8 @@ def cmd_fleet(args, out):
              % (summary['n_voyages'], sc.name, sc.source, summary['n_planned']), '',
              format_table(summary['voyages'], _with_fuel(FLEET_COLUMNS, summary['voyages'])),
              '']
+    if any(r['safety'] for r in summary['voyages']):
+        lines.append(SAFETY_NOTE)
     for row in summary['voyages']:
         for text in row['warnings']:
             lines.append('%s: warning: %s' % (row['name'], text))

@@ -435,3 +435,108 @@ def test_sweep_ensemble_fleet_pass_sea_over_land_cells_to_the_scenario(monkeypat
                  ['fleet', str(FLEET), '--scenario', sc]):
         assert run(argv + ['--sea-over-land-cells', '1'])[0] == 2
     assert seen == [1, 1, 1]
+
+
+def _safety_scenario(folder):
+    """10°N 30°W -> 20°W at 20 kn, L = 100 m, 3 m following seas, surf-riding avoid, an ECA."""
+    zone = folder / 'eca.geojson'
+    zone.write_text(json.dumps({'type': 'Feature', 'properties': {'name': 'ECA'},
+                                'geometry': {'type': 'Polygon', 'coordinates': [
+                                    [[-26, 8], [-24, 8], [-24, 12], [-26, 12], [-26, 8]]]}}))
+    path = folder / 'safety.yaml'
+    path.write_text('\n'.join([
+        'departure: 2026-01-15T00:00:00Z',
+        'from: {lat: 10.0, lon: -30.0}', 'to: {lat: 10.0, lon: -20.0}',
+        'ship: {model: constant, speed_kn: 20, length_m: 100}',
+        'sea: {waves: {type: uniform, hs_m: 3, from_deg: 270, period_s: 10}}',
+        'land: none', 'safety: {surf_riding: avoid}',
+        'zones: [{file: eca.geojson, penalty_h_per_nm: 0.002}]', '']), encoding='utf-8')
+    return path
+
+
+def _check_safety(row, avoided):
+    """
+    Check a row's safety against its known answer.
+
+    Every leg slowed from 20 kn to the surf-riding limit 1.8·√100/cos(180° − α) costs
+    its time less its time at 20 kn: in all travel time − distance/20.  A ship not
+    slowed crosses the ECA (2° of longitude at 10°N: about 118 n mi inside) at
+    0.002 h/n mi (0.24 h, cheaper than any detour at 20 kn); the slowed one, which
+    makes 18 kn good eastward on any heading within 25° of the stern, may go round
+    or cross; either way it pays the rate times its n mi inside.
+    """
+    s = row['safety']
+    if avoided:
+        assert s['avoided'] >= 1 and s['warnings'] == 0
+        assert s['avoided_cost_h'] == pytest.approx(
+            row['travel_time_h'] - row['distance_nm'] / 20.0, rel=1e-4)
+        head = 'avoided %d (+%.2f h), ECA ' % (s['avoided'], s['avoided_cost_h'])
+        assert s['text'].startswith(head)
+    else:
+        assert s['avoided'] == 0 and s['avoided_cost_h'] == 0.0
+    (zone,) = s['zones']
+    assert zone['zone'] == 'ECA'
+    if not avoided:
+        assert zone['inside_nm'] == pytest.approx(118.2, abs=0.5)
+    assert zone['paid_h'] == pytest.approx(0.002 * zone['inside_nm'], rel=1e-12)
+
+
+def test_sweep_and_fleet_report_what_each_safety_rule_and_zone_cost(tmp_path):
+    """The safety column and key: avoid events and their cost, each penalty zone's hours."""
+    scenario = _safety_scenario(tmp_path)
+    code, text = run(['sweep', str(scenario), '--from', '2026-01-15T00:00:00Z', '--to',
+                      '2026-01-15T12:00:00Z', '--every-h', '12', '--serial', '--json'])
+    assert code == 0, text
+    rows = json.loads(text)['departures']
+    assert len(rows) == 2
+    for row in rows:
+        _check_safety(row, avoided=True)
+        # About 18 kn made good east (the limit dead astern) over 591 n mi, not 20 kn.
+        assert row['travel_time_h'] == pytest.approx(590.9 / 18.0, rel=0.01)
+    code, text = run(['sweep', str(scenario), '--from', '2026-01-15T00:00:00Z', '--to',
+                      '2026-01-15T00:00:00Z', '--every-h', '1', '--serial'])
+    assert 'safety' in text and 'avoided ' in text and 'ECA 0.' in text
+    assert 'hours paid in each penalty zone' in text
+    # A fleet: the scenario's ship (L = 100 m) is slowed; a 400 m ship (limit 36 kn) is not.
+    voyages = tmp_path / 'voyages.yaml'
+    ship = {'model': 'constant', 'speed_kn': 20}
+    voyages.write_text(json.dumps([
+        {'name': 'small', 'from': [10.0, -30.0], 'to': [10.0, -20.0],
+         'departure': '2026-01-15T00:00:00Z', 'ship': ship},
+        {'name': 'large', 'from': [10.0, -30.0], 'to': [10.0, -20.0],
+         'departure': '2026-01-15T00:00:00Z', 'ship': dict(ship, length_m=400)}]))
+    geojson, table = tmp_path / 'fleet.geojson', tmp_path / 'fleet.csv'
+    code, text = run(['fleet', str(voyages), '--scenario', str(scenario), '--serial', '--json',
+                      '--export-geojson', str(geojson), '--export-csv', str(table)])
+    assert code == 0, text
+    small, large = json.loads(text)['voyages']
+    _check_safety(small, avoided=True)
+    _check_safety(large, avoided=False)
+    assert large['travel_time_h'] < small['travel_time_h']
+    features = json.loads(geojson.read_text())['features']
+    route = [f for f in features if f['geometry']['type'] == 'LineString']
+    got = [f['properties']['safety']['avoided'] for f in route]
+    assert got == [small['safety']['avoided'], 0]
+    cells = list(csv.DictReader(io.StringIO(table.read_text())))
+    noted = [r for r in cells if r['name'] == 'small' and r['safety']]
+    assert len(noted) == small['safety']['avoided']
+    assert all(r['safety'].startswith('avoided surf riding: slowed 20.0 -> ') for r in noted)
+    assert not any(r['safety'] for r in cells if r['name'] == 'large')
+
+
+def test_ensemble_routes_carry_their_safety_in_their_own_sea(tmp_path):
+    """Each member route's safety, judged in the member it was planned in (as the sweep's)."""
+    from ship_routing import batch
+    from ship_routing.files.scenario import load_scenario
+    sc = load_scenario(_safety_scenario(tmp_path))
+    seas = {'a': batch_cli.fields_of(sc), 'b': batch_cli.fields_of(sc)}
+    result = batch.ensemble(sc.ship, seas, sc.start_xy, sc.goal_xy, batch_cli.settings_of(sc),
+                            departure_time_s=0.0, serial=True)
+    summary = batch_cli.ensemble_summary(sc, sc, result, {'a': 'a', 'b': 'b'}, 0.0, seas)
+    for row in summary['routes']:
+        route = result.outcomes[row['name']].route
+        _check_safety(dict(row, distance_nm=route.distance_m / 1852.0), avoided=True)
+    text = batch_cli.ensemble_text(summary)
+    assert 'safety' in text and 'Each route in its own forecast.' in text
+    assert batch_cli.ensemble_summary(sc, sc, result, {'a': 'a', 'b': 'b'},
+                                      0.0)['routes'][0]['safety'] is None
