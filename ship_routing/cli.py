@@ -248,7 +248,8 @@ def plan_summary(scenario, route, waypoints, solve_s, safety=None, explain=None)
     scenario's (departure outside a forecast, end points moved off land) and
     the route's (a forecast held past its valid times); ``safety`` the IMO
     rules' verdict (:func:`ship_routing.solve.safety_report.summary`: rules,
-    events per waypoint, what slowing cost), ``explain`` the rows of
+    events per waypoint, what slowing cost, each penalty zone's n mi inside and
+    hours paid), ``explain`` the rows of
     :func:`ship_routing.files.explain.explain` (None without ``--explain``).
     """
     import numpy as np
@@ -364,8 +365,9 @@ def cmd_plan(args, out):
     waypoints = [dataclasses.replace(w, safety=note) for w, note in
                  zip(waypoints, safety_report.leg_notes(events, len(waypoints)))]
     rows = explain.explain(sc, route) if args.explain else None
+    zones = safety_report.zone_costs(sc.penalty, route, sc.chart_scale)
     summary = plan_summary(sc, route, waypoints, solve_s,
-                           safety_report.summary(events, sc.safety), rows)
+                           safety_report.summary(events, sc.safety, zones), rows)
     props = {k: summary[k] for k in ('departure_utc', 'arrival_utc', 'travel_time_h',
                                      'great_circle_time_h', 'time_saved_h', 'distance_nm',
                                      'max_displacement_nm') + VOYAGE_KEYS}
@@ -489,6 +491,9 @@ def _safety_text(safety, rows):
                   % (on, len(safety['events']), safety['avoided_cost_h'])]
         if safety['events']:
             lines.append(format_table(safety['events'], SAFETY_COLUMNS))
+    for zone in (safety or {}).get('zones') or ():
+        lines.append('penalty zone %s: %.1f n mi inside, %.2f h paid'
+                     % (zone['zone'], zone['inside_nm'], zone['paid_h']))
     if rows:
         lines += ['', 'What each rule costs (the route planned again without it):',
                   format_table(rows, EXPLAIN_COLUMNS)]

@@ -2,6 +2,7 @@
 # SPDX-License-Identifier: Apache-2.0
 """Penalty zones: priced exactly per leg, crossed only where that saves time (issue #21)."""
 
+import io
 import json
 import math
 
@@ -232,6 +233,20 @@ def test_a_scenario_prices_a_geojson_penalty_zone(tmp_path):
     # The penalty paid is the rate x the true length inside, by an independent dense check.
     assert route.options['zone_penalty_s'] / HOUR_S == pytest.approx(0.01 * inside, rel=2e-3)
     assert route.travel_time_s == pytest.approx(free.travel_time_s, rel=1e-6)
+    # plan's report says so: the zone, its n mi inside and the hours paid.
+    from ship_routing import cli
+    scenario = tmp_path / 'cheap.yaml'
+    priced = {**base, 'zones': [{'file': str(path), 'penalty_h_per_nm': 0.01}]}
+    scenario.write_text(json.dumps(priced))
+    out = io.StringIO()
+    assert cli.main(['plan', str(scenario), '--json'], out=out) == 0
+    (zone,) = json.loads(out.getvalue())['safety']['zones']
+    assert zone['zone'] == 'ECA' and zone['inside_nm'] == pytest.approx(inside, rel=2e-3)
+    assert zone['paid_h'] == pytest.approx(route.options['zone_penalty_s'] / HOUR_S, rel=1e-9)
+    out = io.StringIO()
+    cli.main(['plan', str(scenario)], out=out)
+    assert 'penalty zone ECA: %.1f n mi inside, %.2f h paid' % (
+        zone['inside_nm'], zone['paid_h']) in out.getvalue()
     dear = scenario_from_dict({**base, 'zones': [{'file': str(path),
                                                   'penalty_h_per_nm': 0.05}]})
     route = dear.plan()

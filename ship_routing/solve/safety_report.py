@@ -134,14 +134,22 @@ def leg_notes(events, n_waypoints):
     return ['; '.join(n) for n in notes]
 
 
-def summary(events, rules):
-    """Return the JSON summary: the rules, the events and what slowing cost (h, each leg once)."""
-    return {
+def summary(events, rules, zones=None):
+    """
+    Return the JSON summary: the rules, the events and what slowing cost (h, each leg once).
+
+    ``zones`` (:func:`zone_costs`) adds ``zones``: each penalty zone's n mi inside
+    and hours paid.
+    """
+    out = {
         'rules': None if rules is None else dict(rules.rules),
         'events': [e.to_dict() for e in events],
         'avoided_cost_h': sum({e.waypoint: e.cost_s for e in events
                                if e.rule == 'avoid'}.values()) / 3600.0,
     }
+    if zones is not None:
+        out['zones'] = list(zones)
+    return out
 
 
 def diagnostic_values(events, rules, wave_period=True):
