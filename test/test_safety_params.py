@@ -276,9 +276,15 @@ def test_the_node_estimates_the_roll_period_and_avoids_synchronous_rolling(node)
     assert values['travel_time_h'] == pytest.approx(600.0 / 11.25, rel=1e-6)
     n = len(path.poses) - 1
     assert values['safety_events'] == n
-    # 11.25 kn, printed to a tenth either side of its round-off.
-    assert all(re.match(r'avoided synchronous rolling: slowed 15\.0 -> 11\.[23] kn',
-                        values['safety_wp%03d' % k]) for k in range(n))
+    # Each leg sails 11.25/cos θ kn, θ its angle off the stern (the route may zigzag
+    # within the cone: every such leg makes 11.25 kn good east), printed to a tenth.
+    xy = np.array([[q.pose.position.x, q.pose.position.y] for q in path.poses])
+    cos = np.diff(xy[:, 0]) / np.hypot(*np.diff(xy, axis=0).T)
+    for k in range(n):
+        got = re.match(r'avoided synchronous rolling: slowed 15\.0 -> (\d+\.\d) kn',
+                       values['safety_wp%03d' % k])
+        assert got, values['safety_wp%03d' % k]
+        assert float(got.group(1)) * cos[k] == pytest.approx(11.25, abs=0.0501)
     # Each leg's time less its time at 15 kn: 600/11.25 − d/15 for the route's length d
     # (11.25 kn made good east whatever a leg's small angle off the stern).
     assert values['safety_avoided_cost_h'] == pytest.approx(
