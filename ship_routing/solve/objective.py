@@ -55,7 +55,9 @@ class Voyage:
     arrival (NaN: none; required by 'fuel'); ``max_power_kw`` the power
     limit (None: the MCR); ``wave_period_s`` the voyage's Tp (needed when the
     ship has an added-resistance model); ``charter_usd_per_day`` and
-    ``fuel_usd_per_t`` for 'cost'.
+    ``fuel_usd_per_t`` for 'cost'; ``window_s`` the width of an ETA window
+    (s, >= 0): the plan arrives by ``required_s`` and no earlier than
+    ``required_s − window_s`` (:mod:`ship_routing.solve.arrival_window`).
     """
 
     performance: object
@@ -65,6 +67,7 @@ class Voyage:
     wave_period_s: float = None
     charter_usd_per_day: float = None
     fuel_usd_per_t: float = None
+    window_s: float = 0.0
 
     def __post_init__(self):
         """Refuse a bad objective, time, power or price, naming it."""
@@ -92,6 +95,13 @@ class Voyage:
                                  f'{self.performance.mcr_kw!r}')
         if self.wave_period_s is not None:
             positive('wave_period_s', self.wave_period_s)
+        win = float(self.window_s)
+        if not (math.isfinite(win) and win >= 0.0):
+            raise ValueError(f'eta_window must run from the earliest to the latest arrival, '
+                             f'got a width of {win!r} s')
+        if win > 0.0 and not (math.isfinite(req) and win <= req):
+            raise ValueError(f'eta_window needs its earliest arrival no earlier than the '
+                             f'departure, got {req - win!r} s after it')
 
     @property
     def power_limit_kw(self):
@@ -135,7 +145,10 @@ def at_departure(voyage, arrive_by_s, departure_time_s):
     """Return ``voyage`` with the time allowed from ``departure_time_s`` to ``arrive_by_s``."""
     if voyage is None or arrive_by_s is None or not math.isfinite(arrive_by_s):
         return voyage
-    return dataclasses.replace(voyage, required_s=float(arrive_by_s - departure_time_s))
+    required = float(arrive_by_s - departure_time_s)
+    # An ETA window's earliest arrival already past at this departure binds nothing.
+    return dataclasses.replace(voyage, required_s=required,
+                               window_s=min(voyage.window_s, max(required, 0.0)))
 
 
 def schedule_route(voyage, sea, route):

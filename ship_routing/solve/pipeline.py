@@ -417,7 +417,8 @@ def plan(ship, waves, start_xy, goal_xy, settings, currents=None, land=None,
     minimises travel time plus penalty; the route's ``options['zone_penalty_s']``).
     ``voyage`` (a :class:`~ship_routing.solve.objective.Voyage`: a ship's
     speed–power–fuel model and the objective) plans the route and the speed
-    on every leg for its objective (:func:`ship_routing.solve.objective.plan_voyage`;
+    on every leg for its objective (:func:`ship_routing.solve.objective.plan_voyage`,
+    within its ETA window: :mod:`ship_routing.solve.arrival_window`;
     ``ship`` is then ignored; penalty zones choose among its candidate routes,
     the speeds are scheduled for fuel and time alone).
     Raises :class:`PlanningError` with the code of SPEC §6 when the request
@@ -425,8 +426,8 @@ def plan(ship, waves, start_xy, goal_xy, settings, currents=None, land=None,
     unconverged (the caller warns).
     """
     if voyage is not None:
-        from ship_routing.solve import objective
-        return objective.plan_voyage(
+        from ship_routing.solve import arrival_window
+        return arrival_window.plan(
             voyage, waves, start_xy, goal_xy, settings, currents=currents, land=land,
             departure_time_s=departure_time_s, chart_scale=chart_scale, cancel=cancel,
             require_waves=require_waves, initial_xy=initial_xy, global_search=global_search,
