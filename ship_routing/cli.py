@@ -180,7 +180,7 @@ def _hamilton_export(args, solved):
 
 #: Keys of a plan's objective and fuel (issue #20): null with Hamilton's speed models.
 VOYAGE_KEYS = ('objective', 'arrive_by_utc', 'late_h', 'earliest_arrival_h', 'fuel_t',
-               'co2_t', 'mean_speed_kn', 'mean_power_kw')
+               'co2_t', 'mean_speed_kn', 'mean_power_kw', 'eta_window_utc', 'wait_h')
 
 
 def voyage_summary(scenario, route):
@@ -190,7 +190,9 @@ def voyage_summary(scenario, route):
     ``arrive_by_utc`` the required arrival, ``late_h`` how late on it (0 when
     met), ``earliest_arrival_h`` the fastest arrival on the route at the power
     limit (hours after departure), ``fuel_t`` and ``co2_t`` for the voyage,
-    ``mean_speed_kn`` (through water) and ``mean_power_kw`` weighted by time.
+    ``mean_speed_kn`` (through water) and ``mean_power_kw`` weighted by time;
+    with an ETA window ``eta_window_utc`` [earliest, latest] and ``wait_h``
+    how long the ship waits for the earliest (0 when it arrives no earlier).
     """
     import datetime as dt
 
@@ -207,6 +209,11 @@ def voyage_summary(scenario, route):
                                               + dt.timedelta(seconds=required))
         out['late_h'] = units.s_to_h(route.late_s)
     out['earliest_arrival_h'] = units.s_to_h(route.earliest_s)
+    window = route.options.get('eta_window_s')
+    if window is not None:
+        out['eta_window_utc'] = [export.iso_utc(scenario.departure_utc + dt.timedelta(seconds=w))
+                                 for w in window]
+        out['wait_h'] = units.s_to_h(route.options['wait_s'])
     out['fuel_t'] = route.fuel_kg / 1000.0
     out['co2_t'] = route.co2_kg / 1000.0
     dt_s = np.diff(np.asarray(route.eta_s, dtype=float))
@@ -349,7 +356,7 @@ def cmd_plan(args, out):
     from ship_routing.files import objectives
     sc = scn.load_scenario(args.scenario, waves=args.waves, currents=args.currents,
                            land=args.land, sea_over_land_cells=args.sea_over_land_cells)
-    sc = objectives.with_objective(sc, args.objective, args.arrive_by)
+    sc = objectives.with_objective(sc, args.objective, args.arrive_by, args.eta_window)
     plot_time = None
     if args.plot_time is not None:
         plot_time = export.parse_utc(args.plot_time, '--plot-time')
@@ -437,6 +444,10 @@ def _plan_text(s, waypoints, every):
             s['objective'], '' if s['arrive_by_utc'] is None else
             ', arrive by %s (%s)' % (s['arrive_by_utc'], 'met' if not s['late_h'] else
                                      '%.2f h LATE: the earliest arrival' % s['late_h'])))
+        if s['eta_window_utc'] is not None:
+            lines.append('  ETA window            %s to %s%s' % (
+                s['eta_window_utc'][0], s['eta_window_utc'][1],
+                ': waits %.2f h for the earliest' % s['wait_h'] if s['wait_h'] else ''))
         lines.append('  fuel                  %.2f t, CO2 %.2f t; mean speed through water '
                      '%s kn, mean power %s kW'
                      % (s['fuel_t'], s['co2_t'], '-' if s['mean_speed_kn'] is None else
@@ -880,15 +891,20 @@ def _add_plan_parser(sub):
 
 
 def add_objective_options(parser):
-    """Add ``--objective`` and ``--arrive-by`` (replacing the scenario's own; issue #20)."""
+    """Add ``--objective``, ``--arrive-by`` or ``--eta-window`` (replacing the scenario's own)."""
     parser.add_argument('--objective', choices=('time', 'fuel', 'cost'),
                         help='what the plan minimises (needs ship: {file: ...}): time at the '
                              'power limit, fuel arriving by --arrive-by, or cost (charter and '
                              "fuel prices of the scenario's cost:); default the scenario's "
                              'objective, else time')
-    parser.add_argument('--arrive-by', metavar='ISO_UTC',
-                        help='the required time of arrival, e.g. 2026-01-25T06:00:00Z '
-                             "(replacing the scenario's arrive_by)")
+    when = parser.add_mutually_exclusive_group()
+    when.add_argument('--arrive-by', metavar='ISO_UTC',
+                      help='the required time of arrival, e.g. 2026-01-25T06:00:00Z '
+                           "(replacing the scenario's arrive_by or eta_window)")
+    when.add_argument('--eta-window', nargs=2, metavar=('EARLIEST', 'LATEST'),
+                      help='an arrival window (ISO 8601 UTC): arrive by LATEST (the RTA) and '
+                           'no earlier than EARLIEST, slowing for least fuel (or waiting) '
+                           "when the plan would be early (replacing the scenario's own)")
 
 
 def add_sea_over_land_option(parser):

@@ -260,3 +260,75 @@ def test_a_ship_files_particulars_reach_the_imo_rules(tmp_path):
     expect = 2.0 * c * b / math.sqrt(1.5)
     assert load_scenario(_write(tmp_path, by_gm)).safety.ship.roll_period_s == \
         pytest.approx(expect, rel=1e-9)
+
+
+def test_the_voyages_wave_period_is_the_forecasts_median_along_the_great_circle(tmp_path):
+    """No ship.wave_period_s: Tp rising linearly 6 -> 12 s west to east gives its middle, 9 s."""
+    import datetime as dt
+    from ship_routing.files.forecast_writer import write_grib_waves
+    lat = np.arange(46.0, 33.9, -1.0)
+    lon = np.arange(310.0, 343.1, 1.0)            # 50°W .. 17°W: the route's box and more
+    shape = (1, lat.size, lon.size)
+    # Tp linear in longitude, 9 s at the route's middle meridian (33.5°W).
+    tp = 9.0 + (lon - (360.0 - 33.5)) * (3.0 / 6.5)
+    write_grib_waves(tmp_path / 'tp.grib2', lat, lon, [0],
+                     {'hs': np.full(shape, 2.0), 'dir': np.full(shape, 270.0),
+                      'tp': np.broadcast_to(tp, shape).copy()},
+                     dt.datetime(2026, 1, 15, tzinfo=dt.timezone.utc))
+    ship = dict(CUBE_SHIP, waves='stawave2')
+    ship['calm_power_kw'] = [r for r in ship['calm_power_kw'] if r[0] >= 12.0]
+    sc = dict(SCENARIO, sea={'waves': {'type': 'grib', 'path': 'tp.grib2'}})
+    scenario = load_scenario(_write(tmp_path, sc, ship))
+    # The great circle bows north of the chart's chord a little: the middle stays at 33.5°W.
+    assert scenario.voyage.wave_period_s == pytest.approx(9.0, abs=0.02)
+    assert scenario.ship.tp_s == scenario.voyage.wave_period_s
+    assert any('ship.wave_period_s not given: 9' in n for n in scenario.notes)
+    given = dict(sc, ship={'file': 'cube.yaml', 'wave_period_s': 11.0})
+    assert load_scenario(_write(tmp_path, given, ship)).voyage.wave_period_s == 11.0
+    uniform = dict(SCENARIO, sea={'waves': {'type': 'uniform', 'hs_m': 2.0, 'from_deg': 270.0,
+                                            'period_s': 7.5}})
+    assert load_scenario(_write(tmp_path, uniform, ship)).voyage.wave_period_s == 7.5
+    no_period = dict(SCENARIO, sea={'waves': {'type': 'uniform', 'hs_m': 2.0,
+                                              'from_deg': 270.0}})
+    with pytest.raises(ValueError, match='ship.wave_period_s is required .* gives no period'):
+        load_scenario(_write(tmp_path, no_period, ship))
+
+
+def test_an_eta_window_slows_the_fastest_plan_to_the_earliest(tmp_path):
+    """Calm cube law, 'time' at the MCR (24 h) in a window [30 h, 40 h]: V = d/30 h, c·d³/E²."""
+    window = [_hours(30), _hours(40)]
+    code, text = run(['plan', _write(tmp_path, dict(SCENARIO, eta_window=window)), '--json'])
+    got = json.loads(text)
+    assert code == 0 and got['objective'] == 'time'
+    t = 30 * 3600.0
+    d = nm_to_m(got['distance_nm'])
+    assert got['travel_time_h'] == pytest.approx(30.0, rel=1e-7)
+    assert got['fuel_t'] == pytest.approx(SFOC / 3.6e6 * C_KW * d ** 3 / t ** 2 / 1000.0,
+                                          rel=1e-4)
+    assert got['eta_window_utc'] == window and got['wait_h'] == 0.0
+    assert got['arrive_by_utc'] == _hours(40) and got['late_h'] == 0.0
+    # The same from the command line; --arrive-by replaces the window.
+    code, text = run(['plan', _write(tmp_path), '--eta-window', *window, '--json'])
+    assert json.loads(text)['travel_time_h'] == pytest.approx(30.0, rel=1e-7)
+    code, text = run(['plan', _write(tmp_path, dict(SCENARIO, eta_window=window)),
+                      '--arrive-by', _hours(40), '--json'])
+    fast = json.loads(text)
+    assert fast['eta_window_utc'] is None
+    assert fast['travel_time_h'] == pytest.approx(d / kn_to_ms(25.0) / 3600.0, rel=1e-6)
+    code, text = run(['plan', _write(tmp_path, dict(SCENARIO, eta_window=window))])
+    assert 'ETA window            %s to %s' % tuple(window) in text
+
+
+@pytest.mark.parametrize('change, match', [
+    ({'eta_window': [_hours(30), _hours(40)], 'arrive_by': _hours(40)},
+     'eta_window and arrive_by exclude each other'),
+    ({'eta_window': [_hours(40), _hours(30)]}, 'eta_window earliest must not be after'),
+    ({'eta_window': [_hours(30)]}, r'eta_window must be \[EARLIEST, LATEST\]'),
+    ({'eta_window': ['2026-01-14T00:00:00Z', _hours(30)]},
+     'eta_window earliest must not be before the departure'),
+    ({'eta_window': [_hours(30), _hours(40)], 'ship': {'model': 'eq13'}},
+     'eta_window needs a ship file'),
+])
+def test_bad_eta_windows_are_refused_naming_them(tmp_path, change, match):
+    with pytest.raises(ValueError, match=match):
+        load_scenario(_write(tmp_path, dict(SCENARIO, **change)))

@@ -69,6 +69,8 @@ Layout (optional keys show their defaults)::
                                     #   parametric_sector_deg 45)
     objective: time                 # time | fuel | cost, with ship: {file: ...}
     arrive_by: none                 # ISO 8601 RTA (fuel needs it), e.g. 2026-01-25T06:00Z
+    eta_window: none                # or [EARLIEST, LATEST] ISO 8601 (instead of arrive_by):
+                                    #   by LATEST, and no earlier than EARLIEST (objectives)
     cost: {charter_usd_per_day, fuel_usd_per_t}   # objective: cost
     solver:
       case: 2                       # 1: position only (chord bearing), 2: with heading
@@ -686,7 +688,7 @@ def scenario_from_dict(data, default_name='scenario', source='<dict>', base_dir=
     """
     top_required = ('departure', 'from', 'to', 'ship')
     top_optional = ('name', 'chart', 'sea', 'land', 'solver', 'zones', 'bathymetry', 'limits',
-                    'safety', 'objective', 'arrive_by', 'cost')
+                    'safety', 'objective', 'arrive_by', 'eta_window', 'cost')
     top = _Mapping(data, '', required=top_required, optional=top_optional)
     name = top.get('name', default_name)
     if not isinstance(name, str) or not name.strip():
@@ -704,17 +706,9 @@ def scenario_from_dict(data, default_name='scenario', source='<dict>', base_dir=
         top = _Mapping(dict(data, ship=particulars), '', required=top_required,
                        optional=top_optional)
         min_speed_ms = ship_settings['min_speed_ms']
-        from ship_routing.sea.performance import PowerSetting
-        ship = PowerSetting(performance, ship_settings['power_kw'] or performance.mcr_kw,
-                            tp_s=ship_settings['wave_period_s'])
     else:
         ship, min_speed_ms = _ship(top.get('ship'))
-    voyage = objective_keys.voyage(performance, None if performance is None else ship_settings,
-                                   top.get('objective'), top.get('arrive_by'),
-                                   top.get('cost'), departure)
-    ship, safety = _safety(top.get('safety', {}), top.get('ship'), ship)
-    zones = _zones(top.get('zones', []), base_dir)
-    bathymetry, required = _depth(top, chart, start, goal, ship, base_dir)
+    window = objective_keys.eta_window(top.get('eta_window'), top.get('arrive_by'))
     sea = _Mapping(top.get('sea', {}), 'sea', optional=('waves', 'currents', SEA_OVER_LAND))
     fill_cells = sea_over_land.check_cells(
         sea.get(SEA_OVER_LAND, sea_over_land.DEFAULT_CELLS), sea.key(SEA_OVER_LAND))
@@ -731,6 +725,24 @@ def scenario_from_dict(data, default_name='scenario', source='<dict>', base_dir=
             waves = fc.field
         else:
             currents = fc.field
+    if performance is not None:
+        # The voyage's wave period: the key's, else the forecast's own (issue #20 item 4).
+        departure_s = 0.0 if reference is None else (departure - reference).total_seconds()
+        ship_settings = objective_keys.voyage_period(performance, ship_settings, waves,
+                                                     start_xy, goal_xy, departure_s)
+        if ship_settings.get('wave_period_from'):
+            notes = list(notes) + ['ship.wave_period_s not given: %.3g s, the median of the '
+                                   "wave forecast's period along the great circle"
+                                   % ship_settings['wave_period_s']]
+        from ship_routing.sea.performance import PowerSetting
+        ship = PowerSetting(performance, ship_settings['power_kw'] or performance.mcr_kw,
+                            tp_s=ship_settings['wave_period_s'])
+    voyage = objective_keys.voyage(performance, None if performance is None else ship_settings,
+                                   top.get('objective'), window[1],
+                                   top.get('cost'), departure, earliest=window[0])
+    ship, safety = _safety(top.get('safety', {}), top.get('ship'), ship)
+    zones = _zones(top.get('zones', []), base_dir)
+    bathymetry, required = _depth(top, chart, start, goal, ship, base_dir)
     _check_period(safety, waves)
     if reference is not None:
         for role, fc in forecasts:
