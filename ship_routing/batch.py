@@ -335,14 +335,17 @@ def _cross_job(fields_by_name, job_xy):
 
 
 def ensemble(ship, members, start_xy, goal_xy, settings, departure_time_s=0.0,
-             deterministic=None, objective='mean', **run_options):
+             deterministic=None, objective='mean', voyage=None, **run_options):
     """
     Plan a route per member (name -> :class:`SeaFields`) and recommend a robust one.
 
     Each member route (and the ``deterministic`` forecast's, when given) is
     sailed through every member; the statistic ``objective`` ('mean', 'p90'
     or 'worst') of its travel times picks the recommended route (ties: the
-    earlier name in member order, the deterministic route last).
+    earlier name in member order, the deterministic route last).  With a
+    ``voyage`` (a ship file's :class:`~ship_routing.solve.objective.Voyage`)
+    each route is planned for its objective in its own member (its fuel and
+    CO₂ there); the cross-sailing times are at ``ship`` (the power limit).
     """
     if objective not in OBJECTIVES:
         raise ValueError(f'objective must be one of {OBJECTIVES}, got {objective!r}')
@@ -353,7 +356,7 @@ def ensemble(ship, members, start_xy, goal_xy, settings, departure_time_s=0.0,
     if deterministic is not None:
         seas['deterministic'] = deterministic
     jobs = [Job(name, ship, tuple(start_xy), tuple(goal_xy), settings, float(departure_time_s),
-                sea=name) for name in seas]
+                sea=name, voyage=voyage) for name in seas]
     serial = bool(run_options.get('serial'))
     options = {'given': run_options.get('client'), 'scheduler': run_options.get('scheduler'),
                'n_workers': run_options.get('n_workers')}

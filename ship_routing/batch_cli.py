@@ -37,13 +37,13 @@ SWEEP_KEYS = ('scenario', 'source', 'from', 'to', 'clock_utc', 'window_from_utc'
               'arrive_by_utc')
 SWEEP_ROW_KEYS = ('index', 'departure_utc', 'arrival_utc', 'travel_time_h',
                   'great_circle_time_h', 'time_saved_h', 'distance_nm', 'max_hs_m',
-                  'converged', 'best', 'solve_ms', 'error', 'fuel_t', 'late_h')
+                  'converged', 'best', 'solve_ms', 'error', 'fuel_t', 'late_h', 'co2_t')
 #: Keys of ``ensemble --json`` and of each of its ``routes``, in order.
 ENSEMBLE_KEYS = ('scenario', 'source', 'from', 'to', 'departure_utc', 'objective',
                  'members', 'recommended', 'routes', 'plot', 'warnings')
 ENSEMBLE_ROUTE_KEYS = ('name', 'file', 'travel_time_h', 'arrival_utc', 'max_hs_m',
                        'converged', 'mean_h', 'p90_h', 'worst_h', 'times_h', 'recommended',
-                       'error')
+                       'error', 'fuel_t', 'co2_t')
 #: Keys of ``fleet --json`` and of each of its ``voyages``, in order.
 FLEET_KEYS = ('scenario', 'source', 'n_voyages', 'n_planned', 'voyages', 'exports',
               'warnings')
@@ -271,7 +271,8 @@ def sweep_summary(sc, result, departures_utc, every_h, solve_note=None):
             'solve_ms': 1e3 * outcome.solve_s,
             'error': row['error'],
             'fuel_t': None if row['fuel_kg'] is None else row['fuel_kg'] / 1000.0,
-            'late_h': _hours(row['late_s'])})
+            'late_h': _hours(row['late_s']),
+            'co2_t': _co2_t(route)})
     best = result.best
     voyage = getattr(sc, 'voyage', None)
     required = math.nan if voyage is None else voyage.required_s
@@ -306,15 +307,24 @@ SWEEP_COLUMNS = [
     ('converged', 'converged', _yes),
     ('error', 'note', lambda v: v or ''),
 ]
-#: The column of fuel (issue #20), shown when a ship file gives it.
+#: The columns of fuel and CO2 (issue #20), shown when a ship file gives them.
 FUEL_COLUMN = ('fuel_t', 'fuel t', lambda v: _text_h(v))
+CO2_COLUMN = ('co2_t', 'CO2 t', lambda v: _text_h(v))
+
+
+def _co2_t(route):
+    """Return a route's CO2 (t), or None without a ship file (or a route)."""
+    if route is None or getattr(route, 'water_speed_ms', None) is None:
+        return None
+    return route.co2_kg / 1000.0
 
 
 def _with_fuel(columns, rows):
-    """Return ``columns`` with the fuel column before the note when a row has fuel."""
+    """Return ``columns`` with fuel and CO2 before the note when a row has fuel."""
     if not any(r.get('fuel_t') is not None for r in rows):
         return columns
-    return columns[:-1] + [FUEL_COLUMN] + columns[-1:]
+    extra = [FUEL_COLUMN] + ([CO2_COLUMN] if all('co2_t' in r for r in rows) else [])
+    return columns[:-1] + extra + columns[-1:]
 
 
 def cmd_sweep(args, out):
@@ -328,7 +338,8 @@ def cmd_sweep(args, out):
     if args.plot:
         _check_png('--plot', args.plot)
     from ship_routing.files import objectives
-    sc = objectives.with_objective(_load(args), args.objective, args.arrive_by)
+    sc = objectives.with_objective(_load(args), args.objective, args.arrive_by,
+                                   args.eta_window)
     times_s = [seconds_on_clock(sc, d) for d in departures]
     arrive_by_s = None
     if sc.voyage is not None and math.isfinite(sc.voyage.required_s):
@@ -471,7 +482,9 @@ def ensemble_summary(sc, clock, result, files, departure_s):
             'worst_h': _hours(stats.get('worst')),
             'times_h': {m: _hours(t) for m, t in result.times_s.get(name, {}).items()},
             'recommended': name == result.recommended,
-            'error': outcome.error or None})
+            'error': outcome.error or None,
+            'fuel_t': None if _co2_t(route) is None else route.fuel_kg / 1000.0,
+            'co2_t': _co2_t(route)})
     summary = {
         'scenario': sc.name, 'source': sc.source,
         'from': list(sc.start), 'to': list(sc.goal),
@@ -514,7 +527,7 @@ def cmd_ensemble(args, out):
         with _run_options(args) as options:
             result = batch.ensemble(sc.ship, members, sc.start_xy, sc.goal_xy, settings_of(sc),
                                     departure_time_s=departure_s, deterministic=deterministic,
-                                    objective=args.objective, **options)
+                                    objective=args.objective, voyage=sc.voyage, **options)
     except PlanningError as err:
         if args.json:
             out.write(to_json({'error': str(err)}) + '\n')
@@ -545,7 +558,7 @@ def ensemble_text(s):
                                               position_text(*s['to']), s['departure_utc']),
              '%d members: %s' % (len(s['members']), ', '.join(
                  '%s (%s)' % (m['name'], m['file']) for m in s['members'])), '',
-             format_table(rows, ENSEMBLE_COLUMNS), '',
+             format_table(rows, _with_fuel(ENSEMBLE_COLUMNS, rows)), '',
              '* recommended: the route %s, least %s travel time over the members'
              % (s['recommended'], s['objective']),
              'own h: the route sailed in the forecast it was planned in; mean, P90, worst: '
@@ -673,6 +686,9 @@ def fleet_jobs(sc, voyages):
             voyage = None
             if objective_keys.is_ship_file(v['ship']):
                 performance, _, given = objective_keys.read_ship(v['ship'], v.get('_base'))
+                given = objective_keys.voyage_period(
+                    performance, given, sc.waves, sc.chart.to_chart(*ends[0]),
+                    sc.chart.to_chart(*ends[1]), seconds_on_clock(sc, departure))
                 voyage = objective_keys.voyage(performance, given, v.get('objective'),
                                                v.get('arrive_by'), v.get('cost'), departure)
                 ship, min_speed_ms = voyage.ship_at(voyage.power_limit_kw), \

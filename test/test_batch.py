@@ -233,3 +233,33 @@ def test_serial_and_dask_localcluster_give_bitwise_equal_routes():
         assert np.array_equal(a.route.xy, b.route.xy)
         assert np.array_equal(a.route.eta_s, b.route.eta_s)
         assert a.max_hs_m == b.max_hs_m or (np.isnan(a.max_hs_m) and np.isnan(b.max_hs_m))
+
+
+def test_ensemble_reports_each_routes_fuel_and_co2_with_a_ship_file():
+    """Calm members, P ∝ V³ at 0.6 MCR ('time'): V = (P/c)^(1/3), fuel SFOC·P·d/V, CO₂ 3.114×."""
+    from ship_routing import batch_cli
+    from ship_routing.sea.performance import ShipPerformance
+    from ship_routing.solve.objective import Voyage
+    mcr, sfoc = 30000.0, 170.0
+    cube = [[v, mcr * (v / 25.0) ** 3] for v in np.arange(10.0, 25.001, 0.05)]
+    voyage = Voyage(ShipPerformance(cube, mcr, sfoc, 'HFO', 0.7), 'time',
+                    max_power_kw=0.6 * mcr)
+    calm = fields.WaveField(X, Y, np.zeros((Y.size, X.size)), np.ones((Y.size, X.size)),
+                            np.zeros((Y.size, X.size)))
+    members = {'a': batch.SeaFields(waves=calm), 'b': batch.SeaFields(waves=calm)}
+    ship = voyage.ship_at(voyage.power_limit_kw)
+    result = batch.ensemble(ship, members, START, GOAL, SETTINGS, voyage=voyage, serial=True)
+    v = (0.6 * mcr / (mcr / kn_to_ms(25.0) ** 3)) ** (1.0 / 3.0)
+    fuel_kg = sfoc / 3.6e6 * 0.6 * mcr * GOAL[0] / v
+    for name in members:
+        route = result.outcomes[name].route
+        assert route.fuel_kg == pytest.approx(fuel_kg, rel=1e-4)
+        assert route.co2_kg == pytest.approx(3.114 * route.fuel_kg, rel=1e-12)
+    rows = [{'name': n, 'mark': '', 'travel_time_h': 1.0, 'mean_h': 1.0, 'p90_h': 1.0,
+             'worst_h': 1.0, 'max_hs_m': 0.0, 'converged': True, 'error': None,
+             'fuel_t': result.outcomes[n].route.fuel_kg / 1000.0,
+             'co2_t': batch_cli._co2_t(result.outcomes[n].route)} for n in members]
+    assert 'fuel_t' in batch_cli.ENSEMBLE_ROUTE_KEYS and 'co2_t' in batch_cli.ENSEMBLE_ROUTE_KEYS
+    table = batch_cli.format_table(rows, batch_cli._with_fuel(batch_cli.ENSEMBLE_COLUMNS, rows))
+    assert 'fuel t' in table and 'CO2 t' in table
+    assert ('%.1f' % (3.114 * fuel_kg / 1000.0)) in table

@@ -435,3 +435,25 @@ def test_sweep_ensemble_fleet_pass_sea_over_land_cells_to_the_scenario(monkeypat
                  ['fleet', str(FLEET), '--scenario', sc]):
         assert run(argv + ['--sea-over-land-cells', '1'])[0] == 2
     assert seen == [1, 1, 1]
+
+
+def test_fleet_and_plan_agree_on_the_same_scenario(storm, tmp_path):
+    """The scenario's own voyage as a fleet of one: the same route and time as ``plan``."""
+    import yaml
+    from ship_routing import cli
+    voyages = tmp_path / 'one.yaml'
+    voyages.write_text(yaml.safe_dump({'voyages': [{
+        'name': 'same', 'from': {'lat': START[0], 'lon': START[1]},
+        'to': {'lat': GOAL[0], 'lon': GOAL[1]}, 'departure': '2026-01-16T00:00:00Z',
+        'ship': 'eq13'}]}), encoding='utf-8')
+    code, text = run(['fleet', str(voyages), '--scenario', str(storm), '--serial', '--json'])
+    assert code == 0, text
+    (fleet,) = json.loads(text)['voyages']
+    out = io.StringIO()
+    assert cli.main(['plan', str(storm), '--json'], out) == 0
+    plan = json.loads(out.getvalue())
+    assert fleet['travel_time_h'] == pytest.approx(plan['travel_time_h'], rel=1e-12)
+    assert fleet['arrival_utc'] == plan['arrival_utc']
+    assert fleet['distance_nm'] == pytest.approx(plan['distance_nm'], rel=1e-12)
+    # The storm makes the route leave the great circle: a real plan, not a trivial one.
+    assert abs(plan['max_displacement_nm']) > 1.0
