@@ -40,6 +40,15 @@
       calm_speed_kn: 18.0
       # Draught (m), needed with bathymetry (0: not given).
       draught_m: 0.0
+      # A YAML ship file (issue #20: calm_power_kw, mcr_kw, sfoc_g_per_kwh, fuel, particulars;
+      # absolute or relative to the working directory): the ship is its speed-power-fuel
+      # model at ship.power_kw, planned for objective. Empty: ship.model.
+      file: ''
+      # Power limit with ship.file (kW; 0: the file's mcr_kw).
+      power_kw: 0.0
+      # The voyage's wave period T_p for the file's added resistance (s; 0: the wave_field's
+      # tp, the median along the chord at the ship's calm-water speed).
+      wave_period_s: 0.0
     solver:
       # Hamilton's case: 1 = speed by position (judged along the chord), 2 = by position and
       # heading (SPEC §2.1, §3).
@@ -132,6 +141,21 @@
     # A bathymetry file (GEBCO-style NetCDF elevation(lat, lon), or a CF depth grid): water
     # shallower than ship.draught_m + limits.min_ukc_m is not navigable. Empty: none.
     bathymetry: ''
+    # With ship.file: time (least time at ship.power_kw), fuel (least fuel arriving by
+    # arrive_by or eta_window) or cost (cost.charter_usd_per_day * time + cost.fuel_usd_per_t
+    # * fuel). One of: time, fuel, cost.
+    objective: time
+    # Required time of arrival, ISO 8601 UTC (e.g. 2026-01-25T06:00:00Z); empty: none. Needs
+    # ship.file.
+    arrive_by: ''
+    # Arrival window [EARLIEST, LATEST] ISO 8601 UTC, instead of arrive_by: by LATEST, and no
+    # earlier than EARLIEST (slowing for least fuel, or waiting); ['', '']: none.
+    eta_window: ['', '']
+    cost:
+      # Charter rate (USD/day; 0: not given) for objective cost.
+      charter_usd_per_day: 0.0
+      # Fuel price (USD/t; 0: not given) for objective cost.
+      fuel_usd_per_t: 0.0
     underway:
       # Replanning underway once fixes arrive on fix/odom (issue #19, ros/underway_link.py).
       # Replan after this much voyage time since the last replan (h).

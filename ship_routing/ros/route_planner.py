@@ -81,6 +81,7 @@ from ship_routing.ros import lifetime
 from ship_routing.ros import memory
 from ship_routing.ros import nav2_action
 from ship_routing.ros import navsat
+from ship_routing.ros import objective_params
 from ship_routing.ros import params as prm
 from ship_routing.ros import planning
 from ship_routing.ros import underway_link
@@ -97,6 +98,8 @@ from ship_routing.units import kn_to_ms
 from ship_routing.units import m_to_nm
 from ship_routing.units import nm_to_m
 from ship_routing.units import s_to_h
+from std_msgs.msg import Float64MultiArray
+from std_msgs.msg import MultiArrayDimension
 from visualization_msgs.msg import Marker
 from visualization_msgs.msg import MarkerArray
 
@@ -236,6 +239,7 @@ PARAMETERS += (
              'bathymetry (m).', 0.0, 100.0),
 )
 PARAMETERS += underway_link.PARAMETERS   # issue #19: underway.* (ros/underway_link.py)
+PARAMETERS += objective_params.PARAMETERS   # issue #20: ship.file, objective, arrive_by, ...
 
 
 def check_parameters(p):
@@ -268,6 +272,9 @@ def check_parameters(p):
         planning.make_ship(p['ship.model'], p['ship.continuous_kn_ft'], p['ship.james_kn_ft'],
                            p['ship.james_transition_deg'], p['ship.calm_speed_kn'])
         safety_rules(p)
+        reason = objective_params.check(p)
+        if reason:
+            return reason
         text = p['departure_time'].strip()
         if text not in ('', 'now'):
             ns = cv.parse_utc(text)
@@ -298,6 +305,20 @@ def guarded_land(land_mask, given, filled):
     opened = fields.LandMask(given.x, given.y, was & ~now)
     guard = sea_over_land.coast_guard(land_mask, [opened])
     return land_mask if guard is None else combine_land([land_mask, guard])
+
+
+def speed_array(speeds):
+    """
+    Return ``route_speed_through_water``: the speed through water (m/s) per pose of the path.
+
+    A std_msgs/Float64MultiArray with one dimension labelled 'pose' (the
+    leg leaving each pose; the last repeats the final leg's); empty without
+    a ship file.
+    """
+    msg = Float64MultiArray()
+    msg.layout.dim = [MultiArrayDimension(label='pose', size=len(speeds), stride=len(speeds))]
+    msg.data = [float(v) for v in speeds]
+    return msg
 
 
 class _Cancelled(Exception):
@@ -419,6 +440,8 @@ class RoutePlanner(LifecycleNode):
         self._path_pub = self.create_publisher(Path, 'planned_path', LATCHED_QOS)
         self._gc_pub = self.create_publisher(Path, 'great_circle_path', LATCHED_QOS)
         self._marker_pub = self.create_publisher(MarkerArray, 'route_markers', LATCHED_QOS)
+        self._speed_pub = self.create_publisher(Float64MultiArray, 'route_speed_through_water',
+                                                LATCHED_QOS)
         self._diag_pub = self.create_publisher(DiagnosticArray, '/diagnostics', 10)
         subs = [self.create_subscription(PointCloud2, 'wave_field', self._on_wave_field,
                                          LATCHED_QOS, callback_group=inputs),
@@ -449,7 +472,8 @@ class RoutePlanner(LifecycleNode):
         timer = self.create_timer(period, self.publish_diagnostics,
                                   callback_group=MutuallyExclusiveCallbackGroup())
         self._entities = [('publisher', pub) for pub in (self._path_pub, self._gc_pub,
-                                                         self._marker_pub, self._diag_pub)]
+                                                         self._marker_pub, self._diag_pub,
+                                                         self._speed_pub)]
         self._entities += [('subscription', sub) for sub in subs]
         self._entities += [('service', service), ('timer', timer)]
         action = nav2_action.create_server(self, self._on_compute_path_to_pose,
@@ -489,7 +513,8 @@ class RoutePlanner(LifecycleNode):
         if job is not None:
             job.cancel()
         empty = self._empty_path()
-        self._show(empty, empty, MarkerArray(markers=[Marker(action=Marker.DELETEALL)]))
+        self._show(empty, empty, MarkerArray(markers=[Marker(action=Marker.DELETEALL)]),
+                   speed_array([]))
         self.get_logger().info('inactive')
         return TransitionCallbackReturn.SUCCESS
 
@@ -505,7 +530,7 @@ class RoutePlanner(LifecycleNode):
         self._destroy_entities()
         return TransitionCallbackReturn.SUCCESS
 
-    def _show(self, path, gc_path, markers):
+    def _show(self, path, gc_path, markers, speeds=None):
         """Publish a plan's latched outputs (once configured, while the context lives)."""
         with self._pub_lock:
             if not self._configured or not self.context.ok():
@@ -514,6 +539,8 @@ class RoutePlanner(LifecycleNode):
                 self._path_pub.publish(path)
                 self._gc_pub.publish(gc_path)
                 self._marker_pub.publish(markers)
+                if speeds is not None:
+                    self._speed_pub.publish(speeds)
             except Exception:  # noqa: B902 - the context may end during shutdown
                 if not self.context.ok():
                     return
@@ -562,6 +589,16 @@ class RoutePlanner(LifecycleNode):
         ship = planning.make_ship(p['ship.model'], p['ship.continuous_kn_ft'],
                                   p['ship.james_kn_ft'], p['ship.james_transition_deg'],
                                   p['ship.calm_speed_kn'])
+        if p['ship.file'].strip():
+            # The ship file at its power limit (underway plans, safety values); a plan's own
+            # voyage is settled at its departure (_solve).
+            with self._lock:
+                waves, start, goal = self._waves, self._start_xy, self._goal_xy
+            try:
+                ship = objective_params.power_setting(p, None if waves is None else waves[0],
+                                                      start, start if goal is None else goal)
+            except ValueError as err:
+                raise MessageError(ErrorCode.NO_VALID_PATH, f'ship.file: {err}') from None
         rules = safety_rules(p)
         if rules is not None:
             ship = rules.limit(ship)            # avoid: a hard constraint of every solver
@@ -1075,6 +1112,16 @@ class RoutePlanner(LifecycleNode):
         if hazards:
             kwargs['hazards'] = hazards      # zones and shallow water, as land (issue #21)
         try:
+            voyage = objective_params.voyage(p, wave_field, start, goal, departure_s,
+                                             departure_ns)
+            if voyage is not None:
+                ship = voyage.ship_at(voyage.power_limit_kw)
+        except ValueError as err:
+            raise MessageError(ErrorCode.NO_VALID_PATH, f'ship.file / objective: {err}') \
+                from None
+        if voyage is not None:
+            kwargs['voyage'] = voyage        # issue #20: the ship file's objective and speeds
+        try:
             result = planning.plan(ship, wave_field, start, goal, settings,
                                    currents=current_field, land=land_mask,
                                    departure_time_s=departure_s, chart_scale=scale, **kwargs)
@@ -1118,7 +1165,9 @@ class RoutePlanner(LifecycleNode):
         safety = safety_report.plan_values(ship, wave_field, route, safety_rules(p),
                                            current_field, land_mask, settings.min_speed_ms,
                                            scale)
-        return result, path, gc_path, markers, departure_ns, goal, safety
+        safety.update(objective_params.diagnostic_values(route, voyage, departure_ns))
+        speeds = speed_array(objective_params.speed_per_pose(route))
+        return result, path, gc_path, markers, departure_ns, goal, safety, speeds
 
     def _off_land(self, start, goal, land):
         """
@@ -1169,7 +1218,7 @@ class RoutePlanner(LifecycleNode):
                        self._goal_src if goal_xy is None else 'the plan_route request')
             newest = self._newest_input
         try:
-            result, path, gc_path, markers, departure_ns, goal, safety = self._solve(
+            result, path, gc_path, markers, departure_ns, goal, safety, speeds = self._solve(
                 job, (waves, currents, land, start, goal), tolerance_m)
         except _Cancelled:
             return None
@@ -1192,6 +1241,7 @@ class RoutePlanner(LifecycleNode):
                     self._path_pub.publish(path)
                     self._gc_pub.publish(gc_path)
                     self._marker_pub.publish(markers)
+                    self._speed_pub.publish(speeds)
                 except Exception:  # noqa: B902 - the context may end during shutdown
                     if self._stop.is_set() or not self.context.ok():
                         return None
@@ -1233,7 +1283,7 @@ class RoutePlanner(LifecycleNode):
         with self._lock:
             self._values = values
             self._plan = path
-            self._shown = (path, gc_path, markers)
+            self._shown = (path, gc_path, markers, speeds)
             self._plan_inputs = newest
             self._error = (ErrorCode.NONE, '', '')
             self._warning = warning
