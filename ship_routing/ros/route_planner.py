@@ -22,8 +22,13 @@ it.  Before planning, the wave field is carried ``sea_over_land_cells``
 cells over its cells without data next to the sea
 (:mod:`ship_routing.sea.sea_over_land`), so that a wave model's coarse
 land-sea mask does not block water the coastline calls navigable.
-Outputs: ``planned_path``, ``great_circle_path``, ``route_markers`` and
-``/diagnostics``.
+Outputs: ``planned_path``, ``great_circle_path``, ``route_markers``,
+``route_speed_through_water`` (std_msgs/Float64MultiArray: the speed through
+water, m/s, on the leg leaving each pose; empty without ``ship.file``) and
+``/diagnostics``.  With ``ship.file`` every plan (replans and requests) is
+planned for ``objective`` by ``arrive_by`` or within ``eta_window``
+(:mod:`ship_routing.ros.objective_params`); its fuel, CO₂, mean speed and
+power join the diagnostics.
 
 A managed (lifecycle) node: with ``autostart`` (default) it configures and
 activates itself; otherwise a lifecycle manager drives it.  Configuring
