@@ -27,7 +27,7 @@ STABLE_KEYS = ['scenario', 'source', 'from', 'to', 'departure_utc', 'arrival_utc
                'converged', 'feasible', 'message', 'solve_ms', 'n_waypoints', 'waypoints',
                'exports', 'plot', 'notes', 'warnings', 'objective', 'arrive_by_utc',
                'late_h', 'earliest_arrival_h', 'fuel_t', 'co2_t', 'mean_speed_kn',
-               'mean_power_kw', 'safety', 'explain']
+               'mean_power_kw', 'eta_window_utc', 'wait_h', 'safety', 'explain']
 STABLE_WAYPOINT_KEYS = ['index', 'lat_deg', 'lon_deg', 'x_m', 'y_m', 'elapsed_h', 'eta_utc',
                         'heading_true_deg', 'course_true_deg', 'sog_kn', 'speed_kn',
                         'power_kw', 'fuel_t', 'safety']
