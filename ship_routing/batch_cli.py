@@ -37,13 +37,14 @@ SWEEP_KEYS = ('scenario', 'source', 'from', 'to', 'clock_utc', 'window_from_utc'
               'arrive_by_utc')
 SWEEP_ROW_KEYS = ('index', 'departure_utc', 'arrival_utc', 'travel_time_h',
                   'great_circle_time_h', 'time_saved_h', 'distance_nm', 'max_hs_m',
-                  'converged', 'best', 'solve_ms', 'error', 'fuel_t', 'late_h', 'safety')
+                  'converged', 'best', 'solve_ms', 'error', 'fuel_t', 'late_h', 'co2_t',
+                  'safety')
 #: Keys of ``ensemble --json`` and of each of its ``routes``, in order.
 ENSEMBLE_KEYS = ('scenario', 'source', 'from', 'to', 'departure_utc', 'objective',
                  'members', 'recommended', 'routes', 'plot', 'warnings')
 ENSEMBLE_ROUTE_KEYS = ('name', 'file', 'travel_time_h', 'arrival_utc', 'max_hs_m',
                        'converged', 'mean_h', 'p90_h', 'worst_h', 'times_h', 'recommended',
-                       'error', 'safety')
+                       'error', 'fuel_t', 'co2_t', 'safety')
 #: Keys of ``fleet --json`` and of each of its ``voyages``, in order.
 FLEET_KEYS = ('scenario', 'source', 'n_voyages', 'n_planned', 'voyages', 'exports',
               'warnings')
@@ -295,6 +296,7 @@ def sweep_summary(sc, result, departures_utc, every_h, solve_note=None):
             'error': row['error'],
             'fuel_t': None if row['fuel_kg'] is None else row['fuel_kg'] / 1000.0,
             'late_h': _hours(row['late_s']),
+            'co2_t': _co2_t(route),
             'safety': route_safety(sc.safety, fields, sc.ship, settings, route)})
     best = result.best
     voyage = getattr(sc, 'voyage', None)
@@ -330,8 +332,16 @@ SWEEP_COLUMNS = [
     ('converged', 'converged', _yes),
     ('error', 'note', lambda v: v or ''),
 ]
-#: The column of fuel (issue #20), shown when a ship file gives it.
+#: The columns of fuel and CO2 (issue #20), shown when a ship file gives them.
 FUEL_COLUMN = ('fuel_t', 'fuel t', lambda v: _text_h(v))
+CO2_COLUMN = ('co2_t', 'CO2 t', lambda v: _text_h(v))
+
+
+def _co2_t(route):
+    """Return a route's CO2 (t), or None without a ship file (or a route)."""
+    if route is None or getattr(route, 'water_speed_ms', None) is None:
+        return None
+    return route.co2_kg / 1000.0
 
 
 #: The column of the safety rules and zones (issue #21), shown when one is on.
@@ -339,9 +349,10 @@ SAFETY_COLUMN = ('safety', 'safety', lambda v: '' if not v else v['text'])
 
 
 def _with_fuel(columns, rows):
-    """Return ``columns`` with the fuel and safety columns before the note when a row has them."""
+    """Return ``columns`` with fuel, CO2 and safety before the note when a row has them."""
     if any(r.get('fuel_t') is not None for r in rows):
-        columns = columns[:-1] + [FUEL_COLUMN] + columns[-1:]
+        extra = [FUEL_COLUMN] + ([CO2_COLUMN] if all('co2_t' in r for r in rows) else [])
+        columns = columns[:-1] + extra + columns[-1:]
     if any(r.get('safety') for r in rows):
         columns = columns[:-1] + [SAFETY_COLUMN] + columns[-1:]
     return columns
@@ -358,7 +369,8 @@ def cmd_sweep(args, out):
     if args.plot:
         _check_png('--plot', args.plot)
     from ship_routing.files import objectives
-    sc = objectives.with_objective(_load(args), args.objective, args.arrive_by)
+    sc = objectives.with_objective(_load(args), args.objective, args.arrive_by,
+                                   args.eta_window)
     times_s = [seconds_on_clock(sc, d) for d in departures]
     arrive_by_s = None
     if sc.voyage is not None and math.isfinite(sc.voyage.required_s):
@@ -515,6 +527,8 @@ def ensemble_summary(sc, clock, result, files, departure_s, seas=None):
             'times_h': {m: _hours(t) for m, t in result.times_s.get(name, {}).items()},
             'recommended': name == result.recommended,
             'error': outcome.error or None,
+            'fuel_t': None if _co2_t(route) is None else route.fuel_kg / 1000.0,
+            'co2_t': _co2_t(route),
             'safety': None if not seas or name not in seas else route_safety(
                 sc.safety, seas[name], sc.ship, settings, route)})
     summary = {
@@ -559,7 +573,7 @@ def cmd_ensemble(args, out):
         with _run_options(args) as options:
             result = batch.ensemble(sc.ship, members, sc.start_xy, sc.goal_xy, settings_of(sc),
                                     departure_time_s=departure_s, deterministic=deterministic,
-                                    objective=args.objective, **options)
+                                    objective=args.objective, voyage=sc.voyage, **options)
     except PlanningError as err:
         if args.json:
             out.write(to_json({'error': str(err)}) + '\n')
@@ -724,6 +738,9 @@ def fleet_jobs(sc, voyages):
             if objective_keys.is_ship_file(v['ship']):
                 performance, particulars, given = objective_keys.read_ship(v['ship'],
                                                                            v.get('_base'))
+                given = objective_keys.voyage_period(
+                    performance, given, sc.waves, sc.chart.to_chart(*ends[0]),
+                    sc.chart.to_chart(*ends[1]), seconds_on_clock(sc, departure))
                 voyage = objective_keys.voyage(performance, given, v.get('objective'),
                                                v.get('arrive_by'), v.get('cost'), departure)
                 ship, min_speed_ms = voyage.ship_at(voyage.power_limit_kw), \
