@@ -106,3 +106,65 @@ def test_the_power_limit_and_the_sfoc_curve_bound_each_leg():
         ss.schedule(ship, sea, XY, objective='time', max_power_kw=2 * MCR)
     with pytest.raises(ValueError, match='objective cost needs charter_usd_per_day'):
         ss.schedule(ship, sea, XY, objective='cost')
+
+
+def _following_sea_rules():
+    """Return (sea, Avoidance): 4 m following seas along x, surf-riding avoided, L = 100 m."""
+    from ship_routing.sea import adverse_weather as aw
+    from ship_routing.sea import imo_avoidance as imo
+    rules = imo.SafetyRules({'surf_riding': 'avoid'}, aw.ShipParticulars(100.0))
+    model = rules.limit(PowerSetting(_ship(), MCR))
+    sea = Sea(model, fields.UniformWaves(4.0, 0.0, tp_s=10.0))
+    return sea, model, rules
+
+
+def test_the_imo_avoid_rules_cap_every_leg_of_the_schedule():
+    """
+    Surf-riding (§4.2.1) dead astern, L = 100 m: V ≤ 1.8·√L = 18 kn on every leg.
+
+    'time' at the MCR sails 18 kn (the ship could make 25), an RTA needing
+    20 kn cannot be met (late by d/18 kn − T), one at 15 kn is sailed at 15 kn.
+    """
+    sea, model, _ = _following_sea_rules()
+    xy = np.column_stack([np.linspace(0.0, D, 11), np.zeros(11)])
+    cap = kn_to_ms(18.0)
+    fast = ss.schedule(_ship(), sea, xy, objective='time', avoidance=model)
+    np.testing.assert_allclose(fast.water_speed_ms, cap, rtol=1e-8)
+    assert np.all(fast.water_speed_ms <= cap)
+    assert fast.travel_time_s == pytest.approx(D / cap, rel=1e-8)
+    free = ss.schedule(_ship(), sea, xy, objective='time')
+    np.testing.assert_allclose(free.water_speed_ms, kn_to_ms(25.0), rtol=1e-8)
+    t20 = D / kn_to_ms(20.0)
+    late = ss.schedule(_ship(), sea, xy, objective='fuel', required_s=t20, avoidance=model)
+    assert np.all(late.water_speed_ms <= cap)
+    assert late.late_s == pytest.approx(D / cap - t20, rel=1e-6)
+    t15 = D / kn_to_ms(15.0)
+    slow = ss.schedule(_ship(), sea, xy, objective='fuel', required_s=t15, avoidance=model)
+    assert slow.late_s == 0.0
+    np.testing.assert_allclose(slow.water_speed_ms, kn_to_ms(15.0), rtol=1e-6)
+
+
+def test_a_voyage_with_avoid_rules_plans_and_schedules_within_them():
+    """
+    Through the pipeline, 'time' and 'cost' (a charter that wants 25 kn) keep out of surf-riding.
+
+    Each leg's speed is at most 1.8·√L/cos(180° − α) kn (§4.2.1, L = 100 m)
+    at its own heading α off the waves' course (the ship may tack off dead
+    astern, where the cap is lowest), so the voyage is slower than the free
+    ship's 25 kn and no faster than 18/cos 45° kn.
+    """
+    import math
+    from ship_routing.solve import pipeline
+    from ship_routing.solve.objective import Voyage
+    sea, _, rules = _following_sea_rules()
+    settings = pipeline.Settings(spacing_m=nm_to_m(60.0))
+    for voyage in (Voyage(_ship(), 'time', safety=rules),
+                   Voyage(_ship(), 'cost', charter_usd_per_day=400000.0, fuel_usd_per_t=100.0,
+                          safety=rules)):
+        route = pipeline.plan(None, sea.waves, (0.0, 0.0), (D, 0.0), settings,
+                              voyage=voyage).route
+        off = np.abs(np.angle(np.exp(1j * route.heading[:-1])))
+        cap = np.where(off < math.radians(45.0), kn_to_ms(18.0) / np.cos(off), np.inf)
+        assert np.all(route.water_speed_ms <= cap * (1.0 + 1e-9))
+        assert D / kn_to_ms(18.0 / math.cos(math.radians(45.0))) < route.travel_time_s
+        assert route.travel_time_s > 1.2 * D / kn_to_ms(25.0)

@@ -713,6 +713,8 @@ def scenario_from_dict(data, default_name='scenario', source='<dict>', base_dir=
                                    top.get('objective'), top.get('arrive_by'),
                                    top.get('cost'), departure)
     ship, safety = _safety(top.get('safety', {}), top.get('ship'), ship)
+    if voyage is not None and safety is not None and safety.avoided:
+        voyage = replace(voyage, safety=safety)     # its schedule keeps out too
     zones = _zones(top.get('zones', []), base_dir)
     bathymetry, required = _depth(top, chart, start, goal, ship, base_dir)
     sea = _Mapping(top.get('sea', {}), 'sea', optional=('waves', 'currents', SEA_OVER_LAND))

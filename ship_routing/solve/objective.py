@@ -23,11 +23,15 @@ time λ found by bisection to meet the RTA):
    burns least fuel among constant-power voyages of its duration, and it
    arrives near the RTA), scheduled again; the better of the two wins.
 
+3. for 'fuel' and 'cost', the route of least fuel + λ·time with the speed
+   a control at every point of the global search and the corridor
+   optimiser (:mod:`ship_routing.solve.fuel_route`, λ the best schedule's
+   price of time), scheduled again; kept when it is on time and better.
+
 When the RTA cannot be met the fastest route is kept, sailed at the power
-limit, and the route's ``late_s`` and warnings say how late.  Neglected:
-speed as a control inside the global search and the corridor optimiser (the
-route is chosen among time-optimal routes at two power settings, not by
-one joint optimisation of offsets and speeds).
+limit, and the route's ``late_s`` and warnings say how late.  With IMO
+avoid rules (``safety``) the route's speed model and every leg's speed keep
+out of the circular's regions.
 """
 
 import dataclasses
@@ -55,7 +59,10 @@ class Voyage:
     arrival (NaN: none; required by 'fuel'); ``max_power_kw`` the power
     limit (None: the MCR); ``wave_period_s`` the voyage's Tp (needed when the
     ship has an added-resistance model); ``charter_usd_per_day`` and
-    ``fuel_usd_per_t`` for 'cost'.
+    ``fuel_usd_per_t`` for 'cost'; ``safety`` a
+    :class:`~ship_routing.sea.imo_avoidance.SafetyRules` (or None) whose
+    avoid rules bound the route's speed model and every leg's scheduled
+    speed (IMO MSC.1/Circ.1228).
     """
 
     performance: object
@@ -65,6 +72,7 @@ class Voyage:
     wave_period_s: float = None
     charter_usd_per_day: float = None
     fuel_usd_per_t: float = None
+    safety: object = None
 
     def __post_init__(self):
         """Refuse a bad objective, time, power or price, naming it."""
@@ -100,8 +108,15 @@ class Voyage:
                      else self.max_power_kw)
 
     def ship_at(self, power_kw):
-        """Return the :class:`PowerSetting` speed model at ``power_kw``."""
-        return PowerSetting(self.performance, power_kw, tp_s=self.wave_period_s)
+        """Return the :class:`PowerSetting` speed model at ``power_kw`` (with the avoid rules)."""
+        model = PowerSetting(self.performance, power_kw, tp_s=self.wave_period_s)
+        return model if self.safety is None else self.safety.limit(model)
+
+    def avoidance(self):
+        """Return the :class:`~ship_routing.sea.imo_avoidance.Avoidance` of the rules, or None."""
+        if self.safety is None or not self.safety.avoided:
+            return None
+        return self.ship_at(self.power_limit_kw)
 
     def value(self, sched):
         """Return the objective's value of a schedule (s, kg or USD; lower is better)."""
@@ -138,13 +153,14 @@ def at_departure(voyage, arrive_by_s, departure_time_s):
     return dataclasses.replace(voyage, required_s=float(arrive_by_s - departure_time_s))
 
 
-def schedule_route(voyage, sea, route):
+def schedule_route(voyage, sea, route, price_guess=None):
     """Return the :class:`~ship_routing.solve.speed_schedule.SpeedSchedule` of a route."""
     return speed_schedule.schedule(
         voyage.performance, sea, route.xy, objective=voyage.objective,
         required_s=voyage.required_s, departure_time_s=route.departure_time_s,
         max_power_kw=voyage.power_limit_kw, wave_period_s=voyage.wave_period_s,
-        charter_usd_per_day=voyage.charter_usd_per_day, fuel_usd_per_t=voyage.fuel_usd_per_t)
+        charter_usd_per_day=voyage.charter_usd_per_day, fuel_usd_per_t=voyage.fuel_usd_per_t,
+        avoidance=voyage.avoidance(), price_guess=price_guess)
 
 
 def with_schedule(route, sched, note=''):
@@ -200,7 +216,7 @@ def plan_voyage(voyage, waves, start_xy, goal_xy, settings, **options):
         try:
             slow = pipeline.plan(voyage.ship_at(mean), waves, start_xy, goal_xy, settings,
                                  **options)
-            second = schedule_route(voyage, sea, slow.route)
+            second = schedule_route(voyage, sea, slow.route, first.price_kg_per_s)
         except (PlanningError, ValueError) as err:
             note += '; the route at the mean power %.6g kW was not planned: %s' % (mean, err)
         else:
@@ -213,8 +229,35 @@ def plan_voyage(voyage, waves, start_xy, goal_xy, settings, **options):
                            limit))
             else:
                 note += ('; the route at the mean power %.6g kW was not better' % mean)
+    if voyage.objective != 'time' and best_sched.feasible and not best_sched.late_s > 0.0 \
+            and math.isfinite(best_sched.price_kg_per_s) and best_sched.fuel_kg_total > 0.0:
+        best, best_sched, note = _joint(voyage, sea, best, best_sched, note, waves, start_xy,
+                                        goal_xy, settings, options)
     route = with_schedule(best.route, best_sched, note)
     if voyage.objective == 'cost':
         route = dataclasses.replace(route, options=dict(
             route.options, cost=(voyage.charter_usd_per_day, voyage.fuel_usd_per_t)))
     return dataclasses.replace(best, route=route)
+
+
+def _joint(voyage, sea, best, best_sched, note, waves, start_xy, goal_xy, settings, options):
+    """
+    Return (plan, schedule, note): the route of least fuel + λ·time if it beats ``best``.
+
+    λ is the best schedule's price of time (:mod:`ship_routing.solve.fuel_route`:
+    speed as a control in the global search and the corridor optimiser); the
+    route found is scheduled exactly and kept when it is on time and better.
+    """
+    from ship_routing.solve import fuel_route
+    try:
+        joint = fuel_route.plan_priced(voyage, best_sched, waves, start_xy, goal_xy, settings,
+                                       options, voyage.avoidance())
+        sched = schedule_route(voyage, sea, joint.route, best_sched.price_kg_per_s)
+    except (PlanningError, ValueError) as err:
+        return best, best_sched, note + '; the joint route and speed were not planned: %s' % err
+    if sched.feasible and not sched.late_s > 0.0 and \
+            voyage.value(sched) < voyage.value(best_sched):
+        return joint, sched, note + ('; route and speeds jointly at the price of time %.6g kg/s '
+                                     '(%.4g %% less)' % (best_sched.price_kg_per_s, 100.0 * (
+                                         1.0 - voyage.value(sched) / voyage.value(best_sched))))
+    return best, best_sched, note + '; the joint route and speed were not better'

@@ -395,7 +395,8 @@ def check_hazard_end_points(start_xy, goal_xy, hazards):
 
 def plan(ship, waves, start_xy, goal_xy, settings, currents=None, land=None,
          departure_time_s=0.0, chart_scale=None, cancel=None, require_waves=True,
-         initial_xy=None, global_search=True, hazards=None, penalty=None, voyage=None):
+         initial_xy=None, global_search=True, hazards=None, penalty=None, voyage=None,
+         medium=None):
     """
     Plan a route: check the end points, apply the limits, search and polish, keep the best.
 
@@ -419,7 +420,10 @@ def plan(ship, waves, start_xy, goal_xy, settings, currents=None, land=None,
     speed–power–fuel model and the objective) plans the route and the speed
     on every leg for its objective (:func:`ship_routing.solve.objective.plan_voyage`;
     ``ship`` is then ignored; penalty zones choose among its candidate routes,
-    the speeds are scheduled for fuel and time alone).
+    the speeds are scheduled for fuel and time alone).  ``medium`` (a
+    callable of the built :class:`~ship_routing.sea.motion.Sea`) replaces the
+    medium every solver prices, e.g. :class:`~ship_routing.solve.fuel_route.PricedSea`
+    (fuel + λ·time at the best speed).
     Raises :class:`PlanningError` with the code of SPEC §6 when the request
     cannot be planned; returns a :class:`Plan` whose route may still be
     unconverged (the caller warns).
@@ -446,6 +450,8 @@ def plan(ship, waves, start_xy, goal_xy, settings, currents=None, land=None,
                             f"method 'fast' only, got method {settings.method!r}")
     sea = build_sea(ship, waves, currents, land, settings.min_speed_ms, chart_scale, cancel,
                     penalty)
+    if medium is not None:
+        sea = medium(sea)
     kwargs = {'case': settings.case, 'spacing_m': settings.spacing_m,
               'tol_m': settings.tol_m, 'max_sweeps': settings.max_sweeps,
               'departure_time_s': departure_time_s}

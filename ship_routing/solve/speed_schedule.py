@@ -54,6 +54,7 @@ import numpy as np
 from scipy.optimize import elementwise
 
 from ship_routing.sea.fields import UNDEFINED_DIRECTION
+from ship_routing.units import KN_MS
 from ship_routing.validation import count, positive
 
 #: Speeds of the coarse grid of each leg's 1-D search.
@@ -78,6 +79,8 @@ MAX_TIME_PASSES = 12
 TIME_PROBE_S = 60.0
 #: The node times of two passes agree when no node moved more than this (s).
 TIME_TOL_S = 1.0
+#: Most passes of a leg's IMO speed cap (the heading moves with the speed in a current).
+SAFE_STEPS = 8
 #: Gauss-Legendre nodes per leg.
 DEFAULT_QUADRATURE = 3
 #: Objectives (``objective``).
@@ -95,7 +98,9 @@ class LegSea:
     ``hs`` (m, 0 in calm water), ``wave_from`` (chart yaw the waves come
     from; NaN where undefined: judged head seas), ``c_par``, ``c_perp``
     (m/s, the current along and across the leg), ``scale`` the chart's k
-    (1 without one), ``ok`` False where no data (NaN Hs or current).
+    (1 without one), ``ok`` False where no data (NaN Hs or current),
+    ``tp`` the waves' own period (s; NaN where the field has none: for the
+    IMO avoid rules, not the power).
     """
 
     s_m: np.ndarray
@@ -108,6 +113,7 @@ class LegSea:
     c_perp: np.ndarray
     scale: np.ndarray
     ok: np.ndarray
+    tp: np.ndarray = None
 
 
 @dataclasses.dataclass(frozen=True)
@@ -189,6 +195,7 @@ def leg_sea(sea, xy, node_times_s, quadrature=DEFAULT_QUADRATURE):
     ok = np.ones(x.shape, dtype=bool)
     hs = np.zeros(x.shape)
     wave_from = np.full(x.shape, np.nan)
+    tp = np.full(x.shape, np.nan)
     if sea.waves is not None:
         w = _sample(sea.waves, x, y, t)
         hs = np.broadcast_to(np.asarray(w.hs, dtype=float), x.shape).copy()
@@ -199,6 +206,8 @@ def leg_sea(sea, xy, node_times_s, quadrature=DEFAULT_QUADRATURE):
         hs = np.where(good, hs, 0.0)
         defined = good & (np.hypot(dx, dy) >= UNDEFINED_DIRECTION)
         wave_from = np.where(defined, np.arctan2(-dy, -dx), np.nan)
+        if getattr(w, 'tp', None) is not None:
+            tp = np.broadcast_to(np.asarray(w.tp, dtype=float), x.shape).copy()
     c_par = np.zeros(x.shape)
     c_perp = np.zeros(x.shape)
     if sea.currents is not None:
@@ -218,14 +227,15 @@ def leg_sea(sea, xy, node_times_s, quadrature=DEFAULT_QUADRATURE):
         ok &= np.isfinite(scale) & (scale > 0.0)
         scale = np.where(ok, scale, 1.0)
     return LegSea(s_m=s_m, track=track, frac=frac, weights=weights, hs=hs,
-                  wave_from=wave_from, c_par=c_par, c_perp=c_perp, scale=scale, ok=ok)
+                  wave_from=wave_from, c_par=c_par, c_perp=c_perp, scale=scale, ok=ok, tp=tp)
 
 
 class _Legs:
     """Time, fuel and power of every leg at water speeds V (N,), for one :class:`LegSea`."""
 
-    def __init__(self, performance, legs, wave_period_s, max_power_kw):
+    def __init__(self, performance, legs, wave_period_s, max_power_kw, avoidance=None):
         self.perf = performance
+        self.avoidance = avoidance
         self.legs = legs
         self.tp = np.nan if wave_period_s is None else float(wave_period_s)
         self.max_power_kw = max_power_kw
@@ -244,10 +254,42 @@ class _Legs:
         with np.errstate(invalid='ignore'):
             return np.sqrt(v[:, None] ** 2 - self.legs.c_perp ** 2) + self.legs.c_par
 
+    def rel(self, v):
+        """Return the waves' direction relative to the bow (N, q) at water speeds v (N,)."""
+        lg = self.legs
+        return np.where(np.isnan(lg.wave_from), 0.0, lg.wave_from - self.heading(v))
+
+    def safe(self, v):
+        """
+        Return (N, q): v is outside every region of the IMO avoid rules at the node.
+
+        :meth:`~ship_routing.sea.imo_avoidance.Avoidance.safe_speed_kn` keeps a
+        safe speed as it is and lowers an unsafe one; all True without rules.
+        """
+        if self.avoidance is None or not self.avoidance.avoid:
+            return np.ones(self.legs.hs.shape, dtype=bool)
+        kn = np.broadcast_to((v / KN_MS)[:, None], self.legs.hs.shape)
+        tp = self.legs.tp if self.legs.tp is not None else np.nan
+        return self.avoidance.safe_speed_kn(kn, self.legs.hs, self.rel(v), tp) >= kn
+
+    def safe_cap(self, v):
+        """Return the fastest speed (N,) at most v that every node's avoid rules allow."""
+        if self.avoidance is None or not self.avoidance.avoid:
+            return v
+        for _ in range(SAFE_STEPS):
+            kn = np.broadcast_to((v / KN_MS)[:, None], self.legs.hs.shape)
+            tp = self.legs.tp if self.legs.tp is not None else np.nan
+            cap = self.avoidance.safe_speed_kn(kn, self.legs.hs, self.rel(v), tp).min(axis=1)
+            new = np.minimum(v, cap * KN_MS)
+            if np.array_equal(new, v):
+                break
+            v = new
+        return v
+
     def power(self, v):
         """Return the brake power P (kW; N × q) at every node at water speeds v (N,)."""
         lg = self.legs
-        rel = np.where(np.isnan(lg.wave_from), 0.0, lg.wave_from - self.heading(v))
+        rel = self.rel(v)
         return np.asarray(self.perf.power_kw(np.broadcast_to(v[:, None], lg.hs.shape), lg.hs,
                                              rel, self.tp), dtype=float)
 
@@ -260,7 +302,8 @@ class _Legs:
                           dtype=float)
         with np.errstate(divide='ignore', invalid='ignore'):
             dt = lg.s_m[:, None] * lg.weights[None, :] / (lg.scale * g)
-        bad = ~(np.isfinite(dt) & (g > 0.0) & lg.ok & (p <= self.max_power_kw * (1 + 1e-12)))
+        bad = ~(np.isfinite(dt) & (g > 0.0) & lg.ok & (p <= self.max_power_kw * (1 + 1e-12))
+                & self.safe(v))
         dt = np.where(bad, np.inf, dt)
         time = dt.sum(axis=1)
         fuel = (rate * np.where(bad, 0.0, dt)).sum(axis=1)
@@ -298,6 +341,9 @@ class _Legs:
         todo = ok & over(hi)
         if todo.any():
             hi = np.where(todo, bisect(todo, lo.copy(), hi.copy(), over)[0], hi)
+        # IMO avoid rules: the fastest speed outside every region at every node.
+        hi = np.where(ok, self.safe_cap(hi), hi)
+        ok &= lo <= hi
         # The engine's least load of its SFOC curve (no fuel rate is known below it).
         p_min = perf.sfoc.min_load * perf.mcr_kw
         if p_min > 0.0:
@@ -317,8 +363,9 @@ class _Legs:
         sub = dataclasses.replace(
             lg, s_m=lg.s_m[index], track=lg.track[index], hs=lg.hs[index],
             wave_from=lg.wave_from[index], c_par=lg.c_par[index], c_perp=lg.c_perp[index],
-            scale=lg.scale[index], ok=lg.ok[index])
-        out = _Legs(self.perf, sub, self.tp, self.max_power_kw)
+            scale=lg.scale[index], ok=lg.ok[index],
+            tp=None if lg.tp is None else lg.tp[index])
+        out = _Legs(self.perf, sub, self.tp, self.max_power_kw, self.avoidance)
         out.a, out.b = self.a[index], self.b[index]
         return out
 
@@ -463,7 +510,7 @@ def _solve_price(legs, lam_fixed, required_s, lo, hi, ok, guess=None):
 def schedule(performance, sea, xy, *, objective='fuel', required_s=math.nan,
              departure_time_s=0.0, max_power_kw=None, wave_period_s=None,
              charter_usd_per_day=None, fuel_usd_per_t=None, node_times_s=None,
-             quadrature=DEFAULT_QUADRATURE):
+             quadrature=DEFAULT_QUADRATURE, avoidance=None, price_guess=None):
     """
     Return the :class:`SpeedSchedule` of the polyline ``xy`` (N+1, 2) for ``objective``.
 
@@ -476,7 +523,10 @@ def schedule(performance, sea, xy, *, objective='fuel', required_s=math.nan,
     ``required_s`` when given); ``wave_period_s`` the voyage's Tp (needed
     with an added-resistance model in waves); ``node_times_s`` (N, q) a first
     guess of the times at the nodes (seconds after the fields' reference;
-    default: the fastest schedule's).
+    default: the fastest schedule's); ``avoidance`` an
+    :class:`~ship_routing.sea.imo_avoidance.Avoidance` whose avoid rules
+    no leg's speed may break at any node (the waves' own period), or None;
+    ``price_guess`` a first λ (kg/s) to bracket from (e.g. a nearby route's).
     """
     if objective not in OBJECTIVES:
         raise ValueError(f'objective must be one of {list(OBJECTIVES)}, got {objective!r}')
@@ -507,7 +557,8 @@ def schedule(performance, sea, xy, *, objective='fuel', required_s=math.nan,
     for _ in range(MAX_TIME_PASSES):
         first = times is None
         when = np.full((n, q), float(departure_time_s)) if first else times
-        legs = _Legs(performance, leg_sea(sea, xy, when, q), wave_period_s, max_power_kw)
+        legs = _Legs(performance, leg_sea(sea, xy, when, q), wave_period_s, max_power_kw,
+                     avoidance)
         lo, hi, ok = legs.speed_range()
         if first:
             # The fastest schedule's node times, then priced again there.
@@ -518,13 +569,14 @@ def schedule(performance, sea, xy, *, objective='fuel', required_s=math.nan,
             start = departure_time_s + np.concatenate(([0.0], np.cumsum(t_leg)[:-1]))
             times = start[:, None] + nodes[None, :] * t_leg[:, None]
             if not _time_dependent(sea):
-                result = (legs,) + _solve(legs, objective, lam_fixed, required_s, lo, hi, ok)
+                result = (legs,) + _solve(legs, objective, lam_fixed, required_s, lo, hi, ok,
+                                          price_guess)
                 break
             continue
-        guess = None if result is None else result[1]
+        guess = price_guess if result is None else result[1]
         if objective != 'time':
             _adjoint(legs, sea, xy, when, q, wave_period_s, max_power_kw,
-                     hi if result is None else result[2])
+                     hi if result is None else result[2], avoidance)
         result = (legs,) + _solve(legs, objective, lam_fixed, required_s, lo, hi, ok, guess)
         t_leg = legs.price(result[2], 0.0)[1]
         if not np.all(np.isfinite(t_leg)):
@@ -539,7 +591,7 @@ def schedule(performance, sea, xy, *, objective='fuel', required_s=math.nan,
     return _result(legs, objective, lam, v, ok, note, required_s, performance)
 
 
-def _adjoint(legs, sea, xy, when, q, wave_period_s, max_power_kw, v):
+def _adjoint(legs, sea, xy, when, q, wave_period_s, max_power_kw, v, avoidance=None):
     """
     Set ``legs.a``, ``legs.b``: what a later start of the later legs costs (module notes).
 
@@ -550,7 +602,7 @@ def _adjoint(legs, sea, xy, when, q, wave_period_s, max_power_kw, v):
     difference of ``TIME_PROBE_S`` at the schedule ``v``.
     """
     probe = _Legs(legs.perf, leg_sea(sea, xy, when + TIME_PROBE_S, q), wave_period_s,
-                  max_power_kw)
+                  max_power_kw, avoidance)
     _, t0, f0, _ = legs.price(v, 0.0)
     _, t1, f1, _ = probe.price(v, 0.0)
     with np.errstate(invalid='ignore'):

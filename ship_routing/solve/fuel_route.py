@@ -1,0 +1,305 @@
+# Copyright 2026 ship_routing contributors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Speed as a control inside the global search and the corridor optimiser (issue #20 item 2).
+
+For a price of time λ (kg of fuel per second) the least fuel + λ·time
+route sails, at every point and along every track direction, the speed
+through water V minimising the cost per true metre
+
+    ``c(V) = (F(P(V)) + λ) / G(V)``,  ``G = √(V² − c⊥²) + c∥``
+
+(F the fuel rate, P the brake power in the sea at the heading that holds
+the track, SPEC §3 and §11): a pointwise minimum, so that the route's
+Lagrangian ∫ c ds is least over routes *and* speeds together (Everett: a
+minimiser for some λ is the least fuel among voyages of its own arrival).
+
+:class:`PricedSea` is that medium for the unchanged time-optimal planner
+(the 2-D search with time as state and the corridor optimiser): its
+``made_good`` returns the pseudo speed ``G' = (F̄ + λ)/c(V*)``, so that the
+planner's "travel time" is ``∫ (F + λ)/(F̄ + λ) dt``, the Lagrangian in
+seconds of the mean fuel rate F̄ of a first schedule (where the ship burns
+F̄ it is the true time, so the search meets a changing sea near the right
+time); its heading and water speed are those of V*.  The corridor
+optimiser's gradient of ∫ c ds is then, by the envelope theorem, the
+partial derivative at the optimal V (V* is a minimum: its own change
+costs nothing to first order).  V* is found on ``LEVELS`` speed levels
+over the ship's range, feasible where the power is within [the SFOC
+curve's least load, the power limit], G > 0, |c⊥| < V and, with IMO avoid
+rules, the level is outside every region (:mod:`ship_routing.sea.imo_avoidance`),
+then a parabola through the best level and its neighbours.  The power at
+the levels is tabulated over Hs and the relative wave direction for the
+voyage's wave period (``HS_STEP_M``, ``REL_STEPS``; bilinear).
+
+:func:`plan_priced` plans such a route; :mod:`ship_routing.solve.objective`
+then schedules it exactly (:mod:`ship_routing.solve.speed_schedule`: one
+speed per leg, λ by regula falsi to meet the RTA) and keeps it only when it
+beats the time-optimal candidates.  Neglected: the pseudo time differs from
+the true time where the fuel rate is far from F̄ (the search's clock in a
+changing sea), and the speed levels' parabola is not the exact per-point
+minimum (the schedule that follows is).
+"""
+
+import math
+
+import numba
+import numpy as np
+
+from ship_routing.sea import motion
+from ship_routing.sea.fields import UNDEFINED_DIRECTION
+from ship_routing.units import KN_MS
+
+#: Speed levels of the pointwise minimum over the ship's speed range.
+LEVELS = 25
+#: The power table's step of significant wave height (m).
+HS_STEP_M = 0.25
+#: The power table's steps of the relative wave direction over [0, π].
+REL_STEPS = 37
+
+
+def _sample(field, x, y, t):
+    times = getattr(field, 't', None)
+    if times is not None and np.ndim(times) == 1 and len(times) > 1:
+        t = np.clip(t, times[0], times[-1])
+    return field.sample(x, y, t)
+
+
+class PricedSea(motion.Sea):
+    """
+    The sea as the Lagrangian of fuel + λ·time at the best speed (module notes).
+
+    ``inner`` the planner's :class:`~ship_routing.sea.motion.Sea` (its ship
+    the voyage's speed model at some power: its fields, land, boxes and
+    cancellation are used, its speed model is not); ``performance`` the
+    :class:`~ship_routing.sea.performance.ShipPerformance`; ``price_kg_per_s``
+    λ ≥ 0; ``mean_rate_kg_per_s`` F̄ > 0; ``max_power_kw`` the power limit;
+    ``wave_period_s`` the voyage's Tp; ``avoidance`` an
+    :class:`~ship_routing.sea.imo_avoidance.Avoidance` or None.
+    """
+
+    def __init__(self, inner, performance, price_kg_per_s, mean_rate_kg_per_s, max_power_kw,
+                 wave_period_s=None, avoidance=None):
+        super().__init__(inner.ship, waves=inner.waves, currents=inner.currents,
+                         land=inner.land, min_speed_ms=inner.min_speed_ms,
+                         fixed_heading=inner.fixed_heading, outside=inner.outside,
+                         chart_scale=inner.chart_scale, penalty=inner.penalty)
+        lam = float(price_kg_per_s)
+        if not (math.isfinite(lam) and lam >= 0.0):
+            raise ValueError(f'price_kg_per_s must be finite and >= 0, got {price_kg_per_s!r}')
+        rate = float(mean_rate_kg_per_s)
+        if not (math.isfinite(rate) and rate > 0.0):
+            raise ValueError(f'mean_rate_kg_per_s must be finite and > 0, got '
+                             f'{mean_rate_kg_per_s!r}')
+        self.inner = inner
+        self.perf = performance
+        self.lam = lam
+        self.reference = rate + lam
+        self.max_power_kw = float(max_power_kw)
+        self.tp = np.nan if wave_period_s is None else float(wave_period_s)
+        self.avoidance = avoidance
+        self.p_min = performance.sfoc.min_load * performance.mcr_kw
+        self.levels = np.linspace(float(performance.min_speed_ms),
+                                  float(performance.max_speed_ms), LEVELS)
+        self._table = None
+        self._hs_max = -1.0
+
+    def _tables(self, hs_max):
+        """Return (K, H, R) brake power and fuel rate at the levels over Hs ≤ hs_max and |rel|."""
+        if hs_max > self._hs_max:
+            top = max(HS_STEP_M, HS_STEP_M * math.ceil(1.25 * hs_max / HS_STEP_M))
+            hs = np.arange(0.0, top + 0.5 * HS_STEP_M, HS_STEP_M)
+            rel = np.linspace(0.0, math.pi, REL_STEPS)
+            v, h, r = np.meshgrid(self.levels, hs, rel, indexing='ij')
+            power = np.asarray(self.perf.power_kw(v, h, r, self.tp), dtype=float)
+            rate = np.asarray(self.perf.fuel_rate_kg_per_s(
+                np.clip(power, self.p_min, self.perf.mcr_kw)), dtype=float)
+            self._table = tuple(np.require(a, np.float64, ('C', 'W')) for a in (power, rate))
+            self._hs_max = float(hs[-1])
+        return self._table
+
+    def _safe(self, flat, defined, tw):
+        """Return (n, K): each level outside every region the avoid rules name."""
+        hs, wave_from, c_par, c_perp, track = flat
+        lv = self.levels
+        with np.errstate(invalid='ignore'):
+            heading = track[:, None] + np.arcsin(np.clip(-c_perp[:, None] / lv, -1.0, 1.0))
+        rel = np.where(defined[:, None], wave_from[:, None] - heading, 0.0)
+        kn = np.broadcast_to(lv / KN_MS, rel.shape)
+        return np.require(self.avoidance.safe_speed_kn(kn, hs[:, None], rel, tw[:, None]) >= kn,
+                          np.bool_, ('C', 'W'))
+
+    def _cancelled(self):
+        poll = getattr(self.inner, '_poll', None)
+        if poll is not None:
+            poll()
+
+    def made_good(self, x, y, track, t=0.0):
+        """Return the pseudo speed made good of the Lagrangian at the best speed (module notes)."""
+        self._cancelled()
+        x, y, track, t = (np.asarray(a, dtype=float) for a in (x, y, track, t))
+        shape = np.broadcast(x, y, track, t).shape
+        xb, yb, tb = np.broadcast_arrays(x, y, t)
+        ok = np.isfinite(xb + yb + tb)
+        xs, ys, ts = (np.where(ok, a, 0.0) for a in (xb, yb, tb))
+        ok = ok & np.asarray(self.inner.navigable(xs, ys, ts), dtype=bool)
+        hs = np.zeros(xs.shape)
+        wave_from = np.zeros(xs.shape)
+        defined = np.zeros(xs.shape, dtype=bool)
+        tw = np.full(xs.shape, np.nan)
+        if self.waves is not None:
+            w = _sample(self.waves, xs, ys, ts)
+            hs = np.broadcast_to(np.asarray(w.hs, dtype=float), xs.shape)
+            dx = np.broadcast_to(np.asarray(w.dir_x, dtype=float), xs.shape)
+            dy = np.broadcast_to(np.asarray(w.dir_y, dtype=float), xs.shape)
+            good = np.isfinite(hs) & np.isfinite(dx) & np.isfinite(dy)
+            ok &= good
+            hs = np.where(good, hs, 0.0)
+            defined = good & (np.hypot(dx, dy) >= UNDEFINED_DIRECTION)
+            wave_from = np.where(defined, np.arctan2(-dy, -dx), 0.0)
+            if getattr(w, 'tp', None) is not None:
+                tw = np.broadcast_to(np.asarray(w.tp, dtype=float), xs.shape)
+        track_b = np.broadcast_to(track, shape)
+        c_par = c_perp = np.zeros(shape)
+        if self.currents is not None:
+            c = _sample(self.currents, xs, ys, ts)
+            u = np.broadcast_to(np.asarray(c.u, dtype=float), xs.shape)
+            v = np.broadcast_to(np.asarray(c.v, dtype=float), xs.shape)
+            good = np.isfinite(u) & np.isfinite(v)
+            ok &= good
+            u, v = np.where(good, u, 0.0), np.where(good, v, 0.0)
+            cos_t, sin_t = np.cos(track_b), np.sin(track_b)
+            c_par = u * cos_t + v * sin_t
+            c_perp = -u * sin_t + v * cos_t
+        scale = None
+        k_true = np.ones(xs.shape)
+        if self.chart_scale is not None:
+            k_true = np.asarray(self.chart_scale.sample(xs, ys), dtype=float)
+            k_true = np.broadcast_to(k_true, xs.shape)
+            ok &= np.isfinite(k_true) & (k_true > 0.0)
+            k_true = np.where(ok, k_true, 1.0)
+            scale = np.broadcast_to(k_true, shape)
+        ok = np.broadcast_to(ok, shape) & np.isfinite(track_b)
+        flat = [_flat(a, shape, np.float64)
+                for a in (hs, wave_from, c_par, c_perp, np.where(np.isfinite(track_b), track_b,
+                                                                 0.0))]
+        defined_f = _flat(defined, shape, np.bool_)
+        ok_f = _flat(ok, shape, np.bool_)
+        power, rate = self._tables(float(np.max(hs, initial=0.0)))
+        safe = np.ones((0, LEVELS), dtype=np.bool_)
+        if self.avoidance is not None:
+            safe = self._safe(flat, defined_f, _flat(tw, shape, np.float64))
+        n = ok_f.size
+        c_min = np.empty(n)
+        alpha = np.empty(n)
+        water = np.empty(n)
+        _lagrangian(*flat, defined_f, ok_f, safe, self.levels, power, rate, HS_STEP_M,
+                    self.p_min, self.max_power_kw, self.lam, c_min, alpha, water)
+        c_min, alpha, water = (a.reshape(shape) for a in (c_min, alpha, water))
+        feasible = np.isfinite(c_min)
+        # chart_speed = k·G' must be the chart metres per pseudo second: G' per true metre.
+        pseudo = np.where(feasible, self.reference / np.where(feasible, c_min, 1.0), 0.0)
+        return motion.SpeedMadeGood(
+            ground_speed=pseudo, heading=np.where(feasible, alpha, track_b),
+            water_speed=np.where(feasible, water, 0.0), feasible=feasible, chart_scale=scale)
+
+
+def _flat(a, shape, dtype):
+    """Return ``a`` broadcast to ``shape``, flat, C-contiguous and writeable (one signature)."""
+    return np.require(np.broadcast_to(a, shape).reshape(-1), dtype, ('C', 'W'))
+
+
+_F = numba.float64[::1]
+_B = numba.boolean[::1]
+_T = numba.float64[:, :, ::1]
+
+
+@numba.njit((_F, _F, _F, _F, _F, _B, _B, numba.boolean[:, ::1], _F, _T, _T, numba.float64,
+             numba.float64, numba.float64, numba.float64, _F, _F, _F), cache=True)
+def _lagrangian(hs, wave_from, c_par, c_perp, track, defined, ok, safe, levels, power, rate,
+                hs_step, p_min, p_max, lam, c_min, alpha, water):
+    """
+    Write the least cost per true metre c(V*), its heading and V* of every point (module notes).
+
+    ``power``, ``rate`` (K, H, R) tables at the levels over Hs (step
+    ``hs_step``) and |rel| in [0, π] (bilinear); ``safe`` (n, K) or (0, K)
+    for no avoid rules.  Infeasible points get c = inf.
+    """
+    n_lv = levels.size
+    n_h = power.shape[1]
+    n_r = power.shape[2]
+    step = levels[1] - levels[0]
+    cost = np.empty(n_lv)
+    head = np.empty(n_lv)
+    check = safe.shape[0] > 0
+    for i in range(hs.size):
+        c_min[i] = np.inf
+        alpha[i] = track[i]
+        water[i] = 0.0
+        if not ok[i]:
+            continue
+        fh = hs[i] / hs_step
+        ih = min(int(fh), n_h - 2)
+        a = fh - ih
+        best = -1
+        for k in range(n_lv):
+            cost[k] = np.inf
+            v = levels[k]
+            ratio = -c_perp[i] / v
+            if abs(ratio) >= 1.0:
+                continue
+            ground = math.sqrt(v * v - c_perp[i] * c_perp[i]) + c_par[i]
+            if ground <= 0.0 or (check and not safe[i, k]):
+                continue
+            h = track[i] + math.asin(ratio)
+            head[k] = h
+            rel = 0.0
+            if defined[i]:
+                rel = abs(wave_from[i] - h) % (2.0 * math.pi)
+                if rel > math.pi:
+                    rel = 2.0 * math.pi - rel
+            fr = rel * ((n_r - 1) / math.pi)
+            ir = min(int(fr), n_r - 2)
+            b = fr - ir
+            p = (1.0 - a) * ((1.0 - b) * power[k, ih, ir] + b * power[k, ih, ir + 1]) + \
+                a * ((1.0 - b) * power[k, ih + 1, ir] + b * power[k, ih + 1, ir + 1])
+            if p > p_max or p < p_min:
+                continue
+            f = (1.0 - a) * ((1.0 - b) * rate[k, ih, ir] + b * rate[k, ih, ir + 1]) + \
+                a * ((1.0 - b) * rate[k, ih + 1, ir] + b * rate[k, ih + 1, ir + 1])
+            cost[k] = (f + lam) / ground
+            if best < 0 or cost[k] < cost[best]:
+                best = k
+        if best < 0:
+            continue
+        c0 = cost[best]
+        c_min[i] = c0
+        alpha[i] = head[best]
+        water[i] = levels[best]
+        if 0 < best < n_lv - 1:
+            left = cost[best - 1]
+            right = cost[best + 1]
+            curv = left - 2.0 * c0 + right
+            if math.isfinite(left) and math.isfinite(right) and curv > 0.0:
+                shift = min(0.5, max(-0.5, 0.5 * (left - right) / curv))
+                c_min[i] = c0 - 0.125 * (right - left) ** 2 / curv
+                water[i] = levels[best] + shift * step
+
+
+def plan_priced(voyage, sched, waves, start_xy, goal_xy, settings, options, avoidance=None):
+    """
+    Return the :class:`~ship_routing.solve.pipeline.Plan` of least fuel + λ·time (module notes).
+
+    λ and F̄ from ``sched`` (a :class:`~ship_routing.solve.speed_schedule.SpeedSchedule`
+    of a first route: its price of time and its mean fuel rate); the
+    planner's route times are the pseudo times (the caller schedules it).
+    """
+    from ship_routing.solve import pipeline
+    rate = sched.fuel_kg_total / sched.travel_time_s
+    limit = voyage.power_limit_kw
+
+    def medium(sea):
+        return PricedSea(sea, voyage.performance, sched.price_kg_per_s, rate, limit,
+                         voyage.wave_period_s, avoidance)
+
+    ship = voyage.ship_at(limit)        # (its speed model is not priced: Fales' speed)
+    return pipeline.plan(ship, waves, start_xy, goal_xy, settings, medium=medium, **options)
