@@ -4,6 +4,7 @@
 Fuel against the required arrival (issue #20): the planner against an independent reference.
 
     OPENBLAS_NUM_THREADS=1 .venv/bin/python benchmarks/rta_benchmark.py [--hmax-ft 20]
+        [--sea hamilton|ushant|both]     # Ushant: python examples/make_forecast_files.py first
 
 Hamilton's storm sea (SPEC §5; static, no land, 4800 n mi) and the example
 ship ``examples/ship_kcs.yaml`` (STAWAVE-2 with Tp = 10 s, KCS-like hull,
@@ -28,9 +29,30 @@ points per straight leg, the heading holds the leg's course, power by
 again there.  The table gives both fuels and their difference, the
 arrivals against the RTA, and the planner's wall time for each against a
 time-optimal plan's planned just before it (the machine is shared).
+
+Ushant–New York (``examples/ushant_new_york.yaml`` with the forecast files
+of ``examples/make_forecast_files.py``: a storm crossing the ocean, a
+Gulf-Stream-like jet, the shipped coastline, a Lambert chart) with the same
+ship: T0 from the time-optimal plan at the MCR, then RTAs of T0·``--u-factors``
+against a reference that prices legs in a sea changing in time
+(:class:`TimedPricing`: waves, currents, the chart's scale, land):
+
+1. a dynamic programme over position (stages every ``--u-stage-nm`` along
+   the chord, offsets every ``--u-offset-nm`` within ``--u-width-nm``),
+   *time* (buckets of ``--bucket-h``, each keeping its least-fuel label and
+   that label's exact time; edges priced leaving every ``--sample-h`` and
+   interpolated between) and ``--levels`` speed levels, least fuel arriving
+   by the RTA (one programme serves every RTA);
+2. SLSQP on its offsets and speeds with every leg started at the sum of
+   the earlier legs' times (forward differences of all variables at once).
+
+Its ``ratio`` is against the one time-optimal plan at the start (each
+Ushant plan takes minutes with a ship file: the power setting's speed is a
+root per point, not compiled).
 """
 
 import argparse
+import math
 import os
 import time
 
@@ -231,12 +253,315 @@ def polish(pricing, frame, eta0, v0, required_s, fd_eta_m=50.0, fd_v_ms=1e-5):
     return eta, v, float(f.sum()), float(t.sum())
 
 
+class TimedPricing:
+    """
+    Time and fuel of straight legs in a sea that changes in time (the reference's own).
+
+    Waves (Hs, direction), currents (the heading crabs: sin(α − θ) = −c⊥/V,
+    G = √(V² − c⊥²) + c∥) and the chart's scale k (true length = chart
+    length / k) sampled at ``nodes`` Gauss–Legendre points per leg, at the
+    times the leg reaches them (one correction pass); fields held outside
+    their times; land and missing data make a leg infeasible.
+    """
+
+    def __init__(self, perf, waves, currents, scale, land, nodes=5):
+        self.perf, self.waves, self.currents, self.scale, self.land = \
+            perf, waves, currents, scale, land
+        z, w = np.polynomial.legendre.leggauss(nodes)
+        self.frac, self.w = 0.5 * (z + 1.0), 0.5 * w
+        self.p_lo = perf.sfoc.min_load * perf.mcr_kw
+
+    def _field(self, field, x, y, t):
+        inside = np.asarray(field.contains(x, y), dtype=bool) if hasattr(field, 'contains') \
+            else np.ones(x.shape, dtype=bool)
+        xs, ys = np.where(inside, x, x[inside].flat[0] if inside.any() else 0.0), \
+            np.where(inside, y, y[inside].flat[0] if inside.any() else 0.0)
+        return field.sample(xs, ys, t, hold_time=True), inside
+
+    def _nodes(self, x0, y0, x1, y1, v, when):
+        """Return (dt, power, ok) at the nodes (..., nodes) for node times ``when``."""
+        dx, dy = x1 - x0, y1 - y0
+        length = np.hypot(dx, dy)[..., None]
+        theta = np.arctan2(dy, dx)[..., None]
+        x = x0[..., None] + self.frac * dx[..., None]
+        y = y0[..., None] + self.frac * dy[..., None]
+        x, y, when = np.broadcast_arrays(x, y, when)
+        w, ok = self._field(self.waves, x, y, when)
+        hs = np.asarray(w.hs, dtype=float)
+        ok = ok & np.isfinite(hs)
+        hs = np.where(ok, hs, 0.0)
+        wx, wy = np.asarray(w.dir_x, dtype=float), np.asarray(w.dir_y, dtype=float)
+        defined = np.hypot(wx, wy) >= 1e-6
+        c, inside = self._field(self.currents, x, y, when)
+        u, vv = np.asarray(c.u, dtype=float), np.asarray(c.v, dtype=float)
+        ok &= inside & np.isfinite(u) & np.isfinite(vv)
+        u, vv = np.where(ok, u, 0.0), np.where(ok, vv, 0.0)
+        c_par = u * np.cos(theta) + vv * np.sin(theta)
+        c_perp = -u * np.sin(theta) + vv * np.cos(theta)
+        speed = np.broadcast_to(v[..., None], hs.shape)
+        ok &= np.abs(c_perp) < speed
+        with np.errstate(invalid='ignore'):
+            ground = np.sqrt(np.maximum(speed ** 2 - c_perp ** 2, 0.0)) + c_par
+            alpha = theta + np.arcsin(np.clip(-c_perp / speed, -1.0, 1.0))
+        ok &= ground > 0.0
+        rel = np.where(defined, np.arctan2(-wy, -wx) - alpha, 0.0)
+        k = np.asarray(self.scale.sample(x, y), dtype=float)
+        p = np.asarray(self.perf.power_kw(speed, hs, rel, TP_S), dtype=float)
+        with np.errstate(divide='ignore', invalid='ignore'):
+            dt = length * self.w / (k * ground)
+        return np.where(ok, dt, np.inf), p, ok
+
+    def price(self, x0, y0, x1, y1, v, t0):
+        """Return (time, fuel, max power, min power, ok) of legs leaving at t0 (arrays (...))."""
+        v = np.asarray(v, dtype=float)
+        t0 = np.asarray(t0, dtype=float)
+        late = ~np.isfinite(t0)                 # after an infeasible leg
+        t0 = np.where(late, 0.0, t0)
+        first = np.hypot(x1 - x0, y1 - y0) / v
+        when = t0[..., None] + self.frac * first[..., None]
+        dt, p, ok = self._nodes(x0, y0, x1, y1, v, when)
+        total = dt.sum(-1)
+        when = t0[..., None] + self.frac * np.where(np.isfinite(total), total, first)[..., None]
+        dt, p, ok = self._nodes(x0, y0, x1, y1, v, when)
+        load = np.clip(p, self.p_lo, self.perf.mcr_kw)
+        rate = np.asarray(self.perf.fuel_rate_kg_per_s(load), dtype=float)
+        fine = ok.all(-1) & ~late
+        if self.land is not None:
+            fine &= ~self.land.segments_hit(x0, y0, x1, y1).reshape(fine.shape)
+        time_s = np.where(fine, dt.sum(-1), np.inf)
+        fuel = np.where(fine, (rate * np.where(ok, dt, 0.0)).sum(-1), np.inf)
+        return time_s, fuel, p.max(-1), p.min(-1), fine
+
+    def voyage(self, x, y, v, departure):
+        """Return (time, fuel, max power, min power, ok) of polylines (..., n+1) sailed in turn."""
+        t = np.full(np.shape(x)[:-1], float(departure))
+        out = []
+        for k in range(np.shape(x)[-1] - 1):
+            leg = self.price(x[..., k], y[..., k], x[..., k + 1], y[..., k + 1], v[..., k], t)
+            t = t + leg[0]
+            out.append(leg)
+        return tuple(np.stack([o[i] for o in out], -1) for i in range(5))
+
+
+def timed_dynamic_programme(pricing, frame, offsets, speeds, departure, horizon_s,
+                            bucket_s, sample_s):
+    """
+    Return a function RTA → (eta per stage, speed per leg): least fuel over position, time, speed.
+
+    States: stage, lateral offset, arrival time in buckets of ``bucket_s``
+    (each keeps its least-fuel label and that label's exact time); an edge
+    (offset step of up to 3, a speed level) is priced leaving at times every
+    ``sample_s`` and interpolated linearly between.  The least fuel
+    arriving by the RTA is then the best bucket at or before it.
+    """
+    n = frame.xi.size - 1
+    m = offsets.size
+    steps = np.arange(-3, 4)
+    n_t = int(math.ceil(horizon_s / sample_s)) + 1
+    starts = departure + sample_s * np.arange(n_t)
+    j = np.arange(m)[:, None]
+    kk = j + steps[None, :]
+    valid = (kk >= 0) & (kk < m)
+    kk = np.clip(kk, 0, m - 1)
+    n_b = int(math.ceil(horizon_s / bucket_s)) + 1
+    middle = m // 2
+    fuel = np.full((m, n_b), np.inf)
+    when = np.full((m, n_b), np.inf)
+    fuel[middle, 0], when[middle, 0] = 0.0, departure
+    parents = []
+    for i in range(n):
+        x0, y0 = frame.xy(frame.xi[i], offsets[j] + 0.0 * kk)
+        x1, y1 = frame.xy(frame.xi[i + 1], offsets[kk])
+        shape = (n_t, m, steps.size, speeds.size)
+        args = [np.broadcast_to(a[None, :, :, None], shape) for a in
+                (np.broadcast_to(x0, kk.shape), np.broadcast_to(y0, kk.shape), x1, y1)]
+        v = np.broadcast_to(speeds[None, None, None, :], shape)
+        t0 = np.broadcast_to(starts[:, None, None, None], shape)
+        t_e, f_e, pmax, pmin, fine = pricing.price(*args, v, t0)
+        ok = fine & valid[None, :, :, None] & (pmax <= pricing.perf.mcr_kw) & \
+            (pmin >= pricing.p_lo)
+        t_e = np.where(ok, t_e, np.inf)
+        f_e = np.where(ok, f_e, np.inf)
+        src_j, src_b = np.nonzero(np.isfinite(fuel))
+        tl = when[src_j, src_b]
+        pos = np.clip((tl - departure) / sample_s, 0.0, n_t - 1.0 - 1e-9)
+        a = pos.astype(int)
+        wgt = (pos - a)[:, None, None]
+        dt = (1.0 - wgt) * t_e[a, src_j] + wgt * t_e[a + 1, src_j]      # (labels, 7, K)
+        df = (1.0 - wgt) * f_e[a, src_j] + wgt * f_e[a + 1, src_j]
+        arrive = tl[:, None, None] + dt
+        total = fuel[src_j, src_b][:, None, None] + df
+        to_j = np.broadcast_to(kk[src_j][:, :, None], arrive.shape)
+        bucket = np.floor((arrive - departure) / bucket_s)
+        keep = np.isfinite(total) & (bucket < n_b)
+        lab = np.broadcast_to(np.arange(src_j.size)[:, None, None], arrive.shape)[keep]
+        st = np.broadcast_to(np.arange(steps.size)[None, :, None], arrive.shape)[keep]
+        lv = np.broadcast_to(np.arange(speeds.size)[None, None, :], arrive.shape)[keep]
+        target = to_j[keep] * n_b + bucket[keep].astype(int)
+        order = np.lexsort((total[keep], target))
+        first = np.r_[True, target[order][1:] != target[order][:-1]]
+        pick = order[first]
+        fuel = np.full((m, n_b), np.inf)
+        when = np.full((m, n_b), np.inf)
+        fuel.flat[target[pick]] = total[keep][pick]
+        when.flat[target[pick]] = arrive[keep][pick]
+        parent = np.full((m, n_b, 3), -1, dtype=np.int64)
+        parent.reshape(-1, 3)[target[pick]] = np.column_stack(
+            (src_j[lab[pick]] * n_b + src_b[lab[pick]], st[pick], lv[pick]))
+        parents.append(parent)
+
+    def best(required_s):
+        last = np.where(when[middle] <= departure + required_s, fuel[middle], np.inf)
+        b = int(np.argmin(last))
+        if not np.isfinite(last[b]):
+            b = int(np.argmin(when[middle]))         # cannot be met: the earliest
+        path, levels = [middle], []
+        state = middle * n_b + b
+        for i in range(n - 1, -1, -1):
+            src, _, lv = parents[i].reshape(-1, 3)[state]
+            levels.append(lv)
+            state = src
+            path.append(src // n_b)
+        return offsets[np.array(path[::-1])], speeds[np.array(levels[::-1])]
+    return best
+
+
+def timed_polish(pricing, frame, eta0, v0, required_s, departure, fd_eta_m=50.0,
+                 fd_v_ms=1e-5):
+    """
+    Return (eta, v, fuel, time): SLSQP on the interior offsets and the legs' speeds.
+
+    Every leg's start is the sum of the earlier legs' times (the sea
+    changes), so the Jacobians are forward differences of every variable at
+    once (one batched voyage of all the perturbed polylines).
+    """
+    n = v0.size
+    perf = pricing.perf
+    scale_eta, scale_v = 100.0 * NM, KN
+    nvar = 2 * n - 1
+
+    def unpack(z):
+        z = np.atleast_2d(z)
+        eta = np.concatenate((np.zeros((z.shape[0], 1)), z[:, :n - 1] * scale_eta,
+                              np.zeros((z.shape[0], 1))), axis=1)
+        return eta, z[:, n - 1:] * scale_v
+
+    def run(z):
+        eta, v = unpack(z)
+        x, y = frame.xy(frame.xi[None, :], eta)
+        t, f, pmax, pmin, _ = pricing.voyage(x, y, v, departure)
+        return np.stack([t.sum(-1), f.sum(-1)], -1), pmax, pmin
+
+    memo = {}
+
+    def evaluate(z):
+        key = z.tobytes()
+        if key not in memo:
+            h = np.full(nvar, 1.0)
+            h[:n - 1] = fd_eta_m / scale_eta
+            h[n - 1:] = fd_v_ms / scale_v
+            up = z[n - 1:] * scale_v + fd_v_ms > perf.max_speed_ms
+            h[n - 1:] = np.where(up, -h[n - 1:], h[n - 1:])
+            batch = np.vstack([z, z + np.diag(h)])
+            tf, pmax, pmin = run(batch)
+            base = (tf[0], pmax[0], pmin[0])
+            with np.errstate(invalid='ignore'):
+                # A step onto land or out of the fields: no slope that way (0).
+                jac = tuple(np.nan_to_num((a[1:] - a[0]) / h[:, None], nan=0.0, posinf=0.0,
+                                          neginf=0.0) for a in (tf, pmax, pmin))
+            memo.clear()
+            memo[key] = (base, jac)
+        return memo[key]
+
+    z0 = np.concatenate((eta0[1:-1] / scale_eta, v0 / scale_v))
+    fuel0 = float(evaluate(z0)[0][0][1])
+    cons = [{'type': 'ineq', 'fun': lambda z: (required_s - evaluate(z)[0][0][0]) / 3600.0,
+             'jac': lambda z: -evaluate(z)[1][0][:, 0] / 3600.0},
+            {'type': 'ineq', 'fun': lambda z: (perf.mcr_kw - evaluate(z)[0][1]) / 1000.0,
+             'jac': lambda z: -evaluate(z)[1][1].T / 1000.0},
+            {'type': 'ineq', 'fun': lambda z: (evaluate(z)[0][2] - pricing.p_lo) / 1000.0,
+             'jac': lambda z: evaluate(z)[1][2].T / 1000.0}]
+    bounds = [(None, None)] * (n - 1) + [(perf.min_speed_ms / scale_v,
+                                          perf.max_speed_ms / scale_v)] * n
+    res = minimize(lambda z: evaluate(z)[0][0][1] / fuel0,
+                   z0, jac=lambda z: evaluate(z)[1][0][:, 1] / fuel0, method='SLSQP',
+                   bounds=bounds, constraints=cons, options={'maxiter': 300, 'ftol': 1e-12})
+    z = res.x if np.isfinite(res.fun) else z0
+    (t, f), _, _ = (evaluate(z)[0][0], None, None)
+    if not (np.isfinite(f) and t <= required_s * (1.0 + 1e-9)):
+        z = z0
+        t, f = evaluate(z0)[0][0]
+    eta, v = unpack(z)
+    return eta[0], v[0], float(f), float(t - 0.0)
+
+
 def planner_priced(pricing, route):
     """Return (fuel, time) of the planner's route and speeds by the reference's pricing."""
     xy = np.asarray(route.xy)
     length, hs, rel = pricing.sea(xy[:-1, 0], xy[:-1, 1], xy[1:, 0], xy[1:, 1])
     t, f, _, _ = pricing.price(length, hs, rel, np.asarray(route.water_speed_ms))
     return float(f.sum()), float(t.sum())
+
+
+def timed_planner_priced(pricing, route, departure):
+    """Return (fuel, time) of the planner's route and speeds by the timed reference."""
+    xy = np.asarray(route.xy)
+    t, f, _, _, _ = pricing.voyage(xy[None, :, 0], xy[None, :, 1],
+                                   np.asarray(route.water_speed_ms)[None, :], departure)
+    return float(f.sum()), float(t.sum())
+
+
+def ushant(args, perf):
+    """Print the Ushant–New York rows (module docstring)."""
+    from ship_routing.files.scenario import load_scenario
+    path = os.path.join(HERE, '..', 'examples', 'ushant_new_york.yaml')
+    sc = load_scenario(path)
+    settings = pipeline.Settings(spacing_m=sc.spacing_m, case=sc.case)
+    dep = sc.departure_time_s
+
+    def plan(voyage):
+        began = time.perf_counter()
+        route = pipeline.plan(None, sc.waves, sc.start_xy, sc.goal_xy, settings,
+                              currents=sc.currents, land=sc.land, departure_time_s=dep,
+                              chart_scale=sc.chart_scale, voyage=voyage).route
+        return route, time.perf_counter() - began
+
+    fast, time_s = plan(Voyage(perf, 'time', wave_period_s=TP_S))
+    t0 = fast.travel_time_s
+    pricing = TimedPricing(perf, sc.waves, sc.currents, sc.chart_scale, sc.land, args.nodes)
+    start, goal = np.asarray(sc.start_xy), np.asarray(sc.goal_xy)
+    frame = Frame(start, goal, int(round(frame_len(start, goal) / (args.u_stage_nm * NM))))
+    offsets = np.arange(-args.u_width_nm, args.u_width_nm + 1e-9, args.u_offset_nm) * NM
+    speeds = np.linspace(perf.min_speed_ms, perf.max_speed_ms, args.levels)
+    began = time.perf_counter()
+    best = timed_dynamic_programme(pricing, frame, offsets, speeds, dep,
+                                   1.02 * max(args.u_factors) * t0 + 6 * 3600.0,
+                                   args.bucket_h * 3600.0, args.sample_h * 3600.0)
+    dp_s = time.perf_counter() - began
+    print('Ushant-New York (forecast files, coastline), %s, Tp %g s; time-optimal plan at MCR: '
+          '%.2f h, %.1f t fuel, %.2f s; reference DP %.0f s'
+          % (perf.name, TP_S, t0 / 3600.0, fast.fuel_kg / 1000.0, time_s, dp_s))
+    _header()
+    for factor in args.u_factors:
+        required = factor * t0
+        route, solve_s = plan(Voyage(perf, 'fuel', required_s=required, wave_period_s=TP_S))
+        fuel_p, time_p = timed_planner_priced(pricing, route, dep)
+        eta, v = best(required)
+        _, _, fuel_r, time_r = timed_polish(pricing, frame, eta, v, required, dep)
+        _row(factor, required, route, fuel_p, time_p, fuel_r, time_r, solve_s, time_s)
+
+
+def _header():
+    print('%-6s %9s %10s %10s %10s %8s %9s %9s %8s %7s'
+          % ('RTA', 'RTA h', 'plan t', 'plan t*', 'ref t', 'diff %', 'plan h', 'ref h',
+             'plan s', 'ratio'))
+
+
+def _row(factor, required, route, fuel_p, time_p, fuel_r, time_r, solve_s, time_s):
+    print('%-6s %9.2f %10.2f %10.2f %10.2f %+8.3f %9.3f %9.3f %8.2f %7.2f'
+          % ('T0x%.2f' % factor, required / 3600.0, route.fuel_kg / 1000.0,
+             fuel_p / 1000.0, fuel_r / 1000.0, 100.0 * (fuel_p / fuel_r - 1.0),
+             time_p / 3600.0, time_r / 3600.0, solve_s, solve_s / time_s))
 
 
 def main(argv=None):
@@ -250,8 +575,19 @@ def main(argv=None):
     parser.add_argument('--levels', type=int, default=12)
     parser.add_argument('--nodes', type=int, default=5)
     parser.add_argument('--factors', type=float, nargs='+', default=[1.0, 1.05, 1.1, 1.2, 1.3])
+    parser.add_argument('--sea', choices=('hamilton', 'ushant', 'both'), default='both')
+    parser.add_argument('--u-factors', type=float, nargs='+', default=[1.1, 1.3])
+    parser.add_argument('--u-stage-nm', type=float, default=100.0)
+    parser.add_argument('--u-offset-nm', type=float, default=25.0)
+    parser.add_argument('--u-width-nm', type=float, default=500.0)
+    parser.add_argument('--bucket-h', type=float, default=0.25)
+    parser.add_argument('--sample-h', type=float, default=6.0)
     args = parser.parse_args(argv)
     perf = load_ship(SHIP)
+    if args.sea in ('ushant', 'both'):
+        ushant(args, perf)
+    if args.sea == 'ushant':
+        return
     sea = hamilton_sea.HamiltonSea(hmax_ft=args.hmax_ft)
     settings = pipeline.Settings(spacing_m=args.spacing_nm * NM)
     start, goal = hamilton_sea.START_XY, hamilton_sea.GOAL_XY
@@ -270,9 +606,7 @@ def main(argv=None):
     speeds = np.linspace(perf.min_speed_ms, perf.max_speed_ms, args.levels)
     print('Hamilton sea hmax %g ft, %s, Tp %g s; time-optimal plan at MCR: %.2f h, %.1f t fuel, '
           '%.2f s' % (args.hmax_ft, perf.name, TP_S, t0 / 3600.0, fast.fuel_kg / 1000.0, fast_s))
-    print('%-6s %9s %10s %10s %10s %8s %9s %9s %8s %7s'
-          % ('RTA', 'RTA h', 'plan t', 'plan t*', 'ref t', 'diff %', 'plan h', 'ref h',
-             'plan s', 'ratio'))
+    _header()
     for factor in args.factors:
         required = factor * t0
         # Alternately: a time-optimal plan, then the fuel plan (ratio of the pair: the
@@ -282,10 +616,7 @@ def main(argv=None):
         fuel_p, time_p = planner_priced(pricing, route)
         eta, v = dynamic_programme(pricing, frame, offsets, speeds, required)
         _, _, fuel_r, time_r = polish(pricing, frame, eta, v, required)
-        print('%-6s %9.2f %10.2f %10.2f %10.2f %+8.3f %9.3f %9.3f %8.2f %7.2f'
-              % ('T0x%.2f' % factor, required / 3600.0, route.fuel_kg / 1000.0,
-                 fuel_p / 1000.0, fuel_r / 1000.0, 100.0 * (fuel_p / fuel_r - 1.0),
-                 time_p / 3600.0, time_r / 3600.0, solve_s, solve_s / time_s))
+        _row(factor, required, route, fuel_p, time_p, fuel_r, time_r, solve_s, time_s)
     print("plan t: the planner's fuel; plan t*: its route and speeds priced by the reference; "
           'ref t: DP + polish; diff: plan t* against ref t; ratio: plan s / the time-optimal '
           'plan just before it')

@@ -102,7 +102,11 @@ def test_the_joint_route_and_speed_beat_the_two_power_settings_in_a_jet():
     slows inside it, where a constant-power ship does not: the joint route
     (least fuel + λ·time with the speed a control) beats the better of the
     two time-optimal routes by more than 0.01 %, arrives on time, and the
-    great circle's own schedule bounds both from above.
+    great circle's own schedule bounds both from above.  From below,
+    independently of any route: the ship makes good at most V + c_max along
+    x, so over its T_a ≤ T hours under way (T_a ≥ d/(V_max + c_max)) its
+    mean V is at least (d − c_max·T_a)/T_a and V_min; F convex, fuel ≥
+    min over T_a of T_a·F(that mean) (Jensen): 28 t against its 46 t.
     """
     cur = Jet(kn_to_ms(4.0), nm_to_m(200.0), nm_to_m(30.0))
     t = D / kn_to_ms(12.0)
@@ -115,5 +119,9 @@ def test_the_joint_route_and_speed_beat_the_two_power_settings_in_a_jet():
     assert new.late_s == 0.0 and new.travel_time_s <= t
     assert new.fuel_kg < old.fuel_kg * (1.0 - 1e-4)
     assert new.fuel_kg < 0.85 * straight.fuel_kg_total
+    sail = np.linspace(D / (_ship().max_speed_ms + kn_to_ms(4.0)), t, 2001)
+    mean = np.maximum((D - kn_to_ms(4.0) * sail) / sail, _ship().min_speed_ms)
+    lower = float(np.min(sail * SFOC / 3.6e6 * C_KW * mean ** 3))
+    assert lower < new.fuel_kg
     assert 'jointly' in new.message
     assert new.max_displacement_m == pytest.approx(nm_to_m(200.0), rel=0.1)
