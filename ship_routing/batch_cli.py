@@ -20,6 +20,7 @@ after the scenario's departure when it reads no forecast files.
 
 import contextlib
 import csv
+import dataclasses
 import datetime as dt
 import math
 import os
@@ -751,7 +752,8 @@ def fleet_jobs(sc, voyages):
                 objective_keys.voyage(None, None, v.get('objective'), v.get('arrive_by'),
                                       v.get('cost'), departure)
             rules = voyage_rules(sc.safety, particulars)
-            scn.check_voyage_safety(voyage, rules)
+            if voyage is not None and rules is not None and rules.avoided:
+                voyage = dataclasses.replace(voyage, safety=rules)   # its schedule keeps out
             if rules is not None:
                 ship = rules.limit(ship)         # the scenario's avoid rules, this ship's size
         except ValueError as exc:

@@ -247,10 +247,9 @@ def test_a_ship_files_particulars_reach_the_imo_rules(tmp_path):
     sc = load_scenario(_write(tmp_path, surf))
     assert sc.safety.ship.length_m == CUBE_SHIP['length_m']
     assert sc.voyage is not None
-    # avoid is not honoured by a voyage's speed schedule: refused, never silently ignored.
-    with pytest.raises(ValueError, match='safety.surf_riding: avoid is not honoured with a '
-                                         'ship file yet'):
-        load_scenario(_write(tmp_path, dict(SCENARIO, safety={'surf_riding': 'avoid'})))
+    # avoid binds the voyage too: its route's speed model and every leg's scheduled speed.
+    avoided = load_scenario(_write(tmp_path, dict(SCENARIO, safety={'surf_riding': 'avoid'})))
+    assert avoided.voyage.safety is avoided.safety and avoided.safety.avoided
     rolling = dict(SCENARIO, safety={'synchronous_rolling': 'warn'})
     with pytest.raises(ValueError, match=r'ship.roll_period_s \(or ship.gm_m'):
         load_scenario(_write(tmp_path, rolling))

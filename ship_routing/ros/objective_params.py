@@ -144,12 +144,6 @@ def check(p):
         for name in ('cost.charter_usd_per_day', 'cost.fuel_usd_per_t'):
             if not p[name] > 0.0:
                 return f'objective cost needs {name} > 0, got {p[name]!r}'
-    from ship_routing.sea import adverse_weather
-    avoided = [n for n in adverse_weather.PHENOMENA if p.get('safety.' + n) == 'avoid']
-    if avoided:
-        return (f'safety.{avoided[0]} avoid is not applied with ship.file (the speed '
-                f"schedule does not know the rules), got 'avoid' with ship.file "
-                f"{p['ship.file']!r}")
     return ''
 
 

@@ -52,6 +52,7 @@ Run: ``python -m ship_routing.ros.route_planner --ros-args --params-file
 config/route_planner.yaml`` (or ``ros2 launch ship_routing bringup.launch.py``).
 """
 
+import dataclasses
 import inspect
 import math
 import os
@@ -1122,6 +1123,9 @@ class RoutePlanner(LifecycleNode):
             voyage = objective_params.voyage(p, wave_field, start, goal, departure_s,
                                              departure_ns)
             if voyage is not None:
+                rules = safety_rules(p)
+                if rules is not None and rules.avoided:
+                    voyage = dataclasses.replace(voyage, safety=rules)   # its speeds keep out
                 ship = voyage.ship_at(voyage.power_limit_kw)
         except ValueError as err:
             raise MessageError(ErrorCode.NO_VALID_PATH, f'ship.file / objective: {err}') \
