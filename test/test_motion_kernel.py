@@ -6,13 +6,15 @@ import math
 
 import numpy as np
 import pytest
+from ship_routing.sea import adverse_weather as aw
 from ship_routing.sea import fields
+from ship_routing.sea import imo_avoidance as imo
 from ship_routing.sea import motion
 from ship_routing.sea import motion_kernel
 from ship_routing.sea.hazards import HazardMask
 from ship_routing.sea.motion import Sea
-from ship_routing.sea.speed_models import ContinuousWaveModel, JamesSectors
-from ship_routing.units import kn_to_ms
+from ship_routing.sea.speed_models import ConstantSpeed, ContinuousWaveModel, JamesSectors
+from ship_routing.units import kn_to_ms, ms_to_kn
 
 SHIP = ContinuousWaveModel.named('eq13')
 
@@ -175,3 +177,106 @@ def test_a_field_replaced_on_the_sea_is_packed_again(monkeypatch):
 
 def test_motion_tolerances_are_the_kernels():
     assert motion._DEFINED_SQUARED == motion_kernel.DEFINED_SQUARED
+
+
+def _avoiding(model, avoid=aw.PHENOMENA):
+    # T_R = 10 s: the forecast's T_W = 8 + Hs (8.5–11.5 s) rolls it synchronously in beam seas.
+    ship = aw.ShipParticulars(length_m=100.0, roll_period_s=10.0)
+    return imo.Avoidance(model, ship, avoid)
+
+
+@pytest.mark.parametrize('model', [ContinuousWaveModel(24.0, 0.30, 0.15), ConstantSpeed(22.0)],
+                         ids=['hamilton', 'constant'])
+@pytest.mark.parametrize('period', [True, False], ids=['period', 'no period'])
+def test_the_kernel_gives_the_avoidance_wrappers_answers(monkeypatch, model, period):
+    """Every rule of the circular on random points and headings: the numpy path's numbers."""
+    waves, _, land, scale = _forecast()
+    if not period:
+        waves = fields.WaveField(waves.x, waves.y, waves.hs, waves.dir_x, waves.dir_y,
+                                 t=waves.t)
+    sea = Sea(_avoiding(model), waves=waves, land=land, min_speed_ms=1.0, chart_scale=scale)
+    x, y, track, t = _points()
+    assert motion_kernel.made_good(sea, x, y, track, t, (30, 1e-12, 1e-13)) is not None
+    fast = sea.made_good(x, y, track, t)
+    _same(fast, _numpy_path(monkeypatch, lambda: sea.made_good(x, y, track, t)))
+    # The cap was in play: points slowed below the model's own speed, some to a stop.
+    bare = Sea(model, waves=waves, land=land, min_speed_ms=1.0, chart_scale=scale)
+    free = _numpy_path(monkeypatch, lambda: bare.made_good(x, y, track, t)).water_speed
+    slowed = fast.water_speed < free - 1e-6
+    assert slowed.sum() > 100
+    assert (fast.water_speed[slowed] == 0.0).any() == period      # (synchronous in beam seas)
+    xx, yy, tt = (a[:2400].reshape(800, 3) for a in (x, y, t))
+    yaw = track[:2400:3, None]
+    _same(sea.made_good(xx, yy, yaw, tt),
+          _numpy_path(monkeypatch, lambda: sea.made_good(xx, yy, yaw, tt)))
+
+
+def test_avoidance_in_a_current_is_left_to_the_numpy_path(monkeypatch):
+    """The heading in a current under the cap is numpy's: no kernel answer; navigable is."""
+    waves, currents, land, scale = _forecast()
+    sea = Sea(_avoiding(SHIP), waves=waves, currents=currents, land=land, chart_scale=scale)
+    x, y, track, t = _points(n=300)
+    assert motion_kernel.made_good(sea, x, y, track, t, (30, 1e-12, 1e-13)) is None
+    assert motion_kernel.navigable(sea, x, y, t) is not None
+    assert np.array_equal(sea.navigable(x, y, t),
+                          _numpy_path(monkeypatch, lambda: sea.navigable(x, y, t)))
+
+
+def test_the_kernels_cap_is_the_circulars_worked_values():
+    """
+    Figure 2 (§4.2.1) and the synchronous band (§4.2.3.1) through the kernel.
+
+    L = 100 m, 25 kn, waves toward +x: 18 kn dead astern (track 0), 18/cos 30°
+    at 30° off the stern, 25 kn in beam and head seas.  L = 150 m, T_R = 20 s,
+    T_W = 10 s, 15 kn dead astern: T_E = 300/(30 − V) reaches 0.9·T_R at
+    13.33 kn.
+    """
+    x = np.linspace(0.0, 200e3, 41)
+    y = np.linspace(-50e3, 50e3, 21)
+    ones = np.ones((y.size, x.size))
+    waves = fields.WaveField(x, y, 4.0 * ones, ones, 0.0 * ones, tp=10.0 * ones)
+    surf = imo.Avoidance(ConstantSpeed(25.0), aw.ShipParticulars(100.0), ['surf_riding'])
+    sea = Sea(surf, waves=waves)
+    track = np.radians([0.0, 30.0, -30.0, 90.0, 180.0])
+    pts = np.full(5, 100e3), np.zeros(5), track, np.zeros(5)
+    assert motion_kernel.made_good(sea, *pts, (30, 1e-12, 1e-13)) is not None
+    got = ms_to_kn(sea.made_good(*pts).water_speed)
+    np.testing.assert_allclose(got, [18.0, 18.0 / math.cos(math.radians(30.0)),
+                                     18.0 / math.cos(math.radians(30.0)), 25.0, 25.0],
+                               rtol=1e-8)
+    sync = imo.Avoidance(ConstantSpeed(15.0), aw.ShipParticulars(150.0, 20.0),
+                         ['synchronous_rolling'])
+    mg = Sea(sync, waves=fields.WaveField(x, y, 2.0 * ones, ones, 0.0 * ones,
+                                          tp=10.0 * ones)).made_good(*pts)
+    np.testing.assert_allclose(ms_to_kn(mg.water_speed[0]), 40.0 / 3.0, rtol=1e-8)
+    assert mg.feasible.all()
+
+
+def test_the_compiled_chart_scale_of_the_numpy_path_is_the_fields_own(monkeypatch):
+    """
+    Waves without a grid take the numpy path: its chart scale, compiled, is bit for bit numpy's.
+
+    Inside the scale's box the bilinear sample, outside 1 and not feasible.
+    """
+    _, _, land, scale = _forecast()
+    sea = Sea(SHIP, waves=fields.UniformWaves(2.5, 0.4, 9.0), land=land, chart_scale=scale)
+    x, y, track, t = _points()
+    x, y = 1.3 * x - 30e3, 1.3 * y                      # a fifth outside the scale's box
+    assert motion_kernel.packed(sea) is None and motion_kernel.chart_scale(
+        sea, np.zeros(3), np.zeros(3)) is not None
+    fast = sea.made_good(x, y, track, t)
+    with monkeypatch.context() as m:
+        m.setattr(motion_kernel, 'chart_scale', lambda sea, x, y: None)
+        slow = sea.made_good(x, y, track, t)
+    for name in ('ground_speed', 'heading', 'water_speed', 'feasible', 'chart_scale'):
+        assert np.array_equal(getattr(fast, name), getattr(slow, name), equal_nan=True), name
+    finite = np.isfinite(x + t)                         # (others are asked at (0, 0))
+    inside = scale.contains(np.nan_to_num(x), y)
+    assert 0.1 < 1.0 - inside.mean() < 0.4
+    np.testing.assert_array_equal(fast.chart_scale[~inside], 1.0)
+    assert not fast.feasible[~inside].any()
+    np.testing.assert_array_equal(fast.chart_scale[inside & finite],
+                                  scale.sample(x[inside & finite], y[inside & finite]))
+    # 'raise' keeps the field's own error outside its box: the compiled sample is not used.
+    assert motion_kernel.chart_scale(Sea(SHIP, chart_scale=scale, outside='raise'),
+                                     np.zeros(3), np.zeros(3)) is None

@@ -83,6 +83,33 @@ def test_uniform_waves_come_from_a_true_direction_everywhere():
     np.testing.assert_allclose(np.hypot(s.dir_x, s.dir_y), 1.0, rtol=1e-12)
 
 
+def test_uniform_waves_have_data_everywhere_the_sea_asks_without_the_convergence():
+    """``has_data`` is True where ``sample`` gives a finite hs; the Sea's mask is the same."""
+    sc = build(sea={'waves': {'type': 'uniform', 'hs_m': 3.0, 'from_deg': 270.0}})
+    x = np.linspace(-2e6, 2e6, 7)[:, None]
+    y = np.linspace(-1e6, 1e6, 5)[None, :]
+    got = sc.waves.has_data(x, y, 3600.0)
+    assert got.shape == (7, 5) and got.all()
+    assert np.array_equal(got, np.isfinite(sc.waves.sample(x, y).hs))
+    nan = scenario.TrueUniformWaves(sc.chart, float('nan'), 270.0)
+    assert not nan.has_data(x, y).any()
+    sea = sc.sea()
+    k = sc.chart_scale
+    px = np.linspace(k.x[0] - 1e5, k.x[-1] + 1e5, 40)         # some outside the scale's box
+    py = np.linspace(k.y[0], k.y[-1], 40)
+    mask = sea.navigable(px, py, 0.0)
+    assert 0 < mask.sum() < mask.size
+    sea.waves = _Sampled(sc.waves)                           # the same waves, no has_data
+    assert np.array_equal(sea.navigable(px, py, 0.0), mask)
+
+
+class _Sampled:
+    """Waves that can only be sampled (the Sea judges their data by ``hs``)."""
+
+    def __init__(self, waves):
+        self.sample = waves.sample
+
+
 def test_uniform_current_sets_a_true_direction_at_the_drift():
     """Set 135°T at 2 kn: |c| = 2 kn along chart.true_deg_to_yaw(135°)."""
     sc = build(sea={'currents': {'type': 'uniform', 'set_deg': 135.0, 'drift_kn': 2.0}})

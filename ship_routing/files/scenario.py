@@ -193,6 +193,16 @@ class TrueUniformWaves:
     def __repr__(self):
         return f'TrueUniformWaves(hs_m={self.hs_m!r}, from_deg={self.from_deg!r})'
 
+    def has_data(self, x, y, t=0.0, *, hold_time=False):
+        """
+        Return where :meth:`sample` gives a finite ``hs``: everywhere (the one height is finite).
+
+        What :meth:`~ship_routing.sea.motion.Sea.navigable` asks of the waves,
+        without the chart's convergence (PROJ) that :meth:`sample` computes.
+        """
+        shape = np.broadcast_shapes(np.shape(x), np.shape(y), np.shape(t))
+        return np.full(shape, math.isfinite(self.hs_m))
+
     def sample(self, x, y, t=0.0):
         """Return the :class:`~ship_routing.sea.fields.WaveSample` at chart (x, y)."""
         x, y = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float))

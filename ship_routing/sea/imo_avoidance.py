@@ -165,54 +165,64 @@ def _band(tw, c, a, b, lo, hi, k):
 @numba.njit(cache=True)
 def _safe_speeds(v0, hs, rel, tw, prm, to_kn, out):
     """
-    Write the fastest safe speed of each point to ``out`` (module docstring).
+    Write the fastest safe speed of each point to ``out`` (:func:`safe_speed` per point).
 
     ``v0`` the model's speed (``to_kn·v0`` in kn; out in v0's unit), ``hs``
     (m), ``rel`` (rad), ``tw`` (s, NaN: none), ``prm`` :func:`_parameters`.
-    Per point: the open intervals of V to avoid, then V lowered to just below
-    the lower end of any interval holding it until none does (at most once
-    per interval), floored at 0.
     """
     lo = np.empty(7)
     hi = np.empty(7)
-    length = prm[_P_LENGTH]
     for i in range(v0.size):
-        v = v0[i] * to_kn
-        if not (hs[i] > prm[_P_MIN_HS]) or not math.isfinite(v):
-            out[i] = v0[i]
-            continue
-        alpha = (-math.degrees(rel[i])) % 360.0
-        c = math.cos(math.radians(alpha))
-        k = 0
-        if prm[_P_SURF] != 0.0:
-            off = abs(alpha - 180.0)
-            if off < prm[_P_SURF_SECTOR]:
-                lo[k] = prm[_P_FACTOR] * math.sqrt(length) / math.cos(math.radians(off))
-                hi[k] = math.inf
-                k += 1
-        t = tw[i]
-        if math.isfinite(t):
-            if prm[_P_HIGH] != 0.0 and _WAVE_LENGTH * t * t > \
-                    prm[_P_LENGTH_RATIO] * length and hs[i] > prm[_P_HEIGHT_RATIO] * length:
-                k = _band(t, c, prm[_P_BAND_LO] * t, prm[_P_BAND_HI] * t, lo, hi, k)
-            roll = prm[_P_ROLL]
-            if prm[_P_SYNC] != 0.0:
-                k = _band(t, c, roll * (1.0 - prm[_P_SYNC_MARGIN]),
-                          roll * (1.0 + prm[_P_SYNC_MARGIN]), lo, hi, k)
-            off_axis = min(alpha, 360.0 - alpha, abs(alpha - 180.0))
-            if prm[_P_PARAM] != 0.0 and off_axis <= prm[_P_PARAM_SECTOR]:
-                k = _band(t, c, 0.5 * roll * (1.0 - prm[_P_PARAM_MARGIN]),
-                          0.5 * roll * (1.0 + prm[_P_PARAM_MARGIN]), lo, hi, k)
-        for _ in range(k):
-            moved = False
-            for j in range(k):
-                edge = lo[j] - SLACK * abs(lo[j])   # the boundary itself is not sailed
-                if edge < v < hi[j]:
-                    v = edge
-                    moved = True
-            if not moved:
-                break
-        out[i] = v0[i] if v == v0[i] * to_kn else max(v, 0.0) / to_kn
+        out[i] = safe_speed(v0[i], hs[i], rel[i], tw[i], prm, to_kn, lo, hi)
+
+
+@numba.njit(cache=True)
+def safe_speed(v0, hs, rel, tw, prm, to_kn, lo, hi):
+    """
+    Return the fastest safe speed at one point (module docstring), in ``v0``'s unit.
+
+    The arguments of :func:`_safe_speeds` at one point; ``lo``, ``hi`` room
+    for 7 intervals.  The open intervals of V to avoid, then V lowered to
+    just below the lower end of any interval holding it until none does (at
+    most once per interval), floored at 0.  Compiled callers
+    (:mod:`~ship_routing.sea.motion_kernel`) share it: the same numbers.
+    """
+    length = prm[_P_LENGTH]
+    v = v0 * to_kn
+    if not (hs > prm[_P_MIN_HS]) or not math.isfinite(v):
+        return v0
+    alpha = (-math.degrees(rel)) % 360.0
+    c = math.cos(math.radians(alpha))
+    k = 0
+    if prm[_P_SURF] != 0.0:
+        off = abs(alpha - 180.0)
+        if off < prm[_P_SURF_SECTOR]:
+            lo[k] = prm[_P_FACTOR] * math.sqrt(length) / math.cos(math.radians(off))
+            hi[k] = math.inf
+            k += 1
+    t = tw
+    if math.isfinite(t):
+        if prm[_P_HIGH] != 0.0 and _WAVE_LENGTH * t * t > \
+                prm[_P_LENGTH_RATIO] * length and hs > prm[_P_HEIGHT_RATIO] * length:
+            k = _band(t, c, prm[_P_BAND_LO] * t, prm[_P_BAND_HI] * t, lo, hi, k)
+        roll = prm[_P_ROLL]
+        if prm[_P_SYNC] != 0.0:
+            k = _band(t, c, roll * (1.0 - prm[_P_SYNC_MARGIN]),
+                      roll * (1.0 + prm[_P_SYNC_MARGIN]), lo, hi, k)
+        off_axis = min(alpha, 360.0 - alpha, abs(alpha - 180.0))
+        if prm[_P_PARAM] != 0.0 and off_axis <= prm[_P_PARAM_SECTOR]:
+            k = _band(t, c, 0.5 * roll * (1.0 - prm[_P_PARAM_MARGIN]),
+                      0.5 * roll * (1.0 + prm[_P_PARAM_MARGIN]), lo, hi, k)
+    for _ in range(k):
+        moved = False
+        for j in range(k):
+            edge = lo[j] - SLACK * abs(lo[j])   # the boundary itself is not sailed
+            if edge < v < hi[j]:
+                v = edge
+                moved = True
+        if not moved:
+            break
+    return v0 if v == v0 * to_kn else max(v, 0.0) / to_kn
 
 
 class SafetyRules:

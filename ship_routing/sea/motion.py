@@ -206,7 +206,7 @@ class Sea:
                 ok &= _view(np.asarray(field.contains(x, y), dtype=bool), x.shape)
         if self.waves is not None and ok.any():
             xs, ys, ts = (a if ok.all() else np.where(ok, a, a[ok].flat[0]) for a in (x, y, t))
-            if isinstance(self.waves, fields.WaveField):
+            if hasattr(self.waves, 'has_data'):     # (no spline or direction work)
                 ok &= self.waves.has_data(xs, ys, ts, hold_time=True)
             else:
                 hs = np.asarray(_held_sample(self.waves, xs, ys, ts).hs, dtype=float)
@@ -479,7 +479,14 @@ class Sea:
             ok &= (ground > 0.0) & (speed > self.min_speed_ms) & (np.abs(c_perp) < speed)
             water = np.where(np.isfinite(speed), speed, 0.0)
         scale = None
-        if self.chart_scale is not None:
+        compiled_scale = None if self.chart_scale is None else \
+            motion_kernel.chart_scale(self, x, y)
+        if compiled_scale is not None:
+            # A ScalarField (the planner's chart scale): one compiled pass, the same numbers.
+            k, inside = compiled_scale
+            ok &= _view(inside, shape)
+            scale = _view(k, shape)
+        elif self.chart_scale is not None:
             inside = self._inside(self.chart_scale, x, y)
             if inside is None:
                 inside = np.ones(x.shape, dtype=bool)

@@ -23,6 +23,14 @@ planner's call of a few hundred points.
 A point whose heading needs the bisection (a current as strong as the
 ship, a Newton step that does not settle) sends its whole call back to the
 numpy path, as does any other sea (:func:`packed` is None).
+
+A ship under IMO MSC.1/Circ.1228's ``avoid``
+(:class:`~ship_routing.sea.imo_avoidance.Avoidance` on Hamilton's model or a
+constant speed) is priced by its own kernel when there is no current: the
+model's V, then the circular's cap
+(:func:`~ship_routing.sea.imo_avoidance.safe_speed`, the wrapper's own
+compiled function) per point.  :func:`chart_scale` is the chart scale's
+bilinear sample for the numpy path of the seas the kernels do not take.
 """
 
 import math
@@ -33,6 +41,7 @@ import numpy as np
 from ship_routing.sea import fields
 from ship_routing.sea import hazards
 from ship_routing.sea import heading as heading_kernel
+from ship_routing.sea import imo_avoidance
 from ship_routing.sea import speed_models
 from ship_routing.units import FT_M, KN_MS
 
@@ -116,6 +125,38 @@ class _Packed:
                       _frozen_view(scale.values[0])) if self.has_scale else \
             (_NO_AXIS, _NO_AXIS, _frozen_view(np.zeros((2, 2))))
         self.land = _pack_land(parts)
+        self.avoid = _pack_avoidance(sea)
+
+
+def _hamilton(model):
+    """Return eq. 11's ``(c0, c1, c2)`` of Hamilton's model or a constant speed, else None."""
+    if type(model) is speed_models.ContinuousWaveModel:
+        return (float(model.c0_kn), float(model.c1_kn_per_ft), float(model.c2_kn_per_ft))
+    if type(model) is speed_models.ConstantSpeed:
+        # V = calm speed: eq. 11 with c1 = c2 = 0 gives KN_MS·(c0 − 0) = the same number.
+        return (float(model.speed_kn), 0.0, 0.0)
+    return None
+
+
+def _avoiding(ship):
+    """Return True for a ship under the circular's ``avoid`` on a :func:`_hamilton` model."""
+    return type(ship) is imo_avoidance.Avoidance and _hamilton(ship.model) is not None
+
+
+def _pack_avoidance(sea):
+    """
+    Return the avoiding ship's kernel arguments, or None (a plain Hamilton ship).
+
+    ``(c0, c1, c2, parameters, waves)``: ``waves`` the wave grid with the
+    period's spline (4 values) when the rules ask for the period and the
+    field has one, else the grid of hs and direction (no period: NaN).
+    """
+    ship = sea.ship
+    if not _avoiding(ship):
+        return None
+    period = ship.uses_wave_period and sea.waves.tp is not None
+    return _hamilton(ship.model) + (_frozen_view(ship._params),
+                                    _grid(sea.waves, 4 if period else 3))
 
 
 def _source(sea):
@@ -126,7 +167,9 @@ def packed(sea):
     """
     Return the kernels' arguments for ``sea`` (cached on it), or None if its kind is not theirs.
 
-    Theirs: Hamilton's continuous model, no fixed heading, points outside a
+    Theirs: Hamilton's continuous model (or it or a constant speed under the
+    circular's ``avoid``, :class:`~ship_routing.sea.imo_avoidance.Avoidance`:
+    :func:`made_good` without a current only), no fixed heading, points outside a
     field infeasible, cubic :class:`WaveField` waves, no current or a cubic
     :class:`CurrentField`, a :class:`ScalarField` chart scale or none, land
     masks or none.
@@ -134,7 +177,8 @@ def packed(sea):
     cached = getattr(sea, '_kernel_fields', None)
     if cached is not None and all(a is b for a, b in zip(cached.source, _source(sea))):
         return cached
-    if not (type(sea.ship) is speed_models.ContinuousWaveModel and sea.fixed_heading is None
+    if not ((type(sea.ship) is speed_models.ContinuousWaveModel or _avoiding(sea.ship))
+            and sea.fixed_heading is None
             and sea.outside == 'infeasible' and _is_cubic(sea.waves, fields.WaveField)
             and (sea.currents is None or _is_cubic(sea.currents, fields.CurrentField))
             and (sea.chart_scale is None or type(sea.chart_scale) is fields.ScalarField)):
@@ -177,6 +221,8 @@ def made_good(sea, x, y, track, t, limits):
         return None
     ship = sea.ship
     n = math.prod(shape)
+    if pack.avoid is not None:
+        return _made_good_avoiding(sea, pack, x, y, track, t, shape)
     ground, heading, water, scale = (np.empty(n) for _ in range(4))
     feasible = np.empty(n, dtype=bool)
     done = _made_good_kernel(
@@ -187,6 +233,29 @@ def made_good(sea, x, y, track, t, limits):
         heading, water, feasible, scale)
     if not done:
         return None
+    return (ground.reshape(shape), heading.reshape(shape), water.reshape(shape),
+            feasible.reshape(shape), scale.reshape(shape) if pack.has_scale else None)
+
+
+def _made_good_avoiding(sea, pack, x, y, track, t, shape):
+    """
+    Return :func:`made_good` of a ship under the circular's ``avoid``, or None with a current.
+
+    The speed of :meth:`Avoidance.speed <ship_routing.sea.imo_avoidance.Avoidance.speed>`
+    (its model's V, then :func:`~ship_routing.sea.imo_avoidance.safe_speed`)
+    per point, compiled (:func:`_avoid_kernel`).  With a current the heading
+    that holds the track is the numpy path's (its speed has no slope to take
+    Newton's steps on): None.
+    """
+    if pack.has_currents:
+        return None
+    c0, c1, c2, prm, waves = pack.avoid
+    n = math.prod(shape)
+    ground, heading, water, scale = (np.empty(n) for _ in range(4))
+    feasible = np.empty(n, dtype=bool)
+    _avoid_kernel(_flat(x, shape), _flat(y, shape), _flat(track, shape), _flat(t, shape),
+                  waves, waves[5].shape[0], pack.has_scale, pack.scale, pack.land, c0, c1, c2,
+                  prm, float(sea.min_speed_ms), ground, heading, water, feasible, scale)
     return (ground.reshape(shape), heading.reshape(shape), water.reshape(shape),
             feasible.reshape(shape), scale.reshape(shape) if pack.has_scale else None)
 
@@ -203,6 +272,42 @@ def navigable(sea, x, y, t):
                       pack.has_currents, pack.currents, pack.has_scale, pack.scale, pack.land,
                       out)
     return out.reshape(shape)
+
+
+def chart_scale(sea, x, y):
+    """
+    Return ``(k, inside)`` of ``sea.chart_scale`` at the positions (one compiled pass), or None.
+
+    For :meth:`Sea.made_good`'s numpy path (a sea the kernels do not take
+    whole, e.g. waves without a grid): the same bilinear sample as
+    :meth:`ScalarField.sample` at the points inside the field's box (the
+    numbers :func:`made_good` gives, summed in the same order), 1 and not
+    inside elsewhere.  None unless the field is a :class:`ScalarField` and
+    points outside are infeasible (``outside='infeasible'``): the caller then
+    samples it with numpy.  ``x``, ``y`` finite arrays of one shape.
+    """
+    field = sea.chart_scale
+    if type(field) is not fields.ScalarField or sea.outside != 'infeasible':
+        return None
+    cached = getattr(sea, '_kernel_scale', None)
+    if cached is None or cached[0] is not field:
+        cached = (field, _frozen_view(field.x), _frozen_view(field.y),
+                  _frozen_view(field.values[0]))
+        sea._kernel_scale = cached
+    shape = np.shape(x)
+    n = math.prod(shape)
+    k = np.empty(n)
+    inside = np.empty(n, dtype=bool)
+    _scale_kernel(cached[1], cached[2], cached[3], _flat(x, shape), _flat(y, shape), k, inside)
+    return k.reshape(shape), inside.reshape(shape)
+
+
+@numba.njit(cache=True)
+def _scale_kernel(kx, ky, kval, x, y, k, inside):
+    """Fill :func:`chart_scale`: the bilinear sample inside the box, 1 (not inside) outside."""
+    for p in range(x.size):
+        inside[p] = _contains(kx, ky, x[p], y[p])
+        k[p] = _bilinear(kx, ky, kval, x[p], y[p]) if inside[p] else 1.0
 
 
 @numba.njit(cache=True)
@@ -372,6 +477,69 @@ def _made_good_kernel(x, y, track, t, waves, has_currents, currents, has_scale, 
         feasible[p] = ok
         scale[p] = k
     return True
+
+
+@numba.njit(cache=True)
+def _avoid_kernel(x, y, track, t, waves, nv, has_scale, scale_grid, land, c0, c1, c2, prm,
+                  min_speed, ground, heading, water, feasible, scale):
+    """
+    Fill :func:`_made_good_avoiding`'s outputs per point (no current: the heading is the track).
+
+    The order of :meth:`Sea.made_good`'s numpy path for a model that is not
+    compiled there: the track and position made finite, the waves (inside
+    their box, with data; the period where ``nv`` is 4, else NaN), land, the
+    relative direction ``rel = from − φ`` (0 where the waves have none),
+    eq. 11's ``V = KN_MS·(c0 − (c1 + c2·cos rel)·H)``, the circular's safe
+    speed at most V (:func:`imo_avoidance.safe_speed`), 0 where not finite,
+    ``G = V``, the chart scale.
+    """
+    wx, wxi, wy, wyi, wt, wcoef, wnan = waves
+    kx, ky, kval = scale_grid
+    buf = np.empty((4, 1))
+    lo = np.empty(7)
+    hi = np.empty(7)
+    to_kn = 1.0 / KN_MS
+    for p in range(track.size):
+        raw = track[p]
+        ok = math.isfinite(raw)
+        trk = raw if ok else 0.0
+        xp, yp, tp = x[p], y[p], t[p]
+        if not math.isfinite(xp + yp + tp):
+            ok = False
+            xp, yp, tp = 0.0, 0.0, 0.0
+        hs = dx = dy = 0.0
+        period = math.nan
+        if fields._cubic_point(xp, yp, tp, wx, wxi, wy, wyi, wt, True, wcoef, nv, wnan, True, 0,
+                               fields.UNDEFINED_DIRECTION, buf, 0):
+            hs, dx, dy = buf[0, 0], buf[1, 0], buf[2, 0]
+            if not (math.isfinite(hs) and math.isfinite(dx) and math.isfinite(dy)):
+                ok = False                  # no data (the bilinear NaN rule)
+                hs = dx = dy = 0.0
+            elif nv == 4:
+                period = buf[3, 0]
+        else:
+            ok = False                      # outside the waves' box
+        squared = dx * dx + dy * dy
+        defined = squared >= DEFINED_SQUARED or math.hypot(dx, dy) >= fields.UNDEFINED_DIRECTION
+        if ok and land[1].size > 1 and _on_land(land, xp, yp):
+            ok = False
+        rel = math.atan2(-dy, -dx) - trk if defined else 0.0
+        v0 = KN_MS * (c0 - (c1 + c2 * math.cos(rel)) * (hs / FT_M))
+        speed = imo_avoidance.safe_speed(v0, hs, rel, period, prm, to_kn, lo, hi)
+        if not math.isfinite(speed):
+            speed = 0.0
+        ok = ok and speed > 0.0 and speed > min_speed
+        k = 1.0
+        if has_scale:
+            if _contains(kx, ky, xp, yp):
+                k = _bilinear(kx, ky, kval, xp, yp)
+            else:
+                ok = False
+        ground[p] = speed if ok else 0.0
+        heading[p] = trk if ok else raw
+        water[p] = speed
+        feasible[p] = ok
+        scale[p] = k
 
 
 @numba.njit(cache=True)
