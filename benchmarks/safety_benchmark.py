@@ -4,6 +4,7 @@
 What the safety rules cost to plan (issue #21): zones, depth and surf-riding on and off.
 
     OPENBLAS_NUM_THREADS=1 .venv/bin/python benchmarks/safety_benchmark.py [--repeat N]
+        [--sea uniform|forecast]
 
 One scenario (10°N 30°W to 10°N 20°W, 20 kn, 4 m 10 s following seas from
 the west, built-in coastline off) is planned as it is and with each rule: a
@@ -20,7 +21,10 @@ successive high waves (Hs 4 m is not above 0.04·L) and parametric rolling
 planned in turn, ``--repeat`` rounds (one warm-up plan first); the table
 gives the best wall time of building the scenario's hazard masks and of
 the plan, the ratio of the plan to the plan without rules, and the travel
-time.
+time.  ``--sea forecast`` gives the sea as a forecast file instead
+(Copernicus-layout NetCDF, 0.25°, two times three days apart, Hs 3.9 m) and the
+ship as Hamilton's model with c1 = c2 = 0 (the same 20 kn): the compiled
+sea of :mod:`ship_routing.sea.motion_kernel`, the planner's usual case.
 """
 
 import argparse
@@ -62,12 +66,34 @@ def _files(folder):
     return nc, zone
 
 
-def _scenario(nc, zone, rules):
+def _forecast(folder):
+    """Write the uniform sea as a Copernicus-layout NetCDF wave forecast; return its path."""
+    import datetime as dt
+    from ship_routing.files.forecast_writer import write_netcdf_waves
+    lat = np.arange(0.0, 20.0001, 0.25)
+    lon = np.arange(-40.0, -9.9999, 0.25)
+    start = dt.datetime(2026, 1, 15, tzinfo=dt.timezone.utc)
+    times = [start, start + dt.timedelta(days=3)]
+    ones = np.ones((len(times), lat.size, lon.size))
+    path = os.path.join(folder, 'waves.nc')
+    # 3.9 m: a forecast's 4 m (int16, the cubic spline) is 0.04·L give or take round-off,
+    # which would switch successive high waves on and off along a leg.
+    write_netcdf_waves(path, lat, lon, times, {'hs': 3.9 * ones, 'dir': 270.0 * ones,
+                                               'tp': 10.0 * ones})
+    return path
+
+
+def _scenario(nc, zone, rules, waves=None):
     data = {'departure': '2026-01-15T00:00:00Z', 'from': [10.0, -30.0], 'to': [10.0, -20.0],
             'land': 'none', 'sea': {'waves': {'type': 'uniform', 'hs_m': 4.0, 'from_deg': 270,
                                               'period_s': 10.0}},
             'ship': {'model': 'constant', 'speed_kn': 20.0, 'length_m': 100.0,
                      'draught_m': 10.0, 'roll_period_s': 30.0}}
+    if waves is not None:
+        data['sea'] = {'waves': {'type': 'netcdf', 'path': waves}}
+        data['ship'] = dict(data['ship'], model='continuous', c0_kn=20.0, c1_kn_per_ft=0.0,
+                            c2_kn_per_ft=0.0)
+        del data['ship']['speed_kn']
     if 'zone' in rules:
         data['zones'] = [{'file': zone}]
     if 'penalty' in rules:
@@ -84,6 +110,7 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split('\n')[1])
     parser.add_argument('--repeat', type=int, default=3)
     parser.add_argument('--json', metavar='FILE')
+    parser.add_argument('--sea', choices=('uniform', 'forecast'), default='uniform')
     args = parser.parse_args(argv)
     cases = (('none', ()), ('zone', ('zone',)), ('depth', ('depth',)),
              ('surf-riding', ('surf_riding',)), ('high waves', ('high_wave_attack',)),
@@ -93,13 +120,15 @@ def main(argv=None):
     times = {label: ([], [], None) for label, _ in cases}
     with tempfile.TemporaryDirectory() as folder:
         nc, zone = _files(folder)
-        scenario_from_dict(_scenario(nc, zone, ('zone', 'depth', 'imo'))).plan()  # warm-up
+        waves = _forecast(folder) if args.sea == 'forecast' else None
+        scenario_from_dict(_scenario(nc, zone, ('zone', 'depth', 'imo'), waves)).plan()  # warm
         for _ in range(args.repeat):
             for label, rules in cases:              # in turn: each round sees the same load
                 build, solve, _ = times[label]
                 began = time.perf_counter()
-                sc = scenario_from_dict(_scenario(nc, zone, rules))
+                sc = scenario_from_dict(_scenario(nc, zone, rules, waves))
                 sc.land                                             # masks built here
+                sc.waves                                            # (a forecast read here)
                 build.append(time.perf_counter() - began)
                 began = time.perf_counter()
                 hours = sc.plan().travel_time_s / 3600.0
