@@ -294,7 +294,8 @@ class Sea:
         ``track`` with more dimensions prices several directions per sample);
         only the speed model is iterated.  A non-finite x, y or t (a trial past an
         infeasible leg) is not feasible there, never an exception.  A forecast's sea
-        (gridded fields, Hamilton's continuous model) is priced in one compiled pass
+        (gridded fields, Hamilton's continuous model; or it or a constant speed under
+        the circular's ``avoid`` without a current) is priced in one compiled pass
         with the same answers (:mod:`.motion_kernel`).
         """
         fast = motion_kernel.made_good(self, x, y, track, t, (
