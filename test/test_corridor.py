@@ -148,18 +148,30 @@ def test_gentle_routes_skip_the_pairwise_check_with_the_same_half_width(monkeypa
     xy = np.column_stack((t * 8.9e6, 1e6 * np.sin(np.pi * t) + wiggle * np.sin(40 * t)))
     fast = CurvedFrame(xy)
     calls = []
-    hypot = np.hypot
+    least = corridor._least_far_distance
 
-    def spy(*args, **kwargs):
-        calls.append(np.shape(args[0]))
-        return hypot(*args, **kwargs)
-    monkeypatch.setattr(corridor.np, 'hypot', spy)
+    def spy(ss, pp, apart):
+        calls.append(ss.size)
+        return least(ss, pp, apart)
+    monkeypatch.setattr(corridor, '_least_far_distance', spy)
     again = CurvedFrame(xy)
     assert again.half_width_m == fast.half_width_m
-    square = [c for c in calls if len(c) == 2 and c[0] == c[1] and c[0] > 100]
     d1 = fast._d1(np.linspace(0.0, fast.length_m, 2000))
     steep = np.min(d1[:, 0] / np.hypot(*d1.T)) < 2.0 / np.pi
-    assert bool(square) == steep            # the (k, k) distance matrix only when steep
+    assert bool(calls) == steep             # the pairwise distances only when steep
+
+
+def test_the_least_far_distance_is_the_least_of_the_distance_matrix():
+    # Each pair once, compiled: the same number as the full matrix's least far entry.
+    from ship_routing.solve import corridor
+    rng = np.random.default_rng(5)
+    ss = np.cumsum(rng.uniform(1.0, 3e3, 400))
+    pp = rng.uniform(-5e4, 5e4, (400, 2))
+    dist = np.hypot(pp[:, None, 0] - pp[None, :, 0], pp[:, None, 1] - pp[None, :, 1])
+    for apart in (0.0, 1e5, 0.5 * ss[-1], 0.9 * ss[-1]):
+        far = np.abs(ss[:, None] - ss[None, :]) > apart
+        assert corridor._least_far_distance(ss, pp, apart) == dist[far].min()
+    assert corridor._least_far_distance(ss, pp, ss[-1]) == np.inf      # none that far
 
 
 def test_a_route_that_comes_back_is_held_by_its_own_gap():

@@ -15,6 +15,7 @@ half the distance to any part of the curve that comes back near).  A straight
 polyline gives exactly the chord's frame (``s = ξ``, η = η).
 """
 
+import numba
 import numpy as np
 from scipy.interpolate import CubicSpline
 from scipy.ndimage import gaussian_filter1d
@@ -179,17 +180,15 @@ class CurvedFrame:
         # points Δs > π·h apart along the curve are more than cos·Δs > 2h apart along
         # the chord, so no far part comes within 2h and h stands.
         cos_chord = (d1 @ along) / np.hypot(*d1.T)
-        far = np.zeros((1, 1), dtype=bool)
         if float(cos_chord.min()) < 2.0 / np.pi:
             k = np.unique(np.linspace(0, dense.size - 1,
                                       min(dense.size, GLOBAL_POINTS)).astype(int))
-            ss, pp = dense[k], pts_dense[k]
-            far = np.abs(ss[:, None] - ss[None, :]) > np.pi * min(half, self.length_m)
-        if far.any():
-            dist = np.hypot(pp[:, None, 0] - pp[None, :, 0], pp[:, None, 1] - pp[None, :, 1])
-            spacing = float(np.max(np.diff(ss))) if ss.size > 1 else 0.0
-            gap = float(dist[far].min()) - spacing
-            half = min(half, 0.5 * max(gap, 0.0))
+            ss, pp = dense[k], np.ascontiguousarray(pts_dense[k])
+            least = _least_far_distance(ss, pp, np.pi * min(half, self.length_m))
+            if np.isfinite(least):
+                spacing = float(np.max(np.diff(ss))) if ss.size > 1 else 0.0
+                gap = least - spacing
+                half = min(half, 0.5 * max(gap, 0.0))
         self.half_width_m = half
 
     def _curve(self, s, order=2):
@@ -272,6 +271,27 @@ class CurvedFrame:
         nrm = self.normal(s)
         eta = np.sum((p - pos) * nrm, axis=-1)
         return s, eta
+
+
+@numba.njit(cache=True)
+def _least_far_distance(ss, pp, apart):
+    """
+    Return the least distance between samples ``pp`` more than ``apart`` apart along the curve.
+
+    ``ss`` (n,) increasing arc lengths of the points ``pp`` (n, 2); inf when no
+    two are that far apart.  Each pair once (j > i: the distance is
+    symmetric, bit for bit), by ``hypot`` as numpy's: the least of the full
+    matrix of distances, without the matrix.
+    """
+    least = np.inf
+    n = ss.size
+    for i in range(n):
+        for j in range(i + 1, n):
+            if ss[j] - ss[i] > apart:
+                d = np.hypot(pp[i, 0] - pp[j, 0], pp[i, 1] - pp[j, 1])
+                if d < least:
+                    least = d
+    return least
 
 
 def _check_count(name, value, low):
