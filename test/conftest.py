@@ -73,3 +73,14 @@ def spy(monkeypatch):
         monkeypatch.setattr(owner, name, wrapper)
         return calls
     return watch
+
+
+@pytest.fixture(autouse=True)
+def _no_forecast_cache(monkeypatch):
+    """
+    Read forecast files afresh in every test (test_forecast_cache.py turns the cache on).
+
+    A test must neither depend on the user's cache nor fill it, and a test that patches a
+    reader must see its patch, not an entry a previous read stored.
+    """
+    monkeypatch.setenv('SHIP_ROUTING_FORECAST_CACHE', '0')

@@ -957,6 +957,41 @@ def _checked_path(role, entry):
     return path
 
 
+def _read_forecast(role, path, chart, route, member, fill_cells):
+    """
+    Return ``(Forecast, opened)`` of one forecast file: filled, and the cells the fill opened.
+
+    ``opened`` a LandMask, or None when nothing was filled.  Read through the
+    forecast cache (:mod:`~ship_routing.files.forecast_cache`): a later plan
+    of the same file on the same chart and route maps the stored result,
+    splines fitted, instead of reading the file again.
+    """
+    from ship_routing.files import forecast_cache
+
+    def read():
+        if role == 'waves':
+            # Filled while read: one wave field built, not two (fill_forecast's result).
+            fc = forecast.read_waves(path, chart, route=route, margin_deg=FORECAST_MARGIN_DEG,
+                                     member=member, sea_over_land_cells=fill_cells)
+            if fc.unfilled is None:
+                return fc, None
+            before = replace(fc, missing=fc.unfilled, unfilled=None)
+            return fc, opened_cells('waves', before, fc)
+        fc = forecast.read_currents(path, chart, route=route, margin_deg=FORECAST_MARGIN_DEG,
+                                    member=member)
+        new = fill_forecast('currents', fc, chart, fill_cells)
+        return new, (None if new is fc else opened_cells('currents', fc, new))
+
+    def splines(value):
+        # Every value's: a plan samples the period too (its end points' checks).
+        value[0].field.fit_splines()
+
+    params = {'route': tuple(float(v) for v in route), 'margin_deg': FORECAST_MARGIN_DEG,
+              'member': member, 'sea_over_land_cells': fill_cells}
+    fc, cells = forecast_cache.cached(role, path, chart, params, read, splines)
+    return (fc if fc.source == path else replace(fc, source=path)), cells
+
+
 def _read_forecasts(files, chart, start, goal, departure, fill_cells=0):
     """
     Read the forecast files onto the chart for the route's box, on one clock.
@@ -970,25 +1005,15 @@ def _read_forecasts(files, chart, start, goal, departure, fill_cells=0):
     route = (*start, *goal)
     forecasts, notes, warnings, reference = [], [], [], None
     filled, opened = [], []
-    if 'waves' in files:
-        # Filled while read: one wave field built, not two (fill_forecast's result).
-        fc = forecast.read_waves(_checked_path('waves', files['waves']), chart, route=route,
-                                 margin_deg=FORECAST_MARGIN_DEG, member=files['waves'][2],
-                                 sea_over_land_cells=sea_over_land.check_cells(fill_cells))
-        filled.append(('waves', fc))
-        if fc.unfilled is not None:
-            before = replace(fc, missing=fc.unfilled, unfilled=None)
-            opened.append(opened_cells('waves', before, fc))
-        reference = fc.reference_utc
-    if 'currents' in files:
-        fc = forecast.read_currents(_checked_path('currents', files['currents']), chart,
-                                    route=route, margin_deg=FORECAST_MARGIN_DEG,
-                                    member=files['currents'][2])
-        new = fill_forecast('currents', fc, chart, fill_cells)
-        filled.append(('currents', new))
-        if new is not fc:
-            opened.append(opened_cells('currents', fc, new))
-        reference = fc.reference_utc if reference is None else reference
+    fill_cells = sea_over_land.check_cells(fill_cells)
+    for role in ('waves', 'currents'):
+        if role in files:
+            fc, cells = _read_forecast(role, _checked_path(role, files[role]), chart, route,
+                                       files[role][2], fill_cells)
+            filled.append((role, fc))
+            if cells is not None:
+                opened.append(cells)
+            reference = fc.reference_utc if reference is None else reference
     forecasts, opened = filled, tuple(opened)
     for role, fc in forecasts:
         first, last = (fc.reference_utc + dt.timedelta(seconds=float(s))

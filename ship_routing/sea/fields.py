@@ -40,6 +40,7 @@ will do), each with a ``to_*_field(x, y)`` that samples it on a grid.
 """
 
 import collections
+import copy
 import math
 
 import numba
@@ -507,17 +508,51 @@ class _Grid:
         The speed made good asks for ``hs`` and the direction, not the
         period: a planner never fits the period's splines.
         """
-        if self._coef_fitted is None:
-            self._coef_fitted = np.empty((len(self._coef_names), self.t.size,
-                                          self.y.size + 2, self.x.size + 2))
-            self._coef_count = 0
+        full = len(self._coef_names)
+        if self._coef_fitted is None or (count > self._coef_fitted.shape[0]):
+            # (A field restored from the forecast cache holds the ones fitted before it.)
+            done = self._coef_fitted
+            self._coef_fitted = np.empty((full, self.t.size, self.y.size + 2,
+                                          self.x.size + 2))
+            if done is None:
+                self._coef_count = 0
+            else:
+                self._coef_fitted[:self._coef_count] = done[:self._coef_count]
         for k in range(self._coef_count, count):
             values = getattr(self, self._coef_names[k])
             for j in range(self.t.size):            # a slab's temporaries, not the field's
                 self._coef_fitted[k, j] = _spline_coefficients(values[j:j + 1])[0]
             self._coef_count = k + 1
-        return self._coef_fitted[:count] if count < len(self._coef_names) else \
+        return self._coef_fitted[:count] if count < self._coef_fitted.shape[0] else \
             self._coef_fitted
+
+    def fit_splines(self, count=None):
+        """Fit now the splines of the first ``count`` values (all) that the first sample fits."""
+        if self.interpolation == 'cubic':
+            self._coef_first(len(self._coef_names) if count is None else count)
+
+    def with_times(self, t):
+        """
+        Return this field with other valid times ``t`` (as many, increasing): a moved clock.
+
+        The values, their NaN mask and the splines (fitted in index space,
+        slab by slab, so independent of the times) are shared, not copied.
+        """
+        t = _times(t)
+        if t.shape != self.t.shape:
+            raise ValueError(f't must have {self.t.size} values, as the field has, '
+                             f'got {t.size}')
+        out = copy.copy(self)
+        out.t = t
+        return out
+
+    def __getstate__(self):
+        """Return the state to pickle: the coefficients fitted so far only, not the empty rest."""
+        state = dict(self.__dict__)
+        fitted = state.get('_coef_fitted')
+        if fitted is not None and self._coef_count < fitted.shape[0]:
+            state['_coef_fitted'] = fitted[:self._coef_count]
+        return state
 
     def _cubic(self, x, y, t, hold, coef, nan_mask, wave=False, deriv=0):
         """Evaluate splines with :func:`_cubic_kernel`; return arrays of the broadcast shape."""

@@ -71,12 +71,8 @@ def shift_times(field, shift_s):
     """Return ``field`` with its times moved by ``shift_s`` (to a common reference)."""
     if shift_s == 0.0 or len(field.t) == 1:
         return field
-    how = getattr(field, 'interpolation', 'linear')
-    if isinstance(field, fields.CurrentField):
-        return fields.CurrentField(field.x, field.y, field.u, field.v, t=field.t + shift_s,
-                                   interpolation=how)
-    return fields.WaveField(field.x, field.y, field.hs, field.dir_x, field.dir_y,
-                            tp=field.tp, t=field.t + shift_s, interpolation=how)
+    # The same values and splines (fitted in index space, per slab) on the moved clock.
+    return field.with_times(field.t + shift_s)
 
 
 def limit_wave_height(field, max_hs_m):

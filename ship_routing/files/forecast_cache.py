@@ -1,0 +1,227 @@
+# Copyright 2026 ship_routing contributors
+# SPDX-License-Identifier: Apache-2.0
+"""
+A forecast file read onto the chart, kept in the user's cache (issue 17).
+
+Reading a forecast file for a plan (decoding, cropping, resampling onto the
+chart, the sea-over-land fill) and fitting its cubic splines take most of a
+second and allocate several copies of the field; a later plan of the same
+file on the same chart reads the finished field back instead.  An entry
+holds what the reader returned (the :class:`~ship_routing.files.forecast.Forecast`,
+its field's values *and* the splines' coefficients a planner samples, the
+cells a fill opened), as a pickle whose arrays are stored out of band
+(protocol 5) in the same file, 64-byte aligned, and mapped back
+(:mod:`mmap`) rather than read: only the pages a plan touches are ever
+loaded, so a warm plan's memory holds the part of the field the route
+crosses, not all of it.  A value that was read-only is mapped read-only; a
+writeable one copy-on-write (``ACCESS_COPY``): the arrays have the types
+and flags they had, and the same values bit for bit.
+
+``<cache>/forecasts/<key>.fc``, ``<cache>`` being
+:func:`ship_routing.geo.land_raster.cache_dir`.  The key is a SHA-256 of:
+the file's absolute path, size, and BLAKE2b digest of its whole content
+(a file rewritten, even with its old modification time, is another file);
+the reader's role and arguments (the route's ends, the margin, the
+member, the sea-over-land cells); the chart (its class and exact
+parameters); the source of ship_routing's ``files``, ``geo`` and ``sea``
+packages and the libraries that read and resample (:data:`LIBRARIES`:
+each one's installed ``__init__`` path, size and modification time, which a
+new version rewrites); and :data:`VERSION`.  Anything else changed makes
+another key, never a stale entry.  An entry is written under a temporary
+name and renamed into place (:func:`os.replace`, atomic); the least
+recently used beyond :data:`MAX_BYTES` in all are removed.  A file that
+cannot be read back (truncated, another layout) is ignored and the
+forecast read again; when the cache cannot be written, the forecast is read
+as without one, silently; ``SHIP_ROUTING_FORECAST_CACHE=0`` turns the
+cache off.  Entries are pickles: they are read only from the
+user's own cache directory, as cfgrib's indexes are.
+"""
+
+import contextlib
+import hashlib
+import importlib.util
+import mmap
+import os
+import pickle
+import struct
+import tempfile
+
+#: Sub-directory of the cache holding the entries.
+SUBDIR = 'forecasts'
+#: Bump when an entry's layout or meaning changes: older entries are then never read.
+VERSION = 1
+#: The most bytes all entries together may take (least recently used removed beyond it).
+MAX_BYTES = 4 * 1024 ** 3
+#: Libraries whose versions enter the key (they decode, crop or resample).
+LIBRARIES = ('numpy', 'scipy', 'pyproj', 'eccodes', 'netCDF4', 'cfgrib', 'xarray')
+#: ship_routing's packages whose source enters the key.
+CODE_PACKAGES = ('files', 'geo', 'sea')
+#: Environment variable that turns the cache off when set to 0.
+ENABLE_ENV = 'SHIP_ROUTING_FORECAST_CACHE'
+_MAGIC = b'SRFC\x00\x00\x00\x01'
+_HEAD = struct.Struct('<8sQ')
+_ALIGN = 64
+_SUFFIX = '.fc'
+_code_key = []
+
+
+def file_digest(path):
+    """Return the BLAKE2b digest (hex) of a file's whole content."""
+    digest = hashlib.blake2b(digest_size=32)
+    with open(path, 'rb') as stream:
+        for block in iter(lambda: stream.read(1 << 20), b''):
+            digest.update(block)
+    return digest.hexdigest()
+
+
+def code_key():
+    """Return the digest of ship_routing's reading code and its libraries' versions."""
+    if not _code_key:
+        root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+        digest = hashlib.sha256()
+        for package in CODE_PACKAGES:
+            folder = os.path.join(root, package)
+            for name in sorted(os.listdir(folder)):
+                if name.endswith('.py'):
+                    digest.update(name.encode('utf-8') + b'\0')
+                    with open(os.path.join(folder, name), 'rb') as stream:
+                        digest.update(stream.read())
+        for library in LIBRARIES:
+            # Where it is installed and that file's size and time: a new version rewrites it.
+            try:
+                spec = importlib.util.find_spec(library)
+                stat = os.stat(spec.origin)
+                version = (spec.origin, stat.st_size, stat.st_mtime_ns)
+            except (AttributeError, ImportError, OSError, TypeError, ValueError):
+                version = None
+            digest.update(repr((library, version)).encode('utf-8'))
+        _code_key.append(digest.hexdigest())
+    return _code_key[0]
+
+
+def entry_key(role, path, chart, params):
+    """
+    Return the key of the entry of forecast ``path`` read as ``role`` onto ``chart``.
+
+    ``params`` a dict of everything else the reading depends on (plain values).
+    """
+    path = os.path.abspath(os.fspath(path))
+    what = (VERSION, role, path, os.path.getsize(path), file_digest(path),
+            type(chart).__module__, type(chart).__qualname__, repr(chart),
+            getattr(chart, 'definition', None), sorted(params.items()), code_key())
+    return hashlib.sha256(repr(what).encode('utf-8')).hexdigest()[:40]
+
+
+def entry_path(key, directory=None):
+    """Return the cache file of ``key``."""
+    from ship_routing.geo.land_raster import cache_dir
+    return os.path.join(directory or os.path.join(cache_dir(), SUBDIR), key + _SUFFIX)
+
+
+def cached(role, path, chart, params, compute, prepare=None):
+    """
+    Return ``compute()`` for forecast ``path``: from the cache when an entry matches.
+
+    ``compute`` reads the file (any picklable value of arrays and plain
+    objects); ``prepare(value)``, when given, runs on a fresh value before it
+    is stored (e.g. fitting the splines a planner will sample, so that they
+    are stored too).  Errors of ``compute`` propagate and nothing is stored.
+    """
+    try:
+        if os.environ.get(ENABLE_ENV, '1').strip() == '0':
+            raise OSError('the forecast cache is off')
+        final = entry_path(entry_key(role, path, chart, params))
+    except OSError:
+        value = compute()
+        if prepare is not None:
+            prepare(value)
+        return value
+    value = load(final)
+    if value is not None:
+        with contextlib.suppress(OSError):
+            os.utime(final)                      # recently used: pruned last
+        return value
+    value = compute()
+    if prepare is not None:
+        prepare(value)
+    store(final, value)
+    return value
+
+
+def store(final, value):
+    """Write ``value`` to the cache file ``final`` (atomically); False if it cannot be."""
+    buffers = []
+    payload = pickle.dumps(value, protocol=5, buffer_callback=buffers.append)
+    views = [b.raw() for b in buffers]
+    table, offset = [], 0
+    for view, buf in zip(views, buffers):
+        offset = -(-offset // _ALIGN) * _ALIGN
+        table.append((offset, view.nbytes, memoryview(buf).readonly))
+        offset += view.nbytes
+    head = pickle.dumps((payload, table), protocol=5)
+    start = -(-(_HEAD.size + len(head)) // _ALIGN) * _ALIGN
+    tmp = None
+    try:
+        directory = os.path.dirname(final)
+        os.makedirs(directory, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(prefix='.', suffix=_SUFFIX, dir=directory)
+        with os.fdopen(fd, 'wb') as stream:
+            stream.write(_HEAD.pack(_MAGIC, len(head)))
+            stream.write(head)
+            for (off, _, _), view in zip(table, views):
+                stream.seek(start + off)
+                stream.write(view)
+            stream.truncate(start + offset)
+        os.replace(tmp, final)
+        tmp = None
+        prune(directory)
+        return True
+    except OSError:
+        return False
+    finally:
+        if tmp is not None:
+            with contextlib.suppress(OSError):
+                os.unlink(tmp)
+
+
+def load(final):
+    """Return the value of the cache file ``final``, or None if absent or unreadable."""
+    try:
+        with open(final, 'rb') as stream:
+            magic, size = _HEAD.unpack(stream.read(_HEAD.size))
+            if magic != _MAGIC:
+                return None
+            payload, table = pickle.loads(stream.read(size))
+            start = -(-(_HEAD.size + size) // _ALIGN) * _ALIGN
+            length = os.fstat(stream.fileno()).st_size
+            if any(start + off + n > length for off, n, _ in table):
+                return None                          # truncated
+            maps = {}
+            buffers = []
+            for off, n, readonly in table:
+                if n == 0:
+                    buffers.append(bytearray() if not readonly else b'')
+                    continue
+                if readonly not in maps:
+                    access = mmap.ACCESS_READ if readonly else mmap.ACCESS_COPY
+                    maps[readonly] = memoryview(mmap.mmap(stream.fileno(), length,
+                                                          access=access))
+                buffers.append(maps[readonly][start + off:start + off + n])
+        return pickle.loads(payload, buffers=buffers)
+    except Exception:  # noqa: B902 -- any unreadable entry is a miss: the file is read again
+        return None
+
+
+def prune(directory, max_bytes=MAX_BYTES):
+    """Remove the least recently used entries while all together exceed ``max_bytes``."""
+    with contextlib.suppress(OSError):
+        entries = [e for e in os.scandir(directory)
+                   if e.name.endswith(_SUFFIX) and not e.name.startswith('.')]
+        stats = sorted(((e.stat().st_mtime_ns, e.stat().st_size, e.path) for e in entries),
+                       reverse=True)
+        total = 0
+        for _, size, path in stats:
+            total += size
+            if total > max_bytes:
+                with contextlib.suppress(OSError):
+                    os.unlink(path)
