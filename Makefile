@@ -24,6 +24,8 @@ $(STAMP): setup.py setup.cfg package.xml requirements-ros.txt
 	$(PY) -m pip install --quiet --upgrade pip
 	$(PY) -m pip install --quiet -r requirements-ros.txt
 	$(PY) -m pip install --quiet -e '.[test]'
+	# Compile numba's kernels and pack the coastline now, not in the first plan (issue 17).
+	$(PY) -m ship_routing.warm_up
 	touch $(STAMP)
 
 demo: $(STAMP)

@@ -58,6 +58,29 @@ def test_a_plan_without_files_or_plot_loads_no_plotting_nor_files_nor_dask(tmp_p
                          'netCDF4', 'ship_routing.sea.hamilton_sea'}, loaded
 
 
+def test_a_plan_from_cached_forecasts_loads_no_reader(tmp_path):
+    """The second plan of the same files maps the forecast cache: no GRIB or NetCDF library."""
+    from ship_routing import warm_up
+    warm_up.write_files(str(tmp_path))
+    (tmp_path / 'files.yaml').write_text(warm_up.SCENARIO.replace('builtin', 'none'))
+    env = {'SHIP_ROUTING_CACHE_DIR': str(tmp_path / 'cache'),
+           'SHIP_ROUTING_FORECAST_CACHE': '1'}
+    readers = {'eccodes', 'gribapi', 'netCDF4', 'cfgrib', 'xarray'}
+    probe = _main('plan', 'files.yaml') + '\nimport sys\nprint(sorted(%r & set(sys.modules)))' \
+        % (readers,)
+    first = _loaded(probe, tmp_path, env)
+    assert 'scipy' in first
+    out = subprocess.run([sys.executable, '-c', probe], capture_output=True, text=True,
+                         timeout=300, check=True, cwd=str(tmp_path),
+                         env=dict(os.environ, MPLBACKEND='Agg', **env)).stdout
+    assert out.strip().splitlines()[-1] == '[]', out           # the second: none of them
+    run = subprocess.run([sys.executable, '-c', probe], capture_output=True, text=True,
+                         timeout=300, check=True, cwd=str(tmp_path),
+                         env=dict(os.environ, MPLBACKEND='Agg',
+                                  **dict(env, SHIP_ROUTING_FORECAST_CACHE='0'))).stdout
+    assert 'eccodes' in run.strip().splitlines()[-1]            # the probe sees a reader
+
+
 def test_a_plot_does_load_matplotlib(tmp_path):
     """The probe sees an import where there is one (the tests above can fail)."""
     (tmp_path / 'biscay.yaml').write_text(SCENARIO)

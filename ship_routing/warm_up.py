@@ -1,0 +1,93 @@
+# Copyright 2026 ship_routing contributors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Warm the caches once after an install, so that the first real plan starts warm (issue 17).
+
+``python -m ship_routing.warm_up`` (``make venv`` runs it) plans a short
+crossing off Ushant from a small WAVEWATCH III-style GRIB2 file and a
+Copernicus Marine-style NetCDF file written to a temporary directory, with
+the shipped coastline, as ``ship-routing plan`` does.  That compiles every
+numba kernel such a plan calls into numba's on-disk cache (``cache=True``:
+next to the package, or the user's cache directory when that is not
+writable; ``NUMBA_CACHE_DIR`` overrides) and builds the packed land raster
+(:mod:`ship_routing.geo.land_raster`, the user's cache directory).  The
+forecast cache is left alone (the files are temporary).  Without it the
+first plan after an install compiles the kernels itself (about 10 s of CPU).
+It prints what it did and how long it took; run it again after upgrading
+numba or the package (numba recompiles what changed, the rest is loaded).
+"""
+
+import contextlib
+import datetime as dt
+import os
+import sys
+import tempfile
+import time
+
+import numpy as np
+
+SCENARIO = """name: warm-up off Ushant
+departure: 2026-01-15T06:00:00Z
+from: {lat: 48.35, lon: -5.45}
+to: {lat: 47.0, lon: -9.5}
+chart: {earth: sphere}
+ship: {model: eq13}
+sea:
+  waves: {type: grib, path: waves.grib2}
+  currents: {type: netcdf, path: currents.nc}
+land: builtin
+solver: {case: 2, spacing_nm: 30, method: fast}
+"""
+
+
+def write_files(folder):
+    """Write the warm-up's forecast files (land at the French coast missing) to ``folder``."""
+    from ship_routing.files import forecast_writer as fw
+    ref = dt.datetime(2026, 1, 15, tzinfo=dt.timezone.utc)
+    lat = np.arange(55.0, 39.99, -0.5)
+    lon = np.arange(-20.0, 0.01, 0.5)
+    steps = (0, 12, 24, 36, 48)
+    shape = (len(steps), lat.size, lon.size)
+    hs = 2.5 + 0.05 * np.arange(lon.size) + 0.1 * np.arange(len(steps))[:, None, None]
+    hs = np.broadcast_to(hs, shape).copy()
+    land = (lat[:, None] < 49.0) & (lon[None, :] > -4.5)
+    hs[:, land] = np.nan
+    fw.write_grib_waves(os.path.join(folder, 'waves.grib2'), lat, lon, steps,
+                        {'hs': hs, 'dir': np.full(shape, 280.0), 'tp': np.full(shape, 10.0)},
+                        ref)
+    times = [ref + dt.timedelta(hours=h) for h in (0, 24, 48)]
+    u = np.full((len(times), 2, lat.size, lon.size), 0.1)
+    u[:, :, land] = np.nan
+    fw.write_netcdf_currents(os.path.join(folder, 'currents.nc'), lat, lon, times, u, -u)
+
+
+def main(argv=None, out=None):
+    """Warm numba's cache and the land raster; return 0 (1 if the plan failed)."""
+    out = out or sys.stdout
+    from ship_routing import cli
+    from ship_routing.files import forecast_cache
+    start = time.perf_counter()
+    saved = os.environ.get(forecast_cache.ENABLE_ENV)
+    os.environ[forecast_cache.ENABLE_ENV] = '0'
+    try:
+        with tempfile.TemporaryDirectory(prefix='ship_routing_warm_up_') as folder:
+            write_files(folder)
+            path = os.path.join(folder, 'warm_up.yaml')
+            with open(path, 'w', encoding='utf-8') as stream:
+                stream.write(SCENARIO)
+            with open(os.devnull, 'w') as sink, contextlib.redirect_stdout(sink):
+                code = cli.main(['plan', path], out=sink)
+    finally:
+        if saved is None:
+            os.environ.pop(forecast_cache.ENABLE_ENV, None)
+        else:
+            os.environ[forecast_cache.ENABLE_ENV] = saved
+    import numba
+    where = numba.config.CACHE_DIR or 'next to the package'
+    out.write('ship_routing warm-up: numba kernels compiled and cached (%s), land raster '
+              'built, in %.1f s\n' % (where, time.perf_counter() - start))
+    return 0 if code == 0 else 1
+
+
+if __name__ == '__main__':
+    sys.exit(main())
