@@ -20,8 +20,11 @@ eedb324, the code when issue 17 was filed, checked out into a temporary
 after an install: numba's cache and ship_routing's caches (the packed land
 raster, GRIB indexes and headers) empty, in temporary
 directories (``NUMBA_CACHE_DIR``, ``XDG_CACHE_HOME``,
-``SHIP_ROUTING_CACHE_DIR``); both trees' byte code is compiled first, as an
-install does.  *Warm* = later runs with those caches kept.  Wall time
+``SHIP_ROUTING_CACHE_DIR``: also the forecast cache) and then the install's
+warm-up run (``python -m ship_routing.warm_up``, as ``make venv`` runs it;
+untimed; a tree without one has none); *bare* = the same caches empty and no
+warm-up.  Both trees' byte code is compiled first, as an install does.
+*Warm* = later runs with those caches kept.  Wall time
 (median of the warm runs) and peak RSS (``ru_maxrss`` of the one child,
 ``getrusage(RUSAGE_CHILDREN)`` in a wrapper process; for the node its
 ``VmHWM`` at its first plan).  The outputs of this tree must be those of
@@ -136,6 +139,20 @@ class Bench:
                    OPENBLAS_NUM_THREADS='1', PYTHONDONTWRITEBYTECODE='1')
         return env
 
+    def install(self, variant):
+        """
+        Empty ``variant``'s caches and run its install's warm-up (untimed), if it has one.
+
+        Return True if it has one.
+        """
+        self.empty_caches(variant)
+        if not os.path.isfile(os.path.join(self.trees[variant], 'ship_routing', 'warm_up.py')):
+            return False
+        subprocess.run([sys.executable, '-m', 'ship_routing.warm_up'], check=True,
+                       env=self.env(variant), cwd=self.examples, stdout=subprocess.DEVNULL,
+                       timeout=self.args.timeout)
+        return True
+
     def run(self, variant, cmd):
         """Run ``cmd`` with ``variant``'s code; return (wall s, CPU s, peak MB, output text)."""
         self.count += 1
@@ -244,10 +261,17 @@ def series(bench, name, runner, same):
     results = {v: {'cold': None, 'warm': []} for v in VARIANTS}
     outputs = {v: [] for v in VARIANTS}
     for v in VARIANTS:
+        # Empty caches, no warm-up: what a first run costs when the install did not warm.
         bench.empty_caches(v)
         wall, cpu, peak, out = runner(v)
-        results[v]['cold'] = (wall, cpu, peak)
+        results[v]['bare'] = (wall, cpu, peak)
         outputs[v].append(out)
+        # The first run after an install (`make venv` runs ship_routing.warm_up).
+        results[v]['cold'] = results[v]['bare']
+        if bench.install(v):
+            wall, cpu, peak, out = runner(v)
+            results[v]['cold'] = (wall, cpu, peak)
+            outputs[v].append(out)
     for _ in range(bench.args.runs):
         for v in VARIANTS:
             wall, cpu, peak, out = runner(v)
@@ -261,7 +285,9 @@ def series(bench, name, runner, same):
     for v in VARIANTS:
         warm = results[v]['warm']
         cold = results[v]['cold']
-        rows.append({'case': name, 'code': v, 'cold_s': cold[0], 'cold_cpu': cold[1],
+        bare = results[v]['bare']
+        rows.append({'case': name, 'code': v, 'bare_s': bare[0], 'bare_cpu': bare[1],
+                     'bare_mb': bare[2], 'cold_s': cold[0], 'cold_cpu': cold[1],
                      'cold_mb': cold[2], 'warm_s': statistics.median(w[0] for w in warm),
                      'warm_cpu': statistics.median(w[1] for w in warm),
                      'warm_mb': max(w[2] for w in warm),
@@ -296,15 +322,17 @@ def main(argv=None):
     finally:
         bench.close()
     print('Start-up, %s (old) against this tree (new), %d warm runs each, alternating; '
-          "cold = empty numba and land caches; same output: this tree's against %s's"
-          % (args.old, args.runs, args.same_as))
-    heads = ('case', 'code', 'cold s', 'cold cpu', 'cold MB', 'warm s', 'warm cpu', 'warm MB',
-             'cold x', 'warm x', 'same output')
-    print('%-5s %-4s %7s %8s %7s %7s %8s %7s %6s %6s  %s' % heads)
+          'bare = empty numba, land and forecast caches; cold = the same after the '
+          "install's warm-up (ship_routing.warm_up, where the tree has one); same output: "
+          "this tree's against %s's" % (args.old, args.runs, args.same_as))
+    heads = ('case', 'code', 'bare s', 'bare cpu', 'cold s', 'cold cpu', 'cold MB', 'warm s',
+             'warm cpu', 'warm MB', 'cold x', 'warm x', 'same output')
+    print('%-5s %-4s %7s %8s %7s %8s %7s %7s %8s %7s %6s %6s  %s' % heads)
     for row in rows:
         old = next(r for r in rows if r['case'] == row['case'] and r['code'] == 'old')
-        print('%-5s %-4s %7.2f %8.2f %7.0f %7.2f %8.2f %7.0f %6.2f %6.2f  %s' % (
-            row['case'], row['code'], row['cold_s'], row['cold_cpu'], row['cold_mb'],
+        print('%-5s %-4s %7.2f %8.2f %7.2f %8.2f %7.0f %7.2f %8.2f %7.0f %6.2f %6.2f  %s' % (
+            row['case'], row['code'], row['bare_s'], row['bare_cpu'], row['cold_s'],
+            row['cold_cpu'], row['cold_mb'],
             row['warm_s'], row['warm_cpu'], row['warm_mb'], old['cold_s'] / row['cold_s'],
             old['warm_s'] / row['warm_s'],
             {None: '-', True: 'yes', False: 'NO'}[row['same']]))
