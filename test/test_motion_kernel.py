@@ -175,3 +175,131 @@ def test_a_field_replaced_on_the_sea_is_packed_again(monkeypatch):
 
 def test_motion_tolerances_are_the_kernels():
     assert motion._DEFINED_SQUARED == motion_kernel.DEFINED_SQUARED
+
+
+def _legs(n=600, seed=13):
+    """Return random legs (ax, ay, bx, by, t, yaw): across land, the hole, the boxes' edges."""
+    rng = np.random.default_rng(seed)
+    ax, bx = rng.uniform(-15e3, 215e3, n), rng.uniform(-15e3, 215e3, n)
+    ay, by = rng.uniform(-55e3, 55e3, n), rng.uniform(-55e3, 55e3, n)
+    short = rng.random(n) < 0.5                          # legs of a few km, as a planner's
+    bx = np.where(short, ax + rng.uniform(-8e3, 8e3, n), bx)
+    by = np.where(short, ay + rng.uniform(-8e3, 8e3, n), by)
+    t = rng.uniform(-2000.0, 30000.0, n)
+    return ax, ay, bx, by, t, np.arctan2(by - ay, bx - ax)
+
+
+def _sampled(monkeypatch, sea, legs_, step_m):
+    """Return legs.segments_sailable by its samples (navigable and made_good), as before."""
+    from ship_routing.solve import legs
+    with monkeypatch.context() as m:
+        m.setattr(Sea, 'segments_sailable', lambda self, *args: None)
+        return legs.segments_sailable(sea, *legs_[:4], t=legs_[4], step_m=step_m)
+
+
+@pytest.mark.parametrize('min_speed_ms', [1.0, 6.0])
+@pytest.mark.parametrize('with_currents', [True, False])
+def test_sailable_legs_are_those_of_their_dense_samples(monkeypatch, with_currents,
+                                                        min_speed_ms):
+    from ship_routing.solve import legs
+    waves, currents, land, scale = _forecast()
+    sea = Sea(SHIP, waves=waves, currents=currents if with_currents else None, land=land,
+              min_speed_ms=min_speed_ms, chart_scale=scale)
+    lg = _legs()
+    counts = legs.sample_count(np.hypot(lg[2] - lg[0], lg[3] - lg[1]), 1000.0)
+    fast = sea.segments_sailable(*lg[:5], counts, lg[5])
+    assert fast is not None and fast.dtype == bool
+    got = legs.segments_sailable(sea, *lg[:4], t=lg[4], step_m=1000.0)
+    want = _sampled(monkeypatch, sea, lg, 1000.0)
+    assert np.array_equal(got, want)
+    assert 0.2 < got.mean() < 0.9                        # both answers were asked
+    # Known answers: straight through the land cells of the first part (x 25-40 km,
+    # y -40..-35 km), and a short leg in open water far from the hole, land and edges.
+    across = np.array([[20e3, -37.5e3, 45e3, -37.5e3], [110e3, -20e3, 112e3, -19e3]]).T
+    known = legs.segments_sailable(sea, *across, t=3600.0, step_m=1000.0)
+    assert known.tolist() == [False, True]
+
+
+def test_sailable_with_a_sample_that_needs_the_bisection_is_sampled(monkeypatch):
+    from ship_routing.solve import legs
+    waves, currents, land, scale = _forecast(strong_current=True)
+    sea = Sea(SHIP, waves=waves, currents=currents, land=land, chart_scale=scale)
+    lg = _legs(seed=17)
+    # East across the band of 12 m/s northward (x 110-120 km): no heading holds the track.
+    through = np.array([[100e3, -20e3, 130e3, -20e3]]).T
+    assert sea.segments_sailable(*through, np.zeros(1), np.array([31]), np.zeros(1)) is None
+    got = legs.segments_sailable(sea, *lg[:4], t=lg[4], step_m=1000.0)
+    assert np.array_equal(got, _sampled(monkeypatch, sea, lg, 1000.0))
+
+
+def test_block_bounds_bound_the_splines_values():
+    """A cubic B-spline's value is a weighted mean of its 4 x 4 coefficients (weights >= 0)."""
+    waves, currents, _, _ = _forecast()
+    sea = Sea(SHIP, waves=waves, currents=currents)
+    pack = motion_kernel.packed(sea)
+    hs_bound, cur_bound = motion_kernel._bounds(sea, pack)
+    x, y, _, t = _points(seed=19)
+    ok = np.isfinite(x) & np.isfinite(t) & waves.contains(x, y) & currents.contains(x, y)
+    x, y, t = x[ok], y[ok], t[ok]
+    hs = np.asarray(waves.sample(x, y, t, hold_time=True).hs)
+    cur = currents.sample(x, y, t, hold_time=True)
+    b = [motion_kernel._block_bound(hs_bound, pack.waves, *p, motion_kernel.BOUND_BLOCK)
+         for p in zip(x, y, t)]
+    bu = [motion_kernel._block_bound(cur_bound[0], pack.currents, *p,
+                                     motion_kernel.BOUND_BLOCK) for p in zip(x, y, t)]
+    bv = [motion_kernel._block_bound(cur_bound[1], pack.currents, *p,
+                                     motion_kernel.BOUND_BLOCK) for p in zip(x, y, t)]
+    nan = np.isnan(hs)
+    assert nan.any() and np.all(np.isinf(np.asarray(b)[nan]))    # no data: no bound
+    assert np.all(hs[~nan] <= np.asarray(b)[~nan] * (1 + 1e-12))
+    assert np.all(np.abs(cur.u) <= np.asarray(bu) * (1 + 1e-12))
+    assert np.all(np.abs(cur.v) <= np.asarray(bv) * (1 + 1e-12))
+    # Tight enough to decide: near the largest value (hs 0.5-3.5 m, |u| 0.8, |v| 1.2 m/s).
+    assert np.max(np.asarray(b)[~nan]) < 4.5 and max(bu) < 1.2 and max(bv) < 1.7
+
+
+def _identical(a, b):
+    for name in ('ground_speed', 'heading', 'water_speed', 'feasible', 'chart_scale'):
+        got, want = getattr(a, name), getattr(b, name)
+        assert (got is None) == (want is None), name
+        if want is not None:
+            assert got.shape == want.shape and np.array_equal(got, want, equal_nan=True), name
+
+
+@pytest.mark.parametrize('with_currents', [True, False])
+def test_fixed_points_answer_made_good_at_every_time(with_currents):
+    waves, currents, land, scale = _forecast()
+    sea = Sea(SHIP, waves=waves, currents=currents if with_currents else None, land=land,
+              min_speed_ms=1.0, chart_scale=scale)
+    x, y, _, t = _points(n=2400, seed=23)
+    xx, yy, tt = (a.reshape(800, 3) for a in (x, y, t))
+    yaw = np.random.default_rng(2).uniform(-math.pi, math.pi, (800, 1))
+    fixed = sea.fixed_points(xx, yy, yaw)
+    assert isinstance(fixed, motion_kernel.FixedPoints)
+    rng = np.random.default_rng(29)
+    rows = np.sort(rng.choice(800, 300, replace=False))
+    # Passes as an implicit leg time's: times creeping (the same slabs: the kept sums),
+    # jumping into other slabs, before and after the forecast, not finite; all rows or some.
+    for shift in (0.0, 1e-7, 2e-7, 3000.0, -9000.0, 1e5, 3000.0):
+        when = tt + shift
+        _identical(fixed.made_good(when), sea.made_good(xx, yy, yaw, when))
+        _identical(fixed.made_good(when[rows], rows), sea.made_good(xx[rows], yy[rows],
+                                                                    yaw[rows], when[rows]))
+    assert sea.made_good(xx, yy, yaw, tt).feasible.mean() > 0.3
+
+
+def test_fixed_points_with_a_point_that_needs_the_bisection_ask_made_good(monkeypatch):
+    waves, currents, land, scale = _forecast(strong_current=True)
+    sea = Sea(SHIP, waves=waves, currents=currents, land=land, chart_scale=scale)
+    x, y, track, t = _points(seed=11)
+    fixed = sea.fixed_points(x, y, track)
+    for shift in (0.0, 1e-6):
+        _identical(fixed.made_good(t + shift), sea.made_good(x, y, track, t + shift))
+    assert motion_kernel.made_good(sea, x, y, track, t, (30, 1e-12, 1e-13)) is None
+
+
+def test_fixed_points_only_for_the_kernels_seas():
+    waves, currents, land, scale = _forecast()
+    assert Sea(JamesSectors(), waves=waves).fixed_points(0.0, 0.0, 0.0) is None
+    assert Sea(SHIP, waves=waves, fixed_heading=0.0).fixed_points(0.0, 0.0, 0.0) is None
+    assert Sea(SHIP, waves=waves).fixed_points(1e3, 1e3, 0.0) is not None

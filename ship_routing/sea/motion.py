@@ -217,6 +217,34 @@ class Sea:
                                     dtype=bool), x.shape)
         return ok
 
+    def fixed_points(self, x, y, track, check=None):
+        """
+        Return an object whose ``made_good(t, rows=None)`` prices these points at any time.
+
+        The answers are :meth:`made_good`'s at ``(x, y, track)`` (one shape)
+        and ``t``; a forecast's sea keeps the splines' spatial sums per point
+        between calls (:class:`.motion_kernel.FixedPoints`), any other sea
+        returns None (the caller asks :meth:`made_good`).  ``check()``, if
+        given, is called before every answer.
+        """
+        return motion_kernel.fixed_points(self, x, y, track, (
+            MAX_FIXED_POINT_STEPS, HEADING_TOL_RAD, RESIDUAL_TOL_MS), check)
+
+    def segments_sailable(self, ax, ay, bx, by, t, counts, track):
+        """
+        Return per segment whether it is sailable all along (dense samples, land cells), or None.
+
+        ``counts`` samples per segment A→B (ends included, evenly spaced), judged
+        at its time ``t`` along its ``track`` (flat arrays, one entry per
+        segment), all navigable and feasible, and no land cell of the mask
+        crossed: :func:`ship_routing.solve.legs.segments_sailable`'s answer
+        for a forecast's sea in one compiled pass (:func:`.motion_kernel.sailable`);
+        None for any other sea (the caller asks :meth:`navigable` and
+        :meth:`made_good` at the samples).
+        """
+        return motion_kernel.sailable(self, ax, ay, bx, by, t, counts, track, (
+            MAX_FIXED_POINT_STEPS, HEADING_TOL_RAD, RESIDUAL_TOL_MS))
+
     def current_at(self, x, y, t=0.0):
         """
         Return ``(u, v)`` (m/s, toward, chart axes) of the current at points (x, y, t).
