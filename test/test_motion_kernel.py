@@ -303,3 +303,22 @@ def test_fixed_points_only_for_the_kernels_seas():
     assert Sea(JamesSectors(), waves=waves).fixed_points(0.0, 0.0, 0.0) is None
     assert Sea(SHIP, waves=waves, fixed_heading=0.0).fixed_points(0.0, 0.0, 0.0) is None
     assert Sea(SHIP, waves=waves).fixed_points(1e3, 1e3, 0.0) is not None
+
+
+def test_navigable_legs_are_those_of_their_dense_samples(monkeypatch):
+    from ship_routing.solve import legs
+    waves, currents, land, scale = _forecast(strong_current=True)     # (no speed asked)
+    sea = Sea(SHIP, waves=waves, currents=currents, land=land, chart_scale=scale)
+    lg = _legs(seed=31)
+    counts = legs.sample_count(np.hypot(lg[2] - lg[0], lg[3] - lg[1]), 1000.0)
+    assert sea.segments_sailable(*lg[:5], counts, None) is not None
+    assert Sea(JamesSectors(), waves=waves).segments_sailable(*lg[:5], counts, None) is None
+    got = legs.segments_navigable(sea, *lg[:4], t=lg[4], step_m=1000.0)
+    with monkeypatch.context() as m:
+        m.setattr(Sea, 'segments_sailable', lambda self, *args: None)
+        want = legs.segments_navigable(sea, *lg[:4], t=lg[4], step_m=1000.0)
+    assert np.array_equal(got, want) and 0.2 < got.mean() < 0.9
+    across = np.array([[20e3, -37.5e3, 45e3, -37.5e3], [110e3, -20e3, 112e3, -19e3],
+                       [40e3, -5e3, 70e3, -5e3]]).T           # land, open water, the hole
+    assert legs.segments_navigable(sea, *across, t=3600.0,
+                                   step_m=1000.0).tolist() == [False, True, False]

@@ -238,7 +238,8 @@ class Sea:
         at its time ``t`` along its ``track`` (flat arrays, one entry per
         segment), all navigable and feasible, and no land cell of the mask
         crossed: :func:`ship_routing.solve.legs.segments_sailable`'s answer
-        for a forecast's sea in one compiled pass (:func:`.motion_kernel.sailable`);
+        for a forecast's sea in one compiled pass (:func:`.motion_kernel.sailable`;
+        ``track`` None: navigable only, :func:`~ship_routing.solve.legs.segments_navigable`'s);
         None for any other sea (the caller asks :meth:`navigable` and
         :meth:`made_good` at the samples).
         """

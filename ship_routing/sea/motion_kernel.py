@@ -209,14 +209,20 @@ class FixedPoints:
     """
 
     def __init__(self, sea, pack, x, y, track, limits, check=None):
-        self.sea, self.pack, self.limits, self.check = sea, pack, limits, check
+        self.sea, self.pack, self.check = sea, pack, check
         self.shape = np.shape(x)
-        self.x, self.y, self.track = (np.ascontiguousarray(a, dtype=float).reshape(-1)
-                                      for a in (x, y, track))
+        # (Read-only, as made_good's: one compiled type of the kernel.)
+        self.x, self.y, self.track = (_frozen_view(np.reshape(a, -1)) for a in (x, y, track))
         n = self.x.size
-        self.kept = (None, np.full(n, -1, dtype=np.int64), np.empty((n, 3, 2)),
-                     np.zeros((n, 2), dtype=bool), np.full(n, -1, dtype=np.int64),
-                     np.empty((n, 2, 2)), np.zeros((n, 2), dtype=bool))
+        self.slots = np.arange(n).reshape(self.shape)
+        ship = sea.ship
+        self.constants = (float(ship.c0_kn), float(ship.c1_kn_per_ft), float(ship.c2_kn_per_ft),
+                          float(sea.min_speed_ms), int(limits[0]), float(limits[1]),
+                          float(limits[2]))
+        self.kept = (self.slots.reshape(-1), np.full(n, -1, dtype=np.int64),
+                     np.empty((n, 3, 2)), np.zeros((n, 2), dtype=bool),
+                     np.full(n, -1, dtype=np.int64), np.empty((n, 2, 2)),
+                     np.zeros((n, 2), dtype=bool))
 
     def made_good(self, t, rows=None):
         """
@@ -229,26 +235,27 @@ class FixedPoints:
         from ship_routing.sea.motion import SpeedMadeGood
         if self.check is not None:
             self.check()
-        slots = np.arange(self.x.size).reshape(self.shape)
-        if rows is not None:
-            slots = slots[rows]
-        shape = slots.shape
-        slots = slots.reshape(-1)
-        x, y, track = self.x[slots], self.y[slots], self.track[slots]
-        t = np.ascontiguousarray(np.broadcast_to(np.asarray(t, dtype=float), shape)).reshape(-1)
-        pack, sea = self.pack, self.sea
-        n = slots.size
+        if rows is None:
+            shape, kept = self.shape, self.kept
+            x, y, track = self.x, self.y, self.track
+        else:
+            slots = self.slots[rows]
+            shape = slots.shape
+            slots = slots.reshape(-1)
+            kept = (slots,) + self.kept[1:]
+            x, y, track = (_frozen_view(a[slots]) for a in (self.x, self.y, self.track))
+        t = _flat(t, shape)
+        pack = self.pack
+        n = x.size
         ground, heading, water, scale = (np.empty(n) for _ in range(4))
         feasible = np.empty(n, dtype=bool)
         done = _made_good_kernel(
             x, y, track, t, pack.waves, pack.has_currents, pack.currents, pack.has_scale,
-            pack.scale, pack.land, float(sea.ship.c0_kn), float(sea.ship.c1_kn_per_ft),
-            float(sea.ship.c2_kn_per_ft), float(sea.min_speed_ms), int(self.limits[0]),
-            float(self.limits[1]), float(self.limits[2]), ground, heading, water, feasible,
-            scale, (slots,) + self.kept[1:])
+            pack.scale, pack.land, *self.constants, ground, heading, water, feasible, scale,
+            kept)
         if not done:
-            return sea.made_good(x.reshape(shape), y.reshape(shape), track.reshape(shape),
-                                 t.reshape(shape))
+            return self.sea.made_good(x.reshape(shape), y.reshape(shape), track.reshape(shape),
+                                      t.reshape(shape))
         return SpeedMadeGood(ground_speed=ground.reshape(shape), heading=heading.reshape(shape),
                              water_speed=water.reshape(shape), feasible=feasible.reshape(shape),
                              chart_scale=scale.reshape(shape) if pack.has_scale else None)
@@ -634,21 +641,23 @@ def sailable(sea, ax, ay, bx, by, t, counts, yaw, limits):
     exact cells (:meth:`LandMask.segments_hit` of every part, as
     :func:`~ship_routing.solve.legs.segments_on_land`).  None when the sea is not the kernel's kind
     (or not Hamilton's model itself) or a sample needs the bisection: the
-    caller then samples as before.
+    caller then samples as before.  ``yaw`` None: navigable samples and cells only
+    (:func:`~ship_routing.solve.legs.segments_navigable`; the ship is not asked).
     """
     pack = packed(sea)
-    if pack is None or type(sea.ship) is not speed_models.ContinuousWaveModel:
+    sail = yaw is not None
+    if pack is None or (sail and type(sea.ship) is not speed_models.ContinuousWaveModel):
         return None
     hit = _hit_parts(sea.land)
-    arrays = [np.ascontiguousarray(a, dtype=float) for a in (ax, ay, bx, by, t, yaw)]
+    arrays = [_frozen_view(a) for a in (ax, ay, bx, by, t, yaw if sail else np.zeros(np.size(ax)))]
     if hit is None or not np.isfinite(arrays[0] + arrays[1] + arrays[2] + arrays[3]).all():
         return None
     ship = sea.ship
     waves_bound, current_bound = _bounds(sea, pack)
     out = np.empty(arrays[0].size, dtype=bool)
     done = _sailable_kernel(
-        *arrays, np.ascontiguousarray(counts, dtype=np.int64), pack.waves, pack.has_currents,
-        pack.currents, pack.has_scale, pack.scale, pack.land, waves_bound, current_bound,
+        *arrays, _frozen_view(counts, np.int64), pack.waves, pack.has_currents,
+        pack.currents, pack.has_scale, pack.scale, pack.land, sail, waves_bound, current_bound,
         BOUND_BLOCK, float(ship.c0_kn), float(ship.c1_kn_per_ft), float(ship.c2_kn_per_ft),
         float(sea.min_speed_ms), int(limits[0]), float(limits[1]), float(limits[2]), _NO_KEPT,
         out)
@@ -717,9 +726,9 @@ def _block_bound(bound, grid, x, y, t, block):
 
 @numba.njit(cache=True)
 def _sailable_kernel(ax, ay, bx, by, t, yaw, counts, waves, has_currents, currents, has_scale,
-                     scale_grid, land, waves_bound, current_bound, block, c0, c1, c2,
+                     scale_grid, land, sail, waves_bound, current_bound, block, c0, c1, c2,
                      min_speed, max_steps, heading_tol, residual_tol, kept, out):
-    """Fill :func:`sailable`; return False if a sample needs the bisection."""
+    """Fill :func:`sailable` (``sail`` False: navigable only); False: a sample needs bisection."""
     px, py, pt, ptrack = np.empty(1), np.empty(1), np.empty(1), np.empty(1)
     ground, heading, water, scale = np.empty(1), np.empty(1), np.empty(1), np.empty(1)
     feasible = np.empty(1, dtype=np.bool_)
@@ -737,6 +746,8 @@ def _sailable_kernel(ax, ay, bx, by, t, yaw, counts, waves, has_currents, curren
                 ok = False
                 break
             # (Navigable: finite, inside every box, with wave data, not land.)
+            if not sail:
+                continue
             h = max(_block_bound(waves_bound, waves, px[0], py[0], pt[0], block), 0.0)
             c = 0.0
             if has_currents:

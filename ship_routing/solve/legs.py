@@ -131,7 +131,10 @@ def segments_navigable(sea, ax, ay, bx, by, t=0.0, step_m=None):
 
 
 def _navigable_once(sea, ax, ay, bx, by, t, step_m):
-    """Return :func:`segments_navigable` of segments asked in one call."""
+    """Return :func:`segments_navigable` of segments asked in one call (see _sailable_once)."""
+    fast = _compiled(sea, ax, ay, bx, by, t, step_m, False, None)
+    if fast is not None:
+        return fast
     owner, x, y, ts, m = _samples(ax, ay, bx, by, t, step_m, sea)
     if m == 0:
         return np.zeros(0, dtype=bool)
@@ -171,6 +174,29 @@ def segments_sailable(sea, ax, ay, bx, by, t=0.0, step_m=None, track=None):
     return _in_chunks(_sailable_once, sea, ax, ay, bx, by, t, step_m, track=track)
 
 
+def _compiled(sea, ax, ay, bx, by, t, step_m, sail, track):
+    """Return the medium's ``segments_sailable`` (navigable only unless ``sail``), or None."""
+    fast = getattr(sea, 'segments_sailable', None)
+    if not callable(fast):
+        return None
+    ax, ay, bx, by = (np.atleast_1d(np.asarray(a, dtype=float)) for a in (ax, ay, bx, by))
+    ax, ay, bx, by = np.broadcast_arrays(ax, ay, bx, by)
+    m = ax.size
+    if m == 0:
+        return np.zeros(0, dtype=bool)
+    counts = sample_count(np.hypot(bx - ax, by - ay),
+                          default_step(sea) if step_m is None else step_m)
+    yaw = None
+    if sail:
+        yaw = np.arctan2(by - ay, bx - ax) if track is None else \
+            np.broadcast_to(np.asarray(track, dtype=float), (m,))
+        yaw = np.broadcast_to(yaw, ax.shape).reshape(-1)
+    ok = fast(ax.reshape(-1), ay.reshape(-1), bx.reshape(-1), by.reshape(-1),
+              np.broadcast_to(np.asarray(t, dtype=float), ax.shape).reshape(-1),
+              counts.reshape(-1), yaw)
+    return None if ok is None else ok.reshape(ax.shape)
+
+
 def _sailable_once(sea, ax, ay, bx, by, t, step_m, track=None):
     """
     Return :func:`segments_sailable` of segments asked in one call.
@@ -181,22 +207,9 @@ def _sailable_once(sea, ax, ay, bx, by, t, step_m, track=None):
     it, or any other medium: the samples are asked ``navigable`` and
     ``made_good``, the mask :func:`segments_on_land`.
     """
-    fast = getattr(sea, 'segments_sailable', None)
-    if callable(fast):
-        ax, ay, bx, by = (np.atleast_1d(np.asarray(a, dtype=float)) for a in (ax, ay, bx, by))
-        ax, ay, bx, by = np.broadcast_arrays(ax, ay, bx, by)
-        m = ax.size
-        if m == 0:
-            return np.zeros(0, dtype=bool)
-        counts = sample_count(np.hypot(bx - ax, by - ay),
-                              default_step(sea) if step_m is None else step_m)
-        yaw = np.arctan2(by - ay, bx - ax) if track is None else \
-            np.broadcast_to(np.asarray(track, dtype=float), (m,))
-        ok = fast(ax.reshape(-1), ay.reshape(-1), bx.reshape(-1), by.reshape(-1),
-                  np.broadcast_to(np.asarray(t, dtype=float), ax.shape).reshape(-1),
-                  counts.reshape(-1), np.broadcast_to(yaw, ax.shape).reshape(-1))
-        if ok is not None:
-            return ok.reshape(ax.shape)
+    fast = _compiled(sea, ax, ay, bx, by, t, step_m, True, track)
+    if fast is not None:
+        return fast
     owner, x, y, ts, m = _samples(ax, ay, bx, by, t, step_m, sea)
     if m == 0:
         return np.zeros(0, dtype=bool)
