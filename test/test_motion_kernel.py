@@ -197,7 +197,7 @@ def _sampled(monkeypatch, sea, legs_, step_m):
         return legs.segments_sailable(sea, *legs_[:4], t=legs_[4], step_m=step_m)
 
 
-@pytest.mark.parametrize('min_speed_ms', [1.0, 6.0])
+@pytest.mark.parametrize('min_speed_ms', [1.0, 7.0])
 @pytest.mark.parametrize('with_currents', [True, False])
 def test_sailable_legs_are_those_of_their_dense_samples(monkeypatch, with_currents,
                                                         min_speed_ms):
@@ -207,8 +207,13 @@ def test_sailable_legs_are_those_of_their_dense_samples(monkeypatch, with_curren
               min_speed_ms=min_speed_ms, chart_scale=scale)
     lg = _legs()
     counts = legs.sample_count(np.hypot(lg[2] - lg[0], lg[3] - lg[1]), 1000.0)
-    fast = sea.segments_sailable(*lg[:5], counts, lg[5])
-    assert fast is not None and fast.dtype == bool
+    fast, undecided = sea.segments_sailable(*lg[:5], counts, lg[5])
+    assert fast.dtype == bool and undecided.dtype == bool
+    # The bounds decide most legs (all at 1 m/s; at 7 m/s, near the steerage floor in
+    # the higher waves, some are left to their samples).
+    assert undecided.mean() < (0.01 if min_speed_ms == 1.0 else 0.6)
+    if min_speed_ms == 7.0:
+        assert undecided.any()
     got = legs.segments_sailable(sea, *lg[:4], t=lg[4], step_m=1000.0)
     want = _sampled(monkeypatch, sea, lg, 1000.0)
     assert np.array_equal(got, want)
@@ -220,14 +225,16 @@ def test_sailable_legs_are_those_of_their_dense_samples(monkeypatch, with_curren
     assert known.tolist() == [False, True]
 
 
-def test_sailable_with_a_sample_that_needs_the_bisection_is_sampled(monkeypatch):
+def test_a_leg_the_bounds_cannot_prove_is_sampled(monkeypatch):
     from ship_routing.solve import legs
     waves, currents, land, scale = _forecast(strong_current=True)
     sea = Sea(SHIP, waves=waves, currents=currents, land=land, chart_scale=scale)
     lg = _legs(seed=17)
     # East across the band of 12 m/s northward (x 110-120 km): no heading holds the track.
     through = np.array([[100e3, -20e3, 130e3, -20e3]]).T
-    assert sea.segments_sailable(*through, np.zeros(1), np.array([31]), np.zeros(1)) is None
+    fast, undecided = sea.segments_sailable(*through, np.zeros(1), np.array([31]), np.zeros(1))
+    assert undecided.tolist() == [True]
+    assert legs.segments_sailable(sea, *through, t=0.0, step_m=1000.0).tolist() == [False]
     got = legs.segments_sailable(sea, *lg[:4], t=lg[4], step_m=1000.0)
     assert np.array_equal(got, _sampled(monkeypatch, sea, lg, 1000.0))
 
@@ -237,7 +244,7 @@ def test_block_bounds_bound_the_splines_values():
     waves, currents, _, _ = _forecast()
     sea = Sea(SHIP, waves=waves, currents=currents)
     pack = motion_kernel.packed(sea)
-    hs_bound, cur_bound = motion_kernel._bounds(sea, pack)
+    hs_bound, cur_bound = motion_kernel._bounds(pack)
     x, y, _, t = _points(seed=19)
     ok = np.isfinite(x) & np.isfinite(t) & waves.contains(x, y) & currents.contains(x, y)
     x, y, t = x[ok], y[ok], t[ok]

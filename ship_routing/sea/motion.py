@@ -232,19 +232,17 @@ class Sea:
 
     def segments_sailable(self, ax, ay, bx, by, t, counts, track):
         """
-        Return per segment whether it is sailable all along (dense samples, land cells), or None.
+        Return ``(sailable, undecided)`` per segment from its dense samples and cells, or None.
 
         ``counts`` samples per segment A→B (ends included, evenly spaced), judged
         at its time ``t`` along its ``track`` (flat arrays, one entry per
-        segment), all navigable and feasible, and no land cell of the mask
-        crossed: :func:`ship_routing.solve.legs.segments_sailable`'s answer
-        for a forecast's sea in one compiled pass (:func:`.motion_kernel.sailable`;
-        ``track`` None: navigable only, :func:`~ship_routing.solve.legs.segments_navigable`'s);
-        None for any other sea (the caller asks :meth:`navigable` and
-        :meth:`made_good` at the samples).
+        segment; ``track`` None: navigable only): for a forecast's sea one
+        compiled pass (:func:`.motion_kernel.sailable`) gives
+        :func:`ship_routing.solve.legs.segments_sailable`'s answer (or
+        ``segments_navigable``'s) except for the ``undecided`` segments,
+        which the caller samples; None for any other sea.
         """
-        return motion_kernel.sailable(self, ax, ay, bx, by, t, counts, track, (
-            MAX_FIXED_POINT_STEPS, HEADING_TOL_RAD, RESIDUAL_TOL_MS))
+        return motion_kernel.sailable(self, ax, ay, bx, by, t, counts, track)
 
     def current_at(self, x, y, t=0.0):
         """

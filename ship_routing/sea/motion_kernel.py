@@ -611,38 +611,46 @@ def _block_bounds(coef, nv, absolute, block):
     return out
 
 
-def _bounds(sea, pack):
-    """Return (cached on the sea) the block bounds of hs and of the current's |u|, |v|."""
-    cached = getattr(sea, '_kernel_bounds', None)
-    if cached is not None and cached[0] is pack:
-        return cached[1]
-    waves = _frozen_view(_block_bounds(pack.waves[5], 1, False, BOUND_BLOCK)[0])
-    currents = _frozen_view(_block_bounds(pack.currents[5], 2, True, BOUND_BLOCK)) \
-        if pack.has_currents else _frozen_view(np.zeros((2, 1, 1, 1)))
-    sea._kernel_bounds = (pack, (waves, currents))
-    return sea._kernel_bounds[1]
+def _bounds(pack):
+    """Return the block bounds of hs and of the current's |u|, |v| (cached on each field)."""
+    tables = []
+    for field, grid, nv, absolute in ((pack.source[1], pack.waves, 1, False),
+                                      (pack.source[2], pack.currents, 2, True)):
+        if field is None:
+            tables.append(_frozen_view(np.zeros((2, 1, 1, 1))))
+            continue
+        coef = grid[5].base if grid[5].base is not None else grid[5]
+        cached = getattr(field, '_kernel_bounds', None)
+        if cached is None or cached[0] is not coef:
+            # (Keyed by the coefficients' array: the same field, the same splines.)
+            cached = (coef, _frozen_view(_block_bounds(grid[5], nv, absolute, BOUND_BLOCK)))
+            field._kernel_bounds = cached
+        tables.append(cached[1])
+    return tables[0][0], tables[1]
 
 
-def sailable(sea, ax, ay, bx, by, t, counts, yaw, limits):
+def sailable(sea, ax, ay, bx, by, t, counts, yaw):
     """
-    Return per segment A→B whether all its samples are navigable and feasible along ``yaw``.
+    Return ``(sailable, undecided)`` per segment A→B from its dense samples, or None.
 
     The answer of :func:`ship_routing.solve.legs.segments_sailable`'s dense
     samples (``counts`` per segment, ends included, evenly spaced as there;
     ``t`` and ``yaw`` per segment) without its sample arrays: per sample the
-    :func:`navigable` test, then feasibility proved by bounds where they
-    suffice — the largest wave height ``H`` and current ``C`` the splines can
-    give in the sample's block (:func:`_block_bounds`) leave eq. 11's slowest
-    speed ``V_lo = k·(c0 − (c1 + |c2|)·H)`` above the steerage floor and
-    ``C``, and ``√(V_lo² − C²) − C > 0`` (no heading's V is below V_lo,
-    so the current is held and G > 0), each by ``BOUND_MARGIN_MS`` — and
-    else by :func:`made_good`'s own kernel at that sample; a segment stops at
-    its first failing sample.  A segment left is then asked the land mask's
-    exact cells (:meth:`LandMask.segments_hit` of every part, as
-    :func:`~ship_routing.solve.legs.segments_on_land`).  None when the sea is not the kernel's kind
-    (or not Hamilton's model itself) or a sample needs the bisection: the
-    caller then samples as before.  ``yaw`` None: navigable samples and cells only
-    (:func:`~ship_routing.solve.legs.segments_navigable`; the ship is not asked).
+    :func:`navigable` test, then feasibility proved by bounds — the largest
+    wave height ``H`` and current ``C`` the splines can give in the sample's
+    block (:func:`_block_bounds`) leave eq. 11's slowest speed
+    ``V_lo = k·(c0 − (c1 + |c2|)·H)`` above the steerage floor and ``C``,
+    and ``√(V_lo² − C²) − C > 0`` (no heading's V is below V_lo, so the
+    current is held and G > 0), each by ``BOUND_MARGIN_MS``; a segment stops
+    at its first sample not navigable.  A segment whose samples are all
+    navigable but not all proved is *undecided* (the caller samples it as
+    before); a segment proved is then asked the land mask's exact cells
+    (:meth:`LandMask.segments_hit` of every part, as
+    :func:`~ship_routing.solve.legs.segments_on_land`).  ``yaw`` None:
+    navigable samples and cells only (``segments_navigable``; the ship is not
+    asked).  None when the sea is not the kernel's kind (Hamilton's model
+    itself to sail), the mask's ``segments_hit`` is its own or a segment is
+    not finite.
     """
     pack = packed(sea)
     sail = yaw is not None
@@ -653,16 +661,14 @@ def sailable(sea, ax, ay, bx, by, t, counts, yaw, limits):
     if hit is None or not np.isfinite(arrays[0] + arrays[1] + arrays[2] + arrays[3]).all():
         return None
     ship = sea.ship
-    waves_bound, current_bound = _bounds(sea, pack)
-    out = np.empty(arrays[0].size, dtype=bool)
-    done = _sailable_kernel(
-        *arrays, _frozen_view(counts, np.int64), pack.waves, pack.has_currents,
-        pack.currents, pack.has_scale, pack.scale, pack.land, sail, waves_bound, current_bound,
-        BOUND_BLOCK, float(ship.c0_kn), float(ship.c1_kn_per_ft), float(ship.c2_kn_per_ft),
-        float(sea.min_speed_ms), int(limits[0]), float(limits[1]), float(limits[2]), _NO_KEPT,
-        out)
-    if not done:
-        return None
+    waves_bound, current_bound = _bounds(pack)
+    state = np.empty(arrays[0].size, dtype=np.int8)
+    _sailable_kernel(*arrays[:5], _frozen_view(counts, np.int64), pack.waves, pack.has_currents,
+                     pack.currents, pack.has_scale, pack.scale, pack.land, sail, waves_bound,
+                     current_bound, BOUND_BLOCK, float(ship.c0_kn) if sail else 0.0,
+                     float(ship.c1_kn_per_ft) if sail else 0.0,
+                     float(ship.c2_kn_per_ft) if sail else 0.0, float(sea.min_speed_ms), state)
+    out = state == 1
     for part in hit:
         # The exact cells of the land mask (legs.segments_on_land), for the segments left.
         k = np.flatnonzero(out)
@@ -671,7 +677,7 @@ def sailable(sea, ax, ay, bx, by, t, counts, yaw, limits):
         on = np.zeros(k.size, dtype=bool)
         fields._segments_hit_kernel(*(a[k] for a in arrays[:4]), *part._kernel_grid(), on)
         out[k[on]] = False
-    return out
+    return out, state == 2
 
 
 def _hit_parts(land):
@@ -725,47 +731,36 @@ def _block_bound(bound, grid, x, y, t, block):
 
 
 @numba.njit(cache=True)
-def _sailable_kernel(ax, ay, bx, by, t, yaw, counts, waves, has_currents, currents, has_scale,
+def _sailable_kernel(ax, ay, bx, by, t, counts, waves, has_currents, currents, has_scale,
                      scale_grid, land, sail, waves_bound, current_bound, block, c0, c1, c2,
-                     min_speed, max_steps, heading_tol, residual_tol, kept, out):
-    """Fill :func:`sailable` (``sail`` False: navigable only); False: a sample needs bisection."""
-    px, py, pt, ptrack = np.empty(1), np.empty(1), np.empty(1), np.empty(1)
-    ground, heading, water, scale = np.empty(1), np.empty(1), np.empty(1), np.empty(1)
-    feasible = np.empty(1, dtype=np.bool_)
+                     min_speed, out):
+    """
+    Fill :func:`sailable`: 1 sailable, 0 not, 2 undecided (``sail`` False: navigable only).
+
+    Undecided: a sample the bounds cannot prove feasible before any sample fails.
+    """
     slope = c1 + abs(c2)
     for s in range(ax.size):
         n = counts[s]
-        ok = True
+        out[s] = 1
         for q in range(n):
             frac = q / (n - 1.0)
-            px[0] = ax[s] + frac * (bx[s] - ax[s])
-            py[0] = ay[s] + frac * (by[s] - ay[s])
-            pt[0] = t[s]
-            if not _navigable_point(px[0], py[0], pt[0], waves, has_currents, currents,
-                                    has_scale, scale_grid, land):
-                ok = False
+            x = ax[s] + frac * (bx[s] - ax[s])
+            y = ay[s] + frac * (by[s] - ay[s])
+            if not _navigable_point(x, y, t[s], waves, has_currents, currents, has_scale,
+                                    scale_grid, land):
+                out[s] = 0
                 break
             # (Navigable: finite, inside every box, with wave data, not land.)
-            if not sail:
+            if not sail or out[s] == 2:
                 continue
-            h = max(_block_bound(waves_bound, waves, px[0], py[0], pt[0], block), 0.0)
+            h = max(_block_bound(waves_bound, waves, x, y, t[s], block), 0.0)
             c = 0.0
             if has_currents:
-                cu = _block_bound(current_bound[0], currents, px[0], py[0], pt[0], block)
-                cv = _block_bound(current_bound[1], currents, px[0], py[0], pt[0], block)
+                cu = _block_bound(current_bound[0], currents, x, y, t[s], block)
+                cv = _block_bound(current_bound[1], currents, x, y, t[s], block)
                 c = math.sqrt(cu * cu + cv * cv) * (1.0 + BOUND_ROUNDOFF) + BOUND_MARGIN_MS
             v_lo = KN_MS * (c0 - slope * h * (1.0 + BOUND_ROUNDOFF) / FT_M)
-            if slope >= 0.0 and v_lo > min_speed + BOUND_MARGIN_MS and v_lo > c and \
-                    math.sqrt(v_lo * v_lo - c * c) - c > BOUND_MARGIN_MS:
-                continue
-            ptrack[0] = yaw[s]
-            if not _made_good_kernel(px, py, ptrack, pt, waves, has_currents, currents,
-                                     has_scale, scale_grid, land, c0, c1, c2, min_speed,
-                                     max_steps, heading_tol, residual_tol, ground, heading,
-                                     water, feasible, scale, kept):
-                return False
-            if not feasible[0]:
-                ok = False
-                break
-        out[s] = ok
-    return True
+            if not (slope >= 0.0 and v_lo > min_speed + BOUND_MARGIN_MS and v_lo > c
+                    and math.sqrt(v_lo * v_lo - c * c) - c > BOUND_MARGIN_MS):
+                out[s] = 2              # (still navigable everywhere? then sampled)
