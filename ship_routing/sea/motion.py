@@ -217,33 +217,6 @@ class Sea:
                                     dtype=bool), x.shape)
         return ok
 
-    def fixed_points(self, x, y, track, check=None):
-        """
-        Return an object whose ``made_good(t, rows=None)`` prices these points at any time.
-
-        The answers are :meth:`made_good`'s at ``(x, y, track)`` (one shape)
-        and ``t``; a forecast's sea keeps the splines' spatial sums per point
-        between calls (:class:`.motion_kernel.FixedPoints`), any other sea
-        returns None (the caller asks :meth:`made_good`).  ``check()``, if
-        given, is called before every answer.
-        """
-        return motion_kernel.fixed_points(self, x, y, track, (
-            MAX_FIXED_POINT_STEPS, HEADING_TOL_RAD, RESIDUAL_TOL_MS), check)
-
-    def segments_sailable(self, ax, ay, bx, by, t, counts, track):
-        """
-        Return ``(sailable, undecided)`` per segment from its dense samples and cells, or None.
-
-        ``counts`` samples per segment A→B (ends included, evenly spaced), judged
-        at its time ``t`` along its ``track`` (flat arrays, one entry per
-        segment; ``track`` None: navigable only): for a forecast's sea one
-        compiled pass (:func:`.motion_kernel.sailable`) gives
-        :func:`ship_routing.solve.legs.segments_sailable`'s answer (or
-        ``segments_navigable``'s) except for the ``undecided`` segments,
-        which the caller samples; None for any other sea.
-        """
-        return motion_kernel.sailable(self, ax, ay, bx, by, t, counts, track)
-
     def current_at(self, x, y, t=0.0):
         """
         Return ``(u, v)`` (m/s, toward, chart axes) of the current at points (x, y, t).

@@ -50,10 +50,6 @@ DEFINED_SQUARED = (1.0 + 1e-9) * fields.UNDEFINED_DIRECTION ** 2
 _NO_AXIS = _frozen_view(np.zeros(2))
 _NO_COEF = _frozen_view(np.zeros((1, 1, 1, 1)))
 _NO_MASK = _frozen_view(np.zeros((0, 0, 0), dtype=bool), bool)
-#: :func:`_made_good_kernel`'s ``kept`` without :class:`FixedPoints` (no slots).
-_NO_KEPT = (np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64), np.zeros((0, 3, 2)),
-            np.zeros((0, 2), dtype=bool), np.zeros(0, dtype=np.int64), np.zeros((0, 2, 2)),
-            np.zeros((0, 2), dtype=bool))
 
 
 def _land_parts(land):
@@ -188,90 +184,11 @@ def made_good(sea, x, y, track, t, limits):
         pack.has_currents, pack.currents, pack.has_scale, pack.scale, pack.land,
         float(ship.c0_kn), float(ship.c1_kn_per_ft), float(ship.c2_kn_per_ft),
         float(sea.min_speed_ms), int(limits[0]), float(limits[1]), float(limits[2]), ground,
-        heading, water, feasible, scale, _NO_KEPT)
+        heading, water, feasible, scale)
     if not done:
         return None
     return (ground.reshape(shape), heading.reshape(shape), water.reshape(shape),
             feasible.reshape(shape), scale.reshape(shape) if pack.has_scale else None)
-
-
-class FixedPoints:
-    """
-    :func:`made_good` at fixed positions and tracks, asked again and again at new times.
-
-    A leg's quadrature points are priced at the times of successive passes of
-    its implicit time (:mod:`ship_routing.solve.polish`): here each point
-    keeps its splines' spatial sums for the two slabs around its last time
-    (:func:`_sample`), and a new time in those slabs costs only the time
-    interpolation — the answers are :func:`made_good`'s, number for number.
-    ``x``, ``y``, ``track`` arrays of one shape (the points); ``check()``, if
-    given, is called before every answer (a cancellation poll).
-    """
-
-    def __init__(self, sea, pack, x, y, track, limits, check=None):
-        self.sea, self.pack, self.check = sea, pack, check
-        self.shape = np.shape(x)
-        # (Read-only, as made_good's: one compiled type of the kernel.)
-        self.x, self.y, self.track = (_frozen_view(np.reshape(a, -1)) for a in (x, y, track))
-        n = self.x.size
-        self.slots = np.arange(n).reshape(self.shape)
-        ship = sea.ship
-        self.constants = (float(ship.c0_kn), float(ship.c1_kn_per_ft), float(ship.c2_kn_per_ft),
-                          float(sea.min_speed_ms), int(limits[0]), float(limits[1]),
-                          float(limits[2]))
-        self.kept = (self.slots.reshape(-1), np.full(n, -1, dtype=np.int64),
-                     np.empty((n, 3, 2)), np.zeros((n, 2), dtype=bool),
-                     np.full(n, -1, dtype=np.int64), np.empty((n, 2, 2)),
-                     np.zeros((n, 2), dtype=bool))
-
-    def made_good(self, t, rows=None):
-        """
-        Return the :class:`~ship_routing.sea.motion.SpeedMadeGood` of the points at ``t``.
-
-        ``rows`` (indices along the first axis, or None for all): the points
-        of those rows only, ``t`` of their shape.  A point that needs the
-        bisection is answered by the sea's own ``made_good`` (the whole call).
-        """
-        from ship_routing.sea.motion import SpeedMadeGood
-        if self.check is not None:
-            self.check()
-        if rows is None:
-            shape, kept = self.shape, self.kept
-            x, y, track = self.x, self.y, self.track
-        else:
-            slots = self.slots[rows]
-            shape = slots.shape
-            slots = slots.reshape(-1)
-            kept = (slots,) + self.kept[1:]
-            x, y, track = (_frozen_view(a[slots]) for a in (self.x, self.y, self.track))
-        t = _flat(t, shape)
-        pack = self.pack
-        n = x.size
-        ground, heading, water, scale = (np.empty(n) for _ in range(4))
-        feasible = np.empty(n, dtype=bool)
-        done = _made_good_kernel(
-            x, y, track, t, pack.waves, pack.has_currents, pack.currents, pack.has_scale,
-            pack.scale, pack.land, *self.constants, ground, heading, water, feasible, scale,
-            kept)
-        if not done:
-            return self.sea.made_good(x.reshape(shape), y.reshape(shape), track.reshape(shape),
-                                      t.reshape(shape))
-        return SpeedMadeGood(ground_speed=ground.reshape(shape), heading=heading.reshape(shape),
-                             water_speed=water.reshape(shape), feasible=feasible.reshape(shape),
-                             chart_scale=scale.reshape(shape) if pack.has_scale else None)
-
-
-def fixed_points(sea, x, y, track, limits, check=None):
-    """
-    Return a :class:`FixedPoints` of ``sea`` at these points, or None (not the kernel's kind).
-
-    Hamilton's continuous model itself only (the kind :func:`packed` takes).
-    """
-    pack = packed(sea)
-    if pack is None or type(sea.ship) is not speed_models.ContinuousWaveModel:
-        return None
-    x, y, track = np.broadcast_arrays(*(np.asarray(a, dtype=float) for a in (x, y, track)))
-    return FixedPoints(sea, pack, x, y, track, limits, check)
 
 
 def navigable(sea, x, y, t):
@@ -362,79 +279,9 @@ def _on_land(land, x, y):
 
 
 @numba.njit(cache=True)
-def _sample(x, y, t, grid, nv, wave, out, slot, kept_k, kept_sum, kept_nan):
-    """
-    Write a cubic field's values at (x, y, t) into ``out[:nv, 0]`` as :func:`fields._cubic_point`.
-
-    ``slot`` >= 0: a :class:`FixedPoints` point, always at this position.  Its
-    sums over the spline's 4 x 4 coefficients in the two slabs of time slab
-    ``kept_k[slot]`` are kept (``kept_sum[slot, v, s]``, with the NaN rule's
-    answer per slab ``kept_nan[slot, s]``): asked at another time in those
-    slabs only the time interpolation is done again — the same operations
-    on the same numbers as :func:`fields._cubic_point`, so the same values.
-    """
-    xa, x_inv, ya, y_inv, ta, coef, nan_mask = grid
-    if slot < 0:
-        return fields._cubic_point(x, y, t, xa, x_inv, ya, y_inv, ta, True, coef, nv, nan_mask,
-                                   wave, 0, fields.UNDEFINED_DIRECTION, out, 0)
-    x_tol = fields._EDGE_TOL * (xa[-1] - xa[0])
-    y_tol = fields._EDGE_TOL * (ya[-1] - ya[0])
-    if not (x >= xa[0] - x_tol and x <= xa[-1] + x_tol
-            and y >= ya[0] - y_tol and y <= ya[-1] + y_tol and math.isfinite(t)):
-        return False
-    k, ft = 0, 0.0
-    if ta.size > 1:
-        k, ft = fields._find(ta, 0.0, min(max(t, ta[0]), ta[-1]))
-    if kept_k[slot] != k:
-        i, fx = fields._find(xa, x_inv, min(max(x, xa[0]), xa[-1]))
-        j, fy = fields._find(ya, y_inv, min(max(y, ya[0]), ya[-1]))
-        wx = fields._weights(fx, False)
-        wy = fields._weights(fy, False)
-        for s in range(2 if ta.size > 1 else 1):
-            for v in range(nv):
-                acc = 0.0
-                for b in range(4):
-                    acc += wy[b] * (wx[0] * coef[v, k + s, j + b, i]
-                                    + wx[1] * coef[v, k + s, j + b, i + 1]
-                                    + wx[2] * coef[v, k + s, j + b, i + 2]
-                                    + wx[3] * coef[v, k + s, j + b, i + 3])
-                kept_sum[slot, v, s] = acc
-            kept_nan[slot, s] = nan_mask.size > 0 and (
-                (nan_mask[k + s, j, i] and fx < 1.0 and fy < 1.0)
-                or (nan_mask[k + s, j, i + 1] and fx > 0.0 and fy < 1.0)
-                or (nan_mask[k + s, j + 1, i] and fx < 1.0 and fy > 0.0)
-                or (nan_mask[k + s, j + 1, i + 1] and fx > 0.0 and fy > 0.0))
-        kept_k[slot] = k
-    bad = False
-    for v in range(nv):
-        total = 0.0
-        for s in range(2):
-            wt = 1.0 - ft if s == 0 else ft
-            if wt == 0.0:
-                continue
-            total += wt * kept_sum[slot, v, s]
-            if v == 0:
-                bad = bad or kept_nan[slot, s]
-        out[v, 0] = total
-    if bad:
-        out[0, 0] = np.nan
-    if wave:
-        if out[0, 0] < 0.0:
-            out[0, 0] = 0.0
-        norm = math.hypot(out[1, 0], out[2, 0])
-        if norm >= fields.UNDEFINED_DIRECTION:
-            out[1, 0] /= norm
-            out[2, 0] /= norm
-        else:
-            out[1, 0] = 0.0
-            out[2, 0] = 0.0
-    return True
-
-
-@numba.njit(cache=True)
 def _made_good_kernel(x, y, track, t, waves, has_currents, currents, has_scale, scale_grid,
                       land, c0, c1, c2, min_speed, max_steps, heading_tol, residual_tol,
-                      ground, heading, water, feasible, scale, kept):
+                      ground, heading, water, feasible, scale):
     """
     Fill the outputs of :func:`made_good` per point; return False if a point needs the bisection.
 
@@ -442,8 +289,6 @@ def _made_good_kernel(x, y, track, t, waves, has_currents, currents, has_scale, 
     made finite, the current (inside its box) split along and across the
     track, the waves (inside their box, with data) and the direction they come
     from, land, the heading (Newton, eq. 11) and ``G``, the chart scale.
-    ``kept``: :class:`FixedPoints`' slots of the points and their splines' kept sums
-    (``_NO_KEPT``: none).
     """
     wx, wxi, wy, wyi, wt, wcoef, wnan = waves
     cx, cxi, cy, cyi, ct, ccoef, cnan = currents
@@ -457,15 +302,14 @@ def _made_good_kernel(x, y, track, t, waves, has_currents, currents, has_scale, 
         if trk != last:                     # (a leg's points share its course)
             last, cos_t, sin_t = trk, math.cos(trk), math.sin(trk)
         xp, yp, tp = x[p], y[p], t[p]
-        slot = kept[0][p] if kept[0].size > 0 else -1
         if not math.isfinite(xp + yp + tp):
             ok = False
             xp, yp, tp = 0.0, 0.0, 0.0
-            slot = -1                       # (not the slot's position)
         c_par = c_perp = 0.0
         if has_currents:
             u = v = 0.0
-            if _sample(xp, yp, tp, currents, 2, False, buf, slot, kept[4], kept[5], kept[6]):
+            if fields._cubic_point(xp, yp, tp, cx, cxi, cy, cyi, ct, True, ccoef, 2, cnan,
+                                   False, 0, fields.UNDEFINED_DIRECTION, buf, 0):
                 u, v = buf[0, 0], buf[1, 0]
             else:
                 ok = False
@@ -475,7 +319,8 @@ def _made_good_kernel(x, y, track, t, waves, has_currents, currents, has_scale, 
                 ok = False
                 c_par = c_perp = 0.0
         hs = dx = dy = 0.0
-        if _sample(xp, yp, tp, waves, 3, True, buf, slot, kept[1], kept[2], kept[3]):
+        if fields._cubic_point(xp, yp, tp, wx, wxi, wy, wyi, wt, True, wcoef, 3, wnan, True, 0,
+                               fields.UNDEFINED_DIRECTION, buf, 0):
             hs, dx, dy = buf[0, 0], buf[1, 0], buf[2, 0]
             if not (math.isfinite(hs) and math.isfinite(dx) and math.isfinite(dy)):
                 ok = False                  # no data (the bilinear NaN rule)
@@ -553,214 +398,13 @@ def _has_data(xa, ya, ta, nan, x, y, t):
 @numba.njit(cache=True)
 def _navigable_kernel(x, y, t, waves, has_currents, currents, has_scale, scale_grid, land, out):
     """Fill :func:`navigable`: finite, inside every field's box, wave data, not land."""
-    for p in range(x.size):
-        out[p] = _navigable_point(x[p], y[p], t[p], waves, has_currents, currents, has_scale,
-                                  scale_grid, land)
-
-
-@numba.njit(cache=True)
-def _navigable_point(xp, yp, tp, waves, has_currents, currents, has_scale, scale_grid, land):
-    """:func:`navigable` at one point."""
-    wx, wy, wt, wnan = waves[0], waves[2], waves[4], waves[6]
+    wx, wxi, wy, wyi, wt, wcoef, wnan = waves
     cx, cy = currents[0], currents[2]
     kx, ky = scale_grid[0], scale_grid[1]
-    ok = math.isfinite(xp) and math.isfinite(yp) and math.isfinite(tp) and \
-        _contains(wx, wy, xp, yp) and (not has_currents or _contains(cx, cy, xp, yp)) and \
-        (not has_scale or _contains(kx, ky, xp, yp))
-    ok = ok and _has_data(wx, wy, wt, wnan, xp, yp, tp)
-    return ok and not (land[1].size > 1 and _on_land(land, xp, yp))
-
-
-#: Cells per side of a block of :func:`sailable`'s bounds (a bound holds for the whole block).
-BOUND_BLOCK = 4
-#: Margin (m/s) by which :func:`sailable`'s lower bounds must clear the feasibility limits.
-BOUND_MARGIN_MS = 1e-6
-#: Relative allowance on a bound for the round-off of the spline's weighted sums.
-BOUND_ROUNDOFF = 1e-9
-
-
-@numba.njit(cache=True)
-def _block_bounds(coef, nv, absolute, block):
-    """
-    Return the largest coefficient (or |coefficient|) per value, slab and block of cells.
-
-    ``coef`` (values, nt, ny + 2, nx + 2) of a padded cubic B-spline: the
-    value in cell (j, i) is a weighted mean of ``coef[v, k, j:j + 4, i:i + 4]``
-    (weights >= 0, summing to 1), so no value in the block's cells exceeds the
-    block's entry.  A NaN coefficient makes the entry +inf (no bound).
-    """
-    nt, rows, cols = coef.shape[1], coef.shape[2], coef.shape[3]
-    nby = (rows - 3 + block - 1) // block
-    nbx = (cols - 3 + block - 1) // block
-    out = np.full((nv, nt, nby, nbx), -np.inf)
-    for v in range(nv):
-        for k in range(nt):
-            for jb in range(nby):
-                for ib in range(nbx):
-                    top = -np.inf
-                    for j in range(jb * block, min(rows, jb * block + block + 3)):
-                        for i in range(ib * block, min(cols, ib * block + block + 3)):
-                            c = coef[v, k, j, i]
-                            if absolute:
-                                c = abs(c)
-                            if c != c:
-                                top = np.inf
-                            elif c > top:
-                                top = c
-                    out[v, k, jb, ib] = top
-    return out
-
-
-def _bounds(pack):
-    """Return the block bounds of hs and of the current's |u|, |v| (cached on each field)."""
-    tables = []
-    for field, grid, nv, absolute in ((pack.source[1], pack.waves, 1, False),
-                                      (pack.source[2], pack.currents, 2, True)):
-        if field is None:
-            tables.append(_frozen_view(np.zeros((2, 1, 1, 1))))
-            continue
-        coef = grid[5].base if grid[5].base is not None else grid[5]
-        cached = getattr(field, '_kernel_bounds', None)
-        if cached is None or cached[0] is not coef:
-            # (Keyed by the coefficients' array: the same field, the same splines.)
-            cached = (coef, _frozen_view(_block_bounds(grid[5], nv, absolute, BOUND_BLOCK)))
-            field._kernel_bounds = cached
-        tables.append(cached[1])
-    return tables[0][0], tables[1]
-
-
-def sailable(sea, ax, ay, bx, by, t, counts, yaw):
-    """
-    Return ``(sailable, undecided)`` per segment A→B from its dense samples, or None.
-
-    The answer of :func:`ship_routing.solve.legs.segments_sailable`'s dense
-    samples (``counts`` per segment, ends included, evenly spaced as there;
-    ``t`` and ``yaw`` per segment) without its sample arrays: per sample the
-    :func:`navigable` test, then feasibility proved by bounds — the largest
-    wave height ``H`` and current ``C`` the splines can give in the sample's
-    block (:func:`_block_bounds`) leave eq. 11's slowest speed
-    ``V_lo = k·(c0 − (c1 + |c2|)·H)`` above the steerage floor and ``C``,
-    and ``√(V_lo² − C²) − C > 0`` (no heading's V is below V_lo, so the
-    current is held and G > 0), each by ``BOUND_MARGIN_MS``; a segment stops
-    at its first sample not navigable.  A segment whose samples are all
-    navigable but not all proved is *undecided* (the caller samples it as
-    before); a segment proved is then asked the land mask's exact cells
-    (:meth:`LandMask.segments_hit` of every part, as
-    :func:`~ship_routing.solve.legs.segments_on_land`).  ``yaw`` None:
-    navigable samples and cells only (``segments_navigable``; the ship is not
-    asked).  None when the sea is not the kernel's kind (Hamilton's model
-    itself to sail), the mask's ``segments_hit`` is its own or a segment is
-    not finite.
-    """
-    pack = packed(sea)
-    sail = yaw is not None
-    if pack is None or (sail and type(sea.ship) is not speed_models.ContinuousWaveModel):
-        return None
-    hit = _hit_parts(sea.land)
-    arrays = [_frozen_view(a) for a in (ax, ay, bx, by, t, yaw if sail else np.zeros(np.size(ax)))]
-    if hit is None or not np.isfinite(arrays[0] + arrays[1] + arrays[2] + arrays[3]).all():
-        return None
-    ship = sea.ship
-    waves_bound, current_bound = _bounds(pack)
-    state = np.empty(arrays[0].size, dtype=np.int8)
-    _sailable_kernel(*arrays[:5], _frozen_view(counts, np.int64), pack.waves, pack.has_currents,
-                     pack.currents, pack.has_scale, pack.scale, pack.land, sail, waves_bound,
-                     current_bound, BOUND_BLOCK, float(ship.c0_kn) if sail else 0.0,
-                     float(ship.c1_kn_per_ft) if sail else 0.0,
-                     float(ship.c2_kn_per_ft) if sail else 0.0, float(sea.min_speed_ms), state)
-    out = state == 1
-    for part in hit:
-        # The exact cells of the land mask (legs.segments_on_land), for the segments left.
-        k = np.flatnonzero(out)
-        if k.size == 0:
-            break
-        on = np.zeros(k.size, dtype=bool)
-        fields._segments_hit_kernel(*(a[k] for a in arrays[:4]), *part._kernel_grid(), on)
-        out[k[on]] = False
-    return out, state == 2
-
-
-def _hit_parts(land):
-    """
-    Return the :class:`LandMask` parts whose ``segments_hit`` together are ``land``'s, or None.
-
-    (``[]`` without land; None for a mask whose ``segments_hit`` is its own.)
-    """
-    if land is None:
-        return []
-    if type(land).segments_hit is hazards.HazardMask.segments_hit and hasattr(land, 'masks'):
-        parts = []
-        for mask in land.masks:
-            more = _hit_parts(mask)
-            if more is None:
-                return None
-            parts.extend(more)
-        return parts
-    if isinstance(land, fields.LandMask) and \
-            type(land).segments_hit is fields.LandMask.segments_hit:
-        return [land]
-    return None
-
-
-@numba.njit(cache=True)
-def _block_bound(bound, grid, x, y, t, block):
-    """
-    Return the bound of :func:`_block_bounds`' table ``bound`` at (x, y, t) (both slabs).
-
-    +inf where the spline's value there is NaN by :func:`fields._cubic_point`'s
-    rule (the same cell, fractions and slabs; no bound then).
-    """
-    xa, x_inv, ya, y_inv, ta, nan = grid[0], grid[1], grid[2], grid[3], grid[4], grid[6]
-    i, fx = fields._find(xa, x_inv, min(max(x, xa[0]), xa[-1]))
-    j, fy = fields._find(ya, y_inv, min(max(y, ya[0]), ya[-1]))
-    k, ft = 0, 0.0
-    if ta.size > 1:
-        k, ft = fields._find(ta, 0.0, min(max(t, ta[0]), ta[-1]))
-    if nan.size > 0:
-        for s in range(2):
-            if (1.0 - ft if s == 0 else ft) == 0.0:
-                continue
-            if (nan[k + s, j, i] and fx < 1.0 and fy < 1.0) or \
-                    (nan[k + s, j, i + 1] and fx > 0.0 and fy < 1.0) or \
-                    (nan[k + s, j + 1, i] and fx < 1.0 and fy > 0.0) or \
-                    (nan[k + s, j + 1, i + 1] and fx > 0.0 and fy > 0.0):
-                return np.inf
-    if ta.size > 1:
-        return max(bound[k, j // block, i // block], bound[k + 1, j // block, i // block])
-    return bound[0, j // block, i // block]
-
-
-@numba.njit(cache=True)
-def _sailable_kernel(ax, ay, bx, by, t, counts, waves, has_currents, currents, has_scale,
-                     scale_grid, land, sail, waves_bound, current_bound, block, c0, c1, c2,
-                     min_speed, out):
-    """
-    Fill :func:`sailable`: 1 sailable, 0 not, 2 undecided (``sail`` False: navigable only).
-
-    Undecided: a sample the bounds cannot prove feasible before any sample fails.
-    """
-    slope = c1 + abs(c2)
-    for s in range(ax.size):
-        n = counts[s]
-        out[s] = 1
-        for q in range(n):
-            frac = q / (n - 1.0)
-            x = ax[s] + frac * (bx[s] - ax[s])
-            y = ay[s] + frac * (by[s] - ay[s])
-            if not _navigable_point(x, y, t[s], waves, has_currents, currents, has_scale,
-                                    scale_grid, land):
-                out[s] = 0
-                break
-            # (Navigable: finite, inside every box, with wave data, not land.)
-            if not sail or out[s] == 2:
-                continue
-            h = max(_block_bound(waves_bound, waves, x, y, t[s], block), 0.0)
-            c = 0.0
-            if has_currents:
-                cu = _block_bound(current_bound[0], currents, x, y, t[s], block)
-                cv = _block_bound(current_bound[1], currents, x, y, t[s], block)
-                c = math.sqrt(cu * cu + cv * cv) * (1.0 + BOUND_ROUNDOFF) + BOUND_MARGIN_MS
-            v_lo = KN_MS * (c0 - slope * h * (1.0 + BOUND_ROUNDOFF) / FT_M)
-            if not (slope >= 0.0 and v_lo > min_speed + BOUND_MARGIN_MS and v_lo > c
-                    and math.sqrt(v_lo * v_lo - c * c) - c > BOUND_MARGIN_MS):
-                out[s] = 2              # (still navigable everywhere? then sampled)
+    for p in range(x.size):
+        xp, yp, tp = x[p], y[p], t[p]
+        ok = math.isfinite(xp) and math.isfinite(yp) and math.isfinite(tp) and \
+            _contains(wx, wy, xp, yp) and (not has_currents or _contains(cx, cy, xp, yp)) and \
+            (not has_scale or _contains(kx, ky, xp, yp))
+        ok = ok and _has_data(wx, wy, wt, wnan, xp, yp, tp)
+        out[p] = ok and not (land[1].size > 1 and _on_land(land, xp, yp))

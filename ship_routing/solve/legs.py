@@ -131,8 +131,12 @@ def segments_navigable(sea, ax, ay, bx, by, t=0.0, step_m=None):
 
 
 def _navigable_once(sea, ax, ay, bx, by, t, step_m):
-    """Return :func:`segments_navigable` of segments asked in one call (see _sailable_once)."""
-    return _compiled_or_sampled(sea, ax, ay, bx, by, t, step_m, False, None)
+    """Return :func:`segments_navigable` of segments asked in one call."""
+    owner, x, y, ts, m = _samples(ax, ay, bx, by, t, step_m, sea)
+    if m == 0:
+        return np.zeros(0, dtype=bool)
+    ok = navigable_points(sea, x, y, ts)
+    return (np.bincount(owner[~ok], minlength=m) == 0) & ~segments_on_land(sea, ax, ay, bx, by)
 
 
 def segments_on_land(sea, ax, ay, bx, by):
@@ -168,59 +172,14 @@ def segments_sailable(sea, ax, ay, bx, by, t=0.0, step_m=None, track=None):
 
 
 def _sailable_once(sea, ax, ay, bx, by, t, step_m, track=None):
-    """
-    Return :func:`segments_sailable` of segments asked in one call.
-
-    A medium with ``segments_sailable`` (a forecast's sea: one compiled pass
-    over the same samples and the land mask's cells,
-    :func:`ship_routing.sea.motion_kernel.sailable`) answers itself, but for
-    the segments it leaves undecided; those, or any other medium's: the
-    samples are asked ``navigable`` and ``made_good``, the mask
-    :func:`segments_on_land`.
-    """
-    return _compiled_or_sampled(sea, ax, ay, bx, by, t, step_m, True, track)
-
-
-def _compiled_or_sampled(sea, ax, ay, bx, by, t, step_m, sail, track):
-    """Return the segments' answer: the medium's ``segments_sailable``, else by the samples."""
-    ax, ay, bx, by = (np.atleast_1d(np.asarray(a, dtype=float)) for a in (ax, ay, bx, by))
-    ax, ay, bx, by = np.broadcast_arrays(ax, ay, bx, by)
-    if ax.size == 0:
-        return np.zeros(0, dtype=bool)
-    t = np.broadcast_to(np.asarray(t, dtype=float), ax.shape)
-    if track is not None:
-        track = np.broadcast_to(np.asarray(track, dtype=float), ax.shape)
-    fast = getattr(sea, 'segments_sailable', None)
-    answer = None
-    if callable(fast):
-        counts = sample_count(np.hypot(bx - ax, by - ay),
-                              default_step(sea) if step_m is None else step_m)
-        yaw = None
-        if sail:
-            yaw = (np.arctan2(by - ay, bx - ax) if track is None else track).reshape(-1)
-        answer = fast(ax.reshape(-1), ay.reshape(-1), bx.reshape(-1), by.reshape(-1),
-                      t.reshape(-1), counts.reshape(-1), yaw)
-    if answer is None:
-        return _sampled(sea, ax, ay, bx, by, t, step_m, sail, track)
-    ok, undecided = answer
-    if undecided.any():
-        k = np.flatnonzero(undecided)
-        flat = [a.reshape(-1)[k] for a in (ax, ay, bx, by, t)]
-        ok[k] = _sampled(sea, *flat, step_m, sail,
-                         None if track is None else track.reshape(-1)[k])
-    return ok
-
-
-def _sampled(sea, ax, ay, bx, by, t, step_m, sail, track):
-    """Return the segments' answer by their samples: ``navigable`` (and ``made_good``), land."""
+    """Return :func:`segments_sailable` of segments asked in one call."""
     owner, x, y, ts, m = _samples(ax, ay, bx, by, t, step_m, sea)
     if m == 0:
         return np.zeros(0, dtype=bool)
+    ax, ay, bx, by = (np.broadcast_to(np.atleast_1d(np.asarray(a, dtype=float)), (m,))
+                      for a in (ax, ay, bx, by))
+    yaw = np.arctan2(by - ay, bx - ax) if track is None else \
+        np.broadcast_to(np.asarray(track, dtype=float), (m,))
     ok = navigable_points(sea, x, y, ts)
-    if sail:
-        ax, ay, bx, by = (np.broadcast_to(np.atleast_1d(np.asarray(a, dtype=float)), (m,))
-                          for a in (ax, ay, bx, by))
-        yaw = np.arctan2(by - ay, bx - ax) if track is None else \
-            np.broadcast_to(np.asarray(track, dtype=float), (m,))
-        ok &= np.asarray(sea.made_good(x, y, yaw[owner], ts).feasible, dtype=bool)
+    ok &= np.asarray(sea.made_good(x, y, yaw[owner], ts).feasible, dtype=bool)
     return (np.bincount(owner[~ok], minlength=m) == 0) & ~segments_on_land(sea, ax, ay, bx, by)

@@ -176,15 +176,6 @@ class CancellableSea(motion.Sea):
         self._poll()
         return super().navigable(x, y, t)
 
-    def fixed_points(self, x, y, track, check=None):
-        """Return :meth:`Sea.fixed_points` whose every answer first asks ``cancel()``."""
-        return super().fixed_points(x, y, track, check=self._poll)
-
-    def segments_sailable(self, ax, ay, bx, by, t, counts, track):
-        """Return :meth:`Sea.segments_sailable` unless the plan was cancelled (then raise)."""
-        self._poll()
-        return super().segments_sailable(ax, ay, bx, by, t, counts, track)
-
 
 def build_sea(ship, waves, currents=None, land=None, min_speed_ms=0.0, chart_scale=None,
               cancel=None, penalty=None):

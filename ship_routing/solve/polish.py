@@ -513,10 +513,6 @@ class _LegPrices:
         self.qy = ay[:, None] + prob.u * dy[:, None]
         self.yaw = prob.chord_yaw if prob.case == 1 else np.arctan2(dy, dx)[:, None]
         self.times = self.psi = self.ok = None
-        # A medium that prices fixed points at new times faster (a forecast's sea keeps
-        # each point's spatial interpolation: the passes only move the times).
-        fixed = getattr(prob.sea, 'fixed_points', None)
-        self.fixed = fixed(self.qx, self.qy, self.yaw) if callable(fixed) else None
 
     def _ask(self, rows, times):
         """Return ψ and feasibility of the legs ``rows`` (all: None) at ``times`` of those."""
@@ -524,10 +520,7 @@ class _LegPrices:
         if rows is not None:
             qx, qy = qx[rows], qy[rows]
             yaw = yaw if np.ndim(yaw) == 0 else yaw[rows]
-        if self.fixed is not None:
-            mg = self.fixed.made_good(times, rows)
-        else:
-            mg = self.prob.sea.made_good(qx, qy, yaw, times)
+        mg = self.prob.sea.made_good(qx, qy, yaw, times)
         self.prob.calls += 1
         psi, ok = track.psi_from(mg, qx.shape)
         return np.array(psi, dtype=float), np.array(ok, dtype=bool)
