@@ -251,7 +251,8 @@ class _Problem:
         self.static = static
         self.h = fd_rel * frame.length_m / self.n
         self.hh = self.h if hess_rel is None else hess_rel * frame.length_m / self.n
-        self.step_m = step_m
+        # (Resolved once: the sea's resolution is a scan of its axes, asked per check.)
+        self.step_m = legs.default_step(sea) if step_m is None else step_m
         self.dense_check = _needs_dense_check(sea)
         self.chord_yaw = float(np.arctan2(frame.goal[1] - frame.start[1],
                                           frame.goal[0] - frame.start[0]))
