@@ -46,7 +46,7 @@ import numba
 import numpy as np
 
 from ship_routing.sea import motion
-from ship_routing.sea.fields import UNDEFINED_DIRECTION
+from ship_routing.solve import speed_schedule
 from ship_routing.units import KN_MS
 
 #: Speed levels of the pointwise minimum over the ship's speed range.
@@ -55,13 +55,6 @@ LEVELS = 25
 HS_STEP_M = 0.25
 #: The power table's steps of the relative wave direction over [0, π].
 REL_STEPS = 37
-
-
-def _sample(field, x, y, t):
-    times = getattr(field, 't', None)
-    if times is not None and np.ndim(times) == 1 and len(times) > 1:
-        t = np.clip(t, times[0], times[-1])
-    return field.sample(x, y, t)
 
 
 class PricedSea(motion.Sea):
@@ -142,46 +135,14 @@ class PricedSea(motion.Sea):
         ok = np.isfinite(xb + yb + tb)
         xs, ys, ts = (np.where(ok, a, 0.0) for a in (xb, yb, tb))
         ok = ok & np.asarray(self.inner.navigable(xs, ys, ts), dtype=bool)
-        hs = np.zeros(xs.shape)
-        wave_from = np.zeros(xs.shape)
-        defined = np.zeros(xs.shape, dtype=bool)
-        tw = np.full(xs.shape, np.nan)
-        if self.waves is not None:
-            w = _sample(self.waves, xs, ys, ts)
-            hs = np.broadcast_to(np.asarray(w.hs, dtype=float), xs.shape)
-            dx = np.broadcast_to(np.asarray(w.dir_x, dtype=float), xs.shape)
-            dy = np.broadcast_to(np.asarray(w.dir_y, dtype=float), xs.shape)
-            good = np.isfinite(hs) & np.isfinite(dx) & np.isfinite(dy)
-            ok &= good
-            hs = np.where(good, hs, 0.0)
-            defined = good & (np.hypot(dx, dy) >= UNDEFINED_DIRECTION)
-            wave_from = np.where(defined, np.arctan2(-dy, -dx), 0.0)
-            if getattr(w, 'tp', None) is not None:
-                tw = np.broadcast_to(np.asarray(w.tp, dtype=float), xs.shape)
         track_b = np.broadcast_to(track, shape)
-        c_par = c_perp = np.zeros(shape)
-        if self.currents is not None:
-            c = _sample(self.currents, xs, ys, ts)
-            u = np.broadcast_to(np.asarray(c.u, dtype=float), xs.shape)
-            v = np.broadcast_to(np.asarray(c.v, dtype=float), xs.shape)
-            good = np.isfinite(u) & np.isfinite(v)
-            ok &= good
-            u, v = np.where(good, u, 0.0), np.where(good, v, 0.0)
-            cos_t, sin_t = np.cos(track_b), np.sin(track_b)
-            c_par = u * cos_t + v * sin_t
-            c_perp = -u * sin_t + v * cos_t
-        scale = None
-        k_true = np.ones(xs.shape)
-        if self.chart_scale is not None:
-            k_true = np.asarray(self.chart_scale.sample(xs, ys), dtype=float)
-            k_true = np.broadcast_to(k_true, xs.shape)
-            ok &= np.isfinite(k_true) & (k_true > 0.0)
-            k_true = np.where(ok, k_true, 1.0)
-            scale = np.broadcast_to(k_true, shape)
-        ok = np.broadcast_to(ok, shape) & np.isfinite(track_b)
+        at = speed_schedule.sample_sea(self, xs, ys, ts, track_b, ok)
+        hs, defined, tw = at.hs, at.defined, at.tp
+        scale = None if self.chart_scale is None else np.broadcast_to(at.scale, shape)
+        ok = np.broadcast_to(at.ok, shape) & np.isfinite(track_b)
         flat = [_flat(a, shape, np.float64)
-                for a in (hs, wave_from, c_par, c_perp, np.where(np.isfinite(track_b), track_b,
-                                                                 0.0))]
+                for a in (hs, np.where(defined, at.wave_from, 0.0), at.c_par, at.c_perp,
+                          np.where(np.isfinite(track_b), track_b, 0.0))]
         defined_f = _flat(defined, shape, np.bool_)
         ok_f = _flat(ok, shape, np.bool_)
         power, rate = self._tables(float(np.max(hs, initial=0.0)))

@@ -176,6 +176,76 @@ def _sample(field, x, y, t):
     return field.sample(x, y, t)
 
 
+@dataclasses.dataclass(frozen=True)
+class SeaSample:
+    """
+    The sea at points, as the speed through water is priced there (SI, chart frame).
+
+    ``hs`` (0 where not ``ok``), ``defined`` where the waves have a
+    direction, ``wave_from`` the direction they come from (NaN where not
+    defined), ``tp`` the forecast's period (NaN without one), ``c_par`` /
+    ``c_perp`` the current along and across the track, ``scale`` the chart's
+    scale factor (1 where not ``ok``), ``ok`` where every field has data.
+    """
+
+    hs: np.ndarray
+    defined: np.ndarray
+    wave_from: np.ndarray
+    tp: np.ndarray
+    c_par: np.ndarray
+    c_perp: np.ndarray
+    scale: np.ndarray
+    ok: np.ndarray
+
+
+def sample_sea(sea, x, y, t, track, ok):
+    """
+    Return the :class:`SeaSample` of ``sea``'s waves, currents and chart scale at the points.
+
+    ``x``, ``y``, ``t`` finite, of one shape; ``track`` the chart course there
+    (broadcastable to it); ``ok`` (that shape) the points already usable:
+    a point without data in any field is no longer.  Times beyond a
+    forecast are held at its nearest slab.
+    """
+    ok = np.array(ok, dtype=bool)
+    shape = x.shape
+    hs = np.zeros(shape)
+    defined = np.zeros(shape, dtype=bool)
+    wave_from = np.full(shape, np.nan)
+    tp = np.full(shape, np.nan)
+    if sea.waves is not None:
+        w = _sample(sea.waves, x, y, t)
+        hs = np.broadcast_to(np.asarray(w.hs, dtype=float), shape)
+        dx = np.broadcast_to(np.asarray(w.dir_x, dtype=float), shape)
+        dy = np.broadcast_to(np.asarray(w.dir_y, dtype=float), shape)
+        good = np.isfinite(hs) & np.isfinite(dx) & np.isfinite(dy)
+        ok &= good
+        hs = np.where(good, hs, 0.0)
+        defined = good & (np.hypot(dx, dy) >= UNDEFINED_DIRECTION)
+        wave_from = np.where(defined, np.arctan2(-dy, -dx), np.nan)
+        if getattr(w, 'tp', None) is not None:
+            tp = np.broadcast_to(np.asarray(w.tp, dtype=float), shape).copy()
+    c_par = np.zeros(shape)
+    c_perp = np.zeros(shape)
+    if sea.currents is not None:
+        c = _sample(sea.currents, x, y, t)
+        u = np.broadcast_to(np.asarray(c.u, dtype=float), shape)
+        v = np.broadcast_to(np.asarray(c.v, dtype=float), shape)
+        good = np.isfinite(u) & np.isfinite(v)
+        ok &= good
+        u, v = np.where(good, u, 0.0), np.where(good, v, 0.0)
+        cos_t, sin_t = np.cos(track), np.sin(track)
+        c_par = u * cos_t + v * sin_t
+        c_perp = -u * sin_t + v * cos_t
+    scale = np.ones(shape)
+    if sea.chart_scale is not None:
+        scale = np.broadcast_to(np.asarray(sea.chart_scale.sample(x, y), dtype=float), shape)
+        ok &= np.isfinite(scale) & (scale > 0.0)
+        scale = np.where(ok, scale, 1.0)
+    return SeaSample(hs=hs, defined=defined, wave_from=wave_from, tp=tp, c_par=c_par,
+                     c_perp=c_perp, scale=scale, ok=ok)
+
+
 def leg_sea(sea, xy, node_times_s, quadrature=DEFAULT_QUADRATURE):
     """
     Return the :class:`LegSea` of the polyline ``xy`` (N+1, 2) sampled at ``node_times_s`` (N, q).
@@ -192,42 +262,10 @@ def leg_sea(sea, xy, node_times_s, quadrature=DEFAULT_QUADRATURE):
     x = xy[:-1, 0, None] + frac[None, :] * d[:, 0, None]
     y = xy[:-1, 1, None] + frac[None, :] * d[:, 1, None]
     t = np.broadcast_to(np.asarray(node_times_s, dtype=float), x.shape)
-    ok = np.ones(x.shape, dtype=bool)
-    hs = np.zeros(x.shape)
-    wave_from = np.full(x.shape, np.nan)
-    tp = np.full(x.shape, np.nan)
-    if sea.waves is not None:
-        w = _sample(sea.waves, x, y, t)
-        hs = np.broadcast_to(np.asarray(w.hs, dtype=float), x.shape).copy()
-        dx = np.broadcast_to(np.asarray(w.dir_x, dtype=float), x.shape)
-        dy = np.broadcast_to(np.asarray(w.dir_y, dtype=float), x.shape)
-        good = np.isfinite(hs) & np.isfinite(dx) & np.isfinite(dy)
-        ok &= good
-        hs = np.where(good, hs, 0.0)
-        defined = good & (np.hypot(dx, dy) >= UNDEFINED_DIRECTION)
-        wave_from = np.where(defined, np.arctan2(-dy, -dx), np.nan)
-        if getattr(w, 'tp', None) is not None:
-            tp = np.broadcast_to(np.asarray(w.tp, dtype=float), x.shape).copy()
-    c_par = np.zeros(x.shape)
-    c_perp = np.zeros(x.shape)
-    if sea.currents is not None:
-        c = _sample(sea.currents, x, y, t)
-        u = np.broadcast_to(np.asarray(c.u, dtype=float), x.shape)
-        v = np.broadcast_to(np.asarray(c.v, dtype=float), x.shape)
-        good = np.isfinite(u) & np.isfinite(v)
-        ok &= good
-        u, v = np.where(good, u, 0.0), np.where(good, v, 0.0)
-        cos_t, sin_t = np.cos(track)[:, None], np.sin(track)[:, None]
-        c_par = u * cos_t + v * sin_t
-        c_perp = -u * sin_t + v * cos_t
-    scale = np.ones(x.shape)
-    if sea.chart_scale is not None:
-        scale = np.broadcast_to(np.asarray(sea.chart_scale.sample(x, y), dtype=float),
-                                x.shape).copy()
-        ok &= np.isfinite(scale) & (scale > 0.0)
-        scale = np.where(ok, scale, 1.0)
-    return LegSea(s_m=s_m, track=track, frac=frac, weights=weights, hs=hs,
-                  wave_from=wave_from, c_par=c_par, c_perp=c_perp, scale=scale, ok=ok, tp=tp)
+    at = sample_sea(sea, x, y, t, track[:, None], np.ones(x.shape, dtype=bool))
+    return LegSea(s_m=s_m, track=track, frac=frac, weights=weights, hs=at.hs,
+                  wave_from=at.wave_from, c_par=at.c_par, c_perp=at.c_perp, scale=at.scale,
+                  ok=at.ok, tp=at.tp)
 
 
 class _Legs:
