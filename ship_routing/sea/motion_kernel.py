@@ -306,8 +306,15 @@ def chart_scale(sea, x, y):
 def _scale_kernel(kx, ky, kval, x, y, k, inside):
     """Fill :func:`chart_scale`: the bilinear sample inside the box, 1 (not inside) outside."""
     for p in range(x.size):
-        inside[p] = _contains(kx, ky, x[p], y[p])
-        k[p] = _bilinear(kx, ky, kval, x[p], y[p]) if inside[p] else 1.0
+        k[p], inside[p] = _scale_at(kx, ky, kval, x[p], y[p])
+
+
+@numba.njit(cache=True)
+def _scale_at(kx, ky, kval, x, y):
+    """Return ``(k, inside)``: the chart scale's bilinear sample inside its box, else (1, False)."""
+    if _contains(kx, ky, x, y):
+        return _bilinear(kx, ky, kval, x, y), True
+    return 1.0, False
 
 
 @numba.njit(cache=True)
@@ -467,10 +474,8 @@ def _made_good_kernel(x, y, track, t, waves, has_currents, currents, has_scale, 
             w = speed
         k = 1.0
         if has_scale:
-            if _contains(kx, ky, xp, yp):
-                k = _bilinear(kx, ky, kval, xp, yp)
-            else:
-                ok = False
+            k, inside = _scale_at(kx, ky, kval, xp, yp)
+            ok = ok and inside
         ground[p] = g if ok else 0.0
         heading[p] = alpha if ok else raw
         water[p] = w
@@ -531,10 +536,8 @@ def _avoid_kernel(x, y, track, t, waves, nv, has_scale, scale_grid, land, c0, c1
         ok = ok and speed > 0.0 and speed > min_speed
         k = 1.0
         if has_scale:
-            if _contains(kx, ky, xp, yp):
-                k = _bilinear(kx, ky, kval, xp, yp)
-            else:
-                ok = False
+            k, inside = _scale_at(kx, ky, kval, xp, yp)
+            ok = ok and inside
         ground[p] = speed if ok else 0.0
         heading[p] = trk if ok else raw
         water[p] = speed
