@@ -16,10 +16,10 @@ import time
 from geometry_msgs.msg import PoseStamped
 from nav_msgs.srv import GetPlan
 import numpy as np
+from planner_in_process import active_planner, give_waves
 import pytest
 from rclpy.parameter import Parameter
 from ship_routing.ros import conversions as cv
-from ship_routing.ros import launcher
 from ship_routing.ros.errors import ErrorCode
 from ship_routing.sea import fields
 from ship_routing.sea import hamilton_sea
@@ -51,26 +51,15 @@ def _waves(cls=fields.WaveField, hs=None):
 @pytest.fixture
 def node():
     """Return an active RoutePlanner in this process (called directly, no executor)."""
-    context = rclpy.Context()
-    rclpy.init(context=context, domain_id=launcher.domain_id(31))
-    planner = rp.RoutePlanner(context=context, parameter_overrides=[
-        Parameter('startup_wait_s', value=0.0), Parameter('land.builtin', value=False),
-        Parameter('solver.timeout_s', value=1.0),
-        # Missing data stands for closed water in these tests: no sea-over-land fill.
-        Parameter('sea_over_land_cells', value=0)])
-    planner.trigger_configure()
-    planner.trigger_activate()
-    yield planner
-    planner.shutdown()
-    planner.destroy_node()
-    rclpy.try_shutdown(context=context)
+    with active_planner(31, {'startup_wait_s': 0.0, 'land.builtin': False,
+                             'solver.timeout_s': 1.0,
+                             # Missing data stands for closed water here: no sea-over-land fill.
+                             'sea_over_land_cells': 0}) as planner:
+        yield planner
 
 
 def _give_waves(node, field):
-    """Put a decoded field in the node as _on_field does (no replan asked)."""
-    with node._lock:
-        node._waves = (field, STAMP_NS, time.monotonic(), None)
-        node._seen.add('wave_field')
+    give_waves(node, field, STAMP_NS)
 
 
 def _pose(xy):
@@ -239,16 +228,10 @@ def test_diagnostics_list_every_waypoint_where_surf_riding_was_avoided():
     the status lists every waypoint's avoidance and what slowing cost; a rule
     on without ship.length_m is refused, naming it.
     """
-    context = rclpy.Context()
-    rclpy.init(context=context, domain_id=launcher.domain_id(32))
-    planner = rp.RoutePlanner(context=context, parameter_overrides=[
-        Parameter('startup_wait_s', value=0.0), Parameter('land.builtin', value=False),
-        Parameter('sea_over_land_cells', value=0), Parameter('ship.model', value='constant'),
-        Parameter('ship.calm_speed_kn', value=20.0), Parameter('ship.length_m', value=100.0),
-        Parameter('safety.surf_riding', value='avoid')])
-    try:
-        planner.trigger_configure()
-        planner.trigger_activate()
+    with active_planner(32, {'startup_wait_s': 0.0, 'land.builtin': False,
+                             'sea_over_land_cells': 0, 'ship.model': 'constant',
+                             'ship.calm_speed_kn': 20.0, 'ship.length_m': 100.0,
+                             'safety.surf_riding': 'avoid'}) as planner:
         ones = np.ones((Y.size, X.size))
         _give_waves(planner, fields.WaveField(X, Y, 4.0 * ones, ones, 0.0 * ones,
                                               tp=10.0 * ones))
@@ -268,7 +251,3 @@ def test_diagnostics_list_every_waypoint_where_surf_riding_was_avoided():
                                     'safety.parametric_rolling': 'warn',
                                     'ship.length_m': 100.0}).startswith(
             'ship.roll_period_s must be > 0 with safety.parametric_rolling: warn')
-    finally:
-        planner.shutdown()
-        planner.destroy_node()
-        rclpy.try_shutdown(context=context)

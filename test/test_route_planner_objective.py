@@ -11,13 +11,12 @@ the value, and the last good plan stays.
 """
 
 import math
-import time
 
 import numpy as np
+from planner_in_process import active_planner, give_waves
 import pytest
 from rclpy.parameter import Parameter
 from ship_routing.ros import conversions as cv
-from ship_routing.ros import launcher
 from ship_routing.sea import fields
 from ship_routing.units import kn_to_ms, ms_to_kn, nm_to_m
 import yaml
@@ -52,25 +51,15 @@ def _iso(seconds):
 @pytest.fixture
 def node(tmp_path):
     """Return an active RoutePlanner on a flat chart with the cube-law ship file."""
-    context = rclpy.Context()
-    rclpy.init(context=context, domain_id=launcher.domain_id(33))
-    planner = rp.RoutePlanner(context=context, parameter_overrides=[
-        Parameter('startup_wait_s', value=0.0), Parameter('land.builtin', value=False),
-        Parameter('sea_over_land_cells', value=0), Parameter('chart.projection', value='flat'),
-        Parameter('solver.timeout_s', value=60.0),
-        Parameter('ship.file', value=_ship_file(tmp_path / 'cube.yaml'))])
-    planner.trigger_configure()
-    planner.trigger_activate()
-    yield planner
-    planner.shutdown()
-    planner.destroy_node()
-    rclpy.try_shutdown(context=context)
+    with active_planner(33, {'startup_wait_s': 0.0, 'land.builtin': False,
+                             'sea_over_land_cells': 0, 'chart.projection': 'flat',
+                             'solver.timeout_s': 60.0,
+                             'ship.file': _ship_file(tmp_path / 'cube.yaml')}) as planner:
+        yield planner
 
 
 def _give_waves(node, field):
-    with node._lock:
-        node._waves = (field, STAMP_NS, time.monotonic(), None)
-        node._seen.add('wave_field')
+    give_waves(node, field, STAMP_NS)
 
 
 def _calm(tp=None):

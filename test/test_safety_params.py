@@ -10,13 +10,12 @@ ship_routing.ros.launcher's id) and call its planning directly.
 import json
 import math
 import re
-import time
 
 import numpy as np
+from planner_in_process import active_planner, give_waves
 import pytest
 from ship_routing.geo.chart import LambertChart
 from ship_routing.geo.sailings import great_circle
-from ship_routing.ros import launcher
 from ship_routing.ros import safety_params as sp
 from ship_routing.sea import fields
 from ship_routing.units import NM_M, nm_to_m
@@ -138,30 +137,18 @@ def _field(hs, toward=(1.0, 0.0), tp=None):
 @pytest.fixture
 def node(request):
     """Return an active RoutePlanner in this process with a constant 15 kn ship."""
-    from rclpy.parameter import Parameter
     projection = getattr(request, 'param', 'lambert')
-    context = rclpy.Context()
-    rclpy.init(context=context, domain_id=launcher.domain_id(36))
-    planner = rp.RoutePlanner(context=context, parameter_overrides=[
-        Parameter('chart.projection', value=projection),
-        Parameter('startup_wait_s', value=0.0), Parameter('land.builtin', value=False),
-        Parameter('sea_over_land_cells', value=0), Parameter('ship.model', value='constant'),
-        Parameter('ship.calm_speed_kn', value=15.0),
-        Parameter('solver.station_spacing_nm', value=20.0)])
-    planner.trigger_configure()
-    planner.trigger_activate()
-    yield planner
-    planner.shutdown()
-    planner.destroy_node()
-    rclpy.try_shutdown(context=context)
+    with active_planner(36, {'chart.projection': projection, 'startup_wait_s': 0.0,
+                             'land.builtin': False, 'sea_over_land_cells': 0,
+                             'ship.model': 'constant', 'ship.calm_speed_kn': 15.0,
+                             'solver.station_spacing_nm': 20.0}) as planner:
+        yield planner
 
 
 def _give_waves(node, field):
     """Put a field in the node as _on_field does: with the chart's scale (true lengths)."""
     scale = None if node._chart is None else rp.planning.chart_scale_for(node._chart, field)
-    with node._lock:
-        node._waves = (field, STAMP_NS, time.monotonic(), scale)
-        node._seen.add('wave_field')
+    give_waves(node, field, STAMP_NS, scale)
 
 
 def _set(node, **values):
