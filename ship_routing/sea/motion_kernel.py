@@ -311,7 +311,7 @@ def _scale_kernel(kx, ky, kval, x, y, k, inside):
 
 @numba.njit(cache=True)
 def _scale_at(kx, ky, kval, x, y):
-    """Return ``(k, inside)``: the chart scale's bilinear sample inside its box, else (1, False)."""
+    """Return ``(k, inside)``: the chart scale bilinear inside its box, else (1, False)."""
     if _contains(kx, ky, x, y):
         return _bilinear(kx, ky, kval, x, y), True
     return 1.0, False
