@@ -38,7 +38,8 @@ from ship_routing.sea import depth
 NAMES = ('zones', 'bathymetry', 'ship.draught_m', 'limits.min_ukc_m', 'solver.method')
 
 
-def _stamp(path):
+def file_stamp(path):
+    """Return a parameter's file's modification time (ns; None if unreadable): its cache key."""
     try:
         return os.stat(path).st_mtime_ns
     except OSError:
@@ -65,7 +66,7 @@ def read_zones(text):
     if not text:
         return ()
     try:
-        return _zones(text, None if text.startswith('{') else _stamp(text))
+        return _zones(text, None if text.startswith('{') else file_stamp(text))
     except ValueError as exc:
         raise ValueError(f'zones: {exc}') from None
 
@@ -78,7 +79,7 @@ def _grid(path, stamp):
 def bathymetry_grid(path):
     """Return the :class:`~ship_routing.files.bathymetry.BathymetryGrid` of ``bathymetry``."""
     try:
-        return _grid(path, _stamp(path))
+        return _grid(path, file_stamp(path))
     except ValueError as exc:
         raise ValueError(f'bathymetry: {exc}') from None
 
@@ -123,7 +124,7 @@ class HazardCache:
         whose rule is 'penalty'; ValueError names ``zones``.
         """
         text = p['zones'].strip()
-        key = (text, None if text.startswith('{') else _stamp(text))
+        key = (text, None if text.startswith('{') else file_stamp(text))
         with self._lock:
             if key == self._penalty_key:
                 return self._penalty
@@ -155,7 +156,7 @@ class HazardCache:
         y0, y1 = float(wave_field.y[0]), float(wave_field.y[-1])
         required = depth.required_depth_m(p['ship.draught_m'], p['limits.min_ukc_m']) \
             if path else None
-        key = (zones_text, path, None if not path else _stamp(path), required, x0, x1, y0, y1,
+        key = (zones_text, path, None if not path else file_stamp(path), required, x0, x1, y0, y1,
                float(spacing_m))
         with self._lock:
             if key == self._key:

@@ -26,9 +26,9 @@ on the leg that leaves each pose (m/s).
 import datetime as dt
 import functools
 import math
-import os
 
 import numpy as np
+from ship_routing.ros import hazard_params
 from ship_routing.ros.params import Spec
 from ship_routing.units import ms_to_kn
 from ship_routing.units import s_to_h
@@ -68,13 +68,6 @@ DIAGNOSTIC_KEYS = ('objective', 'fuel_t', 'co2_t', 'mean_speed_kn', 'mean_power_
                    'wave_period_s')
 
 
-def _stamp(path):
-    try:
-        return os.stat(path).st_mtime_ns
-    except OSError:
-        return None
-
-
 @functools.lru_cache(maxsize=4)
 def _ship(path, stamp):
     from ship_routing.files.ship_file import load_ship     # scipy: only with a ship file
@@ -87,7 +80,7 @@ def performance(p):
     if not path:
         return None
     try:
-        return _ship(path, _stamp(path))
+        return _ship(path, hazard_params.file_stamp(path))
     except ValueError as err:
         raise ValueError(f'ship.file: {err}') from None
 
