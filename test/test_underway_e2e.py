@@ -93,10 +93,17 @@ def _sail(tmp_path_factory, projection, offset):
                 'path': client.subscribe(Path, 'planned_path', DEEP_LATCHED),
                 'diag': client.subscribe(DiagnosticArray, '/diagnostics', 1000),
                 'arrived': client.subscribe(Bool, 'arrived', DEEP_LATCHED)}
+
+        def ship_once_the_planner_is_seen():
+            # The voyage starts once this client has discovered the planner's outputs: a
+            # path published before then would not reach it (only the last is latched).
+            h.wait_until(lambda: all(client.node.count_publishers(topic) >= 1
+                                     for topic in ('planned_path', 'heading_to_steer')),
+                         TIMEOUT)
+            return h.NodeProcess(h.SHIP_SIMULATOR, domain, log_dir, ship, remaps=truth)
         with h.running(lambda: h.NodeProcess(h.SYNTHETIC_SEA, domain, log_dir, sea),
                        lambda: h.NodeProcess(h.ROUTE_PLANNER, domain, log_dir, planner),
-                       lambda: h.NodeProcess(h.SHIP_SIMULATOR, domain, log_dir, ship,
-                                             remaps=truth)) as procs:
+                       ship_once_the_planner_is_seen) as procs:
             def past_goal():
                 return any(m.data for m in client.messages(keys['arrived']))
             h.wait_until(past_goal, 2 * TIMEOUT)
