@@ -1015,6 +1015,22 @@ class UniformCurrent(_AnalyticCurrent):
         return CurrentSample(np.full(x.shape, self.u), np.full(x.shape, self.v))
 
 
+class UniformWind:
+    """The same wind ``(u, v)`` m/s (toward, chart axes) everywhere and always."""
+
+    def __init__(self, u, v):
+        self.u = finite('u', u)
+        self.v = finite('v', v)
+
+    def __repr__(self):
+        return f'UniformWind(u={self.u!r}, v={self.v!r})'
+
+    def sample(self, x, y, t=0.0):
+        """Return the :class:`WindSample` at (x, y, t)."""
+        x, y, t = _coordinates(x=x, y=y, t=t)
+        return WindSample(np.full(x.shape, self.u), np.full(x.shape, self.v))
+
+
 class ShearCurrent(_AnalyticCurrent):
     """
     Linear shear along x: ``u = u0_ms + shear_per_s·(y − y0_m)``, ``v = 0``.

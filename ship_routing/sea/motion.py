@@ -100,6 +100,20 @@ class Sea:
     :mod:`ship_routing.sea.imo_avoidance`) is called ``speed(hs_m, rel, tp_s)``
     with the waves' period (NaN where the field has none).
 
+    ``wind``: anything whose ``sample(x, y, t)`` returns ``.u``, ``.v`` (m/s,
+    the direction the air moves *toward*, chart axes; e.g. a
+    :class:`~ship_routing.sea.fields.WindField`), or None.  Only a speed model
+    with ``uses_wind`` True takes it (any other is refused: wind is never
+    ignored); it is called ``speed(hs_m, rel, tp_s, wind_speed_ms,
+    rel_wind_rad)``, arrays of one shape: ``hs_m``, ``rel`` as always (0 and
+    0 without waves), ``tp_s`` the waves' period (NaN where none),
+    ``wind_speed_ms`` the true wind speed ``|(u, v)|`` and ``rel_wind_rad`` the
+    direction the true wind comes *from* relative to the bow (0 head wind, π
+    from astern), as :meth:`ShipPerformance.power_kw
+    <ship_routing.sea.performance.ShipPerformance.power_kw>` takes them.  Its
+    box and times are the waves' rule: outside the box not feasible (or
+    raise), times held at the nearest slab; a non-finite wind is not feasible.
+
     Options beyond the module contract: ``fixed_heading`` (chart yaw, rad)
     judges the relative wave direction for that heading instead of the actual
     one, so that speed depends on position only (SPEC §5 Case 1: James'
@@ -118,10 +132,16 @@ class Sea:
     """
 
     def __init__(self, ship, waves=None, currents=None, land=None, min_speed_ms=0.0, *,
-                 fixed_heading=None, outside='infeasible', chart_scale=None, penalty=None):
+                 fixed_heading=None, outside='infeasible', chart_scale=None, penalty=None,
+                 wind=None):
         if not (hasattr(ship, 'speed') and hasattr(ship, 'calm_speed_ms')):
             raise ValueError(f'ship must be a speed model with speed() and calm_speed_ms, '
                              f'got {ship!r}')
+        if wind is not None and not bool(getattr(ship, 'uses_wind', False)):
+            raise ValueError(f'wind needs a speed model that uses wind (uses_wind True: a ship '
+                             f'file with a wind model), got {ship!r}')
+        if wind is not None and not hasattr(wind, 'sample'):
+            raise ValueError(f'wind must have sample(x, y, t) or be None, got {wind!r}')
         min_speed_ms = float(min_speed_ms)
         if not (np.isfinite(min_speed_ms) and min_speed_ms >= 0.0):
             raise ValueError(f'min_speed_ms must be finite and >= 0, got {min_speed_ms!r}')
@@ -144,10 +164,12 @@ class Sea:
         if penalty is not None and not hasattr(penalty, 'leg_seconds'):
             raise ValueError(f'penalty must have leg_seconds() or be None, got {penalty!r}')
         self.penalty = penalty
+        self.wind = wind
 
     def __repr__(self):
+        wind = '' if self.wind is None else f', wind={self.wind!r}'
         return (f'Sea(ship={self.ship!r}, waves={self.waves!r}, currents={self.currents!r}, '
-                f'land={self.land!r}, min_speed_ms={self.min_speed_ms!r})')
+                f'land={self.land!r}, min_speed_ms={self.min_speed_ms!r}{wind})')
 
     def _inside(self, field, x, y):
         """Boolean mask of points a field can be sampled at; None when all of them are."""
@@ -159,7 +181,12 @@ class Sea:
     @property
     def _with_period(self):
         """Return True if the ship's model asks for the waves' period: speed(hs_m, rel, tp_s)."""
-        return bool(getattr(self.ship, 'uses_wave_period', False))
+        return bool(getattr(self.ship, 'uses_wave_period', False)) or self._with_wind
+
+    @property
+    def _with_wind(self):
+        """Return True if the ship's model is given the wind: speed(hs_m, rel, tp_s, U, β)."""
+        return self.wind is not None
 
     @staticmethod
     def _sample(field, x, y, t, inside):
@@ -174,8 +201,9 @@ class Sea:
         return _held_sample(field, xs, ys, t)
 
     def _fields(self):
-        """Return the fields that bound the sea (waves, currents, chart scale) present."""
-        return [f for f in (self.waves, self.currents, self.chart_scale) if f is not None]
+        """Return the fields that bound the sea (waves, currents, wind, chart scale) present."""
+        return [f for f in (self.waves, self.currents, self.wind, self.chart_scale)
+                if f is not None]
 
     def _gridded(self):
         """Return the gridded fields: those with ``x``/``y`` axes and ``contains``."""
@@ -191,7 +219,7 @@ class Sea:
         Return a boolean mask (the broadcast shape of x, y, t): may a ship be here at all.
 
         True where the point is not land, inside every field's box (waves,
-        currents, chart scale; whatever ``outside`` says) and the wave height
+        currents, wind, chart scale; whatever ``outside`` says) and the wave height
         there is finite (not NaN: no data), times held as in :meth:`made_good`.
         No speed-model work: cheap enough for dense samples along legs.
         A forecast's sea is judged in one compiled pass (:mod:`.motion_kernel`).
@@ -241,7 +269,7 @@ class Sea:
         Return ``(xmin, xmax, ymin, ymax)`` (chart m): the box every gridded field covers.
 
         The intersection of the cell-centre boxes of the gridded fields
-        (waves, currents, chart scale with ``x``/``y`` axes and ``contains``;
+        (waves, currents, wind, chart scale with ``x``/``y`` axes and ``contains``;
         empty if ``xmin > xmax`` or ``ymin > ymax``), None when none is
         gridded (analytic seas).  The land mask does not restrict it.
         """
@@ -342,6 +370,28 @@ class Sea:
                 c_par = np.where(finite, c_par, 0.0)
                 c_perp = np.where(finite, c_perp, 0.0)
 
+        # Wind (a model with uses_wind only): its true speed and the chart yaw it comes
+        # from, by the waves' rule for the box, the times and data.
+        wind_speed = wind_from = None
+        if self.wind is not None:
+            inside = self._inside(self.wind, x, y)
+            if inside is not None:
+                ok &= inside
+            sample = self._sample(self.wind, x, y, t, inside)
+            if sample is None:
+                wu = wv = np.zeros(x.shape)
+            else:
+                wu = _to(np.asarray(sample.u, dtype=float), x.shape)
+                wv = _to(np.asarray(sample.v, dtype=float), x.shape)
+                good = np.isfinite(wu) & np.isfinite(wv)
+                if inside is not None:
+                    good &= inside
+                if not good.all():
+                    ok &= good
+                    wu, wv = np.where(good, wu, 0.0), np.where(good, wv, 0.0)
+            wind_speed = np.hypot(wu, wv)
+            wind_from = np.arctan2(-wv, -wu)
+
         # Waves: height and the direction they come from.  Hamilton's eq. 11 with no
         # current is priced by one compiled pass (heading_kernel.still_water_speed:
         # cos(rel) from the waves' unit vector and the track as given, no angle taken);
@@ -353,6 +403,10 @@ class Sea:
         period = ()                         # (tp,) for a model that uses the wave period
         if self.waves is None:
             hs = None
+            if self._with_wind:
+                # Wind without waves: the model is asked at Hs 0 (no period).
+                hs, from_angle = np.zeros(x.shape), np.zeros(x.shape)
+                period = (np.full(x.shape, np.nan),)
         else:
             inside = self._inside(self.waves, x, y)
             if inside is not None:
@@ -413,7 +467,11 @@ class Sea:
             judged = heading if self.fixed_heading is None else self.fixed_heading
             rel = from_angle - judged if defined is None else \
                 np.where(defined, from_angle - judged, 0.0)
-            vel = np.asarray(self.ship.speed(hs, rel, *period), dtype=float)
+            if wind_from is None:
+                vel = np.asarray(self.ship.speed(hs, rel, *period), dtype=float)
+            else:
+                vel = _wind_speed(self.ship, shape, hs, rel, period[0], wind_speed,
+                                  wind_from - judged)
             finite = np.isfinite(vel)
             if vel.shape == shape and vel.flags.writeable and finite.all():
                 return vel                          # the model's own fresh array
@@ -429,17 +487,25 @@ class Sea:
             def_w = None if defined is None else \
                 np.broadcast_to(defined, shape).reshape(-1)[where]
             period_w = tuple(np.broadcast_to(p, shape).reshape(-1)[where] for p in period)
+            wind_w = None if wind_from is None else tuple(
+                np.broadcast_to(w, shape).reshape(-1)[where] for w in (wind_speed, wind_from))
 
             def speed_w(heading):
                 judged = heading if self.fixed_heading is None else self.fixed_heading
                 rel = from_w - judged if def_w is None else np.where(def_w, from_w - judged, 0.0)
-                vel = np.asarray(self.ship.speed(hs_w, rel, *period_w), dtype=float)
+                if wind_w is None:
+                    vel = np.asarray(self.ship.speed(hs_w, rel, *period_w), dtype=float)
+                else:
+                    vel = _wind_speed(self.ship, np.shape(heading), hs_w, rel, period_w[0],
+                                      wind_w[0], wind_w[1] - judged)
                 return np.where(np.isfinite(vel), np.broadcast_to(vel, np.shape(heading)), 0.0)
             return speed_w
 
         slope_model = getattr(self.ship, 'speed_slope', None)
-        if hs is None or self.fixed_heading is not None or not callable(slope_model):
-            water_speed_slope = None        # (a fixed heading: V is constant, no Newton)
+        if hs is None or self.fixed_heading is not None or not callable(slope_model) \
+                or wind_from is not None:
+            # (a fixed heading: V is constant, no Newton; a slope takes no wind)
+            water_speed_slope = None
         else:
             def water_speed_slope(heading):
                 # (V, ∂V/∂heading) with the same V as water_speed: rel = from − heading.
@@ -533,6 +599,12 @@ def _held_sample(field, x, y, t):
 def _view(arr, shape):
     """Return ``arr`` broadcast to ``shape`` (read it only): itself when it has that shape."""
     return arr if np.shape(arr) == shape else np.broadcast_to(arr, shape)
+
+
+def _wind_speed(ship, shape, *args):
+    """Return ``ship.speed(hs_m, rel, tp_s, U, β)`` with the five arrays of ``shape``."""
+    return np.asarray(ship.speed(*(_to(np.asarray(a, dtype=float), shape) for a in args)),
+                      dtype=float)
 
 
 def _to(arr, shape):

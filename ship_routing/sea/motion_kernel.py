@@ -160,7 +160,8 @@ def _pack_avoidance(sea):
 
 
 def _source(sea):
-    return (sea.ship, sea.waves, sea.currents, sea.land, sea.chart_scale)
+    return (sea.ship, sea.waves, sea.currents, sea.land, sea.chart_scale,
+            getattr(sea, 'wind', None))
 
 
 def packed(sea):
@@ -169,7 +170,8 @@ def packed(sea):
 
     Theirs: Hamilton's continuous model (or it or a constant speed under the
     circular's ``avoid``, :class:`~ship_routing.sea.imo_avoidance.Avoidance`:
-    :func:`made_good` without a current only), no fixed heading, points outside a
+    :func:`made_good` without a current only), no wind (these models take
+    none: a wind model's sea is the numpy path's), no fixed heading, points outside a
     field infeasible, cubic :class:`WaveField` waves, no current or a cubic
     :class:`CurrentField`, a :class:`ScalarField` chart scale or none, land
     masks or none.
@@ -178,7 +180,7 @@ def packed(sea):
     if cached is not None and all(a is b for a, b in zip(cached.source, _source(sea))):
         return cached
     if not ((type(sea.ship) is speed_models.ContinuousWaveModel or _avoiding(sea.ship))
-            and sea.fixed_heading is None
+            and getattr(sea, 'wind', None) is None and sea.fixed_heading is None
             and sea.outside == 'infeasible' and _is_cubic(sea.waves, fields.WaveField)
             and (sea.currents is None or _is_cubic(sea.currents, fields.CurrentField))
             and (sea.chart_scale is None or type(sea.chart_scale) is fields.ScalarField)):

@@ -177,7 +177,7 @@ def is_static(sea):
     if not isinstance(sea, Sea):
         flag = getattr(sea, 'time_dependent', None)
         return False if flag is None else not flag
-    for fld in (sea.waves, sea.currents, sea.chart_scale):
+    for fld in (sea.waves, sea.currents, getattr(sea, 'wind', None), sea.chart_scale):
         if fld is None or _is_hamilton(fld):
             continue
         flag = getattr(fld, 'time_dependent', None)
@@ -214,7 +214,8 @@ def _needs_dense_check(sea):
     if not isinstance(sea, Sea) or sea.land is not None:
         return True
     return not all(f is None or _is_hamilton(f)
-                   for f in (sea.waves, sea.currents, sea.chart_scale))
+                   for f in (sea.waves, sea.currents, getattr(sea, 'wind', None),
+                             sea.chart_scale))
 
 
 def _gauss(quadrature):
