@@ -46,10 +46,11 @@ WORKER_MALLOC = ((-3, 32 * 2 ** 20), (-1, 64 * 2 ** 20))   # M_MMAP_THRESHOLD, M
 @dataclasses.dataclass(frozen=True)
 class SeaFields:
     """
-    The fields one plan needs: ``waves``, ``currents``, ``land``, ``chart_scale``, ``penalty``.
+    The fields one plan needs: waves, currents, land, chart scale, penalty and wind.
 
     Each may be None; ``penalty`` holds the scenario's penalty zones
-    (:class:`~ship_routing.sea.zone_penalty.ZonePenalty`).
+    (:class:`~ship_routing.sea.zone_penalty.ZonePenalty`); ``wind`` a wind
+    field for a ship that takes it.
 
     Scattered to the workers once; a :class:`Job` names it by key.
     """
@@ -59,11 +60,13 @@ class SeaFields:
     land: object = None
     chart_scale: object = None
     penalty: object = None
+    wind: object = None
 
     def sea(self, ship, settings):
         """Return the :class:`~ship_routing.sea.motion.Sea` of these fields (as the pipeline)."""
         return pipeline.build_sea(ship, self.waves, self.currents, self.land,
-                                  settings.min_speed_ms, self.chart_scale, penalty=self.penalty)
+                                  settings.min_speed_ms, self.chart_scale, penalty=self.penalty,
+                                  wind=self.wind)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -108,7 +111,8 @@ def plan_job(fields, job):
                                currents=fields.currents, land=fields.land,
                                departure_time_s=job.departure_time_s,
                                chart_scale=fields.chart_scale, require_waves=False,
-                               penalty=fields.penalty, voyage=job.voyage)
+                               penalty=fields.penalty, voyage=job.voyage,
+                               wind=fields.wind)
     except PlanningError as err:
         return Outcome(job.name, job.departure_time_s, None, str(err), int(err.code),
                        math.nan, 0.0)

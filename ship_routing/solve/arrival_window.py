@@ -43,7 +43,8 @@ def plan(voyage, waves, start_xy, goal_xy, settings, **options):
     if not voyage.window_s > 0.0:
         return result
     sea = pipeline.build_sea(voyage.ship_at(voyage.power_limit_kw), waves,
-                             options.get('currents'), None, 0.0, options.get('chart_scale'))
+                             options.get('currents'), None, 0.0, options.get('chart_scale'),
+                             wind=options.get('wind'))
     return dataclasses.replace(result, route=no_earlier(voyage, sea, result.route))
 
 

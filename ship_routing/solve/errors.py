@@ -28,6 +28,7 @@ class ErrorCode(enum.IntEnum):
     FRAME_MISMATCH = 254
     INVALID_POSE = 255
     NOT_ACTIVE = 256
+    INVALID_WIND_FIELD = 257
 
 
 class PlanningError(ValueError):

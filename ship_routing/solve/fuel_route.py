@@ -72,6 +72,11 @@ class PricedSea(motion.Sea):
 
     def __init__(self, inner, performance, price_kg_per_s, mean_rate_kg_per_s, max_power_kw,
                  wave_period_s=None, avoidance=None):
+        if getattr(inner, 'wind', None) is not None:
+            # Its power table is over Hs and the wave direction only: refused, not ignored.
+            raise ValueError('the joint route-and-speed search does not price wind (the '
+                             "voyage's speeds are scheduled with it on the time-optimal "
+                             'routes)')
         super().__init__(inner.ship, waves=inner.waves, currents=inner.currents,
                          land=inner.land, min_speed_ms=inner.min_speed_ms,
                          fixed_heading=inner.fixed_heading, outside=inner.outside,

@@ -216,7 +216,7 @@ def plan_voyage(voyage, waves, start_xy, goal_xy, settings, **options):
         raise PlanningError(ErrorCode.NO_VALID_PATH, f'ship refused: {err}') from None
     fast = pipeline.plan(ship, waves, start_xy, goal_xy, settings, **options)
     sea = pipeline.build_sea(ship, waves, options.get('currents'), None, 0.0,
-                             options.get('chart_scale'))
+                             options.get('chart_scale'), wind=options.get('wind'))
     try:
         first = schedule_route(voyage, sea, fast.route)
     except ValueError as err:

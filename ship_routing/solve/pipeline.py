@@ -174,28 +174,30 @@ class CancellableSea(motion.Sea):
 
 
 def build_sea(ship, waves, currents=None, land=None, min_speed_ms=0.0, chart_scale=None,
-              cancel=None, penalty=None):
+              cancel=None, penalty=None, wind=None):
     """
     Return the :class:`~ship_routing.sea.motion.Sea` of the fields.
 
     The Sea itself holds a forecast's first and last slabs outside its times
     (persistence) and treats points outside a field's box as not navigable.
     With ``cancel`` (a callable), a :class:`CancellableSea`; ``penalty`` zones
-    crossed at a price (:class:`~ship_routing.sea.zone_penalty.ZonePenalty`).
+    crossed at a price (:class:`~ship_routing.sea.zone_penalty.ZonePenalty`); ``wind`` a
+    wind field for a ship model that uses it (``uses_wind``), or None.
     """
     kwargs = {'waves': waves, 'currents': currents, 'land': land,
               'min_speed_ms': min_speed_ms, 'outside': 'infeasible', 'chart_scale': chart_scale,
-              'penalty': penalty}
+              'penalty': penalty, 'wind': wind}
     if cancel is None:
         return motion.Sea(ship, **kwargs)
     return CancellableSea(ship, cancel=cancel, **kwargs)
 
 
-def _end_point(name, xy, waves, currents, land, max_hs_m, t):
+def _end_point(name, xy, waves, currents, land, max_hs_m, t, wind=None):
     outside = ErrorCode.START_OUTSIDE_MAP if name == 'start' else ErrorCode.GOAL_OUTSIDE_MAP
     occupied = ErrorCode.START_OCCUPIED if name == 'start' else ErrorCode.GOAL_OCCUPIED
     x, y = xy
-    for label, field in (('wave_field', waves), ('current_field', currents)):
+    for label, field in (('wave_field', waves), ('current_field', currents),
+                         ('wind_field', wind)):
         if field is not None and hasattr(field, 'contains') and not bool(field.contains(x, y)):
             raise PlanningError(outside, f'{name} ({x:.1f}, {y:.1f}) m is outside the '
                                 f'{label} [{field.x[0]:.1f}, {field.x[-1]:.1f}] x '
@@ -220,10 +222,10 @@ def _end_point(name, xy, waves, currents, land, max_hs_m, t):
 TOLERANCE_POINTS = 64
 
 
-def _navigable_ends(x, y, waves, currents, land, max_hs_m, t):
+def _navigable_ends(x, y, waves, currents, land, max_hs_m, t, wind=None):
     """Return a mask: True where an end point at (x, y) passes :func:`check_end_points`."""
     ok = np.ones(np.shape(x), dtype=bool)
-    for field in (waves, currents):
+    for field in (waves, currents, wind):
         if field is not None and hasattr(field, 'contains'):
             ok &= np.asarray(field.contains(x, y), dtype=bool)
     if land is not None:
@@ -240,7 +242,7 @@ def _navigable_ends(x, y, waves, currents, land, max_hs_m, t):
 
 
 def nearest_goal(goal_xy, tolerance_m, waves, currents=None, land=None, max_hs_m=math.inf,
-                 departure_time_s=0.0):
+                 departure_time_s=0.0, wind=None):
     """
     Return ``(xy, moved_m)``: the goal, or the nearest navigable goal within ``tolerance_m``.
 
@@ -254,7 +256,7 @@ def nearest_goal(goal_xy, tolerance_m, waves, currents=None, land=None, max_hs_m
     """
     goal = np.asarray(goal_xy, dtype=float)
     try:
-        _end_point('goal', goal, waves, currents, land, max_hs_m, departure_time_s)
+        _end_point('goal', goal, waves, currents, land, max_hs_m, departure_time_s, wind)
         return (float(goal[0]), float(goal[1])), 0.0
     except PlanningError as err:
         tolerance_m = float(tolerance_m)
@@ -264,7 +266,7 @@ def nearest_goal(goal_xy, tolerance_m, waves, currents=None, land=None, max_hs_m
     offsets = np.linspace(-tolerance_m, tolerance_m, 2 * TOLERANCE_POINTS + 1)
     gx, gy = np.meshgrid(goal[0] + offsets, goal[1] + offsets)
     cx, cy = [gx.ravel()], [gy.ravel()]
-    boxes = [f for f in (waves, currents) if f is not None and hasattr(f, 'x')]
+    boxes = [f for f in (waves, currents, wind) if f is not None and hasattr(f, 'x')]
     if boxes:
         # The nearest point of the fields' box (a goal just outside it).
         lo_x, hi_x = max(f.x[0] for f in boxes), min(f.x[-1] for f in boxes)
@@ -276,7 +278,7 @@ def nearest_goal(goal_xy, tolerance_m, waves, currents=None, land=None, max_hs_m
     distance = np.hypot(x - goal[0], y - goal[1])
     near = distance <= tolerance_m
     x, y, distance = x[near], y[near], distance[near]
-    ok = _navigable_ends(x, y, waves, currents, land, max_hs_m, departure_time_s)
+    ok = _navigable_ends(x, y, waves, currents, land, max_hs_m, departure_time_s, wind)
     if not ok.any():
         raise PlanningError(first.code, f'{first}; no navigable goal within the tolerance '
                             f'{tolerance_m:.6g} m') from None
@@ -285,7 +287,7 @@ def nearest_goal(goal_xy, tolerance_m, waves, currents=None, land=None, max_hs_m
 
 
 def check_end_points(start_xy, goal_xy, waves, currents=None, land=None,
-                     max_hs_m=math.inf, departure_time_s=0.0, require_waves=True):
+                     max_hs_m=math.inf, departure_time_s=0.0, require_waves=True, wind=None):
     """
     Raise PlanningError if the start or goal is outside the fields or not navigable.
 
@@ -296,8 +298,8 @@ def check_end_points(start_xy, goal_xy, waves, currents=None, land=None,
     """
     if waves is None and require_waves:
         raise PlanningError(ErrorCode.NO_WAVE_FIELD, 'no wave_field received yet')
-    _end_point('start', start_xy, waves, currents, land, max_hs_m, departure_time_s)
-    _end_point('goal', goal_xy, waves, currents, land, max_hs_m, departure_time_s)
+    _end_point('start', start_xy, waves, currents, land, max_hs_m, departure_time_s, wind)
+    _end_point('goal', goal_xy, waves, currents, land, max_hs_m, departure_time_s, wind)
     if np.allclose(start_xy, goal_xy, rtol=0.0, atol=1e-6):
         raise PlanningError(ErrorCode.NO_VALID_PATH, f'goal {tuple(goal_xy)} equals the start')
 
@@ -392,7 +394,7 @@ def check_hazard_end_points(start_xy, goal_xy, hazards):
 def plan(ship, waves, start_xy, goal_xy, settings, currents=None, land=None,
          departure_time_s=0.0, chart_scale=None, cancel=None, require_waves=True,
          initial_xy=None, global_search=True, hazards=None, penalty=None, voyage=None,
-         medium=None):
+         medium=None, wind=None):
     """
     Plan a route: check the end points, apply the limits, search and polish, keep the best.
 
@@ -420,7 +422,9 @@ def plan(ship, waves, start_xy, goal_xy, settings, currents=None, land=None,
     the speeds are scheduled for fuel and time alone).  ``medium`` (a
     callable of the built :class:`~ship_routing.sea.motion.Sea`) replaces the
     medium every solver prices, e.g. :class:`~ship_routing.solve.fuel_route.PricedSea`
-    (fuel + λ·time at the best speed).
+    (fuel + λ·time at the best speed).  ``wind`` a wind field (on the same
+    clock) for a ship model that uses it (``uses_wind``: a ship file's power
+    setting with a wind model); any other ship with wind is refused.
     Raises :class:`PlanningError` with the code of SPEC §6 when the request
     cannot be planned; returns a :class:`Plan` whose route may still be
     unconverged (the caller warns).
@@ -431,7 +435,7 @@ def plan(ship, waves, start_xy, goal_xy, settings, currents=None, land=None,
             voyage, waves, start_xy, goal_xy, settings, currents=currents, land=land,
             departure_time_s=departure_time_s, chart_scale=chart_scale, cancel=cancel,
             require_waves=require_waves, initial_xy=initial_xy, global_search=global_search,
-            hazards=hazards, penalty=penalty)
+            hazards=hazards, penalty=penalty, wind=wind)
     began = time.perf_counter()
     if hazards is not None:
         check_hazard_end_points(start_xy, goal_xy, hazards)
@@ -439,14 +443,17 @@ def plan(ship, waves, start_xy, goal_xy, settings, currents=None, land=None,
     # The end points are judged on the sea as given, so that a height over the limit
     # is reported as such (not as the missing data the limit turns it into).
     check_end_points(start_xy, goal_xy, waves, currents, land, settings.max_hs_m,
-                     departure_time_s, require_waves)
+                     departure_time_s, require_waves, wind)
     if math.isfinite(settings.max_hs_m) and isinstance(waves, fields.WaveField):
         waves = limit_wave_height(waves, settings.max_hs_m)
     if penalty is not None and settings.method != 'fast':
         raise PlanningError(ErrorCode.NO_VALID_PATH, 'penalty zones are priced by solver '
                             f"method 'fast' only, got method {settings.method!r}")
-    sea = build_sea(ship, waves, currents, land, settings.min_speed_ms, chart_scale, cancel,
-                    penalty)
+    try:
+        sea = build_sea(ship, waves, currents, land, settings.min_speed_ms, chart_scale, cancel,
+                        penalty, wind)
+    except ValueError as err:
+        raise PlanningError(ErrorCode.NO_VALID_PATH, f'sea refused: {err}') from None
     if medium is not None:
         sea = medium(sea)
     kwargs = {'case': settings.case, 'spacing_m': settings.spacing_m,
@@ -505,7 +512,7 @@ def plan(ship, waves, start_xy, goal_xy, settings, currents=None, land=None,
         raise PlanningError(ErrorCode.NO_VALID_PATH, why, route=route)
     held = any('outlasts' in w for w in route.warnings) or any(
         f is not None and len(getattr(f, 't', ())) > 1
-        and departure_time_s + route.travel_time_s > f.t[-1] for f in (waves, currents))
+        and departure_time_s + route.travel_time_s > f.t[-1] for f in (waves, currents, wind))
     return Plan(route=route, great_circle=great_circle, start=start, fales_time_s=fales_time,
                 fales_note=note, solve_s=time.perf_counter() - began, held_forecast=held)
 

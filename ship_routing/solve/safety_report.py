@@ -231,7 +231,7 @@ def batch_safety(events, rules, costs):
 
 
 def plan_values(ship, waves, route, rules, currents=None, land=None, min_speed_ms=0.0,
-                chart_scale=None, penalty=None):
+                chart_scale=None, penalty=None, wind=None):
     """
     Return :func:`diagnostic_values` of a route planned by the pipeline from these fields.
 
@@ -241,6 +241,6 @@ def plan_values(ship, waves, route, rules, currents=None, land=None, min_speed_m
     if rules is None:
         return {**diagnostic_values((), None), **zones}
     from ship_routing.solve import pipeline
-    sea = pipeline.build_sea(ship, waves, currents, land, min_speed_ms, chart_scale)
+    sea = pipeline.build_sea(ship, waves, currents, land, min_speed_ms, chart_scale, wind=wind)
     return {**diagnostic_values(route_events(sea, route, rules), rules,
                                 getattr(waves, 'tp', None) is not None), **zones}

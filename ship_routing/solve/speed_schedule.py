@@ -100,7 +100,8 @@ class LegSea:
     (m/s, the current along and across the leg), ``scale`` the chart's k
     (1 without one), ``ok`` False where no data (NaN Hs or current),
     ``tp`` the waves' own period (s; NaN where the field has none: for the
-    IMO avoid rules, not the power).
+    IMO avoid rules, not the power); ``wind_speed`` (m/s) and ``wind_from``
+    (chart yaw the true wind comes from) of the sea's wind, None without one.
     """
 
     s_m: np.ndarray
@@ -114,6 +115,8 @@ class LegSea:
     scale: np.ndarray
     ok: np.ndarray
     tp: np.ndarray = None
+    wind_speed: np.ndarray = None
+    wind_from: np.ndarray = None
 
 
 @dataclasses.dataclass(frozen=True)
@@ -185,7 +188,9 @@ class SeaSample:
     direction, ``wave_from`` the direction they come from (NaN where not
     defined), ``tp`` the forecast's period (NaN without one), ``c_par`` /
     ``c_perp`` the current along and across the track, ``scale`` the chart's
-    scale factor (1 where not ``ok``), ``ok`` where every field has data.
+    scale factor (1 where not ``ok``), ``ok`` where every field has data;
+    ``wind_speed`` (m/s) and ``wind_from`` (chart yaw the wind comes from) of
+    the sea's wind (0 where not ``ok``), None without one.
     """
 
     hs: np.ndarray
@@ -196,6 +201,8 @@ class SeaSample:
     c_perp: np.ndarray
     scale: np.ndarray
     ok: np.ndarray
+    wind_speed: np.ndarray = None
+    wind_from: np.ndarray = None
 
 
 def sample_sea(sea, x, y, t, track, ok):
@@ -237,13 +244,23 @@ def sample_sea(sea, x, y, t, track, ok):
         cos_t, sin_t = np.cos(track), np.sin(track)
         c_par = u * cos_t + v * sin_t
         c_perp = -u * sin_t + v * cos_t
+    wind_speed = wind_from = None
+    if getattr(sea, 'wind', None) is not None:
+        w = _sample(sea.wind, x, y, t)
+        u = np.broadcast_to(np.asarray(w.u, dtype=float), shape)
+        v = np.broadcast_to(np.asarray(w.v, dtype=float), shape)
+        good = np.isfinite(u) & np.isfinite(v)
+        ok &= good
+        u, v = np.where(good, u, 0.0), np.where(good, v, 0.0)
+        wind_speed, wind_from = np.hypot(u, v), np.arctan2(-v, -u)
     scale = np.ones(shape)
     if sea.chart_scale is not None:
         scale = np.broadcast_to(np.asarray(sea.chart_scale.sample(x, y), dtype=float), shape)
         ok &= np.isfinite(scale) & (scale > 0.0)
         scale = np.where(ok, scale, 1.0)
     return SeaSample(hs=hs, defined=defined, wave_from=wave_from, tp=tp, c_par=c_par,
-                     c_perp=c_perp, scale=scale, ok=ok)
+                     c_perp=c_perp, scale=scale, ok=ok, wind_speed=wind_speed,
+                     wind_from=wind_from)
 
 
 def leg_sea(sea, xy, node_times_s, quadrature=DEFAULT_QUADRATURE):
@@ -265,7 +282,7 @@ def leg_sea(sea, xy, node_times_s, quadrature=DEFAULT_QUADRATURE):
     at = sample_sea(sea, x, y, t, track[:, None], np.ones(x.shape, dtype=bool))
     return LegSea(s_m=s_m, track=track, frac=frac, weights=weights, hs=at.hs,
                   wave_from=at.wave_from, c_par=at.c_par, c_perp=at.c_perp, scale=at.scale,
-                  ok=at.ok, tp=at.tp)
+                  ok=at.ok, tp=at.tp, wind_speed=at.wind_speed, wind_from=at.wind_from)
 
 
 class _Legs:
@@ -328,8 +345,9 @@ class _Legs:
         """Return the brake power P (kW; N × q) at every node at water speeds v (N,)."""
         lg = self.legs
         rel = self.rel(v)
+        wind = () if lg.wind_speed is None else (lg.wind_speed, lg.wind_from - self.heading(v))
         return np.asarray(self.perf.power_kw(np.broadcast_to(v[:, None], lg.hs.shape), lg.hs,
-                                             rel, self.tp), dtype=float)
+                                             rel, self.tp, *wind), dtype=float)
 
     def price(self, v, lam):
         """Return (J, time, fuel, mean power) per leg at water speeds v (N,), λ (kg/s)."""
@@ -402,7 +420,9 @@ class _Legs:
             lg, s_m=lg.s_m[index], track=lg.track[index], hs=lg.hs[index],
             wave_from=lg.wave_from[index], c_par=lg.c_par[index], c_perp=lg.c_perp[index],
             scale=lg.scale[index], ok=lg.ok[index],
-            tp=None if lg.tp is None else lg.tp[index])
+            tp=None if lg.tp is None else lg.tp[index],
+            wind_speed=None if lg.wind_speed is None else lg.wind_speed[index],
+            wind_from=None if lg.wind_from is None else lg.wind_from[index])
         out = _Legs(self.perf, sub, self.tp, self.max_power_kw, self.avoidance)
         out.a, out.b = self.a[index], self.b[index]
         return out
@@ -655,7 +675,8 @@ def _adjoint(legs, sea, xy, when, q, wave_period_s, max_power_kw, v, avoidance=N
 
 
 def _time_dependent(sea):
-    return any(_times(f) is not None for f in (sea.waves, sea.currents))
+    fields = (sea.waves, sea.currents, getattr(sea, 'wind', None))
+    return any(_times(f) is not None for f in fields)
 
 
 def _solve(legs, objective, lam_fixed, required_s, lo, hi, ok, guess=None):
