@@ -86,6 +86,7 @@ def _load(args, waves=None, member=None):
     from ship_routing.files import scenario as scn
     return scn.load_scenario(args.scenario, waves=waves or getattr(args, 'waves', None),
                              currents=getattr(args, 'currents', None),
+                             wind=getattr(args, 'wind', None),
                              land=getattr(args, 'land', None),
                              member=member if waves else None,
                              sea_over_land_cells=getattr(args, 'sea_over_land_cells', None))
@@ -132,7 +133,8 @@ def fields_of(sc, shift_s=0.0):
             return field
         return pipeline.shift_times(field, shift_s)
     return batch.SeaFields(waves=shifted(sc.waves), currents=shifted(sc.currents),
-                           land=sc.land, chart_scale=sc.chart_scale, penalty=sc.penalty)
+                           land=sc.land, chart_scale=sc.chart_scale, penalty=sc.penalty,
+                           wind=shifted(sc.wind))
 
 
 def route_safety(rules, fields, ship, settings, route):
@@ -166,7 +168,7 @@ def _own_warnings(sc):
 def _outside_forecast(sc, departures_s, label):
     """Return a warning when departures lie outside a forecast's valid times, else None."""
     out = []
-    for role, field in (('waves', sc.waves), ('currents', sc.currents)):
+    for role, field in (('waves', sc.waves), ('currents', sc.currents), ('wind', sc.wind)):
         times = getattr(field, 't', None)
         if times is None or len(times) < 2:
             continue
@@ -229,7 +231,7 @@ def _add_run_options(parser):
 
 
 def _add_forecast_options(parser, waves=True):
-    """Add ``--waves``, ``--currents``, ``--land``, ``--sea-over-land-cells`` (as ``plan``)."""
+    """Add ``--waves``, ``--currents``, ``--wind``, ``--land``, ``--sea-over-land-cells``."""
     if waves:
         parser.add_argument('--waves', metavar='FILE',
                             help='a wave forecast (GRIB2 or NetCDF, told by its content) '
@@ -237,6 +239,9 @@ def _add_forecast_options(parser, waves=True):
     parser.add_argument('--currents', metavar='FILE',
                         help='a current forecast (NetCDF or GRIB2, told by its content) '
                              "replacing the scenario's sea.currents")
+    parser.add_argument('--wind', metavar='FILE',
+                        help='a 10 m wind forecast (GRIB2 or NetCDF u10/v10, told by its '
+                             "content) replacing the scenario's sea.wind")
     parser.add_argument('--land', choices=('builtin', 'none'),
                         help='builtin: the shipped coastline (the default of a scenario); '
                              'none: no land')

@@ -356,7 +356,8 @@ def cmd_plan(args, out):
         export.route_format(path)
     from ship_routing.files import objectives
     sc = scn.load_scenario(args.scenario, waves=args.waves, currents=args.currents,
-                           land=args.land, sea_over_land_cells=args.sea_over_land_cells)
+                           land=args.land, sea_over_land_cells=args.sea_over_land_cells,
+                           wind=args.wind)
     sc = objectives.with_objective(sc, args.objective, args.arrive_by, args.eta_window)
     plot_time = None
     if args.plot_time is not None:
@@ -874,6 +875,10 @@ def _add_plan_parser(sub):
                       help='a current forecast, NetCDF (Copernicus Marine uo/vo, HYCOM '
                            'water_u/water_v) or GRIB2 (ECMWF sve/svn), told by its content, '
                            "replacing the scenario's sea.currents")
+    plan.add_argument('--wind', metavar='FILE',
+                      help='a 10 m wind forecast, GRIB2 (NOAA GFS, ECMWF 10u/10v) or NetCDF '
+                           "(ERA5 u10/v10), told by its content, replacing the scenario's "
+                           'sea.wind (needs a ship file with a wind model)')
     plan.add_argument('--land', choices=('builtin', 'none'),
                       help='builtin: the shipped coastline (the default of a scenario); '
                            'none: no land')

@@ -78,6 +78,10 @@ def build_voyage(args):
     if args.truth and (args.truth_waves or args.truth_currents):
         raise ValueError('give --truth or --truth-waves/--truth-currents, not both')
     sc = scn.load_scenario(args.scenario)
+    if sc.wind is not None:
+        # The voyage's replanning and its simulated ship carry waves and currents only.
+        raise ValueError('sea.wind is not simulated by ship-routing voyage (waves and currents '
+                         'only), got sea.wind in %s: use ship-routing plan' % args.scenario)
     if args.truth:
         truth = scn.load_scenario(args.truth)
         _same_chart(sc, truth, '--truth %s' % args.truth)

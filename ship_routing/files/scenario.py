@@ -47,6 +47,10 @@ Layout (optional keys show their defaults)::
         {type: band, drift_kn, half_width_nm, lat, lon, set_deg,
          profile: triangular}       # a Fales band through (lat, lon), flowing set_deg
         {type: shear, shear_kn_per_nm, y0_nm: 0, u0_kn: 0}  # u along chart x (SPEC §4.4)
+      wind: none                    # or one of (only with a ship file whose ship has wind:)
+        {type: uniform, speed_kn, from_deg}  # the true wind at 10 m, FROM °T
+        {type: grib, path: FILE}    # a GRIB2 10 m wind forecast (GFS, ECMWF 10u/10v)
+        {type: netcdf, path: FILE}  # a NetCDF one (ERA5 u10/v10, CF eastward_wind)
       sea_over_land_cells: 3        # forecasts carried over their cells without data
                                     # next to the sea, up to this many cells (0: off)
     land: builtin                   # the shipped coastline (global-land-mask), or none
@@ -79,7 +83,7 @@ Layout (optional keys show their defaults)::
       spacing_nm: 60                # station spacing D
       method: fast                  # fast (global search + corridor), newton, relaxation
 
-**Placing the seas on the chart.**  ``uniform`` waves and currents are
+**Placing the seas on the chart.**  ``uniform`` waves, currents and wind are
 uniform on the *earth*: the same true direction everywhere, turned into
 chart axes by the meridian convergence at each point
 (:meth:`~ship_routing.geo.chart.LambertChart.rotate_to_chart`), the toward-vector
@@ -98,7 +102,7 @@ Each is read (:mod:`ship_routing.files.forecast`) for the route's box
 (:func:`~ship_routing.files.forecast.route_box`, ``FORECAST_MARGIN_DEG``)
 onto the scenario's chart.  Both forecasts share ONE clock: the wave
 forecast's reference time (the current forecast's first valid time
-without waves); the currents are shifted onto it
+without waves, else the wind's); the currents and the wind are shifted onto it
 (:func:`~ship_routing.solve.pipeline.shift_times`) and the departure becomes
 ``departure_time_s`` on it.  A departure outside the forecast's valid times
 is allowed: the Sea holds the nearest slab, and the notes say so.
@@ -149,7 +153,7 @@ from ship_routing.sea import depth
 from ship_routing.sea import hazards as hazard_masks
 from ship_routing.sea import sea_over_land
 from ship_routing.sea.fields import (BandCurrent, CurrentSample, LandMask, ShearCurrent,
-                                     WaveField, WaveSample)
+                                     WaveField, WaveSample, WindSample)
 from ship_routing.sea.motion import Sea
 from ship_routing.sea.speed_models import (ConstantSpeed, ContinuousWaveModel, JamesSectors,
                                            NAMED_COEFFICIENTS)
@@ -159,6 +163,9 @@ import yaml
 SHIP_MODELS = ('james', *sorted(NAMED_COEFFICIENTS), 'continuous', 'constant')
 WAVE_TYPES = ('none', 'uniform', 'hamilton', 'grib', 'netcdf')
 CURRENT_TYPES = ('none', 'uniform', 'band', 'shear', 'netcdf', 'grib')
+WIND_TYPES = ('none', 'uniform', 'grib', 'netcdf')
+#: The sea components, in the order their forecast files are read.
+ROLES = ('waves', 'currents', 'wind')
 #: The forecast file formats a sea component may name, and their words.
 FILE_TYPES = {'grib': 'GRIB', 'netcdf': 'NetCDF'}
 METHODS = ('fast', 'newton', 'relaxation')
@@ -241,6 +248,29 @@ class TrueUniformCurrent:
         u, v = self.chart.rotate_to_chart(self._east, self._north, lat, lon)
         return CurrentSample(np.broadcast_to(u, x.shape).copy(),
                              np.broadcast_to(v, x.shape).copy())
+
+
+class TrueUniformWind:
+    """A true wind of ``speed_ms`` from ``from_deg`` true everywhere on the earth."""
+
+    def __init__(self, chart, speed_ms, from_deg):
+        self.chart = chart
+        self.speed_ms = float(speed_ms)
+        self.from_deg = float(from_deg)
+        toward = math.radians(self.from_deg + 180.0)
+        self._east = self.speed_ms * math.sin(toward)
+        self._north = self.speed_ms * math.cos(toward)
+
+    def __repr__(self):
+        return f'TrueUniformWind(speed_ms={self.speed_ms!r}, from_deg={self.from_deg!r})'
+
+    def sample(self, x, y, t=0.0):
+        """Return the :class:`~ship_routing.sea.fields.WindSample` at chart (x, y)."""
+        x, y = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
+        lat, lon = self.chart.to_geographic(x, y)
+        u, v = self.chart.rotate_to_chart(self._east, self._north, lat, lon)
+        return WindSample(np.broadcast_to(u, x.shape).copy(),
+                          np.broadcast_to(v, x.shape).copy())
 
 
 class PlacedPattern:
@@ -331,11 +361,11 @@ class Scenario:
 
     ``start``, ``goal`` (lat, lon) degrees; ``departure_utc`` aware UTC
     datetime; ``chart`` a :class:`~ship_routing.geo.chart.LambertChart`; ``ship``
-    a speed model; ``waves``, ``currents`` objects with ``sample`` (or None);
+    a speed model; ``waves``, ``currents``, ``wind`` objects with ``sample`` (or None);
     ``min_speed_ms``; ``case``, ``spacing_m``, ``method`` for
     :func:`ship_routing.solve.planner.plan_route`; ``land_source``
     ('builtin' or 'none'); ``forecasts`` the files read, as
-    ``(role, Forecast)`` pairs (role 'waves' or 'currents'); ``reference_utc``
+    ``(role, Forecast)`` pairs (role 'waves', 'currents' or 'wind'); ``reference_utc``
     the forecasts' common clock (None without files); ``notes`` what the
     readers say about the files; ``forecast_warnings`` a departure outside
     a forecast's valid times; ``opened`` LandMasks of the cells the
@@ -368,6 +398,7 @@ class Scenario:
     required_depth_m: float = math.nan
     voyage: object = None
     safety: object = None
+    wind: object = None
 
     @property
     def start_xy(self):
@@ -460,7 +491,7 @@ class Scenario:
         """
         k = self.chart_scale
         x0, x1, y0, y1 = float(k.x[0]), float(k.x[-1]), float(k.y[0]), float(k.y[-1])
-        for field in (self.waves, self.currents):
+        for field in (self.waves, self.currents, self.wind):
             if hasattr(field, 'x') and hasattr(field, 'contains'):
                 x0, x1 = max(x0, float(field.x[0])), min(x1, float(field.x[-1]))
                 y0, y1 = max(y0, float(field.y[0])), min(y1, float(field.y[-1]))
@@ -552,7 +583,7 @@ class Scenario:
         """
         return Sea(self.ship, waves=self.waves, currents=self.currents, land=self.land,
                    min_speed_ms=self.min_speed_ms, chart_scale=self.chart_scale,
-                   penalty=self.penalty)
+                   penalty=self.penalty, wind=self.wind)
 
     @functools.cached_property
     def chart_scale(self):
@@ -593,7 +624,7 @@ class Scenario:
                                    land=self.land, departure_time_s=self.departure_time_s,
                                    chart_scale=self.chart_scale, cancel=cancel,
                                    require_waves=False, penalty=self.penalty,
-                                   voyage=self.voyage)
+                                   voyage=self.voyage, wind=self.wind)
         except PlanningError as err:
             if err.code == ErrorCode.NO_VALID_PATH and err.route is not None:
                 return err.route
@@ -651,16 +682,16 @@ class Scenario:
 
 
 def load_scenario(path, waves=None, currents=None, land=None, member=None,
-                  sea_over_land_cells=None):
+                  sea_over_land_cells=None, wind=None):
     """
     Read a YAML scenario file and return its :class:`Scenario` (ValueError on bad content).
 
-    ``waves`` and ``currents`` (GRIB or NetCDF files, told by their content),
-    paths relative to the working directory, replace ``sea.waves`` and
-    ``sea.currents``; ``member`` chooses one member of the ``waves`` file;
+    ``waves``, ``currents`` and ``wind`` (GRIB or NetCDF files, told by their
+    content), paths relative to the working directory, replace ``sea.waves``,
+    ``sea.currents`` and ``sea.wind``; ``member`` chooses one member of the ``waves`` file;
     ``land`` ('builtin' or 'none') replaces ``land``; ``sea_over_land_cells``
     replaces ``sea.sea_over_land_cells`` (the command line's ``--waves``,
-    ``--currents``, ``--land``, ``--sea-over-land-cells``).
+    ``--currents``, ``--wind``, ``--land``, ``--sea-over-land-cells``).
     """
     try:
         with open(path, encoding='utf-8') as handle:
@@ -672,7 +703,7 @@ def load_scenario(path, waves=None, currents=None, land=None, member=None,
                          % (os.fspath(path), exc)) from None
     default_name = os.path.splitext(os.path.basename(os.fspath(path)))[0]
     fill = sea_over_land_cells is not None
-    if isinstance(data, dict) and (waves or currents or land or fill):
+    if isinstance(data, dict) and (waves or currents or wind or land or fill):
         data = dict(data)
         sea = data.get('sea', {})
         sea = dict(sea) if isinstance(sea, dict) else sea
@@ -682,9 +713,11 @@ def load_scenario(path, waves=None, currents=None, land=None, member=None,
                 sea['waves']['member'] = member
         if currents:
             sea['currents'] = _file_entry(currents)
+        if wind:
+            sea['wind'] = _file_entry(wind)
         if fill and isinstance(sea, dict):
             sea[SEA_OVER_LAND] = sea_over_land_cells
-        if waves or currents or fill:
+        if waves or currents or wind or fill:
             data['sea'] = sea
         if land:
             data['land'] = land
@@ -723,7 +756,7 @@ def scenario_from_dict(data, default_name='scenario', source='<dict>', base_dir=
     else:
         ship, min_speed_ms = _ship(top.get('ship'))
     window = objective_keys.eta_window(top.get('eta_window'), top.get('arrive_by'))
-    sea = _Mapping(top.get('sea', {}), 'sea', optional=('waves', 'currents', SEA_OVER_LAND))
+    sea = _Mapping(top.get('sea', {}), 'sea', optional=ROLES + (SEA_OVER_LAND,))
     fill_cells = sea_over_land.check_cells(
         sea.get(SEA_OVER_LAND, sea_over_land.DEFAULT_CELLS), sea.key(SEA_OVER_LAND))
     start_xy = chart.to_chart(*start)
@@ -732,13 +765,16 @@ def scenario_from_dict(data, default_name='scenario', source='<dict>', base_dir=
     files = _forecast_files(sea, base_dir)
     waves = _waves(sea.get('waves', 'none'), chart, start_xy, goal_xy)
     currents = _currents(sea.get('currents', 'none'), chart)
+    wind = _wind(sea.get('wind', 'none'), chart)
     forecasts, reference, notes, held, opened = _read_forecasts(files, chart, start, goal,
                                                                 departure, fill_cells)
     for role, fc in forecasts:
         if role == 'waves':
             waves = fc.field
-        else:
+        elif role == 'currents':
             currents = fc.field
+        else:
+            wind = fc.field
     if performance is not None:
         # The voyage's wave period: the key's, else the forecast's own (issue #20 item 4).
         departure_s = 0.0 if reference is None else (departure - reference).total_seconds()
@@ -755,6 +791,7 @@ def scenario_from_dict(data, default_name='scenario', source='<dict>', base_dir=
                                    top.get('objective'), window[1],
                                    top.get('cost'), departure, earliest=window[0])
     ship, safety = _safety(top.get('safety', {}), top.get('ship'), ship)
+    _check_wind(sea.get('wind', 'none'), wind, ship, data.get('ship'))
     if voyage is not None and safety is not None and safety.avoided:
         voyage = replace(voyage, safety=safety)     # its schedule keeps out too
     zones = _zones(top.get('zones', []), base_dir)
@@ -762,10 +799,14 @@ def scenario_from_dict(data, default_name='scenario', source='<dict>', base_dir=
     _check_period(safety, waves)
     if reference is not None:
         for role, fc in forecasts:
-            if role == 'currents':
+            if role in ('currents', 'wind'):
                 from ship_routing.solve import pipeline
-                currents = pipeline.shift_times(
+                shifted = pipeline.shift_times(
                     fc.field, (fc.reference_utc - reference).total_seconds())
+                if role == 'currents':
+                    currents = shifted
+                else:
+                    wind = shifted
     solver = _Mapping(top.get('solver', {}), 'solver',
                       optional=('case', 'spacing_nm', 'method'))
     case = solver.get('case', 2)
@@ -781,7 +822,7 @@ def scenario_from_dict(data, default_name='scenario', source='<dict>', base_dir=
                     land_source=land_source, forecasts=tuple(forecasts), opened=opened,
                     reference_utc=reference, notes=tuple(notes),
                     forecast_warnings=tuple(held), zones=zones, bathymetry=bathymetry,
-                    required_depth_m=required, voyage=voyage, safety=safety)
+                    required_depth_m=required, voyage=voyage, safety=safety, wind=wind)
 
 
 def _path(value, key, base_dir, what):
@@ -964,11 +1005,12 @@ def _forecast_files(sea, base_dir):
     int or None.
     """
     files = {}
-    for role in ('waves', 'currents'):
+    for role in ROLES:
         value = sea.get(role)
         if not (isinstance(value, dict) and value.get('type') in FILE_TYPES):
             continue
-        entry = _Mapping(value, 'sea.' + role, required=('type', 'path'), optional=('member',))
+        entry = _Mapping(value, 'sea.' + role, required=('type', 'path'),
+                         optional=() if role == 'wind' else ('member',))
         kind = entry.get('type')
         path = entry.get('path')
         if not isinstance(path, str) or not path.strip():
@@ -1003,11 +1045,16 @@ def _read_forecast(role, path, chart, route, member, fill_cells):
     ``opened`` a LandMask, or None when nothing was filled.  Read through the
     forecast cache (:mod:`~ship_routing.files.forecast_cache`): a later plan
     of the same file on the same chart and route maps the stored result,
-    splines fitted, instead of reading the file again.
+    splines fitted, instead of reading the file again.  ``role`` 'waves',
+    'currents' or 'wind' (:func:`ship_routing.files.wind.read_wind`).
     """
     from ship_routing.files import forecast_cache
 
     def read():
+        if role == 'wind':
+            from ship_routing.files.wind import read_wind
+            # Wind blows over land too: no sea-over-land fill (cells without data stay out).
+            return read_wind(path, chart, route=route, margin_deg=FORECAST_MARGIN_DEG), None
         if role == 'waves':
             # Filled while read: one wave field built, not two (fill_forecast's result).
             fc = forecast.read_waves(path, chart, route=route, margin_deg=FORECAST_MARGIN_DEG,
@@ -1036,16 +1083,17 @@ def _read_forecasts(files, chart, start, goal, departure, fill_cells=0):
     Read the forecast files onto the chart for the route's box, on one clock.
 
     Return ``(forecasts, reference_utc, notes, warnings)``: ``(role, Forecast)``
-    pairs (each carried ``fill_cells`` over its cells without data,
-    :func:`fill_forecast`), the common reference (the waves' reference time,
-    else the currents' first valid time; None without files), the readers'
-    notes and a warning per forecast the departure lies outside of.
+    pairs (waves and currents each carried ``fill_cells`` over its cells
+    without data, :func:`fill_forecast`; the wind as read), the common
+    reference (the waves' reference time, else the currents', else the
+    wind's; None without files), the readers' notes and a warning per
+    forecast the departure lies outside of.
     """
     route = (*start, *goal)
     forecasts, notes, warnings, reference = [], [], [], None
     filled, opened = [], []
     fill_cells = sea_over_land.check_cells(fill_cells)
-    for role in ('waves', 'currents'):
+    for role in ROLES:
         if role in files:
             fc, cells = _read_forecast(role, _checked_path(role, files[role]), chart, route,
                                        files[role][2], fill_cells)
@@ -1242,6 +1290,44 @@ def _waves(value, chart, start_xy, goal_xy):
     yaw = math.atan2(goal_xy[1] - start_xy[1], goal_xy[0] - start_xy[0])
     from ship_routing.sea.hamilton_sea import HamiltonSea
     return PlacedPattern(HamiltonSea(rotation_deg=math.degrees(yaw), **params), start_xy)
+
+
+def _wind(value, chart):
+    """Return the wind of ``sea.wind`` (None for none or a file, read by _read_forecasts)."""
+    kind, data = _kind(value, 'sea.wind', WIND_TYPES)
+    if kind in FILE_TYPES:
+        return None                     # read by _read_forecasts
+    if kind == 'none':
+        if data is not None:
+            _Mapping(data, 'sea.wind', optional=('type',))
+        return None
+    wind = _Mapping(data, 'sea.wind', required=('type', 'speed_kn', 'from_deg'))
+    return TrueUniformWind(chart, units.kn_to_ms(wind.number('speed_kn', at_least=0.0)),
+                           wind.number('from_deg', at_least=-360.0, at_most=360.0))
+
+
+def _check_wind(value, wind, ship, ship_value):
+    """
+    Refuse ``sea.wind`` for a ship model that does not take wind (never ignored).
+
+    Only a speed model with ``uses_wind`` (a ship file's power setting whose
+    ship has a ``wind:`` model) is given the wind by the Sea.
+    """
+    if wind is None:
+        return
+    kind = value.get('type') if isinstance(value, dict) else value
+    if bool(getattr(ship, 'uses_wind', False)):
+        return
+    if isinstance(ship_value, dict) and 'model' in ship_value:
+        why = "ship.model %r is Hamilton's or a constant speed" % ship_value['model']
+    elif getattr(getattr(ship, 'performance', None), 'wind', 1) is None:
+        why = 'the ship file has no wind model (wind: none)'
+    elif hasattr(ship, 'model') and hasattr(ship, 'avoid'):
+        why = "the safety rules' avoid speed model does not take wind"
+    else:
+        why = 'the speed model %r does not take wind' % (ship,)
+    raise ValueError('sea.wind (type: %s) needs a ship that takes wind (a ship file with a '
+                     'wind: model), got a ship without: %s' % (kind, why))
 
 
 def _currents(value, chart):
