@@ -14,6 +14,8 @@
       path: ''                              # GRIB2 (NOAA WAVEWATCH III or ECMWF layout)
     currents:
       path: ''                              # NetCDF (Copernicus Marine uo/vo or HYCOM)
+    wind:
+      path: ''                              # GRIB2 or NetCDF 10 m wind (GFS, ECMWF, ERA5)
     land: builtin                           # builtin: publish land_mask; none: no land_mask
     sea_over_land_cells: 3                  # fill the files' cells without data from the sea
     coastline:

@@ -111,6 +111,8 @@
       min_speed_kn: 1.0
       # Plausibility at the door: a current_field with a faster cell is refused (kn).
       max_current_speed_kn: 15.0
+      # Plausibility at the door: a wind_field with a faster cell (10 m wind) is refused (kn).
+      max_wind_speed_kn: 200.0
       # Plausibility at the door: a wave_field with a higher hs is refused (m).
       max_field_wave_height_m: 30.0
       # Least under-keel clearance over ship.draught_m with bathymetry (m).

@@ -77,3 +77,12 @@
       axis_true_deg: 90.0
       # Band current: profile across the band. One of: triangular, uniform.
       profile: triangular
+    wind:
+      # Wind to publish on wind_field (none: nothing; uniform: wind.speed_kn from
+      # wind.from_true_deg everywhere). One of: none, uniform.
+      type: none
+      # Uniform wind: true wind speed at 10 m (kn).
+      speed_kn: 0.0
+      # Uniform wind: direction the wind comes FROM (degrees true, on the frame whose y axis
+      # is north; 90 = from the east).
+      from_true_deg: 90.0

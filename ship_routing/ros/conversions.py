@@ -7,7 +7,8 @@ Layouts follow SPEC §6.  A field cloud is organized: ``width = nx``,
 ``height = nt·ny``, x varying fastest, rows in increasing y, one ny×nx slab
 per forecast time, FLOAT32 fields named exactly ``x, y, t, hs, wave_dir_x,
 wave_dir_y`` (+ optional ``tp``) for waves and ``x, y, t, u, v`` for
-currents.  Every decoder validates the whole message and raises
+currents and for the 10 m wind (``wind_field``: m/s, the direction the air
+moves toward, frame axes; issue #20).  Every decoder validates the whole message and raises
 :class:`~ship_routing.ros.errors.MessageError` (a ``ValueError``) carrying the
 error code.
 
@@ -49,6 +50,8 @@ MAX_DIRECTION_LENGTH = 2.0
 WAVE_FIELD_OPTIONAL = ('tp',)
 #: Required FLOAT32 fields of a ``current_field`` cloud, in publishing order.
 CURRENT_FIELD_NAMES = ('x', 'y', 't', 'u', 'v')
+#: Required FLOAT32 fields of a ``wind_field`` cloud (the 10 m wind, toward), in publishing order.
+WIND_FIELD_NAMES = ('x', 'y', 't', 'u', 'v')
 
 _FLOAT32_SIZE = 4
 _NS = 1_000_000_000
@@ -381,6 +384,27 @@ def cloud_to_current_field(msg, frame_id='map'):
     return field, stamp
 
 
+def wind_field_to_cloud(field, frame_id='map', stamp_ns=0):
+    """Return a ``wind_field`` PointCloud2 of a :class:`fields.WindField`."""
+    return pack_cloud(field.x, field.y, field.t, {'u': field.u, 'v': field.v},
+                      frame_id, stamp_ns)
+
+
+def cloud_to_wind_field(msg, frame_id='map'):
+    """
+    Decode a ``wind_field`` cloud into ``(WindField, stamp_ns)`` (the currents' checks).
+
+    Raises MessageError (INVALID_WIND_FIELD or FRAME_MISMATCH).
+    """
+    code = ErrorCode.INVALID_WIND_FIELD
+    x, y, t, v, stamp = unpack_cloud(msg, WIND_FIELD_NAMES, (), frame_id, code, 'wind_field')
+    try:
+        field = fields.WindField(x, y, v['u'], v['v'], t=t)
+    except ValueError as err:
+        raise MessageError(code, f'wind_field: {err}') from None
+    return field, stamp
+
+
 # --- OccupancyGrid <-> LandMask -----------------------------------------------
 
 def land_mask_to_grid(mask, frame_id='map', stamp_ns=0):
@@ -701,4 +725,15 @@ def check_current_values(field, max_speed_ms, what='current_field'):
         k = int(fast[0])
         _refuse(ErrorCode.INVALID_CURRENT_FIELD, what,
                 f'current speed {num(speed[k])} m/s exceeds limits.max_current_speed_kn '
+                f'({num(max_speed_ms)} m/s) at cell {k}')
+
+
+def check_wind_values(field, max_speed_ms, what='wind_field'):
+    """Raise MessageError if a wind is faster than ``max_speed_ms`` (m/s)."""
+    speed = np.hypot(field.u, field.v).ravel()
+    fast = np.flatnonzero(~(speed <= max_speed_ms))
+    if fast.size:
+        k = int(fast[0])
+        _refuse(ErrorCode.INVALID_WIND_FIELD, what,
+                f'wind speed {num(speed[k])} m/s exceeds limits.max_wind_speed_kn '
                 f'({num(max_speed_ms)} m/s) at cell {k}')

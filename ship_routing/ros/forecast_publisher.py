@@ -3,20 +3,22 @@
 """
 The ``forecast_publisher`` node: forecast files and the shipped coastline as fields (issue #8).
 
-Reads a wave forecast (``waves.path``, :func:`ship_routing.files.forecast.read_waves`)
-and a current forecast (``currents.path``,
-:func:`~ship_routing.files.forecast.read_currents`), each GRIB2 or NetCDF as
+Reads a wave forecast (``waves.path``, :func:`ship_routing.files.forecast.read_waves`),
+a current forecast (``currents.path``,
+:func:`~ship_routing.files.forecast.read_currents`) and a 10 m wind forecast
+(``wind.path``, :func:`ship_routing.files.wind.read_wind`), each GRIB2 or NetCDF as
 its content tells (the formats of the README's table), cropped to the route box
 (``box.lonlat_deg``, or the great circle from ``route.start_lat_lon_deg`` to
 ``route.goal_lat_lon_deg``) plus ``box.margin_deg``, resampled onto the
 planning chart (the same ``chart.*`` parameters as ``route_planner``, so both
-nodes share the frame), and publishes them on ``wave_field`` and
-``current_field`` (SPEC §6 layouts) and, with ``land: builtin``, the shipped
+nodes share the frame), and publishes them on ``wave_field``,
+``current_field`` and ``wind_field`` (SPEC §6 layouts; ``wind_field`` as
+``current_field``, ``x y t u v``, README) and, with ``land: builtin``, the shipped
 coastline rasterised over the wave field's box plus the forecasts' cells
 without data (after ``sea_over_land_cells`` cells of them are filled from
 the sea, :func:`ship_routing.files.scenario.fill_forecast`) on
 ``land_mask`` (nav_msgs/OccupancyGrid, 0 sea, 100 land).
-All three are reliable, transient local, depth 1; a topic is offered only
+All are reliable, transient local, depth 1; a topic is offered only
 once it has something to carry (``land: none`` offers no ``land_mask``, and
 ``route_planner`` then uses its own ``land.builtin``).
 
@@ -78,6 +80,8 @@ PARAMETERS = (
              "Copernicus Marine, ERA5); '' = none."),
     prm.Spec('currents.path', '', 'Current forecast, NetCDF or GRIB2 (Copernicus Marine, '
              "HYCOM, ECMWF); '' = none."),
+    prm.Spec('wind.path', '', '10 m wind forecast, GRIB2 or NetCDF u10/v10 (NOAA GFS, ECMWF, '
+             "ERA5); '' = none."),
     prm.Spec('land', 'builtin', 'builtin: publish land_mask (the shipped coastline plus the '
              'forecast cells without data); none: no land_mask.', choices=LAND_CHOICES),
     prm.Spec('sea_over_land_cells', sea_over_land.DEFAULT_CELLS, 'Carry each forecast over '
@@ -155,8 +159,8 @@ def first_valid_ns(fc):
 def on_first_slab(field):
     """Return ``field`` with its times counted from its first slab (t[0] = 0)."""
     t = np.asarray(field.t, dtype=float) - float(field.t[0])
-    if isinstance(field, fields.CurrentField):
-        return fields.CurrentField(field.x, field.y, field.u, field.v, t=t)
+    if isinstance(field, (fields.CurrentField, fields.WindField)):
+        return type(field)(field.x, field.y, field.u, field.v, t=t)
     return fields.WaveField(field.x, field.y, field.hs, field.dir_x, field.dir_y,
                             tp=field.tp, t=t)
 
@@ -190,7 +194,7 @@ def read_all(p, chart):
     """
     Read the files of parameter dict ``p``; return ``(messages, summary)``.
 
-    ``messages`` maps 'wave_field', 'current_field', 'land_mask' to the
+    ``messages`` maps 'wave_field', 'current_field', 'wind_field', 'land_mask' to the
     messages to publish (absent: nothing to publish on that topic);
     ``summary`` the diagnostic values.  Raises ForecastError (a bad file,
     naming it) or CoastlineError.
@@ -224,6 +228,17 @@ def read_all(p, chart):
                        currents_grid=f'{len(fc.field.x)}x{len(fc.field.y)}',
                        currents_variables=', '.join(f'{k}={v}'
                                                     for k, v in fc.variables.items()))
+    if p['wind.path']:
+        from ship_routing.files.wind import read_wind
+        fc = read_wind(p['wind.path'], chart, **box)
+        stamp = first_valid_ns(fc)
+        base = fc.field if base is None else base
+        msgs['wind_field'] = cv.wind_field_to_cloud(on_first_slab(fc.field), frame, stamp)
+        gaps.append(scenario.no_data_mask('wind', fc))
+        summary.update(wind_valid_utc=cv.ns_to_utc(stamp).isoformat(),
+                       wind_slabs=len(fc.field.t),
+                       wind_grid=f'{len(fc.field.x)}x{len(fc.field.y)}',
+                       wind_variables=', '.join(f'{k}={v}' for k, v in fc.variables.items()))
     if p['land'] == 'builtin' and base is not None:
         mask = land_grid(chart, base, nm_to_m(p['coastline.station_spacing_nm']), gaps,
                          opened)
@@ -280,7 +295,8 @@ class ForecastPublisher(Node):
         """Read the files and publish them; on a bad file report it and publish nothing."""
         p = prm.values(self, self._specs)
         began = time.monotonic()
-        files = ', '.join(f'{k} {p[k]!r}' for k in ('waves.path', 'currents.path') if p[k])
+        files = ', '.join(f'{k} {p[k]!r}' for k in ('waves.path', 'currents.path', 'wind.path')
+                          if p[k])
         try:
             msgs, summary = read_all(p, self._chart)
         except (forecast.ForecastError, coastline.CoastlineError, ValueError, OSError) as err:
@@ -291,9 +307,9 @@ class ForecastPublisher(Node):
             return False
         if not msgs:
             self._set_status(DiagnosticStatus.WARN, 'no forecast file named (waves.path, '
-                             'currents.path)', {})
+                             'currents.path, wind.path)', {})
             return False
-        for topic in ('wave_field', 'current_field', 'land_mask'):
+        for topic in ('wave_field', 'current_field', 'wind_field', 'land_mask'):
             if topic not in msgs:
                 continue
             if topic not in self._field_pubs:
@@ -303,6 +319,7 @@ class ForecastPublisher(Node):
         self._loads += 1
         summary.update(load_s=time.monotonic() - began, loads=self._loads,
                        waves_path=p['waves.path'], currents_path=p['currents.path'],
+                       wind_path=p['wind.path'],
                        topics=', '.join(sorted(msgs)))
         self.get_logger().info(f'published {", ".join(sorted(msgs))} from {files} in '
                                f'{summary["load_s"]:.2f} s')

@@ -6,7 +6,9 @@ The ``route_planner`` node: fields and goals in, a minimum-time ``nav_msgs/Path`
 A thin layer (SPEC §6): messages become fields through
 :mod:`ship_routing.ros.conversions`, :func:`ship_routing.ros.planning.plan`
 solves Case 2 (waves and currents together, SPEC §3) and the route goes back
-out as messages.  Inputs: ``wave_field``, ``current_field`` (PointCloud2),
+out as messages.  Inputs: ``wave_field``, ``current_field``, ``wind_field``
+(PointCloud2; the wind only for a ``ship.file`` ship with a wind model, any
+other ship refuses to plan with it: never ignored),
 ``land_mask`` (OccupancyGrid), ``goal_pose``, ``start_pose`` (PoseStamped,
 received from volatile and from latched publishers), ``goal_fix``,
 ``start_fix`` (sensor_msgs/NavSatFix: latitude and longitude, converted with
@@ -44,7 +46,8 @@ stream still yields plans).  ``solver.timeout_s`` bounds every solve
 (207 TIMEOUT).  A service request is solved beside the replan (never behind
 it) and its answer is also published.  Every message is checked for
 plausibility when it arrives (the limits of :mod:`conversions`, and
-``limits.max_current_speed_kn``, ``limits.max_field_wave_height_m``) and
+``limits.max_current_speed_kn``, ``limits.max_wind_speed_kn``,
+``limits.max_field_wave_height_m``) and
 refused there with its topic and the offending value; the node keeps its
 last good plan on ``planned_path`` (transient local).
 
@@ -124,7 +127,11 @@ DIAGNOSTIC_KEYS = ('travel_time_h', 'great_circle_time_h', 'time_saved_h', 'dist
                    'error_msg')
 
 #: Where each input topic's newest accepted message is kept.
-_SLOTS = {'wave_field': '_waves', 'current_field': '_currents', 'land_mask': '_land'}
+_SLOTS = {'wave_field': '_waves', 'current_field': '_currents', 'wind_field': '_wind',
+          'land_mask': '_land'}
+#: The fields held on the wave field's clock, and the code that refuses each.
+_CLOCKED = {'current_field': ErrorCode.INVALID_CURRENT_FIELD,
+            'wind_field': ErrorCode.INVALID_WIND_FIELD}
 #: Inputs whose arrival lets a running replan be cancelled once (not every time).
 _FIELDS = frozenset(_SLOTS)
 
@@ -205,6 +212,8 @@ PARAMETERS = (
              2, 100000),
     prm.Spec('limits.max_current_speed_kn', 15.0, 'Plausibility at the door: a '
              'current_field with a faster cell is refused (kn).', 0.0, 100.0),
+    prm.Spec('limits.max_wind_speed_kn', 200.0, 'Plausibility at the door: a wind_field '
+             'with a faster cell (10 m wind) is refused (kn).', 0.0, 400.0),
     prm.Spec('limits.max_field_wave_height_m', 30.0, 'Plausibility at the door: a '
              'wave_field with a higher hs is refused (m).', 0.0, 100.0),
     prm.Spec('standing_goal.enabled', False, 'Plan to standing_goal.xy_m from activation '
@@ -405,6 +414,7 @@ class RoutePlanner(LifecycleNode):
         with self._lock:
             self._waves = None               # (WaveField, stamp_ns, receipt, chart scale)
             self._currents = None            # (CurrentField, stamp_ns, receipt)
+            self._wind = None                # (WindField, stamp_ns, receipt)
             self._land = None                # (LandMask, stamp_ns, receipt)
             self._seen = set()               # topics that delivered a message (good or bad)
             self._goal_xy = None
@@ -446,6 +456,8 @@ class RoutePlanner(LifecycleNode):
                 self.create_subscription(PointCloud2, 'current_field',
                                          self._on_current_field, LATCHED_QOS,
                                          callback_group=inputs),
+                self.create_subscription(PointCloud2, 'wind_field', self._on_wind_field,
+                                         LATCHED_QOS, callback_group=inputs),
                 self.create_subscription(OccupancyGrid, 'land_mask', self._on_land_mask,
                                          LATCHED_QOS, callback_group=inputs)]
         # Poses from volatile publishers (RViz) and from latched ones (a goal that
@@ -653,6 +665,7 @@ class RoutePlanner(LifecycleNode):
         """Check a decoded field against the plausibility limits (issue #9); return extras."""
         code = {'wave_field': ErrorCode.INVALID_WAVE_FIELD,
                 'current_field': ErrorCode.INVALID_CURRENT_FIELD,
+                'wind_field': ErrorCode.INVALID_WIND_FIELD,
                 'land_mask': ErrorCode.INVALID_LAND_MASK}[source]
         cv.check_stamp(stamp, source, code)
         if source != 'land_mask':
@@ -670,21 +683,23 @@ class RoutePlanner(LifecycleNode):
         if source == 'current_field':
             cv.check_current_values(field, kn_to_ms(self.get_parameter(
                 'limits.max_current_speed_kn').value))
+        if source == 'wind_field':
+            cv.check_wind_values(field, kn_to_ms(self.get_parameter(
+                'limits.max_wind_speed_kn').value))
         return None
 
-    def _same_clock(self, waves, currents):
-        """Raise MessageError unless the current's slabs stay increasing on the waves' clock."""
-        if waves is None or currents is None:
+    def _same_clock(self, waves, other, source='current_field'):
+        """Raise MessageError unless a current's (wind's) slabs increase on the waves' clock."""
+        if waves is None or other is None:
             return
-        shift = (currents[1] - waves[1]) * 1e-9
+        code = _CLOCKED[source]
+        shift = (other[1] - waves[1]) * 1e-9
         if abs(shift) > cv.MAX_FORECAST_S:
-            raise MessageError(ErrorCode.INVALID_CURRENT_FIELD,
-                               f'current_field: header.stamp is {cv.num(shift)} s from the '
+            raise MessageError(code, f'{source}: header.stamp is {cv.num(shift)} s from the '
                                f'wave_field stamp, more than {cv.MAX_FORECAST_S} s')
-        t = currents[0].t + shift
+        t = other[0].t + shift
         if t.size > 1 and not np.all(np.diff(t) > 0.0):
-            raise MessageError(ErrorCode.INVALID_CURRENT_FIELD,
-                               'current_field: slab times collapse on the wave_field clock')
+            raise MessageError(code, f'{source}: slab times collapse on the wave_field clock')
 
     def _on_field(self, msg, source, decode):
         receipt = time.monotonic()
@@ -696,28 +711,30 @@ class RoutePlanner(LifecycleNode):
             decode_ms = (time.monotonic() - receipt) * 1e3
             entry = (field, stamp, receipt, extra)
             with self._lock:
-                waves, currents = self._waves, self._currents
-            if source == 'current_field':
-                self._same_clock(waves, entry)
+                waves, held = self._waves, {'current_field': self._currents,
+                                            'wind_field': self._wind}
+            if source in _CLOCKED:
+                self._same_clock(waves, entry, source)
         except PlanningError as err:
             self._refuse(err, source)
             return
         except Exception as err:  # noqa: B902 - a message must never kill the node
             self._refuse(MessageError(ErrorCode.UNKNOWN, f'{source}: {str(err)[:200]}'), source)
             return
-        dropped = ''
+        dropped = {}
         if source == 'wave_field':
-            try:
-                self._same_clock(entry, currents)
-            except PlanningError as err:
-                dropped = str(err)
+            for other, value in held.items():
+                try:
+                    self._same_clock(entry, value, other)
+                except PlanningError as err:
+                    dropped[other] = str(err)
         with self._lock:
             setattr(self, _SLOTS[source], entry)
-            if dropped:
-                self._currents = None
+            for other in dropped:
+                setattr(self, _SLOTS[other], None)
             self._decode_ms[source] = decode_ms
-        if dropped:
-            self.get_logger().warning(f'the held current_field is dropped: {dropped}')
+        for other, why in dropped.items():
+            self.get_logger().warning(f'the held {other} is dropped: {why}')
         memory.trim()    # the decode's temporaries (several times the field) go back
         self._accept(source)
         self._new_input(source, receipt)
@@ -729,6 +746,9 @@ class RoutePlanner(LifecycleNode):
     def _on_current_field(self, msg):
         self._on_field(msg, 'current_field',
                        lambda m: cv.cloud_to_current_field(m, self._frame))
+
+    def _on_wind_field(self, msg):
+        self._on_field(msg, 'wind_field', lambda m: cv.cloud_to_wind_field(m, self._frame))
 
     def _on_land_mask(self, msg):
         unknown = self.get_parameter('land_mask.unknown_is_land').value
@@ -875,7 +895,7 @@ class RoutePlanner(LifecycleNode):
         if since > self.get_parameter('startup_wait_s').value:
             return True
         return all(source in seen or self.count_publishers(source) == 0
-                   for source in ('current_field', 'land_mask'))
+                   for source in ('current_field', 'wind_field', 'land_mask'))
 
     def _on_plan_route(self, request, response, source='plan_route', cancelled=None):
         """
@@ -1079,7 +1099,7 @@ class RoutePlanner(LifecycleNode):
 
     def _solve(self, job, inputs, tolerance_m=0.0):
         """Return the plan's products for ``inputs``; raise MessageError or _Cancelled."""
-        waves, currents, land, start, goal = inputs
+        waves, currents, wind, land, start, goal = inputs
         if waves is None:
             raise MessageError(ErrorCode.NO_WAVE_FIELD, 'no wave_field received yet')
         ship, settings, p = self._settings()
@@ -1091,6 +1111,9 @@ class RoutePlanner(LifecycleNode):
         current_field = None
         if currents is not None:
             current_field = planning.shift_times(currents[0], (currents[1] - wave_stamp) * 1e-9)
+        wind_field = None
+        if wind is not None:
+            wind_field = planning.shift_times(wind[0], (wind[1] - wave_stamp) * 1e-9)
         land_mask = None if land is None else land[0]
         if land_mask is None and p['land.builtin'] and self._chart is not None:
             land_mask = self.builtin_land(wave_field, settings.spacing_m)
@@ -1100,7 +1123,8 @@ class RoutePlanner(LifecycleNode):
         if tolerance_m > 0.0:
             # GetPlan's tolerance, as Nav2 honours it: the nearest navigable goal within it.
             goal, moved = planning.nearest_goal(goal, tolerance_m, wave_field, current_field,
-                                                land_mask, settings.max_hs_m, departure_s)
+                                                land_mask, settings.max_hs_m, departure_s,
+                                                wind_field)
             if moved > 0.0:
                 self.get_logger().warning(
                     f'plan_route: the goal is not navigable; planning to the nearest navigable '
@@ -1108,7 +1132,7 @@ class RoutePlanner(LifecycleNode):
                     f'{cv.num(tolerance_m)} m')
         # The end points against the unlimited sea first: the height limit's own reason.
         planning.check_end_points(start, goal, wave_field, current_field, land_mask,
-                                  settings.max_hs_m, departure_s)
+                                  settings.max_hs_m, departure_s, wind=wind_field)
         kwargs = {'cancel': job} if PLAN_TAKES_CANCEL else {}
         try:
             hazards = self._hazards.masks(p, wave_field, settings.spacing_m)
@@ -1132,6 +1156,15 @@ class RoutePlanner(LifecycleNode):
                 from None
         if voyage is not None:
             kwargs['voyage'] = voyage        # issue #20: the ship file's objective and speeds
+        if wind_field is not None:
+            if not getattr(ship, 'uses_wind', False):
+                # Never ignored: a ship that takes no wind does not plan in it.
+                why = ("ship.file's ship has no wind model" if voyage is not None else
+                       f"ship.model {p['ship.model']!r} takes no wind (Hamilton's or constant)")
+                raise MessageError(ErrorCode.INVALID_WIND_FIELD,
+                                   f'wind_field: {why}; give ship.file a ship file with a '
+                                   'wind: model, or stop publishing wind_field')
+            kwargs['wind'] = wind_field
         try:
             result = planning.plan(ship, wave_field, start, goal, settings,
                                    currents=current_field, land=land_mask,
@@ -1175,7 +1208,7 @@ class RoutePlanner(LifecycleNode):
                                    true_heading=self._true_heading())
         safety = safety_report.plan_values(ship, wave_field, route, safety_rules(p),
                                            current_field, land_mask, settings.min_speed_ms,
-                                           scale, penalty)
+                                           scale, penalty, wind_field)
         safety.update(objective_params.diagnostic_values(route, voyage, departure_ns))
         speeds = speed_array(objective_params.speed_per_pose(route))
         return result, path, gc_path, markers, departure_ns, goal, safety, speeds
@@ -1222,6 +1255,7 @@ class RoutePlanner(LifecycleNode):
         """
         with self._lock:
             waves, currents, land = self._waves, self._currents, self._land
+            wind = self._wind
             start = self._start_xy if start_xy is None else start_xy
             goal = self._goal_xy if goal_xy is None else goal_xy
             sources = (self._start_src if start_xy is None
@@ -1230,13 +1264,13 @@ class RoutePlanner(LifecycleNode):
             newest = self._newest_input
         try:
             result, path, gc_path, markers, departure_ns, goal, safety, speeds = self._solve(
-                job, (waves, currents, land, start, goal), tolerance_m)
+                job, (waves, currents, wind, land, start, goal), tolerance_m)
         except _Cancelled:
             return None
         except PlanningError as err:
             if not job.cancelled:
                 self._refuse(MessageError(err.code, str(err) + self._inputs_named(
-                    err.code, sources, waves, currents, land)), source)
+                    err.code, sources, waves, currents, land, wind)), source)
             return None
         except Exception as err:  # noqa: B902 - the node must keep running
             if not job.cancelled:
@@ -1308,7 +1342,7 @@ class RoutePlanner(LifecycleNode):
         self.publish_diagnostics()
         return path
 
-    def _inputs_named(self, code, sources, waves, currents, land):
+    def _inputs_named(self, code, sources, waves, currents, land, wind=None):
         """Return ' (…)': the inputs behind a refusal of code 203-208 (start, goal, fields)."""
         start, goal = sources
         if code in (ErrorCode.START_OUTSIDE_MAP, ErrorCode.START_OCCUPIED):
@@ -1319,7 +1353,7 @@ class RoutePlanner(LifecycleNode):
             return ''
         named = [f'start from {start}', f'goal from {goal}']
         for topic, entry in (('wave_field', waves), ('current_field', currents),
-                             ('land_mask', land)):
+                             ('wind_field', wind), ('land_mask', land)):
             if entry is not None:
                 named.append(f'{topic} of {cv.ns_to_utc(entry[1]):%Y-%m-%dT%H:%MZ}')
         if land is None and self.get_parameter('land.builtin').value and \
@@ -1347,6 +1381,7 @@ class RoutePlanner(LifecycleNode):
             refused = self._param_refusal
             inputs = {'has_wave_field': waves is not None,
                       'has_current_field': self._currents is not None,
+                      'has_wind_field': self._wind is not None,
                       'has_land_mask': self._land is not None,
                       'wave_decode_ms': self._decode_ms.get('wave_field', math.nan),
                       'lifecycle_state': self._state_label()}

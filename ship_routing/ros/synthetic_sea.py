@@ -5,9 +5,10 @@ The ``synthetic_sea`` node: Hamilton's benchmark sea and analytic currents as fi
 
 Publishes the SPEC §5 sea (:class:`ship_routing.sea.hamilton_sea.HamiltonSea`) on
 ``wave_field`` and, optionally, a uniform, linear-shear or Fales-style band
-current (:mod:`ship_routing.sea.fields`) on ``current_field``, sampled on one
+current (:mod:`ship_routing.sea.fields`) on ``current_field`` and, optionally, a
+uniform 10 m wind on ``wind_field`` (``x y t u v``, issue #20), sampled on one
 regular chart grid in the planning frame (SPEC §6 layout), with one or more
-forecast slabs.  Both topics are reliable and transient local, so a planner
+forecast slabs.  All topics are reliable and transient local, so a planner
 that starts later still gets the last fields; ``publish_rate_hz = 0``
 publishes once (and again whenever a parameter changes).
 
@@ -40,6 +41,7 @@ FIELD_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                        durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
 CURRENT_TYPES = ('none', 'uniform', 'shear', 'band')
+WIND_TYPES = ('none', 'uniform')
 
 PARAMETERS = (
     prm.Spec('frame_id', 'map', 'Planning chart frame of the published fields.',
@@ -93,6 +95,12 @@ PARAMETERS = (
              'the axis (degrees true; 90 = east).', 0.0, 360.0),
     prm.Spec('current.profile', 'triangular', 'Band current: profile across the band.',
              choices=('triangular', 'uniform')),
+    prm.Spec('wind.type', 'none', 'Wind to publish on wind_field (none: nothing; uniform: '
+             'wind.speed_kn from wind.from_true_deg everywhere).', choices=WIND_TYPES),
+    prm.Spec('wind.speed_kn', 0.0, 'Uniform wind: true wind speed at 10 m (kn).', 0.0, 200.0),
+    prm.Spec('wind.from_true_deg', 90.0, 'Uniform wind: direction the wind comes FROM '
+             '(degrees true, on the frame whose y axis is north; 90 = from the east).',
+             0.0, 360.0),
 )
 
 
@@ -126,6 +134,28 @@ def analytic_current(p):
                                   axis_yaw=true_deg_to_yaw(p['current.axis_true_deg']),
                                   profile=p['current.profile'])
     raise ValueError(f'current.type must be one of {list(CURRENT_TYPES)}, got {kind!r}')
+
+
+def build_wind(p, nt=None):
+    """
+    Return the :class:`~ship_routing.sea.fields.WindField` of parameter dict ``p``, or None.
+
+    ``wind.type`` uniform: ``wind.speed_kn`` from ``wind.from_true_deg``, so the
+    air moves toward the yaw of ``from + 180°`` (frame axes); steady over the
+    ``forecast.slabs`` slabs of the waves.
+    """
+    if p['wind.type'] == 'none':
+        return None
+    if p['wind.type'] != 'uniform':
+        raise ValueError(f'wind.type must be one of {list(WIND_TYPES)}, got {p["wind.type"]!r}')
+    x, y = grid_axes(p)
+    nt = int(p['forecast.slabs']) if nt is None else nt
+    t = np.arange(nt) * h_to_s(p['forecast.interval_h'])
+    toward = true_deg_to_yaw(p['wind.from_true_deg'] + 180.0)
+    speed = kn_to_ms(p['wind.speed_kn'])
+    shape = (nt, y.size, x.size)
+    return fields.WindField(x, y, np.full(shape, speed * np.cos(toward)),
+                            np.full(shape, speed * np.sin(toward)), t=t)
 
 
 def hamilton(p, hmax_ft):
@@ -181,6 +211,7 @@ class SyntheticSea(Node):
         # Created with the first current: a planner waits for a latched field whose
         # publisher exists, so none is offered without a current.
         self._current_pub = None
+        self._wind_pub = None                # (likewise for the wind)
         self._messages = self._build(prm.values(self, self._specs))
         self.add_on_set_parameters_callback(self._on_set)
         self.add_post_set_parameters_callback(self._after_set)
@@ -192,13 +223,15 @@ class SyntheticSea(Node):
     def _build(self, p):
         began = time.perf_counter()
         waves, currents = build_fields(p)
+        wind = build_wind(p)
         stamp = valid_time_ns(p['valid_time'], self._start_ns)
         frame = p['frame_id']
         msgs = (cv.wave_field_to_cloud(waves, frame, stamp),
-                None if currents is None else cv.current_field_to_cloud(currents, frame, stamp))
+                None if currents is None else cv.current_field_to_cloud(currents, frame, stamp),
+                None if wind is None else cv.wind_field_to_cloud(wind, frame, stamp))
         self.get_logger().info(
             f'sea Hmax {p["sea.hmax_ft"]} ft on {waves.shape[2]}x{waves.shape[1]} cells, '
-            f'{waves.shape[0]} slab(s), current {p["current.type"]} '
+            f'{waves.shape[0]} slab(s), current {p["current.type"]}, wind {p["wind.type"]} '
             f'({time.perf_counter() - began:.2f} s)')
         return msgs
 
@@ -217,6 +250,7 @@ class SyntheticSea(Node):
             x, y = grid_axes(p)
             hamilton(p, p['sea.hmax_ft'])
             analytic_current(p)
+            build_wind(p, nt=1)
             if x.size * y.size * p['forecast.slabs'] > 50_000_000:
                 raise ValueError('grid.nx*grid.ny*forecast.slabs must be <= 5e7 points')
         except ValueError as err:
@@ -232,14 +266,18 @@ class SyntheticSea(Node):
         self.publish()
 
     def publish(self):
-        """Publish the wave field and, when there is one, the current field."""
-        waves, currents = self._messages
+        """Publish the wave field and, when there are, the current and wind fields."""
+        waves, currents, wind = self._messages
         self._wave_pub.publish(waves)
         if currents is not None:
             if self._current_pub is None:
                 self._current_pub = self.create_publisher(PointCloud2, 'current_field',
                                                           FIELD_QOS)
             self._current_pub.publish(currents)
+        if wind is not None:
+            if self._wind_pub is None:
+                self._wind_pub = self.create_publisher(PointCloud2, 'wind_field', FIELD_QOS)
+            self._wind_pub.publish(wind)
 
 
 def main(args=None):
