@@ -97,6 +97,34 @@ def test_current_field_round_trip_is_identical():
         np.testing.assert_array_equal(getattr(back, name), getattr(field, name), err_msg=name)
 
 
+def test_wind_field_round_trip_and_refusals():
+    """wind_field: the currents' layout x y t u v, a WindField back, code 257 when bad."""
+    cur = make_current_field()
+    field = fields.WindField(cur.x, cur.y, cur.u * 10.0, cur.v * 10.0, t=cur.t)
+    msg = cv.wind_field_to_cloud(field, 'map', STAMP)
+    assert [f.name for f in msg.fields] == list(cv.WIND_FIELD_NAMES) == ['x', 'y', 't', 'u', 'v']
+    back, stamp = cv.cloud_to_wind_field(msg, 'map')
+    assert isinstance(back, fields.WindField) and stamp == STAMP
+    for name in ('x', 'y', 't', 'u', 'v'):
+        np.testing.assert_array_equal(getattr(back, name), f32(getattr(field, name)))
+    with pytest.raises(MessageError, match="frame_id must be 'odom', got 'map'") as err:
+        cv.cloud_to_wind_field(msg, 'odom')
+    assert err.value.code == ErrorCode.FRAME_MISMATCH
+    nan = fields.WindField(cur.x, cur.y, cur.u, cur.v, t=cur.t)
+    bad = cv.wind_field_to_cloud(nan, 'map', STAMP)
+    pts = np.frombuffer(bad.data, dtype=np.float32).copy()
+    pts[3] = np.nan                                  # the first point's u
+    bad.data = pts.tobytes()
+    with pytest.raises(MessageError, match='wind_field: u must be finite') as err:
+        cv.cloud_to_wind_field(bad, 'map')
+    assert err.value.code == ErrorCode.INVALID_WIND_FIELD == 257
+    cv.check_wind_values(back, 100.0)
+    with pytest.raises(MessageError, match=r'wind_field: wind speed .* exceeds '
+                                           r'limits.max_wind_speed_kn \(1 m/s\)') as err:
+        cv.check_wind_values(back, 1.0)
+    assert err.value.code == ErrorCode.INVALID_WIND_FIELD
+
+
 def test_big_endian_and_reordered_padded_fields_decode():
     field = make_current_field(nx=3, ny=2, nt=1)
     names = ['v', 'x', 'u', 'y', 't']

@@ -90,11 +90,26 @@ def test_bad_grids_and_times_are_refused_by_name():
     assert ss.valid_time_ns('1970-01-01T00:00:01Z', 42) == 10 ** 9
 
 
+def test_a_uniform_wind_comes_from_its_true_direction():
+    """30 kn from 090°T (frame y north): the air moves toward −x at 30 kn, on every slab."""
+    assert ss.build_wind(defaults()) is None
+    wind = ss.build_wind(defaults(wind__type='uniform', wind__speed_kn=30.0,
+                                  wind__from_true_deg=90.0, forecast__slabs=3))
+    assert wind.u.shape == (3, 41, 81)
+    np.testing.assert_allclose(wind.u, -kn_to_ms(30.0), rtol=1e-15)
+    np.testing.assert_allclose(wind.v, 0.0, atol=1e-14)
+    north = ss.build_wind(defaults(wind__type='uniform', wind__speed_kn=10.0,
+                                   wind__from_true_deg=0.0))
+    np.testing.assert_allclose(north.v, -kn_to_ms(10.0), rtol=1e-15)
+    np.testing.assert_allclose(north.u, 0.0, atol=1e-14)
+
+
 @pytest.mark.ros
 def test_publishes_latched_fields_over_dds(tmp_path):
     domain = h.domain_id(50)
     params = {'forecast.slabs': 2, 'current.type': 'band', 'grid.nx': 21, 'grid.ny': 11,
-              'valid_time': '2026-01-15T00:00:00Z'}
+              'valid_time': '2026-01-15T00:00:00Z', 'wind.type': 'uniform',
+              'wind.speed_kn': 30.0, 'wind.from_true_deg': 90.0}
     with h.running(lambda: h.NodeProcess(h.SYNTHETIC_SEA, domain, tmp_path, params)) as procs:
         client = h.Client(domain)
         try:
@@ -102,14 +117,19 @@ def test_publishes_latched_fields_over_dds(tmp_path):
             assert h.wait_until(lambda: 'sea Hmax' in procs[0].log(), 20.0)
             waves_key = client.subscribe(PointCloud2, 'wave_field', ss.FIELD_QOS)
             current_key = client.subscribe(PointCloud2, 'current_field', ss.FIELD_QOS)
+            wind_key = client.subscribe(PointCloud2, 'wind_field', ss.FIELD_QOS)
             wave_msg = client.wait_for_message(waves_key)
             current_msg = client.wait_for_message(current_key)
+            wind_msg = client.wait_for_message(wind_key)
         finally:
             client.close()
         assert procs[0].alive()
-    assert wave_msg is not None and current_msg is not None
+    assert wave_msg is not None and current_msg is not None and wind_msg is not None
     waves, stamp = cv.cloud_to_wave_field(wave_msg, 'map')
     currents, _ = cv.cloud_to_current_field(current_msg, 'map')
+    wind, wind_stamp = cv.cloud_to_wind_field(wind_msg, 'map')
+    assert wind_stamp == stamp and wind.u.shape == (2, 11, 21)
+    np.testing.assert_array_equal(wind.u, np.float32(-kn_to_ms(30.0)))
     assert stamp == cv.parse_utc('2026-01-15T00:00:00Z')
     expected_waves, expected_currents = ss.build_fields(defaults(**{
         k.replace('.', '__'): v for k, v in params.items()}))
