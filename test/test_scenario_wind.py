@@ -132,6 +132,31 @@ def test_a_grib_wind_file_by_the_key_and_by_the_option(tmp_path, monkeypatch):
     assert by_option['travel_time_h'] == pytest.approx(by_key['travel_time_h'], rel=1e-12)
 
 
+def test_a_netcdf_wind_file_by_the_key(tmp_path):
+    """ERA5's u10/v10 (valid_time, latitude, longitude): 20 m/s from the east, as the GRIB."""
+    import xarray as xr
+    lat = np.arange(10.0, -10.01, -0.5)
+    lon = np.arange(-50.0, -19.99, 0.5)
+    times = np.array(['2026-01-15T00:00', '2026-01-15T06:00'], dtype='datetime64[ns]')
+    shape = (times.size, lat.size, lon.size)
+    dims = ('valid_time', 'latitude', 'longitude')
+    xr.Dataset({'u10': (dims, np.full(shape, -20.0), {'units': 'm s**-1'}),
+                'v10': (dims, np.zeros(shape), {'units': 'm s**-1'})},
+               coords={'valid_time': times, 'latitude': lat, 'longitude': lon}).to_netcdf(
+        tmp_path / 'era5.nc')
+    sc = scn.load_scenario(_write(tmp_path, {'type': 'netcdf', 'path': 'era5.nc'}))
+    assert isinstance(sc.wind, WindField)
+    assert sc.forecasts[0][1].variables == {'u': 'u10', 'v': 'v10'}
+    np.testing.assert_allclose(np.hypot(sc.wind.u, sc.wind.v), 20.0, rtol=1e-12)
+    # From the east at the departure: the chart's toward-vector turned by the convergence.
+    x, y = sc.start_xy
+    w = sc.wind.sample(x, y, 0.0)
+    lat0, lon0 = sc.chart.to_geographic(x, y)
+    east = sc.chart.rotate_to_chart(-20.0, 0.0, lat0, lon0)
+    assert float(w.u) == pytest.approx(float(east[0]), abs=1e-6)
+    assert float(w.v) == pytest.approx(float(east[1]), abs=1e-6)
+
+
 def test_the_wind_is_shifted_onto_the_wave_clock(tmp_path):
     """A wind file issued 6 h after the scenario's clock reference keeps its valid times."""
     later = REF + datetime.timedelta(hours=6)
