@@ -17,6 +17,7 @@ import pytest
 from rclpy.parameter import Parameter
 from scipy.optimize import brentq
 from ship_routing.ros import conversions as cv
+from ship_routing.ros.errors import MessageError
 from ship_routing.sea import fields
 from ship_routing.sea.wind_resistance import RHO_AIR
 from ship_routing.units import kn_to_ms, nm_to_m
@@ -124,3 +125,14 @@ def test_a_ship_without_wind_refuses_to_plan_in_it(node):
     code, reason, _ = _refusal(node)
     assert code == 257 and "ship.model 'continuous' takes no wind" in reason
     assert node._plan is first
+
+
+def test_the_underway_replans_refuse_a_held_wind(node):
+    """Issue #19's underway replans plan in waves and currents only: a held wind is refused."""
+    give_waves(node, _calm(), STAMP_NS)
+    with node._lock:
+        node._goal_xy = GOAL
+    node._on_wind_field(cv.wind_field_to_cloud(_wind(-20.0), 'map', STAMP_NS))
+    with pytest.raises(MessageError, match='underway: a wind_field is held') as err:
+        node._underway._inputs()
+    assert err.value.code == 257

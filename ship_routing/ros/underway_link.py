@@ -356,6 +356,12 @@ class UnderwayLink:
             waves, currents, land, goal = node._waves, node._currents, node._land, node._goal_xy
         if waves is None or goal is None:
             raise MessageError(ErrorCode.NO_WAVE_FIELD, 'underway: no wave_field or no goal')
+        with node._lock:
+            wind = getattr(node, '_wind', None)
+        if wind is not None:
+            # The underway replans carry waves and currents only: refused, never ignored.
+            raise MessageError(ErrorCode.INVALID_WIND_FIELD, 'underway: a wind_field is held, '
+                               'and the underway replans plan in waves and currents only')
         ship, settings, p = node._settings()
         wave_field, wave_stamp, _, scale = waves
         land_mask = None if land is None else land[0]
