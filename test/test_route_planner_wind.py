@@ -115,7 +115,7 @@ def test_a_wind_field_changes_the_plan_and_a_bad_one_is_refused(node):
     assert node._wind is held and node._plan is windy
 
 
-def test_a_ship_without_wind_refuses_to_plan_in_it(node):
+def test_a_ship_without_wind_refuses_to_plan_in_it(node, tmp_path):
     give_waves(node, _calm(), STAMP_NS)
     node._on_wind_field(cv.wind_field_to_cloud(_wind(-20.0), 'map', STAMP_NS))
     first = node.plan_now('plan_route', START, GOAL)
@@ -124,6 +124,13 @@ def test_a_ship_without_wind_refuses_to_plan_in_it(node):
     assert node.plan_now('plan_route', START, GOAL) is None
     code, reason, _ = _refusal(node)
     assert code == 257 and "ship.model 'continuous' takes no wind" in reason
+    assert node._plan is first
+    no_wind = tmp_path / 'no_wind.yaml'
+    no_wind.write_text(yaml.safe_dump(dict(SHIP_FILE, wind='none')))
+    assert node.set_parameters([Parameter('ship.file', value=str(no_wind))])[0].successful
+    assert node.plan_now('plan_route', START, GOAL) is None
+    code, reason, _ = _refusal(node)
+    assert code == 257 and "ship.file's ship has no wind model" in reason
     assert node._plan is first
 
 

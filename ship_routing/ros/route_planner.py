@@ -1159,8 +1159,14 @@ class RoutePlanner(LifecycleNode):
         if wind_field is not None:
             if not getattr(ship, 'uses_wind', False):
                 # Never ignored: a ship that takes no wind does not plan in it.
-                why = ("ship.file's ship has no wind model" if voyage is not None else
-                       f"ship.model {p['ship.model']!r} takes no wind (Hamilton's or constant)")
+                if voyage is None:
+                    why = f"ship.model {p['ship.model']!r} takes no wind (Hamilton's or constant)"
+                elif voyage.performance.wind is None:
+                    why = "ship.file's ship has no wind model"
+                else:
+                    why = f'its speed model {type(ship).__name__} takes no wind'
+                    if safety_rules(p) is not None:
+                        why += " (the safety rules' avoid wrapper)"
                 raise MessageError(ErrorCode.INVALID_WIND_FIELD,
                                    f'wind_field: {why}; give ship.file a ship file with a '
                                    'wind: model, or stop publishing wind_field')
