@@ -15,8 +15,9 @@ value is refused), ``autostart`` (false: leave the lifecycle to a manager),
 route_planner on its ``/clock``).  With the synthetic sea, route_planner's
 ``land.builtin`` is off (Hamilton's sea is not on the earth); otherwise on.
 
-``sea:=forecast`` reads ``waves:=FILE.grib2`` and ``currents:=FILE.nc`` when
-given.  Without them, and with the installed ``forecast_params``, it reads
+``sea:=forecast`` reads ``waves:=FILE.grib2``, ``currents:=FILE.nc`` and
+``wind:=FILE.grib2`` (a 10 m wind, published on ``wind_field``) when given.
+Without waves and currents, and with the installed ``forecast_params``, it reads
 the example North Atlantic forecast in ``forecast_dir`` (default
 ``$ROS_HOME/ship_routing/forecast``, ``~/.ros/...``), written there first by
 the installed ``examples/make_forecast_files.py`` when missing (once, some
@@ -58,6 +59,7 @@ def forecast_actions(context, share):
     params_file = LaunchConfiguration('forecast_params').perform(context)
     waves = LaunchConfiguration('waves').perform(context)
     currents = LaunchConfiguration('currents').perform(context)
+    wind = LaunchConfiguration('wind').perform(context)
     folder = LaunchConfiguration('forecast_dir').perform(context)
     installed = os.path.join(share, 'config', 'forecast_publisher.yaml')
     files = {}
@@ -73,6 +75,8 @@ def forecast_actions(context, share):
                 cmd=[sys.executable, os.path.join(share, 'examples', 'make_forecast_files.py'),
                      '--out', folder],
                 name='make_forecast_files', output='screen')
+    if wind:
+        files['wind.path'] = wind           # beside the given (or the example) files
     publisher = Node(package=PACKAGE, executable='forecast_publisher',
                      name='forecast_publisher', namespace=namespace, output='screen',
                      parameters=[params_file, files])
@@ -109,6 +113,10 @@ def generate_launch_description():
                                           'example forecast, see forecast_dir).'),
         DeclareLaunchArgument('currents', default_value='',
                               description='sea:=forecast: the NetCDF current file.'),
+        DeclareLaunchArgument('wind', default_value='',
+                              description='sea:=forecast: a GRIB2 or NetCDF 10 m wind file '
+                                          '(published on wind_field; needs a ship.file ship '
+                                          'with a wind model).'),
         DeclareLaunchArgument('forecast_dir', default_value=default_forecast_dir(),
                               description='sea:=forecast without waves/currents: where the '
                                           'example forecast is read (and written when '
