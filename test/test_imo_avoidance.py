@@ -284,6 +284,113 @@ def test_a_scenario_estimates_the_roll_period_from_gm_and_beam():
     sc = scenario_from_dict({**BASE, 'ship': ship,
                              'safety': {'parametric_rolling': 'avoid'}})
     assert sc.safety.ship.roll_period_s == pytest.approx(14.64)
-    sc = scenario_from_dict({**BASE, 'ship': {**ship, 'roll_period_s': 22.0},
+    measured = {k: v for k, v in ship.items() if k != 'gm_m'}
+    sc = scenario_from_dict({**BASE, 'ship': {**measured, 'roll_period_s': 22.0},
                              'safety': {'parametric_rolling': 'avoid'}})
     assert sc.safety.ship.roll_period_s == 22.0
+    # Both given: refused in one line naming both, as the node refuses it.
+    both = '^ship.roll_period_s 22.0 and ship.gm_m 1.0 are both given: give one'
+    with pytest.raises(ValueError, match=both):
+        scenario_from_dict({**BASE, 'ship': {**ship, 'roll_period_s': 22.0},
+                            'safety': {'parametric_rolling': 'avoid'}})
+    # A fleet's voyage with a ship of its own: the same refusal (batch_cli.voyage_rules).
+    from ship_routing.batch_cli import voyage_rules
+    rules = scenario_from_dict({**BASE, 'ship': ship,
+                                'safety': {'parametric_rolling': 'avoid'}}).safety
+    assert voyage_rules(rules, {'length_m': 200.0, 'roll_period_s': 18.0}).ship == \
+        aw.ShipParticulars(200.0, 18.0)
+    with pytest.raises(ValueError, match=both):
+        voyage_rules(rules, {**ship, 'roll_period_s': 22.0})
+
+
+def test_a_gate_of_the_sea_within_round_off_is_judged_at_its_threshold():
+    """
+    ``Hs > 0.04·L`` (§4.2.2.1): Hs = 0.04·L is not above it, nor is it a few ulps above.
+
+    L = 100 m, following seas, T_W = 10 s: the band is 13.33 < V < 20 kn, so
+    an 18 kn ship in Hs > 4 m slows to 40/3 kn.  At Hs 4 m give or take 1e-15
+    (a spline's round-off of a forecast's 4 m) neither the rule nor the report
+    switches on; 1 mm above, both do.  A ship at the band's upper end (20 kn)
+    is at its boundary, outside, at a few ulps either side.
+    """
+    ship = aw.ShipParticulars(100.0)
+    hs = 4.0 * (1.0 + np.array([-4e-16, 0.0, 4e-16, 1e-12, 2.5e-4]))
+    got = _safe_kn(['high_wave_attack'], 18.0, 180.0, 10.0, hs, ship)
+    np.testing.assert_allclose(got, [18.0] * 4 + [40.0 / 3.0], rtol=1e-8)
+    verdict = aw.high_wave_attack(18.0, 180.0, 10.0, hs, 100.0)
+    assert verdict.tolist() == [False] * 4 + [True]
+    # T_E/T_W = 30/(30 − V·cos α): V = 20 kn is its 3.0, the band's open upper end.
+    v0 = 20.0 * (1.0 + np.array([-1e-15, 0.0, 1e-15]))
+    top = imo.Avoidance(ConstantSpeed(20.0), ship, ['high_wave_attack']).safe_speed_kn(
+        v0, 5.0, -math.pi, 10.0)
+    np.testing.assert_array_equal(top, v0)
+    # λ = 1.56·T_W² > 0.8·L: at λ = 80 m exactly (T_W = √(80/1.56)) not long enough.
+    tw = math.sqrt(80.0 / 1.56)
+    assert float(_safe_kn(['high_wave_attack'], 1.8 * tw / 3.0 + 1.0, 0.0, tw, 5.0,
+                          ship)) == pytest.approx(1.8 * tw / 3.0 + 1.0)
+    # min_hs_m: no rule at or below it, round-off included.
+    model = imo.Avoidance(ConstantSpeed(25.0), ship, ['surf_riding'], min_hs_m=4.0)
+    assert ms_to_kn(model.speed(4.0 * (1.0 + 4e-16), -math.pi, 10.0)) == pytest.approx(25.0)
+    assert ms_to_kn(model.speed(4.01, -math.pi, 10.0)) == pytest.approx(18.0, rel=1e-8)
+    # The surf-riding sector's edge (45° off the stern) is a gate too: open, round-off out.
+    edge = np.array([135.0 * (1.0 + 1e-15), 135.0, 225.0 * (1.0 - 1e-15)])
+    assert np.all(np.isinf(aw.surf_riding_speed_kn(100.0, edge)))
+
+
+def _threshold_plan(tmp_path, hs_m, monkeypatch):
+    """Plan 2° east in a forecast's following sea of ``hs_m`` at 18 kn, L = 100 m, avoid."""
+    import datetime as dt
+    from ship_routing.files.forecast_writer import write_netcdf_waves
+    from ship_routing.files.scenario import scenario_from_dict
+    from ship_routing.solve import voyage
+    lat = np.arange(8.0, 12.0001, 0.25)
+    lon = np.arange(-32.0, -25.9999, 0.25)
+    start = dt.datetime(2026, 1, 15, tzinfo=dt.timezone.utc)
+    ones = np.ones((2, lat.size, lon.size))
+    path = tmp_path / ('waves_%g.nc' % hs_m)
+    write_netcdf_waves(str(path), lat, lon, [start, start + dt.timedelta(days=3)],
+                       {'hs': hs_m * ones, 'dir': 270.0 * ones, 'tp': 10.0 * ones})
+    sc = scenario_from_dict({
+        'departure': '2026-01-15T00:00:00Z', 'from': [10.0, -31.0], 'to': [10.0, -29.0],
+        'land': 'none', 'sea': {'waves': {'type': 'netcdf', 'path': str(path)}},
+        'ship': {'model': 'continuous', 'c0_kn': 18.0, 'c1_kn_per_ft': 0.0,
+                 'c2_kn_per_ft': 0.0, 'length_m': 100.0},
+        'safety': {'high_wave_attack': 'avoid'}})
+    asked = []
+    sail = voyage.sail
+
+    def counted(*args, **kwargs):
+        sailed = sail(*args, **kwargs)
+        asked.append(sailed.evaluations)
+        return sailed
+
+    monkeypatch.setattr(voyage, 'sail', counted)
+    route = sc.plan()
+    monkeypatch.setattr(voyage, 'sail', sail)
+    return route, sum(asked)
+
+
+def test_a_forecast_at_exactly_0_04_l_plans_as_one_just_below(tmp_path, monkeypatch):
+    """
+    Hs = 4.0 m for L = 100 m (issue #21): bounded work, and the answer of Hs just below.
+
+    The forecast's 4 m reaches the ship as 4 m ± round-off; before the gate's
+    tolerance the rule switched on and off along the legs and the ETA
+    integrator split them until its caps (200 passes, 65536 intervals: ~10⁷
+    points asked of the sea, 3.9·10⁶ here).  Now the sea is asked no more than
+    for the route at 3.99 m (a few hundred points), the time is the same (the
+    chord at 18 kn), and 1 cm above (4.01 m) the ship slows to 40/3 kn (the
+    band's lower end, §4.2.2.2): 18/(40/3) = 1.35 times as long.
+    """
+    below, asked_below = _threshold_plan(tmp_path, 3.99, monkeypatch)
+    at, asked_at = _threshold_plan(tmp_path, 4.0, monkeypatch)
+    above, _ = _threshold_plan(tmp_path, 4.01, monkeypatch)
+    assert asked_at <= max(2 * asked_below, 5000)
+    assert at.travel_time_s == pytest.approx(below.travel_time_s, rel=1e-9)
+    assert below.travel_time_s == pytest.approx(
+        at.distance_m / kn_to_ms(18.0), rel=1e-6)
+    # Slowed on the chord: 1.35 times; turning does not help (outside the band at 18 kn
+    # the made good down-sea is at most 40/3 kn at any heading) but for the meridians'
+    # convergence north of the chord (the route bows 40 n mi north: < 0.3 % less to go).
+    ratio = above.travel_time_s / below.travel_time_s
+    assert 1.35 * 0.997 < ratio <= 1.35 * (1.0 + 1e-6)

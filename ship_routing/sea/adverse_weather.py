@@ -33,6 +33,17 @@ perpendiculars in metres.
 (:class:`Margins`), as are the band of §4.2.2.2 and the sector of head and
 following seas.  Every region is open: its boundary is safe (the speed a
 ship that avoids it slows to, :mod:`ship_routing.sea.imo_avoidance`).
+
+**Gates.**  Where a criterion switches on with a value of the sea rather than
+the ship's speed — ``Hs > 0.04·L``, ``λ > 0.8·L``, ``Hs`` above
+``min_hs_m``, α inside the surf-riding or parametric sector — a value within
+:data:`GATE_RTOL` (relative) of the threshold is judged *at* the threshold
+(:func:`above`, :func:`below`, :func:`within`): so ``Hs = 0.04·L`` is not
+above it (the circular's "more than"), and neither is the ``4.0 ± 1e-15`` m a
+cubic spline gives of a forecast's 4 m for a 100 m ship.  Without it the
+round-off switched the rule on and off along a leg, and the ETA integrator,
+which splits an interval until its jumps are resolved, asked the sea tens of
+millions of times (issue #21).  The sectors' edges in α (degrees) likewise.
 Without a measured roll period, :func:`natural_roll_period_s` estimates it
 from GM and the beam by the IS Code's formula.
 
@@ -54,6 +65,8 @@ from ship_routing.validation import finite, positive
 G_MS2 = 9.80665
 #: The circular's deep-water wave length per period squared, 1.56 m/s² (= g/2π).
 WAVE_LENGTH_PER_PERIOD2 = 1.56
+#: A value of the sea within this share of a gate's threshold is judged at it (module notes).
+GATE_RTOL = 1e-9
 #: Phenomena :func:`assess` reports, in its fields' order.
 PHENOMENA = ('surf_riding', 'high_wave_attack', 'synchronous_rolling', 'parametric_rolling')
 
@@ -118,6 +131,29 @@ class Assessment:
                 | self.parametric_rolling)
 
 
+def above(value, threshold):
+    """
+    Return True where ``value > threshold`` by more than :data:`GATE_RTOL` of it (a gate).
+
+    ``threshold`` ≥ 0; a value within the tolerance counts as the threshold
+    itself, so not above it (module notes).
+    """
+    return np.asarray(value, dtype=float) > np.asarray(threshold, dtype=float) * (
+        1.0 + GATE_RTOL)
+
+
+def below(value, threshold):
+    """Return True where ``value < threshold`` by more than :data:`GATE_RTOL` of it (> 0)."""
+    return np.asarray(value, dtype=float) < np.asarray(threshold, dtype=float) * (
+        1.0 - GATE_RTOL)
+
+
+def within(value, threshold):
+    """Return True where ``value <= threshold``, within :data:`GATE_RTOL` above counting too."""
+    return np.asarray(value, dtype=float) <= np.asarray(threshold, dtype=float) * (
+        1.0 + GATE_RTOL)
+
+
 def wave_length_m(wave_period_s):
     """Return the deep-water wave length ``1.56·T_W²`` (m) of the circular's §1.5."""
     return WAVE_LENGTH_PER_PERIOD2 * np.asarray(wave_period_s, dtype=float) ** 2
@@ -155,11 +191,12 @@ def surf_riding_speed_kn(length_m, encounter_deg, margins=Margins()):
     """
     Return the speed above which surf-riding may occur: ``1.8·√L/cos(180° − α)`` kn (§4.2.1).
 
-    ``inf`` outside the following sector (135° < α < 225° by default).
+    ``inf`` outside the following sector (135° < α < 225° by default, open;
+    its edges are gates, :func:`below`).
     """
     alpha = np.mod(np.asarray(encounter_deg, dtype=float), 360.0)
     off_stern = np.abs(alpha - 180.0)
-    inside = off_stern < margins.surf_sector_deg
+    inside = below(off_stern, margins.surf_sector_deg)
     cosine = np.cos(np.radians(np.where(inside, off_stern, 0.0)))
     limit = margins.surf_riding_factor * np.sqrt(np.asarray(length_m, dtype=float)) / cosine
     return np.where(inside, limit, np.inf)
@@ -176,12 +213,13 @@ def high_wave_attack(speed_kn, encounter_deg, wave_period_s, hs_m, length_m,
     """
     Return True where successive high-wave attack may occur (§4.2.2, figure 3).
 
-    The waves long and high enough for the ship (``λ > 0.8·L``, ``Hs > 0.04·L``)
-    and ``T_E/T_W`` inside ``margins.high_wave_band`` (1.8–3.0, open).
+    The waves long and high enough for the ship (``λ > 0.8·L``, ``Hs > 0.04·L``,
+    gates judged by :func:`above`: ``Hs = 0.04·L`` is not high enough) and
+    ``T_E/T_W`` inside ``margins.high_wave_band`` (1.8–3.0, open).
     """
     length = np.asarray(length_m, dtype=float)
-    big = ((wave_length_m(wave_period_s) > margins.high_wave_length_ratio * length)
-           & (np.asarray(hs_m, dtype=float) > margins.high_wave_height_ratio * length))
+    big = (above(wave_length_m(wave_period_s), margins.high_wave_length_ratio * length)
+           & above(hs_m, margins.high_wave_height_ratio * length))
     ratio = encounter_period_s(wave_period_s, speed_kn, encounter_deg) / np.asarray(
         wave_period_s, dtype=float)
     lo, hi = margins.high_wave_band
@@ -210,10 +248,10 @@ def parametric_rolling(speed_kn, encounter_deg, wave_period_s, roll_period_s,
 
 
 def in_parametric_sector(encounter_deg, margins=Margins()):
-    """Return True where α is within ``margins.parametric_sector_deg`` of 0° or 180°."""
+    """Return True where α is within ``margins.parametric_sector_deg`` of 0° or 180° (a gate)."""
     alpha = np.mod(np.asarray(encounter_deg, dtype=float), 360.0)
     off_axis = np.minimum(np.minimum(alpha, 360.0 - alpha), np.abs(alpha - 180.0))
-    return off_axis <= margins.parametric_sector_deg
+    return within(off_axis, margins.parametric_sector_deg)
 
 
 def natural_roll_period_s(gm_m, beam_m, draught_m, waterline_length_m):

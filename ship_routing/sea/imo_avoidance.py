@@ -27,7 +27,15 @@ feasible for the :class:`~ship_routing.sea.motion.Sea`, so the search and
 the optimiser turn.  Every solver asks the speed model, so every solver
 honours the rule unchanged.  The boundary of a region is safe (the circular's
 "higher than", "nearly"), yet a slowed ship sails at ``(1 − SLACK)`` times a
-region's lower end, so that round-off never puts it back inside.
+region's lower end, so that round-off never puts it back inside.  The gates
+of the sea (``Hs > 0.04·L``, ``λ > 0.8·L``, ``Hs > min_hs_m``, the sectors'
+edges) are judged with :data:`~ship_routing.sea.adverse_weather.GATE_RTOL`,
+as :mod:`~ship_routing.sea.adverse_weather` judges them: ``Hs = 0.04·L``
+(give or take the spline's round-off) does not switch successive high waves
+on.  So is the upper end of a region for the model's own speed: a ``V0``
+within ``GATE_RTOL`` below it is at the boundary, outside (it would
+otherwise drop to the lower end or not by round-off, e.g. 20 kn at
+``T_E = 3·T_W`` in following seas).
 """
 
 import math
@@ -126,6 +134,10 @@ class Avoidance:
 
 #: The circular's λ/T_W² (m/s²), for the compiled kernel.
 _WAVE_LENGTH = aw.WAVE_LENGTH_PER_PERIOD2
+#: A gate's tolerance (adverse_weather.GATE_RTOL), for the compiled kernel.
+_GATE_RTOL = aw.GATE_RTOL
+_GATE_UP = 1.0 + _GATE_RTOL
+_GATE_DOWN = 1.0 - _GATE_RTOL
 #: _safe_speeds' parameter slots.
 _P_SURF, _P_HIGH, _P_SYNC, _P_PARAM, _P_LENGTH, _P_ROLL, _P_MIN_HS = range(7)
 _P_FACTOR, _P_SURF_SECTOR, _P_LENGTH_RATIO, _P_HEIGHT_RATIO = range(7, 11)
@@ -189,35 +201,39 @@ def safe_speed(v0, hs, rel, tw, prm, to_kn, lo, hi):
     """
     length = prm[_P_LENGTH]
     v = v0 * to_kn
-    if not (hs > prm[_P_MIN_HS]) or not math.isfinite(v):
+    if not (hs > prm[_P_MIN_HS] * _GATE_UP) or not math.isfinite(v):
         return v0
     alpha = (-math.degrees(rel)) % 360.0
     c = math.cos(math.radians(alpha))
     k = 0
     if prm[_P_SURF] != 0.0:
         off = abs(alpha - 180.0)
-        if off < prm[_P_SURF_SECTOR]:
+        if off < prm[_P_SURF_SECTOR] * _GATE_DOWN:
             lo[k] = prm[_P_FACTOR] * math.sqrt(length) / math.cos(math.radians(off))
             hi[k] = math.inf
             k += 1
     t = tw
     if math.isfinite(t):
         if prm[_P_HIGH] != 0.0 and _WAVE_LENGTH * t * t > \
-                prm[_P_LENGTH_RATIO] * length and hs > prm[_P_HEIGHT_RATIO] * length:
+                prm[_P_LENGTH_RATIO] * length * _GATE_UP and \
+                hs > prm[_P_HEIGHT_RATIO] * length * _GATE_UP:
             k = _band(t, c, prm[_P_BAND_LO] * t, prm[_P_BAND_HI] * t, lo, hi, k)
         roll = prm[_P_ROLL]
         if prm[_P_SYNC] != 0.0:
             k = _band(t, c, roll * (1.0 - prm[_P_SYNC_MARGIN]),
                       roll * (1.0 + prm[_P_SYNC_MARGIN]), lo, hi, k)
         off_axis = min(alpha, 360.0 - alpha, abs(alpha - 180.0))
-        if prm[_P_PARAM] != 0.0 and off_axis <= prm[_P_PARAM_SECTOR]:
+        if prm[_P_PARAM] != 0.0 and off_axis <= prm[_P_PARAM_SECTOR] * _GATE_UP:
             k = _band(t, c, 0.5 * roll * (1.0 - prm[_P_PARAM_MARGIN]),
                       0.5 * roll * (1.0 + prm[_P_PARAM_MARGIN]), lo, hi, k)
     for _ in range(k):
         moved = False
         for j in range(k):
             edge = lo[j] - SLACK * abs(lo[j])   # the boundary itself is not sailed
-            if edge < v < hi[j]:
+            top = hi[j]                         # a speed at the upper end (a gate) is out
+            if math.isfinite(top):
+                top -= _GATE_RTOL * abs(top)
+            if edge < v < top:
                 v = edge
                 moved = True
         if not moved:

@@ -29,7 +29,11 @@ A ship under IMO MSC.1/Circ.1228's ``avoid``
 constant speed) is priced by its own kernel when there is no current: the
 model's V, then the circular's cap
 (:func:`~ship_routing.sea.imo_avoidance.safe_speed`, the wrapper's own
-compiled function) per point.  :func:`chart_scale` is the chart scale's
+compiled function) per point, its gates judged with
+:data:`~ship_routing.sea.adverse_weather.GATE_RTOL`.  (Numba's cache of a
+kernel is keyed on its own file only: a change to ``safe_speed`` needs this
+file touched, or the ``__pycache__`` ``*.nbi``/``*.nbc`` files removed, to be
+compiled in.)  :func:`chart_scale` is the chart scale's
 bilinear sample for the numpy path of the seas the kernels do not take.
 """
 

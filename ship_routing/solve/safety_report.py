@@ -88,7 +88,7 @@ def route_events(sea, route, rules):
     if rules is None or not (rules.avoided or rules.warned):
         return ()
     planned = aw.assess_route(sea, route, rules.ship, rules.margins)
-    waves_up = planned.hs_m > rules.min_hs_m
+    waves_up = aw.above(planned.hs_m, rules.min_hs_m)       # the gate as Avoidance's
     events = []
     for name in rules.warned:
         for k in np.flatnonzero(getattr(planned.assessment, name) & waves_up):
