@@ -263,6 +263,10 @@ def test_a_ship_files_particulars_reach_the_imo_rules(tmp_path):
     expect = 2.0 * c * b / math.sqrt(1.5)
     assert load_scenario(_write(tmp_path, by_gm)).safety.ship.roll_period_s == \
         pytest.approx(expect, rel=1e-9)
+    both = dict(rolling, ship={'file': 'cube.yaml', 'gm_m': 1.5, 'roll_period_s': 21.5})
+    with pytest.raises(ValueError, match='^ship.roll_period_s 21.5 and ship.gm_m 1.5 are both '
+                                         'given: give one'):
+        load_scenario(_write(tmp_path, both))
 
 
 def test_the_voyages_wave_period_is_the_forecasts_median_along_the_great_circle(tmp_path):

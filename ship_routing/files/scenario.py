@@ -835,8 +835,17 @@ def _safety(value, ship_value, model):
 
 
 def _roll_period(ship, length, rolling, rules):
-    """Return ship.roll_period_s, or the IS Code's estimate from GM and beam (None if unneeded)."""
+    """
+    Return ship.roll_period_s, or the IS Code's estimate from GM and beam (None if unneeded).
+
+    Both ``roll_period_s`` and ``gm_m`` given is refused, as the node refuses it
+    (:func:`ship_routing.ros.safety_params.roll_period_s`): which one is meant?
+    """
     from ship_routing.sea import adverse_weather as aw
+    if ship.get('roll_period_s') is not None and ship.get('gm_m') is not None:
+        raise ValueError('ship.roll_period_s %r and ship.gm_m %r are both given: give one '
+                         '(the measured period, or GM to estimate it)'
+                         % (ship['roll_period_s'], ship['gm_m']))
     if 'roll_period_s' in ship:
         return _number(ship['roll_period_s'], 'ship.roll_period_s', above=0.0)
     if not rolling:
