@@ -269,6 +269,50 @@ def test_a_ship_files_particulars_reach_the_imo_rules(tmp_path):
         load_scenario(_write(tmp_path, both))
 
 
+def test_warn_verdicts_judge_the_speed_the_schedule_sails(tmp_path):
+    """
+    Synchronous rolling, warn: judged at each leg's scheduled speed, not at full power.
+
+    Following seas, T_W = 10 s: ``T_E = 3·T_W²/(3·T_W + V·cos α) ≈ 300/(30 − V)``
+    (circular §1.6; α within 5° of 180° on this great circle).  At full power (25 kn) T_E = 60 s; on the fuel
+    schedule of a 40 h RTA (V = d/40 h ≈ 15 kn) T_E ≈ 20 s, T_R = 20 s ± 10 %:
+    every leg warns, with the T_E of its own scheduled speed (the report's
+    JSON, waypoint notes and the node's diagnostics read the same events).
+    """
+    from ship_routing.solve import safety_report
+    sc = dict(SCENARIO, sea={'waves': {'type': 'uniform', 'hs_m': 3.0, 'from_deg': 270,
+                                       'period_s': 10.0}},
+              ship={'file': 'cube.yaml', 'roll_period_s': 20.0},
+              safety={'synchronous_rolling': 'warn'})
+    path = _write(tmp_path, sc)
+    code, text = run(['plan', path, '--objective', 'fuel', '--arrive-by', _hours(40), '--json'])
+    got = json.loads(text)
+    assert code == 0 and got['late_h'] == 0.0
+    legs = got['waypoints'][:-1]
+    events = got['safety']['events']
+    assert [e['waypoint'] for e in events] == list(range(len(legs)))
+    for e, w in zip(events, legs):
+        assert e['rule'] == 'warn' and e['phenomenon'] == 'synchronous_rolling'
+        assert e['speed_kn'] == pytest.approx(w['speed_kn'], rel=1e-9)
+        assert 14.0 < e['speed_kn'] < 16.0
+        # The great circle is within 5° of the parallel, waves from 270°T everywhere.
+        cos_alpha = math.cos(math.radians(e['encounter_deg']))
+        assert cos_alpha < -math.cos(math.radians(5.0))
+        assert e['encounter_period_s'] == pytest.approx(
+            300.0 / (30.0 + e['speed_kn'] * cos_alpha), rel=1e-9)
+        assert 'WARNING synchronous rolling may occur' in w['safety']
+    # At full power (the time objective, 25 kn: T_E = 60 s) nothing warns.
+    code, text = run(['plan', path, '--json'])
+    assert code == 0 and json.loads(text)['safety']['events'] == []
+    # The node's diagnostics: route_events of the same route, one note per leg.
+    sce = objectives.with_objective(load_scenario(path), 'fuel', _hours(40), None)
+    route = sce.plan()
+    values = safety_report.diagnostic_values(
+        safety_report.route_events(sce.sea(), route, sce.safety), sce.safety)
+    assert values['safety_events'] == route.n_legs
+    assert 'WARNING synchronous rolling' in values['safety_wp000']
+
+
 def test_the_voyages_wave_period_is_the_forecasts_median_along_the_great_circle(tmp_path):
     """No ship.wave_period_s: Tp rising linearly 6 -> 12 s west to east gives its middle, 9 s."""
     import datetime as dt

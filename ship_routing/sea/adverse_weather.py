@@ -343,7 +343,7 @@ class LegAssessment:
         return np.flatnonzero(getattr(self.assessment, phenomenon))
 
 
-def assess_route(sea, route, ship, margins=Margins()):
+def assess_route(sea, route, ship, margins=Margins(), scheduled=True):
     """
     Return the :class:`LegAssessment` of a route sailed through ``sea`` (warn, don't steer).
 
@@ -352,7 +352,11 @@ def assess_route(sea, route, ship, margins=Margins()):
     (its ``heading``, ``course``, ``eta_s`` after ``departure_time_s``);
     ``ship`` :class:`ShipParticulars`.  Each leg is judged at its midpoint at
     the mid-time of its sailing, on the heading the sea gives for its
-    course there.  Without waves, nothing may occur (all False).
+    course there, at the speed the sea gives there — or, for a voyage sailed
+    on a speed schedule (a ship file's route: ``route.water_speed_ms`` per
+    leg), at the schedule's speed and heading, the ones the ship sails
+    (``scheduled`` False: the sea's, e.g. to judge what full power would
+    meet).  Without waves, nothing may occur (all False).
     """
     from ship_routing.units import ms_to_kn
     xy = np.asarray(route.xy, dtype=float)
@@ -362,6 +366,11 @@ def assess_route(sea, route, ship, margins=Margins()):
     course = np.arctan2(xy[1:, 1] - xy[:-1, 1], xy[1:, 0] - xy[:-1, 0])
     mg = sea.made_good(mid[:, 0], mid[:, 1], course, t)
     speed_kn = np.asarray(ms_to_kn(np.asarray(mg.water_speed, dtype=float)), dtype=float)
+    heading = np.asarray(mg.heading, dtype=float)
+    schedule = getattr(route, 'water_speed_ms', None) if scheduled else None
+    if schedule is not None:
+        speed_kn = np.asarray(ms_to_kn(np.asarray(schedule, dtype=float)), dtype=float)
+        heading = np.asarray(route.heading, dtype=float)[:-1]
     waves = getattr(sea, 'waves', None)
     n = mid.shape[0]
     if waves is None:
@@ -374,7 +383,6 @@ def assess_route(sea, route, ship, margins=Margins()):
     sample = waves.sample(mid[:, 0], mid[:, 1], t)
     hs = np.asarray(sample.hs, dtype=float)
     tw = np.full(n, np.nan) if sample.tp is None else np.asarray(sample.tp, dtype=float)
-    alpha = encounter_angle_deg(np.asarray(mg.heading, dtype=float), sample.dir_x,
-                                sample.dir_y)
+    alpha = encounter_angle_deg(heading, sample.dir_x, sample.dir_y)
     return LegAssessment(alpha, speed_kn, hs, tw, assess(speed_kn, alpha, tw, hs, ship,
                                                          margins))

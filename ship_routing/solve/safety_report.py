@@ -6,7 +6,8 @@ What IMO MSC.1/Circ.1228's rules did on a planned route, leg by leg (issue #21's
 :func:`route_events` judges each leg at its midpoint and mid-time
 (:func:`ship_routing.sea.adverse_weather.assess_route`):
 
-* ``warn``: the phenomenon may occur at the speed and heading planned;
+* ``warn``: the phenomenon may occur at the speed and heading planned (a
+  ship file's voyage: its speed schedule's, leg by leg);
 * ``avoid``: it would occur at the speed the ship makes there without the
   rule (the same heading, :class:`~ship_routing.sea.imo_avoidance.Avoidance`'s
   bare model) and the ship slowed out of it; the leg's cost is the time it
@@ -95,7 +96,11 @@ def route_events(sea, route, rules):
             events.append(_event(k, name, 'warn', planned, planned, 0.0))
     free = free_sea(sea)
     if rules.avoided and free is not sea:
-        unlimited = aw.assess_route(free, route, rules.ship, rules.margins)
+        # What the rule did to the ship's speed: its capped full speed against the free one
+        # (a speed schedule's slower legs are the schedule's choice, not the rule's).
+        if getattr(route, 'water_speed_ms', None) is not None:
+            planned = aw.assess_route(sea, route, rules.ship, rules.margins, scheduled=False)
+        unlimited = aw.assess_route(free, route, rules.ship, rules.margins, scheduled=False)
         slowed = planned.speed_kn < unlimited.speed_kn * (1.0 - 1e-7)
         cost = _leg_costs(sea, free, route) if slowed.any() else None
         for name in rules.avoided:
