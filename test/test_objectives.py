@@ -274,10 +274,11 @@ def test_warn_verdicts_judge_the_speed_the_schedule_sails(tmp_path):
     Synchronous rolling, warn: judged at each leg's scheduled speed, not at full power.
 
     Following seas, T_W = 10 s: ``T_E = 3·T_W²/(3·T_W + V·cos α) ≈ 300/(30 − V)``
-    (circular §1.6; α within 5° of 180° on this great circle).  At full power (25 kn) T_E = 60 s; on the fuel
-    schedule of a 40 h RTA (V = d/40 h ≈ 15 kn) T_E ≈ 20 s, T_R = 20 s ± 10 %:
-    every leg warns, with the T_E of its own scheduled speed (the report's
-    JSON, waypoint notes and the node's diagnostics read the same events).
+    (circular §1.6; α within 5° of 180° on this great circle).  At full power
+    (25 kn) T_E = 60 s; on the fuel schedule of a 40 h RTA (V = d/40 h ≈ 15
+    kn) T_E ≈ 20 s, T_R = 20 s ± 10 %: every leg warns, with the T_E of its
+    own scheduled speed (the report's JSON, waypoint notes and the node's
+    diagnostics read the same events).
     """
     from ship_routing.solve import safety_report
     sc = dict(SCENARIO, sea={'waves': {'type': 'uniform', 'hs_m': 3.0, 'from_deg': 270,
