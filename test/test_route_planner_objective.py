@@ -11,6 +11,7 @@ the value, and the last good plan stays.
 """
 
 import math
+import pathlib
 
 import numpy as np
 from planner_in_process import active_planner, give_waves
@@ -148,3 +149,39 @@ def test_the_wave_period_comes_from_the_wave_field(node, tmp_path):
     assert node.plan_now('plan_route', START, GOAL) is not None, node._error
     assert node._values['wave_period_s'] == pytest.approx(9.0, rel=1e-6)
     assert math.isfinite(node._values['fuel_t'])
+
+
+def test_a_ship_file_voyage_keeps_to_the_surf_riding_cap_down_sea(node, tmp_path):
+    """
+    safety.surf_riding avoid with a ship file: the 25 kn ship sails at most 18 kn made good.
+
+    IMO MSC.1/Circ.1228 §4.2.1: L = 100 m surf-rides above 1.8·√L = 18 kn
+    dead astern, 18/cos θ at θ off the stern.  Waves toward +x (following
+    seas on the chord), a flat chart: every leg's speed through the water
+    (published per pose on ``route_speed_through_water``) times cos θ is at
+    most 18 kn, so the time is d/18 kn (turning makes no more good east), and
+    /diagnostics names the rule at every waypoint.  Without the rule: d/25 kn.
+    """
+    small = tmp_path / 'small.yaml'
+    data = yaml.safe_load(pathlib.Path(_ship_file(small)).read_text(encoding='utf-8'))
+    small.write_text(yaml.safe_dump(dict(data, length_m=100.0)))
+    assert _set(node, ship__file=str(small)).successful
+    ones = np.ones((Y.size, X.size))
+    _give_waves(node, fields.WaveField(X, Y, 2.0 * ones, ones, 0.0 * ones))
+    free = node.plan_now('plan_route', START, GOAL)
+    assert free is not None, node._error
+    assert node._values['travel_time_h'] == pytest.approx(ms_to_kn(D) / 25.0 / 3600.0,
+                                                          rel=1e-6)
+    assert _set(node, safety__surf_riding='avoid', ship__length_m=100.0).successful
+    path = node.plan_now('plan_route', START, GOAL)
+    assert path is not None, node._error
+    values = dict(node._values)
+    assert values['travel_time_h'] == pytest.approx(ms_to_kn(D) / 18.0 / 3600.0, rel=1e-6)
+    xy = np.array([[q.pose.position.x, q.pose.position.y] for q in path.poses])
+    cos = np.diff(xy[:, 0]) / np.hypot(*np.diff(xy, axis=0).T)
+    stw_kn = ms_to_kn(np.asarray(node._shown[3].data[:-1], dtype=float))
+    assert np.all(stw_kn * cos <= 18.0 * (1.0 + 1e-6))
+    assert np.all(stw_kn > 17.0)
+    n = len(path.poses) - 1
+    assert values['safety_events'] == n
+    assert all('avoided surf riding' in values['safety_wp%03d' % k] for k in range(n))
