@@ -22,7 +22,7 @@ planned in turn, ``--repeat`` rounds (one warm-up plan first); the table
 gives the best wall time of building the scenario's hazard masks and of
 the plan, the ratio of the plan to the plan without rules, and the travel
 time.  ``--sea forecast`` gives the sea as a forecast file instead
-(Copernicus-layout NetCDF, 0.25°, two times three days apart, Hs 3.9 m) and the
+(Copernicus-layout NetCDF, 0.25°, two times three days apart, Hs 4 m) and the
 ship as Hamilton's model with c1 = c2 = 0 (the same 20 kn): the compiled
 sea of :mod:`ship_routing.sea.motion_kernel`, the planner's usual case.
 """
@@ -76,9 +76,9 @@ def _forecast(folder):
     times = [start, start + dt.timedelta(days=3)]
     ones = np.ones((len(times), lat.size, lon.size))
     path = os.path.join(folder, 'waves.nc')
-    # 3.9 m: a forecast's 4 m (int16, the cubic spline) is 0.04·L give or take round-off,
-    # which would switch successive high waves on and off along a leg.
-    write_netcdf_waves(path, lat, lon, times, {'hs': 3.9 * ones, 'dir': 270.0 * ones,
+    # 4 m: 0.04·L give or take the cubic spline's round-off, judged at 0.04·L (not above
+    # it: adverse_weather.GATE_RTOL), as the uniform sea's 4 m is.
+    write_netcdf_waves(path, lat, lon, times, {'hs': 4.0 * ones, 'dir': 270.0 * ones,
                                                'tp': 10.0 * ones})
     return path
 
