@@ -146,3 +146,47 @@ def test_hamilton_ships_keep_no_fuel():
                           (D, 0.0), SETTINGS, require_waves=False).route
     assert route.water_speed_ms is None and math.isnan(route.fuel_kg)
     assert route.objective == 'time'
+
+
+def _storm(tp_s):
+    """Return a 6 m storm on the chord, waves from ahead (toward −x), uniform period or none."""
+    x = np.linspace(-0.25 * D, 1.25 * D, 16)
+    y = np.linspace(-0.5 * D, 0.5 * D, 11)
+    hs = 1.0 + 5.0 * np.exp(-(((x[None, :] - 0.5 * D) / (0.2 * D)) ** 2
+                              + (y[:, None] / (0.15 * D)) ** 2))
+    tp = None if tp_s is None else np.full(hs.shape, tp_s)
+    return fields.WaveField(x, y, hs, -np.ones_like(hs), np.zeros_like(hs), tp=tp)
+
+
+@functools.lru_cache(maxsize=None)
+def _kcs():
+    import os
+    from ship_routing.files.ship_file import load_ship
+    return load_ship(os.path.join(os.path.dirname(__file__), '..', 'examples', 'ship_kcs.yaml'))
+
+
+def _storm_plan(tp_field_s):
+    voyage = Voyage(_kcs(), 'time', wave_period_s=10.0)
+    return pipeline.plan(None, _storm(tp_field_s), (0.0, 0.0), (D, 0.0), SETTINGS,
+                         voyage=voyage).route
+
+
+def test_the_wave_fields_period_prices_the_time_plan_per_point():
+    """
+    A field whose period is the voyage's Tp everywhere plans as a field without one.
+
+    (To round-off: the field's cubic spline of a constant period is the
+    constant to ~1e-15, which the optimiser moves by micrometres.)
+
+    A longer period moves the waves toward the KCS hull's resonance (STAWAVE-2's
+    R_AW/Hs² peaks near Tp = 12 s at these speeds): 12 s slows the ship; 18 s,
+    past the peak, less added resistance than 10 s: faster.
+    """
+    base = _storm_plan(None)
+    same = _storm_plan(10.0)
+    np.testing.assert_allclose(same.xy, base.xy, rtol=0.0, atol=1e-3)
+    assert same.travel_time_s == pytest.approx(base.travel_time_s, rel=1e-12)
+    assert same.fuel_kg == pytest.approx(base.fuel_kg, rel=1e-12)
+    slower, faster = _storm_plan(12.0), _storm_plan(18.0)
+    assert slower.travel_time_s > base.travel_time_s * (1 + 1e-4)
+    assert faster.travel_time_s < base.travel_time_s * (1 - 1e-4)

@@ -279,6 +279,15 @@ class Stawave2Table:
         """Return the model's Froude number."""
         return self.model.froude(speed_ms)
 
+    def check_period(self, tp_s):
+        """Refuse a peak period outside the table's ``PERIODS_S`` (or NaN), naming it."""
+        tp = np.asarray(tp_s, dtype=float)
+        lo, hi = self.PERIODS_S
+        bad = ~((tp >= lo * (1 - 1e-12)) & (tp <= hi * (1 + 1e-12)))
+        if bad.any():
+            raise ValueError(f'tp_s = {float(tp[bad].flat[0])!r} is outside the added-resistance '
+                             f'table [{lo}, {hi}] s')
+
     def unit_resistance(self, speed_ms, tp_s):
         """Return the tabulated R_AW / Hs² (N/m²) in head seas (broadcasting)."""
         v, tp = np.broadcast_arrays(np.asarray(speed_ms, dtype=float),
@@ -288,11 +297,7 @@ class Stawave2Table:
         if bad.any():
             raise ValueError(f'speed_ms = {float(v[bad].flat[0])!r} is outside the added-'
                              f'resistance table [{self.min_speed_ms!r}, {self.max_speed_ms!r}]')
-        lo, hi = self.PERIODS_S
-        bad = ~((tp >= lo * (1 - 1e-12)) & (tp <= hi * (1 + 1e-12)))
-        if bad.any():
-            raise ValueError(f'tp_s = {float(tp[bad].flat[0])!r} is outside the added-resistance '
-                             f'table [{lo}, {hi}] s')
+        self.check_period(tp)
         ln_tp = np.clip(np.log(tp), *self._ln_range)
         return self._spline.ev(np.clip(v, self.min_speed_ms, self.max_speed_ms), ln_tp)
 

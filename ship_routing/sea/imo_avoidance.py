@@ -61,7 +61,9 @@ class Avoidance:
     wave direction (0 head seas, π following), so ``cos α = cos rel``.  The
     :class:`~ship_routing.sea.motion.Sea` gives ``speed`` the waves' period
     ``tp_s`` (s) as third argument (``uses_wave_period``); a NaN period (no
-    data) judges none of the three period phenomena there.
+    data) judges none of the three period phenomena there.  A model that
+    takes the period itself (``uses_wave_period``: a
+    :class:`~ship_routing.sea.performance.PowerSetting`) is given it too.
     """
 
     def __init__(self, model, ship, avoid, margins=aw.Margins(), min_hs_m=0.0):
@@ -81,7 +83,9 @@ class Avoidance:
         self.margins = margins
         self.min_hs_m = at_least('min_hs_m', min_hs_m, 0.0)
         self.calm_speed_ms = model.calm_speed_ms
-        self.uses_wave_period = any(n in NEED_PERIOD for n in self.avoid)
+        # The period for the rules, or for a model that takes it (a PowerSetting).
+        self._model_period = bool(getattr(model, 'uses_wave_period', False))
+        self.uses_wave_period = any(n in NEED_PERIOD for n in self.avoid) or self._model_period
         self._params = _parameters(ship, self.avoid, margins, self.min_hs_m)
 
     def __repr__(self):
@@ -108,7 +112,8 @@ class Avoidance:
     def speed(self, hs_m, rel, tp_s=None):
         """Return the model's speed through the water in m/s, slowed out of every region."""
         hs = np.asarray(hs_m, dtype=float)
-        vel = np.asarray(self.model.speed(hs, rel), dtype=float)
+        period = (tp_s,) if self._model_period and tp_s is not None else ()
+        vel = np.asarray(self.model.speed(hs, rel, *period), dtype=float)
         if not self.avoid:
             return vel
         return self._safe(vel, hs, rel, tp_s, 1.0 / KN_MS)

@@ -16,7 +16,11 @@ power needed for a speed in closed form (:meth:`ShipPerformance.power_kw`)
 and the speed attainable at a power by a bracketed root on the ship's speed
 range (:meth:`ShipPerformance.speed_through_water`: Chandrupatla's method,
 ``scipy.optimize.elementwise.find_root``, vectorised, at most
-``ROOT_MAX_ITER`` iterations).  Fuel rate = SFOC(P / MCR)·P and CO₂ = C_F·fuel
+``ROOT_MAX_ITER`` iterations); :meth:`ShipPerformance.attainable_speed` is
+the same root compiled (:mod:`ship_routing.sea.performance_kernel`: the
+same interpolants, Chandrupatla's method per point in numba; within ~1e-11
+of the speed of the exact root, the same NaN and throttled cases), which the
+planners use.  Fuel rate = SFOC(P / MCR)·P and CO₂ = C_F·fuel
 (:mod:`ship_routing.sea.fuel`).
 
 SI inside (m/s, N, s, kg) with power in kW; knots only at the file's edge
@@ -27,8 +31,8 @@ Neglected: the change of propulsive efficiency in waves and wind (η is the
 calm-water value), drift and rudder resistance, fouling, shallow water.
 
 :class:`PowerSetting` shows such a model at a fixed power through the speed
-models' interface (``speed(hs_m, rel)``, ``calm_speed_ms``) so that the
-planner minimises time at that power setting.
+models' interface (``speed(hs_m, rel[, tp_s[, wind_speed_ms, rel_wind_rad]])``,
+``calm_speed_ms``) so that the planner minimises time at that power setting.
 """
 
 import numpy as np
@@ -37,6 +41,8 @@ from scipy.optimize import elementwise
 from ship_routing.sea.added_resistance import direction_factor, FROUDE, Stawave2Table
 from ship_routing.sea.calm_water import CalmWaterPower
 from ship_routing.sea.fuel import co2_factor, Sfoc
+from ship_routing.sea.performance_kernel import CompiledBalance
+from ship_routing.sea.wind_resistance import checked_wind_speed
 from ship_routing.units import ms_to_kn
 from ship_routing.validation import finite, positive
 
@@ -227,6 +233,41 @@ class ShipPerformance:
         out = out.reshape(shape)
         return out if out.ndim else float(out)
 
+    def attainable_speed(self, power_kw, hs_m=0.0, rel_wave_rad=0.0, tp_s=np.nan,
+                         wind_speed_ms=0.0, rel_wind_rad=0.0):
+        """
+        Return :meth:`speed_through_water`'s speed (m/s), by the compiled root.
+
+        The same balance from the same interpolants, arguments, refusals, NaN
+        and throttled cases (:mod:`ship_routing.sea.performance_kernel`);
+        the speed within 1e-10 m/s of the exact root's.
+        """
+        out = self._attainable(self._power(np.asarray(power_kw, dtype=float)), hs_m,
+                               rel_wave_rad, tp_s, wind_speed_ms, rel_wind_rad)
+        return out if out.ndim else float(out)
+
+    def _attainable(self, power_kw, hs_m, rel_wave_rad, tp_s, wind_speed_ms, rel_wind_rad):
+        """Return the compiled speeds (an array) of a checked power (:meth:`attainable_speed`)."""
+        arrays = [a if type(a) is np.ndarray and a.dtype == np.float64 else
+                  np.asarray(a, dtype=float) for a in (power_kw, hs_m, rel_wave_rad, tp_s,
+                                                       wind_speed_ms, rel_wind_rad)]
+        shapes = {a.shape for a in arrays}
+        shape = shapes.pop() if len(shapes) == 1 else np.broadcast_shapes(*shapes)
+        out = np.empty(shape)
+        code, _ = CompiledBalance.of(self).speed(*(_points(a, shape) for a in arrays),
+                                                 out.reshape(-1))
+        if code:
+            # The exact path's refusals, in its order and words.
+            hs, rel, tp, u, beta = np.broadcast_arrays(*arrays[1:])
+            self._sea(hs, rel, tp, u, beta)         # a negative Hs
+            if self.waves is not None:
+                self._waves.check_period(tp[hs > 0.0])
+            if self.wind is not None:
+                checked_wind_speed(u)
+            raise AssertionError(f'the compiled balance refused a point the checks pass '
+                                 f'(code {code})')
+        return out
+
     # ------------------------------------------------------------------
     # fuel
 
@@ -245,19 +286,44 @@ class ShipPerformance:
         return self.co2_per_fuel * np.asarray(fuel_kg, dtype=float)
 
 
+def _points(a, shape):
+    """Return ``a`` flat for the kernel: one element, or all of ``shape`` (C order, writeable)."""
+    if a.shape != shape and a.size != 1:
+        full = np.empty(shape)
+        full[...] = a
+        return full.reshape(-1)
+    if not (a.flags.c_contiguous and a.flags.writeable):
+        a = np.array(a, dtype=np.float64, order='C')
+    return a.reshape(-1)
+
+
 class PowerSetting:
     """
     A :class:`ShipPerformance` at a fixed brake power, as a speed model (``speed(hs_m, rel)``).
 
     For :class:`ship_routing.sea.motion.Sea` and the planners: ``speed`` is
-    :meth:`ShipPerformance.speed_through_water` at ``power_kw`` with the
-    wave period ``tp_s`` (the Sea passes no period: one for the voyage, s)
-    and no wind (the Sea passes none yet); ``calm_speed_ms`` the speed at
-    that power in calm water.  Where the speed is not attainable it is NaN,
-    which the Sea judges not navigable.
+    the speed through water at ``power_kw`` (:meth:`ShipPerformance.attainable_speed`,
+    compiled; :meth:`ShipPerformance.speed_through_water`, scipy's root,
+    with ``exact=True``); ``calm_speed_ms`` the speed at that power in calm
+    water.  Where the speed is not attainable it is NaN, which the Sea
+    judges not navigable.
+
+    The wave period: with an added-resistance model the setting has
+    ``uses_wave_period`` True, so the Sea passes each point's peak period
+    from the wave field (NaN where the field has none); the speed uses it
+    where it is given and the voyage's ``tp_s`` where it is NaN or not
+    passed (a field without periods sails as the voyage's Tp throughout).
+    A period outside the added-resistance table (:class:`Stawave2Table`'s
+    ``PERIODS_S``) where Hs > 0 is refused, naming it.
+
+    The wind: with a wind model the setting has ``uses_wind`` True and
+    takes ``speed(hs_m, rel, tp_s, wind_speed_ms, rel_wind_rad)``, the true
+    wind's speed and the direction it comes from relative to the bow (0 =
+    from ahead), as :meth:`ShipPerformance.power_kw` takes them (the
+    apparent wind is the model's business); without them, no wind.
     """
 
-    def __init__(self, performance, power_kw, tp_s=None):
+    def __init__(self, performance, power_kw, tp_s=None, exact=False):
         self.performance = performance
         self.power_kw = positive('power_kw', power_kw)
         performance._power(self.power_kw)
@@ -265,6 +331,9 @@ class PowerSetting:
             raise ValueError('tp_s (the wave period for the voyage, s) is required when the '
                              'ship has an added-resistance model, got None')
         self.tp_s = np.nan if tp_s is None else positive('tp_s', tp_s)
+        self.exact = bool(exact)
+        self.uses_wave_period = performance.waves is not None
+        self.uses_wind = performance.wind is not None
         self.calm_speed_ms = float(performance.speed_through_water(self.power_kw))
         if not np.isfinite(self.calm_speed_ms):
             raise ValueError(f'power_kw = {power_kw!r} does not reach min_speed_kn '
@@ -274,7 +343,20 @@ class PowerSetting:
         return (f'PowerSetting({self.performance.name!r}, power_kw={self.power_kw!r}, '
                 f'tp_s={self.tp_s!r})')
 
-    def speed(self, hs_m, rel):
-        """Return the speed through water (m/s) at the power setting in waves of Hs, rel."""
-        return np.asarray(self.performance.speed_through_water(
-            self.power_kw, hs_m, rel, self.tp_s), dtype=float)
+    def speed(self, hs_m, rel, tp_s=None, wind_speed_ms=0.0, rel_wind_rad=0.0):
+        """
+        Return the speed through water (m/s) at the power setting in the given sea.
+
+        Waves of Hs, direction ``rel`` from the bow and peak period ``tp_s``
+        (NaN or None: the voyage's), the true wind (class notes); broadcasting.
+        """
+        if tp_s is None or not self.uses_wave_period:
+            tp = self.tp_s
+        else:
+            tp = np.asarray(tp_s, dtype=float)
+            tp = np.where(np.isnan(tp), self.tp_s, tp)
+        if self.exact:
+            return np.asarray(self.performance.speed_through_water(
+                self.power_kw, hs_m, rel, tp, wind_speed_ms, rel_wind_rad), dtype=float)
+        return self.performance._attainable(self.power_kw, hs_m, rel, tp, wind_speed_ms,
+                                            rel_wind_rad)

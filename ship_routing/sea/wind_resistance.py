@@ -79,6 +79,16 @@ def apparent_wind(speed_ms, wind_speed_ms, rel_wind_rad):
     return np.hypot(ahead, abeam), np.arctan2(abeam, ahead)
 
 
+def checked_wind_speed(wind_speed_ms):
+    """Return the wind speeds as an array; a negative or infinite one refused (NaN passes)."""
+    u = np.asarray(wind_speed_ms, dtype=float)
+    bad = ~(u >= 0.0) & ~np.isnan(u)
+    if bad.any() or np.isinf(u).any():
+        raise ValueError(f'wind_speed_ms must be finite and >= 0, got '
+                         f'{float(u[bad | np.isinf(u)].flat[0])!r}')
+    return u
+
+
 class BlendermannWind:
     """
     Wind added resistance (N) of a ship type by Blendermann (1994) (module notes).
@@ -119,11 +129,7 @@ class BlendermannWind:
 
         Zero with no wind; ``wind_speed_ms`` must be finite and >= 0.
         """
-        u = np.asarray(wind_speed_ms, dtype=float)
-        bad = ~(u >= 0.0) & ~np.isnan(u)
-        if bad.any() or np.isinf(u).any():
-            raise ValueError(f'wind_speed_ms must be finite and >= 0, got '
-                             f'{float(u[bad | np.isinf(u)].flat[0])!r}')
+        u = checked_wind_speed(wind_speed_ms)
         v = np.asarray(speed_ms, dtype=float)
         vr, gamma = apparent_wind(v, u, rel_wind_rad)
         still = self.coefficients.cd_l_bow * v * v

@@ -100,7 +100,7 @@ class LegSea:
     (m/s, the current along and across the leg), ``scale`` the chart's k
     (1 without one), ``ok`` False where no data (NaN Hs or current),
     ``tp`` the waves' own period (s; NaN where the field has none: for the
-    IMO avoid rules, not the power).
+    IMO avoid rules and the power, which takes the voyage's Tp where it is NaN).
     """
 
     s_m: np.ndarray
@@ -276,6 +276,10 @@ class _Legs:
         self.avoidance = avoidance
         self.legs = legs
         self.tp = np.nan if wave_period_s is None else float(wave_period_s)
+        # Each node's peak period from the wave field, the voyage's where it has none (as
+        # PowerSetting takes it).
+        self.node_tp = self.tp if legs.tp is None else \
+            np.where(np.isnan(legs.tp), self.tp, legs.tp)
         self.max_power_kw = max_power_kw
         self.n = legs.s_m.size
         # The price of time leg k adds to the later legs (the adjoint): λ·b_k + a_k.
@@ -329,7 +333,7 @@ class _Legs:
         lg = self.legs
         rel = self.rel(v)
         return np.asarray(self.perf.power_kw(np.broadcast_to(v[:, None], lg.hs.shape), lg.hs,
-                                             rel, self.tp), dtype=float)
+                                             rel, self.node_tp), dtype=float)
 
     def price(self, v, lam):
         """Return (J, time, fuel, mean power) per leg at water speeds v (N,), λ (kg/s)."""
@@ -559,7 +563,8 @@ def schedule(performance, sea, xy, *, objective='fuel', required_s=math.nan,
     ``required_s`` of the departure; required) or 'cost' (least
     ``charter_usd_per_day``·time + ``fuel_usd_per_t``·fuel, and within
     ``required_s`` when given); ``wave_period_s`` the voyage's Tp (needed
-    with an added-resistance model in waves); ``node_times_s`` (N, q) a first
+    with an added-resistance model in waves; the wave field's own period
+    where it has one, as :class:`~ship_routing.sea.performance.PowerSetting`); ``node_times_s`` (N, q) a first
     guess of the times at the nodes (seconds after the fields' reference;
     default: the fastest schedule's); ``avoidance`` an
     :class:`~ship_routing.sea.imo_avoidance.Avoidance` whose avoid rules

@@ -1,0 +1,323 @@
+# Copyright 2026 ship_routing contributors
+# SPDX-License-Identifier: Apache-2.0
+"""
+The speed attainable at a brake power, compiled: the balance of SPEC §11 per point in numba.
+
+:meth:`ShipPerformance.speed_through_water
+<ship_routing.sea.performance.ShipPerformance.speed_through_water>` solves
+
+    ``f(V) = P_calm(V) + (Hs²·(1 + cos β)/2·r(V, Tp) + R_AA(V, U, β_w))·V/η − P = 0``
+
+by scipy's vectorised Chandrupatla root, a few milliseconds a call whatever
+its size (Python per iteration).  The same function is evaluated here from
+the very same interpolants, per point in one compiled pass:
+
+* ``P_calm``: the calm-water PCHIP's piecewise cubic (its ``PPoly``
+  breakpoints and coefficients, Horner);
+* ``r(V, Tp) = R_AW/Hs²`` in head seas: :class:`~ship_routing.sea.added_resistance.Stawave2Table`'s
+  bicubic spline (its knots and coefficients, de Boor's recurrence as
+  FITPACK's ``fpbspl``; the period's four basis values once per point).
+  STAWAVE-2 over Bretschneider's spectrum is exactly ``Hs²·(1 + cos β)/2·
+  r(V, Tp)`` (the spectrum's shape is fixed by Tp, its scale is Hs²; the
+  direction factor is the module's documented extension), so nothing
+  beyond the existing table is tabulated;
+* ``R_AA``: Blendermann's ``C_X`` against the apparent wind angle in closed
+  form (:mod:`ship_routing.sea.wind_resistance`'s formula, the same terms).
+
+and the root by Chandrupatla's method (Chandrupatla 1997, *Adv. Eng.
+Softw.* 28(3); the algorithm scipy implements) on the same bracket with the
+same absolute tolerance (``SPEED_TOL_MS``) and at most ``ROOT_MAX_ITER``
+iterations.  The end cases are the exact path's, in the same order: a NaN
+Hs gives NaN; ``f(V_max) ≤ 0`` gives ``V_max`` (throttled back), else NaN
+(not attainable) unless ``f(V_min) = 0`` (``V_min``); a root where
+``f(V_min) < 0 < f(V_max)``.  Both roots are within ``SPEED_TOL_MS`` of the
+same root: they agree to ~1e-11 of the speed (test_performance_kernel).
+"""
+
+import math
+
+import numba
+import numpy as np
+
+#: Iteration cap and absolute tolerance of the root (as the exact path's).
+ROOT_MAX_ITER = 60
+SPEED_TOL_MS = 1e-10
+#: Degree of the added-resistance table's spline in speed and in ln Tp.
+DEGREE = 3
+#: The packed ship's header: constants, then the lengths of the arrays after it.
+_ETA, _V_LO, _V_HI, _LN_LO, _LN_HI, _TP_LO, _TP_HI, _WAVES, _WIND = range(9)
+_W = 9                                  # 6 wind constants (see CompiledBalance)
+_N_CALM, _N_TX, _N_TY = 15, 16, 17
+_HEADER = 18
+#: What :func:`_speeds` found wrong (the index of the point is returned with it).
+OK, NEGATIVE_HS, BAD_PERIOD, BAD_WIND = range(4)
+
+
+class CompiledBalance:
+    """
+    One :class:`~ship_routing.sea.performance.ShipPerformance`'s balance packed for the kernel.
+
+    Built once per ship (:meth:`of` caches it on the performance): a single
+    read-only float64 array of constants, the calm-water PCHIP's breakpoints
+    and coefficients, the wave table's knots and coefficients (module
+    notes), so that a call passes few arguments.
+    """
+
+    def __init__(self, performance):
+        calm = performance.calm._pchip
+        calm_x = np.asarray(calm.x, dtype=float)
+        calm_c = np.ascontiguousarray(calm.c, dtype=float).reshape(-1)
+        header = np.zeros(_HEADER)
+        header[_ETA] = 1000.0 * performance.propulsive_efficiency
+        header[_V_LO] = performance.min_speed_ms
+        header[_V_HI] = performance.max_speed_ms
+        header[_N_CALM] = calm_x.size
+        parts = [header, calm_x, calm_c]
+        table = performance._waves
+        if table is not None:
+            if tuple(table._spline.degrees) != (DEGREE, DEGREE):
+                raise ValueError(f'the added-resistance table must be bicubic, got degrees '
+                                 f'{table._spline.degrees!r}')
+            tx, ty, c = (np.asarray(a, dtype=float) for a in table._spline.tck)
+            header[_WAVES] = 1.0
+            header[_LN_LO], header[_LN_HI] = table._ln_range
+            lo, hi = table.PERIODS_S
+            header[_TP_LO], header[_TP_HI] = lo * (1 - 1e-12), hi * (1 + 1e-12)
+            header[_N_TX], header[_N_TY] = tx.size, ty.size
+            parts += [tx, ty, c]
+        wind = performance.wind
+        if wind is not None:
+            from ship_routing.sea.wind_resistance import RHO_AIR
+            c = wind.coefficients
+            header[_WIND] = 1.0
+            header[_W:_W + 6] = (c.cd_l_bow, c.cd_l_stern, c.cd_t, c.delta,
+                                 wind.frontal_area_m2 / wind.lateral_area_m2,
+                                 0.5 * RHO_AIR * wind.frontal_area_m2)
+        packed = np.concatenate(parts)
+        packed.flags.writeable = False
+        self.packed = packed
+
+    @classmethod
+    def of(cls, performance):
+        """Return the performance's balance, built on first use and kept on it."""
+        balance = getattr(performance, '_compiled_balance', None)
+        if balance is None:
+            balance = cls(performance)
+            performance._compiled_balance = balance
+        return balance
+
+    def speed(self, power_kw, hs_m, rel_wave_rad, tp_s, wind_speed_ms, rel_wind_rad, out):
+        """
+        Write V (m/s) per point into ``out``; return (code, index): ``OK`` or what was refused.
+
+        Every input a C-contiguous float64 array of ``out.size`` elements
+        (in the same order) or of one (the same for all): brake power (kW),
+        Hs (m; NaN gives NaN, negative refused), the waves' direction from
+        the bow, Tp (s; used where Hs > 0, refused outside the table), the
+        true wind's speed (m/s; negative or infinite refused, NaN gives
+        NaN) and direction from the bow.  The speed of a point is that of
+        :meth:`~ship_routing.sea.performance.ShipPerformance.speed_through_water`
+        (module notes); after a refusal ``out`` is incomplete.
+        """
+        return _speeds(power_kw, hs_m, rel_wave_rad, tp_s, wind_speed_ms, rel_wind_rad,
+                       self.packed, ROOT_MAX_ITER, out)
+
+
+@numba.njit(cache=True)
+def _span(t, x):
+    """Return l with t[l] <= x < t[l+1] among the spline's inner intervals (x clipped)."""
+    lo = DEGREE
+    hi = t.size - DEGREE - 2
+    if x <= t[lo]:
+        return lo
+    if x >= t[hi + 1]:
+        return hi
+    while hi > lo:
+        mid = (lo + hi + 1) // 2
+        if t[mid] <= x:
+            lo = mid
+        else:
+            hi = mid - 1
+    return lo
+
+
+@numba.njit(cache=True)
+def _basis(t, l, x, h, hh):
+    """Write the DEGREE + 1 non-zero B-spline values at x into h (FITPACK fpbspl; hh scratch)."""
+    h[0] = 1.0
+    for j in range(1, DEGREE + 1):
+        for i in range(j):
+            hh[i] = h[i]
+        h[0] = 0.0
+        for i in range(1, j + 1):
+            li = l + i
+            lj = li - j
+            f = hh[i - 1] / (t[li] - t[lj])
+            h[i - 1] += f * (t[li] - x)
+            h[i] = f * (x - t[lj])
+
+
+@numba.njit(cache=True)
+def _calm_kw(x, c, v):
+    """Return the PCHIP's P_calm(v): its piece's cubic in v − x_i (c flat, 4 rows)."""
+    n = x.size - 1
+    i = 0
+    if v >= x[n]:
+        i = n - 1
+    elif v > x[0]:
+        lo = 0
+        hi = n - 1
+        while hi > lo:
+            mid = (lo + hi + 1) // 2
+            if x[mid] <= v:
+                lo = mid
+            else:
+                hi = mid - 1
+        i = lo
+    s = v - x[i]
+    return ((c[i] * s + c[n + i]) * s + c[2 * n + i]) * s + c[3 * n + i]
+
+
+@numba.njit(cache=True)
+def _wind_n(v, u, cos_b, sin_b, w):
+    """Return Blendermann's added resistance ½ρ_a·A_F·(C(γ)·V_r² − C(0)·V²) (N); w constants."""
+    ahead = u * cos_b + v
+    abeam = abs(u * sin_b)
+    vr2 = ahead * ahead + abeam * abeam
+    gamma = math.atan2(abeam, ahead)
+    cd_l_af = w[0] if gamma <= 0.5 * math.pi else w[1]
+    cd_l = cd_l_af * w[4]
+    s2 = math.sin(2.0 * gamma)
+    den = 1.0 - 0.5 * w[3] * (1.0 - cd_l / w[2]) * s2 * s2
+    return w[5] * (cd_l_af * math.cos(gamma) / den * vr2 - w[0] * v * v)
+
+
+@numba.njit(cache=True)
+def _excess(v, p, aw, u, cos_b, sin_b, waves, wind, calm_x, calm_c, tx, coef, ny, iy, by,
+            bx, hh, w, eta_kw, v_lo, v_hi):
+    """Return f(v) = P(v) − P at one point (module notes)."""
+    added = 0.0
+    if waves:
+        vc = min(max(v, v_lo), v_hi)
+        ix = _span(tx, vc)
+        _basis(tx, ix, vc, bx, hh)
+        r = 0.0
+        for a in range(DEGREE + 1):
+            row = (ix - DEGREE + a) * ny + iy - DEGREE
+            s = 0.0
+            for b in range(DEGREE + 1):
+                s += by[b] * coef[row + b]
+            r += bx[a] * s
+        added += aw * r
+    if wind:
+        added += _wind_n(v, u, cos_b, sin_b, w)
+    return _calm_kw(calm_x, calm_c, v) + added * v / eta_kw - p
+
+
+@numba.njit(cache=True)
+def _speeds(p_all, hs_all, rel_all, tp_all, u_all, beta_all, ship, max_iter, out):
+    """Write the speed of every point at its power into out; return (code, index)."""
+    eta_kw = ship[_ETA]
+    v_lo = ship[_V_LO]
+    v_hi = ship[_V_HI]
+    has_waves = ship[_WAVES] != 0.0
+    has_wind = ship[_WIND] != 0.0
+    w = ship[_W:_W + 6]
+    n_calm = int(ship[_N_CALM])
+    start = _HEADER
+    calm_x = ship[start:start + n_calm]
+    start += n_calm
+    calm_c = ship[start:start + 4 * (n_calm - 1)]
+    start += 4 * (n_calm - 1)
+    n_tx = int(ship[_N_TX])
+    n_ty = int(ship[_N_TY])
+    tx = ship[start:start + n_tx]
+    start += n_tx
+    ty = ship[start:start + n_ty]
+    start += n_ty
+    coef = ship[start:]
+    ny = n_ty - DEGREE - 1
+    by = np.empty(DEGREE + 1)
+    bx = np.empty(DEGREE + 1)
+    hh = np.empty(DEGREE + 1)
+    eps = np.finfo(np.float64).eps
+    n = out.size
+    for k in range(n):
+        p = p_all[k if p_all.size > 1 else 0]
+        hs = hs_all[k if hs_all.size > 1 else 0]
+        if hs < 0.0:
+            return NEGATIVE_HS, k
+        if math.isnan(hs):
+            out[k] = np.nan
+            continue
+        waves = has_waves and hs > 0.0
+        aw = 0.0
+        iy = DEGREE
+        if waves:
+            tp = tp_all[k if tp_all.size > 1 else 0]
+            if not (tp >= ship[_TP_LO] and tp <= ship[_TP_HI]):
+                return BAD_PERIOD, k
+            aw = hs * hs * (0.5 * (1.0 + math.cos(rel_all[k if rel_all.size > 1 else 0])))
+            if math.isnan(aw):
+                out[k] = np.nan
+                continue
+            ln_tp = min(max(math.log(tp), ship[_LN_LO]), ship[_LN_HI])
+            iy = _span(ty, ln_tp)
+            _basis(ty, iy, ln_tp, by, hh)
+        u = 0.0
+        cos_b = 1.0
+        sin_b = 0.0
+        wind = False
+        if has_wind:
+            u = u_all[k if u_all.size > 1 else 0]
+            if u < 0.0 or math.isinf(u):
+                return BAD_WIND, k
+            wind = u != 0.0
+            if wind:
+                beta = beta_all[k if beta_all.size > 1 else 0]
+                cos_b = math.cos(beta)
+                sin_b = math.sin(beta)
+        x1 = v_lo
+        x2 = v_hi
+        f1 = _excess(x1, p, aw, u, cos_b, sin_b, waves, wind, calm_x, calm_c, tx, coef, ny, iy,
+                     by, bx, hh, w, eta_kw, v_lo, v_hi)
+        f2 = _excess(x2, p, aw, u, cos_b, sin_b, waves, wind, calm_x, calm_c, tx, coef, ny, iy,
+                     by, bx, hh, w, eta_kw, v_lo, v_hi)
+        res = v_hi if f2 <= 0.0 else np.nan
+        if f1 == 0.0:
+            res = v_lo
+        if not (f1 < 0.0 and f2 > 0.0):
+            out[k] = res
+            continue
+        # Chandrupatla (1997): x1 the newest point, [x1, x2] the bracket, x3 the dropped one.
+        x3 = x2
+        f3 = f2
+        t = 0.5
+        xm = x1 if abs(f1) < abs(f2) else x2
+        for _ in range(max_iter):
+            xt = x1 + t * (x2 - x1)
+            ft = _excess(xt, p, aw, u, cos_b, sin_b, waves, wind, calm_x, calm_c, tx, coef, ny,
+                         iy, by, bx, hh, w, eta_kw, v_lo, v_hi)
+            if (ft < 0.0) == (f1 < 0.0):
+                x3, f3 = x1, f1
+            else:
+                x3, f3 = x2, f2
+                x2, f2 = x1, f1
+            x1, f1 = xt, ft
+            xm, fm = (x1, f1) if abs(f1) < abs(f2) else (x2, f2)
+            if fm == 0.0:
+                break
+            tol = 4.0 * eps * abs(xm) + SPEED_TOL_MS
+            tl = tol / abs(x2 - x1)
+            if tl > 0.5:
+                break
+            xi = (x1 - x2) / (x3 - x2)
+            phi = (f1 - f2) / (f3 - f2)
+            if phi * phi < xi and (1.0 - phi) * (1.0 - phi) < 1.0 - xi:
+                t = f1 / (f2 - f1) * f3 / (f2 - f3) + \
+                    (x3 - x1) / (x2 - x1) * f1 / (f3 - f1) * f2 / (f3 - f2)
+            else:
+                t = 0.5
+            t = min(1.0 - tl, max(tl, t))
+        out[k] = xm
+    return OK, -1

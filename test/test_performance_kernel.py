@@ -1,0 +1,129 @@
+# Copyright 2026 ship_routing contributors
+# SPDX-License-Identifier: Apache-2.0
+"""The compiled speed at power against scipy's exact root: the same speeds, cases and refusals."""
+
+import functools
+import math
+import os
+
+import numpy as np
+import pytest
+
+from ship_routing.files.ship_file import load_ship
+from ship_routing.sea.added_resistance import Stawave2
+from ship_routing.sea.performance import ShipPerformance
+from ship_routing.sea.wind_resistance import BlendermannWind
+from ship_routing.units import kn_to_ms
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+KCS_FILE = os.path.join(HERE, '..', 'examples', 'ship_kcs.yaml')
+MCR = 30000.0
+CUBE = [[v, MCR * (v / 25.0) ** 3] for v in np.arange(10.0, 25.01, 0.5)]
+#: Largest relative speed difference allowed (both roots are within 1e-10 m/s of one root).
+RTOL = 1e-9
+
+
+@functools.lru_cache(maxsize=None)
+def _kcs():
+    return load_ship(KCS_FILE)
+
+
+@functools.lru_cache(maxsize=None)
+def _ship(waves, wind):
+    return ShipPerformance(
+        CUBE, MCR, 170.0, 'HFO', 0.7, kn_to_ms(10.0), kn_to_ms(25.0),
+        waves=Stawave2(230.0, 32.2, 10.8, 0.651) if waves else None,
+        wind=BlendermannWind('tanker_loaded', 900.0, 4000.0) if wind else None)
+
+
+def _sea(n, seed):
+    """Return random (Hs, β, Tp, U, β_w) over the ship's range: calm, NaN and extreme points."""
+    rng = np.random.default_rng(seed)
+    hs = rng.uniform(0.0, 10.0, n)
+    hs[:n // 10] = 0.0
+    rel = rng.uniform(-2.0 * math.pi, 2.0 * math.pi, n)
+    tp = np.exp(rng.uniform(0.0, math.log(30.0), n))       # the table's whole [1, 30] s
+    tp[:20] = [1.0, 30.0] * 10
+    u = rng.uniform(0.0, 35.0, n)
+    u[n // 10:n // 5] = 0.0
+    beta = rng.uniform(-math.pi, math.pi, n)
+    hs[-3:] = np.nan
+    u[-6:-3] = np.nan
+    return hs, rel, tp, u, beta
+
+
+def _same(ship, power, *sea):
+    exact = np.asarray(ship.speed_through_water(power, *sea))
+    fast = np.asarray(ship.attainable_speed(power, *sea))
+    np.testing.assert_array_equal(np.isnan(fast), np.isnan(exact))
+    # Throttled (the ship's top speed) and the bottom of the range: the same number exactly.
+    for edge in (ship.max_speed_ms, ship.min_speed_ms):
+        np.testing.assert_array_equal(fast == edge, exact == edge)
+    ok = np.isfinite(exact)
+    assert np.abs(fast[ok] / exact[ok] - 1.0).max(initial=0.0) <= RTOL
+    return exact, fast
+
+
+@pytest.mark.parametrize('power', [MCR, 0.7 * MCR, 0.3 * MCR, 0.1 * MCR])
+def test_the_example_ship_matches_the_exact_root_on_random_seas(power):
+    """KCS (STAWAVE-2, Blendermann): 4000 random points per power, every case seen."""
+    ship = _kcs()
+    exact, fast = _same(ship, power, *_sea(4000, int(power)))
+    if power == MCR:
+        assert (exact == ship.max_speed_ms).any()
+    if power <= 0.3 * MCR:
+        assert np.isnan(exact[:-6]).any()                  # not attainable in a storm
+    assert np.isfinite(exact).sum() > 1000
+
+
+@pytest.mark.parametrize('waves, wind', [(True, False), (False, True), (False, False)])
+def test_a_ship_without_a_model_ignores_that_part_of_the_sea(waves, wind):
+    ship = _ship(waves, wind)
+    hs, rel, tp, u, beta = _sea(1000, 7)
+    _same(ship, 0.6 * MCR, hs, rel, tp, u, beta)
+    if not waves:                     # waves ignored: the period is not looked at at all
+        _same(ship, 0.6 * MCR, hs, rel, 500.0, u, beta)
+
+
+def test_calm_water_is_the_inverse_of_the_table():
+    """No sea: the power of every table row gives its speed (the PCHIP passes the nodes)."""
+    table = np.array(CUBE)
+    got = _ship(True, True).attainable_speed(table[:, 1])
+    np.testing.assert_allclose(got, kn_to_ms(table[:, 0]), rtol=0.0, atol=1e-9)
+    assert got[-1] == kn_to_ms(25.0)
+
+
+def test_nan_and_throttled_cases_and_shapes():
+    ship = _kcs()
+    assert math.isnan(ship.attainable_speed(MCR, float('nan'), 0.0, 10.0))
+    assert math.isnan(ship.attainable_speed(MCR, 3.0, 0.0, 10.0, float('nan'), 0.0))
+    assert math.isnan(ship.attainable_speed(0.05 * MCR, 9.0, 0.0, 11.0, 25.0, 0.0))
+    assert ship.attainable_speed(MCR, 0.0, 0.0, float('nan'), 20.0, math.pi) == \
+        ship.max_speed_ms                        # a following wind pushes: throttled back
+    hs = np.linspace(0.0, 6.0, 12).reshape(3, 4)
+    rel = np.array([0.0, 0.5, 1.0, math.pi])
+    got = ship.attainable_speed(0.8 * MCR, hs, rel, 10.0)
+    assert got.shape == (3, 4)
+    np.testing.assert_allclose(got, ship.speed_through_water(0.8 * MCR, hs, rel, 10.0),
+                               rtol=RTOL)
+
+
+@pytest.mark.parametrize('args, message', [
+    ((MCR, -1.0, 0.0, 10.0), 'hs_m must be >= 0, got -1.0'),
+    ((MCR, 2.0, 0.0, 31.0), r'tp_s = 31.0 is outside the added-resistance table \[1.0, 30.0\]'),
+    ((MCR, 2.0, 0.0, float('nan')), 'tp_s = nan is outside'),
+    ((MCR, 2.0, 0.0, 10.0, -3.0, 0.0), 'wind_speed_ms must be finite and >= 0, got -3.0'),
+    ((MCR, 2.0, 0.0, 10.0, math.inf, 0.0), 'wind_speed_ms must be finite and >= 0, got inf'),
+    ((1.5 * MCR, 2.0, 0.0, 10.0), 'power_kw must be in'),
+])
+def test_the_same_refusals_as_the_exact_root(args, message):
+    ship = _kcs()
+    for solve in (ship.speed_through_water, ship.attainable_speed):
+        with pytest.raises(ValueError, match=message):
+            solve(*args)
+
+
+def test_a_period_outside_the_table_is_not_looked_at_in_calm_water():
+    ship = _kcs()
+    assert ship.attainable_speed(0.5 * MCR, 0.0, 0.0, float('nan')) == \
+        ship.speed_through_water(0.5 * MCR, 0.0, 0.0, float('nan'))
