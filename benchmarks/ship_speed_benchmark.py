@@ -115,8 +115,8 @@ def ushant(perf, rounds):
                  len(xy) - 1, apart))
     old = [s for label, tp, _, s in runs if label.startswith('old')]
     new = [s for label, tp, _, s in runs if label.startswith('new') and tp != 'forecast']
-    print('plan time old / new (voyage Tp, mean of %d each): %.1f' % (rounds,
-                                                                     np.mean(old) / np.mean(new)))
+    print('plan time old / new (voyage Tp, mean of %d each): %.1f'
+          % (rounds, np.mean(old) / np.mean(new)))
 
 
 def main(argv=None):

@@ -61,6 +61,17 @@ def write_files(folder):
     fw.write_netcdf_currents(os.path.join(folder, 'currents.nc'), lat, lon, times, u, -u)
 
 
+def warm_ship():
+    """Compile the ship file's speed-at-power kernel: a STAWAVE-2 and Blendermann ship's speed."""
+    from ship_routing.sea.added_resistance import Stawave2
+    from ship_routing.sea.performance import PowerSetting, ShipPerformance
+    from ship_routing.sea.wind_resistance import BlendermannWind
+    ship = ShipPerformance([[10.0, 1275.0], [25.0, 30000.0]], 30000.0, 170.0, 'HFO', 0.7,
+                           waves=Stawave2(230.0, 32.2, 10.8, 0.651),
+                           wind=BlendermannWind('container_loaded', 740.0, 3900.0))
+    PowerSetting(ship, 30000.0, tp_s=10.0).speed(np.full(2, 3.0), 0.0, 9.0, 10.0, 1.0)
+
+
 def main(argv=None, out=None):
     """Warm numba's cache and the land raster; return 0 (1 if the plan failed)."""
     out = out or sys.stdout
@@ -77,6 +88,7 @@ def main(argv=None, out=None):
                 stream.write(SCENARIO)
             with open(os.devnull, 'w') as sink, contextlib.redirect_stdout(sink):
                 code = cli.main(['plan', path], out=sink)
+        warm_ship()
     finally:
         if saved is None:
             os.environ.pop(forecast_cache.ENABLE_ENV, None)

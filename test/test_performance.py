@@ -143,3 +143,56 @@ def test_power_setting_through_the_sea():
     assert good.water_speed[0] < good.water_speed[1]
     with pytest.raises(ValueError, match='tp_s .* is required'):
         PowerSetting(ship, MCR)
+
+
+def test_power_setting_takes_the_wave_fields_period_per_point():
+    """
+    The Sea passes each point's Tp; NaN (or none) sails at the voyage's Tp.
+
+    The KCS-sized hull's R_AW/Hs² (STAWAVE-2) peaks near Tp = 12 s at
+    these speeds: a 12 s sea slows the ship below the voyage's 10 s, 18 s
+    (past the peak) less than 10 s — each the exact root at that period.
+    """
+    ship = _ship(wind=False)
+    setting = PowerSetting(ship, 0.85 * MCR, tp_s=10.0)
+    assert setting.uses_wave_period and not setting.uses_wind
+    track = np.zeros(1)
+
+    def water(tp_s):
+        sea = Sea(setting, waves=UniformWaves(4.0, math.pi, tp_s=tp_s))
+        return float(sea.made_good(np.zeros(1), np.zeros(1), track).water_speed[0])
+
+    def exact(tp_s):
+        return ship.speed_through_water(0.85 * MCR, 4.0, 0.0, tp_s)
+
+    assert water(None) == water(10.0) == pytest.approx(exact(10.0), rel=1e-10)
+    assert water(12.0) == pytest.approx(exact(12.0), rel=1e-10)
+    assert water(18.0) == pytest.approx(exact(18.0), rel=1e-10)
+    assert water(12.0) < water(10.0) * (1 - 1e-3) and water(18.0) > water(10.0) * (1 + 1e-3)
+    hs = np.full(3, 4.0)
+    np.testing.assert_array_equal(setting.speed(hs, 0.0, np.array([np.nan, 10.0, np.nan])),
+                                  setting.speed(hs, 0.0))
+    with pytest.raises(ValueError, match='tp_s = 40.0 is outside the added-resistance table'):
+        setting.speed(hs, 0.0, np.array([10.0, 40.0, 10.0]))
+    # No added-resistance model: the period is not asked for.
+    assert not PowerSetting(_ship(waves=False, wind=False), MCR).uses_wave_period
+
+
+def test_power_setting_takes_the_wind_and_the_exact_root_on_request():
+    """speed(hs, rel, tp, U, β_w): the balance with Blendermann's wind, as the exact root."""
+    ship = _ship()
+    setting = PowerSetting(ship, 0.6 * MCR, tp_s=10.0)
+    exact = PowerSetting(ship, 0.6 * MCR, tp_s=10.0, exact=True)
+    assert setting.uses_wind and not PowerSetting(_ship(wind=False), MCR, 10.0).uses_wind
+    rng = np.random.default_rng(11)
+    hs, rel, u, beta = (rng.uniform(0.0, 6.0, 300), rng.uniform(-3.0, 3.0, 300),
+                        rng.uniform(0.0, 30.0, 300), rng.uniform(-3.0, 3.0, 300))
+    got = setting.speed(hs, rel, np.nan, u, beta)
+    np.testing.assert_allclose(got, ship.speed_through_water(0.6 * MCR, hs, rel, 10.0, u, beta),
+                               rtol=1e-9)
+    np.testing.assert_allclose(exact.speed(hs, rel, np.nan, u, beta), got, rtol=1e-9)
+    # A head wind slows, a following one (slower than the ship) speeds up, none is calm air.
+    head, calm, follow = setting.speed(2.0, 0.0, 10.0, np.array([20.0, 0.0, 5.0]),
+                                       np.array([0.0, 0.0, math.pi]))
+    assert head < calm < follow
+    assert calm == setting.speed(2.0, 0.0)

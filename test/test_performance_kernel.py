@@ -125,5 +125,5 @@ def test_the_same_refusals_as_the_exact_root(args, message):
 
 def test_a_period_outside_the_table_is_not_looked_at_in_calm_water():
     ship = _kcs()
-    assert ship.attainable_speed(0.5 * MCR, 0.0, 0.0, float('nan')) == \
-        ship.speed_through_water(0.5 * MCR, 0.0, 0.0, float('nan'))
+    assert ship.attainable_speed(0.5 * MCR, 0.0, 0.0, float('nan')) == pytest.approx(
+        ship.speed_through_water(0.5 * MCR, 0.0, 0.0, float('nan')), rel=RTOL)

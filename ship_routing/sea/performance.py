@@ -246,8 +246,13 @@ class ShipPerformance:
                                rel_wave_rad, tp_s, wind_speed_ms, rel_wind_rad)
         return out if out.ndim else float(out)
 
-    def _attainable(self, power_kw, hs_m, rel_wave_rad, tp_s, wind_speed_ms, rel_wind_rad):
-        """Return the compiled speeds (an array) of a checked power (:meth:`attainable_speed`)."""
+    def _attainable(self, power_kw, hs_m, rel_wave_rad, tp_s, wind_speed_ms, rel_wind_rad,
+                    guess=None):
+        """
+        Return the compiled speeds (an array) of a checked power (:meth:`attainable_speed`).
+
+        ``guess`` the balance's first-iterate table of that one power, or None.
+        """
         arrays = [a if type(a) is np.ndarray and a.dtype == np.float64 else
                   np.asarray(a, dtype=float) for a in (power_kw, hs_m, rel_wave_rad, tp_s,
                                                        wind_speed_ms, rel_wind_rad)]
@@ -255,7 +260,7 @@ class ShipPerformance:
         shape = shapes.pop() if len(shapes) == 1 else np.broadcast_shapes(*shapes)
         out = np.empty(shape)
         code, _ = CompiledBalance.of(self).speed(*(_points(a, shape) for a in arrays),
-                                                 out.reshape(-1))
+                                                 out.reshape(-1), guess)
         if code:
             # The exact path's refusals, in its order and words.
             hs, rel, tp, u, beta = np.broadcast_arrays(*arrays[1:])
@@ -334,7 +339,8 @@ class PowerSetting:
         self.exact = bool(exact)
         self.uses_wave_period = performance.waves is not None
         self.uses_wind = performance.wind is not None
-        self.calm_speed_ms = float(performance.speed_through_water(self.power_kw))
+        self._guess = None
+        self.calm_speed_ms = float(self.speed(0.0, 0.0))        # the same root as speed's
         if not np.isfinite(self.calm_speed_ms):
             raise ValueError(f'power_kw = {power_kw!r} does not reach min_speed_kn '
                              f'{ms_to_kn(performance.min_speed_ms):.6g} in calm water')
@@ -358,5 +364,7 @@ class PowerSetting:
         if self.exact:
             return np.asarray(self.performance.speed_through_water(
                 self.power_kw, hs_m, rel, tp, wind_speed_ms, rel_wind_rad), dtype=float)
+        if self._guess is None:
+            self._guess = CompiledBalance.of(self.performance).guess_table(self.power_kw)
         return self.performance._attainable(self.power_kw, hs_m, rel, tp, wind_speed_ms,
-                                            rel_wind_rad)
+                                            rel_wind_rad, self._guess)

@@ -8,30 +8,39 @@ The speed attainable at a brake power, compiled: the balance of SPEC §11 per po
 
     ``f(V) = P_calm(V) + (Hs²·(1 + cos β)/2·r(V, Tp) + R_AA(V, U, β_w))·V/η − P = 0``
 
-by scipy's vectorised Chandrupatla root, a few milliseconds a call whatever
-its size (Python per iteration).  The same function is evaluated here from
+by scipy's vectorised Chandrupatla root, several milliseconds a call
+whatever its size (Python per iteration).  The same function is evaluated here from
 the very same interpolants, per point in one compiled pass:
 
 * ``P_calm``: the calm-water PCHIP's piecewise cubic (its ``PPoly``
-  breakpoints and coefficients, Horner);
-* ``r(V, Tp) = R_AW/Hs²`` in head seas: :class:`~ship_routing.sea.added_resistance.Stawave2Table`'s
-  bicubic spline (its knots and coefficients, de Boor's recurrence as
-  FITPACK's ``fpbspl``; the period's four basis values once per point).
+  breakpoints and coefficients, Horner) and its slope;
+* ``r(V, Tp) = R_AW/Hs²`` in head seas:
+  :class:`~ship_routing.sea.added_resistance.Stawave2Table`'s bicubic
+  spline (its knots and coefficients, de Boor's recurrence as FITPACK's
+  ``fpbspl``; the period's four basis values once per point) and its
+  derivative in V (the quadratic B-splines of the same recurrence).
   STAWAVE-2 over Bretschneider's spectrum is exactly ``Hs²·(1 + cos β)/2·
   r(V, Tp)`` (the spectrum's shape is fixed by Tp, its scale is Hs²; the
   direction factor is the module's documented extension), so nothing
   beyond the existing table is tabulated;
 * ``R_AA``: Blendermann's ``C_X`` against the apparent wind angle in closed
-  form (:mod:`ship_routing.sea.wind_resistance`'s formula, the same terms).
+  form (:mod:`ship_routing.sea.wind_resistance`'s formula, the angle's
+  cosine and sine from the apparent wind's components) and its dR/dV.
 
-and the root by Chandrupatla's method (Chandrupatla 1997, *Adv. Eng.
-Softw.* 28(3); the algorithm scipy implements) on the same bracket with the
-same absolute tolerance (``SPEED_TOL_MS``) and at most ``ROOT_MAX_ITER``
-iterations.  The end cases are the exact path's, in the same order: a NaN
-Hs gives NaN; ``f(V_max) ≤ 0`` gives ``V_max`` (throttled back), else NaN
-(not attainable) unless ``f(V_min) = 0`` (``V_min``); a root where
-``f(V_min) < 0 < f(V_max)``.  Both roots are within ``SPEED_TOL_MS`` of the
-same root: they agree to ~1e-11 of the speed (test_performance_kernel).
+The end cases are the exact path's, in the same order: a NaN Hs gives NaN;
+``f(V_max) ≤ 0`` gives ``V_max`` (throttled back), else NaN (not
+attainable) unless ``f(V_min) = 0`` (``V_min``); a root where ``f(V_min) <
+0 < f(V_max)``.  That root by Newton's method safeguarded by bisection:
+every iterate narrows the bracket ``[a, b]`` by the sign of f, a step that
+leaves it (or a slope ≤ 0) bisects, and the steps stop when one is below
+``SPEED_TOL_MS`` (the exact path's absolute tolerance; at most
+``ROOT_MAX_ITER``).  The first iterate is a table's: for a
+:class:`~ship_routing.sea.performance.PowerSetting` (one power) the
+kernel's own roots over (√(Hs²·(1 + cos β)/2), ln Tp) in calm air,
+bilinear (:meth:`CompiledBalance.guess_table`; within ~1e-5 m/s: two or
+three steps); otherwise the chord's root.  Both paths are within
+``SPEED_TOL_MS`` of the same root: they agree to ~1e-11 of the speed
+(test_performance_kernel; the benchmark prints the largest difference).
 """
 
 import math
@@ -49,8 +58,17 @@ _ETA, _V_LO, _V_HI, _LN_LO, _LN_HI, _TP_LO, _TP_HI, _WAVES, _WIND = range(9)
 _W = 9                                  # 6 wind constants (see CompiledBalance)
 _N_CALM, _N_TX, _N_TY = 15, 16, 17
 _HEADER = 18
+#: The guess table's steps: √(Hs²·(1 + cos β)/2) (m) and ln Tp over the wave table's range.
+GUESS_HS_STEP_M = 0.25
+GUESS_HS_MAX_M = 20.0
+GUESS_LN_TP = (0.0, math.log(30.0))
+GUESS_LN_STEP = GUESS_LN_TP[1] / 48
 #: What :func:`_speeds` found wrong (the index of the point is returned with it).
 OK, NEGATIVE_HS, BAD_PERIOD, BAD_WIND = range(4)
+
+
+_NO_GUESS = np.zeros((0, 0))
+_NO_GUESS.flags.writeable = False
 
 
 class CompiledBalance:
@@ -106,7 +124,8 @@ class CompiledBalance:
             performance._compiled_balance = balance
         return balance
 
-    def speed(self, power_kw, hs_m, rel_wave_rad, tp_s, wind_speed_ms, rel_wind_rad, out):
+    def speed(self, power_kw, hs_m, rel_wave_rad, tp_s, wind_speed_ms, rel_wind_rad, out,
+              guess=None):
         """
         Write V (m/s) per point into ``out``; return (code, index): ``OK`` or what was refused.
 
@@ -117,10 +136,30 @@ class CompiledBalance:
         true wind's speed (m/s; negative or infinite refused, NaN gives
         NaN) and direction from the bow.  The speed of a point is that of
         :meth:`~ship_routing.sea.performance.ShipPerformance.speed_through_water`
-        (module notes); after a refusal ``out`` is incomplete.
+        (module notes); after a refusal ``out`` is incomplete.  ``guess`` a
+        :meth:`guess_table` of this power, or None.
         """
         return _speeds(power_kw, hs_m, rel_wave_rad, tp_s, wind_speed_ms, rel_wind_rad,
-                       self.packed, ROOT_MAX_ITER, out)
+                       self.packed, _NO_GUESS if guess is None else guess, ROOT_MAX_ITER, out)
+
+    def guess_table(self, power_kw):
+        """
+        Return the first iterates' table at one power: V over (√aw, ln Tp) in calm air.
+
+        ``GUESS_HS_STEP_M`` steps of √(Hs²·(1 + cos β)/2) to ``GUESS_HS_MAX_M``
+        and ``GUESS_LN_STEP`` of ln Tp over [0, ln 30]: the kernel's own roots
+        (it only starts Newton's steps; any first iterate gives the same root).
+        """
+        s = np.arange(0.0, GUESS_HS_MAX_M + 0.5 * GUESS_HS_STEP_M, GUESS_HS_STEP_M)
+        ln_tp = np.arange(0, 49) * GUESS_LN_STEP
+        hs, lt = np.meshgrid(s, ln_tp, indexing='ij')
+        out = np.empty(hs.size)
+        one = np.zeros(1)
+        _speeds(np.full(1, float(power_kw)), hs.reshape(-1), one, np.exp(lt).reshape(-1), one,
+                one, self.packed, _NO_GUESS, ROOT_MAX_ITER, out)
+        table = out.reshape(hs.shape)
+        table.flags.writeable = False
+        return table
 
 
 @numba.njit(cache=True)
@@ -142,24 +181,32 @@ def _span(t, x):
 
 
 @numba.njit(cache=True)
-def _basis(t, l, x, h, hh):
-    """Write the DEGREE + 1 non-zero B-spline values at x into h (FITPACK fpbspl; hh scratch)."""
+def _basis(t, span, x, h, h2, hh):
+    """
+    Write the non-zero cubic B-splines at x into h and the quadratic ones into h2.
+
+    De Boor's recurrence as FITPACK's ``fpbspl`` (hh scratch); the quadratic
+    values are its second step, for the spline's derivative.
+    """
     h[0] = 1.0
     for j in range(1, DEGREE + 1):
         for i in range(j):
             hh[i] = h[i]
         h[0] = 0.0
         for i in range(1, j + 1):
-            li = l + i
+            li = span + i
             lj = li - j
             f = hh[i - 1] / (t[li] - t[lj])
             h[i - 1] += f * (t[li] - x)
             h[i] = f * (x - t[lj])
+        if j == DEGREE - 1:
+            for i in range(DEGREE):
+                h2[i] = h[i]
 
 
 @numba.njit(cache=True)
 def _calm_kw(x, c, v):
-    """Return the PCHIP's P_calm(v): its piece's cubic in v − x_i (c flat, 4 rows)."""
+    """Return the PCHIP's (P_calm(v), dP_calm/dv): its piece's cubic in v − x_i (c flat)."""
     n = x.size - 1
     i = 0
     if v >= x[n]:
@@ -175,47 +222,74 @@ def _calm_kw(x, c, v):
                 hi = mid - 1
         i = lo
     s = v - x[i]
-    return ((c[i] * s + c[n + i]) * s + c[2 * n + i]) * s + c[3 * n + i]
+    return (((c[i] * s + c[n + i]) * s + c[2 * n + i]) * s + c[3 * n + i],
+            (3.0 * c[i] * s + 2.0 * c[n + i]) * s + c[2 * n + i])
 
 
 @numba.njit(cache=True)
 def _wind_n(v, u, cos_b, sin_b, w):
-    """Return Blendermann's added resistance ½ρ_a·A_F·(C(γ)·V_r² − C(0)·V²) (N); w constants."""
+    """
+    Return Blendermann's added resistance ½ρ_a·A_F·(C(γ)·V_r² − C(0)·V²) (N) and its dR/dV.
+
+    ``w`` the packed constants; ``u``, ``cos_b``, ``sin_b`` the true wind.
+    """
     ahead = u * cos_b + v
     abeam = abs(u * sin_b)
     vr2 = ahead * ahead + abeam * abeam
-    gamma = math.atan2(abeam, ahead)
-    cd_l_af = w[0] if gamma <= 0.5 * math.pi else w[1]
-    cd_l = cd_l_af * w[4]
-    s2 = math.sin(2.0 * gamma)
-    den = 1.0 - 0.5 * w[3] * (1.0 - cd_l / w[2]) * s2 * s2
-    return w[5] * (cd_l_af * math.cos(gamma) / den * vr2 - w[0] * v * v)
+    # γ = atan2(abeam, ahead) in [0, π], by its cosine and sine (γ = 0 in still air).
+    cos_g = 1.0
+    sin_g = 0.0
+    if vr2 > 0.0:
+        vr = math.sqrt(vr2)
+        cos_g = ahead / vr
+        sin_g = abeam / vr
+    cd_l_af = w[0] if ahead >= 0.0 else w[1]
+    a = 0.5 * w[3] * (1.0 - cd_l_af * w[4] / w[2])
+    s2 = 2.0 * sin_g * cos_g
+    den = 1.0 - a * s2 * s2
+    c = cd_l_af * cos_g / den
+    # dC/dγ (d sin²2γ/dγ = 2·sin 4γ), and dγ/dV = −abeam / V_r², dV_r²/dV = 2·ahead.
+    s4 = 2.0 * s2 * (cos_g * cos_g - sin_g * sin_g)
+    dc = cd_l_af * (-sin_g * den - cos_g * (-2.0 * a * s4)) / (den * den)
+    return (w[5] * (c * vr2 - w[0] * v * v),
+            w[5] * (2.0 * c * ahead - dc * abeam - 2.0 * w[0] * v))
 
 
 @numba.njit(cache=True)
-def _excess(v, p, aw, u, cos_b, sin_b, waves, wind, calm_x, calm_c, tx, coef, ny, iy, by,
-            bx, hh, w, eta_kw, v_lo, v_hi):
-    """Return f(v) = P(v) − P at one point (module notes)."""
+def _balance(v, p, aw, u, cos_b, sin_b, waves, wind, calm_x, calm_c, tx, coef, ny, iy, by,
+             bx, b2, hh, w, eta_kw, v_lo, v_hi):
+    """Return f(v) = P(v) − P at one point and df/dv (module notes)."""
     added = 0.0
+    slope = 0.0
     if waves:
         vc = min(max(v, v_lo), v_hi)
         ix = _span(tx, vc)
-        _basis(tx, ix, vc, bx, hh)
+        _basis(tx, ix, vc, bx, b2, hh)
         r = 0.0
+        dr = 0.0
+        prev = 0.0
         for a in range(DEGREE + 1):
             row = (ix - DEGREE + a) * ny + iy - DEGREE
-            s = 0.0
+            col = 0.0
             for b in range(DEGREE + 1):
-                s += by[b] * coef[row + b]
-            r += bx[a] * s
+                col += by[b] * coef[row + b]
+            r += bx[a] * col
+            if a > 0:
+                m = a - 1
+                dr += DEGREE * (col - prev) / (tx[ix + 1 + m] - tx[ix - 2 + m]) * b2[m]
+            prev = col
         added += aw * r
+        slope += aw * dr
     if wind:
-        added += _wind_n(v, u, cos_b, sin_b, w)
-    return _calm_kw(calm_x, calm_c, v) + added * v / eta_kw - p
+        rw, drw = _wind_n(v, u, cos_b, sin_b, w)
+        added += rw
+        slope += drw
+    calm, dcalm = _calm_kw(calm_x, calm_c, v)
+    return calm + added * v / eta_kw - p, dcalm + (added + v * slope) / eta_kw
 
 
 @numba.njit(cache=True)
-def _speeds(p_all, hs_all, rel_all, tp_all, u_all, beta_all, ship, max_iter, out):
+def _speeds(p_all, hs_all, rel_all, tp_all, u_all, beta_all, ship, guess, max_iter, out):
     """Write the speed of every point at its power into out; return (code, index)."""
     eta_kw = ship[_ETA]
     v_lo = ship[_V_LO]
@@ -239,10 +313,13 @@ def _speeds(p_all, hs_all, rel_all, tp_all, u_all, beta_all, ship, max_iter, out
     ny = n_ty - DEGREE - 1
     by = np.empty(DEGREE + 1)
     bx = np.empty(DEGREE + 1)
+    b2 = np.empty(DEGREE)
     hh = np.empty(DEGREE + 1)
     eps = np.finfo(np.float64).eps
-    n = out.size
-    for k in range(n):
+    # The guess table: V over (√aw, ln Tp) at this power (GUESS_* steps), or none.
+    n_s = guess.shape[0]
+    n_t = guess.shape[1]
+    for k in range(out.size):
         p = p_all[k if p_all.size > 1 else 0]
         hs = hs_all[k if hs_all.size > 1 else 0]
         if hs < 0.0:
@@ -253,6 +330,7 @@ def _speeds(p_all, hs_all, rel_all, tp_all, u_all, beta_all, ship, max_iter, out
         waves = has_waves and hs > 0.0
         aw = 0.0
         iy = DEGREE
+        ln_tp = 0.0
         if waves:
             tp = tp_all[k if tp_all.size > 1 else 0]
             if not (tp >= ship[_TP_LO] and tp <= ship[_TP_HI]):
@@ -263,7 +341,7 @@ def _speeds(p_all, hs_all, rel_all, tp_all, u_all, beta_all, ship, max_iter, out
                 continue
             ln_tp = min(max(math.log(tp), ship[_LN_LO]), ship[_LN_HI])
             iy = _span(ty, ln_tp)
-            _basis(ty, iy, ln_tp, by, hh)
+            _basis(ty, iy, ln_tp, by, b2, hh)
         u = 0.0
         cos_b = 1.0
         sin_b = 0.0
@@ -277,47 +355,52 @@ def _speeds(p_all, hs_all, rel_all, tp_all, u_all, beta_all, ship, max_iter, out
                 beta = beta_all[k if beta_all.size > 1 else 0]
                 cos_b = math.cos(beta)
                 sin_b = math.sin(beta)
-        x1 = v_lo
-        x2 = v_hi
-        f1 = _excess(x1, p, aw, u, cos_b, sin_b, waves, wind, calm_x, calm_c, tx, coef, ny, iy,
-                     by, bx, hh, w, eta_kw, v_lo, v_hi)
-        f2 = _excess(x2, p, aw, u, cos_b, sin_b, waves, wind, calm_x, calm_c, tx, coef, ny, iy,
-                     by, bx, hh, w, eta_kw, v_lo, v_hi)
-        res = v_hi if f2 <= 0.0 else np.nan
-        if f1 == 0.0:
+        a = v_lo
+        b = v_hi
+        fa = _balance(a, p, aw, u, cos_b, sin_b, waves, wind, calm_x, calm_c, tx, coef, ny, iy,
+                      by, bx, b2, hh, w, eta_kw, v_lo, v_hi)[0]
+        fb = _balance(b, p, aw, u, cos_b, sin_b, waves, wind, calm_x, calm_c, tx, coef, ny, iy,
+                      by, bx, b2, hh, w, eta_kw, v_lo, v_hi)[0]
+        res = v_hi if fb <= 0.0 else np.nan
+        if fa == 0.0:
             res = v_lo
-        if not (f1 < 0.0 and f2 > 0.0):
+        if not (fa < 0.0 and fb > 0.0):
             out[k] = res
             continue
-        # Chandrupatla (1997): x1 the newest point, [x1, x2] the bracket, x3 the dropped one.
-        x3 = x2
-        f3 = f2
-        t = 0.5
-        xm = x1 if abs(f1) < abs(f2) else x2
+        # The first iterate: the guess table's bilinear value, else the chord's root.
+        x = np.nan
+        if n_s > 1:
+            fs = min(math.sqrt(aw) / GUESS_HS_STEP_M, n_s - 1.0)
+            i = min(int(fs), n_s - 2)
+            fs -= i
+            ft = min(max((ln_tp - GUESS_LN_TP[0]) / GUESS_LN_STEP, 0.0), n_t - 1.0)
+            j = min(int(ft), n_t - 2)
+            ft -= j
+            x = (1.0 - fs) * ((1.0 - ft) * guess[i, j] + ft * guess[i, j + 1]) + \
+                fs * ((1.0 - ft) * guess[i + 1, j] + ft * guess[i + 1, j + 1])
+        if not (a < x < b):
+            x = a - fa * (b - a) / (fb - fa)
+            if not (a < x < b):
+                x = 0.5 * (a + b)
+        # Newton's steps on f, kept inside the bracket [a, b] (bisection when one leaves it).
         for _ in range(max_iter):
-            xt = x1 + t * (x2 - x1)
-            ft = _excess(xt, p, aw, u, cos_b, sin_b, waves, wind, calm_x, calm_c, tx, coef, ny,
-                         iy, by, bx, hh, w, eta_kw, v_lo, v_hi)
-            if (ft < 0.0) == (f1 < 0.0):
-                x3, f3 = x1, f1
-            else:
-                x3, f3 = x2, f2
-                x2, f2 = x1, f1
-            x1, f1 = xt, ft
-            xm, fm = (x1, f1) if abs(f1) < abs(f2) else (x2, f2)
-            if fm == 0.0:
+            fx, dfx = _balance(x, p, aw, u, cos_b, sin_b, waves, wind, calm_x, calm_c, tx, coef,
+                               ny, iy, by, bx, b2, hh, w, eta_kw, v_lo, v_hi)
+            if fx == 0.0:
                 break
-            tol = 4.0 * eps * abs(xm) + SPEED_TOL_MS
-            tl = tol / abs(x2 - x1)
-            if tl > 0.5:
-                break
-            xi = (x1 - x2) / (x3 - x2)
-            phi = (f1 - f2) / (f3 - f2)
-            if phi * phi < xi and (1.0 - phi) * (1.0 - phi) < 1.0 - xi:
-                t = f1 / (f2 - f1) * f3 / (f2 - f3) + \
-                    (x3 - x1) / (x2 - x1) * f1 / (f3 - f1) * f2 / (f3 - f2)
+            if fx < 0.0:
+                a = x
             else:
-                t = 0.5
-            t = min(1.0 - tl, max(tl, t))
-        out[k] = xm
+                b = x
+            step = fx / dfx if dfx > 0.0 else np.inf
+            tol = 4.0 * eps * abs(x) + SPEED_TOL_MS
+            if abs(step) < tol:
+                x -= step                   # converged (quadratically: far below tol)
+                break
+            x -= step
+            if not (a < x < b):
+                x = 0.5 * (a + b)
+                if b - a < tol:
+                    break
+        out[k] = x
     return OK, -1

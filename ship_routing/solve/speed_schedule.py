@@ -564,7 +564,8 @@ def schedule(performance, sea, xy, *, objective='fuel', required_s=math.nan,
     ``charter_usd_per_day``·time + ``fuel_usd_per_t``·fuel, and within
     ``required_s`` when given); ``wave_period_s`` the voyage's Tp (needed
     with an added-resistance model in waves; the wave field's own period
-    where it has one, as :class:`~ship_routing.sea.performance.PowerSetting`); ``node_times_s`` (N, q) a first
+    where it has one, as :class:`~ship_routing.sea.performance.PowerSetting`);
+    ``node_times_s`` (N, q) a first
     guess of the times at the nodes (seconds after the fields' reference;
     default: the fastest schedule's); ``avoidance`` an
     :class:`~ship_routing.sea.imo_avoidance.Avoidance` whose avoid rules
