@@ -139,7 +139,8 @@ def test_power_setting_through_the_sea():
     good = sea.made_good(np.zeros(2), np.zeros(2), np.array([0.0, math.pi]))
     expect = [ship.speed_through_water(0.85 * MCR, 4.0, 0.0, 10.0),
               ship.speed_through_water(0.85 * MCR, 4.0, math.pi, 10.0)]
-    np.testing.assert_allclose(good.water_speed, expect, rtol=1e-12)
+    # (The compiled root and scipy's are each within 1e-10 m/s of the root.)
+    np.testing.assert_allclose(good.water_speed, expect, rtol=1e-10)
     assert good.water_speed[0] < good.water_speed[1]
     with pytest.raises(ValueError, match='tp_s .* is required'):
         PowerSetting(ship, MCR)

@@ -51,13 +51,16 @@ import numpy as np
 #: Iteration cap and absolute tolerance of the root (as the exact path's).
 ROOT_MAX_ITER = 60
 SPEED_TOL_MS = 1e-10
+#: A Newton step below this is the last (its error ~1e-2·δ² m/s: module notes).
+NEWTON_LAST_STEP_MS = 1e-6
 #: Degree of the added-resistance table's spline in speed and in ln Tp.
 DEGREE = 3
 #: The packed ship's header: constants, then the lengths of the arrays after it.
 _ETA, _V_LO, _V_HI, _LN_LO, _LN_HI, _TP_LO, _TP_HI, _WAVES, _WIND = range(9)
 _W = 9                                  # 6 wind constants (see CompiledBalance)
 _N_CALM, _N_TX, _N_TY = 15, 16, 17
-_HEADER = 18
+_CALM_LO, _CALM_HI = 18, 19            # P_calm at the ends of the speed range
+_HEADER = 20
 #: The guess table's steps: √(Hs²·(1 + cos β)/2) (m) and ln Tp over the wave table's range.
 GUESS_HS_STEP_M = 0.25
 GUESS_HS_MAX_M = 20.0
@@ -90,6 +93,8 @@ class CompiledBalance:
         header[_V_LO] = performance.min_speed_ms
         header[_V_HI] = performance.max_speed_ms
         header[_N_CALM] = calm_x.size
+        header[_CALM_LO] = _calm_kw(calm_x, calm_c, header[_V_LO])[0]
+        header[_CALM_HI] = _calm_kw(calm_x, calm_c, header[_V_HI])[0]
         parts = [header, calm_x, calm_c]
         table = performance._waves
         if table is not None:
@@ -102,7 +107,17 @@ class CompiledBalance:
             lo, hi = table.PERIODS_S
             header[_TP_LO], header[_TP_HI] = lo * (1 - 1e-12), hi * (1 + 1e-12)
             header[_N_TX], header[_N_TY] = tx.size, ty.size
-            parts += [tx, ty, c]
+            # The spline at the two end speeds as splines in ln Tp alone (their coefficients):
+            # the bracket's ends from the period's basis only.
+            ny = ty.size - DEGREE - 1
+            grid = c.reshape(-1, ny)
+            ends = []
+            for v in (performance.min_speed_ms, performance.max_speed_ms):
+                ix = _span(tx, v)
+                h, h2, hh = np.empty(DEGREE + 1), np.empty(DEGREE), np.empty(DEGREE + 1)
+                _basis(tx, ix, v, h, h2, hh)
+                ends.append(h @ grid[ix - DEGREE:ix + 1])
+            parts += [tx, ty, c] + ends
         wind = performance.wind
         if wind is not None:
             from ship_routing.sea.wind_resistance import RHO_AIR
@@ -309,8 +324,12 @@ def _speeds(p_all, hs_all, rel_all, tp_all, u_all, beta_all, ship, guess, max_it
     start += n_tx
     ty = ship[start:start + n_ty]
     start += n_ty
-    coef = ship[start:]
     ny = n_ty - DEGREE - 1
+    n_coef = max(n_tx - DEGREE - 1, 0) * max(ny, 0)
+    coef = ship[start:start + n_coef]
+    start += n_coef
+    end_lo = ship[start:start + max(ny, 0)]
+    end_hi = ship[start + max(ny, 0):start + 2 * max(ny, 0)]
     by = np.empty(DEGREE + 1)
     bx = np.empty(DEGREE + 1)
     b2 = np.empty(DEGREE)
@@ -357,10 +376,20 @@ def _speeds(p_all, hs_all, rel_all, tp_all, u_all, beta_all, ship, guess, max_it
                 sin_b = math.sin(beta)
         a = v_lo
         b = v_hi
-        fa = _balance(a, p, aw, u, cos_b, sin_b, waves, wind, calm_x, calm_c, tx, coef, ny, iy,
-                      by, bx, b2, hh, w, eta_kw, v_lo, v_hi)[0]
-        fb = _balance(b, p, aw, u, cos_b, sin_b, waves, wind, calm_x, calm_c, tx, coef, ny, iy,
-                      by, bx, b2, hh, w, eta_kw, v_lo, v_hi)[0]
+        # f at the ends: the spline's end rows in ln Tp (the same values, summed the other way).
+        add_a = 0.0
+        add_b = 0.0
+        if waves:
+            for m in range(DEGREE + 1):
+                add_a += by[m] * end_lo[iy - DEGREE + m]
+                add_b += by[m] * end_hi[iy - DEGREE + m]
+            add_a *= aw
+            add_b *= aw
+        if wind:
+            add_a += _wind_n(a, u, cos_b, sin_b, w)[0]
+            add_b += _wind_n(b, u, cos_b, sin_b, w)[0]
+        fa = ship[_CALM_LO] + add_a * a / eta_kw - p
+        fb = ship[_CALM_HI] + add_b * b / eta_kw - p
         res = v_hi if fb <= 0.0 else np.nan
         if fa == 0.0:
             res = v_lo
@@ -394,8 +423,10 @@ def _speeds(p_all, hs_all, rel_all, tp_all, u_all, beta_all, ship, guess, max_it
                 b = x
             step = fx / dfx if dfx > 0.0 else np.inf
             tol = 4.0 * eps * abs(x) + SPEED_TOL_MS
-            if abs(step) < tol:
-                x -= step                   # converged (quadratically: far below tol)
+            if abs(step) < NEWTON_LAST_STEP_MS and a < x - step < b:
+                # Quadratic convergence: after a step δ the error is ~|f''/2f'|·δ² (f''/2f'
+                # ~1e-2 s/m for these curves), far below SPEED_TOL_MS.
+                x -= step
                 break
             x -= step
             if not (a < x < b):
