@@ -19,7 +19,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 KCS_FILE = os.path.join(HERE, '..', 'examples', 'ship_kcs.yaml')
 MCR = 30000.0
 CUBE = [[v, MCR * (v / 25.0) ** 3] for v in np.arange(10.0, 25.01, 0.5)]
-#: Largest relative speed difference allowed (each root within 1e-10 m/s of the root: 2e-11 of 5 m/s).
+#: Largest relative speed difference (each root within 1e-10 m/s of the root: 2e-11 of 5 m/s).
 RTOL = 1e-10
 
 
