@@ -18,10 +18,10 @@ range (:meth:`ShipPerformance.speed_through_water`: Chandrupatla's method,
 ``scipy.optimize.elementwise.find_root``, vectorised, at most
 ``ROOT_MAX_ITER`` iterations); :meth:`ShipPerformance.attainable_speed` is
 the same root compiled (:mod:`ship_routing.sea.performance_kernel`: the
-same interpolants, Chandrupatla's method per point in numba; within ~1e-11
-of the speed of the exact root, the same NaN and throttled cases), which the
-planners use.  Fuel rate = SFOC(P / MCR)·P and CO₂ = C_F·fuel
-(:mod:`ship_routing.sea.fuel`).
+same interpolants, Newton's method safeguarded by bisection per point in
+numba; within 1e-10 m/s of the exact root, the same NaN, throttled and
+refused cases), which the planners use through :class:`PowerSetting`.
+Fuel rate = SFOC(P / MCR)·P and CO₂ = C_F·fuel (:mod:`ship_routing.sea.fuel`).
 
 SI inside (m/s, N, s, kg) with power in kW; knots only at the file's edge
 (:mod:`ship_routing.files.ship_file`).  Directions are relative to the bow,
