@@ -21,7 +21,7 @@ from ship_routing.ros.errors import MessageError
 from ship_routing.sea import fields
 from ship_routing.sea.wind_resistance import RHO_AIR
 from ship_routing.units import kn_to_ms, nm_to_m
-from wind_ship import MCR, power_setting_takes_wind, SHIP_FILE
+from wind_ship import MCR, SHIP_FILE
 import yaml
 
 rclpy = pytest.importorskip('rclpy')
@@ -45,9 +45,8 @@ def _balance_speed(u_along):
 
 
 @pytest.fixture
-def node(tmp_path, monkeypatch):
+def node(tmp_path):
     """Return an active RoutePlanner on a flat chart with the wind ship file at 20 MW."""
-    power_setting_takes_wind(monkeypatch)
     ship = tmp_path / 'wind_ship.yaml'
     ship.write_text(yaml.safe_dump(SHIP_FILE))
     with active_planner(37, {'startup_wait_s': 0.0, 'land.builtin': False,

@@ -25,7 +25,7 @@ from ship_routing.files.forecast_writer import write_grib_waves
 from ship_routing.sea.fields import WindField
 from ship_routing.sea.wind_resistance import RHO_AIR
 from ship_routing.units import kn_to_ms, ms_to_kn
-from wind_ship import MCR, power_setting_takes_wind, SFOC, SHIP_FILE
+from wind_ship import MCR, SFOC, SHIP_FILE
 import yaml
 
 POWER = 20000.0
@@ -36,11 +36,6 @@ SCENARIO = {'name': 'windy run', 'departure': '2026-01-15T00:00:00Z',
             'from': {'lat': 0.0, 'lon': -40.0}, 'to': {'lat': 0.0, 'lon': -35.0},
             'ship': {'file': 'wind_ship.yaml', 'power_kw': POWER}, 'land': 'none',
             'solver': {'spacing_nm': 30}}
-
-
-@pytest.fixture(autouse=True)
-def _wind_ship(monkeypatch):
-    power_setting_takes_wind(monkeypatch)
 
 
 def _balance_speed(u_along):

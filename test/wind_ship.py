@@ -6,14 +6,11 @@ A ship that takes the wind, for the wind tests (issue #20).
 :class:`WindPower` is :meth:`ShipPerformance.speed_through_water` at a fixed
 power as a speed model with ``uses_wind`` (the Sea's five-argument
 ``speed``); it checks that the five arrays have one shape.
-:func:`power_setting_takes_wind` makes the ship file's
-:class:`~ship_routing.sea.performance.PowerSetting` take the wind where it
-does not yet (another change gives it that signature): a test subclass of
-the same numbers, patched in for the test only.
+The ship file's own :class:`~ship_routing.sea.performance.PowerSetting`
+takes the wind too (its compiled root).
 """
 
 import numpy as np
-from ship_routing.sea import performance
 from ship_routing.sea.performance import ShipPerformance
 from ship_routing.sea.wind_resistance import BlendermannWind
 from ship_routing.units import kn_to_ms
@@ -57,27 +54,3 @@ class WindPower:
         self.calls += 1
         return np.asarray(self.perf.speed_through_water(
             self.power_kw, hs_m, rel, self.tp_s, wind_speed_ms, rel_wind_rad), dtype=float)
-
-
-class _WindPowerSetting(performance.PowerSetting):
-    """PowerSetting with ``speed(hs, rel, tp, U, β)`` (its own voyage period)."""
-
-    @property
-    def uses_wind(self):
-        """Return True when the ship has a wind model."""
-        return self.performance.wind is not None
-
-    def speed(self, hs_m, rel, tp_s=None, wind_speed_ms=0.0, rel_wind_rad=0.0):
-        """Return the speed through water at the power setting in the sea given."""
-        return np.asarray(self.performance.speed_through_water(
-            self.power_kw, hs_m, rel, self.tp_s, wind_speed_ms, rel_wind_rad), dtype=float)
-
-
-def power_setting_takes_wind(monkeypatch):
-    """Patch in :class:`_WindPowerSetting` unless PowerSetting already takes the wind."""
-    probe = performance.PowerSetting(performance_with_wind(), 0.5 * MCR)
-    if getattr(probe, 'uses_wind', False):
-        return
-    from ship_routing.solve import objective
-    monkeypatch.setattr(performance, 'PowerSetting', _WindPowerSetting)
-    monkeypatch.setattr(objective, 'PowerSetting', _WindPowerSetting)

@@ -100,8 +100,9 @@ class LegSea:
     (m/s, the current along and across the leg), ``scale`` the chart's k
     (1 without one), ``ok`` False where no data (NaN Hs or current),
     ``tp`` the waves' own period (s; NaN where the field has none: for the
-    IMO avoid rules, not the power); ``wind_speed`` (m/s) and ``wind_from``
-    (chart yaw the true wind comes from) of the sea's wind, None without one.
+    IMO avoid rules and the power, which takes the voyage's Tp where it is NaN);
+    ``wind_speed`` (m/s) and ``wind_from`` (chart yaw the true wind comes from)
+    of the sea's wind, None without one.
     """
 
     s_m: np.ndarray
@@ -293,6 +294,10 @@ class _Legs:
         self.avoidance = avoidance
         self.legs = legs
         self.tp = np.nan if wave_period_s is None else float(wave_period_s)
+        # Each node's peak period from the wave field, the voyage's where it has none (as
+        # PowerSetting takes it).
+        self.node_tp = self.tp if legs.tp is None else \
+            np.where(np.isnan(legs.tp), self.tp, legs.tp)
         self.max_power_kw = max_power_kw
         self.n = legs.s_m.size
         # The price of time leg k adds to the later legs (the adjoint): λ·b_k + a_k.
@@ -347,7 +352,7 @@ class _Legs:
         rel = self.rel(v)
         wind = () if lg.wind_speed is None else (lg.wind_speed, lg.wind_from - self.heading(v))
         return np.asarray(self.perf.power_kw(np.broadcast_to(v[:, None], lg.hs.shape), lg.hs,
-                                             rel, self.tp, *wind), dtype=float)
+                                             rel, self.node_tp, *wind), dtype=float)
 
     def price(self, v, lam):
         """Return (J, time, fuel, mean power) per leg at water speeds v (N,), λ (kg/s)."""
@@ -579,7 +584,9 @@ def schedule(performance, sea, xy, *, objective='fuel', required_s=math.nan,
     ``required_s`` of the departure; required) or 'cost' (least
     ``charter_usd_per_day``·time + ``fuel_usd_per_t``·fuel, and within
     ``required_s`` when given); ``wave_period_s`` the voyage's Tp (needed
-    with an added-resistance model in waves); ``node_times_s`` (N, q) a first
+    with an added-resistance model in waves; the wave field's own period
+    where it has one, as :class:`~ship_routing.sea.performance.PowerSetting`);
+    ``node_times_s`` (N, q) a first
     guess of the times at the nodes (seconds after the fields' reference;
     default: the fastest schedule's); ``avoidance`` an
     :class:`~ship_routing.sea.imo_avoidance.Avoidance` whose avoid rules
