@@ -368,3 +368,49 @@ def test_leg_prices_ask_only_the_legs_whose_times_changed():
     assert np.array_equal(again, fresh)                     # bit for bit: the same sums
     assert np.array_equal(again[[0, 1, 3]], first[[0, 1, 3]]) and again[2] != first[2]
     assert np.array_equal(prices(later), fresh) and counting.points == 36 + 6 + 36
+
+
+def test_a_cut_told_by_the_suspect_legs_is_the_cut_the_whole_check_makes(monkeypatch):
+    """
+    A trial some leg of which the last failed dense check still finds on land is cut.
+
+    Round the island the line search's first trials put legs on the coast; asking those
+    legs first (a few samples) instead of every leg must give the same route, bit for
+    bit, with fewer dense samples: the cut does not depend on which legs fail.
+    """
+    sea = island_sea()
+    start, goal = (0.0, 0.0), (200e3, 0.0)
+    detour = np.array([start, (60e3, -30e3), (140e3, -30e3), goal])
+    frame = CurvedFrame([start, goal])
+    s, eta0 = corridor_stations(frame, detour, spacing_m=5e3)
+    counted = {'samples': 0, 'told': 0}
+    sailable = legs.segments_sailable
+
+    def counting(sea, ax, ay, bx, by, t=0.0, step_m=None, track=None):
+        counted['samples'] += int(legs.sample_count(np.hypot(np.subtract(bx, ax),
+                                                             np.subtract(by, ay)),
+                                                    step_m).sum())
+        return sailable(sea, ax, ay, bx, by, t, step_m, track)
+    monkeypatch.setattr(legs, 'segments_sailable', counting)
+    told = polish._Problem.fails_a_suspect
+
+    def telling(self, eta, etas):
+        out = told(self, eta, etas)
+        if out:
+            counted['told'] += 1
+            assert not self.navigable(eta, etas).all()   # then some leg fails indeed
+        return out
+    monkeypatch.setattr(polish._Problem, 'fails_a_suspect', telling)
+    fast = polish.optimise(sea, frame, s, eta0, tol_m=1.0, step_m=100.0, smooth_rel=0.1)
+    assert counted['told'] > 0
+    counted['samples'] = 0
+    monkeypatch.setattr(polish._Problem, 'fails_a_suspect', lambda self, eta, etas: False)
+    whole = polish.optimise(sea, frame, s, eta0, tol_m=1.0, step_m=100.0, smooth_rel=0.1)
+    whole_samples = counted['samples']
+    counted['samples'] = 0
+    monkeypatch.setattr(polish._Problem, 'fails_a_suspect', told)
+    again = polish.optimise(sea, frame, s, eta0, tol_m=1.0, step_m=100.0, smooth_rel=0.1)
+    assert counted['samples'] < whole_samples
+    for out in (fast, again):
+        assert np.array_equal(out.eta, whole.eta) and out.travel_time_s == whole.travel_time_s
+        assert out.iterations == whole.iterations and out.message == whole.message

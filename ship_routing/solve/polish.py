@@ -258,6 +258,8 @@ class _Problem:
                                           frame.goal[0] - frame.start[0]))
         self.calls = 0
         self.penalty = getattr(sea, 'penalty', None)
+        # The legs the last dense check failed (asked first by :meth:`fails_a_suspect`).
+        self.suspects = np.zeros(0, dtype=int)
 
     def leg_penalty(self, a, b):
         """Return the zone penalty (s) of legs a → b ((K, 2) each); zeros without zones."""
@@ -354,22 +356,45 @@ class _Problem:
             total += float(np.sum(self.leg_penalty(a, b)))      # the objective J = T + P
         return total, tau, etas
 
-    def navigable(self, eta, etas):
+    def navigable(self, eta, etas, only=None):
         """
         Return per-leg sailability (N,) by dense sampling, judged at the legs' mid times.
 
         Navigable (no land, inside the fields, with data) and the course held at every
-        sample (:func:`ship_routing.solve.legs.segments_sailable`).
+        sample (:func:`ship_routing.solve.legs.segments_sailable`).  ``only`` (leg
+        indices): those legs' answers alone, each the same as in the whole check (a
+        leg's samples and time are its own).
         """
         if not self.dense_check:
             with np.errstate(invalid='ignore'):     # inf − inf after an infeasible leg
-                return np.isfinite(np.diff(etas))
+                ok = np.isfinite(np.diff(etas))
+            return ok if only is None else ok[only]
         p = self.points(eta)
         t_mid = self.dep + 0.5 * (etas[1:] + etas[:-1]) if np.all(np.isfinite(etas)) \
             else self.dep
-        return legs.segments_sailable(self.sea, p[:-1, 0], p[:-1, 1], p[1:, 0], p[1:, 1],
-                                      t=t_mid, step_m=self.step_m,
-                                      track=self.chord_yaw if self.case == 1 else None)
+        a, b = p[:-1], p[1:]
+        if only is not None:
+            a, b = a[only], b[only]
+            t_mid = t_mid[only] if np.ndim(t_mid) else t_mid
+        ok = legs.segments_sailable(self.sea, a[:, 0], a[:, 1], b[:, 0], b[:, 1],
+                                    t=t_mid, step_m=self.step_m,
+                                    track=self.chord_yaw if self.case == 1 else None)
+        if only is None and not ok.all():
+            self.suspects = np.flatnonzero(~ok)
+        return ok
+
+    def fails_a_suspect(self, eta, etas):
+        """
+        Return True when a leg the last failed dense check found unsailable still is.
+
+        Then :meth:`navigable` is not all True either: a trial that only needs to know
+        whether some leg fails (a cut before freezing) is answered by a few legs'
+        samples (those pressed against a coast) instead of every leg's.  False says
+        nothing: the whole check decides.
+        """
+        if not self.dense_check or self.suspects.size == 0:
+            return False
+        return not self.navigable(eta, etas, self.suspects).all()
 
     def derivatives(self, eta, tau, etas):
         """
@@ -719,7 +744,8 @@ def optimise(sea, frame, s, eta0, *, case=2, departure_time_s=0.0, quadrature=3,
             # is navigable and not slower (round-off may say either), and stop.
             trial = eta + d
             t_total, t_tau, t_etas = prob.evaluate(trial, tau)
-            if t_total <= total and prob.navigable(trial, t_etas).all():
+            if t_total <= total and not prob.fails_a_suspect(trial, t_etas) and \
+                    prob.navigable(trial, t_etas).all():
                 eta, total, tau, etas = trial, t_total, t_tau, t_etas
                 steps.append(float(np.max(np.abs(d))))
             converged, message = True, 'converged'
@@ -807,6 +833,12 @@ def _line_search(prob, g, diag, off, d, eta, total, tau, frozen, cap, tol_m, new
             alpha *= 0.5
             continue
         if leg_ok.all():
+            if cuts < CUTS_BEFORE_FREEZE and prob.fails_a_suspect(trial, t_etas):
+                # Some leg is not sailable (a suspect's few samples say so) and the step
+                # is halved whichever legs they are: the whole check is not needed.
+                alpha *= 0.5
+                cuts += 1
+                continue
             leg_ok &= prob.navigable(trial, t_etas)
         if not leg_ok.all():
             bad = np.flatnonzero(~leg_ok)
