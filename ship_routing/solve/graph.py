@@ -842,19 +842,15 @@ def build(sea, start_xy, goal_xy, *, case=2, departure_time_s=0.0, spacing_m=Non
         else:
             budget = MAX_PRICES // max(1, yaw.shape[0] * idx.size)
             times, asked = _sample_times(sea, departure, horizon_s, budget)
-    if times.size > 1:
-        later = _psi(sea, nodes[idx, 0][np.newaxis, np.newaxis],
-                     nodes[idx, 1][np.newaxis, np.newaxis], yaw[np.newaxis],
-                     asked[1:, np.newaxis, np.newaxis])
-        psi_nav = np.concatenate((psi0[np.newaxis], later))
-    else:
-        psi_nav = psi0[np.newaxis]
     m = times.size
-    if idx.size == n:
-        psi = np.ascontiguousarray(psi_nav)          # every node navigable
-    else:
-        psi = np.full((m, yaw.shape[0], n), np.inf)
-        psi[:, :, idx] = psi_nav
+    psi = np.full((m, yaw.shape[0], n), np.inf)
+    psi[0][:, idx] = psi0
+    for k in range(1, m):
+        # One time sample a call: the medium's temporaries are those of one sample's
+        # nodes and directions, not of all samples at once (100 MB on the Ushant-New York
+        # example's 22 samples); each point's answer is its own either way.
+        psi[k][:, idx] = _psi(sea, nodes[idx, 0][np.newaxis], nodes[idx, 1][np.newaxis],
+                              yaw, asked[k])
     lap('pricing')
     _check_cancel(cancel)
 
