@@ -21,6 +21,9 @@ Scenarios: the Ushant–New York example from its GRIB2 + NetCDF files with
 the shipped coastline (written first by ``examples/make_forecast_files.py``
 into a temporary directory), the same crossing eastbound two days later,
 and the North Pacific example (Hamilton's analytic storm and a current band).
+Also per tree: the points one plan asks of the compiled made-good and
+navigable kernels (counted in one more, untimed plan) and the child's peak
+RSS.
 
 Usage::
 
@@ -29,6 +32,7 @@ Usage::
 
 import argparse
 import json
+import math
 import os
 import statistics
 import subprocess
@@ -51,7 +55,21 @@ for _ in range(plans):
     route = s.plan()
     out.append((time.perf_counter() - w, time.process_time() - c))
 answer = [repr(float(route.travel_time_s))] + [repr(v) for v in route.xy.ravel().tolist()]
-print(json.dumps({'times': out, 'answer': answer, 'code': sc.__file__}))
+import resource
+peak_mb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+# One more plan, untimed, counting the points the compiled kernels are asked about.
+from ship_routing.sea import motion_kernel as mk
+points = {'made_good': 0, 'navigable': 0}
+def counting(name, kernel, arg):
+    def call(*args):
+        points[name] += args[arg].size
+        return kernel(*args)
+    return call
+mk._made_good_kernel = counting('made_good', mk._made_good_kernel, 2)
+mk._navigable_kernel = counting('navigable', mk._navigable_kernel, 0)
+s.plan()
+print(json.dumps({'times': out, 'answer': answer, 'code': sc.__file__, 'peak_mb': peak_mb,
+                  'points': points}))
 """
 
 EASTBOUND = """name: New York to Ushant
@@ -125,9 +143,14 @@ def main():
                            check=False, capture_output=True)
     print('solve time of Scenario.plan (s), median of %d processes; first = the first plan of '
           'a process, again = the later ones' % args.runs)
-    print('%-32s %-5s %9s %9s %9s %9s  %s'
-          % ('scenario', 'tree', 'first', 'first', 'again', 'again', 'answers'))
-    print('%-32s %-5s %9s %9s %9s %9s' % ('', '', 'wall', 'cpu', 'wall', 'cpu'))
+    print('kernel points: asked of the compiled made-good and navigable kernels in one plan '
+          '(the numpy path of several headings a position is not counted); peak: the '
+          "child's peak RSS (imports, files, %d plans)" % args.plans)
+    print('%-32s %-5s %9s %9s %9s %9s %10s %10s %7s  %s'
+          % ('scenario', 'tree', 'first', 'first', 'again', 'again', 'made-good', 'navigable',
+             'peak', 'answers'))
+    print('%-32s %-5s %9s %9s %9s %9s %10s %10s %7s'
+          % ('', '', 'wall', 'cpu', 'wall', 'cpu', 'points', 'points', 'MB'))
     for label, got, trees in rows:
         med = {}
         for name, runs in got.items():
@@ -136,16 +159,18 @@ def main():
             med[name] = (statistics.median(w for w, _ in first),
                          statistics.median(c for _, c in first),
                          statistics.median(w for w, _ in again),
-                         statistics.median(c for _, c in again))
+                         statistics.median(c for _, c in again),
+                         runs[0]['points']['made_good'], runs[0]['points']['navigable'],
+                         statistics.median(r['peak_mb'] for r in runs))
         for name, runs in got.items():
             assert all(r['code'].startswith(trees[name]) for r in runs), (name, runs[0]['code'])
         answers = {json.dumps(r['answer']) for runs in got.values() for r in runs}
         same = 'identical' if len(answers) == 1 else 'DIFFER'
         for name in ('old', 'new'):
-            print('%-32s %-5s %9.3f %9.3f %9.3f %9.3f  %s'
+            print('%-32s %-5s %9.3f %9.3f %9.3f %9.3f %10d %10d %7.0f  %s'
                   % ((label, name) + med[name] + (same,)))
-        print('%-32s %-5s %9.2f %9.2f %9.2f %9.2f' % (
-            '', 'ratio', *(o / n for o, n in zip(med['old'], med['new']))))
+        print('%-32s %-5s %9.2f %9.2f %9.2f %9.2f %10.2f %10.2f %7.2f' % (
+            '', 'ratio', *(o / n if n else math.nan for o, n in zip(med['old'], med['new']))))
 
 
 if __name__ == '__main__':

@@ -280,3 +280,54 @@ def test_the_compiled_chart_scale_of_the_numpy_path_is_the_fields_own(monkeypatc
     # 'raise' keeps the field's own error outside its box: the compiled sample is not used.
     assert motion_kernel.chart_scale(Sea(SHIP, chart_scale=scale, outside='raise'),
                                      np.zeros(3), np.zeros(3)) is None
+
+
+@pytest.mark.parametrize('with_currents', [True, False])
+def test_point_prices_are_made_good_then_psi_bit_for_bit(with_currents):
+    """Sea.point_prices: ψ = 1/(k·G) and the mask of made_good + psi_from, rows at a time."""
+    from ship_routing.solve import track as trk
+    waves, currents, land, scale = _forecast()
+    sea = Sea(SHIP, waves=waves, currents=currents if with_currents else None, land=land,
+              min_speed_ms=1.0, chart_scale=scale)
+    x, y, track, t = _points()
+    xx, yy, tt = (a[:2400].reshape(800, 3) for a in (x, y, t))
+    yaw = np.nan_to_num(track[:2400:3, None])
+    prices = sea.point_prices(xx, yy, yaw)
+    for rows in (None, np.arange(0, 800, 7), np.array([5])):
+        want_psi, want_ok = trk.psi_from(
+            sea.made_good(*(a if rows is None else a[rows] for a in (xx, yy, yaw, tt))),
+            xx.shape if rows is None else (rows.size, 3))
+        got_psi, got_ok = prices(rows, tt if rows is None else tt[rows])
+        assert np.array_equal(got_ok, want_ok)
+        assert np.array_equal(got_psi, want_psi)          # bit for bit (inf where not ok)
+    ok = prices(None, tt)[1]
+    assert 0.3 < ok.mean() < 0.95                         # both kinds of point were asked
+
+
+def test_point_prices_leave_other_seas_and_the_bisection_to_made_good():
+    waves, currents, land, scale = _forecast(strong_current=True)
+    sea = Sea(SHIP, waves=waves, currents=currents, land=land, chart_scale=scale)
+    x, y, track, t = _points(seed=11)
+    xx, yy, tt = (a[:2400].reshape(800, 3) for a in (x, y, t))
+    yaw = np.nan_to_num(track[:2400:3, None])
+    assert sea.point_prices(xx, yy, yaw)(None, tt) is None          # a point bisects
+
+    class Slower(Sea):
+        def made_good(self, x, y, track, t=0.0):
+            return super().made_good(x, y, track, t)
+    assert Slower(SHIP, waves=waves).point_prices(xx, yy, yaw) is None
+    assert Sea(ConstantSpeed(10.0), waves=waves).point_prices(xx, yy, yaw) is None
+
+
+def test_point_prices_of_a_cancellable_sea_ask_cancel_first():
+    from ship_routing.solve import pipeline, planner
+    waves, currents, land, scale = _forecast()
+    stop = {'now': False}
+    sea = pipeline.CancellableSea(SHIP, waves=waves, currents=currents,
+                                  cancel=lambda: stop['now'])
+    xx = np.full((2, 3), 150e3)
+    prices = sea.point_prices(xx, np.full((2, 3), 20e3), 0.0)
+    assert prices(None, np.zeros((2, 3)))[1].all()
+    stop['now'] = True
+    with pytest.raises(planner.PlanCancelled):
+        prices(None, np.zeros((2, 3)))

@@ -284,6 +284,22 @@ class Sea:
         return any(bool(((t < times[0]) | (t > times[-1])).any())
                    for times in (_times(f) for f in self._timed()))
 
+    def point_prices(self, x, y, track, before=None):
+        """
+        Return ψ and feasibility at fixed points, asked at times (:class:`.motion_kernel.PointPrices`).
+
+        ``x``, ``y`` (K, P) chart metres along ``track`` (scalar, (K, 1) or (K, P)
+        chart yaw): the numbers :meth:`made_good` and
+        :func:`ship_routing.solve.track.psi_from` give there, without their
+        per-call work; ``before`` is called before every answer.  None when the
+        sea is not the compiled kernel's kind, or a subclass answers
+        :meth:`made_good` in its own way (ask that, as ever).
+        """
+        if type(self).made_good is not Sea.made_good and before is None:
+            return None
+        return motion_kernel.point_prices(self, x, y, track, (
+            MAX_FIXED_POINT_STEPS, HEADING_TOL_RAD, RESIDUAL_TOL_MS), before)
+
     def made_good(self, x, y, track, t=0.0):
         """
         Return the :class:`SpeedMadeGood` along ``track`` (chart yaw, rad) at (x, y, t).

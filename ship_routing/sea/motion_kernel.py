@@ -237,6 +237,70 @@ def made_good(sea, x, y, track, t, limits):
             feasible.reshape(shape), scale.reshape(shape) if pack.has_scale else None)
 
 
+class PointPrices:
+    """
+    ψ = 1/(k·G) and feasibility at fixed points along fixed tracks, asked at times, rows at a time.
+
+    What :func:`made_good` and then :func:`ship_routing.solve.track.psi_from`
+    give at those points, bit for bit (the same kernel on the same numbers,
+    then the same ``k·G``, mask and division), without the per-call work of
+    broadcasting, validating and wrapping the answer: the corridor
+    optimiser's leg prices ask a few hundred points a call, thousands of
+    calls a plan.  Made by :meth:`ship_routing.sea.motion.Sea.point_prices`.
+    """
+
+    def __init__(self, sea, pack, x, y, track, limits, before=None):
+        self.shape = np.shape(x)
+        self.x = np.ascontiguousarray(x, dtype=float)
+        self.y = np.ascontiguousarray(y, dtype=float)
+        self.track = np.ascontiguousarray(np.broadcast_to(np.asarray(track, dtype=float),
+                                                          self.shape))
+        ship = sea.ship
+        self.pack = pack
+        self.ship_args = (float(ship.c0_kn), float(ship.c1_kn_per_ft), float(ship.c2_kn_per_ft),
+                          float(sea.min_speed_ms), int(limits[0]), float(limits[1]),
+                          float(limits[2]))
+        self.before = before
+
+    def __call__(self, rows, times):
+        """
+        Return ``(ψ, feasible)`` of the rows ``rows`` (all: None) at ``times`` (theirs), or None.
+
+        None when a point needs the heading's bisection (the caller asks
+        :meth:`~ship_routing.sea.motion.Sea.made_good` then, as ever).
+        """
+        if self.before is not None:
+            self.before()
+        x, y, track = (self.x, self.y, self.track) if rows is None else \
+            (self.x[rows], self.y[rows], self.track[rows])
+        shape = x.shape
+        n = x.size
+        pack = self.pack
+        ground, heading, water, scale = (np.empty(n) for _ in range(4))
+        feasible = np.empty(n, dtype=bool)
+        flat = [_frozen_view(a.reshape(-1)) for a in (x, y, track, times)]
+        if flat[3].size != n:
+            return None
+        if not _made_good_kernel(*flat, pack.waves, pack.has_currents, pack.currents,
+                                 pack.has_scale, pack.scale, pack.land, *self.ship_args,
+                                 ground, heading, water, feasible, scale):
+            return None
+        speed = ground * scale if pack.has_scale else ground
+        ok = feasible & np.isfinite(speed) & (speed > 0.0)
+        if ok.all():
+            return (1.0 / speed).reshape(shape), ok.reshape(shape)
+        return np.where(ok, 1.0 / np.where(ok, speed, 1.0), np.inf).reshape(shape), \
+            ok.reshape(shape)
+
+
+def point_prices(sea, x, y, track, limits, before=None):
+    """Return a :class:`PointPrices` of ``sea`` at the points, or None (not the kernel's kind)."""
+    pack = packed(sea)
+    if pack is None or pack.avoid is not None:
+        return None
+    return PointPrices(sea, pack, x, y, track, limits, before)
+
+
 def _made_good_avoiding(sea, pack, x, y, track, t, shape):
     """
     Return :func:`made_good` of a ship under the circular's ``avoid``, or None with a current.

@@ -172,6 +172,12 @@ class CancellableSea(motion.Sea):
         self._poll()
         return super().navigable(x, y, t)
 
+    def point_prices(self, x, y, track, before=None):
+        """Return :meth:`Sea.point_prices`, asking whether the plan was cancelled first."""
+        if type(self).made_good is not CancellableSea.made_good or before is not None:
+            return None
+        return super().point_prices(x, y, track, before=self._poll)
+
 
 def build_sea(ship, waves, currents=None, land=None, min_speed_ms=0.0, chart_scale=None,
               cancel=None, penalty=None):

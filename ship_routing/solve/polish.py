@@ -538,9 +538,17 @@ class _LegPrices:
         self.qy = ay[:, None] + prob.u * dy[:, None]
         self.yaw = prob.chord_yaw if prob.case == 1 else np.arctan2(dy, dx)[:, None]
         self.times = self.psi = self.ok = None
+        # A forecast's sea prices fixed points without made_good's per-call work.
+        points = getattr(prob.sea, 'point_prices', None)
+        self.fast = points(self.qx, self.qy, self.yaw) if callable(points) else None
 
     def _ask(self, rows, times):
         """Return ψ and feasibility of the legs ``rows`` (all: None) at ``times`` of those."""
+        if self.fast is not None:
+            out = self.fast(rows, times)
+            if out is not None:
+                self.prob.calls += 1
+                return out
         qx, qy, yaw = self.qx, self.qy, self.yaw
         if rows is not None:
             qx, qy = qx[rows], qy[rows]
