@@ -286,14 +286,15 @@ class Sea:
 
     def point_prices(self, x, y, track, before=None):
         """
-        Return ψ and feasibility at fixed points, asked at times (:class:`.motion_kernel.PointPrices`).
+        Return ψ and feasibility at fixed points, asked at times (a ``PointPrices``).
 
         ``x``, ``y`` (K, P) chart metres along ``track`` (scalar, (K, 1) or (K, P)
         chart yaw): the numbers :meth:`made_good` and
         :func:`ship_routing.solve.track.psi_from` give there, without their
-        per-call work; ``before`` is called before every answer.  None when the
-        sea is not the compiled kernel's kind, or a subclass answers
-        :meth:`made_good` in its own way (ask that, as ever).
+        per-call work (:class:`.motion_kernel.PointPrices`); ``before`` is called
+        before every answer.  None when the sea is not the compiled kernel's
+        kind, or a subclass answers :meth:`made_good` in its own way (ask that,
+        as ever).
         """
         if type(self).made_good is not Sea.made_good and before is None:
             return None
