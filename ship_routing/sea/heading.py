@@ -19,11 +19,13 @@ gives eq. 11's V along it in one compiled pass (a numpy ufunc, broadcasting):
 and sine, no angle taken.
 """
 
+import functools
 import math
 
 import numba
 import numpy as np
 
+from ship_routing import numba_cache
 from ship_routing.sea import speed_models
 from ship_routing.units import KN_MS, kn_to_ms
 
@@ -125,14 +127,29 @@ def solve(model, h_ft, from_angle, defined, track, c_perp, pending, heading, spe
     return fallback
 
 
-@numba.vectorize('float64(float64, float64, float64, float64, float64, float64, float64, '
-                 'float64)', cache=True)
-def _still_water_speed(h_ft, from_x, from_y, cos_track, sin_track, c0, c1, c2
+_STILL_WATER_SIGNATURE = ('float64(float64, float64, float64, float64, float64, float64, '
+                          'float64, float64)')
+
+
+def _still_water_point(h_ft, from_x, from_y, cos_track, sin_track, c0, c1, c2
                        ):  # pragma: no cover - compiled; tested against the model
     """Eq. 11's V (m/s) along the track; NaN ``from_x``: no direction (head seas)."""
     cos_rel = 1.0 if from_x != from_x else from_x * cos_track + from_y * sin_track
     v = (c0 - (c1 + c2 * cos_rel) * h_ft) * KN_MS
     return v if math.isfinite(v) else 0.0
+
+
+@functools.lru_cache(maxsize=None)
+def _still_water_speed():
+    """
+    Return :func:`_still_water_point` as a numpy ufunc, built at its first use.
+
+    numba builds a ufunc's loop wrapper whenever it is made (only the
+    element function is cached on disk), and that needs numba's whole
+    compiler: a plan with currents never calls it, so it is not made at import.
+    """
+    numba_cache.compiler_ready()   # the wrapper is built on numba's target directly
+    return numba.vectorize(_STILL_WATER_SIGNATURE, cache=True)(_still_water_point)
 
 
 def still_water_speed(model, hs_m, from_x, from_y, track):
@@ -148,6 +165,6 @@ def still_water_speed(model, hs_m, from_x, from_y, track):
     negative height refused as the model refuses it; 0 where V is not finite.
     """
     track = np.asarray(track, dtype=float)
-    return _still_water_speed(speed_models._height_ft(hs_m), from_x, from_y,
-                              np.cos(track), np.sin(track), float(model.c0_kn),
-                              float(model.c1_kn_per_ft), float(model.c2_kn_per_ft))
+    return _still_water_speed()(speed_models._height_ft(hs_m), from_x, from_y,
+                                np.cos(track), np.sin(track), float(model.c0_kn),
+                                float(model.c1_kn_per_ft), float(model.c2_kn_per_ft))
