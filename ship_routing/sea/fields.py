@@ -47,6 +47,7 @@ import numba
 import numpy as np
 from scipy import linalg, ndimage
 
+from ship_routing import numba_cache  # noqa: F401 - kernels load cached, without the compiler
 from ship_routing.validation import finite
 
 #: Significant wave height (m), unit direction travelled toward, peak period (s or None).

@@ -35,6 +35,7 @@ import math
 import numba
 import numpy as np
 
+from ship_routing import numba_cache  # noqa: F401 - kernels load cached, without the compiler
 from ship_routing.sea import speed_models
 from ship_routing.sea.fields import WaveField, WaveSample
 from ship_routing.units import FT_M, NM_M, nm_to_m

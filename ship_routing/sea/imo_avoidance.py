@@ -35,6 +35,7 @@ import math
 import numba
 import numpy as np
 
+from ship_routing import numba_cache  # noqa: F401 - kernels load cached, without the compiler
 from ship_routing.sea import adverse_weather as aw
 from ship_routing.units import KN_MS
 from ship_routing.validation import at_least

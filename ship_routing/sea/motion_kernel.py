@@ -38,6 +38,7 @@ import math
 import numba
 import numpy as np
 
+from ship_routing import numba_cache  # noqa: F401 - kernels load cached, without the compiler
 from ship_routing.sea import fields
 from ship_routing.sea import hazards
 from ship_routing.sea import heading as heading_kernel

@@ -21,6 +21,7 @@ from scipy.interpolate import CubicSpline
 from scipy.ndimage import gaussian_filter1d
 from scipy.spatial import cKDTree
 
+from ship_routing import numba_cache  # noqa: F401 - kernels load cached, without the compiler
 from ship_routing.solve import track
 
 #: Half-width of the corridor as a fraction of the least radius of curvature (the

@@ -45,6 +45,7 @@ import math
 import numba
 import numpy as np
 
+from ship_routing import numba_cache  # noqa: F401 - kernels load cached, without the compiler
 from ship_routing.sea import motion
 from ship_routing.solve import speed_schedule
 from ship_routing.units import KN_MS

@@ -62,6 +62,7 @@ import time
 import numba
 import numpy as np
 
+from ship_routing import numba_cache  # noqa: F401 - kernels load cached, without the compiler
 from ship_routing.solve import legs
 from ship_routing.solve import track as trk
 from ship_routing.validation import count, finite, positive

@@ -1,0 +1,109 @@
+# Copyright 2026 ship_routing contributors
+# SPDX-License-Identifier: Apache-2.0
+"""numba's cached kernels loaded without its compiler, and compiling unchanged (issue 17)."""
+
+import json
+import os
+import subprocess
+import sys
+import textwrap
+
+from conftest import PACKAGE_ROOT
+from ship_routing import numba_cache
+
+KERNELS = textwrap.dedent("""
+    import numba
+    import numpy as np
+    from ship_routing import numba_cache  # noqa: F401
+
+
+    @numba.njit(cache=True)
+    def grow(a):
+        out = np.empty(a.size + 1)        # allocates: numba's runtime (NRT)
+        out[:-1] = 2.0 * a
+        out[-1] = hash(3.5)               # hashes: the hash secret's symbols
+        return out
+
+
+    @numba.njit(cache=True)
+    def total(a):
+        return a.sum()
+""")
+
+RUN = textwrap.dedent("""
+    import json, os, sys
+    import numpy as np
+    import kernels
+    from ship_routing import numba_cache
+    out = {'installed': numba_cache.installed(),
+           'grow': kernels.grow(np.arange(3.0)).tolist(), 'hash': hash(3.5),
+           'total': float(kernels.total(np.arange(4.0))),
+           'refreshed': 'numba.misc.cffiimpl' in sys.modules}
+    # A signature not in the cache (each run its own dtype).
+    out['int_total'] = int(kernels.total(np.arange(5, dtype=os.environ['NEW_DTYPE'])))
+    out['refreshed_after'] = 'numba.misc.cffiimpl' in sys.modules
+    from ship_routing.sea import heading, speed_models
+    model = speed_models.ContinuousWaveModel(18.0, 0.3, 0.15)
+    out['still'] = heading.still_water_speed(
+        model, np.array([0.0, 3.0]), np.array([1.0, 1.0]), np.array([0.0, 0.0]), 0.0).tolist()
+    print(json.dumps(out))
+""")
+
+
+def _run(tmp_path, dtype, env_extra=None):
+    path = os.pathsep.join([str(tmp_path), str(PACKAGE_ROOT)])
+    env = dict(os.environ, NEW_DTYPE=dtype, PYTHONPATH=path,
+               NUMBA_CACHE_DIR=str(tmp_path / 'numba'), NUMBA_DEBUG_CACHE='1')
+    env.pop(numba_cache.FULL_LOAD_ENV, None)
+    env.update(env_extra or {})
+    done = subprocess.run([sys.executable, '-c', RUN], env=env, capture_output=True, text=True,
+                          timeout=300, cwd=str(tmp_path))
+    assert done.returncode == 0, done.stderr[-3000:]
+    lines = done.stdout.strip().splitlines()
+    return json.loads(lines[-1]), '\n'.join(lines[:-1])
+
+
+def test_a_cached_kernel_loads_without_the_compiler_and_a_new_signature_still_compiles(
+        tmp_path):
+    """
+    The second process loads grow and total from the cache: the same answers, no save.
+
+    grow allocates and hashes (its runtime and hash symbols resolve); numba's
+    lowering registries (numba.misc.cffiimpl among them) are not imported by the
+    loads, but are once an int32 total is compiled, which then answers 10.
+    The still-water ufunc is built after light loads and gives eq. 11 in
+    head seas: 18 kn calm, 18 − (0.3 + 0.15)·H kn at H = 3 m (in feet).
+    """
+    (tmp_path / 'kernels.py').write_text(KERNELS, encoding='utf-8')
+    first, log1 = _run(tmp_path, 'int64')
+    assert 'data saved' in log1
+    second, log2 = _run(tmp_path, 'int32')
+    for out in (first, second):
+        assert out['installed']
+        assert out['grow'] == [0.0, 2.0, 4.0, float(out['hash'])]
+        assert out['total'] == 6.0 and out['int_total'] == 10
+        kn = 1852.0 / 3600.0
+        assert abs(out['still'][0] - 18.0 * kn) < 1e-12
+        assert abs(out['still'][1] - (18.0 - (0.3 + 0.15) * 3.0 / 0.3048) * kn) < 1e-9
+    assert 'data loaded from' in log2 and 'kernels.grow' in log2
+    saved = [line for line in log2.splitlines() if 'data saved' in line]
+    assert all('kernels.total' in line for line in saved) and len(saved) == 1, saved
+    assert not second['refreshed'] and second['refreshed_after']
+
+
+def test_full_load_on_request_or_when_numba_lacks_the_methods(tmp_path, monkeypatch):
+    """SHIP_ROUTING_NUMBA_FULL_LOAD=1 loads as numba does; so does a numba without the methods."""
+    (tmp_path / 'kernels.py').write_text(KERNELS, encoding='utf-8')
+    _run(tmp_path, 'int64')
+    out, _ = _run(tmp_path, 'int64', {numba_cache.FULL_LOAD_ENV: '1'})
+    assert not out['installed'] and out['refreshed']
+    assert out['grow'][:3] == [0.0, 2.0, 4.0]
+    assert numba_cache.installable() and numba_cache.installed()
+    from numba.core import caching
+    monkeypatch.delattr(caching.Cache, '_guard_against_spurious_io_errors')
+    try:
+        assert not numba_cache.installable()
+        assert not numba_cache.install() and not numba_cache.installed()
+    finally:
+        monkeypatch.undo()
+        assert numba_cache.install()
