@@ -77,6 +77,12 @@ def main(argv=None, out=None):
                 stream.write(SCENARIO)
             with open(os.devnull, 'w') as sink, contextlib.redirect_stdout(sink):
                 code = cli.main(['plan', path], out=sink)
+        # Kernels this short plan does not call: the ufunc of a sea without currents, and a
+        # corridor that turns more than 50 degrees from its chord.
+        from ship_routing.sea import heading
+        from ship_routing.solve import corridor
+        heading._still_water_speed()
+        corridor._least_far_distance(np.zeros(2), np.zeros((2, 2)), 1.0)
     finally:
         if saved is None:
             os.environ.pop(forecast_cache.ENABLE_ENV, None)
