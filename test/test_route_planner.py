@@ -251,3 +251,43 @@ def test_diagnostics_list_every_waypoint_where_surf_riding_was_avoided():
                                     'safety.parametric_rolling': 'warn',
                                     'ship.length_m': 100.0}).startswith(
             'ship.roll_period_s must be > 0 with safety.parametric_rolling: warn')
+
+
+def test_a_wave_field_is_filled_and_fitted_when_it_arrives_and_a_bad_one_refused_there():
+    """
+    A wave field missing its coastal columns is filled 3 cells at receipt, before any plan.
+
+    No goal is given, so nothing plans: the held field is already the
+    filled one (columns 30..32 of 41 opened, 33.. still missing), its
+    splines fitted, and the opened cells kept for the coast guard; the
+    received field is not held.  A field with hs above
+    limits.max_field_wave_height_m is then refused at receipt with its
+    value, and the filled field stays; a plan then uses it, refilling nothing.
+    """
+    with active_planner(38, {'startup_wait_s': 0.0, 'land.builtin': False,
+                             'sea_over_land_cells': 3}) as planner:
+        ones = np.ones((Y.size, X.size))
+        hs = 2.0 * ones
+        hs[:, 30:] = np.nan
+        given = fields.WaveField(X, Y, hs, ones, 0.0 * ones)
+        planner._on_wave_field(cv.wave_field_to_cloud(given, 'map', STAMP_NS))
+        with planner._lock:
+            held, prepared = planner._waves[0], planner._prepared
+        assert _error(planner)[0] == ErrorCode.NONE
+        assert held is prepared.field and prepared.cells == 3
+        assert np.isfinite(held.hs[:, :, :33]).all() and np.isnan(held.hs[:, :, 33:]).all()
+        np.testing.assert_array_equal(held.hs[:, :, 30:33], 2.0)
+        assert held._coef_count == 3                   # fitted before the first sample
+        expected = np.zeros((Y.size, X.size), dtype=bool)
+        expected[:, 30:33] = True
+        np.testing.assert_array_equal(prepared.opened.land, expected)
+        bad = fields.WaveField(X, Y, 40.0 * ones, ones, 0.0 * ones)
+        planner._on_wave_field(cv.wave_field_to_cloud(bad, 'map', STAMP_NS))
+        code, reason, source = _error(planner)
+        assert code == ErrorCode.INVALID_WAVE_FIELD and source == 'wave_field'
+        assert '40' in reason and 'hs' in reason, reason
+        with planner._lock:
+            assert planner._waves[0] is held and planner._prepared is prepared
+        path = planner.plan_now('plan_route', (X[2], 0.0), (X[28], 0.0))
+        assert path is not None, _error(planner)
+        assert planner.prepared_waves(held, prepared, 3) is prepared   # nothing refilled

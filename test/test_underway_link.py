@@ -145,6 +145,12 @@ class _Node:
         p.update({'land.builtin': False, 'ship.model': 'constant'})
         return SHIP, planning.Settings(spacing_m=nm_to_m(60.0)), p
 
+    def held_prepared(self, wave_field):
+        return None                   # the waves are calm and complete: nothing was filled
+
+    def guarded(self, land_mask, prepared):
+        return land_mask
+
     def _refuse(self, err, source):
         self.refused.append((source, str(err)))
         self.codes.append(getattr(err, 'code', None))

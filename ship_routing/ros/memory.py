@@ -28,3 +28,16 @@ def trim():
         return False
     _MALLOC_TRIM(0)
     return True
+
+
+def resident_mb():
+    """Return this process' (resident, peak resident) memory, MB (VmRSS, VmHWM; NaN: unknown)."""
+    values = {}
+    try:
+        with open('/proc/self/status') as stream:
+            for line in stream:
+                if line.startswith(('VmRSS:', 'VmHWM:')):
+                    values[line[:5]] = int(line.split()[1]) / 1024.0
+    except OSError:
+        pass
+    return values.get('VmRSS', float('nan')), values.get('VmHWM', float('nan'))

@@ -18,10 +18,13 @@ warning, as the command line does.
 With ``land.builtin`` (default) and no ``land_mask`` message, the shipped
 coastline (:mod:`ship_routing.geo.coastline`) is rasterised over the wave
 field's box on the chart, cached per box; a ``land_mask`` message overrides
-it.  Before planning, the wave field is carried ``sea_over_land_cells``
-cells over its cells without data next to the sea
+it.  When it arrives (not at its first plan), the wave field is carried
+``sea_over_land_cells`` cells over its cells without data next to the sea
 (:mod:`ship_routing.sea.sea_over_land`), so that a wave model's coarse
-land-sea mask does not block water the coastline calls navigable.
+land-sea mask does not block water the coastline calls navigable; its
+splines, and a current field's, are fitted, and the coastline is
+rasterised over its box then too.  Only the filled field is held
+(:mod:`ship_routing.ros.received_waves`).
 Outputs: ``planned_path``, ``great_circle_path``, ``route_markers``,
 ``route_speed_through_water`` (std_msgs/Float64MultiArray: the speed through
 water, m/s, on the leg leaving each pose; empty without ``ship.file``) and
@@ -90,6 +93,7 @@ from ship_routing.ros import navsat
 from ship_routing.ros import objective_params
 from ship_routing.ros import params as prm
 from ship_routing.ros import planning
+from ship_routing.ros import received_waves
 from ship_routing.ros import safety_params
 from ship_routing.ros import underway_link
 from ship_routing.ros.errors import ErrorCode
@@ -300,7 +304,13 @@ def guarded_land(land_mask, given, filled):
     """
     was = np.isnan(given.hs).any(axis=0)
     now = np.isnan(filled.hs).any(axis=0)
-    opened = fields.LandMask(given.x, given.y, was & ~now)
+    return guard_land(land_mask, fields.LandMask(given.x, given.y, was & ~now))
+
+
+def guard_land(land_mask, opened):
+    """Return ``land_mask`` with the coast guard over the ``opened`` cells (a LandMask or None)."""
+    if land_mask is None or opened is None:
+        return land_mask
     guard = sea_over_land.coast_guard(land_mask, [opened])
     return land_mask if guard is None else combine_land([land_mask, guard])
 
@@ -393,7 +403,8 @@ class RoutePlanner(LifecycleNode):
         self._coast_lock = threading.Lock()  # one rasterisation of the coastline at a time
         self._coast = (None, None)           # (box key, LandMask) of the built-in coastline
         self._fill_lock = threading.Lock()
-        self._filled = (None, None)          # ((WaveField, cells), the field filled)
+        self._refilled = (None, None)        # ((held field, cells), its Prepared at other cells)
+        self._guarded = (None, None)         # ((land, Prepared), the land with its coast guard)
         self._underway = underway_link.UnderwayLink(self)   # issue #19: fix in, steering out
         self._hazards = hazard_params.HazardCache(self._chart)   # issue #21: zones, depth
         self._param_refusal = ''             # why the last parameter change was refused
@@ -403,7 +414,8 @@ class RoutePlanner(LifecycleNode):
 
     def _reset_inputs(self, p):
         with self._lock:
-            self._waves = None               # (WaveField, stamp_ns, receipt, chart scale)
+            self._waves = None               # (WaveField filled, stamp_ns, receipt, chart scale)
+            self._prepared = None            # its received_waves.Prepared (fill, opened cells)
             self._currents = None            # (CurrentField, stamp_ns, receipt)
             self._land = None                # (LandMask, stamp_ns, receipt)
             self._seen = set()               # topics that delivered a message (good or bad)
@@ -686,6 +698,34 @@ class RoutePlanner(LifecycleNode):
             raise MessageError(ErrorCode.INVALID_CURRENT_FIELD,
                                'current_field: slab times collapse on the wave_field clock')
 
+    def _prepare(self, field, source):
+        """
+        Make a field accepted at the door ready to plan on, at receipt; return (field, prepared).
+
+        A wave field is filled sea over land (``sea_over_land_cells``) and
+        every field's splines are fitted now, not at the first plan; the
+        received wave field is not kept (:mod:`received_waves`).
+        """
+        if source == 'wave_field':
+            prepared = received_waves.prepare(field, self.get_parameter(
+                'sea_over_land_cells').value, consume=True)   # the decoder's own arrays
+            return prepared.field, prepared
+        if source == 'current_field':
+            field.fit_splines()
+        return field, None
+
+    def _coastline_ahead(self, wave_field):
+        """Rasterise the shipped coastline over a new wave field's box now (cached per box)."""
+        p = prm.values(self, self._specs)
+        with self._lock:
+            held_land = self._land is not None
+        if held_land or not p['land.builtin'] or self._chart is None:
+            return
+        try:
+            self.builtin_land(wave_field, nm_to_m(p['solver.station_spacing_nm']))
+        except MessageError:
+            pass   # refused by the plan that needs it, with its reason
+
     def _on_field(self, msg, source, decode):
         receipt = time.monotonic()
         with self._lock:
@@ -694,6 +734,7 @@ class RoutePlanner(LifecycleNode):
             field, stamp = decode(msg)
             extra = self._door(field, stamp, source)
             decode_ms = (time.monotonic() - receipt) * 1e3
+            field, prepared = self._prepare(field, source)
             entry = (field, stamp, receipt, extra)
             with self._lock:
                 waves, currents = self._waves, self._currents
@@ -713,12 +754,21 @@ class RoutePlanner(LifecycleNode):
                 dropped = str(err)
         with self._lock:
             setattr(self, _SLOTS[source], entry)
+            if source == 'wave_field':
+                self._prepared = prepared
             if dropped:
                 self._currents = None
             self._decode_ms[source] = decode_ms
         if dropped:
             self.get_logger().warning(f'the held current_field is dropped: {dropped}')
-        memory.trim()    # the decode's temporaries (several times the field) go back
+        del field, entry, prepared
+        memory.trim()    # the decode's and the fill's temporaries (several times the field)
+        if source == 'wave_field':
+            self._coastline_ahead(self._waves[0])
+        ready_ms = (time.monotonic() - receipt) * 1e3
+        rss, peak = memory.resident_mb()
+        self.get_logger().info(f'{source}: decoded in {decode_ms:.0f} ms, ready to plan in '
+                               f'{ready_ms:.0f} ms (resident {rss:.0f} MB, peak {peak:.0f} MB)')
         self._accept(source)
         self._new_input(source, receipt)
         self._request_replan()
@@ -850,16 +900,51 @@ class RoutePlanner(LifecycleNode):
                                f'{cv.num(cell)} m in {time.monotonic() - began:.2f} s')
         return mask
 
-    def filled_waves(self, field, cells):
-        """Return ``field`` carried ``cells`` cells over its NaN cells (sea over land; cached)."""
+    def prepared_waves(self, field, prepared, cells):
+        """
+        Return the held wave ``field``'s :class:`received_waves.Prepared` filled ``cells`` cells.
+
+        ``prepared`` the one made at receipt; when ``sea_over_land_cells``
+        changed since, the received values refilled (or a field put in
+        without one, prepared now), cached while the field is held.
+        """
+        if prepared is not None and prepared.field is field and prepared.cells == cells:
+            return prepared
         with self._fill_lock:
-            key, filled = self._filled
+            key, made = self._refilled
             if key is not None and key[0] is field and key[1] == cells:
-                return filled
-        filled = sea_over_land.fill_waves(field, cells)
+                return made
+        if prepared is not None and prepared.field is field:
+            made = received_waves.refill(prepared, cells)
+        else:
+            made = received_waves.prepare(field, cells)
         with self._fill_lock:
-            self._filled = ((field, cells), filled)
-        return filled
+            self._refilled = ((field, cells), made)
+        return made
+
+    def guarded(self, land_mask, prepared):
+        """
+        Return ``land_mask`` with the coast guard where ``prepared``'s fill opened the waves.
+
+        The same object for the same land and field (cached: the underway
+        link keys its voyage by the land's identity).
+        """
+        if land_mask is None or prepared is None or prepared.opened is None:
+            return land_mask
+        with self._fill_lock:
+            key, made = self._guarded
+            if key is not None and key[0] is land_mask and key[1] is prepared:
+                return made
+        made = guard_land(land_mask, prepared.opened)
+        with self._fill_lock:
+            self._guarded = ((land_mask, prepared), made)
+        return made
+
+    def held_prepared(self, wave_field):
+        """Return the Prepared of the held ``wave_field`` (made at receipt), or None."""
+        with self._lock:
+            prepared = self._prepared
+        return prepared if prepared is not None and prepared.field is wave_field else None
 
     def inputs_ready(self):
         """
@@ -1079,13 +1164,13 @@ class RoutePlanner(LifecycleNode):
 
     def _solve(self, job, inputs, tolerance_m=0.0):
         """Return the plan's products for ``inputs``; raise MessageError or _Cancelled."""
-        waves, currents, land, start, goal = inputs
+        waves, prepared, currents, land, start, goal = inputs
         if waves is None:
             raise MessageError(ErrorCode.NO_WAVE_FIELD, 'no wave_field received yet')
         ship, settings, p = self._settings()
-        wave_field, wave_stamp, _, scale = waves
-        given = wave_field
-        wave_field = self.filled_waves(given, p['sea_over_land_cells'])
+        held, wave_stamp, _, scale = waves
+        prepared = self.prepared_waves(held, prepared, p['sea_over_land_cells'])
+        wave_field = prepared.field
         departure_ns = self._departure_ns(p['departure_time'], wave_stamp)
         departure_s = (departure_ns - wave_stamp) * 1e-9
         current_field = None
@@ -1094,8 +1179,7 @@ class RoutePlanner(LifecycleNode):
         land_mask = None if land is None else land[0]
         if land_mask is None and p['land.builtin'] and self._chart is not None:
             land_mask = self.builtin_land(wave_field, settings.spacing_m)
-        if land_mask is not None and wave_field is not given:
-            land_mask = guarded_land(land_mask, given, wave_field)
+        land_mask = self.guarded(land_mask, prepared)
         start, goal = self._off_land(start, goal, land_mask)
         if tolerance_m > 0.0:
             # GetPlan's tolerance, as Nav2 honours it: the nearest navigable goal within it.
@@ -1222,6 +1306,7 @@ class RoutePlanner(LifecycleNode):
         """
         with self._lock:
             waves, currents, land = self._waves, self._currents, self._land
+            prepared = self._prepared
             start = self._start_xy if start_xy is None else start_xy
             goal = self._goal_xy if goal_xy is None else goal_xy
             sources = (self._start_src if start_xy is None
@@ -1230,7 +1315,7 @@ class RoutePlanner(LifecycleNode):
             newest = self._newest_input
         try:
             result, path, gc_path, markers, departure_ns, goal, safety, speeds = self._solve(
-                job, (waves, currents, land, start, goal), tolerance_m)
+                job, (waves, prepared, currents, land, start, goal), tolerance_m)
         except _Cancelled:
             return None
         except PlanningError as err:

@@ -361,6 +361,8 @@ class UnderwayLink:
         land_mask = None if land is None else land[0]
         if land_mask is None and p['land.builtin'] and node._chart is not None:
             land_mask = node.builtin_land(wave_field, settings.spacing_m)
+        # The held field is filled sea over land at receipt: the coast guard where it opened.
+        land_mask = node.guarded(land_mask, node.held_prepared(wave_field))
         key = (tuple(goal), id(land_mask), tuple(sorted(
             (k, str(v)) for k, v in p.items() if k.startswith(_VOYAGE_PREFIXES))))
         with self._lock:
