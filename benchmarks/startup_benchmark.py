@@ -15,29 +15,31 @@ Times whole processes, as a user starts them:
   ``goal_pose`` south-east of Nantucket), with the shipped coastline.
 
 Each is run with the code of this tree ("new") and of ``--old`` (default
-eedb324, the code when issue 17 was filed, checked out into a temporary
-``git worktree``), by ``PYTHONPATH``, alternately.  *Cold* = the first run
+main, checked out into a temporary ``git worktree``; eedb324 is the code
+when issue 17 was filed), by ``PYTHONPATH``, alternately.  *Cold* = the first run
 after an install: numba's cache and ship_routing's caches (the packed land
 raster, GRIB indexes and headers) empty, in temporary
 directories (``NUMBA_CACHE_DIR``, ``XDG_CACHE_HOME``,
 ``SHIP_ROUTING_CACHE_DIR``: also the forecast cache) and then the install's
 warm-up run (``python -m ship_routing.warm_up``, as ``make venv`` runs it;
 untimed; a tree without one has none); *bare* = the same caches empty and no
-warm-up.  Both trees' byte code is compiled first, as an install does.
+warm-up (``--no-bare`` leaves it out: it compiles every kernel, minutes on a
+loaded machine).  Both trees' byte code is compiled first, as an install does.
 *Warm* = later runs with those caches kept.  Wall time
 (median of the warm runs) and peak RSS (``ru_maxrss`` of the one child,
 ``getrusage(RUSAGE_CHILDREN)`` in a wrapper process; for the node its
 ``VmHWM`` at its first plan).  The outputs of this tree must be those of
 ``--same-as`` (default 56266bc, the route before the start-up work; the old
 commit's route differs legitimately, it predates the sea-over-land fill),
-run once more with that code: the printed plan (the solver's own
+run once more with that code (``--same-as old``: the old code's own outputs,
+with no run more): the printed plan (the solver's own
 "converged in N ms" masked) and sailings character for character, the
 node's path to the millimetre and ETAs to the millisecond.
 
 Usage::
 
-    python benchmarks/startup_benchmark.py [--old eedb324] [--same-as 56266bc] [--runs 3]
-                                           [--skip-node]
+    python benchmarks/startup_benchmark.py [--old main] [--same-as 56266bc|old] [--runs 3]
+                                           [--skip-node] [--no-bare]
 """
 
 import argparse
@@ -66,9 +68,11 @@ REFERENCE = 'ref'
 def parse_args(argv=None):
     """Return the command-line options."""
     parser = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])
-    parser.add_argument('--old', default='eedb324', help='the commit to compare with')
+    parser.add_argument('--old', default='main', help='the commit to compare with')
     parser.add_argument('--same-as', default='56266bc',
-                        help='the commit whose outputs this tree must reproduce')
+                        help="the commit whose outputs this tree must reproduce ('old': --old's)")
+    parser.add_argument('--no-bare', action='store_true',
+                        help='leave out the bare runs (empty caches, no warm-up)')
     parser.add_argument('--runs', type=int, default=3, help='warm runs of each (default 3)')
     parser.add_argument('--skip-node', action='store_true', help='leave route_planner out')
     parser.add_argument('--timeout', type=float, default=600.0, help='seconds per run')
@@ -98,7 +102,12 @@ class Bench:
         self.tmp = tempfile.mkdtemp(prefix='startup_bench_')
         self.trees = {'new': ROOT, 'old': os.path.join(self.tmp, 'old'),
                       REFERENCE: os.path.join(self.tmp, REFERENCE)}
+        self.same_as_old = args.same_as == 'old'
+        if self.same_as_old:
+            del self.trees[REFERENCE]
         for name, commit in (('old', args.old), (REFERENCE, args.same_as)):
+            if name not in self.trees:
+                continue
             subprocess.run(['git', '-C', ROOT, 'worktree', 'add', '--detach', '--quiet',
                             self.trees[name], commit], check=True)
         for tree in self.trees.values():
@@ -115,6 +124,8 @@ class Bench:
     def close(self):
         """Remove the worktrees and every temporary file."""
         for name in ('old', REFERENCE):
+            if name not in self.trees:
+                continue
             subprocess.run(['git', '-C', ROOT, 'worktree', 'remove', '--force',
                             self.trees[name]], check=False)
         shutil.rmtree(self.tmp, ignore_errors=True)
@@ -260,15 +271,18 @@ def series(bench, name, runner, same):
     """Run ``runner(variant)`` cold then warm for both variants, alternately; return rows."""
     results = {v: {'cold': None, 'warm': []} for v in VARIANTS}
     outputs = {v: [] for v in VARIANTS}
+    nan = (float('nan'),) * 3
     for v in VARIANTS:
-        # Empty caches, no warm-up: what a first run costs when the install did not warm.
-        bench.empty_caches(v)
-        wall, cpu, peak, out = runner(v)
-        results[v]['bare'] = (wall, cpu, peak)
-        outputs[v].append(out)
+        results[v]['bare'] = nan
+        if not bench.args.no_bare:
+            # Empty caches, no warm-up: what a first run costs when the install did not warm.
+            bench.empty_caches(v)
+            wall, cpu, peak, out = runner(v)
+            results[v]['bare'] = (wall, cpu, peak)
+            outputs[v].append(out)
         # The first run after an install (`make venv` runs ship_routing.warm_up).
         results[v]['cold'] = results[v]['bare']
-        if bench.install(v):
+        if bench.install(v) or bench.args.no_bare:
             wall, cpu, peak, out = runner(v)
             results[v]['cold'] = (wall, cpu, peak)
             outputs[v].append(out)
@@ -277,10 +291,13 @@ def series(bench, name, runner, same):
             wall, cpu, peak, out = runner(v)
             results[v]['warm'].append((wall, cpu, peak))
             outputs[v].append(out)
-    # This tree's outputs against the reference code's, run once.
-    bench.empty_caches(REFERENCE)
-    reference = runner(REFERENCE)[3]
-    agree = all(same(a, reference) for a in outputs['new'])
+    # This tree's outputs against the reference code's, run once (or the old code's own).
+    if bench.same_as_old:
+        agree = all(same(a, b) for a in outputs['new'] for b in outputs['old'])
+    else:
+        bench.empty_caches(REFERENCE)
+        reference = runner(REFERENCE)[3]
+        agree = all(same(a, reference) for a in outputs['new'])
     rows = []
     for v in VARIANTS:
         warm = results[v]['warm']
