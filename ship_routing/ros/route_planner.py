@@ -723,8 +723,8 @@ class RoutePlanner(LifecycleNode):
             return
         try:
             self.builtin_land(wave_field, nm_to_m(p['solver.station_spacing_nm']))
-        except MessageError:
-            pass   # refused by the plan that needs it, with its reason
+        except Exception:  # noqa: B902 - a message must never kill the node
+            pass   # the plan that needs it rasterises it again and refuses with the reason
 
     def _on_field(self, msg, source, decode):
         receipt = time.monotonic()
@@ -761,10 +761,12 @@ class RoutePlanner(LifecycleNode):
             self._decode_ms[source] = decode_ms
         if dropped:
             self.get_logger().warning(f'the held current_field is dropped: {dropped}')
+        ahead = field if source == 'wave_field' else None
         del field, entry, prepared
         memory.trim()    # the decode's and the fill's temporaries (several times the field)
-        if source == 'wave_field':
-            self._coastline_ahead(self._waves[0])
+        if ahead is not None:
+            self._coastline_ahead(ahead)
+            del ahead
         ready_ms = (time.monotonic() - receipt) * 1e3
         rss, peak = memory.resident_mb()
         self.get_logger().info(f'{source}: decoded in {decode_ms:.0f} ms, ready to plan in '
