@@ -21,9 +21,8 @@ field's box on the chart, cached per box; a ``land_mask`` message overrides
 it.  When it arrives (not at its first plan), the wave field is carried
 ``sea_over_land_cells`` cells over its cells without data next to the sea
 (:mod:`ship_routing.sea.sea_over_land`), so that a wave model's coarse
-land-sea mask does not block water the coastline calls navigable; its
-splines, and a current field's, are fitted, and the coastline is
-rasterised over its box then too.  Only the filled field is held
+land-sea mask does not block water the coastline calls navigable, and its
+splines, and a current field's, are fitted then too.  Only the filled field is held
 (:mod:`ship_routing.ros.received_waves`).
 Outputs: ``planned_path``, ``great_circle_path``, ``route_markers``,
 ``route_speed_through_water`` (std_msgs/Float64MultiArray: the speed through
@@ -714,18 +713,6 @@ class RoutePlanner(LifecycleNode):
             field.fit_splines()
         return field, None
 
-    def _coastline_ahead(self, wave_field):
-        """Rasterise the shipped coastline over a new wave field's box now (cached per box)."""
-        p = prm.values(self, self._specs)
-        with self._lock:
-            held_land = self._land is not None
-        if held_land or not p['land.builtin'] or self._chart is None:
-            return
-        try:
-            self.builtin_land(wave_field, nm_to_m(p['solver.station_spacing_nm']))
-        except Exception:  # noqa: B902 - a message must never kill the node
-            pass   # the plan that needs it rasterises it again and refuses with the reason
-
     def _on_field(self, msg, source, decode):
         receipt = time.monotonic()
         with self._lock:
@@ -761,12 +748,8 @@ class RoutePlanner(LifecycleNode):
             self._decode_ms[source] = decode_ms
         if dropped:
             self.get_logger().warning(f'the held current_field is dropped: {dropped}')
-        ahead = field if source == 'wave_field' else None
         del field, entry, prepared
         memory.trim()    # the decode's and the fill's temporaries (several times the field)
-        if ahead is not None:
-            self._coastline_ahead(ahead)
-            del ahead
         ready_ms = (time.monotonic() - receipt) * 1e3
         rss, peak = memory.resident_mb()
         self.get_logger().info(f'{source}: decoded in {decode_ms:.0f} ms, ready to plan in '
