@@ -19,7 +19,9 @@ compiling is unchanged; code that drives numba's target context directly
 :func:`install` (run when this module is imported: every module that
 defines kernels imports it first) replaces ``load_overload`` where numba's
 ``Cache`` has the methods it relies on, and leaves numba alone otherwise or
-when ``SHIP_ROUTING_NUMBA_FULL_LOAD=1``.
+when ``SHIP_ROUTING_NUMBA_FULL_LOAD=1``.  Only this package's kernels load
+the light way: any other code's cached kernels in the same process load as
+numba loads them.
 """
 
 import os
@@ -29,16 +31,27 @@ from numba.core import caching
 #: Set to 1 to load cached kernels as numba does (refreshing its whole target first).
 FULL_LOAD_ENV = 'SHIP_ROUTING_NUMBA_FULL_LOAD'
 
+#: The packages whose cached kernels load the light way.
+PACKAGES = ('ship_routing',)
+
 _NUMBA_LOAD_OVERLOAD = caching.Cache.load_overload
 
 
 def _load_overload(self, sig, target_context):
     """Load ``sig`` from the cache as numba does, with only the runtime's symbols set up."""
+    if not _ours(self):
+        return _NUMBA_LOAD_OVERLOAD(self, sig, target_context)
     from numba.core.runtime import rtsys
     from numba.cpython import hashing  # noqa: F401 - registers the hash secret's symbols
     rtsys.initialize(target_context)
     with self._guard_against_spurious_io_errors():
         return self._load_overload(sig, target_context)
+
+
+def _ours(cache):
+    """Return True for a kernel of :data:`PACKAGES` (other code's kernels load as numba does)."""
+    module = getattr(getattr(cache, '_py_func', None), '__module__', None) or ''
+    return any(module == name or module.startswith(name + '.') for name in PACKAGES)
 
 
 def installable():

@@ -35,6 +35,8 @@ RUN = textwrap.dedent("""
     import numpy as np
     import kernels
     from ship_routing import numba_cache
+    if os.environ.get('LIST_KERNELS', '1') == '1':
+        numba_cache.PACKAGES += ('kernels',)     # the light load is for listed packages only
     out = {'installed': numba_cache.installed(),
            'grow': kernels.grow(np.arange(3.0)).tolist(), 'hash': hash(3.5),
            'total': float(kernels.total(np.arange(4.0))),
@@ -107,3 +109,12 @@ def test_full_load_on_request_or_when_numba_lacks_the_methods(tmp_path, monkeypa
     finally:
         monkeypatch.undo()
         assert numba_cache.install()
+
+
+def test_another_packages_cached_kernels_load_as_numba_loads_them(tmp_path):
+    """A cached kernel of a module outside numba_cache.PACKAGES refreshes numba's target."""
+    (tmp_path / 'kernels.py').write_text(KERNELS, encoding='utf-8')
+    _run(tmp_path, 'int64')
+    out, log = _run(tmp_path, 'int64', {'LIST_KERNELS': '0'})
+    assert out['installed'] and 'data loaded from' in log
+    assert out['refreshed'] and out['grow'] == [0.0, 2.0, 4.0, float(out['hash'])]
