@@ -41,6 +41,9 @@ MAX_SAMPLES = 8192
 GLOBAL_POINTS = 512
 #: Newton steps of the nearest-point projection.
 PROJECTION_STEPS = 12
+#: A projection of at most this many (point, dense sample) pairs finds each point's nearest
+#: sample by one pass over the samples instead of building the k-d tree.
+BRUTE_PAIRS = 1 << 23
 
 
 def _polyline(name, polyline_xy):
@@ -99,8 +102,18 @@ class CurvedFrame:
         dense = np.empty((2 * pts.shape[0] - 1, 2))
         dense[0::2], dense[1::2] = pts, mids
         s, eta = self.from_chart(dense[:, 0], dense[:, 1])
-        return bool(np.all(np.abs(eta[1:-1]) < HOLD_FRACTION * self.half_width_m)
-                    and np.all(np.diff(s) > 0.0))
+        # The order first: a smoothing that fails it never needs its half-width (the
+        # curvature and the global check, a third of a build; a graph route that starts
+        # at a repeated point fails it at every smoothing).
+        return bool(np.all(np.diff(s) > 0.0)
+                    and np.all(np.abs(eta[1:-1]) < HOLD_FRACTION * self.half_width_m))
+
+    @property
+    def half_width_m(self):
+        """Return the corridor's half-width (m): within it the projection is unique."""
+        if self._half is None:
+            self._half = self._half_width()
+        return self._half
 
     def _build(self, pts, smoothing_m):
         """Build the curve of ``pts`` with Gaussian smoothing σ = ``smoothing_m``."""
@@ -128,7 +141,7 @@ class CurvedFrame:
         if self.straight:
             self._frame = track.RouteFrame(self.start, self.goal)
             self.length_m = self._frame.length_m
-            self.half_width_m = float('inf')
+            self._half = float('inf')
             self.bearing = self._frame.bearing
             return
         self._frame = None
@@ -166,13 +179,20 @@ class CurvedFrame:
         self._d1 = self._spline.derivative(1)
         self._d2 = self._spline.derivative(2)
         dense = np.linspace(0.0, self.length_m, 8 * arc.size)
+        self._dense_s = dense
+        self._dense_xy = self._spline(dense)
+        self._tree = None               # built when a large query asks (_nearest_sample)
+        self._along = along
+        self._half = None               # computed when asked (half_width_m)
+
+    def _half_width(self):
+        """Return the half-width: 0.8 / the greatest curvature, halved near far parts."""
+        dense, along = self._dense_s, self._along
         d1, d2 = self._d1(dense), self._d2(dense)
         curv = np.abs(d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0]) / np.hypot(*d1.T) ** 3
         kmax = float(curv.max())
         half = HALF_WIDTH_FRACTION / kmax if kmax > 0.0 else float('inf')
-        pts_dense = self._spline(dense)
-        self._dense_s = dense
-        self._tree = cKDTree(pts_dense)
+        pts_dense = self._dense_xy
         # Globally unique too: half the least distance between parts of the curve
         # that come back near each other (further apart along it than π half-widths).
         # (On at most GLOBAL_POINTS samples, their spacing taken off the distances.)
@@ -189,7 +209,21 @@ class CurvedFrame:
                 spacing = float(np.max(np.diff(ss))) if ss.size > 1 else 0.0
                 gap = least - spacing
                 half = min(half, 0.5 * max(gap, 0.0))
-        self.half_width_m = half
+        return half
+
+    def _nearest_sample(self, p):
+        """
+        Return the index of the dense sample nearest each point of ``p`` (..., 2).
+
+        A few points (a smoothing's check) by one compiled pass over the samples, more
+        by a k-d tree (built once): both the exact nearest sample.
+        """
+        flat = np.ascontiguousarray(p.reshape(-1, 2))
+        if self._tree is None and flat.shape[0] * self._dense_s.size <= BRUTE_PAIRS:
+            return _nearest(flat, self._dense_xy).reshape(p.shape[:-1])
+        if self._tree is None:
+            self._tree = cKDTree(self._dense_xy)
+        return self._tree.query(p)[1]
 
     def _curve(self, s, order=2):
         """
@@ -256,8 +290,7 @@ class CurvedFrame:
             return self._frame.from_chart(x, y)
         x, y = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
         p = np.stack((x, y), axis=-1)
-        _, k = self._tree.query(p)
-        s = self._dense_s[k]
+        s = self._dense_s[self._nearest_sample(p)]
         for _ in range(PROJECTION_STEPS):
             pos, d1, d2 = self._curve(s)
             r = pos - p
@@ -271,6 +304,22 @@ class CurvedFrame:
         nrm = self.normal(s)
         eta = np.sum((p - pos) * nrm, axis=-1)
         return s, eta
+
+
+@numba.njit(cache=True)
+def _nearest(p, q):
+    """Return, per point of ``p`` (m, 2), the index of the nearest point of ``q`` (n, 2)."""
+    out = np.empty(p.shape[0], dtype=np.intp)
+    for i in range(p.shape[0]):
+        best, k = np.inf, 0
+        for j in range(q.shape[0]):
+            dx = p[i, 0] - q[j, 0]
+            dy = p[i, 1] - q[j, 1]
+            d = dx * dx + dy * dy
+            if d < best:
+                best, k = d, j
+        out[i] = k
+    return out
 
 
 @numba.njit(cache=True)
