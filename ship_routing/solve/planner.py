@@ -491,6 +491,12 @@ def _plan_on_corridors(sea, stations, *, case, spacing_m, n_legs, tol_m, max_ite
     # search's route is within its lattice's discretisation of the optimum, and a start
     # START_MARGIN slower lies in a worse basin (their first times stay in the message).
     fastest = min((p[4] for p in prepared), default=np.inf)
+    # With safety rules (issue #21) the last polish with more quadrature points runs only
+    # where that price disagrees with the 3-point one (polish.FINAL_AGREE_RTOL): on the
+    # rules' walls and speed caps it crawled along the kink for a few 1e-5 of T at most
+    # (benchmarks/safety_benchmark.py); without rules the plans stay as they were.
+    rules_options = {'final_agree_rtol': polish.FINAL_AGREE_RTOL} if polish.has_rules(sea) \
+        else {}
     solved = {}
     for name, frame, s, eta, first_s in prepared:
         if np.isfinite(fastest) and first_s > fastest * (1.0 + START_MARGIN):
@@ -501,7 +507,7 @@ def _plan_on_corridors(sea, stations, *, case, spacing_m, n_legs, tol_m, max_ite
             solved[name] = polish.optimise_levels(
                 sea, frame, s, eta, case=case, departure_time_s=departure_time_s,
                 quadrature=quadrature, tol_m=tol_m, max_iter=max_iter, cancel=cancel,
-                **polish_options)
+                **{**rules_options, **polish_options})
         except polish.PolishCancelled:
             raise PlanCancelled('the plan was cancelled while polishing') from None
     if not solved:

@@ -101,6 +101,11 @@ HESS_BACKOFF = True
 COARSE_EXACT = False
 #: A smoothing step below this fraction of a gridded sea's resolution is skipped.
 SMOOTH_MIN_RESOLUTION = 0.05
+#: With ``final_agree_rtol`` (the planner's, on a sea with safety rules): the polish with
+#: ``final_quadrature`` points is skipped where that price of the finest answer is within this
+#: fraction of T of the 3-point one (the 3-point optimum then exploits no error of its rule
+#: worth polishing; on the rules' walls and speed caps that polish only crawls along the kink).
+FINAL_AGREE_RTOL = 1e-6
 #: A coarse level of :func:`optimise_levels` has at least this many legs (coarser, its long
 #: legs see little of the sea: on the realistic seas 4 legs of 1000 n mi cost a third of the
 #: polish and led to worse basins as often as to better ones).
@@ -189,6 +194,29 @@ def is_static(sea):
         if times is None or np.size(times) > 1:
             return False
     return True
+
+
+def has_rules(sea):
+    """
+    Return True when ``sea`` carries issue #21's safety rules.
+
+    Keep-out zones or shallow water among its land (a
+    :class:`~ship_routing.geo.zones.ZoneMask` or
+    :class:`~ship_routing.sea.depth.ShallowMask`, alone or in a
+    :class:`~ship_routing.sea.hazards.HazardMask`), penalty zones
+    (``sea.penalty``) or IMO MSC.1/Circ.1228 phenomena avoided (a ship whose
+    ``avoid`` names some).  Without their modules imported, no mask is one.
+    """
+    if getattr(sea, 'penalty', None) is not None:
+        return True
+    if getattr(getattr(sea, 'ship', None), 'avoid', ()):
+        return True
+    kinds = tuple(getattr(sys.modules.get(m), c) for m, c in (
+        ('ship_routing.geo.zones', 'ZoneMask'), ('ship_routing.sea.depth', 'ShallowMask'))
+        if m in sys.modules)
+    land = getattr(sea, 'land', None)
+    parts = getattr(land, 'masks', None) or (land,)
+    return bool(kinds) and any(isinstance(m, kinds) for m in parts)
 
 
 def _is_hamilton(fld):
@@ -902,7 +930,8 @@ def _level_counts(n, factors, min_legs=2):
 
 
 def optimise_levels(sea, frame, s, eta0, *, factors=(16, 4, 1), min_legs=MIN_LEVEL_LEGS,
-                    smooth_levels='all', final_quadrature=None, **kwargs):
+                    smooth_levels='all', final_quadrature=None, final_agree_rtol=None,
+                    **kwargs):
     """
     Return :func:`optimise` run coarse to fine (default N/16 → N/4 → N legs).
 
@@ -919,7 +948,10 @@ def optimise_levels(sea, frame, s, eta0, *, factors=(16, 4, 1), min_legs=MIN_LEV
     where the legs are longer than the sea's cells: the optimiser then
     minimises a price closer to the legs' sailed time instead of exploiting
     the 3-point rule's error (up to 1e-4 of T on 60 n mi legs near a storm's
-    eye on a 20 n mi grid, 1e-5 with 8 points).
+    eye on a 20 n mi grid, 1e-5 with 8 points).  ``final_agree_rtol`` (e.g.
+    ``FINAL_AGREE_RTOL``): that polish is skipped where the finest answer's
+    price with ``final_quadrature`` points is within this fraction of its
+    3-point T (the answer returned is then the 3-point one).
     ``iterations`` of the result counts every level's.
     """
     s, eta0 = _validate_stations(frame, s, eta0)
@@ -984,7 +1016,14 @@ def optimise_levels(sea, frame, s, eta0, *, factors=(16, 4, 1), min_legs=MIN_LEV
         level.pop('smooth_rel', None)
         level['quadrature'] = final_quadrature
         level['linear_stop'] = SMOOTH_LINEAR_RATIO
-        last = optimise(sea, frame, s, prev.eta, **level)
+        known = None
+        if final_agree_rtol is not None:
+            fine = _Problem(sea, frame, s, probe.case, probe.dep, final_quadrature, static,
+                            FD_REL, probe.step_m)
+            known = fine.evaluate(prev.eta)
+            if abs(known[0] - prev.objective_s) <= float(final_agree_rtol) * prev.objective_s:
+                return Polished(**{**prev.__dict__, 'iterations': iterations})
+        last = optimise(sea, frame, s, prev.eta, first=known, **level)
         iterations += last.iterations
         if last.feasible:
             prev = last
