@@ -306,18 +306,55 @@ class CurvedFrame:
         return s, eta
 
 
+#: Consecutive dense samples per bounding box of :func:`_nearest`.
+NEAREST_BLOCK = 64
+
+
 @numba.njit(cache=True)
 def _nearest(p, q):
-    """Return, per point of ``p`` (m, 2), the index of the nearest point of ``q`` (n, 2)."""
+    """
+    Return, per point of ``p`` (m, 2), the index of the nearest point of ``q`` (n, 2).
+
+    The least squared distance, the first index among equal ones (as a pass
+    over every point would give): blocks of ``NEAREST_BLOCK`` consecutive
+    points are skipped where their bounding box is farther than the best
+    point found (rounding is monotone, so a box's bound is never above a
+    distance inside it).
+    """
+    n, size = q.shape[0], NEAREST_BLOCK
+    blocks = (n + size - 1) // size
+    box = np.empty((blocks, 4))
+    for b in range(blocks):
+        lo, hi = b * size, min(n, (b + 1) * size)
+        box[b, 0], box[b, 1] = q[lo, 0], q[lo, 0]
+        box[b, 2], box[b, 3] = q[lo, 1], q[lo, 1]
+        for j in range(lo + 1, hi):
+            box[b, 0] = min(box[b, 0], q[j, 0])
+            box[b, 1] = max(box[b, 1], q[j, 0])
+            box[b, 2] = min(box[b, 2], q[j, 1])
+            box[b, 3] = max(box[b, 3], q[j, 1])
     out = np.empty(p.shape[0], dtype=np.intp)
+    bound = np.empty(blocks)
     for i in range(p.shape[0]):
+        px, py = p[i, 0], p[i, 1]
+        first = 0
+        for b in range(blocks):
+            dx = max(0.0, box[b, 0] - px, px - box[b, 1])
+            dy = max(0.0, box[b, 2] - py, py - box[b, 3])
+            bound[b] = dx * dx + dy * dy
+            if bound[b] < bound[first]:
+                first = b
         best, k = np.inf, 0
-        for j in range(q.shape[0]):
-            dx = p[i, 0] - q[j, 0]
-            dy = p[i, 1] - q[j, 1]
-            d = dx * dx + dy * dy
-            if d < best:
-                best, k = d, j
+        for step in range(blocks + 1):
+            b = first if step == 0 else step - 1
+            if (step > 0 and b == first) or bound[b] > best:
+                continue
+            for j in range(b * size, min(n, (b + 1) * size)):
+                dx = px - q[j, 0]
+                dy = py - q[j, 1]
+                d = dx * dx + dy * dy
+                if d < best or (d == best and j < k):
+                    best, k = d, j
         out[i] = k
     return out
 
