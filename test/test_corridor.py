@@ -181,3 +181,34 @@ def test_a_route_that_comes_back_is_held_by_its_own_gap():
                    (150e3, 30e3)])
     frame = CurvedFrame(xy, smoothing_m=500.0)
     assert frame.half_width_m <= 3.1e3
+
+
+def test_nearest_sample_is_a_full_passes_answer_ties_included():
+    """The boxed search gives np.argmin's index (the first among equal distances)."""
+    from ship_routing.solve.corridor import _nearest
+    rng = np.random.default_rng(7)
+    for trial in range(60):
+        n, m = int(rng.integers(1, 700)), int(rng.integers(1, 40))
+        t = np.sort(rng.uniform(0.0, 10.0, n))
+        q = np.column_stack((t * 1e4, 3e3 * np.sin(t) + rng.normal(0.0, 1.0, n)))
+        p = np.column_stack((rng.uniform(-1e4, 1.1e5, m), rng.uniform(-5e3, 5e3, m)))
+        if trial % 2:                                   # on a 100 m grid: many ties
+            q, p = np.round(q / 100.0) * 100.0, np.round(p / 100.0) * 100.0
+        full = np.argmin((p[:, None, 0] - q[None, :, 0]) ** 2
+                         + (p[:, None, 1] - q[None, :, 1]) ** 2, axis=1)
+        np.testing.assert_array_equal(_nearest(p, q), full)
+
+
+def test_few_points_project_as_many_do(monkeypatch):
+    """A few points (one pass over the samples) and many (the k-d tree): the same (s, η)."""
+    import ship_routing.solve.corridor as cor
+    xy = np.array([[0.0, 0.0], [200e3, 80e3], [400e3, -30e3], [600e3, 20e3]])
+    frame = CurvedFrame(xy)
+    pts = np.random.default_rng(3).uniform((0.0, -60e3), (600e3, 60e3), (40, 2))
+    few = frame.from_chart(pts[:, 0], pts[:, 1])
+    assert frame._tree is None
+    monkeypatch.setattr(cor, 'BRUTE_PAIRS', 0)
+    many = frame.from_chart(pts[:, 0], pts[:, 1])
+    assert frame._tree is not None
+    np.testing.assert_array_equal(few[0], many[0])
+    np.testing.assert_array_equal(few[1], many[1])

@@ -368,3 +368,34 @@ def test_leg_prices_ask_only_the_legs_whose_times_changed():
     assert np.array_equal(again, fresh)                     # bit for bit: the same sums
     assert np.array_equal(again[[0, 1, 3]], first[[0, 1, 3]]) and again[2] != first[2]
     assert np.array_equal(prices(later), fresh) and counting.points == 36 + 6 + 36
+
+
+def test_has_rules_names_the_seas_with_safety_rules():
+    """Zones or shallow water among the land, penalty zones, IMO phenomena avoided: rules."""
+    from ship_routing.geo import zones as zm
+    from ship_routing.geo.chart import LambertChart
+    from ship_routing.sea import adverse_weather as aw
+    from ship_routing.sea import depth, hazards, imo_avoidance, zone_penalty
+    import shapely
+    ship = speed_models.ConstantSpeed(20.0)
+    x, y = np.arange(-50e3, 50001.0, 10e3), np.arange(-50e3, 50001.0, 10e3)
+    coast = LandMask(x, y, np.zeros((y.size, x.size), dtype=bool))
+    chart = LambertChart(10.0, -25.0)
+    feature = {'type': 'Feature', 'properties': {'name': 'range'},
+               'geometry': {'type': 'Polygon', 'coordinates': [[[-25.1, 9.9], [-24.9, 9.9],
+                                                                [-24.9, 10.1], [-25.1, 10.1],
+                                                                [-25.1, 9.9]]]}}
+    zone = zm.zones_mask(zm.read_zones(feature), chart, x, y)
+    shallow = depth.ShallowMask(x, y, np.zeros((y.size, x.size), dtype=bool), 12.0, 'bank')
+    assert not polish.has_rules(motion.Sea(ship))
+    assert not polish.has_rules(motion.Sea(ship, land=coast))
+    assert polish.has_rules(motion.Sea(ship, land=zone))
+    assert polish.has_rules(motion.Sea(ship, land=hazards.HazardMask([coast, shallow])))
+    assert not polish.has_rules(motion.Sea(ship, land=hazards.HazardMask([coast])))
+    avoid = imo_avoidance.Avoidance(ship, aw.ShipParticulars(100.0), ['surf_riding'])
+    assert polish.has_rules(motion.Sea(avoid))
+    assert not polish.has_rules(motion.Sea(avoid.without('surf_riding')))
+    penalty = zone_penalty.ZonePenalty([('toll', shapely.box(-10e3, -10e3, 10e3, 10e3),
+                                         0.05 * 3600.0 / 1852.0)])
+    assert polish.has_rules(motion.Sea(ship, penalty=penalty))
+    assert not polish.has_rules(rp.uniform_medium(10.0))

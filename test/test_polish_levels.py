@@ -276,3 +276,39 @@ def test_a_start_already_priced_is_not_priced_again(monkeypatch):
     assert len(priced) == n_plain - 1
     np.testing.assert_array_equal(given.eta, plain.eta)
     assert given.travel_time_s == plain.travel_time_s
+
+
+def test_final_quadrature_skipped_only_where_its_price_agrees(monkeypatch):
+    # With final_agree_rtol the 6-point polish runs only where the 6-point price of the
+    # 3-point answer differs from its T by more than that: on the calm grid both rules
+    # price a leg exactly (one pricing of the answer, no polish; the same route and T as
+    # without the last polish); with a negative tolerance (never agreeing) it runs as ever.
+    sea, frame, s, eta = calm_crossing(10)
+    seen = _spy_quadratures(monkeypatch)
+    out = polish.optimise_levels(sea, frame, s, eta, final_quadrature=6, min_legs=4,
+                                 final_agree_rtol=polish.FINAL_AGREE_RTOL)
+    assert 6 not in seen
+    plain = polish.optimise_levels(sea, frame, s, eta, min_legs=4)
+    np.testing.assert_array_equal(out.eta, plain.eta)
+    assert out.travel_time_s == plain.travel_time_s
+    assert out.travel_time_s == pytest.approx(100e3 / (10.0 * 1852.0 / 3600.0), rel=1e-12)
+    seen.clear()
+    polish.optimise_levels(sea, frame, s, eta, final_quadrature=6, min_legs=4,
+                           final_agree_rtol=-1.0)
+    assert seen.count(6) == 1
+
+
+def test_final_quadrature_kept_where_the_storm_makes_the_prices_differ():
+    # The storm sea of the test above: the 3-point price is 5e-5 of T off the sailed one,
+    # so the 8-point polish runs under final_agree_rtol too (priced within 2e-5 of sailed).
+    from ship_routing.sea import motion, speed_models, synthetic
+    from ship_routing.solve import voyage
+    waves, currents = synthetic.storm_sea(3)
+    sea = motion.Sea(speed_models.ContinuousWaveModel.named('eq13'), waves, currents)
+    xy = np.array([synthetic.START_XY, synthetic.GOAL_XY], dtype=float)
+    frame = corridor.CurvedFrame(xy)
+    s, eta = corridor.corridor_stations(frame, xy, spacing_m=60 * 1852.0)
+    out = polish.optimise_levels(sea, frame, s, eta, smooth_rel=0.1, final_quadrature=8,
+                                 final_agree_rtol=polish.FINAL_AGREE_RTOL)
+    sailed = voyage.sail(sea, out.xy).travel_time_s
+    assert abs(out.travel_time_s / sailed - 1.0) < 2e-5
