@@ -20,8 +20,12 @@ successive high waves (Hs 4 m is not above 0.04·L) and parametric rolling
 (T_E ≈ 15 s only below 12 kn) cost only their evaluation.  The cases are
 planned in turn, ``--repeat`` rounds (one warm-up plan first); the table
 gives the best wall time of building the scenario's hazard masks and of
-the plan, the ratio of the plan to the plan without rules, and the travel
-time.  ``--sea forecast`` gives the sea as a forecast file instead
+the plan, the best CPU time of the plan (the process's: on a loaded
+machine the steadier of the two), the ratios of both to the plan without
+rules, and the travel time.  Timed is ``Scenario.plan()`` alone: the
+global search, the corridor's frame, the optimiser, the sailed ETAs and the
+dense checks of the legs (the report's route with and without each rule,
+``--explain``, is not part of it).  ``--sea forecast`` gives the sea as a forecast file instead
 (Copernicus-layout NetCDF, 0.25°, two times three days apart, Hs 3.9 m) and the
 ship as Hamilton's model with c1 = c2 = 0 (the same 20 kn): the compiled
 sea of :mod:`ship_routing.sea.motion_kernel`, the planner's usual case.
@@ -130,18 +134,22 @@ def main(argv=None):
                 sc.land                                             # masks built here
                 sc.waves                                            # (a forecast read here)
                 build.append(time.perf_counter() - began)
-                began = time.perf_counter()
+                began, cpu = time.perf_counter(), time.process_time()
                 hours = sc.plan().travel_time_s / 3600.0
-                solve.append(time.perf_counter() - began)
+                solve.append((time.perf_counter() - began, time.process_time() - cpu))
                 times[label] = (build, solve, hours)
-    rows = [{'rules': label, 'build_s': min(times[label][0]), 'plan_s': min(times[label][1]),
+    rows = [{'rules': label, 'build_s': min(times[label][0]),
+             'plan_s': min(w for w, _ in times[label][1]),
+             'plan_cpu_s': min(c for _, c in times[label][1]),
              'travel_h': times[label][2]} for label, _ in cases]
-    base = rows[0]['plan_s']
-    print(f'{"rules":<13} {"masks s":>8} {"plan s":>8} {"plan / none":>11} {"travel h":>9}')
+    base, base_cpu = rows[0]['plan_s'], rows[0]['plan_cpu_s']
+    print(f'{"rules":<13} {"masks s":>8} {"plan s":>8} {"plan / none":>11} {"cpu s":>7} '
+          f'{"cpu / none":>10} {"travel h":>9}')
     for r in rows:
         r['ratio'] = r['plan_s'] / base
+        r['cpu_ratio'] = r['plan_cpu_s'] / base_cpu
         print(f'{r["rules"]:<13} {r["build_s"]:8.3f} {r["plan_s"]:8.3f} {r["ratio"]:11.2f} '
-              f'{r["travel_h"]:9.2f}')
+              f'{r["plan_cpu_s"]:7.3f} {r["cpu_ratio"]:10.2f} {r["travel_h"]:9.2f}')
     if args.json:
         with open(args.json, 'w', encoding='utf-8') as handle:
             json.dump(rows, handle, indent=1)
