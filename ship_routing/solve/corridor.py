@@ -88,9 +88,10 @@ class CurvedFrame:
             # midpoints lie inside the corridor in order (corridor_stations' terms).
             total = float(np.sum(np.hypot(*np.diff(pts, axis=0).T)))
             smoothing = DEFAULT_SMOOTHING_FRACTION * total
-            for _ in range(ADAPT_HALVINGS):
+            for k in range(ADAPT_HALVINGS):
                 self._build(pts, smoothing)
-                if self.straight or self._holds(pts):
+                # (The last smoothing stands whether it holds or not: not checked.)
+                if self.straight or k == ADAPT_HALVINGS - 1 or self._holds(pts):
                     return
                 smoothing *= 0.5
             return
