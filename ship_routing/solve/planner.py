@@ -494,9 +494,11 @@ def _plan_on_corridors(sea, stations, *, case, spacing_m, n_legs, tol_m, max_ite
     # With safety rules (issue #21) the last polish with more quadrature points runs only
     # where that price disagrees with the 3-point one (polish.FINAL_AGREE_RTOL): on the
     # rules' walls and speed caps it crawled along the kink for a few 1e-5 of T at most
-    # (benchmarks/safety_benchmark.py); without rules the plans stay as they were.
-    rules_options = {'final_agree_rtol': polish.FINAL_AGREE_RTOL} if polish.has_rules(sea) \
-        else {}
+    # (benchmarks/safety_benchmark.py); without rules the plans stay as they were.  Not
+    # with penalty zones: there that polish goes on along the zone's edge (0.2 % of T on
+    # test_safety_params' route round a zone at 1.5 p*).
+    rules_options = {'final_agree_rtol': polish.FINAL_AGREE_RTOL} \
+        if polish.has_rules(sea) and getattr(sea, 'penalty', None) is None else {}
     solved = {}
     for name, frame, s, eta, first_s in prepared:
         if np.isfinite(fastest) and first_s > fastest * (1.0 + START_MARGIN):
