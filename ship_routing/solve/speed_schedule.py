@@ -51,6 +51,7 @@ import math
 
 import numpy as np
 
+from scipy import optimize
 from scipy.optimize import elementwise
 
 from ship_routing.sea.fields import UNDEFINED_DIRECTION
@@ -63,14 +64,22 @@ GRID_POINTS = 9
 GOLDEN_STEPS = 44
 #: Iteration cap of the bracketed minimisation (Chandrupatla: ~10-20 in practice).
 MINIMUM_MAX_ITER = 60
-#: Absolute tolerance of a leg's speed (m/s).
-SPEED_TOL_MS = 1e-8
-#: Bisection steps of a leg's speed limits (power limit, the SFOC curve's least load).
-SPEED_STEPS = 48
-#: Most bisection steps on the price of time λ.
+#: Absolute tolerance of a leg's speed (m/s) in its 1-D minimisation: at the minimum its
+#: fuel + λ·time is flat, so this costs ~(1e-7)² of it (the arrival is met by λ, exactly).
+SPEED_TOL_MS = 1e-6
+#: Absolute tolerance (m/s) of a leg's speed limits (the power limit, the SFOC curve's
+#: least load), found by Chandrupatla's bracketed root in at most LIMIT_MAX_ITER steps.
+LIMIT_TOL_MS = 1e-11
+LIMIT_MAX_ITER = 60
+#: Most steps of Brent's method on the price of time λ.
 LAMBDA_STEPS = 200
-#: Most doublings / halvings of λ to bracket the arrival.
+#: Most steps to bracket the arrival on log λ: the first of LAMBDA_FIRST_STEP, then secant
+#: steps at least doubling, at most LAMBDA_STEP_GROWTH-fold.
 LAMBDA_BRACKET_STEPS = 200
+LAMBDA_FIRST_STEP = 0.02
+#: The first step on log λ without a guess (from the fastest schedule's fuel rate).
+LAMBDA_COLD_STEP = 0.5
+LAMBDA_STEP_GROWTH = 8.0
 #: The arrival is met when it is this fraction of the voyage early or on time.
 ARRIVAL_RTOL = 1e-8
 #: Passes of the fixed point of the node times in a changing sea.
@@ -281,6 +290,7 @@ class _Legs:
         # The price of time leg k adds to the later legs (the adjoint): λ·b_k + a_k.
         self.a = np.zeros(self.n)
         self.b = np.zeros(self.n)
+        self._tiled = None          # the legs repeated GRID_POINTS times (best's grid)
 
     def heading(self, v):
         """Return the heading α (N, q) holding each leg at water speed v (N,)."""
@@ -362,38 +372,62 @@ class _Legs:
         ok = lg.ok.all(axis=1) & (lo <= hi)
         lo = np.where(ok, lo, perf.min_speed_ms)
 
-        def over(v):
-            return self.power(v).max(axis=1) > self.max_power_kw
+        def over(v, where=None):
+            legs = self if where is None else self.subset(where)
+            return legs.power(v).max(axis=1) - self.max_power_kw
 
-        def bisect(todo, a, b, above):
-            # The largest speed of [a, b] where ``above`` is False (it is True at b).
-            for _ in range(SPEED_STEPS):
-                mid = 0.5 * (a + b)
-                o = above(mid)
-                a = np.where(todo & ~o, mid, a)
-                b = np.where(todo & o, mid, b)
-            return a, b
-
-        at_lo = over(lo)
+        at_lo = over(lo) > 0.0
         ok &= ~at_lo
-        todo = ok & over(hi)
+        todo = ok & (over(hi) > 0.0)
         if todo.any():
-            hi = np.where(todo, bisect(todo, lo.copy(), hi.copy(), over)[0], hi)
+            hi = np.where(todo, self._crossing(over, todo, lo, hi), hi)
         # IMO avoid rules: the fastest speed outside every region at every node.
         hi = np.where(ok, self.safe_cap(hi), hi)
         ok &= lo <= hi
         # The engine's least load of its SFOC curve (no fuel rate is known below it).
         p_min = perf.sfoc.min_load * perf.mcr_kw
         if p_min > 0.0:
-            def under(v):
-                return self.power(v).min(axis=1) < p_min
+            def under(v, where=None):
+                legs = self if where is None else self.subset(where)
+                return legs.power(v).min(axis=1) - p_min
 
-            ok &= ~under(hi)
-            todo = ok & under(lo)
+            ok &= ~(under(hi) < 0.0)
+            todo = ok & (under(lo) < 0.0)
             if todo.any():
-                lo = np.where(todo, bisect(todo, lo.copy(), hi.copy(),
-                                           lambda v: ~under(v))[1], lo)
+                lo = np.where(todo, self._crossing(lambda v, w=None: -under(v, w), todo, lo, hi,
+                                                   below=False), lo)
         return lo, hi, ok
+
+    def _crossing(self, excess, todo, lo, hi, below=True):
+        """
+        Return per leg the speed of [lo, hi] where ``excess`` (> 0 at hi, ≤ 0 at lo) crosses 0.
+
+        Chandrupatla's bracketed root (``scipy.optimize.elementwise.find_root``,
+        to ``LIMIT_TOL_MS``) on the legs ``todo``, then the end of its final
+        bracket on the allowed side: the largest speed found with ``excess``
+        ≤ 0 (``below``), or the smallest (not ``below``: ``excess`` > 0 at lo,
+        ≤ 0 at hi) — as the bisection it replaces, in a few calls.
+        """
+        idx = np.flatnonzero(todo)
+        out = np.where(todo, lo, hi) if below else np.where(todo, hi, lo)
+
+        def f(x, where):
+            return excess(x, idx[where.astype(np.intp)])
+
+        res = elementwise.find_root(
+            f, (lo[idx], hi[idx]), args=(np.arange(idx.size, dtype=float),),
+            tolerances={'xatol': LIMIT_TOL_MS, 'xrtol': 0.0, 'fatol': 0.0, 'frtol': 0.0},
+            maxiter=LIMIT_MAX_ITER)
+        (xl, xr), (fl, fr) = res.bracket, res.f_bracket
+        if below:
+            pick = np.where(fr <= 0.0, xr, xl)
+            safe = np.where(fr <= 0.0, fr, fl) <= 0.0
+        else:
+            pick = np.where(fl <= 0.0, xl, xr)
+            safe = np.where(fl <= 0.0, fl, fr) <= 0.0
+        # A bracket end on the wrong side (round-off): the known-good end.
+        out[idx] = np.where(safe, pick, (lo if below else hi)[idx])
+        return out
 
     def subset(self, index):
         """Return the legs ``index`` only (their sea, adjoint and power limit)."""
@@ -411,15 +445,21 @@ class _Legs:
         """
         Return the water speed (N,) minimising J_k on [lo_k, hi_k].
 
-        A grid of ``GRID_POINTS`` speeds, then Chandrupatla's bracketing
-        minimisation (``scipy.optimize.elementwise.find_minimum``) where the
-        grid's best is interior, golden-section search in the end cells.
+        A grid of ``GRID_POINTS`` speeds (priced in one call), then
+        Chandrupatla's bracketing minimisation
+        (``scipy.optimize.elementwise.find_minimum``) where the grid's best is
+        interior, golden-section search in the end cells unless a step of
+        ``SPEED_TOL_MS`` inwards from the end costs more (the end is then the
+        minimum of the cell, as golden section assumes: one unimodal cell).
         """
         if not np.isfinite(lam):
             return hi.copy()
         lam = lam * (1.0 + self.b) + self.a
         grid = lo[:, None] + (hi - lo)[:, None] * np.linspace(0.0, 1.0, GRID_POINTS)[None, :]
-        values = np.stack([self.price(grid[:, j], lam)[0] for j in range(GRID_POINTS)], axis=1)
+        if self._tiled is None:
+            self._tiled = self.subset(np.tile(np.arange(self.n), GRID_POINTS))
+        values = self._tiled.price(grid.T.reshape(-1), np.tile(lam, GRID_POINTS))[0].reshape(
+            GRID_POINTS, self.n).T
         values = np.where(np.isfinite(values), values, np.inf)
         j = np.argmin(values, axis=1)
         rows = np.arange(self.n)
@@ -442,6 +482,13 @@ class _Legs:
             better = res.f_x < fv[idx]
             v[idx] = np.where(better, res.x, v[idx])
         edge = np.flatnonzero(~inner & np.isfinite(fv))
+        end = (j[edge] == 0) | (j[edge] == GRID_POINTS - 1)
+        if end.any():
+            # A step inwards from an end that costs more: the end is the cell's minimum.
+            at = edge[end]
+            step = np.where(j[at] == 0, SPEED_TOL_MS, -SPEED_TOL_MS)
+            fin = self.subset(at).price(v[at] + step, lam[at])[0]
+            edge = np.concatenate((edge[~end], at[~(fin >= fv[at])]))
         if edge.size:
             sub = self.subset(edge)
             je = j[edge]
@@ -453,6 +500,8 @@ class _Legs:
             fc = sub.price(c, lam_e)[0]
             fd = sub.price(d, lam_e)[0]
             for _ in range(GOLDEN_STEPS):
+                if np.all(b - a <= 2.0 * SPEED_TOL_MS):
+                    break
                 left = fc <= fd
                 b = np.where(left, d, b)
                 a = np.where(left, a, c)
@@ -471,11 +520,14 @@ def _solve_price(legs, lam_fixed, required_s, lo, hi, ok, guess=None):
     """
     Return (λ, v, note): the price of time whose schedule meets ``required_s`` (module notes).
 
-    The arrival falls as λ rises: λ is bracketed (from ``guess``, the last
-    pass's λ, or the fastest schedule's fuel rate, by doubling and halving)
-    and found by the Illinois variant of regula falsi on log λ (superlinear;
-    a bisection step whenever a side is kept twice), ending on the early side
-    within ``ARRIVAL_RTOL`` of the required time.
+    The arrival falls as λ rises.  From ``guess`` (a nearby route's or the
+    last pass's λ; else the fastest schedule's fuel rate) λ is bracketed on
+    log λ by a step of ``LAMBDA_FIRST_STEP`` (``LAMBDA_COLD_STEP`` without a
+    guess), then secant steps (at least
+    doubling, at most ``LAMBDA_STEP_GROWTH``-fold), and found by Brent's
+    method on log λ (``scipy.optimize.brentq``), stopped at the first
+    schedule on the early side within ``ARRIVAL_RTOL`` of the required time
+    (else the earliest-side end of the final bracket: a jump of the arrival).
     """
     def arrival(lam):
         v = legs.best(lam, lo, hi, ok)
@@ -493,56 +545,77 @@ def _solve_price(legs, lam_fixed, required_s, lo, hi, ok, guess=None):
         return math.inf, fastest_v, ''
     if fastest > required_s:
         return math.inf, fastest_v, 'late'
-    if lam_lo is None:
-        t0, v0 = arrival(0.0)
-        if t0 <= required_s:
-            return 0.0, v0, 'the required arrival does not bind: least fuel arrives early'
-    if guess is not None and math.isfinite(guess) and guess > 0.0:
-        scale = guess
+    tol = ARRIVAL_RTOL * required_s
+    _, _, fuel_fast, _ = legs.price(fastest_v, 0.0)
+    scale = max(float(fuel_fast.sum()) / fastest, 1e-12)
+    step = LAMBDA_FIRST_STEP
+    if lam_lo is not None:
+        start = max(1.5 * lam_lo, scale)
+    elif guess is not None and math.isfinite(guess) and guess > 0.0:
+        start = float(guess)
     else:
-        _, _, fuel_fast, _ = legs.price(fastest_v, 0.0)
-        scale = max(float(fuel_fast.sum()) / fastest, 1e-12)
-    lam_hi = scale if lam_lo is None else max(1.5 * lam_lo, scale)
-    t_hi, v_hi = arrival(lam_hi)
+        start, step = scale, LAMBDA_COLD_STEP
+    # Points (log λ, arrival − required, speeds); the late side (f > 0) and the early side.
+    late = None if lam_lo is None else (math.log(lam_lo), t_lo - required_s, None)
+    early = None
+    x = math.log(start)
+    t, v = arrival(start)
+    point = (x, t - required_s, v)
+    zero_checked = lam_lo is not None
+    first_step = step
     for _ in range(LAMBDA_BRACKET_STEPS):
-        if t_hi <= required_s:
+        if point[1] <= 0.0:
+            early = point
+            if -point[1] <= tol:
+                return math.exp(point[0]), point[2], ''
+        else:
+            late = point
+        if early is not None and late is not None:
             break
-        lam_lo, t_lo = lam_hi, t_hi
-        lam_hi *= 2.0
-        t_hi, v_hi = arrival(lam_hi)
+        if early is not None and not zero_checked and step > first_step:
+            zero_checked = True             # a second step down: does the RTA bind at all?
+            t0, v0 = arrival(0.0)
+            if t0 <= required_s:
+                return 0.0, v0, 'the required arrival does not bind: least fuel arrives early'
+        last = point
+        direction = 1.0 if early is None else -1.0
+        x = last[0] + direction * step
+        t, v = arrival(math.exp(x))
+        point = (x, t - required_s, v)
+        if point[1] * last[1] > 0.0 and math.isfinite(point[1]) and point[1] != last[1]:
+            # Same side: a secant step past the root (at least doubling, bounded growth).
+            to_root = abs(point[1] * step / (point[1] - last[1]))
+            grow = to_root / step if point[1] / last[1] < 1.0 else LAMBDA_STEP_GROWTH
+            step *= min(max(2.0, 1.5 * grow), LAMBDA_STEP_GROWTH)
+        else:
+            step *= 2.0
     else:
         return math.inf, fastest_v, ''
-    if lam_lo is None:
-        lam_lo = lam_hi
-        for _ in range(LAMBDA_BRACKET_STEPS):
-            lam_lo *= 0.5
-            t_lo = arrival(lam_lo)[0]
-            if t_lo > required_s:
-                break
-    tol = ARRIVAL_RTOL * required_s
-    x_lo, x_hi = math.log(lam_lo), math.log(lam_hi)
-    f_lo, f_hi = t_lo - required_s, t_hi - required_s
-    side = 0
-    early = -f_hi                       # the early side's true margin (f_hi is scaled)
-    for _ in range(LAMBDA_STEPS):
-        if early <= tol or x_hi - x_lo <= 1e-13:
-            break
-        x = (x_lo * f_hi - x_hi * f_lo) / (f_hi - f_lo)
-        if not x_lo < x < x_hi:
-            x = 0.5 * (x_lo + x_hi)
+    best = [early]
+    known = {late[0]: late[1], early[0]: early[1]}
+
+    class _Met(Exception):
+        pass
+
+    def miss(x):
+        if x in known:
+            return known[x]
         t, v = arrival(math.exp(x))
         f = t - required_s
         if f <= 0.0:
-            x_hi, f_hi, v_hi, early = x, f, v, -f
-            if side == 1:
-                f_lo *= 0.5
-            side = 1
-        else:
-            x_lo, f_lo = x, f
-            if side == -1:
-                f_hi *= 0.5
-            side = -1
-    return math.exp(x_hi), v_hi, ''
+            if f > best[0][1]:
+                best[0] = (x, f, v)
+            if -f <= tol:
+                raise _Met
+        return f
+
+    try:
+        optimize.brentq(miss, late[0], early[0], xtol=1e-13, rtol=4.0 * np.finfo(float).eps,
+                        maxiter=LAMBDA_STEPS)
+    except (_Met, RuntimeError):
+        pass
+    x, _, v = best[0]
+    return math.exp(x), v, ''
 
 
 def schedule(performance, sea, xy, *, objective='fuel', required_s=math.nan,
@@ -602,20 +675,21 @@ def schedule(performance, sea, xy, *, objective='fuel', required_s=math.nan,
             # The fastest schedule's node times, then priced again there.
             t_leg = legs.price(hi, 0.0)[1]
             if not np.all(np.isfinite(t_leg)):
-                result = (legs, math.inf, hi, ok, '')
+                result = (legs, math.inf, hi, ok, '', hi)
                 break
             start = departure_time_s + np.concatenate(([0.0], np.cumsum(t_leg)[:-1]))
             times = start[:, None] + nodes[None, :] * t_leg[:, None]
             if not _time_dependent(sea):
                 result = (legs,) + _solve(legs, objective, lam_fixed, required_s, lo, hi, ok,
-                                          price_guess)
+                                          price_guess) + (hi,)
                 break
             continue
         guess = price_guess if result is None else result[1]
         if objective != 'time':
             _adjoint(legs, sea, xy, when, q, wave_period_s, max_power_kw,
                      hi if result is None else result[2], avoidance)
-        result = (legs,) + _solve(legs, objective, lam_fixed, required_s, lo, hi, ok, guess)
+        result = (legs,) + _solve(legs, objective, lam_fixed, required_s, lo, hi, ok,
+                                  guess) + (hi,)
         t_leg = legs.price(result[2], 0.0)[1]
         if not np.all(np.isfinite(t_leg)):
             break
@@ -625,8 +699,8 @@ def schedule(performance, sea, xy, *, objective='fuel', required_s=math.nan,
         times = new
         if moved <= TIME_TOL_S:
             break
-    legs, lam, v, ok, note = result
-    return _result(legs, objective, lam, v, ok, note, required_s, performance)
+    legs, lam, v, ok, note, hi = result
+    return _result(legs, objective, lam, v, ok, note, required_s, performance, hi)
 
 
 def _adjoint(legs, sea, xy, when, q, wave_period_s, max_power_kw, v, avoidance=None):
@@ -665,9 +739,8 @@ def _solve(legs, objective, lam_fixed, required_s, lo, hi, ok, guess=None):
     return lam, v, ok, note
 
 
-def _result(legs, objective, lam, v, ok, note, required_s, performance):
+def _result(legs, objective, lam, v, ok, note, required_s, performance, hi):
     _, time, fuel, power = legs.price(v, 0.0)
-    lo, hi, _ = legs.speed_range()
     earliest = float(legs.price(hi, 0.0)[1].sum())
     feasible = bool(ok.all() and np.all(np.isfinite(time)))
     total = float(time.sum())
