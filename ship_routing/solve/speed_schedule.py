@@ -58,6 +58,8 @@ from ship_routing.sea.fields import UNDEFINED_DIRECTION
 from ship_routing.units import KN_MS
 from ship_routing.validation import count, positive
 
+#: Least half-width (m/s) of a warm-started bracket of a leg's 1-D search.
+WARM_MIN_MS = 1e-4
 #: Speeds of the coarse grid of each leg's 1-D search.
 GRID_POINTS = 9
 #: Golden-section steps in an end cell of the grid (0.618**44: 6e-10 of two cells).
@@ -291,6 +293,7 @@ class _Legs:
         self.a = np.zeros(self.n)
         self.b = np.zeros(self.n)
         self._tiled = None          # the legs repeated GRID_POINTS times (best's grid)
+        self._history = []          # (log λ, speeds) of best's earlier answers (warm starts)
 
     def heading(self, v):
         """Return the heading α (N, q) holding each leg at water speed v (N,)."""
@@ -451,9 +454,15 @@ class _Legs:
         interior, golden-section search in the end cells unless a step of
         ``SPEED_TOL_MS`` inwards from the end costs more (the end is then the
         minimum of the cell, as golden section assumes: one unimodal cell).
+        Chandrupatla's bracket is narrowed where it can be (a warm start):
+        the speeds at the two nearest earlier λ (on log λ) extrapolated to
+        this one, ± twice the step from the nearest (at least
+        ``WARM_MIN_MS``), when that bracket lies in the grid's best cell and
+        its middle costs no more than its ends and the grid's best.
         """
         if not np.isfinite(lam):
             return hi.copy()
+        key = math.log(lam) if lam > 0.0 else None
         lam = lam * (1.0 + self.b) + self.a
         grid = lo[:, None] + (hi - lo)[:, None] * np.linspace(0.0, 1.0, GRID_POINTS)[None, :]
         if self._tiled is None:
@@ -469,14 +478,15 @@ class _Legs:
             (values[rows, np.maximum(j - 1, 0)] > fv)
         if inner.any():
             idx = np.flatnonzero(inner)
+            bracket = self._warm(key, idx, lam, lo, hi, grid[idx, j[idx] - 1], grid[idx, j[idx]],
+                                 grid[idx, j[idx] + 1], fv[idx])
 
             def objective(x, where):
                 k = where.astype(np.intp)
                 return self.subset(idx[k]).price(x, lam[idx[k]])[0]
 
             res = elementwise.find_minimum(
-                objective, (grid[idx, j[idx] - 1], grid[idx, j[idx]], grid[idx, j[idx] + 1]),
-                args=(np.arange(idx.size, dtype=float),),
+                objective, bracket, args=(np.arange(idx.size, dtype=float),),
                 tolerances={'xatol': SPEED_TOL_MS, 'xrtol': 0.0, 'fatol': 0.0, 'frtol': 0.0},
                 maxiter=MINIMUM_MAX_ITER)
             better = res.f_x < fv[idx]
@@ -513,7 +523,35 @@ class _Legs:
             fpick = np.minimum(fc, fd)
             # The grid's end point when the search found nothing better.
             v[edge] = np.where(fpick < fv[edge], pick, v[edge])
-        return np.where(ok, v, hi)
+        v = np.where(ok, v, hi)
+        if key is not None:
+            self._history.append((key, v))
+        return v
+
+    def _warm(self, key, idx, lam, lo, hi, left, mid, right, f_mid):
+        """Return Chandrupatla's brackets (x1, x2, x3) of the legs ``idx`` (see :meth:`best`)."""
+        if key is None or not self._history:
+            return left, mid, right
+        near = sorted(self._history, key=lambda h: abs(h[0] - key))[:2]
+        x0, v0 = near[0]
+        p = v0[idx]
+        d = np.full(idx.size, WARM_MIN_MS)
+        if len(near) > 1 and near[1][0] != x0:
+            x1, v1 = near[1]
+            p = p + (v0[idx] - v1[idx]) * (key - x0) / (x0 - x1)
+            d = np.maximum(2.0 * np.abs(p - v0[idx]), WARM_MIN_MS)
+        a, b = p - d, p + d
+        inside = (a > left) & (b < right)
+        if not inside.any():
+            return left, mid, right
+        k = np.flatnonzero(inside)
+        sub = self.subset(np.tile(idx[k], 3))
+        f = sub.price(np.concatenate((a[k], p[k], b[k])), np.tile(lam[idx[k]], 3))[0].reshape(
+            3, k.size)
+        good = np.zeros(idx.size, dtype=bool)
+        good[k] = np.isfinite(f).all(axis=0) & (f[1] <= f[0]) & (f[1] <= f[2]) & \
+            (f[1] <= f_mid[k])
+        return np.where(good, a, left), np.where(good, p, mid), np.where(good, b, right)
 
 
 def _solve_price(legs, lam_fixed, required_s, lo, hi, ok, guess=None):
