@@ -18,15 +18,17 @@ time λ found by bisection to meet the RTA):
 
 1. the fastest route at ``max_power_kw`` (the MCR by default), its
    schedule for the objective (for 'time' every leg at its greatest speed);
-2. for 'fuel' and 'cost', the route again at the schedule's mean power P̄
-   (at a constant power the fuel is F(P̄)·T, so the least-time route at P̄
-   burns least fuel among constant-power voyages of its duration, and it
-   arrives near the RTA), scheduled again; the better of the two wins.
-
-3. for 'fuel' and 'cost', the route of least fuel + λ·time with the speed
+2. for 'fuel' and 'cost', the route of least fuel + λ·time with the speed
    a control at every point of the global search and the corridor
-   optimiser (:mod:`ship_routing.solve.fuel_route`, λ the best schedule's
-   price of time), scheduled again; kept when it is on time and better.
+   optimiser (:mod:`ship_routing.solve.fuel_route`, λ the first schedule's
+   price of time), scheduled again; kept when it is on time and better;
+3. only when it is not: the route again at the first schedule's mean power
+   P̄ (at a constant power the fuel is F(P̄)·T, so the least-time route at
+   P̄ burns least fuel among constant-power voyages of its duration, and it
+   arrives near the RTA), scheduled again; the better of the two wins.  The
+   joint route minimises over routes and speeds together what this one
+   minimises over routes at one power, so it is not planned when the joint
+   one won (on Hamilton's sea the two burnt the same to 2e-6).
 
 When the RTA cannot be met the fastest route is kept, sailed at the power
 limit, and the route's ``late_s`` and warnings say how late.  With IMO
@@ -222,9 +224,14 @@ def plan_voyage(voyage, waves, start_xy, goal_xy, settings, **options):
     except ValueError as err:
         raise PlanningError(ErrorCode.NO_VALID_PATH, f'speed schedule refused: {err}') \
             from None
-    best, best_sched, note = fast, first, 'route: the fastest at %.6g kW' % limit
+    head = 'route: the fastest at %.6g kW' % limit
+    best, best_sched, note = fast, first, head
+    if voyage.objective != 'time' and first.feasible and not first.late_s > 0.0 \
+            and math.isfinite(first.price_kg_per_s) and first.fuel_kg_total > 0.0:
+        best, best_sched, note = _joint(voyage, sea, best, best_sched, note, waves, start_xy,
+                                        goal_xy, settings, options)
     mean = first.mean_power_kw if first.feasible else math.nan
-    if voyage.objective != 'time' and math.isfinite(mean) and \
+    if voyage.objective != 'time' and best is fast and math.isfinite(mean) and \
             mean < limit * (1.0 - REPLAN_MARGIN) and not first.late_s > 0.0:
         try:
             slow = pipeline.plan(voyage.ship_at(mean), waves, start_xy, goal_xy, settings,
@@ -239,13 +246,9 @@ def plan_voyage(voyage, waves, start_xy, goal_xy, settings, **options):
                 note = ('route: the fastest at the mean power %.6g kW (%.4g %% less than '
                         'on the fastest route at %.6g kW)'
                         % (mean, 100.0 * (1.0 - voyage.value(second) / voyage.value(first)),
-                           limit))
+                           limit)) + note[len(head):]
             else:
                 note += ('; the route at the mean power %.6g kW was not better' % mean)
-    if voyage.objective != 'time' and best_sched.feasible and not best_sched.late_s > 0.0 \
-            and math.isfinite(best_sched.price_kg_per_s) and best_sched.fuel_kg_total > 0.0:
-        best, best_sched, note = _joint(voyage, sea, best, best_sched, note, waves, start_xy,
-                                        goal_xy, settings, options)
     route = with_schedule(best.route, best_sched, note)
     if voyage.objective == 'cost':
         route = dataclasses.replace(route, options=dict(
