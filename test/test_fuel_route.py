@@ -124,4 +124,6 @@ def test_the_joint_route_and_speed_beat_the_two_power_settings_in_a_jet():
     lower = float(np.min(sail * SFOC / 3.6e6 * C_KW * mean ** 3))
     assert lower < new.fuel_kg
     assert 'jointly' in new.message
+    # The joint route beat the fastest, so no route at the mean power was planned.
+    assert 'mean power' not in new.message and 'mean power' in old.message
     assert new.max_displacement_m == pytest.approx(nm_to_m(200.0), rel=0.1)

@@ -168,3 +168,31 @@ def test_a_voyage_with_avoid_rules_plans_and_schedules_within_them():
         assert np.all(route.water_speed_ms <= cap * (1.0 + 1e-9))
         assert D / kn_to_ms(18.0 / math.cos(math.radians(45.0))) < route.travel_time_s
         assert route.travel_time_s > 1.2 * D / kn_to_ms(25.0)
+
+
+@pytest.mark.parametrize('guess', [None, 1e-3, 1.0, 1e3])
+def test_the_price_of_time_is_found_from_any_guess_in_closed_form(guess):
+    """
+    Calm water, P = c·V³, constant SFOC s: λ = F'(V)·V − F(V) = 2·s·c·V³ at V = d/T.
+
+    Each leg minimises (F(V) + λ)/V per metre, so its speed V* has
+    F'(V*)·V* − F(V*) = λ; the RTA asks V* = d/T.  The λ search (bracketed
+    from the guess on log λ, then Brent's method) reaches the same speeds,
+    fuel and price whether its first guess is 1000 times too small or too
+    large, or none is given (the legs are alike, so the arrival, met to
+    1e-8, sets their speed; 6e-11 seen).  λ to 5e-5: the table's PCHIP
+    slope between its 0.05 kn points (1.1e-5 seen).
+    """
+    cube = [[float(v), MCR * (float(v) / 25.0) ** 3] for v in np.arange(10.0, 25.001, 0.05)]
+    ship = ShipPerformance(cube, MCR, 170.0, 'HFO', 0.7)
+    sea = Sea(PowerSetting(ship, MCR))
+    v = kn_to_ms(15.3)
+    t = D * np.hypot(1.0, 0.2) / v
+    lam = 2.0 * 170.0 / 3.6e6 * (MCR / kn_to_ms(25.0) ** 3) * v ** 3
+    got = ss.schedule(ship, sea, XY, required_s=t,
+                      price_guess=None if guess is None else guess * lam)
+    assert got.feasible and got.late_s == 0.0
+    assert t * (1 - 1e-8) <= got.travel_time_s <= t
+    np.testing.assert_allclose(got.water_speed_ms, v, rtol=1e-9)
+    assert got.price_kg_per_s == pytest.approx(lam, rel=5e-5)
+    assert got.fuel_kg_total == pytest.approx(lam / 2.0 * t, rel=1e-8)

@@ -71,7 +71,7 @@ MINIMUM_MAX_ITER = 60
 SPEED_TOL_MS = 1e-6
 #: Absolute tolerance (m/s) of a leg's speed limits (the power limit, the SFOC curve's
 #: least load), found by Chandrupatla's bracketed root in at most LIMIT_MAX_ITER steps.
-LIMIT_TOL_MS = 1e-11
+LIMIT_TOL_MS = 1e-13
 LIMIT_MAX_ITER = 60
 #: Most steps of Brent's method on the price of time λ.
 LAMBDA_STEPS = 200
@@ -708,6 +708,9 @@ def schedule(performance, sea, xy, *, objective='fuel', required_s=math.nan,
         when = np.full((n, q), float(departure_time_s)) if first else times
         legs = _Legs(performance, leg_sea(sea, xy, when, q), wave_period_s, max_power_kw,
                      avoidance)
+        if result is not None:
+            # The last pass's answers warm-start this one's (checked against its own grid).
+            legs._history = result[0]._history[-2:]
         lo, hi, ok = legs.speed_range()
         if first:
             # The fastest schedule's node times, then priced again there.
