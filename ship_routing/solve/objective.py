@@ -22,13 +22,18 @@ time λ found by bisection to meet the RTA):
    a control at every point of the global search and the corridor
    optimiser (:mod:`ship_routing.solve.fuel_route`, λ the first schedule's
    price of time), scheduled again; kept when it is on time and better;
-3. only when it is not: the route again at the first schedule's mean power
-   P̄ (at a constant power the fuel is F(P̄)·T, so the least-time route at
-   P̄ burns least fuel among constant-power voyages of its duration, and it
-   arrives near the RTA), scheduled again; the better of the two wins.  The
-   joint route minimises over routes and speeds together what this one
-   minimises over routes at one power, so it is not planned when the joint
-   one won (on Hamilton's sea the two burnt the same to 2e-6).
+3. the route again at the first schedule's mean power P̄ (at a constant
+   power the fuel is F(P̄)·T, so the least-time route at P̄ burns least fuel
+   among constant-power voyages of its duration, and it arrives near the
+   RTA), scheduled again; the better wins.  In a static sea only when the
+   joint route did not beat the fastest: the joint route then minimises
+   over routes and speeds together what this one minimises over routes at
+   one power (on Hamilton's sea the two burnt the same to 2e-6).  In a sea
+   that changes with time the joint route's search keeps a clock that is
+   only approximately the ship's, so this route is planned first and the
+   joint one (at the better schedule's λ) after it, as candidates both
+   (off Ushant at 1.3·T0 the joint route at the fastest schedule's λ alone
+   burnt 0.024 % more than this order).
 
 When the RTA cannot be met the fastest route is kept, sailed at the power
 limit, and the route's ``late_s`` and warnings say how late.  With IMO
@@ -226,34 +231,55 @@ def plan_voyage(voyage, waves, start_xy, goal_xy, settings, **options):
             from None
     head = 'route: the fastest at %.6g kW' % limit
     best, best_sched, note = fast, first, head
-    if voyage.objective != 'time' and first.feasible and not first.late_s > 0.0 \
-            and math.isfinite(first.price_kg_per_s) and first.fuel_kg_total > 0.0:
+    if voyage.objective == 'time' or not first.feasible or first.late_s > 0.0:
+        pass
+    elif speed_schedule.time_dependent(sea):
+        # In a changing sea the joint route's clock is approximate: both candidates.
+        best, best_sched, note = _mean_power(voyage, sea, fast, first, head, waves, start_xy,
+                                             goal_xy, settings, options)
         best, best_sched, note = _joint(voyage, sea, best, best_sched, note, waves, start_xy,
                                         goal_xy, settings, options)
-    mean = first.mean_power_kw if first.feasible else math.nan
-    if voyage.objective != 'time' and best is fast and math.isfinite(mean) and \
-            mean < limit * (1.0 - REPLAN_MARGIN) and not first.late_s > 0.0:
-        try:
-            slow = pipeline.plan(voyage.ship_at(mean), waves, start_xy, goal_xy, settings,
-                                 **options)
-            second = schedule_route(voyage, sea, slow.route, first.price_kg_per_s)
-        except (PlanningError, ValueError) as err:
-            note += '; the route at the mean power %.6g kW was not planned: %s' % (mean, err)
-        else:
-            on_time = not second.late_s > 0.0
-            if second.feasible and on_time and voyage.value(second) < voyage.value(first):
-                best, best_sched = slow, second
-                note = ('route: the fastest at the mean power %.6g kW (%.4g %% less than '
-                        'on the fastest route at %.6g kW)'
-                        % (mean, 100.0 * (1.0 - voyage.value(second) / voyage.value(first)),
-                           limit)) + note[len(head):]
-            else:
-                note += ('; the route at the mean power %.6g kW was not better' % mean)
+    else:
+        best, best_sched, note = _joint(voyage, sea, best, best_sched, note, waves, start_xy,
+                                        goal_xy, settings, options)
+        if best is fast:
+            best, best_sched, note = _mean_power(voyage, sea, fast, first, note, waves,
+                                                 start_xy, goal_xy, settings, options)
     route = with_schedule(best.route, best_sched, note)
     if voyage.objective == 'cost':
         route = dataclasses.replace(route, options=dict(
             route.options, cost=(voyage.charter_usd_per_day, voyage.fuel_usd_per_t)))
     return dataclasses.replace(best, route=route)
+
+
+def _mean_power(voyage, sea, fast, first, note, waves, start_xy, goal_xy, settings, options):
+    """
+    Return (plan, schedule, note): the least-time route at the first schedule's mean power.
+
+    Planned when that power is below the limit by ``REPLAN_MARGIN``,
+    scheduled for the objective and kept when it is on time and better
+    than the fastest route's schedule ``first``.
+    """
+    from ship_routing.solve import pipeline
+    limit = voyage.power_limit_kw
+    mean = first.mean_power_kw if first.feasible else math.nan
+    if not (math.isfinite(mean) and mean < limit * (1.0 - REPLAN_MARGIN)):
+        return fast, first, note
+    try:
+        slow = pipeline.plan(voyage.ship_at(mean), waves, start_xy, goal_xy, settings,
+                             **options)
+        second = schedule_route(voyage, sea, slow.route, first.price_kg_per_s)
+    except (PlanningError, ValueError) as err:
+        return fast, first, note + ('; the route at the mean power %.6g kW was not planned: %s'
+                                    % (mean, err))
+    if second.feasible and not second.late_s > 0.0 and \
+            voyage.value(second) < voyage.value(first):
+        head = 'route: the fastest at %.6g kW' % limit
+        return slow, second, ('route: the fastest at the mean power %.6g kW (%.4g %% less than '
+                              'on the fastest route at %.6g kW)'
+                              % (mean, 100.0 * (1.0 - voyage.value(second) / voyage.value(first)),
+                                 limit)) + note[len(head):]
+    return fast, first, note + '; the route at the mean power %.6g kW was not better' % mean
 
 
 def _joint(voyage, sea, best, best_sched, note, waves, start_xy, goal_xy, settings, options):
@@ -263,8 +289,13 @@ def _joint(voyage, sea, best, best_sched, note, waves, start_xy, goal_xy, settin
     λ is the best schedule's price of time (:mod:`ship_routing.solve.fuel_route`:
     speed as a control in the global search and the corridor optimiser); the
     route found is scheduled exactly and kept when it is on time and better.
+    Not planned after a schedule that is late, infeasible, burns nothing or
+    has no finite λ.
     """
     from ship_routing.solve import fuel_route
+    if not (best_sched.feasible and not best_sched.late_s > 0.0
+            and math.isfinite(best_sched.price_kg_per_s) and best_sched.fuel_kg_total > 0.0):
+        return best, best_sched, note
     try:
         joint = fuel_route.plan_priced(voyage, best_sched, waves, start_xy, goal_xy, settings,
                                        options, voyage.avoidance())

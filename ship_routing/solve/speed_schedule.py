@@ -720,7 +720,7 @@ def schedule(performance, sea, xy, *, objective='fuel', required_s=math.nan,
                 break
             start = departure_time_s + np.concatenate(([0.0], np.cumsum(t_leg)[:-1]))
             times = start[:, None] + nodes[None, :] * t_leg[:, None]
-            if not _time_dependent(sea):
+            if not time_dependent(sea):
                 result = (legs,) + _solve(legs, objective, lam_fixed, required_s, lo, hi, ok,
                                           price_guess) + (hi,)
                 break
@@ -769,7 +769,8 @@ def _adjoint(legs, sea, xy, when, q, wave_period_s, max_power_kw, v, avoidance=N
     legs.a, legs.b = a[1:], b[1:]
 
 
-def _time_dependent(sea):
+def time_dependent(sea):
+    """Return True when the sea's waves or currents change with time (two slabs or more)."""
     return any(_times(f) is not None for f in (sea.waves, sea.currents))
 
 
