@@ -43,8 +43,14 @@ against a reference that prices legs in a sea changing in time
    that label's exact time; edges priced leaving every ``--sample-h`` and
    interpolated between) and ``--levels`` speed levels, least fuel arriving
    by the RTA (one programme serves every RTA);
-2. SLSQP on its offsets and speeds with every leg started at the sum of
-   the earlier legs' times (forward differences of all variables at once).
+2. a second programme of the same kind in a band around that path (its
+   offsets interpolated along the chord): stages every ``--u2-stage-nm``,
+   offsets every ``--u2-offset-nm`` within ``--u2-width-nm`` of it,
+   ``--u2-levels`` speed levels, buckets of ``--u2-bucket-h``, edges priced
+   leaving every ``--u2-sample-h`` (``--u2-stage-nm 0``: none);
+3. SLSQP on its offsets and speeds with every leg started at the sum of
+   the earlier legs' times (the Jacobians by forward differences of every
+   leg at its own start, chained through the start times).
 
 Its ``ratio`` is against the one time-optimal plan at the start (each
 Ushant plan takes minutes with a ship file: the power setting's speed is a
@@ -344,10 +350,12 @@ class TimedPricing:
 
 
 def timed_dynamic_programme(pricing, frame, offsets, speeds, departure, horizon_s,
-                            bucket_s, sample_s):
+                            bucket_s, sample_s, center=None):
     """
     Return a function RTA → (eta per stage, speed per leg): least fuel over position, time, speed.
 
+    ``center`` (per stage, 0 at both ends; default 0) moves every stage's
+    offsets laterally: a band around an earlier path.
     States: stage, lateral offset, arrival time in buckets of ``bucket_s``
     (each keeps its least-fuel label and that label's exact time); an edge
     (offset step of up to 3, a speed level) is priced leaving at times every
@@ -365,13 +373,14 @@ def timed_dynamic_programme(pricing, frame, offsets, speeds, departure, horizon_
     kk = np.clip(kk, 0, m - 1)
     n_b = int(math.ceil(horizon_s / bucket_s)) + 1
     middle = m // 2
+    center = np.zeros(n + 1) if center is None else np.asarray(center, dtype=float)
     fuel = np.full((m, n_b), np.inf)
     when = np.full((m, n_b), np.inf)
     fuel[middle, 0], when[middle, 0] = 0.0, departure
     parents = []
     for i in range(n):
-        x0, y0 = frame.xy(frame.xi[i], offsets[j] + 0.0 * kk)
-        x1, y1 = frame.xy(frame.xi[i + 1], offsets[kk])
+        x0, y0 = frame.xy(frame.xi[i], center[i] + offsets[j] + 0.0 * kk)
+        x1, y1 = frame.xy(frame.xi[i + 1], center[i + 1] + offsets[kk])
         shape = (n_t, m, steps.size, speeds.size)
         args = [np.broadcast_to(a[None, :, :, None], shape) for a in
                 (np.broadcast_to(x0, kk.shape), np.broadcast_to(y0, kk.shape), x1, y1)]
@@ -422,77 +431,120 @@ def timed_dynamic_programme(pricing, frame, offsets, speeds, departure, horizon_
             levels.append(lv)
             state = src
             path.append(src // n_b)
-        return offsets[np.array(path[::-1])], speeds[np.array(levels[::-1])]
+        return center + offsets[np.array(path[::-1])], speeds[np.array(levels[::-1])]
     return best
 
 
+def refine(pricing, frame, eta, required_s, departure, start, goal, perf, args, horizon_s):
+    """
+    Return (frame, eta, v): a second DP in a band around the first one's path, finer.
+
+    Stages every ``--u2-stage-nm``, offsets every ``--u2-offset-nm`` within
+    ``--u2-width-nm`` of the first path (interpolated along the chord),
+    ``--u2-levels`` speed levels, time buckets of ``--u2-bucket-h`` and edges
+    priced leaving every ``--u2-sample-h``; least fuel arriving by the RTA.
+    """
+    fine = Frame(start, goal, int(round(frame.length / (args.u2_stage_nm * NM))))
+    center = np.interp(fine.xi, frame.xi, eta)
+    offsets = np.arange(-args.u2_width_nm, args.u2_width_nm + 1e-9, args.u2_offset_nm) * NM
+    speeds = np.linspace(perf.min_speed_ms, perf.max_speed_ms, args.u2_levels)
+    best = timed_dynamic_programme(pricing, fine, offsets, speeds, departure, horizon_s,
+                                   args.u2_bucket_h * 3600.0, args.u2_sample_h * 3600.0,
+                                   center=center)
+    eta2, v2 = best(required_s)
+    return fine, eta2, v2
+
+
 def timed_polish(pricing, frame, eta0, v0, required_s, departure, fd_eta_m=50.0,
-                 fd_v_ms=1e-5):
+                 fd_v_ms=1e-5, fd_t_s=60.0, maxiter=300):
     """
     Return (eta, v, fuel, time): SLSQP on the interior offsets and the legs' speeds.
 
     Every leg's start is the sum of the earlier legs' times (the sea
-    changes), so the Jacobians are forward differences of every variable at
-    once (one batched voyage of all the perturbed polylines).
+    changes).  Each Jacobian comes from one batched pricing of every leg at
+    its own start time: the point, then its start offset, end offset, speed
+    and start time moved (forward differences), assembled by the chain rule
+    through the start times (t_{k+1} = t_k + τ_k, so dt_{k+1}/dz = dt_k/dz +
+    ∂τ_k/∂z + ∂τ_k/∂t · dt_k/dz): the cost of two voyages, not one per
+    variable (the same Jacobian to 4e-7 on 30 legs off Ushant).
     """
     n = v0.size
     perf = pricing.perf
     scale_eta, scale_v = 100.0 * NM, KN
     nvar = 2 * n - 1
+    rows = np.arange(n)
 
     def unpack(z):
-        z = np.atleast_2d(z)
-        eta = np.concatenate((np.zeros((z.shape[0], 1)), z[:, :n - 1] * scale_eta,
-                              np.zeros((z.shape[0], 1))), axis=1)
-        return eta, z[:, n - 1:] * scale_v
-
-    def run(z):
-        eta, v = unpack(z)
-        x, y = frame.xy(frame.xi[None, :], eta)
-        t, f, pmax, pmin, _ = pricing.voyage(x, y, v, departure)
-        return np.stack([t.sum(-1), f.sum(-1)], -1), pmax, pmin
+        eta = np.concatenate(([0.0], z[:n - 1] * scale_eta, [0.0]))
+        return eta, z[n - 1:] * scale_v
 
     memo = {}
 
     def evaluate(z):
         key = z.tobytes()
-        if key not in memo:
-            h = np.full(nvar, 1.0)
-            h[:n - 1] = fd_eta_m / scale_eta
-            h[n - 1:] = fd_v_ms / scale_v
-            up = z[n - 1:] * scale_v + fd_v_ms > perf.max_speed_ms
-            h[n - 1:] = np.where(up, -h[n - 1:], h[n - 1:])
-            batch = np.vstack([z, z + np.diag(h)])
-            tf, pmax, pmin = run(batch)
-            base = (tf[0], pmax[0], pmin[0])
-            with np.errstate(invalid='ignore'):
-                # A step onto land or out of the fields: no slope that way (0).
-                jac = tuple(np.nan_to_num((a[1:] - a[0]) / h[:, None], nan=0.0, posinf=0.0,
-                                          neginf=0.0) for a in (tf, pmax, pmin))
-            memo.clear()
-            memo[key] = (base, jac)
+        if key in memo:
+            return memo[key]
+        eta, v = unpack(z)
+        x, y = frame.xy(frame.xi, eta)
+        tau, fuel, pmax, pmin, _ = pricing.voyage(x[None, :], y[None, :], v[None, :], departure)
+        tau, fuel, pmax, pmin = tau[0], fuel[0], pmax[0], pmin[0]
+        start = departure + np.concatenate(([0.0], np.cumsum(tau)[:-1]))
+        hv = np.where(v + fd_v_ms > perf.max_speed_ms, -fd_v_ms, fd_v_ms)
+        # (5, n) legs: the point, start offset, end offset, speed and start time moved.
+        e0 = np.tile(eta[:-1], (5, 1))
+        e1 = np.tile(eta[1:], (5, 1))
+        e0[1] += fd_eta_m
+        e1[2] += fd_eta_m
+        vv = np.tile(v, (5, 1))
+        vv[3] += hv
+        t0 = np.tile(start, (5, 1))
+        t0[4] += fd_t_s
+        x0, y0 = frame.xy(frame.xi[:-1], e0)
+        x1, y1 = frame.xy(frame.xi[1:], e1)
+        q = np.array(pricing.price(x0, y0, x1, y1, vv, t0)[:4])        # (4, 5, n)
+        with np.errstate(invalid='ignore'):
+            d = np.nan_to_num((q[:, 1:] - q[:, :1]) / np.array(
+                [fd_eta_m, fd_eta_m, 1.0, fd_t_s])[None, :, None], nan=0.0, posinf=0.0,
+                neginf=0.0)
+            d[:, 2] = np.nan_to_num((q[:, 3] - q[:, 0]) / hv, nan=0.0, posinf=0.0, neginf=0.0)
+        # Local partials per leg by z: start offset z_{k-1}, end offset z_k, speed z_{n-1+k}.
+        jac = np.zeros((4, n, nvar))
+        k_start = rows[1:]
+        jac[:, k_start, k_start - 1] = d[:, 0, 1:] * scale_eta
+        k_end = rows[:-1]
+        jac[:, k_end, k_end] = d[:, 1, :-1] * scale_eta
+        jac[:, rows, n - 1 + rows] = d[:, 2] * scale_v
+        dt = np.zeros(nvar)                 # d(start time)/dz
+        for k in range(n):
+            jac[:, k] += d[:, 3, k][:, None] * dt[None, :]
+            dt = dt + jac[0, k]
+        base = (np.array([tau.sum(), fuel.sum()]), pmax, pmin)
+        grads = (np.stack([jac[0].sum(axis=0), jac[1].sum(axis=0)]), jac[2], jac[3])
+        memo.clear()
+        memo[key] = (base, grads)
         return memo[key]
 
     z0 = np.concatenate((eta0[1:-1] / scale_eta, v0 / scale_v))
     fuel0 = float(evaluate(z0)[0][0][1])
     cons = [{'type': 'ineq', 'fun': lambda z: (required_s - evaluate(z)[0][0][0]) / 3600.0,
-             'jac': lambda z: -evaluate(z)[1][0][:, 0] / 3600.0},
+             'jac': lambda z: -evaluate(z)[1][0][0] / 3600.0},
             {'type': 'ineq', 'fun': lambda z: (perf.mcr_kw - evaluate(z)[0][1]) / 1000.0,
-             'jac': lambda z: -evaluate(z)[1][1].T / 1000.0},
+             'jac': lambda z: -evaluate(z)[1][1] / 1000.0},
             {'type': 'ineq', 'fun': lambda z: (evaluate(z)[0][2] - pricing.p_lo) / 1000.0,
-             'jac': lambda z: evaluate(z)[1][2].T / 1000.0}]
+             'jac': lambda z: evaluate(z)[1][2] / 1000.0}]
     bounds = [(None, None)] * (n - 1) + [(perf.min_speed_ms / scale_v,
                                           perf.max_speed_ms / scale_v)] * n
     res = minimize(lambda z: evaluate(z)[0][0][1] / fuel0,
-                   z0, jac=lambda z: evaluate(z)[1][0][:, 1] / fuel0, method='SLSQP',
-                   bounds=bounds, constraints=cons, options={'maxiter': 300, 'ftol': 1e-12})
+                   z0, jac=lambda z: evaluate(z)[1][0][1] / fuel0, method='SLSQP',
+                   bounds=bounds, constraints=cons,
+                   options={'maxiter': maxiter, 'ftol': 1e-12})
     z = res.x if np.isfinite(res.fun) else z0
-    (t, f), _, _ = (evaluate(z)[0][0], None, None)
+    t, f = evaluate(z)[0][0]
     if not (np.isfinite(f) and t <= required_s * (1.0 + 1e-9)):
         z = z0
         t, f = evaluate(z0)[0][0]
     eta, v = unpack(z)
-    return eta[0], v[0], float(f), float(t - 0.0)
+    return eta, v, float(f), float(t)
 
 
 def planner_priced(pricing, route):
@@ -531,6 +583,7 @@ def ushant(args, perf):
     pricing = TimedPricing(perf, sc.waves, sc.currents, sc.chart_scale, sc.land, args.nodes)
     start, goal = np.asarray(sc.start_xy), np.asarray(sc.goal_xy)
     frame = Frame(start, goal, int(round(frame_len(start, goal) / (args.u_stage_nm * NM))))
+    coarse = frame
     offsets = np.arange(-args.u_width_nm, args.u_width_nm + 1e-9, args.u_offset_nm) * NM
     speeds = np.linspace(perf.min_speed_ms, perf.max_speed_ms, args.levels)
     began = time.perf_counter()
@@ -547,7 +600,11 @@ def ushant(args, perf):
         route, solve_s = plan(Voyage(perf, 'fuel', required_s=required, wave_period_s=TP_S))
         fuel_p, time_p = timed_planner_priced(pricing, route, dep)
         eta, v = best(required)
+        if args.u2_stage_nm > 0.0:
+            frame, eta, v = refine(pricing, frame, eta, required, dep, start, goal, perf, args,
+                                   1.02 * factor * t0 + 6 * 3600.0)
         _, _, fuel_r, time_r = timed_polish(pricing, frame, eta, v, required, dep)
+        frame = coarse
         _row(factor, required, route, fuel_p, time_p, fuel_r, time_r, solve_s, time_s)
 
 
@@ -576,12 +633,20 @@ def main(argv=None):
     parser.add_argument('--nodes', type=int, default=5)
     parser.add_argument('--factors', type=float, nargs='+', default=[1.0, 1.05, 1.1, 1.2, 1.3])
     parser.add_argument('--sea', choices=('hamilton', 'ushant', 'both'), default='both')
-    parser.add_argument('--u-factors', type=float, nargs='+', default=[1.1, 1.3])
+    parser.add_argument('--u-factors', type=float, nargs='+',
+                        default=[1.0, 1.05, 1.1, 1.2, 1.3])
     parser.add_argument('--u-stage-nm', type=float, default=100.0)
     parser.add_argument('--u-offset-nm', type=float, default=25.0)
     parser.add_argument('--u-width-nm', type=float, default=500.0)
     parser.add_argument('--bucket-h', type=float, default=0.25)
     parser.add_argument('--sample-h', type=float, default=6.0)
+    parser.add_argument('--u2-stage-nm', type=float, default=33.0,
+                        help='the second DP (0: none)')
+    parser.add_argument('--u2-offset-nm', type=float, default=5.0)
+    parser.add_argument('--u2-width-nm', type=float, default=50.0)
+    parser.add_argument('--u2-levels', type=int, default=25)
+    parser.add_argument('--u2-bucket-h', type=float, default=0.1)
+    parser.add_argument('--u2-sample-h', type=float, default=3.0)
     args = parser.parse_args(argv)
     perf = load_ship(SHIP)
     if args.sea in ('ushant', 'both'):
