@@ -640,13 +640,13 @@ def main(argv=None):
     parser.add_argument('--u-width-nm', type=float, default=500.0)
     parser.add_argument('--bucket-h', type=float, default=0.25)
     parser.add_argument('--sample-h', type=float, default=6.0)
-    parser.add_argument('--u2-stage-nm', type=float, default=33.0,
+    parser.add_argument('--u2-stage-nm', type=float, default=40.0,
                         help='the second DP (0: none)')
     parser.add_argument('--u2-offset-nm', type=float, default=5.0)
-    parser.add_argument('--u2-width-nm', type=float, default=50.0)
-    parser.add_argument('--u2-levels', type=int, default=25)
-    parser.add_argument('--u2-bucket-h', type=float, default=0.1)
-    parser.add_argument('--u2-sample-h', type=float, default=3.0)
+    parser.add_argument('--u2-width-nm', type=float, default=40.0)
+    parser.add_argument('--u2-levels', type=int, default=12)
+    parser.add_argument('--u2-bucket-h', type=float, default=0.2)
+    parser.add_argument('--u2-sample-h', type=float, default=6.0)
     args = parser.parse_args(argv)
     perf = load_ship(SHIP)
     if args.sea in ('ushant', 'both'):
