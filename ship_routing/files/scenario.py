@@ -227,50 +227,50 @@ class TrueUniformWaves:
                           None if self.period_s is None else np.full(shape, self.period_s))
 
 
-class TrueUniformCurrent:
+class _TrueUniformVector:
+    """A vector of ``speed_ms`` toward ``toward_deg`` true everywhere on the earth."""
+
+    _sample = CurrentSample
+
+    def __init__(self, chart, speed_ms, toward_deg):
+        self.chart = chart
+        toward = math.radians(toward_deg)
+        self._east = float(speed_ms) * math.sin(toward)
+        self._north = float(speed_ms) * math.cos(toward)
+
+    def sample(self, x, y, t=0.0):
+        """Return the field's sample at chart (x, y): u and v in chart axes, m/s."""
+        x, y = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
+        lat, lon = self.chart.to_geographic(x, y)
+        u, v = self.chart.rotate_to_chart(self._east, self._north, lat, lon)
+        return self._sample(np.broadcast_to(u, x.shape).copy(),
+                            np.broadcast_to(v, x.shape).copy())
+
+
+class TrueUniformCurrent(_TrueUniformVector):
     """A current setting ``set_deg`` true at ``drift_ms`` everywhere on the earth."""
 
     def __init__(self, chart, set_deg, drift_ms):
-        self.chart = chart
         self.set_deg = float(set_deg)
         self.drift_ms = float(drift_ms)
-        toward = math.radians(self.set_deg)
-        self._east = self.drift_ms * math.sin(toward)
-        self._north = self.drift_ms * math.cos(toward)
+        super().__init__(chart, self.drift_ms, self.set_deg)
 
     def __repr__(self):
         return f'TrueUniformCurrent(set_deg={self.set_deg!r}, drift_ms={self.drift_ms!r})'
 
-    def sample(self, x, y, t=0.0):
-        """Return the :class:`~ship_routing.sea.fields.CurrentSample` at chart (x, y)."""
-        x, y = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
-        lat, lon = self.chart.to_geographic(x, y)
-        u, v = self.chart.rotate_to_chart(self._east, self._north, lat, lon)
-        return CurrentSample(np.broadcast_to(u, x.shape).copy(),
-                             np.broadcast_to(v, x.shape).copy())
 
-
-class TrueUniformWind:
+class TrueUniformWind(_TrueUniformVector):
     """A true wind of ``speed_ms`` from ``from_deg`` true everywhere on the earth."""
 
+    _sample = WindSample
+
     def __init__(self, chart, speed_ms, from_deg):
-        self.chart = chart
         self.speed_ms = float(speed_ms)
         self.from_deg = float(from_deg)
-        toward = math.radians(self.from_deg + 180.0)
-        self._east = self.speed_ms * math.sin(toward)
-        self._north = self.speed_ms * math.cos(toward)
+        super().__init__(chart, self.speed_ms, self.from_deg + 180.0)
 
     def __repr__(self):
         return f'TrueUniformWind(speed_ms={self.speed_ms!r}, from_deg={self.from_deg!r})'
-
-    def sample(self, x, y, t=0.0):
-        """Return the :class:`~ship_routing.sea.fields.WindSample` at chart (x, y)."""
-        x, y = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
-        lat, lon = self.chart.to_geographic(x, y)
-        u, v = self.chart.rotate_to_chart(self._east, self._north, lat, lon)
-        return WindSample(np.broadcast_to(u, x.shape).copy(),
-                          np.broadcast_to(v, x.shape).copy())
 
 
 class PlacedPattern:

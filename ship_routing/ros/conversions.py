@@ -717,23 +717,23 @@ def check_wave_values(field, max_hs_m, what='wave_field'):
                     f'at cell {k}')
 
 
-def check_current_values(field, max_speed_ms, what='current_field'):
-    """Raise MessageError if a current is faster than ``max_speed_ms`` (m/s)."""
+def _check_vector_speed(field, max_speed_ms, code, what, name, parameter):
+    """Raise MessageError (``code``) at the first cell faster than ``max_speed_ms`` (m/s)."""
     speed = np.hypot(field.u, field.v).ravel()
     fast = np.flatnonzero(~(speed <= max_speed_ms))
     if fast.size:
         k = int(fast[0])
-        _refuse(ErrorCode.INVALID_CURRENT_FIELD, what,
-                f'current speed {num(speed[k])} m/s exceeds limits.max_current_speed_kn '
+        _refuse(code, what, f'{name} speed {num(speed[k])} m/s exceeds {parameter} '
                 f'({num(max_speed_ms)} m/s) at cell {k}')
+
+
+def check_current_values(field, max_speed_ms, what='current_field'):
+    """Raise MessageError if a current is faster than ``max_speed_ms`` (m/s)."""
+    _check_vector_speed(field, max_speed_ms, ErrorCode.INVALID_CURRENT_FIELD, what, 'current',
+                        'limits.max_current_speed_kn')
 
 
 def check_wind_values(field, max_speed_ms, what='wind_field'):
     """Raise MessageError if a wind is faster than ``max_speed_ms`` (m/s)."""
-    speed = np.hypot(field.u, field.v).ravel()
-    fast = np.flatnonzero(~(speed <= max_speed_ms))
-    if fast.size:
-        k = int(fast[0])
-        _refuse(ErrorCode.INVALID_WIND_FIELD, what,
-                f'wind speed {num(speed[k])} m/s exceeds limits.max_wind_speed_kn '
-                f'({num(max_speed_ms)} m/s) at cell {k}')
+    _check_vector_speed(field, max_speed_ms, ErrorCode.INVALID_WIND_FIELD, what, 'wind',
+                        'limits.max_wind_speed_kn')
