@@ -89,12 +89,16 @@ def main(argv=None, out=None):
             with open(os.devnull, 'w') as sink, contextlib.redirect_stdout(sink):
                 code = cli.main(['plan', path], out=sink)
         warm_ship()
-        # Kernels this short plan does not call: the ufunc of a sea without currents, and a
-        # corridor that turns more than 50 degrees from its chord.
+        # Kernels this short plan does not call: the ufunc of a sea without currents, a
+        # corridor that turns more than 50 degrees from its chord, a frame's nearest samples
+        # of a few points, and Hamilton's synthetic sea (the North Pacific example's).
         from ship_routing.sea import heading
+        from ship_routing.sea.hamilton_sea import HamiltonSea
         from ship_routing.solve import corridor
         heading._still_water_speed()
         corridor._least_far_distance(np.zeros(2), np.zeros((2, 2)), 1.0)
+        corridor._nearest(np.zeros((1, 2)), np.zeros((2, 2)))
+        HamiltonSea(20.0).sample(np.zeros(2), np.zeros(2))
     finally:
         if saved is None:
             os.environ.pop(forecast_cache.ENABLE_ENV, None)

@@ -911,6 +911,19 @@ def test_land_masks_on_strongly_uneven_axes_and_their_first_cell():
     assert first.contains([-0.4, -0.6], 0.5).tolist() == [True, False]
 
 
+def test_segments_hit_of_read_only_points_is_the_same_compiled_kernel():
+    """Read-only end points (a memory-mapped or broadcast array) add no compiled signature."""
+    mask = fields.LandMask([0.0, 1.0, 2.0], [0.0], np.array([[False, True, False]]))
+    ax, bx = np.array([0.2, 1.6]), np.array([1.8, 2.4])
+    assert mask.segments_hit(ax, np.zeros(2), bx, np.zeros(2)).tolist() == [True, False]
+    before = len(fields._segments_hit_kernel.signatures)
+    frozen = [a.copy() for a in (ax, np.zeros(2), bx, np.zeros(2))]
+    for a in frozen:
+        a.flags.writeable = False
+    assert mask.segments_hit(*frozen).tolist() == [True, False]
+    assert len(fields._segments_hit_kernel.signatures) == before
+
+
 def test_segments_touching_a_land_cell_only_at_an_edge_do_not_hit_it():
     """Exact on the cells: a segment from or to a land cell's edge, away from it, misses."""
     land = np.array([[False, True, False]])

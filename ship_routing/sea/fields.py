@@ -955,7 +955,9 @@ class LandMask:
         if not np.isfinite(ax + ay + bx + by).all():
             _coordinates(ax=ax, ay=ay, bx=bx, by=by)        # raises, naming the coordinate
         out = np.zeros(ax.shape, dtype=bool)
-        _segments_hit_kernel(*(np.ascontiguousarray(a).reshape(-1) for a in (ax, ay, bx, by)),
+        # Contiguous and writable: one compiled signature (numba types read-only arrays apart).
+        _segments_hit_kernel(*(np.require(a, requirements='CW').reshape(-1)
+                               for a in (ax, ay, bx, by)),
                              *self._kernel_grid(), out.reshape(-1))
         return out
 

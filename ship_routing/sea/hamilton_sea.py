@@ -201,7 +201,9 @@ class HamiltonSea:
                     raise ValueError(f'{name} must be finite, got {bad!r}')
         shape = x.shape
         hs, dir_x, dir_y = (np.empty(shape) for _ in range(3))
-        _sample_kernel(np.ascontiguousarray(x).reshape(-1), np.ascontiguousarray(y).reshape(-1),
+        # Contiguous and writable: one compiled signature (numba types read-only arrays apart).
+        _sample_kernel(np.require(x, requirements='CW').reshape(-1),
+                       np.require(y, requirements='CW').reshape(-1),
                        self._cos, self._sin, self.hmax_ft, self.w1_nm, self.w2_nm, self.w3_nm,
                        self.decay_x_ft_per_nm, self.decay_y_ft_per_nm, self.transition_nm,
                        hs.reshape(-1), dir_x.reshape(-1), dir_y.reshape(-1))
