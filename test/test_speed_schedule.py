@@ -196,3 +196,33 @@ def test_the_price_of_time_is_found_from_any_guess_in_closed_form(guess):
     np.testing.assert_allclose(got.water_speed_ms, v, rtol=1e-9)
     assert got.price_kg_per_s == pytest.approx(lam, rel=5e-5)
     assert got.fuel_kg_total == pytest.approx(lam / 2.0 * t, rel=1e-8)
+
+
+def test_an_rta_at_the_time_plans_own_arrival_in_a_changing_sea_is_met():
+    """
+    RTA = T0 (the time schedule's arrival) is met; T0 − 1 h is 1 h late; T0 + 1 h is met.
+
+    In a sea of two time slabs the node times are a fixed point resolved to
+    ``TIME_TOL_S``: the fuel schedule's passes land its fastest arrival 0.03 s
+    after the time schedule's own (reported late before issue #20's fix), so
+    lateness within :func:`~ship_routing.solve.speed_schedule.arrival_tolerance_s`
+    is on time, and beyond it is the true amount.
+    """
+    sea = Sea(PowerSetting(_ship(), MCR), currents=_tidal())
+    assert ss.arrival_tolerance_s(sea, 1e5) == ss.TIME_TOL_S
+    assert ss.arrival_tolerance_s(Sea(PowerSetting(_ship(), MCR)), 1e5) == \
+        pytest.approx(ss.ARRIVAL_RTOL * 1e5)
+    fast = ss.schedule(_ship(), sea, XY, objective='time')
+    t0 = fast.travel_time_s
+    on = ss.schedule(_ship(), sea, XY, objective='fuel', required_s=t0)
+    assert on.feasible and on.late_s == 0.0
+    assert abs(on.travel_time_s - t0) <= ss.TIME_TOL_S
+    assert 'earliest arrival' in on.message and 'cannot be met' not in on.message
+    np.testing.assert_allclose(on.water_speed_ms, fast.water_speed_ms, rtol=1e-6)
+    early = ss.schedule(_ship(), sea, XY, objective='fuel', required_s=t0 - 3600.0)
+    assert early.late_s == pytest.approx(3600.0, abs=ss.TIME_TOL_S)
+    assert abs(early.travel_time_s - t0) <= ss.TIME_TOL_S
+    assert abs(early.earliest_s - t0) <= ss.TIME_TOL_S and 'cannot be met' in early.message
+    later = ss.schedule(_ship(), sea, XY, objective='fuel', required_s=t0 + 3600.0)
+    assert later.late_s == 0.0 and later.travel_time_s <= t0 + 3600.0
+    assert later.travel_time_s >= t0 + 3600.0 - 1.0 and later.fuel_kg_total < on.fuel_kg_total

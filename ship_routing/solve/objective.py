@@ -36,7 +36,10 @@ time λ found by bisection to meet the RTA):
    burnt 0.024 % more than this order).
 
 When the RTA cannot be met the fastest route is kept, sailed at the power
-limit, and the route's ``late_s`` and warnings say how late.  With IMO
+limit, and the route's ``late_s`` and warnings say how late; an RTA at the
+earliest arrival, within the schedule's arrival tolerance
+(:func:`ship_routing.solve.speed_schedule.arrival_tolerance_s`), is met by
+that fastest route and schedule.  With IMO
 avoid rules (``safety``) the route's speed model and every leg's speed keep
 out of the circular's regions.
 """
@@ -231,8 +234,9 @@ def plan_voyage(voyage, waves, start_xy, goal_xy, settings, **options):
             from None
     head = 'route: the fastest at %.6g kW' % limit
     best, best_sched, note = fast, first, head
-    if voyage.objective == 'time' or not first.feasible or first.late_s > 0.0:
-        pass
+    if voyage.objective == 'time' or not first.feasible or first.late_s > 0.0 or \
+            math.isinf(first.price_kg_per_s):
+        pass                    # late, infeasible or the fastest schedule: nothing to trade
     elif speed_schedule.time_dependent(sea):
         # In a changing sea the joint route's clock is approximate: both candidates.
         best, best_sched, note = _mean_power(voyage, sea, fast, first, head, waves, start_xy,

@@ -30,7 +30,14 @@ meets the required time, on the early side.  λ = 0 is the least fuel regardless
 time (the ship then arrives early: the RTA does not bind); λ → ∞ is the
 fastest schedule (every leg at its greatest speed).  An RTA earlier than the
 fastest schedule's arrival cannot be met: the fastest schedule is returned,
-and ``late_s`` says by how much.  ``objective='cost'`` prices time at the
+and ``late_s`` says by how much.  The arrival is known to a tolerance
+(:func:`arrival_tolerance_s`): ``ARRIVAL_RTOL`` of the required time in a
+static sea, ``TIME_TOL_S`` in a changing one (the fixed point below resolves
+the node times, the arrival among them, to that); a schedule late by no
+more is on time (``late_s`` 0), so an RTA at the earliest arrival (e.g. the
+time plan's own arrival, whose fixed point took other passes) is met by
+the fastest schedule, and one later than it by more is late by the true
+amount.  ``objective='cost'`` prices time at the
 charter rate in fuel: λ = charter (USD/s) / fuel price (USD/kg).
 
 The exact case (tests): calm water, P ∝ V³, constant SFOC, no current — every
@@ -768,7 +775,8 @@ def schedule(performance, sea, xy, *, objective='fuel', required_s=math.nan,
         if moved <= TIME_TOL_S:
             break
     legs, lam, v, ok, note, hi = result
-    return _result(legs, objective, lam, v, ok, note, required_s, performance, hi)
+    tol_s = arrival_tolerance_s(sea, required_s) if math.isfinite(required_s) else 0.0
+    return _result(legs, objective, lam, v, ok, note, required_s, performance, hi, tol_s)
 
 
 def _adjoint(legs, sea, xy, when, q, wave_period_s, max_power_kw, v, avoidance=None):
@@ -802,6 +810,19 @@ def time_dependent(sea):
     return any(_times(f) is not None for f in fields)
 
 
+def arrival_tolerance_s(sea, required_s):
+    """
+    Return how late (s) a schedule of ``sea`` for ``required_s`` may arrive and be on time.
+
+    ``ARRIVAL_RTOL``·``required_s`` in a static sea (the λ search's own
+    tolerance); ``TIME_TOL_S`` in a changing sea, where the fixed point of
+    the node times determines the arrival no closer than that (module notes).
+    """
+    if time_dependent(sea):
+        return TIME_TOL_S
+    return ARRIVAL_RTOL * float(required_s)
+
+
 def _solve(legs, objective, lam_fixed, required_s, lo, hi, ok, guess=None):
     if objective == 'time':
         return math.inf, hi.copy(), ok, ''
@@ -809,7 +830,7 @@ def _solve(legs, objective, lam_fixed, required_s, lo, hi, ok, guess=None):
     return lam, v, ok, note
 
 
-def _result(legs, objective, lam, v, ok, note, required_s, performance, hi):
+def _result(legs, objective, lam, v, ok, note, required_s, performance, hi, tol_s=0.0):
     _, time, fuel, power = legs.price(v, 0.0)
     earliest = float(legs.price(hi, 0.0)[1].sum())
     feasible = bool(ok.all() and np.all(np.isfinite(time)))
@@ -817,8 +838,13 @@ def _result(legs, objective, lam, v, ok, note, required_s, performance, hi):
     late = math.nan
     message = note
     if math.isfinite(required_s):
-        late = max(0.0, total - required_s) if feasible else math.inf
-        if note == 'late' or late > 0.0:
+        over = total - required_s
+        late = (over if over > tol_s else 0.0) if feasible else math.inf
+        if late == 0.0 and note == 'late':
+            message = (f'the required arrival is the earliest arrival, within {tol_s:.3g} s: '
+                       f'the fastest schedule at max_power_kw {legs.max_power_kw:.6g}, '
+                       f'{over:+.3g} s on it')
+        elif late > 0.0:
             message = (f'the required arrival cannot be met: the earliest arrival is '
                        f'{earliest / 3600.0:.2f} h after departure, {late / 3600.0:.2f} h late'
                        f' (the fastest schedule at max_power_kw {legs.max_power_kw:.6g})')
