@@ -392,7 +392,11 @@ class _Legs:
         with np.errstate(invalid='ignore'):
             mean_p = np.where(np.isfinite(time), (p * np.where(bad, 0.0, dt)).sum(axis=1) / time,
                               np.nan)
-        return fuel + lam * time, time, fuel, mean_p
+        with np.errstate(invalid='ignore'):
+            # A leg not sailable (time ∞) at λ = 0 prices 0·∞ = NaN: the grid takes it as ∞
+            # and find_minimum never accepts it (no warning for an expected case).
+            j = fuel + lam * time
+        return j, time, fuel, mean_p
 
     def speed_range(self):
         """Return (lo, hi) per leg: the water speeds with a positive G at power ≤ the limit."""
