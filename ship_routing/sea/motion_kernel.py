@@ -268,6 +268,9 @@ class PointPrices:
                           float(sea.min_speed_ms), int(limits[0]), float(limits[1]),
                           float(limits[2]))
         self.before = before
+        flat = [_frozen_view(a.reshape(-1)) for a in (self.x, self.y, self.track)]
+        self._flat = flat
+        self._cache = _SplineCache(flat[0], flat[1], pack)
 
     def __call__(self, rows, times):
         """
@@ -278,19 +281,29 @@ class PointPrices:
         """
         if self.before is not None:
             self.before()
-        x, y, track = (self.x, self.y, self.track) if rows is None else \
-            (self.x[rows], self.y[rows], self.track[rows])
-        shape = x.shape
-        n = x.size
+        per_row = self.shape[-1] if len(self.shape) > 1 else 1
+        if rows is None:
+            asked = np.arange(self.x.size, dtype=np.int64)
+            shape = self.shape
+        else:
+            rows = np.asarray(rows, dtype=np.int64)
+            asked = (rows[:, None] * per_row + np.arange(per_row)).reshape(-1) \
+                if len(self.shape) > 1 else rows.reshape(-1)
+            shape = rows.shape + self.shape[1:]
+        n = asked.size
+        times = np.asarray(times, dtype=float)
+        if times.size != n:
+            return None
         pack = self.pack
         ground, heading, water, scale = (np.empty(n) for _ in range(4))
         feasible = np.empty(n, dtype=bool)
-        flat = [_frozen_view(a.reshape(-1)) for a in (x, y, track, times)]
-        if flat[3].size != n:
-            return None
-        if not _made_good_kernel(*flat, pack.waves, pack.has_currents, pack.currents,
-                                 pack.has_scale, pack.scale, pack.land, *self.ship_args,
-                                 ground, heading, water, feasible, scale):
+        c = self._cache
+        if not _made_good_cached_kernel(
+                asked, *self._flat, _frozen_view(times.reshape(-1)), pack.waves,
+                pack.has_currents, pack.currents, pack.has_scale, pack.scale, pack.land,
+                *self.ship_args, c.slot, c.wave_k, c.wave_sums, c.wave_bad, c.current_k,
+                c.current_sums, c.current_bad, c.place, c.place_scale, ground, heading, water,
+                feasible, scale):
             return None
         speed = ground * scale if pack.has_scale else ground
         ok = feasible & np.isfinite(speed) & (speed > 0.0)
@@ -298,6 +311,71 @@ class PointPrices:
             return (1.0 / speed).reshape(shape), ok.reshape(shape)
         return np.where(ok, 1.0 / np.where(ok, speed, 1.0), np.inf).reshape(shape), \
             ok.reshape(shape)
+
+
+class _SplineCache:
+    """
+    Per distinct position of a :class:`PointPrices`: the fields' spatial spline sums, by slab.
+
+    A point asked again at another time (the next fixed-point pass of the
+    implicit leg times, or the time stencil's rows at the centre's places)
+    has the same cell, weights and per-slab sums ``Σ_b wy_b Σ_a wx_a c_ab``
+    as before: only the blend in time, the heading and ``G`` are new.  The
+    sums are kept for the slab pair last asked (``*_k``, −1 none) and the
+    NaN rule's cell bits with them; the land and chart-scale look-ups per
+    place (``place``: 0 not yet, 1 water, 2 land; ``place_scale``: k and
+    inside as 1 or 0, NaN not yet).  Slot ``slots`` (the last) is scratch, for a non-finite point.
+    """
+
+    def __init__(self, x, y, pack):
+        self.slot, slots = _slots(x, y)
+        wave_values = pack.waves[5].shape[0]
+        current_values = pack.currents[5].shape[0] if pack.has_currents else 1
+        self.wave_k = np.full(slots + 1, -1, dtype=np.int64)
+        self.wave_sums = np.empty((slots + 1, wave_values, 2))
+        self.wave_bad = np.zeros((slots + 1, 2), dtype=bool)
+        self.current_k = np.full(slots + 1, -1, dtype=np.int64)
+        self.current_sums = np.empty((slots + 1, current_values, 2))
+        self.current_bad = np.zeros((slots + 1, 2), dtype=bool)
+        self.place = np.zeros(slots + 1, dtype=np.int8)
+        self.place_scale = np.full((slots + 1, 2), np.nan)
+
+
+@numba.njit(cache=True)
+def _slots_kernel(xb, yb, slot):
+    """Fill ``slot`` with one index per distinct (x, y) bit pattern; return their count."""
+    n = xb.size
+    size = 1
+    while size < 2 * n:
+        size *= 2
+    table = np.full(size, -1, dtype=np.int64)
+    first = np.empty(n, dtype=np.int64)
+    count = 0
+    for p in range(n):
+        h = (xb[p] * np.int64(-7046029254386353131)) ^ (yb[p] * np.int64(-4658895280553007687))
+        h ^= h >> np.int64(29)
+        k = h & (size - 1)
+        while True:
+            q = table[k]
+            if q < 0:
+                table[k] = p
+                first[count] = p
+                slot[p] = count
+                count += 1
+                break
+            if xb[q] == xb[p] and yb[q] == yb[p]:
+                slot[p] = slot[q]
+                break
+            k = (k + 1) & (size - 1)
+    return count
+
+
+def _slots(x, y):
+    """Return ``(slot, count)``: each point's index among the distinct positions (bit for bit)."""
+    slot = np.empty(x.size, dtype=np.int64)
+    count = _slots_kernel(np.ascontiguousarray(x).view(np.int64),
+                          np.ascontiguousarray(y).view(np.int64), slot)
+    return slot, count
 
 
 def point_prices(sea, x, y, track, limits, before=None):
@@ -547,6 +625,198 @@ def _made_good_kernel(x, y, track, t, waves, has_currents, currents, has_scale, 
         if has_scale:
             k, inside = _scale_at(kx, ky, kval, xp, yp)
             ok = ok and inside
+        ground[p] = g if ok else 0.0
+        heading[p] = alpha if ok else raw
+        water[p] = w
+        feasible[p] = ok
+        scale[p] = k
+    return True
+
+
+@numba.njit(cache=True)
+def _slab_sums(x, y, xa, x_inv, ya, y_inv, coef, nv, k, slabs, nan_mask, sums, bad, q):
+    """
+    Store at slot ``q`` the spatial sums of :func:`fields._cubic_point` at slabs ``k … k+slabs−1``.
+
+    ``sums[q, v, s]`` is that function's ``acc`` of value v at slab k + s (the
+    same products summed in the same order), ``bad[q, s]`` its NaN rule's
+    cell test there; (x, y) inside the grid's box.
+    """
+    i, fx = fields._find(xa, x_inv, min(max(x, xa[0]), xa[-1]))
+    j, fy = fields._find(ya, y_inv, min(max(y, ya[0]), ya[-1]))
+    wx = fields._weights(fx, False)
+    wy = fields._weights(fy, False)
+    for v in range(nv):
+        for s in range(slabs):
+            acc = 0.0
+            for b in range(4):
+                acc += wy[b] * (wx[0] * coef[v, k + s, j + b, i]
+                                + wx[1] * coef[v, k + s, j + b, i + 1]
+                                + wx[2] * coef[v, k + s, j + b, i + 2]
+                                + wx[3] * coef[v, k + s, j + b, i + 3])
+            sums[q, v, s] = acc
+    if nan_mask.size > 0:
+        for s in range(slabs):
+            bad[q, s] = (nan_mask[k + s, j, i] and fx < 1.0 and fy < 1.0) or \
+                (nan_mask[k + s, j, i + 1] and fx > 0.0 and fy < 1.0) or \
+                (nan_mask[k + s, j + 1, i] and fx < 1.0 and fy > 0.0) or \
+                (nan_mask[k + s, j + 1, i + 1] and fx > 0.0 and fy > 0.0)
+
+
+@numba.njit(cache=True)
+def _cached_point(x, y, t, xa, x_inv, ya, y_inv, ta, coef, nv, nan_mask, wave, undefined,
+                  out, slab_k, sums, bad, q):
+    """
+    Write :func:`fields._cubic_point`'s values at (x, y, t) into ``out[:nv, 0]`` (times held).
+
+    The same numbers, with the spatial sums of slot ``q`` taken from the
+    cache (``slab_k``, ``sums``, ``bad``) when its slab pair is the one at t,
+    else computed there and kept; False (``out`` untouched) outside the box.
+    """
+    x_tol = fields._EDGE_TOL * (xa[-1] - xa[0])
+    y_tol = fields._EDGE_TOL * (ya[-1] - ya[0])
+    nt = ta.size
+    if not (x >= xa[0] - x_tol and x <= xa[-1] + x_tol
+            and y >= ya[0] - y_tol and y <= ya[-1] + y_tol and math.isfinite(t)):
+        return False
+    k, ft = 0, 0.0
+    if nt > 1:
+        k, ft = fields._find(ta, 0.0, min(max(t, ta[0]), ta[-1]))
+    if slab_k[q] != k:
+        _slab_sums(x, y, xa, x_inv, ya, y_inv, coef, nv, k, 2 if nt > 1 else 1, nan_mask,
+                   sums, bad, q)
+        slab_k[q] = k
+    for v in range(nv):
+        total = 0.0
+        for s in range(2):
+            wt = 1.0 - ft if s == 0 else ft
+            if wt == 0.0:
+                continue
+            total += wt * sums[q, v, s]
+        out[v, 0] = total
+    if nan_mask.size > 0:
+        hit = False
+        for s in range(2):
+            if (1.0 - ft if s == 0 else ft) == 0.0:
+                continue
+            hit = hit or bad[q, s]
+        if hit:
+            out[0, 0] = np.nan
+    if wave:
+        if out[0, 0] < 0.0:
+            out[0, 0] = 0.0
+        norm = math.hypot(out[1, 0], out[2, 0])
+        if norm >= undefined:
+            out[1, 0] /= norm
+            out[2, 0] /= norm
+        else:
+            out[1, 0] = 0.0
+            out[2, 0] = 0.0
+    return True
+
+
+@numba.njit(cache=True)
+def _made_good_cached_kernel(asked, x_all, y_all, track_all, t, waves, has_currents, currents,
+                             has_scale, scale_grid, land, c0, c1, c2, min_speed, max_steps,
+                             heading_tol, residual_tol, slot, wave_k, wave_sums, wave_bad,
+                             current_k, current_sums, current_bad, place, place_scale,
+                             ground, heading, water, feasible, scale):
+    """
+    :func:`_made_good_kernel` at the points ``asked`` of fixed arrays, with a :class:`_SplineCache`.
+
+    The same steps in the same order, point by point (so the same bits):
+    only the fields' spatial sums, the land look-up and the chart scale of a
+    place are taken from the cache when the place was asked before (at the
+    same slab pair).  Outputs per asked point; False if a point needs the
+    bisection.
+    """
+    wx, wxi, wy, wyi, wt, wcoef, wnan = waves
+    cx, cxi, cy, cyi, ct, ccoef, cnan = currents
+    kx, ky, kval = scale_grid
+    buf = np.empty((3, 1))
+    scratch = wave_k.size - 1
+    last, cos_t, sin_t = np.nan, 1.0, 0.0
+    for p in range(asked.size):
+        a = asked[p]
+        raw = track_all[a]
+        ok = math.isfinite(raw)
+        trk = raw if ok else 0.0
+        if trk != last:                     # (a leg's points share its course)
+            last, cos_t, sin_t = trk, math.cos(trk), math.sin(trk)
+        xp, yp, tp = x_all[a], y_all[a], t[p]
+        q = slot[a]
+        if not math.isfinite(xp + yp + tp):
+            ok = False
+            xp, yp, tp = 0.0, 0.0, 0.0
+            q = scratch                     # (sampled at the origin: not the place's sums)
+            wave_k[q] = current_k[q] = -1
+            place[q] = 0
+            place_scale[q, 1] = np.nan
+        c_par = c_perp = 0.0
+        if has_currents:
+            u = v = 0.0
+            if _cached_point(xp, yp, tp, cx, cxi, cy, cyi, ct, ccoef, 2, cnan, False,
+                             fields.UNDEFINED_DIRECTION, buf, current_k, current_sums,
+                             current_bad, q):
+                u, v = buf[0, 0], buf[1, 0]
+            else:
+                ok = False
+            c_par = u * cos_t + v * sin_t
+            c_perp = -u * sin_t + v * cos_t
+            if not (math.isfinite(c_par) and math.isfinite(c_perp)):
+                ok = False
+                c_par = c_perp = 0.0
+        hs = dx = dy = 0.0
+        if _cached_point(xp, yp, tp, wx, wxi, wy, wyi, wt, wcoef, 3, wnan, True,
+                         fields.UNDEFINED_DIRECTION, buf, wave_k, wave_sums, wave_bad, q):
+            hs, dx, dy = buf[0, 0], buf[1, 0], buf[2, 0]
+            if not (math.isfinite(hs) and math.isfinite(dx) and math.isfinite(dy)):
+                ok = False                  # no data (the bilinear NaN rule)
+                hs = dx = dy = 0.0
+        else:
+            ok = False                      # outside the waves' box
+        squared = dx * dx + dy * dy
+        defined = squared >= DEFINED_SQUARED or math.hypot(dx, dy) >= fields.UNDEFINED_DIRECTION
+        if ok and land[1].size > 1:
+            if place[q] == 0:
+                place[q] = 2 if _on_land(land, xp, yp) else 1
+            if place[q] == 2:
+                ok = False
+        h_ft = hs / FT_M
+        if has_currents:
+            from_angle = math.atan2(-dy, -dx)
+            speed = heading_kernel._speed(c0, c1, c2, KN_MS, h_ft,
+                                          from_angle - trk if defined else 0.0)
+            alpha = trk
+            if ok and c_perp != 0.0:
+                status, alpha, v_alpha = heading_kernel.newton_point(
+                    h_ft, from_angle, defined, trk, c_perp, c0, c1, c2, KN_MS, max_steps,
+                    heading_tol, residual_tol)
+                if status != heading_kernel.SETTLED:
+                    return False
+                speed = v_alpha
+            g = speed * math.cos(alpha - trk) + c_par
+            ok = ok and g > 0.0 and speed > min_speed and abs(c_perp) < speed
+            w = speed if math.isfinite(speed) else 0.0
+        else:
+            cos_rel = 1.0
+            if defined:
+                inv = -1.0 / math.sqrt(squared)
+                cos_rel = (dx * inv) * cos_t + (dy * inv) * sin_t
+            speed = (c0 - (c1 + c2 * cos_rel) * h_ft) * KN_MS
+            if not math.isfinite(speed):
+                speed = 0.0
+            alpha = trk
+            g = speed
+            ok = ok and g > 0.0 and speed > min_speed
+            w = speed
+        k = 1.0
+        if has_scale:
+            if place_scale[q, 1] != place_scale[q, 1]:      # (NaN: not looked up yet)
+                k, inside = _scale_at(kx, ky, kval, xp, yp)
+                place_scale[q, 0], place_scale[q, 1] = k, 1.0 if inside else 0.0
+            k = place_scale[q, 0]
+            ok = ok and place_scale[q, 1] == 1.0
         ground[p] = g if ok else 0.0
         heading[p] = alpha if ok else raw
         water[p] = w
