@@ -331,3 +331,50 @@ def test_point_prices_of_a_cancellable_sea_ask_cancel_first():
     stop['now'] = True
     with pytest.raises(planner.PlanCancelled):
         prices(None, np.zeros((2, 3)))
+
+
+def _uncached_prices(sea, xx, yy, yaw, rows, tt):
+    """Return made_good + psi_from of the rows ``rows`` (all: None) at ``tt``: the old answer."""
+    from ship_routing.solve import track as trk
+    pick = (lambda a: a) if rows is None else (lambda a: a[rows])
+    return trk.psi_from(sea.made_good(pick(xx), pick(yy), pick(yaw), tt),
+                        pick(xx).shape)
+
+
+@pytest.mark.parametrize('with_currents', [True, False])
+def test_point_prices_asked_again_at_other_times_keep_the_answers(with_currents):
+    """The cached spline sums: pass after pass, places repeated, slabs crossed, same bits."""
+    waves, currents, land, scale = _forecast()
+    sea = Sea(SHIP, waves=waves, currents=currents if with_currents else None, land=land,
+              min_speed_ms=1.0, chart_scale=scale)
+    x, y, track, t = _points(seed=3)
+    xx, yy = (a[:1200].reshape(400, 3) for a in (x, y))
+    xx[200:], yy[200:] = xx[:200], yy[:200]            # every place asked twice a call
+    yaw = np.nan_to_num(track[:1200:3, None])
+    yaw[300:] = yaw[100:200] + 0.5                      # some along another track there
+    prices = sea.point_prices(xx, yy, yaw)
+    base = np.nan_to_num(t[:1200].reshape(400, 3), posinf=5e3)
+    base[7, 1] = np.inf                                 # a non-finite time stays one
+    # Times settling as a fixed point does (tiny moves), then jumps across the slabs
+    # (0, 1, 2, 4 h) and back, outside the forecast, and rows at a time.
+    for shift, rows in ((0.0, None), (1e-9, None), (3e-7, np.arange(0, 400, 3)),
+                        (1800.0, None), (3600.0, None), (-3600.0, np.array([7, 250])),
+                        (0.0, None), (9000.0, None), (-50000.0, None), (1e-3, None)):
+        tt = base + shift if rows is None else base[rows] + shift
+        want_psi, want_ok = _uncached_prices(sea, xx, yy, yaw, rows, tt)
+        got_psi, got_ok = prices(rows, tt)
+        assert np.array_equal(got_ok, want_ok)
+        assert np.array_equal(got_psi, want_psi)
+    ok = prices(None, base)[1]
+    assert 0.3 < ok.mean() < 0.95
+    assert prices._cache.wave_k.size - 1 == 600         # the repeated places share a slot
+
+
+def test_spline_cache_slots_tell_places_apart_bit_for_bit():
+    """One slot per distinct (x, y) bit pattern: -0.0 and 0.0, NaN and a repeated place."""
+    x = np.array([0.0, -0.0, 1.0, 0.0, np.nan, np.nan, 1.0, 5e-324])
+    y = np.array([2.0, 2.0, 2.0, 2.0, 3.0, 3.0, 2.0, 2.0])
+    slot, count = motion_kernel._slots(x, y)
+    assert count == 5
+    assert slot[0] == slot[3] and slot[2] == slot[6] and slot[4] == slot[5]
+    assert len({slot[0], slot[1], slot[2], slot[4], slot[7]}) == 5

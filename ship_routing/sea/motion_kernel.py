@@ -722,7 +722,7 @@ def _made_good_cached_kernel(asked, x_all, y_all, track_all, t, waves, has_curre
                              current_k, current_sums, current_bad, place, place_scale,
                              ground, heading, water, feasible, scale):
     """
-    :func:`_made_good_kernel` at the points ``asked`` of fixed arrays, with a :class:`_SplineCache`.
+    :func:`_made_good_kernel` at the points ``asked`` of fixed arrays, with a spline cache.
 
     The same steps in the same order, point by point (so the same bits):
     only the fields' spatial sums, the land look-up and the chart scale of a
@@ -898,11 +898,11 @@ def _has_data(xa, ya, ta, nan, x, y, t):
         k, ft = _cell(ta, t)
     for s in range(2):
         wt = 1.0 - ft if s == 0 else ft
-        m = nan[k + s] if ta.size > 1 else nan[0]
-        if wt != 0.0 and (((1.0 - fx) * (1.0 - fy) != 0.0 and m[iy, ix])
-                          or (fx * (1.0 - fy) != 0.0 and m[iy, ix + 1])
-                          or ((1.0 - fx) * fy != 0.0 and m[iy + 1, ix])
-                          or (fx * fy != 0.0 and m[iy + 1, ix + 1])):
+        m = k + s if ta.size > 1 else 0     # (the slab by index: no view per point)
+        if wt != 0.0 and (((1.0 - fx) * (1.0 - fy) != 0.0 and nan[m, iy, ix])
+                          or (fx * (1.0 - fy) != 0.0 and nan[m, iy, ix + 1])
+                          or ((1.0 - fx) * fy != 0.0 and nan[m, iy + 1, ix])
+                          or (fx * fy != 0.0 and nan[m, iy + 1, ix + 1])):
             return False
     return True
 
