@@ -283,34 +283,26 @@ class PointPrices:
             self.before()
         per_row = self.shape[-1] if len(self.shape) > 1 else 1
         if rows is None:
-            asked = np.arange(self.x.size, dtype=np.int64)
+            rows = np.arange(self.x.size // per_row, dtype=np.int64)
             shape = self.shape
         else:
-            rows = np.asarray(rows, dtype=np.int64)
-            asked = (rows[:, None] * per_row + np.arange(per_row)).reshape(-1) \
-                if len(self.shape) > 1 else rows.reshape(-1)
+            rows = np.asarray(rows, dtype=np.int64).reshape(-1)
             shape = rows.shape + self.shape[1:]
-        n = asked.size
+        n = rows.size * per_row
         times = np.asarray(times, dtype=float)
         if times.size != n:
             return None
         pack = self.pack
-        ground, heading, water, scale = (np.empty(n) for _ in range(4))
-        feasible = np.empty(n, dtype=bool)
+        psi = np.empty(n)
+        ok = np.empty(n, dtype=bool)
         c = self._cache
         if not _made_good_cached_kernel(
-                asked, *self._flat, _frozen_view(times.reshape(-1)), pack.waves,
+                rows, per_row, *self._flat, _frozen_view(times.reshape(-1)), pack.waves,
                 pack.has_currents, pack.currents, pack.has_scale, pack.scale, pack.land,
                 *self.ship_args, c.slot, c.wave_k, c.wave_sums, c.wave_bad, c.current_k,
-                c.current_sums, c.current_bad, c.place, c.place_scale, ground, heading, water,
-                feasible, scale):
+                c.current_sums, c.current_bad, c.place, c.place_scale, psi, ok):
             return None
-        speed = ground * scale if pack.has_scale else ground
-        ok = feasible & np.isfinite(speed) & (speed > 0.0)
-        if ok.all():
-            return (1.0 / speed).reshape(shape), ok.reshape(shape)
-        return np.where(ok, 1.0 / np.where(ok, speed, 1.0), np.inf).reshape(shape), \
-            ok.reshape(shape)
+        return psi.reshape(shape), ok.reshape(shape)
 
 
 class _SplineCache:
@@ -716,18 +708,22 @@ def _cached_point(x, y, t, xa, x_inv, ya, y_inv, ta, coef, nv, nan_mask, wave, u
 
 
 @numba.njit(cache=True)
-def _made_good_cached_kernel(asked, x_all, y_all, track_all, t, waves, has_currents, currents,
-                             has_scale, scale_grid, land, c0, c1, c2, min_speed, max_steps,
-                             heading_tol, residual_tol, slot, wave_k, wave_sums, wave_bad,
-                             current_k, current_sums, current_bad, place, place_scale,
-                             ground, heading, water, feasible, scale):
+def _made_good_cached_kernel(rows, per_row, x_all, y_all, track_all, t, waves, has_currents,
+                             currents, has_scale, scale_grid, land, c0, c1, c2, min_speed,
+                             max_steps, heading_tol, residual_tol, slot, wave_k, wave_sums,
+                             wave_bad, current_k, current_sums, current_bad, place, place_scale,
+                             psi, good):
     """
-    :func:`_made_good_kernel` at the points ``asked`` of fixed arrays, with a spline cache.
+    :class:`PointPrices`' ψ and mask at the points of ``rows``, with a spline cache.
 
-    The same steps in the same order, point by point (so the same bits):
-    only the fields' spatial sums, the land look-up and the chart scale of a
-    place are taken from the cache when the place was asked before (at the
-    same slab pair).  Outputs per asked point; False if a point needs the
+    :func:`_made_good_kernel`'s steps in the same order, point by point (so
+    the same bits), then :class:`PointPrices`' ``k·G`` (``G`` 0 where not
+    feasible), mask (feasible, finite and positive) and ``1/(k·G)`` (+inf
+    where masked): only the fields' spatial sums, the land look-up and the
+    chart scale of a place are taken from the cache when the place was
+    asked before (at the same slab pair).  Row r's points are
+    ``rows[r]·per_row … + per_row − 1`` of the fixed arrays; outputs per
+    asked point, times ``t`` per asked point; False if a point needs the
     bisection.
     """
     wx, wxi, wy, wyi, wt, wcoef, wnan = waves
@@ -736,8 +732,8 @@ def _made_good_cached_kernel(asked, x_all, y_all, track_all, t, waves, has_curre
     buf = np.empty((3, 1))
     scratch = wave_k.size - 1
     last, cos_t, sin_t = np.nan, 1.0, 0.0
-    for p in range(asked.size):
-        a = asked[p]
+    for p in range(rows.size * per_row):
+        a = rows[p // per_row] * per_row + p % per_row
         raw = track_all[a]
         ok = math.isfinite(raw)
         trk = raw if ok else 0.0
@@ -797,7 +793,6 @@ def _made_good_cached_kernel(asked, x_all, y_all, track_all, t, waves, has_curre
                 speed = v_alpha
             g = speed * math.cos(alpha - trk) + c_par
             ok = ok and g > 0.0 and speed > min_speed and abs(c_perp) < speed
-            w = speed if math.isfinite(speed) else 0.0
         else:
             cos_rel = 1.0
             if defined:
@@ -806,10 +801,8 @@ def _made_good_cached_kernel(asked, x_all, y_all, track_all, t, waves, has_curre
             speed = (c0 - (c1 + c2 * cos_rel) * h_ft) * KN_MS
             if not math.isfinite(speed):
                 speed = 0.0
-            alpha = trk
             g = speed
             ok = ok and g > 0.0 and speed > min_speed
-            w = speed
         k = 1.0
         if has_scale:
             if place_scale[q, 1] != place_scale[q, 1]:      # (NaN: not looked up yet)
@@ -817,11 +810,9 @@ def _made_good_cached_kernel(asked, x_all, y_all, track_all, t, waves, has_curre
                 place_scale[q, 0], place_scale[q, 1] = k, 1.0 if inside else 0.0
             k = place_scale[q, 0]
             ok = ok and place_scale[q, 1] == 1.0
-        ground[p] = g if ok else 0.0
-        heading[p] = alpha if ok else raw
-        water[p] = w
-        feasible[p] = ok
-        scale[p] = k
+        speed = (g if ok else 0.0) * k if has_scale else (g if ok else 0.0)
+        good[p] = ok and math.isfinite(speed) and speed > 0.0
+        psi[p] = 1.0 / speed if good[p] else np.inf
     return True
 
 
