@@ -378,3 +378,40 @@ def test_spline_cache_slots_tell_places_apart_bit_for_bit():
     assert count == 5
     assert slot[0] == slot[3] and slot[2] == slot[6] and slot[4] == slot[5]
     assert len({slot[0], slot[1], slot[2], slot[4], slot[7]}) == 5
+
+
+def test_segments_on_land_in_one_pass_are_every_parts_answer():
+    """Sea.segments_on_land: the union of the parts' exact segments_hit (uneven axes too)."""
+    waves, currents, land, scale = _forecast()
+    sea = Sea(SHIP, waves=waves, currents=currents, land=land, chart_scale=scale)
+    rng = np.random.default_rng(5)
+    ax = rng.uniform(-20e3, 220e3, 4000)
+    ay = rng.uniform(-60e3, 60e3, 4000)
+    bx = ax + rng.normal(0.0, 30e3, 4000)
+    by = ay + rng.normal(0.0, 30e3, 4000)
+    bx[:50], by[:50] = ax[:50], ay[:50]                  # points
+    by[50:100] = ay[50:100]                              # along a row of cells
+    ax[100:110] = land.masks[1].x[10]                    # on a cell centre's line
+    bx[100:110] = ax[100:110]
+    got = sea.segments_on_land(ax, ay, bx, by)
+    want = land.segments_hit(ax, ay, bx, by)
+    assert np.array_equal(got, want)
+    assert 0.05 < want.mean() < 0.95
+    # Cutting a land cell's corner counts (part a's cells 2-3 x 5-8: x 25-40 km, y -40..-35 km).
+    corner = sea.segments_on_land(np.array([22e3]), np.array([-37e3]), np.array([28e3]),
+                                  np.array([-31e3]))
+    assert corner.tolist() == [True]
+    assert sea.segments_on_land(np.array([np.nan]), np.zeros(1), np.zeros(1),
+                                np.zeros(1)) is None
+    assert Sea(SHIP, waves=waves).segments_on_land(ax, ay, bx, by) is None
+
+
+def test_segments_on_land_in_one_pass_are_the_planners_check():
+    """legs.segments_on_land asks the compiled pass where the sea has one, as before else."""
+    from ship_routing.solve import legs
+    waves, currents, land, scale = _forecast()
+    sea = Sea(SHIP, waves=waves, currents=currents, land=land, chart_scale=scale)
+    ax, ay = np.array([0.0, 22e3, 150e3]), np.array([0.0, -37e3, -20e3])
+    bx, by = np.array([10e3, 28e3, 160e3]), np.array([0.0, -31e3, -20e3])
+    assert legs.segments_on_land(sea, ax, ay, bx, by).tolist() == \
+        land.segments_hit(ax, ay, bx, by).tolist() == [False, True, False]

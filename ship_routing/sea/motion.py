@@ -214,6 +214,16 @@ class Sea:
         """Return the fields with more than one forecast time (a ``t`` axis)."""
         return [f for f in self._fields() if _times(f) is not None]
 
+    def segments_on_land(self, ax, ay, bx, by):
+        """
+        Return per segment A→B whether it crosses a land cell (exact), or None.
+
+        The land masks of a forecast's sea (:func:`.motion_kernel.packed`) are
+        asked in one compiled pass, with the answer of ``self.land.segments_hit``;
+        None for any other sea or land (ask ``self.land.segments_hit`` then).
+        """
+        return motion_kernel.segments_on_land(self, ax, ay, bx, by)
+
     def navigable(self, x, y, t=0.0):
         """
         Return a boolean mask (the broadcast shape of x, y, t): may a ship be here at all.

@@ -415,6 +415,39 @@ def navigable(sea, x, y, t):
     return out.reshape(shape)
 
 
+def segments_on_land(sea, ax, ay, bx, by):
+    """
+    Return per segment whether it crosses a land cell of any of the sea's land parts, or None.
+
+    :meth:`LandMask.segments_hit <ship_routing.sea.fields.LandMask.segments_hit>` of every
+    part (a :class:`~ship_routing.sea.hazards.HazardMask`'s union) in one compiled pass
+    over the packed parts: the same cuts and look-ups per part, so the same answer.  None
+    when the sea is not the kernels' kind, it has no land, or a coordinate is not finite
+    (the mask's own call names it).
+    """
+    pack = packed(sea)
+    if pack is None or pack.land[1].size < 2:
+        return None
+    ax, ay, bx, by = np.broadcast_arrays(*(np.atleast_1d(np.asarray(a, dtype=float))
+                                           for a in (ax, ay, bx, by)))
+    if not np.isfinite(ax + ay + bx + by).all():
+        return None
+    out = np.zeros(ax.shape, dtype=bool)
+    _segments_hit_parts(*(_flat(a, ax.shape) for a in (ax, ay, bx, by)), pack.land,
+                        out.reshape(-1))
+    return out
+
+
+@numba.njit(cache=True)
+def _segments_hit_parts(ax, ay, bx, by, land, out):
+    """Fill ``out`` (False on entry): :func:`fields._segments_hit_kernel` of every part."""
+    cells, cell_off, nx, ny, x_edges, x_off, y_edges, y_off, x_step, y_step = land
+    for m in range(nx.size):
+        part = cells[cell_off[m]:cell_off[m + 1]].reshape((ny[m], nx[m]))
+        fields._segments_hit_kernel(ax, ay, bx, by, part, x_edges[x_off[m]:x_off[m + 1]],
+                                    y_edges[y_off[m]:y_off[m + 1]], x_step[m], y_step[m], out)
+
+
 def chart_scale(sea, x, y):
     """
     Return ``(k, inside)`` of ``sea.chart_scale`` at the positions (one compiled pass), or None.

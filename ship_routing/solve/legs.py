@@ -148,6 +148,11 @@ def segments_on_land(sea, ax, ay, bx, by):
     then judged by the dense samples alone).
     """
     m = np.broadcast(*(np.atleast_1d(a) for a in (ax, ay, bx, by))).size
+    # A forecast's sea: every land part in one compiled pass (the same answer).
+    packed = getattr(sea, 'segments_on_land', None)
+    found = packed(ax, ay, bx, by) if callable(packed) else None
+    if found is not None:
+        return np.broadcast_to(found.reshape(-1), (m,))
     hit = getattr(getattr(sea, 'land', None), 'segments_hit', None)
     if hit is None:
         return np.zeros(m, dtype=bool)
