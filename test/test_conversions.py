@@ -184,6 +184,51 @@ def test_signalling_nans_are_read_as_nan_without_a_floating_point_warning(bigend
             cv.cloud_to_wave_field(msg, 'map')
 
 
+def test_a_decoded_wave_field_holds_one_float64_copy_of_its_own_and_the_message_may_go():
+    """
+    Every value is the message's float32 exactly, and no array is a view of the message.
+
+    After release_data (the node empties its subscription's message) the field is
+    unchanged.  Cells without hs (slab 2) take direction (1, 0) and a non-finite period 0; a dry
+    cell's finite period is kept.
+    """
+    field = make_wave_field(nt=3, tp=True)
+    hs, tp = np.array(field.hs), np.array(field.tp)
+    hs[2, 1, 1:3] = np.nan
+    tp[2, 1, 1] = np.nan
+    msg = cv.pack_cloud(field.x, field.y, field.t, {'hs': hs, 'wave_dir_x': field.dir_x,
+                                                    'wave_dir_y': field.dir_y, 'tp': tp},
+                        'map', 0)
+    back, _ = cv.cloud_to_wave_field(msg, 'map')
+    want_dx, want_dy, want_tp = np.array(field.dir_x), np.array(field.dir_y), f32(tp)
+    want_dx[2, 1, 1:3], want_dy[2, 1, 1:3], want_tp[2, 1, 1] = 1.0, 0.0, 0.0
+    data = np.frombuffer(msg.data, dtype=np.uint8)
+    for name, want in (('hs', f32(hs)), ('dir_x', want_dx), ('dir_y', want_dy),
+                       ('tp', want_tp)):
+        got = getattr(back, name)
+        assert got.dtype == np.float64 and not got.flags.writeable
+        assert not np.shares_memory(got, data), name
+        np.testing.assert_array_equal(got, want)
+    assert back.tp[2, 1, 2] == want_tp[2, 1, 2] > 0.0             # a dry cell's own period
+    kept = {name: np.array(getattr(back, name)) for name in ('hs', 'dir_x', 'dir_y', 'tp')}
+    del data
+    cv.release_data(msg)
+    assert len(msg.data) == 0
+    for name, values in kept.items():
+        np.testing.assert_array_equal(getattr(back, name), values)
+
+
+def test_a_bad_direction_in_a_later_slab_is_refused_with_its_own_index():
+    field = make_wave_field(nt=3, tp=False)
+    dx, dy = np.array(field.dir_x), np.array(field.dir_y)
+    dx[2, 3, 4], dy[2, 3, 4] = 3.0, 0.0
+    dx[0, 0, 0], dy[0, 0, 0] = 0.0, 0.0        # (0, 0): refused only where hs > 0
+    hs = np.array(field.hs)
+    hs[0, 0, 0] = 0.0
+    with pytest.raises(MessageError, match=r'got length 3(\.0*)? at index \(2, 3, 4\)'):
+        cv.cloud_to_wave_field(_raw_wave_cloud(field, hs, dx, dy), 'map')
+
+
 # --- malformed clouds ----------------------------------------------------------
 
 def _cloud():

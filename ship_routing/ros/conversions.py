@@ -318,6 +318,12 @@ def wave_field_to_cloud(field, frame_id='map', stamp_ns=0):
     return pack_cloud(field.x, field.y, field.t, values, frame_id, stamp_ns)
 
 
+def _float64(values):
+    """Return a float64 copy of float32 ``values`` (a signalling NaN: quiet, no warning)."""
+    with np.errstate(invalid='ignore'):
+        return np.array(values, dtype=float)
+
+
 def cloud_to_wave_field(msg, frame_id='map'):
     """
     Decode a ``wave_field`` cloud into ``(WaveField, stamp_ns)``.
@@ -327,39 +333,65 @@ def cloud_to_wave_field(msg, frame_id='map'):
     field's "every other value finite" rule holds.  Direction vectors are
     stored as unit vectors: a length within ``[MIN_DIRECTION_LENGTH,
     MAX_DIRECTION_LENGTH]`` is normalised, any other refused naming the cell;
-    (0, 0) only where hs is 0.  Raises MessageError (INVALID_WAVE_FIELD or FRAME_MISMATCH).
+    (0, 0) only where hs is 0.  Each value is copied once to float64 (exact:
+    the message's float32), checked in place and handed to the field
+    uncopied; the message's data is not referenced by the field (it may be
+    released, :func:`release_data`).  Raises MessageError
+    (INVALID_WAVE_FIELD or FRAME_MISMATCH).
     """
     code = ErrorCode.INVALID_WAVE_FIELD
     x, y, t, v, stamp = unpack_cloud(msg, WAVE_FIELD_NAMES, WAVE_FIELD_OPTIONAL,
                                      frame_id, code, 'wave_field')
-    dry = np.isnan(v['hs'])
+    hs, dir_x, dir_y = (_float64(v[name]) for name in ('hs', 'wave_dir_x', 'wave_dir_y'))
+    tp = _float64(v['tp']) if 'tp' in v else None
+    del v
+    dry = np.isnan(hs)
     if dry.any():
-        v['wave_dir_x'] = np.where(dry, 1.0, v['wave_dir_x'])
-        v['wave_dir_y'] = np.where(dry, 0.0, v['wave_dir_y'])
-        if 'tp' in v:
-            v['tp'] = np.where(dry & ~np.isfinite(v['tp']), 0.0, v['tp'])
-    zero = (v['wave_dir_x'] == 0.0) & (v['wave_dir_y'] == 0.0)
-    missing = zero & (v['hs'] > 0.0)
+        dir_x[dry] = 1.0
+        dir_y[dry] = 0.0
+        if tp is not None:
+            tp[dry & ~np.isfinite(tp)] = 0.0
+    del dry
+    zero = (dir_x == 0.0) & (dir_y == 0.0)
+    missing = zero & (hs > 0.0)
     if missing.any():
         k = tuple(int(i) for i in np.argwhere(missing)[0])
         _refuse(code, 'wave_field', f'wave_dir_x, wave_dir_y must not be (0, 0) where hs > 0, '
-                f'got (0, 0) with hs {float(v["hs"][k])!r} at index {k}')
-    with np.errstate(over='ignore', invalid='ignore'):
-        length = np.hypot(v['wave_dir_x'].astype(float), v['wave_dir_y'].astype(float))
-    off = ~zero & ~((length >= MIN_DIRECTION_LENGTH) & (length <= MAX_DIRECTION_LENGTH))
-    if off.any():
-        k = tuple(int(i) for i in np.argwhere(off)[0])
-        _refuse(code, 'wave_field', f'(wave_dir_x, wave_dir_y) must be a unit vector (a length '
-                f'in [{MIN_DIRECTION_LENGTH}, {MAX_DIRECTION_LENGTH}] is normalised), got length '
-                f'{num(float(length[k]))} at index {k}')
+                f'got (0, 0) with hs {float(hs[k])!r} at index {k}')
+    del missing
+    for slab in range(hs.shape[0]):      # a slab's temporaries at a time, not the field's
+        with np.errstate(over='ignore', invalid='ignore'):
+            length = np.hypot(dir_x[slab], dir_y[slab])
+        off = ~zero[slab] & ~((length >= MIN_DIRECTION_LENGTH) &
+                              (length <= MAX_DIRECTION_LENGTH))
+        if off.any():
+            j, i = (int(a) for a in np.argwhere(off)[0])
+            _refuse(code, 'wave_field', f'(wave_dir_x, wave_dir_y) must be a unit vector (a '
+                    f'length in [{MIN_DIRECTION_LENGTH}, {MAX_DIRECTION_LENGTH}] is '
+                    f'normalised), got length {num(float(length[j, i]))} at index '
+                    f'{(slab, j, i)}')
+    del zero
+    for values in (hs, dir_x, dir_y, tp):
+        if values is not None:
+            values.setflags(write=False)    # the field's own: taken as they are
     try:
-        field = fields.WaveField(x, y, v['hs'], v['wave_dir_x'], v['wave_dir_y'],
-                                 tp=v.get('tp'), t=t)
+        field = fields.WaveField(x, y, hs, dir_x, dir_y, tp=tp, t=t)
     except ValueError as err:
         # The field's names for the message's (dir_x is wave_dir_x on the wire).
         reason = str(err).replace('dir_x', 'wave_dir_x').replace('dir_y', 'wave_dir_y')
         raise MessageError(code, f'wave_field: {reason}') from None
     return field, stamp
+
+
+def release_data(msg):
+    """
+    Empty a decoded message's ``data`` (a PointCloud2's or an OccupancyGrid's), in place.
+
+    The decoded field holds copies of its own, so the message's bytes (the
+    size of the whole forecast) need not live on while the field is
+    prepared; the message must not be decoded again.
+    """
+    msg.data = []
 
 
 def current_field_to_cloud(field, frame_id='map', stamp_ns=0):
