@@ -291,3 +291,45 @@ def test_a_wave_field_is_filled_and_fitted_when_it_arrives_and_a_bad_one_refused
         path = planner.plan_now('plan_route', (X[2], 0.0), (X[28], 0.0))
         assert path is not None, _error(planner)
         assert planner.prepared_waves(held, prepared, 3) is prepared   # nothing refilled
+
+
+def test_a_field_message_released_at_receipt_is_not_needed_to_replan():
+    """
+    The subscription's messages are emptied once decoded; every later plan is the same.
+
+    The same wave field (coastal columns missing: filled at receipt) and
+    current go to two nodes, one releasing the messages' data as its
+    subscriptions do, one keeping them.  The released clouds are empty,
+    and both nodes plan the same routes bit for bit (paths and ETAs
+    equal) to a goal, to a new goal, and back to the first: nothing is
+    decoded again from a message, and the filled field held is reused.
+    """
+    ones = np.ones((Y.size, X.size))
+    hs = 2.0 * ones
+    hs[:, 33:] = np.nan
+    given = fields.WaveField(X, Y, hs, ones, 0.0 * ones)
+    current = fields.CurrentField(X, Y, 0.3 * ones, -0.2 * ones)
+    start, goals = (X[2], 0.0), [(X[28], 0.0), (X[25], Y[15]), (X[28], 0.0)]
+    routes = {}
+    for release in (False, True):
+        with active_planner(34 + release, {'startup_wait_s': 0.0, 'land.builtin': False,
+                                           'sea_over_land_cells': 3}) as planner:
+            waves = cv.wave_field_to_cloud(given, 'map', STAMP_NS)
+            currents = cv.current_field_to_cloud(current, 'map', STAMP_NS)
+            planner._on_wave_field(waves, release=release)
+            planner._on_current_field(currents, release=release)
+            assert _error(planner)[0] == ErrorCode.NONE, _error(planner)
+            assert (len(waves.data) == 0) is release and (len(currents.data) == 0) is release
+            routes[release] = []
+            for goal in goals:
+                path = planner.plan_now('plan_route', start, goal)
+                assert path is not None, _error(planner)
+                xy, eta, _, _ = cv.path_to_arrays(path)
+                routes[release].append((xy, eta))
+    for (xy, eta), (kept_xy, kept_eta) in zip(routes[True], routes[False]):
+        np.testing.assert_array_equal(xy, kept_xy)
+        np.testing.assert_array_equal(eta, kept_eta)
+    first, second, again = routes[True]
+    assert not np.array_equal(first[0][-1], second[0][-1])     # a new goal: a new route
+    np.testing.assert_array_equal(again[0], first[0])
+    np.testing.assert_array_equal(again[1], first[1])

@@ -462,15 +462,11 @@ class RoutePlanner(LifecycleNode):
         self._speed_pub = self.create_publisher(Float64MultiArray, 'route_speed_through_water',
                                                 LATCHED_QOS)
         self._diag_pub = self.create_publisher(DiagnosticArray, '/diagnostics', 10)
-        subs = [self.create_subscription(PointCloud2, 'wave_field', self._on_wave_field,
-                                         LATCHED_QOS, callback_group=inputs),
-                self.create_subscription(PointCloud2, 'current_field',
-                                         self._on_current_field, LATCHED_QOS,
-                                         callback_group=inputs),
-                self.create_subscription(PointCloud2, 'wind_field', self._on_wind_field,
-                                         LATCHED_QOS, callback_group=inputs),
-                self.create_subscription(OccupancyGrid, 'land_mask', self._on_land_mask,
-                                         LATCHED_QOS, callback_group=inputs)]
+        subs = [self._subscribe_field(PointCloud2, 'wave_field', self._on_wave_field, inputs),
+                self._subscribe_field(PointCloud2, 'current_field', self._on_current_field,
+                                      inputs),
+                self._subscribe_field(PointCloud2, 'wind_field', self._on_wind_field, inputs),
+                self._subscribe_field(OccupancyGrid, 'land_mask', self._on_land_mask, inputs)]
         # Poses from volatile publishers (RViz) and from latched ones (a goal that
         # outlives a restart of this node): a latched subscription matches only the latter.
         # A volatile publisher does not match the latched subscription: not worth a warning.
@@ -728,12 +724,22 @@ class RoutePlanner(LifecycleNode):
             field.fit_splines()
         return field, None
 
-    def _on_field(self, msg, source, decode):
+    def _on_field(self, msg, source, decode, release=False):
+        """
+        Take a field message: decode, check, prepare and hold it; ask for a replan.
+
+        ``release``: the message is the subscription's own; its data is
+        emptied once decoded (:func:`conversions.release_data`), so that only
+        the decoded field lives on while it is prepared (the subscription's
+        callbacks pass True; a caller that keeps the message, False).
+        """
         receipt = time.monotonic()
         with self._lock:
             self._seen.add(source)
         try:
             field, stamp = decode(msg)
+            if release:
+                cv.release_data(msg)    # the field holds its own copy of the values
             extra = self._door(field, stamp, source)
             decode_ms = (time.monotonic() - receipt) * 1e3
             field, prepared = self._prepare(field, source)
@@ -775,20 +781,27 @@ class RoutePlanner(LifecycleNode):
         self._new_input(source, receipt)
         self._request_replan()
 
-    def _on_wave_field(self, msg):
-        self._on_field(msg, 'wave_field', lambda m: cv.cloud_to_wave_field(m, self._frame))
+    def _on_wave_field(self, msg, release=False):
+        self._on_field(msg, 'wave_field', lambda m: cv.cloud_to_wave_field(m, self._frame),
+                       release)
 
-    def _on_current_field(self, msg):
+    def _on_current_field(self, msg, release=False):
         self._on_field(msg, 'current_field',
-                       lambda m: cv.cloud_to_current_field(m, self._frame))
+                       lambda m: cv.cloud_to_current_field(m, self._frame), release)
 
-    def _on_wind_field(self, msg):
-        self._on_field(msg, 'wind_field', lambda m: cv.cloud_to_wind_field(m, self._frame))
+    def _on_wind_field(self, msg, release=False):
+        self._on_field(msg, 'wind_field', lambda m: cv.cloud_to_wind_field(m, self._frame),
+                       release)
 
-    def _on_land_mask(self, msg):
+    def _on_land_mask(self, msg, release=False):
         unknown = self.get_parameter('land_mask.unknown_is_land').value
         self._on_field(msg, 'land_mask',
-                       lambda m: cv.grid_to_land_mask(m, self._frame, unknown))
+                       lambda m: cv.grid_to_land_mask(m, self._frame, unknown), release)
+
+    def _subscribe_field(self, msg_type, topic, take, group):
+        """Subscribe ``take`` (one of the four above) to a latched field topic; it releases."""
+        return self.create_subscription(msg_type, topic, lambda msg: take(msg, release=True),
+                                        LATCHED_QOS, callback_group=group)
 
     def _position(self, msg, what):
         """Return the (x, y) of a pose checked at the door (frame, finite, on the chart)."""
