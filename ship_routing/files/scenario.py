@@ -148,6 +148,7 @@ from ship_routing.files import objectives as objective_keys
 from ship_routing.files.export import iso_utc, parse_utc
 from ship_routing.files.report import position_text
 from ship_routing.geo.chart import LambertChart
+from ship_routing.geo.coastline import MAX_END_MOVE_NM  # noqa: F401 - the rule's one place
 from ship_routing.geo.sailings import great_circle, great_circle_points
 from ship_routing.sea import depth
 from ship_routing.sea import hazards as hazard_masks
@@ -176,8 +177,6 @@ SAFETY_MARGINS = ('surf_riding_factor', 'surf_sector_deg', 'high_wave_length_rat
 LAND_CHOICES = ('builtin', 'none')
 #: Margin (degrees) of the box forecast files are read for, round the great circle.
 FORECAST_MARGIN_DEG = 5.0
-#: The farthest a departure or arrival in a land cell is moved to navigable water.
-MAX_END_MOVE_NM = 30.0
 #: The sea key of the cells a forecast is carried over its cells without data.
 SEA_OVER_LAND = 'sea_over_land_cells'
 

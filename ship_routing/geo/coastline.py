@@ -41,6 +41,9 @@ CELLS_PER_SPACING = 10
 MAX_CELLS = 4_000_000
 #: Chart cells projected at a time while rasterising (bounds the temporary memory).
 _CHUNK_CELLS = 262_144
+#: The farthest a departure or arrival in a land cell is moved to navigable water
+#: (:func:`nearest_navigable`; the command line's and the nodes' rule).
+MAX_END_MOVE_NM = 30.0
 
 
 class CoastlineError(RuntimeError):

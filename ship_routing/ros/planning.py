@@ -10,9 +10,9 @@ layer's :class:`~ship_routing.ros.errors.MessageError` (same code, same text).
 as the command line does.
 """
 
-from ship_routing.files.scenario import MAX_END_MOVE_NM
 from ship_routing.geo import coastline
 from ship_routing.geo.chart import LambertChart
+from ship_routing.geo.coastline import MAX_END_MOVE_NM
 from ship_routing.ros.errors import MessageError
 from ship_routing.solve import pipeline
 from ship_routing.solve.errors import PlanningError

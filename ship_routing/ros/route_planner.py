@@ -84,7 +84,6 @@ from rclpy.qos import QoSProfile
 from rclpy.qos import ReliabilityPolicy
 from sensor_msgs.msg import NavSatFix
 from sensor_msgs.msg import PointCloud2
-from ship_routing.files.scenario import combine_land
 from ship_routing.geo import coastline
 from ship_routing.ros import conversions as cv
 from ship_routing.ros import hazard_params
@@ -101,6 +100,7 @@ from ship_routing.ros import underway_link
 from ship_routing.ros.errors import ErrorCode
 from ship_routing.ros.errors import MessageError
 from ship_routing.sea import fields
+from ship_routing.sea import hazards as hazard_masks
 from ship_routing.sea import sea_over_land
 from ship_routing.solve import planner as solve_planner
 from ship_routing.solve import safety_report
@@ -320,7 +320,7 @@ def guard_land(land_mask, opened):
     if land_mask is None or opened is None:
         return land_mask
     guard = sea_over_land.coast_guard(land_mask, [opened])
-    return land_mask if guard is None else combine_land([land_mask, guard])
+    return land_mask if guard is None else hazard_masks.combine(land_mask, [guard])
 
 
 def speed_array(speeds):
