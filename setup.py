@@ -14,6 +14,8 @@ setup(
     name=PACKAGE,
     version='0.1.0',
     packages=find_packages(exclude=['test', 'test.*']),
+    # route_planner's Fast DDS profile (ship_routing/ros/dds_profile.py).
+    package_data={'ship_routing.ros': ['fastdds_profiles.xml']},
     data_files=[
         ('share/ament_index/resource_index/packages', ['resource/' + PACKAGE]),
         ('share/' + PACKAGE, ['package.xml']),

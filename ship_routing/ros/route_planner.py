@@ -86,6 +86,7 @@ from sensor_msgs.msg import NavSatFix
 from sensor_msgs.msg import PointCloud2
 from ship_routing.geo import coastline
 from ship_routing.ros import conversions as cv
+from ship_routing.ros import dds_profile
 from ship_routing.ros import hazard_params
 from ship_routing.ros import lifetime
 from ship_routing.ros import memory
@@ -1533,6 +1534,7 @@ def _autostart(node):
 def main(args=None):
     """Run the route_planner node until SIGINT or SIGTERM; exit 0 with no traceback."""
     state = {}
+    dds_profile.use_shipped_profile()   # readers free a taken message (before rclpy.init)
 
     def stop(node):
         node.shutdown()
