@@ -84,9 +84,9 @@ from rclpy.qos import QoSProfile
 from rclpy.qos import ReliabilityPolicy
 from sensor_msgs.msg import NavSatFix
 from sensor_msgs.msg import PointCloud2
-from ship_routing.files.scenario import combine_land
 from ship_routing.geo import coastline
 from ship_routing.ros import conversions as cv
+from ship_routing.ros import dds_profile
 from ship_routing.ros import hazard_params
 from ship_routing.ros import lifetime
 from ship_routing.ros import memory
@@ -101,6 +101,7 @@ from ship_routing.ros import underway_link
 from ship_routing.ros.errors import ErrorCode
 from ship_routing.ros.errors import MessageError
 from ship_routing.sea import fields
+from ship_routing.sea import hazards as hazard_masks
 from ship_routing.sea import sea_over_land
 from ship_routing.solve import planner as solve_planner
 from ship_routing.solve import safety_report
@@ -320,7 +321,7 @@ def guard_land(land_mask, opened):
     if land_mask is None or opened is None:
         return land_mask
     guard = sea_over_land.coast_guard(land_mask, [opened])
-    return land_mask if guard is None else combine_land([land_mask, guard])
+    return land_mask if guard is None else hazard_masks.combine(land_mask, [guard])
 
 
 def speed_array(speeds):
@@ -462,15 +463,11 @@ class RoutePlanner(LifecycleNode):
         self._speed_pub = self.create_publisher(Float64MultiArray, 'route_speed_through_water',
                                                 LATCHED_QOS)
         self._diag_pub = self.create_publisher(DiagnosticArray, '/diagnostics', 10)
-        subs = [self.create_subscription(PointCloud2, 'wave_field', self._on_wave_field,
-                                         LATCHED_QOS, callback_group=inputs),
-                self.create_subscription(PointCloud2, 'current_field',
-                                         self._on_current_field, LATCHED_QOS,
-                                         callback_group=inputs),
-                self.create_subscription(PointCloud2, 'wind_field', self._on_wind_field,
-                                         LATCHED_QOS, callback_group=inputs),
-                self.create_subscription(OccupancyGrid, 'land_mask', self._on_land_mask,
-                                         LATCHED_QOS, callback_group=inputs)]
+        subs = [self._subscribe_field(PointCloud2, 'wave_field', self._on_wave_field, inputs),
+                self._subscribe_field(PointCloud2, 'current_field', self._on_current_field,
+                                      inputs),
+                self._subscribe_field(PointCloud2, 'wind_field', self._on_wind_field, inputs),
+                self._subscribe_field(OccupancyGrid, 'land_mask', self._on_land_mask, inputs)]
         # Poses from volatile publishers (RViz) and from latched ones (a goal that
         # outlives a restart of this node): a latched subscription matches only the latter.
         # A volatile publisher does not match the latched subscription: not worth a warning.
@@ -728,12 +725,22 @@ class RoutePlanner(LifecycleNode):
             field.fit_splines()
         return field, None
 
-    def _on_field(self, msg, source, decode):
+    def _on_field(self, msg, source, decode, release=False):
+        """
+        Take a field message: decode, check, prepare and hold it; ask for a replan.
+
+        ``release``: the message is the subscription's own; its data is
+        emptied once decoded (:func:`conversions.release_data`), so that only
+        the decoded field lives on while it is prepared (the subscription's
+        callbacks pass True; a caller that keeps the message, False).
+        """
         receipt = time.monotonic()
         with self._lock:
             self._seen.add(source)
         try:
             field, stamp = decode(msg)
+            if release:
+                cv.release_data(msg)    # the field holds its own copy of the values
             extra = self._door(field, stamp, source)
             decode_ms = (time.monotonic() - receipt) * 1e3
             field, prepared = self._prepare(field, source)
@@ -775,20 +782,27 @@ class RoutePlanner(LifecycleNode):
         self._new_input(source, receipt)
         self._request_replan()
 
-    def _on_wave_field(self, msg):
-        self._on_field(msg, 'wave_field', lambda m: cv.cloud_to_wave_field(m, self._frame))
+    def _on_wave_field(self, msg, release=False):
+        self._on_field(msg, 'wave_field', lambda m: cv.cloud_to_wave_field(m, self._frame),
+                       release)
 
-    def _on_current_field(self, msg):
+    def _on_current_field(self, msg, release=False):
         self._on_field(msg, 'current_field',
-                       lambda m: cv.cloud_to_current_field(m, self._frame))
+                       lambda m: cv.cloud_to_current_field(m, self._frame), release)
 
-    def _on_wind_field(self, msg):
-        self._on_field(msg, 'wind_field', lambda m: cv.cloud_to_wind_field(m, self._frame))
+    def _on_wind_field(self, msg, release=False):
+        self._on_field(msg, 'wind_field', lambda m: cv.cloud_to_wind_field(m, self._frame),
+                       release)
 
-    def _on_land_mask(self, msg):
+    def _on_land_mask(self, msg, release=False):
         unknown = self.get_parameter('land_mask.unknown_is_land').value
         self._on_field(msg, 'land_mask',
-                       lambda m: cv.grid_to_land_mask(m, self._frame, unknown))
+                       lambda m: cv.grid_to_land_mask(m, self._frame, unknown), release)
+
+    def _subscribe_field(self, msg_type, topic, take, group):
+        """Subscribe ``take`` (one of the four above) to a latched field topic; it releases."""
+        return self.create_subscription(msg_type, topic, lambda msg: take(msg, release=True),
+                                        LATCHED_QOS, callback_group=group)
 
     def _position(self, msg, what):
         """Return the (x, y) of a pose checked at the door (frame, finite, on the chart)."""
@@ -1520,6 +1534,7 @@ def _autostart(node):
 def main(args=None):
     """Run the route_planner node until SIGINT or SIGTERM; exit 0 with no traceback."""
     state = {}
+    dds_profile.use_shipped_profile()   # readers free a taken message (before rclpy.init)
 
     def stop(node):
         node.shutdown()
