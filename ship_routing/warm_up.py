@@ -62,14 +62,23 @@ def write_files(folder):
 
 
 def warm_ship():
-    """Compile the ship file's speed-at-power kernel: a STAWAVE-2 and Blendermann ship's speed."""
+    """
+    Compile the ship file's kernels: a STAWAVE-2 and Blendermann ship's speed at a power.
+
+    And the priced sea's direct pricing (a fuel plan's joint search in a wind).
+    """
+    from ship_routing.sea import fields, motion
+    from ship_routing.solve.fuel_route import PricedSea
     from ship_routing.sea.added_resistance import Stawave2
     from ship_routing.sea.performance import PowerSetting, ShipPerformance
     from ship_routing.sea.wind_resistance import BlendermannWind
     ship = ShipPerformance([[10.0, 1275.0], [25.0, 30000.0]], 30000.0, 170.0, 'HFO', 0.7,
                            waves=Stawave2(230.0, 32.2, 10.8, 0.651),
                            wind=BlendermannWind('container_loaded', 740.0, 3900.0))
-    PowerSetting(ship, 30000.0, tp_s=10.0).speed(np.full(2, 3.0), 0.0, 9.0, 10.0, 1.0)
+    setting = PowerSetting(ship, 30000.0, tp_s=10.0)
+    setting.speed(np.full(2, 3.0), 0.0, 9.0, 10.0, 1.0)
+    PricedSea(motion.Sea(setting, wind=fields.UniformWind(-5.0, 0.0)), ship, 0.5, 0.5,
+              30000.0, 10.0).made_good(np.zeros(2), np.zeros(2), 0.0)
 
 
 def main(argv=None, out=None):

@@ -127,3 +127,37 @@ def test_a_period_outside_the_table_is_not_looked_at_in_calm_water():
     ship = _kcs()
     assert ship.attainable_speed(0.5 * MCR, 0.0, 0.0, float('nan')) == pytest.approx(
         ship.speed_through_water(0.5 * MCR, 0.0, 0.0, float('nan')), rel=RTOL)
+
+
+@pytest.mark.parametrize('waves, wind', [(True, True), (True, False), (False, True)])
+def test_powers_at_is_the_models_power_at_each_speed_and_heading(waves, wind):
+    """
+    The compiled power of one point's sea at many speeds and headings is power_kw's (1e-10).
+
+    The waves' and the wind's directions relative to the bow are the chart
+    yaws they come from less the heading; a NaN wave direction is head seas;
+    a period outside the wave table is refused where Hs > 0.
+    """
+    from ship_routing.sea import performance_kernel
+    ship = _ship(waves, wind)
+    packed = performance_kernel.CompiledBalance.of(ship).packed
+    rng = np.random.default_rng(7)
+    speeds = rng.uniform(ship.min_speed_ms, ship.max_speed_ms, 40)
+    heads = rng.uniform(-math.pi, math.pi, 40)
+    out = np.empty(40)
+    hs, rel, tp, u, beta = (a[20:220] for a in _sea(240, 3))
+    for i in range(0, 200, 7):
+        for wave_from in (rel[i], math.nan):
+            code = performance_kernel.powers_at(packed, speeds, heads, hs[i], wave_from, tp[i],
+                                                0.0 if math.isnan(u[i]) else u[i], beta[i],
+                                                out)
+            assert code == performance_kernel.OK
+            wave_rel = 0.0 if math.isnan(wave_from) else wave_from - heads
+            want = ship.power_kw(speeds, hs[i], wave_rel, tp[i],
+                                 0.0 if math.isnan(u[i]) else u[i], beta[i] - heads)
+            np.testing.assert_allclose(out, want, rtol=1e-10)
+    if waves:
+        assert performance_kernel.powers_at(packed, speeds, heads, 2.0, 0.0, 31.0, 0.0, 0.0,
+                                            out) == performance_kernel.BAD_PERIOD
+        assert performance_kernel.powers_at(packed, speeds, heads, 0.0, 0.0, 31.0, 0.0, 0.0,
+                                            out) == performance_kernel.OK

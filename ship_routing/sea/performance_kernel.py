@@ -304,14 +304,14 @@ def _balance(v, p, aw, u, cos_b, sin_b, waves, wind, calm_x, calm_c, tx, coef, n
 
 
 @numba.njit(cache=True)
-def _speeds(p_all, hs_all, rel_all, tp_all, u_all, beta_all, ship, guess, max_iter, out):
-    """Write the speed of every point at its power into out; return (code, index)."""
-    eta_kw = ship[_ETA]
-    v_lo = ship[_V_LO]
-    v_hi = ship[_V_HI]
-    has_waves = ship[_WAVES] != 0.0
-    has_wind = ship[_WIND] != 0.0
-    w = ship[_W:_W + 6]
+def unpack(ship):
+    """
+    Return the packed ship's arrays: (calm_x, calm_c, tx, ty, coef, ny, end_lo, end_hi).
+
+    The calm-water PCHIP's breakpoints and flat coefficients, the wave
+    table's knots in V and ln Tp, its flat coefficients (``ny`` per speed
+    row) and its rows at the two end speeds (:class:`CompiledBalance`).
+    """
     n_calm = int(ship[_N_CALM])
     start = _HEADER
     calm_x = ship[start:start + n_calm]
@@ -330,6 +330,19 @@ def _speeds(p_all, hs_all, rel_all, tp_all, u_all, beta_all, ship, guess, max_it
     start += n_coef
     end_lo = ship[start:start + max(ny, 0)]
     end_hi = ship[start + max(ny, 0):start + 2 * max(ny, 0)]
+    return calm_x, calm_c, tx, ty, coef, ny, end_lo, end_hi
+
+
+@numba.njit(cache=True)
+def _speeds(p_all, hs_all, rel_all, tp_all, u_all, beta_all, ship, guess, max_iter, out):
+    """Write the speed of every point at its power into out; return (code, index)."""
+    eta_kw = ship[_ETA]
+    v_lo = ship[_V_LO]
+    v_hi = ship[_V_HI]
+    has_waves = ship[_WAVES] != 0.0
+    has_wind = ship[_WIND] != 0.0
+    w = ship[_W:_W + 6]
+    calm_x, calm_c, tx, ty, coef, ny, end_lo, end_hi = unpack(ship)
     by = np.empty(DEGREE + 1)
     bx = np.empty(DEGREE + 1)
     b2 = np.empty(DEGREE)
@@ -435,3 +448,58 @@ def _speeds(p_all, hs_all, rel_all, tp_all, u_all, beta_all, ship, guess, max_it
                     break
         out[k] = x
     return OK, -1
+
+
+@numba.njit(cache=True)
+def pchip_value(x, c, v):
+    """Return a packed PCHIP's value at v (breakpoints x, coefficients c flat as the calm's)."""
+    return _calm_kw(x, c, v)[0]
+
+
+@numba.njit(cache=True)
+def powers_at(ship, speeds, heads, hs, wave_from, tp, u, wind_from, out):
+    """
+    Write the brake power (kW) of each speed and heading of one point into ``out``; return a code.
+
+    ``P = P_calm(V) + (Hs²·(1 + cos β)/2·r(V, Tp) + R_AA(V, U, β_w))·V/η``
+    (module notes) at ``speeds[k]`` (m/s, in the ship's range) on
+    ``heads[k]`` (chart yaw; NaN gives NaN where the sea acts), the
+    point's Hs (m, >= 0), the chart yaw the waves come from (NaN: judged
+    head seas), Tp (s; used where Hs > 0), the true wind's speed (m/s) and
+    the chart yaw it comes from.  The same interpolants and Blendermann
+    coefficient as :meth:`CompiledBalance.speed`, the period's basis once
+    for all speeds.  ``OK``, or ``BAD_PERIOD`` (a period outside the wave
+    table where Hs > 0; ``out`` then incomplete).
+    """
+    eta_kw = ship[_ETA]
+    v_lo = ship[_V_LO]
+    v_hi = ship[_V_HI]
+    w = ship[_W:_W + 6]
+    calm_x, calm_c, tx, ty, coef, ny, _, _ = unpack(ship)
+    by = np.empty(DEGREE + 1)
+    bx = np.empty(DEGREE + 1)
+    b2 = np.empty(DEGREE)
+    hh = np.empty(DEGREE + 1)
+    waves = ship[_WAVES] != 0.0 and hs > 0.0
+    wind = ship[_WIND] != 0.0 and u != 0.0
+    iy = DEGREE
+    if waves:
+        if not (tp >= ship[_TP_LO] and tp <= ship[_TP_HI]):
+            return BAD_PERIOD
+        ln_tp = min(max(math.log(tp), ship[_LN_LO]), ship[_LN_HI])
+        iy = _span(ty, ln_tp)
+        _basis(ty, iy, ln_tp, by, b2, hh)
+    head_seas = math.isnan(wave_from)
+    for k in range(speeds.size):
+        aw = 0.0
+        if waves:
+            cos_rel = 1.0 if head_seas else math.cos(wave_from - heads[k])
+            aw = hs * hs * (0.5 * (1.0 + cos_rel))
+        cos_b = 1.0
+        sin_b = 0.0
+        if wind:
+            cos_b = math.cos(wind_from - heads[k])
+            sin_b = math.sin(wind_from - heads[k])
+        out[k] = _balance(speeds[k], 0.0, aw, u, cos_b, sin_b, waves, wind, calm_x, calm_c, tx,
+                          coef, ny, iy, by, bx, b2, hh, w, eta_kw, v_lo, v_hi)[0]
+    return OK

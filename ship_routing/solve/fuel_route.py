@@ -29,7 +29,18 @@ curve's least load, the power limit], G > 0, |c⊥| < V and, with IMO avoid
 rules, the level is outside every region (:mod:`ship_routing.sea.imo_avoidance`),
 then a parabola through the best level and its neighbours.  The power at
 the levels is tabulated over Hs and the relative wave direction for the
-voyage's wave period (``HS_STEP_M``, ``REL_STEPS``; bilinear).
+voyage's wave period (``HS_STEP_M``, ``REL_STEPS``; bilinear, with the fuel
+rate).  Where that table cannot hold the sea — every point of a sea with
+wind, and a point whose waves have their own period (the forecast's Tp,
+not within ``PERIOD_RTOL`` of the voyage's) — the power at each level is
+the compiled balance itself
+(:func:`~ship_routing.sea.performance_kernel.powers_at`: the calm-water
+PCHIP, STAWAVE-2's table spline at the point's Tp and Blendermann's
+coefficient of the apparent wind at the level's speed and heading, the
+same interpolants as the power setting's) and the fuel rate SFOC(P/MCR)·P
+(a level past the SFOC curve's highest load is not feasible there).  So a
+sea without wind and without periods (or with the voyage's period
+everywhere) is priced as before, to the bit.
 
 :func:`plan_priced` plans such a route; :mod:`ship_routing.solve.objective`
 then schedules it exactly (:mod:`ship_routing.solve.speed_schedule`: one
@@ -46,7 +57,8 @@ import numba
 import numpy as np
 
 from ship_routing import numba_cache  # noqa: F401 - kernels load cached, without the compiler
-from ship_routing.sea import motion
+from ship_routing.sea import motion, performance_kernel
+from ship_routing.sea.performance_kernel import CompiledBalance
 from ship_routing.solve import speed_schedule
 from ship_routing.units import KN_MS
 
@@ -56,6 +68,9 @@ LEVELS = 25
 HS_STEP_M = 0.25
 #: The power table's steps of the relative wave direction over [0, π].
 REL_STEPS = 37
+#: A wave period within this fraction of the voyage's is priced as the voyage's (the table:
+#: R_AW moves by about as much; a field's spline of a constant period is off by ~1e-15).
+PERIOD_RTOL = 1e-9
 
 
 class PricedSea(motion.Sea):
@@ -73,15 +88,11 @@ class PricedSea(motion.Sea):
 
     def __init__(self, inner, performance, price_kg_per_s, mean_rate_kg_per_s, max_power_kw,
                  wave_period_s=None, avoidance=None):
-        if getattr(inner, 'wind', None) is not None:
-            # Its power table is over Hs and the wave direction only: refused, not ignored.
-            raise ValueError('the joint route-and-speed search does not price wind (the '
-                             "voyage's speeds are scheduled with it on the time-optimal "
-                             'routes)')
         super().__init__(inner.ship, waves=inner.waves, currents=inner.currents,
                          land=inner.land, min_speed_ms=inner.min_speed_ms,
                          fixed_heading=inner.fixed_heading, outside=inner.outside,
-                         chart_scale=inner.chart_scale, penalty=inner.penalty)
+                         chart_scale=inner.chart_scale, penalty=inner.penalty,
+                         wind=getattr(inner, 'wind', None))
         lam = float(price_kg_per_s)
         if not (math.isfinite(lam) and lam >= 0.0):
             raise ValueError(f'price_kg_per_s must be finite and >= 0, got {price_kg_per_s!r}')
@@ -101,6 +112,15 @@ class PricedSea(motion.Sea):
                                   float(performance.max_speed_ms), LEVELS)
         self._table = None
         self._hs_max = -1.0
+        self._ship = CompiledBalance.of(performance).packed
+        sfoc = performance.sfoc
+        if sfoc.curve is None:
+            self._sfoc = (np.zeros(0), np.zeros(0), float(sfoc.constant), np.inf)
+        else:
+            pchip = sfoc._pchip
+            self._sfoc = (np.ascontiguousarray(pchip.x, dtype=float),
+                          np.ascontiguousarray(pchip.c, dtype=float).reshape(-1), 0.0,
+                          sfoc.max_load * performance.mcr_kw)
 
     def _tables(self, hs_max):
         """Return (K, H, R) brake power and fuel rate at the levels over Hs ≤ hs_max and |rel|."""
@@ -159,8 +179,19 @@ class PricedSea(motion.Sea):
         c_min = np.empty(n)
         alpha = np.empty(n)
         water = np.empty(n)
-        _lagrangian(*flat, defined_f, ok_f, safe, self.levels, power, rate, HS_STEP_M,
+        # Priced directly (module notes): every point in a wind, else where the waves' own
+        # period is not the voyage's; the table elsewhere.
+        tp_f = _flat(tw, shape, np.float64)
+        if self.wind is not None:
+            direct = ok_f.copy()
+        else:
+            with np.errstate(invalid='ignore'):
+                direct = ok_f & (flat[0] > 0.0) & np.isfinite(tp_f) & \
+                    ~(np.abs(tp_f - self.tp) <= PERIOD_RTOL * self.tp)
+        _lagrangian(*flat, defined_f, ok_f & ~direct, safe, self.levels, power, rate, HS_STEP_M,
                     self.p_min, self.max_power_kw, self.lam, c_min, alpha, water)
+        if direct.any():
+            self._direct(flat, defined_f, direct, safe, tp_f, at, shape, c_min, alpha, water)
         c_min, alpha, water = (a.reshape(shape) for a in (c_min, alpha, water))
         feasible = np.isfinite(c_min)
         # chart_speed = k·G' must be the chart metres per pseudo second: G' per true metre.
@@ -168,6 +199,26 @@ class PricedSea(motion.Sea):
         return motion.SpeedMadeGood(
             ground_speed=pseudo, heading=np.where(feasible, alpha, track_b),
             water_speed=np.where(feasible, water, 0.0), feasible=feasible, chart_scale=scale)
+
+    def _direct(self, flat, defined, direct, safe, tp, at, shape, c_min, alpha, water):
+        """Write c(V*), its heading and V* of the points ``direct`` by the compiled balance."""
+        hs, wave_from = flat[0], np.where(defined, flat[1], np.nan)
+        tp = np.where(np.isfinite(tp), tp, self.tp)
+        if self.wind is None:
+            u = wind_from = np.zeros(1)
+        else:
+            u = _flat(at.wind_speed, shape, np.float64)
+            wind_from = _flat(at.wind_from, shape, np.float64)
+        x, c, const, p_top = self._sfoc
+        code, bad = _lagrangian_direct(
+            hs, wave_from, flat[2], flat[3], flat[4], tp, u, wind_from, direct, safe,
+            self.levels, self._ship, x, c, const, self.perf.mcr_kw, self.p_min,
+            min(self.max_power_kw, p_top), self.lam, c_min, alpha, water)
+        if code != performance_kernel.OK:
+            # The power setting's own refusal, naming the period.
+            self.perf._waves.check_period(tp[bad])
+            raise AssertionError(f'the compiled balance refused a point the checks pass '
+                                 f'(code {code})')
 
 
 def _flat(a, shape, dtype):
@@ -250,6 +301,78 @@ def _lagrangian(hs, wave_from, c_par, c_perp, track, defined, ok, safe, levels, 
                 shift = min(0.5, max(-0.5, 0.5 * (left - right) / curv))
                 c_min[i] = c0 - 0.125 * (right - left) ** 2 / curv
                 water[i] = levels[best] + shift * step
+
+
+@numba.njit(cache=True)
+def _lagrangian_direct(hs, wave_from, c_par, c_perp, track, tp, u, wind_from, todo, safe,
+                       levels, ship, sfoc_x, sfoc_c, sfoc_const, mcr, p_min, p_max, lam, c_min,
+                       alpha, water):
+    """
+    Write c(V*), its heading and V* of the points ``todo`` at their own period and wind.
+
+    As :func:`_lagrangian` with the power of every level from
+    :func:`~ship_routing.sea.performance_kernel.powers_at` (the compiled
+    balance: waves at the point's Tp, Blendermann's wind) and the fuel rate
+    SFOC(P/MCR)·P (``sfoc_const`` g/kWh, or the PCHIP ``sfoc_x``, ``sfoc_c``
+    of load).  ``u``, ``wind_from`` of one element for no wind.  Return
+    (code, index): ``OK`` or the balance's refusal at that point.
+    """
+    n_lv = levels.size
+    step = levels[1] - levels[0]
+    cost = np.empty(n_lv)
+    head = np.empty(n_lv)
+    power = np.empty(n_lv)
+    check = safe.shape[0] > 0
+    one = u.size == 1
+    for i in range(hs.size):
+        if not todo[i]:
+            continue
+        c_min[i] = np.inf
+        alpha[i] = track[i]
+        water[i] = 0.0
+        for k in range(n_lv):
+            v = levels[k]
+            ratio = -c_perp[i] / v
+            head[k] = track[i] + math.asin(ratio) if abs(ratio) < 1.0 else np.nan
+        code = performance_kernel.powers_at(ship, levels, head, hs[i], wave_from[i], tp[i],
+                                            u[0 if one else i], wind_from[0 if one else i],
+                                            power)
+        if code != performance_kernel.OK:
+            return code, i
+        best = -1
+        for k in range(n_lv):
+            cost[k] = np.inf
+            v = levels[k]
+            if math.isnan(head[k]):
+                continue
+            ground = math.sqrt(v * v - c_perp[i] * c_perp[i]) + c_par[i]
+            if ground <= 0.0 or (check and not safe[i, k]):
+                continue
+            p = power[k]
+            if not (p_min <= p <= p_max):
+                continue
+            g = sfoc_const
+            if sfoc_x.size:
+                load = min(max(p / mcr, sfoc_x[0]), sfoc_x[-1])
+                g = performance_kernel.pchip_value(sfoc_x, sfoc_c, load)
+            cost[k] = (g * p * (1.0 / 3.6e6) + lam) / ground
+            if best < 0 or cost[k] < cost[best]:
+                best = k
+        if best < 0:
+            continue
+        c0 = cost[best]
+        c_min[i] = c0
+        alpha[i] = head[best]
+        water[i] = levels[best]
+        if 0 < best < n_lv - 1:
+            left = cost[best - 1]
+            right = cost[best + 1]
+            curv = left - 2.0 * c0 + right
+            if math.isfinite(left) and math.isfinite(right) and curv > 0.0:
+                shift = min(0.5, max(-0.5, 0.5 * (left - right) / curv))
+                c_min[i] = c0 - 0.125 * (right - left) ** 2 / curv
+                water[i] = levels[best] + shift * step
+    return performance_kernel.OK, -1
 
 
 def plan_priced(voyage, sched, waves, start_xy, goal_xy, settings, options, avoidance=None):
