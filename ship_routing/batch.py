@@ -18,7 +18,9 @@ stopped after it, its workers' malloc tuned as a plain process's
   least travel time (the earliest of equals).
 * :func:`ensemble` — one route per member (and the deterministic forecast),
   each route then sailed through every member: mean, P90 and worst travel
-  time, and the route that minimises the chosen statistic.
+  time, and the route that minimises the chosen statistic; for a ship
+  file's ``fuel`` or ``cost`` objective each route's schedule for its RTA
+  sailed through every member: the fuel and the lateness.
 * :func:`fleet` — a list of voyages against the same forecast.
 """
 
@@ -142,6 +144,41 @@ def sail_through(fields_by_name, ship, settings, xy, departure_time_s):
                                  xy[-1, 1] - xy[0, 1], xy[-1, 0] - xy[0, 0]))
         out[name] = float(sailed.travel_time_s) if np.all(sailed.feasible) else math.inf
     return out
+
+
+def schedule_through(fields_by_name, ship, settings, voyage, xy, departure_time_s):
+    """
+    Return {member: (travel s, fuel kg, late s, value)}: the route's schedule in each sea.
+
+    The waypoints ``xy`` scheduled for ``voyage``'s objective and required
+    arrival in each named sea (:func:`ship_routing.solve.objective.schedule_route`:
+    the speed through water on every leg least fuel arriving by the RTA, or
+    least cost), as a ship that holds its RTA sails the route it chose
+    through the sea it meets.  ``value`` is the objective's (kg or USD).  A
+    route the sea does not let the ship sail is (inf, inf, inf, inf).
+    """
+    from ship_routing.solve import objective
+    route = _Waypoints(np.asarray(xy, dtype=float), float(departure_time_s))
+    out = {}
+    for name, fields in fields_by_name.items():
+        try:
+            sched = objective.schedule_route(voyage, fields.sea(ship, settings), route)
+        except ValueError:
+            sched = None
+        if sched is None or not sched.feasible:
+            out[name] = (math.inf,) * 4
+            continue
+        out[name] = (float(sched.travel_time_s), float(sched.fuel_kg_total),
+                     float(sched.late_s), float(voyage.value(sched)))
+    return out
+
+
+@dataclasses.dataclass(frozen=True)
+class _Waypoints:
+    """A route's waypoints (chart m) and departure (s): what a schedule of it reads."""
+
+    xy: np.ndarray
+    departure_time_s: float
 
 
 def tune_malloc():
@@ -323,6 +360,11 @@ class Ensemble:
     'deterministic' when given); ``times_s`` name -> {member -> travel time s
     of that route sailed through that member}; ``stats`` name -> {'mean',
     'p90', 'worst'}; ``objective`` and ``recommended`` (the route name).
+    With a ship file's ``fuel`` or ``cost`` objective the route is sailed
+    on its schedule for the RTA (:func:`schedule_through`): ``times_s`` its
+    arrival, ``fuel_kg`` and ``late_s`` name -> {member -> fuel kg, late s},
+    ``fuel_stats`` and ``late_stats`` their mean, P90 and worst (None
+    otherwise).
     """
 
     outcomes: dict
@@ -330,11 +372,17 @@ class Ensemble:
     stats: dict
     objective: str
     recommended: str
+    fuel_kg: dict = None
+    late_s: dict = None
+    fuel_stats: dict = None
+    late_stats: dict = None
 
 
 def _cross_job(fields_by_name, job_xy):
-    """Dask task: one route's waypoints sailed through every member."""
-    ship, settings, xy, departure = job_xy
+    """Dask task: one route sailed (scheduled, with a voyage) through every member."""
+    ship, settings, xy, departure, voyage = job_xy
+    if voyage is not None:
+        return schedule_through(fields_by_name, ship, settings, voyage, xy, departure)
     return sail_through(fields_by_name, ship, settings, xy, departure)
 
 
@@ -349,7 +397,12 @@ def ensemble(ship, members, start_xy, goal_xy, settings, departure_time_s=0.0,
     earlier name in member order, the deterministic route last).  With a
     ``voyage`` (a ship file's :class:`~ship_routing.solve.objective.Voyage`)
     each route is planned for its objective in its own member (its fuel and
-    CO₂ there); the cross-sailing times are at ``ship`` (the power limit).
+    CO₂ there); for 'time' the cross-sailing times are at ``ship`` (the
+    power limit); for 'fuel' and 'cost' each route is scheduled for the
+    voyage's RTA in every member (:func:`schedule_through`: its fuel,
+    lateness and arrival there), and the recommended route is the least
+    statistic of the lateness, then of the objective's value (fuel, or
+    charter × time + price × fuel).
     """
     if objective not in OBJECTIVES:
         raise ValueError(f'objective must be one of {OBJECTIVES}, got {objective!r}')
@@ -377,18 +430,37 @@ def ensemble(ship, members, start_xy, goal_xy, settings, departure_time_s=0.0,
             raise PlanningError(outcomes[next(iter(outcomes))].error_code or 208,
                                 'no member could be planned: ' +
                                 '; '.join(f'{n}: {o.error}' for n, o in outcomes.items()))
-        cross = [(ship, settings, r.xy, float(departure_time_s)) for r in routes.values()]
+        scheduled = voyage if voyage is not None and voyage.objective != 'time' else None
+        cross = [(ship, settings, r.xy, float(departure_time_s), scheduled)
+                 for r in routes.values()]
         if serial:
             sailed = [_cross_job(members, c) for c in cross]
         else:
             scattered = dask_client.scatter(members, broadcast=True)
             futures = [dask_client.submit(_cross_job, scattered, c, pure=False) for c in cross]
             sailed = dask_client.gather(futures)
-    times = dict(zip(routes, sailed))
-    stats = {name: _statistics(list(t.values())) for name, t in times.items()}
-    recommended = min(stats, key=lambda name: (stats[name][objective],
-                                               list(stats).index(name)))
-    return Ensemble(outcomes, times, stats, objective, recommended)
+    if scheduled is None:
+        times = dict(zip(routes, sailed))
+        stats = {name: _statistics(list(t.values())) for name, t in times.items()}
+        recommended = min(stats, key=lambda name: (stats[name][objective],
+                                                   list(stats).index(name)))
+        return Ensemble(outcomes, times, stats, objective, recommended)
+    by = {name: {k: [m[k] for m in got.values()] for k in range(4)}
+          for name, got in zip(routes, sailed)}
+    members_of = {name: list(got) for name, got in zip(routes, sailed)}
+    times = {name: dict(zip(members_of[name], by[name][0])) for name in by}
+    fuel = {name: dict(zip(members_of[name], by[name][1])) for name in by}
+    late = {name: dict(zip(members_of[name], by[name][2])) for name in by}
+    stats = {name: _statistics(by[name][0]) for name in by}
+    fuel_stats = {name: _statistics(by[name][1]) for name in by}
+    late_stats = {name: _statistics(by[name][2]) for name in by}
+    value_stats = {name: _statistics(by[name][3]) for name in by}
+    order = list(by)
+    recommended = min(order, key=lambda name: (late_stats[name][objective],
+                                               value_stats[name][objective],
+                                               order.index(name)))
+    return Ensemble(outcomes, times, stats, objective, recommended, fuel, late, fuel_stats,
+                    late_stats)
 
 
 def _statistics(times):
@@ -430,4 +502,5 @@ def fleet(voyages, fields, settings, **run_options):
 batch_client = client
 
 __all__ = ['client', 'Ensemble', 'ensemble', 'fleet', 'Job', 'OBJECTIVES', 'Outcome', 'plan_job',
-           'run', 'sail_through', 'SeaFields', 'Sweep', 'sweep', 'tune_malloc', 'Voyage']
+           'run', 'sail_through', 'schedule_through', 'SeaFields', 'Sweep', 'sweep',
+           'tune_malloc', 'Voyage']

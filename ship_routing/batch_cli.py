@@ -45,7 +45,9 @@ ENSEMBLE_KEYS = ('scenario', 'source', 'from', 'to', 'departure_utc', 'objective
                  'members', 'recommended', 'routes', 'plot', 'warnings')
 ENSEMBLE_ROUTE_KEYS = ('name', 'file', 'travel_time_h', 'arrival_utc', 'max_hs_m',
                        'converged', 'mean_h', 'p90_h', 'worst_h', 'times_h', 'recommended',
-                       'error', 'fuel_t', 'co2_t', 'safety')
+                       'error', 'fuel_t', 'co2_t', 'safety', 'fuel_mean_t', 'fuel_p90_t',
+                       'fuel_worst_t', 'fuels_t', 'late_mean_h', 'late_p90_h', 'late_worst_h',
+                       'lates_h')
 #: Keys of ``fleet --json`` and of each of its ``voyages``, in order.
 FLEET_KEYS = ('scenario', 'source', 'n_voyages', 'n_planned', 'voyages', 'exports',
               'warnings')
@@ -516,9 +518,15 @@ def ensemble_summary(sc, clock, result, files, departure_s, seas=None):
     """
     routes = []
     settings = settings_of(sc)
+
+    def tonnes(kg):
+        return None if kg is None or not math.isfinite(kg) else kg / 1000.0
+
     for name, outcome in result.outcomes.items():
         route = outcome.route
         stats = result.stats.get(name, {})
+        fuel = (result.fuel_stats or {}).get(name, {})
+        late = (result.late_stats or {}).get(name, {})
         routes.append({
             'name': name,
             'file': files.get(name),
@@ -536,7 +544,17 @@ def ensemble_summary(sc, clock, result, files, departure_s, seas=None):
             'fuel_t': None if _co2_t(route) is None else route.fuel_kg / 1000.0,
             'co2_t': _co2_t(route),
             'safety': None if not seas or name not in seas else route_safety(
-                sc.safety, seas[name], sc.ship, settings, route)})
+                sc.safety, seas[name], sc.ship, settings, route),
+            'fuel_mean_t': tonnes(fuel.get('mean')),
+            'fuel_p90_t': tonnes(fuel.get('p90')),
+            'fuel_worst_t': tonnes(fuel.get('worst')),
+            'fuels_t': None if result.fuel_kg is None else {
+                m: tonnes(f) for m, f in result.fuel_kg.get(name, {}).items()},
+            'late_mean_h': _hours(late.get('mean')),
+            'late_p90_h': _hours(late.get('p90')),
+            'late_worst_h': _hours(late.get('worst')),
+            'lates_h': None if result.late_s is None else {
+                m: _hours(t) for m, t in result.late_s.get(name, {}).items()}})
     summary = {
         'scenario': sc.name, 'source': sc.source,
         'from': list(sc.start), 'to': list(sc.goal),
@@ -560,6 +578,13 @@ ENSEMBLE_COLUMNS = [
     ('max_hs_m', 'max Hs m', _text_h),
     ('converged', 'converged', _yes),
     ('error', 'note', lambda v: v or ''),
+]
+#: The columns of a fuel or cost ensemble: each route's RTA schedule through every member.
+ENSEMBLE_SCHEDULE_COLUMNS = [
+    ('fuel_mean_t', 'fuel mean t', _text_h),
+    ('fuel_p90_t', 'fuel P90 t', _text_h),
+    ('fuel_worst_t', 'fuel worst t', _text_h),
+    ('late_worst_h', 'late worst h', lambda v: _text_h(v, '.2f')),
 ]
 
 
@@ -608,16 +633,27 @@ def ensemble_text(s):
     """Return the plain-text report of an ensemble summary."""
     from ship_routing.files.report import position_text
     rows = [dict(r, mark='*' if r['recommended'] else '') for r in s['routes']]
+    columns = _with_fuel(ENSEMBLE_COLUMNS, rows)
+    scheduled = any(r.get('fuels_t') is not None for r in rows)
+    if scheduled:
+        columns = columns[:-1] + ENSEMBLE_SCHEDULE_COLUMNS + columns[-1:]
     lines = ['%s (%s)' % (s['scenario'], s['source']),
              'From %s to %s, departure %s' % (position_text(*s['from']),
                                               position_text(*s['to']), s['departure_utc']),
              '%d members: %s' % (len(s['members']), ', '.join(
                  '%s (%s)' % (m['name'], m['file']) for m in s['members'])), '',
-             format_table(rows, _with_fuel(ENSEMBLE_COLUMNS, rows)), '',
-             '* recommended: the route %s, least %s travel time over the members'
-             % (s['recommended'], s['objective']),
-             'own h: the route sailed in the forecast it was planned in; mean, P90, worst: '
-             'sailed through every member.']
+             format_table(rows, columns), '']
+    if scheduled:
+        lines += ['* recommended: the route %s, least %s lateness, then %s fuel (or cost), '
+                  'over the members' % (s['recommended'], s['objective'], s['objective']),
+                  'own h: the route sailed in the forecast it was planned in; mean, P90, '
+                  'worst (h and fuel t), late worst h: its schedule for the required arrival '
+                  'sailed through every member.']
+    else:
+        lines += ['* recommended: the route %s, least %s travel time over the members'
+                  % (s['recommended'], s['objective']),
+                  'own h: the route sailed in the forecast it was planned in; mean, P90, '
+                  'worst: sailed through every member.']
     if any(r['safety'] for r in rows):
         lines.append(SAFETY_NOTE + ' Each route in its own forecast.')
     for text in s['warnings']:
@@ -1025,7 +1061,10 @@ def add_parsers(sub):
                             "scenario's sea.waves; a file of several members, as ECMWF's "
                             "ENS, gives one member each) and in the scenario's own waves (the "
                             'deterministic forecast), sail every route through every member '
-                            'and recommend the one of least --objective travel time.'),
+                            'and recommend the one of least --objective travel time; with a '
+                            "ship file's objective fuel or cost, sail every route's schedule "
+                            'for the required arrival through every member and recommend the '
+                            'one of least --objective lateness, then fuel (or cost).'),
         epilog=_epilog('--json keys: ' + ', '.join(ENSEMBLE_KEYS) + '.',
                        'Each of "routes": ' + ', '.join(ENSEMBLE_ROUTE_KEYS) + '.',
                        'Exit code 0 with a recommendation, 1 when no member could be '
@@ -1035,8 +1074,9 @@ def add_parsers(sub):
                      help="a member's wave forecast (GRIB2 or NetCDF), or a file of several "
                           'members (each one a member, named FILE_STEM:N); repeat for each')
     ens.add_argument('--objective', choices=('mean', 'p90', 'worst'), default='mean',
-                     help='the statistic of the travel times over the members the '
-                          'recommended route minimises (default mean)')
+                     help='the statistic of the travel times (fuel or cost: lateness, '
+                          'then fuel or cost) over the members the recommended route '
+                          'minimises (default mean)')
     ens.add_argument('--departure', metavar='ISO_UTC',
                      help="the departure (default: the scenario's)")
     _add_forecast_options(ens)

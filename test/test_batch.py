@@ -263,3 +263,72 @@ def test_ensemble_reports_each_routes_fuel_and_co2_with_a_ship_file():
     table = batch_cli.format_table(rows, batch_cli._with_fuel(batch_cli.ENSEMBLE_COLUMNS, rows))
     assert 'fuel t' in table and 'CO2 t' in table
     assert ('%.1f' % (3.114 * fuel_kg / 1000.0)) in table
+
+
+def _cube_voyage(required_s):
+    from ship_routing.sea.performance import ShipPerformance
+    from ship_routing.solve.objective import Voyage
+    cube = [[v, 30000.0 * (v / 25.0) ** 3] for v in np.arange(10.0, 25.001, 0.05)]
+    return Voyage(ShipPerformance(cube, 30000.0, 170.0, 'HFO', 0.7), 'fuel',
+                  required_s=required_s)
+
+
+def test_a_fuel_ensemble_sails_each_routes_rta_schedule_through_every_member():
+    """
+    Calm members, P ∝ V³, uniform currents along the track of 0, +1 and −1.5 kn; RTA at 15 kn.
+
+    Every member's route is the straight line; scheduled for the RTA in a
+    member of current c it sails V = d/T − c on every leg and burns
+    SFOC·k·V³·T (closed form, 1e-4): the fuel per member, its mean, P90
+    and worst, nothing late, arriving by the RTA.
+    """
+    t = GOAL[0] / kn_to_ms(15.0)
+    voyage = _cube_voyage(t)
+    currents = {'still': 0.0, 'fair': kn_to_ms(1.0), 'foul': -kn_to_ms(1.5)}
+    members = {n: batch.SeaFields(currents=fields.UniformCurrent(c, 0.0))
+               for n, c in currents.items()}
+    ship = voyage.ship_at(voyage.power_limit_kw)
+    result = batch.ensemble(ship, members, START, GOAL, SETTINGS, voyage=voyage, serial=True,
+                            objective='worst')
+    k = 30000.0 / kn_to_ms(25.0) ** 3
+    want = {n: 170.0 / 3.6e6 * k * (GOAL[0] / t - c) ** 3 * t for n, c in currents.items()}
+    for name in members:
+        assert set(result.fuel_kg[name]) == set(members)
+        for m in members:
+            assert result.fuel_kg[name][m] == pytest.approx(want[m], rel=1e-4)
+            assert result.late_s[name][m] == 0.0
+            assert result.times_s[name][m] <= t * (1.0 + 1e-8)
+        values = np.array([want[m] for m in members])
+        assert result.fuel_stats[name]['mean'] == pytest.approx(values.mean(), rel=1e-4)
+        assert result.fuel_stats[name]['p90'] == pytest.approx(np.percentile(values, 90.0),
+                                                               rel=1e-4)
+        assert result.fuel_stats[name]['worst'] == pytest.approx(want['foul'], rel=1e-4)
+        assert result.late_stats[name]['worst'] == 0.0
+        # Its own plan's fuel is its own member's closed form.
+        assert result.outcomes[name].route.fuel_kg == pytest.approx(want[name], rel=1e-4)
+    assert result.recommended in members
+
+
+def test_a_fuel_ensemble_of_one_sea_gives_each_route_its_own_plans_fuel():
+    """
+    Two members that are the same sea (a 4 kn jet off the chord): every statistic is the plan's.
+
+    And an RTA earlier than the fastest arrival is late in every member by
+    the plan's own lateness.
+    """
+    from test_fuel_route import Jet
+    jet = batch.SeaFields(currents=Jet(kn_to_ms(4.0), nm_to_m(100.0), nm_to_m(30.0)))
+    members = {'a': jet, 'b': jet}
+    for speed_kn, late in ((13.0, False), (40.0, True)):
+        voyage = _cube_voyage(GOAL[0] / kn_to_ms(speed_kn))
+        ship = voyage.ship_at(voyage.power_limit_kw)
+        result = batch.ensemble(ship, members, START, GOAL, SETTINGS, voyage=voyage,
+                                serial=True)
+        for name in members:
+            route = result.outcomes[name].route
+            assert (route.late_s > 0.0) == late
+            for stat in ('mean', 'p90', 'worst'):
+                assert result.fuel_stats[name][stat] == pytest.approx(route.fuel_kg, rel=1e-6)
+                assert result.stats[name][stat] == pytest.approx(route.travel_time_s, rel=1e-6)
+                assert result.late_stats[name][stat] == pytest.approx(route.late_s, rel=1e-6,
+                                                                      abs=1e-6)

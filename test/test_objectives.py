@@ -384,3 +384,42 @@ def test_an_eta_window_slows_the_fastest_plan_to_the_earliest(tmp_path):
 def test_bad_eta_windows_are_refused_naming_them(tmp_path, change, match):
     with pytest.raises(ValueError, match=match):
         load_scenario(_write(tmp_path, dict(SCENARIO, **change)))
+
+
+def test_a_fuel_ensemble_reports_each_routes_rta_fuel_through_every_member(tmp_path):
+    """
+    Two calm members, P ∝ V³, RTA 40 h: each route's schedule in each member burns SFOC·c·d³/T².
+
+    ``--json``: per route ``fuels_t`` and ``lates_h`` per member, the fuel's
+    mean, P90 and worst, lateness 0; the table shows the fuel columns.
+    """
+    from ship_routing.files.forecast_writer import write_grib_waves
+    import datetime
+    lat = np.arange(45.0, 34.99, -0.5)
+    lon = np.arange(-45.0, -21.99, 0.5)
+    calm = np.zeros((1, lat.size, lon.size))
+    ref = datetime.datetime(2026, 1, 15, tzinfo=datetime.timezone.utc)
+    members = []
+    for name in ('a', 'b'):
+        members += ['--member', str(tmp_path / ('%s.grib2' % name))]
+        write_grib_waves(members[-1], lat, lon, [0], {'hs': calm, 'dir': calm + 90.0,
+                                                      'tp': calm + 10.0}, ref)
+    path = _write(tmp_path, dict(SCENARIO, objective='fuel', arrive_by=_hours(40)))
+    code, text = run(['ensemble', path, '--serial', '--json'] + members)
+    assert code == 0, text
+    got = json.loads(text)
+    t = 40 * 3600.0
+    d = nm_to_m(json.loads(run(['plan', path, '--json'])[1])['distance_nm'])
+    fuel_t = SFOC / 3.6e6 * C_KW * (d / t) ** 3 * t / 1000.0
+    assert [r['name'] for r in got['routes']] == ['a', 'b']
+    for r in got['routes']:
+        assert set(r['fuels_t']) == {'a', 'b'} and set(r['lates_h']) == {'a', 'b'}
+        for m in ('a', 'b'):
+            assert r['fuels_t'][m] == pytest.approx(fuel_t, rel=1e-4)
+            assert r['lates_h'][m] == 0.0
+        for key in ('fuel_mean_t', 'fuel_p90_t', 'fuel_worst_t'):
+            assert r[key] == pytest.approx(fuel_t, rel=1e-4)
+        assert r['late_worst_h'] == 0.0 and r['worst_h'] <= 40.0 * (1 + 1e-8)
+    from ship_routing import batch_cli
+    text = batch_cli.ensemble_text(got)
+    assert 'fuel worst t' in text and 'late worst h' in text and 'lateness' in text
