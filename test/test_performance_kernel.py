@@ -134,9 +134,10 @@ def test_powers_at_is_the_models_power_at_each_speed_and_heading(waves, wind):
     """
     The compiled power of one point's sea at many speeds and headings is power_kw's (1e-10).
 
-    The waves' and the wind's directions relative to the bow are the chart
-    yaws they come from less the heading; a NaN wave direction is head seas;
-    a period outside the wave table is refused where Hs > 0.
+    The headings by their cosines and sines; the waves' and the wind's
+    directions relative to the bow are the chart yaws they come from less
+    the heading; a NaN wave direction is head seas; a period outside the
+    wave table is refused where Hs > 0.
     """
     from ship_routing.sea import performance_kernel
     ship = _ship(waves, wind)
@@ -145,10 +146,14 @@ def test_powers_at_is_the_models_power_at_each_speed_and_heading(waves, wind):
     speeds = rng.uniform(ship.min_speed_ms, ship.max_speed_ms, 40)
     heads = rng.uniform(-math.pi, math.pi, 40)
     out = np.empty(40)
+    levels = performance_kernel.level_basis(packed, speeds)
+    cos_h, sin_h = np.cos(heads), np.sin(heads)
+    np.testing.assert_allclose(levels[0], ship.calm.power_kw(speeds), rtol=1e-13)
     hs, rel, tp, u, beta = (a[20:220] for a in _sea(240, 3))
     for i in range(0, 200, 7):
         for wave_from in (rel[i], math.nan):
-            code = performance_kernel.powers_at(packed, speeds, heads, hs[i], wave_from, tp[i],
+            code = performance_kernel.powers_at(packed, speeds, *levels, cos_h, sin_h, hs[i],
+                                                wave_from, tp[i],
                                                 0.0 if math.isnan(u[i]) else u[i], beta[i],
                                                 out)
             assert code == performance_kernel.OK
@@ -157,7 +162,6 @@ def test_powers_at_is_the_models_power_at_each_speed_and_heading(waves, wind):
                                  0.0 if math.isnan(u[i]) else u[i], beta[i] - heads)
             np.testing.assert_allclose(out, want, rtol=1e-10)
     if waves:
-        assert performance_kernel.powers_at(packed, speeds, heads, 2.0, 0.0, 31.0, 0.0, 0.0,
-                                            out) == performance_kernel.BAD_PERIOD
-        assert performance_kernel.powers_at(packed, speeds, heads, 0.0, 0.0, 31.0, 0.0, 0.0,
-                                            out) == performance_kernel.OK
+        for hs_m, code in ((2.0, performance_kernel.BAD_PERIOD), (0.0, performance_kernel.OK)):
+            assert performance_kernel.powers_at(packed, speeds, *levels, cos_h, sin_h, hs_m,
+                                                0.0, 31.0, 0.0, 0.0, out) == code

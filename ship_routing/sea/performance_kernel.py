@@ -457,27 +457,53 @@ def pchip_value(x, c, v):
 
 
 @numba.njit(cache=True)
-def powers_at(ship, speeds, heads, hs, wave_from, tp, u, wind_from, out):
+def level_basis(ship, speeds):
+    """
+    Return what :func:`powers_at` needs of fixed speeds: (P_calm (kW), span, B-splines (K, 4)).
+
+    The calm-water PCHIP at each speed, and the wave table's span and cubic
+    B-splines in V there (all zero without a wave model), computed once.
+    """
+    calm_x, calm_c, tx, _, _, _, _, _ = unpack(ship)
+    n = speeds.size
+    calm = np.empty(n)
+    span = np.zeros(n, dtype=np.int64)
+    basis = np.zeros((n, DEGREE + 1))
+    b2 = np.empty(DEGREE)
+    hh = np.empty(DEGREE + 1)
+    bx = np.empty(DEGREE + 1)
+    for k in range(n):
+        calm[k] = _calm_kw(calm_x, calm_c, speeds[k])[0]
+        if ship[_WAVES] != 0.0:
+            vc = min(max(speeds[k], ship[_V_LO]), ship[_V_HI])
+            span[k] = _span(tx, vc)
+            _basis(tx, span[k], vc, bx, b2, hh)
+            basis[k] = bx
+    return calm, span, basis
+
+
+@numba.njit(cache=True)
+def powers_at(ship, speeds, calm, span, basis, cos_h, sin_h, hs, wave_from, tp, u, wind_from,
+              out):
     """
     Write the brake power (kW) of each speed and heading of one point into ``out``; return a code.
 
     ``P = P_calm(V) + (Hs²·(1 + cos β)/2·r(V, Tp) + R_AA(V, U, β_w))·V/η``
-    (module notes) at ``speeds[k]`` (m/s, in the ship's range) on
-    ``heads[k]`` (chart yaw; NaN gives NaN where the sea acts), the
-    point's Hs (m, >= 0), the chart yaw the waves come from (NaN: judged
-    head seas), Tp (s; used where Hs > 0), the true wind's speed (m/s) and
-    the chart yaw it comes from.  The same interpolants and Blendermann
-    coefficient as :meth:`CompiledBalance.speed`, the period's basis once
-    for all speeds.  ``OK``, or ``BAD_PERIOD`` (a period outside the wave
-    table where Hs > 0; ``out`` then incomplete).
+    (module notes) at ``speeds[k]`` (m/s, in the ship's range; ``calm``,
+    ``span``, ``basis`` their :func:`level_basis`) on the heading of cosine
+    ``cos_h[k]`` and sine ``sin_h[k]`` (chart yaw; NaN gives NaN where the
+    sea acts), in the point's sea: Hs (m, >= 0), the chart yaw the waves
+    come from (NaN: judged head seas), Tp (s; used where Hs > 0), the true
+    wind's speed (m/s) and the chart yaw it comes from.  The same
+    interpolants, sums and Blendermann coefficient as
+    :meth:`CompiledBalance.speed`'s balance, the period's basis once for
+    all speeds.  ``OK``, or ``BAD_PERIOD`` (a period outside the wave table
+    where Hs > 0; ``out`` then incomplete).
     """
     eta_kw = ship[_ETA]
-    v_lo = ship[_V_LO]
-    v_hi = ship[_V_HI]
     w = ship[_W:_W + 6]
-    calm_x, calm_c, tx, ty, coef, ny, _, _ = unpack(ship)
+    _, _, _, ty, coef, ny, _, _ = unpack(ship)
     by = np.empty(DEGREE + 1)
-    bx = np.empty(DEGREE + 1)
     b2 = np.empty(DEGREE)
     hh = np.empty(DEGREE + 1)
     waves = ship[_WAVES] != 0.0 and hs > 0.0
@@ -490,16 +516,27 @@ def powers_at(ship, speeds, heads, hs, wave_from, tp, u, wind_from, out):
         iy = _span(ty, ln_tp)
         _basis(ty, iy, ln_tp, by, b2, hh)
     head_seas = math.isnan(wave_from)
+    cw = math.cos(wave_from) if waves and not head_seas else 1.0
+    sw = math.sin(wave_from) if waves and not head_seas else 0.0
+    cu = math.cos(wind_from) if wind else 1.0
+    su = math.sin(wind_from) if wind else 0.0
     for k in range(speeds.size):
-        aw = 0.0
+        v = speeds[k]
+        added = 0.0
         if waves:
-            cos_rel = 1.0 if head_seas else math.cos(wave_from - heads[k])
+            # cos(from − heading), and the table's spline as _balance sums it.
+            cos_rel = 1.0 if head_seas else cw * cos_h[k] + sw * sin_h[k]
             aw = hs * hs * (0.5 * (1.0 + cos_rel))
-        cos_b = 1.0
-        sin_b = 0.0
+            r = 0.0
+            for a in range(DEGREE + 1):
+                row = (span[k] - DEGREE + a) * ny + iy - DEGREE
+                col = 0.0
+                for b in range(DEGREE + 1):
+                    col += by[b] * coef[row + b]
+                r += basis[k, a] * col
+            added += aw * r
         if wind:
-            cos_b = math.cos(wind_from - heads[k])
-            sin_b = math.sin(wind_from - heads[k])
-        out[k] = _balance(speeds[k], 0.0, aw, u, cos_b, sin_b, waves, wind, calm_x, calm_c, tx,
-                          coef, ny, iy, by, bx, b2, hh, w, eta_kw, v_lo, v_hi)[0]
+            added += _wind_n(v, u, cu * cos_h[k] + su * sin_h[k],
+                             su * cos_h[k] - cu * sin_h[k], w)[0]
+        out[k] = calm[k] + added * v / eta_kw
     return OK

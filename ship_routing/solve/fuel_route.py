@@ -113,6 +113,7 @@ class PricedSea(motion.Sea):
         self._table = None
         self._hs_max = -1.0
         self._ship = CompiledBalance.of(performance).packed
+        self._levels = performance_kernel.level_basis(self._ship, self.levels)
         sfoc = performance.sfoc
         if sfoc.curve is None:
             self._sfoc = (np.zeros(0), np.zeros(0), float(sfoc.constant), np.inf)
@@ -212,7 +213,7 @@ class PricedSea(motion.Sea):
         x, c, const, p_top = self._sfoc
         code, bad = _lagrangian_direct(
             hs, wave_from, flat[2], flat[3], flat[4], tp, u, wind_from, direct, safe,
-            self.levels, self._ship, x, c, const, self.perf.mcr_kw, self.p_min,
+            self.levels, self._ship, *self._levels, x, c, const, self.perf.mcr_kw, self.p_min,
             min(self.max_power_kw, p_top), self.lam, c_min, alpha, water)
         if code != performance_kernel.OK:
             # The power setting's own refusal, naming the period.
@@ -305,8 +306,8 @@ def _lagrangian(hs, wave_from, c_par, c_perp, track, defined, ok, safe, levels, 
 
 @numba.njit(cache=True)
 def _lagrangian_direct(hs, wave_from, c_par, c_perp, track, tp, u, wind_from, todo, safe,
-                       levels, ship, sfoc_x, sfoc_c, sfoc_const, mcr, p_min, p_max, lam, c_min,
-                       alpha, water):
+                       levels, ship, calm, span, basis, sfoc_x, sfoc_c, sfoc_const, mcr, p_min,
+                       p_max, lam, c_min, alpha, water):
     """
     Write c(V*), its heading and V* of the points ``todo`` at their own period and wind.
 
@@ -314,13 +315,16 @@ def _lagrangian_direct(hs, wave_from, c_par, c_perp, track, tp, u, wind_from, to
     :func:`~ship_routing.sea.performance_kernel.powers_at` (the compiled
     balance: waves at the point's Tp, Blendermann's wind) and the fuel rate
     SFOC(P/MCR)·P (``sfoc_const`` g/kWh, or the PCHIP ``sfoc_x``, ``sfoc_c``
-    of load).  ``u``, ``wind_from`` of one element for no wind.  Return
-    (code, index): ``OK`` or the balance's refusal at that point.
+    of load); ``calm``, ``span``, ``basis`` the levels'
+    :func:`~ship_routing.sea.performance_kernel.level_basis`.  ``u``,
+    ``wind_from`` of one element for no wind.  Return (code, index): ``OK``
+    or the balance's refusal at that point.
     """
     n_lv = levels.size
     step = levels[1] - levels[0]
     cost = np.empty(n_lv)
-    head = np.empty(n_lv)
+    cos_h = np.empty(n_lv)
+    sin_h = np.empty(n_lv)
     power = np.empty(n_lv)
     check = safe.shape[0] > 0
     one = u.size == 1
@@ -330,20 +334,24 @@ def _lagrangian_direct(hs, wave_from, c_par, c_perp, track, tp, u, wind_from, to
         c_min[i] = np.inf
         alpha[i] = track[i]
         water[i] = 0.0
+        ct = math.cos(track[i])
+        st = math.sin(track[i])
         for k in range(n_lv):
-            v = levels[k]
-            ratio = -c_perp[i] / v
-            head[k] = track[i] + math.asin(ratio) if abs(ratio) < 1.0 else np.nan
-        code = performance_kernel.powers_at(ship, levels, head, hs[i], wave_from[i], tp[i],
-                                            u[0 if one else i], wind_from[0 if one else i],
-                                            power)
+            # The heading track + a holding the track, sin a = −c⊥/V (NaN: it cannot).
+            ratio = -c_perp[i] / levels[k]
+            ca = math.sqrt(1.0 - ratio * ratio) if abs(ratio) < 1.0 else np.nan
+            cos_h[k] = ct * ca - st * ratio
+            sin_h[k] = st * ca + ct * ratio
+        code = performance_kernel.powers_at(ship, levels, calm, span, basis, cos_h, sin_h,
+                                            hs[i], wave_from[i], tp[i], u[0 if one else i],
+                                            wind_from[0 if one else i], power)
         if code != performance_kernel.OK:
             return code, i
         best = -1
         for k in range(n_lv):
             cost[k] = np.inf
             v = levels[k]
-            if math.isnan(head[k]):
+            if math.isnan(cos_h[k]):
                 continue
             ground = math.sqrt(v * v - c_perp[i] * c_perp[i]) + c_par[i]
             if ground <= 0.0 or (check and not safe[i, k]):
@@ -362,7 +370,7 @@ def _lagrangian_direct(hs, wave_from, c_par, c_perp, track, tp, u, wind_from, to
             continue
         c0 = cost[best]
         c_min[i] = c0
-        alpha[i] = head[best]
+        alpha[i] = track[i] + math.asin(-c_perp[i] / levels[best])
         water[i] = levels[best]
         if 0 < best < n_lv - 1:
             left = cost[best - 1]
