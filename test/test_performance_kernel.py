@@ -127,3 +127,41 @@ def test_a_period_outside_the_table_is_not_looked_at_in_calm_water():
     ship = _kcs()
     assert ship.attainable_speed(0.5 * MCR, 0.0, 0.0, float('nan')) == pytest.approx(
         ship.speed_through_water(0.5 * MCR, 0.0, 0.0, float('nan')), rel=RTOL)
+
+
+@pytest.mark.parametrize('waves, wind', [(True, True), (True, False), (False, True)])
+def test_powers_at_is_the_models_power_at_each_speed_and_heading(waves, wind):
+    """
+    The compiled power of one point's sea at many speeds and headings is power_kw's (1e-10).
+
+    The headings by their cosines and sines; the waves' and the wind's
+    directions relative to the bow are the chart yaws they come from less
+    the heading; a NaN wave direction is head seas; a period outside the
+    wave table is refused where Hs > 0.
+    """
+    from ship_routing.sea import performance_kernel
+    ship = _ship(waves, wind)
+    packed = performance_kernel.CompiledBalance.of(ship).packed
+    rng = np.random.default_rng(7)
+    speeds = rng.uniform(ship.min_speed_ms, ship.max_speed_ms, 40)
+    heads = rng.uniform(-math.pi, math.pi, 40)
+    out = np.empty(40)
+    levels = performance_kernel.level_basis(packed, speeds)
+    cos_h, sin_h = np.cos(heads), np.sin(heads)
+    np.testing.assert_allclose(levels[0], ship.calm.power_kw(speeds), rtol=1e-13)
+    hs, rel, tp, u, beta = (a[20:220] for a in _sea(240, 3))
+    for i in range(0, 200, 7):
+        for wave_from in (rel[i], math.nan):
+            code = performance_kernel.powers_at(packed, speeds, *levels, cos_h, sin_h, hs[i],
+                                                wave_from, tp[i],
+                                                0.0 if math.isnan(u[i]) else u[i], beta[i],
+                                                out)
+            assert code == performance_kernel.OK
+            wave_rel = 0.0 if math.isnan(wave_from) else wave_from - heads
+            want = ship.power_kw(speeds, hs[i], wave_rel, tp[i],
+                                 0.0 if math.isnan(u[i]) else u[i], beta[i] - heads)
+            np.testing.assert_allclose(out, want, rtol=1e-10)
+    if waves:
+        for hs_m, code in ((2.0, performance_kernel.BAD_PERIOD), (0.0, performance_kernel.OK)):
+            assert performance_kernel.powers_at(packed, speeds, *levels, cos_h, sin_h, hs_m,
+                                                0.0, 31.0, 0.0, 0.0, out) == code
