@@ -16,11 +16,15 @@ import math
 import numpy as np
 import pytest
 from scipy.optimize import brentq
+from ship_routing.sea.adverse_weather import ShipParticulars
 from ship_routing.sea.fields import UniformCurrent, UniformWind, WindField
-from ship_routing.sea.motion import Sea
+from ship_routing.sea.imo_avoidance import Avoidance
+from ship_routing.sea.motion import Sea, why_no_wind
+from ship_routing.sea.performance import PowerSetting, ShipPerformance
 from ship_routing.sea.speed_models import ContinuousWaveModel
 from ship_routing.sea.wind_resistance import RHO_AIR
-from wind_ship import MCR, performance_with_wind, WindPower
+from ship_routing.units import kn_to_ms
+from wind_ship import CUBE_TABLE, MCR, performance_with_wind, SFOC, WindPower
 
 PERF = performance_with_wind()
 POWER = 20000.0
@@ -127,7 +131,29 @@ def test_outside_the_wind_box_is_not_feasible_and_times_are_held():
 
 
 def test_a_ship_that_takes_no_wind_is_refused():
-    with pytest.raises(ValueError, match=r'wind needs a speed model that uses wind'):
+    with pytest.raises(ValueError, match=r'wind needs a speed model that uses wind .*: the '
+                                         r'speed model .*ContinuousWaveModel.* takes no wind'):
         Sea(ContinuousWaveModel.named('eq13'), wind=UniformWind(1.0, 0.0))
     with pytest.raises(ValueError, match=r'wind must have sample'):
         Sea(_ship(), wind=3.0)
+
+
+def test_why_no_wind_names_the_key_that_made_the_ship():
+    """The one wording of the refusal (the scenario's sea.wind, the node's wind_field)."""
+    remedy = '; give ship.file a ship file with a wind: model'
+    windy = PowerSetting(PERF, POWER)
+    assert windy.uses_wind and why_no_wind(windy) is None and why_no_wind(_ship()) is None
+    assert why_no_wind(ContinuousWaveModel.named('eq13'), 'eq13') == (
+        "ship.model 'eq13' takes no wind (Hamilton's or a constant speed)" + remedy)
+    calm_air = ShipPerformance(CUBE_TABLE, MCR, SFOC, 'HFO', 0.7, kn_to_ms(10.0),
+                               kn_to_ms(25.0))
+    no_wind = "ship.file's ship has no wind model (wind: none in its file)" + remedy
+    assert why_no_wind(PowerSetting(calm_air, POWER)) == no_wind
+    # The IMO avoidance wrapper takes no wind: named by its first avoided phenomenon; a
+    # wrapped ship without a wind model is refused for that first.
+    particulars = ShipParticulars(230.0, 20.0)
+    wrapped = Avoidance(windy, particulars, ['parametric_rolling', 'surf_riding'])
+    assert why_no_wind(wrapped) == ('safety.surf_riding: avoid wraps the ship in a speed '
+                                    'model that takes no wind (IMO avoidance)' + remedy)
+    assert why_no_wind(Avoidance(PowerSetting(calm_air, POWER), particulars,
+                                 ['surf_riding'])) == no_wind

@@ -122,7 +122,9 @@ def test_a_ship_without_wind_refuses_to_plan_in_it(node, tmp_path):
     assert node.set_parameters([Parameter('ship.file', value='')])[0].successful
     assert node.plan_now('plan_route', START, GOAL) is None
     code, reason, _ = _refusal(node)
-    assert code == 257 and "ship.model 'continuous' takes no wind" in reason
+    assert code == 257 and reason == (
+        "wind_field: ship.model 'continuous' takes no wind (Hamilton's or a constant speed); "
+        'give ship.file a ship file with a wind: model, or stop publishing wind_field')
     assert node._plan is first
     no_wind = tmp_path / 'no_wind.yaml'
     no_wind.write_text(yaml.safe_dump(dict(SHIP_FILE, wind='none')))

@@ -169,10 +169,11 @@ def test_the_wind_is_shifted_onto_the_wave_clock(tmp_path):
 
 
 @pytest.mark.parametrize('ship, words', [
-    ({'model': 'eq13'}, r'sea.wind \(type: uniform\) needs a ship that takes wind .*'
-                        r"ship.model 'eq13' is Hamilton's or a constant speed"),
-    ({'model': 'constant', 'speed_kn': 15.0}, r"ship.model 'constant'"),
-    ({'file': 'no_wind.yaml'}, r'sea.wind .* the ship file has no wind model'),
+    ({'model': 'eq13'}, r'^sea.wind \(type: uniform\) needs a ship that takes wind, got: '
+                        r"ship.model 'eq13' takes no wind \(Hamilton's or a constant speed\); "
+                        r'give ship.file a ship file with a wind: model$'),
+    ({'model': 'constant', 'speed_kn': 15.0}, r"ship.model 'constant' takes no wind"),
+    ({'file': 'no_wind.yaml'}, r"sea.wind .*: ship.file's ship has no wind model"),
 ])
 def test_a_ship_that_cannot_take_wind_is_refused_naming_the_key(tmp_path, ship, words):
     (tmp_path / 'no_wind.yaml').write_text(yaml.safe_dump(dict(SHIP_FILE, wind='none')),

@@ -154,7 +154,7 @@ from ship_routing.sea import hazards as hazard_masks
 from ship_routing.sea import sea_over_land
 from ship_routing.sea.fields import (BandCurrent, CurrentSample, LandMask, ShearCurrent,
                                      WaveField, WaveSample, WindSample)
-from ship_routing.sea.motion import Sea
+from ship_routing.sea.motion import Sea, why_no_wind
 from ship_routing.sea.speed_models import (ConstantSpeed, ContinuousWaveModel, JamesSectors,
                                            NAMED_COEFFICIENTS)
 import yaml
@@ -1316,27 +1316,15 @@ def _wind(value, chart):
 
 
 def _check_wind(value, wind, ship, ship_value):
-    """
-    Refuse ``sea.wind`` for a ship model that does not take wind (never ignored).
-
-    Only a speed model with ``uses_wind`` (a ship file's power setting whose
-    ship has a ``wind:`` model) is given the wind by the Sea.
-    """
+    """Refuse ``sea.wind`` for a ship that takes no wind (never ignored: motion.why_no_wind)."""
     if wind is None:
         return
-    kind = value.get('type') if isinstance(value, dict) else value
-    if bool(getattr(ship, 'uses_wind', False)):
-        return
-    if isinstance(ship_value, dict) and 'model' in ship_value:
-        why = "ship.model %r is Hamilton's or a constant speed" % ship_value['model']
-    elif getattr(getattr(ship, 'performance', None), 'wind', 1) is None:
-        why = 'the ship file has no wind model (wind: none)'
-    elif hasattr(ship, 'model') and hasattr(ship, 'avoid'):
-        why = "the safety rules' avoid speed model does not take wind"
-    else:
-        why = 'the speed model %r does not take wind' % (ship,)
-    raise ValueError('sea.wind (type: %s) needs a ship that takes wind (a ship file with a '
-                     'wind: model), got a ship without: %s' % (kind, why))
+    model = ship_value.get('model') if isinstance(ship_value, dict) else None
+    why = why_no_wind(ship, model)
+    if why is not None:
+        kind = value.get('type') if isinstance(value, dict) else value
+        raise ValueError('sea.wind (type: %s) needs a ship that takes wind, got: %s'
+                         % (kind, why))
 
 
 def _currents(value, chart):

@@ -102,6 +102,7 @@ from ship_routing.ros.errors import ErrorCode
 from ship_routing.ros.errors import MessageError
 from ship_routing.sea import fields
 from ship_routing.sea import sea_over_land
+from ship_routing.sea.motion import why_no_wind
 from ship_routing.solve import planner as solve_planner
 from ship_routing.solve import safety_report
 from ship_routing.solve.errors import PlanningError
@@ -1226,19 +1227,10 @@ class RoutePlanner(LifecycleNode):
         if voyage is not None:
             kwargs['voyage'] = voyage        # issue #20: the ship file's objective and speeds
         if wind_field is not None:
-            if not getattr(ship, 'uses_wind', False):
-                # Never ignored: a ship that takes no wind does not plan in it.
-                if voyage is None:
-                    why = f"ship.model {p['ship.model']!r} takes no wind (Hamilton's or constant)"
-                elif voyage.performance.wind is None:
-                    why = "ship.file's ship has no wind model"
-                else:
-                    why = f'its speed model {type(ship).__name__} takes no wind'
-                    if safety_rules(p) is not None:
-                        why += " (the safety rules' avoid wrapper)"
+            why = why_no_wind(ship, None if voyage is not None else p['ship.model'])
+            if why is not None:          # never ignored: a ship that takes no wind refuses it
                 raise MessageError(ErrorCode.INVALID_WIND_FIELD,
-                                   f'wind_field: {why}; give ship.file a ship file with a '
-                                   'wind: model, or stop publishing wind_field')
+                                   f'wind_field: {why}, or stop publishing wind_field')
             kwargs['wind'] = wind_field
         try:
             result = planning.plan(ship, wave_field, start, goal, settings,

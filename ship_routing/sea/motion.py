@@ -39,6 +39,39 @@ _BISECTION_STEPS = 60
 _SCAN_POINTS = 33
 
 
+def takes_wind(ship):
+    """Return whether the speed model ``ship`` takes wind (``uses_wind`` True: :class:`Sea`)."""
+    return bool(getattr(ship, 'uses_wind', False))
+
+
+def why_no_wind(ship, model=None):
+    """
+    Return why the speed model ``ship`` cannot take wind, and the remedy (None if it can).
+
+    The one wording of the refusal (wind is never ignored), for the scenario's
+    ``sea.wind`` and the node's ``wind_field``: only a ship file's ship whose
+    file has a ``wind:`` model (a
+    :class:`~ship_routing.sea.performance.PowerSetting` with ``uses_wind``)
+    takes wind.  ``model`` is the ``ship.model`` value when the ship is that
+    named model (Hamilton's or a constant speed) rather than a ``ship.file``'s;
+    the reason names the key that made the ship so.
+    """
+    if takes_wind(ship):
+        return None
+    avoided = getattr(ship, 'avoid', ()) if hasattr(ship, 'model') else ()
+    inner = ship.model if avoided else ship
+    if model is not None:
+        why = f"ship.model {model!r} takes no wind (Hamilton's or a constant speed)"
+    elif getattr(getattr(inner, 'performance', None), 'wind', 1) is None:
+        why = "ship.file's ship has no wind model (wind: none in its file)"
+    elif avoided:
+        why = (f'safety.{avoided[0]}: avoid wraps the ship in a speed model that takes no '
+               f'wind (IMO avoidance)')
+    else:
+        why = f'the speed model {ship!r} takes no wind'
+    return why + '; give ship.file a ship file with a wind: model'
+
+
 @dataclasses.dataclass(frozen=True)
 class SpeedMadeGood:
     """
@@ -137,9 +170,9 @@ class Sea:
         if not (hasattr(ship, 'speed') and hasattr(ship, 'calm_speed_ms')):
             raise ValueError(f'ship must be a speed model with speed() and calm_speed_ms, '
                              f'got {ship!r}')
-        if wind is not None and not bool(getattr(ship, 'uses_wind', False)):
-            raise ValueError(f'wind needs a speed model that uses wind (uses_wind True: a ship '
-                             f'file with a wind model), got {ship!r}')
+        if wind is not None and not takes_wind(ship):
+            raise ValueError(f'wind needs a speed model that uses wind (uses_wind True): '
+                             f'{why_no_wind(ship)}')
         if wind is not None and not hasattr(wind, 'sample'):
             raise ValueError(f'wind must have sample(x, y, t) or be None, got {wind!r}')
         min_speed_ms = float(min_speed_ms)
