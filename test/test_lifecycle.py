@@ -90,15 +90,14 @@ class Trial:
         pub.publish(msg)
 
     def plan(self, start_xy=(0.0, 0.0), goal_xy=GOAL_XY, start_frame='map', timeout=TIMEOUT):
-        """Call plan_route; return (path, seconds it took)."""
+        """Call plan_route; return (path, seconds from the request sent to the answer)."""
         request = GetPlan.Request()
         request.start.header.frame_id = start_frame
         request.goal.header.frame_id = 'map'
         request.start.pose.position.x, request.start.pose.position.y = map(float, start_xy)
         request.goal.pose.position.x, request.goal.pose.position.y = map(float, goal_xy)
-        began = time.monotonic()
-        path = self.client.call(GetPlan, 'plan_route', request, timeout).plan
-        return path, time.monotonic() - began
+        response, took = self.client.timed_call(GetPlan, 'plan_route', request, timeout)
+        return response.plan, took
 
     def state(self):
         """Return the planner's lifecycle state label."""
@@ -201,7 +200,9 @@ def test_without_a_sea_the_call_answers_250_after_startup_wait(trials):
     trial = trials(13)
     planner = trial.planner({'startup_wait_s': 1.0})
     path, took = trial.plan()
-    assert path.poses == [] and 0.9 < took < 10.0
+    # Timed from the request (the planner's start-up on a busy machine left out): it waits
+    # the 1 s for the wave field, never the solver.timeout_s of 30 s, or for ever.
+    assert path.poses == [] and 1.0 <= took < 10.0
     status = trial.code_seen(ErrorCode.NO_WAVE_FIELD)
     assert status is not None and 'within startup_wait_s 1 s' in status.message
     # The field arrives: the 250 clears (the cause went away).

@@ -11,6 +11,7 @@ with ETAs the diagnostics contradict; an inactive node shows no plan.
 """
 
 import math
+import threading
 import time
 
 from geometry_msgs.msg import PoseStamped
@@ -32,6 +33,12 @@ STAMP_NS = cv.parse_utc('2026-01-15T00:00:00Z')
 X = nm_to_m(np.linspace(0.0, 1200.0, 41))
 Y = nm_to_m(np.linspace(-300.0, 300.0, 21))
 
+#: How long a test waits for an answer that must come (a loaded 2-core machine): generous,
+#: as it is no bound of the node's; the bounds are measured from the job's own deadline.
+WAIT_S = 60.0
+#: The node's bound: no solve answers more than this after its solver.timeout_s deadline.
+OVERRUN_S = 1.0
+
 
 class _SlowWaves(fields.WaveField):
     """A wave field whose every sample takes DELAY_S longer."""
@@ -50,9 +57,14 @@ def _waves(cls=fields.WaveField, hs=None):
 
 @pytest.fixture
 def node():
-    """Return an active RoutePlanner in this process (called directly, no executor)."""
+    """
+    Return an active RoutePlanner in this process (called directly, no executor).
+
+    Its solver.timeout_s is generous (a loaded machine's plans finish); the
+    timeout tests set 1 s themselves.
+    """
     with active_planner(31, {'startup_wait_s': 0.0, 'land.builtin': False,
-                             'solver.timeout_s': 1.0,
+                             'solver.timeout_s': WAIT_S,
                              # Missing data stands for closed water here: no sea-over-land fill.
                              'sea_over_land_cells': 0}) as planner:
         yield planner
@@ -83,23 +95,83 @@ def _wait(predicate, timeout_s):
     return predicate()
 
 
-def test_a_replan_in_a_slow_sea_ends_within_a_second_of_the_timeout(node):
-    """solver.timeout_s = 1 s: the replan answers 207 within 2 s of the goal that asked it."""
+def _watch(node, monkeypatch):
+    """
+    Return ``(jobs, refused, event)``: the node's Jobs as made, its refusals and their times.
+
+    ``refused`` is a list of ``(monotonic time, code)``; ``event`` is set at
+    each, so a test waits on the refusal itself rather than polling.
+    """
+    jobs, refused = [], []
+    refused_event = threading.Event()
+
+    class Recorded(rp.Job):
+        def __init__(self, *args, **kwargs):
+            super().__init__(*args, **kwargs)
+            jobs.append(self)
+
+    monkeypatch.setattr(rp, 'Job', Recorded)
+    refuse = node._refuse
+
+    def recorded(err, source):
+        refused.append((time.monotonic(), getattr(err, 'code', None)))
+        refuse(err, source)
+        refused_event.set()
+    monkeypatch.setattr(node, '_refuse', recorded)
+    return jobs, refused, refused_event
+
+
+def _warm():
+    """
+    Plan once in this process in a fast sea, on a node of its own (no goal left in the tested one).
+
+    A process's first solve builds numba ufunc wrappers (heading's still-water
+    speed: numba's compiler, 0.3-1 s on a loaded machine) where no cancel is
+    checked; the bound tested is the solve's own, in a process that has planned.
+    """
+    with active_planner(39, {'startup_wait_s': 0.0, 'land.builtin': False,
+                             'solver.timeout_s': WAIT_S, 'sea_over_land_cells': 0}) as other:
+        _give_waves(other, _waves())
+        assert other.plan_now('plan_route', (X[2], 0.0), (X[-3], 0.0)) is not None, \
+            _error(other)
+
+
+def test_a_replan_in_a_slow_sea_ends_within_a_second_of_the_timeout(node, monkeypatch):
+    """
+    solver.timeout_s = 1 s: the replan answers 207 within 1 s of its deadline, and is over.
+
+    Measured from the replan's own Job (its deadline is set when the replan
+    starts), so the replan thread's wake-up and a busy machine before the
+    solve do not count; the solve's overrun past the deadline does.
+    """
+    _warm()
+    node.set_parameters([Parameter('solver.timeout_s', value=1.0)])
+    jobs, refused, answered = _watch(node, monkeypatch)
     _give_waves(node, _waves(_SlowWaves))
-    began = time.monotonic()
     node._on_goal(_pose((X[-3], 0.0)))
-    assert _wait(lambda: _error(node)[0] == ErrorCode.TIMEOUT, 10.0), _error(node)
-    assert time.monotonic() - began <= 2.0
-    # The replan thread is free again: nothing keeps running behind the answer.
-    assert _wait(lambda: node._replan_job is None, 1.0)
+    assert answered.wait(WAIT_S), _error(node)
+    at, code = refused[0]
+    assert code == ErrorCode.TIMEOUT, _error(node)
+    job, = jobs
+    assert job.kind == 'replan' and job.timeout_s == 1.0
+    assert 0.0 < at - job.deadline <= OVERRUN_S
     assert 'solver.timeout_s 1 s' in _error(node)[1]
+    # The refusal is the replan's last act (the solve raised it): the thread is free next.
+    assert _wait(lambda: node._replan_job is None, WAIT_S)
 
 
-def test_plan_route_in_a_slow_sea_answers_within_a_second_of_the_timeout(node):
+def test_plan_route_in_a_slow_sea_answers_within_a_second_of_the_timeout(node, monkeypatch):
+    """solver.timeout_s = 1 s: plan_route answers 207 within 1 s of its deadline."""
+    _warm()
+    node.set_parameters([Parameter('solver.timeout_s', value=1.0)])
+    jobs, refused, _ = _watch(node, monkeypatch)
     _give_waves(node, _waves(_SlowWaves))
-    began = time.monotonic()
     assert node._serve((X[2], 0.0), (X[-3], 0.0)) is None
-    assert time.monotonic() - began <= 2.0
+    returned = time.monotonic()
+    job, = jobs
+    assert job.kind == 'plan_route' and job.timeout_s == 1.0
+    assert 0.0 < returned - job.deadline <= OVERRUN_S
+    assert [code for _, code in refused] == [ErrorCode.TIMEOUT]
     assert _error(node)[0] == ErrorCode.TIMEOUT
 
 
@@ -136,24 +208,23 @@ def test_plan_route_honours_the_tolerance_as_nav2_does(node):
 
 
 def test_replan_refusals_name_the_input_behind_them(node):
-    node.set_parameters([Parameter('solver.timeout_s', value=60.0)])
     _give_waves(node, _waves())
     with node._lock:
         node._start_xy, node._start_src = (X[-1] + 5.0e4, 0.0), 'start_pose'
     node._on_goal(_pose((X[-3], 0.0)))
-    assert _wait(lambda: _error(node)[0] == ErrorCode.START_OUTSIDE_MAP, 10.0), _error(node)
+    assert _wait(lambda: _error(node)[0] == ErrorCode.START_OUTSIDE_MAP, WAIT_S), _error(node)
     assert _error(node)[1].endswith('(start from start_pose)')
     with node._lock:
         node._start_xy, node._start_src = (X[2], 0.0), 'start_pose'
     node._on_goal(_pose((X[-1] + 5.0e4, 0.0)))
-    assert _wait(lambda: _error(node)[0] == ErrorCode.GOAL_OUTSIDE_MAP, 10.0), _error(node)
+    assert _wait(lambda: _error(node)[0] == ErrorCode.GOAL_OUTSIDE_MAP, WAIT_S), _error(node)
     assert _error(node)[1].endswith('(goal from goal_pose)')
     # No route at all (a wall of missing data): every input is named.
     hs = np.array(_waves().hs)
     hs[0, :, 20] = np.nan
     _give_waves(node, _waves(hs=hs))
     node._on_goal(_pose((X[-3], 1.0)))
-    assert _wait(lambda: _error(node)[0] == ErrorCode.NO_VALID_PATH, 20.0), _error(node)
+    assert _wait(lambda: _error(node)[0] == ErrorCode.NO_VALID_PATH, WAIT_S), _error(node)
     reason = _error(node)[1]
     assert reason.count('no navigable route') == 1
     assert reason.endswith('(start from start_pose, goal from goal_pose, wave_field of '
@@ -165,7 +236,7 @@ def test_field_to_path_ms_counts_from_the_goal_that_asked_for_the_replan(node):
     time.sleep(1.5)                       # the field is old news when the goal arrives
     asked = time.monotonic()
     node._on_goal(_pose((X[-3], 0.0)))
-    assert _wait(lambda: math.isfinite(node._values.get('field_to_path_ms', math.nan)), 20.0), \
+    assert _wait(lambda: math.isfinite(node._values.get('field_to_path_ms', math.nan)), WAIT_S), \
         _error(node)
     took_ms = (time.monotonic() - asked) * 1e3
     assert 0.0 < node._values['field_to_path_ms'] <= took_ms

@@ -276,16 +276,26 @@ class Client:
 
     def call(self, srv_type, name, request, timeout=30.0):
         """Call a service; return the response, or raise TimeoutError."""
+        return self.timed_call(srv_type, name, request, timeout)[0]
+
+    def timed_call(self, srv_type, name, request, timeout=30.0):
+        """
+        Call a service; return ``(response, seconds from the request sent to its answer)``.
+
+        The seconds leave out the wait for the service to appear (a node
+        still starting up on a busy machine); TimeoutError as :meth:`call`.
+        """
         client = self.node.create_client(srv_type, name)
         try:
             if not client.wait_for_service(timeout_sec=timeout):
                 raise TimeoutError(f'service {name} not available after {timeout} s')
             done = threading.Event()
+            sent = time.monotonic()
             future = client.call_async(request)
             future.add_done_callback(lambda _: done.set())
             if not done.wait(timeout):
                 future.cancel()
                 raise TimeoutError(f'service {name} did not answer within {timeout} s')
-            return future.result()
+            return future.result(), time.monotonic() - sent
         finally:
             self.node.destroy_client(client)
