@@ -22,8 +22,23 @@ defines kernels imports it first) replaces ``load_overload`` where numba's
 when ``SHIP_ROUTING_NUMBA_FULL_LOAD=1``.  Only this package's kernels load
 the light way: any other code's cached kernels in the same process load as
 numba loads them.
+
+A cached kernel is fresh only while every source it was compiled from is
+unchanged: numba checks the hash of the kernel's own file only, but a kernel
+compiles in the kernels and the constants it calls from other modules
+(``motion_kernel``'s sea calls ``imo_avoidance.safe_speed``, ``heading``'s
+Newton point, ``fields``' splines, ``units``' ``KN_MS``), so an edit of
+``imo_avoidance.py`` alone would leave the motion kernel's stale machine
+code in use.  :func:`install` therefore stamps this package's kernels with
+:func:`sources_digest`: the hash of the kernel's module and of every module
+of its package it imports at its top level, transitively (numba resolves a
+kernel's globals from those imports); any edit of one of them gives the
+kernel a fresh cache (compiled again at its next call).
 """
 
+import functools
+import hashlib
+import inspect
 import os
 
 from numba.core import caching
@@ -35,6 +50,7 @@ FULL_LOAD_ENV = 'SHIP_ROUTING_NUMBA_FULL_LOAD'
 PACKAGES = ('ship_routing',)
 
 _NUMBA_LOAD_OVERLOAD = caching.Cache.load_overload
+_NUMBA_CACHE_INIT = caching.Cache.__init__
 
 
 def _load_overload(self, sig, target_context):
@@ -46,6 +62,106 @@ def _load_overload(self, sig, target_context):
     rtsys.initialize(target_context)
     with self._guard_against_spurious_io_errors():
         return self._load_overload(sig, target_context)
+
+
+def _stamped_init(self, py_func):
+    """Set the cache up as numba does; stamp this package's kernels with sources_digest."""
+    _NUMBA_CACHE_INIT(self, py_func)
+    if not _ours(self):
+        return
+    path = inspect.getfile(py_func)
+    cache_file = getattr(self, '_cache_file', None)
+    if path.endswith('.py') and hasattr(cache_file, '_source_stamp'):
+        cache_file._source_stamp = _stamp(path, py_func.__module__)
+
+
+@functools.lru_cache(maxsize=None)
+def _stamp(path, module):
+    """Return :func:`sources_digest` once per module and process (its kernels share it)."""
+    return sources_digest(path, module)
+
+
+@functools.lru_cache(maxsize=None)
+def _module_file(root, name):
+    """Return the source file of module ``name`` under ``root`` (a package's __init__), or None."""
+    base = os.path.join(root, *name.split('.'))
+    for path in (base + '.py', os.path.join(base, '__init__.py')):
+        if os.path.isfile(path):
+            return path
+    return None
+
+
+@functools.lru_cache(maxsize=None)
+def _read(path, mtime_ns, size):
+    """Return ``(sha256 of the file, the modules it imports at top level)`` (memoised on stat)."""
+    with open(path, 'rb') as f:
+        data = f.read()
+    return hashlib.sha256(data).hexdigest(), _top_level_imports(data.decode('utf-8', 'replace'))
+
+
+def _file(path):
+    st = os.stat(path)
+    return _read(path, st.st_mtime_ns, st.st_size)
+
+
+def _top_level_imports(text):
+    """
+    Return the dotted names a module's column-0 imports name (``from a import b``: a, a.b).
+
+    Those make a kernel's globals; a relative import (not used here) is left
+    out.  Read up to the first definition (flake8's E402: imports come first).
+    """
+    found, lines = [], iter(text.splitlines())
+    for line in lines:
+        if line.startswith(('def ', 'class ', '@')):
+            break
+        if line.startswith('import '):
+            found += [n.split(' as ')[0].strip() for n in line[7:].split('#')[0].split(',')]
+        elif line.startswith('from ') and ' import ' in line:
+            module, names = line[5:].split(' import ', 1)
+            module, names = module.strip(), names.split('#')[0]
+            if module.startswith('.'):
+                continue
+            while names.count('(') > names.count(')'):     # a parenthesized list
+                names += ',' + next(lines, ')').split('#')[0]
+            found.append(module)
+            found += [module + '.' + n.split(' as ')[0].strip()
+                      for n in names.replace('(', ',').replace(')', ',').split(',')
+                      if n.strip()]
+    return tuple(found)
+
+
+def kernel_sources(path, module):
+    """
+    Return ``{module name: file}`` of ``module`` (source ``path``) and what it imports.
+
+    The modules of its own top-level package it imports at column 0,
+    transitively (a package's ``__init__`` with its modules): the modules a
+    kernel of ``module`` can call or read a constant of.
+    """
+    root = os.path.dirname(os.path.abspath(path))
+    for _ in range(module.count('.') + (os.path.basename(path) == '__init__.py')):
+        root = os.path.dirname(root)
+    top = module.split('.')[0]
+    files, todo = {}, [module]
+    while todo:
+        name = todo.pop()
+        if name in files:
+            continue
+        source = os.path.abspath(path) if name == module else _module_file(root, name)
+        if source is None:
+            continue                          # a name imported from a module, not a module
+        files[name] = source
+        todo += [n for n in _file(source)[1] if n.split('.')[0] == top and n not in files]
+    return files
+
+
+def sources_digest(path, module):
+    """Return the sha256 (hex) of the sources :func:`kernel_sources` names, by module name."""
+    h = hashlib.sha256()
+    for name, source in sorted(kernel_sources(path, module).items()):
+        h.update(f'{name}\0{_file(source)[0]}\0'.encode())
+    return h.hexdigest()
 
 
 def _ours(cache):
@@ -61,7 +177,13 @@ def installable():
 
 
 def install():
-    """Load cached kernels without refreshing numba's target; return True if installed."""
+    """
+    Load cached kernels without refreshing numba's target; return True if installed.
+
+    The stamp of this package's kernels (:func:`sources_digest`) is set
+    whatever the load: it is what keeps a cache fresh.
+    """
+    caching.Cache.__init__ = _stamped_init
     if os.environ.get(FULL_LOAD_ENV, '') == '1' or not installable():
         caching.Cache.load_overload = _NUMBA_LOAD_OVERLOAD
         return False

@@ -118,3 +118,131 @@ def test_another_packages_cached_kernels_load_as_numba_loads_them(tmp_path):
     out, log = _run(tmp_path, 'int64', {'LIST_KERNELS': '0'})
     assert out['installed'] and 'data loaded from' in log
     assert out['refreshed'] and out['grow'] == [0.0, 2.0, 4.0, float(out['hash'])]
+
+
+INNER = textwrap.dedent("""
+    import numba
+
+    STEP = {step}
+
+
+    @numba.njit(cache=True)
+    def step(x):
+        return x + STEP
+""")
+
+OUTER = textwrap.dedent("""
+    import numba
+    from ship_routing import inner
+    from ship_routing import numba_cache  # noqa: F401
+
+
+    @numba.njit(cache=True)
+    def twice(x):
+        return inner.step(inner.step(x))
+""")
+
+CALL_OUTER = textwrap.dedent("""
+    import os
+    from numba.core import caching
+    from ship_routing import numba_cache
+    if os.environ.get('NUMBA_ONLY') == '1':       # numba's own stamp: the kernel's file only
+        caching.Cache.__init__ = numba_cache._NUMBA_CACHE_INIT
+    from ship_routing import outer
+    print(outer.twice(1.0))
+""")
+
+
+def _package(tmp_path):
+    """Write a package ``ship_routing`` of numba_cache and two kernel modules; return its root."""
+    root = tmp_path / 'tree'
+    (root / 'ship_routing').mkdir(parents=True)
+    (root / 'ship_routing' / '__init__.py').write_text('', encoding='utf-8')
+    (root / 'ship_routing' / 'numba_cache.py').write_bytes(
+        (PACKAGE_ROOT / 'ship_routing' / 'numba_cache.py').read_bytes())
+    (root / 'ship_routing' / 'outer.py').write_text(OUTER, encoding='utf-8')
+    return root
+
+
+def _twice(root, numba_only=False):
+    env = dict(os.environ, PYTHONPATH=str(root), NUMBA_CACHE_DIR=str(root.parent / 'numba'),
+               NUMBA_ONLY='1' if numba_only else '0')
+    env.pop(numba_cache.FULL_LOAD_ENV, None)
+    done = subprocess.run([sys.executable, '-c', CALL_OUTER], env=env, capture_output=True,
+                          text=True, timeout=300, cwd=str(root.parent))
+    assert done.returncode == 0, done.stderr[-3000:]
+    return float(done.stdout.split()[-1])
+
+
+def test_a_kernel_compiles_again_when_a_module_it_calls_changes(tmp_path):
+    """
+    outer.twice calls inner.step (both cached): 1 + 2·STEP, fresh after inner.py changes.
+
+    numba's own stamp (the hash of outer.py only) keeps the stale machine code
+    (the control: 1 + 2·1 after STEP became 2); the package's stamp
+    (numba_cache.sources_digest, inner.py in it) compiles it again: 1 + 2·2.
+    """
+    root = _package(tmp_path)
+    inner = root / 'ship_routing' / 'inner.py'
+    inner.write_text(INNER.format(step=1.0), encoding='utf-8')
+    assert _twice(root, numba_only=True) == 3.0
+    inner.write_text(INNER.format(step=2.0), encoding='utf-8')
+    assert _twice(root, numba_only=True) == 3.0          # stale: what the stamp is for
+    assert _twice(root) == 5.0
+    inner.write_text(INNER.format(step=1.0), encoding='utf-8')
+    assert _twice(root) == 3.0
+    assert _twice(root) == 3.0                            # and loaded again, unchanged
+
+
+def _digest(root, module):
+    return numba_cache.sources_digest(str(root / (module.replace('.', '/') + '.py')), module)
+
+
+def test_the_digest_covers_the_modules_a_kernel_module_imports(tmp_path):
+    """A copy of the package gives the same digest; an edit of what the kernel imports, another."""
+    copy = tmp_path / 'copy'
+    for source in (PACKAGE_ROOT / 'ship_routing').rglob('*.py'):
+        target = copy / source.relative_to(PACKAGE_ROOT)
+        target.parent.mkdir(parents=True, exist_ok=True)
+        target.write_bytes(source.read_bytes())
+    kernel = 'ship_routing.sea.motion_kernel'
+    assert _digest(copy, kernel) == _digest(PACKAGE_ROOT, kernel)   # not the tree's place
+    names = numba_cache.kernel_sources(str(copy / 'ship_routing/sea/motion_kernel.py'), kernel)
+    assert {'ship_routing.sea.imo_avoidance', 'ship_routing.sea.heading',
+            'ship_routing.sea.fields', 'ship_routing.units', kernel} <= set(names)
+    assert not any(n.startswith(('ship_routing.ros', 'ship_routing.files')) for n in names)
+    before = {m: _digest(copy, m) for m in (kernel, 'ship_routing.sea.imo_avoidance')}
+
+    def edit(module):
+        path = copy / (module.replace('.', '/') + '.py')
+        path.write_text(path.read_text(encoding='utf-8') + '\n# edited\n', encoding='utf-8')
+    edit('ship_routing.ros.route_planner')                   # no kernel imports it
+    assert {m: _digest(copy, m) for m in before} == before
+    edit(kernel)                                               # imo_avoidance does not import it
+    assert _digest(copy, 'ship_routing.sea.imo_avoidance') == before[
+        'ship_routing.sea.imo_avoidance']
+    changed = _digest(copy, kernel)
+    assert changed != before[kernel]
+    edit('ship_routing.sea.imo_avoidance')                    # what the motion kernel inlines
+    assert _digest(copy, kernel) != changed
+    changed = _digest(copy, kernel)
+    edit('ship_routing.units')                                 # KN_MS, compiled in as a constant
+    assert _digest(copy, kernel) != changed
+
+
+def test_every_cached_kernel_of_the_package_carries_the_digest():
+    """Each cache=True kernel (njit and ufunc) of the solver modules is stamped by its module."""
+    import importlib
+    from numba.core import caching
+    stamped = 0
+    for name in ('sea.fields', 'sea.hamilton_sea', 'sea.heading', 'sea.imo_avoidance',
+                 'sea.motion_kernel', 'sea.performance_kernel', 'solve.corridor',
+                 'solve.fuel_route', 'solve.graph'):
+        module = importlib.import_module('ship_routing.' + name)
+        digest = numba_cache.sources_digest(module.__file__, module.__name__)
+        for value in vars(module).values():
+            cache = getattr(value, '_cache', None)
+            if isinstance(cache, caching.Cache) and value.py_func.__module__ == module.__name__:
+                assert cache._cache_file._source_stamp == digest, (name, value)
+                stamped += 1
+    assert stamped >= 40
