@@ -180,7 +180,8 @@ def client(given=None, scheduler=None, n_workers=None):
     Yield a Dask client: ``given``, one connected to ``scheduler``, or a LocalCluster's.
 
     The LocalCluster (``n_workers``, default the cores; one thread each, on
-    127.0.0.1, no dashboard nor profiler, ``WORKER_ENV``, this module
+    127.0.0.1, no dashboard nor profiler, the scheduler's HTTP routes on a
+    free port, ``WORKER_ENV``, this module
     preloaded so that every worker runs :func:`tune_malloc`) and a
     connection made here are closed when the block ends; a given client is
     left open.
@@ -196,9 +197,12 @@ def client(given=None, scheduler=None, n_workers=None):
         return
     n = n_workers or os.cpu_count() or 1
     # No dashboard, so no one reads the workers' statistical profile (3 % of their CPU).
+    # The scheduler serves its HTTP routes (health, metrics) even so, by default on the
+    # dashboard's port 8787 (a warning when another cluster holds it): a free port instead.
     with dask.config.set({'distributed.worker.profile.enabled': False}), _environment_kept():
         cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
                                host='127.0.0.1', dashboard_address=None, env=dict(WORKER_ENV),
+                               scheduler_kwargs={'dashboard_address': '127.0.0.1:0'},
                                preload=[__name__])
     with cluster, Client(cluster) as local:
         yield local

@@ -2,9 +2,12 @@
 # SPDX-License-Identifier: Apache-2.0
 """Departure sweeps, ensembles and fleets, serial and on a real Dask LocalCluster (issue #10)."""
 
+import contextlib
 import os
+import socket
 import subprocess
 import sys
+import warnings
 
 import numpy as np
 import pytest
@@ -208,18 +211,44 @@ def test_tune_malloc_undoes_dasks_trim_threshold():
     assert tuned < 256                           # not one array's worth in 20
 
 
+def _held_port(port):
+    """Return a socket listening on 127.0.0.1:``port``, or None where another process has it."""
+    held = socket.socket()
+    try:
+        held.bind(('127.0.0.1', port))
+        held.listen()
+    except OSError:
+        held.close()
+        return None
+    return held
+
+
 def test_serial_and_dask_localcluster_give_bitwise_equal_routes():
     """
     A real LocalCluster on loopback (2 workers) from batch.client, its malloc tuned.
 
     Untuned (Dask's MALLOC_TRIM_THRESHOLD_) a worker's probe meets 20 x 256 faults.
+    With the dashboard's port 8787 taken (here, or by another cluster) no
+    dashboard and no warning: the scheduler's HTTP routes are on a free port.
     """
     pytest.importorskip('dask.distributed')
     sea = batch.SeaFields(waves=_storm_passes(30.0))
     departures = h_to_s(np.array([0.0, 12.0, 24.0, 36.0]))
     serial = batch.sweep(SHIP, sea, START, GOAL, SETTINGS, departures, serial=True)
     environment = dict(os.environ)
-    with batch.client(n_workers=2) as client:
+    with contextlib.ExitStack() as stack:
+        held = _held_port(8787)
+        if held is not None:
+            stack.callback(held.close)
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter('always')
+            client = stack.enter_context(batch.client(n_workers=2))
+        assert not [w for w in caught if '8787' in str(w.message)], caught
+        scheduler = client.cluster.scheduler
+        assert scheduler.http_server.port != 8787
+        routes = [rule.matcher.regex.pattern
+                  for rule in scheduler.http_application.wildcard_router.rules]
+        assert routes and not any('status' in r for r in routes), routes   # no dashboard
         assert dict(os.environ) == environment       # not Dask's MALLOC_TRIM_THRESHOLD_ etc.
         dask = batch.sweep(SHIP, sea, START, GOAL, SETTINGS, departures, client=client)
         faults = client.run(_fault_probe)
