@@ -132,19 +132,18 @@ def cached(role, path, chart, params, compute, prepare=None):
             raise OSError('the forecast cache is off')
         final = entry_path(entry_key(role, path, chart, params))
     except OSError:
-        value = compute()
-        if prepare is not None:
-            prepare(value)
-        return value
-    value = load(final)
-    if value is not None:
-        with contextlib.suppress(OSError):
-            os.utime(final)                      # recently used: pruned last
-        return value
+        final = None                             # no cache: computed, not stored
+    else:
+        value = load(final)
+        if value is not None:
+            with contextlib.suppress(OSError):
+                os.utime(final)                  # recently used: pruned last
+            return value
     value = compute()
     if prepare is not None:
         prepare(value)
-    store(final, value)
+    if final is not None:
+        store(final, value)
     return value
 
 

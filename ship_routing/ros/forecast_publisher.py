@@ -102,6 +102,11 @@ PARAMETERS = (
 
 #: Parameters whose change asks for a new reading.
 _RELOAD = frozenset(spec.name for spec in PARAMETERS) - {'frame_id', 'diagnostics_period_s'}
+#: The forecast roles read, in this order (the first read gives the land grid), their topic
+#: and message.
+_TOPICS = (('waves', 'wave_field', cv.wave_field_to_cloud),
+           ('currents', 'current_field', cv.current_field_to_cloud),
+           ('wind', 'wind_field', cv.wind_field_to_cloud))
 
 
 def check_parameters(p):
@@ -203,42 +208,26 @@ def read_all(p, chart):
     box = crop_kwargs(p)
     msgs, summary, gaps, opened = {}, {}, [], []
     base = None
-    if p['waves.path']:
-        raw = forecast.read_waves(p['waves.path'], chart, **box)
-        fc = scenario.fill_forecast('waves', raw, chart, p['sea_over_land_cells'])
-        opened.append(scenario.opened_cells('waves', raw, fc))
+    for role, topic, to_cloud in _TOPICS:
+        if not p[role + '.path']:
+            continue
+        if role == 'wind':
+            from ship_routing.files.wind import read_wind
+            fc = read_wind(p['wind.path'], chart, **box)    # not filled sea over land
+        else:
+            read = forecast.read_waves if role == 'waves' else forecast.read_currents
+            raw = read(p[role + '.path'], chart, **box)
+            fc = scenario.fill_forecast(role, raw, chart, p['sea_over_land_cells'])
+            opened.append(scenario.opened_cells(role, raw, fc))
         stamp = first_valid_ns(fc)
-        base = fc.field
-        msgs['wave_field'] = cv.wave_field_to_cloud(on_first_slab(fc.field), frame, stamp)
-        gaps.append(scenario.no_data_mask('waves', fc))
-        summary.update(waves_valid_utc=cv.ns_to_utc(stamp).isoformat(),
-                       waves_slabs=len(fc.field.t),
-                       waves_grid=f'{len(fc.field.x)}x{len(fc.field.y)}',
-                       waves_variables=', '.join(f'{k}={v}' for k, v in fc.variables.items()))
-    if p['currents.path']:
-        raw = forecast.read_currents(p['currents.path'], chart, **box)
-        fc = scenario.fill_forecast('currents', raw, chart, p['sea_over_land_cells'])
-        opened.append(scenario.opened_cells('currents', raw, fc))
-        stamp = first_valid_ns(fc)
-        base = fc.field if base is None else base
-        msgs['current_field'] = cv.current_field_to_cloud(on_first_slab(fc.field), frame, stamp)
-        gaps.append(scenario.no_data_mask('currents', fc))
-        summary.update(currents_valid_utc=cv.ns_to_utc(stamp).isoformat(),
-                       currents_slabs=len(fc.field.t),
-                       currents_grid=f'{len(fc.field.x)}x{len(fc.field.y)}',
-                       currents_variables=', '.join(f'{k}={v}'
-                                                    for k, v in fc.variables.items()))
-    if p['wind.path']:
-        from ship_routing.files.wind import read_wind
-        fc = read_wind(p['wind.path'], chart, **box)
-        stamp = first_valid_ns(fc)
-        base = fc.field if base is None else base
-        msgs['wind_field'] = cv.wind_field_to_cloud(on_first_slab(fc.field), frame, stamp)
-        gaps.append(scenario.no_data_mask('wind', fc))
-        summary.update(wind_valid_utc=cv.ns_to_utc(stamp).isoformat(),
-                       wind_slabs=len(fc.field.t),
-                       wind_grid=f'{len(fc.field.x)}x{len(fc.field.y)}',
-                       wind_variables=', '.join(f'{k}={v}' for k, v in fc.variables.items()))
+        base = fc.field if base is None else base        # the land grid's: the first read
+        msgs[topic] = to_cloud(on_first_slab(fc.field), frame, stamp)
+        gaps.append(scenario.no_data_mask(role, fc))
+        summary.update({f'{role}_valid_utc': cv.ns_to_utc(stamp).isoformat(),
+                        f'{role}_slabs': len(fc.field.t),
+                        f'{role}_grid': f'{len(fc.field.x)}x{len(fc.field.y)}',
+                        f'{role}_variables': ', '.join(f'{k}={v}'
+                                                       for k, v in fc.variables.items())})
     if p['land'] == 'builtin' and base is not None:
         mask = land_grid(chart, base, nm_to_m(p['coastline.station_spacing_nm']), gaps,
                          opened)
