@@ -231,7 +231,7 @@ def test_the_digest_covers_the_modules_a_kernel_module_imports(tmp_path):
 
 
 def test_every_cached_kernel_of_the_package_carries_the_digest():
-    """Each cache=True kernel (njit and ufunc) of the solver modules is stamped by its module."""
+    """Each cache=True kernel of the solver modules is stamped by its module's digest."""
     import importlib
     from numba.core import caching
     stamped = 0
@@ -239,6 +239,8 @@ def test_every_cached_kernel_of_the_package_carries_the_digest():
                  'sea.motion_kernel', 'sea.performance_kernel', 'solve.corridor',
                  'solve.fuel_route', 'solve.graph'):
         module = importlib.import_module('ship_routing.' + name)
+        # Imported before its kernels are made, whatever was imported first in the process.
+        assert vars(module).get('numba_cache') is numba_cache, name
         digest = numba_cache.sources_digest(module.__file__, module.__name__)
         for value in vars(module).values():
             cache = getattr(value, '_cache', None)

@@ -48,6 +48,8 @@ import math
 import numba
 import numpy as np
 
+from ship_routing import numba_cache  # noqa: F401 - kernels load cached, without the compiler
+
 #: Iteration cap and absolute tolerance of the root (as the exact path's).
 ROOT_MAX_ITER = 60
 SPEED_TOL_MS = 1e-10
