@@ -67,7 +67,7 @@ GUESS_HS_MAX_M = 20.0
 GUESS_LN_TP = (0.0, math.log(30.0))
 GUESS_LN_STEP = GUESS_LN_TP[1] / 48
 #: What :func:`_speeds` found wrong (the index of the point is returned with it).
-OK, NEGATIVE_HS, BAD_PERIOD, BAD_WIND = range(4)
+OK, NEGATIVE_HS, BAD_PERIOD, BAD_WIND, BAD_SPEED, NAN = range(6)
 
 
 _NO_GUESS = np.zeros((0, 0))
@@ -157,6 +157,17 @@ class CompiledBalance:
         return _speeds(power_kw, hs_m, rel_wave_rad, tp_s, wind_speed_ms, rel_wind_rad,
                        self.packed, _NO_GUESS if guess is None else guess, ROOT_MAX_ITER, out)
 
+    def power(self, speed_ms, hs_m, rel_wave_rad, tp_s, wind_speed_ms, rel_wind_rad, out):
+        """
+        Write P (kW) per point at its speed through water into ``out``; return (code, index).
+
+        Arguments as :meth:`speed`'s with the speed in place of the power
+        (:func:`power_at`: ``BAD_SPEED`` refuses a speed outside the ship's
+        range; NaN Hs or direction gives NaN).
+        """
+        return _powers(speed_ms, hs_m, rel_wave_rad, tp_s, wind_speed_ms, rel_wind_rad,
+                       self.packed, out)
+
     def guess_table(self, power_kw):
         """
         Return the first iterates' table at one power: V over (√aw, ln Tp) in calm air.
@@ -177,7 +188,7 @@ class CompiledBalance:
         return table
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline='always')
 def _span(t, x):
     """Return l with t[l] <= x < t[l+1] among the spline's inner intervals (x clipped)."""
     lo = DEGREE
@@ -195,7 +206,7 @@ def _span(t, x):
     return lo
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline='always')
 def _basis(t, span, x, h, h2, hh):
     """
     Write the non-zero cubic B-splines at x into h and the quadratic ones into h2.
@@ -219,7 +230,7 @@ def _basis(t, span, x, h, h2, hh):
                 h2[i] = h[i]
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline='always')
 def _calm_kw(x, c, v):
     """Return the PCHIP's (P_calm(v), dP_calm/dv): its piece's cubic in v − x_i (c flat)."""
     n = x.size - 1
@@ -241,7 +252,7 @@ def _calm_kw(x, c, v):
             (3.0 * c[i] * s + 2.0 * c[n + i]) * s + c[2 * n + i])
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline='always')
 def _wind_n(v, u, cos_b, sin_b, w):
     """
     Return Blendermann's added resistance ½ρ_a·A_F·(C(γ)·V_r² − C(0)·V²) (N) and its dR/dV.
@@ -270,7 +281,7 @@ def _wind_n(v, u, cos_b, sin_b, w):
             w[5] * (2.0 * c * ahead - dc * abeam - 2.0 * w[0] * v))
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline='always')
 def _balance(v, p, aw, u, cos_b, sin_b, waves, wind, calm_x, calm_c, tx, coef, ny, iy, by,
              bx, b2, hh, w, eta_kw, v_lo, v_hi):
     """Return f(v) = P(v) − P at one point and df/dv (module notes)."""
@@ -304,13 +315,8 @@ def _balance(v, p, aw, u, cos_b, sin_b, waves, wind, calm_x, calm_c, tx, coef, n
 
 
 @numba.njit(cache=True)
-def _speeds(p_all, hs_all, rel_all, tp_all, u_all, beta_all, ship, guess, max_iter, out):
-    """Write the speed of every point at its power into out; return (code, index)."""
-    eta_kw = ship[_ETA]
-    v_lo = ship[_V_LO]
-    v_hi = ship[_V_HI]
-    has_waves = ship[_WAVES] != 0.0
-    has_wind = ship[_WIND] != 0.0
+def unpack(ship):
+    """Return the packed ship's arrays: (wind constants, calm x, c, tx, ty, ny, coef, ends)."""
     w = ship[_W:_W + 6]
     n_calm = int(ship[_N_CALM])
     start = _HEADER
@@ -330,6 +336,115 @@ def _speeds(p_all, hs_all, rel_all, tp_all, u_all, beta_all, ship, guess, max_it
     start += n_coef
     end_lo = ship[start:start + max(ny, 0)]
     end_hi = ship[start + max(ny, 0):start + 2 * max(ny, 0)]
+    return w, calm_x, calm_c, tx, ty, ny, coef, end_lo, end_hi
+
+
+@numba.njit(cache=True)
+def scratch():
+    """Return the de Boor recurrence's scratch arrays (by, bx, b2, hh) for :func:`power_at`."""
+    return (np.empty(DEGREE + 1), np.empty(DEGREE + 1), np.empty(DEGREE), np.empty(DEGREE + 1))
+
+
+@numba.njit(cache=True)
+def wave_factor(hs, rel):
+    """Return Hs²·(1 + cos β)/2 (m²): the added resistance's scale of the table's r(V, Tp)."""
+    return hs * hs * (0.5 * (1.0 + math.cos(rel)))
+
+
+@numba.njit(cache=True)
+def point_sea(hs, rel, tp, u, beta, ship, ty, by, b2, hh):
+    """
+    Return (code, waves, aw, iy, ln Tp, wind, U, cos β_w, sin β_w) of one point.
+
+    ``code`` ``OK``, a refusal (``NEGATIVE_HS``, ``BAD_PERIOD``, ``BAD_WIND``)
+    or ``NAN`` (a NaN Hs or direction: the point has no speed or power);
+    the period's cubic B-splines written into ``by`` when the waves count.
+    """
+    if hs < 0.0:
+        return NEGATIVE_HS, False, 0.0, DEGREE, 0.0, False, 0.0, 1.0, 0.0
+    if math.isnan(hs):
+        return NAN, False, 0.0, DEGREE, 0.0, False, 0.0, 1.0, 0.0
+    waves = ship[_WAVES] != 0.0 and hs > 0.0
+    aw = 0.0
+    iy = DEGREE
+    ln_tp = 0.0
+    if waves:
+        if not (tp >= ship[_TP_LO] and tp <= ship[_TP_HI]):
+            return BAD_PERIOD, False, 0.0, DEGREE, 0.0, False, 0.0, 1.0, 0.0
+        aw = wave_factor(hs, rel)
+        if math.isnan(aw):
+            return NAN, False, 0.0, DEGREE, 0.0, False, 0.0, 1.0, 0.0
+        ln_tp = min(max(math.log(tp), ship[_LN_LO]), ship[_LN_HI])
+        iy = _span(ty, ln_tp)
+        _basis(ty, iy, ln_tp, by, b2, hh)
+    cos_b = 1.0
+    sin_b = 0.0
+    wind = False
+    if ship[_WIND] != 0.0:
+        if u < 0.0 or math.isinf(u):
+            return BAD_WIND, False, 0.0, DEGREE, 0.0, False, 0.0, 1.0, 0.0
+        wind = u != 0.0
+        if wind:
+            cos_b = math.cos(beta)
+            sin_b = math.sin(beta)
+    else:
+        u = 0.0
+    return OK, waves, aw, iy, ln_tp, wind, u, cos_b, sin_b
+
+
+@numba.njit(cache=True)
+def power_at(v, hs, rel, tp, u, beta, ship, parts, work):
+    """
+    Return (code, P kW): the brake power at speed through water v at one point (module notes).
+
+    The balance's own ``P(v)`` (:func:`_balance` at zero power), so the
+    speed at a power and the power at a speed are one formula; arguments as
+    :meth:`CompiledBalance.speed`'s per point, ``parts`` :func:`unpack` of
+    ``ship``, ``work`` :func:`scratch`.  ``code`` ``OK``, ``BAD_SPEED`` (v
+    outside the ship's range by more than 1e-12 of its top speed; within
+    that, v is taken at the range's end, as
+    :meth:`~ship_routing.sea.performance.ShipPerformance.power_kw`), a
+    refusal of :func:`point_sea`, or ``NAN`` (P is NaN).
+    """
+    v_lo = ship[_V_LO]
+    v_hi = ship[_V_HI]
+    slack = 1e-12 * v_hi
+    if not (v >= v_lo - slack and v <= v_hi + slack):
+        return BAD_SPEED, np.nan
+    v = min(max(v, v_lo), v_hi)
+    by, bx, b2, hh = work
+    w, calm_x, calm_c, tx, ty, ny, coef, _, _ = parts
+    code, waves, aw, iy, _, wind, u, cos_b, sin_b = point_sea(hs, rel, tp, u, beta, ship, ty,
+                                                              by, b2, hh)
+    if code != OK:
+        return code, np.nan
+    return OK, _balance(v, 0.0, aw, u, cos_b, sin_b, waves, wind, calm_x, calm_c, tx, coef, ny,
+                        iy, by, bx, b2, hh, w, ship[_ETA], v_lo, v_hi)[0]
+
+
+@numba.njit(cache=True)
+def _powers(v_all, hs_all, rel_all, tp_all, u_all, beta_all, ship, out):
+    """Write the power of every point at its speed into out; return (code, index)."""
+    parts = unpack(ship)
+    work = scratch()
+    for k in range(out.size):
+        code, p = power_at(v_all[k if v_all.size > 1 else 0], hs_all[k if hs_all.size > 1 else 0],
+                           rel_all[k if rel_all.size > 1 else 0],
+                           tp_all[k if tp_all.size > 1 else 0], u_all[k if u_all.size > 1 else 0],
+                           beta_all[k if beta_all.size > 1 else 0], ship, parts, work)
+        if code != OK and code != NAN:
+            return code, k
+        out[k] = p
+    return OK, -1
+
+
+@numba.njit(cache=True)
+def _speeds(p_all, hs_all, rel_all, tp_all, u_all, beta_all, ship, guess, max_iter, out):
+    """Write the speed of every point at its power into out; return (code, index)."""
+    eta_kw = ship[_ETA]
+    v_lo = ship[_V_LO]
+    v_hi = ship[_V_HI]
+    w, calm_x, calm_c, tx, ty, ny, coef, end_lo, end_hi = unpack(ship)
     by = np.empty(DEGREE + 1)
     bx = np.empty(DEGREE + 1)
     b2 = np.empty(DEGREE)
@@ -340,40 +455,15 @@ def _speeds(p_all, hs_all, rel_all, tp_all, u_all, beta_all, ship, guess, max_it
     n_t = guess.shape[1]
     for k in range(out.size):
         p = p_all[k if p_all.size > 1 else 0]
-        hs = hs_all[k if hs_all.size > 1 else 0]
-        if hs < 0.0:
-            return NEGATIVE_HS, k
-        if math.isnan(hs):
+        code, waves, aw, iy, ln_tp, wind, u, cos_b, sin_b = point_sea(
+            hs_all[k if hs_all.size > 1 else 0], rel_all[k if rel_all.size > 1 else 0],
+            tp_all[k if tp_all.size > 1 else 0], u_all[k if u_all.size > 1 else 0],
+            beta_all[k if beta_all.size > 1 else 0], ship, ty, by, b2, hh)
+        if code == NAN:
             out[k] = np.nan
             continue
-        waves = has_waves and hs > 0.0
-        aw = 0.0
-        iy = DEGREE
-        ln_tp = 0.0
-        if waves:
-            tp = tp_all[k if tp_all.size > 1 else 0]
-            if not (tp >= ship[_TP_LO] and tp <= ship[_TP_HI]):
-                return BAD_PERIOD, k
-            aw = hs * hs * (0.5 * (1.0 + math.cos(rel_all[k if rel_all.size > 1 else 0])))
-            if math.isnan(aw):
-                out[k] = np.nan
-                continue
-            ln_tp = min(max(math.log(tp), ship[_LN_LO]), ship[_LN_HI])
-            iy = _span(ty, ln_tp)
-            _basis(ty, iy, ln_tp, by, b2, hh)
-        u = 0.0
-        cos_b = 1.0
-        sin_b = 0.0
-        wind = False
-        if has_wind:
-            u = u_all[k if u_all.size > 1 else 0]
-            if u < 0.0 or math.isinf(u):
-                return BAD_WIND, k
-            wind = u != 0.0
-            if wind:
-                beta = beta_all[k if beta_all.size > 1 else 0]
-                cos_b = math.cos(beta)
-                sin_b = math.sin(beta)
+        if code != OK:
+            return code, k
         a = v_lo
         b = v_hi
         # f at the ends: the spline's end rows in ln Tp (the same values, summed the other way).
