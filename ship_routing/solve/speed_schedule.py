@@ -18,9 +18,12 @@ the node, F = SFOC·P the fuel rate) over the speeds the leg allows: the
 ship's [min, max] speed through water, no more than the power limit at any
 node, no less than the SFOC curve's least load at any node, and a speed made
 good > 0.  The 1-D minimum is found on a grid of ``GRID_POINTS`` speeds,
-then in the grid cells either side of the best by Chandrupatla's bracketing
-minimisation (``scipy.optimize.elementwise.find_minimum``), or golden-section
-search when the best is an end of the grid.
+then in the grid cells either side of the best by Brent's minimisation
+(golden section and parabolic steps), to ``SPEED_TOL_MS``; the legs are
+priced and minimised compiled, per leg
+(:mod:`ship_routing.solve.schedule_kernel`, the power by the ship's
+compiled balance of :mod:`ship_routing.sea.performance_kernel`: the same
+formula as the speed at a power).
 
 Minimising Σ J_k is the Lagrangian of "least fuel such that Σ time_k = T"
 (Everett's theorem: a minimiser for some λ is optimal among schedules of
@@ -59,27 +62,22 @@ import math
 import numpy as np
 
 from scipy import optimize
-from scipy.optimize import elementwise
 
+from ship_routing.sea import performance_kernel as pk
 from ship_routing.sea.fields import UNDEFINED_DIRECTION
+from ship_routing.sea.performance_kernel import CompiledBalance
+from ship_routing.solve import schedule_kernel
 from ship_routing.units import KN_MS
 from ship_routing.validation import count, positive
 
-#: Least half-width (m/s) of a warm-started bracket of a leg's 1-D search.
-WARM_MIN_MS = 1e-4
 #: Speeds of the coarse grid of each leg's 1-D search.
 GRID_POINTS = 9
-#: Golden-section steps in an end cell of the grid (0.618**44: 6e-10 of two cells).
-GOLDEN_STEPS = 44
-#: Iteration cap of the bracketed minimisation (Chandrupatla: ~10-20 in practice).
-MINIMUM_MAX_ITER = 60
 #: Absolute tolerance of a leg's speed (m/s) in its 1-D minimisation: at the minimum its
 #: fuel + λ·time is flat, so this costs ~(1e-7)² of it (the arrival is met by λ, exactly).
 SPEED_TOL_MS = 1e-6
 #: Absolute tolerance (m/s) of a leg's speed limits (the power limit, the SFOC curve's
-#: least load), found by Chandrupatla's bracketed root in at most LIMIT_MAX_ITER steps.
+#: least load), found by bisection.
 LIMIT_TOL_MS = 1e-13
-LIMIT_MAX_ITER = 60
 #: Most steps of Brent's method on the price of time λ.
 LAMBDA_STEPS = 200
 #: Most steps to bracket the arrival on log λ: the first of LAMBDA_FIRST_STEP, then secant
@@ -91,6 +89,10 @@ LAMBDA_COLD_STEP = 0.5
 LAMBDA_STEP_GROWTH = 8.0
 #: The arrival is met when it is this fraction of the voyage early or on time.
 ARRIVAL_RTOL = 1e-8
+#: The λ search stops at an early arrival within this fraction of ARRIVAL_RTOL (its steps
+#: converge superlinearly: about one step more; the legs' minima resolve the arrival to
+#: ~3e-10 of it, the floor), else at its best early one.
+ARRIVAL_AIM = 0.1
 #: Passes of the fixed point of the node times in a changing sea.
 MAX_TIME_PASSES = 12
 #: The time step (s) of the adjoint's forward differences in a changing sea.
@@ -103,7 +105,6 @@ SAFE_STEPS = 8
 DEFAULT_QUADRATURE = 3
 #: Objectives (``objective``).
 OBJECTIVES = ('time', 'fuel', 'cost')
-_GOLD = 0.5 * (math.sqrt(5.0) - 1.0)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -305,7 +306,13 @@ def leg_sea(sea, xy, node_times_s, quadrature=DEFAULT_QUADRATURE):
 
 
 class _Legs:
-    """Time, fuel and power of every leg at water speeds V (N,), for one :class:`LegSea`."""
+    """
+    Time, fuel and power of every leg at water speeds V (N,), for one :class:`LegSea`.
+
+    The legs' arrays packed once for :mod:`ship_routing.solve.schedule_kernel`,
+    which prices them (the module notes' formulas, compiled) and minimises each
+    leg's fuel + λ·time.
+    """
 
     def __init__(self, performance, legs, wave_period_s, max_power_kw, avoidance=None):
         self.perf = performance
@@ -316,41 +323,82 @@ class _Legs:
         # PowerSetting takes it).
         self.node_tp = self.tp if legs.tp is None else \
             np.where(np.isnan(legs.tp), self.tp, legs.tp)
-        self.max_power_kw = max_power_kw
+        self.max_power_kw = float(max_power_kw)
         self.n = legs.s_m.size
         # The price of time leg k adds to the later legs (the adjoint): λ·b_k + a_k.
         self.a = np.zeros(self.n)
         self.b = np.zeros(self.n)
-        self._tiled = None          # the legs repeated GRID_POINTS times (best's grid)
-        self._history = []          # (log λ, speeds) of best's earlier answers (warm starts)
+        shape = legs.hs.shape
+
+        def nodes(a, dtype=np.float64):
+            return np.require(np.broadcast_to(a, shape), dtype, ('C', 'W'))
+
+        def flat(a):
+            return np.require(a, np.float64, ('C', 'W'))
+
+        wind = legs.wind_speed is not None
+        self._args = (flat(legs.s_m), flat(legs.weights), flat(legs.track), nodes(legs.hs),
+                      nodes(legs.wave_from), nodes(legs.c_par), nodes(legs.c_perp),
+                      nodes(legs.scale), nodes(legs.ok, np.bool_), nodes(self.node_tp),
+                      nodes(np.nan if legs.tp is None else legs.tp),
+                      nodes(legs.wind_speed if wind else 0.0),
+                      nodes(legs.wind_from if wind else 0.0))
+        self._ship = CompiledBalance.of(performance).packed
+        self._sfoc = getattr(performance, '_packed_sfoc', None)
+        if self._sfoc is None:
+            self._sfoc = schedule_kernel.pack_sfoc(performance.sfoc, performance.mcr_kw)
+            performance._packed_sfoc = self._sfoc
+        rules = avoidance is not None and bool(avoidance.avoid)
+        self._prm = np.require(avoidance._params, np.float64, ('C', 'W')) if rules else \
+            np.empty(0)
 
     def heading(self, v):
         """Return the heading α (N, q) holding each leg at water speed v (N,)."""
         ratio = np.clip(-self.legs.c_perp / v[:, None], -1.0, 1.0)
         return self.legs.track[:, None] + np.arcsin(ratio)
 
-    def ground(self, v):
-        """Return G (N, q): √(V² − c⊥²) + c∥ (NaN where |c⊥| ≥ V)."""
-        with np.errstate(invalid='ignore'):
-            return np.sqrt(v[:, None] ** 2 - self.legs.c_perp ** 2) + self.legs.c_par
-
     def rel(self, v):
         """Return the waves' direction relative to the bow (N, q) at water speeds v (N,)."""
         lg = self.legs
         return np.where(np.isnan(lg.wave_from), 0.0, lg.wave_from - self.heading(v))
 
-    def safe(self, v):
-        """
-        Return (N, q): v is outside every region of the IMO avoid rules at the node.
+    def _refuse(self, code, k, i, v):
+        """Raise the exact path's error for what the kernel refused at leg k, node i."""
+        lg = self.legs
+        v = np.clip(np.atleast_1d(float(v)), self.perf.min_speed_ms, self.perf.max_speed_ms) \
+            if code != pk.BAD_SPEED else np.atleast_1d(float(v))
+        heading = lg.track[k] + np.arcsin(np.clip(-lg.c_perp[k, i] / v, -1.0, 1.0))
+        rel = 0.0 if np.isnan(lg.wave_from[k, i]) else lg.wave_from[k, i] - heading
+        wind = () if lg.wind_speed is None else (lg.wind_speed[k, i], lg.wind_from[k, i] - heading)
+        p = self.perf.power_kw(v, lg.hs[k, i], rel, np.broadcast_to(self.node_tp, lg.hs.shape)[
+            k, i], *wind)
+        if code == schedule_kernel.BAD_LOAD:
+            self.perf.fuel_rate_kg_per_s(np.clip(p, 0.0, self.perf.mcr_kw))
+        raise AssertionError(f'the compiled schedule refused leg {k} node {i} that the checks '
+                             f'pass (code {code})')
 
-        :meth:`~ship_routing.sea.imo_avoidance.Avoidance.safe_speed_kn` keeps a
-        safe speed as it is and lowers an unsafe one; all True without rules.
-        """
-        if self.avoidance is None or not self.avoidance.avoid:
-            return np.ones(self.legs.hs.shape, dtype=bool)
-        kn = np.broadcast_to((v / KN_MS)[:, None], self.legs.hs.shape)
-        tp = self.legs.tp if self.legs.tp is not None else np.nan
-        return self.avoidance.safe_speed_kn(kn, self.legs.hs, self.rel(v), tp) >= kn
+    def _done(self, result, v):
+        code, k, i = result
+        if code != pk.OK:
+            self._refuse(code, k, i, v[k] if v is not None else self.perf.min_speed_ms)
+
+    def power(self, v):
+        """Return the brake power P (kW; N × q) at every node at water speeds v (N,)."""
+        v = np.require(v, np.float64, ('C', 'W'))
+        out = np.empty(self.legs.hs.shape)
+        self._done(schedule_kernel.node_powers(v, self._args, self._ship, out), v)
+        return out
+
+    def price(self, v, lam):
+        """Return (J, time, fuel, mean power) per leg at water speeds v (N,), λ (kg/s)."""
+        v = np.require(v, np.float64, ('C', 'W'))
+        lam = np.require(np.broadcast_to(np.asarray(lam, dtype=float), v.shape), np.float64,
+                         ('C', 'W'))
+        j, time, fuel, mean_p = (np.empty(v.size) for _ in range(4))
+        self._done(schedule_kernel.prices(v, lam, self._args, self._ship, self._sfoc,
+                                          self.max_power_kw, self._prm, j, time, fuel, mean_p),
+                   v)
+        return j, time, fuel, mean_p
 
     def safe_cap(self, v):
         """Return the fastest speed (N,) at most v that every node's avoid rules allow."""
@@ -366,38 +414,6 @@ class _Legs:
             v = new
         return v
 
-    def power(self, v):
-        """Return the brake power P (kW; N × q) at every node at water speeds v (N,)."""
-        lg = self.legs
-        rel = self.rel(v)
-        wind = () if lg.wind_speed is None else (lg.wind_speed, lg.wind_from - self.heading(v))
-        return np.asarray(self.perf.power_kw(np.broadcast_to(v[:, None], lg.hs.shape), lg.hs,
-                                             rel, self.node_tp, *wind), dtype=float)
-
-    def price(self, v, lam):
-        """Return (J, time, fuel, mean power) per leg at water speeds v (N,), λ (kg/s)."""
-        lg = self.legs
-        g = self.ground(v)
-        p = self.power(v)
-        rate = np.asarray(self.perf.fuel_rate_kg_per_s(np.clip(p, 0.0, self.perf.mcr_kw)),
-                          dtype=float)
-        with np.errstate(divide='ignore', invalid='ignore'):
-            dt = lg.s_m[:, None] * lg.weights[None, :] / (lg.scale * g)
-        bad = ~(np.isfinite(dt) & (g > 0.0) & lg.ok & (p <= self.max_power_kw * (1 + 1e-12))
-                & self.safe(v))
-        dt = np.where(bad, np.inf, dt)
-        time = dt.sum(axis=1)
-        fuel = (rate * np.where(bad, 0.0, dt)).sum(axis=1)
-        fuel = np.where(np.isfinite(time), fuel, np.inf)
-        with np.errstate(invalid='ignore'):
-            mean_p = np.where(np.isfinite(time), (p * np.where(bad, 0.0, dt)).sum(axis=1) / time,
-                              np.nan)
-        with np.errstate(invalid='ignore'):
-            # A leg not sailable (time ∞) at λ = 0 prices 0·∞ = NaN: the grid takes it as ∞
-            # and find_minimum never accepts it (no warning for an expected case).
-            j = fuel + lam * time
-        return j, time, fuel, mean_p
-
     def speed_range(self):
         """Return (lo, hi) per leg: the water speeds with a positive G at power ≤ the limit."""
         lg = self.legs
@@ -408,186 +424,54 @@ class _Legs:
         hi = np.full(self.n, perf.max_speed_ms)
         ok = lg.ok.all(axis=1) & (lo <= hi)
         lo = np.where(ok, lo, perf.min_speed_ms)
-
-        def over(v, where=None):
-            legs = self if where is None else self.subset(where)
-            return legs.power(v).max(axis=1) - self.max_power_kw
-
-        at_lo = over(lo) > 0.0
-        ok &= ~at_lo
-        todo = ok & (over(hi) > 0.0)
+        ok &= ~(self.power(lo).max(axis=1) > self.max_power_kw)
+        todo = ok & (self.power(hi).max(axis=1) > self.max_power_kw)
         if todo.any():
-            hi = np.where(todo, self._crossing(over, todo, lo, hi), hi)
+            hi = self._crossing(todo, lo, hi, self.max_power_kw, True)
         # IMO avoid rules: the fastest speed outside every region at every node.
         hi = np.where(ok, self.safe_cap(hi), hi)
         ok &= lo <= hi
         # The engine's least load of its SFOC curve (no fuel rate is known below it).
         p_min = perf.sfoc.min_load * perf.mcr_kw
         if p_min > 0.0:
-            def under(v, where=None):
-                legs = self if where is None else self.subset(where)
-                return legs.power(v).min(axis=1) - p_min
-
-            ok &= ~(under(hi) < 0.0)
-            todo = ok & (under(lo) < 0.0)
+            ok &= ~(self.power(hi).min(axis=1) < p_min)
+            todo = ok & (self.power(lo).min(axis=1) < p_min)
             if todo.any():
-                lo = np.where(todo, self._crossing(lambda v, w=None: -under(v, w), todo, lo, hi,
-                                                   below=False), lo)
+                lo = self._crossing(todo, lo, hi, p_min, False)
         return lo, hi, ok
 
-    def _crossing(self, excess, todo, lo, hi, below=True):
+    def _crossing(self, todo, lo, hi, limit, top):
         """
-        Return per leg the speed of [lo, hi] where ``excess`` (> 0 at hi, ≤ 0 at lo) crosses 0.
+        Return lo (``top``: hi) with the legs ``todo`` at their crossing of ``limit``.
 
-        Chandrupatla's bracketed root (``scipy.optimize.elementwise.find_root``,
-        to ``LIMIT_TOL_MS``) on the legs ``todo``, then the end of its final
-        bracket on the allowed side: the largest speed found with ``excess``
-        ≤ 0 (``below``), or the smallest (not ``below``: ``excess`` > 0 at lo,
-        ≤ 0 at hi) — as the bisection it replaces, in a few calls.
+        ``top``: the largest speed with every node's power ≤ the limit
+        (above it at hi); else the smallest with every node's power ≥ it
+        (below it at lo); to ``LIMIT_TOL_MS`` (schedule_kernel.crossings).
         """
-        idx = np.flatnonzero(todo)
-        out = np.where(todo, lo, hi) if below else np.where(todo, hi, lo)
-
-        def f(x, where):
-            return excess(x, idx[where.astype(np.intp)])
-
-        res = elementwise.find_root(
-            f, (lo[idx], hi[idx]), args=(np.arange(idx.size, dtype=float),),
-            tolerances={'xatol': LIMIT_TOL_MS, 'xrtol': 0.0, 'fatol': 0.0, 'frtol': 0.0},
-            maxiter=LIMIT_MAX_ITER)
-        (xl, xr), (fl, fr) = res.bracket, res.f_bracket
-        if below:
-            pick = np.where(fr <= 0.0, xr, xl)
-            safe = np.where(fr <= 0.0, fr, fl) <= 0.0
-        else:
-            pick = np.where(fl <= 0.0, xl, xr)
-            safe = np.where(fl <= 0.0, fl, fr) <= 0.0
-        # A bracket end on the wrong side (round-off): the known-good end.
-        out[idx] = np.where(safe, pick, (lo if below else hi)[idx])
-        return out
-
-    def subset(self, index):
-        """Return the legs ``index`` only (their sea, adjoint and power limit)."""
-        lg = self.legs
-        sub = dataclasses.replace(
-            lg, s_m=lg.s_m[index], track=lg.track[index], hs=lg.hs[index],
-            wave_from=lg.wave_from[index], c_par=lg.c_par[index], c_perp=lg.c_perp[index],
-            scale=lg.scale[index], ok=lg.ok[index],
-            tp=None if lg.tp is None else lg.tp[index],
-            wind_speed=None if lg.wind_speed is None else lg.wind_speed[index],
-            wind_from=None if lg.wind_from is None else lg.wind_from[index])
-        out = _Legs(self.perf, sub, self.tp, self.max_power_kw, self.avoidance)
-        out.a, out.b = self.a[index], self.b[index]
+        out = np.require((hi if top else lo).copy(), np.float64, ('C', 'W'))
+        lo = np.require(lo, np.float64, ('C', 'W'))
+        hi = np.require(hi, np.float64, ('C', 'W'))
+        self._done(schedule_kernel.crossings(np.flatnonzero(todo), lo, hi, float(limit), top,
+                                             LIMIT_TOL_MS, self._args, self._ship, out), None)
         return out
 
     def best(self, lam, lo, hi, ok):
         """
         Return the water speed (N,) minimising J_k on [lo_k, hi_k].
 
-        A grid of ``GRID_POINTS`` speeds (priced in one call), then
-        Chandrupatla's bracketing minimisation
-        (``scipy.optimize.elementwise.find_minimum``) where the grid's best is
-        interior, golden-section search in the end cells unless a step of
-        ``SPEED_TOL_MS`` inwards from the end costs more (the end is then the
-        minimum of the cell, as golden section assumes: one unimodal cell).
-        Chandrupatla's bracket is narrowed where it can be (a warm start):
-        the speeds at the two nearest earlier λ (on log λ) extrapolated to
-        this one, ± twice the step from the nearest (at least
-        ``WARM_MIN_MS``), when that bracket lies in the grid's best cell and
-        its middle costs no more than its ends and the grid's best.
+        A grid of ``GRID_POINTS`` speeds, then Brent's minimisation in the
+        grid's best cells to ``SPEED_TOL_MS``
+        (:func:`ship_routing.solve.schedule_kernel.best_speeds`).
         """
         if not np.isfinite(lam):
             return hi.copy()
-        key = math.log(lam) if lam > 0.0 else None
-        lam = lam * (1.0 + self.b) + self.a
-        grid = lo[:, None] + (hi - lo)[:, None] * np.linspace(0.0, 1.0, GRID_POINTS)[None, :]
-        if self._tiled is None:
-            self._tiled = self.subset(np.tile(np.arange(self.n), GRID_POINTS))
-        values = self._tiled.price(grid.T.reshape(-1), np.tile(lam, GRID_POINTS))[0].reshape(
-            GRID_POINTS, self.n).T
-        values = np.where(np.isfinite(values), values, np.inf)
-        j = np.argmin(values, axis=1)
-        rows = np.arange(self.n)
-        v = grid[rows, j].copy()
-        fv = values[rows, j]
-        inner = (j > 0) & (j < GRID_POINTS - 1) & np.isfinite(fv) & \
-            (values[rows, np.maximum(j - 1, 0)] > fv)
-        if inner.any():
-            idx = np.flatnonzero(inner)
-            bracket = self._warm(key, idx, lam, lo, hi, grid[idx, j[idx] - 1], grid[idx, j[idx]],
-                                 grid[idx, j[idx] + 1], fv[idx])
-
-            def objective(x, where):
-                k = where.astype(np.intp)
-                return self.subset(idx[k]).price(x, lam[idx[k]])[0]
-
-            res = elementwise.find_minimum(
-                objective, bracket, args=(np.arange(idx.size, dtype=float),),
-                tolerances={'xatol': SPEED_TOL_MS, 'xrtol': 0.0, 'fatol': 0.0, 'frtol': 0.0},
-                maxiter=MINIMUM_MAX_ITER)
-            better = res.f_x < fv[idx]
-            v[idx] = np.where(better, res.x, v[idx])
-        edge = np.flatnonzero(~inner & np.isfinite(fv))
-        end = (j[edge] == 0) | (j[edge] == GRID_POINTS - 1)
-        if end.any():
-            # A step inwards from an end that costs more: the end is the cell's minimum.
-            at = edge[end]
-            step = np.where(j[at] == 0, SPEED_TOL_MS, -SPEED_TOL_MS)
-            fin = self.subset(at).price(v[at] + step, lam[at])[0]
-            edge = np.concatenate((edge[~end], at[~(fin >= fv[at])]))
-        if edge.size:
-            sub = self.subset(edge)
-            je = j[edge]
-            a = grid[edge, np.maximum(je - 1, 0)]
-            b = grid[edge, np.minimum(je + 1, GRID_POINTS - 1)]
-            lam_e = lam[edge]
-            c = b - _GOLD * (b - a)
-            d = a + _GOLD * (b - a)
-            fc = sub.price(c, lam_e)[0]
-            fd = sub.price(d, lam_e)[0]
-            for _ in range(GOLDEN_STEPS):
-                if np.all(b - a <= 2.0 * SPEED_TOL_MS):
-                    break
-                left = fc <= fd
-                b = np.where(left, d, b)
-                a = np.where(left, a, c)
-                new = np.where(left, b - _GOLD * (b - a), a + _GOLD * (b - a))
-                fn = sub.price(new, lam_e)[0]
-                c, d, fc, fd = (np.where(left, new, d), np.where(left, c, new),
-                                np.where(left, fn, fd), np.where(left, fc, fn))
-            pick = np.where(fc <= fd, c, d)
-            fpick = np.minimum(fc, fd)
-            # The grid's end point when the search found nothing better.
-            v[edge] = np.where(fpick < fv[edge], pick, v[edge])
-        v = np.where(ok, v, hi)
-        if key is not None:
-            self._history.append((key, v))
-        return v
-
-    def _warm(self, key, idx, lam, lo, hi, left, mid, right, f_mid):
-        """Return Chandrupatla's brackets (x1, x2, x3) of the legs ``idx`` (see :meth:`best`)."""
-        if key is None or not self._history:
-            return left, mid, right
-        near = sorted(self._history, key=lambda h: abs(h[0] - key))[:2]
-        x0, v0 = near[0]
-        p = v0[idx]
-        d = np.full(idx.size, WARM_MIN_MS)
-        if len(near) > 1 and near[1][0] != x0:
-            x1, v1 = near[1]
-            p = p + (v0[idx] - v1[idx]) * (key - x0) / (x0 - x1)
-            d = np.maximum(2.0 * np.abs(p - v0[idx]), WARM_MIN_MS)
-        a, b = p - d, p + d
-        inside = (a > left) & (b < right)
-        if not inside.any():
-            return left, mid, right
-        k = np.flatnonzero(inside)
-        sub = self.subset(np.tile(idx[k], 3))
-        f = sub.price(np.concatenate((a[k], p[k], b[k])), np.tile(lam[idx[k]], 3))[0].reshape(
-            3, k.size)
-        good = np.zeros(idx.size, dtype=bool)
-        good[k] = np.isfinite(f).all(axis=0) & (f[1] <= f[0]) & (f[1] <= f[2]) & \
-            (f[1] <= f_mid[k])
-        return np.where(good, a, left), np.where(good, p, mid), np.where(good, b, right)
+        lam = np.require(lam * (1.0 + self.b) + self.a, np.float64, ('C', 'W'))
+        out = np.empty(self.n)
+        self._done(schedule_kernel.best_speeds(
+            lam, np.require(lo, np.float64, ('C', 'W')), np.require(hi, np.float64, ('C', 'W')),
+            np.require(ok, np.bool_, ('C', 'W')), GRID_POINTS, SPEED_TOL_MS, self._args,
+            self._ship, self._sfoc, self.max_power_kw, self._prm, out), None)
+        return out
 
 
 def _solve_price(legs, lam_fixed, required_s, lo, hi, ok, guess=None):
@@ -600,8 +484,9 @@ def _solve_price(legs, lam_fixed, required_s, lo, hi, ok, guess=None):
     guess), then secant steps (at least
     doubling, at most ``LAMBDA_STEP_GROWTH``-fold), and found by Brent's
     method on log λ (``scipy.optimize.brentq``), stopped at the first
-    schedule on the early side within ``ARRIVAL_RTOL`` of the required time
-    (else the earliest-side end of the final bracket: a jump of the arrival).
+    schedule on the early side within ``ARRIVAL_AIM``·``ARRIVAL_RTOL`` of the
+    required time, else at the latest early one found (the early end of the
+    final bracket where the arrival jumps).
     """
     def arrival(lam):
         v = legs.best(lam, lo, hi, ok)
@@ -619,7 +504,7 @@ def _solve_price(legs, lam_fixed, required_s, lo, hi, ok, guess=None):
         return math.inf, fastest_v, ''
     if fastest > required_s:
         return math.inf, fastest_v, 'late'
-    tol = ARRIVAL_RTOL * required_s
+    tol = ARRIVAL_AIM * ARRIVAL_RTOL * required_s
     _, _, fuel_fast, _ = legs.price(fastest_v, 0.0)
     scale = max(float(fuel_fast.sum()) / fastest, 1e-12)
     step = LAMBDA_FIRST_STEP
@@ -746,9 +631,6 @@ def schedule(performance, sea, xy, *, objective='fuel', required_s=math.nan,
         when = np.full((n, q), float(departure_time_s)) if first else times
         legs = _Legs(performance, leg_sea(sea, xy, when, q), wave_period_s, max_power_kw,
                      avoidance)
-        if result is not None:
-            # The last pass's answers warm-start this one's (checked against its own grid).
-            legs._history = result[0]._history[-2:]
         lo, hi, ok = legs.speed_range()
         if first:
             # The fastest schedule's node times, then priced again there.
