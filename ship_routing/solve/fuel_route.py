@@ -180,6 +180,19 @@ _B = numba.boolean[::1]
 _T = numba.float64[:, :, ::1]
 
 
+@numba.njit(cache=True)
+def _direction_cell(defined, wave_from, heading, n_r):
+    """Return (cell, fraction) of the waves' |direction from the bow| on the table's [0, π]."""
+    rel = 0.0
+    if defined:
+        rel = abs(wave_from - heading) % (2.0 * math.pi)
+        if rel > math.pi:
+            rel = 2.0 * math.pi - rel
+    fr = rel * ((n_r - 1) / math.pi)
+    ir = min(int(fr), n_r - 2)
+    return ir, fr - ir
+
+
 @numba.njit((_F, _F, _F, _F, _F, _B, _B, numba.boolean[:, ::1], _F, _T, _T, numba.float64,
              numba.float64, numba.float64, numba.float64, _F, _F, _F), cache=True)
 def _lagrangian(hs, wave_from, c_par, c_perp, track, defined, ok, safe, levels, power, rate,
@@ -208,6 +221,12 @@ def _lagrangian(hs, wave_from, c_par, c_perp, track, defined, ok, safe, levels, 
         ih = min(int(fh), n_h - 2)
         a = fh - ih
         best = -1
+        # No cross current: every level's heading is the track (asin(±0) = ±0), one direction.
+        still = c_perp[i] == 0.0
+        ir = 0
+        b = 0.0
+        if still:
+            ir, b = _direction_cell(defined[i], wave_from[i], track[i], n_r)
         for k in range(n_lv):
             cost[k] = np.inf
             v = levels[k]
@@ -217,16 +236,10 @@ def _lagrangian(hs, wave_from, c_par, c_perp, track, defined, ok, safe, levels, 
             ground = math.sqrt(v * v - c_perp[i] * c_perp[i]) + c_par[i]
             if ground <= 0.0 or (check and not safe[i, k]):
                 continue
-            h = track[i] + math.asin(ratio)
+            h = track[i] if still else track[i] + math.asin(ratio)
             head[k] = h
-            rel = 0.0
-            if defined[i]:
-                rel = abs(wave_from[i] - h) % (2.0 * math.pi)
-                if rel > math.pi:
-                    rel = 2.0 * math.pi - rel
-            fr = rel * ((n_r - 1) / math.pi)
-            ir = min(int(fr), n_r - 2)
-            b = fr - ir
+            if not still:
+                ir, b = _direction_cell(defined[i], wave_from[i], h, n_r)
             p = (1.0 - a) * ((1.0 - b) * power[k, ih, ir] + b * power[k, ih, ir + 1]) + \
                 a * ((1.0 - b) * power[k, ih + 1, ir] + b * power[k, ih + 1, ir + 1])
             if p > p_max or p < p_min:
