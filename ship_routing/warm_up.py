@@ -70,6 +70,31 @@ def warm_ship():
                            waves=Stawave2(230.0, 32.2, 10.8, 0.651),
                            wind=BlendermannWind('container_loaded', 740.0, 3900.0))
     PowerSetting(ship, 30000.0, tp_s=10.0).speed(np.full(2, 3.0), 0.0, 9.0, 10.0, 1.0)
+    warm_schedule(ship)
+
+
+def warm_schedule(ship):
+    """
+    Compile the speed schedule's kernels and the joint route's (a ship file's fuel plan).
+
+    A fuel schedule with an RTA (its legs' prices, minima and limits, the
+    power limit crossed) in waves, a cross current and wind, with and
+    without an IMO avoid rule; importing the joint route's module compiles
+    its kernel (an explicit signature).
+    """
+    from ship_routing.sea import adverse_weather, fields, imo_avoidance
+    from ship_routing.sea.motion import Sea
+    from ship_routing.sea.performance import PowerSetting
+    from ship_routing.solve import fuel_route, speed_schedule  # noqa: F401 - compiles
+    model = PowerSetting(ship, 20000.0, tp_s=10.0)
+    sea = Sea(model, waves=fields.UniformWaves(4.0, 0.3, tp_s=9.0),
+              currents=fields.UniformCurrent(0.3, 0.4), wind=fields.UniformWind(-8.0, 3.0))
+    xy = np.column_stack([np.linspace(0.0, 4e5, 5), np.zeros(5)])
+    rules = imo_avoidance.SafetyRules({'surf_riding': 'avoid'},
+                                      adverse_weather.ShipParticulars(230.0))
+    for avoidance in (None, rules.limit(model)):
+        speed_schedule.schedule(ship, sea, xy, required_s=4e5 / 8.0, max_power_kw=20000.0,
+                                wave_period_s=10.0, avoidance=avoidance)
 
 
 def main(argv=None, out=None):
