@@ -226,3 +226,18 @@ def test_an_rta_at_the_time_plans_own_arrival_in_a_changing_sea_is_met():
     later = ss.schedule(_ship(), sea, XY, objective='fuel', required_s=t0 + 3600.0)
     assert later.late_s == 0.0 and later.travel_time_s <= t0 + 3600.0
     assert later.travel_time_s >= t0 + 3600.0 - 1.0 and later.fuel_kg_total < on.fuel_kg_total
+
+
+def test_an_rta_at_the_earliest_arrival_of_a_static_sea_is_the_fastest_schedule():
+    """RTA = the time schedule's own arrival: every leg at its greatest speed, λ reported ∞."""
+    ship = _ship()
+    sea = Sea(PowerSetting(ship, MCR))
+    fast = ss.schedule(ship, sea, XY, objective='time', max_power_kw=9040.0)
+    on = ss.schedule(ship, sea, XY, objective='fuel', required_s=fast.travel_time_s,
+                     max_power_kw=9040.0)
+    assert on.late_s == 0.0 and on.price_kg_per_s == np.inf
+    np.testing.assert_array_equal(on.water_speed_ms, fast.water_speed_ms)
+    np.testing.assert_allclose(on.water_speed_ms, kn_to_ms(18.0), rtol=1e-9)
+    later = ss.schedule(ship, sea, XY, objective='fuel', required_s=1.01 * fast.travel_time_s,
+                        max_power_kw=9040.0)
+    assert 0.0 < later.price_kg_per_s < np.inf and later.fuel_kg_total < on.fuel_kg_total

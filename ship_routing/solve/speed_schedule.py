@@ -31,7 +31,9 @@ its own arrival); the arrival falls as λ rises, so λ is found by regula
 falsi on log λ (Illinois, ``LAMBDA_STEPS`` at most) such that the arrival
 meets the required time, on the early side.  λ = 0 is the least fuel regardless of
 time (the ship then arrives early: the RTA does not bind); λ → ∞ is the
-fastest schedule (every leg at its greatest speed).  An RTA earlier than the
+fastest schedule (every leg at its greatest speed; a fuel schedule found
+there reports λ = ∞, so no other route is planned for an RTA at the
+earliest arrival).  An RTA earlier than the
 fastest schedule's arrival cannot be met: the fastest schedule is returned,
 and ``late_s`` says by how much.  The arrival is known to a tolerance
 (:func:`arrival_tolerance_s`): ``ARRIVAL_RTOL`` of the required time in a
@@ -713,6 +715,10 @@ def _solve(legs, objective, lam_fixed, required_s, lo, hi, ok, guess=None):
     if objective == 'time':
         return math.inf, hi.copy(), ok, ''
     lam, v, note = _solve_price(legs, lam_fixed, required_s, lo, hi, ok, guess)
+    if lam_fixed is None and math.isfinite(lam) and np.array_equal(v, hi):
+        # Every leg at its greatest speed: the fastest schedule, whose price is λ → ∞ (an
+        # RTA at the earliest arrival itself: no other route or speed is on time and cheaper).
+        lam = math.inf
     return lam, v, ok, note
 
 
