@@ -15,3 +15,7 @@ converted in :mod:`ship_routing.units`.
 """
 
 __version__ = '0.1.0'
+
+from ship_routing import scipy_notes  # noqa: E402 - scipy's imports without docstring notes
+
+scipy_notes.install()
