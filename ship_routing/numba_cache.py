@@ -9,12 +9,14 @@ target: it imports and registers every typing and lowering implementation
 numba has (about 60 modules: its NumPy, linalg, random, typed containers,
 cffi...), which compiling needs and loading machine code does not: that
 needs numba's runtime (NRT) symbols, which :func:`install`'s loader
-registers as numba does, and the hash secret's, registered by importing
-``numba.cpython.hashing``.  The refresh was about 0.3 s of CPU of a plan's
-1 s of imports here.  A kernel not in the cache is compiled by numba's
-compiler, which refreshes the target itself (``CompilerBase.__init__``), so
-compiling is unchanged; code that drives numba's target context directly
-(a ufunc's loop wrapper, :func:`compiler_ready`) must refresh it first.
+registers as numba does (its small LLVM library loaded from object code
+kept once, :func:`initialize_runtime`, instead of compiled at every start),
+and the hash secret's, registered by importing ``numba.cpython.hashing``.
+The refresh was about 0.3 s of CPU of a plan's 1 s of imports here.  A
+kernel not in the cache is compiled by numba's compiler, which refreshes
+the target itself (``CompilerBase.__init__``), so compiling is unchanged;
+code that drives numba's target context directly (a ufunc's loop wrapper,
+:func:`compiler_ready`) must refresh it first.
 
 :func:`install` (run when this module is imported: every module that
 defines kernels imports it first) replaces ``load_overload`` where numba's
@@ -24,12 +26,24 @@ the light way: any other code's cached kernels in the same process load as
 numba loads them.
 """
 
+import hashlib
 import os
+import pickle
+import sys
+import tempfile
 
 from numba.core import caching
 
 #: Set to 1 to load cached kernels as numba does (refreshing its whole target first).
 FULL_LOAD_ENV = 'SHIP_ROUTING_NUMBA_FULL_LOAD'
+
+#: Sub-directory of the runtime's cached object code (see :func:`initialize_runtime`).
+RUNTIME_SUBDIR = 'ship_routing_nrt'
+#: Bump when what :func:`initialize_runtime` stores changes.
+RUNTIME_VERSION = 1
+
+#: Where this process' runtime library came from: None (not by us), 'cache' or 'compiled'.
+RUNTIME_FROM = None
 
 #: The packages whose cached kernels load the light way.
 PACKAGES = ('ship_routing',)
@@ -41,11 +55,106 @@ def _load_overload(self, sig, target_context):
     """Load ``sig`` from the cache as numba does, with only the runtime's symbols set up."""
     if not _ours(self):
         return _NUMBA_LOAD_OVERLOAD(self, sig, target_context)
-    from numba.core.runtime import rtsys
     from numba.cpython import hashing  # noqa: F401 - registers the hash secret's symbols
-    rtsys.initialize(target_context)
+    initialize_runtime(target_context)
     with self._guard_against_spurious_io_errors():
         return self._load_overload(sig, target_context)
+
+
+def _runtime_key(codegen):
+    """Return the file name of the runtime's object code for this numba, llvmlite and CPU."""
+    import llvmlite
+    import numba
+    text = repr((RUNTIME_VERSION, numba.__version__, llvmlite.__version__, sys.version,
+                 codegen.magic_tuple()))
+    return 'nrt-%s.pickle' % hashlib.sha256(text.encode()).hexdigest()[:32]
+
+
+def runtime_cache_dir():
+    """Return the directory of the runtime's object code (``NUMBA_CACHE_DIR`` first)."""
+    base = os.environ.get('NUMBA_CACHE_DIR')
+    if base:
+        return os.path.join(base, RUNTIME_SUBDIR)
+    from ship_routing.geo.land_raster import cache_dir
+    return os.path.join(cache_dir(), RUNTIME_SUBDIR)
+
+
+def _register_runtime_symbols():
+    """Register NRT's C helpers with LLVM as ``rtsys.initialize`` does (before any linking)."""
+    from llvmlite import binding as ll
+    from numba.core import config
+    from numba.core.runtime import _nrt_python as nrt
+    if config.NRT_STATS:
+        nrt.memsys_enable_stats()
+    for py_name, address in nrt.c_helpers.items():
+        ll.add_symbol(py_name if py_name.startswith('_') else 'NRT_' + py_name, address)
+
+
+def _compile_runtime(target_context):
+    """Return numba's runtime library compiled as numba does, with its object code kept."""
+    from numba.core.runtime import nrtdynmod
+    ir_mod, library = nrtdynmod.create_nrt_module(target_context)
+    library.enable_object_caching()
+    library.add_ir_module(ir_mod)
+    library.finalize()
+    return library
+
+
+def initialize_runtime(target_context):
+    """
+    Initialise numba's runtime (NRT) as ``rtsys.initialize`` does, its library from the cache.
+
+    numba compiles its runtime's few LLVM functions (reference counts, the
+    memory-info accessors) at every start: LLVM's optimiser and code
+    generator, whose code pages are about 27 MB of a plan's peak resident
+    memory, for 0.04 s.  Here the library compiled once is kept as object
+    code (:func:`runtime_cache_dir`, keyed by numba's and llvmlite's
+    versions, Python's and the CPU's name and features, as numba keys its
+    kernels) and loaded the way numba loads a cached kernel.  A missing or
+    unreadable file: compiled as numba does, then stored (atomically).
+    """
+    from numba.core.compiler_lock import global_compiler_lock
+    from numba.core.runtime import rtsys
+    if rtsys._init:
+        return
+    codegen = target_context.codegen()
+    path = os.path.join(runtime_cache_dir(), _runtime_key(codegen))
+    with global_compiler_lock:
+        if rtsys._init:
+            return
+        _register_runtime_symbols()
+        library = None
+        try:
+            with open(path, 'rb') as stream:
+                state = pickle.load(stream)
+            if isinstance(state, tuple) and len(state) == 3 and state[1] == 'object':
+                library = codegen.unserialize_library(state)
+        except Exception:               # absent, truncated or foreign: compile it
+            library = None
+        global RUNTIME_FROM
+        RUNTIME_FROM = 'cache'
+        if library is None:
+            library = _compile_runtime(target_context)
+            _store(path, library.serialize_using_object_code())
+            RUNTIME_FROM = 'compiled'
+        rtsys._library = library
+        rtsys._init = True
+
+
+def _store(path, state):
+    """Write ``state`` to ``path`` atomically; silently not where it cannot be written."""
+    try:
+        os.makedirs(os.path.dirname(path), exist_ok=True)
+        fd, tmp = tempfile.mkstemp(dir=os.path.dirname(path), suffix='.tmp')
+        try:
+            with os.fdopen(fd, 'wb') as stream:
+                pickle.dump(state, stream, protocol=pickle.HIGHEST_PROTOCOL)
+            os.replace(tmp, path)
+        except BaseException:
+            os.unlink(tmp)
+            raise
+    except OSError:
+        pass
 
 
 def _ours(cache):

@@ -40,7 +40,8 @@ RUN = textwrap.dedent("""
     out = {'installed': numba_cache.installed(),
            'grow': kernels.grow(np.arange(3.0)).tolist(), 'hash': hash(3.5),
            'total': float(kernels.total(np.arange(4.0))),
-           'refreshed': 'numba.misc.cffiimpl' in sys.modules}
+           'refreshed': 'numba.misc.cffiimpl' in sys.modules,
+           'runtime': numba_cache.RUNTIME_FROM}
     # A signature not in the cache (each run its own dtype).
     out['int_total'] = int(kernels.total(np.arange(5, dtype=os.environ['NEW_DTYPE'])))
     out['refreshed_after'] = 'numba.misc.cffiimpl' in sys.modules
@@ -118,3 +119,32 @@ def test_another_packages_cached_kernels_load_as_numba_loads_them(tmp_path):
     out, log = _run(tmp_path, 'int64', {'LIST_KERNELS': '0'})
     assert out['installed'] and 'data loaded from' in log
     assert out['refreshed'] and out['grow'] == [0.0, 2.0, 4.0, float(out['hash'])]
+
+
+def test_the_runtime_library_is_compiled_once_then_loaded_and_a_bad_file_compiled_again(
+        tmp_path):
+    """
+    The runtime (NRT) library is compiled by the first process and kept as object code.
+
+    The second loads it (and still compiles a new signature against it); a
+    truncated file, then a foreign one, are compiled again and replaced.  grow
+    allocates and returns an array (the runtime's reference counts): [0, 2, 4, hash].
+    """
+    (tmp_path / 'kernels.py').write_text(KERNELS, encoding='utf-8')
+    folder = tmp_path / 'numba' / numba_cache.RUNTIME_SUBDIR
+    first, _ = _run(tmp_path, 'int64')
+    assert first['runtime'] == 'compiled'
+    files = os.listdir(folder)
+    assert len(files) == 1 and files[0].startswith('nrt-') and files[0].endswith('.pickle')
+    path = folder / files[0]
+    second, _ = _run(tmp_path, 'int32')
+    assert second['runtime'] == 'cache' and second['int_total'] == 10
+    for damage in (path.read_bytes()[:100], b'not a pickle'):
+        path.write_bytes(damage)
+        out, _ = _run(tmp_path, 'int64')
+        assert out['runtime'] == 'compiled'
+        assert os.listdir(folder) == files and path.stat().st_size > 1000
+        again, _ = _run(tmp_path, 'int64')
+        assert again['runtime'] == 'cache'
+    for out in (first, second, out, again):
+        assert out['grow'] == [0.0, 2.0, 4.0, float(out['hash'])]
