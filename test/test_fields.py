@@ -1028,3 +1028,47 @@ def test_lower_cell_is_searchsorted_on_even_and_uneven_axes():
         want = np.clip(np.searchsorted(axis, q, side='right') - 1, 0, axis.size - 2)
         got = [fields._lower(axis, v) for v in q]
         assert got == want.tolist()
+
+
+def _wave_field_with_period(hs):
+    """Return a cubic 3-slab wave field of ``hs`` (nt, 6, 7) with a period varying in space."""
+    nt, ny, nx = hs.shape
+    x, y = 1e3 * np.arange(nx), 2e3 * np.arange(ny)
+    gy, gx = np.meshgrid(y, x, indexing='ij')
+    ang = 0.3 + 1e-4 * gx[None] + 5e-5 * gy[None] + 0.1 * np.arange(nt)[:, None, None]
+    tp = 8.0 + 1e-4 * gx[None] - 2e-4 * gy[None] + np.zeros((nt, 1, 1))
+    return fields.WaveField(x, y, hs, np.cos(ang), np.sin(ang), tp=tp,
+                            t=3600.0 * np.arange(nt))
+
+
+def test_a_sample_without_the_period_is_the_same_sample_and_fits_no_period_spline():
+    hs = 2.0 + 0.1 * np.arange(3 * 6 * 7, dtype=float).reshape(3, 6, 7) % 1.7
+    field = _wave_field_with_period(hs)
+    x, y, t = np.array([500.0, 4321.0, 5999.0]), np.array([0.0, 7777.0, 9000.0]), 5000.0
+    short = field.sample(x, y, t, period=False)
+    assert short.tp is None
+    assert field._coef_count == 3                   # the period's splines not fitted
+    full = field.sample(x, y, t)
+    assert field._coef_count == 4
+    for name in ('hs', 'dir_x', 'dir_y'):           # bit for bit
+        np.testing.assert_array_equal(getattr(short, name), getattr(full, name))
+    # The period itself: tp at a node is the node's value (the spline interpolates).
+    node = field.sample(3000.0, 4000.0, 3600.0)
+    assert node.tp == pytest.approx(8.0 + 0.3 - 0.8, abs=1e-12)
+    linear = fields.WaveField(field.x, field.y, field.hs, field.dir_x, field.dir_y, tp=field.tp,
+                              t=field.t, interpolation='linear')
+    assert linear.sample(x, y, t, period=False).tp is None
+    np.testing.assert_array_equal(linear.sample(x, y, t, period=False).hs,
+                                  linear.sample(x, y, t).hs)
+
+
+def test_no_data_fixed_in_time_from_the_nan_mask():
+    hs = np.full((3, 6, 7), 2.0)
+    assert _wave_field_with_period(hs).no_data_fixed_in_time()            # no NaN at all
+    hs[:, 1:3, 0] = np.nan
+    assert _wave_field_with_period(hs).no_data_fixed_in_time()            # land: every slab
+    hs[2, 4, 4] = np.nan
+    assert not _wave_field_with_period(hs).no_data_fixed_in_time()        # a gap in one slab
+    hs = np.full((1, 6, 7), 2.0)
+    hs[0, 0, 0] = np.nan
+    assert _wave_field_with_period(hs).no_data_fixed_in_time()            # one slab

@@ -496,6 +496,15 @@ class _Grid:
             self._x_inv = _uniform_step(self.x)
             self._y_inv = _uniform_step(self.y)
 
+    def no_data_fixed_in_time(self):
+        """
+        Return True if the first value's NaN (no-data) cells are the same in every slab.
+
+        From the NaN mask kept at construction, so that the values themselves
+        (a forecast mapped from the cache) are not read for it.
+        """
+        return self._nan.size == 0 or bool((self._nan == self._nan[:1]).all())
+
     @property
     def _coef(self):
         """Return the splines' coefficients ``(names, nt, ny + 2, nx + 2)``, or None if linear."""
@@ -681,9 +690,12 @@ class WaveField(_Grid):
         return (f'WaveField(shape={self.shape}, tp={self.tp is not None}, '
                 f'interpolation={self.interpolation!r})')
 
-    def sample(self, x, y, t=0.0, *, hold_time=False):
+    def sample(self, x, y, t=0.0, *, hold_time=False, period=True):
         """
         Return the :class:`WaveSample` at (x, y, t), arrays shaped like the broadcast inputs.
+
+        ``period`` False leaves the period out (``tp`` None): its values and
+        splines are then not read (a cached field's pages stay unmapped).
 
         The interpolated direction vector is renormalised to unit length;
         where it is shorter than ``UNDEFINED_DIRECTION`` (opposite directions
@@ -693,8 +705,9 @@ class WaveField(_Grid):
         outside ``t``, raises ValueError, unless ``hold_time``: then a time
         before ``t[0]`` or after ``t[-1]`` takes that slab (persistence).
         """
-        if self._coef is not None:
-            hs, dx, dy, *tp = self._cubic(x, y, t, hold_time, self._coef, self._nan, wave=True)
+        if self.interpolation == 'cubic':
+            coef = self._coef if period else self._coef_first(3)
+            hs, dx, dy, *tp = self._cubic(x, y, t, hold_time, coef, self._nan, wave=True)
             return WaveSample(hs, dx, dy, tp[0] if tp else None)
         loc = self._locate(x, y, t, hold_time)
         dx = self._interp(self.dir_x, loc)
@@ -702,7 +715,7 @@ class WaveField(_Grid):
         norm = np.hypot(dx, dy)
         defined = norm >= UNDEFINED_DIRECTION
         scale = np.where(defined, 1.0 / np.where(defined, norm, 1.0), 0.0)
-        tp = None if self.tp is None else self._interp(self.tp, loc)
+        tp = None if self.tp is None or not period else self._interp(self.tp, loc)
         return WaveSample(self._interp(self.hs, loc), dx * scale, dy * scale, tp)
 
     def has_data(self, x, y, t=0.0, *, hold_time=False):

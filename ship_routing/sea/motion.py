@@ -189,16 +189,20 @@ class Sea:
         return self.wind is not None
 
     @staticmethod
-    def _sample(field, x, y, t, inside):
-        """Sample a field at the inside points only; outside ones take an inside stand-in."""
+    def _sample(field, x, y, t, inside, period=True):
+        """
+        Sample a field at the inside points only; outside ones take an inside stand-in.
+
+        ``period`` False: a wave field's period is not sampled (``tp`` None).
+        """
         if inside is None or inside.all():
-            return _held_sample(field, x, y, t)
+            return _held_sample(field, x, y, t, period)
         if not inside.any():
             return None
         k = np.flatnonzero(inside)[0]
         xs = np.where(inside, x, x.flat[k])
         ys = np.where(inside, y, y.flat[k])
-        return _held_sample(field, xs, ys, t)
+        return _held_sample(field, xs, ys, t, period)
 
     def _fields(self):
         """Return the fields that bound the sea (waves, currents, wind, chart scale) present."""
@@ -428,7 +432,7 @@ class Sea:
             inside = self._inside(self.waves, x, y)
             if inside is not None:
                 ok &= inside
-            sample = self._sample(self.waves, x, y, t, inside)
+            sample = self._sample(self.waves, x, y, t, inside, self._with_period)
             if sample is None:
                 hs = np.zeros(x.shape)
                 from_angle = np.zeros(x.shape)
@@ -603,8 +607,15 @@ def _times(field):
     return np.asarray(times, dtype=float)
 
 
-def _held_sample(field, x, y, t):
-    """Sample ``field`` with times outside its forecast held at the nearest slab."""
+def _held_sample(field, x, y, t, period=True):
+    """
+    Sample ``field`` with times outside its forecast held at the nearest slab.
+
+    ``period`` False: a :class:`~ship_routing.sea.fields.WaveField`'s period is
+    left out (``tp`` None; its splines are not read).
+    """
+    if not period and isinstance(field, fields.WaveField):
+        return field.sample(x, y, t, hold_time=True, period=False)
     if isinstance(field, fields._Grid):
         return field.sample(x, y, t, hold_time=True)
     times = _times(field)

@@ -479,6 +479,15 @@ def _navigable_pairs(sea, lat, offsets, pairs, t, resolution):
     return [(a[g], b[g]) for (a, b), g in zip(pairs, np.split(good, splits))]
 
 
+def _no_data_fixed_in_time(waves):
+    """Return True if ``waves``' NaN ``hs`` cells are the same in every slab (3-D ``hs``)."""
+    fixed = getattr(waves, 'no_data_fixed_in_time', None)
+    if fixed is not None:                   # a WaveField: from its NaN mask, hs left unread
+        return fixed()
+    hs = getattr(waves, 'hs', None)
+    return hs is not None and np.ndim(hs) == 3 and bool((np.isnan(hs) == np.isnan(hs[:1])).all())
+
+
 def _later_slabs(sea, departure):
     """
     Return the slab times after ``departure`` at which no-data water may have data.
@@ -492,9 +501,7 @@ def _later_slabs(sea, departure):
     if slabs.size == 0:
         return slabs
     waves = getattr(sea, 'waves', None)
-    hs = getattr(waves, 'hs', None)
-    if waves is None or (hs is not None and np.ndim(hs) == 3
-                         and (np.isnan(hs) == np.isnan(hs[:1])).all()):
+    if waves is None or _no_data_fixed_in_time(waves):
         return slabs[:0]
     if slabs.size > MAX_LATER_SLABS:
         keep = np.unique(np.round(np.linspace(0, slabs.size - 1, MAX_LATER_SLABS)).astype(int))

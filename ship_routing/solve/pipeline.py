@@ -198,6 +198,13 @@ def build_sea(ship, waves, currents=None, land=None, min_speed_ms=0.0, chart_sca
     return CancellableSea(ship, cancel=cancel, **kwargs)
 
 
+def _wave_height(waves, x, y, t):
+    """Return ``waves``' ``hs`` at (x, y, t); a wave field's period is not sampled for it."""
+    if isinstance(waves, fields.WaveField):
+        return waves.sample(x, y, t, period=False).hs
+    return waves.sample(x, y, t).hs
+
+
 def _end_point(name, xy, waves, currents, land, max_hs_m, t, wind=None):
     outside = ErrorCode.START_OUTSIDE_MAP if name == 'start' else ErrorCode.GOAL_OUTSIDE_MAP
     occupied = ErrorCode.START_OCCUPIED if name == 'start' else ErrorCode.GOAL_OCCUPIED
@@ -215,7 +222,7 @@ def _end_point(name, xy, waves, currents, land, max_hs_m, t, wind=None):
     times = getattr(waves, 't', None)
     if times is not None:
         t = float(np.clip(t, times[0], times[-1]))
-    hs = float(waves.sample(x, y, t).hs)
+    hs = float(_wave_height(waves, x, y, t))
     if not math.isfinite(hs):
         raise PlanningError(occupied, f'{name} ({x:.1f}, {y:.1f}) m has no sea-state data '
                             f'(NaN hs: land or outside the forecast)')
@@ -241,7 +248,7 @@ def _navigable_ends(x, y, waves, currents, land, max_hs_m, t, wind=None):
         if times is not None:
             t = float(np.clip(t, times[0], times[-1]))
         hs = np.full(np.shape(x), np.nan)
-        hs[ok] = waves.sample(x[ok], y[ok], t).hs
+        hs[ok] = _wave_height(waves, x[ok], y[ok], t)
         with np.errstate(invalid='ignore'):
             ok &= np.isfinite(hs) & (hs <= max_hs_m)
     return ok
