@@ -113,6 +113,28 @@ def test_a_damaged_band_is_caught_on_lookup(small):
     np.testing.assert_array_equal(_everything(rebuilt, ocean.shape), ~ocean)
 
 
+def _mapped(path):
+    """Return True if this process maps ``path``."""
+    with open('/proc/self/maps') as stream:
+        return any(line.rstrip().endswith(str(path)) for line in stream)
+
+
+def test_lookups_read_rows_without_mapping_the_file(small):
+    npz, ocean, cache = small
+    packed = land_raster.packed_land(npz, cache)
+    path = cache / 'land' / land_raster.FILE_NAME
+    rows = np.array([[0, 5], [239, 120]])
+    cols = np.array([[0, 479], [7, 8]])
+    np.testing.assert_array_equal(packed.is_land(rows, cols), ~ocean[rows, cols])
+    # One row only, a single cell, and nothing: the shapes given.
+    np.testing.assert_array_equal(packed.is_land(np.full(9, 130), np.arange(9) * 53),
+                                  ~ocean[130, np.arange(9) * 53])
+    assert packed.is_land(np.int64(3), np.int64(4)) == ~ocean[3, 4]
+    assert packed.is_land(np.zeros((0, 2), int), np.zeros((0, 2), int)).shape == (0, 2)
+    if os.path.exists('/proc/self/maps'):
+        assert not _mapped(path)       # read into temporaries: none of its pages stay resident
+
+
 def test_a_truncated_package_raster_leaves_nothing_behind(small, tmp_path):
     npz, ocean, cache = small
     buf = io.BytesIO()

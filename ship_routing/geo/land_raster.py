@@ -1,7 +1,7 @@
 # Copyright 2026 ship_routing contributors
 # SPDX-License-Identifier: Apache-2.0
 """
-The shipped land raster, bit-packed once into the user's cache and memory-mapped (issue 17).
+The shipped land raster, bit-packed once into the user's cache, read by rows (issue 17).
 
 ``global-land-mask`` ships the GLOBE 30-arc-second land/sea raster as a
 compressed ``.npz`` (21600 × 43200 booleans, 0.93 GB inflated).  Inflating
@@ -9,9 +9,9 @@ it costs seconds on every start; this module does it once: the raster is
 streamed out of the package band by band, complemented (the package stores
 "is ocean") and packed eight cells to a byte with :func:`numpy.packbits`
 (big-endian bit order, rows north to south, 5400 bytes a row: 117 MB), and
-written to ``<cache>/land/globe30s-v1.bin``.  Later processes map the file
-and read only the bytes of the cells they look up; the pages stay in the
-operating system's cache, shared by every process.
+written to ``<cache>/land/globe30s-v1.bin``.  Later processes read only
+the rows of the cells they look up (:class:`PackedLand`); the pages stay
+in the operating system's cache, shared by every process.
 
 The cache directory is ``$SHIP_ROUTING_CACHE_DIR`` when set, else the
 user's cache directory (``platformdirs.user_cache_dir('ship_routing')``,
@@ -173,26 +173,44 @@ def _write_rows(npz_path, out, crcs):
 
 class PackedLand:
     """
-    The packed raster mapped from a cache file: :meth:`is_land` at raster cells.
+    The packed raster of a cache file: :meth:`is_land` at raster cells.
 
     ``path`` the cache file, ``crcs`` its band checksums (from the header);
     each band is checked against its checksum the first time a cell in it
-    is looked up (:class:`LandRasterError` when it does not match).
+    is looked up (:class:`LandRasterError` when it does not match).  The
+    rows a lookup spans are read from the file (``os.pread``) into a
+    temporary block, not mapped: a mapping's faults map whole runs of
+    cached pages around each cell looked up (up to a large folio), so a
+    box's lookups had kept about 22 MB of the raster resident for 2 MB of
+    cells; read, the pages stay in the operating system's cache only.
     """
 
     def __init__(self, path, crcs):
         self.path = path
         self._crcs = crcs
-        self._rows = np.memmap(path, dtype=np.uint8, mode='r', offset=HEADER_BYTES,
-                               shape=(NLAT, ROW_BYTES))
+        self._fd = os.open(path, os.O_RDONLY)
         self._checked = np.zeros(N_BANDS, dtype=bool)
+
+    def __del__(self):
+        fd = getattr(self, '_fd', None)
+        if fd is not None:
+            os.close(fd)
+
+    def _read_rows(self, first, count):
+        """Return rows ``first … first + count - 1`` read from the file, (count, ROW_BYTES)."""
+        size = count * ROW_BYTES
+        raw = os.pread(self._fd, size, HEADER_BYTES + first * ROW_BYTES)
+        if len(raw) != size:
+            raise LandRasterError(f'{self.path}: rows {first}-{first + count - 1} are '
+                                  f'truncated')
+        return np.frombuffer(raw, dtype=np.uint8).reshape(count, ROW_BYTES)
 
     def check_rows(self, row_min, row_max):
         """Verify the checksums of the bands holding rows ``row_min … row_max`` (once each)."""
         for b in range(max(0, row_min // BAND_ROWS), min(N_BANDS, row_max // BAND_ROWS + 1)):
             if self._checked[b]:
                 continue
-            band = self._rows[b * BAND_ROWS:(b + 1) * BAND_ROWS]
+            band = self._read_rows(b * BAND_ROWS, BAND_ROWS)
             if zlib.crc32(band) != int(self._crcs[b]):
                 raise LandRasterError(f'{self.path}: rows {b * BAND_ROWS}-'
                                       f'{(b + 1) * BAND_ROWS - 1} fail their checksum')
@@ -202,9 +220,11 @@ class PackedLand:
         """Return the land flags of raster cells (integer arrays of one shape, in range)."""
         rows = np.asarray(rows, dtype=np.intp)
         cols = np.asarray(cols, dtype=np.intp)
-        if rows.size:
-            self.check_rows(int(rows.min()), int(rows.max()))
-        byte = self._rows[rows, cols >> 3]
+        if not rows.size:
+            return np.zeros(rows.shape, dtype=bool)
+        first, last = int(rows.min()), int(rows.max())
+        self.check_rows(first, last)
+        byte = self._read_rows(first, last - first + 1)[rows - first, cols >> 3]
         return ((byte >> (7 - (cols & 7)).astype(np.uint8)) & 1).astype(bool)
 
 
