@@ -63,7 +63,7 @@ import os
 import time
 
 import numpy as np
-from scipy.optimize import minimize
+from scipy.optimize import brentq, minimize
 
 from ship_routing.files.ship_file import load_ship
 from ship_routing.sea import hamilton_sea
@@ -455,96 +455,243 @@ def refine(pricing, frame, eta, required_s, departure, start, goal, perf, args, 
     return fine, eta2, v2
 
 
-def timed_polish(pricing, frame, eta0, v0, required_s, departure, fd_eta_m=50.0,
-                 fd_v_ms=1e-5, fd_t_s=60.0, maxiter=300):
+def golden_minimum(fun, lo, hi, iterations=44):
     """
-    Return (eta, v, fuel, time): SLSQP on the interior offsets and the legs' speeds.
+    Return the minimisers of unimodal ``fun`` on [lo, hi], elementwise (golden section).
 
-    Every leg's start is the sum of the earlier legs' times (the sea
-    changes).  Each Jacobian comes from one batched pricing of every leg at
-    its own start time: the point, then its start offset, end offset, speed
-    and start time moved (forward differences), assembled by the chain rule
-    through the start times (t_{k+1} = t_k + τ_k, so dt_{k+1}/dz = dt_k/dz +
-    ∂τ_k/∂z + ∂τ_k/∂t · dt_k/dz): the cost of two voyages, not one per
-    variable (the same Jacobian to 4e-7 on 30 legs off Ushant).
+    ``fun`` maps an array of trial points (one per element) to their values;
+    each iteration keeps the sub-interval holding the lower of its two
+    interior points, shrinking it by 0.618 (44 iterations: 6e-10 of it).
+    """
+    g = 0.5 * (math.sqrt(5.0) - 1.0)
+    a, b = np.array(lo, dtype=float), np.array(hi, dtype=float)
+    c, d = b - g * (b - a), a + g * (b - a)
+    fc, fd = fun(c), fun(d)
+    for _ in range(iterations):
+        left = fc <= fd                               # the minimum lies in [a, d]
+        a, b = np.where(left, a, c), np.where(left, d, b)
+        c, d = np.where(left, b - g * (b - a), d), np.where(left, c, a + g * (b - a))
+        f_new = fun(np.where(left, c, d))
+        fc, fd = np.where(left, f_new, fd), np.where(left, fc, f_new)
+    return 0.5 * (a + b)
+
+
+def speed_schedule(pricing, xy, required_s, departure, sweeps=12, tol_ms=1e-7,
+                   fd_t_s=60.0, weight=1e3):
+    """
+    Return (speeds, fuel, time, λ): the least-fuel water speeds of a fixed route for the RTA.
+
+    Equal marginal fuel per time: every leg's speed minimises its
+    F_k(V) + μ_k·τ_k(V) (golden section on the ship's speed range, the node
+    powers held within [least load, MCR] by an exact penalty of ``weight`` kg
+    per kW outside: the minimum sits on the limit where it binds), where
+    μ_k = λ + A_{k+1} and A_k = ∂(F_k + λτ_k)/∂t_k + A_{k+1}·(1 + ∂τ_k/∂t_k)
+    (A_n = 0) is what a later arrival at leg k's start costs downstream in a
+    sea changing in time (∂/∂t by forward differences of ``fd_t_s``); in a
+    static sea μ_k = λ, the condition dF_k/dτ_k = −λ on every leg.  Legs
+    leave at the earlier legs' times, the sweep repeated until no speed moves
+    by ``tol_ms``; λ ≥ 0 by Brent's method (on log λ) so that the arrival
+    meets the RTA, the early side kept.  An RTA that even the greatest
+    speeds cannot meet gets them (the time then exceeds it).
+    """
+    xy = np.asarray(xy, dtype=float)
+    x0, y0, x1, y1 = xy[:-1, 0], xy[:-1, 1], xy[1:, 0], xy[1:, 1]
+    n = x0.size
+    perf = pricing.perf
+    lo = np.full(n, perf.min_speed_ms)
+    hi = np.full(n, perf.max_speed_ms)
+
+    def voyage(v):
+        tau, fuel = pricing.voyage(xy[None, :, 0], xy[None, :, 1], v[None, :], departure)[:2]
+        return tau[0], fuel[0]
+
+    def solve(lam, v):
+        for _ in range(sweeps):
+            tau, _ = voyage(v)
+            start = departure + np.concatenate(([0.0], np.cumsum(tau)[:-1]))
+            q0 = pricing.price(x0, y0, x1, y1, v, start)
+            q1 = pricing.price(x0, y0, x1, y1, v, start + fd_t_s)
+            dtau = (q1[0] - q0[0]) / fd_t_s
+            dcost = (q1[1] - q0[1]) / fd_t_s + lam * dtau
+            downstream = np.zeros(n + 1)
+            for k in range(n - 1, -1, -1):
+                downstream[k] = dcost[k] + downstream[k + 1] * (1.0 + dtau[k])
+            mu = lam + downstream[1:]
+
+            def cost(s):
+                t, f, pmax, pmin = pricing.price(x0, y0, x1, y1, s, start)[:4]
+                value = f + mu * t
+                outside = np.maximum(pmax - perf.mcr_kw, 0.0) + \
+                    np.maximum(pricing.p_lo - pmin, 0.0)
+                return np.where(np.isfinite(value), value + weight * outside, np.inf)
+
+            new = golden_minimum(cost, lo, hi)
+            moved = np.max(np.abs(new - v))
+            v = new
+            if moved < tol_ms:
+                break
+        tau, fuel = voyage(v)
+        return v, float(tau.sum()), float(fuel.sum())
+
+    v, t, f = solve(0.0, np.full(n, pricing.perf.min_speed_ms))
+    if t <= required_s:
+        return v, f, t, 0.0
+    lam = 2.0 * f / t                   # F ∝ T⁻²: −dF/dT = 2F/T
+    bracket = [None, None]              # (log λ late, log λ early)
+    best = None
+    while bracket[0] is None or bracket[1] is None:
+        v, t, f = solve(lam, v)
+        if t <= required_s:
+            best = (v, f, t, lam)
+            bracket[1] = math.log(lam)
+            lam *= 0.25
+        else:
+            bracket[0] = math.log(lam)
+            lam *= 4.0
+        if lam > 1e6:
+            return v, f, t, lam         # not attainable: the greatest speeds
+    state = {'v': v, 'best': best}
+
+    def excess(log_lam):
+        lam = math.exp(log_lam)
+        w, t, f = solve(lam, state['v'])
+        state['v'] = w
+        if t <= required_s and f < state['best'][1]:
+            state['best'] = (w, f, t, lam)
+        return t - required_s
+
+    if bracket[0] < bracket[1]:
+        brentq(excess, bracket[0], bracket[1], xtol=1e-8, rtol=1e-12, maxiter=60,
+               disp=False)
+    return state['best']
+
+
+def voyage_gradients(pricing, frame, eta, v, departure, fd_eta_m=50.0, fd_v_ms=1e-5,
+                     fd_t_s=60.0):
+    """
+    Return ((T, F), pmax, pmin) and their derivatives by z = (interior η, every V).
+
+    Every leg leaves at the sum of the earlier legs' times (the sea changes).
+    One batched pricing of every leg at its own start: the point, then its
+    start offset, end offset, speed and start time moved each way
+    (central differences), assembled by the chain rule through the start times
+    (t_{k+1} = t_k + τ_k, so dt_{k+1}/dz = dt_k/dz + ∂τ_k/∂z + ∂τ_k/∂t · dt_k/dz):
+    the cost of two voyages, not one per variable.  Derivatives (T, F: (2,
+    nvar); pmax, pmin: (n, nvar)) are per metre of offset and per m/s.
+    """
+    n = v.size
+    perf = pricing.perf
+    nvar = 2 * n - 1
+    rows = np.arange(n)
+    x, y = frame.xy(frame.xi, eta)
+    tau, fuel, pmax, pmin, _ = pricing.voyage(x[None, :], y[None, :], v[None, :], departure)
+    tau, fuel, pmax, pmin = tau[0], fuel[0], pmax[0], pmin[0]
+    start = departure + np.concatenate(([0.0], np.cumsum(tau)[:-1]))
+    # Central differences (a forward one's bias, h/2 of the curvature, holds a
+    # straightened route ~h off its line): the point, then ± start offset, ± end
+    # offset, ± speed (inside the range) and ± start time.
+    hv = np.minimum(fd_v_ms, 0.5 * np.minimum(v - perf.min_speed_ms,
+                                              perf.max_speed_ms - v))
+    hv = np.where(hv > 0.0, hv, fd_v_ms)
+    e0 = np.tile(eta[:-1], (9, 1))
+    e1 = np.tile(eta[1:], (9, 1))
+    e0[1] += fd_eta_m
+    e0[2] -= fd_eta_m
+    e1[3] += fd_eta_m
+    e1[4] -= fd_eta_m
+    vv = np.tile(v, (9, 1))
+    vv[5] += hv
+    vv[6] -= hv
+    t0 = np.tile(start, (9, 1))
+    t0[7] += fd_t_s
+    t0[8] -= fd_t_s
+    x0, y0 = frame.xy(frame.xi[:-1], e0)
+    x1, y1 = frame.xy(frame.xi[1:], e1)
+    q = np.array(pricing.price(x0, y0, x1, y1, vv, t0)[:4])        # (4, 9, n)
+    step = np.stack([np.full(n, fd_eta_m), np.full(n, fd_eta_m), hv, np.full(n, fd_t_s)])
+    with np.errstate(invalid='ignore'):
+        d = np.nan_to_num((q[:, 1::2] - q[:, 2::2]) / (2.0 * step[None]), nan=0.0,
+                          posinf=0.0, neginf=0.0)
+    jac = np.zeros((4, n, nvar))            # by z: start offset z_{k-1}, end z_k, V_k
+    jac[:, rows[1:], rows[1:] - 1] = d[:, 0, 1:]
+    jac[:, rows[:-1], rows[:-1]] = d[:, 1, :-1]
+    jac[:, rows, n - 1 + rows] = d[:, 2]
+    dt = np.zeros(nvar)                     # d(start time)/dz
+    for k in range(n):
+        jac[:, k] += d[:, 3, k][:, None] * dt[None, :]
+        dt = dt + jac[0, k]
+    return ((np.array([tau.sum(), fuel.sum()]), pmax, pmin),
+            (np.stack([jac[0].sum(axis=0), jac[1].sum(axis=0)]), jac[2], jac[3]))
+
+
+def route_polish(pricing, frame, eta0, v0, lam, departure, maxiter=200, weight=1e3):
+    """
+    Return (eta, v): L-BFGS-B on the offsets and speeds minimising fuel + λ·time.
+
+    The RTA enters only through its price λ (from :func:`speed_schedule`);
+    the speeds are bounded by the ship's range, the node powers held within
+    [least load, MCR] by a quadratic penalty (``weight`` per (ΔP/MCR)²,
+    relative to the starting fuel) — the speeds of the polished route are
+    then scheduled again exactly.  A leg on land or outside the fields
+    makes the objective infinite (L-BFGS-B's line search steps back).
     """
     n = v0.size
     perf = pricing.perf
     scale_eta, scale_v = 100.0 * NM, KN
-    nvar = 2 * n - 1
-    rows = np.arange(n)
+    x, y = frame.xy(frame.xi, eta0)
+    tau, fuel = pricing.voyage(x[None, :], y[None, :], v0[None, :], departure)[:2]
+    norm = float(fuel.sum() + lam * tau.sum())
+    scale = np.concatenate((np.full(n - 1, scale_eta), np.full(n, scale_v)))
 
     def unpack(z):
-        eta = np.concatenate(([0.0], z[:n - 1] * scale_eta, [0.0]))
-        return eta, z[n - 1:] * scale_v
+        return np.concatenate(([0.0], z[:n - 1] * scale_eta, [0.0])), z[n - 1:] * scale_v
 
-    memo = {}
-
-    def evaluate(z):
-        key = z.tobytes()
-        if key in memo:
-            return memo[key]
+    def objective(z):
         eta, v = unpack(z)
-        x, y = frame.xy(frame.xi, eta)
-        tau, fuel, pmax, pmin, _ = pricing.voyage(x[None, :], y[None, :], v[None, :], departure)
-        tau, fuel, pmax, pmin = tau[0], fuel[0], pmax[0], pmin[0]
-        start = departure + np.concatenate(([0.0], np.cumsum(tau)[:-1]))
-        hv = np.where(v + fd_v_ms > perf.max_speed_ms, -fd_v_ms, fd_v_ms)
-        # (5, n) legs: the point, start offset, end offset, speed and start time moved.
-        e0 = np.tile(eta[:-1], (5, 1))
-        e1 = np.tile(eta[1:], (5, 1))
-        e0[1] += fd_eta_m
-        e1[2] += fd_eta_m
-        vv = np.tile(v, (5, 1))
-        vv[3] += hv
-        t0 = np.tile(start, (5, 1))
-        t0[4] += fd_t_s
-        x0, y0 = frame.xy(frame.xi[:-1], e0)
-        x1, y1 = frame.xy(frame.xi[1:], e1)
-        q = np.array(pricing.price(x0, y0, x1, y1, vv, t0)[:4])        # (4, 5, n)
-        with np.errstate(invalid='ignore'):
-            d = np.nan_to_num((q[:, 1:] - q[:, :1]) / np.array(
-                [fd_eta_m, fd_eta_m, 1.0, fd_t_s])[None, :, None], nan=0.0, posinf=0.0,
-                neginf=0.0)
-            d[:, 2] = np.nan_to_num((q[:, 3] - q[:, 0]) / hv, nan=0.0, posinf=0.0, neginf=0.0)
-        # Local partials per leg by z: start offset z_{k-1}, end offset z_k, speed z_{n-1+k}.
-        jac = np.zeros((4, n, nvar))
-        k_start = rows[1:]
-        jac[:, k_start, k_start - 1] = d[:, 0, 1:] * scale_eta
-        k_end = rows[:-1]
-        jac[:, k_end, k_end] = d[:, 1, :-1] * scale_eta
-        jac[:, rows, n - 1 + rows] = d[:, 2] * scale_v
-        dt = np.zeros(nvar)                 # d(start time)/dz
-        for k in range(n):
-            jac[:, k] += d[:, 3, k][:, None] * dt[None, :]
-            dt = dt + jac[0, k]
-        base = (np.array([tau.sum(), fuel.sum()]), pmax, pmin)
-        grads = (np.stack([jac[0].sum(axis=0), jac[1].sum(axis=0)]), jac[2], jac[3])
-        memo.clear()
-        memo[key] = (base, grads)
-        return memo[key]
+        (tf, pmax, pmin), (dtf, dpmax, dpmin) = voyage_gradients(pricing, frame, eta, v,
+                                                                 departure)
+        if not np.all(np.isfinite(tf)):
+            return 1e3, np.zeros(z.size)
+        over = np.maximum(pmax - perf.mcr_kw, 0.0) / perf.mcr_kw
+        under = np.maximum(pricing.p_lo - pmin, 0.0) / perf.mcr_kw
+        value = (tf[1] + lam * tf[0]) / norm + weight * (over @ over + under @ under)
+        grad = (dtf[1] + lam * dtf[0]) / norm + 2.0 * weight / perf.mcr_kw * (
+            over @ dpmax - under @ dpmin)
+        return value, grad * scale
 
     z0 = np.concatenate((eta0[1:-1] / scale_eta, v0 / scale_v))
-    fuel0 = float(evaluate(z0)[0][0][1])
-    cons = [{'type': 'ineq', 'fun': lambda z: (required_s - evaluate(z)[0][0][0]) / 3600.0,
-             'jac': lambda z: -evaluate(z)[1][0][0] / 3600.0},
-            {'type': 'ineq', 'fun': lambda z: (perf.mcr_kw - evaluate(z)[0][1]) / 1000.0,
-             'jac': lambda z: -evaluate(z)[1][1] / 1000.0},
-            {'type': 'ineq', 'fun': lambda z: (evaluate(z)[0][2] - pricing.p_lo) / 1000.0,
-             'jac': lambda z: evaluate(z)[1][2] / 1000.0}]
     bounds = [(None, None)] * (n - 1) + [(perf.min_speed_ms / scale_v,
                                           perf.max_speed_ms / scale_v)] * n
-    res = minimize(lambda z: evaluate(z)[0][0][1] / fuel0,
-                   z0, jac=lambda z: evaluate(z)[1][0][1] / fuel0, method='SLSQP',
-                   bounds=bounds, constraints=cons,
-                   options={'maxiter': maxiter, 'ftol': 1e-12})
-    z = res.x if np.isfinite(res.fun) else z0
-    t, f = evaluate(z)[0][0]
-    if not (np.isfinite(f) and t <= required_s * (1.0 + 1e-9)):
-        z = z0
-        t, f = evaluate(z0)[0][0]
-    eta, v = unpack(z)
-    return eta, v, float(f), float(t)
+    res = minimize(objective, z0, jac=True, method='L-BFGS-B', bounds=bounds,
+                   options={'maxiter': maxiter, 'ftol': 1e-14, 'gtol': 1e-10})
+    return unpack(res.x if np.isfinite(res.fun) and res.fun < objective(z0)[0] else z0)
+
+
+def timed_reference(pricing, frame, eta, required_s, departure, rounds=4, tol=1e-6,
+                    maxiter=200):
+    """
+    Return (eta, v, fuel, time): the reference's polish of a DP path for the RTA.
+
+    Alternately: the speeds of the route (:func:`speed_schedule`, exact for
+    the RTA, giving its price λ), then the route and speeds at that λ
+    (:func:`route_polish`), until the fuel moves by less than ``tol``
+    (relative) or ``rounds`` are done; the last speeds are scheduled.
+    """
+    x, y = frame.xy(frame.xi, eta)
+    v, fuel, t, lam = speed_schedule(pricing, np.column_stack((x, y)), required_s, departure)
+    for _ in range(rounds):
+        eta_new, v_new = route_polish(pricing, frame, eta, v, lam, departure, maxiter)
+        x, y = frame.xy(frame.xi, eta_new)
+        v_new, fuel_new, t_new, lam_new = speed_schedule(pricing, np.column_stack((x, y)),
+                                                         required_s, departure)
+        better = t_new < t if t > required_s else (t_new <= required_s and fuel_new < fuel)
+        if not better:
+            break
+        done = fuel - fuel_new < tol * fuel
+        eta, v, fuel, t, lam = eta_new, v_new, fuel_new, t_new, lam_new
+        if done:
+            break
+    return eta, v, float(fuel), float(t)
 
 
 def planner_priced(pricing, route):
@@ -603,7 +750,7 @@ def ushant(args, perf):
         if args.u2_stage_nm > 0.0:
             frame, eta, v = refine(pricing, frame, eta, required, dep, start, goal, perf, args,
                                    1.02 * factor * t0 + 6 * 3600.0)
-        _, _, fuel_r, time_r = timed_polish(pricing, frame, eta, v, required, dep)
+        _, _, fuel_r, time_r = timed_reference(pricing, frame, eta, required, dep)
         frame = coarse
         _row(factor, required, route, fuel_p, time_p, fuel_r, time_r, solve_s, time_s)
 
