@@ -48,9 +48,16 @@ against a reference that prices legs in a sea changing in time
    offsets every ``--u2-offset-nm`` within ``--u2-width-nm`` of it,
    ``--u2-levels`` speed levels, buckets of ``--u2-bucket-h``, edges priced
    leaving every ``--u2-sample-h`` (``--u2-stage-nm 0``: none);
-3. SLSQP on its offsets and speeds with every leg started at the sum of
-   the earlier legs' times (the Jacobians by forward differences of every
-   leg at its own start, chained through the start times).
+3. a polish that alternates (:func:`timed_reference`) the least-fuel
+   speeds of its route for the RTA (:func:`speed_schedule`: equal marginal
+   fuel per time on every leg, each leg's speed a 1-D minimum at the price
+   of time λ plus what a later start costs the later legs, λ by Brent's
+   method to the RTA) with L-BFGS-B on every offset and speed at that λ
+   (:func:`route_polish`: fuel + λ·time, every leg started at the sum of
+   the earlier legs' times, the gradient by central differences of every
+   leg at its own start chained through the start times), until the fuel
+   stops falling; legs are priced in the forecast's own peak period (the
+   planner's schedule takes it), ``TP_S`` where the field has none.
 
 Its ``ratio`` is against the one time-optimal plan at the start (each
 Ushant plan takes minutes with a ship file: the power setting's speed is a
@@ -263,8 +270,10 @@ class TimedPricing:
     """
     Time and fuel of straight legs in a sea that changes in time (the reference's own).
 
-    Waves (Hs, direction), currents (the heading crabs: sin(α − θ) = −c⊥/V,
-    G = √(V² − c⊥²) + c∥) and the chart's scale k (true length = chart
+    Waves (Hs, direction, the field's peak period where it has one, else
+    ``TP_S``: as the planner's schedule takes it), currents (the heading
+    crabs: sin(α − θ) = −c⊥/V, G = √(V² − c⊥²) + c∥) and the chart's
+    scale k (true length = chart
     length / k) sampled at ``nodes`` Gauss–Legendre points per leg, at the
     times the leg reaches them (one correction pass); fields held outside
     their times; land and missing data make a leg infeasible.
@@ -297,6 +306,9 @@ class TimedPricing:
         ok = ok & np.isfinite(hs)
         hs = np.where(ok, hs, 0.0)
         wx, wy = np.asarray(w.dir_x, dtype=float), np.asarray(w.dir_y, dtype=float)
+        tp = np.broadcast_to(np.asarray(w.tp if getattr(w, 'tp', None) is not None
+                                        else np.nan, dtype=float), hs.shape)
+        tp = np.where(np.isfinite(tp), tp, TP_S)
         defined = np.hypot(wx, wy) >= 1e-6
         c, inside = self._field(self.currents, x, y, when)
         u, vv = np.asarray(c.u, dtype=float), np.asarray(c.v, dtype=float)
@@ -312,7 +324,7 @@ class TimedPricing:
         ok &= ground > 0.0
         rel = np.where(defined, np.arctan2(-wy, -wx) - alpha, 0.0)
         k = np.asarray(self.scale.sample(x, y), dtype=float)
-        p = np.asarray(self.perf.power_kw(speed, hs, rel, TP_S), dtype=float)
+        p = np.asarray(self.perf.power_kw(speed, hs, rel, tp), dtype=float)
         with np.errstate(divide='ignore', invalid='ignore'):
             dt = length * self.w / (k * ground)
         return np.where(ok, dt, np.inf), p, ok
@@ -347,6 +359,34 @@ class TimedPricing:
             t = t + leg[0]
             out.append(leg)
         return tuple(np.stack([o[i] for o in out], -1) for i in range(5))
+
+
+def timed_voyage(pricing, xy, v, departure, start=None, tol_s=1e-4, iterations=60):
+    """
+    Return (time, fuel, max power, min power, ok, start) per leg of one polyline sailed in turn.
+
+    The same answer as :meth:`TimedPricing.voyage` (every leg leaves at the
+    sum of the earlier legs' times), found by a fixed point on all the start
+    times at once — one batched pricing per pass, from ``start`` (an earlier
+    answer) or the legs at their water speeds — until no start time moves by
+    ``tol_s``: a leg's time changes with its start by ∂τ/∂t ~ 1e-3 here, so
+    a few passes, where the leg-by-leg sweep prices one leg per call.
+    """
+    xy = np.asarray(xy, dtype=float)
+    x0, y0, x1, y1 = xy[:-1, 0], xy[:-1, 1], xy[1:, 0], xy[1:, 1]
+    if start is None:
+        start = departure + np.concatenate(([0.0], np.cumsum(np.hypot(x1 - x0, y1 - y0) /
+                                                             v)[:-1]))
+    for _ in range(iterations):
+        q = pricing.price(x0, y0, x1, y1, v, start)
+        new = departure + np.concatenate(([0.0], np.cumsum(q[0])[:-1]))
+        with np.errstate(invalid='ignore'):
+            moved = np.abs(new - start)
+        start = new
+        if not np.all(np.isfinite(new)) or np.max(moved) < tol_s:
+            break
+    q = pricing.price(x0, y0, x1, y1, v, start)
+    return q + (start,)
 
 
 def timed_dynamic_programme(pricing, frame, offsets, speeds, departure, horizon_s,
@@ -476,8 +516,8 @@ def golden_minimum(fun, lo, hi, iterations=44):
     return 0.5 * (a + b)
 
 
-def speed_schedule(pricing, xy, required_s, departure, sweeps=12, tol_ms=1e-7,
-                   fd_t_s=60.0, weight=1e3):
+def speed_schedule(pricing, xy, required_s, departure, sweeps=12, tol_ms=1e-5,
+                   fd_t_s=60.0, weight=1e3, lam0=None, v0=None):
     """
     Return (speeds, fuel, time, λ): the least-fuel water speeds of a fixed route for the RTA.
 
@@ -491,7 +531,9 @@ def speed_schedule(pricing, xy, required_s, departure, sweeps=12, tol_ms=1e-7,
     static sea μ_k = λ, the condition dF_k/dτ_k = −λ on every leg.  Legs
     leave at the earlier legs' times, the sweep repeated until no speed moves
     by ``tol_ms``; λ ≥ 0 by Brent's method (on log λ) so that the arrival
-    meets the RTA, the early side kept.  An RTA that even the greatest
+    meets the RTA, the early side kept, bracketed from ``lam0`` and ``v0``
+    (a nearby route's answer) by steps of 10 % when given, else from
+    2F/T (F ∝ T⁻²) by factors of 4.  An RTA that even the greatest
     speeds cannot meet gets them (the time then exceeds it).
     """
     xy = np.asarray(xy, dtype=float)
@@ -501,18 +543,24 @@ def speed_schedule(pricing, xy, required_s, departure, sweeps=12, tol_ms=1e-7,
     lo = np.full(n, perf.min_speed_ms)
     hi = np.full(n, perf.max_speed_ms)
 
+    state = {'start': None}
+
     def voyage(v):
-        tau, fuel = pricing.voyage(xy[None, :, 0], xy[None, :, 1], v[None, :], departure)[:2]
-        return tau[0], fuel[0]
+        q = timed_voyage(pricing, xy, v, departure, state['start'])
+        if np.all(np.isfinite(q[-1])):
+            state['start'] = q[-1]
+        return q[0], q[1], q[-1]
 
     def solve(lam, v):
         for _ in range(sweeps):
-            tau, _ = voyage(v)
-            start = departure + np.concatenate(([0.0], np.cumsum(tau)[:-1]))
+            _, _, start = voyage(v)
             q0 = pricing.price(x0, y0, x1, y1, v, start)
             q1 = pricing.price(x0, y0, x1, y1, v, start + fd_t_s)
-            dtau = (q1[0] - q0[0]) / fd_t_s
-            dcost = (q1[1] - q0[1]) / fd_t_s + lam * dtau
+            with np.errstate(invalid='ignore'):       # a leg not sailable: no slope
+                dtau = np.nan_to_num((q1[0] - q0[0]) / fd_t_s, nan=0.0, posinf=0.0,
+                                     neginf=0.0)
+                dcost = np.nan_to_num((q1[1] - q0[1]) / fd_t_s, nan=0.0, posinf=0.0,
+                                      neginf=0.0) + lam * dtau
             downstream = np.zeros(n + 1)
             for k in range(n - 1, -1, -1):
                 downstream[k] = dcost[k] + downstream[k + 1] * (1.0 + dtau[k])
@@ -520,7 +568,8 @@ def speed_schedule(pricing, xy, required_s, departure, sweeps=12, tol_ms=1e-7,
 
             def cost(s):
                 t, f, pmax, pmin = pricing.price(x0, y0, x1, y1, s, start)[:4]
-                value = f + mu * t
+                with np.errstate(invalid='ignore'):
+                    value = f + mu * t
                 outside = np.maximum(pmax - perf.mcr_kw, 0.0) + \
                     np.maximum(pricing.p_lo - pmin, 0.0)
                 return np.where(np.isfinite(value), value + weight * outside, np.inf)
@@ -530,13 +579,16 @@ def speed_schedule(pricing, xy, required_s, departure, sweeps=12, tol_ms=1e-7,
             v = new
             if moved < tol_ms:
                 break
-        tau, fuel = voyage(v)
+        tau, fuel, _ = voyage(v)
         return v, float(tau.sum()), float(fuel.sum())
 
-    v, t, f = solve(0.0, np.full(n, pricing.perf.min_speed_ms))
-    if t <= required_s:
-        return v, f, t, 0.0
-    lam = 2.0 * f / t                   # F ∝ T⁻²: −dF/dT = 2F/T
+    if lam0 is None or not lam0 > 0.0:
+        v, t, f = solve(0.0, np.full(n, pricing.perf.min_speed_ms))
+        if t <= required_s:
+            return v, f, t, 0.0
+        lam, factor = 2.0 * f / t, 4.0          # F ∝ T⁻²: −dF/dT = 2F/T
+    else:
+        lam, factor, v = lam0, 1.1, np.asarray(v0, dtype=float)
     bracket = [None, None]              # (log λ late, log λ early)
     best = None
     while bracket[0] is None or bracket[1] is None:
@@ -544,13 +596,13 @@ def speed_schedule(pricing, xy, required_s, departure, sweeps=12, tol_ms=1e-7,
         if t <= required_s:
             best = (v, f, t, lam)
             bracket[1] = math.log(lam)
-            lam *= 0.25
+            lam /= factor
         else:
             bracket[0] = math.log(lam)
-            lam *= 4.0
+            lam *= factor
         if lam > 1e6:
             return v, f, t, lam         # not attainable: the greatest speeds
-    state = {'v': v, 'best': best}
+    state.update(v=v, best=best)
 
     def excess(log_lam):
         lam = math.exp(log_lam)
@@ -561,13 +613,13 @@ def speed_schedule(pricing, xy, required_s, departure, sweeps=12, tol_ms=1e-7,
         return t - required_s
 
     if bracket[0] < bracket[1]:
-        brentq(excess, bracket[0], bracket[1], xtol=1e-8, rtol=1e-12, maxiter=60,
+        brentq(excess, bracket[0], bracket[1], xtol=1e-6, rtol=1e-12, maxiter=60,
                disp=False)
     return state['best']
 
 
 def voyage_gradients(pricing, frame, eta, v, departure, fd_eta_m=50.0, fd_v_ms=1e-5,
-                     fd_t_s=60.0):
+                     fd_t_s=60.0, start=None):
     """
     Return ((T, F), pmax, pmin) and their derivatives by z = (interior η, every V).
 
@@ -584,9 +636,8 @@ def voyage_gradients(pricing, frame, eta, v, departure, fd_eta_m=50.0, fd_v_ms=1
     nvar = 2 * n - 1
     rows = np.arange(n)
     x, y = frame.xy(frame.xi, eta)
-    tau, fuel, pmax, pmin, _ = pricing.voyage(x[None, :], y[None, :], v[None, :], departure)
-    tau, fuel, pmax, pmin = tau[0], fuel[0], pmax[0], pmin[0]
-    start = departure + np.concatenate(([0.0], np.cumsum(tau)[:-1]))
+    tau, fuel, pmax, pmin, _, start = timed_voyage(pricing, np.column_stack((x, y)), v,
+                                                   departure, start)
     # Central differences (a forward one's bias, h/2 of the curvature, holds a
     # straightened route ~h off its line): the point, then ± start offset, ± end
     # offset, ± speed (inside the range) and ± start time.
@@ -621,10 +672,40 @@ def voyage_gradients(pricing, frame, eta, v, departure, fd_eta_m=50.0, fd_v_ms=1
         jac[:, k] += d[:, 3, k][:, None] * dt[None, :]
         dt = dt + jac[0, k]
     return ((np.array([tau.sum(), fuel.sum()]), pmax, pmin),
-            (np.stack([jac[0].sum(axis=0), jac[1].sum(axis=0)]), jac[2], jac[3]))
+            (np.stack([jac[0].sum(axis=0), jac[1].sum(axis=0)]), jac[2], jac[3]), start)
 
 
-def route_polish(pricing, frame, eta0, v0, lam, departure, maxiter=200, weight=1e3):
+def sailable_moves(pricing, frame, eta, v, departure, reach_m):
+    """
+    Return (down, up) per interior station: how far its offset alone may move each way.
+
+    The largest of ``reach_m`` halved down to 1/16 of it for which both legs
+    at the station stay sailable (on no land, in the fields: the reference's
+    pricing at their present start times), 0 where even the least does not.
+    """
+    x, y = frame.xy(frame.xi, eta)
+    start = timed_voyage(pricing, np.column_stack((x, y)), v, departure)[-1]
+    out = []
+    for sign in (-1.0, 1.0):
+        allowed = np.zeros(eta.size - 2)
+        for step in reach_m / 2.0 ** np.arange(4, -1, -1):
+            moved = eta.copy()
+            moved[1:-1] += sign * step
+            e0, e1 = np.stack((eta[:-1], moved[:-1])), np.stack((moved[1:], eta[1:]))
+            x0, y0 = frame.xy(frame.xi[:-1], e0)
+            x1, y1 = frame.xy(frame.xi[1:], e1)
+            fine = pricing.price(x0, y0, x1, y1, np.broadcast_to(v, e0.shape),
+                                 np.broadcast_to(start, e0.shape))[4]
+            # Station i's legs: i - 1 (its end moved, row 1) and i (its start, row 0).
+            ok = fine[1, :-1] & fine[0, 1:]
+            allowed = np.where(ok & (allowed == step / 2.0) | ok & (step == reach_m / 16.0),
+                               step, allowed)
+        out.append(allowed)
+    return out[0], out[1]
+
+
+def route_polish(pricing, frame, eta0, v0, lam, departure, maxiter=200, weight=1e3,
+                 reach_m=16.0 * NM):
     """
     Return (eta, v): L-BFGS-B on the offsets and speeds minimising fuel + λ·time.
 
@@ -632,26 +713,32 @@ def route_polish(pricing, frame, eta0, v0, lam, departure, maxiter=200, weight=1
     the speeds are bounded by the ship's range, the node powers held within
     [least load, MCR] by a quadratic penalty (``weight`` per (ΔP/MCR)²,
     relative to the starting fuel) — the speeds of the polished route are
-    then scheduled again exactly.  A leg on land or outside the fields
-    makes the objective infinite (L-BFGS-B's line search steps back).
+    then scheduled again exactly.  Each offset is bounded to the moves that
+    keep its legs sailable (:func:`sailable_moves`, within ``reach_m``): a
+    route pressed against a coast would otherwise end L-BFGS-B's first line
+    search on land; a leg on land or outside the fields still makes the
+    objective large (its line search steps back).
     """
     n = v0.size
     perf = pricing.perf
     scale_eta, scale_v = 100.0 * NM, KN
     x, y = frame.xy(frame.xi, eta0)
-    tau, fuel = pricing.voyage(x[None, :], y[None, :], v0[None, :], departure)[:2]
+    tau, fuel = timed_voyage(pricing, np.column_stack((x, y)), v0, departure)[:2]
     norm = float(fuel.sum() + lam * tau.sum())
     scale = np.concatenate((np.full(n - 1, scale_eta), np.full(n, scale_v)))
 
     def unpack(z):
         return np.concatenate(([0.0], z[:n - 1] * scale_eta, [0.0])), z[n - 1:] * scale_v
 
+    near = {'start': None}
+
     def objective(z):
         eta, v = unpack(z)
-        (tf, pmax, pmin), (dtf, dpmax, dpmin) = voyage_gradients(pricing, frame, eta, v,
-                                                                 departure)
+        (tf, pmax, pmin), (dtf, dpmax, dpmin), start = voyage_gradients(
+            pricing, frame, eta, v, departure, start=near['start'])
         if not np.all(np.isfinite(tf)):
             return 1e3, np.zeros(z.size)
+        near['start'] = start
         over = np.maximum(pmax - perf.mcr_kw, 0.0) / perf.mcr_kw
         under = np.maximum(pricing.p_lo - pmin, 0.0) / perf.mcr_kw
         value = (tf[1] + lam * tf[0]) / norm + weight * (over @ over + under @ under)
@@ -660,8 +747,10 @@ def route_polish(pricing, frame, eta0, v0, lam, departure, maxiter=200, weight=1
         return value, grad * scale
 
     z0 = np.concatenate((eta0[1:-1] / scale_eta, v0 / scale_v))
-    bounds = [(None, None)] * (n - 1) + [(perf.min_speed_ms / scale_v,
-                                          perf.max_speed_ms / scale_v)] * n
+    low, high = sailable_moves(pricing, frame, eta0, v0, departure, reach_m)
+    bounds = [((eta0[i + 1] - low[i]) / scale_eta, (eta0[i + 1] + high[i]) / scale_eta)
+              for i in range(n - 1)] + [(perf.min_speed_ms / scale_v,
+                                         perf.max_speed_ms / scale_v)] * n
     res = minimize(objective, z0, jac=True, method='L-BFGS-B', bounds=bounds,
                    options={'maxiter': maxiter, 'ftol': 1e-14, 'gtol': 1e-10})
     return unpack(res.x if np.isfinite(res.fun) and res.fun < objective(z0)[0] else z0)
@@ -682,8 +771,9 @@ def timed_reference(pricing, frame, eta, required_s, departure, rounds=4, tol=1e
     for _ in range(rounds):
         eta_new, v_new = route_polish(pricing, frame, eta, v, lam, departure, maxiter)
         x, y = frame.xy(frame.xi, eta_new)
-        v_new, fuel_new, t_new, lam_new = speed_schedule(pricing, np.column_stack((x, y)),
-                                                         required_s, departure)
+        v_new, fuel_new, t_new, lam_new = speed_schedule(
+            pricing, np.column_stack((x, y)), required_s, departure,
+            lam0=lam if t <= required_s else None, v0=v_new)
         better = t_new < t if t > required_s else (t_new <= required_s and fuel_new < fuel)
         if not better:
             break
@@ -691,7 +781,9 @@ def timed_reference(pricing, frame, eta, required_s, departure, rounds=4, tol=1e
         eta, v, fuel, t, lam = eta_new, v_new, fuel_new, t_new, lam_new
         if done:
             break
-    return eta, v, float(fuel), float(t)
+    x, y = frame.xy(frame.xi, eta)              # priced leg by leg, as the planner's route
+    tau, fuel = pricing.voyage(x[None, :], y[None, :], v[None, :], departure)[:2]
+    return eta, v, float(fuel.sum()), float(tau.sum())
 
 
 def planner_priced(pricing, route):

@@ -62,8 +62,9 @@ def test_speed_schedule_in_calm_cube_law_water_is_the_constant_speed_d_over_t(sp
     xy = np.column_stack((np.array([0.0, 0.1, 0.45, 0.5, 1.0]) * D, np.zeros(5)))
     required = D / kn_to_ms(speed_kn)
     v, fuel, t, lam = rb.speed_schedule(pricing, xy, required, 0.0)
-    assert t <= required and t == pytest.approx(required, rel=1e-8)
-    np.testing.assert_allclose(v, D / required, rtol=1e-7)
+    # λ found to 1e-6 of log λ: the arrival within ~1e-7 of the RTA, never after it.
+    assert t <= required and t == pytest.approx(required, rel=1e-6)
+    np.testing.assert_allclose(v, D / required, rtol=1e-6)
     assert fuel == pytest.approx(_closed_fuel_kg(D, required), rel=1e-6)
     # The price of time: −dF/dT = 2F/T.
     assert lam == pytest.approx(2.0 * fuel / required, rel=1e-4)
