@@ -830,7 +830,8 @@ def ushant(args, perf):
                                    1.02 * max(args.u_factors) * t0 + 6 * 3600.0,
                                    args.bucket_h * 3600.0, args.sample_h * 3600.0)
     dp_s = time.perf_counter() - began
-    print('Ushant-New York (forecast files, coastline), %s, Tp %g s; time-optimal plan at MCR: '
+    print("Ushant-New York (forecast files, coastline), %s, the forecast's Tp (%g s where "
+          'none); time-optimal plan at MCR: '
           '%.2f h, %.1f t fuel, %.2f s; reference DP %.0f s'
           % (perf.name, TP_S, t0 / 3600.0, fast.fuel_kg / 1000.0, time_s, dp_s))
     _header()
