@@ -613,8 +613,11 @@ def speed_schedule(pricing, xy, required_s, departure, sweeps=12, tol_ms=1e-5,
         return t - required_s
 
     if bracket[0] < bracket[1]:
-        brentq(excess, bracket[0], bracket[1], xtol=1e-6, rtol=1e-12, maxiter=60,
-               disp=False)
+        try:
+            brentq(excess, bracket[0], bracket[1], xtol=1e-6, rtol=1e-12, maxiter=60,
+                   disp=False)
+        except ValueError:      # an end re-solved from other speeds crossed the RTA
+            pass                # (the sweeps' 1e-5 m/s): that end is on the root
     return state['best']
 
 
