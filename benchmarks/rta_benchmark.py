@@ -643,10 +643,9 @@ def voyage_gradients(pricing, frame, eta, v, departure, fd_eta_m=50.0, fd_v_ms=1
                                                    departure, start)
     # Central differences (a forward one's bias, h/2 of the curvature, holds a
     # straightened route ~h off its line): the point, then ± start offset, ± end
-    # offset, ± speed (inside the range) and ± start time.
-    hv = np.minimum(fd_v_ms, 0.5 * np.minimum(v - perf.min_speed_ms,
-                                              perf.max_speed_ms - v))
-    hv = np.where(hv > 0.0, hv, fd_v_ms)
+    # offset, ± speed (one-sided at the range's ends) and ± start time.
+    v_up = np.minimum(v + fd_v_ms, perf.max_speed_ms)      # one-sided at a bound
+    v_down = np.maximum(v - fd_v_ms, perf.min_speed_ms)
     e0 = np.tile(eta[:-1], (9, 1))
     e1 = np.tile(eta[1:], (9, 1))
     e0[1] += fd_eta_m
@@ -654,17 +653,18 @@ def voyage_gradients(pricing, frame, eta, v, departure, fd_eta_m=50.0, fd_v_ms=1
     e1[3] += fd_eta_m
     e1[4] -= fd_eta_m
     vv = np.tile(v, (9, 1))
-    vv[5] += hv
-    vv[6] -= hv
+    vv[5] = v_up
+    vv[6] = v_down
     t0 = np.tile(start, (9, 1))
     t0[7] += fd_t_s
     t0[8] -= fd_t_s
     x0, y0 = frame.xy(frame.xi[:-1], e0)
     x1, y1 = frame.xy(frame.xi[1:], e1)
     q = np.array(pricing.price(x0, y0, x1, y1, vv, t0)[:4])        # (4, 9, n)
-    step = np.stack([np.full(n, fd_eta_m), np.full(n, fd_eta_m), hv, np.full(n, fd_t_s)])
+    step = np.stack([np.full(n, 2.0 * fd_eta_m), np.full(n, 2.0 * fd_eta_m), v_up - v_down,
+                     np.full(n, 2.0 * fd_t_s)])
     with np.errstate(invalid='ignore'):
-        d = np.nan_to_num((q[:, 1::2] - q[:, 2::2]) / (2.0 * step[None]), nan=0.0,
+        d = np.nan_to_num((q[:, 1::2] - q[:, 2::2]) / step[None], nan=0.0,
                           posinf=0.0, neginf=0.0)
     jac = np.zeros((4, n, nvar))            # by z: start offset z_{k-1}, end z_k, V_k
     jac[:, rows[1:], rows[1:] - 1] = d[:, 0, 1:]
