@@ -565,6 +565,52 @@ def _on_land(land, x, y):
 
 
 @numba.njit(cache=True)
+def _steer(ok, hs, dx, dy, trk, cos_t, sin_t, c_par, c_perp, has_currents, c0, c1, c2,
+           min_speed, max_steps, heading_tol, residual_tol):
+    """
+    Return (settled, ok, G, heading, speed through water) of one point: eq. 11's heading and G.
+
+    Hamilton's speed in waves Hs (m) from the direction (dx, dy) points
+    (undefined below :data:`fields.UNDEFINED_DIRECTION`), on the track
+    ``trk`` (cos, sin) with the current's parts along and across it: in a
+    cross current the heading that holds the track (Newton, eq. 11), else the
+    track; ``settled`` False where the Newton point needs the bisection.
+    """
+    squared = dx * dx + dy * dy
+    # (|d|² above the threshold proves |d| is: motion's test by the squares.)
+    defined = squared >= DEFINED_SQUARED or math.hypot(dx, dy) >= fields.UNDEFINED_DIRECTION
+    h_ft = hs / FT_M
+    if has_currents:
+        from_angle = math.atan2(-dy, -dx)
+        speed = heading_kernel._speed(c0, c1, c2, KN_MS, h_ft,
+                                      from_angle - trk if defined else 0.0)
+        alpha = trk
+        if ok and c_perp != 0.0:
+            status, alpha, v_alpha = heading_kernel.newton_point(
+                h_ft, from_angle, defined, trk, c_perp, c0, c1, c2, KN_MS, max_steps,
+                heading_tol, residual_tol)
+            if status != heading_kernel.SETTLED:
+                return False, ok, 0.0, alpha, 0.0
+            speed = v_alpha
+        g = speed * math.cos(alpha - trk) + c_par
+        ok = ok and g > 0.0 and speed > min_speed and abs(c_perp) < speed
+        w = speed if math.isfinite(speed) else 0.0
+    else:
+        cos_rel = 1.0
+        if defined:
+            inv = -1.0 / math.sqrt(squared)
+            cos_rel = (dx * inv) * cos_t + (dy * inv) * sin_t
+        speed = (c0 - (c1 + c2 * cos_rel) * h_ft) * KN_MS
+        if not math.isfinite(speed):
+            speed = 0.0
+        alpha = trk
+        g = speed
+        ok = ok and g > 0.0 and speed > min_speed
+        w = speed
+    return True, ok, g, alpha, w
+
+
+@numba.njit(cache=True)
 def _made_good_kernel(x, y, track, t, waves, has_currents, currents, has_scale, scale_grid,
                       land, c0, c1, c2, min_speed, max_steps, heading_tol, residual_tol,
                       ground, heading, water, feasible, scale):
@@ -613,39 +659,13 @@ def _made_good_kernel(x, y, track, t, waves, has_currents, currents, has_scale, 
                 hs = dx = dy = 0.0
         else:
             ok = False                      # outside the waves' box
-        squared = dx * dx + dy * dy
-        # (|d|² above the threshold proves |d| is: motion's test by the squares.)
-        defined = squared >= DEFINED_SQUARED or math.hypot(dx, dy) >= fields.UNDEFINED_DIRECTION
         if ok and land[1].size > 1 and _on_land(land, xp, yp):
             ok = False
-        h_ft = hs / FT_M
-        if has_currents:
-            from_angle = math.atan2(-dy, -dx)
-            speed = heading_kernel._speed(c0, c1, c2, KN_MS, h_ft,
-                                          from_angle - trk if defined else 0.0)
-            alpha = trk
-            if ok and c_perp != 0.0:
-                status, alpha, v_alpha = heading_kernel.newton_point(
-                    h_ft, from_angle, defined, trk, c_perp, c0, c1, c2, KN_MS, max_steps,
-                    heading_tol, residual_tol)
-                if status != heading_kernel.SETTLED:
-                    return False
-                speed = v_alpha
-            g = speed * math.cos(alpha - trk) + c_par
-            ok = ok and g > 0.0 and speed > min_speed and abs(c_perp) < speed
-            w = speed if math.isfinite(speed) else 0.0
-        else:
-            cos_rel = 1.0
-            if defined:
-                inv = -1.0 / math.sqrt(squared)
-                cos_rel = (dx * inv) * cos_t + (dy * inv) * sin_t
-            speed = (c0 - (c1 + c2 * cos_rel) * h_ft) * KN_MS
-            if not math.isfinite(speed):
-                speed = 0.0
-            alpha = trk
-            g = speed
-            ok = ok and g > 0.0 and speed > min_speed
-            w = speed
+        settled, ok, g, alpha, w = _steer(ok, hs, dx, dy, trk, cos_t, sin_t, c_par, c_perp,
+                                          has_currents, c0, c1, c2, min_speed, max_steps,
+                                          heading_tol, residual_tol)
+        if not settled:
+            return False
         k = 1.0
         if has_scale:
             k, inside = _scale_at(kx, ky, kval, xp, yp)
@@ -804,38 +824,16 @@ def _made_good_cached_kernel(rows, per_row, x_all, y_all, track_all, t, waves, h
                 hs = dx = dy = 0.0
         else:
             ok = False                      # outside the waves' box
-        squared = dx * dx + dy * dy
-        defined = squared >= DEFINED_SQUARED or math.hypot(dx, dy) >= fields.UNDEFINED_DIRECTION
         if ok and land[1].size > 1:
             if place[q] == 0:
                 place[q] = 2 if _on_land(land, xp, yp) else 1
             if place[q] == 2:
                 ok = False
-        h_ft = hs / FT_M
-        if has_currents:
-            from_angle = math.atan2(-dy, -dx)
-            speed = heading_kernel._speed(c0, c1, c2, KN_MS, h_ft,
-                                          from_angle - trk if defined else 0.0)
-            alpha = trk
-            if ok and c_perp != 0.0:
-                status, alpha, v_alpha = heading_kernel.newton_point(
-                    h_ft, from_angle, defined, trk, c_perp, c0, c1, c2, KN_MS, max_steps,
-                    heading_tol, residual_tol)
-                if status != heading_kernel.SETTLED:
-                    return False
-                speed = v_alpha
-            g = speed * math.cos(alpha - trk) + c_par
-            ok = ok and g > 0.0 and speed > min_speed and abs(c_perp) < speed
-        else:
-            cos_rel = 1.0
-            if defined:
-                inv = -1.0 / math.sqrt(squared)
-                cos_rel = (dx * inv) * cos_t + (dy * inv) * sin_t
-            speed = (c0 - (c1 + c2 * cos_rel) * h_ft) * KN_MS
-            if not math.isfinite(speed):
-                speed = 0.0
-            g = speed
-            ok = ok and g > 0.0 and speed > min_speed
+        settled, ok, g, _, _ = _steer(ok, hs, dx, dy, trk, cos_t, sin_t, c_par, c_perp,
+                                      has_currents, c0, c1, c2, min_speed, max_steps,
+                                      heading_tol, residual_tol)
+        if not settled:
+            return False
         k = 1.0
         if has_scale:
             if place_scale[q, 1] != place_scale[q, 1]:      # (NaN: not looked up yet)
