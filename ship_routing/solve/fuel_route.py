@@ -245,6 +245,26 @@ def _direction_cell(defined, wave_from, heading, n_r):
     return ir, fr - ir
 
 
+@numba.njit(cache=True)
+def _vertex(cost, best, levels, step):
+    """
+    Return (c, V) at the parabola's vertex through the least level ``best`` and its neighbours.
+
+    The level's own cost and speed at the ends of the levels, or where a
+    neighbour is not finite or the three do not curve up; the vertex's shift
+    held within half a level step.
+    """
+    c0 = cost[best]
+    if 0 < best < levels.size - 1:
+        left = cost[best - 1]
+        right = cost[best + 1]
+        curv = left - 2.0 * c0 + right
+        if math.isfinite(left) and math.isfinite(right) and curv > 0.0:
+            shift = min(0.5, max(-0.5, 0.5 * (left - right) / curv))
+            return c0 - 0.125 * (right - left) ** 2 / curv, levels[best] + shift * step
+    return c0, levels[best]
+
+
 @numba.njit((_F, _F, _F, _F, _F, _B, _B, numba.boolean[:, ::1], _F, _T, _T, numba.float64,
              numba.float64, numba.float64, numba.float64, _F, _F, _F), cache=True)
 def _lagrangian(hs, wave_from, c_par, c_perp, track, defined, ok, safe, levels, power, rate,
@@ -303,18 +323,8 @@ def _lagrangian(hs, wave_from, c_par, c_perp, track, defined, ok, safe, levels, 
                 best = k
         if best < 0:
             continue
-        c0 = cost[best]
-        c_min[i] = c0
         alpha[i] = head[best]
-        water[i] = levels[best]
-        if 0 < best < n_lv - 1:
-            left = cost[best - 1]
-            right = cost[best + 1]
-            curv = left - 2.0 * c0 + right
-            if math.isfinite(left) and math.isfinite(right) and curv > 0.0:
-                shift = min(0.5, max(-0.5, 0.5 * (left - right) / curv))
-                c_min[i] = c0 - 0.125 * (right - left) ** 2 / curv
-                water[i] = levels[best] + shift * step
+        c_min[i], water[i] = _vertex(cost, best, levels, step)
 
 
 @numba.njit(cache=True)
@@ -381,18 +391,8 @@ def _lagrangian_direct(hs, wave_from, c_par, c_perp, track, tp, u, wind_from, to
                 best = k
         if best < 0:
             continue
-        c0 = cost[best]
-        c_min[i] = c0
         alpha[i] = track[i] + math.asin(-c_perp[i] / levels[best])
-        water[i] = levels[best]
-        if 0 < best < n_lv - 1:
-            left = cost[best - 1]
-            right = cost[best + 1]
-            curv = left - 2.0 * c0 + right
-            if math.isfinite(left) and math.isfinite(right) and curv > 0.0:
-                shift = min(0.5, max(-0.5, 0.5 * (left - right) / curv))
-                c_min[i] = c0 - 0.125 * (right - left) ** 2 / curv
-                water[i] = levels[best] + shift * step
+        c_min[i], water[i] = _vertex(cost, best, levels, step)
     return performance_kernel.OK, -1
 
 
