@@ -5,6 +5,7 @@ Fuel against the required arrival (issue #20): the planner against an independen
 
     OPENBLAS_NUM_THREADS=1 .venv/bin/python benchmarks/rta_benchmark.py [--hmax-ft 20]
         [--sea hamilton|ushant|both]     # Ushant: python examples/make_forecast_files.py first
+        [--no-reference]                 # the planner alone: fuel plan / time plan ratios
 
 Hamilton's storm sea (SPEC §5; static, no land, 4800 n mi) and the example
 ship ``examples/ship_kcs.yaml`` (STAWAVE-2 with Tp = 10 s, KCS-like hull,
@@ -890,8 +891,13 @@ def main(argv=None):
     parser.add_argument('--u2-levels', type=int, default=12)
     parser.add_argument('--u2-bucket-h', type=float, default=0.2)
     parser.add_argument('--u2-sample-h', type=float, default=6.0)
+    parser.add_argument('--no-reference', action='store_true',
+                        help="only the planner's time and fuel plans, alternately: the ratios")
     args = parser.parse_args(argv)
     perf = load_ship(SHIP)
+    if args.no_reference:
+        planner_ratios(args, perf)
+        return
     if args.sea in ('ushant', 'both'):
         ushant(args, perf)
     if args.sea == 'ushant':
@@ -928,6 +934,45 @@ def main(argv=None):
     print("plan t: the planner's fuel; plan t*: its route and speeds priced by the reference; "
           'ref t: DP + polish; diff: plan t* against ref t; ratio: plan s / the time-optimal '
           'plan just before it')
+
+
+def planner_ratios(args, perf):
+    """Print each fuel plan's wall time over the time-optimal plan's planned just before it."""
+    seas = []
+    if args.sea in ('ushant', 'both'):
+        from ship_routing.files.scenario import load_scenario
+        sc = load_scenario(os.path.join(HERE, '..', 'examples', 'ushant_new_york.yaml'))
+        seas.append(('Ushant-New York', args.u_factors, sc.waves, sc.start_xy, sc.goal_xy,
+                     pipeline.Settings(spacing_m=sc.spacing_m, case=sc.case),
+                     {'currents': sc.currents, 'land': sc.land,
+                      'departure_time_s': sc.departure_time_s, 'chart_scale': sc.chart_scale}))
+    if args.sea in ('hamilton', 'both'):
+        seas.append(('Hamilton sea hmax %g ft' % args.hmax_ft, args.factors,
+                     hamilton_sea.HamiltonSea(hmax_ft=args.hmax_ft), hamilton_sea.START_XY,
+                     hamilton_sea.GOAL_XY, pipeline.Settings(spacing_m=args.spacing_nm * NM),
+                     {}))
+    for name, factors, sea, start, goal, settings, extra in seas:
+        def plan(voyage):
+            began = time.perf_counter()
+            route = pipeline.plan(None, sea, start, goal, settings, voyage=voyage,
+                                  **extra).route
+            return route, time.perf_counter() - began
+
+        plan(Voyage(perf, 'time', wave_period_s=TP_S))        # warm-up (compilation, tables)
+        fast, _ = plan(Voyage(perf, 'time', wave_period_s=TP_S))
+        t0 = fast.travel_time_s
+        print('%s, %s; planner only; T0 %.4f h, %.6f t fuel'
+              % (name, perf.name, t0 / 3600.0, fast.fuel_kg / 1000.0))
+        print('%-8s %9s %12s %10s %8s %8s %7s'
+              % ('RTA', 'RTA h', 'plan t', 'plan h', 'time s', 'fuel s', 'ratio'))
+        for factor in factors:
+            required = factor * t0
+            _, time_s = plan(Voyage(perf, 'time', wave_period_s=TP_S))
+            route, solve_s = plan(Voyage(perf, 'fuel', required_s=required,
+                                         wave_period_s=TP_S))
+            print('%-8s %9.2f %12.6f %10.4f %8.2f %8.2f %7.2f'
+                  % ('T0x%.2f' % factor, required / 3600.0, route.fuel_kg / 1000.0,
+                     route.travel_time_s / 3600.0, time_s, solve_s, solve_s / time_s))
 
 
 def frame_len(start, goal):
