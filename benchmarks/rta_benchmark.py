@@ -958,21 +958,27 @@ def planner_ratios(args, perf):
                                   **extra).route
             return route, time.perf_counter() - began
 
-        plan(Voyage(perf, 'time', wave_period_s=TP_S))        # warm-up (compilation, tables)
+        # Warm-up: a fuel plan compiles kernels a time plan does not use (fuel_route's,
+        # the schedules'); uncached, the first fuel plan timed had paid for them.
         fast, _ = plan(Voyage(perf, 'time', wave_period_s=TP_S))
         t0 = fast.travel_time_s
+        plan(Voyage(perf, 'fuel', required_s=max(factors) * t0, wave_period_s=TP_S))
         print('%s, %s; planner only; T0 %.4f h, %.6f t fuel'
               % (name, perf.name, t0 / 3600.0, fast.fuel_kg / 1000.0))
-        print('%-8s %9s %12s %10s %8s %8s %7s'
-              % ('RTA', 'RTA h', 'plan t', 'plan h', 'time s', 'fuel s', 'ratio'))
+        print('%-8s %9s %12s %10s %8s %8s %7s  %s'
+              % ('RTA', 'RTA h', 'plan t', 'plan h', 'time s', 'fuel s', 'ratio', 'route'))
         for factor in factors:
             required = factor * t0
             _, time_s = plan(Voyage(perf, 'time', wave_period_s=TP_S))
             route, solve_s = plan(Voyage(perf, 'fuel', required_s=required,
                                          wave_period_s=TP_S))
-            print('%-8s %9.2f %12.6f %10.4f %8.2f %8.2f %7.2f'
+            kept = 'joint' if 'jointly' in route.message else \
+                'mean power' if 'the fastest at the mean power' in route.message else 'fastest'
+            print('%-8s %9.2f %12.6f %10.4f %8.2f %8.2f %7.2f  %s'
                   % ('T0x%.2f' % factor, required / 3600.0, route.fuel_kg / 1000.0,
-                     route.travel_time_s / 3600.0, time_s, solve_s, solve_s / time_s))
+                     route.travel_time_s / 3600.0, time_s, solve_s, solve_s / time_s, kept))
+        print("route: the candidate kept (solve/objective.py); ratio: fuel s / the time plan's "
+              'just before it')
 
 
 def frame_len(start, goal):
