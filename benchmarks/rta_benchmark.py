@@ -660,12 +660,23 @@ def voyage_gradients(pricing, frame, eta, v, departure, fd_eta_m=50.0, fd_v_ms=1
     t0[8] -= fd_t_s
     x0, y0 = frame.xy(frame.xi[:-1], e0)
     x1, y1 = frame.xy(frame.xi[1:], e1)
-    q = np.array(pricing.price(x0, y0, x1, y1, vv, t0)[:4])        # (4, 9, n)
-    step = np.stack([np.full(n, 2.0 * fd_eta_m), np.full(n, 2.0 * fd_eta_m), v_up - v_down,
-                     np.full(n, 2.0 * fd_t_s)])
-    with np.errstate(invalid='ignore'):
-        d = np.nan_to_num((q[:, 1::2] - q[:, 2::2]) / step[None], nan=0.0,
-                          posinf=0.0, neginf=0.0)
+    priced = pricing.price(x0, y0, x1, y1, vv, t0)
+    q = np.array(priced[:4])                                        # (4, 9, n)
+    fine = np.asarray(priced[4], dtype=bool)                        # (9, n)
+    up = np.stack([np.full(n, fd_eta_m), np.full(n, fd_eta_m), v_up - v, np.full(n, fd_t_s)])
+    down = np.stack([np.full(n, fd_eta_m), np.full(n, fd_eta_m), v - v_down,
+                     np.full(n, fd_t_s)])
+    # A side that puts the leg on land or outside the fields (a route pressed
+    # against a coast) leaves the one-sided difference of the other: a zero
+    # there would give the station only its other leg's slope, of either sign.
+    f_up, f_down = fine[1::2] & fine[0], fine[2::2] & fine[0]
+    with np.errstate(invalid='ignore', divide='ignore'):
+        central = (q[:, 1::2] - q[:, 2::2]) / (up + down)[None]
+        forward = (q[:, 1::2] - q[:, :1]) / up[None]
+        backward = (q[:, :1] - q[:, 2::2]) / down[None]
+        d = np.where(f_up & f_down, central,
+                     np.where(f_up, forward, np.where(f_down, backward, 0.0)))
+    d = np.nan_to_num(d, nan=0.0, posinf=0.0, neginf=0.0)
     jac = np.zeros((4, n, nvar))            # by z: start offset z_{k-1}, end z_k, V_k
     jac[:, rows[1:], rows[1:] - 1] = d[:, 0, 1:]
     jac[:, rows[:-1], rows[:-1]] = d[:, 1, :-1]
@@ -678,20 +689,21 @@ def voyage_gradients(pricing, frame, eta, v, departure, fd_eta_m=50.0, fd_v_ms=1
             (np.stack([jac[0].sum(axis=0), jac[1].sum(axis=0)]), jac[2], jac[3]), start)
 
 
-def sailable_moves(pricing, frame, eta, v, departure, reach_m):
+def sailable_moves(pricing, frame, eta, v, departure, reach_m, halvings=8):
     """
     Return (down, up) per interior station: how far its offset alone may move each way.
 
-    The largest of ``reach_m`` halved down to 1/16 of it for which both legs
-    at the station stay sailable (on no land, in the fields: the reference's
-    pricing at their present start times), 0 where even the least does not.
+    The largest of ``reach_m`` halved down to 1/2^``halvings`` of it (16 n mi:
+    116 m) for which both legs at the station stay sailable (on no land, in
+    the fields: the reference's pricing at their present start times), 0
+    where even the least does not.
     """
     x, y = frame.xy(frame.xi, eta)
     start = timed_voyage(pricing, np.column_stack((x, y)), v, departure)[-1]
     out = []
     for sign in (-1.0, 1.0):
         allowed = np.zeros(eta.size - 2)
-        for step in reach_m / 2.0 ** np.arange(4, -1, -1):
+        for step in reach_m / 2.0 ** np.arange(halvings, -1, -1):
             moved = eta.copy()
             moved[1:-1] += sign * step
             e0, e1 = np.stack((eta[:-1], moved[:-1])), np.stack((moved[1:], eta[1:]))
@@ -699,16 +711,17 @@ def sailable_moves(pricing, frame, eta, v, departure, reach_m):
             x1, y1 = frame.xy(frame.xi[1:], e1)
             fine = pricing.price(x0, y0, x1, y1, np.broadcast_to(v, e0.shape),
                                  np.broadcast_to(start, e0.shape))[4]
-            # Station i's legs: i - 1 (its end moved, row 1) and i (its start, row 0).
-            ok = fine[1, :-1] & fine[0, 1:]
-            allowed = np.where(ok & (allowed == step / 2.0) | ok & (step == reach_m / 16.0),
-                               step, allowed)
+            # Interior station i + 1's legs: i (its end moved, row 0) and i + 1 (its
+            # start moved, row 1).
+            ok = fine[0, :-1] & fine[1, 1:]
+            allowed = np.where(ok & (allowed == step / 2.0) |
+                               ok & (step == reach_m / 2.0 ** halvings), step, allowed)
         out.append(allowed)
     return out[0], out[1]
 
 
 def route_polish(pricing, frame, eta0, v0, lam, departure, maxiter=200, weight=1e3,
-                 reach_m=16.0 * NM):
+                 reach_m=16.0 * NM, restarts=8, rtol=1e-9):
     """
     Return (eta, v): L-BFGS-B on the offsets and speeds minimising fuel + λ·time.
 
@@ -720,7 +733,10 @@ def route_polish(pricing, frame, eta0, v0, lam, departure, maxiter=200, weight=1
     keep its legs sailable (:func:`sailable_moves`, within ``reach_m``): a
     route pressed against a coast would otherwise end L-BFGS-B's first line
     search on land; a leg on land or outside the fields still makes the
-    objective large (its line search steps back).
+    objective large (its line search steps back).  L-BFGS-B is restarted
+    from the best point so far, its bounds found again there, up to
+    ``restarts`` times, until it lowers the objective by less than ``rtol``
+    (relative).
     """
     n = v0.size
     perf = pricing.perf
@@ -734,6 +750,7 @@ def route_polish(pricing, frame, eta0, v0, lam, departure, maxiter=200, weight=1
         return np.concatenate(([0.0], z[:n - 1] * scale_eta, [0.0])), z[n - 1:] * scale_v
 
     near = {'start': None}
+    best = {'value': np.inf, 'z': None}
 
     def objective(z):
         eta, v = unpack(z)
@@ -747,16 +764,27 @@ def route_polish(pricing, frame, eta0, v0, lam, departure, maxiter=200, weight=1
         value = (tf[1] + lam * tf[0]) / norm + weight * (over @ over + under @ under)
         grad = (dtf[1] + lam * dtf[0]) / norm + 2.0 * weight / perf.mcr_kw * (
             over @ dpmax - under @ dpmin)
+        if value < best['value']:
+            best.update(value=value, z=z.copy())
         return value, grad * scale
 
-    z0 = np.concatenate((eta0[1:-1] / scale_eta, v0 / scale_v))
-    low, high = sailable_moves(pricing, frame, eta0, v0, departure, reach_m)
-    bounds = [((eta0[i + 1] - low[i]) / scale_eta, (eta0[i + 1] + high[i]) / scale_eta)
-              for i in range(n - 1)] + [(perf.min_speed_ms / scale_v,
-                                         perf.max_speed_ms / scale_v)] * n
-    res = minimize(objective, z0, jac=True, method='L-BFGS-B', bounds=bounds,
-                   options={'maxiter': maxiter, 'ftol': 1e-14, 'gtol': 1e-10})
-    return unpack(res.x if np.isfinite(res.fun) and res.fun < objective(z0)[0] else z0)
+    objective(np.concatenate((eta0[1:-1] / scale_eta, v0 / scale_v)))
+    if best['z'] is None:                   # not sailable as given: nothing to polish
+        return eta0, v0
+    for _ in range(restarts):
+        # The best point evaluated, not L-BFGS-B's last: a line search that
+        # ends on land (1e3) or fails on a kink still leaves what it found.
+        before = best['value']
+        eta, v = unpack(best['z'])
+        low, high = sailable_moves(pricing, frame, eta, v, departure, reach_m)
+        bounds = [((eta[i + 1] - low[i]) / scale_eta, (eta[i + 1] + high[i]) / scale_eta)
+                  for i in range(n - 1)] + [(perf.min_speed_ms / scale_v,
+                                             perf.max_speed_ms / scale_v)] * n
+        minimize(objective, best['z'], jac=True, method='L-BFGS-B', bounds=bounds,
+                 options={'maxiter': maxiter, 'ftol': 1e-14, 'gtol': 1e-10})
+        if before - best['value'] < rtol:
+            break
+    return unpack(best['z'])
 
 
 def timed_reference(pricing, frame, eta, required_s, departure, rounds=4, tol=1e-6,

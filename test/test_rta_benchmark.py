@@ -89,3 +89,44 @@ def test_timed_reference_straightens_a_zigzag_to_the_closed_form():
     assert np.max(np.abs(eta)) < 200.0           # m, of 20-30 n mi
     assert fuel == pytest.approx(_closed_fuel_kg(D, required), rel=1e-5)
     assert fuel >= _closed_fuel_kg(D, required) * (1.0 - 1e-7)
+
+
+class _Coast:
+    """Land south of y = −1000 m: a straight segment hits it when either end is below."""
+
+    def segments_hit(self, x0, y0, x1, y1):
+        return np.minimum(y0, y1) < -1000.0
+
+
+def _coasted():
+    perf = ShipPerformance(CUBE, MCR, SFOC, 'HFO', 0.7)
+    return rb.TimedPricing(perf, _Calm(), _Calm(), _Scale(), _Coast())
+
+
+def test_sailable_moves_bound_each_station_by_its_own_legs():
+    """Station 3, 500 m off the coast, may move 463 m down (16 n mi / 2^6); the others 926 m."""
+    pricing = _coasted()
+    frame = rb.Frame((0.0, 0.0), (D, 0.0), 8)
+    eta = np.zeros(9)
+    eta[3] = -500.0
+    v = np.full(8, kn_to_ms(18.0))
+    down, up = rb.sailable_moves(pricing, frame, eta, v, 0.0, nm_to_m(16.0))
+    reach = nm_to_m(16.0)
+    np.testing.assert_allclose(down[2], reach / 64.0)            # station 3 (interior index 2)
+    np.testing.assert_allclose(np.delete(down, 2), reach / 32.0)
+    np.testing.assert_allclose(up, reach)
+
+
+def test_voyage_gradients_take_the_sea_side_difference_next_to_land():
+    """30 m off the coast (differences of 50 m): dT/dη of the kink 2η/(V·√(L² + η²)), not 0."""
+    pricing = _coasted()
+    frame = rb.Frame((0.0, 0.0), (D, 0.0), 8)
+    eta = np.zeros(9)
+    eta[3] = -970.0
+    v = np.full(8, kn_to_ms(18.0))
+    (tf, _, _), (dtf, _, _), _ = rb.voyage_gradients(pricing, frame, eta, v, 0.0)
+    leg = D / 8.0
+    exact = 2.0 * eta[3] / (v[0] * np.hypot(leg, eta[3]))
+    # One-sided there: h/(2η) ≈ 3 % of the slope.
+    assert dtf[0][2] == pytest.approx(exact, rel=0.05)
+    assert np.all(np.isfinite(tf))
