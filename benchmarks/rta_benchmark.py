@@ -523,8 +523,9 @@ def speed_schedule(pricing, xy, required_s, departure, sweeps=12, tol_ms=1e-5,
 
     Equal marginal fuel per time: every leg's speed minimises its
     F_k(V) + μ_k·τ_k(V) (golden section on the ship's speed range, the node
-    powers held within [least load, MCR] by an exact penalty of ``weight`` kg
-    per kW outside: the minimum sits on the limit where it binds), where
+    powers held within [least load, MCR] by an exact penalty of ``weight`` +
+    |μ_k|·τ_k/MCR kg per kW outside: the minimum sits on the limit where it
+    binds, however large the price of time), where
     μ_k = λ + A_{k+1} and A_k = ∂(F_k + λτ_k)/∂t_k + A_{k+1}·(1 + ∂τ_k/∂t_k)
     (A_n = 0) is what a later arrival at leg k's start costs downstream in a
     sea changing in time (∂/∂t by forward differences of ``fd_t_s``); in a
@@ -572,7 +573,11 @@ def speed_schedule(pricing, xy, required_s, departure, sweeps=12, tol_ms=1e-5,
                     value = f + mu * t
                 outside = np.maximum(pmax - perf.mcr_kw, 0.0) + \
                     np.maximum(pricing.p_lo - pmin, 0.0)
-                return np.where(np.isfinite(value), value + weight * outside, np.inf)
+                # μτ falls by ~μτ/V per m/s, P rises by ~3P/V: beyond μτ/(3·MCR)
+                # kg per kW the penalty holds at any price of time.
+                with np.errstate(invalid='ignore'):
+                    w = weight + np.abs(mu) * np.where(np.isfinite(t), t, 0.0) / perf.mcr_kw
+                return np.where(np.isfinite(value), value + w * outside, np.inf)
 
             new = golden_minimum(cost, lo, hi)
             moved = np.max(np.abs(new - v))

@@ -130,3 +130,13 @@ def test_voyage_gradients_take_the_sea_side_difference_next_to_land():
     # One-sided there: h/(2η) ≈ 3 % of the slope.
     assert dtf[0][2] == pytest.approx(exact, rel=0.05)
     assert np.all(np.isfinite(tf))
+
+
+def test_speed_schedule_keeps_the_mcr_when_the_rta_needs_more():
+    """MCR 0.8 of the curve's 25 kn power: an RTA at 24 kn gets 25·0.8^(1/3) kn, late."""
+    perf = ShipPerformance(CUBE, 0.8 * MCR, SFOC, 'HFO', 0.7)
+    pricing = rb.TimedPricing(perf, _Calm(), _Calm(), _Scale(), None)
+    xy = np.column_stack((np.array([0.0, 0.3, 1.0]) * D, np.zeros(3)))
+    v, fuel, t, _ = rb.speed_schedule(pricing, xy, D / kn_to_ms(24.0), 0.0)
+    np.testing.assert_allclose(v, kn_to_ms(25.0 * 0.8 ** (1.0 / 3.0)), rtol=1e-5)
+    assert t == pytest.approx(D / kn_to_ms(25.0 * 0.8 ** (1.0 / 3.0)), rel=1e-5)
