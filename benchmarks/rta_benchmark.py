@@ -947,6 +947,9 @@ def main(argv=None):
     plan(Voyage(perf, 'time', wave_period_s=TP_S))            # warm-up (compilation, tables)
     fast, fast_s = plan(Voyage(perf, 'time', wave_period_s=TP_S))
     t0 = fast.travel_time_s
+    # A fuel plan compiles kernels a time plan does not use (fuel_route's, the schedules'):
+    # warmed here too, so that no timed fuel plan pays for them on a fresh numba cache.
+    plan(Voyage(perf, 'fuel', required_s=max(args.factors) * t0, wave_period_s=TP_S))
     pricing = Pricing(perf, sea, args.nodes)
     frame = Frame(start, goal, int(round(frame_len(start, goal) / (args.stage_nm * NM))))
     offsets = np.arange(-args.width_nm, args.width_nm + 1e-9, args.offset_nm) * NM
