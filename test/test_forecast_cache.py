@@ -63,9 +63,14 @@ def files(tmp_path, monkeypatch):
 
 
 def _state(obj):
-    """Return the attributes of a field or mask, arrays with their flags, for comparison."""
+    """
+    Return the state of a field or mask, arrays with their flags, for comparison.
+
+    A field's as it pickles it: the splines fitted, not the slabs still to fit.
+    """
+    state = obj.__getstate__()
     out = {}
-    for key, value in sorted(vars(obj).items()):
+    for key, value in sorted((state if isinstance(state, dict) else vars(obj)).items()):
         if isinstance(value, np.ndarray):
             out[key] = (value.dtype.str, value.shape, value.flags.writeable,
                         value.flags.c_contiguous, value.tobytes())
@@ -244,3 +249,39 @@ def test_with_times_moves_the_clock_and_shares_values_and_splines():
         field.with_times([0.0, 2.0, 1.0])
     current = CurrentField(field.x, field.y, field.dir_x, field.dir_y, t=field.t)
     assert np.array_equal(current.with_times(field.t - 60.0).t, field.t - 60.0)
+
+
+def test_the_period_s_splines_are_fitted_lazily_when_the_ship_ignores_it_same_bits(files):
+    """
+    A plan that ignores the period stores three splines; the period's, fitted later, are eager's.
+
+    eq13 never samples the period: its entry holds the splines of hs and the
+    direction only (and is another entry than a plan's that uses the period);
+    sampling the period of either gives the same bits as a field fitted at once.
+    """
+    folder, _ = files
+    path = str(folder / 'waves.grib2')
+    first = scenario.scenario_from_dict(_scenario_dict(folder))
+    waves = first.forecasts[0][1].field
+    assert waves.tp is not None and waves._coef_count == 3       # hs, dir_x, dir_y only
+    chart, route = first.chart, (45.0, -35.0, 40.0, -20.0)
+    lazy, _ = scenario._read_forecast('waves', path, chart, route, None, 3, period=False)
+    eager, _ = scenario._read_forecast('waves', path, chart, route, None, 3, period=True)
+    assert lazy.field._coef_fitted.shape[0] == 3                 # as stored: no period
+    assert eager.field._coef_fitted.shape[0] == 4
+    assert len(os.listdir(folder / 'cache' / forecast_cache.SUBDIR)) == 3  # + currents
+    fresh = WaveField(waves.x, waves.y, waves.hs, waves.dir_x, waves.dir_y, tp=waves.tp,
+                      t=waves.t)
+    fresh.fit_splines()
+    x0, x1 = waves.x[[3, -4]]
+    y0, y1 = waves.y[[3, -4]]
+    x = np.linspace(x0, x1, 57)
+    y = np.linspace(y0, y1, 57)
+    t = np.linspace(waves.t[0], waves.t[-1], 57)
+    want = fresh.sample(x, y, t)
+    assert np.isfinite(want.tp).sum() > 40
+    for field in (lazy.field, eager.field, waves):
+        got = field.sample(x, y, t)                           # the lazy ones fit tp now
+        for a, b in zip(got, want):
+            assert np.array_equal(a, b, equal_nan=True)
+    assert lazy.field._coef_fitted.shape[0] == 4

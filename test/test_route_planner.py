@@ -404,3 +404,28 @@ def test_a_field_message_released_at_receipt_is_not_needed_to_replan():
     assert not np.array_equal(first[0][-1], second[0][-1])     # a new goal: a new route
     np.testing.assert_array_equal(again[0], first[0])
     np.testing.assert_array_equal(again[1], first[1])
+
+
+def test_the_first_plan_after_configure_builds_no_numba_ufunc(monkeypatch):
+    """
+    Configuring builds heading's still-water ufunc; the first plan then builds none.
+
+    The ufunc's wrapper needs numba's compiler (0.3-1 s) where the solve's
+    deadline does not see it: it must be made before the first solve.
+    """
+    from ship_routing.sea import heading
+    heading._still_water_speed.cache_clear()
+    with active_planner(38, {'startup_wait_s': 0.0, 'land.builtin': False,
+                             'solver.timeout_s': WAIT_S, 'sea_over_land_cells': 0}) as planner:
+        assert heading._still_water_speed.cache_info().currsize == 1
+        hits = heading._still_water_speed.cache_info().hits
+
+        def no_build(*args, **kwargs):
+            raise AssertionError('a ufunc built during a plan')
+
+        monkeypatch.setattr(heading.numba, 'vectorize', no_build)
+        _give_waves(planner, _waves())
+        assert planner.plan_now('plan_route', (X[2], 0.0), (X[-3], 0.0)) is not None, \
+            _error(planner)
+        info = heading._still_water_speed.cache_info()
+        assert info.misses == 1 and info.hits > hits       # used by the plan, built before

@@ -23,8 +23,8 @@ from ship_routing.solve.pipeline import (chart_scale_for, check_end_points, fale
 from ship_routing.units import nm_to_m
 
 __all__ = ['chart_scale_for', 'check_end_points', 'fales_initial', 'great_circle_arrays',
-           'limit_wave_height', 'make_ship', 'nearest_goal', 'Plan', 'plan', 'Settings',
-           'SHIP_MODELS', 'shift_times', 'off_land', 'MAX_END_MOVE_NM', 'chart_from']
+           'limit_wave_height', 'make_ship', 'nearest_goal', 'Plan', 'plan', 'prepare_kernels',
+           'Settings', 'SHIP_MODELS', 'shift_times', 'off_land', 'MAX_END_MOVE_NM', 'chart_from']
 
 
 def plan(*args, **kwargs):
@@ -35,6 +35,11 @@ def plan(*args, **kwargs):
         raise
     except PlanningError as err:
         raise MessageError(err.code, str(err)) from None
+
+
+def prepare_kernels():
+    """Call :func:`ship_routing.solve.pipeline.prepare_kernels` (at a node's configure)."""
+    pipeline.prepare_kernels()
 
 
 def off_land(xy, land, max_m=nm_to_m(MAX_END_MOVE_NM)):

@@ -455,7 +455,7 @@ class RoutePlanner(LifecycleNode):
     # --- lifecycle ----------------------------------------------------------
 
     def on_configure(self, state):
-        """Create the topics, the service and the diagnostics timer (SPEC §6)."""
+        """Create the topics, the service, the diagnostics timer (SPEC §6); build the kernels."""
         inputs = MutuallyExclusiveCallbackGroup()
         period = self.get_parameter('diagnostics_period_s').value
         self._path_pub = self.create_publisher(Path, 'planned_path', LATCHED_QOS)
@@ -500,6 +500,8 @@ class RoutePlanner(LifecycleNode):
         if action is not None:   # nav2_msgs is installed: Nav2's planner-server action too
             self._entities.append(('action_server', action))
         self._entities += self._underway.create(inputs, POSE_QOS, LATCHED_QOS)   # issue #19
+        # numba's ufunc wrappers are built now, not in the first solve (past its deadline).
+        planning.prepare_kernels()
         self._configured = True
         self.get_logger().info(f'configured: planning in frame {self._frame!r}')
         return TransitionCallbackReturn.SUCCESS

@@ -404,6 +404,19 @@ def check_hazard_end_points(start_xy, goal_xy, hazards):
                                 f'{", ".join(names)}')
 
 
+def prepare_kernels():
+    """
+    Build now what a process's first plan would otherwise build in its solve.
+
+    heading's still-water speed is a numba ufunc whose loop wrapper is made
+    in each process (:func:`ship_routing.sea.heading._still_water_speed`,
+    numba's compiler: 0.3-1 s), inside a solve whose deadline does not see it:
+    a node builds it when it is configured instead.
+    """
+    from ship_routing.sea import heading
+    heading._still_water_speed()
+
+
 def plan(ship, waves, start_xy, goal_xy, settings, currents=None, land=None,
          departure_time_s=0.0, chart_scale=None, cancel=None, require_waves=True,
          initial_xy=None, global_search=True, hazards=None, penalty=None, voyage=None,
