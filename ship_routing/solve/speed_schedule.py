@@ -201,6 +201,15 @@ def _sample(field, x, y, t):
     return field.sample(x, y, t)
 
 
+def _vector(field, x, y, t, shape):
+    """Return (u, v, finite) of a current or wind field at the points: u, v 0 where not finite."""
+    sample = _sample(field, x, y, t)
+    u = np.broadcast_to(np.asarray(sample.u, dtype=float), shape)
+    v = np.broadcast_to(np.asarray(sample.v, dtype=float), shape)
+    good = np.isfinite(u) & np.isfinite(v)
+    return np.where(good, u, 0.0), np.where(good, v, 0.0), good
+
+
 @dataclasses.dataclass(frozen=True)
 class SeaSample:
     """
@@ -257,23 +266,15 @@ def sample_sea(sea, x, y, t, track, ok):
     c_par = np.zeros(shape)
     c_perp = np.zeros(shape)
     if sea.currents is not None:
-        c = _sample(sea.currents, x, y, t)
-        u = np.broadcast_to(np.asarray(c.u, dtype=float), shape)
-        v = np.broadcast_to(np.asarray(c.v, dtype=float), shape)
-        good = np.isfinite(u) & np.isfinite(v)
+        u, v, good = _vector(sea.currents, x, y, t, shape)
         ok &= good
-        u, v = np.where(good, u, 0.0), np.where(good, v, 0.0)
         cos_t, sin_t = np.cos(track), np.sin(track)
         c_par = u * cos_t + v * sin_t
         c_perp = -u * sin_t + v * cos_t
     wind_speed = wind_from = None
     if getattr(sea, 'wind', None) is not None:
-        w = _sample(sea.wind, x, y, t)
-        u = np.broadcast_to(np.asarray(w.u, dtype=float), shape)
-        v = np.broadcast_to(np.asarray(w.v, dtype=float), shape)
-        good = np.isfinite(u) & np.isfinite(v)
+        u, v, good = _vector(sea.wind, x, y, t, shape)
         ok &= good
-        u, v = np.where(good, u, 0.0), np.where(good, v, 0.0)
         wind_speed, wind_from = np.hypot(u, v), np.arctan2(-v, -u)
     scale = np.ones(shape)
     if sea.chart_scale is not None:
