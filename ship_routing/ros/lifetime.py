@@ -28,6 +28,7 @@ import time
 import rclpy
 from rclpy.executors import ExternalShutdownException
 from rclpy.executors import SingleThreadedExecutor
+from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 import rclpy.logging
 
 #: The signals that stop a node.
@@ -101,6 +102,11 @@ def run(name, make_node, args=None, executor=SingleThreadedExecutor, start=None,
             spinner.spin()
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
+    except _rclpy.RCLError:
+        # The executor made its wait set just as our signal shut the context down: that is
+        # the shutdown asked for, not a failure (seen with a SIGINT during a slow solve).
+        if not signals.received.is_set():
+            raise
     finally:
         if node is not None and stop is not None:
             _quietly(stop, node)
