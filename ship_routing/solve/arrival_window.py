@@ -53,38 +53,68 @@ def _wait(earliest, arrival):
     return 0.0 if arrival >= earliest * (1.0 - ON_TIME_RTOL) else earliest - arrival
 
 
+def wait_s(voyage, arrival_s):
+    """
+    Return how long (s) a ship arriving ``arrival_s`` after departure waits for the window.
+
+    0 without a window, on or after the earliest (within ``ON_TIME_RTOL``);
+    NaN for an arrival that is not finite.
+    """
+    if not math.isfinite(arrival_s):
+        return math.nan
+    if not voyage.window_s > 0.0:
+        return 0.0
+    return _wait(voyage.required_s - voyage.window_s, arrival_s)
+
+
+def to_the_earliest(voyage, sea, route, sched):
+    """
+    Return ``(schedule, wait_s, problem)``: ``sched`` of ``route`` made no earlier (module notes).
+
+    ``sched`` a :class:`~ship_routing.solve.speed_schedule.SpeedSchedule`
+    (or a route: anything with ``feasible``, ``travel_time_s`` and
+    ``late_s``) of ``route`` (its ``xy`` and ``departure_time_s``) in
+    ``sea``.  One that is late, not feasible, or on or after the earliest
+    is kept (``schedule`` None); otherwise the route's speeds scheduled
+    again for least fuel arriving by the earliest, None when that is
+    refused (``problem`` says why) or not feasible.  ``wait_s`` how long
+    the arrival then waits for the earliest.
+    """
+    from ship_routing.solve import objective
+    earliest = voyage.required_s - voyage.window_s
+    t = sched.travel_time_s
+    if not (sched.feasible and math.isfinite(t)) or sched.late_s > 0.0 or \
+            t >= earliest * (1.0 - ON_TIME_RTOL):
+        return None, (_wait(earliest, t) if math.isfinite(t) else math.nan), None
+    slow = dataclasses.replace(voyage, objective='fuel', required_s=earliest, window_s=0.0)
+    try:
+        slowed = objective.schedule_route(slow, sea, route)
+    except ValueError as err:
+        return None, earliest - t, str(err)
+    if not slowed.feasible:
+        return None, earliest - t, None
+    return slowed, _wait(earliest, slowed.travel_time_s), None
+
+
 def no_earlier(voyage, sea, route):
     """
     Return ``route`` sailed to arrive no earlier than the voyage's earliest (module notes).
 
     ``sea`` the :class:`~ship_routing.sea.motion.Sea` the route's speeds were
     scheduled in.  A route that is late, not feasible, or on or after the
-    earliest keeps its speeds.
+    earliest keeps its speeds (:func:`to_the_earliest`).
     """
     from ship_routing.solve import objective
-    earliest = voyage.required_s - voyage.window_s
-    window = (earliest, voyage.required_s)
-    t = route.travel_time_s
-    if not (route.feasible and math.isfinite(t)) or route.late_s > 0.0 or \
-            t >= earliest * (1.0 - ON_TIME_RTOL):
-        wait = _wait(earliest, t) if math.isfinite(t) else math.nan
+    window = (voyage.required_s - voyage.window_s, voyage.required_s)
+    sched, wait, problem = to_the_earliest(voyage, sea, route, route)
+    if sched is None:
+        warnings = tuple(route.warnings) if problem is None else tuple(route.warnings) + (
+            f'eta_window: not slowed to the earliest: {problem}',)
         return dataclasses.replace(route, options=dict(route.options, eta_window_s=window,
-                                                       wait_s=wait))
-    slow = dataclasses.replace(voyage, objective='fuel', required_s=earliest, window_s=0.0)
-    try:
-        sched = objective.schedule_route(slow, sea, route)
-    except ValueError as err:
-        return dataclasses.replace(route, options=dict(
-            route.options, eta_window_s=window, wait_s=earliest - t),
-            warnings=tuple(route.warnings) + (f'eta_window: not slowed to the earliest: '
-                                              f'{err}',))
-    if not sched.feasible:
-        return dataclasses.replace(route, options=dict(route.options, eta_window_s=window,
-                                                       wait_s=earliest - t))
+                                                       wait_s=wait), warnings=warnings)
     slowed = objective.with_schedule(
         route, sched, 'eta_window: slowed for least fuel to arrive no earlier than the '
         'earliest')
-    wait = _wait(earliest, slowed.travel_time_s)
     # The voyage's own objective and latest arrival stay what the route reports.
     return dataclasses.replace(slowed, objective=route.objective, required_s=route.required_s,
                                late_s=0.0 if math.isfinite(route.required_s) else math.nan,
