@@ -20,7 +20,8 @@ stopped after it, its workers' malloc tuned as a plain process's
   each route then sailed through every member: mean, P90 and worst travel
   time, and the route that minimises the chosen statistic; for a ship
   file's ``fuel`` or ``cost`` objective each route's schedule for its RTA
-  sailed through every member: the fuel and the lateness.
+  made again in every member, and the plan as published (its speed on every
+  leg held) sailed through every member: the fuel and the lateness.
 * :func:`fleet` — a list of voyages against the same forecast.
 """
 
@@ -154,31 +155,99 @@ def schedule_through(fields_by_name, ship, settings, voyage, xy, departure_time_
     arrival in each named sea (:func:`ship_routing.solve.objective.schedule_route`:
     the speed through water on every leg least fuel arriving by the RTA, or
     least cost), as a ship that holds its RTA sails the route it chose
-    through the sea it meets.  ``value`` is the objective's (kg or USD).  A
-    route the sea does not let the ship sail is (inf, inf, inf, inf).
+    through the sea it meets; within an ETA window a schedule that would
+    arrive before the earliest is slowed to it as the plan's own
+    (:func:`ship_routing.solve.arrival_window.to_the_earliest`).  ``value``
+    is the objective's (kg or USD).  A route the sea does not let the ship
+    sail is (inf, inf, inf, inf).
     """
-    from ship_routing.solve import objective
     route = _Waypoints(np.asarray(xy, dtype=float), float(departure_time_s))
+    return {name: _rescheduled(voyage, fields.sea(ship, settings), route)[:4]
+            for name, fields in fields_by_name.items()}
+
+
+@dataclasses.dataclass(frozen=True)
+class Crossing:
+    """
+    One planned route sailed through one member for its voyage's RTA (SI; inf: cannot be).
+
+    Its schedule made again in that member (:func:`schedule_through`):
+    ``travel_time_s``, ``fuel_kg``, ``late_s``, ``value`` (the objective's,
+    kg or USD) and ``wait_s`` (for an ETA window's earliest; 0 without one).
+    The plan as published, its speed through water on every leg held
+    (:func:`ship_routing.solve.held_speeds.hold`): ``held_travel_time_s``,
+    ``held_fuel_kg``, ``held_late_s``, ``held_wait_s`` and ``not_held``
+    (legs the member's sea did not let it sail at the planned speed).
+    """
+
+    travel_time_s: float
+    fuel_kg: float
+    late_s: float
+    value: float
+    wait_s: float
+    held_travel_time_s: float
+    held_fuel_kg: float
+    held_late_s: float
+    held_wait_s: float
+    not_held: int
+
+
+def plan_through(fields_by_name, ship, settings, voyage, route):
+    """
+    Return {member: :class:`Crossing`}: a planned ``route`` sailed through each named sea.
+
+    ``route`` its ``xy``, ``water_speed_ms`` (per leg, as planned) and
+    ``departure_time_s``; ``voyage`` the
+    :class:`~ship_routing.solve.objective.Voyage` it was planned for.
+    """
     out = {}
     for name, fields in fields_by_name.items():
-        try:
-            sched = objective.schedule_route(voyage, fields.sea(ship, settings), route)
-        except ValueError:
-            sched = None
-        if sched is None or not sched.feasible:
-            out[name] = (math.inf,) * 4
-            continue
-        out[name] = (float(sched.travel_time_s), float(sched.fuel_kg_total),
-                     float(sched.late_s), float(voyage.value(sched)))
+        sea = fields.sea(ship, settings)
+        out[name] = Crossing(*_rescheduled(voyage, sea, route), *_held(voyage, sea, route))
     return out
+
+
+def _rescheduled(voyage, sea, route):
+    """Return (travel s, fuel kg, late s, value, wait s) of the route scheduled again in sea."""
+    from ship_routing.solve import arrival_window
+    from ship_routing.solve import objective
+    try:
+        sched = objective.schedule_route(voyage, sea, route)
+    except ValueError:
+        sched = None
+    if sched is None or not sched.feasible:
+        return (math.inf,) * 4 + (math.nan,)
+    late, wait = float(sched.late_s), 0.0
+    if voyage.window_s > 0.0:
+        slowed, wait, _ = arrival_window.to_the_earliest(voyage, sea, route, sched)
+        if slowed is not None:
+            sched, late = slowed, 0.0       # by the earliest, so by the latest
+    return (float(sched.travel_time_s), float(sched.fuel_kg_total), late,
+            float(voyage.value(sched)), float(wait))
+
+
+def _held(voyage, sea, route):
+    """Return (travel s, fuel kg, late s, wait s, legs not held) of the plan's speeds held."""
+    from ship_routing.solve import arrival_window
+    from ship_routing.solve import held_speeds
+    try:
+        held = held_speeds.hold(voyage, sea, route)
+    except ValueError:
+        return math.inf, math.inf, math.inf, math.nan, 0
+    sched = held.schedule
+    if not sched.feasible:
+        return math.inf, math.inf, math.inf, math.nan, held.not_held
+    return (float(sched.travel_time_s), float(sched.fuel_kg_total), float(sched.late_s),
+            float(arrival_window.wait_s(voyage, sched.travel_time_s)), held.not_held)
 
 
 @dataclasses.dataclass(frozen=True)
 class _Waypoints:
-    """A route's waypoints (chart m) and departure (s): what a schedule of it reads."""
+    """A route's waypoints (chart m), departure (s) and planned speeds: what a schedule reads."""
 
     xy: np.ndarray
     departure_time_s: float
+    water_speed_ms: np.ndarray = None
 
 
 def tune_malloc():
@@ -367,8 +436,14 @@ class Ensemble:
     With a ship file's ``fuel`` or ``cost`` objective the route is sailed
     on its schedule for the RTA (:func:`schedule_through`): ``times_s`` its
     arrival, ``fuel_kg`` and ``late_s`` name -> {member -> fuel kg, late s},
-    ``fuel_stats`` and ``late_stats`` their mean, P90 and worst (None
-    otherwise).
+    ``fuel_stats`` and ``late_stats`` their mean, P90 and worst, ``wait_s``
+    name -> {member -> wait s for an ETA window's earliest} (None without a
+    window); and the plan as published, its speed on every leg held
+    (:class:`Crossing`): ``held_times_s``, ``held_fuel_kg``, ``held_late_s``,
+    ``held_wait_s`` (None without a window) and ``not_held`` name -> {member
+    -> ...}, ``held_fuel_stats`` and ``held_late_stats`` (all None
+    otherwise).  ``voyage_objective`` the ship file's objective ('time',
+    'fuel' or 'cost'; None without a ship file).
     """
 
     outcomes: dict
@@ -380,13 +455,43 @@ class Ensemble:
     late_s: dict = None
     fuel_stats: dict = None
     late_stats: dict = None
+    wait_s: dict = None
+    held_times_s: dict = None
+    held_fuel_kg: dict = None
+    held_late_s: dict = None
+    held_wait_s: dict = None
+    not_held: dict = None
+    held_fuel_stats: dict = None
+    held_late_stats: dict = None
+    voyage_objective: str = None
+
+    @property
+    def criterion(self):
+        """Return what the recommended route is least in, in words (:func:`criterion`)."""
+        return criterion(self.objective, self.voyage_objective)
+
+
+def criterion(statistic, voyage_objective=None):
+    """
+    Return what an ensemble's recommended route is least in, in words.
+
+    ``statistic`` 'mean', 'p90' or 'worst'; ``voyage_objective`` a ship
+    file's objective: for 'fuel' or 'cost' the statistic of the lateness,
+    then of the fuel (t) or the cost (USD); otherwise of the travel time
+    (:func:`ensemble`).
+    """
+    if voyage_objective in ('fuel', 'cost'):
+        then = 'fuel (t)' if voyage_objective == 'fuel' else 'cost (USD)'
+        return '%s lateness, then %s %s' % (statistic, statistic, then)
+    return '%s travel time' % statistic
 
 
 def _cross_job(fields_by_name, job_xy):
-    """Dask task: one route sailed (scheduled, with a voyage) through every member."""
-    ship, settings, xy, departure, voyage = job_xy
+    """Dask task: one route sailed (scheduled and held, with a voyage) through every member."""
+    ship, settings, xy, departure, voyage, speeds = job_xy
     if voyage is not None:
-        return schedule_through(fields_by_name, ship, settings, voyage, xy, departure)
+        return plan_through(fields_by_name, ship, settings, voyage,
+                            _Waypoints(np.asarray(xy, dtype=float), departure, speeds))
     return sail_through(fields_by_name, ship, settings, xy, departure)
 
 
@@ -406,7 +511,9 @@ def ensemble(ship, members, start_xy, goal_xy, settings, departure_time_s=0.0,
     voyage's RTA in every member (:func:`schedule_through`: its fuel,
     lateness and arrival there), and the recommended route is the least
     statistic of the lateness, then of the objective's value (fuel, or
-    charter × time + price × fuel).
+    charter × time + price × fuel); each is also sailed as planned, its
+    speed on every leg held (:func:`plan_through`), for the fuel and
+    lateness of the plan as published.
     """
     if objective not in OBJECTIVES:
         raise ValueError(f'objective must be one of {OBJECTIVES}, got {objective!r}')
@@ -435,36 +542,47 @@ def ensemble(ship, members, start_xy, goal_xy, settings, departure_time_s=0.0,
                                 'no member could be planned: ' +
                                 '; '.join(f'{n}: {o.error}' for n, o in outcomes.items()))
         scheduled = voyage if voyage is not None and voyage.objective != 'time' else None
-        cross = [(ship, settings, r.xy, float(departure_time_s), scheduled)
-                 for r in routes.values()]
+        cross = [(ship, settings, r.xy, float(departure_time_s), scheduled,
+                  None if scheduled is None else r.water_speed_ms) for r in routes.values()]
         if serial:
             sailed = [_cross_job(members, c) for c in cross]
         else:
             scattered = dask_client.scatter(members, broadcast=True)
             futures = [dask_client.submit(_cross_job, scattered, c, pure=False) for c in cross]
             sailed = dask_client.gather(futures)
+    kind = None if voyage is None else voyage.objective
     if scheduled is None:
         times = dict(zip(routes, sailed))
         stats = {name: _statistics(list(t.values())) for name, t in times.items()}
         recommended = min(stats, key=lambda name: (stats[name][objective],
                                                    list(stats).index(name)))
-        return Ensemble(outcomes, times, stats, objective, recommended)
-    by = {name: {k: [m[k] for m in got.values()] for k in range(4)}
-          for name, got in zip(routes, sailed)}
-    members_of = {name: list(got) for name, got in zip(routes, sailed)}
-    times = {name: dict(zip(members_of[name], by[name][0])) for name in by}
-    fuel = {name: dict(zip(members_of[name], by[name][1])) for name in by}
-    late = {name: dict(zip(members_of[name], by[name][2])) for name in by}
-    stats = {name: _statistics(by[name][0]) for name in by}
-    fuel_stats = {name: _statistics(by[name][1]) for name in by}
-    late_stats = {name: _statistics(by[name][2]) for name in by}
-    value_stats = {name: _statistics(by[name][3]) for name in by}
-    order = list(by)
+        return Ensemble(outcomes, times, stats, objective, recommended, voyage_objective=kind)
+    crossed = dict(zip(routes, sailed))
+
+    def per_member(key):
+        return {name: {m: getattr(c, key) for m, c in got.items()}
+                for name, got in crossed.items()}
+
+    def statistics(key):
+        return {name: _statistics(list(got.values())) for name, got in per_member(key).items()}
+
+    late_stats, value_stats = statistics('late_s'), statistics('value')
+    order = list(crossed)
     recommended = min(order, key=lambda name: (late_stats[name][objective],
                                                value_stats[name][objective],
                                                order.index(name)))
-    return Ensemble(outcomes, times, stats, objective, recommended, fuel, late, fuel_stats,
-                    late_stats)
+    windowed = voyage.window_s > 0.0
+    return Ensemble(outcomes, per_member('travel_time_s'), statistics('travel_time_s'),
+                    objective, recommended, per_member('fuel_kg'), per_member('late_s'),
+                    statistics('fuel_kg'), late_stats,
+                    wait_s=per_member('wait_s') if windowed else None,
+                    held_times_s=per_member('held_travel_time_s'),
+                    held_fuel_kg=per_member('held_fuel_kg'),
+                    held_late_s=per_member('held_late_s'),
+                    held_wait_s=per_member('held_wait_s') if windowed else None,
+                    not_held=per_member('not_held'),
+                    held_fuel_stats=statistics('held_fuel_kg'),
+                    held_late_stats=statistics('held_late_s'), voyage_objective=kind)
 
 
 def _statistics(times):
@@ -505,6 +623,6 @@ def fleet(voyages, fields, settings, **run_options):
 #: :func:`client` under the name the functions of this module use (their argument is ``client``).
 batch_client = client
 
-__all__ = ['client', 'Ensemble', 'ensemble', 'fleet', 'Job', 'OBJECTIVES', 'Outcome', 'plan_job',
-           'run', 'sail_through', 'schedule_through', 'SeaFields', 'Sweep', 'sweep',
-           'tune_malloc', 'Voyage']
+__all__ = ['client', 'criterion', 'Crossing', 'Ensemble', 'ensemble', 'fleet', 'Job', 'OBJECTIVES',
+           'Outcome', 'plan_job', 'plan_through', 'run', 'sail_through', 'schedule_through',
+           'SeaFields', 'Sweep', 'sweep', 'tune_malloc', 'Voyage']

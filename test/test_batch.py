@@ -309,7 +309,10 @@ def test_a_fuel_ensemble_sails_each_routes_rta_schedule_through_every_member():
     Every member's route is the straight line; scheduled for the RTA in a
     member of current c it sails V = d/T − c on every leg and burns
     SFOC·k·V³·T (closed form, 1e-4): the fuel per member, its mean, P90
-    and worst, nothing late, arriving by the RTA.
+    and worst, nothing late, arriving by the RTA.  The plan of member a as
+    published (V_a = d/T − c_a held on every leg) through member m takes
+    d/(V_a + c_m), burns SFOC·k·V_a³·d/(V_a + c_m) and is late by what
+    that exceeds T.
     """
     t = GOAL[0] / kn_to_ms(15.0)
     voyage = _cube_voyage(t)
@@ -335,7 +338,108 @@ def test_a_fuel_ensemble_sails_each_routes_rta_schedule_through_every_member():
         assert result.late_stats[name]['worst'] == 0.0
         # Its own plan's fuel is its own member's closed form.
         assert result.outcomes[name].route.fuel_kg == pytest.approx(want[name], rel=1e-4)
-    assert result.recommended in members
+        # The plan as published: its speeds held through every member.
+        v = GOAL[0] / t - currents[name]
+        held_t = {m: GOAL[0] / (v + c) for m, c in currents.items()}
+        for m in members:
+            assert result.not_held[name][m] == 0
+            assert result.held_times_s[name][m] == pytest.approx(held_t[m], rel=1e-6)
+            assert result.held_fuel_kg[name][m] == pytest.approx(
+                170.0 / 3.6e6 * k * v ** 3 * held_t[m], rel=1e-5)
+            late = held_t[m] - t
+            if abs(late) > 60.0:
+                assert result.held_late_s[name][m] == (pytest.approx(late, rel=1e-5)
+                                                       if late > 0.0 else 0.0)
+        held_fuel = [result.held_fuel_kg[name][m] for m in members]
+        assert result.held_fuel_stats[name]['worst'] == max(held_fuel)
+        assert result.held_late_stats[name]['worst'] == max(result.held_late_s[name].values())
+        assert result.wait_s is None and result.held_wait_s is None     # no window
+    # A plan made for a fair current is late in a foul one: (d/(V + c) − T).
+    v_fair = GOAL[0] / t - currents['fair']
+    assert result.held_late_s['fair']['foul'] == pytest.approx(
+        GOAL[0] / (v_fair + currents['foul']) - t, rel=1e-5)
+    assert result.held_late_s['fair']['foul'] > 3600.0
+    assert result.recommended in members and result.voyage_objective == 'fuel'
+
+
+def test_a_cost_ensemble_keeps_the_eta_windows_earliest_arrival_in_every_member():
+    """
+    Calm, P ∝ V³ (fuel rate β·V³), cost priced for V* = 15 kn in still water; window [E, L].
+
+    E = d/16 kn, L = d/12.5 kn; members still (c = 0) and fair (+3 kn along
+    the track).  Least cost in still water is V* = (λ/2β)^⅓ (arrives d/15:
+    in the window); in the fair current 2βV³ + 3βcV² = λ (V ≈ 13.6 kn,
+    16.6 kn over the ground) would arrive before the window opens, so it is
+    slowed as the plan is, for least fuel by the earliest E: V = d/E − c =
+    13 kn, fuel β·13³·E, no wait.  The still plan as published (15 kn held)
+    through the fair current arrives d/18 and waits E − d/18.
+    """
+    from ship_routing.sea.performance import ShipPerformance
+    from ship_routing.solve.objective import Voyage
+    d = GOAL[0]
+    k = 30000.0 / kn_to_ms(25.0) ** 3
+    beta = 170.0 / 3.6e6 * k                                   # kg/s per (m/s)³
+    lam = 2.0 * beta * kn_to_ms(15.0) ** 3                     # kg/s: V* = 15 kn
+    price = 600.0
+    charter = lam * price / 1000.0 * 86400.0
+    earliest, latest = d / kn_to_ms(16.0), d / kn_to_ms(12.5)
+    cube = [[v, 30000.0 * (v / 25.0) ** 3] for v in np.arange(10.0, 25.001, 0.05)]
+    voyage = Voyage(ShipPerformance(cube, 30000.0, 170.0, 'HFO', 0.7), 'cost',
+                    required_s=latest, window_s=latest - earliest, charter_usd_per_day=charter,
+                    fuel_usd_per_t=price)
+    currents = {'still': 0.0, 'fair': kn_to_ms(3.0)}
+    members = {n: batch.SeaFields(currents=fields.UniformCurrent(c, 0.0))
+               for n, c in currents.items()}
+    result = batch.ensemble(voyage.ship_at(voyage.power_limit_kw), members, START, GOAL,
+                            SETTINGS, voyage=voyage, serial=True)
+    v_fair_cost = np.roots([2.0 * beta, 3.0 * beta * currents['fair'], 0.0, -lam])
+    v_fair_cost = float(max(r.real for r in v_fair_cost if abs(r.imag) < 1e-12))
+    assert (v_fair_cost + currents['fair']) > kn_to_ms(16.5)     # early without the window
+    v15, v13 = kn_to_ms(15.0), kn_to_ms(13.0)
+    for name in members:
+        got = result.times_s[name]
+        # The cost's minimum is flat: its speed to the table's PCHIP slope error (1e-5).
+        assert got['still'] == pytest.approx(d / v15, rel=1e-5)
+        assert result.fuel_kg[name]['still'] == pytest.approx(beta * v15 ** 2 * d, rel=3e-5)
+        assert got['fair'] == pytest.approx(earliest, rel=1e-6)
+        assert got['fair'] <= earliest * (1.0 + 1e-8)
+        assert result.fuel_kg[name]['fair'] == pytest.approx(beta * v13 ** 3 * earliest,
+                                                             rel=1e-5)
+        for m in members:
+            assert result.late_s[name][m] == 0.0
+            assert result.wait_s[name][m] == pytest.approx(0.0, abs=1e-3 * earliest)
+    # Each member's own plan: what the ensemble reschedules in that member.
+    fair_plan = result.outcomes['fair'].route
+    assert fair_plan.travel_time_s == pytest.approx(result.times_s['fair']['fair'], rel=1e-7)
+    assert fair_plan.fuel_kg == pytest.approx(result.fuel_kg['fair']['fair'], rel=1e-7)
+    np.testing.assert_allclose(fair_plan.water_speed_ms, v13, rtol=1e-6)
+    # The still plan held (15 kn, to 1e-5) through the fair current arrives early and waits.
+    assert result.held_times_s['still']['fair'] == pytest.approx(d / kn_to_ms(18.0), rel=1e-5)
+    assert result.held_wait_s['still']['fair'] == pytest.approx(
+        earliest - d / kn_to_ms(18.0), rel=2e-4)
+    assert result.held_fuel_kg['still']['fair'] == pytest.approx(
+        beta * v15 ** 3 * d / kn_to_ms(18.0), rel=5e-5)
+    # The fair plan held (13 kn) through still water arrives d/13 kn: in the window.
+    assert result.held_times_s['fair']['still'] == pytest.approx(d / v13, rel=1e-6)
+    assert result.held_wait_s['fair']['still'] == 0.0
+    assert result.held_late_s['fair']['still'] == 0.0
+    assert result.voyage_objective == 'cost'
+    assert result.criterion == 'mean lateness, then mean cost (USD)'
+
+
+@pytest.mark.parametrize('statistic, voyage_objective, words', [
+    ('worst', None, 'worst travel time'), ('mean', 'time', 'mean travel time'),
+    ('p90', 'fuel', 'p90 lateness, then p90 fuel (t)'),
+    ('worst', 'cost', 'worst lateness, then worst cost (USD)')])
+def test_an_ensembles_criterion_names_what_its_objective_minimises(statistic, voyage_objective,
+                                                                   words):
+    """The words of the recommendation (tables, the picture's title): fuel and cost, not time."""
+    from ship_routing.files import batch_report
+    assert batch.criterion(statistic, voyage_objective) == words
+    result = batch.Ensemble({}, {}, {}, statistic, 'a', fuel_kg={} if voyage_objective in (
+        'fuel', 'cost') else None, voyage_objective=voyage_objective)
+    assert batch_report.ensemble_title('run', '2026-01-15T00:00:00Z', result) == \
+        'run, departure 2026-01-15T00:00:00Z: a route by least ' + words
 
 
 def test_a_fuel_ensemble_of_one_sea_gives_each_route_its_own_plans_fuel():
@@ -343,7 +447,7 @@ def test_a_fuel_ensemble_of_one_sea_gives_each_route_its_own_plans_fuel():
     Two members that are the same sea (a 4 kn jet off the chord): every statistic is the plan's.
 
     And an RTA earlier than the fastest arrival is late in every member by
-    the plan's own lateness.
+    the plan's own lateness; the plan held at its own speeds is the plan.
     """
     from test_fuel_route import Jet
     jet = batch.SeaFields(currents=Jet(kn_to_ms(4.0), nm_to_m(100.0), nm_to_m(30.0)))
@@ -361,3 +465,12 @@ def test_a_fuel_ensemble_of_one_sea_gives_each_route_its_own_plans_fuel():
                 assert result.stats[name][stat] == pytest.approx(route.travel_time_s, rel=1e-6)
                 assert result.late_stats[name][stat] == pytest.approx(route.late_s, rel=1e-6,
                                                                       abs=1e-6)
+                # The plan as published, held through its own sea: the plan.
+                assert result.held_fuel_stats[name][stat] == pytest.approx(route.fuel_kg,
+                                                                           rel=1e-9)
+                assert result.held_late_stats[name][stat] == pytest.approx(
+                    route.late_s, rel=1e-9, abs=1e-6)
+            for m in members:
+                assert result.held_times_s[name][m] == pytest.approx(route.travel_time_s,
+                                                                     rel=1e-9)
+                assert result.not_held[name][m] == 0

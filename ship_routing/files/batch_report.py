@@ -101,6 +101,12 @@ def mean_wave_height(members, x, y, times_s):
     return total / max(count, 1)
 
 
+def ensemble_title(name, departure_utc, result):
+    """Return the title of an ensemble's picture: the scenario, departure and its criterion."""
+    return '%s, departure %s: %s route by least %s' % (name, departure_utc, result.recommended,
+                                                       result.criterion)
+
+
 def plot_ensemble(scenario, members, result, departure_s, path, title=None, n=(201, 121)):
     """
     Draw every member route and the recommended one over the mean wave height; return ``path``.
@@ -145,8 +151,8 @@ def plot_ensemble(scenario, members, result, departure_s, path, title=None, n=(2
                 label='route of %s' % name, zorder=6)
     r = units.m_to_nm(best.xy)
     ax.plot(r[:, 0], r[:, 1], '-o', color='tab:red', lw=2.4, ms=2.5, zorder=7,
-            label='recommended: %s (least %s)' % (result.recommended, result.objective))
+            label='recommended: %s (least %s)' % (result.recommended, result.criterion))
     return plotting.finish_map(plt, fig, ax, chart, x_nm, y_nm, title, path)
 
 
-__all__ = ['mean_wave_height', 'plot_ensemble', 'plot_sweep']
+__all__ = ['ensemble_title', 'mean_wave_height', 'plot_ensemble', 'plot_sweep']
