@@ -42,12 +42,16 @@ SWEEP_ROW_KEYS = ('index', 'departure_utc', 'arrival_utc', 'travel_time_h',
                   'safety')
 #: Keys of ``ensemble --json`` and of each of its ``routes``, in order.
 ENSEMBLE_KEYS = ('scenario', 'source', 'from', 'to', 'departure_utc', 'objective',
-                 'members', 'recommended', 'routes', 'plot', 'warnings')
+                 'members', 'recommended', 'routes', 'plot', 'warnings', 'voyage_objective',
+                 'criterion')
 ENSEMBLE_ROUTE_KEYS = ('name', 'file', 'travel_time_h', 'arrival_utc', 'max_hs_m',
                        'converged', 'mean_h', 'p90_h', 'worst_h', 'times_h', 'recommended',
                        'error', 'fuel_t', 'co2_t', 'safety', 'fuel_mean_t', 'fuel_p90_t',
                        'fuel_worst_t', 'fuels_t', 'late_mean_h', 'late_p90_h', 'late_worst_h',
-                       'lates_h')
+                       'lates_h', 'waits_h', 'held_fuel_mean_t', 'held_fuel_p90_t',
+                       'held_fuel_worst_t', 'held_fuels_t', 'held_late_mean_h',
+                       'held_late_p90_h', 'held_late_worst_h', 'held_lates_h', 'held_times_h',
+                       'held_waits_h', 'legs_not_held')
 #: Keys of ``fleet --json`` and of each of its ``voyages``, in order.
 FLEET_KEYS = ('scenario', 'source', 'n_voyages', 'n_planned', 'voyages', 'exports',
               'warnings')
@@ -522,11 +526,16 @@ def ensemble_summary(sc, clock, result, files, departure_s, seas=None):
     def tonnes(kg):
         return None if kg is None or not math.isfinite(kg) else kg / 1000.0
 
+    def members(table, name, convert):
+        return None if table is None else {m: convert(v) for m, v in table.get(name, {}).items()}
+
     for name, outcome in result.outcomes.items():
         route = outcome.route
         stats = result.stats.get(name, {})
         fuel = (result.fuel_stats or {}).get(name, {})
         late = (result.late_stats or {}).get(name, {})
+        held_fuel = (result.held_fuel_stats or {}).get(name, {})
+        held_late = (result.held_late_stats or {}).get(name, {})
         routes.append({
             'name': name,
             'file': files.get(name),
@@ -554,7 +563,19 @@ def ensemble_summary(sc, clock, result, files, departure_s, seas=None):
             'late_p90_h': _hours(late.get('p90')),
             'late_worst_h': _hours(late.get('worst')),
             'lates_h': None if result.late_s is None else {
-                m: _hours(t) for m, t in result.late_s.get(name, {}).items()}})
+                m: _hours(t) for m, t in result.late_s.get(name, {}).items()},
+            'waits_h': members(result.wait_s, name, _hours),
+            'held_fuel_mean_t': tonnes(held_fuel.get('mean')),
+            'held_fuel_p90_t': tonnes(held_fuel.get('p90')),
+            'held_fuel_worst_t': tonnes(held_fuel.get('worst')),
+            'held_fuels_t': members(result.held_fuel_kg, name, tonnes),
+            'held_late_mean_h': _hours(held_late.get('mean')),
+            'held_late_p90_h': _hours(held_late.get('p90')),
+            'held_late_worst_h': _hours(held_late.get('worst')),
+            'held_lates_h': members(result.held_late_s, name, _hours),
+            'held_times_h': members(result.held_times_s, name, _hours),
+            'held_waits_h': members(result.held_wait_s, name, _hours),
+            'legs_not_held': members(result.not_held, name, int)})
     summary = {
         'scenario': sc.name, 'source': sc.source,
         'from': list(sc.start), 'to': list(sc.goal),
@@ -564,7 +585,8 @@ def ensemble_summary(sc, clock, result, files, departure_s, seas=None):
         'recommended': result.recommended,
         'routes': [{key: r[key] for key in ENSEMBLE_ROUTE_KEYS} for r in routes],
         'plot': None,
-        'warnings': _own_warnings(sc) + _outside_forecast(clock, [departure_s], 'departure')}
+        'warnings': _own_warnings(sc) + _outside_forecast(clock, [departure_s], 'departure'),
+        'voyage_objective': result.voyage_objective, 'criterion': result.criterion}
     return {key: summary[key] for key in ENSEMBLE_KEYS}
 
 
@@ -585,6 +607,8 @@ ENSEMBLE_SCHEDULE_COLUMNS = [
     ('fuel_p90_t', 'fuel P90 t', _text_h),
     ('fuel_worst_t', 'fuel worst t', _text_h),
     ('late_worst_h', 'late worst h', lambda v: _text_h(v, '.2f')),
+    ('held_fuel_worst_t', 'held fuel worst t', _text_h),
+    ('held_late_worst_h', 'held late worst h', lambda v: _text_h(v, '.2f')),
 ]
 
 
@@ -618,9 +642,8 @@ def cmd_ensemble(args, out):
     if args.plot:
         from ship_routing.files import batch_report
         batch_report.plot_ensemble(clock, members, result, departure_s, args.plot,
-                                   title='%s, departure %s: %s route by %s travel time'
-                                   % (sc.name, summary['departure_utc'], result.recommended,
-                                      result.objective))
+                                   title=batch_report.ensemble_title(
+                                       sc.name, summary['departure_utc'], result))
         summary['plot'] = args.plot
     if args.json:
         out.write(to_json(summary) + '\n')
@@ -644,11 +667,27 @@ def ensemble_text(s):
                  '%s (%s)' % (m['name'], m['file']) for m in s['members'])), '',
              format_table(rows, columns), '']
     if scheduled:
-        lines += ['* recommended: the route %s, least %s lateness, then %s fuel (or cost), '
-                  'over the members' % (s['recommended'], s['objective'], s['objective']),
+        from ship_routing import batch
+        lines += ['* recommended: the route %s, least %s over the members'
+                  % (s['recommended'], batch.criterion(s['objective'],
+                                                       s.get('voyage_objective') or 'fuel')),
                   'own h: the route sailed in the forecast it was planned in; mean, P90, '
                   'worst (h and fuel t), late worst h: its schedule for the required arrival '
-                  'sailed through every member.']
+                  'made again in every member; held fuel worst t, held late worst h: the plan '
+                  'as published, its speed through water on every leg held, through every '
+                  'member.']
+        waits = [(r['name'], m, h) for r in rows for key in ('waits_h', 'held_waits_h')
+                 for m, h in (r.get(key) or {}).items() if h]
+        if waits:
+            lines.append('ETA window: %d routes sailed through members arrive before the '
+                         'earliest and wait, up to %.2f h (waits_h, held_waits_h in --json).'
+                         % (len(waits), max(h for _, _, h in waits)))
+        capped = [(r['name'], m, n) for r in rows
+                  for m, n in (r.get('legs_not_held') or {}).items() if n]
+        if capped:
+            lines.append('held: %s' % '; '.join(
+                'route %s in %s: %d legs not at the planned speed (the power limit, an avoid '
+                'rule, no headway or the least load)' % c for c in capped))
     else:
         lines += ['* recommended: the route %s, least %s travel time over the members'
                   % (s['recommended'], s['objective']),

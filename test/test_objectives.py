@@ -386,12 +386,15 @@ def test_bad_eta_windows_are_refused_naming_them(tmp_path, change, match):
         load_scenario(_write(tmp_path, dict(SCENARIO, **change)))
 
 
-def test_a_fuel_ensemble_reports_each_routes_rta_fuel_through_every_member(tmp_path):
+def test_a_fuel_ensemble_reports_each_routes_rta_fuel_through_every_member(
+        tmp_path, monkeypatch):
     """
     Two calm members, P ∝ V³, RTA 40 h: each route's schedule in each member burns SFOC·c·d³/T².
 
     ``--json``: per route ``fuels_t`` and ``lates_h`` per member, the fuel's
-    mean, P90 and worst, lateness 0; the table shows the fuel columns.
+    mean, P90 and worst, lateness 0; the plan as published (d/T held on
+    every leg) the same through both (``held_*``); the table shows the fuel
+    columns, and the picture's title and legend say fuel, not travel time.
     """
     from ship_routing.files.forecast_writer import write_grib_waves
     import datetime
@@ -405,9 +408,27 @@ def test_a_fuel_ensemble_reports_each_routes_rta_fuel_through_every_member(tmp_p
         write_grib_waves(members[-1], lat, lon, [0], {'hs': calm, 'dir': calm + 90.0,
                                                       'tp': calm + 10.0}, ref)
     path = _write(tmp_path, dict(SCENARIO, objective='fuel', arrive_by=_hours(40)))
-    code, text = run(['ensemble', path, '--serial', '--json'] + members)
+    import matplotlib.figure
+    texts = []
+    save = matplotlib.figure.Figure.savefig
+
+    def savefig(fig, *args, **kwargs):
+        ax = fig.axes[0]
+        texts.append((ax.get_title(), [t.get_text() for t in ax.get_legend().get_texts()]))
+        return save(fig, *args, **kwargs)
+
+    monkeypatch.setattr(matplotlib.figure.Figure, 'savefig', savefig)
+    picture = tmp_path / 'ensemble.png'
+    code, text = run(['ensemble', path, '--serial', '--json', '--plot', str(picture)] + members)
     assert code == 0, text
     got = json.loads(text)
+    ((title, legend),) = texts
+    assert title.endswith('route by least mean lateness, then mean fuel (t)'), title
+    assert 'travel time' not in title and 'travel time' not in ' '.join(legend)
+    assert any(t.startswith('recommended: ') and t.endswith('(least mean lateness, then mean '
+                                                            'fuel (t))') for t in legend), legend
+    assert got['voyage_objective'] == 'fuel'
+    assert got['criterion'] == 'mean lateness, then mean fuel (t)'
     t = 40 * 3600.0
     d = nm_to_m(json.loads(run(['plan', path, '--json'])[1])['distance_nm'])
     fuel_t = SFOC / 3.6e6 * C_KW * (d / t) ** 3 * t / 1000.0
@@ -420,6 +441,16 @@ def test_a_fuel_ensemble_reports_each_routes_rta_fuel_through_every_member(tmp_p
         for key in ('fuel_mean_t', 'fuel_p90_t', 'fuel_worst_t'):
             assert r[key] == pytest.approx(fuel_t, rel=1e-4)
         assert r['late_worst_h'] == 0.0 and r['worst_h'] <= 40.0 * (1 + 1e-8)
+        for m in ('a', 'b'):
+            assert r['held_fuels_t'][m] == pytest.approx(fuel_t, rel=1e-4)
+            assert r['held_times_h'][m] == pytest.approx(40.0, rel=1e-6)
+            assert r['held_lates_h'][m] == 0.0 and r['legs_not_held'][m] == 0
+        for key in ('held_fuel_mean_t', 'held_fuel_p90_t', 'held_fuel_worst_t'):
+            assert r[key] == pytest.approx(fuel_t, rel=1e-4)
+        assert r['held_late_worst_h'] == 0.0
+        assert r['waits_h'] is None and r['held_waits_h'] is None      # no ETA window
     from ship_routing import batch_cli
     text = batch_cli.ensemble_text(got)
     assert 'fuel worst t' in text and 'late worst h' in text and 'lateness' in text
+    assert 'held fuel worst t' in text and 'held late worst h' in text
+    assert 'least mean lateness, then mean fuel (t) over the members' in text
