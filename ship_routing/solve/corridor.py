@@ -17,12 +17,11 @@ polyline gives exactly the chord's frame (``s = ξ``, η = η).
 
 import numba
 import numpy as np
-from scipy.interpolate import CubicSpline
 from scipy.ndimage import gaussian_filter1d
-from scipy.spatial import cKDTree
 
 from ship_routing import numba_cache  # noqa: F401 - kernels load cached, without the compiler
 from ship_routing.solve import track
+from ship_routing.solve.cubic_spline import NotAKnotSpline
 
 #: Half-width of the corridor as a fraction of the least radius of curvature (the
 #: map (s, η) -> chart has Jacobian 1 − ηκ > 0 within it); also at most half the
@@ -169,14 +168,14 @@ class CurvedFrame:
         q = line + resid
         keep = np.concatenate(([True], np.hypot(*np.diff(q, axis=0).T) > 1e-9 * du))
         u, q = u[keep], q[keep]
-        first = CubicSpline(u, q, axis=0)
+        first = NotAKnotSpline(u, q)
         # Arc length by 5-point Gauss–Legendre on every interval (the spline is a cubic).
         gx, gw = _GX5, _GW5
         a, b = u[:-1, None], u[1:, None]
         nodes = 0.5 * (a + b) + 0.5 * (b - a) * gx
         speed = np.hypot(*np.moveaxis(first(nodes, 1), -1, 0))
         arc = np.concatenate(([0.0], np.cumsum(0.5 * (b - a)[:, 0] * (speed @ gw))))
-        self._spline = CubicSpline(arc, q, axis=0)
+        self._spline = NotAKnotSpline(arc, q)
         self.length_m = float(arc[-1])
         self._d1 = self._spline.derivative(1)
         self._d2 = self._spline.derivative(2)
@@ -224,6 +223,7 @@ class CurvedFrame:
         if self._tree is None and flat.shape[0] * self._dense_s.size <= BRUTE_PAIRS:
             return _nearest(flat, self._dense_xy).reshape(p.shape[:-1])
         if self._tree is None:
+            from scipy.spatial import cKDTree    # (a large query only: 0.05 s of imports)
             self._tree = cKDTree(self._dense_xy)
         return self._tree.query(p)[1]
 

@@ -71,7 +71,6 @@ from dataclasses import dataclass
 import math
 
 import numpy as np
-from scipy.interpolate import CubicSpline
 from scipy.linalg import eigvalsh_tridiagonal, get_lapack_funcs
 
 from ship_routing.solve import relaxation as rlx
@@ -550,6 +549,9 @@ def interpolate(from_stations, eta, to_stations):
     """Return η interpolated from one set of stations to another (cubic spline, zero ends)."""
     eta = np.asarray(eta, dtype=float)
     if from_stations.n_legs >= 3:
+        # (Imported here: scipy.interpolate brings scipy.optimize, a tenth of a second of
+        # every plan's start-up, for the Newton method's levels only.)
+        from scipy.interpolate import CubicSpline
         out = CubicSpline(from_stations.xi, eta)(to_stations.xi)
     else:
         out = np.interp(to_stations.xi, from_stations.xi, eta)

@@ -53,7 +53,6 @@ from scipy.linalg.lapack import dpbtrf, dpbtrs
 
 from ship_routing import validation
 from ship_routing.sea.motion import Sea
-from ship_routing.sea.reference_problems import ZermeloMedium
 from ship_routing.solve import legs, track
 
 #: Central-difference step in η, relative to the mean leg length.
@@ -177,7 +176,7 @@ def is_static(sea):
     any other medium by its own ``time_dependent`` attribute.  Anything else
     is treated as time-dependent (correct, only slower).
     """
-    if isinstance(sea, ZermeloMedium):
+    if _is_zermelo(sea):
         return True
     if not isinstance(sea, Sea):
         flag = getattr(sea, 'time_dependent', None)
@@ -217,6 +216,17 @@ def has_rules(sea):
     land = getattr(sea, 'land', None)
     parts = getattr(land, 'masks', None) or (land,)
     return bool(kinds) and any(isinstance(m, kinds) for m in parts)
+
+
+def _is_zermelo(sea):
+    """
+    Return whether ``sea`` is a :class:`~ship_routing.sea.reference_problems.ZermeloMedium`.
+
+    Without importing that module (it imports scipy.optimize and scipy.spatial, a tenth of
+    a second): when it was never imported, no medium can be one.
+    """
+    module = sys.modules.get('ship_routing.sea.reference_problems')
+    return module is not None and isinstance(sea, module.ZermeloMedium)
 
 
 def _is_hamilton(fld):
