@@ -57,8 +57,21 @@ def newton_point(h, from_angle, defined, track, cp, c0, c1, c2, kn, max_steps, h
     step's V and sin δ at the new δ serve the convergence test and the next
     step alike (the same values: computed once).
     """
-    half_pi = 0.5 * math.pi
     v = _speed(c0, c1, c2, kn, h, from_angle - track if defined else 0.0)
+    return newton_from(v, h, from_angle, defined, track, cp, c0, c1, c2, kn, max_steps,
+                       heading_tol, residual_tol)
+
+
+@numba.njit(cache=True)
+def newton_from(v, h, from_angle, defined, track, cp, c0, c1, c2, kn, max_steps, heading_tol,
+                residual_tol):
+    """
+    Return :func:`newton_point`'s answer given ``v`` = V(track), that function's first value.
+
+    (A caller that has V along the track already, to hold it where there is no cross
+    current, does not compute it twice.)
+    """
+    half_pi = 0.5 * math.pi
     if not v > abs(cp):
         return NOT_BRACKETED, track, v
     delta = math.asin(-cp / v)

@@ -13,7 +13,7 @@ a :class:`~ship_routing.sea.fields.ScalarField`, Hamilton's continuous model
 :class:`~ship_routing.sea.motion.Sea`'s numpy path does, in the same order:
 the fields by :func:`ship_routing.sea.fields._cubic_point`, the current split
 along and across the track, the heading that holds it by
-:func:`ship_routing.sea.heading.newton_point` (eq. 11's Newton steps), and
+:func:`ship_routing.sea.heading.newton_from` (eq. 11's Newton steps), and
 ``G = V·cos(α − φ) + c∥`` — so the answers are the same numbers, bit for
 bit (no fast-math) where numpy's sin, cos and arctan2 are libm's, and within
 round-off where numpy brings its own SIMD ones (AVX-512 builds).  What goes
@@ -586,8 +586,8 @@ def _steer(ok, hs, dx, dy, trk, cos_t, sin_t, c_par, c_perp, has_currents, c0, c
                                       from_angle - trk if defined else 0.0)
         alpha = trk
         if ok and c_perp != 0.0:
-            status, alpha, v_alpha = heading_kernel.newton_point(
-                h_ft, from_angle, defined, trk, c_perp, c0, c1, c2, KN_MS, max_steps,
+            status, alpha, v_alpha = heading_kernel.newton_from(
+                speed, h_ft, from_angle, defined, trk, c_perp, c0, c1, c2, KN_MS, max_steps,
                 heading_tol, residual_tol)
             if status != heading_kernel.SETTLED:
                 return False, ok, 0.0, alpha, 0.0
