@@ -81,6 +81,26 @@ def test_a_plan_from_cached_forecasts_loads_no_reader(tmp_path):
     assert 'eccodes' in run.strip().splitlines()[-1]            # the probe sees a reader
 
 
+#: scipy's packages a plan needs none of (scipy.interpolate alone brings the next three).
+SCIPY_UNUSED = ('scipy.interpolate', 'scipy.optimize', 'scipy.sparse', 'scipy.spatial')
+
+
+def test_a_plan_loads_no_scipy_interpolate_nor_optimize(tmp_path):
+    """The corridor's spline is solve/cubic_spline.py's: scipy.interpolate is not imported."""
+    (tmp_path / 'biscay.yaml').write_text(SCENARIO)
+    probe = '%s\nimport sys\nprint(sorted(m for m in %r if m in sys.modules))'
+    code = probe % (_main('plan', 'biscay.yaml'), SCIPY_UNUSED)
+    plan = subprocess.run([sys.executable, '-c', code], capture_output=True, text=True,
+                          timeout=300, check=True, cwd=str(tmp_path),
+                          env=dict(os.environ, MPLBACKEND='Agg')).stdout
+    assert plan.strip().splitlines()[-1] == '[]', plan
+    # The probe sees them where they are imported (the reference problems' root finder).
+    other = subprocess.run([sys.executable, '-c', probe % (
+        'import ship_routing.sea.reference_problems', SCIPY_UNUSED)], capture_output=True,
+        text=True, timeout=300, check=True, cwd=str(tmp_path)).stdout
+    assert 'scipy.optimize' in other.strip().splitlines()[-1], other
+
+
 def test_a_plot_does_load_matplotlib(tmp_path):
     """The probe sees an import where there is one (the tests above can fail)."""
     (tmp_path / 'biscay.yaml').write_text(SCENARIO)
