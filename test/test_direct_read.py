@@ -110,7 +110,8 @@ def test_values_and_attributes_are_xarrays(tmp_path):
                 assert mine[name].dims == var.dims, name
                 assert mine[name].dtype == var.dtype, name
                 np.testing.assert_array_equal(mine[name].values, var.values, err_msg=name)
-                for key in ('units', 'standard_name', 'GRIB_gridType'):
+                for key in ('units', 'standard_name', 'GRIB_gridType', 'long_name',
+                            'GRIB_name', 'GRIB_paramId', 'GRIB_shortName', 'GRIB_cfVarName'):
                     assert mine[name].attrs.get(key) == var.attrs.get(key), (name, key)
             # A crop as the reader takes it: rows and columns out of order, a time fixed.
             name = next(iter(theirs.data_vars))
@@ -156,6 +157,22 @@ def test_other_layouts_are_left_to_xarray(tmp_path):
     write_grib_fields(reduced, ('reduced_gg', {}), [0], {'hs': np.ones((1, points))}, REF)
     assert direct_read.open_direct(reduced) is None
     assert fc.describe(reduced)['grid']['type'] == 'reduced_gg'
+
+
+def test_reading_waves_never_asks_the_parameters_name(tmp_path, monkeypatch):
+    """The table of names (a tenth of a second to load) is read only when long_name is asked."""
+    path = _waves(tmp_path)
+    asked = []
+    named = direct_read._NamedAttrs._named
+    monkeypatch.setattr(direct_read._NamedAttrs, '_named',
+                        lambda self: asked.append(self) or named(self))
+    fc.read_waves(path, _chart(), box_lonlat=BOX, sea_over_land_cells=3)
+    assert not asked
+    attrs = direct_read.open_direct(path)['swh'].attrs
+    assert attrs['units'] == 'm' and 'GRIB_units' in attrs and not asked
+    assert attrs['long_name'] == 'Significant height of combined wind waves and swell'
+    assert 'GRIB_name' in attrs and len(asked) >= 1
+    assert list(attrs)[-4:] == ['GRIB_missingValue', 'long_name', 'units', 'standard_name']
 
 
 def test_a_grib_files_headers_are_scanned_once_and_again_when_it_changes(tmp_path,

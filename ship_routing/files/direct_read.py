@@ -27,8 +27,12 @@ attributes and values as xarray gives:
 Any other file gives None (open it with xarray); a variable that turns out
 not to be of these kinds when it is loaded raises :class:`Unsupported`.
 
-A GRIB file's headers are scanned once (eccodes' parameter tables take about
-a second to load) and kept as JSON in ``<cache>/grib-headers/<key>.json``
+A GRIB file's headers are scanned once and kept as JSON; the scan reads from
+every message only the keys that decide how it is read (:data:`GRIB_PER_MESSAGE`),
+the variable's other attributes from one message per parameter, and the
+parameter's ``name`` not at all until it is asked (each of eccodes' parameter
+tables, paramId, shortName, units, name, is about 0.1 s to load, once per
+process).  The scan is kept in ``<cache>/grib-headers/<key>.json``
 (``<cache>`` = :func:`ship_routing.geo.land_raster.cache_dir`), the key a
 SHA-256 of the file's absolute path, size, modification time (ns), eccodes'
 version and :data:`SCAN_VERSION`: a file rewritten gets a new scan, never a
@@ -36,6 +40,7 @@ stale one.  Written under a temporary name and renamed (atomic); the oldest
 beyond :data:`CACHE_FILES` removed; not written when the cache cannot be.
 """
 
+import collections.abc
 import contextlib
 import datetime
 import hashlib
@@ -56,7 +61,7 @@ STEP_SECONDS = {0: 60, 1: 3600, 2: 86400, 10: 10800, 11: 21600, 12: 43200, 13: 1
 CACHE_SUBDIR = 'grib-headers'
 CACHE_FILES = 64
 #: Changes when the headers kept change (older cache files are then not read).
-SCAN_VERSION = 1
+SCAN_VERSION = 2
 #: The keys whose values must agree over every message of a GRIB file read directly.
 GRIB_SAME = ('edition', 'gridType', 'typeOfLevel', 'level', 'dataDate', 'dataTime',
              'dataType', 'stepType', 'Ni', 'Nj', 'iScansNegatively', 'jScansPositively',
@@ -64,6 +69,9 @@ GRIB_SAME = ('edition', 'gridType', 'typeOfLevel', 'level', 'dataDate', 'dataTim
              'latitudeOfFirstGridPointInDegrees', 'longitudeOfFirstGridPointInDegrees',
              'latitudeOfLastGridPointInDegrees', 'longitudeOfLastGridPointInDegrees',
              'iDirectionIncrementInDegrees', 'jDirectionIncrementInDegrees')
+#: The keys read from every message (what :data:`GRIB_SAME` compares, and which
+#: parameter and step it holds).
+GRIB_PER_MESSAGE = GRIB_SAME + ('number', 'offset', 'paramId', 'cfVarName')
 #: Level types whose coordinate cfgrib describes in its own words (read through cfgrib).
 GRIB_VERTICAL = ('depthBelowLand', 'depthBelowLandLayer', 'hybrid', 'heightAboveGround',
                  'isobaricInhPa', 'isobaricInPa', 'isobaricLayer')
@@ -71,6 +79,8 @@ GRIB_VERTICAL = ('depthBelowLand', 'depthBelowLandLayer', 'hybrid', 'heightAbove
 GRIB_ATTRS = ('paramId', 'dataType', 'numberOfPoints', 'typeOfLevel', 'stepUnits', 'stepType',
               'gridType', 'uvRelativeToGrid', 'shortName', 'units', 'name', 'cfName',
               'cfVarName')
+#: The keys of :data:`GRIB_ATTRS` read from one message of each parameter (``name`` when asked).
+GRIB_PER_PARAM = tuple(k for k in GRIB_ATTRS if k != 'name')
 #: xarray's CF time units (xarray.coding.times) as numpy units.
 TIME_UNITS = {'nanoseconds': 'ns', 'microseconds': 'us', 'milliseconds': 'ms',
               'seconds': 's', 'minutes': 'm', 'hours': 'h', 'days': 'D'}
@@ -193,20 +203,33 @@ def _grib_get(eccodes, gid, key):
 
 
 def _grib_scan(path):
-    """Return (message headers, the first's distinct latitudes and longitudes, file attrs)."""
+    """
+    Return (message headers, the first's distinct latitudes and longitudes, file attrs, params).
+
+    Every message's :data:`GRIB_PER_MESSAGE` keys; ``params`` the
+    :data:`GRIB_PER_PARAM` keys of each paramId's message of the least
+    ``endStep`` (the one whose attributes the variable takes), keyed by
+    ``str(paramId)``.  ``name`` is not read: its parameter table alone is a
+    tenth of a second to load (:class:`_NamedAttrs` reads it when asked).
+    """
     import eccodes
-    messages, first, file_attrs = [], None, None
+    messages, first, file_attrs, params, least = [], None, None, {}, {}
     with open(path, 'rb') as stream:
         while True:
             gid = eccodes.codes_grib_new_from_file(stream, headers_only=True)
             if gid is None:
                 break
             try:
-                head = {k: _grib_get(eccodes, gid, k) for k in GRIB_SAME + GRIB_ATTRS
-                        + ('number', 'offset')}
+                head = {k: _grib_get(eccodes, gid, k) for k in GRIB_PER_MESSAGE}
                 head['endStep'] = eccodes.codes_get(gid, 'endStep', ktype=int)
                 head['stepUnits'] = eccodes.codes_get(gid, 'stepUnits', ktype=int)
                 head['offset'] = None if head['offset'] is None else int(head['offset'])
+                param = str(head['paramId'])
+                if param not in least or head['endStep'] < least[param]:
+                    least[param] = head['endStep']
+                    params[param] = _plain({k: (head[k] if k in head else
+                                                _grib_get(eccodes, gid, k))
+                                            for k in GRIB_PER_PARAM})
                 if first is None:
                     first = [[float(v) for v in eccodes.codes_get_array(gid, k)]
                              for k in ('distinctLatitudes', 'distinctLongitudes')]
@@ -214,9 +237,13 @@ def _grib_scan(path):
                                   ('edition', 'centre', 'centreDescription', 'subCentre')}
             finally:
                 eccodes.codes_release(gid)
-            messages.append({k: (v.item() if isinstance(v, np.generic) else v)
-                             for k, v in head.items()})
-    return messages, first, file_attrs
+            messages.append(_plain(head))
+    return messages, first, file_attrs, params
+
+
+def _plain(head):
+    """Return a dict of key values as plain Python values (numpy scalars unwrapped)."""
+    return {k: (v.item() if isinstance(v, np.generic) else v) for k, v in head.items()}
 
 
 def _cache_path(path):
@@ -266,7 +293,7 @@ def _prune(directory, keep=CACHE_FILES):
 
 
 def _open_grib(path):
-    messages, first, file_attrs = _cached_scan(path)
+    messages, first, file_attrs, params = _cached_scan(path)
     if not messages:
         return None
     one = messages[0]
@@ -343,14 +370,8 @@ def _open_grib(path):
     coord_names = set(variables)
     shape = (step.size,) * several + (lat.size, lon.size)
     for name, heads in names.items():
-        attrs = {'GRIB_' + k: heads[0][k] for k in GRIB_ATTRS if heads[0][k] is not None}
-        attrs['GRIB_missingValue'] = GRIB_MISSING
-        attrs['long_name'] = attrs.get('GRIB_name', 'original GRIB paramId: %s'
-                                       % attrs['GRIB_paramId'])
-        attrs['units'] = attrs.get('GRIB_units', '1')
-        if 'GRIB_cfName' in attrs:
-            attrs['standard_name'] = attrs['GRIB_cfName']
         offsets = [int(h['offset']) for h in heads]
+        attrs = _NamedAttrs(params[str(heads[0]['paramId'])], path, offsets[0])
         variables[name] = Variable(time_dims + ('latitude', 'longitude'), shape, attrs,
                                    _grib_reader(path, offsets, several, shape[-2:]),
                                    np.float32)
@@ -358,6 +379,63 @@ def _open_grib(path):
     dims.update(latitude=lat.size, longitude=lon.size)
     file_attrs = {k: v for k, v in file_attrs.items() if v is not None}
     return Dataset(variables, coord_names, file_attrs, dims)
+
+
+class _NamedAttrs(collections.abc.Mapping):
+    """
+    A GRIB variable's attributes as cfgrib gives them; ``GRIB_name`` read from the file when asked.
+
+    ``keys`` the message's :data:`GRIB_PER_PARAM` values.  ``GRIB_name`` and
+    ``long_name`` (cfgrib's copy of it) need eccodes' table of parameter
+    names, which the planner never asks for: the message at ``offset`` is
+    read for them (and for a listing of every attribute) only then.
+    """
+
+    def __init__(self, keys, path, offset):
+        self._keys, self._path, self._offset, self._all = keys, path, offset, None
+        self._known = self._build(keys)
+        del self._known['long_name']
+
+    @staticmethod
+    def _build(keys):
+        attrs = {'GRIB_' + k: keys[k] for k in GRIB_ATTRS if keys.get(k) is not None}
+        attrs['GRIB_missingValue'] = GRIB_MISSING
+        attrs['long_name'] = attrs.get('GRIB_name', 'original GRIB paramId: %s'
+                                       % attrs['GRIB_paramId'])
+        attrs['units'] = attrs.get('GRIB_units', '1')
+        if 'GRIB_cfName' in attrs:
+            attrs['standard_name'] = attrs['GRIB_cfName']
+        return attrs
+
+    def _named(self):
+        """Return every attribute, the name read from the file (once)."""
+        if self._all is None:
+            import eccodes
+            with open(self._path, 'rb') as stream:
+                stream.seek(self._offset)
+                gid = eccodes.codes_grib_new_from_file(stream, headers_only=True)
+                if gid is None:
+                    raise Unsupported(f'{self._path}: no GRIB message at byte {self._offset}')
+                try:
+                    name = _plain({'name': _grib_get(eccodes, gid, 'name')})['name']
+                finally:
+                    eccodes.codes_release(gid)
+            self._all = self._build(dict(self._keys, name=name))
+        return self._all
+
+    def __getitem__(self, key):
+        return self._named()[key] if key in ('GRIB_name', 'long_name') else self._known[key]
+
+    def __contains__(self, key):
+        if key in ('GRIB_name', 'long_name'):
+            return key in self._named()
+        return key in self._known
+
+    def __iter__(self):
+        return iter(self._named())
+
+    def __len__(self):
+        return len(self._named())
 
 
 def _grib_reader(path, offsets, several, grid_shape):
