@@ -1072,3 +1072,43 @@ def test_no_data_fixed_in_time_from_the_nan_mask():
     hs = np.full((1, 6, 7), 2.0)
     hs[0, 0, 0] = np.nan
     assert _wave_field_with_period(hs).no_data_fixed_in_time()            # one slab
+
+
+@pytest.mark.parametrize('shape', [(2, 23, 31), (1, 4, 4), (1, 5, 9), (1, 9, 5), (1, 3, 8),
+                                   (1, 8, 2)])
+def test_a_slabs_splines_in_one_pass_are_the_rows_then_the_columns_bit_for_bit(shape):
+    """The compiled slab pass takes each row's and column's operations in their order."""
+    rng = np.random.default_rng(11)
+    values = rng.normal(size=shape) * 10.0 ** rng.uniform(-3, 3, size=shape)
+    values[:, 1:3, :2] = np.nan
+    filled = np.stack([fields._fill_nan(slab) for slab in values])
+    expected = np.ascontiguousarray(fields._prefilter(fields._prefilter(filled, 2), 1))
+    got = fields._spline_coefficients(values)
+    assert got.shape == (shape[0], shape[1] + 2, shape[2] + 2)
+    assert got.tobytes() == expected.tobytes()
+    # Independently: the spline through the coefficients passes through every (filled) node.
+    for coef, nodes in zip(got, filled):
+        np.testing.assert_allclose(_node_values(coef), nodes, rtol=0,
+                                   atol=1e-12 * np.abs(nodes).max())
+
+
+def _node_values(coef):
+    """Return a padded tensor-product cubic B-spline's values at its nodes (weights 1, 4, 1)."""
+    rows = (coef[:, :-2] + 4.0 * coef[:, 1:-1] + coef[:, 2:]) / 6.0
+    return (rows[:-2] + 4.0 * rows[1:-1] + rows[2:]) / 6.0
+
+
+def test_the_nearest_cells_are_reused_only_for_the_same_nan_cells():
+    """A memo carries one mask's nearest cells to the next slab only when its NaNs are those."""
+    base = np.arange(30.0).reshape(5, 6)
+    first, same, other = base.copy(), base + 100.0, base + 200.0
+    first[1, 1] = same[1, 1] = np.nan
+    other[3, 4] = np.nan
+    memo = {}
+    out = [fields._fill_nan(slab, memo) for slab in (first, same, other)]
+    for slab, got in zip((first, same, other), out):
+        np.testing.assert_array_equal(got, fields._fill_nan(slab))
+        assert not np.isnan(got).any()
+    assert out[1][1, 1] == same[1, 0] or out[1][1, 1] in (same[0, 1], same[1, 2], same[2, 1])
+    assert out[2][3, 4] in (other[2, 4], other[4, 4], other[3, 3], other[3, 5])
+    assert out[2][1, 1] == other[1, 1]

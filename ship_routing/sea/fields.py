@@ -280,26 +280,113 @@ def _not_a_knot_rows(v, out):
         out[r, n + 1] = 4.0 * c[n - 1] - 6.0 * c[n - 2] + 4.0 * c[n - 3] - c[n - 4]
 
 
-def _fill_nan(slab):
-    """Return ``slab`` with NaN cells taking the value of the nearest valid cell (index space)."""
+def _fill_nan(slab, memo=None):
+    """
+    Return ``slab`` with NaN cells taking the value of the nearest valid cell (index space).
+
+    ``memo`` (a dict, kept by the caller between slabs) holds the last NaN
+    mask's nearest cells: a slab with the same NaN cells (a land mask fixed
+    in time) reuses them instead of another distance transform.
+    """
     missing = np.isnan(slab)
     if not missing.any():
         return slab
     if missing.all():
         return np.zeros_like(slab)
-    nearest = ndimage.distance_transform_edt(missing, return_distances=False,
-                                             return_indices=True)
-    return slab[tuple(nearest)]
+    if memo is not None and memo.get('missing') is not None \
+            and np.array_equal(memo['missing'], missing):
+        return np.take(slab, memo['nearest'])
+    rows, cols = ndimage.distance_transform_edt(missing, return_distances=False,
+                                                return_indices=True)
+    nearest = rows * slab.shape[1] + cols
+    if memo is not None:
+        memo['missing'], memo['nearest'] = missing, nearest
+    return np.take(slab, nearest)
 
 
-def _spline_coefficients(values):
+def _spline_coefficients(values, memo=None, out=None):
     """
     Return the padded spline coefficients, ``(nt, ny + 2, nx + 2)``, of ``(nt, ny, nx)`` values.
 
-    NaN cells are filled from the nearest valid cell first (:func:`_fill_nan`).
+    NaN cells are filled from the nearest valid cell first (:func:`_fill_nan`,
+    ``memo`` passed on, and its scratch arrays).  ``out``: written there
+    (and returned).  With ny, nx >= 4 slab by slab in one compiled pass
+    (:func:`_not_a_knot_slab`), otherwise by :func:`_prefilter` along x
+    then y: the same operations on every value, so the same bits.
     """
-    filled = np.stack([_fill_nan(slab) for slab in values])
-    return np.ascontiguousarray(_prefilter(_prefilter(filled, 2), 1))
+    nt, ny, nx = values.shape
+    if out is None:
+        out = np.empty((nt, ny + 2, nx + 2))
+    if ny < 4 or nx < 4:
+        filled = np.stack([_fill_nan(slab, memo) for slab in values])
+        out[...] = _prefilter(_prefilter(filled, 2), 1)
+        return out
+    memo = {} if memo is None else memo
+    if memo.get('scratch') is None or memo['scratch'][0].shape != (nx, ny):
+        memo['scratch'] = (np.empty((nx, ny)), np.empty((nx + 2, ny)),
+                           np.empty((ny, nx + 2)), np.empty((max(ny, nx) - 4, max(ny, nx) + 2)))
+    for j, slab in enumerate(values):
+        _not_a_knot_slab(np.ascontiguousarray(_fill_nan(slab, memo)), *memo['scratch'], out[j])
+    return out
+
+
+@numba.njit(cache=True)
+def _not_a_knot_slab(v, vt, tmp, tmpt, dp, out):
+    """
+    Write the padded not-a-knot coefficients (ny + 2, nx + 2) of a slab ``v`` (ny, nx) to ``out``.
+
+    ny, nx >= 4; ``vt`` (nx, ny), ``tmp`` (nx + 2, ny), ``tmpt`` (ny, nx + 2)
+    and ``dp`` (at least (max − 4, max + 2)) scratch.  Along x, then along y,
+    each by :func:`_not_a_knot_cols` on the transposed slab: every row and
+    column takes :func:`_not_a_knot_rows`' operations in its order.
+    """
+    ny, nx = v.shape
+    for r in range(ny):
+        for c in range(nx):
+            vt[c, r] = v[r, c]
+    _not_a_knot_cols(vt, tmp, dp)
+    for c in range(nx + 2):
+        for r in range(ny):
+            tmpt[r, c] = tmp[c, r]
+    _not_a_knot_cols(tmpt, out, dp)
+
+
+@numba.njit(cache=True)
+def _not_a_knot_cols(v, out, dp):
+    """
+    Fill ``out`` (n + 2, m) with the not-a-knot coefficients of each column of ``v`` (n, m).
+
+    :func:`_not_a_knot_rows` on the columns, all columns a step at a time
+    (independent, so the loop runs over contiguous memory); ``dp`` scratch
+    of at least (n − 4, m).  n >= 4.
+    """
+    n, m = v.shape
+    k = n - 4                                # interior unknowns c[2] … c[n−3] (out[3] …)
+    cp = np.empty(max(k, 1))
+    if k > 0:
+        cp[0] = 0.25
+        for i in range(1, k):
+            cp[i] = 1.0 / (4.0 - cp[i - 1])
+    for r in range(m):
+        out[2, r] = (8.0 * v[1, r] - v[0, r] - v[2, r]) / 6.0
+        out[n - 1, r] = (8.0 * v[n - 2, r] - v[n - 1, r] - v[n - 3, r]) / 6.0
+    for i in range(k):
+        for r in range(m):
+            d = 6.0 * v[i + 2, r]
+            if i == 0:
+                d -= out[2, r]
+            if i == k - 1:
+                d -= out[n - 1, r]
+            dp[i, r] = d * 0.25 if i == 0 else (d - dp[i - 1, r]) * cp[i]
+    for i in range(k - 1, -1, -1):
+        for r in range(m):
+            out[i + 3, r] = dp[i, r] if i == k - 1 else dp[i, r] - cp[i] * out[i + 4, r]
+    for r in range(m):
+        out[1, r] = 6.0 * v[1, r] - 4.0 * out[2, r] - out[3, r]
+        out[n, r] = 6.0 * v[n - 2, r] - out[n - 2, r] - 4.0 * out[n - 1, r]
+        out[0, r] = 4.0 * out[1, r] - 6.0 * out[2, r] + 4.0 * out[3, r] - out[4, r]
+        out[n + 1, r] = 4.0 * out[n, r] - 6.0 * out[n - 1, r] + 4.0 * out[n - 2, r] \
+            - out[n - 3, r]
 
 
 def _uniform_step(axis):
@@ -530,8 +617,9 @@ class _Grid:
                 self._coef_fitted[:self._coef_count] = done[:self._coef_count]
         for k in range(self._coef_count, count):
             values = getattr(self, self._coef_names[k])
+            memo = {}                               # the NaN cells' nearest, slab to slab
             for j in range(self.t.size):            # a slab's temporaries, not the field's
-                self._coef_fitted[k, j] = _spline_coefficients(values[j:j + 1])[0]
+                _spline_coefficients(values[j:j + 1], memo, self._coef_fitted[k, j:j + 1])
             self._coef_count = k + 1
         return self._coef_fitted[:count] if count < self._coef_fitted.shape[0] else \
             self._coef_fitted
