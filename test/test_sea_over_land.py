@@ -252,3 +252,80 @@ def test_coast_guard_is_the_coastline_grown_by_a_cell_where_the_fill_opened_the_
     assert sol.coast_guard(coast, [nothing]) is None and sol.coast_guard(coast, []) is None
     sea = LandMask(np.arange(5.0), np.arange(5.0), np.zeros((5, 5), dtype=bool))
     assert sol.coast_guard(sea, [everywhere]) is None
+
+
+def _fill_by_loops(arrays, cells, allowed, unit):
+    """Return the arrays filled cell by cell in Python (module doc), each pass from the last."""
+    arrays = [np.array(a) for a in arrays]
+    valid = ~np.isnan(arrays[0])
+    nt, ny, nx = valid.shape
+    for _ in range(cells):
+        filled = []
+        for t, j, i in np.ndindex(nt, ny, nx):
+            if valid[t, j, i] or not allowed[j, i]:
+                continue
+            near = [(j + dj, i + di) for dj, di in sol.NEIGHBOURS
+                    if 0 <= j + dj < ny and 0 <= i + di < nx and valid[t, j + dj, i + di]]
+            if not near:
+                continue
+            means = []
+            for a in arrays:
+                total = 0.0
+                for jj, ii in near:
+                    total += a[t, jj, ii]
+                means.append(total / float(len(near)))
+            if unit:
+                length = np.hypot(means[1], means[2])      # as the fill (not math.hypot)
+                if length < sol.MIN_RESULTANT:
+                    continue
+                means[1], means[2] = means[1] / length, means[2] / length
+            filled.append(((t, j, i), means))
+        for cell, means in filled:
+            for a, mean in zip(arrays, means):
+                a[cell] = mean
+            valid[cell] = True
+    arrays[0][~valid] = NAN
+    return arrays
+
+
+@pytest.mark.parametrize('seed', [3, 4])
+def test_the_compiled_fill_is_the_fill_cell_by_cell_bit_for_bit(seed):
+    """Waves (direction renormalised) over a ragged coast: the same bits as a plain loop."""
+    rng = np.random.default_rng(seed)
+    shape = (2, 9, 12)
+    land = ndimage.binary_dilation(rng.random(shape[1:]) < 0.12, iterations=1)
+    hs = rng.uniform(0.5, 6.0, shape)
+    hs[:, land] = NAN
+    hs[1, 4, 5] = NAN                               # a slab's own gap
+    angle = rng.uniform(0.0, 2.0 * math.pi, shape)
+    dx, dy, tp = np.cos(angle), np.sin(angle), rng.uniform(4.0, 14.0, shape)
+    allowed = np.ones(shape[1:], dtype=bool)
+    allowed[:, -2:] = False                         # beyond the box: never filled
+    arrays = [hs.copy(), dx.copy(), dy.copy(), tp.copy()]
+    assert sol.fill_wave_arrays(*arrays, 3, allowed)
+    expected = _fill_by_loops([hs, dx, dy, tp], 3, allowed, unit=True)
+    for got, want in zip(arrays, expected):
+        assert got.tobytes() == want.tobytes()
+    assert np.isnan(arrays[0][:, :, -2:]).sum() == np.isnan(hs[:, :, -2:]).sum()
+    plain = sol.fill(hs, 2, allowed)
+    assert plain.tobytes() == _fill_by_loops([hs], 2, allowed, unit=False)[0].tobytes()
+
+
+def test_currents_missing_in_one_mask_for_every_slab_fill_as_cell_by_cell():
+    """A (ny, nx) mask of missing currents holds for each slab; u and v as the plain loop."""
+    rng = np.random.default_rng(8)
+    shape = (3, 7, 10)
+    missing = np.zeros(shape[1:], dtype=bool)
+    missing[:, 6:] = True
+    missing[2, 2] = True
+    u, v = rng.normal(size=shape), rng.normal(size=shape)
+    field = CurrentField(np.arange(10.0), np.arange(7.0), u, v, t=[0.0, 1.0, 2.0])
+    filled, still = sol.fill_currents(field, missing, 2)
+    nan_u, nan_v = np.where(missing, NAN, u), np.where(missing, NAN, v)
+    want_u, want_v = _fill_by_loops([nan_u, nan_v], 2, np.ones(shape[1:], dtype=bool),
+                                    unit=False)
+    np.testing.assert_array_equal(still, np.isnan(want_u))
+    assert still.sum() == 3 * 7 * 2                 # the two columns out of reach
+    reached = ~still
+    assert filled.u[reached].tobytes() == want_u[reached].tobytes()
+    assert np.where(reached, filled.v, 0.0).tobytes() == np.where(reached, want_v, 0.0).tobytes()

@@ -40,8 +40,10 @@ miss a cape's tip between two centres.  :func:`coast_guard` grows it by one
 cell in the cells a fill opened (the planners add it to their land).
 """
 
+import numba
 import numpy as np
 
+from ship_routing import numba_cache  # noqa: F401 - kernels load cached, without the compiler
 from ship_routing.sea.fields import CurrentField, LandMask, WaveField
 
 #: The default number of field cells the sea is carried over the model's land.
@@ -85,33 +87,82 @@ def _mask(mask, shape, name):
                          f'got shape {mask.shape}') from None
 
 
-def _neighbour_means(arrays, valid, cand):
+def _neighbour_means(arrays, cand, neighbours):
     """
-    Return the candidates' indices and each array's mean over their valid neighbours.
+    Return the candidates' flat indices and each array's mean over their valid neighbours.
 
-    Gathered at the candidates only (8 look-ups each), in the fixed order
-    :data:`NEIGHBOURS`; every candidate has at least one valid neighbour.
+    ``cand`` the candidates' flat indices and ``neighbours`` their
+    neighbours' flat indices and use (:func:`_candidates`); each sum in the
+    fixed order :data:`NEIGHBOURS`, from 0, a neighbour not used adding 0
+    (:func:`_neighbour_sums`); every candidate has at least one valid neighbour.
     """
-    nt, ny, nx = valid.shape
-    t, j, i = np.nonzero(cand)
-    count = np.zeros(t.size)
-    sums = [np.zeros(t.size) for _ in arrays]
-    for dj, di in NEIGHBOURS:
-        jj, ii = j + dj, i + di
-        inside = (jj >= 0) & (jj < ny) & (ii >= 0) & (ii < nx)
-        jj, ii = np.clip(jj, 0, ny - 1), np.clip(ii, 0, nx - 1)
-        use = inside & valid[t, jj, ii]
-        count += use
-        for total, array in zip(sums, arrays):
-            total += np.where(use, array[t, jj, ii], 0.0)
-    return (t, j, i), [total / count for total in sums]
+    index, use = neighbours
+    count = np.zeros(cand.size)
+    for k in range(len(NEIGHBOURS)):
+        count += use[:, k]
+    means = []
+    for array in arrays:
+        total = np.empty(cand.size)
+        _neighbour_sums(np.ascontiguousarray(array).reshape(-1), index, use, total)
+        means.append(total / count)
+    return cand, means
+
+
+@numba.njit(cache=True)
+def _neighbour_sums(flat, index, use, out):
+    """Write each candidate's sum of ``flat`` over its neighbours used, in order, to ``out``."""
+    for c in range(index.shape[0]):
+        total = 0.0
+        for k in range(index.shape[1]):
+            total += flat[index[c, k]] if use[c, k] else 0.0
+        out[c] = total
 
 
 def _candidates(valid, allowed):
-    """Return the missing (allowed) cells with a valid cell among their 8 neighbours."""
-    from scipy import ndimage
-    near = ndimage.binary_dilation(valid, structure=np.ones((1, 3, 3), dtype=bool))
-    return near & ~valid & allowed
+    """
+    Return the missing (allowed) cells with a valid cell among their 8 neighbours.
+
+    As flat indices (in C order), with each one's :data:`NEIGHBOURS`' flat
+    indices and whether each is inside the slab and valid
+    (:func:`_candidates_kernel`).
+    """
+    size = int(np.count_nonzero(allowed & ~valid))
+    cand = np.empty(size, dtype=np.int64)
+    index = np.empty((size, len(NEIGHBOURS)), dtype=np.int64)
+    use = np.empty((size, len(NEIGHBOURS)), dtype=np.bool_)
+    found = _candidates_kernel(valid, allowed, np.array(NEIGHBOURS, dtype=np.int64), cand,
+                               index, use)
+    return cand[:found], (index[:found], use[:found])
+
+
+@numba.njit(cache=True)
+def _candidates_kernel(valid, allowed, offsets, cand, index, use):
+    """
+    Write the candidates of a pass (:func:`_candidates`) into ``cand``, ``index`` and ``use``.
+
+    ``valid``, ``allowed`` (nt, ny, nx); a neighbour outside the slab is not
+    used (its index is the cell's own).  Return how many were found.
+    """
+    nt, ny, nx = valid.shape
+    found = 0
+    for t in range(nt):
+        for j in range(ny):
+            for i in range(nx):
+                if valid[t, j, i] or not allowed[t, j, i]:
+                    continue
+                own = (t * ny + j) * nx + i
+                near = False
+                for k in range(offsets.shape[0]):
+                    jj, ii = j + offsets[k, 0], i + offsets[k, 1]
+                    inside = 0 <= jj < ny and 0 <= ii < nx
+                    ok = inside and valid[t, jj, ii]
+                    index[found, k] = (t * ny + jj) * nx + ii if inside else own
+                    use[found, k] = ok
+                    near = near or ok
+                if near:
+                    cand[found] = own
+                    found += 1
+    return found
 
 
 def _fill(arrays, missing, cells, allowed=None, unit=None):
@@ -122,24 +173,26 @@ def _fill(arrays, missing, cells, allowed=None, unit=None):
     renormalised after averaging; a cell whose mean is shorter than
     :data:`MIN_RESULTANT` is not filled in that pass.
     """
-    valid = ~np.array(missing, dtype=bool)
-    allowed = np.ones(valid.shape, dtype=bool) if allowed is None else allowed
+    valid = ~np.array(missing, dtype=bool, order='C')      # C order, a broadcast mask too
+    allowed = np.ones(valid.shape, dtype=bool) if allowed is None \
+        else np.ascontiguousarray(allowed, dtype=bool)
+    flat_valid = valid.reshape(-1)
     for _ in range(cells):
-        cand = _candidates(valid, allowed)
-        if not cand.any():
+        cand, neighbours = _candidates(valid, allowed)
+        if not cand.size:
             break
-        index, means = _neighbour_means(arrays, valid, cand)
+        index, means = _neighbour_means(arrays, cand, neighbours)
         if unit is not None:
             k, m = unit
             length = np.hypot(means[k], means[m])
             keep = length >= MIN_RESULTANT
             safe = np.where(keep, length, 1.0)
             means[k], means[m] = means[k] / safe, means[m] / safe
-            index = tuple(a[keep] for a in index)
+            index = index[keep]
             means = [mean[keep] for mean in means]
         for array, mean in zip(arrays, means):
-            array[index] = mean
-        valid[index] = True
+            np.put(array, index, mean)
+        flat_valid[index] = True
     return ~valid
 
 
