@@ -1112,3 +1112,18 @@ def test_the_nearest_cells_are_reused_only_for_the_same_nan_cells():
     assert out[1][1, 1] == same[1, 0] or out[1][1, 1] in (same[0, 1], same[1, 2], same[2, 1])
     assert out[2][3, 4] in (other[2, 4], other[4, 4], other[3, 3], other[3, 5])
     assert out[2][1, 1] == other[1, 1]
+
+
+def test_the_vectors_not_of_unit_length_are_those_hypot_says_even_at_the_tolerance():
+    """The squared-length shortcut misses no vector whose length is off 1 by over UNIT_TOL."""
+    rng = np.random.default_rng(21)
+    angle = rng.uniform(0.0, 2.0 * math.pi, 200000)
+    length = 1.0 + fields.UNIT_TOL * rng.uniform(-1.3, 1.3, angle.size)   # both sides of it
+    length[:7] = [0.0, np.nan, np.inf, 1e-300, 1e300, 1.0, 1.0 + fields.UNIT_TOL]
+    dx, dy = length * np.cos(angle), length * np.sin(angle)
+    dx[1], dy[2] = np.nan, np.inf
+    norm = np.hypot(dx, dy)
+    expected = np.flatnonzero((np.abs(norm - 1.0) > fields.UNIT_TOL) & (norm != 0.0))
+    got = fields._not_unit(dx.reshape(400, 500), dy.reshape(400, 500))
+    np.testing.assert_array_equal(got, expected)
+    assert 30000 < expected.size < 80000 and {2, 3, 4} <= set(expected.tolist())

@@ -152,8 +152,7 @@ def _unit_directions(dir_x, dir_y, hs):
     :meth:`WaveField.sample` returns where directions cancel (a storm's eye);
     the message door refuses one where hs > 0.
     """
-    length = np.hypot(dir_x, dir_y)
-    fix = np.flatnonzero((np.abs(length - 1.0) > UNIT_TOL) & (length != 0.0))
+    fix = _not_unit(dir_x, dir_y)
     if fix.size == 0:
         return dir_x, dir_y
     ux, uy = np.array(dir_x), np.array(dir_y)
@@ -165,6 +164,26 @@ def _unit_directions(dir_x, dir_y, hs):
     ux.setflags(write=False)
     uy.setflags(write=False)
     return ux, uy
+
+
+def _not_unit(dir_x, dir_y):
+    """
+    Return the flat indices of the vectors whose length is not 1 to ``UNIT_TOL``, nor 0.
+
+    The length by ``np.hypot`` (as the vectors are then divided), asked only
+    of the vectors whose squared length (cheaper) is not 1 to 1.9 ``UNIT_TOL``:
+    a length within ``UNIT_TOL`` of 1 has a square within 2 ``UNIT_TOL``
+    (+ 1e-12) of 1, which rounding moves by 1e-15, so none is missed.
+    """
+    with np.errstate(over='ignore', under='ignore'):      # an infinite square is kept
+        square = np.multiply(dir_x, dir_x)
+        square += np.multiply(dir_y, dir_y)
+    square -= 1.0
+    np.abs(square, out=square)
+    maybe = np.flatnonzero(~(square <= 1.9 * UNIT_TOL))    # NaN too: hypot decides
+    del square
+    length = np.hypot(np.ravel(dir_x)[maybe], np.ravel(dir_y)[maybe])
+    return maybe[(np.abs(length - 1.0) > UNIT_TOL) & (length != 0.0)]
 
 
 def _coordinates(**named):
