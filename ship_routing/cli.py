@@ -347,6 +347,14 @@ PLAN_FUEL_COLUMNS = PLAN_COLUMNS + [
 
 def cmd_plan(args, out):
     """Plan the route of a scenario file, report it, and draw and export it on request."""
+    from ship_routing.files import forecast_cache
+    # The forecasts read are written to their cache while the plan is solved (issue 17).
+    with forecast_cache.written_behind():
+        return _plan(args, out)
+
+
+def _plan(args, out):
+    """:func:`cmd_plan` itself."""
     import dataclasses
     from ship_routing.files import explain
     from ship_routing.files import export

@@ -285,3 +285,36 @@ def test_the_period_s_splines_are_fitted_lazily_when_the_ship_ignores_it_same_bi
         for a, b in zip(got, want):
             assert np.array_equal(a, b, equal_nan=True)
     assert lazy.field._coef_fitted.shape[0] == 4
+
+
+def test_entries_written_behind_are_in_place_at_the_blocks_end_and_the_same(files, monkeypatch):
+    """The caller goes on while a thread writes; the block ends with the entries as store's."""
+    import threading
+    folder, reads = files
+    gate, started = threading.Event(), []
+    write = forecast_cache._write
+
+    def held(final, *job):
+        started.append(final)
+        assert gate.wait(60.0)
+        return write(final, *job)
+
+    monkeypatch.setattr(forecast_cache, '_write', held)
+    entries = folder / 'cache' / forecast_cache.SUBDIR
+    with forecast_cache.written_behind():
+        first = scenario.scenario_from_dict(_scenario_dict(folder))
+        assert len(started) == 2 and reads == ['read_waves', 'read_currents']
+        assert not entries.exists() or not any(
+            p.name.endswith('.fc') and not p.name.startswith('.') for p in entries.iterdir())
+        gate.set()
+        again = scenario.scenario_from_dict(_scenario_dict(folder))     # waits, then a hit
+        assert reads == ['read_waves', 'read_currents']
+    _same_forecasts(first, again)
+    behind = {p.name: p.read_bytes() for p in entries.iterdir()}
+    assert len(behind) == 2
+    monkeypatch.setattr(forecast_cache, '_write', write)
+    for name in behind:
+        os.unlink(entries / name)
+    scenario.scenario_from_dict(_scenario_dict(folder))                 # written at once
+    assert {p.name: p.read_bytes() for p in entries.iterdir()} == behind
+    assert forecast_cache._behind is None

@@ -28,7 +28,9 @@ packages and the libraries that read and resample (:data:`LIBRARIES`:
 each one's installed ``__init__`` path, size and modification time, which a
 new version rewrites); and :data:`VERSION`.  Anything else changed makes
 another key, never a stale entry.  An entry is written under a temporary
-name and renamed into place (:func:`os.replace`, atomic); the least
+name and renamed into place (:func:`os.replace`, atomic), at once or, within
+:func:`written_behind` (``ship-routing plan``), by a thread while the plan is
+solved, the block waiting for it at its end; the least
 recently used beyond :data:`MAX_BYTES` in all are removed.  A file that
 cannot be read back (truncated, another layout) is ignored and the
 forecast read again; when the cache cannot be written, the forecast is read
@@ -45,6 +47,7 @@ import os
 import pickle
 import struct
 import tempfile
+import threading
 
 #: Sub-directory of the cache holding the entries.
 SUBDIR = 'forecasts'
@@ -63,6 +66,8 @@ _HEAD = struct.Struct('<8sQ')
 _ALIGN = 64
 _SUFFIX = '.fc'
 _code_key = []
+#: The entries being written in the background ((path, thread)), or None (written at once).
+_behind = None
 
 
 def file_digest(path):
@@ -126,6 +131,8 @@ def cached(role, path, chart, params, compute, prepare=None):
     objects); ``prepare(value)``, when given, runs on a fresh value before it
     is stored (e.g. fitting the splines a planner will sample, so that they
     are stored too).  Errors of ``compute`` propagate and nothing is stored.
+    Inside :func:`written_behind` the entry is written by a thread while the
+    caller goes on.
     """
     try:
         if os.environ.get(ENABLE_ENV, '1').strip() == '0':
@@ -134,6 +141,7 @@ def cached(role, path, chart, params, compute, prepare=None):
     except OSError:
         final = None                             # no cache: computed, not stored
     else:
+        _wait(final)                             # this process' own entry, being written
         value = load(final)
         if value is not None:
             with contextlib.suppress(OSError):
@@ -143,12 +151,53 @@ def cached(role, path, chart, params, compute, prepare=None):
     if prepare is not None:
         prepare(value)
     if final is not None:
-        store(final, value)
+        if _behind is None:
+            store(final, value)
+        else:
+            job = _serialised(value)
+            thread = threading.Thread(target=_write, args=(final,) + job, daemon=False,
+                                      name='ship_routing forecast cache')
+            thread.start()
+            _behind.append((final, thread))
     return value
+
+
+@contextlib.contextmanager
+def written_behind():
+    """
+    Within the block, :func:`cached` writes new entries in the background; then wait for them.
+
+    A new entry's value is pickled at once (its arrays by reference: they
+    are not written to after), then written under its temporary name and
+    renamed into place by a thread, while the caller goes on (the command
+    line's ``plan`` solves meanwhile); the block ends once every entry it
+    started is in place (or found unwritable), so nothing returns before the
+    cache is consistent.  A lookup of an entry being written waits for it.
+    """
+    global _behind
+    outer, _behind = _behind, []
+    try:
+        yield
+    finally:
+        started, _behind = _behind, outer
+        for _, thread in started:
+            thread.join()
+
+
+def _wait(final):
+    """Wait for the background writes of entry ``final`` (none outside written_behind)."""
+    for path, thread in list(_behind or ()):
+        if path == final:
+            thread.join()
 
 
 def store(final, value):
     """Write ``value`` to the cache file ``final`` (atomically); False if it cannot be."""
+    return _write(final, *_serialised(value))
+
+
+def _serialised(value):
+    """Return (head, buffers, table, start, length): an entry's layout, arrays by reference."""
     buffers = []
     payload = pickle.dumps(value, protocol=5, buffer_callback=buffers.append)
     views = [b.raw() for b in buffers]
@@ -159,6 +208,11 @@ def store(final, value):
         offset += view.nbytes
     head = pickle.dumps((payload, table), protocol=5)
     start = -(-(_HEAD.size + len(head)) // _ALIGN) * _ALIGN
+    return head, views, table, start, start + offset
+
+
+def _write(final, head, views, table, start, length):
+    """Write a :func:`_serialised` entry to ``final`` (atomically); False if it cannot be."""
     tmp = None
     try:
         directory = os.path.dirname(final)
@@ -170,7 +224,7 @@ def store(final, value):
             for (off, _, _), view in zip(table, views):
                 stream.seek(start + off)
                 stream.write(view)
-            stream.truncate(start + offset)
+            stream.truncate(length)
         os.replace(tmp, final)
         tmp = None
         prune(directory)
