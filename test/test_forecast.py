@@ -352,3 +352,57 @@ def test_several_reference_times_are_refused(tmp_path):
     with pytest.raises(fc.ForecastError, match="two_runs.grib2: variable 'swh' holds 2 "
                                                'reference times'):
         fc.read_waves(path, _chart(), box_lonlat=BOX)
+
+
+def _bilinear_by_numpy(values, stencil, inside):
+    """Return the bilinear resampling by numpy: each corner's value × weight, in order, from 0."""
+    flat = values.reshape(values.shape[0], -1)
+    out = 0.0
+    for (jy, jx), w, zero in fc._corners(stencil):
+        term = np.take(flat, (jy * values.shape[-1] + jx).ravel(), axis=1)
+        term = term.reshape((-1,) + w.shape) * w
+        np.copyto(term, 0.0, where=zero)                   # even at a missing corner
+        out = out + term
+    np.copyto(out, np.nan, where=~inside)
+    return out
+
+
+def test_the_compiled_bilinear_resampling_is_numpys_bit_for_bit():
+    """Random weights, corners on a node (zero weights next to missing values), cells outside."""
+    rng = np.random.default_rng(9)
+    values = rng.normal(size=(3, 8, 11)) * 10.0 ** rng.uniform(-5, 5, size=(3, 8, 11))
+    values[:, 2, 3] = np.nan
+    values[1, 5, :] = -0.0
+    shape = (13, 17)
+    iy, ix = rng.integers(0, 7, shape), rng.integers(0, 10, shape)
+    fy, fx = rng.uniform(size=shape), rng.uniform(size=shape)
+    fy[::3] = 0.0
+    fx[:, ::4] = 1.0
+    iy[0, :], ix[0, :] = 2, 3                              # the missing node, weight 1 or 0
+    inside = rng.uniform(size=shape) > 0.1
+    got = fc._bilinear(values, (iy, ix, fy, fx), inside)
+    want = _bilinear_by_numpy(values, (iy, ix, fy, fx), inside)
+    assert got.shape == (3,) + shape and got.tobytes() == want.tobytes()
+    clear = inside & ~(np.isin(iy, (1, 2)) & np.isin(ix, (2, 3)))     # no corner the NaN
+    assert np.isnan(got[:, ~inside]).all() and np.isfinite(got[:, clear]).all()
+    corner = (fy == 0.0) & (fx == 1.0) & inside                       # exactly node (iy, ix + 1)
+    np.testing.assert_array_equal(got[:, corner], values[:, iy[corner], ix[corner] + 1])
+
+
+def test_slabs_without_data_in_the_same_cells_take_the_same_nearest_cells():
+    """The nearest-cell fill of each slab is its own transform's, however the masks repeat."""
+    from scipy import ndimage
+    rng = np.random.default_rng(2)
+    values = rng.normal(size=(5, 6, 7))
+    values[:2, 1:3, 2:4] = np.nan                           # two slabs alike
+    values[2, 4, 5] = np.nan                                # another
+    values[3] = np.nan                                      # none at all
+    values[4, 1:3, 2:4] = np.nan                            # the first mask again
+    got = fc._fill_nearest(values, -1.0)
+    for slab, out in zip(values, got):
+        nan = np.isnan(slab)
+        if nan.all():
+            assert (out == -1.0).all()
+            continue
+        index = ndimage.distance_transform_edt(nan, return_distances=False, return_indices=True)
+        np.testing.assert_array_equal(out, slab[tuple(index)])

@@ -54,8 +54,10 @@ import datetime
 import math
 import os
 
+import numba
 import numpy as np
 
+from ship_routing import numba_cache  # noqa: F401 - kernels load cached, without the compiler
 from ship_routing.files import direct_read, forecast_format, forecast_points, grib_index
 from ship_routing.geo.sailings import great_circle_points
 from ship_routing.sea.fields import CurrentField, LandMask, WaveField
@@ -534,8 +536,8 @@ def _fill_nearest(values, empty):
     Cells without data then carry a placeholder that does not bend a spline
     through their neighbours; a slab with no valid cell takes ``empty``.
     """
-    from scipy import ndimage
     out = np.array(values, dtype=float)
+    last, nearest = None, None
     for slab in out:
         nan = np.isnan(slab)
         if not nan.any():
@@ -543,8 +545,9 @@ def _fill_nearest(values, empty):
         if nan.all():
             slab[:] = empty
             continue
-        index = ndimage.distance_transform_edt(nan, return_distances=False, return_indices=True)
-        slab[:] = slab[tuple(index)]
+        if last is None or not np.array_equal(nan, last):
+            last, nearest = nan, _nearest_cells(nan)    # the slabs that share a mask share it
+        slab[:] = np.take(slab, nearest)
     return out
 
 
@@ -578,21 +581,64 @@ def _bilinear(values, stencil, inside, corners=None):
     """
     Bilinear values (nt, ny, nx) on the chart cells; NaN outside or at a missing corner.
 
-    ``corners`` = :func:`_corners` of the stencil, when several values share it.
+    ``corners`` = :func:`_packed_corners` of the stencil, when several values
+    share it.  Each cell's value is its 4 corners' value × weight added in
+    :func:`_corners`' order (the same weights) to 0.0, a corner of zero weight
+    adding 0.0 (even when it is missing), in one compiled pass
+    (:func:`_bilinear_kernel`).
     """
     values = np.asarray(values)
-    corners = _corners(stencil) if corners is None else corners
-    flat = values.reshape(values.shape[0], -1)
-    out = 0.0
-    for index, w, zero in corners:
-        if isinstance(index, tuple):
-            index = (index[0] * values.shape[-1] + index[1]).ravel()
-        # A corner of zero weight contributes nothing, even when it is missing.
-        term = np.take(flat, index, axis=1).reshape((-1,) + w.shape) * w
-        np.copyto(term, 0.0, where=zero)
-        out = out + term
-    np.copyto(out, np.nan, where=~inside)
-    return out
+    if corners is None:
+        corners = _packed_corners(stencil, inside)
+    flat = np.ascontiguousarray(values, dtype=np.float64).reshape(values.shape[0], -1)
+    if not flat.flags.writeable:
+        flat = flat.copy()                      # one array type for the compiled pass
+    out = np.empty((values.shape[0], corners[0].size))
+    _bilinear_kernel(flat, values.shape[-1], *corners, out)
+    return out.reshape(values.shape[:1] + np.shape(inside))
+
+
+def _packed_corners(stencil, inside):
+    """Return a stencil and ``inside`` as flat contiguous arrays for :func:`_bilinear_kernel`."""
+    iy, ix, fy, fx = stencil
+    return (np.ascontiguousarray(iy, dtype=np.int64).reshape(-1),
+            np.ascontiguousarray(ix, dtype=np.int64).reshape(-1),
+            np.ascontiguousarray(fy, dtype=np.float64).reshape(-1),
+            np.ascontiguousarray(fx, dtype=np.float64).reshape(-1),
+            np.ascontiguousarray(inside, dtype=np.bool_).reshape(-1))
+
+
+@numba.njit(cache=True)
+def _bilinear_kernel(flat, ncols, iy, ix, fy, fx, inside, out):
+    """
+    Write ``out`` (nt, M): each cell the sum over its corners of value × weight, in order.
+
+    The corners (iy, ix), (iy, ix + 1), (iy + 1, ix), (iy + 1, ix + 1) of
+    ``flat`` (nt, rows × ``ncols``) with :func:`_corners`' weights, from 0.0;
+    a corner of zero weight adds 0.0; NaN where not ``inside``.
+    """
+    for t in range(flat.shape[0]):
+        for m in range(iy.size):
+            if not inside[m]:
+                out[t, m] = np.nan
+                continue
+            gy, gx = 1.0 - fy[m], 1.0 - fx[m]
+            at = iy[m] * ncols + ix[m]
+            total = 0.0
+            for c in range(4):
+                if c == 0:
+                    w, k = gy * gx, at
+                elif c == 1:
+                    w, k = gy * fx[m], at + 1
+                elif c == 2:
+                    w, k = fy[m] * gx, at + ncols
+                else:
+                    w, k = fy[m] * fx[m], at + ncols + 1
+                term = flat[t, k] * w
+                if w == 0.0:
+                    term = 0.0
+                total = total + term
+            out[t, m] = total
 
 
 def _corners(stencil):
@@ -628,10 +674,8 @@ class _Regular:
         """Return (x, y, lat, lon of the nodes, resample) for the chart."""
         x, y = _chart_grid(chart, self.lats, self.lons)
         glat, glon, inside, stencil = _stencil(chart, x, y, self.lats, self.lons)
-        ncols = self.lons.size
-        # Flat source indices, computed once for every slab resampled.
-        corners = [((jy * ncols + jx).ravel(), w, zero)
-                   for (jy, jx), w, zero in _corners(stencil)]
+        # Flat source indices and weights, computed once for every slab resampled.
+        corners = _packed_corners(stencil, inside)
         return x, y, glat, glon, lambda values: _bilinear(values, stencil, inside, corners)
 
 
