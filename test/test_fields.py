@@ -733,6 +733,23 @@ def test_linear_direction_of_any_length_is_renormalised():
     assert float(short.sample(0.5, 0.5).dir_y) == pytest.approx(1.0, abs=1e-9)
 
 
+def test_stored_directions_are_unit_vectors_in_every_slab():
+    """Each slab's vectors stored as v/|v| (unit ones as given, (0, 0) kept), 1e300 too."""
+    dx = np.array([[[3.0, 1.0]], [[0.6, 0.0]], [[1e300, 0.0]]]).repeat(2, axis=1)
+    dy = np.array([[[4.0, 0.0]], [[0.8, 0.0]], [[1e300, -2.0]]]).repeat(2, axis=1)
+    waves = fields.WaveField([0, 1], [0, 1], np.ones(dx.shape), dx, dy, t=[0.0, 1.0, 2.0],
+                             interpolation='linear')
+    half = np.sqrt(0.5)
+    want_x = np.array([[[0.6, 1.0]], [[0.6, 0.0]], [[half, 0.0]]]).repeat(2, axis=1)
+    want_y = np.array([[[0.8, 0.0]], [[0.8, 0.0]], [[half, -1.0]]]).repeat(2, axis=1)
+    np.testing.assert_allclose(waves.dir_x, want_x, rtol=0, atol=1e-15)
+    np.testing.assert_allclose(waves.dir_y, want_y, rtol=0, atol=1e-15)
+    # Nothing to renormalise: the given arrays themselves, no copy.
+    ux, uy = np.array([[[1.0, 0.0]]] * 3), np.array([[[0.0, -1.0]]] * 3)
+    assert fields._unit_directions(ux, uy, None) == (ux, uy)
+    assert fields._unit_directions(ux, uy, None)[0] is ux
+
+
 def test_linear_current_field_in_time():
     """A linear current field: both components, t = 0 by default, held times only when asked."""
     gx, gy = np.meshgrid(X, Y)

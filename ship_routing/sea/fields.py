@@ -152,19 +152,27 @@ def _unit_directions(dir_x, dir_y, hs):
     :meth:`WaveField.sample` returns where directions cancel (a storm's eye);
     the message door refuses one where hs > 0.
     """
-    length = np.hypot(dir_x, dir_y)
-    fix = np.flatnonzero((np.abs(length - 1.0) > UNIT_TOL) & (length != 0.0))
-    if fix.size == 0:
+    # A slab at a time: the temporaries are a slab's, not the whole field's (3 x 20 MB for
+    # a 21-slab ocean forecast); each element's arithmetic is the same.
+    fixes = [np.flatnonzero((np.abs(length - 1.0) > UNIT_TOL) & (length != 0.0))
+             for length in (np.hypot(sx, sy) for sx, sy in zip(_slabs(dir_x), _slabs(dir_y)))]
+    if not any(fix.size for fix in fixes):
         return dir_x, dir_y
     ux, uy = np.array(dir_x), np.array(dir_y)
-    fx, fy = ux.flat[fix], uy.flat[fix]
-    big = np.maximum(np.abs(fx), np.abs(fy))
-    fx, fy = fx / big, fy / big
-    norm = np.hypot(fx, fy)
-    ux.flat[fix], uy.flat[fix] = fx / norm, fy / norm
+    for fix, tx, ty in zip(fixes, _slabs(ux), _slabs(uy)):
+        fx, fy = tx.flat[fix], ty.flat[fix]
+        big = np.maximum(np.abs(fx), np.abs(fy))
+        fx, fy = fx / big, fy / big
+        norm = np.hypot(fx, fy)
+        tx.flat[fix], ty.flat[fix] = fx / norm, fy / norm
     ux.setflags(write=False)
     uy.setflags(write=False)
     return ux, uy
+
+
+def _slabs(values):
+    """Return the slabs (views) of ``values`` (nt, ny, nx), or ``[values]`` with fewer axes."""
+    return list(values) if np.ndim(values) >= 3 else [values]
 
 
 def _coordinates(**named):
