@@ -48,8 +48,16 @@ def test_a_field_with_missing_coastal_cells_is_filled_and_fitted_at_receipt():
     opened = np.zeros((4, 6), dtype=bool)
     opened[:, 2:4] = True
     np.testing.assert_array_equal(prepared.opened.land, opened)
-    # Every value's splines are fitted before the first sample.
+    # The splines a plan samples (hs, the direction) are fitted before the first sample;
+    # the period's at the first sample that reads it, the same as fitted with the others.
+    assert field._coef_count == 3
+    at = (np.array([5e3, 1.5e4, 2.5e4]), np.array([5e3, 1.5e4, 2.5e4]), 1800.0)
+    lazy = field.sample(*at).tp
     assert field._coef_count == 4
+    fitted = sea_over_land.fill_waves(given, 2)
+    fitted.fit_splines()
+    np.testing.assert_array_equal(lazy, fitted.sample(*at).tp)
+    assert np.isfinite(lazy).all() and (lazy > 9.0).all()
 
 
 def test_the_received_values_come_back_bit_for_bit_and_refill_as_from_the_message():

@@ -4,9 +4,12 @@
 A received wave field made ready for planning when it arrives (issue 17).
 
 The node fills a ``wave_field`` sea over land
-(:func:`ship_routing.sea.sea_over_land.fill_waves`) and fits its cubic
-splines (:meth:`ship_routing.sea.fields.WaveField.fit_splines`) at
-receipt, not at its first plan, and keeps the filled field only: the
+(:func:`ship_routing.sea.sea_over_land.fill_waves`) and fits the cubic
+splines a plan samples (:meth:`ship_routing.sea.fields.WaveField.fit_splines`:
+``hs`` and the direction's two, :data:`FITTED`) at receipt, not at its
+first plan; the period's (``tp``: 20 MB and a quarter of the fit for an
+ocean forecast) are fitted at the first sample that reads them (a ship
+model or a safety rule that uses the period), the same bits.  It keeps the filled field only: the
 received values differ from it only in the cells the fill opened, and
 those few are kept (:class:`Prepared`), so that a change of
 ``sea_over_land_cells`` refills from exactly the values received
@@ -23,11 +26,14 @@ import numpy as np
 from ship_routing.sea import fields
 from ship_routing.sea import sea_over_land
 
+#: The values whose splines are fitted at receipt: ``hs``, ``dir_x``, ``dir_y`` (not ``tp``).
+FITTED = 3
+
 
 @dataclasses.dataclass(frozen=True)
 class Prepared:
     """
-    A wave field filled ``cells`` cells sea over land, its splines fitted.
+    A wave field filled ``cells`` cells sea over land, its splines (:data:`FITTED`) fitted.
 
     ``field`` the filled :class:`~ship_routing.sea.fields.WaveField` (the
     received one itself when nothing was filled); ``opened`` the cells the
@@ -47,8 +53,9 @@ def prepare(given, cells, consume=False):
     """
     Return the :class:`Prepared` field of the received wave field ``given``.
 
-    Filled ``cells`` cells (0: not filled) and every value's splines fitted
-    (a cubic field), so that its first plan samples it without fitting.
+    Filled ``cells`` cells (0: not filled) and the splines of ``hs`` and the
+    direction fitted (a cubic field, :data:`FITTED`), so that its first plan
+    samples it without fitting.
     ``consume``: fill ``given``'s own arrays in place (no second copy of the
     forecast) when they are its own; ``given`` must not be used after.
     Else ``given`` is left as it was; drop it to free its arrays.
@@ -57,7 +64,7 @@ def prepare(given, cells, consume=False):
     names = ('hs', 'dir_x', 'dir_y', 'tp')
     nan = np.isnan(given.hs)
     if cells == 0 or not nan.any():
-        given.fit_splines()
+        given.fit_splines(FITTED)
         return Prepared(given, cells)
     was = nan.any(axis=0)
     arrays = [getattr(given, name) for name in names]
@@ -89,7 +96,7 @@ def prepare(given, cells, consume=False):
     del arrays, given
     now = np.isnan(filled.hs).any(axis=0)
     opened = fields.LandMask(filled.x, filled.y, was & ~now) if (was & ~now).any() else None
-    filled.fit_splines()
+    filled.fit_splines(FITTED)
     return Prepared(filled, cells, opened, index, received)
 
 
