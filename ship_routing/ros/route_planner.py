@@ -744,6 +744,7 @@ class RoutePlanner(LifecycleNode):
             field, stamp = decode(msg)
             if release:
                 cv.release_data(msg)    # the field holds its own copy of the values
+                memory.trim()           # and the take's and the decode's freed pages go back
             extra = self._door(field, stamp, source)
             decode_ms = (time.monotonic() - receipt) * 1e3
             field, prepared = self._prepare(field, source)
