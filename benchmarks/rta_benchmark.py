@@ -66,6 +66,9 @@ root per point, not compiled).
 """
 
 import argparse
+import hashlib
+import importlib.metadata
+import json
 import math
 import os
 import time
@@ -134,7 +137,11 @@ class Frame:
 
 
 def dynamic_programme(pricing, frame, offsets, speeds, required_s):
-    """Return (eta per stage, speed per leg): the DP's least fuel + λ·time path meeting the RTA."""
+    """
+    Return (eta per stage, speed per leg, met): the DP's least fuel + λ·time path for the RTA.
+
+    ``met`` False where even its fastest levels arrive after the RTA (then that path).
+    """
     n = frame.xi.size - 1
     m = offsets.size
     steps = np.arange(-3, 4)
@@ -191,8 +198,8 @@ def dynamic_programme(pricing, frame, offsets, speeds, required_s):
     while t_hi > required_s and hi < 1e4:
         lo, hi = hi, 2.0 * hi
         t_hi, eta, v = solve(hi)
-    if t_hi > required_s:               # the levels cannot meet it: the fastest, for the polish
-        return eta, v
+    if t_hi > required_s:               # the levels cannot meet it: the fastest
+        return eta, v, False
     for _ in range(50):
         mid = 0.5 * (lo + hi)
         t_mid, e_mid, v_mid = solve(mid)
@@ -200,7 +207,7 @@ def dynamic_programme(pricing, frame, offsets, speeds, required_s):
             hi, eta, v = mid, e_mid, v_mid
         else:
             lo = mid
-    return eta, v
+    return eta, v, True
 
 
 def polish(pricing, frame, eta0, v0, required_s, fd_eta_m=50.0, fd_v_ms=1e-5):
@@ -393,7 +400,24 @@ def timed_voyage(pricing, xy, v, departure, start=None, tol_s=1e-4, iterations=6
 def timed_dynamic_programme(pricing, frame, offsets, speeds, departure, horizon_s,
                             bucket_s, sample_s, center=None):
     """
-    Return a function RTA → (eta per stage, speed per leg): least fuel over position, time, speed.
+    Return a function RTA → (eta per stage, speed per leg, met): :func:`timed_table`'s paths.
+
+    ``met`` False where no label arrives by the RTA: the earliest label's path.
+    """
+    table = timed_table(pricing, frame, offsets, speeds, departure, horizon_s, bucket_s,
+                        sample_s, center)
+    return lambda required_s: timed_best(table, required_s, departure)
+
+
+def timed_table(pricing, frame, offsets, speeds, departure, horizon_s, bucket_s, sample_s,
+                center=None):
+    """
+    Return (fuel, time, parents, eta, speeds): the DP's last stage and its back pointers.
+
+    Least fuel over position, time and speed levels: fuel and time (n_b,) of
+    the goal's labels, parents (stages, offsets, n_b, 3) (source label,
+    step, level), the stations' offsets (stages + 1, offsets) and the speed
+    levels, as :func:`timed_best` reads them (and ``--cache`` keeps them).
 
     ``center`` (per stage, 0 at both ends; default 0) moves every stage's
     offsets laterally: a band around an earlier path.
@@ -460,25 +484,34 @@ def timed_dynamic_programme(pricing, frame, offsets, speeds, departure, horizon_
             (src_j[lab[pick]] * n_b + src_b[lab[pick]], st[pick], lv[pick]))
         parents.append(parent)
 
-    def best(required_s):
-        last = np.where(when[middle] <= departure + required_s, fuel[middle], np.inf)
-        b = int(np.argmin(last))
-        if not np.isfinite(last[b]):
-            b = int(np.argmin(when[middle]))         # cannot be met: the earliest
-        path, levels = [middle], []
-        state = middle * n_b + b
-        for i in range(n - 1, -1, -1):
-            src, _, lv = parents[i].reshape(-1, 3)[state]
-            levels.append(lv)
-            state = src
-            path.append(src // n_b)
-        return center + offsets[np.array(path[::-1])], speeds[np.array(levels[::-1])]
-    return best
+    return (fuel[middle], when[middle], np.stack(parents).astype(np.int32),
+            center[:, None] + offsets[None, :], np.asarray(speeds, dtype=float))
+
+
+def timed_best(table, required_s, departure):
+    """Return (eta per stage, speed per leg, met): the least-fuel path of a table by the RTA."""
+    fuel, when, parents, stations, speeds = table
+    n, m, n_b = parents.shape[:3]
+    last = np.where(when <= departure + required_s, fuel, np.inf)
+    b = int(np.argmin(last))
+    met = bool(np.isfinite(last[b]))
+    if not met:
+        b = int(np.argmin(when))                    # cannot be met: the earliest
+    middle = m // 2
+    path, levels = [middle], []
+    state = middle * n_b + b
+    for i in range(n - 1, -1, -1):
+        src, _, lv = parents[i].reshape(-1, 3)[state]
+        levels.append(lv)
+        state = int(src)
+        path.append(state // n_b)
+    path = np.array(path[::-1])
+    return stations[np.arange(n + 1), path], speeds[np.array(levels[::-1])], met
 
 
 def refine(pricing, frame, eta, required_s, departure, start, goal, perf, args, horizon_s):
     """
-    Return (frame, eta, v): a second DP in a band around the first one's path, finer.
+    Return (frame, eta, v, met): a second DP in a band around the first one's path, finer.
 
     Stages every ``--u2-stage-nm``, offsets every ``--u2-offset-nm`` within
     ``--u2-width-nm`` of the first path (interpolated along the chord),
@@ -492,8 +525,8 @@ def refine(pricing, frame, eta, required_s, departure, start, goal, perf, args, 
     best = timed_dynamic_programme(pricing, fine, offsets, speeds, departure, horizon_s,
                                    args.u2_bucket_h * 3600.0, args.u2_sample_h * 3600.0,
                                    center=center)
-    eta2, v2 = best(required_s)
-    return fine, eta2, v2
+    eta2, v2, met = best(required_s)
+    return fine, eta2, v2, met
 
 
 def golden_minimum(fun, lo, hi, iterations=44):
@@ -823,6 +856,360 @@ def timed_reference(pricing, frame, eta, required_s, departure, rounds=4, tol=1e
     return eta, v, float(fuel.sum()), float(tau.sum())
 
 
+class StaticLegs:
+    """
+    A static :class:`Pricing` behind :class:`TimedPricing`'s interface (the start time unused).
+
+    So that the reference's fastest route, speed schedule and polish for an
+    RTA (:func:`fastest_reference`) serve Hamilton's static sea too.
+    """
+
+    land = None
+
+    def __init__(self, pricing):
+        self.pricing, self.perf, self.p_lo = pricing, pricing.perf, pricing.p_lo
+
+    def price(self, x0, y0, x1, y1, v, t0):
+        """Return (time, fuel, max power, min power, ok) of legs (arrays (...)), t0 unused."""
+        x0, y0, x1, y1, v, t0 = (np.asarray(a, dtype=float) for a in
+                                 np.broadcast_arrays(x0, y0, x1, y1, v, t0))
+        length, hs, rel = self.pricing.sea(x0, y0, x1, y1)
+        fine = np.isfinite(hs).all(-1) & np.isfinite(t0) & np.isfinite(v)
+        safe_v = np.where(fine, v, self.perf.min_speed_ms)
+        t, f, pmax, pmin = self.pricing.price(length, np.where(np.isfinite(hs), hs, 0.0), rel,
+                                              safe_v)
+        return np.where(fine, t, np.inf), np.where(fine, f, np.inf), pmax, pmin, fine
+
+    voyage = TimedPricing.voyage
+
+
+def greatest_speeds(pricing, x0, y0, x1, y1, t0, rtol=1e-11, iterations=80):
+    """
+    Return each leg's greatest water speed (...): no node above the MCR, within the ship's range.
+
+    The root of g(V) = max node power − MCR of a leg leaving at ``t0`` (the
+    power at every node rises with the speed) by regula falsi (Illinois) on
+    a bracket whose low end is always within the MCR (returned), until g
+    there is within ``rtol`` of the MCR or the bracket within 1e-12 m/s;
+    the ship's greatest speed where even it stays within the MCR; NaN where
+    no speed in the range is sailable within it (land, outside the fields,
+    the MCR at the least speed).
+    """
+    perf = pricing.perf
+    shape = np.broadcast(x0, y0, x1, y1, t0).shape
+
+    def excess(v):
+        _, _, pmax, _, fine = pricing.price(x0, y0, x1, y1, v, t0)
+        return np.where(np.asarray(fine, dtype=bool), pmax - perf.mcr_kw, np.nan)
+
+    a, b = np.full(shape, perf.min_speed_ms), np.full(shape, perf.max_speed_ms)
+    gb = excess(b)
+    top = gb <= 0.0
+    if top.all():
+        return b
+    ga = excess(a)
+    sailable = ga <= 0.0
+    work = sailable & ~top & np.isfinite(gb)
+    ga, gb = np.where(work, ga, -1.0), np.where(work, gb, 1.0)
+    side = np.zeros(shape, dtype=int)
+    for _ in range(iterations):
+        done = ~work | (-ga <= rtol * perf.mcr_kw) | (b - a <= 1e-12)
+        if done.all():
+            break
+        c = np.where(done, a, b - gb * (b - a) / (gb - ga))
+        c = np.clip(c, a, b)
+        gc = excess(c)
+        gc = np.where(np.isfinite(gc), gc, 1.0)       # not sailable there: above the root
+        low = (gc <= 0.0) & ~done
+        high = (gc > 0.0) & ~done
+        # Illinois: an end kept twice running has its value halved.
+        gb = np.where(low & (side == -1), 0.5 * gb, gb)
+        ga = np.where(high & (side == 1), 0.5 * ga, ga)
+        a, ga = np.where(low, c, a), np.where(low, gc, ga)
+        b, gb = np.where(high, c, b), np.where(high, gc, gb)
+        side = np.where(low, -1, np.where(high, 1, side))
+    return np.where(top, perf.max_speed_ms, np.where(sailable, a, np.nan))
+
+
+def fastest_legs(pricing, x0, y0, x1, y1, t0):
+    """Return (time, speed) of legs leaving at ``t0`` at their greatest speeds (∞ where none)."""
+    v = greatest_speeds(pricing, x0, y0, x1, y1, t0)
+    none = np.isnan(v)
+    t0 = np.where(none, np.inf, t0)
+    tau = pricing.price(x0, y0, x1, y1, np.where(none, pricing.perf.min_speed_ms, v), t0)[0]
+    return np.where(none, np.inf, tau), v
+
+
+def fastest_voyage(pricing, xy, departure, start=None, tol_s=1e-4, iterations=60):
+    """
+    Return (time per leg, speed per leg, start per leg): a polyline sailed at its greatest speeds.
+
+    Every leg leaves at the sum of the earlier legs' times at its greatest
+    speed there (:func:`greatest_speeds`): a fixed point on all the start
+    times at once, from ``start`` or the legs at the ship's greatest speed,
+    until none moves by ``tol_s``.
+    """
+    xy = np.asarray(xy, dtype=float)
+    x0, y0, x1, y1 = xy[:-1, 0], xy[:-1, 1], xy[1:, 0], xy[1:, 1]
+    if start is None:
+        start = departure + np.concatenate(
+            ([0.0], np.cumsum(np.hypot(x1 - x0, y1 - y0) / pricing.perf.max_speed_ms)[:-1]))
+    for _ in range(iterations):
+        tau, v = fastest_legs(pricing, x0, y0, x1, y1, start)
+        new = departure + np.concatenate(([0.0], np.cumsum(tau)[:-1]))
+        with np.errstate(invalid='ignore'):
+            moved = np.abs(new - start)
+        start = new
+        if not np.all(np.isfinite(new)) or np.max(moved) < tol_s:
+            break
+    tau, v = fastest_legs(pricing, x0, y0, x1, y1, start)
+    return tau, v, start
+
+
+def fastest_programme(pricing, frame, offsets, departure, center=None):
+    """
+    Return (eta per stage, speed per leg, time): the earliest arrival over position.
+
+    The same stations as :func:`timed_dynamic_programme` (``center`` moves
+    them laterally; steps of up to 3 offsets a stage); every edge sailed at
+    its greatest speed (:func:`greatest_speeds`) leaving at its start's
+    earliest time, which is exact where a later start never arrives earlier
+    (first in, first out): each state keeps only its earliest arrival.
+    """
+    n = frame.xi.size - 1
+    m = offsets.size
+    steps = np.arange(-3, 4)
+    center = np.zeros(n + 1) if center is None else np.asarray(center, dtype=float)
+    j = np.arange(m)[:, None]
+    kk = j + steps[None, :]
+    valid = (kk >= 0) & (kk < m)
+    kk = np.clip(kk, 0, m - 1)
+    when = np.full(m, np.inf)
+    when[m // 2] = departure
+    parents, speeds = [], []
+    for i in range(n):
+        x0, y0 = frame.xy(frame.xi[i], center[i] + offsets[j] + 0.0 * kk)
+        x1, y1 = frame.xy(frame.xi[i + 1], center[i + 1] + offsets[kk])
+        t0 = np.where(valid, when[:, None], np.inf)
+        tau, v = fastest_legs(pricing, x0, y0, x1, y1, t0)
+        arrive = np.where(valid & np.isfinite(tau), t0 + tau, np.inf).ravel()
+        target = kk.ravel()
+        order = np.lexsort((arrive, target))
+        first = np.r_[True, target[order][1:] != target[order][:-1]]
+        pick = order[first]
+        when = np.full(m, np.inf)
+        when[target[pick]] = arrive[pick]
+        parent = np.full(m, -1)
+        parent[target[pick]] = pick // steps.size
+        speed = np.full(m, np.nan)
+        speed[target[pick]] = v.ravel()[pick]
+        parents.append(parent)
+        speeds.append(speed)
+    path, levels = [m // 2], []
+    for i in range(n - 1, -1, -1):
+        levels.append(speeds[i][path[-1]])
+        path.append(parents[i][path[-1]])
+    return (center + offsets[np.array(path[::-1])], np.array(levels[::-1]),
+            float(when[m // 2] - departure))
+
+
+def fastest_gradients(pricing, frame, eta, departure, fd_eta_m=50.0, fd_t_s=60.0, start=None):
+    """
+    Return (T, dT/dz, speeds, start): the time at the greatest speeds and its gradient.
+
+    z the interior offsets.  As :func:`voyage_gradients`: every leg priced at
+    its own start, then with its start offset, end offset and start time
+    moved each way (central differences; one-sided where a side is not
+    sailable), each at its own greatest speed there, chained through the
+    start times.
+    """
+    n = eta.size - 1
+    x, y = frame.xy(frame.xi, eta)
+    tau, v, start = fastest_voyage(pricing, np.column_stack((x, y)), departure, start)
+    e0 = np.tile(eta[:-1], (7, 1))
+    e1 = np.tile(eta[1:], (7, 1))
+    e0[1] += fd_eta_m
+    e0[2] -= fd_eta_m
+    e1[3] += fd_eta_m
+    e1[4] -= fd_eta_m
+    t0 = np.tile(start, (7, 1))
+    t0[5] += fd_t_s
+    t0[6] -= fd_t_s
+    x0, y0 = frame.xy(frame.xi[:-1], e0)
+    x1, y1 = frame.xy(frame.xi[1:], e1)
+    q = fastest_legs(pricing, x0, y0, x1, y1, t0)[0]
+    fine = np.isfinite(q)
+    h = np.array([fd_eta_m, fd_eta_m, fd_t_s])[:, None]
+    f_up, f_down = fine[1::2] & fine[0], fine[2::2] & fine[0]
+    with np.errstate(invalid='ignore'):
+        d = np.where(f_up & f_down, (q[1::2] - q[2::2]) / (2.0 * h),
+                     np.where(f_up, (q[1::2] - q[:1]) / h,
+                              np.where(f_down, (q[:1] - q[2::2]) / h, 0.0)))
+    d = np.nan_to_num(d, nan=0.0, posinf=0.0, neginf=0.0)
+    grad = np.zeros(n - 1)
+    dt = np.zeros(n - 1)                        # d(start of leg k)/dz
+    for k in range(n):
+        row = d[2, k] * dt
+        if k > 0:
+            row[k - 1] += d[0, k]
+        if k < n - 1:
+            row[k] += d[1, k]
+        grad += row
+        dt = dt + row
+    return float(tau.sum()), grad, v, start
+
+
+def fastest_polish(pricing, frame, eta0, departure, maxiter=200, reach_m=16.0 * NM,
+                   restarts=8, rtol=1e-10):
+    """
+    Return (eta, v, time): L-BFGS-B on the interior offsets, least time at the greatest speeds.
+
+    The reference's own minimum-time problem (no price, no penalty: every
+    leg at its greatest speed, :func:`greatest_speeds`); offsets bounded to
+    sailable moves (:func:`sailable_moves`), the best point evaluated kept
+    and L-BFGS-B restarted there until it gains < ``rtol`` (relative).
+    """
+    scale_eta = 100.0 * NM
+    near = {'start': None}
+    best = {'value': np.inf, 'z': None, 'v': None}
+    norm = fastest_gradients(pricing, frame, eta0, departure)[0]
+
+    def unpack(z):
+        return np.concatenate(([0.0], z * scale_eta, [0.0]))
+
+    def objective(z):
+        t, grad, v, start = fastest_gradients(pricing, frame, unpack(z), departure,
+                                              start=near['start'])
+        if not math.isfinite(t):
+            return 1e3, np.zeros(z.size)
+        near['start'] = start
+        if t / norm < best['value']:
+            best.update(value=t / norm, z=z.copy(), v=v)
+        return t / norm, grad * scale_eta / norm
+
+    objective(eta0[1:-1] / scale_eta)
+    if best['z'] is None:
+        return eta0, None, math.inf
+    for _ in range(restarts):
+        before = best['value']
+        eta = unpack(best['z'])
+        low, high = sailable_moves(pricing, frame, eta, best['v'], departure, reach_m)
+        bounds = [((eta[i + 1] - low[i]) / scale_eta, (eta[i + 1] + high[i]) / scale_eta)
+                  for i in range(eta.size - 2)]
+        minimize(objective, best['z'], jac=True, method='L-BFGS-B', bounds=bounds,
+                 options={'maxiter': maxiter, 'ftol': 1e-15, 'gtol': 1e-12})
+        if before - best['value'] < rtol:
+            break
+    eta = unpack(best['z'])
+    x, y = frame.xy(frame.xi, eta)
+    tau, v, _ = fastest_voyage(pricing, np.column_stack((x, y)), departure)
+    return eta, v, float(tau.sum())
+
+
+def fastest_reference(pricing, frame, eta, required_s, departure, slack_rtol=1e-9):
+    """
+    Return (eta, v, fuel, time): the least fuel for the RTA from the reference's fastest route.
+
+    :func:`timed_reference` started from ``eta`` (the reference's own
+    fastest route, :func:`fastest_polish`); the greatest speeds themselves
+    (full power on every leg where the MCR binds) where the RTA leaves them
+    less than ``slack_rtol`` of it to slow down in, or where the speed
+    schedule cannot come within the RTA although they do (λ beyond its
+    bracket).
+    """
+    x, y = frame.xy(frame.xi, eta)
+    tau, v, _ = fastest_voyage(pricing, np.column_stack((x, y)), departure)
+    t, f = pricing.voyage(x[None, :], y[None, :], v[None, :], departure)[:2]
+    fastest = (eta, v, float(f.sum()), float(t.sum()))
+    if required_s - fastest[3] < slack_rtol * required_s:
+        return fastest                  # no slack to slow down in: full power
+    eta_r, v_r, fuel_r, time_r = timed_reference(pricing, frame, eta, required_s, departure)
+    if time_r <= required_s or fastest[3] > required_s:
+        return eta_r, v_r, fuel_r, time_r
+    return fastest
+
+
+class Cache:
+    """
+    The reference's results on disk (``--cache DIR``), keyed on every input that makes them.
+
+    A result's key is the SHA-256 of its name, its own inputs (numbers
+    exactly, arrays by their bytes, shape and type) and ``inputs`` (the
+    files it prices — scenario, forecast files, ship —, this script's
+    source and ship_routing's outside ``solve/`` and ``ros/``, the numpy,
+    scipy and global-land-mask versions): any change recomputes it.
+    ``directory`` None keeps nothing.
+    """
+
+    def __init__(self, directory, inputs):
+        self.directory = directory
+        self.inputs = inputs
+        if directory is not None:
+            os.makedirs(directory, exist_ok=True)
+
+    def get(self, name, key, compute):
+        """Return the tuple ``compute()`` for ``key``, from the disk when it is there."""
+        if self.directory is None:
+            return compute()
+        text = json.dumps({'name': name, 'key': _plain(key), 'inputs': self.inputs},
+                          sort_keys=True)
+        path = os.path.join(self.directory, '%s-%s.npz'
+                            % (name, hashlib.sha256(text.encode()).hexdigest()[:24]))
+        if os.path.exists(path):
+            with np.load(path) as data:
+                return tuple(data['arr_%d' % i] for i in range(len(data.files)))
+        out = tuple(np.asarray(a) for a in compute())
+        temporary = path + '.%d.tmp.npz' % os.getpid()
+        np.savez(temporary, *out)
+        os.replace(temporary, path)
+        return out
+
+
+def _plain(value):
+    """Return ``value`` as JSON-able text, numbers exact (float.hex), arrays by a digest."""
+    if isinstance(value, dict):
+        return {str(k): _plain(v) for k, v in sorted(value.items())}
+    if isinstance(value, (list, tuple)):
+        return [_plain(v) for v in value]
+    if isinstance(value, np.ndarray):
+        a = np.ascontiguousarray(value)
+        return 'array %s %s %s' % (a.dtype.str, a.shape, hashlib.sha256(a.tobytes()).hexdigest())
+    if isinstance(value, (bool, np.bool_)) or value is None:
+        return value
+    if isinstance(value, (int, np.integer)):
+        return int(value)
+    if isinstance(value, (float, np.floating)):
+        return float(value).hex()
+    return str(value)
+
+
+def _digest(path):
+    with open(path, 'rb') as f:
+        return hashlib.sha256(f.read()).hexdigest()
+
+
+def cache_inputs(files):
+    """Return the digests of ``files``, this script and ship_routing outside solve/ and ros/."""
+    import ship_routing
+    package = os.path.dirname(os.path.abspath(ship_routing.__file__))
+    code = hashlib.sha256()
+    for root, dirs, names in sorted(os.walk(package)):
+        dirs[:] = sorted(d for d in dirs if root != package or d not in ('solve', 'ros'))
+        for name in sorted(names):
+            if name.endswith('.py'):
+                path = os.path.join(root, name)
+                code.update(os.path.relpath(path, package).encode() + _digest(path).encode())
+    versions = {}
+    for dist in ('numpy', 'scipy', 'global-land-mask'):
+        try:
+            versions[dist] = importlib.metadata.version(dist)
+        except importlib.metadata.PackageNotFoundError:
+            versions[dist] = None
+    return {'files': {os.path.basename(f): _digest(f) for f in files},
+            'script': _digest(os.path.abspath(__file__)), 'ship_routing': code.hexdigest(),
+            'versions': versions}
+
+
 def planner_priced(pricing, route):
     """Return (fuel, time) of the planner's route and speeds by the reference's pricing."""
     xy = np.asarray(route.xy)
@@ -839,13 +1226,16 @@ def timed_planner_priced(pricing, route, departure):
     return float(f.sum()), float(t.sum())
 
 
-def ushant(args, perf):
+def ushant(args, perf, cache_dir=None):
     """Print the Ushant–New York rows (module docstring)."""
     from ship_routing.files.scenario import load_scenario
     path = os.path.join(HERE, '..', 'examples', 'ushant_new_york.yaml')
     sc = load_scenario(path)
     settings = pipeline.Settings(spacing_m=sc.spacing_m, case=sc.case)
     dep = sc.departure_time_s
+    forecast = os.path.join(HERE, '..', 'examples', 'forecast')
+    cache = Cache(cache_dir, cache_inputs(
+        [path, SHIP] + sorted(os.path.join(forecast, f) for f in os.listdir(forecast))))
 
     def plan(voyage):
         began = time.perf_counter()
@@ -854,48 +1244,175 @@ def ushant(args, perf):
                               chart_scale=sc.chart_scale, voyage=voyage).route
         return route, time.perf_counter() - began
 
+    began_all = time.perf_counter()
+    plan(Voyage(perf, 'time', wave_period_s=TP_S))            # warm-up (compilation, tables)
     fast, time_s = plan(Voyage(perf, 'time', wave_period_s=TP_S))
     t0 = fast.travel_time_s
+    plan(Voyage(perf, 'fuel', required_s=max(args.u_factors) * t0, wave_period_s=TP_S))
     pricing = TimedPricing(perf, sc.waves, sc.currents, sc.chart_scale, sc.land, args.nodes)
     start, goal = np.asarray(sc.start_xy), np.asarray(sc.goal_xy)
-    frame = Frame(start, goal, int(round(frame_len(start, goal) / (args.u_stage_nm * NM))))
-    coarse = frame
+    coarse = Frame(start, goal, int(round(frame_len(start, goal) / (args.u_stage_nm * NM))))
     offsets = np.arange(-args.u_width_nm, args.u_width_nm + 1e-9, args.u_offset_nm) * NM
     speeds = np.linspace(perf.min_speed_ms, perf.max_speed_ms, args.levels)
+    # Whole hours: the one DP serves every RTA up to it, whatever T0's last digits.
+    horizon = 3600.0 * math.ceil((1.02 * max(args.u_factors) * t0 + 6 * 3600.0) / 3600.0)
+    dp_key = {'nodes': args.nodes, 'stage': args.u_stage_nm, 'offset': args.u_offset_nm,
+              'width': args.u_width_nm, 'levels': args.levels, 'bucket': args.bucket_h,
+              'sample': args.sample_h, 'horizon': horizon, 'departure': dep}
+    band_key = {'stage': args.u2_stage_nm, 'offset': args.u2_offset_nm,
+                'width': args.u2_width_nm, 'levels': args.u2_levels,
+                'bucket': args.u2_bucket_h, 'sample': args.u2_sample_h}
+    seconds = {'dp': 0.0}
+
+    def first_table():
+        began = time.perf_counter()
+        out = timed_table(pricing, coarse, offsets, speeds, dep, horizon,
+                          args.bucket_h * 3600.0, args.sample_h * 3600.0)
+        seconds['dp'] = time.perf_counter() - began
+        return out
+
+    table = []
+
+    def first_path(required):
+        if not table:
+            table.append(cache.get('ushant-dp', dp_key, first_table))
+        return timed_best(table[0], required, dep)
+
+    def fastest():
+        eta, _, _ = fastest_programme(pricing, coarse, offsets, dep)
+        frame, eta = coarse, eta
+        if args.u2_stage_nm > 0.0:
+            frame = Frame(start, goal, int(round(coarse.length / (args.u2_stage_nm * NM))))
+            band = np.arange(-args.u2_width_nm, args.u2_width_nm + 1e-9, args.u2_offset_nm) * NM
+            eta, _, _ = fastest_programme(pricing, frame, band, dep,
+                                          center=np.interp(frame.xi, coarse.xi, eta))
+        eta, v, t = fastest_polish(pricing, frame, eta, dep)
+        return eta, v, t
+
     began = time.perf_counter()
-    best = timed_dynamic_programme(pricing, frame, offsets, speeds, dep,
-                                   1.02 * max(args.u_factors) * t0 + 6 * 3600.0,
-                                   args.bucket_h * 3600.0, args.sample_h * 3600.0)
-    dp_s = time.perf_counter() - began
+    eta_f, v_f, t_f = cache.get('ushant-fastest', {'dp': dp_key, 'band': band_key}, fastest)
+    fastest_s = time.perf_counter() - began
+    fast_frame = Frame(start, goal, eta_f.size - 1)
     print("Ushant-New York (forecast files, coastline), %s, the forecast's Tp (%g s where "
-          'none); time-optimal plan at MCR: '
-          '%.2f h, %.1f t fuel, %.2f s; reference DP %.0f s'
-          % (perf.name, TP_S, t0 / 3600.0, fast.fuel_kg / 1000.0, time_s, dp_s))
+          'none); time-optimal plan at MCR: T0 %.4f h, %.1f t fuel, %.2f s; the '
+          "reference's fastest arrival %.4f h (T0 %+.1f s), %.0f s"
+          % (perf.name, TP_S, t0 / 3600.0, fast.fuel_kg / 1000.0, time_s, float(t_f) / 3600.0,
+             t0 - float(t_f), fastest_s))
     _header()
     for factor in args.u_factors:
         required = factor * t0
+        # Alternately: a time-optimal plan, then the fuel plan (the machine is shared).
+        _, time_s = plan(Voyage(perf, 'time', wave_period_s=TP_S))
         route, solve_s = plan(Voyage(perf, 'fuel', required_s=required, wave_period_s=TP_S))
         fuel_p, time_p = timed_planner_priced(pricing, route, dep)
-        eta, v = best(required)
-        if args.u2_stage_nm > 0.0:
-            frame, eta, v = refine(pricing, frame, eta, required, dep, start, goal, perf, args,
-                                   1.02 * factor * t0 + 6 * 3600.0)
-        _, _, fuel_r, time_r = timed_reference(pricing, frame, eta, required, dep)
-        frame = coarse
-        _row(factor, required, route, fuel_p, time_p, fuel_r, time_r, solve_s, time_s)
+
+        def reference():
+            eta, v, met = first_path(required)
+            frame = coarse
+            if args.u2_stage_nm > 0.0:
+                frame, eta, v, met = refine(pricing, coarse, eta, required, dep, start, goal,
+                                            perf, args, horizon)
+            if met:
+                return timed_reference(pricing, frame, eta, required, dep) + ('DP',)
+            # The levels cannot meet the RTA: from the reference's own fastest route.
+            return fastest_reference(pricing, fast_frame, eta_f, required, dep) + ('fastest',)
+
+        began = time.perf_counter()
+        _, _, fuel_r, time_r, source = cache.get(
+            'ushant-row', {'dp': dp_key, 'band': band_key, 'required': required,
+                           'fastest': eta_f}, reference)
+        ref_s = time.perf_counter() - began
+        _row(factor, required, route, fuel_p, time_p, float(fuel_r), float(time_r), solve_s,
+             time_s, str(source), ref_s)
+    print('reference DP %.0f s (0: from the cache); whole run %.0f s'
+          % (seconds['dp'], time.perf_counter() - began_all))
+    _footer()
+
+
+def hamilton(args, perf, cache_dir=None):
+    """Print the rows of Hamilton's storm sea (module docstring)."""
+    cache = Cache(cache_dir, cache_inputs([SHIP]))
+    sea = hamilton_sea.HamiltonSea(hmax_ft=args.hmax_ft)
+    settings = pipeline.Settings(spacing_m=args.spacing_nm * NM)
+    start, goal = hamilton_sea.START_XY, hamilton_sea.GOAL_XY
+
+    def plan(voyage):
+        began = time.perf_counter()
+        route = pipeline.plan(None, sea, start, goal, settings, voyage=voyage).route
+        return route, time.perf_counter() - began
+
+    began_all = time.perf_counter()
+    plan(Voyage(perf, 'time', wave_period_s=TP_S))            # warm-up (compilation, tables)
+    fast, fast_s = plan(Voyage(perf, 'time', wave_period_s=TP_S))
+    t0 = fast.travel_time_s
+    # A fuel plan compiles kernels a time plan does not use (fuel_route's, the schedules'):
+    # warmed here too, so that no timed fuel plan pays for them on a fresh numba cache.
+    plan(Voyage(perf, 'fuel', required_s=max(args.factors) * t0, wave_period_s=TP_S))
+    pricing = Pricing(perf, sea, args.nodes)
+    legs = StaticLegs(pricing)
+    frame = Frame(start, goal, int(round(frame_len(start, goal) / (args.stage_nm * NM))))
+    offsets = np.arange(-args.width_nm, args.width_nm + 1e-9, args.offset_nm) * NM
+    speeds = np.linspace(perf.min_speed_ms, perf.max_speed_ms, args.levels)
+    key = {'hmax': args.hmax_ft, 'nodes': args.nodes, 'stage': args.stage_nm,
+           'offset': args.offset_nm, 'width': args.width_nm, 'levels': args.levels}
+    fast_frame = Frame(start, goal, int(round(frame.length / (args.fast_stage_nm * NM))))
+
+    def fastest():
+        eta, _, _ = fastest_programme(legs, frame, offsets, 0.0)
+        return fastest_polish(legs, fast_frame, np.interp(fast_frame.xi, frame.xi, eta), 0.0)
+
+    began = time.perf_counter()
+    eta_f, v_f, t_f = cache.get('hamilton-fastest', dict(key, fast=args.fast_stage_nm), fastest)
+    fastest_s = time.perf_counter() - began
+    print('Hamilton sea hmax %g ft, %s, Tp %g s; time-optimal plan at MCR: T0 %.4f h, %.1f t '
+          "fuel, %.2f s; the reference's fastest arrival %.4f h (T0 %+.1f s), %.0f s"
+          % (args.hmax_ft, perf.name, TP_S, t0 / 3600.0, fast.fuel_kg / 1000.0, fast_s,
+             float(t_f) / 3600.0, t0 - float(t_f), fastest_s))
+    _header()
+    for factor in args.factors:
+        required = factor * t0
+        # Alternately: a time-optimal plan, then the fuel plan (ratio of the pair: the
+        # machine is shared).
+        _, time_s = plan(Voyage(perf, 'time', wave_period_s=TP_S))
+        route, solve_s = plan(Voyage(perf, 'fuel', required_s=required, wave_period_s=TP_S))
+        fuel_p, time_p = planner_priced(pricing, route)
+
+        def reference():
+            eta, v, met = dynamic_programme(pricing, frame, offsets, speeds, required)
+            if met:
+                return polish(pricing, frame, eta, v, required) + ('DP',)
+            # The levels cannot meet the RTA: from the reference's own fastest route.
+            return fastest_reference(legs, fast_frame, eta_f, required, 0.0) + ('fastest',)
+
+        began = time.perf_counter()
+        _, _, fuel_r, time_r, source = cache.get(
+            'hamilton-row', dict(key, required=required, fastest=eta_f), reference)
+        ref_s = time.perf_counter() - began
+        _row(factor, required, route, fuel_p, time_p, float(fuel_r), float(time_r), solve_s,
+             time_s, str(source), ref_s)
+    print('whole run %.0f s' % (time.perf_counter() - began_all))
+    _footer()
 
 
 def _header():
-    print('%-6s %9s %10s %10s %10s %8s %9s %9s %8s %7s'
+    print('%-7s %9s %10s %10s %10s %8s %9s %9s %8s %6s %8s %7s'
           % ('RTA', 'RTA h', 'plan t', 'plan t*', 'ref t', 'diff %', 'plan h', 'ref h',
-             'plan s', 'ratio'))
+             'plan s', 'ratio', 'ref', 'ref s'))
 
 
-def _row(factor, required, route, fuel_p, time_p, fuel_r, time_r, solve_s, time_s):
-    print('%-6s %9.2f %10.2f %10.2f %10.2f %+8.3f %9.3f %9.3f %8.2f %7.2f'
+def _row(factor, required, route, fuel_p, time_p, fuel_r, time_r, solve_s, time_s, source,
+         ref_s):
+    print('%-7s %9.3f %10.3f %10.3f %10.3f %+8.3f %9.4f %9.4f %8.2f %6.2f %8s %7.0f'
           % ('T0x%.2f' % factor, required / 3600.0, route.fuel_kg / 1000.0,
              fuel_p / 1000.0, fuel_r / 1000.0, 100.0 * (fuel_p / fuel_r - 1.0),
-             time_p / 3600.0, time_r / 3600.0, solve_s, solve_s / time_s))
+             time_p / 3600.0, time_r / 3600.0, solve_s, solve_s / time_s, source, ref_s))
+
+
+def _footer():
+    print("plan t: the planner's fuel; plan t*: its route and speeds priced by the reference; "
+          'ref t: the reference (ref: from its DP, or from its own fastest route where the DP '
+          'cannot meet the RTA); diff: plan t* against ref t; ratio: plan s / the '
+          'time-optimal plan just before it; ref s: the reference (0: from the cache)')
 
 
 def main(argv=None):
@@ -924,6 +1441,10 @@ def main(argv=None):
     parser.add_argument('--u2-levels', type=int, default=12)
     parser.add_argument('--u2-bucket-h', type=float, default=0.2)
     parser.add_argument('--u2-sample-h', type=float, default=6.0)
+    parser.add_argument('--fast-stage-nm', type=float, default=60.0,
+                        help="the stages of the reference's fastest route (Hamilton)")
+    parser.add_argument('--cache', metavar='DIR', default=None,
+                        help="keep the reference's results in DIR, keyed on every input")
     parser.add_argument('--no-reference', action='store_true',
                         help="only the planner's time and fuel plans, alternately: the ratios")
     args = parser.parse_args(argv)
@@ -932,44 +1453,9 @@ def main(argv=None):
         planner_ratios(args, perf)
         return
     if args.sea in ('ushant', 'both'):
-        ushant(args, perf)
-    if args.sea == 'ushant':
-        return
-    sea = hamilton_sea.HamiltonSea(hmax_ft=args.hmax_ft)
-    settings = pipeline.Settings(spacing_m=args.spacing_nm * NM)
-    start, goal = hamilton_sea.START_XY, hamilton_sea.GOAL_XY
-
-    def plan(voyage):
-        began = time.perf_counter()
-        route = pipeline.plan(None, sea, start, goal, settings, voyage=voyage).route
-        return route, time.perf_counter() - began
-
-    plan(Voyage(perf, 'time', wave_period_s=TP_S))            # warm-up (compilation, tables)
-    fast, fast_s = plan(Voyage(perf, 'time', wave_period_s=TP_S))
-    t0 = fast.travel_time_s
-    # A fuel plan compiles kernels a time plan does not use (fuel_route's, the schedules'):
-    # warmed here too, so that no timed fuel plan pays for them on a fresh numba cache.
-    plan(Voyage(perf, 'fuel', required_s=max(args.factors) * t0, wave_period_s=TP_S))
-    pricing = Pricing(perf, sea, args.nodes)
-    frame = Frame(start, goal, int(round(frame_len(start, goal) / (args.stage_nm * NM))))
-    offsets = np.arange(-args.width_nm, args.width_nm + 1e-9, args.offset_nm) * NM
-    speeds = np.linspace(perf.min_speed_ms, perf.max_speed_ms, args.levels)
-    print('Hamilton sea hmax %g ft, %s, Tp %g s; time-optimal plan at MCR: %.2f h, %.1f t fuel, '
-          '%.2f s' % (args.hmax_ft, perf.name, TP_S, t0 / 3600.0, fast.fuel_kg / 1000.0, fast_s))
-    _header()
-    for factor in args.factors:
-        required = factor * t0
-        # Alternately: a time-optimal plan, then the fuel plan (ratio of the pair: the
-        # machine is shared).
-        _, time_s = plan(Voyage(perf, 'time', wave_period_s=TP_S))
-        route, solve_s = plan(Voyage(perf, 'fuel', required_s=required, wave_period_s=TP_S))
-        fuel_p, time_p = planner_priced(pricing, route)
-        eta, v = dynamic_programme(pricing, frame, offsets, speeds, required)
-        _, _, fuel_r, time_r = polish(pricing, frame, eta, v, required)
-        _row(factor, required, route, fuel_p, time_p, fuel_r, time_r, solve_s, time_s)
-    print("plan t: the planner's fuel; plan t*: its route and speeds priced by the reference; "
-          'ref t: DP + polish; diff: plan t* against ref t; ratio: plan s / the time-optimal '
-          'plan just before it')
+        ushant(args, perf, args.cache)
+    if args.sea in ('hamilton', 'both'):
+        hamilton(args, perf, args.cache)
 
 
 def planner_ratios(args, perf):

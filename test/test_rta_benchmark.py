@@ -140,3 +140,105 @@ def test_speed_schedule_keeps_the_mcr_when_the_rta_needs_more():
     v, fuel, t, _ = rb.speed_schedule(pricing, xy, D / kn_to_ms(24.0), 0.0)
     np.testing.assert_allclose(v, kn_to_ms(25.0 * 0.8 ** (1.0 / 3.0)), rtol=1e-5)
     assert t == pytest.approx(D / kn_to_ms(25.0 * 0.8 ** (1.0 / 3.0)), rel=1e-5)
+
+
+def _capped(fraction):
+    """Calm cube-law water with the MCR at ``fraction`` of the curve's 25 kn power."""
+    perf = ShipPerformance(CUBE, fraction * MCR, SFOC, 'HFO', 0.7)
+    return rb.TimedPricing(perf, _Calm(), _Calm(), _Scale(), None)
+
+
+def test_greatest_speeds_are_the_mcr_speed_or_the_ships_greatest():
+    """P = c·V³ ≤ MCR: V* = 25·0.8^(1/3) kn at MCR 0.8·P(25 kn); 25 kn (the range) at P(25 kn)."""
+    x0, y0 = np.zeros(3), np.zeros(3)
+    x1, y1 = np.array([1.0, 2.0, 3.0]) * D, np.zeros(3)
+    v = rb.greatest_speeds(_capped(0.8), x0, y0, x1, y1, np.zeros(3))
+    np.testing.assert_allclose(v, kn_to_ms(25.0 * 0.8 ** (1.0 / 3.0)), rtol=1e-7)
+    v = rb.greatest_speeds(_capped(1.0), x0, y0, x1, y1, np.zeros(3))
+    np.testing.assert_allclose(v, kn_to_ms(25.0), rtol=1e-12)
+    # Below the least speed's power: no speed at all.
+    v = rb.greatest_speeds(_capped(0.05), x0, y0, x1, y1, np.zeros(3))
+    assert np.all(np.isnan(v))
+
+
+def test_fastest_route_and_its_fuel_at_the_earliest_arrival_are_the_full_power_closed_form():
+    """
+    From a zigzag in calm water: the straight line at V* (P = MCR), T0 = d/V*.
+
+    At an RTA of its own earliest arrival every leg sails at full power: the
+    reference arrives by the RTA with fuel SFOC·MCR·T0 (the power table's
+    PCHIP is within ~1e-8 of the cube: T0 to 1e-7).
+    """
+    pricing = _capped(0.8)
+    v_star = kn_to_ms(25.0 * 0.8 ** (1.0 / 3.0))
+    t0 = D / v_star
+    frame = rb.Frame((0.0, 0.0), (D, 0.0), 8)
+    offsets = nm_to_m(np.arange(-30.0, 30.1, 10.0))
+    eta, v, t = rb.fastest_programme(pricing, frame, offsets, 0.0)
+    np.testing.assert_allclose(eta, 0.0, atol=1e-6)          # the straight line among them
+    assert t == pytest.approx(t0, rel=1e-7)
+    zigzag = nm_to_m(np.array([0.0, 20.0, -10.0, 30.0, 25.0, -15.0, 10.0, 5.0, 0.0]))
+    eta, v, t = rb.fastest_polish(pricing, frame, zigzag, 0.0)
+    assert np.max(np.abs(eta)) < 100.0           # m, of 10-30 n mi
+    assert t == pytest.approx(t0, rel=1e-7)
+    np.testing.assert_allclose(v, v_star, rtol=1e-7)
+    required = t
+    eta, v, fuel, t = rb.fastest_reference(pricing, frame, eta, required, 0.0)
+    assert t <= required
+    np.testing.assert_allclose(v, v_star, rtol=1e-7)
+    assert fuel == pytest.approx(SFOC / 3.6e6 * 0.8 * MCR * t, rel=1e-9)
+    assert fuel == pytest.approx(SFOC / 3.6e6 * 0.8 * MCR * t0, rel=1e-7)
+
+
+def test_static_legs_price_as_the_static_reference_and_fastest_there_too():
+    """Hamilton's pricing behind the timed interface: the same legs; calm: V* and d/V*."""
+    perf = ShipPerformance(CUBE, 0.8 * MCR, SFOC, 'HFO', 0.7)
+    static = rb.StaticLegs(rb.Pricing(perf, _Calm()))
+    timed = _capped(0.8)
+    x1 = np.array([0.5, 1.0]) * D
+    v = np.array([kn_to_ms(15.0), kn_to_ms(20.0)])
+    a = static.price(np.zeros(2), np.zeros(2), x1, np.zeros(2), v, np.zeros(2))
+    b = timed.price(np.zeros(2), np.zeros(2), x1, np.zeros(2), v, np.zeros(2))
+    for p, q in zip(a, b):
+        np.testing.assert_allclose(p, q, rtol=1e-12)
+    tau, v, _ = rb.fastest_voyage(static, np.array([[0.0, 0.0], [0.4 * D, 0.0], [D, 0.0]]), 0.0)
+    np.testing.assert_allclose(v, kn_to_ms(25.0 * 0.8 ** (1.0 / 3.0)), rtol=1e-7)
+    assert tau.sum() == pytest.approx(D / kn_to_ms(25.0 * 0.8 ** (1.0 / 3.0)), rel=1e-7)
+
+
+def test_timed_best_says_whether_the_rta_is_met():
+    """A 2-stage DP in calm water: an RTA of 18 kn is met; one faster than 25 kn is not."""
+    pricing = _pricing()
+    frame = rb.Frame((0.0, 0.0), (D, 0.0), 2)
+    offsets = nm_to_m(np.array([-10.0, 0.0, 10.0]))
+    speeds = kn_to_ms(np.array([10.0, 15.0, 20.0, 24.0]))     # (25 kn: P a hair over MCR)
+    table = rb.timed_table(pricing, frame, offsets, speeds, 0.0, D / kn_to_ms(9.0), 600.0,
+                           3600.0)
+    eta, v, met = rb.timed_best(table, D / kn_to_ms(18.0), 0.0)
+    assert met and np.allclose(eta, 0.0)
+    np.testing.assert_allclose(v, kn_to_ms(20.0))          # the least level on time
+    eta, v, met = rb.timed_best(table, D / kn_to_ms(26.0), 0.0)
+    assert not met
+    np.testing.assert_allclose(v, kn_to_ms(24.0))          # the earliest
+
+
+def test_cache_returns_the_stored_result_and_recomputes_when_an_input_changes(tmp_path):
+    calls = []
+
+    def compute(value):
+        calls.append(value)
+        return np.array([1.0, value]), 'DP'
+
+    cache = rb.Cache(str(tmp_path), {'files': {'a': '1'}})
+    first = cache.get('row', {'required': 3.0}, lambda: compute(3.0))
+    again = cache.get('row', {'required': 3.0}, lambda: compute(99.0))
+    assert calls == [3.0]
+    np.testing.assert_array_equal(again[0], first[0])
+    assert str(again[1]) == 'DP'
+    cache.get('row', {'required': 3.0 + 1e-12}, lambda: compute(4.0))     # the key's value
+    rb.Cache(str(tmp_path), {'files': {'a': '2'}}).get(                   # an input file
+        'row', {'required': 3.0}, lambda: compute(5.0))
+    cache.get('row', {'required': 3.0, 'eta': np.zeros(3)}, lambda: compute(6.0))
+    cache.get('row', {'required': 3.0, 'eta': np.ones(3)}, lambda: compute(7.0))
+    assert calls == [3.0, 4.0, 5.0, 6.0, 7.0]
+    assert rb.Cache(None, {}).get('row', {}, lambda: compute(8.0))[0][1] == 8.0
