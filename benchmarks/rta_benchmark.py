@@ -6,6 +6,7 @@ Fuel against the required arrival (issue #20): the planner against an independen
     OPENBLAS_NUM_THREADS=1 .venv/bin/python benchmarks/rta_benchmark.py [--hmax-ft 20]
         [--sea hamilton|ushant|both]     # Ushant: python examples/make_forecast_files.py first
         [--no-reference]                 # the planner alone: fuel plan / time plan ratios
+        [--cache DIR]                    # keep the reference's results (keyed on every input)
 
 Hamilton's storm sea (SPEC §5; static, no land, 4800 n mi) and the example
 ship ``examples/ship_kcs.yaml`` (STAWAVE-2 with Tp = 10 s, KCS-like hull,
@@ -23,6 +24,16 @@ shares nothing with ``ship_routing.solve``:
 2. a polish of that path: SLSQP on every interior offset and every leg's
    speed through water, minimising fuel subject to arrival ≤ RTA, the power
    within [SFOC curve's least load, MCR] at every node.
+
+Where even the DP's fastest levels cannot meet the RTA (at T0: a leg at a
+level is slower than at full power) the reference starts instead from its
+own fastest route (:func:`fastest_reference`): an earliest-arrival
+programme over the same stations with every edge at its greatest speed
+within the MCR (:func:`fastest_programme`, :func:`greatest_speeds`), then
+L-BFGS-B on the offsets of ``--fast-stage-nm`` stages minimising the time
+at those speeds (:func:`fastest_polish`), then its speeds and route for the
+RTA (:func:`timed_reference`, the static sea behind :class:`StaticLegs`);
+its earliest arrival is printed against T0.
 
 Both are priced by the reference's own legs (``--nodes`` Gauss–Legendre
 points per straight leg, the heading holds the leg's course, power by
@@ -58,11 +69,17 @@ against a reference that prices legs in a sea changing in time
    the earlier legs' times, the gradient by central differences of every
    leg at its own start chained through the start times), until the fuel
    stops falling; legs are priced in the forecast's own peak period (the
-   planner's schedule takes it), ``TP_S`` where the field has none.
+   planner's schedule takes it), ``TP_S`` where the field has none;
+4. where the DP cannot meet the RTA, the reference's own fastest route as
+   on Hamilton's sea (an earliest-arrival programme at the greatest speeds
+   over the first stations, again in the band, then L-BFGS-B on the offsets).
 
-Its ``ratio`` is against the one time-optimal plan at the start (each
-Ushant plan takes minutes with a ship file: the power setting's speed is a
-root per point, not compiled).
+``--cache DIR`` keeps the first DP's table, the fastest route and every
+row's reference on disk, keyed on every input that makes them (the files
+priced, the arguments, T0 and the RTA, this script and ship_routing outside
+``solve/`` and ``ros/``, :class:`Cache`): a rerun plans and prints, a
+changed input recomputes.  Each fuel plan's ``ratio`` is against a
+time-optimal plan planned just before it.
 """
 
 import argparse
@@ -1306,21 +1323,28 @@ def ushant(args, perf, cache_dir=None):
         route, solve_s = plan(Voyage(perf, 'fuel', required_s=required, wave_period_s=TP_S))
         fuel_p, time_p = timed_planner_priced(pricing, route, dep)
 
-        def reference():
+        def band():
             eta, v, met = first_path(required)
-            frame = coarse
             if args.u2_stage_nm > 0.0:
-                frame, eta, v, met = refine(pricing, coarse, eta, required, dep, start, goal,
-                                            perf, args, horizon)
-            if met:
-                return timed_reference(pricing, frame, eta, required, dep) + ('DP',)
-            # The levels cannot meet the RTA: from the reference's own fastest route.
-            return fastest_reference(pricing, fast_frame, eta_f, required, dep) + ('fastest',)
+                eta, v, met = refine(pricing, coarse, eta, required, dep, start, goal, perf,
+                                     args, horizon)[1:]
+            return eta, v, met
 
         began = time.perf_counter()
-        _, _, fuel_r, time_r, source = cache.get(
-            'ushant-row', {'dp': dp_key, 'band': band_key, 'required': required,
-                           'fastest': eta_f}, reference)
+        row_key = {'dp': dp_key, 'band': band_key, 'required': required}
+        eta, v, met = cache.get('ushant-band', row_key, band)
+        if met:
+            frame = coarse if args.u2_stage_nm <= 0.0 else \
+                Frame(start, goal, int(round(coarse.length / (args.u2_stage_nm * NM))))
+            fuel_r, time_r = cache.get('ushant-polish', dict(row_key, eta=eta), lambda: (
+                timed_reference(pricing, frame, eta, required, dep)[2:]))
+            source = 'DP'
+        else:
+            # The levels cannot meet the RTA: from the reference's own fastest route.
+            fuel_r, time_r = cache.get(
+                'ushant-from-fastest', dict(row_key, fastest=eta_f), lambda: (
+                    fastest_reference(pricing, fast_frame, eta_f, required, dep)[2:]))
+            source = 'fastest'
         ref_s = time.perf_counter() - began
         _row(factor, required, route, fuel_p, time_p, float(fuel_r), float(time_r), solve_s,
              time_s, str(source), ref_s)
@@ -1377,16 +1401,20 @@ def hamilton(args, perf, cache_dir=None):
         route, solve_s = plan(Voyage(perf, 'fuel', required_s=required, wave_period_s=TP_S))
         fuel_p, time_p = planner_priced(pricing, route)
 
-        def reference():
-            eta, v, met = dynamic_programme(pricing, frame, offsets, speeds, required)
-            if met:
-                return polish(pricing, frame, eta, v, required) + ('DP',)
-            # The levels cannot meet the RTA: from the reference's own fastest route.
-            return fastest_reference(legs, fast_frame, eta_f, required, 0.0) + ('fastest',)
-
         began = time.perf_counter()
-        _, _, fuel_r, time_r, source = cache.get(
-            'hamilton-row', dict(key, required=required, fastest=eta_f), reference)
+        row_key = dict(key, required=required)
+        eta, v, met = cache.get('hamilton-dp', row_key, lambda: dynamic_programme(
+            pricing, frame, offsets, speeds, required))
+        if met:
+            fuel_r, time_r = cache.get('hamilton-polish', dict(row_key, eta=eta, v=v), lambda: (
+                polish(pricing, frame, eta, v, required)[2:]))
+            source = 'DP'
+        else:
+            # The levels cannot meet the RTA: from the reference's own fastest route.
+            fuel_r, time_r = cache.get(
+                'hamilton-from-fastest', dict(row_key, fastest=eta_f), lambda: (
+                    fastest_reference(legs, fast_frame, eta_f, required, 0.0)[2:]))
+            source = 'fastest'
         ref_s = time.perf_counter() - began
         _row(factor, required, route, fuel_p, time_p, float(fuel_r), float(time_r), solve_s,
              time_s, str(source), ref_s)
@@ -1441,7 +1469,7 @@ def main(argv=None):
     parser.add_argument('--u2-levels', type=int, default=12)
     parser.add_argument('--u2-bucket-h', type=float, default=0.2)
     parser.add_argument('--u2-sample-h', type=float, default=6.0)
-    parser.add_argument('--fast-stage-nm', type=float, default=60.0,
+    parser.add_argument('--fast-stage-nm', type=float, default=30.0,
                         help="the stages of the reference's fastest route (Hamilton)")
     parser.add_argument('--cache', metavar='DIR', default=None,
                         help="keep the reference's results in DIR, keyed on every input")
