@@ -40,7 +40,8 @@ points per straight leg, the heading holds the leg's course, power by
 ``ShipPerformance.power_kw``): the planner's route and speeds are priced
 again there.  The table gives both fuels and their difference, the
 arrivals against the RTA, and the planner's wall time for each against a
-time-optimal plan's planned just before it (the machine is shared).
+time-optimal plan's planned just before it (the machine is shared: the
+medians of ``--repeat`` such pairs).
 
 Ushant–New York (``examples/ushant_new_york.yaml`` with the forecast files
 of ``examples/make_forecast_files.py``: a storm crossing the ocean, a
@@ -1395,10 +1396,15 @@ def hamilton(args, perf, cache_dir=None):
     _header()
     for factor in args.factors:
         required = factor * t0
-        # Alternately: a time-optimal plan, then the fuel plan (ratio of the pair: the
-        # machine is shared).
-        _, time_s = plan(Voyage(perf, 'time', wave_period_s=TP_S))
-        route, solve_s = plan(Voyage(perf, 'fuel', required_s=required, wave_period_s=TP_S))
+        # Alternately, --repeat times: a time-optimal plan, then the fuel plan (the machine
+        # is shared: the medians' ratio).
+        pairs = []
+        for _ in range(args.repeat):
+            _, time_s = plan(Voyage(perf, 'time', wave_period_s=TP_S))
+            route, solve_s = plan(Voyage(perf, 'fuel', required_s=required,
+                                         wave_period_s=TP_S))
+            pairs.append((time_s, solve_s))
+        time_s, solve_s = np.median(pairs, axis=0)
         fuel_p, time_p = planner_priced(pricing, route)
 
         began = time.perf_counter()
@@ -1440,7 +1446,8 @@ def _footer():
     print("plan t: the planner's fuel; plan t*: its route and speeds priced by the reference; "
           'ref t: the reference (ref: from its DP, or from its own fastest route where the DP '
           'cannot meet the RTA); diff: plan t* against ref t; ratio: plan s / the '
-          'time-optimal plan just before it; ref s: the reference (0: from the cache)')
+          'time-optimal plan just before it (Hamilton: medians of --repeat pairs); ref s: the '
+          'reference (0: from the cache)')
 
 
 def main(argv=None):
@@ -1471,6 +1478,9 @@ def main(argv=None):
     parser.add_argument('--u2-sample-h', type=float, default=6.0)
     parser.add_argument('--fast-stage-nm', type=float, default=30.0,
                         help="the stages of the reference's fastest route (Hamilton)")
+    parser.add_argument('--repeat', type=int, default=3,
+                        help="Hamilton: each row's time and fuel plans, alternately, so often "
+                        "(plan s and ratio: the medians')")
     parser.add_argument('--cache', metavar='DIR', default=None,
                         help="keep the reference's results in DIR, keyed on every input")
     parser.add_argument('--no-reference', action='store_true',
