@@ -73,7 +73,8 @@ against a reference that prices legs in a sea changing in time
    planner's schedule takes it), ``TP_S`` where the field has none;
 4. where the DP cannot meet the RTA, the reference's own fastest route as
    on Hamilton's sea (an earliest-arrival programme at the greatest speeds
-   over the first stations, again in the band, then L-BFGS-B on the offsets).
+   over the first stations, again in the band (and with ``--u-fast-stage-nm``
+   on stages so long within 10 n mi of it), then L-BFGS-B on the offsets).
 
 ``--cache DIR`` keeps the first DP's table, the fastest route and every
 row's reference on disk, keyed on every input that makes them (the files
@@ -1304,11 +1305,17 @@ def ushant(args, perf, cache_dir=None):
             band = np.arange(-args.u2_width_nm, args.u2_width_nm + 1e-9, args.u2_offset_nm) * NM
             eta, _, _ = fastest_programme(pricing, frame, band, dep,
                                           center=np.interp(frame.xi, coarse.xi, eta))
+        if args.u_fast_stage_nm > 0.0:     # again, finer, in a band of ±10 n mi around it
+            finer = Frame(start, goal, int(round(coarse.length / (args.u_fast_stage_nm * NM))))
+            eta, _, _ = fastest_programme(pricing, finer, np.arange(-10.0, 10.1, 2.5) * NM,
+                                          dep, center=np.interp(finer.xi, frame.xi, eta))
+            frame = finer
         eta, v, t = fastest_polish(pricing, frame, eta, dep)
         return eta, v, t
 
     began = time.perf_counter()
-    eta_f, v_f, t_f = cache.get('ushant-fastest', {'dp': dp_key, 'band': band_key}, fastest)
+    eta_f, v_f, t_f = cache.get('ushant-fastest', {'dp': dp_key, 'band': band_key,
+                                                   'fast': args.u_fast_stage_nm}, fastest)
     fastest_s = time.perf_counter() - began
     fast_frame = Frame(start, goal, eta_f.size - 1)
     print("Ushant-New York (forecast files, coastline), %s, the forecast's Tp (%g s where "
@@ -1478,6 +1485,9 @@ def main(argv=None):
     parser.add_argument('--u2-sample-h', type=float, default=6.0)
     parser.add_argument('--fast-stage-nm', type=float, default=30.0,
                         help="the stages of the reference's fastest route (Hamilton)")
+    parser.add_argument('--u-fast-stage-nm', type=float, default=0.0,
+                        help="Ushant: the reference's fastest route again on stages so long, "
+                        "within 10 n mi of the band's (0: the band's stages)")
     parser.add_argument('--repeat', type=int, default=3,
                         help="Hamilton: each row's time and fuel plans, alternately, so often "
                         "(plan s and ratio: the medians')")
