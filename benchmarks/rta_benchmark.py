@@ -73,8 +73,9 @@ against a reference that prices legs in a sea changing in time
    planner's schedule takes it), ``TP_S`` where the field has none;
 4. where the DP cannot meet the RTA, the reference's own fastest route as
    on Hamilton's sea (an earliest-arrival programme at the greatest speeds
-   over the first stations, again in the band (and with ``--u-fast-stage-nm``
-   on stages so long within 10 n mi of it), then L-BFGS-B on the offsets).
+   over the first stations, again in the band, then on 20 n mi stages within
+   10 n mi of it (``--u-fast-stage-nm``; 0: the band's stages, which reach
+   T0 only 116 s late), then L-BFGS-B on the offsets).
 
 ``--cache DIR`` keeps the first DP's table, the fastest route and every
 row's reference on disk, keyed on every input that makes them (the files
@@ -1485,7 +1486,7 @@ def main(argv=None):
     parser.add_argument('--u2-sample-h', type=float, default=6.0)
     parser.add_argument('--fast-stage-nm', type=float, default=30.0,
                         help="the stages of the reference's fastest route (Hamilton)")
-    parser.add_argument('--u-fast-stage-nm', type=float, default=0.0,
+    parser.add_argument('--u-fast-stage-nm', type=float, default=20.0,
                         help="Ushant: the reference's fastest route again on stages so long, "
                         "within 10 n mi of the band's (0: the band's stages)")
     parser.add_argument('--repeat', type=int, default=3,
