@@ -129,3 +129,41 @@ def test_a_callback_that_never_ends_does_not_hold_the_exit(tmp_path):
             proc.kill()
     assert status == 0, log.read_text()
     assert 'Traceback' not in log.read_text()
+
+
+SPIN_FAILS = """
+import signal, sys
+from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
+from ship_routing.ros import lifetime
+
+class Node:
+    def destroy_node(self):
+        pass
+
+class WaitSetFails:
+    '''Spins as the executor does when the context is shut as it makes its wait set.'''
+    def add_node(self, node):
+        pass
+    def shutdown(self, timeout_sec=None):
+        pass
+    def spin(self):
+        if {signalled}:
+            signal.raise_signal(signal.SIGINT)   # rclpy's handler shuts the context down
+        raise _rclpy.RCLError('failed to initialize wait set')
+
+sys.exit(lifetime.run('spin_fails', Node, executor=WaitSetFails))
+"""
+
+
+@pytest.mark.parametrize('signalled', [True, False], ids=['after-sigint', 'no-signal'])
+def test_an_rcl_error_after_our_signal_is_the_shutdown(signalled, tmp_path):
+    """The executor's RCLError once a signal shut the context: exit 0; without one, raised."""
+    script = tmp_path / 'spin_fails.py'
+    script.write_text(SPIN_FAILS.replace('{signalled}', str(signalled)))
+    done = subprocess.run([sys.executable, str(script)], capture_output=True, text=True,
+                          timeout=60.0, env=launcher.ros_env(launcher.domain_id(44), tmp_path))
+    if signalled:
+        assert done.returncode == 0 and 'Traceback' not in done.stderr, done.stderr
+    else:
+        assert done.returncode == 1, done.stderr
+        assert 'RCLError: failed to initialize wait set' in done.stderr, done.stderr
