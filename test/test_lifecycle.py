@@ -276,3 +276,29 @@ def test_plan_route_during_a_slow_solve_answers_within_the_timeout(trials):
     assert planner.process.wait(timeout=20.0) == 0, planner.log()
     log = planner.log()
     assert 'Traceback' not in log, log[log.find('Traceback') - 300:]
+
+
+#: Seconds from the first 'planning' status to the SIGINT, one planner each: the executor's
+#: wait set and rclpy's shutdown of the context race, so the signal lands at several points.
+SIGINT_DELAYS_S = (0.0, 0.3, 1.0)
+
+
+def test_sigint_during_a_slow_solve_exits_zero_without_a_traceback(trials):
+    """SIGINT mid-solve, at several delays: exit 0, no RCLError (a CI run saw one: exit 1)."""
+    trial = trials(17)
+    trial.start(h.SYNTHETIC_SEA, SEA)
+    # A latched goal: each planner started below receives it and starts a slow solve.
+    trial.publish('goal_pose', goal_pose(), rp.LATCHED_QOS, wait=False)
+    for k, delay_s in enumerate(SIGINT_DELAYS_S):
+        trial.client.clear(trial.diag)
+        planner = trial.planner({**SLOW, 'solver.timeout_s': 120.0}, name=f'route_planner_{k}')
+        planning = trial.status(lambda s: s.message == 'planning'
+                                and _value(s, 'has_wave_field') == 'true')
+        assert planning is not None, planner.log()
+        time.sleep(delay_s)
+        # Still solving (no plan yet) when the signal arrives.
+        assert trial.client.messages(trial.paths) == [], planner.log()
+        planner.process.send_signal(signal.SIGINT)
+        assert planner.process.wait(timeout=20.0) == 0, planner.log()
+        log = planner.log()
+        assert 'Traceback' not in log and 'RCLError' not in log, log
