@@ -251,25 +251,27 @@ def test_with_times_moves_the_clock_and_shares_values_and_splines():
     assert np.array_equal(current.with_times(field.t - 60.0).t, field.t - 60.0)
 
 
-def test_the_period_s_splines_are_fitted_lazily_when_the_ship_ignores_it_same_bits(files):
+def test_the_period_s_splines_are_fitted_at_its_first_sample_whatever_the_plan_same_bits(
+        files):
     """
-    A plan that ignores the period stores three splines; the period's, fitted later, are eager's.
+    A plan that ignores the period and one that uses it share one entry, the period unfitted.
 
-    eq13 never samples the period: its entry holds the splines of hs and the
-    direction only (and is another entry than a plan's that uses the period);
-    sampling the period of either gives the same bits as a field fitted at once.
+    eq13 never samples the period, IMO's high-wave attack does: both read the
+    same entry (the file read once), which holds the period's values and the
+    splines of hs and the direction only; a first sample of the period fits
+    its splines, the same bits as a field fitted at once.
     """
-    folder, _ = files
-    path = str(folder / 'waves.grib2')
-    first = scenario.scenario_from_dict(_scenario_dict(folder))
-    waves = first.forecasts[0][1].field
-    assert waves.tp is not None and waves._coef_count == 3       # hs, dir_x, dir_y only
-    chart, route = first.chart, (45.0, -35.0, 40.0, -20.0)
-    lazy, _ = scenario._read_forecast('waves', path, chart, route, None, 3, period=False)
-    eager, _ = scenario._read_forecast('waves', path, chart, route, None, 3, period=True)
-    assert lazy.field._coef_fitted.shape[0] == 3                 # as stored: no period
-    assert eager.field._coef_fitted.shape[0] == 4
-    assert len(os.listdir(folder / 'cache' / forecast_cache.SUBDIR)) == 3  # + currents
+    folder, reads = files
+    ignores = scenario.scenario_from_dict(_scenario_dict(folder))
+    uses = scenario.scenario_from_dict({**_scenario_dict(folder), 'ship': {
+        'model': 'constant', 'speed_kn': 20.0, 'length_m': 100.0},
+        'safety': {'high_wave_attack': 'avoid'}})
+    assert uses.ship.uses_wave_period and not getattr(ignores.ship, 'uses_wave_period', False)
+    assert reads == ['read_waves', 'read_currents']                 # once each
+    assert len(os.listdir(folder / 'cache' / forecast_cache.SUBDIR)) == 2
+    waves = ignores.forecasts[0][1].field
+    for field in (waves, uses.forecasts[0][1].field):
+        assert field.tp is not None and field._coef_count == 3   # as stored
     fresh = WaveField(waves.x, waves.y, waves.hs, waves.dir_x, waves.dir_y, tp=waves.tp,
                       t=waves.t)
     fresh.fit_splines()
@@ -280,8 +282,8 @@ def test_the_period_s_splines_are_fitted_lazily_when_the_ship_ignores_it_same_bi
     t = np.linspace(waves.t[0], waves.t[-1], 57)
     want = fresh.sample(x, y, t)
     assert np.isfinite(want.tp).sum() > 40
-    for field in (lazy.field, eager.field, waves):
-        got = field.sample(x, y, t)                           # the lazy ones fit tp now
+    for field in (waves, uses.forecasts[0][1].field):
+        got = field.sample(x, y, t)                           # fits the period's now
         for a, b in zip(got, want):
             assert np.array_equal(a, b, equal_nan=True)
-    assert lazy.field._coef_fitted.shape[0] == 4
+        assert field._coef_count == 4

@@ -765,13 +765,8 @@ def scenario_from_dict(data, default_name='scenario', source='<dict>', base_dir=
     waves = _waves(sea.get('waves', 'none'), chart, start_xy, goal_xy)
     currents = _currents(sea.get('currents', 'none'), chart)
     wind = _wind(sea.get('wind', 'none'), chart)
-    # Whether the plan may sample the waves' period (else its splines are not fitted now).
-    period = (performance is not None or bool(getattr(ship, 'uses_wave_period', False))
-              or 'wind' in files or sea.get('wind', 'none') != 'none'
-              or bool(top.get('safety')))
     forecasts, reference, notes, held, opened = _read_forecasts(files, chart, start, goal,
-                                                                departure, fill_cells,
-                                                                period=period)
+                                                                departure, fill_cells)
     for role, fc in forecasts:
         if role == 'waves':
             waves = fc.field
@@ -1051,7 +1046,7 @@ def _checked_path(role, entry):
     return path
 
 
-def _read_forecast(role, path, chart, route, member, fill_cells, period=True):
+def _read_forecast(role, path, chart, route, member, fill_cells):
     """
     Return ``(Forecast, opened)`` of one forecast file: filled, and the cells the fill opened.
 
@@ -1060,9 +1055,9 @@ def _read_forecast(role, path, chart, route, member, fill_cells, period=True):
     of the same file on the same chart and route maps the stored result,
     splines fitted, instead of reading the file again.  ``role`` 'waves',
     'currents' or 'wind' (:func:`ship_routing.files.wind.read_wind`).
-    ``period`` False: the plan does not use the waves' period, whose splines
-    are then neither fitted now nor stored (the field fits them at a first
-    sample of the period all the same: the same values, bit for bit).
+    A wave field's entry holds the period's values but not its splines: a
+    plan that samples the period fits them then (the same values, bit for
+    bit), one that does not never pays for them.
     """
     from ship_routing.files import forecast_cache
 
@@ -1084,7 +1079,7 @@ def _read_forecast(role, path, chart, route, member, fill_cells, period=True):
         new = fill_forecast('currents', fc, chart, fill_cells)
         return new, (None if new is fc else opened_cells('currents', fc, new))
 
-    fitted = None if period or role != 'waves' else 3   # hs and the direction's two
+    fitted = WaveField.SEA_STATE_SPLINES if role == 'waves' else None   # None: all
 
     def splines(value):
         value[0].field.fit_splines(fitted)
@@ -1095,7 +1090,7 @@ def _read_forecast(role, path, chart, route, member, fill_cells, period=True):
     return (fc if fc.source == path else replace(fc, source=path)), cells
 
 
-def _read_forecasts(files, chart, start, goal, departure, fill_cells=0, period=True):
+def _read_forecasts(files, chart, start, goal, departure, fill_cells=0):
     """
     Read the forecast files onto the chart for the route's box, on one clock.
 
@@ -1113,7 +1108,7 @@ def _read_forecasts(files, chart, start, goal, departure, fill_cells=0, period=T
     for role in ROLES:
         if role in files:
             fc, cells = _read_forecast(role, _checked_path(role, files[role]), chart, route,
-                                       files[role][2], fill_cells, period)
+                                       files[role][2], fill_cells)
             filled.append((role, fc))
             if cells is not None:
                 opened.append(cells)

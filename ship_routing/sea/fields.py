@@ -677,6 +677,8 @@ class WaveField(_Grid):
 
     _what = 'wave field'
     _names = ('hs', 'dir_x', 'dir_y', 'tp')
+    #: The splines every sample fits: hs and the direction's two (the period's at its first).
+    SEA_STATE_SPLINES = 3
 
     def __init__(self, x, y, hs, dir_x, dir_y, tp=None, t=None, *, interpolation='cubic'):
         self._set_grid(x, y, t, interpolation)
@@ -706,7 +708,7 @@ class WaveField(_Grid):
         before ``t[0]`` or after ``t[-1]`` takes that slab (persistence).
         """
         if self.interpolation == 'cubic':
-            coef = self._coef if period else self._coef_first(3)
+            coef = self._coef if period else self._coef_first(self.SEA_STATE_SPLINES)
             hs, dx, dy, *tp = self._cubic(x, y, t, hold_time, coef, self._nan, wave=True)
             return WaveSample(hs, dx, dy, tp[0] if tp else None)
         loc = self._locate(x, y, t, hold_time)
