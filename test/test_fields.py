@@ -240,6 +240,20 @@ def test_bad_land_masks_are_refused(args, fragment):
         fields.LandMask(*args)
 
 
+@pytest.mark.parametrize('kind, sample_type', [
+    (fields.UniformCurrent, fields.CurrentSample), (fields.UniformWind, fields.WindSample)])
+def test_a_uniform_current_and_wind_sample_their_vector_everywhere(kind, sample_type):
+    """One body for both: the vector at every point, of the kind's own sample type."""
+    s = kind(0.5, -0.25).sample(np.zeros((2, 3)), np.arange(3.0), 7200.0)
+    assert type(s) is sample_type and s.u.shape == (2, 3) == s.v.shape
+    assert np.all(s.u == 0.5) and np.all(s.v == -0.25)
+    assert repr(kind(1.5, 2.0)) == f'{kind.__name__}(u=1.5, v=2.0)'
+    with pytest.raises(ValueError, match='v must be finite, got nan'):
+        kind(0.0, np.nan)
+    with pytest.raises(ValueError, match='x must be finite'):
+        kind(0.0, 0.0).sample(np.nan, 0.0)
+
+
 def test_analytic_currents():
     """Uniform, shear and band currents give their formulas and sample onto grids exactly."""
     s = fields.UniformCurrent(0.5, -0.25).sample(np.zeros((2, 3)), 1.0)

@@ -1017,36 +1017,35 @@ class _AnalyticCurrent:
         return CurrentField(x, y, s.u, s.v, interpolation=interpolation)
 
 
-class UniformCurrent(_AnalyticCurrent):
+class _UniformVector:
+    """The same vector ``(u, v)`` m/s (toward, chart axes) everywhere and always."""
+
+    #: The sample type :meth:`sample` returns.
+    _sample_type = None
+
+    def __init__(self, u, v):
+        self.u = finite('u', u)
+        self.v = finite('v', v)
+
+    def __repr__(self):
+        return f'{type(self).__name__}(u={self.u!r}, v={self.v!r})'
+
+    def sample(self, x, y, t=0.0):
+        """Return the :attr:`_sample_type` (CurrentSample, WindSample) at the points."""
+        x, y, t = _coordinates(x=x, y=y, t=t)
+        return self._sample_type(np.full(x.shape, self.u), np.full(x.shape, self.v))
+
+
+class UniformCurrent(_UniformVector, _AnalyticCurrent):
     """The same current ``(u, v)`` m/s everywhere and always (SPEC §4 problem 3)."""
 
-    def __init__(self, u, v):
-        self.u = finite('u', u)
-        self.v = finite('v', v)
-
-    def __repr__(self):
-        return f'UniformCurrent(u={self.u!r}, v={self.v!r})'
-
-    def sample(self, x, y, t=0.0):
-        """Return the :class:`CurrentSample` at (x, y, t)."""
-        x, y, t = _coordinates(x=x, y=y, t=t)
-        return CurrentSample(np.full(x.shape, self.u), np.full(x.shape, self.v))
+    _sample_type = CurrentSample
 
 
-class UniformWind:
+class UniformWind(_UniformVector):
     """The same wind ``(u, v)`` m/s (toward, chart axes) everywhere and always."""
 
-    def __init__(self, u, v):
-        self.u = finite('u', u)
-        self.v = finite('v', v)
-
-    def __repr__(self):
-        return f'UniformWind(u={self.u!r}, v={self.v!r})'
-
-    def sample(self, x, y, t=0.0):
-        """Return the :class:`WindSample` at (x, y, t)."""
-        x, y, t = _coordinates(x=x, y=y, t=t)
-        return WindSample(np.full(x.shape, self.u), np.full(x.shape, self.v))
+    _sample_type = WindSample
 
 
 class ShearCurrent(_AnalyticCurrent):
