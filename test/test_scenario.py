@@ -422,3 +422,15 @@ def test_sea_over_land_cells_is_a_sea_key_checked_by_name(tmp_path):
                     'ship: {model: eq13}\nsea: {sea_over_land_cells: 2}\n', encoding='utf-8')
     with pytest.raises(ValueError, match=r'sea\.sea_over_land_cells must be in .* got 51'):
         scenario.load_scenario(path, sea_over_land_cells=51)      # --sea-over-land-cells wins
+
+
+@pytest.mark.parametrize('role', ['waves', 'currents', 'wind'])
+def test_a_sea_entry_of_type_none_is_no_field_and_takes_no_other_key(role):
+    """``none``, as a word or a mapping, is no field; another key beside its type is refused."""
+    base = {'departure': '2026-01-15T00:00:00Z', 'from': [10.0, -30.0], 'to': [10.0, -20.0],
+            'land': 'none', 'ship': {'model': 'constant', 'speed_kn': 20.0}}
+    for value in ('none', {'type': 'none'}):
+        sc = scenario.scenario_from_dict({**base, 'sea': {role: value}})
+        assert getattr(sc, role) is None
+    with pytest.raises(ValueError, match=f'sea.{role}.speed_kn is not a known key'):
+        scenario.scenario_from_dict({**base, 'sea': {role: {'type': 'none', 'speed_kn': 1}}})

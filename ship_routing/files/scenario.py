@@ -1273,13 +1273,26 @@ def _kind(value, path, kinds):
     return _choice(value['type'], path + '.type', kinds), value
 
 
-def _waves(value, chart, start_xy, goal_xy):
-    kind, data = _kind(value, 'sea.waves', WAVE_TYPES)
+def _sea_kind(value, path, kinds):
+    """
+    Return ``(type, mapping)`` of the ``sea.*`` entry ``value`` at ``path``; (None, None) if none.
+
+    A file (read by :func:`_read_forecasts`) gives (None, None) too; ``none``
+    takes no key but ``type``.
+    """
+    kind, data = _kind(value, path, kinds)
     if kind in FILE_TYPES:
-        return None                     # read by _read_forecasts
+        return None, None
     if kind == 'none':
         if data is not None:
-            _Mapping(data, 'sea.waves', optional=('type',))
+            _Mapping(data, path, optional=('type',))
+        return None, None
+    return kind, data
+
+
+def _waves(value, chart, start_xy, goal_xy):
+    kind, data = _sea_kind(value, 'sea.waves', WAVE_TYPES)
+    if kind is None:
         return None
     if kind == 'uniform':
         waves = _Mapping(data, 'sea.waves', required=('type', 'hs_m', 'from_deg'),
@@ -1306,12 +1319,8 @@ def _waves(value, chart, start_xy, goal_xy):
 
 def _wind(value, chart):
     """Return the wind of ``sea.wind`` (None for none or a file, read by _read_forecasts)."""
-    kind, data = _kind(value, 'sea.wind', WIND_TYPES)
-    if kind in FILE_TYPES:
-        return None                     # read by _read_forecasts
-    if kind == 'none':
-        if data is not None:
-            _Mapping(data, 'sea.wind', optional=('type',))
+    kind, data = _sea_kind(value, 'sea.wind', WIND_TYPES)
+    if kind is None:
         return None
     wind = _Mapping(data, 'sea.wind', required=('type', 'speed_kn', 'from_deg'))
     return TrueUniformWind(chart, units.kn_to_ms(wind.number('speed_kn', at_least=0.0)),
@@ -1331,12 +1340,8 @@ def _check_wind(value, wind, ship, ship_value):
 
 
 def _currents(value, chart):
-    kind, data = _kind(value, 'sea.currents', CURRENT_TYPES)
-    if kind in FILE_TYPES:
-        return None                     # read by _read_forecasts
-    if kind == 'none':
-        if data is not None:
-            _Mapping(data, 'sea.currents', optional=('type',))
+    kind, data = _sea_kind(value, 'sea.currents', CURRENT_TYPES)
+    if kind is None:
         return None
     if kind == 'uniform':
         cur = _Mapping(data, 'sea.currents', required=('type', 'set_deg', 'drift_kn'))
