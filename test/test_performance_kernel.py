@@ -165,3 +165,13 @@ def test_powers_at_is_the_models_power_at_each_speed_and_heading(waves, wind):
         for hs_m, code in ((2.0, performance_kernel.BAD_PERIOD), (0.0, performance_kernel.OK)):
             assert performance_kernel.powers_at(packed, speeds, *levels, cos_h, sin_h, hs_m,
                                                 0.0, 31.0, 0.0, 0.0, out) == code
+
+
+def test_one_bisection_finds_the_last_value_at_most_x_as_searchsorted_does():
+    """_last_at_most (the splines' span, the calm PCHIP's piece): repeated knots, ties, ends."""
+    from ship_routing.sea.performance_kernel import _last_at_most
+    a = np.array([0.0, 0.0, 0.0, 0.0, 1.0, 2.0, 2.0, 3.5, 5.0, 5.0, 5.0, 5.0])
+    for lo, hi in ((0, a.size - 1), (3, a.size - 5), (4, 4), (2, 7)):
+        for x in (-1.0, 0.0, 0.5, 1.0, 2.0, 2.5, 3.5, 4.999, 5.0, 7.0):
+            want = max(lo, min(hi, int(np.searchsorted(a[:hi + 1], x, side='right')) - 1))
+            assert _last_at_most(a, x, lo, hi) == want, (lo, hi, x)

@@ -191,6 +191,18 @@ class CompiledBalance:
 
 
 @numba.njit(cache=True, inline='always')
+def _last_at_most(a, x, lo, hi):
+    """Return the largest i in lo..hi with a[i] <= x (lo if none), a non-decreasing: bisection."""
+    while hi > lo:
+        mid = (lo + hi + 1) // 2
+        if a[mid] <= x:
+            lo = mid
+        else:
+            hi = mid - 1
+    return lo
+
+
+@numba.njit(cache=True, inline='always')
 def _span(t, x):
     """Return l with t[l] <= x < t[l+1] among the spline's inner intervals (x clipped)."""
     lo = DEGREE
@@ -199,13 +211,7 @@ def _span(t, x):
         return lo
     if x >= t[hi + 1]:
         return hi
-    while hi > lo:
-        mid = (lo + hi + 1) // 2
-        if t[mid] <= x:
-            lo = mid
-        else:
-            hi = mid - 1
-    return lo
+    return _last_at_most(t, x, lo, hi)
 
 
 @numba.njit(cache=True, inline='always')
@@ -240,15 +246,7 @@ def _calm_kw(x, c, v):
     if v >= x[n]:
         i = n - 1
     elif v > x[0]:
-        lo = 0
-        hi = n - 1
-        while hi > lo:
-            mid = (lo + hi + 1) // 2
-            if x[mid] <= v:
-                lo = mid
-            else:
-                hi = mid - 1
-        i = lo
+        i = _last_at_most(x, v, 0, n - 1)
     s = v - x[i]
     return (((c[i] * s + c[n + i]) * s + c[2 * n + i]) * s + c[3 * n + i],
             (3.0 * c[i] * s + 2.0 * c[n + i]) * s + c[2 * n + i])
