@@ -27,7 +27,7 @@ from ship_routing.sea import fields
 from ship_routing.sea import sea_over_land
 
 #: The values whose splines are fitted at receipt: ``hs``, ``dir_x``, ``dir_y`` (not ``tp``).
-FITTED = 3
+FITTED = fields.WaveField.SEA_STATE_SPLINES
 
 
 @dataclasses.dataclass(frozen=True)

@@ -792,6 +792,8 @@ class WaveField(_Grid):
 
     _what = 'wave field'
     _names = ('hs', 'dir_x', 'dir_y', 'tp')
+    #: The splines every sample fits: hs and the direction's two (the period's at its first).
+    SEA_STATE_SPLINES = 3
 
     def __init__(self, x, y, hs, dir_x, dir_y, tp=None, t=None, *, interpolation='cubic'):
         self._set_grid(x, y, t, interpolation)
@@ -821,7 +823,7 @@ class WaveField(_Grid):
         before ``t[0]`` or after ``t[-1]`` takes that slab (persistence).
         """
         if self.interpolation == 'cubic':
-            coef = self._coef if period else self._coef_first(3)
+            coef = self._coef if period else self._coef_first(self.SEA_STATE_SPLINES)
             hs, dx, dy, *tp = self._cubic(x, y, t, hold_time, coef, self._nan, wave=True)
             return WaveSample(hs, dx, dy, tp[0] if tp else None)
         loc = self._locate(x, y, t, hold_time)
@@ -1130,36 +1132,35 @@ class _AnalyticCurrent:
         return CurrentField(x, y, s.u, s.v, interpolation=interpolation)
 
 
-class UniformCurrent(_AnalyticCurrent):
+class _UniformVector:
+    """The same vector ``(u, v)`` m/s (toward, chart axes) everywhere and always."""
+
+    #: The sample type :meth:`sample` returns.
+    _sample_type = None
+
+    def __init__(self, u, v):
+        self.u = finite('u', u)
+        self.v = finite('v', v)
+
+    def __repr__(self):
+        return f'{type(self).__name__}(u={self.u!r}, v={self.v!r})'
+
+    def sample(self, x, y, t=0.0):
+        """Return the :attr:`_sample_type` (CurrentSample, WindSample) at the points."""
+        x, y, t = _coordinates(x=x, y=y, t=t)
+        return self._sample_type(np.full(x.shape, self.u), np.full(x.shape, self.v))
+
+
+class UniformCurrent(_UniformVector, _AnalyticCurrent):
     """The same current ``(u, v)`` m/s everywhere and always (SPEC §4 problem 3)."""
 
-    def __init__(self, u, v):
-        self.u = finite('u', u)
-        self.v = finite('v', v)
-
-    def __repr__(self):
-        return f'UniformCurrent(u={self.u!r}, v={self.v!r})'
-
-    def sample(self, x, y, t=0.0):
-        """Return the :class:`CurrentSample` at (x, y, t)."""
-        x, y, t = _coordinates(x=x, y=y, t=t)
-        return CurrentSample(np.full(x.shape, self.u), np.full(x.shape, self.v))
+    _sample_type = CurrentSample
 
 
-class UniformWind:
+class UniformWind(_UniformVector):
     """The same wind ``(u, v)`` m/s (toward, chart axes) everywhere and always."""
 
-    def __init__(self, u, v):
-        self.u = finite('u', u)
-        self.v = finite('v', v)
-
-    def __repr__(self):
-        return f'UniformWind(u={self.u!r}, v={self.v!r})'
-
-    def sample(self, x, y, t=0.0):
-        """Return the :class:`WindSample` at (x, y, t)."""
-        x, y, t = _coordinates(x=x, y=y, t=t)
-        return WindSample(np.full(x.shape, self.u), np.full(x.shape, self.v))
+    _sample_type = WindSample
 
 
 class ShearCurrent(_AnalyticCurrent):
