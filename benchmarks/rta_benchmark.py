@@ -481,8 +481,8 @@ def timed_table(pricing, frame, offsets, speeds, departure, horizon_s, bucket_s,
         pos = np.clip((tl - departure) / sample_s, 0.0, n_t - 1.0 - 1e-9)
         a = pos.astype(int)
         wgt = (pos - a)[:, None, None]
-        dt = (1.0 - wgt) * t_e[a, src_j] + wgt * t_e[a + 1, src_j]      # (labels, 7, K)
-        df = (1.0 - wgt) * f_e[a, src_j] + wgt * f_e[a + 1, src_j]
+        dt = _between(t_e[a, src_j], t_e[a + 1, src_j], wgt)             # (labels, 7, K)
+        df = _between(f_e[a, src_j], f_e[a + 1, src_j], wgt)
         arrive = tl[:, None, None] + dt
         total = fuel[src_j, src_b][:, None, None] + df
         to_j = np.broadcast_to(kk[src_j][:, :, None], arrive.shape)
@@ -506,6 +506,19 @@ def timed_table(pricing, frame, offsets, speeds, departure, horizon_s, bucket_s,
 
     return (fuel[middle], when[middle], np.stack(parents).astype(np.int32),
             center[:, None] + offsets[None, :], np.asarray(speeds, dtype=float))
+
+
+def _between(lower, upper, wgt):
+    """
+    Return ``(1 - wgt)·lower + wgt·upper``, a leg's price between two sample times.
+
+    A leg infeasible at either sample (``inf``) is infeasible between them, but
+    at a weight of 0 the price is the lower sample's alone: ``0·inf`` would
+    make it NaN and drop a leg feasible at that very time.
+    """
+    with np.errstate(invalid='ignore'):
+        mixed = (1.0 - wgt) * lower + wgt * upper
+    return np.where(wgt == 0.0, lower, mixed)
 
 
 def timed_best(table, required_s, departure):

@@ -206,6 +206,18 @@ def test_static_legs_price_as_the_static_reference_and_fastest_there_too():
     assert tau.sum() == pytest.approx(D / kn_to_ms(25.0 * 0.8 ** (1.0 / 3.0)), rel=1e-7)
 
 
+def test_a_leg_between_two_sample_times_is_priced_by_their_weights_and_infeasible_at_either():
+    """At weight 0 the lower sample alone (not 0·inf = NaN), between them inf stays inf."""
+    lower = np.array([10.0, 10.0, np.inf, 10.0])
+    upper = np.array([20.0, np.inf, 20.0, 20.0])
+    wgt = np.array([0.25, 0.0, 0.5, 0.0])
+    got = rb._between(lower, upper, wgt)
+    assert got[0] == pytest.approx(12.5, rel=1e-15)
+    assert got[1] == 10.0                      # feasible at its own sample time
+    assert got[2] == np.inf
+    assert got[3] == 10.0
+
+
 def test_timed_best_says_whether_the_rta_is_met():
     """A 2-stage DP in calm water: an RTA of 18 kn is met; one faster than 25 kn is not."""
     pricing = _pricing()
