@@ -1336,7 +1336,7 @@ def ushant(args, perf, cache_dir=None):
           'none); time-optimal plan at MCR: T0 %.4f h, %.1f t fuel, %.2f s; the '
           "reference's fastest arrival %.4f h (T0 %+.1f s), %.0f s"
           % (perf.name, TP_S, t0 / 3600.0, fast.fuel_kg / 1000.0, time_s, float(t_f) / 3600.0,
-             t0 - float(t_f), fastest_s))
+             float(t_f) - t0, fastest_s))
     _header()
     for factor in args.u_factors:
         required = factor * t0
@@ -1413,7 +1413,7 @@ def hamilton(args, perf, cache_dir=None):
     print('Hamilton sea hmax %g ft, %s, Tp %g s; time-optimal plan at MCR: T0 %.4f h, %.1f t '
           "fuel, %.2f s; the reference's fastest arrival %.4f h (T0 %+.1f s), %.0f s"
           % (args.hmax_ft, perf.name, TP_S, t0 / 3600.0, fast.fuel_kg / 1000.0, fast_s,
-             float(t_f) / 3600.0, t0 - float(t_f), fastest_s))
+             float(t_f) / 3600.0, float(t_f) - t0, fastest_s))
     _header()
     for factor in args.factors:
         required = factor * t0
