@@ -1259,6 +1259,20 @@ def timed_planner_priced(pricing, route, departure):
     return float(f.sum()), float(t.sum())
 
 
+def _fastest_warmed(plan, perf, factor):
+    """
+    Return the time-optimal plan at the MCR and its seconds, ``plan`` warmed first.
+
+    A time plan, then the timed one; then a fuel plan at ``factor``·T0, which
+    compiles kernels a time plan does not use (fuel_route's, the schedules'),
+    so that no timed fuel plan pays for them on a fresh numba cache.
+    """
+    plan(Voyage(perf, 'time', wave_period_s=TP_S))            # warm-up (compilation, tables)
+    fast, seconds = plan(Voyage(perf, 'time', wave_period_s=TP_S))
+    plan(Voyage(perf, 'fuel', required_s=factor * fast.travel_time_s, wave_period_s=TP_S))
+    return fast, seconds
+
+
 def ushant(args, perf, cache_dir=None):
     """Print the Ushant–New York rows (module docstring)."""
     from ship_routing.files.scenario import load_scenario
@@ -1278,10 +1292,8 @@ def ushant(args, perf, cache_dir=None):
         return route, time.perf_counter() - began
 
     began_all = time.perf_counter()
-    plan(Voyage(perf, 'time', wave_period_s=TP_S))            # warm-up (compilation, tables)
-    fast, time_s = plan(Voyage(perf, 'time', wave_period_s=TP_S))
+    fast, time_s = _fastest_warmed(plan, perf, max(args.u_factors))
     t0 = fast.travel_time_s
-    plan(Voyage(perf, 'fuel', required_s=max(args.u_factors) * t0, wave_period_s=TP_S))
     pricing = TimedPricing(perf, sc.waves, sc.currents, sc.chart_scale, sc.land, args.nodes)
     start, goal = np.asarray(sc.start_xy), np.asarray(sc.goal_xy)
     coarse = Frame(start, goal, int(round(frame_len(start, goal) / (args.u_stage_nm * NM))))
@@ -1388,12 +1400,8 @@ def hamilton(args, perf, cache_dir=None):
         return route, time.perf_counter() - began
 
     began_all = time.perf_counter()
-    plan(Voyage(perf, 'time', wave_period_s=TP_S))            # warm-up (compilation, tables)
-    fast, fast_s = plan(Voyage(perf, 'time', wave_period_s=TP_S))
+    fast, fast_s = _fastest_warmed(plan, perf, max(args.factors))
     t0 = fast.travel_time_s
-    # A fuel plan compiles kernels a time plan does not use (fuel_route's, the schedules'):
-    # warmed here too, so that no timed fuel plan pays for them on a fresh numba cache.
-    plan(Voyage(perf, 'fuel', required_s=max(args.factors) * t0, wave_period_s=TP_S))
     pricing = Pricing(perf, sea, args.nodes)
     legs = StaticLegs(pricing)
     frame = Frame(start, goal, int(round(frame_len(start, goal) / (args.stage_nm * NM))))
