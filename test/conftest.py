@@ -2,6 +2,7 @@
 # SPDX-License-Identifier: Apache-2.0
 """Shared pytest configuration: the package root, where lint looks, hypothesis' profiles."""
 
+import contextlib
 import os
 import pathlib
 
@@ -84,3 +85,41 @@ def _no_forecast_cache(monkeypatch):
     reader must see its patch, not an entry a previous read stored.
     """
     monkeypatch.setenv('SHIP_ROUTING_FORECAST_CACHE', '0')
+
+
+#: The launcher's ways to start a ROS node, which only a test marked ``ros`` may use.
+NODE_STARTERS = ('NodeProcess', 'Client')
+
+
+@contextlib.contextmanager
+def _nodes_only_if_marked_ros(item):
+    """Refuse the launcher's node starters in ``item`` unless it is marked ``ros``."""
+    if item.get_closest_marker('ros') is not None:
+        yield
+        return
+    from ship_routing.ros import launcher
+
+    def refuse(starter):
+        def init(self, *args, **kwargs):
+            raise RuntimeError(f'{item.nodeid} starts a ROS node (launcher.{starter}) but is '
+                               f"not marked ros: `make test`'s second pass (-m 'not ros') "
+                               f'would run it again')
+        return init
+    with pytest.MonkeyPatch.context() as patch:
+        for starter in NODE_STARTERS:
+            patch.setattr(getattr(launcher, starter), '__init__', refuse(starter))
+        yield
+
+
+@pytest.hookimpl(hookwrapper=True)
+def pytest_runtest_setup(item):
+    """Let fixtures (a module's client included) start nodes only for tests marked ``ros``."""
+    with _nodes_only_if_marked_ros(item):
+        yield
+
+
+@pytest.hookimpl(hookwrapper=True)
+def pytest_runtest_call(item):
+    """Let a test's body start nodes only if it is marked ``ros``."""
+    with _nodes_only_if_marked_ros(item):
+        yield

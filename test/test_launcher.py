@@ -1,6 +1,10 @@
 # Copyright 2026 ship_routing contributors
 # SPDX-License-Identifier: Apache-2.0
-"""ship_routing.ros.launcher.domain_id: one domain per offset, never shared between processes."""
+"""
+ship_routing.ros.launcher.domain_id: one domain per offset, never shared between processes.
+
+And the suite's guard (conftest.py): only a test marked ``ros`` starts a node.
+"""
 
 import fcntl
 import os
@@ -84,3 +88,20 @@ def test_no_free_domain_is_a_clear_error(fresh, monkeypatch):
             launcher.domain_id(0)
     finally:
         _release(holder)
+
+
+@pytest.mark.parametrize('starter', ['NodeProcess', 'Client'])
+def test_a_test_not_marked_ros_cannot_start_a_node(starter, tmp_path):
+    """The suite's guard (conftest): a test not marked ``ros`` that starts a node fails."""
+    started = []
+    with pytest.raises(RuntimeError) as refused:
+        if starter == 'NodeProcess':   # a module that does not exist: nothing to stop
+            started.append(launcher.NodeProcess('no_such_module', 1, tmp_path))
+        else:
+            started.append(launcher.Client(launcher.domain_id(9)))
+    for node in started:   # only if the guard failed
+        node.stop() if starter == 'NodeProcess' else node.close()
+    assert str(refused.value) == (
+        f'test/test_launcher.py::test_a_test_not_marked_ros_cannot_start_a_node[{starter}] '
+        f'starts a ROS node (launcher.{starter}) but is not marked ros: '
+        f"`make test`'s second pass (-m 'not ros') would run it again")

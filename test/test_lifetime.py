@@ -7,6 +7,9 @@ A terminal's Ctrl-C signals the whole group and ``ros2 launch`` then sends
 its own SIGINT: each node is started in a process group of its own, and once
 it is in the ROS graph the group gets two signals 50 ms apart.
 ``benchmarks/shutdown_signals.py`` repeats this 20 times per node.
+
+The tests that start a node are marked ``ros``; the signal handlers and the
+executor's error after a signal (a stand-in node, no ROS graph) are not.
 """
 
 import itertools
@@ -49,6 +52,7 @@ def domain_client():
     client.close()
 
 
+@pytest.mark.ros
 @pytest.mark.parametrize('name', sorted(NODES))
 @pytest.mark.parametrize('signals', [TWO_SIGINTS, SIGTERM_THEN_SIGINT],
                          ids=['sigint-sigint', 'sigterm-sigint'])
@@ -75,6 +79,7 @@ def test_signals_only_note_themselves():
             signal.signal(sig, handler)
 
 
+@pytest.mark.ros
 def test_a_node_that_cannot_start_says_why_in_one_line_and_exits_1(tmp_path):
     domain = launcher.domain_id(offset=42)
     proc = launcher.NodeProcess(launcher.ROUTE_PLANNER, domain, tmp_path,
@@ -111,6 +116,7 @@ sys.exit(lifetime.run('stuck', make, executor=lambda: MultiThreadedExecutor(2)))
 """
 
 
+@pytest.mark.ros
 def test_a_callback_that_never_ends_does_not_hold_the_exit(tmp_path):
     script = tmp_path / 'stuck.py'
     script.write_text(STUCK.replace('{suffix}', str(os.getpid())))
