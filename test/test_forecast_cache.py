@@ -5,6 +5,10 @@
 import datetime as dt
 import os
 import pickle
+import signal
+import socket
+import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -207,6 +211,63 @@ def test_entries_keep_the_flags_of_their_arrays_and_prune_drops_the_least_recent
     size = paths[0].stat().st_size
     forecast_cache.prune(str(tmp_path), max_bytes=2 * size)
     assert [p.exists() for p in paths] == [False, True, True]
+
+
+KILLED_MID_WRITE = """
+import os, signal, sys
+import numpy as np
+from ship_routing.files import forecast_cache
+
+def killed(*args):   # the entry is written but not yet renamed into place: killed
+    os.kill(os.getpid(), signal.SIGKILL)
+forecast_cache.os.replace = killed
+forecast_cache.store(sys.argv[1], {'hs': np.arange(1000.0)})
+"""
+
+
+def _dead_pid():
+    """Return the pid of a process that has ended (and been waited for)."""
+    child = subprocess.Popen([sys.executable, '-c', 'pass'])
+    child.wait()
+    return child.pid
+
+
+def test_a_temporary_left_by_a_writer_killed_mid_write_is_removed_by_the_next_write(tmp_path):
+    live = subprocess.Popen([sys.executable, '-c', 'import sys; sys.stdin.read()'],
+                            stdin=subprocess.PIPE)
+    try:
+        killed = subprocess.Popen([sys.executable, '-c', KILLED_MID_WRITE,
+                                   str(tmp_path / 'a.fc')])
+        assert killed.wait(timeout=60) == -signal.SIGKILL
+        (left,) = [p.name for p in tmp_path.iterdir()]       # the whole entry, hidden
+        host = socket.gethostname()
+        assert left.startswith(f'.{killed.pid}@{host}.') and left.endswith('.fc')
+        assert (tmp_path / left).stat().st_size > 8000
+        writing = tmp_path / f'.{live.pid}@{host}.abcd1234.fc'   # another live writer's
+        writing.write_bytes(b'being written')
+        assert forecast_cache.store(str(tmp_path / 'b.fc'), {'x': np.arange(3.0)})
+        assert sorted(p.name for p in tmp_path.iterdir()) == sorted(['b.fc', writing.name])
+    finally:
+        live.kill()
+        live.wait()
+
+
+def test_a_temporary_is_stale_when_its_writer_ended_or_it_is_an_hour_untouched():
+    host, now = socket.gethostname(), 1.0e9
+    fresh, old = now - 1.0, now - forecast_cache.STALE_TEMPORARY_S - 1.0
+    dead, mine, parent = _dead_pid(), os.getpid(), os.getppid()
+    cases = {  # name: (stale when fresh, stale when old)
+        f'.{dead}@{host}.k2j4_x9a.fc': (True, True),      # its writer ended here
+        f'.{parent}@{host}.k2j4_x9a.fc': (False, True),   # runs: a reused pid once old
+        f'.{mine}@{host}.k2j4_x9a.fc': (False, False),    # this process' own
+        f'.{dead}@elsewhere.k2j4_x9a.fc': (False, True),  # another host: by age only
+        '.k2j4_x9a.fc': (False, True),                    # names no writer (older code)
+        'entry.fc': (False, False),                       # an entry, not a temporary
+        f'.{dead}@{host}.k2j4_x9a.lock': (False, False),  # not the cache's
+    }
+    for name, expected in cases.items():
+        got = tuple(forecast_cache.stale_temporary(name, mtime, now) for mtime in (fresh, old))
+        assert got == expected, name
 
 
 def _field():

@@ -31,7 +31,10 @@ another key, never a stale entry.  An entry is written under a temporary
 name and renamed into place (:func:`os.replace`, atomic), at once or, within
 :func:`written_behind` (``ship-routing plan``), by a thread while the plan is
 solved, the block waiting for it at its end; the least
-recently used beyond :data:`MAX_BYTES` in all are removed.  A file that
+recently used beyond :data:`MAX_BYTES` in all are removed, and so are
+temporaries a process killed mid-write left (:func:`stale_temporary`: its
+writer, named in the file's name, no longer runs on this host, or it has not
+been written to for :data:`STALE_TEMPORARY_S`).  A file that
 cannot be read back (truncated, another layout) is ignored and the
 forecast read again; when the cache cannot be written, the forecast is read
 as without one, silently; ``SHIP_ROUTING_FORECAST_CACHE=0`` turns the
@@ -45,9 +48,11 @@ import importlib.util
 import mmap
 import os
 import pickle
+import socket
 import struct
 import tempfile
 import threading
+import time
 
 #: Sub-directory of the cache holding the entries.
 SUBDIR = 'forecasts'
@@ -65,6 +70,8 @@ _MAGIC = b'SRFC\x00\x00\x00\x01'
 _HEAD = struct.Struct('<8sQ')
 _ALIGN = 64
 _SUFFIX = '.fc'
+#: A temporary untouched this long is no writer's (an entry is written in seconds).
+STALE_TEMPORARY_S = 3600.0
 _code_key = []
 #: The entries being written in the background ((path, thread)), or None (written at once).
 _behind = None
@@ -217,7 +224,7 @@ def _write(final, head, views, table, start, length):
     try:
         directory = os.path.dirname(final)
         os.makedirs(directory, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(prefix='.', suffix=_SUFFIX, dir=directory)
+        fd, tmp = tempfile.mkstemp(prefix=_temporary_prefix(), suffix=_SUFFIX, dir=directory)
         with os.fdopen(fd, 'wb') as stream:
             stream.write(_HEAD.pack(_MAGIC, len(head)))
             stream.write(head)
@@ -265,9 +272,65 @@ def load(final):
         return None
 
 
-def prune(directory, max_bytes=MAX_BYTES):
-    """Remove the least recently used entries while all together exceed ``max_bytes``."""
+def _temporary_prefix():
+    """Return the prefix of this process' temporaries: ``.<pid>@<host>.`` (hidden)."""
+    return f'.{os.getpid()}@{socket.gethostname()}.'
+
+
+def _writer(name):
+    """Return (pid, host) of the temporary ``name``'s writer, or None if it names none."""
+    head, _, _ = name[1:-len(_SUFFIX)].rpartition('.')     # drop mkstemp's random part
+    pid, at, host = head.partition('@')
+    return (int(pid), host) if at and pid.isdigit() else None
+
+
+def _running(pid):
+    """Return whether process ``pid`` runs on this host (a zombie counts as ended)."""
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except OSError:                        # another user's: it runs
+        return True
     with contextlib.suppress(OSError):
+        with open(f'/proc/{pid}/stat', 'rb') as stream:
+            return stream.read().rpartition(b')')[2].split()[0] != b'Z'
+    return True
+
+
+def stale_temporary(name, mtime_s, now_s=None):
+    """
+    Return whether ``name`` (in the cache folder, modified at ``mtime_s``) is a dead write's.
+
+    A temporary (hidden, :data:`_SUFFIX`) is stale when its writer, named in
+    it (``.<pid>@<host>.…``), no longer runs on this host, or when nothing
+    has written to it for :data:`STALE_TEMPORARY_S` (a writer on another host,
+    a reused pid, a name without a writer); never this process' own.
+    """
+    if not (name.startswith('.') and name.endswith(_SUFFIX)):
+        return False
+    writer = _writer(name)
+    if writer is not None and writer[1] == socket.gethostname():
+        if writer[0] == os.getpid():
+            return False
+        if not _running(writer[0]):
+            return True
+    now_s = time.time() if now_s is None else now_s
+    return now_s - mtime_s > STALE_TEMPORARY_S
+
+
+def prune(directory, max_bytes=MAX_BYTES):
+    """
+    Remove the least recently used entries while all together exceed ``max_bytes``.
+
+    And the temporaries of writes that died (:func:`stale_temporary`).
+    """
+    with contextlib.suppress(OSError):
+        now_s = time.time()
+        for entry in os.scandir(directory):
+            with contextlib.suppress(OSError):
+                if stale_temporary(entry.name, entry.stat().st_mtime, now_s):
+                    os.unlink(entry.path)
         entries = [e for e in os.scandir(directory)
                    if e.name.endswith(_SUFFIX) and not e.name.startswith('.')]
         stats = sorted(((e.stat().st_mtime_ns, e.stat().st_size, e.path) for e in entries),
