@@ -1072,6 +1072,28 @@ def _wave_field_with_period(hs):
                             t=3600.0 * np.arange(nt))
 
 
+def test_when_fitted_is_called_once_with_the_field_as_a_sample_fits_the_last_spline():
+    """The forecast cache's hook: after the period's fit, once; never if nothing is fitted."""
+    hs = 2.0 + 0.1 * np.arange(3 * 6 * 7, dtype=float).reshape(3, 6, 7) % 1.7
+    field, calls = _wave_field_with_period(hs), []
+    field.when_fitted(calls.append)
+    x, y = np.array([500.0, 4321.0]), np.array([0.0, 7777.0])
+    field.sample(x, y, 5000.0, period=False)
+    assert calls == [] and field._coef_count == 3
+    field.sample(x, y, 5000.0)
+    assert calls == [field] and field._coef_count == 4
+    field.sample(x, y, 5000.0)
+    field.when_fitted(calls.append)                 # all fitted already: never called
+    field.fit_splines()
+    assert calls == [field]
+    assert '_when_fitted' not in field.__getstate__()
+    linear = fields.WaveField(field.x, field.y, field.hs, field.dir_x, field.dir_y, tp=field.tp,
+                              t=field.t, interpolation='linear')
+    linear.when_fitted(calls.append)
+    linear.sample(x, y, 5000.0)
+    assert calls == [field]
+
+
 def test_a_sample_without_the_period_is_the_same_sample_and_fits_no_period_spline():
     hs = 2.0 + 0.1 * np.arange(3 * 6 * 7, dtype=float).reshape(3, 6, 7) % 1.7
     field = _wave_field_with_period(hs)

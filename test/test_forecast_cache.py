@@ -2,6 +2,7 @@
 # SPDX-License-Identifier: Apache-2.0
 """The forecast cache: a later read of the same file is the first one's, bit for bit (issue 17)."""
 
+import contextlib
 import datetime as dt
 import os
 import pickle
@@ -14,6 +15,7 @@ import numpy as np
 import pytest
 from ship_routing.files import forecast, forecast_cache, scenario
 from ship_routing.files import forecast_writer as fw
+from ship_routing.sea import fields
 from ship_routing.sea.fields import CurrentField, WaveField
 
 REF = dt.datetime(2026, 1, 15, tzinfo=dt.timezone.utc)
@@ -348,6 +350,44 @@ def test_the_period_s_splines_are_fitted_at_its_first_sample_whatever_the_plan_s
         for a, b in zip(got, want):
             assert np.array_equal(a, b, equal_nan=True)
         assert field._coef_count == 4
+
+
+@pytest.mark.parametrize('behind', [False, True], ids=['at-once', 'written-behind'])
+def test_the_period_s_splines_fitted_once_are_kept_in_the_entry_for_the_next_read(
+        files, spy, behind):
+    """
+    A first sample of the period writes its splines to the entry; the next read maps them.
+
+    The entry holds then what a field fitted at once pickles (the values and
+    all four splines, bit for bit) under the same key, and a later read samples
+    the period without fitting anything; a read that ignores the period finds
+    the same entry.
+    """
+    folder, reads = files
+    entries = folder / 'cache' / forecast_cache.SUBDIR
+    uses = {**_scenario_dict(folder), 'ship': {
+        'model': 'constant', 'speed_kn': 20.0, 'length_m': 100.0},
+        'safety': {'high_wave_attack': 'avoid'}}
+    with forecast_cache.written_behind() if behind else contextlib.nullcontext():
+        first = scenario.scenario_from_dict(uses).forecasts[0][1].field
+        assert first._coef_count == 3
+        x = np.linspace(first.x[3], first.x[-4], 57)
+        y = np.linspace(first.y[3], first.y[-4], 57)
+        t = np.linspace(first.t[0], first.t[-1], 57)
+        want = first.sample(x, y, t)                          # fits the period's: kept
+    fits = spy(fields, '_spline_coefficients')
+    for ship in (uses, _scenario_dict(folder)):
+        again = scenario.scenario_from_dict(ship).forecasts[0][1].field
+        assert again._coef_count == 4                         # mapped from the entry
+        for a, b in zip(again.sample(x, y, t), want):
+            assert np.array_equal(a, b, equal_nan=True)
+        assert _state(again) == _state(first)
+    assert fits == [] and reads == ['read_waves', 'read_currents']
+    assert len([p for p in entries.iterdir() if not p.name.startswith('.')]) == 2
+    fresh = WaveField(first.x, first.y, first.hs, first.dir_x, first.dir_y, tp=first.tp,
+                      t=first.t)
+    fresh.fit_splines()
+    assert _state(again) == _state(fresh)
 
 
 def test_entries_written_behind_are_in_place_at_the_blocks_end_and_the_same(files, monkeypatch):

@@ -30,8 +30,10 @@ new version rewrites); and :data:`VERSION`.  Anything else changed makes
 another key, never a stale entry.  An entry is written under a temporary
 name and renamed into place (:func:`os.replace`, atomic), at once or, within
 :func:`written_behind` (``ship-routing plan``), by a thread while the plan is
-solved, the block waiting for it at its end; the least
-recently used beyond :data:`MAX_BYTES` in all are removed, and so are
+solved, the block waiting for it at its end.  What a value gains later is
+written to its entry the same way (``cached``'s ``grown``: the wave period's
+splines, fitted at a plan's first sample of it, for the plans after).  The
+least recently used beyond :data:`MAX_BYTES` in all are removed, and so are
 temporaries a process killed mid-write left (:func:`stale_temporary`: its
 writer, named in the file's name, no longer runs on this host, or it has not
 been written to for :data:`STALE_TEMPORARY_S`).  A file that
@@ -130,15 +132,19 @@ def entry_path(key, directory=None):
     return os.path.join(directory or os.path.join(cache_dir(), SUBDIR), key + _SUFFIX)
 
 
-def cached(role, path, chart, params, compute, prepare=None):
+def cached(role, path, chart, params, compute, prepare=None, grown=None):
     """
     Return ``compute()`` for forecast ``path``: from the cache when an entry matches.
 
     ``compute`` reads the file (any picklable value of arrays and plain
     objects); ``prepare(value)``, when given, runs on a fresh value before it
     is stored (e.g. fitting the splines a planner will sample, so that they
-    are stored too).  Errors of ``compute`` propagate and nothing is stored.
-    Inside :func:`written_behind` the entry is written by a thread while the
+    are stored too).  ``grown(value, again)``, when given, runs on the value
+    returned (fresh or from the entry) when the cache is on; ``again(new)``
+    then writes ``new`` to the same entry as the first write did (for what a
+    value gains after it is returned: the wave period's splines, fitted at a
+    first sample).  Errors of ``compute`` propagate and nothing is stored.
+    Inside :func:`written_behind` an entry is written by a thread while the
     caller goes on.
     """
     try:
@@ -153,20 +159,30 @@ def cached(role, path, chart, params, compute, prepare=None):
         if value is not None:
             with contextlib.suppress(OSError):
                 os.utime(final)                  # recently used: pruned last
+            if grown is not None:
+                grown(value, lambda new: _put(final, new))
             return value
     value = compute()
     if prepare is not None:
         prepare(value)
     if final is not None:
-        if _behind is None:
-            store(final, value)
-        else:
-            job = _serialised(value)
-            thread = threading.Thread(target=_write, args=(final,) + job, daemon=False,
-                                      name='ship_routing forecast cache')
-            thread.start()
-            _behind.append((final, thread))
+        _put(final, value)
+        if grown is not None:
+            grown(value, lambda new: _put(final, new))
     return value
+
+
+def _put(final, value):
+    """Store ``value`` as entry ``final``: at once, or by a thread inside written_behind."""
+    if _behind is None:
+        store(final, value)
+        return
+    _wait(final)                                 # an earlier write of it first
+    job = _serialised(value)
+    thread = threading.Thread(target=_write, args=(final,) + job, daemon=False,
+                              name='ship_routing forecast cache')
+    thread.start()
+    _behind.append((final, thread))
 
 
 @contextlib.contextmanager

@@ -1057,7 +1057,9 @@ def _read_forecast(role, path, chart, route, member, fill_cells):
     'currents' or 'wind' (:func:`ship_routing.files.wind.read_wind`).
     A wave field's entry holds the period's values but not its splines: a
     plan that samples the period fits them then (the same values, bit for
-    bit), one that does not never pays for them.
+    bit), one that does not never pays for them; once fitted they are
+    written to the entry (:func:`_period_splines_kept`), so that a later
+    plan maps them instead of fitting them again.
     """
     from ship_routing.files import forecast_cache
 
@@ -1086,8 +1088,25 @@ def _read_forecast(role, path, chart, route, member, fill_cells):
 
     params = {'route': tuple(float(v) for v in route), 'margin_deg': FORECAST_MARGIN_DEG,
               'member': member, 'sea_over_land_cells': fill_cells, 'splines': fitted}
-    fc, cells = forecast_cache.cached(role, path, chart, params, read, splines)
+    fc, cells = forecast_cache.cached(role, path, chart, params, read, splines,
+                                      _period_splines_kept if role == 'waves' else None)
     return (fc if fc.source == path else replace(fc, source=path)), cells
+
+
+def _period_splines_kept(value, again):
+    """
+    Write a cached wave forecast ``value`` to its entry again once its splines are all fitted.
+
+    ``again(new)`` stores ``new`` (:func:`forecast_cache.cached`'s ``grown``):
+    the same forecast and cells, its field with the period's splines too
+    (a field moved in time by ``with_times`` gives them back on the stored
+    clock).  Once per entry; nothing when they are fitted already.
+    """
+    fc, cells = value
+
+    def keep(field):
+        again((replace(fc, field=field.with_times(fc.field.t)), cells))
+    fc.field.when_fitted(keep)
 
 
 def _read_forecasts(files, chart, start, goal, departure, fill_cells=0):

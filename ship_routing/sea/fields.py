@@ -619,6 +619,20 @@ class _Grid:
         """
         return self._nan.size == 0 or bool((self._nan == self._nan[:1]).all())
 
+    #: ``callback(field)`` called once when a sample first fits the last spline (when_fitted).
+    _when_fitted = None
+
+    def when_fitted(self, callback):
+        """
+        Call ``callback(field)`` once, when a sample (or fit_splines) first fits the last spline.
+
+        The forecast cache stores a wave field with the period's splines not
+        yet fitted; a plan that samples the period fits them, and the
+        callback stores them for the next plan.  Not called if every spline
+        is fitted already or the field is linear.
+        """
+        self._when_fitted = callback
+
     @property
     def _coef(self):
         """Return the splines' coefficients ``(names, nt, ny + 2, nx + 2)``, or None if linear."""
@@ -642,12 +656,16 @@ class _Grid:
                 self._coef_count = 0
             else:
                 self._coef_fitted[:self._coef_count] = done[:self._coef_count]
+        fitting = self._coef_count < count
         for k in range(self._coef_count, count):
             values = getattr(self, self._coef_names[k])
             memo = {}                               # the NaN cells' nearest, slab to slab
             for j in range(self.t.size):            # a slab's temporaries, not the field's
                 _spline_coefficients(values[j:j + 1], memo, self._coef_fitted[k, j:j + 1])
             self._coef_count = k + 1
+        if fitting and self._coef_count == full and self._when_fitted is not None:
+            callback, self._when_fitted = self._when_fitted, None
+            callback(self)
         return self._coef_fitted[:count] if count < self._coef_fitted.shape[0] else \
             self._coef_fitted
 
@@ -674,6 +692,7 @@ class _Grid:
     def __getstate__(self):
         """Return the state to pickle: the coefficients fitted so far only, not the empty rest."""
         state = dict(self.__dict__)
+        state.pop('_when_fitted', None)                # this process' own
         fitted = state.get('_coef_fitted')
         if fitted is not None and self._coef_count < fitted.shape[0]:
             state['_coef_fitted'] = fitted[:self._coef_count]
