@@ -114,3 +114,14 @@ def test_speeds_that_are_not_one_positive_per_leg_are_refused(speeds):
     """Nine speeds for ten legs, a zero or a NaN: a ValueError naming water_speed_ms."""
     with pytest.raises(ValueError, match='water_speed_ms must hold one positive speed per leg'):
         held_speeds.sail(_ship(), _sea(), XY, speeds)
+
+
+def test_held_speeds_uses_only_the_speed_schedules_public_names():
+    """The schedule's pricing through its public API (Legs, node_times), nothing private."""
+    import ast
+    import inspect
+    tree = ast.parse(inspect.getsource(held_speeds))
+    private = sorted({node.attr for node in ast.walk(tree) if isinstance(node, ast.Attribute)
+                      and isinstance(node.value, ast.Name) and node.value.id == 'ss'
+                      and node.attr.startswith('_')})
+    assert private == []

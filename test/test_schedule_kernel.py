@@ -40,8 +40,8 @@ def _kcs():
 
 def _legs(ship, sea, xy, max_power_kw=MCR, wave_period_s=None):
     n = len(xy) - 1
-    return ss._Legs(ship, ss.leg_sea(sea, np.asarray(xy, dtype=float), np.zeros((n, 3))),
-                    wave_period_s, max_power_kw)
+    return ss.Legs(ship, ss.leg_sea(sea, np.asarray(xy, dtype=float), np.zeros((n, 3))),
+                   wave_period_s, max_power_kw)
 
 
 def test_the_compiled_power_is_the_ships_power_at_random_points():

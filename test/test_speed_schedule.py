@@ -66,8 +66,44 @@ def test_a_turning_tide_least_fuel_is_one_water_speed_in_closed_form():
     # Priced again at its own node times, the legs take the times it says (to TIME_TOL_S).
     g = 0.5 * 0.7745966692414834
     when = got.eta_s[:-1, None] + np.array([0.5 - g, 0.5, 0.5 + g]) * got.time_s[:, None]
-    again = ss._Legs(ship, ss.leg_sea(sea, xy, when), None, MCR).price(got.water_speed_ms, 0.0)
+    again = ss.Legs(ship, ss.leg_sea(sea, xy, when), None, MCR).price(got.water_speed_ms, 0.0)
     assert np.abs(again[1] - got.time_s).max() < 2 * ss.TIME_TOL_S
+
+
+def test_node_times_are_each_legs_gauss_legendre_fractions_of_its_time_from_its_start():
+    g = 0.5 * 0.7745966692414834                       # (√(3/5)) / 2
+    got = ss.node_times(100.0, np.array([10.0, 20.0, 40.0]), 3)
+    want = np.array([[100.0], [110.0], [130.0]]) + \
+        np.array([[10.0], [20.0], [40.0]]) * np.array([0.5 - g, 0.5, 0.5 + g])
+    np.testing.assert_allclose(got, want, rtol=0, atol=1e-12)
+    assert ss.node_times(0.0, np.array([7.0]), 1).tolist() == [[3.5]]
+
+
+def test_legs_at_a_speed_take_d_over_v_and_burn_sfoc_k_v_cubed_and_report_as_schedule():
+    """The public pricing (Legs.at, price, schedule): calm cube-law water, V on every leg."""
+    cube = [[float(v), MCR * (float(v) / 25.0) ** 3] for v in np.arange(10.0, 25.001, 0.05)]
+    ship = ShipPerformance(cube, MCR, 170.0, 'HFO', 0.7)
+    sea = Sea(PowerSetting(ship, MCR))
+    xy = np.column_stack([np.linspace(0.0, D, 11), np.zeros(11)])
+    legs = ss.Legs.at(ship, sea, xy, np.zeros((10, 3)))
+    lo, hi, ok = legs.speed_range()
+    assert ok.all()
+    np.testing.assert_allclose(lo, kn_to_ms(10.0), rtol=1e-8)
+    np.testing.assert_allclose(hi, kn_to_ms(25.0), rtol=1e-12)
+    v = np.full(10, kn_to_ms(16.0))
+    _, time, fuel, power = legs.price(v, 0.0)
+    np.testing.assert_allclose(time, D / 10 / v, rtol=1e-12)
+    np.testing.assert_allclose(power, MCR * (16.0 / 25.0) ** 3, rtol=1e-6)
+    np.testing.assert_allclose(fuel, 170.0 / 3.6e6 * power * time, rtol=1e-12)
+    got = legs.schedule(v, ok, hi, 'held', required_s=D / v[0] * 0.5)
+    assert got.travel_time_s == pytest.approx(D / v[0], rel=1e-12)
+    assert got.late_s == pytest.approx(D / v[0] * 0.5, rel=1e-12) and got.feasible
+    assert got.earliest_s == pytest.approx(D / kn_to_ms(25.0), rel=1e-12)
+    fastest = ss.schedule(ship, sea, xy, objective='time')
+    again = legs.schedule(hi, ok, hi, 'time', price_kg_per_s=np.inf)
+    for name in ('water_speed_ms', 'time_s', 'fuel_kg', 'eta_s'):
+        assert np.array_equal(getattr(again, name), getattr(fastest, name)), name
+    assert again.price_kg_per_s == fastest.price_kg_per_s == np.inf
 
 
 def test_no_perturbation_of_the_speeds_lowers_fuel_plus_price_of_time():
@@ -81,7 +117,7 @@ def test_no_perturbation_of_the_speeds_lowers_fuel_plus_price_of_time():
     sea = Sea(PowerSetting(ship, MCR, tp_s=10.0), waves=waves)
     got = ss.schedule(ship, sea, XY, required_s=D * 1.02 / kn_to_ms(16.0), wave_period_s=10.0)
     assert got.feasible and got.late_s == 0.0 and got.price_kg_per_s > 0.0
-    legs = ss._Legs(ship, ss.leg_sea(sea, XY, np.zeros((20, 3))), 10.0, MCR)
+    legs = ss.Legs(ship, ss.leg_sea(sea, XY, np.zeros((20, 3))), 10.0, MCR)
     lam = got.price_kg_per_s
     best = legs.price(got.water_speed_ms, lam)[0]
     rng = np.random.default_rng(5)

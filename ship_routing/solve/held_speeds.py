@@ -68,26 +68,24 @@ def sail(performance, sea, xy, water_speed_ms, *, departure_time_s=0.0, required
                          f'{planned!r}')
     max_power_kw = performance.mcr_kw if max_power_kw is None else float(max_power_kw)
     q = count('quadrature', quadrature)
-    nodes = 0.5 * (np.polynomial.legendre.leggauss(q)[0] + 1.0)
     times = np.full((n, q), float(departure_time_s))
     changing = ss.time_dependent(sea)
     for _ in range(ss.MAX_TIME_PASSES):
-        legs = ss._Legs(performance, ss.leg_sea(sea, xy, times, q), wave_period_s,
-                        max_power_kw, avoidance)
+        legs = ss.Legs.at(performance, sea, xy, times, wave_period_s, max_power_kw, avoidance,
+                          q)
         lo, hi, ok = legs.speed_range()
         v = np.where(ok, np.clip(planned, lo, hi), planned)
         t_leg = legs.price(v, 0.0)[1]
         if not (changing and np.all(np.isfinite(t_leg))):
             break
-        start = departure_time_s + np.concatenate(([0.0], np.cumsum(t_leg)[:-1]))
-        new = start[:, None] + nodes[None, :] * t_leg[:, None]
+        new = ss.node_times(departure_time_s, t_leg, q)
         moved = float(np.max(np.abs(new - times)))
         times = new
         if moved <= ss.TIME_TOL_S:
             break
     required_s = float(required_s)
     tol_s = ss.arrival_tolerance_s(sea, required_s) if math.isfinite(required_s) else 0.0
-    sched = ss._result(legs, 'held', math.nan, v, ok, '', required_s, performance, hi, tol_s)
+    sched = legs.schedule(v, ok, hi, 'held', required_s=required_s, tol_s=tol_s)
     not_held = int(np.sum(ok & (v != planned)))
     message = sched.message if not sched.feasible else (
         'the planned speed through water held on every leg' if not not_held else

@@ -221,7 +221,7 @@ def prices(v, lam, legs, ship, sfoc, max_power_kw, prm, j_out, time_out, fuel_ou
     """
     Write J, time, fuel and mean power of every leg at its speed v (N,), price lam (N,).
 
-    ``legs`` the tuple of :class:`~ship_routing.solve.speed_schedule._Legs`
+    ``legs`` the tuple of :class:`~ship_routing.solve.speed_schedule.Legs`
     (s_m, weights, track, hs, wave_from, c_par, c_perp, scale, ok, the
     power's Tp, the field's Tp, wind speed, wind from); return (code, leg,
     node): ``pk.OK`` or the first refusal.

@@ -308,14 +308,42 @@ def leg_sea(sea, xy, node_times_s, quadrature=DEFAULT_QUADRATURE):
                   ok=at.ok, tp=at.tp, wind_speed=at.wind_speed, wind_from=at.wind_from)
 
 
-class _Legs:
+def node_times(departure_time_s, time_s, quadrature=DEFAULT_QUADRATURE):
+    """
+    Return the times (N, q) at the legs' Gauss–Legendre nodes, legs sailed in ``time_s`` (N,).
+
+    Seconds on the departure's clock: leg k starts at ``departure_time_s`` +
+    Σ_{j<k} time_j and is at the fraction (node + 1)/2 of itself after that
+    fraction of its time.
+    """
+    frac = 0.5 * (np.polynomial.legendre.leggauss(count('quadrature', quadrature))[0] + 1.0)
+    start = departure_time_s + np.concatenate(([0.0], np.cumsum(time_s)[:-1]))
+    return start[:, None] + frac[None, :] * time_s[:, None]
+
+
+class Legs:
     """
     Time, fuel and power of every leg at water speeds V (N,), for one :class:`LegSea`.
 
     The legs' arrays packed once for :mod:`ship_routing.solve.schedule_kernel`,
     which prices them (the module notes' formulas, compiled) and minimises each
-    leg's fuel + λ·time.
+    leg's fuel + λ·time.  :meth:`at` samples a route's legs in a sea;
+    :meth:`speed_range` gives the speeds each leg allows, :meth:`price` a
+    leg's time and fuel at a speed, :meth:`schedule` the
+    :class:`SpeedSchedule` of chosen speeds (as :func:`schedule` reports its own).
     """
+
+    @classmethod
+    def at(cls, performance, sea, xy, node_times_s, wave_period_s=None, max_power_kw=None,
+           avoidance=None, quadrature=DEFAULT_QUADRATURE):
+        """
+        Return the Legs of the polyline ``xy`` in ``sea`` at ``node_times_s`` (N, q).
+
+        Arguments as :func:`schedule` (``max_power_kw`` default the MCR) and
+        :func:`leg_sea`.
+        """
+        return cls(performance, leg_sea(sea, xy, node_times_s, quadrature), wave_period_s,
+                   performance.mcr_kw if max_power_kw is None else max_power_kw, avoidance)
 
     def __init__(self, performance, legs, wave_period_s, max_power_kw, avoidance=None):
         self.perf = performance
@@ -476,6 +504,53 @@ class _Legs:
             self._ship, self._sfoc, self.max_power_kw, self._prm, out), None)
         return out
 
+    def schedule(self, v, ok, hi, objective, *, required_s=math.nan, price_kg_per_s=math.nan,
+                 note='', tol_s=0.0):
+        """
+        Return the :class:`SpeedSchedule` of the legs sailed at water speeds ``v`` (N,).
+
+        ``ok`` (N,) the legs that have a speed (:meth:`speed_range`), ``hi``
+        their greatest (the earliest arrival); ``objective`` and
+        ``price_kg_per_s`` (λ) as reported; ``required_s`` the required
+        arrival (NaN: none) and ``tol_s`` how late it may be met (``late_s``
+        0 within it); ``note`` the message (``'late'``: the search's own).
+        """
+        _, time, fuel, power = self.price(v, 0.0)
+        earliest = float(self.price(hi, 0.0)[1].sum())
+        feasible = bool(ok.all() and np.all(np.isfinite(time)))
+        total = float(time.sum())
+        late = math.nan
+        message = note
+        if math.isfinite(required_s):
+            over = total - required_s
+            late = (over if over > tol_s else 0.0) if feasible else math.inf
+            if late == 0.0 and note == 'late':
+                message = (f'the required arrival is the earliest arrival, within {tol_s:.3g} s: '
+                           f'the fastest schedule at max_power_kw {self.max_power_kw:.6g}, '
+                           f'{over:+.3g} s on it')
+            elif late > 0.0:
+                message = (f'the required arrival cannot be met: the earliest arrival is '
+                           f'{earliest / 3600.0:.2f} h after departure, {late / 3600.0:.2f} h late'
+                           f' (the fastest schedule at max_power_kw {self.max_power_kw:.6g})')
+        if not feasible:
+            bad = int(np.flatnonzero(~(ok & np.isfinite(time)))[0])
+            message = (f"leg {bad} has no speed through water within the ship's range at "
+                       f'max_power_kw {self.max_power_kw:.6g} (and '
+                       f'{int(np.sum(~(ok & np.isfinite(time)))) - 1} more legs)')
+        mid = self.heading(v)[:, self.legs.frac.size // 2]
+        with np.errstate(divide='ignore', invalid='ignore'):
+            true_m = (self.legs.s_m[:, None] * self.legs.weights[None, :] / self.legs.scale).sum(
+                axis=1)
+            ground = np.where(np.isfinite(time) & (time > 0), true_m / time, 0.0)
+        fuel_total = float(fuel.sum()) if feasible else math.inf
+        return SpeedSchedule(
+            water_speed_ms=v, power_kw=power, fuel_kg=fuel, time_s=time, heading=mid,
+            ground_speed_ms=ground, eta_s=np.concatenate(([0.0], np.cumsum(time))),
+            fuel_kg_total=fuel_total, co2_kg=float(self.perf.co2_kg(fuel_total)),
+            travel_time_s=total if feasible else math.inf, objective=objective,
+            required_s=required_s, earliest_s=earliest, late_s=late,
+            price_kg_per_s=float(price_kg_per_s), feasible=feasible, message=message)
+
 
 def _solve_price(legs, lam_fixed, required_s, lo, hi, ok, guess=None):
     """
@@ -626,14 +701,12 @@ def schedule(performance, sea, xy, *, objective='fuel', required_s=math.nan,
     xy = np.asarray(xy, dtype=float)
     n = xy.shape[0] - 1
     q = count('quadrature', quadrature)
-    nodes = 0.5 * (np.polynomial.legendre.leggauss(q)[0] + 1.0)
     times = None if node_times_s is None else np.asarray(node_times_s, dtype=float)
     result = None
     for _ in range(MAX_TIME_PASSES):
         first = times is None
         when = np.full((n, q), float(departure_time_s)) if first else times
-        legs = _Legs(performance, leg_sea(sea, xy, when, q), wave_period_s, max_power_kw,
-                     avoidance)
+        legs = Legs.at(performance, sea, xy, when, wave_period_s, max_power_kw, avoidance, q)
         lo, hi, ok = legs.speed_range()
         if first:
             # The fastest schedule's node times, then priced again there.
@@ -641,8 +714,7 @@ def schedule(performance, sea, xy, *, objective='fuel', required_s=math.nan,
             if not np.all(np.isfinite(t_leg)):
                 result = (legs, math.inf, hi, ok, '', hi)
                 break
-            start = departure_time_s + np.concatenate(([0.0], np.cumsum(t_leg)[:-1]))
-            times = start[:, None] + nodes[None, :] * t_leg[:, None]
+            times = node_times(departure_time_s, t_leg, q)
             if not time_dependent(sea):
                 result = (legs,) + _solve(legs, objective, lam_fixed, required_s, lo, hi, ok,
                                           price_guess) + (hi,)
@@ -657,15 +729,15 @@ def schedule(performance, sea, xy, *, objective='fuel', required_s=math.nan,
         t_leg = legs.price(result[2], 0.0)[1]
         if not np.all(np.isfinite(t_leg)):
             break
-        start = departure_time_s + np.concatenate(([0.0], np.cumsum(t_leg)[:-1]))
-        new = start[:, None] + nodes[None, :] * t_leg[:, None]
+        new = node_times(departure_time_s, t_leg, q)
         moved = float(np.max(np.abs(new - times)))
         times = new
         if moved <= TIME_TOL_S:
             break
     legs, lam, v, ok, note, hi = result
     tol_s = arrival_tolerance_s(sea, required_s) if math.isfinite(required_s) else 0.0
-    return _result(legs, objective, lam, v, ok, note, required_s, performance, hi, tol_s)
+    return legs.schedule(v, ok, hi, objective, required_s=required_s, price_kg_per_s=lam,
+                         note=note, tol_s=tol_s)
 
 
 def _adjoint(legs, sea, xy, when, q, wave_period_s, max_power_kw, v, avoidance=None):
@@ -678,8 +750,8 @@ def _adjoint(legs, sea, xy, when, q, wave_period_s, max_power_kw, v, avoidance=N
     λ + μ_{k+1} = λ·(1 + B_{k+1}) + A_{k+1}.  The partials by a forward
     difference of ``TIME_PROBE_S`` at the schedule ``v``.
     """
-    probe = _Legs(legs.perf, leg_sea(sea, xy, when + TIME_PROBE_S, q), wave_period_s,
-                  max_power_kw, avoidance)
+    probe = Legs.at(legs.perf, sea, xy, when + TIME_PROBE_S, wave_period_s, max_power_kw,
+                    avoidance, q)
     _, t0, f0, _ = legs.price(v, 0.0)
     _, t1, f1, _ = probe.price(v, 0.0)
     with np.errstate(invalid='ignore'):
@@ -721,41 +793,3 @@ def _solve(legs, objective, lam_fixed, required_s, lo, hi, ok, guess=None):
         # RTA at the earliest arrival itself: no other route or speed is on time and cheaper).
         lam = math.inf
     return lam, v, ok, note
-
-
-def _result(legs, objective, lam, v, ok, note, required_s, performance, hi, tol_s=0.0):
-    _, time, fuel, power = legs.price(v, 0.0)
-    earliest = float(legs.price(hi, 0.0)[1].sum())
-    feasible = bool(ok.all() and np.all(np.isfinite(time)))
-    total = float(time.sum())
-    late = math.nan
-    message = note
-    if math.isfinite(required_s):
-        over = total - required_s
-        late = (over if over > tol_s else 0.0) if feasible else math.inf
-        if late == 0.0 and note == 'late':
-            message = (f'the required arrival is the earliest arrival, within {tol_s:.3g} s: '
-                       f'the fastest schedule at max_power_kw {legs.max_power_kw:.6g}, '
-                       f'{over:+.3g} s on it')
-        elif late > 0.0:
-            message = (f'the required arrival cannot be met: the earliest arrival is '
-                       f'{earliest / 3600.0:.2f} h after departure, {late / 3600.0:.2f} h late'
-                       f' (the fastest schedule at max_power_kw {legs.max_power_kw:.6g})')
-    if not feasible:
-        bad = int(np.flatnonzero(~(ok & np.isfinite(time)))[0])
-        message = (f"leg {bad} has no speed through water within the ship's range at "
-                   f'max_power_kw {legs.max_power_kw:.6g} (and '
-                   f'{int(np.sum(~(ok & np.isfinite(time)))) - 1} more legs)')
-    mid = legs.heading(v)[:, legs.legs.frac.size // 2]
-    with np.errstate(divide='ignore', invalid='ignore'):
-        true_m = (legs.legs.s_m[:, None] * legs.legs.weights[None, :] / legs.legs.scale).sum(
-            axis=1)
-        ground = np.where(np.isfinite(time) & (time > 0), true_m / time, 0.0)
-    fuel_total = float(fuel.sum()) if feasible else math.inf
-    return SpeedSchedule(
-        water_speed_ms=v, power_kw=power, fuel_kg=fuel, time_s=time, heading=mid,
-        ground_speed_ms=ground, eta_s=np.concatenate(([0.0], np.cumsum(time))),
-        fuel_kg_total=fuel_total, co2_kg=float(performance.co2_kg(fuel_total)),
-        travel_time_s=total if feasible else math.inf, objective=objective,
-        required_s=required_s, earliest_s=earliest, late_s=late,
-        price_kg_per_s=float(lam), feasible=feasible, message=message)
