@@ -2,14 +2,20 @@
 # SPDX-License-Identifier: Apache-2.0
 """The forecast cache: a later read of the same file is the first one's, bit for bit (issue 17)."""
 
+import contextlib
 import datetime as dt
 import os
 import pickle
+import signal
+import socket
+import subprocess
+import sys
 
 import numpy as np
 import pytest
 from ship_routing.files import forecast, forecast_cache, scenario
 from ship_routing.files import forecast_writer as fw
+from ship_routing.sea import fields
 from ship_routing.sea.fields import CurrentField, WaveField
 
 REF = dt.datetime(2026, 1, 15, tzinfo=dt.timezone.utc)
@@ -209,6 +215,63 @@ def test_entries_keep_the_flags_of_their_arrays_and_prune_drops_the_least_recent
     assert [p.exists() for p in paths] == [False, True, True]
 
 
+KILLED_MID_WRITE = """
+import os, signal, sys
+import numpy as np
+from ship_routing.files import forecast_cache
+
+def killed(*args):   # the entry is written but not yet renamed into place: killed
+    os.kill(os.getpid(), signal.SIGKILL)
+forecast_cache.os.replace = killed
+forecast_cache.store(sys.argv[1], {'hs': np.arange(1000.0)})
+"""
+
+
+def _dead_pid():
+    """Return the pid of a process that has ended (and been waited for)."""
+    child = subprocess.Popen([sys.executable, '-c', 'pass'])
+    child.wait()
+    return child.pid
+
+
+def test_a_temporary_left_by_a_writer_killed_mid_write_is_removed_by_the_next_write(tmp_path):
+    live = subprocess.Popen([sys.executable, '-c', 'import sys; sys.stdin.read()'],
+                            stdin=subprocess.PIPE)
+    try:
+        killed = subprocess.Popen([sys.executable, '-c', KILLED_MID_WRITE,
+                                   str(tmp_path / 'a.fc')])
+        assert killed.wait(timeout=60) == -signal.SIGKILL
+        (left,) = [p.name for p in tmp_path.iterdir()]       # the whole entry, hidden
+        host = socket.gethostname()
+        assert left.startswith(f'.{killed.pid}@{host}.') and left.endswith('.fc')
+        assert (tmp_path / left).stat().st_size > 8000
+        writing = tmp_path / f'.{live.pid}@{host}.abcd1234.fc'   # another live writer's
+        writing.write_bytes(b'being written')
+        assert forecast_cache.store(str(tmp_path / 'b.fc'), {'x': np.arange(3.0)})
+        assert sorted(p.name for p in tmp_path.iterdir()) == sorted(['b.fc', writing.name])
+    finally:
+        live.kill()
+        live.wait()
+
+
+def test_a_temporary_is_stale_when_its_writer_ended_or_it_is_an_hour_untouched():
+    host, now = socket.gethostname(), 1.0e9
+    fresh, old = now - 1.0, now - forecast_cache.STALE_TEMPORARY_S - 1.0
+    dead, mine, parent = _dead_pid(), os.getpid(), os.getppid()
+    cases = {  # name: (stale when fresh, stale when old)
+        f'.{dead}@{host}.k2j4_x9a.fc': (True, True),      # its writer ended here
+        f'.{parent}@{host}.k2j4_x9a.fc': (False, True),   # runs: a reused pid once old
+        f'.{mine}@{host}.k2j4_x9a.fc': (False, False),    # this process' own
+        f'.{dead}@elsewhere.k2j4_x9a.fc': (False, True),  # another host: by age only
+        '.k2j4_x9a.fc': (False, True),                    # names no writer (older code)
+        'entry.fc': (False, False),                       # an entry, not a temporary
+        f'.{dead}@{host}.k2j4_x9a.lock': (False, False),  # not the cache's
+    }
+    for name, expected in cases.items():
+        got = tuple(forecast_cache.stale_temporary(name, mtime, now) for mtime in (fresh, old))
+        assert got == expected, name
+
+
 def _field():
     x, y, t = np.arange(6.0) * 1e4, np.arange(5.0) * 1e4, np.array([0.0, 3600.0, 7200.0])
     gx = np.broadcast_to(x, (3, 5, 6))
@@ -287,6 +350,44 @@ def test_the_period_s_splines_are_fitted_at_its_first_sample_whatever_the_plan_s
         for a, b in zip(got, want):
             assert np.array_equal(a, b, equal_nan=True)
         assert field._coef_count == 4
+
+
+@pytest.mark.parametrize('behind', [False, True], ids=['at-once', 'written-behind'])
+def test_the_period_s_splines_fitted_once_are_kept_in_the_entry_for_the_next_read(
+        files, spy, behind):
+    """
+    A first sample of the period writes its splines to the entry; the next read maps them.
+
+    The entry holds then what a field fitted at once pickles (the values and
+    all four splines, bit for bit) under the same key, and a later read samples
+    the period without fitting anything; a read that ignores the period finds
+    the same entry.
+    """
+    folder, reads = files
+    entries = folder / 'cache' / forecast_cache.SUBDIR
+    uses = {**_scenario_dict(folder), 'ship': {
+        'model': 'constant', 'speed_kn': 20.0, 'length_m': 100.0},
+        'safety': {'high_wave_attack': 'avoid'}}
+    with forecast_cache.written_behind() if behind else contextlib.nullcontext():
+        first = scenario.scenario_from_dict(uses).forecasts[0][1].field
+        assert first._coef_count == 3
+        x = np.linspace(first.x[3], first.x[-4], 57)
+        y = np.linspace(first.y[3], first.y[-4], 57)
+        t = np.linspace(first.t[0], first.t[-1], 57)
+        want = first.sample(x, y, t)                          # fits the period's: kept
+    fits = spy(fields, '_spline_coefficients')
+    for ship in (uses, _scenario_dict(folder)):
+        again = scenario.scenario_from_dict(ship).forecasts[0][1].field
+        assert again._coef_count == 4                         # mapped from the entry
+        for a, b in zip(again.sample(x, y, t), want):
+            assert np.array_equal(a, b, equal_nan=True)
+        assert _state(again) == _state(first)
+    assert fits == [] and reads == ['read_waves', 'read_currents']
+    assert len([p for p in entries.iterdir() if not p.name.startswith('.')]) == 2
+    fresh = WaveField(first.x, first.y, first.hs, first.dir_x, first.dir_y, tp=first.tp,
+                      t=first.t)
+    fresh.fit_splines()
+    assert _state(again) == _state(fresh)
 
 
 def test_entries_written_behind_are_in_place_at_the_blocks_end_and_the_same(files, monkeypatch):
