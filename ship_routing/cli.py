@@ -10,6 +10,8 @@ the solver's SI results are converted back for the report.
 """
 
 import argparse
+import atexit
+import gc
 import math
 import sys
 import textwrap
@@ -958,8 +960,28 @@ def _positive_int(name):
     return parse
 
 
+def _exit_without_collecting():
+    """
+    Let the interpreter's exit skip the cyclic collections of what ``main`` left (once).
+
+    At exit CPython clears every module and runs its cycle collector over
+    the heap several times (``finalize_modules``): with numba, scipy and a
+    plan's objects loaded, 0.1-0.3 s of a warm plan's wall time spent
+    freeing memory the process gives back anyway.  :func:`gc.freeze` in an
+    :mod:`atexit` handler (after the command, before the finalisation)
+    moves every object into the permanent generation, which those
+    collections skip; the other atexit handlers and the flush of the
+    standard streams run as before.  A process that goes on (tests calling
+    :func:`main`) is affected only when it exits.
+    """
+    if not getattr(_exit_without_collecting, 'registered', False):
+        atexit.register(gc.freeze)
+        _exit_without_collecting.registered = True
+
+
 def main(argv=None, out=None):
     """Run ``ship-routing``; return the process exit code."""
+    _exit_without_collecting()
     out = out or sys.stdout
     parser = build_parser()
     args = parser.parse_args(argv)

@@ -115,6 +115,27 @@ def test_the_node_module_loads_no_plotting_nor_files(tmp_path):
                          'netCDF4', 'ship_routing.sea.hamilton_sea'}, loaded
 
 
+def _freeze_count_at_exit(code, tmp_path):
+    """Return gc's frozen-object count seen by an atexit handler registered before ``code``."""
+    probe = ('import atexit, gc\n'
+             'atexit.register(lambda: print("frozen", gc.get_freeze_count()))\n' + code)
+    out = subprocess.run([sys.executable, '-c', probe], capture_output=True, text=True,
+                         timeout=300, check=True, cwd=str(tmp_path),
+                         env=dict(os.environ, MPLBACKEND='Agg')).stdout
+    line = out.strip().splitlines()[-1]
+    assert line.startswith('frozen '), out
+    return int(line.split()[1])
+
+
+def test_the_command_line_exits_without_collecting_its_heap(tmp_path):
+    """After a command the heap is frozen (gc.freeze) before the interpreter's finalisation."""
+    frozen = _freeze_count_at_exit(
+        _main('sail', '--from', '48.35', '-5.45', '--to', '40.45', '-73.75'), tmp_path)
+    assert frozen > 10_000                  # every object the command's imports made
+    # The probe sees no freeze where there is none: the module alone, main not run.
+    assert _freeze_count_at_exit('import ship_routing.cli', tmp_path) == 0
+
+
 # --------------------------------------------------------------------------
 # numba's on-disk cache
 
