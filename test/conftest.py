@@ -78,9 +78,10 @@ def spy(monkeypatch):
 @pytest.fixture(autouse=True)
 def _no_forecast_cache(monkeypatch):
     """
-    Read forecast files afresh in every test (test_forecast_cache.py turns the cache on).
+    Read forecast files and the coastline afresh in every test (their tests turn caches on).
 
     A test must neither depend on the user's cache nor fill it, and a test that patches a
     reader must see its patch, not an entry a previous read stored.
     """
     monkeypatch.setenv('SHIP_ROUTING_FORECAST_CACHE', '0')
+    monkeypatch.setenv('SHIP_ROUTING_COAST_CACHE', '0')

@@ -23,6 +23,7 @@ import zipfile
 
 import numpy as np
 
+from ship_routing.geo import coast_cache
 from ship_routing.geo import land_raster
 from ship_routing.validation import finite, positive
 
@@ -161,8 +162,9 @@ def builtin_land_mask(chart, x_axis, y_axis):
 
     ``x_axis`` (nx,), ``y_axis`` (ny,) strictly increasing cell centres
     (chart metres).  A cell is land where the raster cell holding its
-    centre's position is.  Raises :class:`CoastlineError` when the
-    package is missing.
+    centre's position is; the cells of a grid looked up before come from
+    :mod:`ship_routing.geo.coast_cache`.  Raises :class:`CoastlineError`
+    when the package is missing.
     """
     from ship_routing.sea.fields import LandMask
     x_axis = np.asarray(x_axis, dtype=float)
@@ -170,6 +172,11 @@ def builtin_land_mask(chart, x_axis, y_axis):
     if x_axis.ndim != 1 or y_axis.ndim != 1 or x_axis.size < 1 or y_axis.size < 1:
         raise ValueError(f'x_axis, y_axis must be 1-D arrays, got shapes {x_axis.shape}, '
                          f'{y_axis.shape}')
+    # The cells of this grid found by an earlier process (ship_routing.geo.coast_cache).
+    kept = coast_cache.entry_path(chart, x_axis, y_axis, _mask_path())
+    cells = coast_cache.load(kept, (y_axis.size, x_axis.size))
+    if cells is not None:
+        return LandMask(x_axis, y_axis, cells)
     packed = _packed_land()
     if packed is None:
         return LandMask(x_axis, y_axis, _streamed_cells(chart, x_axis, y_axis))
@@ -185,6 +192,7 @@ def builtin_land_mask(chart, x_axis, y_axis):
             if packed is None:
                 return LandMask(x_axis, y_axis, _streamed_cells(chart, x_axis, y_axis))
             out[j:j + step] = packed.is_land(rows, cols)
+    coast_cache.store(kept, out)
     return LandMask(x_axis, y_axis, out)
 
 
