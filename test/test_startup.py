@@ -101,6 +101,27 @@ def test_a_plan_loads_no_scipy_interpolate_nor_optimize(tmp_path):
     assert 'scipy.optimize' in other.strip().splitlines()[-1], other
 
 
+#: numpy's submodules scipy's copy of numpy's namespace imported (ship_routing.scipy_notes);
+#: numpy.ma is numba's (its typeof of an array), numpy.polynomial the solver's (leggauss).
+NUMPY_UNUSED = ('numpy.f2py', 'numpy.testing', 'unittest')
+
+
+def test_a_plan_loads_none_of_numpys_lazy_submodules(tmp_path):
+    """The array-API copy of numpy's namespace (scipy's) leaves numpy.f2py... unimported."""
+    (tmp_path / 'biscay.yaml').write_text(SCENARIO)
+    probe = '%s\nimport sys\nprint(sorted(m for m in %r if m in sys.modules))' % (
+        _main('plan', 'biscay.yaml'), NUMPY_UNUSED)
+
+    def loaded(**env):
+        out = subprocess.run([sys.executable, '-c', probe], capture_output=True, text=True,
+                             timeout=300, check=True, cwd=str(tmp_path),
+                             env=dict(os.environ, MPLBACKEND='Agg', **env)).stdout
+        return out.strip().splitlines()[-1]
+    assert loaded() == '[]'
+    # The probe sees them where scipy copies numpy's namespace as it does by itself.
+    assert loaded(SHIP_ROUTING_SCIPY_NUMPY_COPY='1') == repr(sorted(NUMPY_UNUSED))
+
+
 def test_a_plot_does_load_matplotlib(tmp_path):
     """The probe sees an import where there is one (the tests above can fail)."""
     (tmp_path / 'biscay.yaml').write_text(SCENARIO)
