@@ -320,3 +320,57 @@ def test_entries_written_behind_are_in_place_at_the_blocks_end_and_the_same(file
     scenario.scenario_from_dict(_scenario_dict(folder))                 # written at once
     assert {p.name: p.read_bytes() for p in entries.iterdir()} == behind
     assert forecast_cache._behind is None
+
+
+def _counted_digests(monkeypatch):
+    """Return the list of paths content_digest hashes from now on."""
+    hashed = []
+    original = forecast_cache.content_digest
+
+    def counted(path):
+        hashed.append(path)
+        return original(path)
+    monkeypatch.setattr(forecast_cache, 'content_digest', counted)
+    return hashed
+
+
+def test_a_files_digest_is_remembered_while_its_stat_is_unchanged(files, monkeypatch):
+    """Hashed once; a rewrite of the same size with its old mtime moves ctime: hashed again."""
+    import time
+    folder, _ = files
+    path = str(folder / 'waves.grib2')
+    monkeypatch.setattr(forecast_cache, 'RACY_S', 0.3)
+    time.sleep(0.4)                                     # the file is no longer racy
+    hashed = _counted_digests(monkeypatch)
+    first = forecast_cache.file_digest(path)
+    assert hashed == [path]
+    assert forecast_cache.file_digest(path) == first and hashed == [path]   # remembered
+    memo = os.listdir(folder / 'cache' / forecast_cache.DIGESTS)
+    assert len(memo) == 1
+    stat = os.stat(path)
+    _waves(path, hs=4.0)
+    os.utime(path, ns=(stat.st_atime_ns, stat.st_mtime_ns))
+    assert (os.stat(path).st_size, os.stat(path).st_mtime_ns) == (stat.st_size,
+                                                                  stat.st_mtime_ns)
+    second = forecast_cache.file_digest(path)
+    assert hashed == [path, path] and second != first
+    hashed.clear()
+    assert second == forecast_cache.content_digest(path)
+    # Just rewritten (racy): hashed, not remembered, hashed again next time.
+    assert forecast_cache.file_digest(path) == second and hashed == [path, path]
+    assert forecast_cache.file_digest(path) == second and len(hashed) == 3
+
+
+def test_a_damaged_digest_memo_is_hashed_again(files, monkeypatch):
+    folder, _ = files
+    path = str(folder / 'currents.nc')
+    monkeypatch.setattr(forecast_cache, 'RACY_S', -1.0)   # remembered however recent
+    hashed = _counted_digests(monkeypatch)
+    digest = forecast_cache.file_digest(path)
+    memo = folder / 'cache' / forecast_cache.DIGESTS
+    (entry,) = memo.iterdir()
+    for damage in (b'', b'\xff\xfe', entry.read_bytes()[:-10]):
+        entry.write_bytes(damage)
+        assert forecast_cache.file_digest(path) == digest
+    assert len(hashed) == 4
+    assert forecast_cache.file_digest(path) == digest and len(hashed) == 4

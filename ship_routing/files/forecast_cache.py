@@ -20,7 +20,8 @@ and flags they had, and the same values bit for bit.
 ``<cache>/forecasts/<key>.fc``, ``<cache>`` being
 :func:`ship_routing.geo.land_raster.cache_dir`.  The key is a SHA-256 of:
 the file's absolute path, size, and BLAKE2b digest of its whole content
-(a file rewritten, even with its old modification time, is another file);
+(a file rewritten, even with its old modification time, is another file;
+the digest is remembered while the file's stat is unchanged, :func:`file_digest`);
 the reader's role and arguments (the route's ends, the margin, the
 member, the sea-over-land cells); the chart (its class and exact
 parameters); the source of ship_routing's ``files``, ``geo`` and ``sea``
@@ -48,6 +49,7 @@ import pickle
 import struct
 import tempfile
 import threading
+import time
 
 #: Sub-directory of the cache holding the entries.
 SUBDIR = 'forecasts'
@@ -61,6 +63,11 @@ LIBRARIES = ('numpy', 'scipy', 'pyproj', 'eccodes', 'netCDF4', 'cfgrib', 'xarray
 CODE_PACKAGES = ('files', 'geo', 'sea')
 #: Environment variable that turns the cache off when set to 0.
 ENABLE_ENV = 'SHIP_ROUTING_FORECAST_CACHE'
+#: Sub-directory of the cache remembering files' digests (:func:`file_digest`), how many.
+DIGESTS = 'digests'
+MAX_DIGESTS = 1000
+#: A file changed less than this many seconds before it is hashed: its digest is not kept.
+RACY_S = 2.0
 _MAGIC = b'SRFC\x00\x00\x00\x01'
 _HEAD = struct.Struct('<8sQ')
 _ALIGN = 64
@@ -70,13 +77,70 @@ _code_key = []
 _behind = None
 
 
-def file_digest(path):
+def content_digest(path):
     """Return the BLAKE2b digest (hex) of a file's whole content."""
     digest = hashlib.blake2b(digest_size=32)
     with open(path, 'rb') as stream:
         for block in iter(lambda: stream.read(1 << 20), b''):
             digest.update(block)
     return digest.hexdigest()
+
+
+def file_digest(path):
+    """
+    Return :func:`content_digest` of a file, remembered while the file is unchanged.
+
+    Hashing a forecast's whole content (17 MB for the Ushant files) is a
+    tenth of a second of CPU of a warm plan.  The digest is kept in
+    ``<cache>/digests/`` with the file's device, inode, size,
+    modification and change times (``st_ctime``, which every write of the
+    file, and every ``utime`` that resets its modification time, moves on
+    and no user can set back), and reused while all five are the same.  As
+    git does for its index, a file changed less than :data:`RACY_S` before
+    it is hashed is not remembered: a rewrite within the same tick of the
+    file system's clock could keep every stamp.
+    """
+    path = os.path.abspath(os.fspath(path))
+    stat = os.stat(path)
+    stamp = '%d %d %d %d %d' % (stat.st_dev, stat.st_ino, stat.st_size, stat.st_mtime_ns,
+                                stat.st_ctime_ns)
+    memo = _digest_path(path)
+    with contextlib.suppress(OSError, UnicodeDecodeError):
+        with open(memo, encoding='ascii') as stream:
+            kept = stream.read().split('\n')
+        if len(kept) == 3 and kept[0] == stamp and len(kept[1]) == 64 and kept[2] == '':
+            return kept[1]
+    digest = content_digest(path)
+    if time.time_ns() - stat.st_ctime_ns > RACY_S * 1e9:
+        _write_text(memo, '%s\n%s\n' % (stamp, digest))
+    return digest
+
+
+def _digest_path(path):
+    """Return the file remembering the digest of the file at absolute ``path``."""
+    from ship_routing.geo.land_raster import cache_dir
+    name = hashlib.sha256(path.encode('utf-8', 'surrogateescape')).hexdigest()[:40]
+    return os.path.join(cache_dir(), DIGESTS, name + '.txt')
+
+
+def _write_text(final, text):
+    """Write ``text`` to ``final`` atomically, silently not where it cannot be."""
+    tmp = None
+    try:
+        directory = os.path.dirname(final)
+        os.makedirs(directory, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(prefix='.', suffix='.txt', dir=directory)
+        with os.fdopen(fd, 'w', encoding='ascii') as stream:
+            stream.write(text)
+        os.replace(tmp, final)
+        tmp = None
+        prune(directory, max_files=MAX_DIGESTS, suffix='.txt')
+    except OSError:
+        pass
+    finally:
+        if tmp is not None:
+            with contextlib.suppress(OSError):
+                os.unlink(tmp)
 
 
 def code_key():
@@ -265,16 +329,16 @@ def load(final):
         return None
 
 
-def prune(directory, max_bytes=MAX_BYTES):
-    """Remove the least recently used entries while all together exceed ``max_bytes``."""
+def prune(directory, max_bytes=MAX_BYTES, max_files=None, suffix=_SUFFIX):
+    """Remove the least recently used entries beyond ``max_bytes`` in all (or ``max_files``)."""
     with contextlib.suppress(OSError):
         entries = [e for e in os.scandir(directory)
-                   if e.name.endswith(_SUFFIX) and not e.name.startswith('.')]
+                   if e.name.endswith(suffix) and not e.name.startswith('.')]
         stats = sorted(((e.stat().st_mtime_ns, e.stat().st_size, e.path) for e in entries),
                        reverse=True)
         total = 0
-        for _, size, path in stats:
+        for count, (_, size, path) in enumerate(stats, 1):
             total += size
-            if total > max_bytes:
+            if total > max_bytes or (max_files is not None and count > max_files):
                 with contextlib.suppress(OSError):
                     os.unlink(path)
