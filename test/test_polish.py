@@ -376,8 +376,10 @@ def test_a_cut_told_by_the_suspect_legs_is_the_cut_the_whole_check_makes(monkeyp
 
     Round the island the line search's first trials put legs on the coast; asking those
     legs first (a few samples) instead of every leg must give the same route, bit for
-    bit, with fewer dense samples: the cut does not depend on which legs fail.
+    bit, with fewer dense samples: the cut does not depend on which legs fail.  (The
+    rule of the stations frozen on land, the fallback of the contacts: ACTIVE_SET off.)
     """
+    monkeypatch.setattr(polish, 'ACTIVE_SET', False)
     sea = island_sea()
     start, goal = (0.0, 0.0), (200e3, 0.0)
     detour = np.array([start, (60e3, -30e3), (140e3, -30e3), goal])

@@ -53,7 +53,7 @@ from scipy.linalg.lapack import dpbtrf, dpbtrs
 
 from ship_routing import validation
 from ship_routing.sea.motion import Sea
-from ship_routing.solve import legs, track
+from ship_routing.solve import contacts, legs, track
 
 #: Central-difference step in η, relative to the mean leg length.
 FD_REL = 1e-4
@@ -79,6 +79,19 @@ CRAWL_RTOL = 1e-8
 CUTS_BEFORE_FREEZE = 3
 #: First trust radius (largest station step) in mean leg lengths.
 TRUST_LEGS = 4.0
+#: Contacts: rounds of the search for the fraction of a move that first puts a leg on land
+#: and the fractions tried a round (also the pieces a touching leg is cut into, twice, to
+#: find where it touches), the clearance a held leg keeps (a fraction
+#: of tol_m) and the rounds of contacts found in one line search before its steps are halved.
+TOUCH_ROUNDS = 6
+TOUCH_PIECES = 32
+CONTACT_MARGIN = 0.1
+CONTACT_ROUNDS = 8
+#: A contact whose leg has moved this many mean legs away from it is forgotten.
+CONTACT_FAR = 1.0
+#: Legs pressed against land are held by contact constraints (:mod:`contacts`); False:
+#: their stations are frozen for the step instead.
+ACTIVE_SET = True
 #: Armijo constant of the line search.
 ARMIJO = 1e-4
 #: The smoothing phase (``smooth_rel``) ends when a step the line search cut lowered T by
@@ -421,6 +434,94 @@ class _Problem:
         if only is None and not ok.all():
             self.suspects = np.flatnonzero(~ok)
         return ok
+
+    def legs_sailable(self, a, b, legs_k, etas):
+        """
+        Return whether legs a → b ((K, 2) each), in the places ``legs_k`` (K,), are sailable.
+
+        Densely checked (:func:`ship_routing.solve.legs.segments_sailable`) at the mid
+        times of the legs ``legs_k`` of the route now (ETAs ``etas``).
+        """
+        t_mid = self.dep + 0.5 * (etas[legs_k] + etas[legs_k + 1])
+        return legs.segments_sailable(self.sea, a[:, 0], a[:, 1], b[:, 0], b[:, 1], t=t_mid,
+                                      step_m=self.step_m,
+                                      track=self.chord_yaw if self.case == 1 else None)
+
+    def touches(self, eta, etas, d, bad, tol):
+        """
+        Return ``(found, unplaced)``: the :class:`~contacts.Contact` of the legs ``bad`` moved.
+
+        The move η → η + d puts the legs ``bad`` on land (or out of the fields): the
+        fraction θ of it at which each first fails the dense check is found to ``tol``
+        metres of station move (``TOUCH_PIECES`` fractions a round, one check of them
+        all), then the point touched along the leg, u, by the pieces of the leg just
+        past θ that fail (two rounds of ``TOUCH_PIECES``).  ``unplaced``: legs whose
+        dense check does not fail (an infeasible quadrature point alone).
+        """
+        bad = np.asarray(bad, dtype=int)
+        p0 = self.points(eta)
+        move = d[:, None] * self.nrm
+        scale = np.maximum(np.abs(d[bad]), np.abs(d[bad + 1]))
+        lo, hi = np.zeros(bad.size), np.ones(bad.size)
+        frac = np.arange(1, TOUCH_PIECES + 1) / TOUCH_PIECES
+        for _ in range(TOUCH_ROUNDS):
+            open_ = (hi - lo) * scale > tol
+            if not open_.any():
+                break
+            k = np.flatnonzero(open_)
+            theta = lo[k, None] + (hi - lo)[k, None] * frac             # (K, M)
+            leg = np.repeat(bad[k], TOUCH_PIECES)
+            th = theta.ravel()[:, None]
+            ok = self.legs_sailable(p0[leg] + th * move[leg], p0[leg + 1] + th * move[leg + 1],
+                                    leg, etas).reshape(k.size, TOUCH_PIECES)
+            fails = ~ok
+            any_fail = fails.any(axis=1)
+            first = np.argmax(fails, axis=1)
+            rows = np.arange(k.size)
+            new_hi = np.where(any_fail, theta[rows, first], hi[k])
+            new_lo = np.where(any_fail, np.where(first > 0, theta[rows, first - 1], lo[k]),
+                              hi[k])
+            lo[k], hi[k] = new_lo, new_hi
+        placed = lo < 1.0
+        a_hi = p0[bad] + hi[:, None] * move[bad]
+        b_hi = p0[bad + 1] + hi[:, None] * move[bad + 1]
+        u0, u1 = np.zeros(bad.size), np.ones(bad.size)
+        for _ in range(2):
+            edges = u0[:, None] + (u1 - u0)[:, None] * np.linspace(0.0, 1.0, TOUCH_PIECES + 1)
+            pa = a_hi[:, None] + edges[:, :-1, None] * (b_hi - a_hi)[:, None]
+            pb = a_hi[:, None] + edges[:, 1:, None] * (b_hi - a_hi)[:, None]
+            t_mid = self.dep + 0.5 * (etas[bad] + etas[bad + 1])
+            track = self.chord_yaw if self.case == 1 else None
+            fail = ~legs.segments_sailable(
+                self.sea, pa[..., 0].ravel(), pa[..., 1].ravel(), pb[..., 0].ravel(),
+                pb[..., 1].ravel(), t=np.repeat(t_mid, TOUCH_PIECES), step_m=self.step_m,
+                track=track).reshape(bad.size, TOUCH_PIECES)
+            placed &= fail.any(axis=1)
+            first = np.where(fail.any(axis=1), np.argmax(fail, axis=1), 0)
+            last = np.where(fail.any(axis=1),
+                            TOUCH_PIECES - 1 - np.argmax(fail[:, ::-1], axis=1), TOUCH_PIECES - 1)
+            rows = np.arange(bad.size)
+            u0, u1 = edges[rows, first], edges[rows, last + 1]
+        u = 0.5 * (u0 + u1)
+        found, unplaced = [], []
+        for j, k in enumerate(bad):
+            if not placed[j]:
+                unplaced.append(int(k))
+                continue
+            ea, eb = eta[k] + lo[j] * d[k], eta[k + 1] + lo[j] * d[k + 1]
+            a, b = self.base[k] + ea * self.nrm[k], self.base[k + 1] + eb * self.nrm[k + 1]
+            tangent = b - a
+            n = np.array([-tangent[1], tangent[0]]) / max(float(np.hypot(*tangent)), 1e-300)
+            push = (1.0 - u[j]) * move[k] + u[j] * move[k + 1]
+            if float(n @ push) < 0.0:
+                n = -n
+            c = contacts.contact(k, (1.0 - u[j]) * float(n @ self.nrm[k]),
+                                 u[j] * float(n @ self.nrm[k + 1]), ea, eb)
+            if c is None:
+                unplaced.append(int(k))
+            else:
+                found.append(c)
+        return found, unplaced
 
     def fails_a_suspect(self, eta, etas):
         """
@@ -778,6 +879,10 @@ def optimise(sea, frame, s, eta0, *, case=2, departure_time_s=0.0, quadrature=3,
                        % (np.flatnonzero(~(nav & np.isfinite(tau))).tolist(),))
     converged, message, gnorm, it = False, 'iteration limit reached', float('nan'), 0
     steps = []
+    # The legs held against land (contacts.Contact), or None: stations frozen instead.
+    touching = [] if ACTIVE_SET and prob.dense_check else None
+    margin = CONTACT_MARGIN * tol_m
+    mean_leg = frame.length_m / n
     for it in range(1, int(max_iter) + 1):
         if cancel is not None and cancel():
             raise PolishCancelled('polish cancelled at iteration %d' % it)
@@ -785,7 +890,11 @@ def optimise(sea, frame, s, eta0, *, case=2, departure_time_s=0.0, quadrature=3,
         held = ends | blocked
         gnorm = float(np.max(np.abs(g[~held]))) if (~held).any() else 0.0
         frozen = held.copy()
-        d, _ = _newton_step(g, diag, off, frozen)
+        if touching is None:
+            d, _ = _newton_step(g, diag, off, frozen)
+        else:
+            touching = [c for c in touching if c.clearance(eta) < CONTACT_FAR * mean_leg]
+            d = contacts.held_step(g, diag, off, frozen, touching, eta, margin)[0]
         if float(np.max(np.abs(d))) < tol_m:
             # Newton's step is the error estimate: below the tolerance, take it if it
             # is navigable and not slower (round-off may say either), and stop.
@@ -798,14 +907,27 @@ def optimise(sea, frame, s, eta0, *, case=2, departure_time_s=0.0, quadrature=3,
             converged, message = True, 'converged'
             break
         found = None
-        for direction in ('newton', 'gradient'):
+        for direction in ('newton', 'gradient', 'freeze'):
+            scale = np.where(diag > 0.0, diag, np.max(np.abs(diag)) + 1e-300)
             if direction == 'gradient':
                 # Newton's direction failed (a kink): the diagonally scaled gradient.
                 frozen = held.copy()
-                scale = np.where(diag > 0.0, diag, np.max(np.abs(diag)) + 1e-300)
-                d = np.where(frozen, 0.0, -g / scale)
+                if touching is None:
+                    d = np.where(frozen, 0.0, -g / scale)
+                else:
+                    d = contacts.held_step(g, scale, np.zeros(n), frozen, touching, eta,
+                                           margin)[0]
+            elif direction == 'freeze':
+                if touching is None:
+                    break
+                # The contacts' steps failed: Newton's, the stations on land frozen instead.
+                touching = []
+                frozen = held.copy()
+                d, _ = _newton_step(g, diag, off, frozen)
             found = _line_search(prob, g, diag, off, d, eta, total, tau, frozen,
-                                 min(radius, cap), tol_m, direction == 'newton')
+                                 min(radius, cap), tol_m, direction != 'gradient',
+                                 None if direction == 'freeze' else touching,
+                                 scale if direction == 'gradient' else None, margin)
             if found is not None:
                 break
         if found is None:
@@ -813,7 +935,9 @@ def optimise(sea, frame, s, eta0, *, case=2, departure_time_s=0.0, quadrature=3,
             message = 'converged at a kink: no step down to tol_m lowers the travel time'
             break
         before = total
-        eta, total, tau, etas, frozen, alpha, step, full = found
+        eta, total, tau, etas, frozen, alpha, step, full = found[:8]
+        if touching is not None:
+            touching = found[8] if len(found) > 8 else []
         steps.append(step)
         if full and step < HESS_SWITCH * prob.hh:
             prob.hh = prob.h            # close in: the exact Hessian (quadratic steps)
@@ -850,17 +974,27 @@ def optimise(sea, frame, s, eta0, *, case=2, departure_time_s=0.0, quadrature=3,
     return Polished(**{**out.__dict__, 'steps_m': tuple(steps)})
 
 
-def _line_search(prob, g, diag, off, d, eta, total, tau, frozen, cap, tol_m, newton):
+def _line_search(prob, g, diag, off, d, eta, total, tau, frozen, cap, tol_m, newton,
+                 touching=None, scale=None, margin=0.0):
     """
     Backtrack along d on T itself, keeping every leg navigable (Armijo).
 
     A trial that makes legs infeasible is first halved (``CUTS_BEFORE_FREEZE``
     times), then the stations at the ends of those legs are frozen (the step
     re-solved without them, Newton's direction only) and the search goes on.
-    Return ``(η, T, τ, ETAs, frozen, α, step, full)`` (α the multiple of d
-    taken, ``full`` True when the first trial was accepted) or None when no
-    navigable step of at least ``tol_m / 2`` lowers T.
+    With ``touching`` (a list of :class:`~ship_routing.solve.contacts.Contact`,
+    d solved with them) such legs are held instead: the contact of each
+    (:meth:`_Problem.touches`) is added and the step solved again with the
+    Hessian (``scale``: the diagonal one of the gradient's direction), for up to
+    ``CONTACT_ROUNDS`` rounds; a trial accepted at the first try after the last
+    contact found is full.  Return ``(η, T, τ, ETAs, frozen, α, step, full)``
+    (α the multiple of d taken, ``full`` True when the first trial was
+    accepted), with the contacts held as a ninth item when ``touching`` is
+    given, or None when no navigable step of at least ``tol_m / 2`` lowers T.
     """
+    if touching is not None:
+        return _held_search(prob, g, diag, off, d, eta, total, tau, frozen, cap, tol_m,
+                            touching, scale, margin)
     frozen = frozen.copy()
     alpha = 1.0
     cuts = 0                    # halvings since the last freeze
@@ -911,6 +1045,73 @@ def _line_search(prob, g, diag, off, d, eta, total, tau, frozen, cap, tol_m, new
             continue
         return trial, t_total, t_tau, t_etas, frozen, alpha * limit, step, trial_no == 0
     return None
+
+
+def _held_search(prob, g, diag, off, d, eta, total, tau, frozen, cap, tol_m, touching, scale,
+                 margin):
+    """:func:`_line_search` with the legs on land held by contacts (see there)."""
+    touching = list(touching)
+    alpha = 1.0
+    first_try = True
+    rounds = 0
+    now = None                  # the ETAs of η (priced when a contact is looked for)
+    for _ in range(MAX_HALVINGS + CONTACT_ROUNDS):
+        size = float(np.max(np.abs(d)))
+        limit = min(1.0, cap / size) if size > 0.0 else 1.0
+        step = alpha * limit * size
+        if step < 0.5 * tol_m:
+            return None
+        move = alpha * limit * d
+        trial = eta + move
+        t_total, t_tau, t_etas = prob.evaluate(trial, tau)
+        leg_ok = np.isfinite(t_tau)
+        armijo = t_total <= total + ARMIJO * alpha * limit * min(float(g @ d), 0.0)
+        if leg_ok.all() and not armijo:
+            alpha *= 0.5
+            first_try = False
+            continue
+        if leg_ok.all() and prob.suspects.size:
+            # The legs the last failed check found unsailable first (a few legs' samples):
+            # where one still is, those that are get their contacts.
+            leg_ok[prob.suspects] = prob.navigable(trial, t_etas, prob.suspects)
+        if leg_ok.all():
+            leg_ok &= prob.navigable(trial, t_etas)
+        if leg_ok.all():
+            full = first_try
+            return (trial, t_total, t_tau, t_etas, _held_stations(frozen, touching, eta),
+                    alpha * limit, step, full, touching)
+        bad = np.flatnonzero(~leg_ok)
+        if rounds >= CONTACT_ROUNDS:
+            alpha *= 0.5
+            first_try = False
+            continue
+        rounds += 1
+        if now is None:
+            now = prob.evaluate(eta, tau)[2]
+        found, unplaced = prob.touches(eta, now, move, bad, 0.5 * tol_m)
+        if unplaced:
+            # No point of the leg found on land (a quadrature point's price alone): its
+            # stations are frozen, as without contacts.
+            frozen = frozen.copy()
+            frozen[unplaced] = True
+            frozen[np.asarray(unplaced) + 1] = True
+        touching = contacts.merged(touching, found, margin)
+        if scale is None:
+            d = contacts.held_step(g, diag, off, frozen, touching, eta, margin)[0]
+        else:
+            d = contacts.held_step(g, scale, np.zeros_like(off), frozen, touching, eta,
+                                   margin)[0]
+        alpha = 1.0
+        first_try = True
+    return None
+
+
+def _held_stations(frozen, touching, eta):
+    """Return ``frozen`` with the stations of the contacts held (clearance 0) marked."""
+    out = frozen.copy()
+    for c in touching:
+        out[c.leg] = out[c.leg + 1] = True
+    return out
 
 
 def _result(prob, eta, tau, etas, nav, converged, iterations, gnorm, frozen, message):
