@@ -24,11 +24,21 @@ Hessian of ``Σ μ_i τ_i`` from the same stencil (shifted positive definite,
 LAPACK pbtrf), and a backtracking line search on T itself.
 
 Land is a hard constraint: a leg is feasible only when
-:func:`ship_routing.solve.legs.segments_navigable` passes it (dense samples)
+:func:`ship_routing.solve.legs.segments_sailable` passes it (dense samples)
 and every quadrature point is feasible.  The first estimate must be
-navigable and every accepted step stays so: when a full step makes legs
-infeasible the stations at their ends are frozen (an active set) before
-the step is halved.
+navigable and every accepted step stays so: when a trial step puts legs on
+land, each is held by the linearised half-plane of the point it first
+touches (:mod:`ship_routing.solve.contacts`: found by searching the move's
+fraction and the leg's pieces), and Newton's step is solved again as a
+quadratic programme with those contacts as inequalities (an active set:
+contacts held while the step would break them, released when their
+multiplier turns negative), so that a leg slides along the coast instead of
+stopping where it touched; the trust radius grows again after a step
+accepted at its first try.  Where no point of a failing leg is found (an
+infeasible quadrature point alone), or the held steps fail, the stations at
+the ends of such legs are frozen for the step instead (the search of
+``ACTIVE_SET = False``), and a sea without a dense check (analytic, no land)
+freezes as ever.
 
 Penalty zones (``Sea.penalty``, :mod:`ship_routing.sea.zone_penalty`) add
 each leg's exact penalty P_i(P_{i−1}, P_i) (its true length inside a zone
@@ -312,6 +322,8 @@ class _Problem:
         self.penalty = getattr(sea, 'penalty', None)
         # The legs the last dense check failed (asked first by :meth:`fails_a_suspect`).
         self.suspects = np.zeros(0, dtype=int)
+        # Calls of :meth:`touches` (contacts looked for).
+        self.touched = 0
 
     def leg_penalty(self, a, b):
         """Return the zone penalty (s) of legs a → b ((K, 2) each); zeros without zones."""
@@ -459,6 +471,7 @@ class _Problem:
         dense check does not fail (an infeasible quadrature point alone).
         """
         bad = np.asarray(bad, dtype=int)
+        self.touched += 1
         p0 = self.points(eta)
         move = d[:, None] * self.nrm
         scale = np.maximum(np.abs(d[bad]), np.abs(d[bad + 1]))
@@ -907,6 +920,7 @@ def optimise(sea, frame, s, eta0, *, case=2, departure_time_s=0.0, quadrature=3,
             converged, message = True, 'converged'
             break
         found = None
+        touched = prob.touched
         for direction in ('newton', 'gradient', 'freeze'):
             scale = np.where(diag > 0.0, diag, np.max(np.abs(diag)) + 1e-300)
             if direction == 'gradient':
@@ -918,8 +932,8 @@ def optimise(sea, frame, s, eta0, *, case=2, departure_time_s=0.0, quadrature=3,
                     d = contacts.held_step(g, scale, np.zeros(n), frozen, touching, eta,
                                            margin)[0]
             elif direction == 'freeze':
-                if touching is None:
-                    break
+                if touching is None or not (touching or prob.touched > touched):
+                    break           # no contact held nor found: the same search again
                 # The contacts' steps failed: Newton's, the stations on land frozen instead.
                 touching = []
                 frozen = held.copy()
@@ -1078,8 +1092,8 @@ def _held_search(prob, g, diag, off, d, eta, total, tau, frozen, cap, tol_m, tou
             leg_ok &= prob.navigable(trial, t_etas)
         if leg_ok.all():
             full = first_try
-            return (trial, t_total, t_tau, t_etas, _held_stations(frozen, touching, eta),
-                    alpha * limit, step, full, touching)
+            held = _held_stations(frozen, touching, trial, margin)
+            return (trial, t_total, t_tau, t_etas, held, alpha * limit, step, full, touching)
         bad = np.flatnonzero(~leg_ok)
         if rounds >= CONTACT_ROUNDS:
             alpha *= 0.5
@@ -1106,11 +1120,12 @@ def _held_search(prob, g, diag, off, d, eta, total, tau, frozen, cap, tol_m, tou
     return None
 
 
-def _held_stations(frozen, touching, eta):
-    """Return ``frozen`` with the stations of the contacts held (clearance 0) marked."""
+def _held_stations(frozen, touching, eta, margin):
+    """Return ``frozen`` with the stations of the legs on a contact (clearance ≤ 2 margins)."""
     out = frozen.copy()
     for c in touching:
-        out[c.leg] = out[c.leg + 1] = True
+        if c.clearance(eta) <= 2.0 * margin:
+            out[c.leg] = out[c.leg + 1] = True
     return out
 
 
