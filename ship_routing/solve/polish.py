@@ -157,7 +157,8 @@ class Polished:
     true length / τ_i; ``leg_feasible`` (N,); ``feasible`` every leg is;
     ``converged``, ``iterations``, ``gradient_norm`` (max |∂T/∂η| over the
     free stations, s/m), ``frozen`` (N+1,) stations held by the land
-    constraint in the last step, ``message``, ``steps_m`` the largest station
+    constraint in the last step (the ends, and the stations of legs on a
+    contact or frozen), ``message``, ``steps_m`` the largest station
     move of every iteration (m; the last may be a step below ``tol_m``);
     ``penalty_s`` the zone penalty of the legs (s; the objective minimised is
     ``travel_time_s + penalty_s``).
@@ -813,9 +814,10 @@ def optimise(sea, frame, s, eta0, *, case=2, departure_time_s=0.0, quadrature=3,
     with ``point``, ``normal``, ``length_m``, ``start``, ``goal``), ``s``
     (N+1,) station positions along it, ``eta0`` (N+1,) the first estimate's
     offsets (its legs must be navigable; the ends stay where they are).
-    ``tol_m``: converged when the full Newton step (with the land-constrained
-    stations frozen) is shorter than this, or when no step along Newton's
-    direction nor the diagonally scaled gradient, down to ``tol_m``, lowers
+    ``tol_m``: converged when the full Newton step (with the legs on land held
+    by their contacts, or their stations frozen) is shorter than this, or
+    when no step along Newton's direction nor the diagonally scaled gradient,
+    down to ``tol_m``, lowers
     T (a kink of the sea), or when a step the line search had to cut lowered T
     by less than ``time_rtol``·T (also a kink).  ``time_dependent`` None decides by
     :func:`is_static`.  ``fd_rel`` / ``hess_rel``: the gradient's and the
@@ -824,7 +826,8 @@ def optimise(sea, frame, s, eta0, *, case=2, departure_time_s=0.0, quadrature=3,
     step shorter than ``HESS_SWITCH`` Hessian steps the gradient's step is
     used from then on, so that the last steps are quadratic).
     ``max_step_m`` caps a step (default no cap; a trust radius, first
-    ``TRUST_LEGS`` mean legs, doubles after full capped steps).  ``step_m`` the
+    ``TRUST_LEGS`` mean legs, doubles after full capped steps: a step accepted
+    at its first try after the last contact found is full).  ``step_m`` the
     dense sample spacing of the navigability check (default
     :func:`ship_routing.solve.legs.default_step`).  ``cancel()`` returning
     True raises :class:`PolishCancelled`.
