@@ -1,7 +1,7 @@
 # Copyright 2026 ship_routing contributors
 # SPDX-License-Identifier: Apache-2.0
 """
-A Fast DDS profile whose readers free a message once it is taken (issue 17).
+ship_routing's Fast DDS profile: readers free what they took; participants announce often.
 
 rmw_fastrtps gives every endpoint a ``PREALLOCATED_WITH_REALLOC`` history
 (its README, "Advance usage"): a reader's buffer grows to the largest
@@ -12,6 +12,19 @@ forecast, beside the field decoded from it).  The shipped profile
 publication, ``PREALLOCATED_WITH_REALLOC`` writers, data sharing off) and
 gives the readers ``DYNAMIC`` histories (``DYNAMIC_RESERVE_MEMORY_MODE``:
 a sample's buffer is freed when it leaves the history, i.e. once taken).
+
+Its participant announces itself every 0.5 s (``leaseAnnouncement``;
+Fast DDS' default 3 s) and keeps the rmw's ``PREALLOCATED_WITH_REALLOC``
+discovery histories.  A participant that starts later than another learns
+of it only at that one's next announcement (measured on loopback with
+rmw_fastrtps' ``LOCALHOST`` transports: a late subscriber matched a running
+default-configured publisher 1.8-2.6 s after it started, 4 times in 4; one
+announcing every 0.5 s, at once, 4 in 4), so a route_planner restarted
+beside a running forecast publisher waited up to 3 s for its latched
+fields.  route_planner, forecast_publisher and synthetic_sea select it;
+any peer with Fast DDS' defaults still matches them (the same wire
+protocol; only the timing of announcements and the memory of histories
+differ).
 
 :func:`use_shipped_profile` selects it before ``rclpy.init``
 (``FASTRTPS_DEFAULT_PROFILES_FILE`` and ``RMW_FASTRTPS_USE_QOS_FROM_XML=1``,

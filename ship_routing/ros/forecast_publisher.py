@@ -55,6 +55,7 @@ from ship_routing.files import scenario
 from ship_routing.geo import chart as charts
 from ship_routing.geo import coastline
 from ship_routing.ros import conversions as cv
+from ship_routing.ros import dds_profile
 from ship_routing.ros import lifetime
 from ship_routing.ros import params as prm
 from ship_routing.sea import fields
@@ -360,6 +361,7 @@ class ForecastPublisher(Node):
 
 def main(args=None):
     """Run the forecast_publisher node until SIGINT or SIGTERM; exit 0 with no traceback."""
+    dds_profile.use_shipped_profile()   # announced every 0.5 s: late joiners match at once
     return lifetime.run('forecast_publisher', ForecastPublisher, args,
                         stop=ForecastPublisher.shutdown)
 

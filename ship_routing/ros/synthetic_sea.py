@@ -27,6 +27,7 @@ from rclpy.qos import QoSProfile
 from rclpy.qos import ReliabilityPolicy
 from sensor_msgs.msg import PointCloud2
 from ship_routing.ros import conversions as cv
+from ship_routing.ros import dds_profile
 from ship_routing.ros import lifetime
 from ship_routing.ros import params as prm
 from ship_routing.sea import fields
@@ -282,6 +283,7 @@ class SyntheticSea(Node):
 
 def main(args=None):
     """Run the synthetic_sea node until SIGINT or SIGTERM; exit 0 with no traceback."""
+    dds_profile.use_shipped_profile()   # announced every 0.5 s: late joiners match at once
     return lifetime.run('synthetic_sea', SyntheticSea, args)
 
 
