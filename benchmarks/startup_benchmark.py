@@ -39,7 +39,7 @@ node's path to the millimetre and ETAs to the millisecond.
 Usage::
 
     python benchmarks/startup_benchmark.py [--old main] [--same-as 56266bc|old] [--runs 3]
-                                           [--skip-node] [--no-bare]
+                                           [--skip-node] [--no-bare] [--cases plan,sail,node]
 """
 
 import argparse
@@ -75,6 +75,11 @@ def parse_args(argv=None):
                         help='leave out the bare runs (empty caches, no warm-up)')
     parser.add_argument('--runs', type=int, default=3, help='warm runs of each (default 3)')
     parser.add_argument('--skip-node', action='store_true', help='leave route_planner out')
+    parser.add_argument('--cases', default='plan,sail,node',
+                        help='the cases to run, comma-separated (default plan,sail,node)')
+    parser.add_argument('--publisher-dds', choices=('shipped', 'default'), default='shipped',
+                        help="the node case's publisher: with ship_routing's Fast DDS profile, "
+                        "as forecast_publisher (default), or Fast DDS' defaults")
     parser.add_argument('--timeout', type=float, default=600.0, help='seconds per run')
     return parser.parse_args(argv)
 
@@ -189,12 +194,13 @@ def _cli(*args):
 class FirstPlan:
     """route_planner from its process start to its first plan of the Ushant crossing."""
 
-    def __init__(self, scenario_path, tmp):
+    def __init__(self, scenario_path, tmp, publisher_profile=True):
         from ship_routing.files import scenario as scn
         from ship_routing.ros import conversions as cv
         sc = scn.load_scenario(scenario_path)
         self.tmp = tmp
         self.count = 0
+        self.publisher_profile = publisher_profile
         chart = sc.chart
         stamp = cv.parse_utc(sc.reference_utc.strftime('%Y-%m-%dT%H:%M:%SZ'))
         self.clouds = [('wave_field', cv.wave_field_to_cloud(sc.waves, 'map', stamp)),
@@ -209,7 +215,12 @@ class FirstPlan:
             'default_start_xy_m': '[%r, %r]' % tuple(sc.start_xy), 'solver.timeout_s': 300.0}
 
     def run(self, env):
-        """Start the node in ``env``; return (s to its first path, its CPU s, VmHWM MB, path)."""
+        """
+        Start the node in ``env``; return (s to its first path, CPU s, (VmHWM, VmRSS) MB, path).
+
+        CPU, VmHWM (peak) and VmRSS (resident) are read from ``/proc`` as soon
+        as the first path has arrived.
+        """
         from nav_msgs.msg import Path
         from sensor_msgs.msg import PointCloud2
         from ship_routing.ros import conversions as cv
@@ -219,8 +230,14 @@ class FirstPlan:
         self.count += 1
         domain = launcher.domain_id(offset=40 + self.count)
         log_dir = tempfile.mkdtemp(prefix='node_', dir=self.tmp)
-        client = launcher.Client(domain, name='startup_benchmark')
         saved = dict(os.environ)
+        if self.publisher_profile:
+            # This process publishes as forecast_publisher does: with the shipped profile
+            # (Fast DDS reads it once, at this process' first participant).
+            from ship_routing.ros import dds_profile
+            dds_profile.use_shipped_profile()
+        client = launcher.Client(domain, name='startup_benchmark')
+        # The node's environment is the variant's alone (it selects its own profile).
         os.environ.clear()
         os.environ.update(env)
         try:
@@ -237,8 +254,8 @@ class FirstPlan:
                     raise RuntimeError('no path: ' + procs[0].log()[-3000:])
                 first = client.arrivals(paths)[-1] - start
                 with open('/proc/%d/status' % procs[0].pid) as stream:
-                    hwm = next(int(line.split()[1]) for line in stream
-                               if line.startswith('VmHWM:'))
+                    status = {line.split(':')[0]: int(line.split()[1]) for line in stream
+                              if line.startswith(('VmHWM:', 'VmRSS:'))}
                 with open('/proc/%d/stat' % procs[0].pid) as stream:
                     ticks = stream.read().rsplit(')', 1)[1].split()
                 cpu = (int(ticks[11]) + int(ticks[12])) / os.sysconf('SC_CLK_TCK')
@@ -249,7 +266,7 @@ class FirstPlan:
         xy, eta, _, _ = cv.path_to_arrays(path)
         text = json.dumps({'xy_mm': [[round(1e3 * v) for v in p] for p in xy.tolist()],
                            'eta_ms': [round(1e3 * v) for v in eta.tolist()]})
-        return first, cpu, hwm / 1024.0, text
+        return first, cpu, (status['VmHWM'] / 1024.0, status['VmRSS'] / 1024.0), text
 
     @staticmethod
     def same(a, b):
@@ -264,32 +281,40 @@ def node_case(bench):
     except ImportError as exc:
         print('node left out: %s' % exc)
         return None
-    return FirstPlan(os.path.join(bench.examples, SCENARIO), bench.tmp)
+    return FirstPlan(os.path.join(bench.examples, SCENARIO), bench.tmp,
+                     bench.args.publisher_dds == 'shipped')
+
+
+def _measured(result):
+    """Return (wall, CPU, peak MB, resident MB, output) of a runner's result (resident: NaN)."""
+    wall, cpu, memory, out = result
+    peak, resident = memory if isinstance(memory, tuple) else (memory, float('nan'))
+    return wall, cpu, peak, resident, out
 
 
 def series(bench, name, runner, same):
     """Run ``runner(variant)`` cold then warm for both variants, alternately; return rows."""
     results = {v: {'cold': None, 'warm': []} for v in VARIANTS}
     outputs = {v: [] for v in VARIANTS}
-    nan = (float('nan'),) * 3
+    nan = (float('nan'),) * 4
     for v in VARIANTS:
         results[v]['bare'] = nan
         if not bench.args.no_bare:
             # Empty caches, no warm-up: what a first run costs when the install did not warm.
             bench.empty_caches(v)
-            wall, cpu, peak, out = runner(v)
-            results[v]['bare'] = (wall, cpu, peak)
+            *measured, out = _measured(runner(v))
+            results[v]['bare'] = tuple(measured)
             outputs[v].append(out)
         # The first run after an install (`make venv` runs ship_routing.warm_up).
         results[v]['cold'] = results[v]['bare']
         if bench.install(v) or bench.args.no_bare:
-            wall, cpu, peak, out = runner(v)
-            results[v]['cold'] = (wall, cpu, peak)
+            *measured, out = _measured(runner(v))
+            results[v]['cold'] = tuple(measured)
             outputs[v].append(out)
     for _ in range(bench.args.runs):
         for v in VARIANTS:
-            wall, cpu, peak, out = runner(v)
-            results[v]['warm'].append((wall, cpu, peak))
+            *measured, out = _measured(runner(v))
+            results[v]['warm'].append(tuple(measured))
             outputs[v].append(out)
     # This tree's outputs against the reference code's, run once (or the old code's own).
     if bench.same_as_old:
@@ -305,9 +330,10 @@ def series(bench, name, runner, same):
         bare = results[v]['bare']
         rows.append({'case': name, 'code': v, 'bare_s': bare[0], 'bare_cpu': bare[1],
                      'bare_mb': bare[2], 'cold_s': cold[0], 'cold_cpu': cold[1],
-                     'cold_mb': cold[2], 'warm_s': statistics.median(w[0] for w in warm),
+                     'cold_mb': cold[2], 'cold_res': cold[3],
+                     'warm_s': statistics.median(w[0] for w in warm),
                      'warm_cpu': statistics.median(w[1] for w in warm),
-                     'warm_mb': max(w[2] for w in warm),
+                     'warm_mb': max(w[2] for w in warm), 'warm_res': max(w[3] for w in warm),
                      'same': agree if v == 'new' else None})
     return rows
 
@@ -330,9 +356,11 @@ def main(argv=None):
             ('sail', lambda v: bench.run(v, _cli('sail', '--from', *FROM, '--to', *TO)),
              lambda a, b: a == b),
         ]
-        node = None if args.skip_node else node_case(bench)
+        wanted = set(args.cases.split(','))
+        node = None if args.skip_node or 'node' not in wanted else node_case(bench)
         if node is not None:
             cases.append(('node', lambda v: node.run(bench.env(v)), FirstPlan.same))
+        cases = [case for case in cases if case[0] in wanted]
         rows = []
         for name, runner, same in cases:
             rows.extend(series(bench, name, runner, same))
@@ -342,19 +370,22 @@ def main(argv=None):
           'bare = empty numba, land and forecast caches; cold = the same after the '
           "install's warm-up (ship_routing.warm_up, where the tree has one); same output: "
           "this tree's against %s's" % (args.old, args.runs, args.same_as))
-    heads = ('case', 'code', 'bare s', 'bare cpu', 'cold s', 'cold cpu', 'cold MB', 'warm s',
-             'warm cpu', 'warm MB', 'cold x', 'warm x', 'same output')
-    print('%-5s %-4s %7s %8s %7s %8s %7s %7s %8s %7s %6s %6s  %s' % heads)
+    heads = ('case', 'code', 'bare s', 'bare cpu', 'cold s', 'cold cpu', 'cold MB', 'cold res',
+             'warm s', 'warm cpu', 'warm MB', 'warm res', 'cold x', 'warm x', 'same output')
+    print('%-5s %-4s %7s %8s %7s %8s %7s %8s %7s %8s %7s %8s %6s %6s  %s' % heads)
     for row in rows:
         old = next(r for r in rows if r['case'] == row['case'] and r['code'] == 'old')
-        print('%-5s %-4s %7.2f %8.2f %7.2f %8.2f %7.0f %7.2f %8.2f %7.0f %6.2f %6.2f  %s' % (
-            row['case'], row['code'], row['bare_s'], row['bare_cpu'], row['cold_s'],
-            row['cold_cpu'], row['cold_mb'],
-            row['warm_s'], row['warm_cpu'], row['warm_mb'], old['cold_s'] / row['cold_s'],
-            old['warm_s'] / row['warm_s'],
-            {None: '-', True: 'yes', False: 'NO'}[row['same']]))
+        print('%-5s %-4s %7.2f %8.2f %7.2f %8.2f %7.0f %8.0f %7.2f %8.2f %7.0f %8.0f %6.2f %6.2f'
+              '  %s' % (
+                  row['case'], row['code'], row['bare_s'], row['bare_cpu'], row['cold_s'],
+                  row['cold_cpu'], row['cold_mb'], row['cold_res'],
+                  row['warm_s'], row['warm_cpu'], row['warm_mb'], row['warm_res'],
+                  old['cold_s'] / row['cold_s'], old['warm_s'] / row['warm_s'],
+                  {None: '-', True: 'yes', False: 'NO'}[row['same']]))
     print('s: wall time (warm: median), cpu: user + system CPU s of the process (the node: '
-          'to its first plan), MB: peak RSS; cold x, warm x: the old wall time over this one.')
+          'to its first plan), MB: peak RSS (the node: VmHWM at its first plan), res: the '
+          "node's resident MB (VmRSS) when its first plan has arrived (warm: the largest); "
+          'cold x, warm x: the old wall time over this one.')
     print('load average (1 min) at the end: %.1f on %d cores'
           % (os.getloadavg()[0], os.cpu_count()))
     return 0 if all(r['same'] is not False for r in rows) else 1
