@@ -12,7 +12,10 @@ Times whole processes, as a user starts them:
 * ``node``: ``route_planner`` from its process start to its first plan
   (:mod:`ship_routing.ros.launcher`; this process publishes the Ushant
   forecast as ``wave_field`` and ``current_field`` on the node's chart and a
-  ``goal_pose`` south-east of Nantucket), with the shipped coastline.
+  ``goal_pose`` south-east of Nantucket, with ship_routing's Fast DDS
+  profile as forecast_publisher does, or with Fast DDS' defaults:
+  ``--publisher-dds default``), with the shipped coastline; its peak
+  (``VmHWM``) and resident (``VmRSS``) memory as its first plan arrives.
 
 Each is run with the code of this tree ("new") and of ``--old`` (default
 main, checked out into a temporary ``git worktree``; eedb324 is the code
@@ -40,6 +43,7 @@ Usage::
 
     python benchmarks/startup_benchmark.py [--old main] [--same-as 56266bc|old] [--runs 3]
                                            [--skip-node] [--no-bare] [--cases plan,sail,node]
+                                           [--publisher-dds shipped|default]
 """
 
 import argparse
