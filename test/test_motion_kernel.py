@@ -415,3 +415,55 @@ def test_segments_on_land_in_one_pass_are_the_planners_check():
     bx, by = np.array([10e3, 28e3, 160e3]), np.array([0.0, -31e3, -20e3])
     assert legs.segments_on_land(sea, ax, ay, bx, by).tolist() == \
         land.segments_hit(ax, ay, bx, by).tolist() == [False, True, False]
+
+
+@pytest.mark.parametrize('with_currents', [True, False])
+def test_several_courses_per_position_are_each_courses_own_answer(monkeypatch, with_currents):
+    """The graph's (directions, nodes): fields once per position, the point kernel's numbers."""
+    waves, currents, land, scale = _forecast()
+    sea = Sea(SHIP, waves=waves, currents=currents if with_currents else None, land=land,
+              min_speed_ms=1.0, chart_scale=scale)
+    x, y, _, t = _points(n=1200, seed=9)
+    yaw = np.linspace(-math.pi, math.pi, 16, endpoint=False)[:, None]
+    limits = (30, 1e-12, 1e-13)
+    assert motion_kernel.made_good(sea, x[None], y[None], yaw, t[None], limits) is not None
+    fanned = sea.made_good(x[None], y[None], yaw, t[None])
+    each = sea.made_good(*np.broadcast_arrays(x[None], y[None], yaw, t[None]))
+    for name in ('ground_speed', 'heading', 'water_speed', 'feasible', 'chart_scale'):
+        np.testing.assert_array_equal(getattr(fanned, name), getattr(each, name), err_msg=name)
+    _same(fanned, _numpy_path(monkeypatch,
+                              lambda: sea.made_good(x[None], y[None], yaw, t[None])))
+    assert 0.3 < fanned.feasible.mean() < 0.95
+    # One time for all, positions (1, N) against courses (16, 1): the same.
+    one = sea.made_good(x, y, yaw, 3600.0)
+    np.testing.assert_array_equal(
+        one.ground_speed, sea.made_good(*np.broadcast_arrays(x, y, yaw), 3600.0).ground_speed)
+
+
+def test_positions_varying_before_a_course_dimension_are_left_to_numpy():
+    waves, currents, land, scale = _forecast()
+    sea = Sea(SHIP, waves=waves, currents=currents, land=land, chart_scale=scale)
+    x, y, track, t = (a[40:70] for a in _points())
+    limits = (30, 1e-12, 1e-13)
+    # Positions (30, 1) with courses (1, 4): a position's points are not a trailing block.
+    assert motion_kernel.made_good(sea, x[:, None], y[:, None], track[None, :4], 0.0,
+                                   limits) is None
+    assert motion_kernel._places((30, 1), (30, 4)) is None
+    assert motion_kernel._places((1, 30), (16, 30)) == (30,)
+    assert motion_kernel._places((30,), (2, 3, 30)) == (30,)
+    assert motion_kernel._places((5, 30), (5, 30)) == (5, 30)
+
+
+def test_navigable_on_a_raster_is_the_mask_of_its_points():
+    waves, currents, land, scale = _forecast()
+    for sea in (Sea(SHIP, waves=waves, currents=currents, land=land, chart_scale=scale),
+                Sea(SHIP, waves=waves, land=None)):
+        xs = np.concatenate((np.linspace(-12e3, 212e3, 181), [np.nan, 100e3]))
+        ys = np.linspace(-58e3, 58e3, 97)
+        for t in (0.0, 5000.0, 1e9, np.nan):
+            grid = sea.navigable_grid(xs, ys, t)
+            gx, gy = np.meshgrid(xs, ys)
+            want = sea.navigable(gx, gy, t)
+            assert grid.dtype == bool and grid.shape == (ys.size, xs.size)
+            np.testing.assert_array_equal(grid, want)
+        assert 0.2 < sea.navigable_grid(xs, ys, 0.0).mean() < 0.95

@@ -261,6 +261,24 @@ class Sea:
         """
         return motion_kernel.segments_on_land(self, ax, ay, bx, by)
 
+    def navigable_grid(self, xs, ys, t=0.0, before=None):
+        """
+        Return :meth:`navigable` at the raster ``(xs[i], ys[j])`` (1-D axes), (ys, xs), or None.
+
+        The same mask as :meth:`navigable` of the meshgrid's points, in one
+        compiled pass that takes each axis' tests once
+        (:func:`.motion_kernel.navigable_grid`); ``t`` a scalar, ``before``
+        called first.  None when the sea is not the kernels' kind or a subclass
+        answers :meth:`navigable` in its own way (ask that, as ever).
+        """
+        if before is None and type(self).navigable is not Sea.navigable:
+            return None
+        if np.ndim(t) != 0:
+            return None
+        if before is not None:
+            before()
+        return motion_kernel.navigable_grid(self, xs, ys, t)
+
     def navigable(self, x, y, t=0.0):
         """
         Return a boolean mask (the broadcast shape of x, y, t): may a ship be here at all.

@@ -212,28 +212,34 @@ def made_good(sea, x, y, track, t, limits):
     Return ``(ground, heading, water, feasible, scale)`` of :meth:`Sea.made_good`, or None.
 
     ``limits`` the heading iteration's ``(steps, heading tolerance (rad),
-    residual tolerance (m/s))``.
-    None when the sea is not the kernel's kind (:func:`packed`), when
-    ``track`` has dimensions the positions have not (several directions per
-    sample: the numpy path samples once for all) or when a point needs the
-    bisection; the caller then takes the numpy path.  ``scale`` is None
-    without a chart scale field.
+    residual tolerance (m/s))``.  A ``track`` with leading dimensions the
+    positions have not (several courses per position: the global search's
+    directions at its nodes) samples the fields once per position, as the
+    numpy path does.  None when the sea is not the kernel's kind
+    (:func:`packed`), when the positions vary along a dimension before one
+    of the track's alone, or when a point needs the bisection; the caller
+    then takes the numpy path.  ``scale`` is None without a chart scale field.
     """
     pack = packed(sea)
     if pack is None:
         return None
     x, y, track, t = (np.asarray(a, dtype=float) for a in (x, y, track, t))
     shape = np.broadcast_shapes(x.shape, y.shape, track.shape, t.shape)
-    if np.broadcast_shapes(x.shape, y.shape, t.shape) != shape:
+    places = _places(np.broadcast_shapes(x.shape, y.shape, t.shape), shape)
+    if places is None:
         return None
     ship = sea.ship
     n = math.prod(shape)
     if pack.avoid is not None:
+        if places != shape:
+            return None
         return _made_good_avoiding(sea, pack, x, y, track, t, shape)
     ground, heading, water, scale = (np.empty(n) for _ in range(4))
     feasible = np.empty(n, dtype=bool)
+    at = (1,) * (len(shape) - len(places)) + places
     done = _made_good_kernel(
-        _flat(x, shape), _flat(y, shape), _flat(track, shape), _flat(t, shape), pack.waves,
+        *(_flat(np.broadcast_to(a, at).reshape(places), places) for a in (x, y)),
+        _flat(track, shape), _flat(np.broadcast_to(t, at).reshape(places), places), pack.waves,
         pack.has_currents, pack.currents, pack.has_scale, pack.scale, pack.land,
         float(ship.c0_kn), float(ship.c1_kn_per_ft), float(ship.c2_kn_per_ft),
         float(sea.min_speed_ms), int(limits[0]), float(limits[1]), float(limits[2]), ground,
@@ -242,6 +248,24 @@ def made_good(sea, x, y, track, t, limits):
         return None
     return (ground.reshape(shape), heading.reshape(shape), water.reshape(shape),
             feasible.reshape(shape), scale.reshape(shape) if pack.has_scale else None)
+
+
+def _places(positions, shape):
+    """
+    Return the trailing part of ``shape`` the positions span (all of it: one course each), or None.
+
+    ``positions`` the broadcast shape of x, y and t, ``shape`` with the
+    track's: the positions must be constant along the leading dimensions
+    they lack (or have as 1) and span the rest, so that a point's position
+    is its flat index modulo their count.
+    """
+    padded = (1,) * (len(shape) - len(positions)) + tuple(positions)
+    k = len(shape)
+    while k > 0 and padded[k - 1] == shape[k - 1]:
+        k -= 1
+    if any(d != 1 for d in padded[:k]):
+        return None
+    return tuple(shape[k:])
 
 
 class PointPrices:
@@ -617,39 +641,38 @@ def _made_good_kernel(x, y, track, t, waves, has_currents, currents, has_scale, 
     """
     Fill the outputs of :func:`made_good` per point; return False if a point needs the bisection.
 
-    The order of :meth:`Sea.made_good`'s numpy path: the track and position
-    made finite, the current (inside its box) split along and across the
-    track, the waves (inside their box, with data) and the direction they come
-    from, land, the heading (Newton, eq. 11) and ``G``, the chart scale.
+    ``x``, ``y``, ``t`` (P,) the positions; ``track`` and the outputs (C·P,),
+    point q at position ``q % P`` (C courses per position, C = 1: one each).
+    The order of :meth:`Sea.made_good`'s numpy path: the position made
+    finite, the current (inside its box), the waves (inside their box, with
+    data) and the direction they come from, land and the chart scale, once
+    per position; then per point the track made finite, the current split
+    along and across it, the heading (Newton, eq. 11) and ``G``, and the
+    chart scale's box (after the heading, as ever: a point outside it still
+    asks the heading, and may need the bisection).
     """
     wx, wxi, wy, wyi, wt, wcoef, wnan = waves
     cx, cxi, cy, cyi, ct, ccoef, cnan = currents
     kx, ky, kval = scale_grid
+    n_pos = x.size
     buf = np.empty((3, 1))
-    last, cos_t, sin_t = np.nan, 1.0, 0.0
-    for p in range(track.size):
-        raw = track[p]
-        ok = math.isfinite(raw)
-        trk = raw if ok else 0.0
-        if trk != last:                     # (a leg's points share its course)
-            last, cos_t, sin_t = trk, math.cos(trk), math.sin(trk)
+    # The fields at the positions: (u, v), (hs, dx, dy), k and whether all say feasible.
+    here = np.empty(n_pos, dtype=np.bool_)
+    scaled = np.empty(n_pos, dtype=np.bool_)
+    fld = np.empty((n_pos, 6))
+    for p in range(n_pos):
         xp, yp, tp = x[p], y[p], t[p]
+        ok = True
         if not math.isfinite(xp + yp + tp):
             ok = False
             xp, yp, tp = 0.0, 0.0, 0.0
-        c_par = c_perp = 0.0
+        u = v = 0.0
         if has_currents:
-            u = v = 0.0
             if fields._cubic_point(xp, yp, tp, cx, cxi, cy, cyi, ct, True, ccoef, 2, cnan,
                                    False, 0, fields.UNDEFINED_DIRECTION, buf, 0):
                 u, v = buf[0, 0], buf[1, 0]
             else:
                 ok = False
-            c_par = u * cos_t + v * sin_t
-            c_perp = -u * sin_t + v * cos_t
-            if not (math.isfinite(c_par) and math.isfinite(c_perp)):
-                ok = False
-                c_par = c_perp = 0.0
         hs = dx = dy = 0.0
         if fields._cubic_point(xp, yp, tp, wx, wxi, wy, wyi, wt, True, wcoef, 3, wnan, True, 0,
                                fields.UNDEFINED_DIRECTION, buf, 0):
@@ -661,20 +684,40 @@ def _made_good_kernel(x, y, track, t, waves, has_currents, currents, has_scale, 
             ok = False                      # outside the waves' box
         if ok and land[1].size > 1 and _on_land(land, xp, yp):
             ok = False
-        settled, ok, g, alpha, w = _steer(ok, hs, dx, dy, trk, cos_t, sin_t, c_par, c_perp,
-                                          has_currents, c0, c1, c2, min_speed, max_steps,
-                                          heading_tol, residual_tol)
-        if not settled:
-            return False
-        k = 1.0
+        k, inside = 1.0, True
         if has_scale:
             k, inside = _scale_at(kx, ky, kval, xp, yp)
-            ok = ok and inside
-        ground[p] = g if ok else 0.0
-        heading[p] = alpha if ok else raw
-        water[p] = w
-        feasible[p] = ok
-        scale[p] = k
+        here[p] = ok
+        scaled[p] = inside
+        fld[p, 0], fld[p, 1], fld[p, 2], fld[p, 3], fld[p, 4], fld[p, 5] = u, v, hs, dx, dy, k
+    last, cos_t, sin_t = np.nan, 1.0, 0.0
+    for q in range(track.size):
+        p = q % n_pos
+        raw = track[q]
+        ok = math.isfinite(raw)
+        trk = raw if ok else 0.0
+        if trk != last:                     # (a leg's points share its course)
+            last, cos_t, sin_t = trk, math.cos(trk), math.sin(trk)
+        ok = ok and here[p]
+        c_par = c_perp = 0.0
+        if has_currents:
+            u, v = fld[p, 0], fld[p, 1]
+            c_par = u * cos_t + v * sin_t
+            c_perp = -u * sin_t + v * cos_t
+            if not (math.isfinite(c_par) and math.isfinite(c_perp)):
+                ok = False
+                c_par = c_perp = 0.0
+        settled, ok, g, alpha, w = _steer(ok, fld[p, 2], fld[p, 3], fld[p, 4], trk, cos_t,
+                                          sin_t, c_par, c_perp, has_currents, c0, c1, c2,
+                                          min_speed, max_steps, heading_tol, residual_tol)
+        if not settled:
+            return False
+        ok = ok and scaled[p]
+        ground[q] = g if ok else 0.0
+        heading[q] = alpha if ok else raw
+        water[q] = w
+        feasible[q] = ok
+        scale[q] = fld[p, 5]
     return True
 
 
@@ -942,3 +985,114 @@ def _navigable_kernel(x, y, t, waves, has_currents, currents, has_scale, scale_g
             (not has_scale or _contains(kx, ky, xp, yp))
         ok = ok and _has_data(wx, wy, wt, wnan, xp, yp, tp)
         out[p] = ok and not (land[1].size > 1 and _on_land(land, xp, yp))
+
+
+def navigable_grid(sea, xs, ys, t):
+    """
+    Return :func:`navigable` at every point ``(xs[i], ys[j])`` of a raster, (ys, xs), or None.
+
+    The same verdict as :func:`navigable` of the meshgrid's points, bit for
+    bit: each point's tests are functions of x alone or of y alone (a box's
+    sides, a grid's cell and fraction, a land part's column or row) but for
+    the look-ups that combine them, so they are taken once per column and per
+    row (:func:`_navigable_grid_kernel`).  ``xs``, ``ys`` 1-D, ``t`` a scalar.
+    None when the sea is not the kernels' kind.
+    """
+    pack = packed(sea)
+    if pack is None:
+        return None
+    xs, ys = (_frozen_view(np.asarray(a, dtype=float).reshape(-1)) for a in (xs, ys))
+    out = np.empty((ys.size, xs.size), dtype=bool)
+    _navigable_grid_kernel(xs, ys, float(t), pack.waves, pack.has_currents, pack.currents,
+                           pack.has_scale, pack.scale, pack.land, out)
+    return out
+
+
+@numba.njit(cache=True)
+def _axis_parts(q, waves_axis, currents_axis, has_currents, scale_axis, has_scale, edges, off,
+                step):
+    """
+    Return the tests of :func:`_navigable_kernel` that depend on one coordinate ``q`` only.
+
+    ``(inside, cell, fraction, part_inside, part_cell)``: finite and inside
+    the waves', currents' and chart scale's boxes along this axis
+    (:func:`_contains`' sides), the waves' cell and fraction (:func:`_cell`,
+    as :func:`_has_data` takes them), and per land part whether ``q`` lies
+    within its edges and its cell (:func:`_edge_cell`), as :func:`_on_land`.
+    """
+    n_parts = off.size - 1
+    inside = math.isfinite(q) and _within(waves_axis, q) and \
+        (not has_currents or _within(currents_axis, q)) and \
+        (not has_scale or _within(scale_axis, q))
+    cell, frac = 0, 0.0
+    if inside:
+        cell, frac = _cell(waves_axis, q)
+    part_inside = np.zeros(n_parts, dtype=np.bool_)
+    part_cell = np.zeros(n_parts, dtype=np.int64)
+    for m in range(n_parts):
+        lo, hi = off[m], off[m + 1]
+        if edges[lo] <= q <= edges[hi - 1]:
+            part_inside[m] = True
+            part_cell[m] = _edge_cell(q, edges, lo, hi, step[m])
+    return inside, cell, frac, part_inside, part_cell
+
+
+@numba.njit(cache=True)
+def _within(axis, q):
+    """One axis of :func:`_contains`: inside the cell-centre span (edge tolerance)."""
+    tol = fields._EDGE_TOL * (axis[-1] - axis[0])
+    return q >= axis[0] - tol and q <= axis[-1] + tol
+
+
+@numba.njit(cache=True)
+def _navigable_grid_kernel(xs, ys, t, waves, has_currents, currents, has_scale, scale_grid,
+                           land, out):
+    """
+    Fill :func:`navigable_grid`: :func:`_navigable_kernel`'s tests, split by axis.
+
+    Per point, as there: finite and inside every box (both axes), the
+    bilinear NaN rule of :func:`_has_data` on the cell and fractions of its
+    axes, and not land (:func:`_on_land`: a part whose edges hold both
+    coordinates and whose cell there is land).
+    """
+    wx, wy, wt, wnan = waves[0], waves[2], waves[4], waves[6]
+    cx, cy = currents[0], currents[2]
+    kx, ky = scale_grid[0], scale_grid[1]
+    cells, cell_off, nx, ny, x_edges, x_off, y_edges, y_off, x_step, y_step = land
+    n_parts = nx.size
+    n_x = xs.size
+    x_in = np.zeros(n_x, dtype=np.bool_)
+    x_cell = np.zeros(n_x, dtype=np.int64)
+    x_frac = np.zeros(n_x)
+    x_part_in = np.zeros((n_x, n_parts), dtype=np.bool_)
+    x_part_cell = np.zeros((n_x, n_parts), dtype=np.int64)
+    for i in range(n_x):
+        x_in[i], x_cell[i], x_frac[i], x_part_in[i], x_part_cell[i] = _axis_parts(
+            xs[i], wx, cx, has_currents, kx, has_scale, x_edges, x_off, x_step)
+    k, ft = 0, 0.0
+    if wt.size > 1:
+        k, ft = _cell(wt, t)
+    for j in range(ys.size):
+        y_in, iy, fy, y_part_in, y_part_cell = _axis_parts(
+            ys[j], wy, cy, has_currents, ky, has_scale, y_edges, y_off, y_step)
+        row_ok = y_in and math.isfinite(t)
+        for i in range(n_x):
+            ok = row_ok and x_in[i]
+            if ok and wnan.size > 0:
+                ix, fx = x_cell[i], x_frac[i]
+                for s in range(2):
+                    wgt = 1.0 - ft if s == 0 else ft
+                    m = k + s if wt.size > 1 else 0
+                    if wgt != 0.0 and (((1.0 - fx) * (1.0 - fy) != 0.0 and wnan[m, iy, ix])
+                                       or (fx * (1.0 - fy) != 0.0 and wnan[m, iy, ix + 1])
+                                       or ((1.0 - fx) * fy != 0.0 and wnan[m, iy + 1, ix])
+                                       or (fx * fy != 0.0 and wnan[m, iy + 1, ix + 1])):
+                        ok = False
+                        break
+            if ok:
+                for m in range(n_parts):
+                    if x_part_in[i, m] and y_part_in[m] and \
+                            cells[cell_off[m] + y_part_cell[m] * nx[m] + x_part_cell[i, m]]:
+                        ok = False
+                        break
+            out[j, i] = ok

@@ -628,6 +628,10 @@ def _hazard_raster(sea, lat, resolution, t, ends_x, ends_y):
                          f'the route')
     xs = np.minimum(x0 + step * np.arange(kx), x1)
     ys = np.minimum(y0 + step * np.arange(ky), y1)
+    grid = getattr(sea, 'navigable_grid', None)
+    nav = grid(xs, ys, t) if callable(grid) else None
+    if nav is not None:                 # (one compiled pass, each axis' tests once)
+        return ~nav, x0, y0, step
     bad = np.empty((ky, kx), dtype=bool)
     rows = max(1, legs.CHUNK_POINTS // kx)
     for j in range(0, ky, rows):

@@ -172,6 +172,12 @@ class CancellableSea(motion.Sea):
         self._poll()
         return super().navigable(x, y, t)
 
+    def navigable_grid(self, xs, ys, t=0.0, before=None):
+        """Return :meth:`Sea.navigable_grid`, asking whether the plan was cancelled first."""
+        if before is not None or type(self).navigable is not CancellableSea.navigable:
+            return None
+        return super().navigable_grid(xs, ys, t, before=self._poll)
+
     def point_prices(self, x, y, track, before=None):
         """Return :meth:`Sea.point_prices`, asking whether the plan was cancelled first."""
         if type(self).made_good is not CancellableSea.made_good or before is not None:
