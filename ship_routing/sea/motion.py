@@ -20,6 +20,7 @@ import numpy as np
 
 from ship_routing.sea import fields
 from ship_routing.sea import heading as heading_kernel
+from ship_routing.sea import legs_kernel
 from ship_routing.sea import motion_kernel
 from ship_routing.sea import speed_models
 from ship_routing.sea.fields import UNDEFINED_DIRECTION
@@ -260,6 +261,30 @@ class Sea:
         None for any other sea or land (ask ``self.land.segments_hit`` then).
         """
         return motion_kernel.segments_on_land(self, ax, ay, bx, by)
+
+    def segments_sailable(self, ax, ay, bx, by, t, counts, yaw, before=None):
+        """
+        Return per leg A→B: every dense sample passes and no land cell is crossed, or None.
+
+        ``ax, ay, bx, by`` (M,) finite chart metres, ``t`` (M,) seconds,
+        ``counts`` (M,) samples per leg (ends included, at least 2, at fractions
+        ``k/(n − 1)``), ``yaw`` (M,) the course each leg's samples are judged
+        along (``made_good`` feasible as well as :meth:`navigable`) or None
+        (navigable only): the verdicts of :meth:`navigable`, :meth:`made_good`
+        and :meth:`segments_on_land` at those samples, in one compiled pass
+        (:mod:`.legs_kernel`); ``before`` is called first.  None when the sea
+        is not the kernels' kind, a sample needs the heading's bisection, or a
+        subclass answers those methods in its own way (ask them, as ever).
+        """
+        if type(self).segments_on_land is not Sea.segments_on_land:
+            return None
+        if before is None and (type(self).navigable is not Sea.navigable
+                               or (yaw is not None and type(self).made_good is not Sea.made_good)):
+            return None
+        if before is not None:
+            before()
+        return legs_kernel.segments_sailable(self, ax, ay, bx, by, t, counts, yaw, (
+            MAX_FIXED_POINT_STEPS, HEADING_TOL_RAD, RESIDUAL_TOL_MS))
 
     def navigable_grid(self, xs, ys, t=0.0, before=None):
         """

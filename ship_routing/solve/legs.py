@@ -117,6 +117,33 @@ def _in_chunks(check, sea, ax, ay, bx, by, t, step_m, **extra):
     return out
 
 
+def _compiled(sea, ax, ay, bx, by, t, step_m, track, course):
+    """
+    Return the verdicts of the same samples by the sea's compiled pass, or None.
+
+    ``sea.segments_sailable`` (:meth:`ship_routing.sea.motion.Sea.segments_sailable`:
+    every sample of every leg in one pass, a leg left at its first failing sample),
+    asked with the samples' counts and courses of the numpy path below.  None (the
+    numpy path answers) for a medium without it or that declines, legs that are not
+    one-dimensional, or a coordinate that is not finite.
+    """
+    fast = getattr(sea, 'segments_sailable', None)
+    if fast is None:
+        return None
+    ax, ay, bx, by = np.broadcast_arrays(*(np.atleast_1d(np.asarray(a, dtype=float))
+                                           for a in (ax, ay, bx, by)))
+    if ax.ndim != 1 or not np.isfinite(ax + ay + bx + by).all():
+        return None
+    step = default_step(sea) if step_m is None else step_m
+    counts = sample_count(np.hypot(bx - ax, by - ay), step)
+    t = np.broadcast_to(np.asarray(t, dtype=float), ax.shape)
+    yaw = None
+    if course:
+        yaw = np.arctan2(by - ay, bx - ax) if track is None else \
+            np.broadcast_to(np.asarray(track, dtype=float), ax.shape)
+    return fast(ax, ay, bx, by, t, counts, yaw)
+
+
 def segments_navigable(sea, ax, ay, bx, by, t=0.0, step_m=None):
     """
     Return a boolean array, one per segment A→B: navigable at every sample along it.
@@ -127,6 +154,9 @@ def segments_navigable(sea, ax, ay, bx, by, t=0.0, step_m=None):
     an analytic sea).  Both ends are sampled; many samples are asked in
     pieces of at most ``CHUNK_POINTS``.
     """
+    fast = _compiled(sea, ax, ay, bx, by, t, step_m, None, False)
+    if fast is not None:
+        return fast
     return _in_chunks(_navigable_once, sea, ax, ay, bx, by, t, step_m)
 
 
@@ -173,6 +203,9 @@ def segments_sailable(sea, ax, ay, bx, by, t=0.0, step_m=None, track=None):
     if track is not None and np.ndim(track) > 0:
         track = np.broadcast_to(np.asarray(track, dtype=float),
                                 np.broadcast(*(np.atleast_1d(a) for a in (ax, ay, bx, by))).shape)
+    fast = _compiled(sea, ax, ay, bx, by, t, step_m, track, True)
+    if fast is not None:
+        return fast
     return _in_chunks(_sailable_once, sea, ax, ay, bx, by, t, step_m, track=track)
 
 

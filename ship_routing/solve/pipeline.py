@@ -178,6 +178,13 @@ class CancellableSea(motion.Sea):
             return None
         return super().navigable_grid(xs, ys, t, before=self._poll)
 
+    def segments_sailable(self, ax, ay, bx, by, t, counts, yaw, before=None):
+        """Return :meth:`Sea.segments_sailable`, asking whether the plan was cancelled first."""
+        if before is not None or type(self).navigable is not CancellableSea.navigable or \
+                (yaw is not None and type(self).made_good is not CancellableSea.made_good):
+            return None
+        return super().segments_sailable(ax, ay, bx, by, t, counts, yaw, before=self._poll)
+
     def point_prices(self, x, y, track, before=None):
         """Return :meth:`Sea.point_prices`, asking whether the plan was cancelled first."""
         if type(self).made_good is not CancellableSea.made_good or before is not None:
