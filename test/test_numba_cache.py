@@ -238,7 +238,7 @@ def test_every_cached_kernel_of_the_package_carries_the_digest():
     stamped = 0
     for name in ('sea.fields', 'sea.hamilton_sea', 'sea.heading', 'sea.imo_avoidance',
                  'sea.motion_kernel', 'sea.performance_kernel', 'solve.corridor',
-                 'solve.fuel_route', 'solve.graph'):
+                 'solve.fuel_route', 'solve.graph', 'sea.legs_kernel'):
         module = importlib.import_module('ship_routing.' + name)
         # Imported before its kernels are made, whatever was imported first in the process.
         assert vars(module).get('numba_cache') is numba_cache, name
