@@ -13,10 +13,16 @@ writable; ``NUMBA_CACHE_DIR`` overrides) and builds the packed land raster
 (:mod:`ship_routing.geo.land_raster`, the user's cache directory).  The
 forecast cache is left alone (the files are temporary).  Without it the
 first plan after an install compiles the kernels itself (about 10 s of CPU).
+It also writes the package's bytecode (:func:`compile_bytecode`), as pip does
+for a package it installs but not for an editable one: where Python may not
+write ``__pycache__`` itself (``PYTHONDONTWRITEBYTECODE``, a read-only
+install) every plan would otherwise compile ship_routing's modules from
+source (about 0.15 s of a warm plan).
 It prints what it did and how long it took; run it again after upgrading
 numba or the package (numba recompiles what changed, the rest is loaded).
 """
 
+import compileall
 import contextlib
 import datetime as dt
 import os
@@ -106,12 +112,30 @@ def warm_schedule(ship):
                                 wave_period_s=10.0, avoidance=avoidance)
 
 
+#: The package's folder, whose modules :func:`compile_bytecode` compiles.
+PACKAGE = os.path.dirname(os.path.abspath(__file__))
+
+
+def compile_bytecode(package=PACKAGE):
+    """
+    Write the bytecode of every module under ``package`` (:mod:`compileall`, as pip installs).
+
+    Return True if every module compiled, False if one did not or the
+    folder is not writable (then Python compiles at import, as before).
+    Modules whose bytecode is up to date are left alone.
+    """
+    if not os.access(package, os.W_OK):
+        return False
+    return bool(compileall.compile_dir(package, quiet=1))
+
+
 def main(argv=None, out=None):
     """Warm numba's cache and the land raster; return 0 (1 if the plan failed)."""
     out = out or sys.stdout
     from ship_routing import cli
     from ship_routing.files import forecast_cache
     start = time.perf_counter()
+    compiled = compile_bytecode()
     saved = os.environ.get(forecast_cache.ENABLE_ENV)
     os.environ[forecast_cache.ENABLE_ENV] = '0'
     try:
@@ -141,7 +165,9 @@ def main(argv=None, out=None):
     import numba
     where = numba.config.CACHE_DIR or 'next to the package'
     out.write('ship_routing warm-up: numba kernels compiled and cached (%s), land raster '
-              'built, in %.1f s\n' % (where, time.perf_counter() - start))
+              'built, bytecode %s, in %.1f s\n'
+              % (where, 'written' if compiled else 'not written (Python compiles at import)',
+                 time.perf_counter() - start))
     return 0 if code == 0 else 1
 
 

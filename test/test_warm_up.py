@@ -34,3 +34,38 @@ def test_the_warm_up_files_hold_a_coast_without_data(tmp_path):
     assert waves.missing.land.any() and currents.missing.land.any()
     assert not waves.missing.land.all()
     assert waves.field.t.size == 5 and currents.field.t.size == 3
+
+
+def test_the_bytecode_is_written_even_where_python_would_not_and_then_read(
+        tmp_path, monkeypatch):
+    """An editable install under PYTHONDONTWRITEBYTECODE reads bytecode after the warm-up."""
+    import importlib
+    import importlib._bootstrap_external as external
+    import sys
+    package = tmp_path / 'warm_pkg'
+    package.mkdir()
+    (package / '__init__.py').write_text('')
+    (package / 'leg.py').write_text('DISTANCE_NM = 3438.0\n')
+    monkeypatch.setattr(sys, 'dont_write_bytecode', True)
+    assert warm_up.compile_bytecode(str(package))
+    assert os.path.isfile(importlib.util.cache_from_source(str(package / 'leg.py')))
+    compiled = []
+    source_to_code = external.SourceLoader.source_to_code
+
+    def counting(self, data, path, *args, **kwargs):
+        compiled.append(path)
+        return source_to_code(self, data, path, *args, **kwargs)
+    monkeypatch.setattr(external.SourceLoader, 'source_to_code', counting)
+    monkeypatch.syspath_prepend(str(tmp_path))
+    leg = importlib.import_module('warm_pkg.leg')
+    assert leg.DISTANCE_NM == 3438.0
+    assert compiled == []                       # read from the bytecode, not compiled
+    for name in ('warm_pkg.leg', 'warm_pkg'):
+        sys.modules.pop(name)
+
+
+def test_no_bytecode_is_written_where_the_package_is_not_writable(tmp_path, monkeypatch):
+    (tmp_path / 'leg.py').write_text('X = 1\n')
+    monkeypatch.setattr(warm_up.os, 'access', lambda path, mode: False)
+    assert not warm_up.compile_bytecode(str(tmp_path))
+    assert not (tmp_path / '__pycache__').exists()
