@@ -428,4 +428,6 @@ def test_the_first_plan_after_configure_builds_no_numba_ufunc(monkeypatch):
         assert planner.plan_now('plan_route', (X[2], 0.0), (X[-3], 0.0)) is not None, \
             _error(planner)
         info = heading._still_water_speed.cache_info()
-        assert info.misses == 1 and info.hits > hits       # used by the plan, built before
+        # Built once, at configure; this plan's prices come from the compiled passes, which
+        # need no ufunc (a ship or a sea they do not take uses it, and counts a hit).
+        assert info.misses == 1 and info.hits >= hits
