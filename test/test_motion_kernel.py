@@ -440,6 +440,36 @@ def test_several_courses_per_position_are_each_courses_own_answer(monkeypatch, w
         one.ground_speed, sea.made_good(*np.broadcast_arrays(x, y, yaw), 3600.0).ground_speed)
 
 
+@pytest.mark.parametrize('with_currents', [True, False])
+def test_the_waves_angle_once_per_position_is_each_points_own(with_currents):
+    """The fanned kernel's angle per position: the per-point steer's heading and ψ, bit for bit."""
+    from ship_routing.solve import track as trk
+    waves, currents, land, scale = _forecast()
+    sea = Sea(SHIP, waves=waves, currents=currents if with_currents else None, land=land,
+              min_speed_ms=1.0, chart_scale=scale)
+    x, y, _, t = _points(n=1200, seed=11)
+    yaw = np.linspace(-math.pi, math.pi, 16, endpoint=False)[:, None]
+    fanned = sea.made_good(x[None], y[None], yaw, t[None])
+    xx, yy, tt = np.broadcast_arrays(x[None], y[None], t[None] + 0.0 * yaw)
+    # Point prices take atan2 at every point (_steer): the numbers of the former path.
+    psi, ok = sea.point_prices(xx, yy, yaw)(None, tt)
+    want_psi, want_ok = trk.psi_from(fanned, xx.shape)
+    assert np.array_equal(ok, want_ok)
+    assert np.array_equal(psi, want_psi)
+    assert 0.3 < ok.mean() < 0.95
+    # The heading itself, point by point through _steer with its own atan2.
+    hs, dx, dy = 2.5, -0.6, 0.8
+    for trk_rad in yaw[:, 0]:
+        c, s_ = math.cos(trk_rad), math.sin(trk_rad)
+        one = motion_kernel._steer(True, hs, dx, dy, trk_rad, c, s_, 0.4, -0.7, True,
+                                   SHIP.c0_kn, SHIP.c1_kn_per_ft, SHIP.c2_kn_per_ft, 1.0, 30,
+                                   1e-12, 1e-13)
+        two = motion_kernel._steer_from(True, hs, dx, dy, math.atan2(-dy, -dx), trk_rad, c,
+                                        s_, 0.4, -0.7, True, SHIP.c0_kn, SHIP.c1_kn_per_ft,
+                                        SHIP.c2_kn_per_ft, 1.0, 30, 1e-12, 1e-13)
+        assert one == two and one[0] and one[3] != trk_rad     # a heading off the track
+
+
 def test_positions_varying_before_a_course_dimension_are_left_to_numpy():
     waves, currents, land, scale = _forecast()
     sea = Sea(SHIP, waves=waves, currents=currents, land=land, chart_scale=scale)

@@ -600,12 +600,26 @@ def _steer(ok, hs, dx, dy, trk, cos_t, sin_t, c_par, c_perp, has_currents, c0, c
     cross current the heading that holds the track (Newton, eq. 11), else the
     track; ``settled`` False where the Newton point needs the bisection.
     """
+    from_angle = math.atan2(-dy, -dx) if has_currents else 0.0
+    return _steer_from(ok, hs, dx, dy, from_angle, trk, cos_t, sin_t, c_par, c_perp,
+                       has_currents, c0, c1, c2, min_speed, max_steps, heading_tol,
+                       residual_tol)
+
+
+@numba.njit(cache=True)
+def _steer_from(ok, hs, dx, dy, from_angle, trk, cos_t, sin_t, c_par, c_perp, has_currents, c0,
+                c1, c2, min_speed, max_steps, heading_tol, residual_tol):
+    """
+    Return :func:`_steer`'s answer given ``from_angle`` = atan2(−dy, −dx) (with a current).
+
+    (Several courses at one position share the waves' direction: the
+    caller takes its angle once per position, not once per course.)
+    """
     squared = dx * dx + dy * dy
     # (|d|² above the threshold proves |d| is: motion's test by the squares.)
     defined = squared >= DEFINED_SQUARED or math.hypot(dx, dy) >= fields.UNDEFINED_DIRECTION
     h_ft = hs / FT_M
     if has_currents:
-        from_angle = math.atan2(-dy, -dx)
         speed = heading_kernel._speed(c0, c1, c2, KN_MS, h_ft,
                                       from_angle - trk if defined else 0.0)
         alpha = trk
@@ -645,11 +659,12 @@ def _made_good_kernel(x, y, track, t, waves, has_currents, currents, has_scale, 
     point q at position ``q % P`` (C courses per position, C = 1: one each).
     The order of :meth:`Sea.made_good`'s numpy path: the position made
     finite, the current (inside its box), the waves (inside their box, with
-    data) and the direction they come from, land and the chart scale, once
-    per position; then per point the track made finite, the current split
-    along and across it, the heading (Newton, eq. 11) and ``G``, and the
-    chart scale's box (after the heading, as ever: a point outside it still
-    asks the heading, and may need the bisection).
+    data) and the direction they come from (its angle too, with a current),
+    land and the chart scale, once per position; then per point the track
+    made finite, the current split along and across it, the heading
+    (Newton, eq. 11) and ``G``, and the chart scale's box (after the
+    heading, as ever: a point outside it still asks the heading, and may
+    need the bisection).
     """
     wx, wxi, wy, wyi, wt, wcoef, wnan = waves
     cx, cxi, cy, cyi, ct, ccoef, cnan = currents
@@ -659,7 +674,7 @@ def _made_good_kernel(x, y, track, t, waves, has_currents, currents, has_scale, 
     # The fields at the positions: (u, v), (hs, dx, dy), k and whether all say feasible.
     here = np.empty(n_pos, dtype=np.bool_)
     scaled = np.empty(n_pos, dtype=np.bool_)
-    fld = np.empty((n_pos, 6))
+    fld = np.empty((n_pos, 7))
     for p in range(n_pos):
         xp, yp, tp = x[p], y[p], t[p]
         ok = True
@@ -690,6 +705,7 @@ def _made_good_kernel(x, y, track, t, waves, has_currents, currents, has_scale, 
         here[p] = ok
         scaled[p] = inside
         fld[p, 0], fld[p, 1], fld[p, 2], fld[p, 3], fld[p, 4], fld[p, 5] = u, v, hs, dx, dy, k
+        fld[p, 6] = math.atan2(-dy, -dx) if has_currents else 0.0
     last, cos_t, sin_t = np.nan, 1.0, 0.0
     for q in range(track.size):
         p = q % n_pos
@@ -707,9 +723,10 @@ def _made_good_kernel(x, y, track, t, waves, has_currents, currents, has_scale, 
             if not (math.isfinite(c_par) and math.isfinite(c_perp)):
                 ok = False
                 c_par = c_perp = 0.0
-        settled, ok, g, alpha, w = _steer(ok, fld[p, 2], fld[p, 3], fld[p, 4], trk, cos_t,
-                                          sin_t, c_par, c_perp, has_currents, c0, c1, c2,
-                                          min_speed, max_steps, heading_tol, residual_tol)
+        settled, ok, g, alpha, w = _steer_from(ok, fld[p, 2], fld[p, 3], fld[p, 4], fld[p, 6],
+                                               trk, cos_t, sin_t, c_par, c_perp, has_currents,
+                                               c0, c1, c2, min_speed, max_steps, heading_tol,
+                                               residual_tol)
         if not settled:
             return False
         ok = ok and scaled[p]
