@@ -227,13 +227,6 @@ forecast_cache.store(sys.argv[1], {'hs': np.arange(1000.0)})
 """
 
 
-def _dead_pid():
-    """Return the pid of a process that has ended (and been waited for)."""
-    child = subprocess.Popen([sys.executable, '-c', 'pass'])
-    child.wait()
-    return child.pid
-
-
 def test_a_temporary_left_by_a_writer_killed_mid_write_is_removed_by_the_next_write(tmp_path):
     live = subprocess.Popen([sys.executable, '-c', 'import sys; sys.stdin.read()'],
                             stdin=subprocess.PIPE)
@@ -252,24 +245,6 @@ def test_a_temporary_left_by_a_writer_killed_mid_write_is_removed_by_the_next_wr
     finally:
         live.kill()
         live.wait()
-
-
-def test_a_temporary_is_stale_when_its_writer_ended_or_it_is_an_hour_untouched():
-    host, now = socket.gethostname(), 1.0e9
-    fresh, old = now - 1.0, now - forecast_cache.STALE_TEMPORARY_S - 1.0
-    dead, mine, parent = _dead_pid(), os.getpid(), os.getppid()
-    cases = {  # name: (stale when fresh, stale when old)
-        f'.{dead}@{host}.k2j4_x9a.fc': (True, True),      # its writer ended here
-        f'.{parent}@{host}.k2j4_x9a.fc': (False, True),   # runs: a reused pid once old
-        f'.{mine}@{host}.k2j4_x9a.fc': (False, False),    # this process' own
-        f'.{dead}@elsewhere.k2j4_x9a.fc': (False, True),  # another host: by age only
-        '.k2j4_x9a.fc': (False, True),                    # names no writer (older code)
-        'entry.fc': (False, False),                       # an entry, not a temporary
-        f'.{dead}@{host}.k2j4_x9a.lock': (False, False),  # not the cache's
-    }
-    for name, expected in cases.items():
-        got = tuple(forecast_cache.stale_temporary(name, mtime, now) for mtime in (fresh, old))
-        assert got == expected, name
 
 
 def _field():

@@ -35,9 +35,10 @@ solved, the block waiting for it at its end.  What a value gains later is
 written to its entry the same way (``cached``'s ``grown``: the wave period's
 splines, fitted at a plan's first sample of it, for the plans after).  The
 least recently used beyond :data:`MAX_BYTES` in all are removed, and so are
-temporaries a process killed mid-write left (:func:`stale_temporary`: its
-writer, named in the file's name, no longer runs on this host, or it has not
-been written to for :data:`STALE_TEMPORARY_S`).  A file that
+temporaries a process killed mid-write left
+(:func:`ship_routing.cache_files.stale_temporary`: its writer, named in the
+file's name, no longer runs on this host, or it has not been written to for
+an hour).  A file that
 cannot be read back (truncated, another layout) is ignored and the
 forecast read again; when the cache cannot be written, the forecast is read
 as without one, silently; ``SHIP_ROUTING_FORECAST_CACHE=0`` turns the
@@ -51,11 +52,11 @@ import importlib.util
 import mmap
 import os
 import pickle
-import socket
 import struct
-import tempfile
 import threading
 import time
+
+from ship_routing import cache_files
 
 #: Sub-directory of the cache holding the entries.
 SUBDIR = 'forecasts'
@@ -78,8 +79,6 @@ _MAGIC = b'SRFC\x00\x00\x00\x01'
 _HEAD = struct.Struct('<8sQ')
 _ALIGN = 64
 _SUFFIX = '.fc'
-#: A temporary untouched this long is no writer's (an entry is written in seconds).
-STALE_TEMPORARY_S = 3600.0
 _code_key = []
 #: The entries being written in the background ((path, thread)), or None (written at once).
 _behind = None
@@ -133,22 +132,9 @@ def _digest_path(path):
 
 def _write_text(final, text):
     """Write ``text`` to ``final`` atomically, silently not where it cannot be."""
-    tmp = None
-    try:
-        directory = os.path.dirname(final)
-        os.makedirs(directory, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(prefix=_temporary_prefix(), suffix='.txt', dir=directory)
-        with os.fdopen(fd, 'w', encoding='ascii') as stream:
-            stream.write(text)
-        os.replace(tmp, final)
-        tmp = None
-        prune(directory, max_files=MAX_DIGESTS, suffix='.txt')
-    except OSError:
-        pass
-    finally:
-        if tmp is not None:
-            with contextlib.suppress(OSError):
-                os.unlink(tmp)
+    if cache_files.write_atomically(final, lambda stream: stream.write(text.encode('ascii')),
+                                    '.txt'):
+        prune(os.path.dirname(final), max_files=MAX_DIGESTS, suffix='.txt')
 
 
 def code_key():
@@ -299,28 +285,17 @@ def _serialised(value):
 
 def _write(final, head, views, table, start, length):
     """Write a :func:`_serialised` entry to ``final`` (atomically); False if it cannot be."""
-    tmp = None
-    try:
-        directory = os.path.dirname(final)
-        os.makedirs(directory, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(prefix=_temporary_prefix(), suffix=_SUFFIX, dir=directory)
-        with os.fdopen(fd, 'wb') as stream:
-            stream.write(_HEAD.pack(_MAGIC, len(head)))
-            stream.write(head)
-            for (off, _, _), view in zip(table, views):
-                stream.seek(start + off)
-                stream.write(view)
-            stream.truncate(length)
-        os.replace(tmp, final)
-        tmp = None
-        prune(directory)
-        return True
-    except OSError:
+    def write(stream):
+        stream.write(_HEAD.pack(_MAGIC, len(head)))
+        stream.write(head)
+        for (off, _, _), view in zip(table, views):
+            stream.seek(start + off)
+            stream.write(view)
+        stream.truncate(length)
+    if not cache_files.write_atomically(final, write, _SUFFIX):
         return False
-    finally:
-        if tmp is not None:
-            with contextlib.suppress(OSError):
-                os.unlink(tmp)
+    prune(os.path.dirname(final))
+    return True
 
 
 def load(final):
@@ -351,72 +326,6 @@ def load(final):
         return None
 
 
-def _temporary_prefix():
-    """Return the prefix of this process' temporaries: ``.<pid>@<host>.`` (hidden)."""
-    return f'.{os.getpid()}@{socket.gethostname()}.'
-
-
-def _writer(name, suffix=_SUFFIX):
-    """Return (pid, host) of the temporary ``name``'s writer, or None if it names none."""
-    head, _, _ = name[1:-len(suffix)].rpartition('.')     # drop mkstemp's random part
-    pid, at, host = head.partition('@')
-    return (int(pid), host) if at and pid.isdigit() else None
-
-
-def _running(pid):
-    """Return whether process ``pid`` runs on this host (a zombie counts as ended)."""
-    try:
-        os.kill(pid, 0)
-    except ProcessLookupError:
-        return False
-    except OSError:                        # another user's: it runs
-        return True
-    with contextlib.suppress(OSError):
-        with open(f'/proc/{pid}/stat', 'rb') as stream:
-            return stream.read().rpartition(b')')[2].split()[0] != b'Z'
-    return True
-
-
-def stale_temporary(name, mtime_s, now_s=None, suffix=_SUFFIX):
-    """
-    Return whether ``name`` (in the cache folder, modified at ``mtime_s``) is a dead write's.
-
-    A temporary (hidden, ending in ``suffix``) is stale when its writer, named in
-    it (``.<pid>@<host>.…``), no longer runs on this host, or when nothing
-    has written to it for :data:`STALE_TEMPORARY_S` (a writer on another host,
-    a reused pid, a name without a writer); never this process' own.
-    """
-    if not (name.startswith('.') and name.endswith(suffix)):
-        return False
-    writer = _writer(name, suffix)
-    if writer is not None and writer[1] == socket.gethostname():
-        if writer[0] == os.getpid():
-            return False
-        if not _running(writer[0]):
-            return True
-    now_s = time.time() if now_s is None else now_s
-    return now_s - mtime_s > STALE_TEMPORARY_S
-
-
 def prune(directory, max_bytes=MAX_BYTES, max_files=None, suffix=_SUFFIX):
-    """
-    Remove the least recently used entries beyond ``max_bytes`` in all (or ``max_files``).
-
-    And the temporaries of writes that died (:func:`stale_temporary`).
-    """
-    with contextlib.suppress(OSError):
-        now_s = time.time()
-        for entry in os.scandir(directory):
-            with contextlib.suppress(OSError):
-                if stale_temporary(entry.name, entry.stat().st_mtime, now_s, suffix):
-                    os.unlink(entry.path)
-        entries = [e for e in os.scandir(directory)
-                   if e.name.endswith(suffix) and not e.name.startswith('.')]
-        stats = sorted(((e.stat().st_mtime_ns, e.stat().st_size, e.path) for e in entries),
-                       reverse=True)
-        total = 0
-        for count, (_, size, path) in enumerate(stats, 1):
-            total += size
-            if total > max_bytes or (max_files is not None and count > max_files):
-                with contextlib.suppress(OSError):
-                    os.unlink(path)
+    """Remove dead writes' temporaries and the least recently used entries (:mod:`cache_files`)."""
+    cache_files.prune(directory, suffix, max_bytes=max_bytes, max_files=max_files)

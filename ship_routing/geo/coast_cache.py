@@ -23,7 +23,8 @@ stale entry.  An entry is written under a temporary name and renamed into
 place (:func:`os.replace`, atomic); one that cannot be read back (another
 layout, truncated, another shape) is a miss and the cells are looked up
 again; a cache that cannot be written leaves the lookup as it was.  The
-least recently used entries beyond :data:`MAX_BYTES` in all are removed;
+least recently used entries beyond :data:`MAX_BYTES` in all are removed, and
+the temporaries of writers killed mid-write (:mod:`ship_routing.cache_files`);
 ``SHIP_ROUTING_COAST_CACHE=0`` turns the cache off.
 """
 
@@ -32,9 +33,10 @@ import hashlib
 import importlib.util
 import os
 import struct
-import tempfile
 
 import numpy as np
+
+from ship_routing import cache_files
 
 #: Sub-directory of the cache holding the entries.
 SUBDIR = 'coast'
@@ -123,36 +125,16 @@ def store(path, land):
     if path is None:
         return False
     land = np.asarray(land, dtype=bool)
-    tmp = None
-    try:
-        directory = os.path.dirname(path)
-        os.makedirs(directory, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(prefix='.', suffix=_SUFFIX, dir=directory)
-        with os.fdopen(fd, 'wb') as stream:
-            stream.write(_HEAD.pack(_MAGIC, *land.shape))
-            stream.write(np.packbits(land, axis=None).tobytes())
-        os.replace(tmp, path)
-        tmp = None
-        prune(directory)
-        return True
-    except OSError:
+
+    def write(stream):
+        stream.write(_HEAD.pack(_MAGIC, *land.shape))
+        stream.write(np.packbits(land, axis=None).tobytes())
+    if not cache_files.write_atomically(path, write, _SUFFIX):
         return False
-    finally:
-        if tmp is not None:
-            with contextlib.suppress(OSError):
-                os.unlink(tmp)
+    prune(os.path.dirname(path))
+    return True
 
 
 def prune(directory, max_bytes=MAX_BYTES):
-    """Remove the least recently used entries while all together exceed ``max_bytes``."""
-    with contextlib.suppress(OSError):
-        entries = [e for e in os.scandir(directory)
-                   if e.name.endswith(_SUFFIX) and not e.name.startswith('.')]
-        stats = sorted(((e.stat().st_mtime_ns, e.stat().st_size, e.path) for e in entries),
-                       reverse=True)
-        total = 0
-        for _, size, path in stats:
-            total += size
-            if total > max_bytes:
-                with contextlib.suppress(OSError):
-                    os.unlink(path)
+    """Remove dead writes' temporaries and the least recently used entries beyond ``max_bytes``."""
+    cache_files.prune(directory, _SUFFIX, max_bytes=max_bytes)
