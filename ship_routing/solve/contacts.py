@@ -72,8 +72,14 @@ def merged(held, new, margin):
     return out
 
 
-def _factor(diag, off, idx):
-    """Return the banded Cholesky factor of H on stations ``idx`` (shifted until definite)."""
+def shifted_factor(diag, off, idx):
+    """
+    Return (the banded Cholesky factor of H on stations ``idx``, the shift μ of H + μI).
+
+    H tridiagonal symmetric (``diag``, ``off``; only consecutive stations of
+    ``idx`` coupled), shifted until LAPACK pbtrf factorises it; (None, μ) if
+    it never did.
+    """
     dg = diag[idx]
     of = np.where(np.diff(idx) == 1, off[idx[:-1]], 0.0)
     scale = float(np.max(np.abs(dg))) if dg.size else 1.0
@@ -119,7 +125,7 @@ def held_step(g, diag, off, fixed, held, eta, margin):
     rows = [c for c in held if not (fixed[c.leg] and fixed[c.leg + 1])]
     if idx.size == 0:
         return d, 0.0, []
-    factor, shift = _factor(diag, off, idx)
+    factor, shift = shifted_factor(diag, off, idx)
     if factor is None:
         return d, shift, []
     y0 = _solve(factor, -g[idx])

@@ -59,7 +59,7 @@ import functools
 import sys
 
 import numpy as np
-from scipy.linalg.lapack import dpbtrf, dpbtrs
+from scipy.linalg.lapack import dpbtrs
 
 from ship_routing import validation
 from ship_routing.sea.motion import Sea
@@ -738,27 +738,13 @@ def _newton_step(g, diag, off, fixed):
     idx = np.flatnonzero(free)
     if idx.size == 0:
         return d, 0.0
-    dg = diag[idx].copy()
-    # Coupling between consecutive free stations only.
-    adjacent = np.diff(idx) == 1
-    of = np.where(adjacent, off[idx[:-1]], 0.0)
-    scale = float(np.max(np.abs(dg))) if dg.size else 1.0
-    scale = scale if scale > 0.0 and np.isfinite(scale) else 1.0
-    shift = 0.0
-    for _ in range(40):
-        band = np.empty((2, idx.size))
-        band[0, 0] = 0.0
-        band[0, 1:] = of
-        band[1] = dg + shift
-        c, info = dpbtrf(band, lower=0)
+    factor, shift = contacts.shifted_factor(diag, off, idx)
+    if factor is not None:
+        # LAPACK's pbtrs on the factor (what scipy's cho_solve_banded calls, without
+        # its argument checks: a tenth of a millisecond a step).
+        x, info = dpbtrs(factor, -g[idx][:, None], lower=0)
         if info == 0:
-            # LAPACK's pbtrs on the factor (what scipy's cho_solve_banded calls, without
-            # its argument checks: a tenth of a millisecond a step).
-            x, info = dpbtrs(c, -g[idx][:, None], lower=0)
-            if info == 0:
-                d[idx] = x[:, 0]
-                return d, shift
-        shift = 1e-8 * scale if shift == 0.0 else 10.0 * shift
+            d[idx] = x[:, 0]
     return d, shift
 
 
