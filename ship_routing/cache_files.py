@@ -14,6 +14,8 @@ recently modified entries beyond a size or a count.
 """
 
 import contextlib
+import hashlib
+import importlib.util
 import os
 import socket
 import tempfile
@@ -119,3 +121,36 @@ def prune(directory, suffix, max_bytes=None, max_files=None):
                     (max_files is not None and count > max_files):
                 with contextlib.suppress(OSError):
                     os.unlink(path)
+
+
+def file_version(path):
+    """Return ``(path, size, mtime_ns)`` of a file, or None when it cannot be seen."""
+    try:
+        stat = os.stat(path)
+    except (OSError, TypeError, ValueError):
+        return None
+    return path, stat.st_size, stat.st_mtime_ns
+
+
+def code_digest(folders, libraries):
+    """
+    Return the SHA-256 of the ``.py`` sources in ``folders`` and of ``libraries``' installs.
+
+    A library counts by where it is installed and that file's size and time
+    (:func:`file_version`): a new version rewrites it.  The key of a cache
+    whose entries these computed.
+    """
+    digest = hashlib.sha256()
+    for folder in folders:
+        for name in sorted(os.listdir(folder)):
+            if name.endswith('.py'):
+                digest.update(name.encode('utf-8') + b'\0')
+                with open(os.path.join(folder, name), 'rb') as stream:
+                    digest.update(stream.read())
+    for library in libraries:
+        try:
+            origin = importlib.util.find_spec(library).origin
+        except (AttributeError, ImportError, ValueError):
+            origin = None
+        digest.update(repr((library, file_version(origin))).encode('utf-8'))
+    return digest.hexdigest()

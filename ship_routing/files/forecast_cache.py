@@ -48,7 +48,6 @@ user's own cache directory, as cfgrib's indexes are.
 
 import contextlib
 import hashlib
-import importlib.util
 import mmap
 import os
 import pickle
@@ -141,24 +140,8 @@ def code_key():
     """Return the digest of ship_routing's reading code and its libraries' versions."""
     if not _code_key:
         root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-        digest = hashlib.sha256()
-        for package in CODE_PACKAGES:
-            folder = os.path.join(root, package)
-            for name in sorted(os.listdir(folder)):
-                if name.endswith('.py'):
-                    digest.update(name.encode('utf-8') + b'\0')
-                    with open(os.path.join(folder, name), 'rb') as stream:
-                        digest.update(stream.read())
-        for library in LIBRARIES:
-            # Where it is installed and that file's size and time: a new version rewrites it.
-            try:
-                spec = importlib.util.find_spec(library)
-                stat = os.stat(spec.origin)
-                version = (spec.origin, stat.st_size, stat.st_mtime_ns)
-            except (AttributeError, ImportError, OSError, TypeError, ValueError):
-                version = None
-            digest.update(repr((library, version)).encode('utf-8'))
-        _code_key.append(digest.hexdigest())
+        _code_key.append(cache_files.code_digest(
+            [os.path.join(root, package) for package in CODE_PACKAGES], LIBRARIES))
     return _code_key[0]
 
 

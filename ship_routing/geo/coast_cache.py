@@ -30,7 +30,6 @@ the temporaries of writers killed mid-write (:mod:`ship_routing.cache_files`);
 
 import contextlib
 import hashlib
-import importlib.util
 import os
 import struct
 
@@ -54,32 +53,11 @@ _SUFFIX = '.bin'
 _code_key = []
 
 
-def _file_version(path):
-    """Return ``(path, size, mtime_ns)`` of a file, or None when it cannot be seen."""
-    try:
-        stat = os.stat(path)
-    except (OSError, TypeError, ValueError):
-        return None
-    return path, stat.st_size, stat.st_mtime_ns
-
-
 def code_key():
     """Return the digest of the ``geo`` package's source and its libraries' versions (once)."""
     if not _code_key:
         folder = os.path.dirname(os.path.abspath(__file__))
-        digest = hashlib.sha256()
-        for name in sorted(os.listdir(folder)):
-            if name.endswith('.py'):
-                digest.update(name.encode('utf-8') + b'\0')
-                with open(os.path.join(folder, name), 'rb') as stream:
-                    digest.update(stream.read())
-        for library in LIBRARIES:
-            try:
-                origin = importlib.util.find_spec(library).origin
-            except (AttributeError, ImportError, ValueError):
-                origin = None
-            digest.update(repr((library, _file_version(origin))).encode('utf-8'))
-        _code_key.append(digest.hexdigest())
+        _code_key.append(cache_files.code_digest([folder], LIBRARIES))
     return _code_key[0]
 
 
@@ -93,8 +71,8 @@ def entry_path(chart, x_axis, y_axis, raster_path):
         axis = np.ascontiguousarray(axis, dtype='<f8')
         axes.update(struct.pack('<Q', axis.size) + axis.tobytes())
     what = (VERSION, type(chart).__module__, type(chart).__qualname__, repr(chart),
-            getattr(chart, 'definition', None), axes.hexdigest(), _file_version(raster_path),
-            code_key())
+            getattr(chart, 'definition', None), axes.hexdigest(),
+            cache_files.file_version(raster_path), code_key())
     key = hashlib.sha256(repr(what).encode('utf-8')).hexdigest()[:40]
     return os.path.join(cache_dir(), SUBDIR, key + _SUFFIX)
 
