@@ -10,12 +10,19 @@ Times whole processes, as a user starts them:
   ``examples/make_forecast_files.py``), with the shipped coastline;
 * ``sail``: ``ship-routing sail`` between the same two positions;
 * ``node``: ``route_planner`` from its process start to its first plan
-  (:mod:`ship_routing.ros.launcher`; this process publishes the Ushant
-  forecast as ``wave_field`` and ``current_field`` on the node's chart and a
-  ``goal_pose`` south-east of Nantucket, with ship_routing's Fast DDS
-  profile as forecast_publisher does, or with Fast DDS' defaults:
-  ``--publisher-dds default``), with the shipped coastline; its peak
-  (``VmHWM``) and resident (``VmRSS``) memory as its first plan arrives.
+  (:mod:`ship_routing.ros.launcher`), with its default parameters (the
+  shipped coastline on) and synthetic_sea's default field (Hamilton's sea
+  on 81 x 41 cells, one slab), which this process publishes as
+  ``wave_field``, and a ``goal_pose`` 900 n mi east of the chart origin:
+  the case issue 17 measured (its coastline on 801 x 401 cells);
+* ``node-forecast``: the same from the Ushant forecast, published as
+  ``wave_field`` (72 MB: 21 slabs of 536 x 229 cells) and ``current_field``
+  on the node's chart, and a ``goal_pose`` south-east of Nantucket.
+
+The node cases' publisher uses ship_routing's Fast DDS profile as
+forecast_publisher and synthetic_sea do (or Fast DDS' defaults:
+``--publisher-dds default``); the node's peak (``VmHWM``) and resident
+(``VmRSS``) memory are read as its first plan arrives.
 
 Each is run with the code of this tree ("new") and of ``--old`` (default
 main, checked out into a temporary ``git worktree``; eedb324 is the code
@@ -42,7 +49,8 @@ node's path to the millimetre and ETAs to the millisecond.
 Usage::
 
     python benchmarks/startup_benchmark.py [--old main] [--same-as 56266bc|old] [--runs 3]
-                                           [--skip-node] [--no-bare] [--cases plan,sail,node]
+                                           [--skip-node] [--no-bare]
+                                           [--cases plan,sail,node,node-forecast]
                                            [--publisher-dds shipped|default]
 """
 
@@ -63,8 +71,13 @@ SCENARIO = 'ushant_new_york.yaml'
 FROM, TO = ('48.35', '-5.45'), ('40.45', '-73.75')
 #: The node's goal: 30 n mi south-east of Nantucket (see the README on goals nearer New York).
 NODE_GOAL = (41.0, -69.5)
+#: The synthetic case's goal: this many n mi east of the chart origin (45 N 35 W by default).
+SYNTHETIC_GOAL_NM = 900.0
+SYNTHETIC_VALID_TIME = '2027-01-15T00:00:00Z'
 SOLVE_MS = re.compile(r'converged in \d+ ms|"solve_ms": [0-9.eE+-]+')
 VARIANTS = ('old', 'new')
+#: route_planner's cases: on synthetic_sea's default field, on the Ushant forecast.
+NODE_CASES = ('node', 'node-forecast')
 #: The code whose outputs this tree's must equal (run once per case, not timed).
 REFERENCE = 'ref'
 
@@ -79,8 +92,9 @@ def parse_args(argv=None):
                         help='leave out the bare runs (empty caches, no warm-up)')
     parser.add_argument('--runs', type=int, default=3, help='warm runs of each (default 3)')
     parser.add_argument('--skip-node', action='store_true', help='leave route_planner out')
-    parser.add_argument('--cases', default='plan,sail,node',
-                        help='the cases to run, comma-separated (default plan,sail,node)')
+    parser.add_argument('--cases', default='plan,sail,' + ','.join(NODE_CASES),
+                        help='the cases to run, comma-separated (default plan,sail,'
+                        + ','.join(NODE_CASES) + ')')
     parser.add_argument('--publisher-dds', choices=('shipped', 'default'), default='shipped',
                         help="the node case's publisher: with ship_routing's Fast DDS profile, "
                         "as forecast_publisher (default), or Fast DDS' defaults")
@@ -196,27 +210,54 @@ def _cli(*args):
 
 
 class FirstPlan:
-    """route_planner from its process start to its first plan of the Ushant crossing."""
+    """route_planner from its process start to its first plan: fields, a goal, parameters."""
 
-    def __init__(self, scenario_path, tmp, publisher_profile=True):
-        from ship_routing.files import scenario as scn
-        from ship_routing.ros import conversions as cv
-        sc = scn.load_scenario(scenario_path)
+    def __init__(self, clouds, goal, params, tmp, publisher_profile=True):
+        self.clouds = clouds              # [(topic, PointCloud2)] published once matched
+        self.goal = goal                  # chart (x, y) m of the goal_pose
+        self.params = params              # the node's -p parameters (the rest its defaults)
         self.tmp = tmp
         self.count = 0
         self.publisher_profile = publisher_profile
+
+    @classmethod
+    def forecast(cls, scenario_path, tmp, publisher_profile=True):
+        """Return the Ushant forecast case (72 MB of waves, 21 slabs), a goal off Nantucket."""
+        from ship_routing.files import scenario as scn
+        from ship_routing.ros import conversions as cv
+        sc = scn.load_scenario(scenario_path)
         chart = sc.chart
         stamp = cv.parse_utc(sc.reference_utc.strftime('%Y-%m-%dT%H:%M:%SZ'))
-        self.clouds = [('wave_field', cv.wave_field_to_cloud(sc.waves, 'map', stamp)),
-                       ('current_field', cv.current_field_to_cloud(sc.currents, 'map', stamp))]
+        clouds = [('wave_field', cv.wave_field_to_cloud(sc.waves, 'map', stamp)),
+                  ('current_field', cv.current_field_to_cloud(sc.currents, 'map', stamp))]
         # Off Nantucket: nearer New York the node finds no navigable route (see the README).
-        self.goal = tuple(float(v) for v in chart.to_chart(*NODE_GOAL))
-        self.params = {
+        goal = tuple(float(v) for v in chart.to_chart(*NODE_GOAL))
+        params = {
             'chart.origin_lat_deg': chart.lat0_deg, 'chart.origin_lon_deg': chart.lon0_deg,
             'chart.standard_parallels_deg': '[%r, %r]' % (chart.lat1_deg, chart.lat2_deg),
             'ship.model': 'eq13', 'solver.station_spacing_nm': 30.0,
             'departure_time': sc.departure_utc.strftime('%Y-%m-%dT%H:%M:%SZ'),
             'default_start_xy_m': '[%r, %r]' % tuple(sc.start_xy), 'solver.timeout_s': 300.0}
+        return cls(clouds, goal, params, tmp, publisher_profile)
+
+    @classmethod
+    def synthetic(cls, tmp, publisher_profile=True):
+        """
+        route_planner with its defaults on synthetic_sea's default field (issue 17's case).
+
+        Hamilton's sea on 81 x 41 cells, one slab, no current, as synthetic_sea
+        publishes it by default; the node's own defaults (chart origin 45 N
+        35 W, 60 n mi stations, the shipped coastline: 801 x 401 cells of
+        11112 m); a goal 900 n mi east of the origin, in the open Atlantic.
+        """
+        from ship_routing.ros import conversions as cv
+        from ship_routing.ros import synthetic_sea
+        p = {spec.name: spec.default for spec in synthetic_sea.PARAMETERS}
+        p['valid_time'] = SYNTHETIC_VALID_TIME
+        waves, _ = synthetic_sea.build_fields(p)
+        clouds = [('wave_field', cv.wave_field_to_cloud(waves, 'map',
+                                                        cv.parse_utc(p['valid_time'])))]
+        return cls(clouds, (SYNTHETIC_GOAL_NM * 1852.0, 0.0), {}, tmp, publisher_profile)
 
     def run(self, env):
         """
@@ -278,15 +319,20 @@ class FirstPlan:
         return a == b
 
 
-def node_case(bench):
-    """Return a runner of route_planner's first plan, or None when ROS cannot be loaded."""
+def node_cases(bench, wanted):
+    """Return the node cases wanted [(name, FirstPlan)], none when ROS cannot be loaded."""
+    if not wanted & set(NODE_CASES):
+        return []
     try:
         import rclpy  # noqa: F401 -- only to know whether the node can run here
     except ImportError as exc:
         print('node left out: %s' % exc)
-        return None
-    return FirstPlan(os.path.join(bench.examples, SCENARIO), bench.tmp,
-                     bench.args.publisher_dds == 'shipped')
+        return []
+    profile = bench.args.publisher_dds == 'shipped'
+    made = {'node': lambda: FirstPlan.synthetic(bench.tmp, profile),
+            'node-forecast': lambda: FirstPlan.forecast(
+                os.path.join(bench.examples, SCENARIO), bench.tmp, profile)}
+    return [(name, made[name]()) for name in NODE_CASES if name in wanted]
 
 
 def _measured(result):
@@ -361,9 +407,8 @@ def main(argv=None):
              lambda a, b: a == b),
         ]
         wanted = set(args.cases.split(','))
-        node = None if args.skip_node or 'node' not in wanted else node_case(bench)
-        if node is not None:
-            cases.append(('node', lambda v: node.run(bench.env(v)), FirstPlan.same))
+        for name, node in ([] if args.skip_node else node_cases(bench, wanted)):
+            cases.append((name, lambda v, node=node: node.run(bench.env(v)), FirstPlan.same))
         cases = [case for case in cases if case[0] in wanted]
         rows = []
         for name, runner, same in cases:
@@ -376,10 +421,10 @@ def main(argv=None):
           "this tree's against %s's" % (args.old, args.runs, args.same_as))
     heads = ('case', 'code', 'bare s', 'bare cpu', 'cold s', 'cold cpu', 'cold MB', 'cold res',
              'warm s', 'warm cpu', 'warm MB', 'warm res', 'cold x', 'warm x', 'same output')
-    print('%-5s %-4s %7s %8s %7s %8s %7s %8s %7s %8s %7s %8s %6s %6s  %s' % heads)
+    print('%-13s %-4s %7s %8s %7s %8s %7s %8s %7s %8s %7s %8s %6s %6s  %s' % heads)
     for row in rows:
         old = next(r for r in rows if r['case'] == row['case'] and r['code'] == 'old')
-        print('%-5s %-4s %7.2f %8.2f %7.2f %8.2f %7.0f %8.0f %7.2f %8.2f %7.0f %8.0f %6.2f %6.2f'
+        print('%-13s %-4s %7.2f %8.2f %7.2f %8.2f %7.0f %8.0f %7.2f %8.2f %7.0f %8.0f %6.2f %6.2f'
               '  %s' % (
                   row['case'], row['code'], row['bare_s'], row['bare_cpu'], row['cold_s'],
                   row['cold_cpu'], row['cold_mb'], row['cold_res'],
