@@ -30,6 +30,23 @@ def test_the_profile_keeps_the_rmw_settings_but_readers_free_what_they_took():
     assert len(root.findall('d:profiles/*', NS)) == 3
 
 
+def test_writers_offer_their_samples_again_every_tenth_of_a_second():
+    """
+    A fragment lost on the way is sent again at the writer's next heartbeat: 0.1 s, not 3 s.
+
+    (Fast DDS' default period is 3 s: a 72 MB forecast whose fragment was
+    dropped reached route_planner about 3 s late, in 3 of 10 runs.)
+    """
+    root = ET.parse(dds_profile.PROFILE).getroot()
+    times = root.find('d:profiles/d:publisher/d:times', NS)
+    assert [child.tag.split('}')[1] for child in times] == ['heartbeatPeriod']
+    period = times.find('d:heartbeatPeriod', NS)
+    seconds = int(period.find('d:sec', NS).text) + int(period.find('d:nanosec', NS).text) * 1e-9
+    assert seconds == pytest.approx(0.1, abs=1e-12)
+    reader = root.find('d:profiles/d:subscriber', NS)
+    assert reader.find('d:times', NS) is None        # its responses stay Fast DDS' own
+
+
 def test_the_participant_announces_every_half_second_with_the_rmw_discovery_histories():
     """Fast DDS' 3 s announcement period made a late joiner wait for a running publisher."""
     root = ET.parse(dds_profile.PROFILE).getroot()
