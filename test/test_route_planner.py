@@ -21,6 +21,7 @@ from planner_in_process import active_planner, give_waves
 import pytest
 from rclpy.parameter import Parameter
 from ship_routing.ros import conversions as cv
+from ship_routing.ros import warm_plan
 from ship_routing.ros.errors import ErrorCode
 from ship_routing.sea import fields
 from ship_routing.sea import hamilton_sea
@@ -72,6 +73,35 @@ def node():
 
 def _give_waves(node, field):
     give_waves(node, field, STAMP_NS)
+
+
+def test_configure_plans_the_miniature_sea_in_a_thread_that_ends(node):
+    """warm_plan's plan (the first plan's kernels) runs beside configure and ends by itself."""
+    assert node._warm is not None and node._warm.name == 'warm_plan'
+    node._warm.join(WAIT_S)
+    assert not node._warm.is_alive()
+
+
+def test_the_miniature_plan_gives_way_to_the_first_wave_field(monkeypatch):
+    """A wave_field stops it at its next check, so that it never competes with the plan."""
+    began, stopped = threading.Event(), threading.Event()
+
+    def run(ship, settings, cells, stop):
+        began.set()
+        while not stop():
+            time.sleep(0.002)
+        stopped.set()
+        raise warm_plan.Stopped()
+    monkeypatch.setattr(warm_plan, 'run', run)
+    with active_planner(35, {'startup_wait_s': 0.0, 'land.builtin': False,
+                             'solver.timeout_s': WAIT_S, 'sea_over_land_cells': 0}) as planner:
+        assert began.wait(WAIT_S)
+        time.sleep(0.05)
+        assert not stopped.is_set()          # waiting for the fields, it goes on
+        planner._on_wave_field(cv.wave_field_to_cloud(_waves(), 'map', STAMP_NS))
+        assert stopped.wait(WAIT_S)
+        planner._warm.join(WAIT_S)
+        assert not planner._warm.is_alive()
 
 
 def _pose(xy):

@@ -98,6 +98,7 @@ from ship_routing.ros import planning
 from ship_routing.ros import received_waves
 from ship_routing.ros import safety_params
 from ship_routing.ros import underway_link
+from ship_routing.ros import warm_plan
 from ship_routing.ros.errors import ErrorCode
 from ship_routing.ros.errors import MessageError
 from ship_routing.sea import fields
@@ -405,6 +406,8 @@ class RoutePlanner(LifecycleNode):
         self._pub_lock = threading.Lock()    # one publication at a time
         self._stop = threading.Event()
         self._wake = threading.Event()
+        self._warm_stop = threading.Event()  # set: the miniature plan stops (warm_plan)
+        self._warm = None                    # its thread
         self._active = False
         self._configured = False
         self._activated_at = math.inf
@@ -502,6 +505,10 @@ class RoutePlanner(LifecycleNode):
         self._entities += self._underway.create(inputs, POSE_QOS, LATCHED_QOS)   # issue #19
         # numba's ufunc wrappers are built now, not in the first solve (past its deadline).
         planning.prepare_kernels()
+        # The first plan's kernels load while its fields are on their way (warm_plan).
+        self._warm_stop.clear()
+        self._warm = threading.Thread(target=self._warm_kernels, name='warm_plan', daemon=True)
+        self._warm.start()
         self._configured = True
         self.get_logger().info(f'configured: planning in frame {self._frame!r}')
         return TransitionCallbackReturn.SUCCESS
@@ -541,6 +548,7 @@ class RoutePlanner(LifecycleNode):
 
     def on_cleanup(self, state):
         """Destroy what configure created and forget every input."""
+        self._warm_stop.set()
         self._destroy_entities()
         self._reset_inputs(prm.values(self, self._specs))
         return TransitionCallbackReturn.SUCCESS
@@ -738,6 +746,8 @@ class RoutePlanner(LifecycleNode):
         callbacks pass True; a caller that keeps the message, False).
         """
         receipt = time.monotonic()
+        if source == 'wave_field':
+            self._warm_stop.set()   # its plan is next: the miniature one gives way (warm_plan)
         with self._lock:
             self._seen.add(source)
         try:
@@ -1185,8 +1195,27 @@ class RoutePlanner(LifecycleNode):
             return chart.yaw_to_true_deg(yaw, lat, lon)
         return true_deg
 
+    def _warm_kernels(self):
+        """Plan warm_plan's miniature sea (its own thread): the first plan's kernels loaded."""
+        began = time.monotonic()
+        try:
+            ship, settings, p = self._settings()
+            warm_plan.run(ship, settings, p['sea_over_land_cells'], stop=self._warm_stop.is_set)
+        except (warm_plan.Stopped, PlanningError) as err:
+            # A plan began (it loads what it needs), or the settings need the fields first.
+            self.get_logger().debug(f'warm_plan: stopped after {time.monotonic() - began:.2f} s'
+                                    f' ({type(err).__name__})')
+            return
+        except Exception as err:  # noqa: B902 - a miniature plan must never fail the node
+            self.get_logger().warning(f'warm_plan: the miniature plan failed ({str(err)[:200]});'
+                                      ' the first plan loads its kernels itself')
+            return
+        self.get_logger().debug(f'warm_plan: the first plan\'s kernels loaded in '
+                                f'{time.monotonic() - began:.2f} s')
+
     def _solve(self, job, inputs, tolerance_m=0.0):
         """Return the plan's products for ``inputs``; raise MessageError or _Cancelled."""
+        self._warm_stop.set()               # a real plan: the miniature one gives way
         waves, prepared, currents, wind, land, start, goal = inputs
         if waves is None:
             raise MessageError(ErrorCode.NO_WAVE_FIELD, 'no wave_field received yet')
@@ -1511,8 +1540,11 @@ class RoutePlanner(LifecycleNode):
         """Stop the planning thread and cancel running solves (call before destroy_node)."""
         self._stop.set()
         self._wake.set()
+        self._warm_stop.set()
         if self._worker is not threading.current_thread():
             self._worker.join(timeout=2.0)
+        if self._warm is not None and self._warm is not threading.current_thread():
+            self._warm.join(timeout=2.0)
 
     def busy(self):
         """Return True while a solve thread still runs (the solver could not be cancelled)."""
