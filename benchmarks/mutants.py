@@ -55,6 +55,7 @@ MODULES = {
     'forecast': ('ship_routing/files/forecast.py',
                  ['test/test_forecast.py', 'test/test_forecast_mutants.py',
                   'test/test_forecast_providers.py']),
+    'warm_plan': ('ship_routing/ros/warm_plan.py', ['test/test_warm_plan.py']),
 }
 #: Test helpers (not tests) copied with every module's tests.
 HELPERS = ['test/conftest.py', 'test/forecast_files.py', 'test/heading_answers.py',

@@ -8,9 +8,9 @@ import subprocess
 import sys
 import textwrap
 
-from conftest import PACKAGE_ROOT
 import numpy as np
 import pytest
+import ship_routing
 from ship_routing.ros import planning
 from ship_routing.ros import warm_plan
 from ship_routing.solve import pipeline
@@ -51,6 +51,34 @@ def test_it_plans_start_to_goal_no_faster_than_the_ship_and_the_strongest_curren
     # the better), which Hs 2-4 m slows by about 30 % against the calm chord.
     assert time_s <= plan.route.great_circle_time_s
     assert plan.route.great_circle_time_s > 1.2 * math.dist(start, goal) / kn_to_ms(18.0)
+
+
+@pytest.mark.parametrize('cells', [0, 3])
+def test_it_plans_the_node_prepared_waves_with_the_current_and_the_land(monkeypatch, cells):
+    """The pipeline gets the waves filled ``cells`` cells, the fitted current, the land, stop."""
+    seen, nearest = {}, []
+
+    def plan(ship, waves, start, goal, settings, **kwargs):
+        seen.update(kwargs, waves=waves, start=start, goal=goal)
+        return 'the plan'
+    monkeypatch.setattr(planning, 'plan', plan)
+    monkeypatch.setattr(warm_plan.corridor, '_nearest', lambda p, q: nearest.append(p.shape))
+
+    def stop():
+        return False
+    spacing = nm_to_m(60.0)
+    assert warm_plan.run(pipeline.make_ship('eq13'), planning.Settings(spacing_m=spacing),
+                         cells, stop=stop) == 'the plan'
+    # The 2 x 2 corner is within 3 cells of the sea: filled, or left missing with 0.
+    assert np.isnan(seen['waves'].hs).sum() == (0 if cells else 4 * warm_plan.SLABS)
+    assert seen['waves'].no_data_fixed_in_time()
+    assert seen['waves']._coef_count == 3              # hs and the direction fitted
+    currents = seen['currents']
+    assert currents._coef_count == 2 and np.abs(currents.u).max() > 0.1
+    assert seen['land'].land.sum() == 4
+    assert seen['cancel'] is stop
+    assert seen['start'] == (spacing, 0.0) and seen['goal'] == (11.0 * spacing, 0.0)
+    assert nearest == [(1, 2)]
 
 
 def test_a_stop_ends_it_before_it_starts_or_while_it_plans():
@@ -122,7 +150,9 @@ REAL_PLAN = LOADED + textwrap.dedent('''
 
 def test_after_it_a_plan_of_another_sea_loads_no_kernel_more():
     """In a fresh process: every kernel a route_planner plan calls was loaded by it."""
-    env = dict(os.environ, PYTHONPATH=PACKAGE_ROOT, OPENBLAS_NUM_THREADS='1')
+    # The package this process imported (a mutation run's copy too), in this environment.
+    root = os.path.dirname(os.path.dirname(os.path.abspath(ship_routing.__file__)))
+    env = dict(os.environ, PYTHONPATH=root, OPENBLAS_NUM_THREADS='1')
     out = subprocess.run([sys.executable, '-c', REAL_PLAN], env=env, capture_output=True,
                          text=True, timeout=900, check=False)
     assert out.returncode == 0, out.stderr[-3000:]
