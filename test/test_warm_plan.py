@@ -97,12 +97,12 @@ def test_a_stop_ends_it_before_it_starts_or_while_it_plans():
     assert len(calls) >= 5
 
 
-LOADED = textwrap.dedent('''
+LOADED = textwrap.dedent("""
     import sys
     from numba.core.registry import CPUDispatcher
 
     def loaded():
-        """Return {(module.kernel, signature)} of ship_routing's compiled kernels so far."""
+        '''Return {(module.kernel, signature)} of ship_routing's compiled kernels so far.'''
         out = set()
         for name, mod in list(sys.modules.items()):
             if name.startswith('ship_routing'):
@@ -110,9 +110,9 @@ LOADED = textwrap.dedent('''
                     if isinstance(value, CPUDispatcher):
                         out.update((name + '.' + key, str(sig)) for sig in value.overloads)
         return out
-''')
+""")
 
-REAL_PLAN = LOADED + textwrap.dedent('''
+REAL_PLAN = LOADED + textwrap.dedent("""
     import numpy as np
     from ship_routing.ros import planning, received_waves, warm_plan
     from ship_routing.sea import fields
@@ -145,7 +145,7 @@ REAL_PLAN = LOADED + textwrap.dedent('''
                          settings, currents=currents, land=land, cancel=lambda: False)
     assert plan.route.travel_time_s > 0.0
     print(len(before), sorted(loaded() - before))
-''')
+""")
 
 
 def test_after_it_a_plan_of_another_sea_loads_no_kernel_more():

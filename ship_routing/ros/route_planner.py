@@ -1210,7 +1210,7 @@ class RoutePlanner(LifecycleNode):
             self.get_logger().warning(f'warm_plan: the miniature plan failed ({str(err)[:200]});'
                                       ' the first plan loads its kernels itself')
             return
-        self.get_logger().debug(f'warm_plan: the first plan\'s kernels loaded in '
+        self.get_logger().debug(f"warm_plan: the first plan's kernels loaded in "
                                 f'{time.monotonic() - began:.2f} s')
 
     def _solve(self, job, inputs, tolerance_m=0.0):
