@@ -12,10 +12,10 @@
   after this one learns of it at its next announcement, and only then matches its
   endpoints (a route_planner restarted beside a running forecast publisher waited
   up to 3 s for its latched fields), and that a writer sends its heartbeat every
-  0.1 s instead of every 3 s while a reader has not acknowledged a sample: a
-  reader asks again for a lost fragment only after a heartbeat, and a 72 MB
-  forecast with one fragment dropped reached route_planner about 3 s late
-  (Fast DDS' documentation, "Large Data Rates": "Tuning Heartbeat Period").
+  0.1 s instead of every 3 s: a reader asks again for a lost fragment only
+  after a heartbeat, and a 72 MB forecast with one fragment dropped reached
+  route_planner about 3 s late (Fast DDS' documentation, "Large Data Rates":
+  "Tuning Heartbeat Period").
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
     <profiles>
