@@ -248,7 +248,8 @@ class FirstPlan:
         Hamilton's sea on 81 x 41 cells, one slab, no current, as synthetic_sea
         publishes it by default; the node's own defaults (chart origin 45 N
         35 W, 60 n mi stations, the shipped coastline: 801 x 401 cells of
-        11112 m); a goal 900 n mi east of the origin, in the open Atlantic.
+        11112 m; the solve's deadline 300 s, not 30, as a cold run of older
+        code compiles its kernels); a goal 900 n mi east of the origin.
         """
         from ship_routing.ros import conversions as cv
         from ship_routing.ros import synthetic_sea
@@ -257,7 +258,9 @@ class FirstPlan:
         waves, _ = synthetic_sea.build_fields(p)
         clouds = [('wave_field', cv.wave_field_to_cloud(waves, 'map',
                                                         cv.parse_utc(p['valid_time'])))]
-        return cls(clouds, (SYNTHETIC_GOAL_NM * 1852.0, 0.0), {}, tmp, publisher_profile)
+        # The defaults but the solve's deadline (30 s): a cold run of older code compiles.
+        return cls(clouds, (SYNTHETIC_GOAL_NM * 1852.0, 0.0), {'solver.timeout_s': 300.0}, tmp,
+                   publisher_profile)
 
     def run(self, env):
         """
