@@ -285,9 +285,13 @@ class FirstPlan:
             from ship_routing.ros import dds_profile
             dds_profile.use_shipped_profile()
         client = launcher.Client(domain, name='startup_benchmark')
-        # The node's environment is the variant's alone (it selects its own profile).
+        # The node's environment is the variant's alone (it selects its own profile), and it
+        # starts in its log folder: `python -m` puts its working directory before PYTHONPATH,
+        # so a node started from the repository's root ran this tree's code for every variant.
         os.environ.clear()
         os.environ.update(env)
+        cwd = os.getcwd()
+        os.chdir(log_dir)
         try:
             paths = client.subscribe(Path, 'planned_path', rp.LATCHED_QOS)
             start = time.monotonic()
@@ -308,6 +312,7 @@ class FirstPlan:
                     ticks = stream.read().rsplit(')', 1)[1].split()
                 cpu = (int(ticks[11]) + int(ticks[12])) / os.sysconf('SC_CLK_TCK')
         finally:
+            os.chdir(cwd)
             os.environ.clear()
             os.environ.update(saved)
             client.close()
