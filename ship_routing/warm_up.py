@@ -154,8 +154,7 @@ def main(argv=None, out=None):
         from ship_routing.sea.hamilton_sea import HamiltonSea
         from ship_routing.solve import corridor
         heading._still_water_speed()
-        corridor._least_far_distance(np.zeros(2), np.zeros((2, 2)), 1.0)
-        corridor._nearest(np.zeros((1, 2)), np.zeros((2, 2)))
+        corridor.load_kernels()
         HamiltonSea(20.0).sample(np.zeros(2), np.zeros(2))
     finally:
         if saved is None:

@@ -62,7 +62,7 @@ def test_it_plans_the_node_prepared_waves_with_the_current_and_the_land(monkeypa
         seen.update(kwargs, waves=waves, start=start, goal=goal)
         return 'the plan'
     monkeypatch.setattr(planning, 'plan', plan)
-    monkeypatch.setattr(warm_plan.corridor, '_nearest', lambda p, q: nearest.append(p.shape))
+    monkeypatch.setattr(warm_plan.corridor, 'load_kernels', lambda: nearest.append('loaded'))
 
     def stop():
         return False
@@ -78,7 +78,7 @@ def test_it_plans_the_node_prepared_waves_with_the_current_and_the_land(monkeypa
     assert seen['land'].land.sum() == 4
     assert seen['cancel'] is stop
     assert seen['start'] == (spacing, 0.0) and seen['goal'] == (11.0 * spacing, 0.0)
-    assert nearest == [(1, 2)]
+    assert nearest == ['loaded']                       # the corridor's skipped kernels too
 
 
 def test_a_stop_ends_it_before_it_starts_or_while_it_plans():

@@ -90,6 +90,5 @@ def run(ship, settings, cells, stop=lambda: False):
         if stop():
             raise Stopped() from err
         raise
-    # The corridor's few-point nearest sample (a smoothing's check), which this sea skips.
-    corridor._nearest(np.zeros((1, 2)), np.zeros((2, 2)))
+    corridor.load_kernels()        # what a corridor this short and straight skips
     return plan

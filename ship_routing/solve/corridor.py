@@ -440,3 +440,17 @@ def corridor_stations(frame, polyline_xy, n_legs=None, spacing_m=None):
                          'station %d' % (float(s[back[0] + 1]), float(s[back[0]]),
                                          back[0] + 1))
     return s, eta
+
+
+def load_kernels():
+    """
+    Load (or compile) the corridor's kernels that a short plan may never call.
+
+    The few-point nearest sample (a smoothing's check) and the least
+    distance between far parts (a corridor turning more than 50° from its
+    chord), on dummy points: for the warm-ups that load a first plan's
+    kernels ahead of it (:mod:`ship_routing.warm_up`,
+    :mod:`ship_routing.ros.warm_plan`).
+    """
+    _least_far_distance(np.zeros(2), np.zeros((2, 2)), 1.0)
+    _nearest(np.zeros((1, 2)), np.zeros((2, 2)))
