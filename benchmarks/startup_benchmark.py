@@ -11,7 +11,8 @@ Times whole processes, as a user starts them:
 * ``sail``: ``ship-routing sail`` between the same two positions;
 * ``node``: ``route_planner`` from its process start to its first plan
   (:mod:`ship_routing.ros.launcher`), with its default parameters (the
-  shipped coastline on) and synthetic_sea's default field (Hamilton's sea
+  shipped coastline on; the solve's deadline 300 s, not 30, which an older
+  tree's cold run needs) and synthetic_sea's default field (Hamilton's sea
   on 81 x 41 cells, one slab), which this process publishes as
   ``wave_field``, and a ``goal_pose`` 900 n mi east of the chart origin:
   the case issue 17 measured (its coastline on 801 x 401 cells);
@@ -253,13 +254,14 @@ class FirstPlan:
         """
         from ship_routing.ros import conversions as cv
         from ship_routing.ros import synthetic_sea
+        from ship_routing.units import nm_to_m
         p = {spec.name: spec.default for spec in synthetic_sea.PARAMETERS}
         p['valid_time'] = SYNTHETIC_VALID_TIME
         waves, _ = synthetic_sea.build_fields(p)
         clouds = [('wave_field', cv.wave_field_to_cloud(waves, 'map',
                                                         cv.parse_utc(p['valid_time'])))]
         # The defaults but the solve's deadline (30 s): a cold run of older code compiles.
-        return cls(clouds, (SYNTHETIC_GOAL_NM * 1852.0, 0.0), {'solver.timeout_s': 300.0}, tmp,
+        return cls(clouds, (nm_to_m(SYNTHETIC_GOAL_NM), 0.0), {'solver.timeout_s': 300.0}, tmp,
                    publisher_profile)
 
     def run(self, env):
