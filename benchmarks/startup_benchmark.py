@@ -47,12 +47,22 @@ with no run more): the printed plan (the solver's own
 "converged in N ms" masked) and sailings character for character, the
 node's path to the millimetre and ETAs to the millisecond.
 
+Peak RSS counts the pages of the shared libraries a process maps, and how
+many depends on how the page cache holds them: as pip wrote them, a
+kernel with large page-cache folios maps numba's LLVM library nearly
+whole (about 60 MB more in every process; see
+:func:`ship_routing.warm_up.release_library_pages`).  The benchmark
+releases that page cache first, as the install's warm-up does, so that
+both trees are measured in the same state (``--library-pages as-found``
+leaves it).
+
 Usage::
 
     python benchmarks/startup_benchmark.py [--old main] [--same-as 56266bc|old] [--runs 3]
                                            [--skip-node] [--no-bare]
                                            [--cases plan,sail,node,node-forecast]
                                            [--publisher-dds shipped|default]
+                                           [--library-pages released|as-found]
 """
 
 import argparse
@@ -100,6 +110,10 @@ def parse_args(argv=None):
                         help="the node case's publisher: with ship_routing's Fast DDS profile, "
                         "as forecast_publisher (default), or Fast DDS' defaults")
     parser.add_argument('--timeout', type=float, default=600.0, help='seconds per run')
+    parser.add_argument('--library-pages', choices=('released', 'as-found'), default='released',
+                        help="the environment's large shared libraries' page cache: released "
+                        "first, as the install's warm-up leaves it (default), or as found "
+                        '(e.g. as pip wrote it)')
     return parser.parse_args(argv)
 
 
@@ -408,6 +422,9 @@ def main(argv=None):
     if argv[:1] == ['--measure']:
         return measure(argv[1:])
     args = parse_args(argv)
+    if args.library_pages == 'released':
+        from ship_routing import warm_up
+        warm_up.release_library_pages()
     bench = Bench(args)
     try:
         cases = [
@@ -428,7 +445,9 @@ def main(argv=None):
     print('Start-up, %s (old) against this tree (new), %d warm runs each, alternating; '
           'bare = empty numba, land and forecast caches; cold = the same after the '
           "install's warm-up (ship_routing.warm_up, where the tree has one); same output: "
-          "this tree's against %s's" % (args.old, args.runs, args.same_as))
+          "this tree's against %s's; the large libraries' page cache %s at the start"
+          % (args.old, args.runs, args.same_as,
+             {'released': 'released', 'as-found': 'as found'}[args.library_pages]))
     heads = ('case', 'code', 'bare s', 'bare cpu', 'cold s', 'cold cpu', 'cold MB', 'cold res',
              'warm s', 'warm cpu', 'warm MB', 'warm res', 'cold x', 'warm x', 'same output')
     print('%-13s %-4s %7s %8s %7s %8s %7s %8s %7s %8s %7s %8s %6s %6s  %s' % heads)

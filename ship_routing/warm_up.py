@@ -18,6 +18,8 @@ for a package it installs but not for an editable one: where Python may not
 write ``__pycache__`` itself (``PYTHONDONTWRITEBYTECODE``, a read-only
 install) every plan would otherwise compile ship_routing's modules from
 source (about 0.15 s of a warm plan).
+Before anything imports numba it releases the page cache of the
+environment's large shared libraries (:func:`release_library_pages`).
 It prints what it did and how long it took; run it again after upgrading
 numba or the package (numba recompiles what changed, the rest is loaded).
 """
@@ -27,6 +29,7 @@ import contextlib
 import datetime as dt
 import os
 import sys
+import sysconfig
 import tempfile
 import time
 
@@ -129,12 +132,64 @@ def compile_bytecode(package=PACKAGE):
     return bool(compileall.compile_dir(package, quiet=1))
 
 
+#: The smallest shared library whose page cache :func:`release_library_pages` releases.
+LARGE_LIBRARY_BYTES = 16 * 2 ** 20
+
+
+def _site_folders():
+    """Return the environment's installation folders (platlib and purelib, once each)."""
+    paths = sysconfig.get_paths()
+    return sorted({paths['platlib'], paths['purelib']})
+
+
+def release_library_pages(folders=None, min_bytes=LARGE_LIBRARY_BYTES):
+    """
+    Release the page cache of the large shared libraries installed under ``folders``.
+
+    pip writes a wheel's files in large chunks, and a kernel whose page
+    cache holds such writes in large folios (this machine's, Linux 7.3 on
+    ext4) maps a whole folio into every process that touches one byte of
+    it: numba's LLVM library (``libllvmlite.so``, 179 MB) then counts 97 MB
+    in the resident memory of each process that imports numba, against
+    50 MB once its pages are read back as the process touches them (after
+    a reboot, or this).  Each file ``*.so`` / ``*.so.N`` of at least
+    ``min_bytes`` under ``folders`` (default the environment's site
+    packages) is written back (:func:`os.fsync`) and its cached pages
+    dropped (``posix_fadvise(POSIX_FADV_DONTNEED)``); the files are not
+    changed, and pages a running process maps stay.  Return the paths
+    released; a file that cannot be opened or advised is left as it is.
+    """
+    if not hasattr(os, 'posix_fadvise'):
+        return []
+    released = []
+    for folder in _site_folders() if folders is None else folders:
+        for root, _, names in os.walk(folder):
+            for name in names:
+                if not (name.endswith('.so') or '.so.' in name):
+                    continue
+                path = os.path.join(root, name)
+                try:
+                    if os.path.islink(path) or os.path.getsize(path) < min_bytes:
+                        continue
+                    fd = os.open(path, os.O_RDONLY)
+                    try:
+                        os.fsync(fd)
+                        os.posix_fadvise(fd, 0, 0, os.POSIX_FADV_DONTNEED)
+                    finally:
+                        os.close(fd)
+                except OSError:
+                    continue
+                released.append(path)
+    return sorted(released)
+
+
 def main(argv=None, out=None):
     """Warm numba's cache and the land raster; return 0 (1 if the plan failed)."""
     out = out or sys.stdout
+    start = time.perf_counter()
+    released = release_library_pages()               # before numba maps its library
     from ship_routing import cli
     from ship_routing.files import forecast_cache
-    start = time.perf_counter()
     compiled = compile_bytecode()
     saved = os.environ.get(forecast_cache.ENABLE_ENV)
     os.environ[forecast_cache.ENABLE_ENV] = '0'
@@ -164,9 +219,9 @@ def main(argv=None, out=None):
     import numba
     where = numba.config.CACHE_DIR or 'next to the package'
     out.write('ship_routing warm-up: numba kernels compiled and cached (%s), land raster '
-              'built, bytecode %s, in %.1f s\n'
+              'built, bytecode %s, page cache of %d large libraries released, in %.1f s\n'
               % (where, 'written' if compiled else 'not written (Python compiles at import)',
-                 time.perf_counter() - start))
+                 len(released), time.perf_counter() - start))
     return 0 if code == 0 else 1
 
 

@@ -69,3 +69,70 @@ def test_no_bytecode_is_written_where_the_package_is_not_writable(tmp_path, monk
     monkeypatch.setattr(warm_up.os, 'access', lambda path, mode: False)
     assert not warm_up.compile_bytecode(str(tmp_path))
     assert not (tmp_path / '__pycache__').exists()
+
+
+def _library_tree(tmp_path):
+    """Return a site folder with large and small shared objects, a link and other files."""
+    site = tmp_path / 'site'
+    (site / 'pkg' / 'lib').mkdir(parents=True)
+    size = warm_up.LARGE_LIBRARY_BYTES
+    for name, n in (('pkg/lib/libbig.so', size), ('pkg/lib/libbig.so.25.9', size + 1),
+                    ('pkg/small.so', size - 1), ('pkg/data.bin', 2 * size),
+                    ('pkg/libso.txt', 2 * size)):
+        with open(site / name, 'wb') as stream:
+            stream.truncate(n)                       # sparse: no disk is written
+    os.symlink(site / 'pkg' / 'lib' / 'libbig.so', site / 'pkg' / 'liblink.so')
+    return site
+
+
+def test_the_large_libraries_page_cache_is_written_back_and_dropped(tmp_path, monkeypatch):
+    site = _library_tree(tmp_path)
+    calls = []
+    real_fsync = os.fsync
+    monkeypatch.setattr(os, 'fsync', lambda fd: calls.append(('fsync', os.fstat(fd).st_size))
+                        or real_fsync(fd))
+    monkeypatch.setattr(os, 'posix_fadvise', lambda fd, offset, length, advice: calls.append(
+        ('fadvise', os.fstat(fd).st_size, offset, length, advice)))
+    released = warm_up.release_library_pages([str(site)])
+    big = warm_up.LARGE_LIBRARY_BYTES
+    assert released == [str(site / 'pkg' / 'lib' / 'libbig.so'),
+                        str(site / 'pkg' / 'lib' / 'libbig.so.25.9')]
+    # Each file written back, then the whole of it (offset 0, length 0: to its end) dropped.
+    assert sorted(calls) == sorted([('fsync', big), ('fadvise', big, 0, 0,
+                                                     os.POSIX_FADV_DONTNEED),
+                                    ('fsync', big + 1), ('fadvise', big + 1, 0, 0,
+                                                         os.POSIX_FADV_DONTNEED)])
+    assert os.path.getsize(site / 'pkg' / 'lib' / 'libbig.so') == big     # unchanged
+
+
+def test_a_library_that_cannot_be_advised_is_left_and_the_rest_released(tmp_path, monkeypatch):
+    site = _library_tree(tmp_path)
+    refused = str(site / 'pkg' / 'lib' / 'libbig.so')
+    real_open = os.open
+
+    def opening(path, flags, *rest):
+        if str(path) == refused:
+            raise PermissionError(13, 'Permission denied', path)
+        return real_open(path, flags, *rest)
+    monkeypatch.setattr(os, 'open', opening)
+    assert warm_up.release_library_pages([str(site)]) == [refused + '.25.9']
+    monkeypatch.delattr(os, 'posix_fadvise')
+    assert warm_up.release_library_pages([str(site)]) == []      # no such call here: nothing
+
+
+def test_the_environment_s_site_packages_are_released_before_numba_is_imported():
+    """A fresh interpreter: the release runs first in main, with llvmlite not yet mapped."""
+    import subprocess
+    import sys
+    code = ('import sys\n'
+            'from ship_routing import warm_up\n'
+            'def release(folders=None):\n'
+            '    print(sorted(warm_up._site_folders()) == sorted({__import__("sysconfig")'
+            '.get_paths()[k] for k in ("platlib", "purelib")}),\n'
+            '          "llvmlite" in sys.modules, "numba" in sys.modules)\n'
+            '    raise SystemExit(0)\n'
+            'warm_up.release_library_pages = release\n'
+            'warm_up.main()\n')
+    out = subprocess.run([sys.executable, '-c', code], capture_output=True, text=True,
+                         timeout=120, check=True).stdout
+    assert out.split() == ['True', 'False', 'False']
