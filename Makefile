@@ -47,9 +47,13 @@ benchmark: $(STAMP)
 
 # Mutation testing of the solver modules against their fast unit tests (not part of
 # `make test`; slow): kill rate per module and the survivors (doc/mutation-testing.md).
+# mutmut goes into a folder of its own, not the venv's site packages: numba imports its
+# dependency coverage whenever it can (60 ms and 5 MB in every plan and node).
+MUTMUT_LIB := $(abspath $(VENV))/mutmut-lib
+
 mutants: $(STAMP)
-	$(PY) -m pip install --quiet 'mutmut>=3,<4'
-	$(PY) benchmarks/mutants.py
+	test -d $(MUTMUT_LIB) || $(PY) -m pip install --quiet --target $(MUTMUT_LIB) 'mutmut>=3,<4'
+	env MUTMUT_LIB=$(MUTMUT_LIB) $(PY) benchmarks/mutants.py
 
 clean:
 	rm -rf $(VENV) $(OUT) build install log *.egg-info

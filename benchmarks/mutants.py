@@ -11,6 +11,13 @@ selected); mutmut runs there (it copies that tree into its own ``mutants/``)
 and the kill rate and the surviving mutants are printed.  Nothing is written
 into the repository.  Slow: minutes per module on two cores.
 
+mutmut and what it needs (coverage among them) are not installed into the
+project's environment: numba imports ``coverage`` whenever it can, which
+would cost every plan and node 60 ms and 5 MB.  ``make mutants`` installs
+them into ``.venv/mutmut-lib`` (``pip install --target``) and names that
+folder in ``MUTMUT_LIB``, which this script puts on the path of mutmut's
+processes only.
+
     python benchmarks/mutants.py speed_models currents
     python benchmarks/mutants.py --all
 """
@@ -27,6 +34,8 @@ import tempfile
 import time
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
+#: The folder mutmut is installed in, outside the environment's site packages (``make mutants``).
+MUTMUT_LIB_ENV = 'MUTMUT_LIB'
 
 #: module name -> (path in the package, the fast unit tests that should kill its mutants).
 MODULES = {
@@ -98,13 +107,19 @@ def prepare(workdir, module):
         cfg.write(f)
 
 
+def _path(workdir):
+    """Return the ``PYTHONPATH`` of mutmut's processes: its copy of the package, then mutmut."""
+    lib = os.environ.get(MUTMUT_LIB_ENV)
+    return os.pathsep.join([str(workdir / 'mutants')] + ([lib] if lib else []))
+
+
 def run(workdir, max_children):
     """Run mutmut in ``workdir``; return ``{mutant name: status}``."""
     env = dict(os.environ, OPENBLAS_NUM_THREADS='1', PYTHONDONTWRITEBYTECODE='1')
     # The package must come from mutmut's copy, not the editable install of the repo: the
     # directory must exist when Python starts, or the path entry is skipped.
     (workdir / 'mutants').mkdir(exist_ok=True)
-    env['PYTHONPATH'] = str(workdir / 'mutants')
+    env['PYTHONPATH'] = _path(workdir)
     mutmut = [sys.executable, '-m', 'mutmut']
     with open(workdir / 'mutmut.log', 'w') as log:
         subprocess.run([*mutmut, 'run', '--max-children', str(max_children)], cwd=workdir,
@@ -116,7 +131,7 @@ def run(workdir, max_children):
 
 def show(workdir, name):
     """Return mutmut's diff of one mutant."""
-    env = dict(os.environ, PYTHONPATH=str(workdir / 'mutants'))
+    env = dict(os.environ, PYTHONPATH=_path(workdir))
     return subprocess.run([sys.executable, '-m', 'mutmut', 'show', name], cwd=workdir, env=env,
                           check=False, capture_output=True, text=True).stdout
 

@@ -150,9 +150,11 @@ REAL_PLAN = LOADED + textwrap.dedent("""
 
 def test_after_it_a_plan_of_another_sea_loads_no_kernel_more():
     """In a fresh process: every kernel a route_planner plan calls was loaded by it."""
-    # The package this process imported (a mutation run's copy too), in this environment.
+    # The package this process imported (a mutation run's copy too), in this environment,
+    # before the path this process was given (a mutation run's mutmut, ``make mutants``).
     root = os.path.dirname(os.path.dirname(os.path.abspath(ship_routing.__file__)))
-    env = dict(os.environ, PYTHONPATH=root, OPENBLAS_NUM_THREADS='1')
+    path = [root] + [p for p in os.environ.get('PYTHONPATH', '').split(os.pathsep) if p]
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join(path), OPENBLAS_NUM_THREADS='1')
     out = subprocess.run([sys.executable, '-c', REAL_PLAN], env=env, capture_output=True,
                          text=True, timeout=900, check=False)
     assert out.returncode == 0, out.stderr[-3000:]
