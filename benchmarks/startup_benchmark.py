@@ -447,7 +447,7 @@ def main(argv=None):
           "install's warm-up (ship_routing.warm_up, where the tree has one); same output: "
           "this tree's against %s's; the large libraries' page cache %s at the start"
           % (args.old, args.runs, args.same_as,
-             {'released': 'released', 'as-found': 'as found'}[args.library_pages]))
+             args.library_pages.replace('-', ' ')))
     heads = ('case', 'code', 'bare s', 'bare cpu', 'cold s', 'cold cpu', 'cold MB', 'cold res',
              'warm s', 'warm cpu', 'warm MB', 'warm res', 'cold x', 'warm x', 'same output')
     print('%-13s %-4s %7s %8s %7s %8s %7s %8s %7s %8s %7s %8s %6s %6s  %s' % heads)

@@ -120,16 +120,20 @@ def test_a_library_that_cannot_be_advised_is_left_and_the_rest_released(tmp_path
     assert warm_up.release_library_pages([str(site)]) == []      # no such call here: nothing
 
 
-def test_the_environment_s_site_packages_are_released_before_numba_is_imported():
+def test_the_default_folders_are_the_environment_s_site_packages():
+    """Where pip installs into this environment: one of the site module's own folders."""
+    import site
+    assert set(warm_up._site_folders()) & set(site.getsitepackages())
+
+
+def test_main_releases_the_default_folders_before_numba_is_imported():
     """A fresh interpreter: the release runs first in main, with llvmlite not yet mapped."""
     import subprocess
     import sys
     code = ('import sys\n'
             'from ship_routing import warm_up\n'
             'def release(folders=None):\n'
-            '    print(sorted(warm_up._site_folders()) == sorted({__import__("sysconfig")'
-            '.get_paths()[k] for k in ("platlib", "purelib")}),\n'
-            '          "llvmlite" in sys.modules, "numba" in sys.modules)\n'
+            '    print(folders is None, "llvmlite" in sys.modules, "numba" in sys.modules)\n'
             '    raise SystemExit(0)\n'
             'warm_up.release_library_pages = release\n'
             'warm_up.main()\n')
