@@ -36,6 +36,20 @@ code in use.  :func:`install` therefore stamps this package's kernels with
 of its package it imports at its top level, transitively (numba resolves a
 kernel's globals from those imports); any edit of one of them gives the
 kernel a fresh cache (compiled again at its next call).
+
+**A kernel's symbols remembered.**  numba keeps a cached kernel as its
+machine code and, for linking it into a kernel compiled later, the LLVM
+bitcode of its module; loading it parses that bitcode and walks every
+function and global of it to learn the names the kernel defines (what
+numba's JIT engine answers lookups from), about 0.1 s of a plan's 15
+kernels here, although only compiling a caller needs the parsed module.
+While this module's loader runs, a kernel's library is made by
+:func:`_unserialize` instead: the defined names come from a memo keyed by
+the sha256 of the bitcode (:func:`symbols_path`: computed as numba does the
+first time a bitcode is met, then stored), and the bitcode is parsed only
+if a kernel compiled later links it (:class:`_LinkedOnDemand`).  The same
+machine code, the same names.  Where numba's library lacks what that relies
+on (:func:`symbols_installable`), the library is made as numba makes it.
 """
 
 import functools
@@ -45,8 +59,11 @@ import os
 import pickle
 import sys
 import tempfile
+import threading
 
+from llvmlite import binding as ll
 from numba.core import caching
+from numba.core import codegen
 
 #: Set to 1 to load cached kernels as numba does (refreshing its whole target first).
 FULL_LOAD_ENV = 'SHIP_ROUTING_NUMBA_FULL_LOAD'
@@ -62,8 +79,22 @@ RUNTIME_FROM = None
 #: The packages whose cached kernels load the light way.
 PACKAGES = ('ship_routing',)
 
+#: Bump when what the symbol memo (:func:`symbols_path`) stores changes.
+SYMBOLS_VERSION = 1
+#: The memo keeps the symbols of at most this many bitcodes (the newest).
+SYMBOLS_MAX = 256
+
+#: How this process' light loads learned their kernels' symbols: counts of
+#: 'memo' (remembered), 'parsed' (numba's walk, then remembered) and 'linked'
+#: (a bitcode parsed later, for a kernel compiled that links it).
+SYMBOLS = {'memo': 0, 'parsed': 0, 'linked': 0}
+
 _NUMBA_LOAD_OVERLOAD = caching.Cache.load_overload
 _NUMBA_CACHE_INIT = caching.Cache.__init__
+# numba defines it on CPUCodeLibrary; install() replaces it on JITCodeLibrary only.
+_NUMBA_UNSERIALIZE = codegen.CPUCodeLibrary.__dict__.get('_unserialize')
+_LIGHT = threading.local()      # .active while _load_overload loads one of ours
+_MEMO = {}                      # path -> {sha256 of a bitcode: frozenset of names}
 
 
 def _load_overload(self, sig, target_context):
@@ -72,8 +103,12 @@ def _load_overload(self, sig, target_context):
         return _NUMBA_LOAD_OVERLOAD(self, sig, target_context)
     from numba.cpython import hashing  # noqa: F401 - registers the hash secret's symbols
     initialize_runtime(target_context)
-    with self._guard_against_spurious_io_errors():
-        return self._load_overload(sig, target_context)
+    _LIGHT.active = True
+    try:
+        with self._guard_against_spurious_io_errors():
+            return self._load_overload(sig, target_context)
+    finally:
+        _LIGHT.active = False
 
 
 def _stamped_init(self, py_func):
@@ -272,6 +307,110 @@ def _store(path, state):
         pass
 
 
+class _LinkedOnDemand(codegen.JITCodeLibrary):
+    """A kernel's library loaded from machine code; its bitcode is parsed when linked."""
+
+    def _get_module_for_linking(self):
+        bitcode = self.__dict__.pop('_link_bitcode', None)
+        if bitcode is not None and self._shared_module is None:
+            self._shared_module = ll.parse_bitcode(bitcode)
+            SYMBOLS['linked'] += 1
+        return super()._get_module_for_linking()
+
+
+def defined_symbols(module):
+    """Return the names an LLVM module defines, as numba's ``_load_defined_symbols`` takes them."""
+    return frozenset(gv.name for group in (module.functions, module.global_variables)
+                     for gv in group if not gv.is_declaration)
+
+
+def symbols_path():
+    """Return the file of the symbol memo (beside the runtime's object code)."""
+    return os.path.join(runtime_cache_dir(), 'symbols-v%d.pickle' % SYMBOLS_VERSION)
+
+
+def _valid_memo(data):
+    return isinstance(data, dict) and all(
+        isinstance(k, str) and isinstance(v, frozenset) and all(isinstance(n, str) for n in v)
+        for k, v in data.items())
+
+
+def _memo(path):
+    """Return the memo stored at ``path`` (read once a process; empty if absent or foreign)."""
+    memo = _MEMO.get(path)
+    if memo is None:
+        try:
+            with open(path, 'rb') as stream:
+                memo = pickle.load(stream)
+        except Exception:               # absent, truncated or foreign: learned again
+            memo = None
+        memo = memo if _valid_memo(memo) else {}
+        _MEMO[path] = memo
+    return memo
+
+
+def remember(path, digest, names):
+    """
+    Add ``digest``'s names to the memo at ``path`` and store it (atomically).
+
+    What another process stored meanwhile is kept; of all, the newest
+    :data:`SYMBOLS_MAX` stay.
+    """
+    memo = _memo(path)
+    _MEMO.pop(path)
+    merged = _memo(path)                # the file as it is now
+    merged.update((k, v) for k, v in memo.items() if k not in merged)
+    merged.pop(digest, None)
+    merged[digest] = names
+    for old in list(merged)[:max(0, len(merged) - SYMBOLS_MAX)]:
+        del merged[old]
+    _store(path, merged)
+
+
+def _unserialize(cls, codegen_, state):
+    """
+    Make a library from its cached state as numba's ``_unserialize`` does.
+
+    A kernel of ours in object form takes its names from the memo and parses
+    its bitcode only when linked; anything else as numba does.
+    """
+    engine = getattr(codegen_, '_engine', None)
+    if not (getattr(_LIGHT, 'active', False) and cls is codegen.JITCodeLibrary
+            and isinstance(getattr(engine, '_defined_symbols', None), set)
+            and isinstance(state, tuple) and len(state) == 3 and state[1] == 'object'):
+        return _NUMBA_UNSERIALIZE.__get__(None, cls)(codegen_, state)
+    name, _, (object_code, bitcode) = state
+    path = symbols_path()
+    digest = hashlib.sha256(bitcode).hexdigest()
+    names = _memo(path).get(digest)
+    library = _LinkedOnDemand(codegen_, name)
+    library.enable_object_caching()
+    library._set_compiled_object(object_code)
+    if names is None:
+        library._shared_module = ll.parse_bitcode(bitcode)
+        names = defined_symbols(library._shared_module)
+        SYMBOLS['parsed'] += 1
+        remember(path, digest, names)
+    else:
+        library._link_bitcode = bitcode
+        SYMBOLS['memo'] += 1
+    library._finalize_final_module()
+    engine._defined_symbols |= names
+    return library
+
+
+def symbols_installable():
+    """Return True if numba's library and JIT engine have what :func:`_unserialize` relies on."""
+    lib, engine = codegen.JITCodeLibrary, getattr(codegen, 'JitEngine', None)
+    own = lib.__dict__.get('_unserialize')
+    return (isinstance(_NUMBA_UNSERIALIZE, classmethod) and engine is not None
+            and (own is None or getattr(own, '__func__', None) is _unserialize)
+            and all(callable(getattr(lib, n, None)) for n in (
+                'enable_object_caching', '_set_compiled_object', '_finalize_final_module',
+                '_get_module_for_linking'))
+            and callable(getattr(engine, '_load_defined_symbols', None)))
+
+
 def _ours(cache):
     """Return True for a kernel of :data:`PACKAGES` (other code's kernels load as numba does)."""
     module = getattr(getattr(cache, '_py_func', None), '__module__', None) or ''
@@ -296,6 +435,8 @@ def install():
         caching.Cache.load_overload = _NUMBA_LOAD_OVERLOAD
         return False
     caching.Cache.load_overload = _load_overload
+    if symbols_installable():
+        codegen.JITCodeLibrary._unserialize = classmethod(_unserialize)
     return True
 
 

@@ -4,6 +4,7 @@
 
 import json
 import os
+import pickle
 import subprocess
 import sys
 import textwrap
@@ -28,6 +29,11 @@ KERNELS = textwrap.dedent("""
     @numba.njit(cache=True)
     def total(a):
         return a.sum()
+
+
+    @numba.njit
+    def grown_sum(a):                     # not cached: compiled in each process, grow linked in
+        return grow(a).sum()
 """)
 
 RUN = textwrap.dedent("""
@@ -45,6 +51,20 @@ RUN = textwrap.dedent("""
     # A signature not in the cache (each run its own dtype).
     out['int_total'] = int(kernels.total(np.arange(5, dtype=os.environ['NEW_DTYPE'])))
     out['refreshed_after'] = 'numba.misc.cffiimpl' in sys.modules
+    out['grown_sum'] = float(kernels.grown_sum(np.arange(3.0)))
+    out['symbols'] = dict(numba_cache.SYMBOLS)
+    # grow's names as numba's own walk of its (now parsed) module takes them.
+    import types
+    from numba.core import codegen
+    from numba.core.registry import cpu_target
+    library = next(iter(kernels.grow.overloads.values())).library
+    walk = types.SimpleNamespace(_defined_symbols=set())
+    codegen.JitEngine._load_defined_symbols(walk, library._get_module_for_linking())
+    memo = numba_cache._memo(numba_cache.symbols_path())
+    out['grow_names'] = len(walk._defined_symbols)
+    out['grow_names_in_memo'] = walk._defined_symbols in list(memo.values())
+    out['grow_names_defined'] = (
+        walk._defined_symbols <= cpu_target.target_context.codegen()._engine._defined_symbols)
     from ship_routing.sea import heading, speed_models
     model = speed_models.ContinuousWaveModel(18.0, 0.3, 0.15)
     out['still'] = heading.still_water_speed(
@@ -265,7 +285,8 @@ def test_the_runtime_library_is_compiled_once_then_loaded_and_a_bad_file_compile
     first, _ = _run(tmp_path, 'int64')
     assert first['runtime'] == 'compiled'
     files = os.listdir(folder)
-    assert len(files) == 1 and files[0].startswith('nrt-') and files[0].endswith('.pickle')
+    files = [f for f in files if f.startswith('nrt-')]
+    assert len(files) == 1 and files[0].endswith('.pickle')
     path = folder / files[0]
     second, _ = _run(tmp_path, 'int32')
     assert second['runtime'] == 'cache' and second['int_total'] == 10
@@ -273,8 +294,70 @@ def test_the_runtime_library_is_compiled_once_then_loaded_and_a_bad_file_compile
         path.write_bytes(damage)
         out, _ = _run(tmp_path, 'int64')
         assert out['runtime'] == 'compiled'
-        assert os.listdir(folder) == files and path.stat().st_size > 1000
+        assert [f for f in os.listdir(folder) if f.startswith('nrt-')] == files
+        assert path.stat().st_size > 1000
         again, _ = _run(tmp_path, 'int64')
         assert again['runtime'] == 'cache'
     for out in (first, second, out, again):
         assert out['grow'] == [0.0, 2.0, 4.0, float(out['hash'])]
+
+
+def test_a_loaded_kernels_symbols_come_from_the_memo_and_its_bitcode_is_parsed_when_linked(
+        tmp_path):
+    """
+    The names a loaded kernel defines: numba's walk once, then the memo; the same answers.
+
+    First process: both kernels compiled (nothing loaded, nothing learned).
+    Second: grow and total (float64 and int64) loaded, their bitcode parsed
+    and walked, the memo stored.  Third: all three from the memo, no bitcode parsed until grown_sum
+    (compiled there) links grow's: the names are those numba's own walk of
+    it takes, all defined in the JIT engine.  grown_sum = 0 + 2 + 4 + hash(3.5).
+    A damaged memo is learned again and replaced.
+    """
+    (tmp_path / 'kernels.py').write_text(KERNELS, encoding='utf-8')
+    first, _ = _run(tmp_path, 'int64')
+    second, _ = _run(tmp_path, 'int64')
+    third, _ = _run(tmp_path, 'int64')
+    assert first['symbols'] == {'memo': 0, 'parsed': 0, 'linked': 0}
+    assert second['symbols'] == {'memo': 0, 'parsed': 3, 'linked': 0}
+    assert third['symbols'] == {'memo': 3, 'parsed': 0, 'linked': 1}
+    for out in (first, second, third):
+        assert out['grown_sum'] == 6.0 + float(out['hash'])
+        assert out['grow'] == [0.0, 2.0, 4.0, float(out['hash'])] and out['int_total'] == 10
+    for out in (second, third):
+        assert out['grow_names'] >= 2 and out['grow_names_in_memo'] and out['grow_names_defined']
+    memo = tmp_path / 'numba' / numba_cache.RUNTIME_SUBDIR / 'symbols-v1.pickle'
+    for damage in (memo.read_bytes()[:50], b'not a pickle', pickle.dumps({'a': ['b']})):
+        memo.write_bytes(damage)
+        again, _ = _run(tmp_path, 'int64')
+        assert again['symbols'] == {'memo': 0, 'parsed': 3, 'linked': 0}
+        assert again['grown_sum'] == 6.0 + float(again['hash']) and again['grow_names_in_memo']
+    out, _ = _run(tmp_path, 'int64', {numba_cache.FULL_LOAD_ENV: '1'})
+    assert out['symbols'] == {'memo': 0, 'parsed': 0, 'linked': 0}
+    assert out['grown_sum'] == 6.0 + float(out['hash'])
+
+
+def test_the_memo_keeps_what_others_stored_and_only_the_newest(tmp_path, monkeypatch):
+    """The memo merges with the file as it is now, puts the new entry last, keeps SYMBOLS_MAX."""
+    monkeypatch.setenv('NUMBA_CACHE_DIR', str(tmp_path))
+    monkeypatch.setattr(numba_cache, 'SYMBOLS_MAX', 3)
+    monkeypatch.setattr(numba_cache, '_MEMO', {})
+    path = numba_cache.symbols_path()
+    assert path == str(tmp_path / numba_cache.RUNTIME_SUBDIR / 'symbols-v1.pickle')
+    numba_cache.remember(path, 'd1', frozenset({'f1'}))
+    # Another process adds d2 meanwhile.
+    with open(path, 'rb') as stream:
+        theirs = pickle.load(stream)
+    theirs['d2'] = frozenset({'f2'})
+    with open(path, 'wb') as stream:
+        pickle.dump(theirs, stream)
+    numba_cache.remember(path, 'd3', frozenset({'f3'}))
+    with open(path, 'rb') as stream:
+        assert list(pickle.load(stream)) == ['d1', 'd2', 'd3']
+    numba_cache.remember(path, 'd1', frozenset({'f1', 'g1'}))
+    numba_cache.remember(path, 'd4', frozenset({'f4'}))
+    with open(path, 'rb') as stream:
+        stored = pickle.load(stream)
+    assert list(stored) == ['d3', 'd1', 'd4'] and stored['d1'] == frozenset({'f1', 'g1'})
+    monkeypatch.setattr(numba_cache, '_MEMO', {})
+    assert numba_cache._memo(path) == stored
