@@ -39,8 +39,10 @@ from ship_routing.solve.errors import PlanningError
 
 #: Statistics a robust route can minimise.
 OBJECTIVES = ('mean', 'p90', 'worst')
-#: Environment of every worker process (BLAS threads would fight over the cores).
-WORKER_ENV = {'OPENBLAS_NUM_THREADS': '1', 'OMP_NUM_THREADS': '1', 'MKL_NUM_THREADS': '1'}
+#: Environment of every worker process (BLAS threads and the graph's pricing threads would
+#: fight over the cores: one plan a core).
+WORKER_ENV = {'OPENBLAS_NUM_THREADS': '1', 'OMP_NUM_THREADS': '1', 'MKL_NUM_THREADS': '1',
+              'SHIP_ROUTING_PRICING_THREADS': '1'}
 #: glibc ``mallopt`` parameters and the values :func:`tune_malloc` sets: the largest the
 #: dynamic thresholds of a plain process reach (mmap above 32 MiB, trim the heap top past 64 MiB).
 WORKER_MALLOC = ((-3, 32 * 2 ** 20), (-1, 64 * 2 ** 20))   # M_MMAP_THRESHOLD, M_TRIM_THRESHOLD

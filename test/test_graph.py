@@ -5,6 +5,7 @@
 import dataclasses
 import itertools
 import math
+import os
 
 import numpy as np
 import pytest
@@ -1158,3 +1159,85 @@ def test_two_time_samples_price_the_later_one_at_its_time():
     drift = np.interp([1000.0, 3000.0], times, [2.0, -2.0])
     np.testing.assert_allclose(g.delay[:, east], 1e3 / (sea.ship.calm_speed_ms + drift),
                                rtol=1e-9)
+
+
+def _changing_sea():
+    """Hamilton's ship in waves that grow hour by hour over a current: the kernel's sea."""
+    x, y = np.linspace(-20e3, 120e3, 15), np.linspace(-40e3, 40e3, 9)
+    t = np.arange(6) * 3600.0
+    gx, gy = np.meshgrid(x, y)
+    hs = np.stack([1.0 + 0.5 * k + 2.0 * np.exp(-((gx - 50e3) ** 2 + gy ** 2) / 20e3 ** 2)
+                   for k in range(t.size)])
+    u = np.full_like(hs, 0.3)
+    return Sea(ContinuousWaveModel(15.0, 0.3, 0.15),
+               waves=WaveField(x, y, hs, np.ones_like(hs), np.zeros_like(hs), t=t),
+               currents=CurrentField(x, y, u, np.zeros_like(u), t=t))
+
+
+def _graph_and_threads(monkeypatch, sea, threads):
+    import threading
+    names = set()
+    psi = graph._psi
+
+    def recorded(*args):
+        names.add(threading.current_thread().name.split('_')[0].split('-')[0])
+        return psi(*args)
+
+    monkeypatch.setattr(graph, '_psi', recorded)
+    monkeypatch.setenv(graph.PRICING_THREADS_ENV, str(threads))
+    g = graph.build(sea, (0.0, 0.0), (100e3, 0.0), spacing_m=10e3, horizon_s=5 * 3600.0)
+    monkeypatch.setattr(graph, '_psi', psi)
+    return g, names
+
+
+def test_time_samples_priced_in_threads_give_the_same_graph(monkeypatch):
+    """
+    Three pricing threads build the graph one thread builds, to the bit.
+
+    The kernel's sea (made_good_concurrent) is priced in the pool's threads;
+    the edges, heads and every delay at every sample are the same arrays.
+    """
+    sea = _changing_sea()
+    one, names_one = _graph_and_threads(monkeypatch, sea, 1)
+    three, names_three = _graph_and_threads(monkeypatch, _changing_sea(), 3)
+    assert one.times.size == 6 and one.time_dependent
+    assert names_one == {'MainThread'}
+    assert 'ship' in names_three                   # ship_routing-pricing_0, ...
+    for name in ('indptr', 'heads', 'delay', 'times', 'node_xy'):
+        np.testing.assert_array_equal(getattr(one, name), getattr(three, name), err_msg=name)
+    assert np.isfinite(one.delay).any() and np.ptp(one.delay[:, 0]) > 0.0   # it changes
+
+
+def test_a_sea_that_cannot_be_asked_concurrently_is_priced_in_one_thread(monkeypatch):
+    """A subclass with its own made_good, or a sea without the method: the caller's thread."""
+    class Own(Sea):
+        def made_good(self, x, y, track, t=0.0):
+            return super().made_good(x, y, track, t)
+
+    base = _changing_sea()
+    own = Own(base.ship, waves=base.waves, currents=base.currents)
+    assert not own.made_good_concurrent() and base.made_good_concurrent()
+    g, names = _graph_and_threads(monkeypatch, own, 4)
+    assert names == {'MainThread'} and g.time_dependent
+    ref, _ = _graph_and_threads(monkeypatch, base, 4)
+    np.testing.assert_array_equal(g.delay, ref.delay)
+
+
+def test_pricing_threads_from_the_environment_or_the_cpus(monkeypatch):
+    monkeypatch.delenv(graph.PRICING_THREADS_ENV, raising=False)
+    cpus = len(os.sched_getaffinity(0))
+    assert graph.pricing_threads() == max(1, min(graph.DEFAULT_PRICING_THREADS, cpus))
+    for text, threads in (('1', 1), (' 3 ', 3), ('64', 64), ('', graph.pricing_threads())):
+        monkeypatch.setenv(graph.PRICING_THREADS_ENV, text)
+        assert graph.pricing_threads() == threads
+    for text in ('0', '-2', '65', 'two', '1.5'):
+        monkeypatch.setenv(graph.PRICING_THREADS_ENV, text)
+        with pytest.raises(ValueError, match=f"SHIP_ROUTING_PRICING_THREADS must be an integer "
+                                             f"from 1 to 64, got '{text}'"):
+            graph.pricing_threads()
+
+
+def test_the_made_good_kernel_releases_the_gil():
+    """Without it the pricing threads would take turns (the same answers, no time saved)."""
+    from ship_routing.sea import motion_kernel
+    assert motion_kernel._made_good_kernel.targetoptions.get('nogil') is True

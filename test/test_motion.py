@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 from ship_routing.sea import fields
 from ship_routing.sea import motion
+from ship_routing.sea.fields import CurrentField, WaveField
 from ship_routing.sea.hamilton_sea import HamiltonSea
 from ship_routing.sea.motion import Sea, SpeedMadeGood
 from ship_routing.sea.speed_models import ConstantSpeed, ContinuousWaveModel, JamesSectors
@@ -801,3 +802,34 @@ def test_the_answer_never_shares_memory_with_the_callers_track():
         assert not np.may_share_memory(out.heading, track)
         assert not np.may_share_memory(out.ground_speed, out.water_speed)
         np.testing.assert_array_equal(out.heading, np.broadcast_to(track, out.heading.shape))
+
+
+def test_made_good_may_be_asked_concurrently_on_the_kernels_sea_with_its_splines_fitted():
+    """
+    The kernel's sea says yes and has fitted what either path reads; other seas say no.
+
+    Yes: Hamilton's ship in cubic waves and currents (the waves' three sea-state
+    splines and the currents' two fitted, the period's not); no: a constant
+    speed (the numpy path), linear waves, a subclass with its own made_good.
+    """
+    x, y, t = np.arange(5.0) * 1e3, np.arange(4.0) * 1e3, np.arange(3) * 3600.0
+    hs = np.ones((t.size, y.size, x.size))
+    model = ContinuousWaveModel(15.0, 0.3, 0.15)
+
+    def waves(**kw):
+        return WaveField(x, y, hs, np.ones_like(hs), np.zeros_like(hs), 8.0 + hs, t=t, **kw)
+
+    currents = CurrentField(x, y, 0.2 * hs, 0.0 * hs, t=t)
+    sea = Sea(model, waves=waves(), currents=currents)
+    assert sea.waves._coef_fitted is None
+    assert sea.made_good_concurrent()
+    assert sea.waves._coef_count == WaveField.SEA_STATE_SPLINES == 3
+    assert currents._coef_count == 2
+
+    class Own(Sea):
+        def made_good(self, x, y, track, t=0.0):
+            return super().made_good(x, y, track, t)
+
+    assert not Sea(ConstantSpeed(7.0), waves=waves()).made_good_concurrent()
+    assert not Sea(model, waves=waves(interpolation='linear')).made_good_concurrent()
+    assert not Own(model, waves=waves()).made_good_concurrent()

@@ -402,6 +402,27 @@ class Sea:
         return any(bool(((t < times[0]) | (t > times[-1])).any())
                    for times in (_times(f) for f in self._timed()))
 
+    def made_good_concurrent(self):
+        """
+        Return True if :meth:`made_good` may be asked from several threads at once.
+
+        When it is this class's own and the sea is the compiled kernel's kind
+        without the circular's ``avoid`` (:func:`.motion_kernel.packed`): that
+        kernel runs without the GIL on arrays only read, and the splines either
+        path reads (the waves' sea state, the currents', the chart scale's) are
+        fitted here first, so that no call fits them while another reads.
+        """
+        if type(self).made_good is not Sea.made_good:
+            return False
+        pack = motion_kernel.packed(self)
+        if pack is None or pack.avoid is not None:
+            return False
+        self.waves.fit_splines(self.waves.SEA_STATE_SPLINES)
+        for field in (self.currents, self.chart_scale):
+            if field is not None:
+                field.fit_splines()
+        return True
+
     def point_prices(self, x, y, track, before=None):
         """
         Return ψ and feasibility at fixed points, asked at times (a ``PointPrices``).

@@ -648,7 +648,7 @@ def _steer_from(ok, hs, dx, dy, from_angle, trk, cos_t, sin_t, c_par, c_perp, ha
     return True, ok, g, alpha, w
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, nogil=True)
 def _made_good_kernel(x, y, track, t, waves, has_currents, currents, has_scale, scale_grid,
                       land, c0, c1, c2, min_speed, max_steps, heading_tol, residual_tol,
                       ground, heading, water, feasible, scale):

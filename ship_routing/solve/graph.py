@@ -41,6 +41,10 @@ or run back towards the start.
   running minimum over later samples (``A_k ← min(A_k, A_{k+1})``, i.e. a
   ship may linger at a node rather than arrive later by leaving later) and
   interpolated linearly between samples (beyond the last the last holds).
+  The later samples are priced in threads (:func:`pricing_threads`) when
+  the sea says its ``made_good`` may be asked concurrently
+  (``made_good_concurrent``: the compiled kernel's sea, which runs without
+  the GIL); each sample's prices are its own, so the graph is the same.
   The time-dependent Dijkstra (label = earliest arrival, edge cost at the
   node's departure time) is then exact for the graph's cost model.
 * **Kernel**: one compiled Dijkstra (numba, binary heap with lazy deletion)
@@ -55,8 +59,10 @@ the kept ones stays navigable: an any-angle simplification before the local
 optimiser (geometry only: the travel time is not checked).
 """
 
+from concurrent.futures import ThreadPoolExecutor
 import dataclasses
 import math
+import os
 import time
 
 import numba
@@ -82,6 +88,11 @@ CONNECT_SPACINGS = 1.5
 DEFAULT_TIME_SAMPLES = 25
 #: Most node prices (time samples x directions x nodes) a search evaluates.
 MAX_PRICES = 1_000_000
+#: The threads that price the later time samples: this environment variable (1 to 64),
+#: else the CPUs this process may run on, at most DEFAULT_PRICING_THREADS.
+PRICING_THREADS_ENV = 'SHIP_ROUTING_PRICING_THREADS'
+DEFAULT_PRICING_THREADS = 4
+MAX_PRICING_THREADS = 64
 #: Default horizon: the chord at the slowest feasible speed, times this (detours).
 HORIZON_FACTOR = 1.5
 #: Most later slab times at which water without data at the departure is looked at again.
@@ -243,6 +254,25 @@ def _call(sea, name):
     """Return ``sea.name()`` when the medium has that method, else None."""
     method = getattr(sea, name, None)
     return method() if callable(method) else None
+
+
+def pricing_threads():
+    """Return how many threads price the graph's time samples (:data:`PRICING_THREADS_ENV`)."""
+    text = os.environ.get(PRICING_THREADS_ENV, '').strip()
+    if not text:
+        try:
+            cpus = len(os.sched_getaffinity(0))
+        except (AttributeError, OSError):       # not Linux
+            cpus = os.cpu_count() or 1
+        return max(1, min(DEFAULT_PRICING_THREADS, cpus))
+    try:
+        threads = int(text)
+    except ValueError:
+        threads = 0
+    if not 1 <= threads <= MAX_PRICING_THREADS:
+        raise ValueError(f'{PRICING_THREADS_ENV} must be an integer from 1 to '
+                         f'{MAX_PRICING_THREADS}, got {text!r}')
+    return threads
 
 
 def _fields_box(sea, frame):
@@ -857,12 +887,7 @@ def build(sea, start_xy, goal_xy, *, case=2, departure_time_s=0.0, spacing_m=Non
     m = times.size
     psi = np.full((m, yaw.shape[0], n), np.inf)
     psi[0][:, idx] = psi0
-    for k in range(1, m):
-        # One time sample a call: the medium's temporaries are those of one sample's
-        # nodes and directions, not of all samples at once (100 MB on the Ushant-New York
-        # example's 22 samples); each point's answer is its own either way.
-        psi[k][:, idx] = _psi(sea, nodes[idx, 0][np.newaxis], nodes[idx, 1][np.newaxis],
-                              yaw, asked[k])
+    _price_samples(sea, nodes[idx], idx, yaw, asked, psi)
     lap('pricing')
     _check_cancel(cancel)
 
@@ -912,6 +937,32 @@ def build(sea, start_xy, goal_xy, *, case=2, departure_time_s=0.0, spacing_m=Non
     return Graph(node_xy=node_xy, indptr=indptr, heads=heads, delay=delay, times=times,
                  source=source, target=target, lattice=lat, time_dependent=m > 1,
                  timings_ms=timings, notes=notes)
+
+
+def _price_samples(sea, at, idx, yaw, asked, psi):
+    """
+    Fill ``psi[k][:, idx]`` with ψ at the nodes ``at`` (K, 2) for the samples k ≥ 1, in place.
+
+    One time sample a call: the medium's temporaries are those of one
+    sample's nodes and directions, not of all samples at once (100 MB on the
+    Ushant-New York example's 22 samples); each point's answer is its own
+    either way, so the samples are priced in :func:`pricing_threads` threads
+    when the sea may be asked concurrently, each writing its own rows.
+    """
+    x, y = at[:, 0][np.newaxis], at[:, 1][np.newaxis]
+
+    def price(k):
+        psi[k][:, idx] = _psi(sea, x, y, yaw, asked[k])
+
+    samples = range(1, asked.size)
+    threads = min(pricing_threads(), len(samples))
+    if threads > 1 and _call(sea, 'made_good_concurrent'):
+        with ThreadPoolExecutor(threads, thread_name_prefix='ship_routing-pricing') as pool:
+            for _ in pool.map(price, samples):
+                pass
+        return
+    for k in samples:
+        price(k)
 
 
 def _add_zone_penalty(sea, node_xy, counts, heads, delay):
