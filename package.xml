@@ -35,6 +35,7 @@
   <exec_depend>python3-global-land-mask-pip</exec_depend>
   <exec_depend>python3-shapely</exec_depend>
   <exec_depend>python3-platformdirs</exec_depend>
+  <exec_depend>python3-threadpoolctl</exec_depend>
 
   <test_depend>ament_copyright</test_depend>
   <test_depend>ament_flake8</test_depend>

@@ -42,12 +42,12 @@ setup(
         'global-land-mask>=1.0',
         'shapely>=2.0',
         'platformdirs>=3',
+        'threadpoolctl>=3',
     ],
     extras_require={
         'test': [
             'pytest>=7',
             'hypothesis>=6',
-            'threadpoolctl>=3',
             'catkin_pkg>=1.0',
             'flake8>=7',
             'pydocstyle>=6',

@@ -17,6 +17,7 @@ import sys
 import textwrap
 import time
 
+from ship_routing import blas_threads
 from ship_routing import units
 from ship_routing.files.report import dash_missing, format_table, position_text, to_json
 
@@ -982,6 +983,7 @@ def _exit_without_collecting():
 def main(argv=None, out=None):
     """Run ``ship-routing``; return the process exit code."""
     _exit_without_collecting()
+    blas_threads.limit()
     out = out or sys.stdout
     parser = build_parser()
     args = parser.parse_args(argv)

@@ -84,6 +84,7 @@ from rclpy.qos import QoSProfile
 from rclpy.qos import ReliabilityPolicy
 from sensor_msgs.msg import NavSatFix
 from sensor_msgs.msg import PointCloud2
+from ship_routing import blas_threads
 from ship_routing.geo import coastline
 from ship_routing.ros import conversions as cv
 from ship_routing.ros import dds_profile
@@ -1562,6 +1563,7 @@ def main(args=None):
     """Run the route_planner node until SIGINT or SIGTERM; exit 0 with no traceback."""
     state = {}
     dds_profile.use_shipped_profile()   # readers free a taken message (before rclpy.init)
+    blas_threads.limit()                # its spinning workers would take the plan's cores
 
     def stop(node):
         node.shutdown()
