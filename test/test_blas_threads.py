@@ -41,7 +41,7 @@ def _probe(how, **env):
 
 
 def test_limit_runs_every_blas_on_one_thread_loaded_before_or_after():
-    """numpy's OpenBLAS (loaded before) and scipy's (after): one thread each."""
+    """The OpenBLAS of numpy (loaded before) and of scipy (after): one thread each."""
     out = _probe('limit')
     assert out['limited'] is True and out['env'] == '1'
     assert len(out['blas']) >= 2, out                  # numpy's and scipy's own builds

@@ -1232,7 +1232,7 @@ def test_pricing_threads_from_the_environment_or_the_cpus(monkeypatch):
         assert graph.pricing_threads() == threads
     for text in ('0', '-2', '65', 'two', '1.5'):
         monkeypatch.setenv(graph.PRICING_THREADS_ENV, text)
-        with pytest.raises(ValueError, match=f"SHIP_ROUTING_PRICING_THREADS must be an integer "
+        with pytest.raises(ValueError, match='SHIP_ROUTING_PRICING_THREADS must be an integer '
                                              f"from 1 to 64, got '{text}'"):
             graph.pricing_threads()
 
