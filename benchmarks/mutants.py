@@ -65,6 +65,7 @@ MODULES = {
                  ['test/test_forecast.py', 'test/test_forecast_mutants.py',
                   'test/test_forecast_providers.py']),
     'warm_plan': ('ship_routing/ros/warm_plan.py', ['test/test_warm_plan.py']),
+    'blas_threads': ('ship_routing/blas_threads.py', ['test/test_blas_threads.py']),
 }
 #: Test helpers (not tests) copied with every module's tests.
 HELPERS = ['test/conftest.py', 'test/forecast_files.py', 'test/heading_answers.py',

@@ -33,7 +33,10 @@ PROBE = textwrap.dedent("""
 
 def _probe(how, **env):
     clean = {k: v for k, v in os.environ.items() if k not in blas_threads.USER_VARIABLES}
-    clean.update(env, PYTHONPATH=str(PACKAGE_ROOT))
+    # The path given is kept after the package (a mutation run's mutmut is on it).
+    given = os.environ.get('PYTHONPATH', '').split(os.pathsep)
+    path = [str(PACKAGE_ROOT)] + [p for p in given if p]
+    clean.update(env, PYTHONPATH=os.pathsep.join(path))
     done = subprocess.run([sys.executable, '-c', PROBE, how], env=clean, capture_output=True,
                           text=True, timeout=300)
     assert done.returncode == 0, done.stderr[-3000:]
@@ -62,3 +65,27 @@ def test_a_users_choice_is_left_alone():
     out = _probe('limit', OMP_NUM_THREADS='2')
     assert out['limited'] is False and out['env'] is None
     assert any(threads == 2 for _, threads in out['blas']), out
+
+
+def test_limit_sets_the_variable_and_limits_the_loaded_libraries_once(monkeypatch):
+    """In process (threadpoolctl's call recorded): what limit does, and when it does nothing."""
+    import threadpoolctl
+    calls = []
+    monkeypatch.setattr(threadpoolctl, 'threadpool_limits',
+                        lambda *args, **kwargs: calls.append((args, kwargs)))
+    for name in blas_threads.USER_VARIABLES:
+        monkeypatch.delenv(name, raising=False)
+    monkeypatch.setenv('MKL_NUM_THREADS', '  ')            # blank: not a choice
+    assert blas_threads.limit() is True
+    assert os.environ['OPENBLAS_NUM_THREADS'] == '1'
+    assert calls == [((), {'limits': 1, 'user_api': 'blas'})]
+    for name in blas_threads.USER_VARIABLES:
+        calls.clear()
+        for other in blas_threads.USER_VARIABLES:
+            monkeypatch.delenv(other, raising=False)
+        monkeypatch.setenv(name, '3')
+        assert blas_threads.limit() is False and calls == []
+        kept = '3' if name == 'OPENBLAS_NUM_THREADS' else None
+        assert os.environ.get('OPENBLAS_NUM_THREADS') == kept
+    assert set(blas_threads.USER_VARIABLES) == {
+        'OPENBLAS_NUM_THREADS', 'MKL_NUM_THREADS', 'OMP_NUM_THREADS', 'BLIS_NUM_THREADS'}
