@@ -45,8 +45,9 @@ numba's JIT engine answers lookups from), about 0.1 s of a plan's 15
 kernels here, although only compiling a caller needs the parsed module.
 While this module's loader runs, a kernel's library is made by
 :func:`_unserialize` instead: the defined names come from a memo keyed by
-the sha256 of the bitcode (:func:`symbols_path`: computed as numba does the
-first time a bitcode is met, then stored), and the bitcode is parsed only
+the sha256 of the bitcode (:func:`symbols_path`: computed as numba does
+when the kernel is compiled and saved, or the first time a load meets a
+bitcode the memo lacks, then stored), and the bitcode is parsed only
 if a kernel compiled later links it (:class:`_LinkedOnDemand`).  The same
 machine code, the same names.  Where numba's library lacks what that relies
 on (:func:`symbols_installable`), the library is made as numba makes it.
@@ -82,18 +83,22 @@ PACKAGES = ('ship_routing',)
 #: Bump when what the symbol memo (:func:`symbols_path`) stores changes.
 SYMBOLS_VERSION = 1
 #: The memo keeps the symbols of at most this many bitcodes (the newest).
-SYMBOLS_MAX = 256
+SYMBOLS_MAX = 128
 
-#: How this process' light loads learned their kernels' symbols: counts of
-#: 'memo' (remembered), 'parsed' (numba's walk, then remembered) and 'linked'
-#: (a bitcode parsed later, for a kernel compiled that links it).
-SYMBOLS = {'memo': 0, 'parsed': 0, 'linked': 0}
+#: How this process learned its kernels' symbols: counts of 'saved' (walked as a
+#: compiled kernel was saved, then remembered), 'memo' (a load found them),
+#: 'parsed' (a load walked them, then remembered) and 'linked' (a loaded
+#: bitcode parsed later, for a kernel compiled that links it).
+SYMBOLS = {'saved': 0, 'memo': 0, 'parsed': 0, 'linked': 0}
 
 _NUMBA_LOAD_OVERLOAD = caching.Cache.load_overload
 _NUMBA_CACHE_INIT = caching.Cache.__init__
 # numba defines it on CPUCodeLibrary; install() replaces it on JITCodeLibrary only.
 _NUMBA_UNSERIALIZE = codegen.CPUCodeLibrary.__dict__.get('_unserialize')
+_NUMBA_SERIALIZE = codegen.CPUCodeLibrary.__dict__.get('serialize_using_object_code')
+_NUMBA_SAVE_OVERLOAD = caching.Cache.save_overload
 _LIGHT = threading.local()      # .active while _load_overload loads one of ours
+_SAVING = threading.local()     # .active while _save_overload saves one of ours
 _MEMO = {}                      # path -> {sha256 of a bitcode: frozenset of names}
 
 
@@ -367,6 +372,35 @@ def remember(path, digest, names):
     _store(path, merged)
 
 
+def _learn(bitcode):
+    """Return the names ``bitcode``'s module defines and its parsed module; remember them."""
+    module = ll.parse_bitcode(bitcode)
+    names = defined_symbols(module)
+    remember(symbols_path(), hashlib.sha256(bitcode).hexdigest(), names)
+    return names, module
+
+
+def _save_overload(self, sig, data):
+    """Save ``sig`` to the cache as numba does; a kernel of ours has its symbols remembered."""
+    if not _ours(self):
+        return _NUMBA_SAVE_OVERLOAD(self, sig, data)
+    _SAVING.active = True
+    try:
+        return _NUMBA_SAVE_OVERLOAD(self, sig, data)
+    finally:
+        _SAVING.active = False
+
+
+def _serialize_using_object_code(self):
+    """Return numba's cached state of the library; while saving one of ours, learn its names."""
+    state = _NUMBA_SERIALIZE(self)
+    if (getattr(_SAVING, 'active', False) and isinstance(state, tuple) and len(state) == 3
+            and state[1] == 'object'):
+        _learn(state[2][1])
+        SYMBOLS['saved'] += 1
+    return state
+
+
 def _unserialize(cls, codegen_, state):
     """
     Make a library from its cached state as numba's ``_unserialize`` does.
@@ -380,17 +414,13 @@ def _unserialize(cls, codegen_, state):
             and isinstance(state, tuple) and len(state) == 3 and state[1] == 'object'):
         return _NUMBA_UNSERIALIZE.__get__(None, cls)(codegen_, state)
     name, _, (object_code, bitcode) = state
-    path = symbols_path()
-    digest = hashlib.sha256(bitcode).hexdigest()
-    names = _memo(path).get(digest)
+    names = _memo(symbols_path()).get(hashlib.sha256(bitcode).hexdigest())
     library = _LinkedOnDemand(codegen_, name)
     library.enable_object_caching()
     library._set_compiled_object(object_code)
     if names is None:
-        library._shared_module = ll.parse_bitcode(bitcode)
-        names = defined_symbols(library._shared_module)
+        names, library._shared_module = _learn(bitcode)
         SYMBOLS['parsed'] += 1
-        remember(path, digest, names)
     else:
         library._link_bitcode = bitcode
         SYMBOLS['memo'] += 1
@@ -400,11 +430,14 @@ def _unserialize(cls, codegen_, state):
 
 
 def symbols_installable():
-    """Return True if numba's library and JIT engine have what :func:`_unserialize` relies on."""
+    """Return True if numba's library, JIT engine and cache have what the memo relies on."""
     lib, engine = codegen.JITCodeLibrary, getattr(codegen, 'JitEngine', None)
     own = lib.__dict__.get('_unserialize')
+    own_save = lib.__dict__.get('serialize_using_object_code')
     return (isinstance(_NUMBA_UNSERIALIZE, classmethod) and engine is not None
+            and callable(_NUMBA_SERIALIZE) and callable(_NUMBA_SAVE_OVERLOAD)
             and (own is None or getattr(own, '__func__', None) is _unserialize)
+            and own_save in (None, _serialize_using_object_code)
             and all(callable(getattr(lib, n, None)) for n in (
                 'enable_object_caching', '_set_compiled_object', '_finalize_final_module',
                 '_get_module_for_linking'))
@@ -437,6 +470,8 @@ def install():
     caching.Cache.load_overload = _load_overload
     if symbols_installable():
         codegen.JITCodeLibrary._unserialize = classmethod(_unserialize)
+        codegen.JITCodeLibrary.serialize_using_object_code = _serialize_using_object_code
+        caching.Cache.save_overload = _save_overload
     return True
 
 

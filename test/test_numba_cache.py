@@ -307,33 +307,32 @@ def test_a_loaded_kernels_symbols_come_from_the_memo_and_its_bitcode_is_parsed_w
     """
     The names a loaded kernel defines: numba's walk once, then the memo; the same answers.
 
-    First process: both kernels compiled (nothing loaded, nothing learned).
-    Second: grow and total (float64 and int64) loaded, their bitcode parsed
-    and walked, the memo stored.  Third: all three from the memo, no bitcode parsed until grown_sum
-    (compiled there) links grow's: the names are those numba's own walk of
-    it takes, all defined in the JIT engine.  grown_sum = 0 + 2 + 4 + hash(3.5).
-    A damaged memo is learned again and replaced.
+    First process: grow and total (float64 and int64) compiled, their names
+    walked as they are saved, the memo stored.  Second: all three loaded
+    from the memo, no bitcode parsed until grown_sum (compiled there) links
+    grow's: the names are those numba's own walk of it takes, all defined in
+    the JIT engine.  grown_sum = 0 + 2 + 4 + hash(3.5).  A damaged memo:
+    each load walks its bitcode and the memo is stored again, then found.
     """
     (tmp_path / 'kernels.py').write_text(KERNELS, encoding='utf-8')
     first, _ = _run(tmp_path, 'int64')
     second, _ = _run(tmp_path, 'int64')
-    third, _ = _run(tmp_path, 'int64')
-    assert first['symbols'] == {'memo': 0, 'parsed': 0, 'linked': 0}
-    assert second['symbols'] == {'memo': 0, 'parsed': 3, 'linked': 0}
-    assert third['symbols'] == {'memo': 3, 'parsed': 0, 'linked': 1}
-    for out in (first, second, third):
+    assert first['symbols'] == {'saved': 3, 'memo': 0, 'parsed': 0, 'linked': 0}
+    assert second['symbols'] == {'saved': 0, 'memo': 3, 'parsed': 0, 'linked': 1}
+    for out in (first, second):
         assert out['grown_sum'] == 6.0 + float(out['hash'])
         assert out['grow'] == [0.0, 2.0, 4.0, float(out['hash'])] and out['int_total'] == 10
-    for out in (second, third):
         assert out['grow_names'] >= 2 and out['grow_names_in_memo'] and out['grow_names_defined']
     memo = tmp_path / 'numba' / numba_cache.RUNTIME_SUBDIR / 'symbols-v1.pickle'
     for damage in (memo.read_bytes()[:50], b'not a pickle', pickle.dumps({'a': ['b']})):
         memo.write_bytes(damage)
         again, _ = _run(tmp_path, 'int64')
-        assert again['symbols'] == {'memo': 0, 'parsed': 3, 'linked': 0}
+        assert again['symbols'] == {'saved': 0, 'memo': 0, 'parsed': 3, 'linked': 0}
         assert again['grown_sum'] == 6.0 + float(again['hash']) and again['grow_names_in_memo']
+        found, _ = _run(tmp_path, 'int64')
+        assert found['symbols'] == {'saved': 0, 'memo': 3, 'parsed': 0, 'linked': 1}
     out, _ = _run(tmp_path, 'int64', {numba_cache.FULL_LOAD_ENV: '1'})
-    assert out['symbols'] == {'memo': 0, 'parsed': 0, 'linked': 0}
+    assert out['symbols'] == {'saved': 0, 'memo': 0, 'parsed': 0, 'linked': 0}
     assert out['grown_sum'] == 6.0 + float(out['hash'])
 
 
