@@ -61,6 +61,7 @@ import pickle
 import sys
 import tempfile
 import threading
+import types
 
 from llvmlite import binding as ll
 from numba.core import caching
@@ -324,9 +325,10 @@ class _LinkedOnDemand(codegen.JITCodeLibrary):
 
 
 def defined_symbols(module):
-    """Return the names an LLVM module defines, as numba's ``_load_defined_symbols`` takes them."""
-    return frozenset(gv.name for group in (module.functions, module.global_variables)
-                     for gv in group if not gv.is_declaration)
+    """Return the names an LLVM module defines: numba's own ``_load_defined_symbols`` walk."""
+    walk = types.SimpleNamespace(_defined_symbols=set())
+    codegen.JitEngine._load_defined_symbols(walk, module)
+    return frozenset(walk._defined_symbols)
 
 
 def symbols_path():
@@ -340,17 +342,21 @@ def _valid_memo(data):
         for k, v in data.items())
 
 
+def _read_memo(path):
+    """Return the memo the file ``path`` holds now (empty if absent, truncated or foreign)."""
+    try:
+        with open(path, 'rb') as stream:
+            memo = pickle.load(stream)
+    except Exception:               # absent, truncated or foreign: learned again
+        return {}
+    return memo if _valid_memo(memo) else {}
+
+
 def _memo(path):
-    """Return the memo stored at ``path`` (read once a process; empty if absent or foreign)."""
+    """Return the memo stored at ``path`` (read once a process)."""
     memo = _MEMO.get(path)
     if memo is None:
-        try:
-            with open(path, 'rb') as stream:
-                memo = pickle.load(stream)
-        except Exception:               # absent, truncated or foreign: learned again
-            memo = None
-        memo = memo if _valid_memo(memo) else {}
-        _MEMO[path] = memo
+        memo = _MEMO[path] = _read_memo(path)
     return memo
 
 
@@ -361,22 +367,25 @@ def remember(path, digest, names):
     What another process stored meanwhile is kept; of all, the newest
     :data:`SYMBOLS_MAX` stay.
     """
-    memo = _memo(path)
-    _MEMO.pop(path)
-    merged = _memo(path)                # the file as it is now
-    merged.update((k, v) for k, v in memo.items() if k not in merged)
+    merged = _read_memo(path)
+    merged.update((k, v) for k, v in _memo(path).items() if k not in merged)
     merged.pop(digest, None)
     merged[digest] = names
     for old in list(merged)[:max(0, len(merged) - SYMBOLS_MAX)]:
         del merged[old]
+    _MEMO[path] = merged
     _store(path, merged)
 
 
-def _learn(bitcode):
+def _digest(bitcode):
+    return hashlib.sha256(bitcode).hexdigest()
+
+
+def _learn(bitcode, digest):
     """Return the names ``bitcode``'s module defines and its parsed module; remember them."""
     module = ll.parse_bitcode(bitcode)
     names = defined_symbols(module)
-    remember(symbols_path(), hashlib.sha256(bitcode).hexdigest(), names)
+    remember(symbols_path(), digest, names)
     return names, module
 
 
@@ -396,7 +405,8 @@ def _serialize_using_object_code(self):
     state = _NUMBA_SERIALIZE(self)
     if (getattr(_SAVING, 'active', False) and isinstance(state, tuple) and len(state) == 3
             and state[1] == 'object'):
-        _learn(state[2][1])
+        bitcode = state[2][1]
+        _learn(bitcode, _digest(bitcode))
         SYMBOLS['saved'] += 1
     return state
 
@@ -414,12 +424,13 @@ def _unserialize(cls, codegen_, state):
             and isinstance(state, tuple) and len(state) == 3 and state[1] == 'object'):
         return _NUMBA_UNSERIALIZE.__get__(None, cls)(codegen_, state)
     name, _, (object_code, bitcode) = state
-    names = _memo(symbols_path()).get(hashlib.sha256(bitcode).hexdigest())
+    digest = _digest(bitcode)
+    names = _memo(symbols_path()).get(digest)
     library = _LinkedOnDemand(codegen_, name)
     library.enable_object_caching()
     library._set_compiled_object(object_code)
     if names is None:
-        names, library._shared_module = _learn(bitcode)
+        names, library._shared_module = _learn(bitcode, digest)
         SYMBOLS['parsed'] += 1
     else:
         library._link_bitcode = bitcode
